@@ -1,0 +1,1 @@
+"""meltran_viz: adaptive biped walking over sensed ground (Kajita & Tani)."""

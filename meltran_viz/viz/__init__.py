@@ -1,0 +1,1 @@
+"""Browser layer (viser): draws a Walker and its log; computes no physics."""
