@@ -100,6 +100,13 @@ class WalkParams:
             raise ParameterError("pitch_error", "must be at most 5 deg (0.0873 rad)")
         if self.dt_sense < self.dt_control:
             raise ParameterError("dt_sense", "must be >= dt_control")
+        v_limit = self.omega * math.sqrt(self.s_min**2 - self.x_turn**2)
+        if self.v_bar >= v_limit:
+            raise ParameterError(
+                "v_bar",
+                f"must be < {v_limit:.3f} m/s for s_min = {self.s_min} m: faster, the exchange point of eq (4)"
+                " falls outside the step",
+            )
         if self.max_stepping_cycles < 1:
             raise ParameterError("max_stepping_cycles", "must be >= 1")
 

@@ -1,0 +1,262 @@
+"""The ground-profile map and the landing-area map M (§5).
+
+Every sensor reading becomes a detection point relative to the current foothold
+(eqs 7-8), then an absolute point (eqs 9-10) appended to the profile. Steps are
+found on consecutive heights with eq (11); eq (12) forbids landing within d of
+each one. The landing-area map M (§5.2) is the scanned ground, eroded by d so
+that a foot stands wholly on ground that was seen, minus the inhibited areas.
+
+Modelling decisions (the paper leaves them open):
+
+- Two echoes are *consecutive* when no more than ``max_gap`` apart in x. They
+  cover the ground between them and chain for eq (11); a no-echo between them
+  (a dropout) is bridged, since a gap narrower than ``max_gap`` cannot hide a
+  foothold. Farther apart, the chain restarts and the ground between stays
+  unscanned (a ditch, the terrain's end, a long dropout).
+- Eq (12) is applied to the two samples that bracket the step. Eq (11) smooths
+  over four samples, so its newest sample (the paper's x_p[i]) lags the step by
+  one to two samples (3-6 mm at 0.3 m/s); instead we take the largest height
+  jump inside the window and inhibit from the sample before it minus d to the
+  sample after it plus d (the hull of their two eq (12) areas). The true edge
+  lies between those samples, up to the beam's radius, however wide the gap.
+"""
+
+from __future__ import annotations
+
+import statistics
+from bisect import bisect_left, bisect_right, insort
+from collections.abc import Callable, Sequence
+
+from .errors import ParameterError
+from .intervals import IntervalSet
+from .log import ProfileSample
+
+HEIGHT_WINDOW = 0.005  # [m] half width of the neighbourhood height_at takes the median over
+
+
+def detection_point(
+    x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float
+) -> tuple[float, float]:
+    """The detection point (x, y) [m] relative to the current foothold P_n, eqs (7)-(8).
+
+    x = x_h + S_x - (S_y + y_sens) theta and y = y_h - y_sens - S_y - S_x theta,
+    for the hip at (x_h, y_h) [m] from P_n, the range y_sens [m], the body
+    inclination theta [rad] (clockwise, i.e. leaning forward, positive) and the
+    sensor head at (S_x, S_y) [m] from the hip (S_y downwards).
+    """
+    x = x_h + s_x - (s_y + y_sens) * theta
+    y = y_h - y_sens - s_y - s_x * theta
+    return (x, y)
+
+
+def absolute_point(foothold: tuple[float, float], rel: tuple[float, float]) -> tuple[float, float]:
+    """The absolute point (0x_p, 0y_p) [m], eqs (9)-(10): foothold (0x_n, 0y_n) plus (nx_p, ny_p)."""
+    return (foothold[0] + rel[0], foothold[1] + rel[1])
+
+
+def step_indicator(y: Sequence[float]) -> float:
+    """Eq (11) on the last four heights [m]: dy = (y[i] + y[i-1] - y[i-2] - y[i-3]) / 4."""
+    if len(y) < 4:
+        raise ParameterError("step_indicator.y", f"eq (11) needs at least 4 heights, got {len(y)}")
+    return (y[-1] + y[-2] - y[-3] - y[-4]) / 4.0
+
+
+def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
+    """The landing-inhibited area of eq (12): x_p - d < x < x_p + d [m] (returned as its ends)."""
+    return (x_p - d, x_p + d)
+
+
+class _Cover:
+    """A growing union of closed intervals, as sorted disjoint lists of starts and ends.
+
+    Adding to the interval touched last costs O(1), elsewhere O(log n) plus a
+    list insertion: cheap enough to call on every 10 ms sample.
+    """
+
+    __slots__ = ("_a", "_b", "_last", "changes")
+
+    def __init__(self) -> None:
+        self._a: list[float] = []
+        self._b: list[float] = []
+        self._last = -1
+        self.changes = 0
+
+    def add(self, a: float, b: float) -> bool:
+        """Add [a, b] (a <= b); True if the union grew."""
+        starts, ends = self._a, self._b
+        i = self._last
+        if not (0 <= i < len(starts) and starts[i] <= a <= ends[i]):
+            i = bisect_right(starts, a) - 1
+        if i >= 0 and a <= ends[i]:
+            if b <= ends[i]:
+                self._last = i
+                return False
+            ends[i] = b
+        else:
+            i += 1
+            starts.insert(i, a)
+            ends.insert(i, b)
+        while i + 1 < len(starts) and starts[i + 1] <= ends[i]:
+            ends[i] = max(ends[i], ends[i + 1])
+            del starts[i + 1], ends[i + 1]
+        self._last = i
+        self.changes += 1
+        return True
+
+    def to_set(self) -> IntervalSet:
+        return IntervalSet(zip(self._a, self._b))
+
+
+class GroundMap:
+    """The ground-profile map (§5.1) and the landing-area map M (§5.2) of one walk.
+
+    ``d`` [m] is the half width of eq (12); ``step_threshold`` [m] the bound on
+    |dy| of eq (11); ``known = (x_lo, x_hi, z)`` [m] the flat tread the robot
+    takes as known at the start (from start - d to the first sensed point),
+    counted as scanned at height z; ``max_gap`` [m] the farthest apart two
+    echoes may be and still cover the ground between them.
+    """
+
+    def __init__(
+        self, d: float, step_threshold: float, known: tuple[float, float, float], max_gap: float = 0.01
+    ) -> None:
+        if not d > 0:
+            raise ParameterError("d", f"eq (12) half width must be > 0 m, got {d}")
+        if not step_threshold > 0:
+            raise ParameterError("step_threshold", f"must be > 0 m, got {step_threshold}")
+        if not max_gap >= 0:
+            raise ParameterError("max_gap", f"must be >= 0 m, got {max_gap}")
+        if not known[0] <= known[1]:
+            raise ParameterError("known", f"needs x_lo <= x_hi, got ({known[0]}, {known[1]})")
+        self.d = d  # [m]
+        self.step_threshold = step_threshold  # [m]
+        self.max_gap = max_gap  # [m]
+        self.known = known
+        self.profile: list[ProfileSample] = []  # append-only, eqs (9)-(10)
+        self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each detected step
+        self.no_echoes = 0  # [-] readings that returned no echo
+        self._scanned = _Cover()
+        self._scanned.add(known[0], known[1])
+        self._inhibited = _Cover()
+        # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
+        self._chain_x: list[float] = [known[1]]
+        self._chain_z: list[float] = [known[2]]
+        self._by_x: list[float] = []  # profile x, sorted, for height_at
+        self._z_by_x: list[float] = []  # the matching heights
+        self._cache: dict[str, tuple[int, IntervalSet]] = {}
+
+    @property
+    def version(self) -> int:
+        """A counter that grows whenever M may have changed (for the log's snapshots)."""
+        return self._scanned.changes + self._inhibited.changes
+
+    def add_reading(
+        self,
+        t: float,
+        foothold: tuple[float, float],
+        hip_rel: tuple[float, float],
+        y_sens: float | None,
+        theta: float,
+        s_x: float,
+        s_y: float,
+    ) -> ProfileSample | None:
+        """One sensor reading at time t [s], through eqs (7)-(10); None if there was no echo.
+
+        ``foothold`` is the current foothold P_n in absolute coordinates [m],
+        ``hip_rel`` the hip from it [m], theta the body inclination [rad].
+        """
+        if y_sens is None:
+            self.add_no_echo(t)
+            return None
+        rel = detection_point(hip_rel[0], hip_rel[1], y_sens, theta, s_x, s_y)
+        x, z = absolute_point(foothold, rel)
+        return self.add_echo(t, x, z)
+
+    def add_echo(self, t: float, x: float, z: float) -> ProfileSample:
+        """Append the absolute point (x, z) [m] sensed at time t [s]; detect steps with eq (11)."""
+        cx, cz = self._chain_x, self._chain_z
+        if cx and abs(x - cx[-1]) <= self.max_gap:
+            self._scanned.add(min(x, cx[-1]), max(x, cx[-1]))
+        else:
+            cx.clear()
+            cz.clear()
+        cx.append(x)
+        cz.append(z)
+        if len(cx) > 4:
+            del cx[0], cz[0]
+        dy, step = 0.0, False
+        if len(cz) == 4:
+            dy = step_indicator(cz)
+            step = abs(dy) > self.step_threshold
+            if step:
+                lo, hi = self._jump_bracket()
+                self.detections.append((lo, hi))
+                self._inhibited.add(inhibited_area(lo, self.d)[0], inhibited_area(hi, self.d)[1])
+        sample = ProfileSample(t=t, x=x, z=z, dy=dy, step=step)
+        self.profile.append(sample)
+        i = bisect_right(self._by_x, x)
+        self._by_x.insert(i, x)
+        self._z_by_x.insert(i, z)
+        return sample
+
+    def add_no_echo(self, t: float) -> None:
+        """Record a reading at time t [s] that gave no echo.
+
+        The chain of consecutive echoes is then held open: the next echo joins it
+        (for eq 11 and coverage) only if it lies within ``max_gap`` of the last.
+        """
+        del t  # the time is not needed: the gap is judged in space
+        self.no_echoes += 1
+
+    def _jump_bracket(self) -> tuple[float, float]:
+        """The x [m] of the two samples either side of the largest jump in eq (11)'s window, sorted."""
+        cx, cz = self._chain_x, self._chain_z
+        j = max(range(1, 4), key=lambda k: abs(cz[k] - cz[k - 1]))
+        return (min(cx[j - 1], cx[j]), max(cx[j - 1], cx[j]))
+
+    def _cached(self, name: str, changes: int, build: Callable[[], IntervalSet]) -> IntervalSet:
+        hit = self._cache.get(name)
+        if hit is None or hit[0] != changes:
+            hit = (changes, build())
+            self._cache[name] = hit
+        return hit[1]
+
+    def scanned(self) -> IntervalSet:
+        """The ground the sensor has covered, plus the known starting tread [m]."""
+        return self._cached("scanned", self._scanned.changes, self._scanned.to_set)
+
+    def inhibited(self) -> IntervalSet:
+        """The union of the landing-inhibited areas of eq (12) [m] (open intervals, stored closed)."""
+        return self._cached("inhibited", self._inhibited.changes, self._inhibited.to_set)
+
+    def landing_area_map(self) -> IntervalSet:
+        """M (§5.2): the scanned ground eroded by d, minus the inhibited areas of eq (12) [m].
+
+        Eroding by d keeps a foot wholly on seen ground: ditch edges, gaps wider
+        than max_gap and the scan frontier are kept d away like steps.
+        Unscanned ground is never landable.
+        """
+        return self._cached(
+            "landing", self.version, lambda: self.scanned().erode(self.d) - self.inhibited()
+        )
+
+    def height_at(self, x: float) -> float | None:
+        """The sensed height [m] at x [m], for dead reckoning of footholds (eqs 9-10); None if unscanned.
+
+        The median of the profile within +-5 mm of x; else the known tread's
+        height if x lies on it; else the nearest sample within d.
+        """
+        if not self.scanned().contains(x):
+            return None
+        xs = self._by_x
+        lo = bisect_left(xs, x - HEIGHT_WINDOW)
+        hi = bisect_right(xs, x + HEIGHT_WINDOW)
+        if hi > lo:
+            return statistics.median(self._z_by_x[lo:hi])
+        if self.known[0] <= x <= self.known[1]:
+            return self.known[2]
+        i = bisect_left(xs, x)
+        near = [j for j in (i - 1, i) if 0 <= j < len(xs) and abs(xs[j] - x) <= self.d]
+        if not near:
+            return None
+        return self._z_by_x[min(near, key=lambda j: abs(xs[j] - x))]

@@ -1,0 +1,76 @@
+"""The result of one walk, as the JSON document of CONTRACTS.md §3 (format ``meltran-walk/1``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from .log import Interval, WalkLog
+from .params import WalkParams
+
+FORMAT = "meltran-walk/1"
+OUTCOMES = ("goal", "stopped", "fell", "timeout")
+
+
+@dataclass(frozen=True)
+class WalkResult:
+    """How a walk ended and everything it logged."""
+
+    terrain: str  # terrain name
+    outcome: str  # one of OUTCOMES
+    reason: str  # one line, for people
+    params: WalkParams  # resolved (d filled in from the model)
+    log: WalkLog
+    stepping_gait_uses: int
+    landing_area_map: tuple[Interval, ...]  # M at the end [m]
+    inhibited: tuple[Interval, ...]  # eq (12) areas at the end [m]
+    sim_time: float  # [s] simulated
+    wall_time: float  # [s] spent by simulate()
+    max_tracking_error: float  # [m] largest |x_ref - x| of the eq (2) PID
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.sim_time / self.wall_time if self.wall_time > 0 else float("inf")
+
+    def summary(self) -> str:
+        """One line for people (the CLI prints it to stderr)."""
+        n = len(self.log.footholds)
+        return (
+            f"{self.terrain}: {self.outcome} after {self.sim_time:.2f} s, {n} footholds, "
+            f"{self.stepping_gait_uses} stepping gaits ({self.reason})"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``meltran-walk/1`` document of CONTRACTS.md §3."""
+        log = self.log
+        frames = log.frames
+        return {
+            "format": FORMAT,
+            "terrain": self.terrain,
+            "outcome": self.outcome,
+            "reason": self.reason,
+            "params": self.params.to_json(),
+            "footholds": [f.to_json() for f in log.footholds],
+            "stepping_gait_uses": self.stepping_gait_uses,
+            "landing_area_map": [list(i) for i in self.landing_area_map],
+            "inhibited": [list(i) for i in self.inhibited],
+            "profile": {
+                "t": [s.t for s in log.profile],
+                "x": [s.x for s in log.profile],
+                "z": [s.z for s in log.profile],
+            },
+            "com": {
+                "t": [f.t for f in frames],
+                "x": [f.com[0] for f in frames],
+                "z": [f.com[1] for f in frames],
+                "vx": [f.com_vx for f in frames],
+            },
+            "decisions": [
+                {"t": d.t, "phase": d.phase, "kind": d.kind, "reason": d.reason, "p1": d.p1, "p2": d.p2}
+                for d in log.decisions
+            ],
+            "max_tracking_error": self.max_tracking_error,
+            "sim_time": self.sim_time,
+            "wall_time": self.wall_time,
+        }

@@ -1,0 +1,167 @@
+"""The ultrasonic range sensor of Meltran II (§5.1).
+
+The sensor head sits on a pipe ahead of the body and fires a focused beam
+(2 mm across) along the body's down axis. It reports one distance every 10 ms:
+the range to the nearest surface that sends an echo back, with a resolution of
+0.3 mm. A reflecting surface may be inclined by at most about 9 degrees from
+the beam's normal, so on HC terrain (§2) only the horizontal treads echo, and
+only while the body is tilted less than that; vertical faces never do, nor does
+the void of a ditch or the space past the terrain's end.
+
+Here the beam is a strip of width ``beam_diameter`` centred on the ray. A tread
+echoes when its extent overlaps the strip's footprint on the tread's plane; the
+reading is the distance along the ray to the nearest such plane. Because every
+solid of an HC terrain lies under a tread, a part of the beam blocked by a riser
+has always met a nearer tread first, so nothing is occluded that this misses.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError
+from .robot import SensorPose
+from .terrain import Terrain
+
+
+@dataclass(frozen=True)
+class SensorParams:
+    """Nominal performance of the sensor (Keyence UD-1130, §5.1), plus optional faults."""
+
+    beam_diameter: float = 0.002  # [m] width of the focused beam
+    resolution: float = 0.0003  # [m] quantisation step of the range
+    range_min: float = 0.02  # [m] nearest range the sensor reports
+    range_max: float = 0.50  # [m] farthest range the sensor reports
+    max_incidence: float = math.radians(9.0)  # [rad] largest tilt of a surface from the beam's normal
+    noise: float = 0.0  # [m] standard deviation of Gaussian range noise
+    dropout: float = 0.0  # [-] probability that a reading gives no echo
+    period: float = 0.01  # [s] time between readings
+
+    def __post_init__(self) -> None:
+        for name in ("beam_diameter", "resolution", "range_max", "period"):
+            if not getattr(self, name) > 0:
+                raise ParameterError(f"sensor.{name}", f"must be > 0, got {getattr(self, name)}")
+        if not 0 <= self.range_min < self.range_max:
+            raise ParameterError(
+                "sensor.range_min", f"must be in [0, range_max={self.range_max}), got {self.range_min}"
+            )
+        if not 0 <= self.max_incidence < math.pi / 2:
+            raise ParameterError("sensor.max_incidence", f"must be in [0, pi/2) rad, got {self.max_incidence}")
+        if not self.noise >= 0:
+            raise ParameterError("sensor.noise", f"must be >= 0 m, got {self.noise}")
+        if not 0 <= self.dropout <= 1:
+            raise ParameterError("sensor.dropout", f"must be in [0, 1], got {self.dropout}")
+
+
+def hip_pitch_pose(hip: tuple[float, float], pitch: float, s_x: float, s_y: float) -> SensorPose:
+    """The sensor pose for a hip at world (x, z) [m], body pitch [rad] and sensor offset (S_x, S_y) [m].
+
+    Pitch turns the body about y; positive tilts its up axis forward (the paper's
+    clockwise +). The head is at hip + R(pitch) (S_x, -S_y) and the beam along
+    R(pitch) (0, -1), with R(p) (a, b) = (a cos p + b sin p, -a sin p + b cos p).
+    To first order the head is at (S_x - S_y p, -S_y - S_x p) from the hip and
+    the beam leans back by p: the geometry that eqs (7)-(8) undo.
+    """
+    c, s = math.cos(pitch), math.sin(pitch)
+    origin = (hip[0] + s_x * c - s_y * s, hip[1] - s_x * s - s_y * c)
+    return SensorPose(origin=origin, down=(-s, -c))
+
+
+def beam_point(pose: SensorPose, distance: float) -> tuple[float, float]:
+    """World (x, z) [m] of the point ``distance`` [m] along the beam: where an echo came from."""
+    return (pose.origin[0] + distance * pose.down[0], pose.origin[1] + distance * pose.down[1])
+
+
+class _Treads:
+    """The echoing treads of a terrain, sorted by x, for bisection."""
+
+    __slots__ = ("starts", "ends", "heights", "z_low", "z_high")
+
+    def __init__(self, terrain: Terrain) -> None:
+        treads = [(a, b, h) for a, b, h in terrain.tread_bounds() if h is not None]
+        self.starts = [float(a) for a, _, _ in treads]  # [m]
+        self.ends = [float(b) for _, b, _ in treads]  # [m]
+        self.heights = [float(h) for _, _, h in treads]  # [m]
+        self.z_low = min(self.heights, default=0.0)  # [m]
+        self.z_high = max(self.heights, default=0.0)  # [m]
+
+
+class UltrasonicSensor:
+    """Reads the distance from the sensor head to the ground of a ``Terrain`` (§5.1).
+
+    ``terrain`` may be replaced at any time (the browser edits the ground during
+    a walk); noise and dropouts come from a numpy Generator seeded with ``seed``.
+    """
+
+    def __init__(self, terrain: Terrain, params: SensorParams | None = None, seed: int = 0) -> None:
+        self.params = params if params is not None else SensorParams()
+        self._rng = np.random.default_rng(seed)
+        self._cos_max = math.cos(self.params.max_incidence)
+        self.terrain = terrain
+
+    @property
+    def terrain(self) -> Terrain:
+        """The ground the beam meets (the truth; only the sensor and the plant read it)."""
+        return self._terrain
+
+    @terrain.setter
+    def terrain(self, terrain: Terrain) -> None:
+        self._terrain = terrain
+        self._treads = _Treads(terrain)
+
+    def echo_range(self, pose: SensorPose) -> float | None:
+        """The exact distance [m] along the beam to the nearest echoing tread, or None.
+
+        No noise, quantisation, range window or dropout: the geometry alone.
+        """
+        ox, oz = pose.origin
+        dx, dz = pose.down
+        norm = math.hypot(dx, dz)
+        cos_tilt = -dz / norm  # cosine of the angle between the beam and the vertical
+        if cos_tilt < self._cos_max:
+            return None  # treads are tilted past max_incidence from the beam's normal: no echo
+        treads = self._treads
+        z_top = min(treads.z_high, oz)
+        if not treads.starts or treads.z_low >= oz:
+            return None
+        drift = dx / norm / cos_tilt  # [m/m] horizontal shift of the beam per metre of drop
+        half = 0.5 * self.params.beam_diameter / cos_tilt  # [m] half width of the footprint
+        x_a = ox + (oz - z_top) * drift
+        x_b = ox + (oz - treads.z_low) * drift
+        lo, hi = min(x_a, x_b) - half, max(x_a, x_b) + half
+        starts, ends, heights = treads.starts, treads.ends, treads.heights
+        best: float | None = None
+        i = bisect_right(ends, lo)
+        while i < len(starts) and starts[i] < hi:
+            z = heights[i]
+            if z < oz:
+                centre = ox + (oz - z) * drift
+                if starts[i] < centre + half and ends[i] > centre - half:
+                    t = (oz - z) / cos_tilt
+                    if best is None or t < best:
+                        best = t
+            i += 1
+        return best
+
+    def read(self, pose: SensorPose) -> float | None:
+        """One reading y_sens [m] for the head at ``pose``, or None when no echo comes back.
+
+        The exact range gets Gaussian noise, is quantised to ``resolution``, must
+        lie in [range_min, range_max], and is then lost with probability ``dropout``.
+        """
+        p = self.params
+        y = self.echo_range(pose)
+        if y is None:
+            return None
+        if p.noise > 0:
+            y += float(self._rng.normal(0.0, p.noise))
+        y = round(y / p.resolution) * p.resolution
+        if not p.range_min <= y <= p.range_max:
+            return None
+        if p.dropout > 0 and self._rng.random() < p.dropout:
+            return None
+        return y

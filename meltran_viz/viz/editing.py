@@ -1,0 +1,142 @@
+"""Terrain edits and terrain files as the playground makes them (no viser here).
+
+Each edit returns a new, validated ``Terrain`` or raises ``TerrainError`` with
+a message for the panel; the terrain in force stays as it was. Saving writes
+only into the terrains folder, under a checked name.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+from typing import Any
+
+from ..errors import TerrainError
+from ..terrain import Segment, Terrain
+
+SAVE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
+SAVE_NAME_RULE = "1-64 letters, digits, '_' or '-', starting with a letter or digit (no '/', '.' or spaces)"
+NEW_STEP_LENGTH = 0.18  # [m] tread added by "Add step"
+NEW_STEP_RISE = 0.02  # [m] height of the step it makes up from the segment before
+NEW_DITCH_WIDTH = 0.06  # [m] ditch added by "Add ditch"
+DITCH_WORDS = ("", "ditch", "none", "null", "-")
+
+
+def parse_length(text: str, where: str) -> float:
+    """A segment length [m] > 0 from the text of its field."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise TerrainError(where, "length", f"a number of metres > 0, got '{text.strip()}'") from None
+    if not value > 0 or value == float("inf"):
+        raise TerrainError(where, "length", f"a number of metres > 0, got '{text.strip()}'")
+    return value
+
+
+def parse_height(text: str, where: str) -> float | None:
+    """A tread height [m], or None for a ditch ('ditch' or an empty field)."""
+    if text.strip().lower() in DITCH_WORDS:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise TerrainError(where, "height", f"a height in metres, or 'ditch', got '{text.strip()}'") from None
+    if value != value or abs(value) == float("inf"):
+        raise TerrainError(where, "height", f"a finite height in metres, got '{text.strip()}'")
+    return value
+
+
+def _check_index(terrain: Terrain, index: int) -> None:
+    if not 0 <= index < len(terrain.segments):
+        raise TerrainError("edit", "segment", f"a segment number 1..{len(terrain.segments)}, got {index + 1}")
+
+
+def set_segment(terrain: Terrain, index: int, length: str, height: str) -> Terrain:
+    """Segment ``index`` (0-based) with the length and height typed for it."""
+    _check_index(terrain, index)
+    where = f"segment {index + 1}"
+    segment = Segment(parse_length(length, where), parse_height(height, where))
+    segments = list(terrain.segments)
+    segments[index] = segment
+    return _validated(terrain, segments)
+
+
+def insert_step(terrain: Terrain, after: int) -> Terrain:
+    """A new tread after segment ``after``, one step up from the last tread at or before it."""
+    _check_index(terrain, after)
+    below = next((s.height for s in reversed(terrain.segments[: after + 1]) if s.height is not None), 0.0)
+    segments = list(terrain.segments)
+    segments.insert(after + 1, Segment(NEW_STEP_LENGTH, below + NEW_STEP_RISE))
+    return _validated(terrain, segments)
+
+
+def insert_ditch(terrain: Terrain, after: int) -> Terrain:
+    """A ditch of ``NEW_DITCH_WIDTH`` after segment ``after``."""
+    _check_index(terrain, after)
+    segments = list(terrain.segments)
+    segments.insert(after + 1, Segment(NEW_DITCH_WIDTH, None))
+    return _validated(terrain, segments)
+
+
+def remove_segment(terrain: Terrain, index: int) -> Terrain:
+    """The terrain without segment ``index``; the ones after it move back."""
+    _check_index(terrain, index)
+    if len(terrain.segments) == 1:
+        raise TerrainError("edit", "segment", "at least one segment to remain")
+    segments = list(terrain.segments)
+    del segments[index]
+    return _validated(terrain, segments)
+
+
+def set_goal(terrain: Terrain, text: str) -> Terrain:
+    """The terrain with another goal x [m]."""
+    try:
+        goal = float(text)
+    except ValueError:
+        raise TerrainError("edit", "goal", f"a position in metres, got '{text.strip()}'") from None
+    return _replace(terrain, goal=goal)
+
+
+def _validated(terrain: Terrain, segments: list[Segment]) -> Terrain:
+    """The edited terrain; the goal is pulled back onto the ground if it fell off the end."""
+    x_end = terrain.x0 + sum(s.length for s in segments)
+    goal = min(terrain.goal, x_end)
+    return _replace(terrain, segments=tuple(segments), goal=goal)
+
+
+def _replace(terrain: Terrain, **changes: Any) -> Terrain:
+    try:
+        return dataclasses.replace(terrain, **changes)
+    except TerrainError as err:
+        raise TerrainError("edit", err.field, err.expected) from None
+
+
+def preset_names(folder: Path) -> list[str]:
+    """Names of the terrain files in ``folder`` (without ``.json``), sorted."""
+    return sorted(p.stem for p in folder.glob("*.json") if SAVE_NAME.fullmatch(p.stem))
+
+
+def save_path(name: str, folder: Path) -> Path:
+    """Where ``name`` is saved: ``folder/NAME.json``, after a strict check of the name."""
+    name = name.strip()
+    if not SAVE_NAME.fullmatch(name):
+        raise TerrainError("save", "name", f"{SAVE_NAME_RULE}; got '{name}'")
+    path = folder / f"{name}.json"
+    if path.resolve().parent != folder.resolve():
+        raise TerrainError("save", "name", f"a file inside {folder}")
+    return path
+
+
+def save_terrain(terrain: Terrain, name: str, folder: Path, overwrite: bool = False) -> Path:
+    """Write the terrain as ``folder/NAME.json`` with its name set to NAME.
+
+    An existing file is replaced only with ``overwrite``; otherwise this raises
+    ``FileExistsError`` so the panel can ask for a confirmation.
+    """
+    path = save_path(name, folder)
+    if path.exists() and not overwrite:
+        raise FileExistsError(path)
+    named = _replace(terrain, name=name.strip())
+    named.save(path, overwrite=overwrite)
+    return path
