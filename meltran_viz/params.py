@@ -59,7 +59,7 @@ class WalkParams:
     push_time: float = -1.0  # [s] time of a horizontal push (negative: none)
     push_impulse: float = 0.0  # [N s] horizontal impulse of the push
     # Walk ending.
-    max_stepping_cycles: int = 6  # [-] stepping gaits in a row without a forward plan before stopping
+    max_stepping_cycles: int = 2  # [-] stepping gaits in a row that gain no ground before stopping
     max_time: float = 120.0  # [s] simulated time limit (outcome "timeout")
 
     def __post_init__(self) -> None:

@@ -90,7 +90,7 @@ def decide(
             f"no foothold two steps ahead: stepping gait, P1 = {sel.p1:.3f} m then back to P2 = {sel.p2:.3f} m",
         )
     why = (
-        f"{stepping_in_row} stepping gaits in a row without a way forward"
+        f"marking time: {stepping_in_row} stepping gaits gained no ground"
         if sel.p1 is not None
         else "no foothold two steps ahead and no stepping gait"
     )

@@ -95,12 +95,15 @@ class MeltranModel:
         self.ankle_height: float = self._sole_depth(left)
         self.d: float = self._half_foot_length(left)
         self._check_legs_alike()
+        self.reach: tuple[float, float] = self._knee_reach()  # [m] (min, max) hip-ankle distance
         sensor = self.model.frames[self._hip].placement.inverse() * self.model.frames[self._sensor].placement
         self._sensor_in_hip = _xz(sensor.translation)  # [m] hip frame (x, z), z up
         beam = -sensor.rotation[:, 2]
         self._beam_in_hip = _xz(beam / math.hypot(beam[0], beam[2]))  # unit, hip frame (x, z)
         self.sensor_offset: tuple[float, float] = (self._sensor_in_hip[0], -self._sensor_in_hip[1])
-        by_q = {leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)}
+        by_q = {
+            leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)
+        }
         self._joint_names = tuple(by_q[i] for i in sorted(by_q))
 
     # -- loading -------------------------------------------------------------------------------
@@ -115,7 +118,9 @@ class MeltranModel:
         fid = self._frame_id(name)
         frame = self.model.frames[fid]
         if frame.parentJoint != 1 or not np.allclose(frame.placement.rotation, np.eye(3)):
-            raise ModelError(f"robot description {self.path}: frame '{name}' must be fixed to the body, unrotated")
+            raise ModelError(
+                f"robot description {self.path}: frame '{name}' must be fixed to the body, unrotated"
+            )
         return fid
 
     def _check_legs_alike(self) -> None:
@@ -128,7 +133,9 @@ class MeltranModel:
                 or abs(self._sole_depth(leg) - self.ankle_height) > 1e-12
                 or (leg.lower[1], leg.upper[1]) != (left.lower[1], left.upper[1])
             ):
-                raise ModelError(f"robot description {self.path}: the {leg.name} leg differs from the left leg")
+                raise ModelError(
+                    f"robot description {self.path}: the {leg.name} leg differs from the left leg"
+                )
 
     def _leg(self, side: str) -> _Leg:
         ids, qs = [], []
@@ -245,12 +252,11 @@ class MeltranModel:
                     f"[{lo:.3f}, {hi:.3f}] rad (sole at ({sole[0]:.4f}, {sole[1]:.4f}))"
                 )
 
-    @property
-    def reach(self) -> tuple[float, float]:
+    def _knee_reach(self) -> tuple[float, float]:
         """[m] (min, max) hip-axis-to-ankle-axis distance allowed by the knee limits."""
         l1, l2 = self.thigh, self.shank
-        knee = self.legs["left"]
-        lo, hi = (min(max(k, 0.0), math.pi) for k in (knee.lower[1], knee.upper[1]))
+        leg = self.legs["left"]
+        lo, hi = (min(max(k, 0.0), math.pi) for k in (leg.lower[1], leg.upper[1]))
 
         def dist(k: float) -> float:
             return math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * math.cos(k))
@@ -315,10 +321,7 @@ class MeltranModel:
         base has no actuator, so the contact wrench f alone supplies its three
         rows: J_base^T f = rnea[:3], with J the sole Jacobian (rows x, z, pitch).
         """
-        sole = self._support(support).sole_frame
-        tau = pin.rnea(self.model, self.data, q, v, a)
-        jac = self._sole_jacobian(q, sole)
-        return np.linalg.solve(jac[:, :3].T, tau[:3])
+        return self._contact(q, v, a, support)[2]
 
     def joint_torques(self, q: np.ndarray, v: np.ndarray, a: np.ndarray, support: str) -> np.ndarray:
         """[N m] the six joint torques (``joint_names`` order) for the motion (q, v, a) on ``support``.
@@ -327,11 +330,17 @@ class MeltranModel:
         f from the base rows (``contact_wrench``), then tau = rnea[3:] - J_joints^T f.
         The swing foot carries no load.
         """
+        full, jac, f = self._contact(q, v, a, support)
+        return np.asarray(full[3:] - jac[:, 3:].T @ f)
+
+    def _contact(
+        self, q: np.ndarray, v: np.ndarray, a: np.ndarray, support: str
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rnea (nv,), sole Jacobian rows x, z, pitch (3, nv), contact wrench f (3,))."""
         sole = self._support(support).sole_frame
         full = pin.rnea(self.model, self.data, q, v, a)
-        jac = self._sole_jacobian(q, sole)
-        f = np.linalg.solve(jac[:, :3].T, full[:3])
-        return np.asarray(full[3:] - jac[:, 3:].T @ f)
+        jac = pin.computeFrameJacobian(self.model, self.data, q, sole, pin.LOCAL_WORLD_ALIGNED)[[0, 2, 4], :]
+        return full, jac, np.linalg.solve(jac[:, :3].T, full[:3])
 
     def zmp(self, q: np.ndarray, v: np.ndarray, a: np.ndarray, support: str) -> float:
         """[m] world x of the zero-moment point on the support sole's plane for the motion (q, v, a).
@@ -351,8 +360,3 @@ class MeltranModel:
         if support not in self.legs:
             raise ParameterError("support", f"must be 'left' or 'right', got {support!r}")
         return self.legs[support]
-
-    def _sole_jacobian(self, q: np.ndarray, frame: int) -> np.ndarray:
-        """(3, nv) rows x, z, pitch of the sole frame Jacobian, world-aligned axes at the sole."""
-        jac = pin.computeFrameJacobian(self.model, self.data, q, frame, pin.LOCAL_WORLD_ALIGNED)
-        return np.asarray(jac[[0, 2, 4], :])

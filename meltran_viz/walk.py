@@ -31,6 +31,7 @@ from .terrain import Terrain
 
 _FALL_TRACKING = 0.05  # [m] the CoM is lost when it leaves its reference by more than this
 _LANDING_HEIGHT_TOLERANCE = 0.005  # [m] a foot finding the ground this far from where it expected it stumbles
+_LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the sensing tolerance) and still stand
 
 
 @functools.lru_cache(maxsize=1)
@@ -89,8 +90,10 @@ class Walker:
         self.model = model or default_model()
         d = params.d if params.d is not None else self.model.d
         self.params = params.replace(d=d)
-        s_x = self.model.sensor_offset[0]
-        terrain.check_start(d, s_x, source=terrain.name or "<terrain>")
+        # Standing at rest, the CoM is x_turn ahead of P0 (pattern I), so the first
+        # reading is S_x + x_turn ahead of P0: the ground up to there is taken as known.
+        reach = self.model.sensor_offset[0] + self.params.x_turn
+        terrain.check_start(d, reach, source=terrain.name or "<terrain>")
         self.terrain = terrain
         self.seed = seed
         p = self.params
@@ -103,7 +106,8 @@ class Walker:
         self.log = WalkLog()
         self.stepping_uses = 0
         self.max_tracking_error = 0.0  # [m] largest |x_ref - x| so far
-        self._stepping_in_row = 0
+        self._stepping_in_row = 0  # stepping gaits in a row that gained no ground
+        self._stepping_best = -math.inf  # [m] farthest P2 of the stepping gaits in a row
         rng = np.random.default_rng(seed)
         self._pitch_phase = float(rng.uniform(0.0, 2.0 * math.pi))
         self.sensor = UltrasonicSensor(
@@ -113,7 +117,7 @@ class Walker:
         )
         z0 = terrain.height_at(terrain.start)
         assert z0 is not None  # check_start guarantees ground under the start
-        self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + s_x, z0))
+        self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + reach, z0))
         self._map_version = -1
         self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=self.model.mass, d=d)
         self.plant = Plant(self.model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)
@@ -257,9 +261,11 @@ class Walker:
         if plan.kind == "stepping" and plan.p2 is not None:
             committed = (plan.p2, lipm.next_pattern(pattern1, s2_forward=True))
             self.stepping_uses += 1
-            self._stepping_in_row += 1
+            if plan.p2 <= self._stepping_best + 1e-3:
+                self._stepping_in_row += 1
+            self._stepping_best = max(self._stepping_best, plan.p2)
         elif forward:
-            self._stepping_in_row = 0
+            self._stepping_in_row, self._stepping_best = 0, -math.inf
         if self._commit(plan.p1, pattern1, committed, final=plan.kind in ("stop", "goal")):
             self._decide_log(plan.kind, plan.reason, plan.p1, plan.p2, pattern1, sel)
 
@@ -344,8 +350,8 @@ class Walker:
 
     def _landing_problem(self, x: float, z_expected: float) -> str:
         """Why a foot put down at x cannot stand there on the true ground ('' if it can)."""
-        d = self.params.d or 0.0
-        heights = {self.terrain.height_at(x + f * d) for f in (-1.0, -0.5, 0.0, 0.5, 1.0)}
+        half = (self.params.d or 0.0) - _LANDING_OVERHANG
+        heights = {self.terrain.height_at(x + f * half) for f in (-1.0, -0.5, 0.0, 0.5, 1.0)}
         if None in heights:
             return f"the foot landing at x={x:.3f} m found no ground under it (a ditch or the end of the terrain)"
         if len(heights) > 1:

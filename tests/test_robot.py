@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz.errors import ModelError, ParameterError, UnreachableError
+from meltran_viz.errors import MeltranError, ModelError, ParameterError, UnreachableError
 from meltran_viz.resources import urdf_path
 from meltran_viz.robot import LEGS, MeltranModel
 
@@ -215,6 +215,14 @@ def test_dynamic_zmp_matches_centroidal_momentum(robot: MeltranModel, va: list, 
     sole_z = robot.frame_positions(q)[f"{support}_sole"][1]
     want = c[0] - ((c[2] - sole_z) * fx + dl_y) / fz
     assert robot.zmp(q, v, a, support) == pytest.approx(want, abs=1e-9)
+
+
+def test_zmp_refuses_a_lifting_foot(robot: MeltranModel) -> None:
+    """When the body accelerates down faster than gravity the ground cannot pull: zmp raises."""
+    zero, a = np.zeros(robot.model.nv), np.zeros(robot.model.nv)
+    a[1] = -2.0 * G
+    with pytest.raises(MeltranError, match="lifts"):
+        robot.zmp(robot.standing(0.0, 0.0), zero, a, "left")
 
 
 def test_bad_support_and_missing_frame(robot: MeltranModel, tmp_path: Path) -> None:

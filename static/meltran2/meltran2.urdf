@@ -5,6 +5,9 @@
      Legs are serial hip-knee-ankle chains drawn as parallel links (two bars per segment).
      Frames: hip (hip axis), sensor_head (ultrasonic head, beam along -z), left_sole / right_sole
      (centre of the sole, on the bottom face of the foot, directly below the ankle).
+     Collision geometry: only the sole plates, the feet's contact boxes (d = half their length).
+     Joint limits cover steps up to 0.16 m and +-4 cm stairs with the hip 0.23-0.27 m above the
+     support foot, knee bent forward (knee angle > 0).
      Inertias are those of the drawn shapes (boxes, cylinders) about each link CoM. -->
 <robot name="meltran2">
   <material name="body_grey"><color rgba="0.3 0.33 0.38 1"/></material>

@@ -1,0 +1,173 @@
+"""uPlot charts of the walk as of the playhead (viser ``gui.add_uplot``).
+
+* x and x_ref of eq (3) against time, with the support foothold, whose jumps
+  mark the exchanges;
+* each foot's horizontal displacement from the hip (the paper's Fig 12);
+* the sensed ground profile and its dy of eq (11) with the step threshold (Fig 6);
+* the ankle torque u1 of eq (2);
+* the phase portrait x-xdot of the current support phase, relative to its foothold.
+
+The series are cut from the log; nothing is computed but differences and sorting.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import viser
+import viser.uplot as uplot
+
+from ..log import Frame, ProfileSample
+from .timeline import LogIndex
+
+MAX_POINTS = 400  # per chart: the series are decimated to about this many points
+_X_TIME: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
+
+Columns = tuple[np.ndarray, ...]
+
+
+def _decimate(frames: Sequence[Frame]) -> list[Frame]:
+    stride = max(1, len(frames) // MAX_POINTS)
+    out = list(frames[::stride])
+    if frames and out[-1] is not frames[-1]:
+        out.append(frames[-1])
+    return out
+
+
+def com_columns(frames: Sequence[Frame], foothold_x: Sequence[float]) -> Columns:
+    """(t, x, x_ref, support foothold x) [s, m, m, m]; ``foothold_x`` indexed by phase."""
+    fs = _decimate(frames)
+    t = np.array([f.t for f in fs])
+    return (
+        t,
+        np.array([f.com[0] for f in fs]),
+        np.array([f.x_ref for f in fs]),
+        np.array([foothold_x[f.phase] if f.phase < len(foothold_x) else np.nan for f in fs]),
+    )
+
+
+def feet_columns(frames: Sequence[Frame]) -> Columns:
+    """(t, left sole x - hip x, right sole x - hip x) [s, m, m], as in Fig 12."""
+    fs = _decimate(frames)
+    return (
+        np.array([f.t for f in fs]),
+        np.array([f.left[0] - f.com[0] for f in fs]),
+        np.array([f.right[0] - f.com[0] for f in fs]),
+    )
+
+
+def torque_columns(frames: Sequence[Frame]) -> Columns:
+    """(t, u1) [s, N m]: the ankle torque of eq (2)."""
+    fs = _decimate(frames)
+    return np.array([f.t for f in fs]), np.array([f.u1 for f in fs])
+
+
+def profile_columns(samples: Sequence[ProfileSample], threshold: float) -> Columns:
+    """(x, z, dy, +threshold, -threshold) [m], sorted by x, as in Fig 6."""
+    stride = max(1, len(samples) // MAX_POINTS)
+    picked = sorted(samples[::stride], key=lambda s: s.x)
+    # keep every detected step even when decimating
+    picked = sorted({id(s): s for s in picked + [s for s in samples if s.step]}.values(), key=lambda s: s.x)
+    x = np.array([s.x for s in picked])
+    ones = np.ones_like(x)
+    return (
+        x,
+        np.array([s.z for s in picked]),
+        np.array([s.dy for s in picked]),
+        threshold * ones,
+        -threshold * ones,
+    )
+
+
+def _turn(xs: np.ndarray) -> int:
+    """Index where the motion along x first reverses (len(xs) if it never does)."""
+    dx = np.diff(xs)
+    moving = np.flatnonzero(np.abs(dx) > 1e-6)
+    if len(moving) == 0:
+        return len(xs)
+    first = np.sign(dx[moving[0]])
+    reverse = moving[np.sign(dx[moving]) != first]
+    return int(reverse[0]) + 1 if len(reverse) else len(xs)
+
+
+def phase_columns(frames: Sequence[Frame], foothold: float) -> Columns:
+    """Phase portrait of one support phase relative to its foothold ``foothold`` [m].
+
+    Columns (x - p, xdot before the turn, xdot after it, xdot_ref before, after);
+    x is sorted so that uPlot can draw it, each branch of the orbit (approach and
+    departure of patterns I and III) being its own series (NaN elsewhere).
+    """
+    fs = _decimate(frames)
+    x = np.array([f.com[0] - foothold for f in fs])
+    v = np.array([f.com_vx for f in fs])
+    x_ref = np.array([f.x_ref - foothold for f in fs])
+    v_ref = np.array([f.vx_ref for f in fs])
+    k, k_ref = _turn(x), _turn(x_ref)
+    parts = [(x[:k], v[:k]), (x[k:], v[k:]), (x_ref[:k_ref], v_ref[:k_ref]), (x_ref[k_ref:], v_ref[k_ref:])]
+    xs = np.concatenate([p[0] for p in parts])
+    order = np.argsort(xs, kind="stable")
+    columns = [xs[order]]
+    start = 0
+    for px, pv in parts:
+        col = np.full(len(xs), np.nan)
+        col[start : start + len(px)] = pv
+        columns.append(col[order])
+        start += len(px)
+    return tuple(columns)
+
+
+def _series(label: str, stroke: str, **extra: object) -> uplot.Series:
+    return {"label": label, "stroke": stroke, "width": 1.5, **extra}  # type: ignore[typeddict-item]
+
+
+class Plots:
+    """The five charts of one session, refreshed by ``update``."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        def chart(title: str, n: int, series: tuple[uplot.Series, ...], **kw: object) -> viser.GuiUplotHandle:
+            data = tuple(np.zeros(1) for _ in range(n))
+            return gui.add_uplot(data, series, title=title, scales=_X_TIME, aspect=1.7, **kw)  # type: ignore[arg-type]
+
+        self.com = chart(
+            "CoM x and x_ref [m]; foothold (jumps = exchanges)", 4,
+            ({"label": "t [s]"}, _series("x", "#c8008c"), _series("x_ref", "#0096c8", dash=(4, 3)),
+             _series("foothold", "#555555")),
+        )  # fmt: skip
+        self.feet = chart(
+            "Feet from the hip [m] (Fig 12)", 3,
+            ({"label": "t [s]"}, _series("left", "#3866cc"), _series("right", "#cc4d38")),
+        )  # fmt: skip
+        self.profile = chart(
+            "Sensed profile z and dy [m] (Fig 6)", 5,
+            ({"label": "x [m]"}, _series("z", "#222222", scale="z"), _series("dy", "#dd2222", scale="dy"),
+             _series("+thr", "#999999", scale="dy", dash=(2, 3)),
+             _series("-thr", "#999999", scale="dy", dash=(2, 3))),
+            axes=({}, {"scale": "z", "label": "z [m]"}, {"scale": "dy", "side": 1, "label": "dy [m]"}),
+        )  # fmt: skip
+        self.torque = chart("Ankle torque u1 [N m] (eq 2)", 2, ({"label": "t [s]"}, _series("u1", "#7744aa")))
+        self.phase = chart(
+            "Phase portrait of this support: x - p [m], xdot [m/s]", 5,
+            ({"label": "x - p [m]"}, _series("xdot", "#c8008c"), _series("xdot (after turn)", "#ff66cc"),
+             _series("ref", "#0096c8", dash=(4, 3)), _series("ref (after turn)", "#66ccee", dash=(4, 3))),
+        )  # fmt: skip
+
+    def update(self, index: LogIndex, t: float, step_threshold: float) -> None:
+        """Show the walk up to the playhead t [s]."""
+        frames = index.frames_between(0.0, t)
+        if not frames:
+            return
+        foothold_x = [f.x for f in index.log.footholds]
+        self.com.data = com_columns(frames, foothold_x)
+        self.feet.data = feet_columns(frames)
+        self.torque.data = torque_columns(frames)
+        samples = index.profile(t)
+        if samples:
+            self.profile.data = profile_columns(samples, step_threshold)
+        current = frames[-1].phase
+        in_phase = [f for f in frames[-1000:] if f.phase == current]
+        if current < len(foothold_x):
+            self.phase.data = phase_columns(in_phase, foothold_x[current])
+            self.phase.title = (
+                f"Phase portrait of support {current} (pattern {frames[-1].pattern}): x - p, xdot"
+            )

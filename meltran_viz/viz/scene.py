@@ -1,0 +1,281 @@
+"""The 3D side view of one session: terrain, robot, sensing, maps, footholds and the plan.
+
+World frame of CONTRACTS.md: x forward, z up, y lateral. The walk is drawn in
+the x-z plane; the overlays (profile, landing-area map M, footholds, plan) lie
+in a plane just in front of the terrain (``Y_FRONT``) so a side camera sees
+them. Everything comes from the walk log as of the playhead: the sensed
+profile (eqs 9-10), detected steps (eq 11), inhibited areas (eq 12) and M
+(§5.2) like the paper's Fig 6; footholds numbered in landing order and
+coloured by pattern like Fig 11; the current constraint lines Q1Q2, Q2Q3 and
+R (Fig 2); the planned P1, P2 and the landing areas S1, S2 (§6.3, Fig 9).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import viser
+
+from ..log import Decision, Frame, MapSnapshot, Phase
+from ..robot import MeltranModel
+from ..terrain import Terrain
+from .robot_view import RobotView
+from .timeline import LogIndex
+
+PATTERN_RGB = {"I": (52, 120, 246), "II": (40, 167, 69), "III": (245, 121, 0), "IV": (142, 68, 173)}
+PATTERN_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in PATTERN_RGB.items()}
+Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
+TERRAIN_WIDTH = 0.24  # [m] lateral extent of the treads
+TRAIL_SECONDS = 4.0  # [s] length of the centre-of-mass trail
+TRAIL_POINTS = 200  # at most this many points in the trail
+FOOT_LENGTH = 0.08  # [m] drawn length of a foothold marker
+MAP_RGB = (20, 60, 200)
+INHIBITED_RGB = (220, 30, 30)
+PROFILE_RGB = (30, 30, 30)
+BEAM_RGB = (255, 140, 0)
+TRAIL_RGB = (200, 0, 140)
+LINE_RGB = (0, 150, 200)
+S_RGB = {"S1": (0, 190, 190), "S2": (230, 180, 0)}
+
+
+def _segments(points: list[tuple[tuple[float, float], tuple[float, float]]], y: float) -> np.ndarray:
+    """(x, z) segment end pairs -> viser line segments (N, 2, 3) in the plane y."""
+    if not points:  # nothing to show: one degenerate segment far below the ground
+        return np.full((1, 2, 3), -10.0, dtype=np.float32)
+    arr = np.array(points, dtype=np.float32).reshape(-1, 2, 2)
+    return np.stack([arr[..., 0], np.full(arr.shape[:2], y, np.float32), arr[..., 1]], axis=-1)
+
+
+class SceneView:
+    """The scene of one browser tab; ``draw(index, t)`` shows the walk as of time t [s]."""
+
+    def __init__(self, scene: viser.SceneApi, model: MeltranModel) -> None:
+        self.scene = scene
+        self.robot = RobotView(scene, model)
+        self._terrain_nodes: list[viser.SceneNodeHandle] = []
+        self._footholds: list[tuple[viser.SceneNodeHandle, viser.SceneNodeHandle]] = []
+        self._lines: dict[str, viser.LineSegmentsHandle] = {}
+        self._clouds: dict[str, viser.PointCloudHandle] = {}
+        self._labels: dict[str, viser.LabelHandle] = {}
+        self._ghosts: dict[str, viser.BoxHandle] = {}
+        self._profile_x = np.zeros(0)
+        self._profile_z = np.zeros(0)
+        self._profile_step = np.zeros(0, dtype=bool)
+        self.invalidate()
+
+    def invalidate(self) -> None:
+        """Forget what was drawn from the log (a new walk replaced it)."""
+        self._shown: dict[str, object] = {}
+        self._n_profile = 0  # profile samples shown (sensed by the playhead)
+        self._profile_x = self._profile_x[:0]
+        self._profile_z = self._profile_z[:0]
+        self._profile_step = self._profile_step[:0]
+
+    # -- terrain ----------------------------------------------------------------------------------
+
+    def draw_terrain(self, terrain: Terrain) -> None:
+        """Solid treads as boxes, ditches as gaps with a dark floor, and the goal flag."""
+        for node in self._terrain_nodes:
+            node.remove()
+        self._terrain_nodes = []
+        bounds = terrain.tread_bounds()
+        heights = [h for _, _, h in bounds if h is not None]
+        base = min(heights + [0.0]) - 0.06  # [m] bottom of the drawn ground
+        for i, (a, b, h) in enumerate(bounds):
+            name = f"/terrain/segment{i}"
+            if h is None:
+                size, z, color = (b - a, TERRAIN_WIDTH, 0.004), base + 0.002, (70, 70, 75)
+            else:
+                size, z = (b - a, TERRAIN_WIDTH, h - base), (h + base) / 2
+                color = (214, 190, 150) if i % 2 == 0 else (196, 170, 128)
+            box = self.scene.add_box(name, color=color, dimensions=size, position=((a + b) / 2, 0.0, z))
+            self._terrain_nodes.append(box)
+        top = max(heights + [0.0])
+        self._terrain_nodes += [
+            self.scene.add_box(
+                "/terrain/goal",
+                color=(20, 170, 60),
+                dimensions=(0.006, 0.006, 0.40),
+                position=(terrain.goal, Y_FRONT, top + 0.20),
+            ),  # fmt: skip
+            self.scene.add_label("/terrain/goal_label", "goal", position=(terrain.goal, Y_FRONT, top + 0.41)),
+        ]
+
+    # -- per frame --------------------------------------------------------------------------------
+
+    def draw(self, index: LogIndex, t: float, show_reach: bool) -> Frame | None:
+        """Update everything to the playhead t [s]; returns the frame shown."""
+        frame = index.frame(t)
+        if frame is None:
+            return None
+        self.robot.show(frame.q)
+        self._draw_beam(frame)
+        self._draw_trail(index, t)
+        self._draw_profile(index, t)
+        self._draw_map(index.map(t))
+        self._draw_footholds(index, t)
+        self._draw_phase(index.phase(frame.phase))
+        decision = index.decision(t)
+        self._draw_plan(
+            decision if decision is not None and decision.phase == frame.phase else None, show_reach
+        )
+        return frame
+
+    def _line(self, name: str, points: np.ndarray, color: tuple[int, int, int], thickness: float) -> None:
+        handle = self._lines.get(name)
+        if handle is None:
+            self._lines[name] = self.scene.add_line_segments(
+                name, points, color, thickness=thickness, thickness_units="world"
+            )
+        else:
+            handle.points = points
+
+    def _cloud(self, name: str, points: np.ndarray, colors: np.ndarray, size: float) -> None:
+        handle = self._clouds.get(name)
+        if handle is None:
+            self._clouds[name] = self.scene.add_point_cloud(
+                name,
+                points,
+                colors,
+                point_size=size,
+                point_shape="circle",
+                precision="float32",  # type: ignore[arg-type]
+            )
+        else:
+            handle.points, handle.colors = points, colors
+
+    def _label(self, name: str, text: str, x: float, z: float, visible: bool = True) -> None:
+        handle = self._labels.get(name)
+        if handle is None:
+            handle = self._labels[name] = self.scene.add_label(name, text, anchor="bottom-center")
+        handle.text = text
+        handle.position = (x, Y_FRONT - 0.01, z)
+        handle.visible = visible
+
+    def _draw_beam(self, frame: Frame) -> None:
+        o = frame.sensor_origin
+        if frame.sensor_hit is not None:
+            self._line("/sensor/beam", _segments([(o, frame.sensor_hit)], 0.0), BEAM_RGB, 0.003)
+        else:  # no echo: a short grey stub
+            self._line("/sensor/beam", _segments([(o, (o[0], o[1] - 0.08))], 0.0), (150, 150, 150), 0.002)
+
+    def _draw_trail(self, index: LogIndex, t: float) -> None:
+        frames = index.frames_between(t - TRAIL_SECONDS, t)
+        stride = max(1, len(frames) // TRAIL_POINTS)
+        pts = [f.com for f in frames[::stride]] + ([frames[-1].com] if frames else [])
+        pairs = list(zip(pts[:-1], pts[1:], strict=True))
+        self._line("/com_trail", _segments(pairs, Y_FRONT), TRAIL_RGB, 0.003)
+
+    def _sync_profile(self, index: LogIndex) -> None:
+        samples = index.log.profile[len(self._profile_x) :]
+        if samples:
+            self._profile_x = np.concatenate([self._profile_x, [s.x for s in samples]])
+            self._profile_z = np.concatenate([self._profile_z, [s.z for s in samples]])
+            self._profile_step = np.concatenate([self._profile_step, [s.step for s in samples]])
+
+    def _draw_profile(self, index: LogIndex, t: float) -> None:
+        self._sync_profile(index)
+        n = index.profile_count(t)
+        if self._shown.get("profile") == n:
+            return
+        self._shown["profile"] = self._n_profile = n
+        x, z, step = self._profile_x[:n], self._profile_z[:n], self._profile_step[:n]
+        if n == 0:
+            x, z, step = np.zeros(1), np.full(1, -10.0), np.zeros(1, dtype=bool)
+        pts = np.stack([x, np.full_like(x, Y_FRONT), z], axis=-1).astype(np.float32)
+        colors = np.where(step[:, None], np.array(INHIBITED_RGB), np.array(PROFILE_RGB)).astype(np.uint8)
+        self._cloud("/sensing/profile", pts, colors, 0.005)
+
+    def sensed_height(self, a: float, b: float) -> float | None:
+        """[m] median sensed height of the profile samples with a <= x <= b (what the robot believes)."""
+        n = self._n_profile
+        x, z, step = self._profile_x[:n], self._profile_z[:n], self._profile_step[:n]
+        inside = (x >= a) & (x <= b) & ~step
+        return float(np.median(z[inside])) if inside.any() else None
+
+    def _draw_map(self, snapshot: MapSnapshot | None) -> None:
+        if self._shown.get("map") is snapshot:
+            return
+        self._shown["map"] = snapshot
+        landing = snapshot.landing if snapshot else ()
+        inhibited = snapshot.inhibited if snapshot else ()
+        m_pairs, ends = [], []
+        for a, b in landing:
+            z = self.sensed_height(a, b)
+            z = -10.0 if z is None else z + 0.006
+            m_pairs.append(((a, z), (b, z)))
+            ends += [(a, z), (b, z)]
+        self._line("/map/M", _segments(m_pairs, Y_FRONT - 0.005), MAP_RGB, 0.008)
+        end_pts = np.array([(x, Y_FRONT - 0.01, z) for x, z in ends] or [(0.0, 0.0, -10.0)], dtype=np.float32)
+        self._cloud("/map/ends", end_pts, np.array(MAP_RGB, dtype=np.uint8), 0.014)
+        i_pairs = []
+        for a, b in inhibited:
+            z = self.sensed_height(a - 0.02, b + 0.02)
+            z = -10.0 if z is None else z + 0.003
+            i_pairs.append(((a, z), (b, z)))
+        self._line("/map/inhibited", _segments(i_pairs, Y_FRONT - 0.004), INHIBITED_RGB, 0.006)
+
+    def _draw_footholds(self, index: LogIndex, t: float) -> None:
+        footholds = index.footholds(t)
+        while len(self._footholds) > len(footholds):
+            for node in self._footholds.pop():
+                node.remove()
+        for f in footholds[len(self._footholds) :]:
+            marker = self.scene.add_box(
+                f"/footholds/{f.index}/marker", color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
+                dimensions=(FOOT_LENGTH, 0.004, 0.008), position=(f.x, Y_FRONT, f.z - 0.006),
+            )  # fmt: skip
+            label = self.scene.add_label(
+                f"/footholds/{f.index}/label",
+                f"{f.index}",
+                position=(f.x, Y_FRONT, f.z - 0.014),
+                anchor="top-center",
+            )
+            self._footholds.append((marker, label))
+
+    def _draw_phase(self, phase: Phase | None) -> None:
+        if self._shown.get("phase") is phase:
+            return
+        self._shown["phase"] = phase
+        pairs = []
+        if phase is not None:
+            pairs.append(phase.line_in)
+            if phase.line_out is not None:
+                pairs.append(phase.line_out)
+        self._line("/plan/constraint_lines", _segments(pairs, Y_FRONT), LINE_RGB, 0.002)
+        points = {}
+        if phase is not None:
+            points = {"Q1": phase.line_in[0], "Q2": phase.line_in[1], "R": phase.r}
+            if phase.line_out is not None:
+                points["Q3"] = phase.line_out[1]
+        for name in ("Q1", "Q2", "Q3", "R"):
+            x, z = points.get(name, (0.0, 0.0))
+            self._label(f"/plan/{name}", name, x, z + 0.005, visible=name in points)
+
+    def _draw_plan(self, decision: Decision | None, show_reach: bool) -> None:
+        key = (decision, show_reach)
+        if self._shown.get("plan") == key:
+            return
+        self._shown["plan"] = key
+        for name in ("P1", "P2"):
+            x = getattr(decision, name.lower()) if decision is not None else None
+            z = self.sensed_height(x - 0.01, x + 0.01) if x is not None else None
+            visible = x is not None and z is not None
+            ghost = self._ghosts.get(name)
+            if ghost is None:
+                ghost = self._ghosts[name] = self.scene.add_box(
+                    f"/plan/{name}", color=(90, 90, 90), dimensions=(FOOT_LENGTH, 0.05, 0.01), opacity=0.45
+                )
+            if visible:
+                assert x is not None and z is not None
+                ghost.position = (x, Y_FRONT + 0.03, z + 0.008)
+            ghost.visible = visible
+            self._label(f"/plan/{name}_label", name, x or 0.0, (z or 0.0) + 0.02, visible=visible)
+        for name in ("S1", "S2"):
+            areas = getattr(decision, name.lower()) if decision is not None and show_reach else ()
+            pairs = []
+            for a, b in areas:
+                z = self.sensed_height(a, b)
+                if z is not None:
+                    lift = 0.016 if name == "S1" else 0.024
+                    pairs.append(((a, z + lift), (b, z + lift)))
+            self._line(f"/plan/{name}", _segments(pairs, Y_FRONT - 0.006), S_RGB[name], 0.005)
