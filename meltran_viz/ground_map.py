@@ -9,10 +9,12 @@ that a foot stands wholly on ground that was seen, minus the inhibited areas.
 Modelling decisions (the paper leaves them open):
 
 - Two echoes are *consecutive* when no more than ``max_gap`` apart in x. They
-  cover the ground between them and chain for eq (11); a no-echo between them
-  (a dropout) is bridged, since a gap narrower than ``max_gap`` cannot hide a
-  foothold. Farther apart, the chain restarts and the ground between stays
-  unscanned (a ditch, the terrain's end, a long dropout).
+  cover the ground between them and chain for eq (11); no-echoes between them
+  (dropouts) are bridged: a hole narrower than ``max_gap`` (1 cm, an eighth of
+  a foot) is taken as ground, and a step hidden by a dropout is still found.
+  Farther apart, the chain restarts and the ground between stays unscanned (a
+  ditch, the terrain's end, a long dropout). The far end of the known starting
+  tread counts as the first echo, so the first reading joins it.
 - Eq (12) is applied to the two samples that bracket the step. Eq (11) smooths
   over four samples, so its newest sample (the paper's x_p[i]) lags the step by
   one to two samples (3-6 mm at 0.3 m/s); instead we take the largest height
@@ -24,7 +26,7 @@ Modelling decisions (the paper leaves them open):
 from __future__ import annotations
 
 import statistics
-from bisect import bisect_left, bisect_right, insort
+from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Sequence
 
 from .errors import ParameterError
@@ -104,7 +106,7 @@ class _Cover:
         return True
 
     def to_set(self) -> IntervalSet:
-        return IntervalSet(zip(self._a, self._b))
+        return IntervalSet(zip(self._a, self._b, strict=True))
 
 
 class GroundMap:
@@ -236,9 +238,7 @@ class GroundMap:
         than max_gap and the scan frontier are kept d away like steps.
         Unscanned ground is never landable.
         """
-        return self._cached(
-            "landing", self.version, lambda: self.scanned().erode(self.d) - self.inhibited()
-        )
+        return self._cached("landing", self.version, lambda: self.scanned().erode(self.d) - self.inhibited())
 
     def height_at(self, x: float) -> float | None:
         """The sensed height [m] at x [m], for dead reckoning of footholds (eqs 9-10); None if unscanned.

@@ -28,7 +28,7 @@ class WalkParams:
     s_step: float = 0.02  # [m] stepping-gait pitch
     # Landing-area map (§5.2).
     d: float | None = None  # [m] eq (12) half-width; None = half foot length from the URDF
-    step_threshold: float = 0.004  # [m] |dy| of eq (11) above which a step is detected
+    step_threshold: float = 0.002  # [m] |dy| of eq (11) above which a step is detected (finds steps > 2x this)
     # LIPM (§4).
     y_c: float = 0.25  # [m] height of the constraint line above the footholds
     v_bar: float = 0.30  # [m/s] mid-stance speed of pattern II (and -v_bar for IV)

@@ -11,6 +11,11 @@ from dataclasses import dataclass
 from .intervals import IntervalSet
 from .params import WalkParams
 
+# Slack on the step-length bounds [m], so that rounding never empties a one-point landing area.
+# Step (1) gets more slack than (2)-(4), so that a P2 chosen now is still in S1 when planning from P1.
+_EPS = 1e-9
+_EPS_FIRST = 1e-8
+
 
 @dataclass(frozen=True)
 class Selection:
@@ -29,19 +34,19 @@ def select_footholds(p: float, m: IntervalSet, limits: WalkParams) -> Selection:
     Returns ``p1 = None`` when neither a two-step plan nor a stepping gait is
     possible from ``p`` on ``m``.
     """
-    lo, hi, s_d = limits.s_min, limits.s_max, limits.s_d
-    s1 = m & IntervalSet.of(p + lo, p + hi)  # (1)
+    lo, hi, s_d = limits.s_min - _EPS, limits.s_max + _EPS, limits.s_d
+    s1 = m & IntervalSet.of(p + limits.s_min - _EPS_FIRST, p + limits.s_max + _EPS_FIRST)  # (1)
     s2 = m & s1.reachable(lo, hi)  # (2)
     if s2:
         p2 = s2.closest(p + 2 * s_d)  # (3)
         assert p2 is not None
-        s1_back = s1 & IntervalSet.of(p2 - hi, p2 - lo)  # (4)
+        s1_back = s1 & IntervalSet.of(p2 - hi - _EPS, p2 - lo + _EPS)  # (4)
         return Selection(s1_back.closest(p + s_d), p2, s1, s2, stepping=False)  # (5)
     s3 = m & s1.reachable(lo, hi, backward=True)  # (2)'
     p2 = s3.closest(p + limits.s_step)  # (3)'
     if p2 is None:
         return Selection(None, None, s1, s3, stepping=True)
-    s1_fwd = s1 & IntervalSet.of(p2 + lo, p2 + hi)  # (4)'
+    s1_fwd = s1 & IntervalSet.of(p2 + lo - _EPS, p2 + hi + _EPS)  # (4)'
     return Selection(s1_fwd.closest(p + s_d), p2, s1, s3, stepping=True)  # (5)'
 
 

@@ -9,6 +9,7 @@ segments laid left to right from ``x0``, each a tread of some height or a ditch
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -43,9 +44,7 @@ def _show(value: object) -> str:
         text = json.dumps(value)
     except (TypeError, ValueError):
         return repr(value)
-    kind = {bool: "boolean", str: "string", list: "array", dict: "object", type(None): "null"}.get(
-        type(value)
-    )
+    kind = {bool: "boolean", str: "string", list: "array", dict: "object"}.get(type(value))
     return f"{text} ({kind})" if kind else text
 
 
@@ -380,16 +379,12 @@ def _dumps(doc: dict[str, Any]) -> str:
 
 def _fsync_dir(folder: Path) -> None:
     """Make a rename in ``folder`` durable where the platform allows it."""
-    try:
+    with contextlib.suppress(OSError):
         fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 def _check_random_args(

@@ -118,6 +118,7 @@ class Walker:
         z0 = terrain.height_at(terrain.start)
         assert z0 is not None  # check_start guarantees ground under the start
         self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + reach, z0))
+        self.log.profile = self.map.profile  # the append-only profile map, shared
         self._map_version = -1
         self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=self.model.mass, d=d)
         self.plant = Plant(self.model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)

@@ -76,7 +76,7 @@ def test_difference_removes_interiors_only() -> None:
 
 
 def test_minkowski_reachable_and_erode() -> None:
-    """Minkowski sums shift and widen (negative shifts too); reachable is forward or backward; erode shrinks."""
+    """Minkowski sums shift and widen (also negative); reachable goes forward or backward; erode shrinks."""
     s = IntervalSet([(0.0, 0.125), (0.375, 0.5)])
     assert s.minkowski(0.125, 0.25) == IntervalSet([(0.125, 0.375), (0.5, 0.75)])
     assert s.minkowski(-0.5, -0.5) == IntervalSet([(-0.5, -0.375), (-0.125, 0.0)])

@@ -72,7 +72,7 @@ def test_selection_respects_limits_and_map(m: IntervalSet, p: float) -> None:
     """Any selection lies in M, within [s_min, s_max] per step, forward for walking and backward for stepping;
     and a two-step plan is found whenever a brute-force search finds one."""
     sel = select_footholds(p, m, P)
-    eps = 1e-9
+    eps = 1e-6
     if sel.p1 is not None:
         assert sel.p2 is not None
         assert m.contains(sel.p1) and m.contains(sel.p2)

@@ -28,6 +28,8 @@ TERRAIN_WIDTH = 0.24  # [m] lateral extent of the treads
 TRAIL_SECONDS = 4.0  # [s] length of the centre-of-mass trail
 TRAIL_POINTS = 200  # at most this many points in the trail
 FOOT_LENGTH = 0.08  # [m] drawn length of a foothold marker
+MAP_DEPTH = 0.010  # [m] M and the inhibited areas are drawn this far below the sensed tread
+FOOTHOLD_DEPTH = 0.024  # [m] foothold markers are drawn this far below their tread
 MAP_RGB = (20, 60, 200)
 INHIBITED_RGB = (220, 30, 30)
 PROFILE_RGB = (30, 30, 30)
@@ -79,7 +81,7 @@ class SceneView:
         self._terrain_nodes = []
         bounds = terrain.tread_bounds()
         heights = [h for _, _, h in bounds if h is not None]
-        base = min(heights + [0.0]) - 0.06  # [m] bottom of the drawn ground
+        base = min(heights + [0.0]) - 0.08  # [m] bottom of the drawn ground
         for i, (a, b, h) in enumerate(bounds):
             name = f"/terrain/segment{i}"
             if h is None:
@@ -201,16 +203,16 @@ class SceneView:
         m_pairs, ends = [], []
         for a, b in landing:
             z = self.sensed_height(a, b)
-            z = -10.0 if z is None else z + 0.006
+            z = -10.0 if z is None else z - MAP_DEPTH
             m_pairs.append(((a, z), (b, z)))
             ends += [(a, z), (b, z)]
         self._line("/map/M", _segments(m_pairs, Y_FRONT - 0.005), MAP_RGB, 0.008)
         end_pts = np.array([(x, Y_FRONT - 0.01, z) for x, z in ends] or [(0.0, 0.0, -10.0)], dtype=np.float32)
-        self._cloud("/map/ends", end_pts, np.array(MAP_RGB, dtype=np.uint8), 0.014)
+        self._cloud("/map/ends", end_pts, np.array(MAP_RGB, dtype=np.uint8), 0.010)
         i_pairs = []
         for a, b in inhibited:
             z = self.sensed_height(a - 0.02, b + 0.02)
-            z = -10.0 if z is None else z + 0.003
+            z = -10.0 if z is None else z - MAP_DEPTH
             i_pairs.append(((a, z), (b, z)))
         self._line("/map/inhibited", _segments(i_pairs, Y_FRONT - 0.004), INHIBITED_RGB, 0.006)
 
@@ -222,7 +224,7 @@ class SceneView:
         for f in footholds[len(self._footholds) :]:
             marker = self.scene.add_box(
                 f"/footholds/{f.index}/marker", color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
-                dimensions=(FOOT_LENGTH, 0.004, 0.008), position=(f.x, Y_FRONT, f.z - 0.006),
+                dimensions=(FOOT_LENGTH, 0.004, 0.006), position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH),
             )  # fmt: skip
             label = self.scene.add_label(
                 f"/footholds/{f.index}/label",

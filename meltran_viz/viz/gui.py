@@ -1,0 +1,231 @@
+"""The walk controls and readouts of one browser tab (CONTRACTS.md §4).
+
+Buttons ``Walk``, ``Pause``, ``Step``, ``Reset``; speed 0.1x-4x; a time
+scrubber over what has been simulated; the status readout (``Pattern: I`` ...
+``Pattern: IV``, footholds, stepping-gait uses, time, outcome and reason); the
+landing-area map M as text; the planner's latest decision in one line; and the
+pattern transitions of Fig 10 with the current pattern lit. Callbacks only put
+an input in the session's queue.
+"""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import viser
+
+from ..lipm import Pattern, next_pattern
+from ..log import Decision, MapSnapshot
+from .inputs import Input, Press, Scrub, SetSpeed, Toggle
+from .playback import SPEED_MAX, SPEED_MIN
+from .scene import PATTERN_HEX
+
+Emit = Callable[[Input], None]
+
+
+def on_user(handle: viser.GuiInputHandle, emit: Emit, make: Callable[[], Input]) -> None:
+    """Emit ``make()`` whenever the user (not the server) changes ``handle``."""
+
+    def callback(event: viser.GuiEvent) -> None:
+        if event.client is not None:
+            emit(make())
+
+    handle.on_update(callback)
+
+
+_FIG10_AT = {"I": (50, 40), "II": (190, 40), "III": (50, 140), "IV": (190, 140)}  # node centres in the SVG
+_MEANING = {
+    "I": "x̄ > 0, v̄ = 0: turns ahead of the foot (start, end, stepping)",
+    "II": "x̄ = 0, v̄ > 0: passes over the foot, walking forward",
+    "III": "x̄ < 0, v̄ = 0: turns behind the foot (start, end, stepping)",
+    "IV": "x̄ = 0, v̄ < 0: passes over the foot, walking backward",
+}
+
+
+@dataclass(frozen=True)
+class Status:
+    """What the status readout shows, as of the playhead."""
+
+    pattern: str
+    footholds: int
+    stepping_uses: int
+    t: float  # [s] playhead
+    simulated: float  # [s] how far the walk has been simulated
+    playing: bool
+    speed: float
+    exchange: int | None  # the playhead stands on this support exchange (1-based)
+    outcome: str | None  # shown once the playhead reaches the end of a finished walk
+    reason: str
+    replan_ms: float | None  # [ms] last edit -> scene updated
+    rate_hz: float  # scene updates per second
+
+
+def status_html(s: Status) -> str:
+    """The status readout; data-* attributes carry the same facts for scripts and tests."""
+    state = f"playing {s.speed:.1f}×" if s.playing else "paused"
+    if not s.playing and s.exchange is not None:
+        state = f"paused at support exchange {s.exchange}"
+    outcome = (
+        f"<b>Outcome: {html.escape(s.outcome)}</b> — {html.escape(s.reason)}" if s.outcome else "Outcome: —"
+    )
+    replan = f"{s.replan_ms:.0f} ms" if s.replan_ms is not None else "—"
+    colour = PATTERN_HEX.get(s.pattern, "#000")
+    return (
+        f'<div id="meltran-status" data-pattern="{s.pattern}" data-footholds="{s.footholds}" '
+        f'data-stepping="{s.stepping_uses}" data-t="{s.t:.3f}" data-playing="{int(s.playing)}" '
+        f'data-exchange="{s.exchange or ""}" data-outcome="{s.outcome or ""}" '
+        f'style="font-size:0.9em;line-height:1.5;padding:0 0.8em">'
+        f'<div style="font-size:1.15em"><b style="color:{colour}">Pattern: {s.pattern}</b></div>'
+        f"<div>Footholds: {s.footholds} · stepping-gait uses: {s.stepping_uses}</div>"
+        f"<div>t = {s.t:.2f} s of {s.simulated:.2f} s simulated · {state}</div>"
+        f"<div>{outcome}</div>"
+        f'<div style="color:#888">re-plan {replan} · scene {s.rate_hz:.0f} updates/s</div></div>'
+    )
+
+
+def _intervals(intervals: tuple[tuple[float, float], ...]) -> str:
+    return ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in intervals) or "∅"
+
+
+def map_html(now: MapSnapshot | None, t: float, end: MapSnapshot | None, t_end: float) -> str:
+    """M and the inhibited areas at the playhead and at the end of the simulated walk, as text."""
+
+    def rows(m: MapSnapshot | None) -> str:
+        if m is None:
+            return "M = ∅"
+        return f"M = {_intervals(m.landing)}<br>inhibited: {_intervals(m.inhibited)}"
+
+    end_m = _intervals(end.landing) if end else ""
+    return (
+        f'<div id="meltran-map" data-m-end="{html.escape(end_m)}" style="font-size:0.8em;padding:0 0.8em">'
+        f"<b>Landing-area map at t = {t:.2f} s</b><br>{rows(now)}<br>"
+        f"<b>… at the end of the simulated walk (t = {t_end:.2f} s)</b><br>{rows(end)}</div>"
+    )
+
+
+def decision_html(decision: Decision | None) -> str:
+    """The planner's latest decision in one line (§6.3)."""
+    if decision is None:
+        text = "No decision yet: the first one is made at the first mid-stance."
+    else:
+        plan = ""
+        if decision.p1 is not None:
+            plan = f" P1 = {decision.p1:.3f} m"
+            plan += f", P2 = {decision.p2:.3f} m" if decision.p2 is not None else ""
+            plan += f", next pattern {decision.next_pattern}" if decision.next_pattern else ""
+        text = f"t = {decision.t:.2f} s, support {decision.phase}, {decision.kind}:{plan}. {decision.reason}"
+    return f'<div id="meltran-decision" style="font-size:0.85em;padding:0 0.8em">{html.escape(text)}</div>'
+
+
+def _arrow(a: str, b: str, sign: str, lit: bool) -> str:
+    (x1, y1), (x2, y2) = _FIG10_AT[a], _FIG10_AT[b]
+    colour, width = ("#d00", 3) if lit else ("#777", 1.5)
+    if a == b:  # self loop above or below the node
+        dy = -1 if y1 < 90 else 1
+        y_a, y_b = y1 + dy * 18, y1 + dy * 60
+        path = f"M{x1 - 12},{y_a} C{x1 - 30},{y_b} {x1 + 30},{y_b} {x1 + 12},{y_a}"
+        lx, ly = x1, y1 + dy * 52
+    else:  # straight, shifted sideways so that a->b and b->a do not overlap
+        nx, ny = (y2 - y1), -(x2 - x1)
+        norm = (nx * nx + ny * ny) ** 0.5
+        ox, oy = 7 * nx / norm, 7 * ny / norm
+        ux, uy = (x2 - x1) / norm, (y2 - y1) / norm
+        sx, sy, ex, ey = x1 + ox + 22 * ux, y1 + oy + 22 * uy, x2 + ox - 24 * ux, y2 + oy - 24 * uy
+        path = f"M{sx:.1f},{sy:.1f} L{ex:.1f},{ey:.1f}"
+        lx, ly = (sx + ex) / 2 + 1.6 * ox, (sy + ey) / 2 + 1.6 * oy + 4
+    marker = "url(#fig10-lit)" if lit else "url(#fig10-arrow)"
+    return (
+        f'<path d="{path}" fill="none" stroke="{colour}" stroke-width="{width}" marker-end="{marker}"/>'
+        f'<text x="{lx:.1f}" y="{ly:.1f}" font-size="11" text-anchor="middle" fill="{colour}">'
+        f"s2{sign}0</text>"
+    )
+
+
+def fig10_html(current: str, previous: str | None) -> str:
+    """Fig 10 as SVG: the four patterns and the transitions by the sign of s2; current lit."""
+    parts = [
+        '<svg viewBox="0 0 240 200" width="100%" style="max-width:260px">',
+        "<defs>",
+        '<marker id="fig10-arrow" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
+        '<path d="M0,0 L6,3 L0,6 z" fill="#777"/></marker>',
+        '<marker id="fig10-lit" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
+        '<path d="M0,0 L6,3 L0,6 z" fill="#d00"/></marker>',
+        "</defs>",
+    ]
+    for p in Pattern:
+        for forward, sign in ((True, "&gt;"), (False, "&lt;")):
+            q = next_pattern(p, s2_forward=forward).value
+            parts.append(_arrow(p.value, q, sign, lit=(previous == p.value and q == current)))
+    for name, (x, y) in _FIG10_AT.items():
+        fill = PATTERN_HEX[name] if name == current else "#fff"
+        text = "#fff" if name == current else "#333"
+        parts.append(
+            f'<circle cx="{x}" cy="{y}" r="18" fill="{fill}" '
+            f'stroke="{PATTERN_HEX[name]}" stroke-width="2.5"/>'
+            f'<text x="{x}" y="{y + 5}" font-size="14" font-weight="bold" text-anchor="middle" '
+            f'fill="{text}">{name}</text>'
+        )
+    parts.append("</svg>")
+    meaning = html.escape(_MEANING.get(current, ""))
+    return (
+        f'<div id="meltran-fig10" data-current="{current}" style="padding:0 0.8em;font-size:0.8em">'
+        f"<b>Pattern transitions (Fig 10)</b><br>{''.join(parts)}<br>{current}: {meaning}</div>"
+    )
+
+
+_SWATCH = ", ".join(f"<span style='color:{c}'>{p}</span>" for p, c in PATTERN_HEX.items())
+LEGEND = (
+    "**Scene**: black dots = sensed profile (eqs 9–10), red = detected steps (eq 11); "
+    "thick blue = landing-area map M with its ends (Fig 6), red = inhibited (eq 12); "
+    f"numbered marks = footholds in landing order, coloured by pattern ({_SWATCH}); "
+    "magenta = CoM trail; teal lines = constraint lines Q1Q2, Q2Q3 and R (Fig 2); "
+    "grey ghosts = planned P1, P2; cyan/yellow = landing areas S1, S2 (Fig 9)."
+)
+
+
+class WalkPanel:
+    """Playback controls and readouts; ``emit`` receives every input."""
+
+    def __init__(self, gui: viser.GuiApi, emit: Emit) -> None:
+        self._emit = emit
+        self._shown: dict[str, object] = {}
+        self.gui_walk = gui.add_button("Walk", color="green")
+        self.gui_pause = gui.add_button("Pause")
+        self.gui_step = gui.add_button("Step", hint="Run to the next support exchange, then pause")
+        self.gui_reset = gui.add_button("Reset", hint="Back to t = 0")
+        self.gui_speed = gui.add_slider("Speed ×", min=SPEED_MIN, max=SPEED_MAX, step=0.1, initial_value=1.0)
+        self.gui_time = gui.add_slider("Time [s]", min=0.0, max=0.01, step=0.01, initial_value=0.0)
+        self.gui_status = gui.add_html("")
+        buttons = (self.gui_walk, self.gui_pause, self.gui_step, self.gui_reset)
+        for name, button in zip(("walk", "pause", "step", "reset"), buttons, strict=True):
+            button.on_click(lambda _, name=name: emit(Press(name)))  # type: ignore[misc]
+        on_user(self.gui_speed, emit, lambda: SetSpeed(float(self.gui_speed.value)))
+        on_user(self.gui_time, emit, lambda: Scrub(float(self.gui_time.value)))
+
+    def add_explanations(self, gui: viser.GuiApi) -> None:
+        """The planner's decision, Fig 10, the map as text, display toggles and the legend."""
+        self.gui_decision = gui.add_html(decision_html(None))
+        self.gui_fig10 = gui.add_html(fig10_html("I", None))
+        self.gui_map = gui.add_html("")
+        self.gui_reach = gui.add_checkbox("Show S1, S2", initial_value=True)
+        self.gui_follow = gui.add_checkbox("Camera follows", initial_value=True)
+        gui.add_markdown(LEGEND)
+        on_user(self.gui_reach, self._emit, lambda: Toggle("reach", self.gui_reach.value))
+        on_user(self.gui_follow, self._emit, lambda: Toggle("follow", self.gui_follow.value))
+
+    def show(self, key: str, handle: viser.GuiHtmlHandle, content: str) -> None:
+        """Send ``content`` only when it changed."""
+        if self._shown.get(key) != content:
+            self._shown[key] = content
+            handle.content = content
+
+    def show_time(self, t: float, simulated: float) -> None:
+        """Move the scrubber to t [s] and stretch it over what has been simulated."""
+        top = max(round(simulated, 2), 0.01)
+        if abs(self.gui_time.max - top) > 1e-9:
+            self.gui_time.max = top
+        value = min(round(t, 2), top)
+        if abs(self.gui_time.value - value) > 1e-9:
+            self.gui_time.value = value  # type: ignore[misc]

@@ -1,0 +1,147 @@
+"""The terrain panel of one browser tab: presets, per-segment edits, random terrain, saving.
+
+Edits of a segment change the ground from the playhead on (the robot knows
+only what it has sensed); a preset or a random terrain starts a new walk.
+Callbacks only put an input in the session's queue; ``show_*`` are called
+from the session loop.
+"""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Callable
+
+import viser
+
+from ..terrain import Terrain
+from .editing import SAVE_NAME_RULE
+from .gui import on_user
+from .inputs import (
+    AddSegment,
+    EditSegment,
+    Input,
+    LoadPreset,
+    RandomTerrain,
+    RemoveSegment,
+    SaveTerrain,
+    SetGoal,
+)
+
+Emit = Callable[[Input], None]
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.4g}"
+
+
+def message_html(text: str, ok: bool = False) -> str:
+    """A one-line message under a control: red for a refusal, green for a success."""
+    colour = "#1a7f37" if ok else "#c62828"
+    style = f"color:{colour};font-size:0.8em;padding:0 1em"
+    return f'<div class="meltran-message" style="{style}">{html.escape(text)}</div>'
+
+
+class _Row:
+    """The two fields of one segment and the message under them."""
+
+    def __init__(self, gui: viser.GuiApi, i: int, length: float, height: float | None, emit: Emit) -> None:
+        self.length = gui.add_text(f"{i + 1}: length [m]", _fmt(length))
+        self.height = gui.add_text(
+            f"{i + 1}: height [m]",
+            "ditch" if height is None else _fmt(height),
+            hint="a height in m, or 'ditch'",
+        )
+        self.message = gui.add_html("", visible=False)
+
+        for field in (self.length, self.height):
+            on_user(field, emit, lambda: EditSegment(i, self.length.value, self.height.value))
+
+    def remove(self) -> None:
+        for handle in (self.length, self.height, self.message):
+            handle.remove()
+
+
+class TerrainPanel:
+    """Terrain controls; ``emit`` receives every input."""
+
+    def __init__(self, gui: viser.GuiApi, presets: list[str], current: str, emit: Emit) -> None:
+        self._gui, self._emit = gui, emit
+        self._rows: list[_Row] = []
+        self._confirm = ""  # name whose overwrite the confirmation button stands for
+        with gui.add_folder("Terrain", expand_by_default=False):
+            gui.add_markdown(
+                "Editing a segment changes the ground **from now on**: the robot knows only what it "
+                "has sensed. A preset or a random terrain starts a new walk."
+            )
+            options = presets if current in presets else [current, *presets]
+            self.gui_preset = gui.add_dropdown("Preset", options or ["(none)"], initial_value=current or None)
+            self.gui_load = gui.add_button("Load preset")
+            self.gui_goal = gui.add_text("Goal x [m]", "")
+            self.gui_segment = gui.add_number("Segment #", 1, min=1, step=1)
+            self.gui_add_step = gui.add_button("Add step after #")
+            self.gui_add_ditch = gui.add_button("Add ditch after #")
+            self.gui_remove = gui.add_button("Remove segment #")
+            self.gui_seed = gui.add_number("Seed", 0, min=0, step=1)
+            self.gui_random = gui.add_button("Random terrain")
+            self.gui_message = gui.add_html("")
+            self._segments = gui.add_folder("Segments")
+            with gui.add_folder("Save"):
+                self.gui_name = gui.add_text("Name", "", hint=SAVE_NAME_RULE)
+                self.gui_save = gui.add_button("Save to terrains/")
+                self.gui_overwrite = gui.add_button("Overwrite", color="red", visible=False)
+                self.gui_save_message = gui.add_html("")
+        self._connect()
+
+    def _connect(self) -> None:
+        emit = self._emit
+        on_user(self.gui_preset, emit, lambda: LoadPreset(self.gui_preset.value))
+        self.gui_load.on_click(lambda _: emit(LoadPreset(self.gui_preset.value)))
+        on_user(self.gui_goal, emit, lambda: SetGoal(self.gui_goal.value))
+        self.gui_add_step.on_click(lambda _: emit(AddSegment("step", int(self.gui_segment.value) - 1)))
+        self.gui_add_ditch.on_click(lambda _: emit(AddSegment("ditch", int(self.gui_segment.value) - 1)))
+        self.gui_remove.on_click(lambda _: emit(RemoveSegment(int(self.gui_segment.value) - 1)))
+        self.gui_random.on_click(lambda _: emit(RandomTerrain(int(self.gui_seed.value))))
+        self.gui_save.on_click(lambda _: emit(SaveTerrain(self.gui_name.value, overwrite=False)))
+        # the confirmation is for the name it was asked about, whatever the name field says now
+        self.gui_overwrite.on_click(lambda _: emit(SaveTerrain(self._confirm, overwrite=True)))
+
+    def show_terrain(self, terrain: Terrain, rebuild: bool) -> None:
+        """Show the terrain in the fields; ``rebuild`` lays the segment rows out again."""
+        self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
+        self.gui_segment.max = len(terrain.segments)
+        if not rebuild and len(self._rows) == len(terrain.segments):
+            for row in self._rows:
+                row.message.visible = False
+            return
+        for row in self._rows:
+            row.remove()
+        with self._segments:
+            self._rows = [
+                _Row(self._gui, i, s.length, s.height, self._emit) for i, s in enumerate(terrain.segments)
+            ]
+
+    def show_message(self, text: str, ok: bool = False, segment: int | None = None) -> None:
+        """A message next to the segment's fields (or under the terrain buttons)."""
+        if segment is not None and 0 <= segment < len(self._rows):
+            row = self._rows[segment]
+            row.message.content, row.message.visible = message_html(text, ok), bool(text)
+        else:
+            self.gui_message.content = message_html(text, ok) if text else ""
+
+    def set_presets(self, presets: list[str], current: str) -> None:
+        options = presets if current in presets else [current, *presets]
+        self.gui_preset.options = options
+        self.gui_preset.value = current  # type: ignore[misc]
+
+    def ask_overwrite(self, name: str | None) -> None:
+        """Show (or hide, with None) the confirmation button for replacing terrains/NAME.json."""
+        self.gui_overwrite.visible = name is not None
+        self._confirm = name or ""
+        if name is not None:
+            self.gui_overwrite.label = f"Overwrite {name}.json"
+            self.show_save_message(
+                f"terrains/{name}.json exists: press 'Overwrite {name}.json' to replace it."
+            )
+
+    def show_save_message(self, text: str, ok: bool = False) -> None:
+        self.gui_save_message.content = message_html(text, ok) if text else ""

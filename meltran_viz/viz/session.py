@@ -1,0 +1,306 @@
+"""One browser tab: its own terrain, walk, playhead, scene and controls, run by its own loop.
+
+viser runs GUI callbacks in a thread pool; here they only put an input in a
+queue. The session's thread applies the inputs, keeps the walk simulated ahead
+of the playhead, moves the playhead at wall-clock speed times the speed factor,
+and updates scene and panels inside ``client.atomic()`` at ``RATE`` Hz. It
+measures the re-plan latency: from the moment an input that changes the walk
+arrived to the end of the scene update that shows the new walk [ms].
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from collections import deque
+from pathlib import Path
+
+import viser
+
+from ..errors import MeltranError, ParameterError, TerrainError
+from ..params import WalkParams
+from ..robot import MeltranModel
+from ..terrain import Terrain
+from . import editing
+from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
+from .gui_params import ParamsPanel
+from .gui_terrain import TerrainPanel
+from .inputs import (
+    AddSegment,
+    EditSegment,
+    Input,
+    LoadPreset,
+    Press,
+    RandomTerrain,
+    RemoveSegment,
+    SaveTerrain,
+    Scrub,
+    SetGoal,
+    SetParam,
+    SetSpeed,
+    Toggle,
+)  # fmt: skip
+from .playback import Playback
+from .plots import Plots
+from .runner import WalkRunner
+from .scene import SceneView
+from .timeline import LogIndex
+
+RATE = 40.0  # [Hz] scene updates per second while playing
+SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
+PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
+FOLLOW_DEADBAND = 0.003  # [m] the camera follows the robot once it moved this far
+REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
+
+
+class Session:
+    """The playground of one client; ``close()`` stops its loop."""
+
+    def __init__(
+        self, client: viser.ClientHandle, model: MeltranModel, terrain: Terrain, folder: Path
+    ) -> None:
+        self.client = client
+        self.folder = folder  # terrains/ : presets are read from and saved into it only
+        self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
+        self._stop = threading.Event()
+        self.playback = Playback()
+        self.runner = WalkRunner(terrain, WalkParams(), model)
+        self.index = LogIndex(self.runner.walker.log)
+        self._generation = self.runner.generation
+        self.show_reach, self.follow = True, True
+        self.replan_ms: deque[float] = deque(maxlen=200)  # [ms] edit -> scene updated
+        self._update_times: deque[float] = deque(maxlen=2 * int(RATE))
+        self._camera_known = False
+        self._plots_at = 0.0  # [s] wall time of the last plot refresh
+        self._plots_t = -1.0  # [s] playhead they show
+        self._terrain_name = terrain.name or "terrain"
+        client.camera.on_update(self._camera_reported)
+        with client.atomic():
+            self.scene = SceneView(client.scene, model)
+            self.scene.draw_terrain(terrain)
+            self.panel = WalkPanel(client.gui, self.emit)
+            tabs = client.gui.add_tab_group()
+            with tabs.add_tab("Explain"):
+                self.panel.add_explanations(client.gui)
+            with tabs.add_tab("Plots"):
+                self.plots = Plots(client.gui)
+            with tabs.add_tab("Terrain"):
+                self.terrain_panel = TerrainPanel(
+                    client.gui, editing.preset_names(folder), self._terrain_name, self.emit
+                )
+                self.terrain_panel.show_terrain(terrain, rebuild=True)
+            with tabs.add_tab("Params"):
+                self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
+        self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
+
+    # -- life cycle -------------------------------------------------------------------------------
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def close(self, timeout: float = 2.0) -> None:
+        """Stop the loop (the client is gone) and wait for it."""
+        self._stop.set()
+        if self._thread.is_alive() and threading.current_thread() is not self._thread:
+            self._thread.join(timeout)
+
+    def emit(self, item: Input) -> None:
+        """Record an input (called from viser's callback threads)."""
+        self._inputs.put((time.perf_counter(), item))
+
+    def _camera_reported(self, _: viser.CameraHandle) -> None:
+        self._camera_known = True
+
+    @property
+    def update_rate(self) -> float:
+        """[Hz] scene updates per second over the last couple of seconds."""
+        times = self._update_times
+        if len(times) < 2 or times[-1] == times[0]:
+            return 0.0
+        return (len(times) - 1) / (times[-1] - times[0])
+
+    # -- the loop ---------------------------------------------------------------------------------
+
+    def _loop(self) -> None:
+        last = time.perf_counter()
+        while not self._stop.is_set():
+            began = time.perf_counter()
+            arrived = self._apply_inputs()
+            self.runner.extend(float("inf"), SIM_BUDGET)
+            now = time.perf_counter()
+            w = self.runner.walker
+            self.index.sync()
+            self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
+            last = now
+            self._draw(force_plots=arrived is not None)
+            done = time.perf_counter()
+            self._update_times.append(done)
+            if arrived is not None:
+                self.replan_ms.append(1e3 * (done - arrived))
+            self._stop.wait(max(0.0, 1.0 / RATE - (done - began)))
+
+    def _apply_inputs(self) -> float | None:
+        """Apply every queued input; returns when the earliest one that re-plans arrived, if any."""
+        arrived = None
+        while True:
+            try:
+                t_in, item = self._inputs.get_nowait()
+            except queue.Empty:
+                break
+            if isinstance(item, REPLANS) and arrived is None:
+                arrived = t_in
+            try:
+                self._apply(item)
+            except MeltranError as err:  # any refusal is shown, never raised out of the loop
+                self.terrain_panel.show_message(str(err))
+        if self.runner.generation != self._generation:
+            self._generation = self.runner.generation
+            self.index = LogIndex(self.runner.walker.log)
+            self.scene.invalidate()
+        return arrived
+
+    def _apply(self, item: Input) -> None:
+        pb = self.playback
+        if isinstance(item, Press):
+            {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
+        elif isinstance(item, SetSpeed):
+            pb.set_speed(item.speed)
+        elif isinstance(item, Scrub):
+            pb.scrub(item.t, self.runner.walker.t)
+        elif isinstance(item, Toggle):
+            setattr(self, "show_reach" if item.name == "reach" else "follow", item.value)
+        elif isinstance(item, SetParam):
+            self._set_param(item)
+        elif isinstance(item, (EditSegment, AddSegment, RemoveSegment, SetGoal)):
+            self._edit_terrain(item)
+        elif isinstance(item, (LoadPreset, RandomTerrain)):
+            self._new_terrain(item)
+        elif isinstance(item, SaveTerrain):
+            self._save(item)
+
+    def _set_param(self, item: SetParam) -> None:
+        old = self.runner.params
+        try:
+            new = old.with_text(item.name, item.text)
+            self.runner.restart(self.runner.terrain, new)
+        except (ParameterError, TerrainError) as err:
+            keep = getattr(old, item.name)
+            self.params_panel.show_error(item.name, f"{err} — keeping {keep}")
+            self.params_panel.show_params(old)
+            return
+        self.params_panel.show_error(item.name, "")
+        self.playback.t = 0.0
+
+    def _edit_terrain(self, item: EditSegment | AddSegment | RemoveSegment | SetGoal) -> None:
+        terrain = self.runner.terrain
+        segment = item.index if isinstance(item, (EditSegment, RemoveSegment)) else None
+        try:
+            if isinstance(item, EditSegment):
+                new = editing.set_segment(terrain, item.index, item.length, item.height)
+            elif isinstance(item, AddSegment):
+                insert = editing.insert_step if item.kind == "step" else editing.insert_ditch
+                new = insert(terrain, item.after)
+            elif isinstance(item, RemoveSegment):
+                new = editing.remove_segment(terrain, item.index)
+            else:
+                new = editing.set_goal(terrain, item.text)
+            if self.playback.t <= 0.0:  # not started: a new walk, which checks the start (CONTRACTS §1)
+                self.runner.restart(new, self.runner.params)
+            else:
+                self.runner.edit_terrain(new, self.playback.t)
+        except TerrainError as err:
+            self.terrain_panel.show_message(str(err), segment=segment)
+            return
+        self.scene.draw_terrain(new)
+        rebuild = len(new.segments) != len(terrain.segments)
+        self.terrain_panel.show_terrain(new, rebuild=rebuild)
+        self.terrain_panel.show_message("")
+
+    def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
+        try:
+            if isinstance(item, LoadPreset):
+                new = Terrain.load(editing.save_path(item.name, self.folder))
+                name = item.name
+            else:
+                new = Terrain.random(item.seed)
+                name = f"random seed {item.seed}"
+            self.runner.restart(new, self.runner.params)
+        except (TerrainError, ParameterError) as err:
+            self.terrain_panel.show_message(str(err))
+            return
+        self._terrain_name = name
+        self.playback.reset()
+        self.scene.draw_terrain(new)
+        self.terrain_panel.show_terrain(new, rebuild=True)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
+        self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
+
+    def _save(self, item: SaveTerrain) -> None:
+        try:
+            path = editing.save_terrain(self.runner.terrain, item.name, self.folder, overwrite=item.overwrite)
+        except FileExistsError:
+            self.terrain_panel.ask_overwrite(item.name.strip())
+            return
+        except TerrainError as err:
+            self.terrain_panel.ask_overwrite(None)
+            self.terrain_panel.show_save_message(str(err))
+            return
+        self.terrain_panel.ask_overwrite(None)
+        self.terrain_panel.show_save_message(f"saved {path.parent.name}/{path.name}", ok=True)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), path.stem)
+
+    # -- drawing ----------------------------------------------------------------------------------
+
+    def status(self) -> Status:
+        """The status readout as of the playhead."""
+        t, w, index = self.playback.t, self.runner.walker, self.index
+        frame = index.frame(t)
+        decisions = index.decisions(t)
+        at_end = w.done and t >= w.t - 1e-9
+        exchange = index.exchange_number(t)
+        return Status(
+            pattern=frame.pattern if frame else "I",
+            footholds=len(index.footholds(t)),
+            stepping_uses=sum(1 for d in decisions if d.kind == "stepping" and d.p2 is not None),
+            t=t,
+            simulated=w.t,
+            playing=self.playback.playing,
+            speed=self.playback.speed,
+            exchange=exchange if exchange else None,
+            outcome=w.outcome if at_end else None,
+            reason=w.reason if at_end else "",
+            replan_ms=self.replan_ms[-1] if self.replan_ms else None,
+            rate_hz=self.update_rate,
+        )
+
+    def _draw(self, force_plots: bool) -> None:
+        t, index, panel = self.playback.t, self.index, self.panel
+        with self.client.atomic():
+            frame = self.scene.draw(index, t, self.show_reach)
+            panel.show("status", panel.gui_status, status_html(self.status()))
+            panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
+            if frame is not None:
+                footholds = index.log.footholds
+                previous = footholds[frame.phase - 1].pattern if 0 < frame.phase <= len(footholds) else None
+                panel.show("fig10", panel.gui_fig10, fig10_html(frame.pattern, previous))
+                self._follow(frame.com[0])
+            maps = index.log.maps
+            end = maps[-1] if maps else None
+            panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
+            panel.show_time(t, self.runner.walker.t)
+        now = time.perf_counter()
+        moved = t != self._plots_t
+        due = now - self._plots_at >= PLOT_PERIOD or not self.playback.playing
+        if force_plots or (moved and due):
+            self._plots_at, self._plots_t = now, t
+            self.plots.update(index, t, self.runner.walker.params.step_threshold)
+
+    def _follow(self, x: float) -> None:
+        """Keep the robot in view: slide the camera along x, keeping the user's angle and distance."""
+        if not (self.follow and self._camera_known):
+            return
+        camera = self.client.camera
+        dx = x - float(camera.look_at[0])
+        if abs(dx) > FOLLOW_DEADBAND:
+            camera.position = camera.position + (dx, 0.0, 0.0)

@@ -1,0 +1,358 @@
+"""The ground-profile map and the landing-area map M of §5: eqs (7)-(12) and the map built from them."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from meltran_viz.errors import ParameterError
+from meltran_viz.ground_map import (
+    GroundMap,
+    absolute_point,
+    detection_point,
+    inhibited_area,
+    step_indicator,
+)
+from meltran_viz.intervals import IntervalSet
+from meltran_viz.resources import preset_path
+from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
+from meltran_viz.terrain import Terrain
+
+S_X, S_Y = 0.30, 0.05  # [m] sensor head from the hip
+D = 0.04  # [m] eq (12) half width
+THRESHOLD = 0.004  # [m] on |dy| of eq (11)
+Y_C = 0.25  # [m] hip height above the start tread
+PERIOD = 0.01  # [s]
+BEAM_RADIUS = 0.001  # [m]
+
+
+# -- eqs (7)-(12) by hand ----------------------------------------------------------------------------
+
+
+def test_detection_point_eqs_7_8() -> None:
+    """Eqs (7)-(8) with x_h=0.02, y_h=0.25, y_sens=0.18, theta=0.01, S=(0.30, 0.05).
+
+    x = 0.02 + 0.30 - (0.05 + 0.18) * 0.01 = 0.32 - 0.0023 = 0.3177
+    y = 0.25 - 0.18 - 0.05 - 0.30 * 0.01 = 0.02 - 0.003 = 0.017
+    """
+    assert detection_point(0.02, 0.25, 0.18, 0.01, S_X, S_Y) == pytest.approx((0.3177, 0.017), abs=1e-12)
+    assert detection_point(0.0, 0.25, 0.20, 0.0, S_X, S_Y) == pytest.approx((0.30, 0.0), abs=1e-12)
+
+
+def test_absolute_point_eqs_9_10() -> None:
+    """Eqs (9)-(10): foothold (0.52, 0.019) + relative (0.3177, 0.017) = (0.8377, 0.036)."""
+    assert absolute_point((0.52, 0.019), (0.3177, 0.017)) == pytest.approx((0.8377, 0.036), abs=1e-12)
+
+
+def test_step_indicator_eq_11() -> None:
+    """Eq (11) on the last four heights.
+
+    [0, 0, 0.019, 0.019]: (0.019 + 0.019 - 0 - 0) / 4 = 0.0095; an earlier 5.0 is ignored;
+    [0, 0, 0, 0.02]: 0.02 / 4 = 0.005; a down step [0.038, 0.038, 0.038, 0]: -0.038 / 4 = -0.0095.
+    """
+    assert step_indicator([0.0, 0.0, 0.019, 0.019]) == pytest.approx(0.0095)
+    assert step_indicator([5.0, 0.0, 0.0, 0.019, 0.019]) == pytest.approx(0.0095)
+    assert step_indicator([0.0, 0.0, 0.0, 0.02]) == pytest.approx(0.005)
+    assert step_indicator([0.038, 0.038, 0.038, 0.0]) == pytest.approx(-0.0095)
+    with pytest.raises(ParameterError):
+        step_indicator([0.0, 0.0, 0.0])
+
+
+def test_inhibited_area_eq_12() -> None:
+    """Eq (12): a step at 0.40 m with d = 0.04 m inhibits (0.36, 0.44)."""
+    assert inhibited_area(0.40, 0.04) == pytest.approx((0.36, 0.44))
+
+
+# -- the map on hand-made samples --------------------------------------------------------------------
+
+
+def same(got: IntervalSet, expected: tuple[tuple[float, float], ...], tol: float = 1e-9) -> bool:
+    """True if ``got`` has the intervals ``expected``, each end within ``tol`` [m]."""
+    return len(got) == len(expected) and all(
+        abs(a - p) <= tol and abs(b - q) <= tol for (a, b), (p, q) in zip(got, expected, strict=True)
+    )
+
+
+def ramp(gmap: GroundMap, xs: list[float], height: Callable[[float], float], t0: float = 0.0) -> None:
+    for k, x in enumerate(xs):
+        gmap.add_echo(t0 + k * PERIOD, x, height(x))
+
+
+def grid(a: float, b: float, step: float = 0.003) -> list[float]:
+    """Sample x from a to b [m] (either way) every ``step`` [m], b included."""
+    n = int(abs(b - a) / step + 1e-9)
+    xs = [a + math.copysign(step, b - a) * k for k in range(n + 1)]
+    return xs if abs(xs[-1] - b) < 1e-12 else [*xs, b]
+
+
+def test_known_tread_is_scanned_and_its_eroded_part_landable() -> None:
+    """Before any reading, the known tread [start-d, start+S_x] is scanned and M = [start, start+S_x-d]."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    assert gmap.scanned().to_list() == [[-D, S_X]]
+    assert same(gmap.landing_area_map(), ((0.0, S_X - D),))
+    assert gmap.height_at(0.0) == 0.0
+    assert gmap.height_at(S_X + 0.01) is None
+
+
+def test_step_detection_inhibits_d_either_side_of_the_jump() -> None:
+    """Heights 0 up to x=0.40, then 0.019: eq (11) gives 0.019/4, /2, /4 -> detected (threshold 4 mm).
+
+    Samples every 3 mm from 0.30: the jump is between 0.399 and 0.402, so the map inhibits
+    (0.399 - 0.04, 0.402 + 0.04) = (0.359, 0.442); three samples are flagged with those dy.
+    """
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    ramp(gmap, grid(0.30, 0.60), lambda x: 0.019 if x > 0.4 else 0.0)
+    flagged = [s for s in gmap.profile if s.step]
+    assert [s.dy for s in flagged] == pytest.approx([0.019 / 4, 0.019 / 2, 0.019 / 4])
+    assert all(lo == pytest.approx(0.399) and hi == pytest.approx(0.402) for lo, hi in gmap.detections)
+    assert same(gmap.inhibited(), ((0.359, 0.442),))
+    assert same(gmap.landing_area_map(), ((0.0, 0.359), (0.442, 0.60 - D)))
+    assert gmap.height_at(0.35) == 0.0 and gmap.height_at(0.45) == pytest.approx(0.019)
+
+
+def test_small_height_changes_are_not_steps() -> None:
+    """A 6 mm step gives dy at most 3 mm, under the 4 mm threshold: nothing is inhibited."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    ramp(gmap, grid(0.30, 0.60), lambda x: 0.006 if x > 0.4 else 0.0)
+    assert not gmap.detections and not gmap.inhibited()
+    assert same(gmap.landing_area_map(), ((0.0, 0.60 - D),))
+
+
+def test_gaps_wider_than_max_gap_stay_unscanned() -> None:
+    """Echoes 3 mm apart cover the ground, a 2 cm hole (a ditch) does not: M keeps d from it."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    for x in grid(0.30, 0.50):
+        gmap.add_echo(0.0, x, 0.0)
+    for _ in range(6):
+        gmap.add_no_echo(0.0)
+    for x in grid(0.52, 0.70):
+        gmap.add_echo(0.0, x, 0.0)
+    assert same(gmap.scanned(), ((-D, 0.50), (0.52, 0.70)))
+    assert same(gmap.landing_area_map(), ((0.0, 0.46), (0.56, 0.66)))
+    assert gmap.height_at(0.51) is None
+    assert gmap.no_echoes == 6
+
+
+def test_a_dropout_is_bridged_and_cannot_hide_a_step() -> None:
+    """Two lost readings (9 mm between echoes < max_gap) leave the ground covered; a step there is found.
+
+    The step at 0.40 lies between the echoes at 0.396 and 0.405 (0.399 and 0.402 dropped), so the map
+    inhibits (0.396 - d, 0.405 + d) = (0.356, 0.445).
+    """
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    for x in grid(0.30, 0.60):
+        if abs(x - 0.399) < 1e-9 or abs(x - 0.402) < 1e-9:
+            gmap.add_no_echo(0.0)
+        else:
+            gmap.add_echo(0.0, x, 0.019 if x > 0.4 else 0.0)
+    assert same(gmap.scanned(), ((-D, 0.60),))
+    assert same(gmap.inhibited(), ((0.356, 0.445),))
+
+
+def test_backward_samples_cover_and_detect() -> None:
+    """Scanning back over ground (as in a stepping gait) covers it; walking back down a step at 0.4005
+    (samples 0.403, 0.400) inhibits (0.400 - d, 0.403 + d) = (0.36, 0.443).
+    """
+    flat = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    ramp(flat, grid(0.30, 0.60) + grid(0.60, 0.20), lambda x: 0.0)  # forward, then back
+    assert same(flat.scanned(), ((-D, 0.60),))
+    assert not flat.detections
+    step = GroundMap(D, THRESHOLD, (0.46, 0.70, 0.019))  # start on the high side, walk back down
+    ramp(step, grid(0.70, 0.30), lambda x: 0.019 if x > 0.4005 else 0.0)  # jump between 0.403 and 0.400
+    assert same(step.scanned(), ((0.30, 0.70),))
+    assert same(step.inhibited(), ((0.36, 0.443),))
+    assert same(step.landing_area_map(), ((0.34, 0.36), (0.443, 0.66)))
+
+
+def test_version_and_cache_follow_changes_only() -> None:
+    """version grows when the map may change and not otherwise; M is rebuilt only then."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    xs = grid(0.30, 0.45)
+    ramp(gmap, xs, lambda x: 0.0)
+    v, m = gmap.version, gmap.landing_area_map()
+    ramp(gmap, xs[::-1] + xs, lambda x: 0.0)  # back and forth over the same ground: nothing new
+    assert gmap.version == v and gmap.landing_area_map() is m
+    gmap.add_echo(1.0, 0.452, 0.0)
+    assert gmap.version > v and gmap.landing_area_map() != m
+
+
+def test_height_at_takes_the_median_nearby() -> None:
+    """height_at is the median within 5 mm (robust to an outlier), else the nearest sample within d."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    for x, z in ((0.300, 0.010), (0.302, 0.010), (0.304, 0.090), (0.306, 0.011), (0.308, 0.011)):
+        gmap.add_echo(0.0, x, z)
+    assert gmap.height_at(0.304) == pytest.approx(0.011)
+    for x in grid(0.311, 0.33):
+        gmap.add_echo(0.0, x, 0.020)
+    gmap.add_echo(0.0, 0.322, 0.021)
+    assert gmap.height_at(0.3205) == pytest.approx(0.020)
+
+
+def test_bad_map_arguments_are_refused() -> None:
+    """A non-positive d or threshold, or a reversed known tread, raises ParameterError."""
+    for kwargs in ({"d": 0.0}, {"step_threshold": -1.0}, {"known": (0.3, 0.0, 0.0)}):
+        args = {"d": D, "step_threshold": THRESHOLD, "known": (-D, S_X, 0.0), **kwargs}
+        with pytest.raises(ParameterError):
+            GroundMap(**args)  # type: ignore[arg-type]
+
+
+# -- the map from the sensor along a hip path ---------------------------------------------------------
+
+
+def scan(
+    ground: Terrain,
+    *,
+    speed: float = 0.3,
+    pitch: Callable[[float], float] = lambda t: 0.0,
+    correct: bool = True,
+    params: SensorParams | None = None,
+    seed: int = 0,
+    follow: bool = False,
+) -> GroundMap:
+    """Move the hip at ``speed`` [m/s] from the start till the head is 2 cm past the end; read every 10 ms.
+
+    The hip is Y_C above the start tread (or above the ground under it, with ``follow``); the
+    foothold is P0 = (start, z0) throughout, so eqs (9)-(10) add it back. With ``correct`` off,
+    eqs (7)-(8) are given theta = 0.
+    """
+    sensor = UltrasonicSensor(ground, params, seed)
+    z0 = ground.height_at(ground.start)
+    assert z0 is not None
+    gmap = GroundMap(D, THRESHOLD, (ground.start - D, ground.start + S_X, z0))
+    foothold, z_ground = (ground.start, z0), z0
+    steps = int((ground.x_end + 0.02 - S_X - ground.start) / (speed * PERIOD)) + 1
+    for k in range(steps):
+        t = k * PERIOD
+        x_h = ground.start + speed * t
+        if follow:
+            under = ground.height_at(x_h)
+            z_ground = under if under is not None else z_ground
+        z_h = (z_ground if follow else z0) + Y_C
+        theta = pitch(t)
+        y = sensor.read(hip_pitch_pose((x_h, z_h), theta, S_X, S_Y))
+        hip_rel = (x_h - foothold[0], z_h - foothold[1])
+        gmap.add_reading(t, foothold, hip_rel, y, theta if correct else 0.0, S_X, S_Y)
+    return gmap
+
+
+def intrusion(m: IntervalSet, edge: float) -> float:
+    """How far [m] M reaches into the open band (edge - d, edge + d) a foot must keep out of."""
+    near = m.closest(edge)
+    return 0.0 if near is None else max(0.0, D - abs(near - edge))
+
+
+def shortfall(m: IntervalSet, lo: float, hi: float) -> float:
+    """The smallest tol [m] with [lo + tol, hi - tol] inside one interval of M (inf if split or absent)."""
+    piece = (m & IntervalSet.of(lo, hi)).intervals
+    if len(piece) != 1:
+        return math.inf
+    return max(0.0, piece[0][0] - lo, hi - piece[0][1])
+
+
+def flat_stretches(ground: Terrain) -> list[tuple[float, float]]:
+    """Every tread's part farther than d from its ends, from the start on (M begins at the start)."""
+    out = []
+    for a, b, h in ground.tread_bounds():
+        lo, hi = max(a + D, ground.start), b - D
+        if h is not None and hi > lo:
+            out.append((lo, hi))
+    return out
+
+
+def test_paper_stairs_scan_keeps_d_from_every_edge() -> None:
+    """Scanning the paper's stairs at 0.3 m/s (3 mm a sample), M keeps d from every true edge within 1 mm
+    (the beam's radius: the higher tread echoes 1 mm early) and covers every flat stretch farther than
+    d from the edges within 4 mm (one sample spacing plus the beam radius). Both are inside 5 mm.
+    """
+    ground = Terrain.load(preset_path("paper_stairs"))
+    gmap = scan(ground)
+    m = gmap.landing_area_map()
+    assert {e.kind for e in ground.edges()} >= {"step", "end"}
+    assert max(intrusion(m, e.x) for e in ground.edges()) <= BEAM_RADIUS + 1e-9
+    assert max(shortfall(m, lo, hi) for lo, hi in flat_stretches(ground)) <= 0.003 + BEAM_RADIUS + 1e-9
+    assert len(m) == len(flat_stretches(ground))
+    assert same(gmap.scanned(), ((ground.start - D, ground.x_end),), 0.003)
+
+
+def test_paper_stairs_scan_sees_a_ditch_like_a_step() -> None:
+    """A ditch on the stairs' floor (no echo) ends the scanned ground: M keeps d from both its edges."""
+    ground = Terrain.load(preset_path("paper_stairs"))
+    segments = list(ground.segments)
+    floor = segments[-1]
+    segments[-1:] = [type(floor)(0.40, 0.0), type(floor)(0.05, None), type(floor)(0.55, 0.0)]
+    ditched = ground.with_segments(segments)
+    m = scan(ditched).landing_area_map()
+    assert {e.kind for e in ditched.edges()} >= {"step", "ditch", "end"}
+    assert max(intrusion(m, e.x) for e in ditched.edges()) <= BEAM_RADIUS + 1e-9
+    assert max(shortfall(m, lo, hi) for lo, hi in flat_stretches(ditched)) <= 0.003 + BEAM_RADIUS + 1e-9
+
+
+def max_endpoint_error(a: IntervalSet, b: IntervalSet) -> float:
+    """Largest distance [m] between matching ends of two maps with as many intervals (inf otherwise)."""
+    if len(a) != len(b):
+        return math.inf
+    return max(max(abs(p - q), abs(r - s)) for (p, r), (q, s) in zip(a, b, strict=True))
+
+
+ONE_DEGREE = math.radians(1.0)
+PITCHES = {
+    "+1 deg": lambda t: ONE_DEGREE,
+    "-1 deg": lambda t: -ONE_DEGREE,
+    "1 deg sine": lambda t: ONE_DEGREE * math.sin(2 * math.pi * t / 1.3),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PITCHES))
+def test_eqs_7_8_correct_the_body_pitch(name: str) -> None:
+    """With the body pitched by up to 1 deg, eqs (7)-(8) give the unpitched M within 1 mm (0.85 mm
+    measured); without the theta terms M is off by 3-4.5 mm ((S_y + y_sens) theta = 0.25 m * 17.5 mrad
+    = 4.4 mm in x, S_x theta = 5.2 mm in height).
+
+    The hip moves at 0.02 m/s here (0.2 mm between samples): at 0.3 m/s two scans whose samples fall
+    differently can place an edge up to one spacing (3 mm) apart, which would swamp 1 mm. What remains
+    is physical: the tilted beam meets the two treads of a step H apart in x by H tan(theta), 0.7 mm
+    for the 3.8 cm step.
+    """
+    ground = Terrain.load(preset_path("paper_stairs"))
+    reference = scan(ground, speed=0.02).landing_area_map()
+    corrected = scan(ground, speed=0.02, pitch=PITCHES[name]).landing_area_map()
+    uncorrected = scan(ground, speed=0.02, pitch=PITCHES[name], correct=False).landing_area_map()
+    assert max_endpoint_error(corrected, reference) <= 0.001
+    assert max_endpoint_error(uncorrected, reference) > 0.001
+    if name != "1 deg sine":
+        assert max_endpoint_error(uncorrected, reference) > 0.003
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.floats(0.0, 0.0005),
+    dropout=st.sampled_from([0.0, 0.0, 0.02, 0.05]),
+    pitch_deg=st.floats(-1.0, 1.0),
+)
+def test_random_terrain_maps_are_safe(seed: int, noise: float, dropout: float, pitch_deg: float) -> None:
+    """Over random terrains (steps 12-40 mm, ditches 2-7 cm), range noise <= 0.5 mm, dropouts <= 5 % and a
+    constant pitch <= 1 deg (corrected by eqs 7-8): M holds no point within d - 2 mm of a true edge, every
+    detected step brackets a true edge within 2 mm, and without dropouts M covers every flat stretch
+    farther than d + 5 mm from the edges. The 2 mm: the beam radius (1 mm) plus the tilted beam's shift
+    between the two treads' planes (40 mm * tan 1 deg = 0.7 mm).
+
+    Steps start at 12 mm because eq (11) answers a step H with at most H/2: with a 4 mm threshold a step
+    under 8 mm is never detected (Terrain.random's default range starts at 5 mm).
+    """
+    ground = Terrain.random(seed, length=2.5, step=(0.012, 0.04))
+    params = SensorParams(noise=noise, dropout=dropout)
+    pitch = math.radians(pitch_deg)
+    gmap = scan(ground, pitch=lambda t: pitch, params=params, seed=seed, follow=True)
+    m = gmap.landing_area_map()
+    tol = 0.002
+    edges = [e.x for e in ground.edges()]
+    assert max(intrusion(m, x) for x in edges) <= tol
+    for lo, hi in gmap.detections:
+        assert min(max(lo - x, x - hi, 0.0) for x in edges) <= tol
+    if dropout == 0.0:
+        assert max(shortfall(m, lo, hi) for lo, hi in flat_stretches(ground) if hi - lo > 0.01) <= 0.005

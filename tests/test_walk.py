@@ -1,0 +1,196 @@
+"""The walking engine against the paper's results (§7) and the safety properties of §6."""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz.intervals import IntervalSet
+from meltran_viz.lipm import Pattern, next_pattern
+from meltran_viz.resources import preset_path
+from meltran_viz.result import WalkResult
+from meltran_viz.walk import Walker
+
+SENSING_TOLERANCE = 0.005  # [m] how close to d a foothold may come to a true edge
+TRACKING_BOUND = 0.003  # [m] largest |x_ref - x| with model errors and pitch (measured: about 1 mm)
+
+
+@functools.lru_cache(maxsize=None)
+def walk(name: str, **changes: object) -> WalkResult:
+    return simulate(Terrain.load(preset_path(name)), WalkParams().replace(**changes))
+
+
+def edge_distances(result: WalkResult, terrain: Terrain) -> list[float]:
+    """For every foothold, its distance to the nearest true vertical edge [m]."""
+    xs = [e.x for e in terrain.edges()]
+    return [min(abs(f.x - x) for x in xs) for f in result.log.footholds]
+
+
+def assert_safe(result: WalkResult, terrain: Terrain) -> None:
+    """Footholds keep d (less the sensing tolerance) from every edge; steps within Table 2; Fig 10 patterns."""
+    p = result.params
+    assert p.d is not None
+    assert min(edge_distances(result, terrain)) >= p.d - SENSING_TOLERANCE
+    xs = [f.x for f in result.log.footholds]
+    for a, b in zip(xs, xs[1:], strict=False):
+        assert p.s_min - 1e-6 <= abs(b - a) <= p.s_max + 1e-6
+    patterns = [Pattern(f.pattern) for f in result.log.footholds]
+    for cur, nxt in zip(patterns, patterns[1:], strict=False):
+        assert nxt in (next_pattern(cur, True), next_pattern(cur, False))
+
+
+def test_paper_stairs_climbs_descends_and_steps_twice() -> None:
+    """§7: both 1.9 cm steps climbed, the 3.8 cm step descended, the stepping gait used twice, goal at rest."""
+    terrain = Terrain.load(preset_path("paper_stairs"))
+    r = walk("paper_stairs")
+    assert r.outcome == "goal", r.reason
+    heights = [round(f.z, 3) for f in r.log.footholds]
+    assert 0.019 in heights and 0.038 in heights
+    first_038 = heights.index(0.038)
+    assert heights.index(0.019) < first_038
+    assert any(h == 0.0 for h in heights[first_038:])
+    assert r.stepping_gait_uses == 2
+    assert_safe(r, terrain)
+    assert r.log.footholds[-1].x >= terrain.goal
+    assert abs(r.log.frames[-1].com_vx) < 0.01
+    kinds = [d.kind for d in r.log.decisions]
+    assert kinds.count("stepping") >= 2 and kinds[-1] == "goal"
+    assert any("stepping gait" in d.reason for d in r.log.decisions)
+
+
+def test_stepping_gait_uses_patterns_iii_then_i() -> None:
+    """Fig 8: each stepping gait steps forward with pattern III, back with pattern I (s2 < 0)."""
+    r = walk("paper_stairs")
+    fh = r.log.footholds
+    backs = [i for i in range(1, len(fh)) if fh[i].x < fh[i - 1].x]
+    assert len(backs) == 2
+    for i in backs:
+        assert fh[i - 1].pattern == "III" and fh[i].pattern == "I"
+
+
+def test_ditch_stop_comes_to_rest_before_the_ditch() -> None:
+    """A ditch too wide to stride over: the robot stops safely on the near side."""
+    terrain = Terrain.load(preset_path("ditch_stop"))
+    r = walk("ditch_stop")
+    assert r.outcome == "stopped", r.reason
+    ditch = next(e.x for e in terrain.edges() if e.kind == "ditch")
+    assert max(f.x for f in r.log.footholds) < ditch
+    assert abs(r.log.frames[-1].com_vx) < 0.01
+    assert_safe(r, terrain)
+
+
+def test_ditch_cross_and_stepping_presets_reach_the_goal() -> None:
+    """A narrow ditch is crossed; the stepping preset needs the stepping gait to get across."""
+    for name in ("ditch_cross", "stepping"):
+        terrain = Terrain.load(preset_path(name))
+        r = walk(name)
+        assert r.outcome == "goal", (name, r.reason)
+        assert_safe(r, terrain)
+    assert walk("stepping").stepping_gait_uses >= 1
+
+
+def test_flat_walks_at_default_step_without_stepping() -> None:
+    """On flat ground every step is s_d and no stepping gait is used."""
+    r = walk("flat")
+    assert r.outcome == "goal"
+    assert r.stepping_gait_uses == 0
+    xs = [f.x for f in r.log.footholds]
+    assert all(b - a == pytest.approx(0.12) for a, b in zip(xs, xs[1:], strict=False))
+    assert [f.pattern for f in r.log.footholds] == ["I"] + ["II"] * (len(xs) - 2) + ["III"]
+
+
+def test_pid_tracks_with_model_errors_and_body_pitch() -> None:
+    """Mass +10 %, y_c -5 %, pitch +-1 deg: the eq (2) PID keeps |x_ref - x| below TRACKING_BOUND."""
+    r = walk("paper_stairs", mass_error=0.10, y_c_error=-0.05, pitch_error=math.radians(1.0))
+    assert r.outcome == "goal", r.reason
+    assert r.max_tracking_error < TRACKING_BOUND
+    pitches = [abs(f.pitch) for f in r.log.frames]
+    assert max(pitches) == pytest.approx(math.radians(1.0), rel=0.05)
+
+
+def test_pitch_correction_off_misjudges_the_stairs() -> None:
+    """Without the theta terms of eqs (7)-(8) the sensed heights are off by about S_x * theta."""
+    on = walk("paper_stairs", pitch_error=math.radians(1.0))
+    off = walk("paper_stairs", pitch_error=math.radians(1.0), pitch_correction=False)
+
+    def height_error(r: WalkResult) -> float:
+        terrain = Terrain.load(preset_path("paper_stairs"))
+        errs = [abs(s.z - (terrain.height_at(s.x) or 0.0)) for s in r.log.profile if not s.step]
+        return sorted(errs)[int(0.95 * len(errs))]
+
+    assert height_error(on) < 0.001
+    assert height_error(off) > 0.003
+
+
+def test_double_support_option_keeps_both_feet_down_for_a_share_of_the_time() -> None:
+    """§7: with double support about 15 % of the walking time has both feet on the ground."""
+    r = walk("flat", double_support=True)
+    assert r.outcome == "goal"
+    frames = [f for f in r.log.frames if 0.5 < f.t < r.sim_time - 1.0]
+    share = sum(f.double_support for f in frames) / len(frames)
+    assert 0.08 < share < 0.25
+    assert not any(f.double_support for f in walk("flat").log.frames)
+
+
+def test_terrain_edit_changes_only_what_is_sensed_next() -> None:
+    """Editing ground the sensor has not seen changes the walk; the past stays as it was."""
+    terrain = Terrain.load(preset_path("flat"))
+    base = Walker(terrain)
+    base.run()
+    edited = Walker(terrain)
+    edited.advance(1.0)
+    frames_before = len(edited.log.frames)
+    segs = list(terrain.segments)
+    wall = terrain.with_segments(
+        [type(segs[0])(1.2, 0.0), type(segs[0])(0.3, None), type(segs[0])(segs[0].length - 1.5, 0.0)]
+    )
+    edited.set_terrain(wall)
+    edited.run()
+    assert edited.log.frames[:frames_before] == base.log.frames[:frames_before]
+    assert edited.outcome == "stopped"
+    assert base.outcome == "goal"
+
+
+def _way_exists(terrain: Terrain, p: WalkParams) -> bool:
+    """An omniscient search: can footholds within d - SENSING_TOLERANCE of no edge reach the goal,
+    by forward and backward steps in [s_min, s_max]? (More than the robot can do: it sees 30 cm.)"""
+    d = (p.d or 0.04) - SENSING_TOLERANCE
+    land = IntervalSet((a + d, b - d) for a, b, h in terrain.tread_bounds() if h is not None)
+    reach = IntervalSet.of(terrain.start, terrain.start)
+    for _ in range(300):
+        grown = reach | (land & (reach.reachable(p.s_min, p.s_max) | reach.reachable(p.s_min, p.s_max, True)))
+        if grown.intervals[-1][1] >= terrain.goal:
+            return True
+        if grown == reach:
+            return False
+        reach = grown
+    return False
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), noise=st.floats(0.0, 0.0003))
+def test_random_terrains_are_walked_safely(seed: int, noise: float) -> None:
+    """Random HC terrains (treads 0.16-0.40 m, steps 5-40 mm, ditches 2-7 cm, range noise <= 0.3 mm): never a
+    fall, footholds clear of edges, steps in limits, Fig 10 patterns; where no way exists at all, stopped."""
+    terrain = Terrain.random(seed, tread=(0.16, 0.40))
+    r = simulate(terrain, WalkParams(sensor_noise=noise), seed=seed)
+    assert r.outcome in ("goal", "stopped"), r.reason
+    assert_safe(r, terrain)
+    if not _way_exists(terrain, r.params):
+        assert r.outcome == "stopped"
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000))
+def test_random_terrains_with_room_reach_the_goal(seed: int) -> None:
+    """Where a way clearly exists (treads >= s_max + 2d + 2 cm, ditches <= 6 cm), the robot reaches the goal."""
+    terrain = Terrain.random(seed, tread=(0.26, 0.40), ditch_width=(0.02, 0.06))
+    r = simulate(terrain, seed=seed)
+    assert r.outcome == "goal", r.reason
+    assert _way_exists(terrain, r.params)
+    assert_safe(r, terrain)
