@@ -36,9 +36,7 @@ from .log import ProfileSample
 HEIGHT_WINDOW = 0.005  # [m] half width of the neighbourhood height_at takes the median over
 
 
-def detection_point(
-    x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float
-) -> tuple[float, float]:
+def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float) -> tuple[float, float]:
     """The detection point (x, y) [m] relative to the current foothold P_n, eqs (7)-(8).
 
     x = x_h + S_x - (S_y + y_sens) theta and y = y_h - y_sens - S_y - S_x theta,

@@ -101,9 +101,7 @@ class Exchange:
     tau: float  # [s] eq (6): time from (x_bar_1, v_bar_1) to the exchange
 
 
-def support_exchange(
-    x_bar_1: float, v_bar_1: float, x_bar_2: float, v_bar_2: float, s: float, t_c: float
-) -> Exchange:
+def support_exchange(x_bar_1: float, v_bar_1: float, x_bar_2: float, v_bar_2: float, s: float, t_c: float) -> Exchange:
     """Eqs (4)-(6): the exchange from the phase (x_bar_1, v_bar_1) to (x_bar_2, v_bar_2).
 
     ``s`` [m] is the signed step from the old to the new foothold. The CoM speed
@@ -168,4 +166,3 @@ def step_matrix(dt: float, t_c: float) -> tuple[float, float, float, float]:
     """Exact one-step transition (x, v) -> (x', v') of eq (3) over ``dt`` [s], row-major 2x2."""
     c, s = math.cosh(dt / t_c), math.sinh(dt / t_c)
     return c, t_c * s, s / t_c, c
-

@@ -67,14 +67,25 @@ class WalkParams:
             value = getattr(self, f.name)
             if isinstance(value, float) and not math.isfinite(value):
                 raise ParameterError(f.name, f"must be a finite number, got {value}")
-        positive = (
-            "s_max s_min s_d s_step step_threshold y_c v_bar x_turn dt_control dt_sense "
-            "swing_clearance rest_swing_time max_time"
-        ).split()
+        positive = [
+            "s_max",
+            "s_min",
+            "s_d",
+            "s_step",
+            "step_threshold",
+            "y_c",
+            "v_bar",
+            "x_turn",
+            "dt_control",
+            "dt_sense",
+            "swing_clearance",
+            "rest_swing_time",
+            "max_time",
+        ]
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ParameterError(name, f"must be > 0, got {getattr(self, name)}")
-        non_negative = "k_p k_d k_i sensor_noise pitch_error push_impulse".split()
+        non_negative = ["k_p", "k_d", "k_i", "sensor_noise", "pitch_error", "push_impulse"]
         for name in non_negative:
             if getattr(self, name) < 0:
                 raise ParameterError(name, f"must be >= 0, got {getattr(self, name)}")

@@ -85,7 +85,13 @@ def decide(
     if sel.p1 is not None and sel.p1 >= goal:
         return Plan("goal", sel.p1, None, sel, f"P1 = {sel.p1:.3f} m reaches the goal: last step, pattern III")
     if sel.p1 is not None and not sel.stepping:
-        return Plan("walk", sel.p1, sel.p2, sel, f"footholds two steps ahead: P1 = {sel.p1:.3f} m, P2 = {sel.p2:.3f} m")
+        return Plan(
+            "walk",
+            sel.p1,
+            sel.p2,
+            sel,
+            f"footholds two steps ahead: P1 = {sel.p1:.3f} m, P2 = {sel.p2:.3f} m",
+        )
     if sel.p1 is not None and stepping_in_row < max_stepping:
         return Plan(
             "stepping",

@@ -101,9 +101,7 @@ class MeltranModel:
         beam = -sensor.rotation[:, 2]
         self._beam_in_hip = _xz(beam / math.hypot(beam[0], beam[2]))  # unit, hip frame (x, z)
         self.sensor_offset: tuple[float, float] = (self._sensor_in_hip[0], -self._sensor_in_hip[1])
-        by_q = {
-            leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)
-        }
+        by_q = {leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)}
         self._joint_names = tuple(by_q[i] for i in sorted(by_q))
 
     # -- loading -------------------------------------------------------------------------------
@@ -118,9 +116,7 @@ class MeltranModel:
         fid = self._frame_id(name)
         frame = self.model.frames[fid]
         if frame.parentJoint != 1 or not np.allclose(frame.placement.rotation, np.eye(3)):
-            raise ModelError(
-                f"robot description {self.path}: frame '{name}' must be fixed to the body, unrotated"
-            )
+            raise ModelError(f"robot description {self.path}: frame '{name}' must be fixed to the body, unrotated")
         return fid
 
     def _check_legs_alike(self) -> None:
@@ -133,9 +129,7 @@ class MeltranModel:
                 or abs(self._sole_depth(leg) - self.ankle_height) > 1e-12
                 or (leg.lower[1], leg.upper[1]) != (left.lower[1], left.upper[1])
             ):
-                raise ModelError(
-                    f"robot description {self.path}: the {leg.name} leg differs from the left leg"
-                )
+                raise ModelError(f"robot description {self.path}: the {leg.name} leg differs from the left leg")
 
     def _leg(self, side: str) -> _Leg:
         ids, qs = [], []
@@ -349,9 +343,7 @@ class MeltranModel:
         """
         fx, fz, my = self.contact_wrench(q, v, a, support)
         if fz <= 0.0:
-            raise MeltranError(
-                f"zmp: vertical ground reaction {fz:.3f} N <= 0 on the {support} sole (foot lifts)"
-            )
+            raise MeltranError(f"zmp: vertical ground reaction {fz:.3f} N <= 0 on the {support} sole (foot lifts)")
         sole = pin.updateFramePlacement(self.model, self.data, self._support(support).sole_frame)
         sole_x = float(sole.translation[0])
         return sole_x - float(my) / float(fz)

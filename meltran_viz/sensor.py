@@ -50,9 +50,7 @@ class SensorParams:
                 "sensor.range_min", f"must be in [0, range_max={self.range_max}), got {self.range_min}"
             )
         if not 0 <= self.max_incidence < math.pi / 2:
-            raise ParameterError(
-                "sensor.max_incidence", f"must be in [0, pi/2) rad, got {self.max_incidence}"
-            )
+            raise ParameterError("sensor.max_incidence", f"must be in [0, pi/2) rad, got {self.max_incidence}")
         if not self.noise >= 0:
             raise ParameterError("sensor.noise", f"must be >= 0 m, got {self.noise}")
         if not 0 <= self.dropout <= 1:

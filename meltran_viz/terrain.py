@@ -106,9 +106,7 @@ class Terrain:
     def __post_init__(self) -> None:
         """Check the terrain as a whole; errors name fields, with source "<terrain>"."""
         if not isinstance(self.segments, list | tuple) or not self.segments:
-            raise TerrainError(
-                "<terrain>", "segments", f"a non-empty list of segments, got {_show(self.segments)}"
-            )
+            raise TerrainError("<terrain>", "segments", f"a non-empty list of segments, got {_show(self.segments)}")
         for i, segment in enumerate(self.segments):
             if not isinstance(segment, Segment):
                 raise TerrainError("<terrain>", f"segments[{i}]", f"a Segment, got {segment!r}")
@@ -120,17 +118,11 @@ class Terrain:
                 raise TerrainError("<terrain>", field, f"a string, got {_show(getattr(self, field))}")
         span = f"[x0={self.x0:.4g}, x_end={self.x_end:.4g}] m"
         if not self.x0 <= self.goal <= self.x_end:
-            raise TerrainError(
-                "<terrain>", "goal", f"a position within the terrain {span}, got {self.goal:.4g}"
-            )
+            raise TerrainError("<terrain>", "goal", f"a position within the terrain {span}, got {self.goal:.4g}")
         if not self.x0 <= self.start <= self.x_end:
-            raise TerrainError(
-                "<terrain>", "start", f"a position within the terrain {span}, got {self.start:.4g}"
-            )
+            raise TerrainError("<terrain>", "start", f"a position within the terrain {span}, got {self.start:.4g}")
         if self.height_at(self.start) is None:
-            raise TerrainError(
-                "<terrain>", "start", f"a position on a tread, got {self.start:.4g} over a ditch"
-            )
+            raise TerrainError("<terrain>", "start", f"a position on a tread, got {self.start:.4g} over a ditch")
 
     # -- files ---------------------------------------------------------------------------------------
 
@@ -138,9 +130,7 @@ class Terrain:
     def from_dict(cls, data: object, source: str = "<terrain>") -> Terrain:
         """Build and validate a terrain from a parsed ``meltran-terrain/1`` document."""
         if not isinstance(data, dict):
-            raise TerrainError(
-                source, "<top>", f"a JSON object with keys {', '.join(TOP_KEYS)}, got {_show(data)}"
-            )
+            raise TerrainError(source, "<top>", f"a JSON object with keys {', '.join(TOP_KEYS)}, got {_show(data)}")
         _refuse_unknown(data, TOP_KEYS, "", source)
         if "format" not in data:
             raise TerrainError(source, "format", f'required: "{FORMAT}"')

@@ -410,8 +410,7 @@ class Walker:
         if sp.swing is not None:
             self._swing_tip = sp.swing.at(self.t)
         double = self._t_ds > 0 and (
-            self.t < sp.t_start + self._t_ds / 2
-            or (sp.next is not None and self.t >= sp.next.t_ex - self._t_ds / 2)
+            self.t < sp.t_start + self._t_ds / 2 or (sp.next is not None and self.t >= sp.next.t_ex - self._t_ds / 2)
         )
         left, right = (self._swing_tip, support) if sp.foot == "right" else (support, self._swing_tip)
         try:

@@ -80,8 +80,6 @@ def test_selection_respects_limits_and_map(m: IntervalSet, p: float) -> None:
         s2 = sel.p2 - sel.p1
         assert P.s_min - eps <= abs(s2) <= P.s_max + eps
         assert (s2 < 0) == sel.stepping
-    brute = any(
-        _grid(m, a + P.s_min, a + P.s_max, 60) for a in _grid(m, p + P.s_min, p + P.s_max, 60)
-    )
+    brute = any(_grid(m, a + P.s_min, a + P.s_max, 60) for a in _grid(m, p + P.s_min, p + P.s_max, 60))
     if brute:
         assert sel.p1 is not None and not sel.stepping

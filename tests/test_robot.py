@@ -79,9 +79,7 @@ def test_fk_then_ik_recovers_the_joint_angles(robot: MeltranModel, angles: tuple
         ((0.0, 0.0), (0.22, 0.12), "right", "hip_pitch"),  # reachable, but the hip would swing past its limit
     ],
 )
-def test_unreachable_targets_raise(
-    robot: MeltranModel, left: tuple, right: tuple, bad: str, words: str
-) -> None:
+def test_unreachable_targets_raise(robot: MeltranModel, left: tuple, right: tuple, bad: str, words: str) -> None:
     """Targets out of reach or past a joint limit raise UnreachableError naming the leg and the cause."""
     with pytest.raises(UnreachableError, match=f"{bad} leg.*{words}"):
         robot.configuration((0.0, 0.25), 0.0, left, right)
@@ -166,17 +164,13 @@ def _gravity_torques_by_hand(robot: MeltranModel, q: np.ndarray, support: str) -
     of every link above it (nearer the body); a swing-leg joint holds -g * sum m_i (x_i - x_j) below it."""
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
-    links = [
-        (model.inertias[i].mass, (data.oMi[i] * model.inertias[i].lever)[0]) for i in range(1, model.njoints)
-    ]
+    links = [(model.inertias[i].mass, (data.oMi[i] * model.inertias[i].lever)[0]) for i in range(1, model.njoints)]
     tau = np.zeros(6)
     for leg in robot.legs.values():
         for k, jid in enumerate(leg.joint_ids):
             x_j = data.oMi[jid].translation[0]
             below = set(leg.joint_ids[k:])
-            side = [
-                (m, x) for i, (m, x) in enumerate(links, start=1) if (i in below) != (leg.name == support)
-            ]
+            side = [(m, x) for i, (m, x) in enumerate(links, start=1) if (i in below) != (leg.name == support)]
             sign = 1.0 if leg.name == support else -1.0
             tau[robot.joint_names.index(model.names[jid])] = sign * G * sum(m * (x - x_j) for m, x in side)
     return tau
@@ -189,9 +183,7 @@ def test_static_torques_match_hand_calculation(robot: MeltranModel, support: str
     the ground carries the whole weight."""
     q = _step(robot, frac)
     if support == "right":  # mirror: right foot supports, left swings
-        q = robot.configuration(
-            robot.hip_position(q), 0.0, robot.frame_positions(q)["right_sole"], (0.0, 0.0)
-        )
+        q = robot.configuration(robot.hip_position(q), 0.0, robot.frame_positions(q)["right_sole"], (0.0, 0.0))
     zero = np.zeros(robot.model.nv)
     tau = robot.joint_torques(q, zero, zero, support)
     assert tau == pytest.approx(_gravity_torques_by_hand(robot, q, support), abs=1e-9)

@@ -80,9 +80,7 @@ def test_save_refuses_to_overwrite(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("target", ["fsync", "replace", "dumps"])
-def test_failed_save_leaves_old_file_and_no_temp(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, target: str
-) -> None:
+def test_failed_save_leaves_old_file_and_no_temp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, target: str) -> None:
     """A save failing mid-write (fsync, rename, serialising) keeps the old file and leaves no temp file."""
     path = tmp_path / "t.json"
     Terrain.from_dict(document()).save(path)

@@ -20,7 +20,7 @@ SENSING_TOLERANCE = 0.005  # [m] how close to d a foothold may come to a true ed
 TRACKING_BOUND = 0.003  # [m] largest |x_ref - x| with model errors and pitch (measured: about 1 mm)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def walk(name: str, **changes: object) -> WalkResult:
     return simulate(Terrain.load(preset_path(name)), WalkParams().replace(**changes))
 
@@ -194,3 +194,12 @@ def test_random_terrains_with_room_reach_the_goal(seed: int) -> None:
     assert r.outcome == "goal", r.reason
     assert _way_exists(terrain, r.params)
     assert_safe(r, terrain)
+
+
+def test_push_is_rejected_by_the_pid_or_ends_in_a_fall() -> None:
+    """A small push mid-walk is absorbed by the eq (2) PID; a large one makes the CoM leave its reference."""
+    small = walk("flat", push_time=2.0, push_impulse=0.3)
+    assert small.outcome == "goal"
+    assert small.max_tracking_error > walk("flat").max_tracking_error
+    big = walk("flat", push_time=2.0, push_impulse=3.0)
+    assert big.outcome == "fell" and "reference" in big.reason

@@ -35,7 +35,11 @@ def on_user(handle: viser.GuiInputHandle, emit: Emit, make: Callable[[], Input])
     handle.on_update(callback)
 
 
-_FIG10_AT = {"I": (50, 40), "II": (190, 40), "III": (50, 140), "IV": (190, 140)}  # node centres in the SVG
+_FIG10_AT = {"I": (55, 75), "II": (185, 75), "III": (55, 195), "IV": (185, 195)}  # node centres in the SVG
+_FIG10_LABEL = {  # where the s2 sign of each transition is written
+    ("I", "II"): (120, 60), ("II", "II"): (228, 30), ("II", "III"): (138, 98), ("I", "III"): (82, 139),
+    ("III", "I"): (28, 139), ("III", "IV"): (120, 212), ("IV", "I"): (126, 172), ("IV", "IV"): (228, 250),
+}  # fmt: skip
 _MEANING = {
     "I": "x̄ > 0, v̄ = 0: turns ahead of the foot (start, end, stepping)",
     "II": "x̄ = 0, v̄ > 0: passes over the foot, walking forward",
@@ -67,9 +71,7 @@ def status_html(s: Status) -> str:
     state = f"playing {s.speed:.1f}×" if s.playing else "paused"
     if not s.playing and s.exchange is not None:
         state = f"paused at support exchange {s.exchange}"
-    outcome = (
-        f"<b>Outcome: {html.escape(s.outcome)}</b> — {html.escape(s.reason)}" if s.outcome else "Outcome: —"
-    )
+    outcome = f"<b>Outcome: {html.escape(s.outcome)}</b> — {html.escape(s.reason)}" if s.outcome else "Outcome: —"
     replan = f"{s.replan_ms:.0f} ms" if s.replan_ms is not None else "—"
     colour = PATTERN_HEX.get(s.pattern, "#000")
     return (
@@ -122,19 +124,17 @@ def decision_html(decision: Decision | None) -> str:
 def _arrow(a: str, b: str, sign: str, lit: bool) -> str:
     (x1, y1), (x2, y2) = _FIG10_AT[a], _FIG10_AT[b]
     colour, width = ("#d00", 3) if lit else ("#777", 1.5)
-    if a == b:  # self loop above or below the node
-        dy = -1 if y1 < 90 else 1
-        y_a, y_b = y1 + dy * 18, y1 + dy * 60
-        path = f"M{x1 - 12},{y_a} C{x1 - 30},{y_b} {x1 + 30},{y_b} {x1 + 12},{y_a}"
-        lx, ly = x1, y1 + dy * 52
+    if a == b:  # self loop above the top row, below the bottom row
+        dy = -1 if y1 < 130 else 1
+        y_a, y_b = y1 + dy * 18, y1 + dy * 72
+        path = f"M{x1 - 12},{y_a} C{x1 - 34},{y_b} {x1 + 34},{y_b} {x1 + 12},{y_a}"
     else:  # straight, shifted sideways so that a->b and b->a do not overlap
-        nx, ny = (y2 - y1), -(x2 - x1)
-        norm = (nx * nx + ny * ny) ** 0.5
-        ox, oy = 7 * nx / norm, 7 * ny / norm
-        ux, uy = (x2 - x1) / norm, (y2 - y1) / norm
+        length = ((x2 - x1) ** 2 + (y2 - y1) ** 2) ** 0.5
+        ux, uy = (x2 - x1) / length, (y2 - y1) / length
+        ox, oy = 7 * uy, -7 * ux  # to the left of the direction of travel
         sx, sy, ex, ey = x1 + ox + 22 * ux, y1 + oy + 22 * uy, x2 + ox - 24 * ux, y2 + oy - 24 * uy
         path = f"M{sx:.1f},{sy:.1f} L{ex:.1f},{ey:.1f}"
-        lx, ly = (sx + ex) / 2 + 1.6 * ox, (sy + ey) / 2 + 1.6 * oy + 4
+    lx, ly = _FIG10_LABEL[(a, b)]
     marker = "url(#fig10-lit)" if lit else "url(#fig10-arrow)"
     return (
         f'<path d="{path}" fill="none" stroke="{colour}" stroke-width="{width}" marker-end="{marker}"/>'
@@ -146,7 +146,7 @@ def _arrow(a: str, b: str, sign: str, lit: bool) -> str:
 def fig10_html(current: str, previous: str | None) -> str:
     """Fig 10 as SVG: the four patterns and the transitions by the sign of s2; current lit."""
     parts = [
-        '<svg viewBox="0 0 240 200" width="100%" style="max-width:260px">',
+        '<svg viewBox="0 0 250 270" width="100%" style="max-width:250px">',
         "<defs>",
         '<marker id="fig10-arrow" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
         '<path d="M0,0 L6,3 L0,6 z" fill="#777"/></marker>',

@@ -60,9 +60,7 @@ class ParamsPanel:
     def __init__(self, gui: viser.GuiApi, params: WalkParams, emit: Emit) -> None:
         self._fields: dict[str, viser.GuiInputHandle] = {}
         self._errors: dict[str, viser.GuiHtmlHandle] = {}
-        gui.add_markdown(
-            "Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one."
-        )
+        gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
         for title, fields in GROUPS:
             with gui.add_folder(title, expand_by_default=title.startswith("Step")):
                 for name, label in fields:

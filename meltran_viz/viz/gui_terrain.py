@@ -116,9 +116,7 @@ class TerrainPanel:
         for row in self._rows:
             row.remove()
         with self._segments:
-            self._rows = [
-                _Row(self._gui, i, s.length, s.height, self._emit) for i, s in enumerate(terrain.segments)
-            ]
+            self._rows = [_Row(self._gui, i, s.length, s.height, self._emit) for i, s in enumerate(terrain.segments)]
 
     def show_message(self, text: str, ok: bool = False, segment: int | None = None) -> None:
         """A message next to the segment's fields (or under the terrain buttons)."""
@@ -139,9 +137,7 @@ class TerrainPanel:
         self._confirm = name or ""
         if name is not None:
             self.gui_overwrite.label = f"Overwrite {name}.json"
-            self.show_save_message(
-                f"terrains/{name}.json exists: press 'Overwrite {name}.json' to replace it."
-            )
+            self.show_save_message(f"terrains/{name}.json exists: press 'Overwrite {name}.json' to replace it.")
 
     def show_save_message(self, text: str, ok: bool = False) -> None:
         self.gui_save_message.content = message_html(text, ok) if text else ""

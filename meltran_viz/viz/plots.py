@@ -168,6 +168,4 @@ class Plots:
         in_phase = [f for f in frames[-1000:] if f.phase == current]
         if current < len(foothold_x):
             self.phase.data = phase_columns(in_phase, foothold_x[current])
-            self.phase.title = (
-                f"Phase portrait of support {current} (pattern {frames[-1].pattern}): x - p, xdot"
-            )
+            self.phase.title = f"Phase portrait of support {current} (pattern {frames[-1].pattern}): x - p, xdot"

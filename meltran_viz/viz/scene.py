@@ -117,9 +117,7 @@ class SceneView:
         self._draw_footholds(index, t)
         self._draw_phase(index.phase(frame.phase))
         decision = index.decision(t)
-        self._draw_plan(
-            decision if decision is not None and decision.phase == frame.phase else None, show_reach
-        )
+        self._draw_plan(decision if decision is not None and decision.phase == frame.phase else None, show_reach)
         return frame
 
     def _line(self, name: str, points: np.ndarray, color: tuple[int, int, int], thickness: float) -> None:

@@ -57,9 +57,7 @@ REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset
 class Session:
     """The playground of one client; ``close()`` stops its loop."""
 
-    def __init__(
-        self, client: viser.ClientHandle, model: MeltranModel, terrain: Terrain, folder: Path
-    ) -> None:
+    def __init__(self, client: viser.ClientHandle, model: MeltranModel, terrain: Terrain, folder: Path) -> None:
         self.client = client
         self.folder = folder  # terrains/ : presets are read from and saved into it only
         self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
