@@ -70,10 +70,11 @@ def _write_atomic(path: Path, text: str) -> None:
 
 def _walk(args: argparse.Namespace) -> int:
     from .terrain import Terrain
-    from .walk import simulate
+    from .walk import check_terrain, simulate
 
     params = _params(args.set, args.max_time)
     terrain = Terrain.load(args.terrain)
+    check_terrain(terrain, params, source=str(args.terrain))
     if args.out is not None and not args.out.parent.is_dir():
         raise _UsageError(f"--out: folder {args.out.parent} does not exist")
     result = simulate(terrain, params, seed=args.seed)

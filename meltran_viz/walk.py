@@ -40,6 +40,23 @@ def default_model() -> MeltranModel:
     return MeltranModel()
 
 
+def check_terrain(
+    terrain: Terrain, params: WalkParams | None = None, model: MeltranModel | None = None, source: str = ""
+) -> float:
+    """Refuse a terrain the robot cannot start on (CONTRACTS.md §1); return the known reach [m].
+
+    Standing at rest the CoM is x_turn ahead of P0 (pattern I), so the first
+    reading is S_x + x_turn ahead of P0: the ground from start - d up to there
+    must be one flat tread, which the robot takes as known.
+    """
+    params = params or WalkParams()
+    model = model or default_model()
+    d = params.d if params.d is not None else model.d
+    reach = model.sensor_offset[0] + params.x_turn
+    terrain.check_start(d, reach, source=source or terrain.name or "<terrain>")
+    return reach
+
+
 @dataclass
 class _Next:
     """The exchange planned at mid-stance into the next support phase."""
@@ -90,10 +107,7 @@ class Walker:
         self.model = model or default_model()
         d = params.d if params.d is not None else self.model.d
         self.params = params.replace(d=d)
-        # Standing at rest, the CoM is x_turn ahead of P0 (pattern I), so the first
-        # reading is S_x + x_turn ahead of P0: the ground up to there is taken as known.
-        reach = self.model.sensor_offset[0] + self.params.x_turn
-        terrain.check_start(d, reach, source=terrain.name or "<terrain>")
+        reach = check_terrain(terrain, self.params, self.model)
         self.terrain = terrain
         self.seed = seed
         p = self.params

@@ -81,6 +81,7 @@ def test_ditch_stop_still_exits_zero(capsys: pytest.CaptureFixture[str]) -> None
         (["walk", "{flat}", "--max-time", "-1"], "max-time"),
         (["walk", "{flat}", "--seed", "x"], "seed"),
         (["walk"], "terrain"),
+        (["walk", "{near_step}"], "near_step.json: field 'start'"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(
@@ -89,7 +90,13 @@ def test_bad_input_exits_2_with_one_line(
     """Bad input: exit 2, one line on stderr naming the problem, no result written."""
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "meltran-terrain/1", "segments": [{"length": -1, "height": 0}], "goal": 1}')
-    args = [a.replace("{flat}", str(preset_path("flat"))).replace("{bad}", str(bad)) for a in args]
+    near = tmp_path / "near_step.json"  # a step 0.2 m ahead of the start: inside the sensor's first view
+    near.write_text(
+        '{"format": "meltran-terrain/1", "goal": 1.0, "segments": [{"length": 0.5, "height": 0},'
+        ' {"length": 1.5, "height": 0.02}]}'
+    )
+    subs = {"{flat}": str(preset_path("flat")), "{bad}": str(bad), "{near_step}": str(near)}
+    args = [subs.get(a, a) for a in args]
     out = tmp_path / "r.json"
     assert main([*args, "--out", str(out)] if len(args) > 1 else args) == 2
     captured = capsys.readouterr()

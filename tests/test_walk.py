@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import math
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -203,3 +204,37 @@ def test_push_is_rejected_by_the_pid_or_ends_in_a_fall() -> None:
     assert small.max_tracking_error > walk("flat").max_tracking_error
     big = walk("flat", push_time=2.0, push_impulse=3.0)
     assert big.outcome == "fell" and "reference" in big.reason
+
+
+def test_swing_foot_lands_on_each_foothold_at_the_exchange() -> None:
+    """§4(c): the swing leg reaches P_next exactly when the support is exchanged (timed by eq 6)."""
+    for name, changes in (("paper_stairs", {}), ("flat", {"double_support": True})):
+        r = walk(name, **changes)
+        by_t = {round(f.t, 3): f for f in r.log.frames}
+        for fh in r.log.footholds[1:]:
+            frame = by_t.get(round(fh.t, 3)) or min(r.log.frames, key=lambda f, t=fh.t: abs(f.t - t))
+            foot = frame.left if fh.foot == "left" else frame.right
+            assert foot[0] == pytest.approx(fh.x, abs=2e-3), (name, fh)
+            assert foot[1] == pytest.approx(fh.z, abs=2e-3), (name, fh)
+
+
+def test_com_height_follows_the_constraint_lines_without_jumps() -> None:
+    """§4(a): the CoM stays about y_c over the footholds and its height never jumps, I/III phases included."""
+    r = walk("paper_stairs")
+    zs = [f.com[1] for f in r.log.frames]
+    assert max(abs(b - a) for a, b in zip(zs, zs[1:], strict=False)) < 0.004  # [m] per 10 ms
+    for f in r.log.frames:
+        support = r.log.footholds[f.phase]
+        assert abs(f.com[1] - support.z - r.params.y_c) < 0.04
+
+
+def test_logged_configuration_places_the_feet_and_hip() -> None:
+    """The Pinocchio configuration in each frame puts soles and hip where the frame says (IK then FK)."""
+    r = walk("paper_stairs")
+    model = Walker(Terrain.load(preset_path("flat"))).model
+    for f in r.log.frames[::50]:
+        pos = model.frame_positions(np.array(f.q))
+        assert pos["left_sole"] == pytest.approx(f.left, abs=1e-6)
+        assert pos["right_sole"] == pytest.approx(f.right, abs=1e-6)
+        assert pos["hip"] == pytest.approx(f.com, abs=1e-6)
+        assert all(math.isfinite(t) for t in f.tau)
