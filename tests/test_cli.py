@@ -35,7 +35,7 @@ def test_walk_writes_the_result_document(tmp_path: Path, capsys: pytest.CaptureF
     code = main(["walk", str(preset_path("paper_stairs")), "--out", str(out), "--seed", "3"])
     assert code == 0
     doc = json.loads(out.read_text())
-    assert KEYS <= doc.keys()
+    assert doc.keys() >= KEYS
     assert doc["format"] == "meltran-walk/1" and doc["terrain"] == "paper_stairs" and doc["outcome"] == "goal"
     for name in ("s_max", "s_min", "s_d", "s_step", "d", "y_c", "dt_control", "dt_sense"):
         assert isinstance(doc["params"][name], float)

@@ -68,28 +68,27 @@ class TerrainPanel:
         self._gui, self._emit = gui, emit
         self._rows: list[_Row] = []
         self._confirm = ""  # name whose overwrite the confirmation button stands for
-        with gui.add_folder("Terrain", expand_by_default=False):
-            gui.add_markdown(
-                "Editing a segment changes the ground **from now on**: the robot knows only what it "
-                "has sensed. A preset or a random terrain starts a new walk."
-            )
-            options = presets if current in presets else [current, *presets]
-            self.gui_preset = gui.add_dropdown("Preset", options or ["(none)"], initial_value=current or None)
-            self.gui_load = gui.add_button("Load preset")
-            self.gui_goal = gui.add_text("Goal x [m]", "")
-            self.gui_segment = gui.add_number("Segment #", 1, min=1, step=1)
-            self.gui_add_step = gui.add_button("Add step after #")
-            self.gui_add_ditch = gui.add_button("Add ditch after #")
-            self.gui_remove = gui.add_button("Remove segment #")
-            self.gui_seed = gui.add_number("Seed", 0, min=0, step=1)
-            self.gui_random = gui.add_button("Random terrain")
-            self.gui_message = gui.add_html("")
-            self._segments = gui.add_folder("Segments")
-            with gui.add_folder("Save"):
-                self.gui_name = gui.add_text("Name", "", hint=SAVE_NAME_RULE)
-                self.gui_save = gui.add_button("Save to terrains/")
-                self.gui_overwrite = gui.add_button("Overwrite", color="red", visible=False)
-                self.gui_save_message = gui.add_html("")
+        gui.add_markdown(
+            "Editing a segment changes the ground **from now on**: the robot knows only what it "
+            "has sensed. A preset or a random terrain starts a new walk."
+        )
+        options = presets if current in presets else [current, *presets]
+        self.gui_preset = gui.add_dropdown("Preset", options or ["(none)"], initial_value=current or None)
+        self.gui_load = gui.add_button("Load preset")
+        self.gui_goal = gui.add_text("Goal x [m]", "")
+        self.gui_segment = gui.add_number("Segment #", 1, min=1, step=1)
+        self.gui_add_step = gui.add_button("Add step after #")
+        self.gui_add_ditch = gui.add_button("Add ditch after #")
+        self.gui_remove = gui.add_button("Remove segment #")
+        self.gui_seed = gui.add_number("Seed", 0, min=0, step=1)
+        self.gui_random = gui.add_button("Random terrain")
+        self.gui_message = gui.add_html("")
+        self._segments = gui.add_folder("Segments")
+        with gui.add_folder("Save"):
+            self.gui_name = gui.add_text("Name", "", hint=SAVE_NAME_RULE)
+            self.gui_save = gui.add_button("Save to terrains/")
+            self.gui_overwrite = gui.add_button("Overwrite", color="red", visible=False)
+            self.gui_save_message = gui.add_html("")
         self._connect()
 
     def _connect(self) -> None:

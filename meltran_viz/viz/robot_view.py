@@ -16,7 +16,7 @@ import viser
 from ..errors import ModelError
 from ..robot import MeltranModel
 
-ROOT = "/robot"
+ROOT = "/world/robot"  # under the world frame of scene.py
 
 
 def _wxyz(rotation: np.ndarray) -> np.ndarray:

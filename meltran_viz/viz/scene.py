@@ -25,11 +25,14 @@ PATTERN_RGB = {"I": (52, 120, 246), "II": (40, 167, 69), "III": (245, 121, 0), "
 PATTERN_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in PATTERN_RGB.items()}
 Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
 TERRAIN_WIDTH = 0.24  # [m] lateral extent of the treads
+FOLLOW_AHEAD = 0.3  # [m] the camera first looks this far ahead of the start (see server.py)
+FOLLOW_DEADBAND = 0.002  # [m] the view follows the robot once it moved this far
 TRAIL_SECONDS = 4.0  # [s] length of the centre-of-mass trail
 TRAIL_POINTS = 200  # at most this many points in the trail
 FOOT_LENGTH = 0.08  # [m] drawn length of a foothold marker
 MAP_DEPTH = 0.010  # [m] M and the inhibited areas are drawn this far below the sensed tread
 FOOTHOLD_DEPTH = 0.024  # [m] foothold markers are drawn this far below their tread
+LABEL_GAP = 0.03  # [m] footholds closer than this share a column of numbers
 MAP_RGB = (20, 60, 200)
 INHIBITED_RGB = (220, 30, 30)
 PROFILE_RGB = (30, 30, 30)
@@ -52,6 +55,8 @@ class SceneView:
 
     def __init__(self, scene: viser.SceneApi, model: MeltranModel) -> None:
         self.scene = scene
+        self._world = scene.add_frame("/world", show_axes=False)  # slid along x to follow the robot
+        self._anchor = 0.0  # [m] world x shown where the camera first looks
         self.robot = RobotView(scene, model)
         self._terrain_nodes: list[viser.SceneNodeHandle] = []
         self._footholds: list[tuple[viser.SceneNodeHandle, viser.SceneNodeHandle]] = []
@@ -68,6 +73,7 @@ class SceneView:
         """Forget what was drawn from the log (a new walk replaced it)."""
         self._shown: dict[str, object] = {}
         self._n_profile = 0  # profile samples shown (sensed by the playhead)
+        self._start_z: float | None = None  # [m] believed height of P0
         self._profile_x = self._profile_x[:0]
         self._profile_z = self._profile_z[:0]
         self._profile_step = self._profile_step[:0]
@@ -76,6 +82,7 @@ class SceneView:
 
     def draw_terrain(self, terrain: Terrain) -> None:
         """Solid treads as boxes, ditches as gaps with a dark floor, and the goal flag."""
+        self._anchor = terrain.start + FOLLOW_AHEAD
         for node in self._terrain_nodes:
             node.remove()
         self._terrain_nodes = []
@@ -83,7 +90,7 @@ class SceneView:
         heights = [h for _, _, h in bounds if h is not None]
         base = min(heights + [0.0]) - 0.08  # [m] bottom of the drawn ground
         for i, (a, b, h) in enumerate(bounds):
-            name = f"/terrain/segment{i}"
+            name = f"/world/terrain/segment{i}"
             if h is None:
                 size, z, color = (b - a, TERRAIN_WIDTH, 0.004), base + 0.002, (70, 70, 75)
             else:
@@ -94,13 +101,20 @@ class SceneView:
         top = max(heights + [0.0])
         self._terrain_nodes += [
             self.scene.add_box(
-                "/terrain/goal",
+                "/world/terrain/goal",
                 color=(20, 170, 60),
                 dimensions=(0.006, 0.006, 0.40),
                 position=(terrain.goal, Y_FRONT, top + 0.20),
             ),  # fmt: skip
-            self.scene.add_label("/terrain/goal_label", "goal", position=(terrain.goal, Y_FRONT, top + 0.41)),
+            self.scene.add_label("/world/terrain/goal_label", "goal", position=(terrain.goal, Y_FRONT, top + 0.41)),
         ]
+
+    def follow(self, x: float | None) -> None:
+        """Slide the world so that x [m] sits where the camera first looked (None: world as it is)."""
+        target = 0.0 if x is None else self._anchor - x  # [m] world frame position along x
+        current = float(self._world.position[0])
+        if abs(target - current) > FOLLOW_DEADBAND or (x is None and current != 0.0):
+            self._world.position = (target, 0.0, 0.0)
 
     # -- per frame --------------------------------------------------------------------------------
 
@@ -154,16 +168,16 @@ class SceneView:
     def _draw_beam(self, frame: Frame) -> None:
         o = frame.sensor_origin
         if frame.sensor_hit is not None:
-            self._line("/sensor/beam", _segments([(o, frame.sensor_hit)], 0.0), BEAM_RGB, 0.003)
+            self._line("/world/sensor/beam", _segments([(o, frame.sensor_hit)], 0.0), BEAM_RGB, 0.003)
         else:  # no echo: a short grey stub
-            self._line("/sensor/beam", _segments([(o, (o[0], o[1] - 0.08))], 0.0), (150, 150, 150), 0.002)
+            self._line("/world/sensor/beam", _segments([(o, (o[0], o[1] - 0.08))], 0.0), (150, 150, 150), 0.002)
 
     def _draw_trail(self, index: LogIndex, t: float) -> None:
         frames = index.frames_between(t - TRAIL_SECONDS, t)
         stride = max(1, len(frames) // TRAIL_POINTS)
         pts = [f.com for f in frames[::stride]] + ([frames[-1].com] if frames else [])
         pairs = list(zip(pts[:-1], pts[1:], strict=True))
-        self._line("/com_trail", _segments(pairs, Y_FRONT), TRAIL_RGB, 0.003)
+        self._line("/world/com_trail", _segments(pairs, Y_FRONT), TRAIL_RGB, 0.003)
 
     def _sync_profile(self, index: LogIndex) -> None:
         samples = index.log.profile[len(self._profile_x) :]
@@ -174,6 +188,7 @@ class SceneView:
 
     def _draw_profile(self, index: LogIndex, t: float) -> None:
         self._sync_profile(index)
+        self._start_z = index.log.footholds[0].z if index.log.footholds else None
         n = index.profile_count(t)
         if self._shown.get("profile") == n:
             return
@@ -183,14 +198,20 @@ class SceneView:
             x, z, step = np.zeros(1), np.full(1, -10.0), np.zeros(1, dtype=bool)
         pts = np.stack([x, np.full_like(x, Y_FRONT), z], axis=-1).astype(np.float32)
         colors = np.where(step[:, None], np.array(INHIBITED_RGB), np.array(PROFILE_RGB)).astype(np.uint8)
-        self._cloud("/sensing/profile", pts, colors, 0.005)
+        self._cloud("/world/sensing/profile", pts, colors, 0.005)
 
     def sensed_height(self, a: float, b: float) -> float | None:
-        """[m] median sensed height of the profile samples with a <= x <= b (what the robot believes)."""
+        """[m] what the robot believes the ground height is over [a, b].
+
+        The median of the profile samples sensed there; where there are none
+        (the stretch around the start it takes as known), the height of P0.
+        """
         n = self._n_profile
         x, z, step = self._profile_x[:n], self._profile_z[:n], self._profile_step[:n]
         inside = (x >= a) & (x <= b) & ~step
-        return float(np.median(z[inside])) if inside.any() else None
+        if inside.any():
+            return float(np.median(z[inside]))
+        return self._start_z
 
     def _draw_map(self, snapshot: MapSnapshot | None) -> None:
         if self._shown.get("map") is snapshot:
@@ -204,15 +225,15 @@ class SceneView:
             z = -10.0 if z is None else z - MAP_DEPTH
             m_pairs.append(((a, z), (b, z)))
             ends += [(a, z), (b, z)]
-        self._line("/map/M", _segments(m_pairs, Y_FRONT - 0.005), MAP_RGB, 0.008)
+        self._line("/world/map/M", _segments(m_pairs, Y_FRONT - 0.005), MAP_RGB, 0.008)
         end_pts = np.array([(x, Y_FRONT - 0.01, z) for x, z in ends] or [(0.0, 0.0, -10.0)], dtype=np.float32)
-        self._cloud("/map/ends", end_pts, np.array(MAP_RGB, dtype=np.uint8), 0.010)
+        self._cloud("/world/map/ends", end_pts, np.array(MAP_RGB, dtype=np.uint8), 0.010)
         i_pairs = []
         for a, b in inhibited:
             z = self.sensed_height(a - 0.02, b + 0.02)
             z = -10.0 if z is None else z - MAP_DEPTH
             i_pairs.append(((a, z), (b, z)))
-        self._line("/map/inhibited", _segments(i_pairs, Y_FRONT - 0.004), INHIBITED_RGB, 0.006)
+        self._line("/world/map/inhibited", _segments(i_pairs, Y_FRONT - 0.004), INHIBITED_RGB, 0.006)
 
     def _draw_footholds(self, index: LogIndex, t: float) -> None:
         footholds = index.footholds(t)
@@ -220,14 +241,16 @@ class SceneView:
             for node in self._footholds.pop():
                 node.remove()
         for f in footholds[len(self._footholds) :]:
+            # a foothold revisited (stepping gait) gets its number under the earlier ones
+            below = sum(1 for g in footholds[: f.index] if abs(g.x - f.x) < LABEL_GAP)
             marker = self.scene.add_box(
-                f"/footholds/{f.index}/marker", color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
+                f"/world/footholds/{f.index}/marker", color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
                 dimensions=(FOOT_LENGTH, 0.004, 0.006), position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH),
             )  # fmt: skip
             label = self.scene.add_label(
-                f"/footholds/{f.index}/label",
+                f"/world/footholds/{f.index}/label",
                 f"{f.index}",
-                position=(f.x, Y_FRONT, f.z - 0.014),
+                position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH - 0.005 - 0.014 * below),
                 anchor="top-center",
             )
             self._footholds.append((marker, label))
@@ -241,7 +264,7 @@ class SceneView:
             pairs.append(phase.line_in)
             if phase.line_out is not None:
                 pairs.append(phase.line_out)
-        self._line("/plan/constraint_lines", _segments(pairs, Y_FRONT), LINE_RGB, 0.002)
+        self._line("/world/plan/constraint_lines", _segments(pairs, Y_FRONT), LINE_RGB, 0.002)
         points = {}
         if phase is not None:
             points = {"Q1": phase.line_in[0], "Q2": phase.line_in[1], "R": phase.r}
@@ -249,7 +272,7 @@ class SceneView:
                 points["Q3"] = phase.line_out[1]
         for name in ("Q1", "Q2", "Q3", "R"):
             x, z = points.get(name, (0.0, 0.0))
-            self._label(f"/plan/{name}", name, x, z + 0.005, visible=name in points)
+            self._label(f"/world/plan/{name}", name, x, z + 0.005, visible=name in points)
 
     def _draw_plan(self, decision: Decision | None, show_reach: bool) -> None:
         key = (decision, show_reach)
@@ -263,13 +286,13 @@ class SceneView:
             ghost = self._ghosts.get(name)
             if ghost is None:
                 ghost = self._ghosts[name] = self.scene.add_box(
-                    f"/plan/{name}", color=(90, 90, 90), dimensions=(FOOT_LENGTH, 0.05, 0.01), opacity=0.45
+                    f"/world/plan/{name}", color=(90, 90, 90), dimensions=(FOOT_LENGTH, 0.05, 0.01), opacity=0.45
                 )
             if visible:
                 assert x is not None and z is not None
                 ghost.position = (x, Y_FRONT + 0.03, z + 0.008)
             ghost.visible = visible
-            self._label(f"/plan/{name}_label", name, x or 0.0, (z or 0.0) + 0.02, visible=visible)
+            self._label(f"/world/plan/{name}_label", name, x or 0.0, (z or 0.0) + 0.02, visible=visible)
         for name in ("S1", "S2"):
             areas = getattr(decision, name.lower()) if decision is not None and show_reach else ()
             pairs = []
@@ -278,4 +301,4 @@ class SceneView:
                 if z is not None:
                     lift = 0.016 if name == "S1" else 0.024
                     pairs.append(((a, z + lift), (b, z + lift)))
-            self._line(f"/plan/{name}", _segments(pairs, Y_FRONT - 0.006), S_RGB[name], 0.005)
+            self._line(f"/world/plan/{name}", _segments(pairs, Y_FRONT - 0.006), S_RGB[name], 0.005)

@@ -15,6 +15,7 @@ from ..resources import terrains_dir
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
+from .scene import FOLLOW_AHEAD
 from .session import Session
 
 
@@ -38,9 +39,9 @@ class Playground:
         self._lock = threading.Lock()
         self.server = viser.ViserServer(host=host, port=port, label="meltran_viz", verbose=False)
         self.server.scene.set_up_direction("+z")
-        camera = self.server.initial_camera  # a side view of the start, from -y
-        camera.position = (terrain.start + 0.3, -2.1, 0.40)
-        camera.look_at = (terrain.start + 0.3, 0.0, 0.10)
+        camera = self.server.initial_camera  # a side view from -y, just ahead of the start
+        camera.position = (terrain.start + FOLLOW_AHEAD, -2.1, 0.40)
+        camera.look_at = (terrain.start + FOLLOW_AHEAD, 0.0, 0.10)
         camera.fov = 0.6
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)

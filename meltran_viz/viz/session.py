@@ -50,7 +50,6 @@ from .timeline import LogIndex
 RATE = 40.0  # [Hz] scene updates per second while playing
 SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
-FOLLOW_DEADBAND = 0.003  # [m] the camera follows the robot once it moved this far
 REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
@@ -69,11 +68,9 @@ class Session:
         self.show_reach, self.follow = True, True
         self.replan_ms: deque[float] = deque(maxlen=200)  # [ms] edit -> scene updated
         self._update_times: deque[float] = deque(maxlen=2 * int(RATE))
-        self._camera_known = False
         self._plots_at = 0.0  # [s] wall time of the last plot refresh
         self._plots_t = -1.0  # [s] playhead they show
         self._terrain_name = terrain.name or "terrain"
-        client.camera.on_update(self._camera_reported)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
             self.scene.draw_terrain(terrain)
@@ -106,9 +103,6 @@ class Session:
     def emit(self, item: Input) -> None:
         """Record an input (called from viser's callback threads)."""
         self._inputs.put((time.perf_counter(), item))
-
-    def _camera_reported(self, _: viser.CameraHandle) -> None:
-        self._camera_known = True
 
     @property
     def update_rate(self) -> float:
@@ -282,7 +276,7 @@ class Session:
                 footholds = index.log.footholds
                 previous = footholds[frame.phase - 1].pattern if 0 < frame.phase <= len(footholds) else None
                 panel.show("fig10", panel.gui_fig10, fig10_html(frame.pattern, previous))
-                self._follow(frame.com[0])
+                self.scene.follow(frame.com[0] if self.follow else None)
             maps = index.log.maps
             end = maps[-1] if maps else None
             panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
@@ -293,12 +287,3 @@ class Session:
         if force_plots or (moved and due):
             self._plots_at, self._plots_t = now, t
             self.plots.update(index, t, self.runner.walker.params.step_threshold)
-
-    def _follow(self, x: float) -> None:
-        """Keep the robot in view: slide the camera along x, keeping the user's angle and distance."""
-        if not (self.follow and self._camera_known):
-            return
-        camera = self.client.camera
-        dx = x - float(camera.look_at[0])
-        if abs(dx) > FOLLOW_DEADBAND:
-            camera.position = camera.position + (dx, 0.0, 0.0)

@@ -111,9 +111,12 @@ class LogIndex:
         return times[i] if i < len(times) else None
 
     def exchange_number(self, t: float) -> int | None:
-        """1-based number of the exchange happening exactly at t, else None."""
+        """k if the playhead stands on the k-th support exchange (foothold k's touchdown), else None.
+
+        The start (P0 at t = 0) is not an exchange.
+        """
         times = self.log.exchanges
         i = bisect_right(times, t + _EPS) - 1
-        if i >= 0 and abs(times[i] - t) <= 1e-6:
-            return i + 1
+        if i >= 0 and abs(times[i] - t) <= 1e-6 and times[i] > 0.0:
+            return i
         return None

@@ -1,0 +1,104 @@
+"""Terrain edits and saving as the playground does them (meltran_viz.viz.editing)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from meltran_viz.errors import TerrainError
+from meltran_viz.terrain import Segment, Terrain
+from meltran_viz.viz import editing
+
+STAIRS = Terrain(
+    segments=(Segment(1.0, 0.0), Segment(0.16, 0.019), Segment(0.22, 0.038), Segment(1.0, 0.0)),
+    goal=1.48,
+    name="stairs",
+)
+
+
+def test_set_segment_changes_only_that_segment() -> None:
+    """A valid edit replaces the one segment; the others, start and goal stay."""
+    edited = editing.set_segment(STAIRS, 1, "0.25", "0.02")
+    assert edited.segments[1] == Segment(0.25, 0.02)
+    assert edited.segments[:1] == STAIRS.segments[:1] and edited.segments[2:] == STAIRS.segments[2:]
+    assert (edited.start, edited.goal, edited.x0) == (STAIRS.start, STAIRS.goal, STAIRS.x0)
+
+
+@pytest.mark.parametrize("text", ["ditch", "", " none "])
+def test_height_words_make_a_ditch(text: str) -> None:
+    """'ditch', an empty field or 'none' as the height make the segment a ditch."""
+    assert editing.set_segment(STAIRS, 2, "0.05", text).segments[2].height is None
+
+
+@pytest.mark.parametrize(
+    ("length", "height", "field"),
+    [("abc", "0", "length"), ("-0.1", "0", "length"), ("0", "0", "length"), ("0.1", "1cm", "height"),
+     ("inf", "0", "length"), ("0.1", "nan", "height")],
+)  # fmt: skip
+def test_bad_segment_text_is_refused_with_its_field(length: str, height: str, field: str) -> None:
+    """Unparsable or impossible values raise TerrainError naming the segment and the field."""
+    with pytest.raises(TerrainError) as info:
+        editing.set_segment(STAIRS, 1, length, height)
+    assert info.value.field == field
+    assert "segment 2" in str(info.value)
+
+
+def test_an_edit_that_breaks_the_terrain_is_refused() -> None:
+    """Turning the start tread into a ditch leaves no ground under the start: refused."""
+    with pytest.raises(TerrainError):
+        editing.set_segment(STAIRS, 0, "1.0", "ditch")
+
+
+def test_insert_and_remove() -> None:
+    """A step is a tread one rise above the last tread before it; a ditch has no height; removal undoes."""
+    stepped = editing.insert_step(STAIRS, 2)
+    assert stepped.segments[3] == Segment(editing.NEW_STEP_LENGTH, 0.038 + editing.NEW_STEP_RISE)
+    ditched = editing.insert_ditch(STAIRS, 0)
+    assert ditched.segments[1].height is None
+    assert editing.remove_segment(ditched, 1).segments == STAIRS.segments
+    with pytest.raises(TerrainError):
+        editing.remove_segment(STAIRS, 7)
+
+
+def test_removing_the_end_pulls_the_goal_back() -> None:
+    """When the terrain gets shorter than the goal, the goal moves onto its end."""
+    short = editing.remove_segment(STAIRS, 3)
+    assert short.goal == pytest.approx(short.x_end)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.text(min_size=0, max_size=80))
+def test_save_names_never_leave_the_folder(tmp_path_factory: pytest.TempPathFactory, name: str) -> None:
+    """Any accepted name maps to folder/NAME.json; names with separators, dots or spaces are refused."""
+    folder = tmp_path_factory.mktemp("terrains")
+    try:
+        path = editing.save_path(name, folder)
+    except TerrainError:
+        assert not editing.SAVE_NAME.fullmatch(name.strip())
+        return
+    assert path.parent == folder and path.suffix == ".json"
+    assert not any(c in name.strip() for c in "/\\. ")
+
+
+@pytest.mark.parametrize("name", ["../evil", "a/b", "..", ".hidden", "x.json", "", "a b", "C:evil", "é"])
+def test_bad_save_names_are_refused(tmp_path: Path, name: str) -> None:
+    """Path tricks and odd characters are refused before anything is written."""
+    with pytest.raises(TerrainError):
+        editing.save_terrain(STAIRS, name, tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_save_overwrites_only_when_confirmed(tmp_path: Path) -> None:
+    """A new name is written (named so); an existing file is kept unless overwrite is confirmed."""
+    path = editing.save_terrain(STAIRS, "my_stairs", tmp_path)
+    assert Terrain.load(path).name == "my_stairs"
+    other = editing.set_segment(STAIRS, 1, "0.3", "0.01")
+    with pytest.raises(FileExistsError):
+        editing.save_terrain(other, "my_stairs", tmp_path)
+    assert Terrain.load(path).segments == STAIRS.segments
+    editing.save_terrain(other, "my_stairs", tmp_path, overwrite=True)
+    assert Terrain.load(path).segments == other.segments
+    assert editing.preset_names(tmp_path) == ["my_stairs"]

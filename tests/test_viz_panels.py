@@ -1,0 +1,99 @@
+"""The readouts and panels of the playground, without a browser (gui, gui_params, plots)."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from meltran_viz.lipm import Pattern, next_pattern
+from meltran_viz.log import Frame, MapSnapshot, ProfileSample
+from meltran_viz.params import WalkParams, field_names
+from meltran_viz.viz.gui import Status, fig10_html, map_html, status_html
+from meltran_viz.viz.gui_params import GROUPS
+from meltran_viz.viz.plots import phase_columns, profile_columns
+
+
+def status(**changes: object) -> Status:
+    base = dict(pattern="II", footholds=5, stepping_uses=1, t=1.5, simulated=7.9, playing=False, speed=1.0,
+                exchange=None, outcome=None, reason="", replan_ms=12.0, rate_hz=40.0)  # fmt: skip
+    base.update(changes)
+    return Status(**base)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("pattern", ["I", "II", "III", "IV"])
+def test_status_shows_the_contract_text(pattern: str) -> None:
+    """The readout says 'Pattern: X', the foothold count and the simulated time (CONTRACTS §4)."""
+    text = re.sub(r"<[^>]+>", " ", status_html(status(pattern=pattern)))
+    assert f"Pattern: {pattern} " in text
+    assert "Footholds: 5" in text and "stepping-gait uses: 1" in text and "t = 1.50 s" in text
+
+
+def test_status_shows_the_outcome_and_the_exchange() -> None:
+    """Once ended, the outcome and its reason are shown; a pause on an exchange says which one."""
+    html = status_html(status(outcome="goal", reason="foothold 11 reached the goal", exchange=3))
+    assert "Outcome: goal" in html and "foothold 11 reached the goal" in html
+    assert "paused at support exchange 3" in html and 'data-exchange="3"' in html
+    assert "Outcome: —" in status_html(status())
+
+
+def test_fig10_draws_every_transition_and_lights_the_current_pattern() -> None:
+    """The diagram has one arrow per (pattern, sign of s2) of lipm.next_pattern, the current node filled."""
+    svg = fig10_html("III", "II")
+    assert svg.count("marker-end=") == 2 * len(Pattern)
+    assert svg.count('marker-end="url(#fig10-lit)"') == 1  # II -> III, the transition just taken
+    assert next_pattern(Pattern.II, s2_forward=False) is Pattern.III
+    assert 'data-current="III"' in svg
+
+
+def test_map_readout_lists_the_intervals() -> None:
+    """M and the inhibited areas are written as [start, end] lists, now and at the end of the walk."""
+    now = MapSnapshot(1.0, ((0.0, 0.357),), ((0.357, 0.441),), ((0.0, 0.5),))
+    html = map_html(now, 1.0, now, 7.9)
+    assert "[0.000, 0.357]" in html and "[0.357, 0.441]" in html and 'data-m-end="[0.000, 0.357]"' in html
+
+
+def test_parameter_panel_names_real_fields() -> None:
+    """Every field of the parameter panel is a WalkParams field, each listed once."""
+    names = [name for _, fields in GROUPS for name, _ in fields]
+    assert len(names) == len(set(names))
+    assert set(names) <= set(field_names())
+    asked = "s_max s_min s_d s_step y_c v_bar step_threshold d sensor_noise pitch_error pitch_correction"
+    asked += " mass_error y_c_error k_p k_d k_i double_support"
+    assert set(asked.split()) <= set(names)
+    for name in names:  # each default prints as text that parses back to itself
+        value = getattr(WalkParams(), name)
+        text = "model" if value is None else str(value)
+        assert WalkParams().with_text(name, text) == WalkParams()
+
+
+def frame(t: float, x: float, v: float) -> Frame:
+    return Frame(t=t, phase=0, pattern="I", com=(x, 0.25), com_vx=v, x_ref=x, vx_ref=v, u1=0.0, pitch=0.0,
+                 left=(0.0, 0.0), right=(0.0, 0.0), double_support=False, q=(), tau=(), sensor_origin=(0, 0),
+                 sensor_hit=None)  # fmt: skip
+
+
+def test_phase_portrait_keeps_each_branch() -> None:
+    """A turning orbit (pattern I) is split at the turn: x sorted, each branch's points kept exactly."""
+    ts = np.linspace(-1.0, 1.0, 101)
+    xs, vs = 0.02 * np.cosh(3 * ts), 0.06 * np.sinh(3 * ts)
+    frames = [frame(t, x, v) for t, x, v in zip(ts, xs, vs, strict=True)]
+    x, before, after, ref_before, ref_after = phase_columns(frames, foothold=0.0)
+    assert np.all(np.diff(x) >= 0)
+    for branch, sign in ((before, -1), (after, 1)):
+        shown = branch[~np.isnan(branch)]
+        assert len(shown) > 40 and np.all(sign * shown >= -1e-12)
+    assert np.count_nonzero(~np.isnan(before)) + np.count_nonzero(~np.isnan(after)) == len(frames)
+    for ours, ref in ((before, ref_before), (after, ref_after)):  # here x_ref = x: the same points
+        assert np.array_equal(x[~np.isnan(ours)], x[~np.isnan(ref)])
+
+
+def test_profile_columns_are_sorted_and_keep_steps() -> None:
+    """The profile chart is sorted by x and keeps every detected step even when decimated."""
+    samples = [ProfileSample(t=i * 0.01, x=(i * 37 % 1000) / 1000, z=0.0, dy=0.0, step=(i % 97 == 0))
+               for i in range(3000)]  # fmt: skip
+    x, z, dy, up, down = profile_columns(samples, 0.002)
+    assert np.all(np.diff(x) >= 0)
+    assert sum(1 for s in samples if s.step) <= len(x) < len(samples)
+    assert np.all(up == 0.002) and np.all(down == -0.002)

@@ -1,0 +1,103 @@
+"""The walk of one session (meltran_viz.viz.runner): edits change only the future."""
+
+from __future__ import annotations
+
+import pytest
+
+from meltran_viz.errors import ParameterError
+from meltran_viz.params import WalkParams
+from meltran_viz.terrain import Segment, Terrain
+from meltran_viz.viz import editing
+from meltran_viz.viz.runner import WalkRunner
+from meltran_viz.viz.timeline import LogIndex
+from meltran_viz.walk import Walker, default_model
+
+STAIRS = Terrain(
+    segments=(Segment(1.0, 0.0), Segment(0.16, 0.019), Segment(0.22, 0.038), Segment(1.0, 0.0)),
+    goal=1.48,
+    name="stairs",
+)
+NOISY = WalkParams(sensor_noise=0.0003, pitch_error=0.01)  # randomness must be replayed too
+
+
+def frames_until(walker: Walker, t: float) -> list:
+    return [f for f in walker.log.frames if f.t <= t + 1e-9]
+
+
+@pytest.mark.parametrize("t_edit", [0.37, 1.0, 2.26])
+def test_terrain_edit_keeps_the_past_and_matches_a_fresh_walk(t_edit: float) -> None:
+    """After an edit at t the log up to t is unchanged, and the walk equals one edited at t from scratch."""
+    model = default_model()
+    runner = WalkRunner(STAIRS, NOISY, model, seed=4)
+    runner.extend(float("inf"), budget=10.0)
+    before = frames_until(runner.walker, t_edit)
+    ground = editing.set_segment(STAIRS, 2, "0.30", "0.030")
+    runner.edit_terrain(ground, t_edit)
+    runner.extend(float("inf"), budget=10.0)
+    assert frames_until(runner.walker, t_edit) == before
+    fresh = Walker(STAIRS, NOISY, seed=4, model=model)
+    fresh.advance(t_edit)
+    fresh.set_terrain(ground)
+    fresh.run()
+    assert fresh.log.frames == runner.walker.log.frames
+    assert (fresh.outcome, fresh.reason) == (runner.walker.outcome, runner.walker.reason)
+
+
+def test_a_second_edit_starts_from_the_first() -> None:
+    """Two edits in a row: the second walk has the first edit in its past."""
+    model = default_model()
+    runner = WalkRunner(STAIRS, WalkParams(), model)
+    first = editing.set_segment(STAIRS, 3, "1.0", "0.01")
+    second = editing.set_segment(first, 1, "0.2", "0.019")
+    runner.extend(float("inf"), 10.0)
+    runner.edit_terrain(first, 0.5)
+    runner.extend(float("inf"), 10.0)
+    runner.edit_terrain(second, 0.8)
+    runner.extend(float("inf"), 10.0)
+    fresh = Walker(STAIRS, model=model)
+    fresh.advance(0.5)
+    fresh.set_terrain(first)
+    fresh.advance(0.8)
+    fresh.set_terrain(second)
+    fresh.run()
+    assert fresh.log.frames == runner.walker.log.frames
+
+
+def test_restart_with_bad_values_keeps_the_walk() -> None:
+    """A refused parameter raises and leaves walker, parameters and generation as they were."""
+    runner = WalkRunner(STAIRS, WalkParams(), default_model())
+    walker, generation = runner.walker, runner.generation
+    with pytest.raises(ParameterError):
+        runner.restart(STAIRS, runner.params.with_text("s_min", "0.5"))
+    assert runner.walker is walker and runner.generation == generation
+    runner.restart(STAIRS, runner.params.with_text("s_d", "0.13"))
+    assert runner.params.s_d == 0.13 and runner.walker.t == 0.0 and runner.generation == generation + 1
+
+
+def test_extend_respects_its_target() -> None:
+    """extend(until) simulates up to until (and not beyond it, give or take a servo cycle)."""
+    runner = WalkRunner(STAIRS, WalkParams(), default_model())
+    runner.extend(1.2, budget=10.0)
+    assert runner.walker.t == pytest.approx(1.2, abs=1e-3)
+
+
+def test_log_index_agrees_with_filters_of_the_log() -> None:
+    """LogIndex's 'as of t' answers equal plain filters of a real walk log, at many times."""
+    walker = Walker(STAIRS, model=default_model())
+    walker.run()
+    index = LogIndex(walker.log)
+    log = walker.log
+    for k in range(0, 400):
+        t = k * walker.t / 399
+        assert index.footholds(t) == [f for f in log.footholds if f.t <= t + 1e-9]
+        assert index.profile(t) == [s for s in log.profile if s.t <= t + 1e-9]
+        frame = index.frame(t)
+        assert frame is not None and frame.t <= t + 1e-9
+        decisions = [d for d in log.decisions if d.t <= t + 1e-9]
+        assert index.decision(t) == (decisions[-1] if decisions else None)
+        maps = [m for m in log.maps if m.t <= t + 1e-9]
+        assert index.map(t) == (maps[-1] if maps else None)
+        later = [e for e in log.exchanges if e > t + 1e-9]
+        assert index.next_exchange(t) == (later[0] if later else None)
+    for k, t_ex in enumerate(log.exchanges):
+        assert index.exchange_number(t_ex) == (k if k > 0 else None)
