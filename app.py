@@ -45,7 +45,7 @@ def main(terrain: Path = DEFAULT_TERRAIN, host: str = "127.0.0.1", port: int = 8
         raise SystemExit(2) from None
     playground = Playground(start, host=host, port=port, model=model)
     taken = playground.port
-    note = "" if taken == port else f" (port {port} was busy)"
+    note = f" (port {port} was busy)" if port and taken != port else ""
     print(f"meltran_viz playground on http://{host}:{taken}{note}; Ctrl-C to stop", flush=True)
     try:
         while True:

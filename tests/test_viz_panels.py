@@ -12,7 +12,8 @@ from meltran_viz.log import Frame, MapSnapshot, ProfileSample
 from meltran_viz.params import WalkParams, field_names
 from meltran_viz.viz.gui import Status, fig10_html, map_html, status_html
 from meltran_viz.viz.gui_params import GROUPS
-from meltran_viz.viz.plots import phase_columns, profile_columns
+from meltran_viz.viz.phase_portrait import phase_svg
+from meltran_viz.viz.plots import profile_columns
 
 
 def status(**changes: object) -> Status:
@@ -74,19 +75,21 @@ def frame(t: float, x: float, v: float) -> Frame:
                  sensor_hit=None)  # fmt: skip
 
 
-def test_phase_portrait_keeps_each_branch() -> None:
-    """A turning orbit (pattern I) is split at the turn: x sorted, each branch's points kept exactly."""
+def test_phase_portrait_draws_a_turning_orbit_whole() -> None:
+    """A turning orbit (pattern I) is drawn as one polyline through every logged point, in time order."""
     ts = np.linspace(-1.0, 1.0, 101)
     xs, vs = 0.02 * np.cosh(3 * ts), 0.06 * np.sinh(3 * ts)
     frames = [frame(t, x, v) for t, x, v in zip(ts, xs, vs, strict=True)]
-    x, before, after, ref_before, ref_after = phase_columns(frames, foothold=0.0)
-    assert np.all(np.diff(x) >= 0)
-    for branch, sign in ((before, -1), (after, 1)):
-        shown = branch[~np.isnan(branch)]
-        assert len(shown) > 40 and np.all(sign * shown >= -1e-12)
-    assert np.count_nonzero(~np.isnan(before)) + np.count_nonzero(~np.isnan(after)) == len(frames)
-    for ours, ref in ((before, ref_before), (after, ref_after)):  # here x_ref = x: the same points
-        assert np.array_equal(x[~np.isnan(ours)], x[~np.isnan(ref)])
+    svg = phase_svg(frames, foothold=0.0, t_c=0.16, index=4)
+    assert 'data-points="101"' in svg and "support 4 (pattern I)" in svg
+    polylines = re.findall(r'<polyline points="([^"]+)" stroke="#c8008c"', svg)
+    assert len(polylines) == 1
+    points = [tuple(map(float, p.split(","))) for p in polylines[0].split()]
+    assert len(points) == 101
+    xs_px = [p[0] for p in points]
+    assert 40 <= xs_px.index(min(xs_px)) <= 60  # the turn is mid-way in time, not sorted away
+    for name in ("I", "II", "III", "IV"):
+        assert f">{name}</text>" in svg
 
 
 def test_profile_columns_are_sorted_and_keep_steps() -> None:

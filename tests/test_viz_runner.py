@@ -6,6 +6,7 @@ import pytest
 
 from meltran_viz.errors import ParameterError
 from meltran_viz.params import WalkParams
+from meltran_viz.resources import preset_path
 from meltran_viz.terrain import Segment, Terrain
 from meltran_viz.viz import editing
 from meltran_viz.viz.runner import WalkRunner
@@ -101,3 +102,13 @@ def test_log_index_agrees_with_filters_of_the_log() -> None:
         assert index.next_exchange(t) == (later[0] if later else None)
     for k, t_ex in enumerate(log.exchanges):
         assert index.exchange_number(t_ex) == (k if k > 0 else None)
+
+
+@pytest.mark.parametrize("name", ["paper_stairs", "ditch_stop", "stepping"])
+def test_stepping_uses_as_of_the_end_match_the_walker(name: str) -> None:
+    """The status's stepping-gait count at the end of a walk equals the walker's own count."""
+    walker = Walker(Terrain.load(preset_path(name)), model=default_model())
+    walker.run()
+    index = LogIndex(walker.log)
+    assert index.stepping_uses(walker.t) == walker.stepping_uses
+    assert index.stepping_uses(0.0) == 0

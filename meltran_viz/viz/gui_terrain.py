@@ -106,12 +106,12 @@ class TerrainPanel:
 
     def show_terrain(self, terrain: Terrain, rebuild: bool) -> None:
         """Show the terrain in the fields; ``rebuild`` lays the segment rows out again."""
-        self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
-        self.gui_segment.max = len(terrain.segments)
         if not rebuild and len(self._rows) == len(terrain.segments):
-            for row in self._rows:
+            for row in self._rows:  # the fields show what was typed: leave them alone
                 row.message.visible = False
             return
+        self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
+        self.gui_segment.max = len(terrain.segments)
         for row in self._rows:
             row.remove()
         with self._segments:

@@ -5,7 +5,7 @@
 * each foot's horizontal displacement from the hip (the paper's Fig 12);
 * the sensed ground profile and its dy of eq (11) with the step threshold (Fig 6);
 * the ankle torque u1 of eq (2);
-* the phase portrait x-xdot of the current support phase, relative to its foothold.
+* the phase portrait x-xdot of the current support phase (SVG: ``phase_portrait``).
 
 The series are cut from the log; nothing is computed but differences and sorting.
 """
@@ -19,6 +19,7 @@ import viser
 import viser.uplot as uplot
 
 from ..log import Frame, ProfileSample
+from .phase_portrait import phase_svg
 from .timeline import LogIndex
 
 MAX_POINTS = 400  # per chart: the series are decimated to about this many points
@@ -43,7 +44,7 @@ def com_columns(frames: Sequence[Frame], foothold_x: Sequence[float]) -> Columns
         t,
         np.array([f.com[0] for f in fs]),
         np.array([f.x_ref for f in fs]),
-        np.array([foothold_x[f.phase] if f.phase < len(foothold_x) else np.nan for f in fs]),
+        np.array([foothold_x[min(f.phase, len(foothold_x) - 1)] for f in fs]),
     )
 
 
@@ -80,43 +81,6 @@ def profile_columns(samples: Sequence[ProfileSample], threshold: float) -> Colum
     )
 
 
-def _turn(xs: np.ndarray) -> int:
-    """Index where the motion along x first reverses (len(xs) if it never does)."""
-    dx = np.diff(xs)
-    moving = np.flatnonzero(np.abs(dx) > 1e-6)
-    if len(moving) == 0:
-        return len(xs)
-    first = np.sign(dx[moving[0]])
-    reverse = moving[np.sign(dx[moving]) != first]
-    return int(reverse[0]) + 1 if len(reverse) else len(xs)
-
-
-def phase_columns(frames: Sequence[Frame], foothold: float) -> Columns:
-    """Phase portrait of one support phase relative to its foothold ``foothold`` [m].
-
-    Columns (x - p, xdot before the turn, xdot after it, xdot_ref before, after);
-    x is sorted so that uPlot can draw it, each branch of the orbit (approach and
-    departure of patterns I and III) being its own series (NaN elsewhere).
-    """
-    fs = _decimate(frames)
-    x = np.array([f.com[0] - foothold for f in fs])
-    v = np.array([f.com_vx for f in fs])
-    x_ref = np.array([f.x_ref - foothold for f in fs])
-    v_ref = np.array([f.vx_ref for f in fs])
-    k, k_ref = _turn(x), _turn(x_ref)
-    parts = [(x[:k], v[:k]), (x[k:], v[k:]), (x_ref[:k_ref], v_ref[:k_ref]), (x_ref[k_ref:], v_ref[k_ref:])]
-    xs = np.concatenate([p[0] for p in parts])
-    order = np.argsort(xs, kind="stable")
-    columns = [xs[order]]
-    start = 0
-    for px, pv in parts:
-        col = np.full(len(xs), np.nan)
-        col[start : start + len(px)] = pv
-        columns.append(col[order])
-        start += len(px)
-    return tuple(columns)
-
-
 def _series(label: str, stroke: str, **extra: object) -> uplot.Series:
     return {"label": label, "stroke": stroke, "width": 1.5, **extra}  # type: ignore[typeddict-item]
 
@@ -146,14 +110,11 @@ class Plots:
             axes=({}, {"scale": "z", "label": "z [m]"}, {"scale": "dy", "side": 1, "label": "dy [m]"}),
         )  # fmt: skip
         self.torque = chart("Ankle torque u1 [N m] (eq 2)", 2, ({"label": "t [s]"}, _series("u1", "#7744aa")))
-        self.phase = chart(
-            "Phase portrait of this support: x - p [m], xdot [m/s]", 5,
-            ({"label": "x - p [m]"}, _series("xdot", "#c8008c"), _series("xdot (after turn)", "#ff66cc"),
-             _series("ref", "#0096c8", dash=(4, 3)), _series("ref (after turn)", "#66ccee", dash=(4, 3))),
-        )  # fmt: skip
+        self._phase_shown = phase_svg([], 0.0, 1.0, 0)
+        self.phase = gui.add_html(self._phase_shown)
 
-    def update(self, index: LogIndex, t: float, step_threshold: float) -> None:
-        """Show the walk up to the playhead t [s]."""
+    def update(self, index: LogIndex, t: float, step_threshold: float, t_c: float) -> None:
+        """Show the walk up to the playhead t [s] (threshold of eq (11) [m], T_c of eq (6) [s])."""
         frames = index.frames_between(0.0, t)
         if not frames:
             return
@@ -167,5 +128,6 @@ class Plots:
         current = frames[-1].phase
         in_phase = [f for f in frames[-1000:] if f.phase == current]
         if current < len(foothold_x):
-            self.phase.data = phase_columns(in_phase, foothold_x[current])
-            self.phase.title = f"Phase portrait of support {current} (pattern {frames[-1].pattern}): x - p, xdot"
+            content = phase_svg(in_phase, foothold_x[current], t_c, current)
+            if content != self._phase_shown:
+                self.phase.content = self._phase_shown = content

@@ -123,9 +123,11 @@ class SceneView:
         frame = index.frame(t)
         if frame is None:
             return None
-        self.robot.show(frame.q)
-        self._draw_beam(frame)
-        self._draw_trail(index, t)
+        if self._shown.get("frame") is not frame:  # paused: nothing to move
+            self._shown["frame"] = frame
+            self.robot.show(frame.q)
+            self._draw_beam(frame)
+            self._draw_trail(index, t)
         self._draw_profile(index, t)
         self._draw_map(index.map(t))
         self._draw_footholds(index, t)

@@ -30,11 +30,16 @@ class Playground:
     """A running viser server with its sessions; ``stop()`` ends both."""
 
     def __init__(
-        self, terrain: Terrain, host: str = "127.0.0.1", port: int = 8080, model: MeltranModel | None = None
+        self,
+        terrain: Terrain,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        model: MeltranModel | None = None,
+        folder: Path | None = None,
     ) -> None:
         self.terrain = terrain
         self.model = model or default_model()
-        self.folder = terrains_dir()
+        self.folder = folder or terrains_dir()  # presets are listed from and saved into this folder only
         self.sessions: dict[int, Session] = {}
         self._lock = threading.Lock()
         self.server = viser.ViserServer(host=host, port=port, label="meltran_viz", verbose=False)

@@ -61,6 +61,7 @@ class Session:
         self.folder = folder  # terrains/ : presets are read from and saved into it only
         self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
         self._stop = threading.Event()
+        self._wake = threading.Event()  # set by an input (or close) to cut the wait for the next update
         self.playback = Playback()
         self.runner = WalkRunner(terrain, WalkParams(), model)
         self.index = LogIndex(self.runner.walker.log)
@@ -97,12 +98,14 @@ class Session:
     def close(self, timeout: float = 2.0) -> None:
         """Stop the loop (the client is gone) and wait for it."""
         self._stop.set()
+        self._wake.set()
         if self._thread.is_alive() and threading.current_thread() is not self._thread:
             self._thread.join(timeout)
 
     def emit(self, item: Input) -> None:
         """Record an input (called from viser's callback threads)."""
         self._inputs.put((time.perf_counter(), item))
+        self._wake.set()
 
     @property
     def update_rate(self) -> float:
@@ -119,7 +122,8 @@ class Session:
         while not self._stop.is_set():
             began = time.perf_counter()
             arrived = self._apply_inputs()
-            self.runner.extend(float("inf"), SIM_BUDGET)
+            if arrived is None:  # after an edit, show the new walk first; simulate ahead from the next update
+                self.runner.extend(float("inf"), SIM_BUDGET)
             now = time.perf_counter()
             w = self.runner.walker
             self.index.sync()
@@ -130,7 +134,8 @@ class Session:
             self._update_times.append(done)
             if arrived is not None:
                 self.replan_ms.append(1e3 * (done - arrived))
-            self._stop.wait(max(0.0, 1.0 / RATE - (done - began)))
+            self._wake.wait(max(0.0, 1.0 / RATE - (done - began)))
+            self._wake.clear()
 
     def _apply_inputs(self) -> float | None:
         """Apply every queued input; returns when the earliest one that re-plans arrived, if any."""
@@ -155,6 +160,9 @@ class Session:
     def _apply(self, item: Input) -> None:
         pb = self.playback
         if isinstance(item, Press):
+            w = self.runner.walker
+            if item.button in ("walk", "step") and w.done and pb.t >= w.t - 1e-9:
+                pb.t = 0.0  # at the end of the walk: play it again
             {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
         elif isinstance(item, SetSpeed):
             pb.set_speed(item.speed)
@@ -212,6 +220,9 @@ class Session:
     def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
         try:
             if isinstance(item, LoadPreset):
+                if item.name not in editing.preset_names(self.folder):
+                    self.terrain_panel.show_message(f"'{item.name}' is not a terrain file in {self.folder}")
+                    return
                 new = Terrain.load(editing.save_path(item.name, self.folder))
                 name = item.name
             else:
@@ -248,13 +259,12 @@ class Session:
         """The status readout as of the playhead."""
         t, w, index = self.playback.t, self.runner.walker, self.index
         frame = index.frame(t)
-        decisions = index.decisions(t)
         at_end = w.done and t >= w.t - 1e-9
         exchange = index.exchange_number(t)
         return Status(
             pattern=frame.pattern if frame else "I",
             footholds=len(index.footholds(t)),
-            stepping_uses=sum(1 for d in decisions if d.kind == "stepping" and d.p2 is not None),
+            stepping_uses=index.stepping_uses(t),
             t=t,
             simulated=w.t,
             playing=self.playback.playing,
@@ -286,4 +296,5 @@ class Session:
         due = now - self._plots_at >= PLOT_PERIOD or not self.playback.playing
         if force_plots or (moved and due):
             self._plots_at, self._plots_t = now, t
-            self.plots.update(index, t, self.runner.walker.params.step_threshold)
+            params = self.runner.walker.params
+            self.plots.update(index, t, params.step_threshold, params.t_c)

@@ -90,6 +90,14 @@ class LogIndex:
         """Planner decisions made at or before t."""
         return self.log.decisions[: self._decisions.count(t)]
 
+    def stepping_uses(self, t: float) -> int:
+        """Stepping gaits chosen at or before t: decisions "stepping" that pick P2 behind P1 (§6.1).
+
+        The decision that later carries out the committed step back to P2 is also of
+        kind "stepping" but has no P2 of its own; it is not a new use.
+        """
+        return sum(1 for d in self.decisions(t) if d.kind == "stepping" and d.p2 is not None)
+
     def decision(self, t: float) -> Decision | None:
         """The latest planner decision at or before t."""
         n = self._decisions.count(t)

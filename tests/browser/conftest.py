@@ -59,11 +59,20 @@ def chromium(chromium_path: str) -> Iterator[object]:
 
 
 @pytest.fixture(scope="module")
-def playground(chromium_path: str) -> Iterator[Playground]:
+def terrains(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A copy of the preset folder: the tests save terrains here, never into terrains/."""
+    folder = tmp_path_factory.mktemp("terrains")
+    for preset in preset_path("paper_stairs").parent.glob("*.json"):
+        shutil.copy(preset, folder / preset.name)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def playground(chromium_path: str, terrains: Path) -> Iterator[Playground]:
     """The playground on a free loopback port (port 0: the OS picks one), on the paper's stairs."""
     model = default_model()
-    terrain = load_start_terrain(preset_path("paper_stairs"), model)
-    server = Playground(terrain, host="127.0.0.1", port=0, model=model)
+    terrain = load_start_terrain(terrains / "paper_stairs.json", model)
+    server = Playground(terrain, host="127.0.0.1", port=0, model=model, folder=terrains)
     try:
         yield server
     finally:

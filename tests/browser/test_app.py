@@ -165,3 +165,25 @@ def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) ->
     assert tread.sum() > 0.05 * area, f"terrain: {tread.sum()} pixels"
     assert body.sum() > 0.002 * area, f"robot: {body.sum()} pixels"
     assert left_foot.sum() > 50, f"blue: {left_foot.sum()} pixels"
+
+
+def test_save_asks_before_overwriting(tab: Any, terrains: Path) -> None:
+    """Save writes NAME.json into the terrains folder; an existing name needs the Overwrite confirmation."""
+    tab.get_by_role("tab", name="Terrain").click()
+    text_field(tab, "Name").fill("../outside")
+    button(tab, "Save to terrains/").click()
+    tab.wait_for_selector("text=no '/'", timeout=TIMEOUT)
+    assert not (terrains.parent / "outside.json").exists()
+    text_field(tab, "Name").fill("browser_walk")
+    button(tab, "Save to terrains/").click()
+    tab.wait_for_selector("text=saved", timeout=TIMEOUT)
+    saved = terrains / "browser_walk.json"
+    first = saved.read_text()
+    text_field(tab, "2: length [m]").fill("0.25")
+    button(tab, "Save to terrains/").click()
+    confirm = button(tab, "Overwrite browser_walk.json")
+    confirm.wait_for(timeout=TIMEOUT)
+    assert saved.read_text() == first  # not replaced without the confirmation
+    confirm.click()
+    tab.wait_for_selector("text=saved", timeout=TIMEOUT)
+    assert '"length": 0.25' in saved.read_text()
