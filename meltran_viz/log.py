@@ -42,7 +42,7 @@ class Decision:
 
     t: float  # [s] when it was made
     phase: int  # index of the support phase (= foothold) it was made in
-    kind: str  # "walk", "stepping", "stop", "goal", "rest" or "fall"
+    kind: str  # "walk", "stepping", "step_back" (the committed P2 of a stepping gait), "stop", "goal", "rest", "fall"
     reason: str  # one line, for people
     p1: float | None  # [m] foothold one step ahead, world x
     p2: float | None  # [m] foothold two steps ahead, world x

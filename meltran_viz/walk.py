@@ -243,7 +243,8 @@ class Walker:
         if sp.committed is not None:
             x2, pattern2 = sp.committed
             self._commit(x2, pattern2, None, final=False)
-            self._decide_log("stepping", f"stepping gait: back to P2 = {x2:.3f} m as committed", x2, None, pattern2)
+            reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
+            self._decide_log("step_back", reason, x2, None, pattern2)
             return
         if sp.final:
             self._rest(f"last foothold at x={sp.x:.3f} m: come to rest")

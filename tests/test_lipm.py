@@ -106,3 +106,20 @@ def test_exchange_lands_on_both_orbits(s: float, first: Pattern, second: Pattern
     assert v == pytest.approx(ex.v_f, abs=1e-9)
     new = lipm.orbit_through(xb2, vb2, ex.x_f - s, ex.v_f, ex.tau, T_C)
     assert new.state(ex.tau) == pytest.approx((ex.x_f - s, ex.v_f), abs=1e-9)
+
+
+def test_closed_form_and_plant_match_numerical_integration() -> None:
+    """Eq (3) in closed form and the plant's exact step of eq (1) agree with scipy's ODE solver."""
+    from scipy.integrate import solve_ivp
+
+    from meltran_viz.controller import Plant
+
+    orbit = Orbit(0.02, 0.0, 0.0, T_C)
+    sol = solve_ivp(lambda t, y: [y[1], G / Y_C * y[0]], (0.0, 0.4), [0.02, 0.0], rtol=1e-11, atol=1e-13)
+    assert orbit.state(0.4) == pytest.approx(tuple(sol.y[:, -1]), rel=1e-8)
+    mass, u1, dt = 4.7, 0.8, 0.001
+    plant = Plant(mass, Y_C, dt)
+    ode = solve_ivp(
+        lambda t, y: [y[1], G / Y_C * y[0] + u1 / (mass * Y_C)], (0.0, dt), [0.03, 0.2], rtol=1e-12, atol=1e-14
+    )
+    assert plant.step(0.03, 0.2, u1) == pytest.approx(tuple(ode.y[:, -1]), rel=1e-9)

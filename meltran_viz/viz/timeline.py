@@ -93,10 +93,10 @@ class LogIndex:
     def stepping_uses(self, t: float) -> int:
         """Stepping gaits chosen at or before t: decisions "stepping" that pick P2 behind P1 (§6.1).
 
-        The decision that later carries out the committed step back to P2 is also of
-        kind "stepping" but has no P2 of its own; it is not a new use.
+        The decision that later carries out the committed step back to P2 is of kind
+        "step_back"; it is not a new use.
         """
-        return sum(1 for d in self.decisions(t) if d.kind == "stepping" and d.p2 is not None)
+        return sum(1 for d in self.decisions(t) if d.kind == "stepping")
 
     def decision(self, t: float) -> Decision | None:
         """The latest planner decision at or before t."""
