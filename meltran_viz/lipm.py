@@ -160,9 +160,3 @@ def orbit_through(x_bar: float, v_bar: float, x: float, v: float, t: float, t_c:
     else:
         raise ExchangeError(f"state ({x:.4f}, {v:.4f}) is not on the orbit of ({x_bar:.4f}, {v_bar:.4f})")
     return Orbit(x_bar=x_bar, v_bar=v_bar, t_bar=t - elapsed, t_c=t_c)
-
-
-def step_matrix(dt: float, t_c: float) -> tuple[float, float, float, float]:
-    """Exact one-step transition (x, v) -> (x', v') of eq (3) over ``dt`` [s], row-major 2x2."""
-    c, s = math.cosh(dt / t_c), math.sinh(dt / t_c)
-    return c, t_c * s, s / t_c, c

@@ -29,6 +29,7 @@ class WalkParams:
     # Landing-area map (§5.2).
     d: float | None = None  # [m] eq (12) half-width; None = half foot length from the URDF
     step_threshold: float = 0.002  # [m] |dy| of eq (11) above which a step is detected (finds steps > 2x this)
+    max_step_height: float = 0.05  # [m] largest height difference between consecutive footholds the legs allow
     # LIPM (§4).
     y_c: float = 0.25  # [m] height of the constraint line above the footholds
     v_bar: float = 0.30  # [m/s] mid-stance speed of pattern II (and -v_bar for IV)
@@ -73,6 +74,7 @@ class WalkParams:
             "s_d",
             "s_step",
             "step_threshold",
+            "max_step_height",
             "y_c",
             "v_bar",
             "x_turn",
@@ -109,8 +111,21 @@ class WalkParams:
             raise ParameterError("y_c_error", f"must be in (-0.3, 0.3), got {self.y_c_error}")
         if self.pitch_error > math.radians(5):
             raise ParameterError("pitch_error", "must be at most 5 deg (0.0873 rad)")
-        if self.dt_sense < self.dt_control:
-            raise ParameterError("dt_sense", "must be >= dt_control")
+        if not 1e-4 <= self.dt_control <= 0.005:
+            raise ParameterError("dt_control", f"must be in [0.0001, 0.005] s, got {self.dt_control}")
+        if not self.dt_control <= self.dt_sense <= 0.02:
+            raise ParameterError(
+                "dt_sense", f"must be in [dt_control, 0.02] s (samples 1 cm apart), got {self.dt_sense}"
+            )
+        ratio = self.dt_sense / self.dt_control
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise ParameterError("dt_sense", f"must be a whole multiple of dt_control = {self.dt_control} s")
+        if self.max_time > 600.0:
+            raise ParameterError("max_time", f"must be at most 600 s of simulated time, got {self.max_time}")
+        if self.swing_clearance > 0.10:
+            raise ParameterError("swing_clearance", f"must be at most 0.10 m, got {self.swing_clearance}")
+        if self.max_step_height > 0.10:
+            raise ParameterError("max_step_height", f"must be at most 0.10 m, got {self.max_step_height}")
         v_limit = self.omega * math.sqrt(self.s_min**2 - self.x_turn**2)
         if self.v_bar >= v_limit:
             raise ParameterError(

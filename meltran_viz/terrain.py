@@ -32,6 +32,7 @@ TOP_KEYS = ("format", "name", "description", "x0", "start", "goal", "segments")
 SEGMENT_KEYS = ("length", "height")
 X0_DEFAULT = -0.30  # [m]
 START_DEFAULT = 0.0  # [m]
+MAX_COORDINATE = 1000.0  # [m] no length, height or position in a terrain file may exceed this
 EDGE_TOLERANCE = 1e-9  # [m] an edge this close to an end of the check_start range counts as outside it
 HEIGHT_LIMIT = 0.20  # [m] Terrain.random keeps tread heights within [-HEIGHT_LIMIT, HEIGHT_LIMIT]
 RANDOM_LAST_TREAD = 0.60  # [m] length of the last tread of Terrain.random
@@ -48,12 +49,26 @@ def _show(value: object) -> str:
     return f"{text} ({kind})" if kind else text
 
 
+class _DuplicateKey(Exception):
+    """A JSON object names one key twice (json would keep the last one silently)."""
+
+
+def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    keys = [k for k, _ in pairs]
+    for k in keys:
+        if keys.count(k) > 1:
+            raise _DuplicateKey(k)
+    return dict(pairs)
+
+
 def _number(value: object, field: str, unit: str = "[m]") -> float:
     """``value`` as a finite float, or a TerrainError; booleans are not numbers."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise TerrainError("<terrain>", field, f"a number {unit}, got {_show(value)}")
     if not math.isfinite(value):
         raise TerrainError("<terrain>", field, f"a finite number {unit}, got {_show(value)}")
+    if abs(value) > MAX_COORDINATE:
+        raise TerrainError("<terrain>", field, f"a number within +-{MAX_COORDINATE:g} {unit}, got {_show(value)}")
     return float(value)
 
 
@@ -166,13 +181,18 @@ class Terrain:
         except OSError as err:
             raise TerrainError(source, "<file>", f"a readable file: {err.strerror or err}") from None
         try:
-            data = json.loads(text)
+            data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
+        except _DuplicateKey as err:
+            raise TerrainError(source, str(err), "each key once in its object (found it twice)") from None
         except json.JSONDecodeError as err:
             expected = f"valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
             raise TerrainError(source, "<json>", expected) from None
         except RecursionError:
             raise TerrainError(source, "<json>", "valid JSON: nested too deeply") from None
-        return cls.from_dict(data, source)
+        terrain = cls.from_dict(data, source)
+        if not terrain.name:  # a file without a name is called after itself
+            terrain = dataclasses.replace(terrain, name=Path(path).stem)
+        return terrain
 
     def to_dict(self) -> dict[str, Any]:
         """The ``meltran-terrain/1`` document of this terrain, "format" first."""

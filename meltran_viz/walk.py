@@ -9,6 +9,7 @@ the maps or the planner.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import time
@@ -18,8 +19,9 @@ import numpy as np
 
 from . import lipm
 from .controller import AnklePID, ConstraintLine, Plant, SwingPath
-from .errors import ExchangeError, UnreachableError
+from .errors import ExchangeError, ParameterError, UnreachableError
 from .ground_map import GroundMap, absolute_point, detection_point
+from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
 from .log import Decision, Foothold, Frame, MapSnapshot, Phase, Point, WalkLog
 from .params import WalkParams
@@ -32,6 +34,10 @@ from .terrain import Terrain
 _FALL_TRACKING = 0.05  # [m] the CoM is lost when it leaves its reference by more than this
 _LANDING_HEIGHT_TOLERANCE = 0.005  # [m] a foot finding the ground this far from where it expected it stumbles
 _LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the sensing tolerance) and still stand
+_LANDING_STEP = 0.005  # [m] a sole rests across a step lower than this (eq 11 may not see it)
+_LANDING_GAP = 0.01  # [m] and bridges a crack narrower than this (the map's max_gap)
+_SNAPSHOT_RESOLUTION = 0.002  # [m] the log keeps a new M when an end moved farther than this
+_HEIGHT_SLACK = 0.002  # [m] sensed step heights may exceed max_step_height by this (sensing error)
 
 
 @functools.lru_cache(maxsize=1)
@@ -51,10 +57,33 @@ def check_terrain(
     """
     params = params or WalkParams()
     model = model or default_model()
+    check_params(params, model)
     d = params.d if params.d is not None else model.d
     reach = model.sensor_offset[0] + params.x_turn
     terrain.check_start(d, reach, source=source or terrain.name or "<terrain>")
     return reach
+
+
+def check_params(params: WalkParams, model: MeltranModel) -> None:
+    """Refuse parameters the legs of ``model`` cannot carry out (``ParameterError``).
+
+    Three extreme poses of a walk, relative to the lower foot: standing at the
+    start; the exchange onto a foot max_step_height lower, s_max/2 away; the
+    swing sole at its apex over a foot max_step_height higher.
+    """
+    y_c, dz, clear = params.y_c, params.max_step_height + _HEIGHT_SLACK, params.swing_clearance
+    poses = {
+        "y_c": ((params.x_turn, y_c), (0.0, 0.0)),
+        "max_step_height": ((params.s_max / 2, y_c + dz / 2), (0.0, 0.0)),
+        "swing_clearance": ((0.0, y_c), (0.0, dz + clear)),
+    }
+    for name, (hip, sole) in poses.items():
+        try:
+            model.configuration(hip, 0.0, sole, (hip[0], 0.0) if name == "swing_clearance" else sole)
+        except UnreachableError as err:
+            raise ParameterError(
+                name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
+            ) from None
 
 
 @dataclass
@@ -104,6 +133,8 @@ class Walker:
         model: MeltranModel | None = None,
     ) -> None:
         params = params or WalkParams()
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ParameterError("seed", f"must be a whole number >= 0, got {seed!r}")
         self.model = model or default_model()
         d = params.d if params.d is not None else self.model.d
         self.params = params.replace(d=d)
@@ -134,7 +165,7 @@ class Walker:
         self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + reach, z0))
         self.log.profile = self.map.profile  # the append-only profile map, shared
         self._map_version = -1
-        self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=self.model.mass, d=d)
+        self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=self.model.mass, d=self.model.d)
         self.plant = Plant(self.model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)
         self._t_ds = self._double_support_time()
         x0 = terrain.start
@@ -238,7 +269,7 @@ class Walker:
     # -------------------------------------------------------------- planning
     def _plan(self) -> None:
         """At mid-stance (or the turning point): choose the next footholds (§6.3)."""
-        sp, p = self._support, self.params
+        sp = self._support
         sp.planned = True
         if sp.committed is not None:
             x2, pattern2 = sp.committed
@@ -249,16 +280,44 @@ class Walker:
         if sp.final:
             self._rest(f"last foothold at x={sp.x:.3f} m: come to rest")
             return
-        plan = decide(
-            sp.x,
-            self.map.landing_area_map(),
-            p,
-            goal=self.terrain.goal,
-            turning=sp.pattern.turns,
-            stepping_in_row=self._stepping_in_row,
-            max_stepping=p.max_stepping_cycles,
-        )
-        self._apply(plan)
+        self._apply(self._decide(sp))
+
+    def _decide(self, sp: _Support) -> Plan:
+        """§6.3 on M, leaving out treads the legs cannot step onto (more than max_step_height up or down)."""
+        p = self.params
+        m = self.map.landing_area_map()
+        left_out = 0
+        while True:
+            plan = decide(
+                sp.x,
+                m,
+                p,
+                goal=self.terrain.goal,
+                turning=sp.pattern.turns,
+                stepping_in_row=self._stepping_in_row,
+                max_stepping=p.max_stepping_cycles,
+            )
+            steep = self._too_steep(sp.z, plan)
+            if steep is None:
+                break
+            left_out += 1
+            m = IntervalSet(i for i in m if not i[0] <= steep <= i[1])
+        if left_out:
+            note = f" ({left_out} landing area(s) left out: more than {p.max_step_height * 100:.1f} cm up or down)"
+            plan = dataclasses.replace(plan, reason=plan.reason + note)
+        return plan
+
+    def _too_steep(self, z0: float, plan: Plan) -> float | None:
+        """The first planned foothold [m] whose sensed height differs too much from the one before, if any."""
+        z_prev = z0
+        for x in (plan.p1, plan.p2):
+            if x is None:
+                break
+            z = self.map.height_at(x)
+            if z is None or abs(z - z_prev) > self.params.max_step_height + _HEIGHT_SLACK:
+                return x
+            z_prev = z
+        return None
 
     def _apply(self, plan: Plan) -> None:
         sp = self._support
@@ -302,20 +361,18 @@ class Walker:
         turn_x = sp.x + sp.orbit.x_bar
         sp.line_out = ConstraintLine((turn_x, sp.line_in.height(turn_x)), (x1, z1 + p.y_c))
         sp.next = _Next(x1, z1, pattern1, ex, t_ex, committed, final)
-        z1_true = self.terrain.height_at(x1)
-        z_land = z1 if z1_true is None else z1_true
         start = self._tip_now()
-        apex = max(start[1], z_land + p.swing_clearance)
-        sp.swing = SwingPath(start, (x1, z_land), self.t, t_ex - self._t_ds / 2, apex, lift=False)
+        apex = max(start[1], z1 + p.swing_clearance)
+        sp.swing = SwingPath(start, (x1, z1), self.t, t_ex - self._t_ds / 2, apex, lift=False)
         return True
 
     def _rest(self, reason: str) -> None:
         """Hold the CoM at the turning point and put the swing foot down beside the support foot."""
         sp, p = self._support, self.params
         sp.rest_until = self.t + p.rest_swing_time
-        target = (sp.x, sp.z_true)
+        target = (sp.x, sp.z)
         tip = self._tip_now()
-        apex = max(tip[1], sp.z_true + 0.5 * p.swing_clearance)
+        apex = max(tip[1], sp.z + 0.5 * p.swing_clearance)
         sp.swing = SwingPath(tip, target, self.t, sp.rest_until, apex, lift=False)
         self.reason = reason
 
@@ -352,7 +409,7 @@ class Walker:
             orbit=orbit,
             t_start=nxt.t_ex,
             line_in=old.line_out or old.line_in,
-            r=(nxt.x, max(old.z_true, nxt.z) + p.swing_clearance),
+            r=(nxt.x, max(old.z, nxt.z) + p.swing_clearance),
             committed=nxt.committed,
             final=nxt.final,
         )
@@ -365,17 +422,25 @@ class Walker:
         self.log.exchanges.append(self.t)
 
     def _landing_problem(self, x: float, z_expected: float) -> str:
-        """Why a foot put down at x cannot stand there on the true ground ('' if it can)."""
-        half = (self.params.d or 0.0) - _LANDING_OVERHANG
-        heights = {self.terrain.height_at(x + f * half) for f in (-1.0, -0.5, 0.0, 0.5, 1.0)}
-        if None in heights:
+        """Why a foot put down at x cannot stand there on the true ground ('' if it can).
+
+        The sole is the model's (half length d of the URDF, not the planner's eq 12
+        d). It may overhang an edge by the sensing tolerance, rest across a step
+        lower than ``_LANDING_STEP`` and bridge a crack narrower than ``_LANDING_GAP``.
+        """
+        half = self.model.d - _LANDING_OVERHANG
+        lo, hi = x - half, x + half
+        under = [(max(a, lo), min(b, hi), h) for a, b, h in self.terrain.tread_bounds() if a < hi and b > lo]
+        covered = sum(b - a for a, b, h in under if h is not None)
+        heights = [h for _, _, h in under if h is not None]
+        gaps = [b - a for a, b, h in under if h is None]
+        if not heights or covered < (hi - lo) - 2 * _LANDING_GAP or any(g >= _LANDING_GAP for g in gaps):
             return f"the foot landing at x={x:.3f} m found no ground under it (a ditch or the end of the terrain)"
-        if len(heights) > 1:
+        if max(heights) - min(heights) >= _LANDING_STEP:
             return f"the foot landing at x={x:.3f} m straddles a step edge"
-        z = heights.pop()
-        assert z is not None
-        if abs(z - z_expected) > _LANDING_HEIGHT_TOLERANCE:
-            return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={z:.3f} m"
+        if abs(max(heights) - z_expected) > _LANDING_HEIGHT_TOLERANCE:
+            met = max(heights)
+            return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
         return ""
 
     # ------------------------------------------------------- sensing and log
@@ -413,11 +478,20 @@ class Walker:
             hit = (pose.origin[0] + y_sens * pose.down[0], pose.origin[1] + y_sens * pose.down[1])
         if self.map.version != self._map_version:
             self._map_version = self.map.version
-            m = self.map
-            self.log.maps.append(
-                MapSnapshot(self.t, m.landing_area_map().intervals, m.inhibited().intervals, m.scanned().intervals)
-            )
+            self._snapshot_map()
         self._record(hip, pitch, pose.origin, hit)
+
+    def _snapshot_map(self) -> None:
+        """Log M when it changed visibly: new or lost intervals, new inhibited areas, or ends moved > 2 mm."""
+        m = self.map
+        landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
+        last = self.log.maps[-1] if self.log.maps else None
+        if last is not None and last.inhibited == inhibited and len(last.landing) == len(landing):
+            pairs = zip(last.landing, landing, strict=True)
+            moved = max((abs(a - b) for old, new in pairs for a, b in zip(old, new, strict=True)), default=0.0)
+            if moved <= _SNAPSHOT_RESOLUTION:
+                return
+        self.log.maps.append(MapSnapshot(self.t, landing, inhibited, m.scanned().intervals))
 
     def _record(self, hip: Point, pitch: float, sensor_origin: Point, hit: Point | None) -> None:
         sp = self._support

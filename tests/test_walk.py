@@ -176,9 +176,9 @@ def _way_exists(terrain: Terrain, p: WalkParams) -> bool:
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000), noise=st.floats(0.0, 0.0003))
 def test_random_terrains_are_walked_safely(seed: int, noise: float) -> None:
-    """Random HC terrains (treads 0.16-0.40 m, steps 5-40 mm, ditches 2-7 cm, range noise <= 0.3 mm): never a
+    """Random HC terrains (treads 0.10-0.40 m, steps 5-40 mm, ditches 2-7 cm, range noise <= 0.3 mm): never a
     fall, footholds clear of edges, steps in limits, Fig 10 patterns; where no way exists at all, stopped."""
-    terrain = Terrain.random(seed, tread=(0.16, 0.40))
+    terrain = Terrain.random(seed)
     r = simulate(terrain, WalkParams(sensor_noise=noise), seed=seed)
     assert r.outcome in ("goal", "stopped"), r.reason
     assert_safe(r, terrain)
@@ -238,3 +238,56 @@ def test_logged_configuration_places_the_feet_and_hip() -> None:
         assert pos["right_sole"] == pytest.approx(f.right, abs=1e-6)
         assert pos["hip"] == pytest.approx(f.com, abs=1e-6)
         assert all(math.isfinite(t) for t in f.tau)
+
+
+def _terrain(*segments: tuple[float, float | None], goal: float) -> Terrain:
+    return Terrain.from_dict(
+        {
+            "format": "meltran-terrain/1",
+            "goal": goal,
+            "segments": [{"length": length, "height": h} for length, h in segments],
+        }
+    )
+
+
+def test_ground_below_the_map_resolution_is_walked_over() -> None:
+    """Steps too low for eq (11) (3 mm) and a crack narrower than the sampling (5 mm) are stood on, not fallen on."""
+    low_steps = _terrain((1.0, 0.0), (0.3, 0.003), (0.3, 0.006), (1.0, 0.009), goal=2.0)
+    crack = _terrain((1.0, 0.0), (0.005, None), (1.0, 0.0), goal=1.6)
+    for terrain in (low_steps, crack):
+        r = simulate(terrain)
+        assert r.outcome == "goal", r.reason
+
+
+def test_steps_too_tall_for_the_legs_end_in_a_safe_stop() -> None:
+    """A step higher than max_step_height (8 cm up, 7 cm down) is left out of the plan: the robot stops before it."""
+    for height in (0.08, -0.07):
+        r = simulate(_terrain((1.0, 0.0), (1.5, height), goal=1.6))
+        assert r.outcome == "stopped", r.reason
+        assert "left out" in r.reason
+        assert max(f.x for f in r.log.footholds) < 0.70
+
+
+def test_five_centimetre_steps_up_and_down_are_climbed() -> None:
+    """Steps of max_step_height (5 cm) up, up and down again are within the legs' reach."""
+    r = simulate(_terrain((1.0, 0.0), (0.4, 0.05), (0.4, 0.10), (1.0, 0.05), (1.0, 0.0), goal=2.6))
+    assert r.outcome == "goal", r.reason
+    assert {round(f.z, 2) for f in r.log.footholds} >= {0.0, 0.05, 0.10}
+
+
+def test_planning_margin_smaller_than_the_foot_makes_it_stumble() -> None:
+    """The real sole is the URDF's (d = 4 cm): planning with d = 1 cm puts it across an edge (the role of eq 12)."""
+    r = walk("paper_stairs", d=0.01)
+    assert r.outcome == "fell" and "straddles" in r.reason
+
+
+@pytest.mark.parametrize(
+    ("changes", "name"),
+    [({"y_c": 0.1}, "y_c"), ({"y_c": 0.31}, "y_c"), ({"max_step_height": 0.07}, "swing_clearance")],
+)
+def test_parameters_the_legs_cannot_carry_out_are_refused(changes: dict[str, float], name: str) -> None:
+    """A pendulum height or step height beyond the leg's reach is a ParameterError before the walk starts."""
+    from meltran_viz.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=name):
+        Walker(Terrain.load(preset_path("flat")), WalkParams().replace(**changes))
