@@ -25,7 +25,7 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
     )),
     ("LIPM and patterns", (
         ("y_c", "y_c [m]"), ("v_bar", "v̄ [m/s]"), ("x_turn", "|x̄| of I, III [m]"),
-        ("swing_clearance", "R above feet [m]"),
+        ("swing_clearance", "R above feet [m]"), ("max_step_height", "max step up/down [m]"),
     )),
     ("Sensing and maps", (
         ("step_threshold", "step threshold [m]"), ("d", "d [m] ('model')"), ("sensor_noise", "noise σ [m]"),
