@@ -16,6 +16,7 @@ the paper's clockwise-positive theta_body of eqs (7)-(8).
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -81,7 +82,7 @@ class MeltranModel:
             self.collision_model = pin.buildGeomFromUrdf(self.model, str(path), pin.GeometryType.COLLISION)
         except (RuntimeError, ValueError) as exc:
             raise ModelError(f"robot description {path}: {exc}") from exc
-        self.data = self.model.createData()
+        self._local = threading.local()  # one Pinocchio workspace per thread: browser sessions share the model
         self.path = path
         self.nq: int = self.model.nq
         self.mass: float = float(pin.computeTotalMass(self.model))
@@ -185,6 +186,14 @@ class MeltranModel:
     def joint_names(self) -> tuple[str, ...]:
         """The six leg joints in the order they occupy q[3:], v[3:] and joint_torques()."""
         return self._joint_names
+
+    @property
+    def data(self) -> pin.Data:
+        """The calling thread's Pinocchio workspace (the model is shared, its scratch data is not)."""
+        data = getattr(self._local, "data", None)
+        if data is None:
+            data = self._local.data = self.model.createData()
+        return data
 
     def configuration(
         self,

@@ -246,3 +246,26 @@ def test_model_loads_into_viser(robot: MeltranModel) -> None:
         assert all(f"pinocchio/visual/{name}" in viz.frames for name in names)
     finally:
         server.stop()
+
+
+def test_threads_sharing_one_model_get_their_own_workspace() -> None:
+    """Browser sessions share one model: forward kinematics from several threads at once stays exact."""
+    import threading
+
+    model = MeltranModel()
+    poses = [((0.01 * k, 0.25), 0.0, (0.01 * k - 0.05, 0.0), (0.01 * k + 0.05, 0.0)) for k in range(8)]
+    expected = [model.frame_positions(model.configuration(*pose))["left_sole"] for pose in poses]
+    wrong: list[int] = []
+
+    def work(k: int) -> None:
+        for _ in range(1500):
+            got = model.frame_positions(model.configuration(*poses[k]))["left_sole"]
+            if abs(got[0] - expected[k][0]) > 1e-9 or abs(got[1] - expected[k][1]) > 1e-9:
+                wrong.append(k)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(poses))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=60)
+    assert not wrong
