@@ -113,6 +113,7 @@ class MapSnapshot:
     landing: tuple[Interval, ...]
     inhibited: tuple[Interval, ...]
     scanned: tuple[Interval, ...]
+    heights: tuple[float, ...] = ()  # [m] the robot's belief of each landing interval's height (its midpoint)
 
 
 @dataclass

@@ -491,7 +491,9 @@ class Walker:
             moved = max((abs(a - b) for old, new in pairs for a, b in zip(old, new, strict=True)), default=0.0)
             if moved <= _SNAPSHOT_RESOLUTION:
                 return
-        self.log.maps.append(MapSnapshot(self.t, landing, inhibited, m.scanned().intervals))
+        known = dict(zip((a for a, _ in last.landing), last.heights, strict=True)) if last is not None else {}
+        heights = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing)
+        self.log.maps.append(MapSnapshot(self.t, landing, inhibited, m.scanned().intervals, heights))
 
     def _record(self, hip: Point, pitch: float, sensor_origin: Point, hit: Point | None) -> None:
         sp = self._support

@@ -291,3 +291,12 @@ def test_parameters_the_legs_cannot_carry_out_are_refused(changes: dict[str, flo
 
     with pytest.raises(ParameterError, match=name):
         Walker(Terrain.load(preset_path("flat")), WalkParams().replace(**changes))
+
+
+def test_map_snapshots_carry_the_believed_tread_heights() -> None:
+    """Each logged M interval comes with the height the robot believes its tread has (for drawing M on it)."""
+    terrain = Terrain.load(preset_path("paper_stairs"))
+    last = walk("paper_stairs").log.maps[-1]
+    assert len(last.heights) == len(last.landing)
+    for (a, b), h in zip(last.landing, last.heights, strict=True):
+        assert h == pytest.approx(terrain.height_at(0.5 * (a + b)), abs=1e-3)
