@@ -71,7 +71,7 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
     start; the exchange onto a foot max_step_height lower, s_max/2 away; the
     swing sole at its apex over a foot max_step_height higher.
     """
-    y_c, dz, clear = params.y_c, params.max_step_height + _HEIGHT_SLACK, params.swing_clearance
+    y_c, dz, clear = params.y_c, params.max_step_height + 2 * _HEIGHT_SLACK, params.swing_clearance
     poses = {
         "y_c": ((params.x_turn, y_c), (0.0, 0.0)),
         "max_step_height": ((params.s_max / 2, y_c + dz / 2), (0.0, 0.0)),
@@ -308,13 +308,17 @@ class Walker:
         return plan
 
     def _too_steep(self, z0: float, plan: Plan) -> float | None:
-        """The first planned foothold [m] whose sensed height differs too much from the one before, if any."""
+        """The first planned foothold [m] whose sensed height differs too much from the one before, if any.
+
+        P1 gets twice the sensing slack P2 gets, so that a P2 accepted now is not refused as the next P1
+        when more samples have moved its sensed height a little (the same idea as the planner's _EPS).
+        """
         z_prev = z0
-        for x in (plan.p1, plan.p2):
+        for x, slack in ((plan.p1, 2 * _HEIGHT_SLACK), (plan.p2, _HEIGHT_SLACK)):
             if x is None:
                 break
             z = self.map.height_at(x)
-            if z is None or abs(z - z_prev) > self.params.max_step_height + _HEIGHT_SLACK:
+            if z is None or abs(z - z_prev) > self.params.max_step_height + slack:
                 return x
             z_prev = z
         return None

@@ -76,7 +76,7 @@ def test_fk_then_ik_recovers_the_joint_angles(robot: MeltranModel, angles: tuple
     [
         ((0.0, -0.10), (0.0, 0.0), "left", "distance"),  # too far: ankle 0.32 m below the hip
         ((0.0, 0.0), (0.0, 0.15), "right", "distance"),  # too close: ankle 0.07 m below the hip
-        ((0.0, 0.0), (0.22, 0.12), "right", "hip_pitch"),  # reachable, but the hip would swing past its limit
+        ((0.0, 0.0), (0.21, 0.15), "right", "hip_pitch"),  # reachable, but the hip would swing past its limit
     ],
 )
 def test_unreachable_targets_raise(robot: MeltranModel, left: tuple, right: tuple, bad: str, words: str) -> None:

@@ -129,7 +129,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0.05 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.6" upper="1.2" effort="4.0" velocity="8"/>
+    <limit lower="-1.8" upper="1.2" effort="4.0" velocity="8"/>
   </joint>
   <link name="left_shank">
     <inertial>
@@ -233,7 +233,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 -0.05 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.6" upper="1.2" effort="4.0" velocity="8"/>
+    <limit lower="-1.8" upper="1.2" effort="4.0" velocity="8"/>
   </joint>
   <link name="right_shank">
     <inertial>
