@@ -300,3 +300,14 @@ def test_map_snapshots_carry_the_believed_tread_heights() -> None:
     assert len(last.heights) == len(last.landing)
     for (a, b), h in zip(last.landing, last.heights, strict=True):
         assert h == pytest.approx(terrain.height_at(0.5 * (a + b)), abs=1e-3)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.sampled_from([57925, 48085]) | st.integers(0, 100_000))
+def test_random_terrains_with_tall_and_tiny_steps_never_fall(seed: int) -> None:
+    """Steps from 0.5 mm (below eq 11's reach) to 7 cm (beyond the legs), with model errors, pitch and noise:
+    the robot reaches the goal or stops safely, never falls (57925 and 48085 once fell at the 5 cm limit)."""
+    terrain = Terrain.random(seed, step=(0.0005, 0.07))
+    params = WalkParams(sensor_noise=0.0002, pitch_error=0.017, mass_error=0.1, y_c_error=-0.05)
+    r = simulate(terrain, params, seed=seed)
+    assert r.outcome in ("goal", "stopped"), r.reason
