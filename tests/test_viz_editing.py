@@ -102,3 +102,29 @@ def test_save_overwrites_only_when_confirmed(tmp_path: Path) -> None:
     editing.save_terrain(other, "my_stairs", tmp_path, overwrite=True)
     assert Terrain.load(path).segments == other.segments
     assert editing.preset_names(tmp_path) == ["my_stairs"]
+
+
+def test_a_refused_edit_is_explained_by_what_it_would_do() -> None:
+    """A refusal names the edit in words (not a field the user never touched) and keeps values as shown."""
+    from meltran_viz.viz.inputs import EditSegment, RemoveSegment, SetGoal
+
+    start = TerrainError("paper_stairs", "start", "flat ground from -0.04 to 0.32 m")
+    text = editing.explain_refusal(STAIRS, RemoveSegment(0), start)
+    assert text.startswith("Removing segment 1 (the segments after it move back 1 m)")
+    assert "start" in text and "field 'start'" not in text
+    goal = TerrainError("edit", "goal", "a position within the terrain")
+    text = editing.explain_refusal(STAIRS, EditSegment(0, "0.01", "0"), goal)
+    assert text.startswith("Setting segment 1 to length 0.01 m") and "field 'goal'" not in text
+    bad = TerrainError("segment 2", "length", "a number of metres > 0, got 'nan'")
+    assert editing.explain_refusal(STAIRS, EditSegment(1, "nan", "0.019"), bad).endswith("keeping 0.16")
+    assert editing.describe_edit(STAIRS, SetGoal(" 1.2 ")) == "Moving the goal to x = 1.2 m"
+
+
+def test_an_edited_terrain_says_what_it_was_edited_from() -> None:
+    """The description saved after an edit starts "edited from NAME" once, keeping the old description."""
+    described = editing.with_description(STAIRS, "Two steps up.")
+    once = editing.edited_description(described, "paper_stairs")
+    assert once == "edited from paper_stairs: Two steps up."
+    again = editing.edited_description(editing.with_description(STAIRS, once), "paper_stairs")
+    assert again == once
+    assert editing.edited_description(STAIRS, "x") == "edited from x"

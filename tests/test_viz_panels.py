@@ -100,3 +100,28 @@ def test_profile_columns_are_sorted_and_keep_steps() -> None:
     assert np.all(np.diff(x) >= 0)
     assert sum(1 for s in samples if s.step) <= len(x) < len(samples)
     assert np.all(up == 0.002) and np.all(down == -0.002)
+
+
+def test_the_decision_line_says_the_plan_once() -> None:
+    """P1/P2 appear once in the decision line; a decision without a plan gives its reason, never "rest:."."""
+    from meltran_viz.log import Decision
+    from meltran_viz.viz.gui import decision_html
+
+    walk = Decision(0.45, 1, "walk", "footholds two steps ahead: P1 = 0.240 m, P2 = 0.360 m", 0.24, 0.36, "II")
+    text = decision_html(walk)
+    assert text.count("P1") == 1 and text.count("P2") == 1 and "next pattern II" in text
+    rest = decision_html(Decision(3.0, 9, "rest", "", None, None, None))
+    assert "rest: no plan." in rest and "rest:." not in rest
+    bare = decision_html(Decision(3.0, 9, "walk", "", 0.5, None, "II"))
+    assert "P1 = 0.500 m" in bare
+
+
+def test_colliding_labels_are_moved_apart_and_plans_fade() -> None:
+    """Q1 and Q3 at one spot (stepping gait) get distinct heights; a faded colour is lighter."""
+    from meltran_viz.viz.scene import LABEL_CLEAR, _faded, _spread_labels
+
+    placed = _spread_labels({"Q1": (0.5, 0.0), "Q2": (0.6, 0.0), "Q3": (0.5, 0.005), "R": (0.55, 0.2)})
+    assert placed["Q1"] == (0.5, 0.0) and placed["Q2"] == (0.6, 0.0) and placed["R"] == (0.55, 0.2)
+    assert placed["Q3"][1] - placed["Q1"][1] >= LABEL_CLEAR[1] - 1e-12
+    assert _faded((0, 190, 190), 0.0) == (0, 190, 190)
+    assert all(f > c for f, c in zip(_faded((0, 190, 190), 0.5), (0, 190, 190), strict=True))

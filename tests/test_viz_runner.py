@@ -112,3 +112,23 @@ def test_stepping_uses_as_of_the_end_match_the_walker(name: str) -> None:
     index = LogIndex(walker.log)
     assert index.stepping_uses(walker.t) == walker.stepping_uses
     assert index.stepping_uses(0.0) == 0
+
+
+def test_ground_at_gives_the_ground_in_force_at_each_time() -> None:
+    """Before an edit the playhead sees the old ground, from the edit on the new one; a restart forgets edits."""
+    runner = WalkRunner(STAIRS, WalkParams(), default_model())
+    first = editing.set_segment(STAIRS, 3, "1.0", "0.01")
+    second = editing.set_segment(first, 1, "0.2", "0.019")
+    runner.extend(1.0, 10.0)
+    runner.edit_terrain(first, 0.5)
+    runner.extend(1.0, 10.0)
+    runner.edit_terrain(second, 0.8)
+    assert runner.ground_at(0.0) is STAIRS and runner.ground_at(0.49) is STAIRS
+    assert runner.ground_at(0.6) is first and runner.ground_at(0.79) is first
+    assert runner.ground_at(0.9) is second and runner.ground_at(0.9) is runner.terrain
+    runner.extend(2.5, 10.0)
+    third = editing.set_segment(second, 3, "1.2", "0.0")
+    runner.edit_terrain(third, 2.0005)  # the walker steps past the playhead: the edit still shows there
+    assert runner.ground_at(2.0005) is third and runner.ground_at(1.99) is second
+    runner.restart(second, WalkParams())
+    assert runner.ground_at(0.6) is second

@@ -112,6 +112,18 @@ def _replace(terrain: Terrain, **changes: Any) -> Terrain:
         raise TerrainError("edit", err.field, err.expected) from None
 
 
+def edited_description(terrain: Terrain, edited_from: str) -> str:
+    """The description of a terrain edited in the playground from the one called ``edited_from``."""
+    prefix = f"edited from {edited_from}"
+    if terrain.description.startswith(prefix):
+        return terrain.description
+    return f"{prefix}: {terrain.description}" if terrain.description else prefix
+
+
+def with_description(terrain: Terrain, description: str) -> Terrain:
+    return _replace(terrain, description=description)
+
+
 def preset_names(folder: Path) -> list[str]:
     """Names of the terrain files in ``folder`` (without ``.json``), sorted."""
     return sorted(p.stem for p in folder.glob("*.json") if SAVE_NAME.fullmatch(p.stem))
@@ -140,3 +152,44 @@ def save_terrain(terrain: Terrain, name: str, folder: Path, overwrite: bool = Fa
     named = _replace(terrain, name=name.strip())
     named.save(path, overwrite=overwrite)
     return path
+
+
+def fmt_m(value: float) -> str:
+    """A length [m] as the terrain fields show it."""
+    return f"{value:.4g}"
+
+
+def describe_edit(terrain: Terrain, item: object) -> str:
+    """What an edit input would do to ``terrain``, in words ("Removing segment 1 (…)")."""
+    from .inputs import AddSegment, EditSegment, RemoveSegment, SetGoal
+
+    if isinstance(item, EditSegment):
+        return f"Setting segment {item.index + 1} to length {item.length.strip()} m, height {item.height.strip()}"
+    if isinstance(item, AddSegment):
+        return f"Adding a {item.kind} after segment {item.after + 1}"
+    if isinstance(item, RemoveSegment):
+        if 0 <= item.index < len(terrain.segments):
+            moved = fmt_m(terrain.segments[item.index].length)
+            return f"Removing segment {item.index + 1} (the segments after it move back {moved} m)"
+        return f"Removing segment {item.index + 1}"
+    if isinstance(item, SetGoal):
+        return f"Moving the goal to x = {item.text.strip()} m"
+    return "This edit"
+
+
+def explain_refusal(terrain: Terrain, item: object, err: TerrainError) -> str:
+    """The message for an edit the terrain or the walk refused, naming the edit, not a field it moved."""
+    action = describe_edit(terrain, item)
+    index = getattr(item, "index", -1)
+    if err.field in ("length", "height") and 0 <= index < len(terrain.segments):
+        segment = terrain.segments[index]
+        value = segment.length if err.field == "length" else segment.height
+        kept = "ditch" if value is None else fmt_m(value)
+        return f"segment {index + 1} {err.field}: {err.expected}; keeping {kept}"
+    what = {
+        "start": f"the robot's start at x = {fmt_m(terrain.start)} m would not be on known flat ground",
+        "goal": "the goal would not be reachable",
+        "segment": "the segment list would be wrong",
+        "segments": "the segment list would be wrong",
+    }.get(err.field, f"the terrain's {err.field} would be wrong")
+    return f"{action} is refused: {what} (needs {err.expected}); the ground in force stays."

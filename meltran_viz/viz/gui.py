@@ -111,13 +111,16 @@ def decision_html(decision: Decision | None) -> str:
     """The planner's latest decision in one line (§6.3)."""
     if decision is None:
         text = "No decision yet: the first one is made at the first mid-stance."
-    else:
+    else:  # the reason already states P1, P2 in words; the numbers only when it does not
         plan = ""
         if decision.p1 is not None:
-            plan = f" P1 = {decision.p1:.3f} m"
+            plan = f"P1 = {decision.p1:.3f} m"
             plan += f", P2 = {decision.p2:.3f} m" if decision.p2 is not None else ""
-            plan += f", next pattern {decision.next_pattern}" if decision.next_pattern else ""
-        text = f"t = {decision.t:.2f} s, support {decision.phase}, {decision.kind}:{plan}. {decision.reason}"
+        said = decision.reason.strip().rstrip(".")
+        body = said if said and (decision.p1 is None or "P1" in said) else "; ".join(x for x in (plan, said) if x)
+        body = body or "no plan"
+        after = f"; next pattern {decision.next_pattern}" if decision.next_pattern else ""
+        text = f"t = {decision.t:.2f} s, support {decision.phase}, {decision.kind}: {body}{after}."
     return f'<div id="meltran-decision" style="font-size:0.85em;padding:0 0.8em">{html.escape(text)}</div>'
 
 
@@ -180,8 +183,10 @@ LEGEND = (
     "**Scene**: black dots = sensed profile (eqs 9–10), red = detected steps (eq 11); "
     "thick blue = landing-area map M with its ends (Fig 6), red = inhibited (eq 12); "
     f"numbered marks = footholds in landing order, coloured by pattern ({_SWATCH}); "
-    "magenta = CoM trail; teal lines = constraint lines Q1Q2, Q2Q3 and R (Fig 2); "
-    "grey ghosts = planned P1, P2; cyan/yellow = landing areas S1, S2 (Fig 9)."
+    "magenta = CoM trail; olive lines = constraint lines Q1Q2, Q2Q3 and R (Fig 2); "
+    "grey ghosts = planned P1, P2; cyan/yellow = landing areas S1, S2 (Fig 9), fainter once the robot "
+    "stands on P1 until the next decision; orange = sensor beam (grey stub: no echo); "
+    "robot soles: light grey = left, dark grey = right; a red ✕ marks where a walk fell."
 )
 
 
@@ -220,6 +225,11 @@ class WalkPanel:
         if self._shown.get(key) != content:
             self._shown[key] = content
             handle.content = content
+
+    def show_speed(self, speed: float) -> None:
+        """Write the speed in force back into the slider (a typed 10 becomes 4)."""
+        if abs(float(self.gui_speed.value) - speed) > 1e-9:
+            self.gui_speed.value = speed  # type: ignore[misc]
 
     def show_time(self, t: float, simulated: float) -> None:
         """Move the scrubber to t [s] and stretch it over what has been simulated."""

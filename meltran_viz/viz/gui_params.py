@@ -41,7 +41,8 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
 )  # fmt: skip
 
 
-def _text(value: object) -> str:
+def param_text(value: object) -> str:
+    """A parameter value as its field shows it (None for ``d`` is "model")."""
     if value is None:
         return "model"
     if isinstance(value, float):
@@ -68,7 +69,7 @@ class ParamsPanel:
                     field: viser.GuiInputHandle = (
                         gui.add_checkbox(label, initial_value=value)
                         if isinstance(value, bool)
-                        else gui.add_text(label, _text(value), hint=name)
+                        else gui.add_text(label, param_text(value), hint=name)
                     )
                     on_user(field, emit, self._reader(name, field))
                     self._fields[name] = field
@@ -76,7 +77,8 @@ class ParamsPanel:
 
     @staticmethod
     def _reader(name: str, field: viser.GuiInputHandle) -> Callable[[], Input]:
-        return lambda: SetParam(name, str(field.value))
+        typed = not isinstance(field.value, bool)  # text fields are debounced, checkboxes are not
+        return lambda: SetParam(name, str(field.value), typed=typed)
 
     def show_error(self, name: str, message: str) -> None:
         """Show (or clear, with '') the message under the field ``name``."""
@@ -84,9 +86,12 @@ class ParamsPanel:
         if handle is not None:
             handle.content, handle.visible = error_html(message), bool(message)
 
-    def show_params(self, params: WalkParams) -> None:
-        """Put the values in force back into the fields (e.g. after a refusal of a checkbox)."""
+    def show_params(self, params: WalkParams, only: str | None = None) -> None:
+        """Put the values in force back into the fields (all, or only the field ``only``, after a refusal)."""
         for name, handle in self._fields.items():
+            if only is not None and name != only:
+                continue
             value = getattr(params, name)
-            if isinstance(value, bool):
-                handle.value = value  # type: ignore[misc]
+            shown = value if isinstance(value, bool) else param_text(value)
+            if handle.value != shown:
+                handle.value = shown  # type: ignore[misc]

@@ -14,10 +14,11 @@ from collections.abc import Callable
 import viser
 
 from ..terrain import Terrain
-from .editing import SAVE_NAME_RULE
+from .editing import SAVE_NAME_RULE, edited_description, fmt_m
 from .gui import on_user
 from .inputs import (
     AddSegment,
+    EditName,
     EditSegment,
     Input,
     LoadPreset,
@@ -30,8 +31,20 @@ from .inputs import (
 Emit = Callable[[Input], None]
 
 
-def _fmt(value: float) -> str:
-    return f"{value:.4g}"
+_fmt = fmt_m
+
+
+def _height(height: float | None) -> str:
+    return "ditch" if height is None else _fmt(height)
+
+
+def description_html(terrain: Terrain, edited_from: str | None) -> str:
+    """The terrain's description under the preset list; after an edit, "edited from NAME" first."""
+    text = terrain.description or "(no description)"
+    if edited_from is not None:
+        text = edited_description(terrain, edited_from)
+    style = "color:#555;font-size:0.8em;padding:0 1em"
+    return f'<div class="meltran-description" style="{style}">{html.escape(text)}</div>'
 
 
 def message_html(text: str, ok: bool = False) -> str:
@@ -48,7 +61,7 @@ class _Row:
         self.length = gui.add_text(f"{i + 1}: length [m]", _fmt(length))
         self.height = gui.add_text(
             f"{i + 1}: height [m]",
-            "ditch" if height is None else _fmt(height),
+            _height(height),
             hint="a height in m, or 'ditch'",
         )
         self.message = gui.add_html("", visible=False)
@@ -72,15 +85,18 @@ class TerrainPanel:
             "Editing a segment changes the ground **from now on**: the robot knows only what it "
             "has sensed. A preset or a random terrain starts a new walk."
         )
-        options = presets if current in presets else [current, *presets]
-        self.gui_preset = gui.add_dropdown("Preset", options or ["(none)"], initial_value=current or None)
+        options = presets or ["(none)"]  # files only: a random terrain is not one
+        self.gui_preset = gui.add_dropdown(
+            "Preset", options, initial_value=current if current in options else options[0]
+        )
+        self.gui_description = gui.add_html("")
         self.gui_load = gui.add_button("Load preset")
         self.gui_goal = gui.add_text("Goal x [m]", "")
         self.gui_segment = gui.add_number("Segment #", 1, min=1, step=1)
         self.gui_add_step = gui.add_button("Add step after #")
         self.gui_add_ditch = gui.add_button("Add ditch after #")
         self.gui_remove = gui.add_button("Remove segment #")
-        self.gui_seed = gui.add_number("Seed", 0, min=0, step=1)
+        self.gui_seed = gui.add_number("Seed", 0, step=1)  # no min: a bad seed is refused with a message
         self.gui_random = gui.add_button("Random terrain")
         self.gui_message = gui.add_html("")
         self._segments = gui.add_folder("Segments")
@@ -96,10 +112,11 @@ class TerrainPanel:
         on_user(self.gui_preset, emit, lambda: LoadPreset(self.gui_preset.value))
         self.gui_load.on_click(lambda _: emit(LoadPreset(self.gui_preset.value)))
         on_user(self.gui_goal, emit, lambda: SetGoal(self.gui_goal.value))
+        on_user(self.gui_name, emit, lambda: EditName(self.gui_name.value))
         self.gui_add_step.on_click(lambda _: emit(AddSegment("step", int(self.gui_segment.value) - 1)))
         self.gui_add_ditch.on_click(lambda _: emit(AddSegment("ditch", int(self.gui_segment.value) - 1)))
         self.gui_remove.on_click(lambda _: emit(RemoveSegment(int(self.gui_segment.value) - 1)))
-        self.gui_random.on_click(lambda _: emit(RandomTerrain(int(self.gui_seed.value))))
+        self.gui_random.on_click(lambda _: emit(RandomTerrain(float(self.gui_seed.value))))
         self.gui_save.on_click(lambda _: emit(SaveTerrain(self.gui_name.value, overwrite=False)))
         # the confirmation is for the name it was asked about, whatever the name field says now
         self.gui_overwrite.on_click(lambda _: emit(SaveTerrain(self._confirm, overwrite=True)))
@@ -117,6 +134,23 @@ class TerrainPanel:
         with self._segments:
             self._rows = [_Row(self._gui, i, s.length, s.height, self._emit) for i, s in enumerate(terrain.segments)]
 
+    def show_description(self, terrain: Terrain, edited_from: str | None) -> None:
+        self.gui_description.content = description_html(terrain, edited_from)
+
+    def restore(self, terrain: Terrain, segment: int | None) -> None:
+        """Put the values in force back into the goal field and the fields of ``segment`` (after a refusal)."""
+        if self.gui_goal.value != _fmt(terrain.goal):
+            self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
+        if segment is not None and 0 <= segment < len(self._rows) and segment < len(terrain.segments):
+            row, s = self._rows[segment], terrain.segments[segment]
+            for field, text in ((row.length, _fmt(s.length)), (row.height, _height(s.height))):
+                if field.value != text:
+                    field.value = text  # type: ignore[misc]
+
+    def show_seed(self, seed: int) -> None:
+        if self.gui_seed.value != seed:
+            self.gui_seed.value = seed  # type: ignore[misc]
+
     def show_message(self, text: str, ok: bool = False, segment: int | None = None) -> None:
         """A message next to the segment's fields (or under the terrain buttons)."""
         if segment is not None and 0 <= segment < len(self._rows):
@@ -125,13 +159,20 @@ class TerrainPanel:
         else:
             self.gui_message.content = message_html(text, ok) if text else ""
 
-    def set_presets(self, presets: list[str], current: str) -> None:
-        options = presets if current in presets else [current, *presets]
-        self.gui_preset.options = options
-        self.gui_preset.value = current  # type: ignore[misc]
+    def set_presets(self, presets: list[str], current: str | None) -> None:
+        """List the terrain files; select ``current`` if it is one (else the selection stays)."""
+        options = presets or ["(none)"]
+        if list(self.gui_preset.options) != options:
+            self.gui_preset.options = options
+        if current in options and self.gui_preset.value != current:
+            self.gui_preset.value = current  # type: ignore[misc]
 
     def ask_overwrite(self, name: str | None) -> None:
         """Show (or hide, with None) the confirmation button for replacing terrains/NAME.json."""
+        if name is None and not self._confirm:
+            return  # nothing asked: nothing to hide
+        if name is None:
+            self.show_save_message("")
         self.gui_overwrite.visible = name is not None
         self._confirm = name or ""
         if name is not None:

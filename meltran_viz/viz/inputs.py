@@ -32,6 +32,7 @@ class SetParam:
 
     name: str
     text: str
+    typed: bool = True  # a text field (debounced); False for a checkbox (applied at once)
 
 
 @dataclass(frozen=True)
@@ -64,13 +65,20 @@ class LoadPreset:
 
 @dataclass(frozen=True)
 class RandomTerrain:
-    seed: int
+    seed: float  # as typed in the seed field: a whole number >= 0 is used, anything else refused
 
 
 @dataclass(frozen=True)
 class SaveTerrain:
     name: str
     overwrite: bool  # True only from the confirmation button
+
+
+@dataclass(frozen=True)
+class EditName:
+    """The save name was edited (hides a pending overwrite confirmation)."""
+
+    text: str
 
 
 @dataclass(frozen=True)
@@ -83,5 +91,49 @@ class Toggle:
 
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
-    | RandomTerrain | SaveTerrain | Toggle
+    | RandomTerrain | SaveTerrain | Toggle | EditName
 )  # fmt: skip
+
+DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long
+
+
+def field_key(item: Input) -> tuple[str, object] | None:
+    """The text field an input comes from, if it is a typed edit to debounce (else None)."""
+    if isinstance(item, SetParam) and item.typed:
+        return ("param", item.name)
+    if isinstance(item, EditSegment):
+        return ("segment", item.index)
+    if isinstance(item, SetGoal):
+        return ("goal", None)
+    return None
+
+
+class Debouncer:
+    """Typed edits held back per field until it has been still for ``delay`` [s].
+
+    Repeated edits of one field coalesce into the last; times are passed in
+    (no clock here), so the session decides what "now" is.
+    """
+
+    def __init__(self, delay: float = DEBOUNCE) -> None:
+        self.delay = delay
+        self._pending: dict[tuple[str, object], tuple[float, Input]] = {}
+
+    def hold(self, key: tuple[str, object], item: Input, t: float) -> None:
+        """Keep ``item`` as the latest edit of field ``key``, made at t [s]."""
+        self._pending.pop(key, None)
+        self._pending[key] = (t, item)
+
+    def due(self, now: float) -> list[Input]:
+        """The edits whose field has been still for ``delay`` by ``now`` [s], oldest first; forgets them."""
+        ready = [k for k, (t, _) in self._pending.items() if now - t >= self.delay - 1e-9]
+        return [self._pending.pop(k)[1] for k in ready]
+
+    def flush(self) -> list[Input]:
+        """Every held edit, oldest first (before an input that must see them applied)."""
+        items = [item for _, item in self._pending.values()]
+        self._pending.clear()
+        return items
+
+    def __len__(self) -> int:
+        return len(self._pending)

@@ -17,6 +17,8 @@ from ..errors import ModelError
 from ..robot import MeltranModel
 
 ROOT = "/world/robot"  # under the world frame of scene.py
+# The URDF's blue/red soles would clash with pattern I / map M (blue) and steps / inhibited areas (red).
+SOLE_RGB = {"left_foot_0": (240, 240, 240), "right_foot_0": (95, 95, 95)}  # light grey left, dark grey right
 
 
 def _wxyz(rotation: np.ndarray) -> np.ndarray:
@@ -44,7 +46,7 @@ class RobotView:
 
     @staticmethod
     def _add_geometry(scene: viser.SceneApi, name: str, geometry: pin.GeometryObject) -> None:
-        shape, color = geometry.geometry, _rgb(geometry.meshColor)
+        shape, color = geometry.geometry, SOLE_RGB.get(geometry.name, _rgb(geometry.meshColor))
         placement = geometry.placement
         pose = {"position": placement.translation, "wxyz": _wxyz(placement.rotation)}
         if isinstance(shape, coal.Box):

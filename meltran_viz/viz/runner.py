@@ -23,6 +23,7 @@ from ..walk import Walker
 
 CHECKPOINT_EVERY = 0.5  # [s] of simulated time between checkpoints
 CHUNK = 0.05  # [s] of simulated time advanced between wall-clock checks
+EDIT_SLACK = 0.005  # [s] an edit takes effect at the walker's next step after the playhead, up to this later
 
 
 def _clone(walker: Walker) -> Walker:
@@ -56,6 +57,15 @@ class WalkRunner:
     def params(self) -> WalkParams:
         """The parameters as given (``d`` None when it comes from the model)."""
         return self._params
+
+    def ground_at(self, t: float) -> Terrain:
+        """The true ground in force at time t [s]: the walk's start terrain changed by the edits made by t."""
+        ground = self._base
+        for t_edit, edited in self._edits:
+            if t_edit > t + EDIT_SLACK:
+                break
+            ground = edited
+        return ground
 
     def restart(self, terrain: Terrain, params: WalkParams) -> None:
         """A new walk from t = 0; raises ``TerrainError``/``ParameterError`` and keeps the old one."""

@@ -38,7 +38,11 @@ INHIBITED_RGB = (220, 30, 30)
 PROFILE_RGB = (30, 30, 30)
 BEAM_RGB = (255, 140, 0)
 TRAIL_RGB = (200, 0, 140)
-LINE_RGB = (0, 150, 200)
+LINE_RGB = (120, 110, 0)  # olive: not S1's cyan, not the magenta trail
+LINE_Y = Y_FRONT - 0.012  # [m] constraint lines a little nearer the camera (at -y) than the trail
+FALL_RGB = (220, 0, 0)
+FELL_LABEL_DROP = 0.085  # [m] the "fell" label sits this far below the sole
+PLAN_FADE = 0.55  # [-] a plan older than the support phase shown is blended this much towards white
 S_RGB = {"S1": (0, 190, 190), "S2": (230, 180, 0)}
 
 
@@ -48,6 +52,25 @@ def _segments(points: list[tuple[tuple[float, float], tuple[float, float]]], y: 
         return np.full((1, 2, 3), -10.0, dtype=np.float32)
     arr = np.array(points, dtype=np.float32).reshape(-1, 2, 2)
     return np.stack([arr[..., 0], np.full(arr.shape[:2], y, np.float32), arr[..., 1]], axis=-1)
+
+
+LABEL_CLEAR = (0.035, 0.016)  # [m] labels nearer than this in x and z are moved apart
+
+
+def _spread_labels(points: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+    """Label positions (x, z) [m], each raised until it clears the ones placed before it."""
+    placed: dict[str, tuple[float, float]] = {}
+    for name, (x, z) in points.items():
+        while any(abs(x - a) < LABEL_CLEAR[0] and abs(z - b) < LABEL_CLEAR[1] for a, b in placed.values()):
+            z += LABEL_CLEAR[1]
+        placed[name] = (x, z)
+    return placed
+
+
+def _faded(rgb: tuple[int, int, int], fade: float) -> tuple[int, int, int]:
+    """``rgb`` blended ``fade`` (0..1) of the way towards white."""
+    r, g, b = (int(round(c + (255 - c) * fade)) for c in rgb)
+    return r, g, b
 
 
 class SceneView:
@@ -132,18 +155,36 @@ class SceneView:
         self._draw_map(index.map(t))
         self._draw_footholds(index, t)
         self._draw_phase(index.phase(frame.phase))
-        decision = index.decision(t)
-        self._draw_plan(decision if decision is not None and decision.phase == frame.phase else None, show_reach)
+        decision = index.decision(t)  # the last plan stays drawn, fainter, until the next decision
+        self._draw_plan(decision, show_reach, stale=decision is not None and decision.phase != frame.phase)
         return frame
 
+    def show_end(self, fell: tuple[float, float] | None) -> None:
+        """A red cross and "fell" at (x, z) [m] where a walk that fell ended; None hides it."""
+        if self._shown.get("fell") == fell:
+            return
+        self._shown["fell"] = fell
+        x, z = fell if fell is not None else (0.0, -10.0)
+        d = 0.025  # [m] half size of the cross
+        cross = _segments([((x - d, z - d), (x + d, z + d)), ((x - d, z + d), (x + d, z - d))], LINE_Y - 0.004)
+        self._line("/world/fell/cross", cross, FALL_RGB, 0.006)
+        # under the foothold numbers: above the foot are the R, P1 and P2 labels
+        self._label("/world/fell/label", "✕ fell here", x, z - FELL_LABEL_DROP, visible=fell is not None)
+
     def _line(self, name: str, points: np.ndarray, color: tuple[int, int, int], thickness: float) -> None:
+        """Line segments ``name``: created once, then their points, colour and thickness updated."""
         handle = self._lines.get(name)
         if handle is None:
             self._lines[name] = self.scene.add_line_segments(
                 name, points, color, thickness=thickness, thickness_units="world"
             )
-        else:
-            handle.points = points
+            return
+        handle.points = points
+        colors = np.array(color, dtype=np.uint8)  # one colour for all, as add_line_segments stores it
+        if handle.colors.shape != colors.shape or not np.array_equal(handle.colors, colors):
+            handle.colors = colors
+        if handle.thickness != thickness:
+            handle.thickness = thickness
 
     def _cloud(self, name: str, points: np.ndarray, colors: np.ndarray, size: float) -> None:
         handle = self._clouds.get(name)
@@ -266,21 +307,24 @@ class SceneView:
             pairs.append(phase.line_in)
             if phase.line_out is not None:
                 pairs.append(phase.line_out)
-        self._line("/world/plan/constraint_lines", _segments(pairs, Y_FRONT), LINE_RGB, 0.002)
+        self._line("/world/plan/constraint_lines", _segments(pairs, LINE_Y), LINE_RGB, 0.005)
         points = {}
         if phase is not None:
             points = {"Q1": phase.line_in[0], "Q2": phase.line_in[1], "R": phase.r}
             if phase.line_out is not None:
                 points["Q3"] = phase.line_out[1]
+        placed = _spread_labels(points)
         for name in ("Q1", "Q2", "Q3", "R"):
-            x, z = points.get(name, (0.0, 0.0))
+            x, z = placed.get(name, (0.0, 0.0))
             self._label(f"/world/plan/{name}", name, x, z + 0.005, visible=name in points)
 
-    def _draw_plan(self, decision: Decision | None, show_reach: bool) -> None:
-        key = (decision, show_reach)
+    def _draw_plan(self, decision: Decision | None, show_reach: bool, stale: bool = False) -> None:
+        """P1, P2 as ghost feet and S1, S2 as lines (§6.3, Fig 9); ``stale``: drawn fainter."""
+        key = (decision, show_reach, stale)
         if self._shown.get("plan") == key:
             return
         self._shown["plan"] = key
+        fade = PLAN_FADE if stale else 0.0
         for name in ("P1", "P2"):
             x = getattr(decision, name.lower()) if decision is not None else None
             z = self.sensed_height(x - 0.01, x + 0.01) if x is not None else None
@@ -293,6 +337,7 @@ class SceneView:
             if visible:
                 assert x is not None and z is not None
                 ghost.position = (x, Y_FRONT + 0.03, z + 0.008)
+                ghost.opacity = 0.45 * (1.0 - fade)
             ghost.visible = visible
             self._label(f"/world/plan/{name}_label", name, x or 0.0, (z or 0.0) + 0.02, visible=visible)
         for name in ("S1", "S2"):
@@ -303,4 +348,4 @@ class SceneView:
                 if z is not None:
                     lift = 0.016 if name == "S1" else 0.024
                     pairs.append(((a, z + lift), (b, z + lift)))
-            self._line(f"/world/plan/{name}", _segments(pairs, Y_FRONT - 0.006), S_RGB[name], 0.005)
+            self._line(f"/world/plan/{name}", _segments(pairs, Y_FRONT - 0.006), _faded(S_RGB[name], fade), 0.005)

@@ -7,6 +7,7 @@ it frees the session. All sessions share one robot model (read-only).
 from __future__ import annotations
 
 import threading
+import warnings
 from pathlib import Path
 
 import viser
@@ -17,6 +18,10 @@ from ..terrain import Terrain
 from ..walk import Walker, default_model
 from .scene import FOLLOW_AHEAD
 from .session import Session
+
+# A session checks its stop flag before each scene update, but a tab can still close while one is being
+# sent; viser then warns once that the update will never be delivered. That is expected: not shown.
+warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
 
 
 def load_start_terrain(path: Path, model: MeltranModel) -> Terrain:

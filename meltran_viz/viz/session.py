@@ -3,9 +3,11 @@
 viser runs GUI callbacks in a thread pool; here they only put an input in a
 queue. The session's thread applies the inputs, keeps the walk simulated ahead
 of the playhead, moves the playhead at wall-clock speed times the speed factor,
-and updates scene and panels inside ``client.atomic()`` at ``RATE`` Hz. It
-measures the re-plan latency: from the moment an input that changes the walk
-arrived to the end of the scene update that shows the new walk [ms].
+and updates scene and panels inside ``client.atomic()`` at ``RATE`` Hz. Typed
+edits are debounced per field (``inputs.Debouncer``): "0.305" is applied once,
+after the field has been still for ``DEBOUNCE``, not as "0", "0.", "0.3", ...
+It measures the re-plan latency: from the moment an edit that changes the walk
+was applied to the end of the scene update that shows the new walk [ms].
 """
 
 from __future__ import annotations
@@ -19,15 +21,18 @@ from pathlib import Path
 import viser
 
 from ..errors import MeltranError, ParameterError, TerrainError
+from ..log import Frame
 from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
-from .gui_params import ParamsPanel
+from .gui_params import ParamsPanel, param_text
 from .gui_terrain import TerrainPanel
 from .inputs import (
     AddSegment,
+    Debouncer,
+    EditName,
     EditSegment,
     Input,
     LoadPreset,
@@ -40,6 +45,7 @@ from .inputs import (
     SetParam,
     SetSpeed,
     Toggle,
+    field_key,
 )  # fmt: skip
 from .playback import Playback
 from .plots import Plots
@@ -50,6 +56,7 @@ from .timeline import LogIndex
 RATE = 40.0  # [Hz] scene updates per second while playing
 SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
+END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
 REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
@@ -62,6 +69,8 @@ class Session:
         self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
         self._stop = threading.Event()
         self._wake = threading.Event()  # set by an input (or close) to cut the wait for the next update
+        self._debounce = Debouncer()
+        self._ground: Terrain | None = None  # the ground drawn (the one in force at the playhead)
         self.playback = Playback()
         self.runner = WalkRunner(terrain, WalkParams(), model)
         self.index = LogIndex(self.runner.walker.log)
@@ -72,9 +81,9 @@ class Session:
         self._plots_at = 0.0  # [s] wall time of the last plot refresh
         self._plots_t = -1.0  # [s] playhead they show
         self._terrain_name = terrain.name or "terrain"
+        self._edited_from: str | None = None  # name of the terrain the one in force was edited from
         with client.atomic():
             self.scene = SceneView(client.scene, model)
-            self.scene.draw_terrain(terrain)
             self.panel = WalkPanel(client.gui, self.emit)
             tabs = client.gui.add_tab_group()
             with tabs.add_tab("Explain"):
@@ -86,6 +95,7 @@ class Session:
                     client.gui, editing.preset_names(folder), self._terrain_name, self.emit
                 )
                 self.terrain_panel.show_terrain(terrain, rebuild=True)
+                self.terrain_panel.show_description(terrain, None)
             with tabs.add_tab("Params"):
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
@@ -129,6 +139,8 @@ class Session:
             self.index.sync()
             self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
             last = now
+            if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
+                break
             self._draw(force_plots=arrived is not None)
             done = time.perf_counter()
             self._update_times.append(done)
@@ -138,34 +150,51 @@ class Session:
             self._wake.clear()
 
     def _apply_inputs(self) -> float | None:
-        """Apply every queued input; returns when the earliest one that re-plans arrived, if any."""
-        arrived = None
+        """Apply the queued inputs and the typed edits now due; returns when the first re-plan was applied."""
+        arrived: float | None = None
         while True:
             try:
                 t_in, item = self._inputs.get_nowait()
             except queue.Empty:
                 break
-            if isinstance(item, REPLANS) and arrived is None:
-                arrived = t_in
-            try:
-                self._apply(item)
-            except MeltranError as err:  # any refusal is shown, never raised out of the loop
-                self.terrain_panel.show_message(str(err))
+            key = field_key(item)
+            if key is not None:  # typed: wait until the field is still
+                self._debounce.hold(key, item, t_in)
+                continue
+            if isinstance(item, (*REPLANS, SaveTerrain)):  # a button acts on what was typed before it
+                for held in self._debounce.flush():
+                    arrived = self._run(held, arrived)
+            arrived = self._run(item, arrived)
+        for held in self._debounce.due(time.perf_counter()):
+            arrived = self._run(held, arrived)
         if self.runner.generation != self._generation:
             self._generation = self.runner.generation
             self.index = LogIndex(self.runner.walker.log)
             self.scene.invalidate()
         return arrived
 
+    def _run(self, item: Input, arrived: float | None) -> float | None:
+        """Apply one input; returns when the first re-plan of this update was applied [s]."""
+        if isinstance(item, REPLANS) and arrived is None:
+            arrived = time.perf_counter()
+        if not isinstance(item, SaveTerrain):  # the overwrite confirmation is for the moment it was asked
+            self.terrain_panel.ask_overwrite(None)
+        try:
+            self._apply(item)
+        except MeltranError as err:  # any refusal is shown, never raised out of the loop
+            self.terrain_panel.show_message(str(err))
+        return arrived
+
     def _apply(self, item: Input) -> None:
         pb = self.playback
         if isinstance(item, Press):
             w = self.runner.walker
-            if item.button in ("walk", "step") and w.done and pb.t >= w.t - 1e-9:
-                pb.t = 0.0  # at the end of the walk: play it again
+            if item.button in ("walk", "step") and w.done and pb.t >= w.t - END_SLACK:
+                pb.t = 0.0  # at the end of the walk (the scrubber rounds to 0.01 s): play it again
             {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
         elif isinstance(item, SetSpeed):
             pb.set_speed(item.speed)
+            self.panel.show_speed(pb.speed)
         elif isinstance(item, Scrub):
             pb.scrub(item.t, self.runner.walker.t)
         elif isinstance(item, Toggle):
@@ -178,6 +207,8 @@ class Session:
             self._new_terrain(item)
         elif isinstance(item, SaveTerrain):
             self._save(item)
+        elif isinstance(item, EditName):
+            pass  # it only hid the overwrite confirmation (in ``_run``)
 
     def _set_param(self, item: SetParam) -> None:
         old = self.runner.params
@@ -185,9 +216,8 @@ class Session:
             new = old.with_text(item.name, item.text)
             self.runner.restart(self.runner.terrain, new)
         except (ParameterError, TerrainError) as err:
-            keep = getattr(old, item.name)
-            self.params_panel.show_error(item.name, f"{err} — keeping {keep}")
-            self.params_panel.show_params(old)
+            self.params_panel.show_error(item.name, f"{err} — keeping {param_text(getattr(old, item.name))}")
+            self.params_panel.show_params(old, item.name)  # the value in force back into the field
             return
         self.params_panel.show_error(item.name, "")
         self.playback.t = 0.0
@@ -210,12 +240,14 @@ class Session:
             else:
                 self.runner.edit_terrain(new, self.playback.t)
         except TerrainError as err:
-            self.terrain_panel.show_message(str(err), segment=segment)
+            self.terrain_panel.show_message(editing.explain_refusal(terrain, item, err), segment=segment)
+            self.terrain_panel.restore(terrain, segment)  # the values in force back into the fields
             return
-        self.scene.draw_terrain(new)
         rebuild = len(new.segments) != len(terrain.segments)
         self.terrain_panel.show_terrain(new, rebuild=rebuild)
         self.terrain_panel.show_message("")
+        self._edited_from = self._edited_from or self._terrain_name
+        self.terrain_panel.show_description(new, self._edited_from)
 
     def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
         try:
@@ -226,22 +258,30 @@ class Session:
                 new = Terrain.load(editing.save_path(item.name, self.folder))
                 name = item.name
             else:
-                new = Terrain.random(item.seed)
-                name = f"random seed {item.seed}"
+                seed = item.seed
+                if not (seed == seed and seed >= 0 and float(seed).is_integer()):
+                    self.terrain_panel.show_message(f"seed: a whole number >= 0, got {seed:g}; the terrain stays")
+                    self.terrain_panel.show_seed(0 if seed != seed or seed < 0 else int(seed))
+                    return
+                new = Terrain.random(int(seed))
+                name = f"random seed {int(seed)}"
             self.runner.restart(new, self.runner.params)
         except (TerrainError, ParameterError) as err:
             self.terrain_panel.show_message(str(err))
             return
-        self._terrain_name = name
+        self._terrain_name, self._edited_from = name, None
         self.playback.reset()
-        self.scene.draw_terrain(new)
         self.terrain_panel.show_terrain(new, rebuild=True)
+        self.terrain_panel.show_description(new, None)
         self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
         self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
 
     def _save(self, item: SaveTerrain) -> None:
         try:
-            path = editing.save_terrain(self.runner.terrain, item.name, self.folder, overwrite=item.overwrite)
+            terrain = self.runner.terrain
+            if self._edited_from is not None:  # the file says what it was edited from
+                terrain = editing.with_description(terrain, editing.edited_description(terrain, self._edited_from))
+            path = editing.save_terrain(terrain, item.name, self.folder, overwrite=item.overwrite)
         except FileExistsError:
             self.terrain_panel.ask_overwrite(item.name.strip())
             return
@@ -252,6 +292,8 @@ class Session:
         self.terrain_panel.ask_overwrite(None)
         self.terrain_panel.show_save_message(f"saved {path.parent.name}/{path.name}", ok=True)
         self.terrain_panel.set_presets(editing.preset_names(self.folder), path.stem)
+        self._terrain_name, self._edited_from = path.stem, None
+        self.terrain_panel.show_description(terrain, None)
 
     # -- drawing ----------------------------------------------------------------------------------
 
@@ -259,7 +301,7 @@ class Session:
         """The status readout as of the playhead."""
         t, w, index = self.playback.t, self.runner.walker, self.index
         frame = index.frame(t)
-        at_end = w.done and t >= w.t - 1e-9
+        at_end = w.done and t >= w.t - END_SLACK
         exchange = index.exchange_number(t)
         return Status(
             pattern=frame.pattern if frame else "I",
@@ -276,10 +318,23 @@ class Session:
             rate_hz=self.update_rate,
         )
 
+    def _fall_mark(self, frame: Frame | None) -> tuple[float, float] | None:
+        """(x, z) [m] of the foremost sole when the playhead is at the end of a walk that fell, else None."""
+        w = self.runner.walker
+        if frame is None or not (w.done and w.outcome == "fell" and self.playback.t >= w.t - END_SLACK):
+            return None
+        sole = max(frame.left, frame.right, key=lambda p: p[0])
+        return (sole[0], sole[1])
+
     def _draw(self, force_plots: bool) -> None:
         t, index, panel = self.playback.t, self.index, self.panel
+        ground = self.runner.ground_at(t)
         with self.client.atomic():
+            if ground is not self._ground:  # the ground in force at the playhead (edits have a time)
+                self._ground = ground
+                self.scene.draw_terrain(ground)
             frame = self.scene.draw(index, t, self.show_reach)
+            self.scene.show_end(self._fall_mark(frame))
             panel.show("status", panel.gui_status, status_html(self.status()))
             panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
             if frame is not None:

@@ -108,9 +108,30 @@ def test_editing_a_segment_changes_the_landing_area_map(tab: Any) -> None:
     )
     assert m_at_end(tab) != before
     tab.get_by_role("tab", name="Terrain").click()
-    text_field(tab, "2: length [m]").fill("-1")  # refused: a message by the field, the map as it was
+    field = text_field(tab, "2: length [m]")
+    field.fill("-1")  # refused: a message by the field, the value in force back in it
     tab.wait_for_selector(".meltran-message", timeout=TIMEOUT)
-    assert "length" in tab.locator(".meltran-message").first.inner_text()
+    message = tab.locator(".meltran-message").first.inner_text()
+    assert "length" in message and "keeping 0.3" in message
+    tab.wait_for_function("e => e.value === '0.3'", arg=field.element_handle(), timeout=TIMEOUT)
+
+
+def test_typing_a_length_changes_the_ground_once(tab: Any, playground: Playground) -> None:
+    """Typing "0.305" key by key while walking is one ground change (debounced), not one per key."""
+    button(tab, "Walk").click()
+    wait_status(tab, "Number(s.footholds) >= 2")
+    session = next(s for s in playground.sessions.values() if s.playback.playing)
+    before = session.runner.generation
+    tab.get_by_role("tab", name="Terrain").click()
+    field = text_field(tab, "4: length [m]")
+    field.select_text()
+    field.press_sequentially("0.305", delay=60)  # [ms] between keys, well under the debounce
+    deadline = time.monotonic() + 10
+    while session.runner.generation == before and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)  # any further change would have been applied by now
+    assert session.runner.generation == before + 1
+    assert session.runner.terrain.segments[3].length == pytest.approx(0.305)
 
 
 def test_a_bad_parameter_is_refused_next_to_its_field(tab: Any) -> None:
@@ -120,6 +141,8 @@ def test_a_bad_parameter_is_refused_next_to_its_field(tab: Any) -> None:
     tab.wait_for_selector(".meltran-param-error", timeout=TIMEOUT)
     message = tab.locator(".meltran-param-error").first.inner_text()
     assert "s_min" in message and "keeping 0.1" in message
+    field = text_field(tab, "s_min [m]")
+    tab.wait_for_function("e => e.value === '0.1'", arg=field.element_handle(), timeout=TIMEOUT)
 
 
 def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: Any, playground: Playground) -> None:
@@ -147,7 +170,8 @@ def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: A
 
 
 def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) -> None:
-    """A screenshot mid-walk has tread colours and the robot's dark body and blue/red feet in the 3D view."""
+    """A screenshot mid-walk has tread colours, and the robot's slate body and orange sensor head where
+    the followed hip projects (the camera keeps the robot at the middle of the view, at y_c in height)."""
     button(tab, "Walk").click()
     wait_status(tab, "Number(s.footholds) >= 4")
     button(tab, "Pause").click()
@@ -156,15 +180,22 @@ def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) ->
     shot = tmp_path / "walk.png"
     tab.screenshot(path=str(shot))
     rgb = iio.imread(shot)[..., :3].astype(int)
-    view = rgb[:, : int(rgb.shape[1] * 0.7)]  # the 3D view, left of the control panel
-    r, g, b = view[..., 0], view[..., 1], view[..., 2]
-    tread = (r > 120) & (r > g + 8) & (g > b + 8) & (b > 60)  # beige to brown wood
-    body = (r < 90) & (g < 95) & (b < 110) & (np.abs(r - b) < 40)  # dark grey body and black motors
-    left_foot = (b > r + 60) & (b > 120)  # blue sole (and the blue landing-area map)
-    area = view.shape[0] * view.shape[1]
-    assert tread.sum() > 0.05 * area, f"terrain: {tread.sum()} pixels"
-    assert body.sum() > 0.002 * area, f"robot: {body.sum()} pixels"
-    assert left_foot.sum() > 50, f"blue: {left_foot.sum()} pixels"
+    h, w = rgb.shape[:2]
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    view = np.zeros((h, w), dtype=bool)
+    view[:, : int(w * 0.7)] = True  # the 3D view, left of the control panel
+    tread = view & (r > 120) & (r > g + 8) & (g > b + 8) & (b > 60)  # beige to brown wood
+    assert tread.sum() > 0.05 * view.sum(), f"terrain: {tread.sum()} pixels"
+    # The body's slate blue-grey (URDF 0.30 0.33 0.38, shaded) is used by nothing else in the scene:
+    # not the black profile dots and motors, the grey ditch floor, the labels or the bright blue map M.
+    body = (b > r + 10) & (b < g + 30) & (r < 70) & (b > 40) & (b < 100)
+    hip = np.zeros_like(view)
+    hip[int(0.2 * h) : int(0.5 * h), w // 2 - 120 : w // 2 + 120] = True  # around the hip: 0.31 h down
+    assert (body & hip).sum() > 2000, f"robot body by the hip: {(body & hip).sum()} pixels"
+    head = (r > 140) & (g > 70) & (g < 125) & (b < 50) & (r > 1.6 * g)  # the orange sensor head, shaded
+    ahead = np.zeros_like(view)
+    ahead[int(0.3 * h) : int(0.5 * h), w // 2 : w // 2 + 300] = True  # in front of the hip, at its height
+    assert (head & ahead).sum() > 150, f"sensor head: {(head & ahead).sum()} pixels"
 
 
 def test_save_asks_before_overwriting(tab: Any, terrains: Path) -> None:
@@ -184,6 +215,12 @@ def test_save_asks_before_overwriting(tab: Any, terrains: Path) -> None:
     confirm = button(tab, "Overwrite browser_walk.json")
     confirm.wait_for(timeout=TIMEOUT)
     assert saved.read_text() == first  # not replaced without the confirmation
+    text_field(tab, "Name").fill("browser_walk2")  # any other input withdraws the question
+    confirm.wait_for(state="hidden", timeout=TIMEOUT)
+    text_field(tab, "Name").fill("browser_walk")
+    button(tab, "Save to terrains/").click()
+    confirm.wait_for(timeout=TIMEOUT)
     confirm.click()
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
     assert '"length": 0.25' in saved.read_text()
+    assert '"description": "edited from ' in saved.read_text()
