@@ -167,6 +167,11 @@ class TerrainPanel:
         if current in options and self.gui_preset.value != current:
             self.gui_preset.value = current  # type: ignore[misc]
 
+    @property
+    def confirming(self) -> str:
+        """The name whose overwrite the confirmation button asks about ('' if none)."""
+        return self._confirm
+
     def ask_overwrite(self, name: str | None) -> None:
         """Show (or hide, with None) the confirmation button for replacing terrains/NAME.json."""
         if name is None and not self._confirm:

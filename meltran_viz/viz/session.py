@@ -177,7 +177,10 @@ class Session:
         """Apply one input; returns when the first re-plan of this update was applied [s]."""
         if isinstance(item, REPLANS) and arrived is None:
             arrived = time.perf_counter()
-        if not isinstance(item, SaveTerrain):  # the overwrite confirmation is for the moment it was asked
+        # The overwrite confirmation is for the moment it was asked; a late echo of the very name it
+        # asks about (the browser may deliver the field's update after the Save click) does not withdraw it.
+        same_name = isinstance(item, EditName) and item.text.strip() == self.terrain_panel.confirming
+        if not isinstance(item, SaveTerrain) and not same_name:
             self.terrain_panel.ask_overwrite(None)
         try:
             self._apply(item)

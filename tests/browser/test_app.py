@@ -198,27 +198,35 @@ def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) ->
     assert (head & ahead).sum() > 150, f"sensor head: {(head & ahead).sum()} pixels"
 
 
+SETTLE_MS = 700  # [ms] the browser may deliver a text field's value after a later click: let it arrive first
+
+
+def name_then_save(tab: Any, name: str) -> None:
+    """Type a save name, let its value reach the server, then press Save."""
+    text_field(tab, "Name").fill(name)
+    tab.wait_for_timeout(SETTLE_MS)
+    button(tab, "Save to terrains/").click()
+
+
 def test_save_asks_before_overwriting(tab: Any, terrains: Path) -> None:
     """Save writes NAME.json into the terrains folder; an existing name needs the Overwrite confirmation."""
     tab.get_by_role("tab", name="Terrain").click()
-    text_field(tab, "Name").fill("../outside")
-    button(tab, "Save to terrains/").click()
+    name_then_save(tab, "../outside")
     tab.wait_for_selector("text=no '/'", timeout=TIMEOUT)
     assert not (terrains.parent / "outside.json").exists()
-    text_field(tab, "Name").fill("browser_walk")
-    button(tab, "Save to terrains/").click()
+    name_then_save(tab, "browser_walk")
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
     saved = terrains / "browser_walk.json"
     first = saved.read_text()
     text_field(tab, "2: length [m]").fill("0.25")
+    tab.wait_for_timeout(SETTLE_MS)
     button(tab, "Save to terrains/").click()
     confirm = button(tab, "Overwrite browser_walk.json")
     confirm.wait_for(timeout=TIMEOUT)
     assert saved.read_text() == first  # not replaced without the confirmation
     text_field(tab, "Name").fill("browser_walk2")  # any other input withdraws the question
     confirm.wait_for(state="hidden", timeout=TIMEOUT)
-    text_field(tab, "Name").fill("browser_walk")
-    button(tab, "Save to terrains/").click()
+    name_then_save(tab, "browser_walk")
     confirm.wait_for(timeout=TIMEOUT)
     confirm.click()
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
