@@ -311,3 +311,18 @@ def test_random_terrains_with_tall_and_tiny_steps_never_fall(seed: int) -> None:
     params = WalkParams(sensor_noise=0.0002, pitch_error=0.017, mass_error=0.1, y_c_error=-0.05)
     r = simulate(terrain, params, seed=seed)
     assert r.outcome in ("goal", "stopped"), r.reason
+
+
+def test_walker_steps_to_each_support_exchange() -> None:
+    """advance_to_exchange stops right at the next touchdown; the steppable walk equals simulate()'s."""
+    terrain = Terrain.load(preset_path("paper_stairs"))
+    w = Walker(terrain)
+    for _ in range(5):
+        n = len(w.log.exchanges)
+        w.advance_to_exchange()
+        assert len(w.log.exchanges) == n + 1
+        assert w.t == pytest.approx(w.log.exchanges[-1], abs=1.5e-3)
+    w.run()
+    whole = walk("paper_stairs")
+    assert [f.x for f in w.log.footholds] == [f.x for f in whole.log.footholds]
+    assert w.outcome == whole.outcome
