@@ -25,7 +25,7 @@ from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
 from .log import Decision, Foothold, Frame, MapSnapshot, Phase, Point, WalkLog
 from .params import WalkParams
-from .planner import Plan, decide
+from .planner import Plan, Selection, decide
 from .result import WalkResult
 from .robot import MeltranModel
 from .sensor import SensorParams, UltrasonicSensor
@@ -215,11 +215,6 @@ class Walker:
         self.terrain = terrain
         self.sensor.terrain = terrain
 
-    @property
-    def pattern(self) -> Pattern:
-        """Pattern of the current support phase."""
-        return self._support.pattern
-
     def result(self, wall_time: float = 0.0) -> WalkResult:
         """The walk so far as a ``WalkResult`` (CONTRACTS.md §3)."""
         return WalkResult(
@@ -273,9 +268,9 @@ class Walker:
         sp.planned = True
         if sp.committed is not None:
             x2, pattern2 = sp.committed
-            self._commit(x2, pattern2, None, final=False)
-            reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
-            self._decide_log("step_back", reason, x2, None, pattern2)
+            if self._commit(x2, pattern2, None, final=False):
+                reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
+                self._decide_log("step_back", reason, x2, None, pattern2)
             return
         if sp.final:
             self._rest(f"last foothold at x={sp.x:.3f} m: come to rest")
@@ -552,10 +547,8 @@ class Walker:
         p1: float | None,
         p2: float | None,
         pattern: Pattern | None,
-        sel: object | None = None,
+        sel: Selection | None = None,
     ) -> None:
-        s1 = getattr(sel, "s1", None)
-        s2 = getattr(sel, "s2", None)
         self.log.decisions.append(
             Decision(
                 t=self.t,
@@ -565,8 +558,8 @@ class Walker:
                 p1=p1,
                 p2=p2,
                 next_pattern=pattern.value if pattern else None,
-                s1=s1.intervals if s1 is not None else (),
-                s2=s2.intervals if s2 is not None else (),
+                s1=sel.s1.intervals if sel is not None else (),
+                s2=sel.s2.intervals if sel is not None else (),
             )
         )
 
