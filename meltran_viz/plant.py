@@ -83,11 +83,32 @@ class Fall:
 
 
 @dataclass(frozen=True)
+class Trace:
+    """The servo-rate history of one stretch (every dt_control), for the full-body verdict and plots.
+
+    Arrays of equal length N, one entry per servo tick after the stretch began.
+    The hip, swing and support soles follow from ``motion`` and ``x_rel``; a
+    plant that simulates the multibody also gives what it simulated.
+    """
+
+    motion: Motion
+    t: np.ndarray  # (N,) [s]
+    x_rel: np.ndarray  # (N,) [m] CoM x relative to the support foothold
+    vx: np.ndarray  # (N,) [m/s]
+    u1: np.ndarray  # (N,) [N m] eq (2) ankle torque
+    q: np.ndarray | None = None  # (N, nq) simulated configuration (multibody only)
+    v: np.ndarray | None = None  # (N, nv) simulated velocity (multibody only)
+    tau: np.ndarray | None = None  # (N, 6) [N m] applied joint torques (multibody only)
+    forces: np.ndarray | None = None  # (N, n_contacts, 2) [N] contact forces (x, z) (multibody only)
+
+
+@dataclass(frozen=True)
 class Stretch:
     """What one ``Plant.advance`` produced."""
 
     samples: tuple[BodySample, ...]  # at the requested sensing instants reached (in order)
     end: BodySample  # the state at the end of the stretch (at ``until``, or at the fall)
+    trace: Trace  # every servo tick of the stretch
     fall: Fall | None = None
 
 
