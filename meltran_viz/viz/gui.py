@@ -64,6 +64,7 @@ class Status:
     reason: str
     replan_ms: float | None  # [ms] last edit -> scene updated
     rate_hz: float  # scene updates per second
+    session: int = 0  # the client id of the tab (scripts and tests find its session by it)
 
 
 def status_html(s: Status) -> str:
@@ -77,7 +78,7 @@ def status_html(s: Status) -> str:
     return (
         f'<div id="meltran-status" data-pattern="{s.pattern}" data-footholds="{s.footholds}" '
         f'data-stepping="{s.stepping_uses}" data-t="{s.t:.3f}" data-playing="{int(s.playing)}" '
-        f'data-exchange="{s.exchange or ""}" data-outcome="{s.outcome or ""}" '
+        f'data-exchange="{s.exchange or ""}" data-outcome="{s.outcome or ""}" data-session="{s.session}" '
         f'style="font-size:0.9em;line-height:1.5;padding:0 0.8em">'
         f'<div style="font-size:1.15em"><b style="color:{colour}">Pattern: {s.pattern}</b></div>'
         f"<div>Footholds: {s.footholds} · stepping-gait uses: {s.stepping_uses}</div>"

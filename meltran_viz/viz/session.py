@@ -16,6 +16,7 @@ import queue
 import threading
 import time
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
 
 import viser
@@ -82,6 +83,10 @@ class Session:
         self._plots_t = -1.0  # [s] playhead they show
         self._terrain_name = terrain.name or "terrain"
         self._edited_from: str | None = None  # name of the terrain the one in force was edited from
+        # Fields whose typed value was refused: the text stays (the user may still be typing) until
+        # another input shows the user moved on; then the value in force goes back and the message goes.
+        self._refused: dict[tuple[str, object], Callable[[], None]] = {}
+        self.updates = 0  # scene updates sent so far (tests wait on it)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
             self.panel = WalkPanel(client.gui, self.emit)
@@ -144,6 +149,7 @@ class Session:
             self._draw(force_plots=arrived is not None)
             done = time.perf_counter()
             self._update_times.append(done)
+            self.updates += 1
             if arrived is not None:
                 self.replan_ms.append(1e3 * (done - arrived))
             self._wake.wait(max(0.0, 1.0 / RATE - (done - began)))
@@ -158,6 +164,7 @@ class Session:
             except queue.Empty:
                 break
             key = field_key(item)
+            self._settle_refusals(keep=key)
             if key is not None:  # typed: wait until the field is still
                 self._debounce.hold(key, item, t_in)
                 continue
@@ -173,6 +180,15 @@ class Session:
             self.scene.invalidate()
         return arrived
 
+    def _settle_refusals(self, keep: tuple[str, object] | None) -> None:
+        """An input arrived: every refused field but ``keep`` (still being typed) gets its value in force back."""
+        for key in [k for k in self._refused if k != keep]:
+            self._refused.pop(key)()
+
+    def _refuse(self, key: tuple[str, object], settle: Callable[[], None]) -> None:
+        """Remember that field ``key`` holds a refused text; ``settle`` restores it and clears its message."""
+        self._refused[key] = settle
+
     def _run(self, item: Input, arrived: float | None) -> float | None:
         """Apply one input; returns when the first re-plan of this update was applied [s]."""
         if isinstance(item, REPLANS) and arrived is None:
@@ -185,7 +201,7 @@ class Session:
         try:
             self._apply(item)
         except MeltranError as err:  # any refusal is shown, never raised out of the loop
-            self.terrain_panel.show_message(str(err))
+            self._say_refusal(str(err))
         return arrived
 
     def _apply(self, item: Input) -> None:
@@ -220,10 +236,27 @@ class Session:
             self.runner.restart(self.runner.terrain, new)
         except (ParameterError, TerrainError) as err:
             self.params_panel.show_error(item.name, f"{err} — keeping {param_text(getattr(old, item.name))}")
-            self.params_panel.show_params(old, item.name)  # the value in force back into the field
+            if item.typed:  # what was typed stays: the user may still be typing (0 on the way to 0.15)
+                self._refuse(("param", item.name), lambda: self._settle_param(item.name))
+            else:
+                self.params_panel.show_params(old, item.name)
             return
+        self._refused.pop(("param", item.name), None)
         self.params_panel.show_error(item.name, "")
         self.playback.t = 0.0
+
+    def _say_refusal(self, text: str) -> None:
+        """A refusal under the terrain buttons; the next input clears it."""
+        self.terrain_panel.show_message(text)
+        self._refuse(("message", None), lambda: self.terrain_panel.show_message(""))
+
+    def _settle_param(self, name: str) -> None:
+        self.params_panel.show_params(self.runner.params, name)  # the value in force back into the field
+        self.params_panel.show_error(name, "")
+
+    def _settle_terrain(self, segment: int | None) -> None:
+        self.terrain_panel.restore(self.runner.terrain, segment)  # the values in force back into the fields
+        self.terrain_panel.show_message("", segment=segment)
 
     def _edit_terrain(self, item: EditSegment | AddSegment | RemoveSegment | SetGoal) -> None:
         terrain = self.runner.terrain
@@ -244,8 +277,15 @@ class Session:
                 self.runner.edit_terrain(new, self.playback.t)
         except TerrainError as err:
             self.terrain_panel.show_message(editing.explain_refusal(terrain, item, err), segment=segment)
-            self.terrain_panel.restore(terrain, segment)  # the values in force back into the fields
+            key = field_key(item)
+            if key is not None:  # a typed field keeps its text until the user moves on
+                self._refuse(key, lambda: self._settle_terrain(segment))
+            else:
+                self._refuse(("terrain", None), lambda: self._settle_terrain(segment))
             return
+        key = field_key(item)
+        if key is not None:
+            self._refused.pop(key, None)
         rebuild = len(new.segments) != len(terrain.segments)
         self.terrain_panel.show_terrain(new, rebuild=rebuild)
         self.terrain_panel.show_message("")
@@ -256,21 +296,21 @@ class Session:
         try:
             if isinstance(item, LoadPreset):
                 if item.name not in editing.preset_names(self.folder):
-                    self.terrain_panel.show_message(f"'{item.name}' is not a terrain file in {self.folder}")
+                    self._say_refusal(f"'{item.name}' is not a terrain file in {self.folder}")
                     return
                 new = Terrain.load(editing.save_path(item.name, self.folder))
                 name = item.name
             else:
                 seed = item.seed
                 if not (seed == seed and seed >= 0 and float(seed).is_integer()):
-                    self.terrain_panel.show_message(f"seed: a whole number >= 0, got {seed:g}; the terrain stays")
+                    self._say_refusal(f"seed: a whole number >= 0, got {seed:g}; the terrain stays")
                     self.terrain_panel.show_seed(0 if seed != seed or seed < 0 else int(seed))
                     return
                 new = Terrain.random(int(seed))
                 name = f"random seed {int(seed)}"
             self.runner.restart(new, self.runner.params)
         except (TerrainError, ParameterError) as err:
-            self.terrain_panel.show_message(str(err))
+            self._say_refusal(str(err))
             return
         self._terrain_name, self._edited_from = name, None
         self.playback.reset()
@@ -319,6 +359,7 @@ class Session:
             reason=w.reason if at_end else "",
             replan_ms=self.replan_ms[-1] if self.replan_ms else None,
             rate_hz=self.update_rate,
+            session=self.client.client_id,
         )
 
     def _fall_mark(self, frame: Frame | None) -> tuple[float, float] | None:

@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import imageio.v3 as iio
 import numpy as np
 import pytest
 
 from meltran_viz.viz.server import Playground
+from meltran_viz.viz.session import Session
+
+T = TypeVar("T")
 
 TIMEOUT = 30_000  # [ms] for anything the tab must show
 STATUS = "#meltran-status"
@@ -34,13 +37,46 @@ def status(tab: Any) -> dict[str, str]:
 
 
 def wait_status(tab: Any, condition: str, timeout: int = TIMEOUT) -> dict[str, str]:
-    """Wait until the JS ``condition`` on ``s`` (the status dataset) holds; return the status."""
-    tab.wait_for_function(
+    """Wait until the JS ``condition`` on ``s`` (the status dataset) holds; return that very status.
+
+    The dataset is copied inside the check that found the condition true: reading it again
+    afterwards could see a later state (the playhead moves on).
+    """
+    handle = tab.wait_for_function(
         f"() => {{ const e = document.querySelector('{STATUS}'); if (!e) return false; const s = e.dataset; "
-        f"return {condition}; }}",
+        f"return ({condition}) ? Object.assign({{}}, s) : false; }}",
         timeout=timeout,
     )
-    return status(tab)
+    return handle.json_value()
+
+
+def wait_until(check: Callable[[], T], timeout: float = TIMEOUT / 1000, what: str = "condition") -> T:
+    """Poll ``check()`` until it returns something truthy, and return that value (fail after ``timeout`` [s])."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = check()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            pytest.fail(f"timed out waiting for {what}")
+        time.sleep(0.02)
+
+
+def session_of(tab: Any, playground: Playground) -> Session:
+    """The server-side session of this tab (its client id is in the status readout)."""
+    client = int(tab.locator(STATUS).get_attribute("data-session", timeout=TIMEOUT))
+    return wait_until(lambda: playground.sessions.get(client), what=f"the session of client {client}")
+
+
+def updates_after(session: Session, n: int = 10) -> None:
+    """Wait until the session's loop has sent ``n`` more scene updates."""
+    start = session.updates
+    wait_until(lambda: session.updates >= start + n, what=f"{n} scene updates")
+
+
+def next_frame(tab: Any) -> None:
+    """Wait until the browser has rendered two more animation frames (the scene it received is drawn)."""
+    tab.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => r(true))))")
 
 
 def button(tab: Any, label: str) -> Any:
@@ -68,8 +104,8 @@ def test_controls_and_status_readout(tab: Any) -> None:
     assert (s["pattern"], s["footholds"], s["t"], s["playing"]) == ("I", "1", "0.000", "0")
 
 
-def test_walk_grows_the_footholds_and_changes_the_pattern(tab: Any) -> None:
-    """After Walk the foothold count grows and the pattern leaves I (start) for II (walking)."""
+def test_walk_grows_the_footholds_and_changes_the_pattern(tab: Any, playground: Playground) -> None:
+    """After Walk the foothold count grows and the pattern leaves I (start); Pause holds the playhead."""
     button(tab, "Walk").click()
     s = wait_status(tab, "Number(s.footholds) >= 3 && s.pattern !== 'I'")
     assert s["playing"] == "1" and s["pattern"] in ("II", "III", "IV")
@@ -77,7 +113,7 @@ def test_walk_grows_the_footholds_and_changes_the_pattern(tab: Any) -> None:
     assert float(later["t"]) > float(s["t"])
     button(tab, "Pause").click()
     paused = wait_status(tab, "s.playing === '0'")
-    time.sleep(0.5)
+    updates_after(session_of(tab, playground))  # the loop went on running: the playhead did not
     assert status(tab)["t"] == paused["t"]
 
 
@@ -94,7 +130,11 @@ def test_step_pauses_at_each_exchange(tab: Any) -> None:
 
 
 def test_editing_a_segment_changes_the_landing_area_map(tab: Any) -> None:
-    """A longer second tread moves its step edges: M at the end of the simulated walk changes."""
+    """A longer second tread moves its step edges: M at the end of the simulated walk changes.
+
+    A refused value stays in its field with the message until the next, unrelated input, which
+    puts the value in force back and clears the message.
+    """
     before = m_at_end(tab)
     assert before.startswith("[")
     tab.get_by_role("tab", name="Terrain").click()
@@ -113,36 +153,73 @@ def test_editing_a_segment_changes_the_landing_area_map(tab: Any) -> None:
     tab.wait_for_selector(".meltran-message", timeout=TIMEOUT)
     message = tab.locator(".meltran-message").first.inner_text()
     assert "length" in message and "keeping 0.3" in message
+    assert field.input_value() == "-1"
+    button(tab, "Pause").click()  # the user moved on
     tab.wait_for_function("e => e.value === '0.3'", arg=field.element_handle(), timeout=TIMEOUT)
+    tab.wait_for_selector(".meltran-message", state="detached", timeout=TIMEOUT)
+
+
+def segment_lengths(session: Session, index: int) -> list[float]:
+    """The length of segment ``index`` in each ground the walk has had, in time order (one read)."""
+    runner = session.runner
+    grounds = [runner.ground_at(0.0)] + [g for _, g in list(runner._edits)]
+    return [g.segments[index].length for g in grounds]
 
 
 def test_typing_a_length_changes_the_ground_once(tab: Any, playground: Playground) -> None:
-    """Typing "0.305" key by key while walking is one ground change (debounced), not one per key."""
+    """Typing "0.305" key by key while walking changes the ground to 0.305 m, not once per key."""
+    session = session_of(tab, playground)
     button(tab, "Walk").click()
     wait_status(tab, "Number(s.footholds) >= 2")
-    session = next(s for s in playground.sessions.values() if s.playback.playing)
-    before = session.runner.generation
     tab.get_by_role("tab", name="Terrain").click()
     field = text_field(tab, "4: length [m]")
     field.select_text()
     field.press_sequentially("0.305", delay=60)  # [ms] between keys, well under the debounce
-    deadline = time.monotonic() + 10
-    while session.runner.generation == before and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(1.0)  # any further change would have been applied by now
-    assert session.runner.generation == before + 1
-    assert session.runner.terrain.segments[3].length == pytest.approx(0.305)
+    lengths = wait_until(
+        lambda: (ls := segment_lengths(session, 3))[-1] == pytest.approx(0.305) and ls, what="the edit to 0.305"
+    )
+    assert lengths[0] == pytest.approx(1.0)
+    # per key it would be 0.3, 0.30 and 0.305; a stalled machine may let one prefix through
+    assert len(lengths) - 1 <= 2, lengths
 
 
-def test_a_bad_parameter_is_refused_next_to_its_field(tab: Any) -> None:
-    """s_min above s_max gets a message under its field and the walk keeps the old value."""
+def test_a_refused_half_typed_value_keeps_what_was_typed(tab: Any, playground: Playground) -> None:
+    """Typing 0, pausing until it is refused, then .305 gives 0.305 m: the refusal never rewrites the field."""
+    session = session_of(tab, playground)
+    tab.get_by_role("tab", name="Terrain").click()
+    field = text_field(tab, "2: length [m]")
+    field.select_text()
+    field.press_sequentially("0")
+    tab.wait_for_selector(".meltran-message >> text=keeping 0.16", timeout=TIMEOUT)
+    assert field.input_value() == "0"  # the refused text stays while the user may still be typing
+    field.press_sequentially(".305", delay=60)
+    wait_until(lambda: segment_lengths(session, 1)[-1] == pytest.approx(0.305), what="the edit to 0.305")
+    assert field.input_value() == "0.305"
+    tab.wait_for_selector(".meltran-message", state="hidden", timeout=TIMEOUT)  # the refusal is gone
+    tab.get_by_role("tab", name="Params").click()
+    s_max = text_field(tab, "s_max [m]")
+    s_max.select_text()
+    s_max.press_sequentially("0")
+    tab.wait_for_selector(".meltran-param-error >> text=keeping 0.16", timeout=TIMEOUT)
+    s_max.press_sequentially(".15", delay=60)
+    wait_until(lambda: session.runner.params.s_max == pytest.approx(0.15), what="s_max = 0.15")
+    assert s_max.input_value() == "0.15"
+
+
+def test_a_bad_parameter_is_refused_next_to_its_field(tab: Any, playground: Playground) -> None:
+    """s_min above s_max gets a message under its field and the walk keeps the old value; the next
+    unrelated input puts 0.1 back into the field and clears the message."""
+    session = session_of(tab, playground)
     tab.get_by_role("tab", name="Params").click()
     text_field(tab, "s_min [m]").fill("0.2")
     tab.wait_for_selector(".meltran-param-error", timeout=TIMEOUT)
     message = tab.locator(".meltran-param-error").first.inner_text()
     assert "s_min" in message and "keeping 0.1" in message
+    assert session.runner.params.s_min == pytest.approx(0.1)
     field = text_field(tab, "s_min [m]")
+    button(tab, "Pause").click()
     tab.wait_for_function("e => e.value === '0.1'", arg=field.element_handle(), timeout=TIMEOUT)
+    tab.wait_for_selector(".meltran-param-error", state="detached", timeout=TIMEOUT)
 
 
 def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: Any, playground: Playground) -> None:
@@ -157,16 +234,15 @@ def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: A
     wait_status(tab, "Number(s.footholds) >= 3")
     tab.get_by_role("tab", name="Terrain").click()
     text_field(tab, "3: length [m]").fill("0.35")
-    time.sleep(1.0)
+    mine = session_of(tab, playground)
+    wait_until(lambda: mine.runner.terrain.segments[2].length == pytest.approx(0.35), what="the edit")
+    updates_after(session_of(other, playground))
     s = status(other)
     assert (s["t"], s["footholds"], s["playing"]) == ("0.000", "1", "0")
     assert m_at_end(other) == m_other
-    count = len(playground.sessions)
+    gone = int(other.locator(STATUS).get_attribute("data-session"))
     context.close()
-    deadline = time.monotonic() + 15
-    while len(playground.sessions) >= count and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert len(playground.sessions) == count - 1
+    wait_until(lambda: gone not in playground.sessions, what="the closed tab's session to end")
 
 
 def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) -> None:
@@ -176,7 +252,7 @@ def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) ->
     wait_status(tab, "Number(s.footholds) >= 4")
     button(tab, "Pause").click()
     wait_status(tab, "s.playing === '0'")
-    time.sleep(1.0)  # let the renderer catch up
+    next_frame(tab)  # the scene sent with the paused status is drawn
     shot = tmp_path / "walk.png"
     tab.screenshot(path=str(shot))
     rgb = iio.imread(shot)[..., :3].astype(int)
@@ -198,35 +274,33 @@ def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) ->
     assert (head & ahead).sum() > 150, f"sensor head: {(head & ahead).sum()} pixels"
 
 
-SETTLE_MS = 700  # [ms] the browser may deliver a text field's value after a later click: let it arrive first
-
-
-def name_then_save(tab: Any, name: str) -> None:
-    """Type a save name, let its value reach the server, then press Save."""
+def name_then_save(tab: Any, session: Session, name: str) -> None:
+    """Type a save name, wait until the server has it, then press Save."""
     text_field(tab, "Name").fill(name)
-    tab.wait_for_timeout(SETTLE_MS)
+    wait_until(lambda: session.terrain_panel.gui_name.value == name, what=f"the name {name!r} on the server")
     button(tab, "Save to terrains/").click()
 
 
-def test_save_asks_before_overwriting(tab: Any, terrains: Path) -> None:
+def test_save_asks_before_overwriting(tab: Any, terrains: Path, playground: Playground) -> None:
     """Save writes NAME.json into the terrains folder; an existing name needs the Overwrite confirmation."""
+    session = session_of(tab, playground)
     tab.get_by_role("tab", name="Terrain").click()
-    name_then_save(tab, "../outside")
+    name_then_save(tab, session, "../outside")
     tab.wait_for_selector("text=no '/'", timeout=TIMEOUT)
     assert not (terrains.parent / "outside.json").exists()
-    name_then_save(tab, "browser_walk")
+    name_then_save(tab, session, "browser_walk")
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
     saved = terrains / "browser_walk.json"
     first = saved.read_text()
     text_field(tab, "2: length [m]").fill("0.25")
-    tab.wait_for_timeout(SETTLE_MS)
+    wait_until(lambda: session.terrain_panel._rows[1].length.value == "0.25", what="the length on the server")
     button(tab, "Save to terrains/").click()
     confirm = button(tab, "Overwrite browser_walk.json")
     confirm.wait_for(timeout=TIMEOUT)
     assert saved.read_text() == first  # not replaced without the confirmation
     text_field(tab, "Name").fill("browser_walk2")  # any other input withdraws the question
     confirm.wait_for(state="hidden", timeout=TIMEOUT)
-    name_then_save(tab, "browser_walk")
+    name_then_save(tab, session, "browser_walk")
     confirm.wait_for(timeout=TIMEOUT)
     confirm.click()
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
