@@ -16,7 +16,7 @@ from meltran_viz.viz.session import Session
 
 T = TypeVar("T")
 
-TIMEOUT = 30_000  # [ms] for anything the tab must show
+TIMEOUT = 120_000  # [ms] for anything the tab must show (generous: CI machines are busy; a pass is quick)
 STATUS = "#meltran-status"
 
 
