@@ -24,6 +24,7 @@ STATUS = "#meltran-status"
 def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
     """A fresh browser tab on the playground, its status readout shown."""
     context = chromium.new_context(viewport={"width": 1280, "height": 800})
+    context.set_default_timeout(TIMEOUT)  # every click and wait, not only the explicit ones
     tab = context.new_page()
     tab.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
     tab.wait_for_selector(STATUS, timeout=TIMEOUT)
