@@ -15,6 +15,7 @@ from typing import Any
 from .errors import ParameterError
 
 GRAVITY = 9.81  # [m/s^2]
+PLANT_NAMES = ("point_mass", "multibody")  # the bodies a walk can simulate (plant.py's make_plant)
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,7 @@ class WalkParams:
     swing_clearance: float = 0.03  # [m] height of R above the highest of the three footholds
     rest_swing_time: float = 0.30  # [s] time to bring the swing foot beside the support foot at rest
     # Exchange.
+    plant: str = "point_mass"  # "point_mass" (§4 model) or "multibody"
     double_support: bool = False  # exchange legs through a short double support (§7)
     double_support_fraction: float = 0.15  # [-] share of a step spent on both feet
     # Sensor (§5.1).
@@ -133,6 +135,8 @@ class WalkParams:
                 f"must be < {v_limit:.3f} m/s for s_min = {self.s_min} m: faster, the exchange point of eq (4)"
                 " falls outside the step",
             )
+        if self.plant not in PLANT_NAMES:
+            raise ParameterError("plant", f"must be one of {', '.join(PLANT_NAMES)}, got {self.plant!r}")
         if self.max_stepping_cycles < 1:
             raise ParameterError("max_stepping_cycles", "must be >= 1")
 
@@ -179,6 +183,8 @@ def parse_value(name: str, text: str) -> Any:
         if text.lower() in ("0", "false", "no", "off"):
             return False
         raise ParameterError(name, f"expected true or false, got '{text}'")
+    if isinstance(default, str):
+        return text
     if isinstance(default, int):
         try:
             return int(text)
@@ -195,4 +201,4 @@ def parse_value(name: str, text: str) -> Any:
     return value
 
 
-__all__ = ["GRAVITY", "WalkParams", "field_names", "parse_value"]
+__all__ = ["GRAVITY", "PLANT_NAMES", "WalkParams", "field_names", "parse_value"]

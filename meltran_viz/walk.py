@@ -1,10 +1,25 @@
-"""One walk of Meltran II: sense every 10 ms, plan at mid-stance, control every 1 ms.
+"""One walk of Meltran II: the event loop (sense every 10 ms, plan at mid-stance, control every 1 ms).
 
 ``Walker`` is steppable (the browser plays it back and edits the ground while
 it walks); ``simulate`` runs a whole walk and returns a ``WalkResult``
 (CONTRACTS.md §3). The robot knows only what its sensor saw: the true terrain
 is read by the sensor and by the plant (where a foot really lands), never by
 the maps or the planner.
+
+The walk is driven from event to event: planning at mid-stance (§6.3), the
+support exchange (Fig 4, eqs 4-6), the end of a rest, a push, the time limit
+(and the caller's stop time). Between two events the plant (``plant.py``)
+advances the whole stretch at once against the phase's ``Motion``; the
+recorder (``recorder.py``) then senses and logs the stretch's 10 ms samples in
+one batch (sensing changes the maps, which are read only at events, never the
+plant). Every event happens at a servo tick and in the order of the 1 kHz loop
+this replaces: (tracking lost) or plan, or exchange, or rest over; then the time
+limit; then the sample of that tick. Who does what:
+
+- the event loop and the walk's state: here (``Walker``);
+- the planning glue (§6.3 through the map, Fig 10, eqs 4-6): ``Walker._plan`` ... ``_commit``, together below;
+- the swing path: ``_swing`` (one helper); the landing check: ``referee.py``;
+- the body: ``plant.py`` (``make_plant``); sensing, maps and the log: ``recorder.py``.
 """
 
 from __future__ import annotations
@@ -14,29 +29,28 @@ import functools
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from . import lipm
-from .controller import AnklePID, ConstraintLine, Plant, SwingPath
+from .controller import ConstraintLine, SwingPath
 from .errors import ExchangeError, ParameterError, UnreachableError
-from .ground_map import GroundMap, absolute_point, detection_point
+from .ground_map import GroundMap
 from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
-from .log import Decision, Foothold, Frame, MapSnapshot, Phase, Point, WalkLog
+from .log import Decision, Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
 from .planner import Plan, Selection, decide
+from .plant import Motion, PitchDeflection, Stretch, first_tick, make_plant
+from .recorder import Phase as RowPhase
+from .recorder import Recorder, Rows
+from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel
 from .sensor import SensorParams, UltrasonicSensor
 from .terrain import Terrain
 
-_FALL_TRACKING = 0.05  # [m] the CoM is lost when it leaves its reference by more than this
-_LANDING_HEIGHT_TOLERANCE = 0.005  # [m] a foot finding the ground this far from where it expected it stumbles
-_LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the sensing tolerance) and still stand
-_LANDING_STEP = 0.005  # [m] a sole rests across a step lower than this (eq 11 may not see it)
-_LANDING_GAP = 0.01  # [m] and bridges a crack narrower than this (the map's max_gap)
-_SNAPSHOT_RESOLUTION = 0.002  # [m] the log keeps a new M when an end moved farther than this
 _HEIGHT_SLACK = 0.002  # [m] sensed step heights may exceed max_step_height by this (sensing error)
 
 
@@ -120,10 +134,16 @@ class _Support:
     planned: bool = False
     rest_until: float | None = None  # [s] resting: when the swing foot is down beside the support foot
     swing: SwingPath | None = None
+    t_plan: float = 0.0  # [s] when it was planned (the hip switches to line_out then)
 
 
 class Walker:
-    """The whole walk of one robot on one terrain, advanced a servo cycle at a time."""
+    """The whole walk of one robot on one terrain, advanced from event to event (see the module docstring).
+
+    ``reference=True`` runs the same walk the slow way, for the regression
+    tests: the plant one servo tick at a time, one stretch per sensing sample,
+    and the map log compared in full at every change.
+    """
 
     def __init__(
         self,
@@ -131,6 +151,8 @@ class Walker:
         params: WalkParams | None = None,
         seed: int = 0,
         model: MeltranModel | None = None,
+        *,
+        reference: bool = False,
     ) -> None:
         params = params or WalkParams()
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -141,20 +163,21 @@ class Walker:
         reach = check_terrain(terrain, self.params, self.model)
         self.terrain = terrain
         self.seed = seed
+        self.reference = reference
         p = self.params
         self.t = 0.0
-        self._k = 0
+        self._k = 0  # [-] servo ticks so far: t = k dt_control
         self._sense_every = max(1, round(p.dt_sense / p.dt_control))
         self.done = False
         self.outcome: str | None = None
         self.reason = ""
-        self.log = WalkLog()
+        self.log = WalkLog(frames=FrameLog(self.model, p.dt_sense))
         self.stepping_uses = 0
         self.max_tracking_error = 0.0  # [m] largest |x_ref - x| so far
         self._stepping_in_row = 0  # stepping gaits in a row that gained no ground
         self._stepping_best = -math.inf  # [m] farthest P2 of the stepping gaits in a row
         rng = np.random.default_rng(seed)
-        self._pitch_phase = float(rng.uniform(0.0, 2.0 * math.pi))
+        self._pitch = PitchDeflection(p.pitch_error, p.pitch_period, float(rng.uniform(0.0, 2.0 * math.pi)))
         self.sensor = UltrasonicSensor(
             terrain,
             SensorParams(noise=p.sensor_noise, dropout=p.sensor_dropout, period=p.dt_sense),
@@ -164,9 +187,7 @@ class Walker:
         assert z0 is not None  # check_start guarantees ground under the start
         self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + reach, z0))
         self.log.profile = self.map.profile  # the append-only profile map, shared
-        self._map_version = -1
-        self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=self.model.mass, d=self.model.d)
-        self.plant = Plant(self.model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)
+        self.recorder = Recorder(self.log, self.model, self.sensor, self.map, p.pitch_correction, exact=reference)
         self._t_ds = self._double_support_time()
         x0 = terrain.start
         q0 = (x0, z0 + p.y_c)
@@ -182,33 +203,31 @@ class Walker:
             line_in=ConstraintLine((x0 - 1.0, q0[1]), q0),
             r=(x0, z0 + p.swing_clearance),
         )
-        self._swing_tip: Point = (x0, z0)
-        self.x_rel = p.x_turn  # [m] CoM relative to the support foothold
-        self.v = 0.0  # [m/s]
-        self._x_ref, self._v_ref, self._u1 = p.x_turn, 0.0, 0.0
-        self._q_prev: np.ndarray | None = None
-        self._dq_prev: np.ndarray | None = None
+        self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
+        self._motion = self._make_motion()
+        self.plant = make_plant(self.params, self.model, self._motion, self._pitch, tick_by_tick=reference)
         self._pushed = False
         self.log.footholds.append(Foothold(0, x0, z0, 0.0, "I", "right"))
         self.log.exchanges.append(0.0)
         self._plan()
-        self._sense_and_record()
+        self._motion = self._make_motion()
+        self._sample_now()
 
     # ------------------------------------------------------------------ public
     def advance(self, until: float) -> None:
         """Simulate up to time ``until`` [s], or until the walk ends."""
-        while not self.done and self.t < until - 1e-9:
-            self._tick()
+        if not self.done and self.t < until - 1e-9:
+            self._run(until - 1e-9, stop_on_exchange=False)
 
     def run(self) -> None:
         """Simulate to the end of the walk (goal, stopped, fell or timeout)."""
-        self.advance(math.inf)
+        self._run(math.inf, stop_on_exchange=False)
 
     def advance_to_exchange(self, limit: float = 30.0) -> None:
         """Simulate until the next support exchange (or the end, or ``limit`` [s] more)."""
-        count, t_end = len(self.log.exchanges), self.t + limit
-        while not self.done and len(self.log.exchanges) == count and self.t < t_end:
-            self._tick()
+        t_end = self.t + limit
+        if not self.done and self.t < t_end:
+            self._run(t_end, stop_on_exchange=True)
 
     def set_terrain(self, terrain: Terrain) -> None:
         """The true ground changes from now on; the robot knows only what it senses next."""
@@ -220,7 +239,7 @@ class Walker:
         return WalkResult(
             terrain=self.terrain.name,
             outcome=self.outcome or "timeout",
-            reason=self.reason or "walk not finished",
+            reason=self.reason,
             params=self.params,
             log=self.log,
             stepping_gait_uses=self.stepping_uses,
@@ -231,25 +250,69 @@ class Walker:
             max_tracking_error=self.max_tracking_error,
         )
 
-    # ------------------------------------------------------------- the servo
-    def _tick(self) -> None:
-        p, sp = self.params, self._support
-        if sp.rest_until is not None and self.t >= sp.orbit.t_bar:
-            x_ref, v_ref = sp.orbit.x_bar, 0.0
-        else:
-            x_ref, v_ref = sp.orbit.state(self.t)
-        u1 = self.pid.torque(x_ref, v_ref, self.x_rel, self.v)  # eq (2)
-        self.x_rel, self.v = self.plant.step(self.x_rel, self.v, u1)  # eq (1)
-        self._k += 1
-        self.t = self._k * p.dt_control
+    # ---------------------------------------------------------- the event loop
+    def _run(self, stop: float, stop_on_exchange: bool) -> None:
+        """Stretches and events until the first tick at or after ``stop`` [s] (or an exchange, or the end)."""
+        dt = self.params.dt_control
+        k_stop = first_tick(stop, dt, self._k) if math.isfinite(stop) else None
+        exchanges = len(self.log.exchanges)
+        while not self.done:
+            k_end = self._next_event(k_stop)
+            if self._stretch(k_end):
+                self._events()
+            if (k_stop is not None and self._k >= k_stop) or (stop_on_exchange and len(self.log.exchanges) > exchanges):
+                return
+
+    def _next_event(self, k_stop: int | None) -> int:
+        """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""
+        sp, p, k, dt = self._support, self.params, self._k, self.params.dt_control
+        ticks = [first_tick(p.max_time, dt, k)]
+        if k_stop is not None:
+            ticks.append(k_stop)
+        if not sp.planned:
+            ticks.append(first_tick(sp.orbit.t_bar - 1e-9, dt, k))
+        if sp.next is not None:
+            ticks.append(first_tick(sp.next.t_ex - 1e-9, dt, k))
+        if sp.rest_until is not None:
+            ticks.append(first_tick(sp.rest_until, dt, k))
+        if not self._pushed and p.push_time >= 0.0:
+            ticks.append(first_tick(p.push_time, dt, k))
+        k_end = min(ticks)
+        if self.reference:  # one stretch per sensing sample at most
+            k_end = min(k_end, (k // self._sense_every + 1) * self._sense_every)
+        return k_end
+
+    def _stretch(self, k_end: int) -> bool:
+        """The plant to tick ``k_end`` and the samples before it; False if the walk ended inside the stretch."""
+        p, k0, every = self.params, self._k, self._sense_every
+        stretch = self.plant.advance(k_end * p.dt_control, self._motion, np.empty(0))
+        trace = stretch.trace
+        k1 = k0 + len(trace)
+        first = (k0 // every + 1) * every
+        ticks = np.arange(first, k1, every)  # the samples before the stretch's last tick
+        done, problem = self.recorder.record(
+            self._motion, self._row_phase(), self._rows(stretch, ticks - k0 - 1), False
+        )
+        if problem:  # the legs could not reach at a sample: the walk ends there
+            k1 = int(ticks[done - 1])
+            trace = trace.upto(k1 - k0)
+        self._keep_trace(trace)
+        self._k, self.t = k1, k1 * p.dt_control
+        if problem:
+            self._finish("fell", problem)
+            return False
         if not self._pushed and p.push_time >= 0.0 and self.t >= p.push_time:
             self._pushed = True
-            self.v += p.push_impulse / self.plant.mass
-        self._x_ref, self._v_ref, self._u1 = x_ref, v_ref, u1
-        error = abs(x_ref - self.x_rel)
-        self.max_tracking_error = max(self.max_tracking_error, error)
-        if error > _FALL_TRACKING:
-            self._finish("fell", f"the centre of mass left its reference by {error * 100:.1f} cm")
+            self.plant.push(p.push_impulse)
+        if stretch.fall is not None:
+            self._finish("fell", stretch.fall.reason)
+        return True
+
+    def _events(self) -> None:
+        """What the 1 kHz loop did after the tick at self.t: one event, the time limit, the sample."""
+        sp, p = self._support, self.params
+        if self.done:
+            pass
         elif not sp.planned and self.t >= sp.orbit.t_bar - 1e-9:
             self._plan()
         elif sp.next is not None and self.t >= sp.next.t_ex - 1e-9:
@@ -258,14 +321,75 @@ class Walker:
             self._finish_at_rest()
         if not self.done and self.t >= p.max_time:
             self._finish("timeout", f"max_time = {p.max_time:g} s of simulated time reached")
+        self._motion = self._make_motion()
         if self._k % self._sense_every == 0 or self.done:
-            self._sense_and_record()
+            self._sample_now()
+
+    def _keep_trace(self, trace: object) -> None:
+        from .plant import Trace
+
+        assert isinstance(trace, Trace)
+        if len(trace):
+            x_ref = trace.x_ref if trace.x_ref is not None else np.zeros(len(trace))
+            self.max_tracking_error = max(self.max_tracking_error, float(np.max(np.abs(x_ref - trace.x_rel))))
+            self.log.traces.append(trace)
+
+    def _rows(self, stretch: Stretch, idx: np.ndarray) -> Rows:
+        """The trace's states at the sample ticks ``idx`` (indices into the trace) as recorder rows."""
+        tr = stretch.trace
+        t = tr.t[idx]
+        if tr.q is not None:
+            q = tr.q[idx]
+            hip = np.array([self.model.hip_position(row) for row in q]).reshape(-1, 2)
+            pitch = q[:, 2]
+        else:
+            hx, hz = self._motion.hips(t, tr.x_rel[idx])
+            hip, pitch = np.column_stack((hx, hz)), self._pitch.many(t)
+        zero = np.zeros(len(idx))
+        x_ref = tr.x_ref[idx] if tr.x_ref is not None else zero
+        v_ref = tr.v_ref[idx] if tr.v_ref is not None else zero
+        return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx])
+
+    def _sample_now(self) -> None:
+        """The sample of the current tick, after its events (the support may have changed)."""
+        s = self.plant.state()
+        hip = s.hip if s.q is not None else self._motion.hip(s.t, s.x_rel)
+        one = np.array
+        rows = Rows(one([self.t]), one([hip]), one([s.pitch]), one([s.vx]), one([s.x_ref]), one([s.v_ref]), one([s.u1]))
+        _, problem = self.recorder.record(self._motion, self._row_phase(), rows, self.done)
+        if problem:
+            self._finish("fell", problem)
+
+    def _row_phase(self) -> RowPhase:
+        sp = self._support
+        return RowPhase(sp.index, sp.pattern.value, sp.foot, (sp.x, sp.z))
+
+    def _make_motion(self) -> Motion:
+        """The current support phase as the plant's reference (plant.py)."""
+        sp, t_ds = self._support, self._t_ds
+        window = None
+        if t_ds > 0 and sp.next is not None:
+            window = (sp.next.t_ex - t_ds / 2, sp.next.t_ex + t_ds / 2)
+        return Motion(
+            support_foot=sp.foot,
+            support=(sp.x, sp.z),
+            orbit=sp.orbit,
+            hold_from=sp.orbit.t_bar if sp.rest_until is not None else None,
+            line_in=sp.line_in,
+            line_out=sp.line_out if sp.planned else None,
+            t_mid=sp.t_plan,
+            swing=sp.swing,
+            swing_rest=self._swing_rest,
+            double_support=window,
+            double_support_in=sp.t_start + t_ds / 2 if t_ds > 0 else None,
+            support_true=(sp.x, sp.z_true),
+        )
 
     # -------------------------------------------------------------- planning
     def _plan(self) -> None:
         """At mid-stance (or the turning point): choose the next footholds (§6.3)."""
         sp = self._support
-        sp.planned = True
+        sp.planned, sp.t_plan = True, self.t
         if sp.committed is not None:
             x2, pattern2 = sp.committed
             if self._commit(x2, pattern2, None, final=False):
@@ -360,19 +484,14 @@ class Walker:
         turn_x = sp.x + sp.orbit.x_bar
         sp.line_out = ConstraintLine((turn_x, sp.line_in.height(turn_x)), (x1, z1 + p.y_c))
         sp.next = _Next(x1, z1, pattern1, ex, t_ex, committed, final)
-        start = self._tip_now()
-        apex = max(start[1], z1 + p.swing_clearance)
-        sp.swing = SwingPath(start, (x1, z1), self.t, t_ex - self._t_ds / 2, apex, lift=False)
+        sp.swing = _swing(self._tip_now(), (x1, z1), self.t, t_ex - self._t_ds / 2, z1 + p.swing_clearance, False)
         return True
 
     def _rest(self, reason: str) -> None:
         """Hold the CoM at the turning point and put the swing foot down beside the support foot."""
         sp, p = self._support, self.params
         sp.rest_until = self.t + p.rest_swing_time
-        target = (sp.x, sp.z)
-        tip = self._tip_now()
-        apex = max(tip[1], sp.z + 0.5 * p.swing_clearance)
-        sp.swing = SwingPath(tip, target, self.t, sp.rest_until, apex, lift=False)
+        sp.swing = _swing(self._tip_now(), (sp.x, sp.z), self.t, sp.rest_until, sp.z + 0.5 * p.swing_clearance, False)
         self.reason = reason
 
     def _finish_at_rest(self) -> None:
@@ -388,7 +507,7 @@ class Walker:
         old, p = self._support, self.params
         nxt = old.next
         assert nxt is not None
-        problem = self._landing_problem(nxt.x, nxt.z)
+        problem = landing_problem(self.terrain, self.model.d, nxt.x, nxt.z)
         if problem:
             self._finish("fell", problem)
             return
@@ -412,132 +531,16 @@ class Walker:
             committed=nxt.committed,
             final=nxt.final,
         )
-        lift_from = (old.x, old.z_true)
-        new.swing = SwingPath(lift_from, new.r, nxt.t_ex + self._t_ds / 2, orbit.t_bar, new.r[1], lift=True)
-        self.x_rel -= s
-        self.pid.reset()
+        new.swing = _swing((old.x, old.z_true), new.r, nxt.t_ex + self._t_ds / 2, orbit.t_bar, new.r[1], True)
         self._support = new
+        self._motion = self._make_motion()
+        self.plant.exchange(self._motion)
         self.log.footholds.append(Foothold(new.index, new.x, new.z, self.t, new.pattern.value, new.foot))
         self.log.exchanges.append(self.t)
 
-    def _landing_problem(self, x: float, z_expected: float) -> str:
-        """Why a foot put down at x cannot stand there on the true ground ('' if it can).
-
-        The sole is the model's (half length d of the URDF, not the planner's eq 12
-        d). It may overhang an edge by the sensing tolerance, rest across a step
-        lower than ``_LANDING_STEP`` and bridge a crack narrower than ``_LANDING_GAP``.
-        """
-        half = self.model.d - _LANDING_OVERHANG
-        lo, hi = x - half, x + half
-        under = [(max(a, lo), min(b, hi), h) for a, b, h in self.terrain.tread_bounds() if a < hi and b > lo]
-        covered = sum(b - a for a, b, h in under if h is not None)
-        heights = [h for _, _, h in under if h is not None]
-        gaps = [b - a for a, b, h in under if h is None]
-        if not heights or covered < (hi - lo) - 2 * _LANDING_GAP or any(g >= _LANDING_GAP for g in gaps):
-            return f"the foot landing at x={x:.3f} m found no ground under it (a ditch or the end of the terrain)"
-        if max(heights) - min(heights) >= _LANDING_STEP:
-            return f"the foot landing at x={x:.3f} m straddles a step edge"
-        if abs(max(heights) - z_expected) > _LANDING_HEIGHT_TOLERANCE:
-            met = max(heights)
-            return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
-        return ""
-
-    # ------------------------------------------------------- sensing and log
     def _tip_now(self) -> Point:
         swing = self._support.swing
-        return self._swing_tip if swing is None else swing.at(self.t)
-
-    def _hip(self) -> Point:
-        sp = self._support
-        x = sp.x + self.x_rel
-        line = sp.line_out if (sp.planned and sp.line_out is not None) else sp.line_in
-        return x, line.height(x)
-
-    def _pitch(self) -> float:
-        p = self.params
-        if p.pitch_error == 0.0:
-            return 0.0
-        return p.pitch_error * math.sin(2.0 * math.pi * self.t / p.pitch_period + self._pitch_phase)
-
-    def _sense_and_record(self) -> None:
-        """One 10 ms sample: a sensor reading into the maps (eqs 7-12) and a log frame."""
-        sp, p = self._support, self.params
-        hip, pitch = self._hip(), self._pitch()
-        pose = self.model.sensor_pose(hip, pitch)
-        y_sens = self.sensor.read(pose)
-        hit: Point | None = None
-        if y_sens is None:
-            self.map.add_no_echo(self.t)
-        else:
-            theta = pitch if p.pitch_correction else 0.0
-            s_x, s_y = self.model.sensor_offset
-            rel = detection_point(hip[0] - sp.x, hip[1] - sp.z, y_sens, theta, s_x, s_y)  # eqs (7)-(8)
-            x_p, z_p = absolute_point((sp.x, sp.z), rel)  # eqs (9)-(10)
-            self.map.add_echo(self.t, x_p, z_p)
-            hit = (pose.origin[0] + y_sens * pose.down[0], pose.origin[1] + y_sens * pose.down[1])
-        if self.map.version != self._map_version:
-            self._map_version = self.map.version
-            self._snapshot_map()
-        self._record(hip, pitch, pose.origin, hit)
-
-    def _snapshot_map(self) -> None:
-        """Log M when it changed visibly: new or lost intervals, new inhibited areas, or ends moved > 2 mm."""
-        m = self.map
-        landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
-        last = self.log.maps[-1] if self.log.maps else None
-        if last is not None and last.inhibited == inhibited and len(last.landing) == len(landing):
-            pairs = zip(last.landing, landing, strict=True)
-            moved = max((abs(a - b) for old, new in pairs for a, b in zip(old, new, strict=True)), default=0.0)
-            if moved <= _SNAPSHOT_RESOLUTION:
-                return
-        known = dict(zip((a for a, _ in last.landing), last.heights, strict=True)) if last is not None else {}
-        heights = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing)
-        self.log.maps.append(MapSnapshot(self.t, landing, inhibited, m.scanned().intervals, heights))
-
-    def _record(self, hip: Point, pitch: float, sensor_origin: Point, hit: Point | None) -> None:
-        sp = self._support
-        support = (sp.x, sp.z_true)
-        if sp.swing is not None:
-            self._swing_tip = sp.swing.at(self.t)
-        double = self._t_ds > 0 and (
-            self.t < sp.t_start + self._t_ds / 2 or (sp.next is not None and self.t >= sp.next.t_ex - self._t_ds / 2)
-        )
-        left, right = (self._swing_tip, support) if sp.foot == "right" else (support, self._swing_tip)
-        try:
-            q = self.model.configuration(hip, pitch, left, right)
-        except UnreachableError as err:
-            if not self.done:
-                self._finish("fell", f"leg cannot reach: {err}")
-            q = self._q_prev if self._q_prev is not None else self.model.standing(sp.x, sp.z_true)
-        tau = self._torques(q, sp.foot)
-        self.log.frames.append(
-            Frame(
-                t=self.t,
-                phase=sp.index,
-                pattern=sp.pattern.value,
-                com=hip,
-                com_vx=self.v,
-                x_ref=sp.x + self._x_ref,
-                vx_ref=self._v_ref,
-                u1=self._u1,
-                pitch=pitch,
-                left=left,
-                right=right,
-                double_support=double,
-                q=tuple(float(a) for a in q),
-                tau=tuple(float(a) for a in tau),
-                sensor_origin=sensor_origin,
-                sensor_hit=hit,
-            )
-        )
-
-    def _torques(self, q: np.ndarray, support: str) -> np.ndarray:
-        """Joint torques by RNEA, with velocities and accelerations by finite differences of q."""
-        dt = self.params.dt_sense
-        dq = np.zeros(self.model.model.nv) if self._q_prev is None else (q - self._q_prev) / dt
-        ddq = np.zeros_like(dq) if self._dq_prev is None else (dq - self._dq_prev) / dt
-        self._q_prev, self._dq_prev = q, dq
-        return self.model.joint_torques(q, dq, ddq, support)
+        return self._swing_rest if swing is None else swing.at(self.t)
 
     # ------------------------------------------------------------ bookkeeping
     def _decide_log(
@@ -591,6 +594,18 @@ class Walker:
         self.done, self.outcome, self.reason = True, outcome, reason
         self._close_phase(self._support, None)
 
+    def __deepcopy__(self, memo: dict[int, Any]) -> Walker:
+        """A copy for a checkpoint: the log's records and blocks, the model and the terrain are shared."""
+        import copy
+
+        twin = object.__new__(Walker)
+        memo[id(self)] = twin
+        for part in (self.model, self.terrain, self.sensor.terrain):
+            memo.setdefault(id(part), part)
+        for name, value in vars(self).items():
+            setattr(twin, name, copy.deepcopy(value, memo))
+        return twin
+
     def _double_support_time(self) -> float:
         """Length [s] of the double support: a share of the nominal step period at s_d (§7)."""
         p = self.params
@@ -598,6 +613,15 @@ class Walker:
             return 0.0
         step_period = 2.0 * p.t_c * math.asinh(p.s_d / 2.0 / (p.t_c * p.v_bar))
         return p.double_support_fraction * step_period
+
+
+def _swing(start: Point, end: Point, t0: float, t1: float, apex: float, lift: bool) -> SwingPath:
+    """The swing sole's path from ``start`` to ``end`` [m] between t0 and t1 [s], over ``apex`` [m] (§4(c)).
+
+    ``lift``: the first half of a swing (off the ground, up to R); else the latter half (down onto the foothold).
+    """
+    top = apex if lift else max(start[1], apex)
+    return SwingPath(start, end, t0, t1, top, lift=lift)
 
 
 def simulate(terrain: Terrain, params: WalkParams | None = None, seed: int = 0) -> WalkResult:

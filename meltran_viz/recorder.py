@@ -1,0 +1,215 @@
+"""The recorder: turns the body's states at the 10 ms sensing instants into sensing and the log.
+
+For each stretch between two events the event loop hands over the sampled
+states; the recorder, in one batch, places both soles (the swing path of §4(c),
+the support foothold), solves the legs' IK (vectorised), takes one sensor
+reading per instant into the maps (eqs 7-12, §5) and appends the frames as one
+column block (``log.FrameBlock``). The landing-area map is logged only when it
+changed visibly (``MapLog``), each snapshot sharing what did not change with the
+one before it. Joint torques are not computed here: ``FrameLog.tau`` computes
+them when someone reads them.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import UnreachableError
+from .ground_map import GroundMap, absolute_point, detection_point
+from .log import FrameBlock, Interval, MapSnapshot, WalkLog
+from .plant import Motion
+from .robot import MeltranModel
+from .sensor import UltrasonicSensor
+
+SNAPSHOT_RESOLUTION = 0.002  # [m] the log keeps a new M when an end moved farther than this
+_REACH = 0.15  # [m] how far from a reading the maps can change (a chain gap, eq 12's d, margins, erosion)
+
+
+@dataclass(frozen=True)
+class Rows:
+    """The body at n sensing instants of one support phase (arrays of n rows)."""
+
+    t: np.ndarray  # (n,) [s]
+    hip: np.ndarray  # (n, 2) [m] world hip (= CoM of §4)
+    pitch: np.ndarray  # (n,) [rad] real body pitch
+    vx: np.ndarray  # (n,) [m/s]
+    x_ref: np.ndarray  # (n,) [m] eq (3) reference, relative to the support foothold
+    v_ref: np.ndarray  # (n,) [m/s]
+    u1: np.ndarray  # (n,) [N m]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def upto(self, n: int) -> Rows:
+        """The first n rows."""
+        return Rows(*(a[:n] for a in vars(self).values()))
+
+
+@dataclass(frozen=True)
+class Phase:
+    """What the log needs about the support phase the rows belong to."""
+
+    index: int
+    pattern: str
+    foot: str  # support foot
+    believed: tuple[float, float]  # [m] the support foothold (x, z) as the robot believes it (eqs 9-10)
+
+
+class MapLog:
+    """Appends a ``MapSnapshot`` whenever M changed visibly (new or lost intervals, new inhibited areas, or
+    an end moved more than ``SNAPSHOT_RESOLUTION``), comparing only near the readings since the last one.
+
+    ``exact=True`` compares the whole map every time (the reference the tests use).
+    """
+
+    def __init__(self, log: WalkLog, ground: GroundMap, exact: bool = False) -> None:
+        self.log, self.ground, self.exact = log, ground, exact
+        self._version = -1
+        self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
+
+    def reading(self, t: float, x: float | None) -> None:
+        """After a reading at x [m] (None: no echo): log M if it changed."""
+        if x is not None:
+            self._lo, self._hi = min(self._lo, x), max(self._hi, x)
+        if self.ground.version == self._version:
+            return
+        self._version = self.ground.version
+        self._snapshot(t)
+
+    def _snapshot(self, t: float) -> None:
+        m = self.ground
+        landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
+        last = self.log.maps[-1] if self.log.maps else None
+        if last is None:
+            heights = tuple(m.height_at(0.5 * (a + b)) or 0.0 for a, b in landing)
+            self.log.maps.append(MapSnapshot(t, landing, inhibited, m.scanned().intervals, heights))
+            self._lo, self._hi = np.inf, -np.inf
+            return
+        lo, hi = (-np.inf, np.inf) if self.exact else (self._lo - _REACH, self._hi + _REACH)
+        old_land, old_inh = last.parts[0], last.parts[1]
+        k_land, k_inh = _first_near(landing, lo), _first_near(inhibited, lo)
+        prev_land = old_land.after(k_land)
+        if len(prev_land) + k_land == len(landing) and old_inh.after(k_inh) == inhibited[k_inh:]:
+            pairs = zip(prev_land, landing[k_land:], strict=True)
+            moved = max((abs(a - b) for old, new in pairs for a, b in zip(old, new, strict=True)), default=0.0)
+            if moved <= SNAPSHOT_RESOLUTION:
+                return
+        scanned = m.scanned().intervals
+        known = dict(zip((a for a, _ in prev_land), last.parts[3].after(k_land), strict=True))
+        fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing[k_land:])
+        k_scan = _first_near(scanned, lo)
+        parts = (
+            old_land.then(k_land, landing[k_land:]),
+            old_inh.then(k_inh, inhibited[k_inh:]),
+            last.parts[2].then(k_scan, scanned[k_scan:]),
+            last.parts[3].then(k_land, fresh),
+        )
+        self.log.maps.append(MapSnapshot(t, parts=parts))
+        self._lo, self._hi = np.inf, -np.inf
+
+
+def _first_near(intervals: tuple[Interval, ...], lo: float) -> int:
+    """Index of the first interval reaching x >= lo [m] (all before it lie wholly left of lo)."""
+    if lo == -np.inf:
+        return 0
+    return bisect.bisect_left(intervals, lo, key=lambda i: i[1])
+
+
+class Recorder:
+    """Sensing and logging of the sampled states (see the module docstring)."""
+
+    def __init__(
+        self,
+        log: WalkLog,
+        model: MeltranModel,
+        sensor: UltrasonicSensor,
+        ground: GroundMap,
+        pitch_correction: bool,
+        *,
+        exact: bool = False,
+    ) -> None:
+        self.log, self.model, self.sensor, self.ground = log, model, sensor, ground
+        self.pitch_correction = pitch_correction
+        self.maps = MapLog(log, ground, exact)
+        self._q_prev: np.ndarray | None = None  # the last frame's configuration (stand-in when IK fails)
+
+    def record(self, motion: Motion, phase: Phase, rows: Rows, ending: bool) -> tuple[int, str]:
+        """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
+
+        When the legs cannot reach at row i (and the walk is not ``ending``
+        anyway), rows up to i are done and the walk must end there.
+        """
+        n = len(rows)
+        if n == 0:
+            return 0, ""
+        support = motion.support_true or motion.support
+        times = rows.t.tolist()
+        tips = [motion.tip(t) for t in times]
+        swing_left = phase.foot == "right"
+        feet = np.array(tips)
+        sup = np.broadcast_to(np.array(support), (n, 2))
+        left, right = (feet, sup) if swing_left else (sup, feet)
+        q, bad = self.model.configurations(rows.hip, rows.pitch, left, right)  # one numpy path: bit-stable
+        problem = ""
+        if bad < n:
+            try:
+                self.model.configuration(
+                    tuple(rows.hip[bad]), float(rows.pitch[bad]), tuple(left[bad]), tuple(right[bad])
+                )
+            except UnreachableError as err:
+                problem = "" if ending else f"leg cannot reach: {err}"
+            fallback = self._q_prev if bad == 0 else q[bad - 1]
+            q[bad] = fallback if fallback is not None else self.model.standing(support[0], support[1])
+            if problem:
+                n = bad + 1
+                rows, left, right, q, times = rows.upto(n), left[:n], right[:n], q[:n], times[:n]
+            elif bad + 1 < n:  # only at the walk's last frame is a failure tolerated
+                raise AssertionError("unreachable configuration before the end of the walk")
+        origin, hit = self._sense(phase, rows, times)
+        self._q_prev = q[n - 1]
+        x_support = motion.support[0]
+        cols = {
+            "t": rows.t,
+            "com": rows.hip,
+            "com_vx": rows.vx,
+            "x_ref": x_support + rows.x_ref,
+            "vx_ref": rows.v_ref,
+            "u1": rows.u1,
+            "pitch": rows.pitch,
+            "left": np.array(left, dtype=float),
+            "right": np.array(right, dtype=float),
+            "double": np.array([motion.both_feet(t) for t in times], dtype=bool),
+            "q": q,
+            "origin": origin,
+            "hit": hit,
+        }
+        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols))
+        return n, problem
+
+    def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
+        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m]."""
+        n = len(times)
+        origin, hit = np.empty((n, 2)), np.full((n, 2), np.nan)
+        model, sensor, ground, maps = self.model, self.sensor, self.ground, self.maps
+        s_x, s_y = model.sensor_offset
+        fx, fz = phase.believed
+        hips, pitches = rows.hip.tolist(), rows.pitch.tolist()
+        for i, t in enumerate(times):
+            hip, pitch = hips[i], pitches[i]
+            pose = model.sensor_pose((hip[0], hip[1]), pitch)
+            origin[i] = pose.origin
+            y_sens = sensor.read(pose)
+            if y_sens is None:
+                ground.add_no_echo(t)
+                maps.reading(t, None)
+                continue
+            theta = pitch if self.pitch_correction else 0.0
+            rel = detection_point(hip[0] - fx, hip[1] - fz, y_sens, theta, s_x, s_y)  # eqs (7)-(8)
+            x_p, z_p = absolute_point((fx, fz), rel)  # eqs (9)-(10)
+            ground.add_echo(t, x_p, z_p)
+            hit[i] = (pose.origin[0] + y_sens * pose.down[0], pose.origin[1] + y_sens * pose.down[1])
+            maps.reading(t, x_p)
+        return origin, hit

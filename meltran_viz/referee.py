@@ -1,0 +1,39 @@
+"""The referee: can a foot put down where the plan says really stand there? (the true ground decides)
+
+The planner chose the foothold from what the robot sensed (§6.3); the landing
+is judged on the true terrain, which only the plant and the sensor see.
+"""
+
+from __future__ import annotations
+
+from .terrain import Terrain
+
+LANDING_HEIGHT_TOLERANCE = 0.005  # [m] a foot finding the ground this far from where it expected it stumbles
+LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the sensing tolerance) and still stand
+LANDING_STEP = 0.005  # [m] a sole rests across a step lower than this (eq 11 may not see it)
+LANDING_GAP = 0.01  # [m] and bridges a crack narrower than this (the map's max_gap)
+
+
+def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: float) -> str:
+    """Why a sole of half length ``half_sole`` [m] put down at x [m] cannot stand there ('' if it can).
+
+    The sole is the model's (half length d of the URDF, not the planner's eq 12
+    d). It may overhang an edge by the sensing tolerance, rest across a step
+    lower than ``LANDING_STEP`` and bridge a crack narrower than ``LANDING_GAP``;
+    it must meet the ground within ``LANDING_HEIGHT_TOLERANCE`` of the height
+    ``z_expected`` [m] the robot believed.
+    """
+    half = half_sole - LANDING_OVERHANG
+    lo, hi = x - half, x + half
+    under = [(max(a, lo), min(b, hi), h) for a, b, h in terrain.tread_bounds() if a < hi and b > lo]
+    covered = sum(b - a for a, b, h in under if h is not None)
+    heights = [h for _, _, h in under if h is not None]
+    gaps = [b - a for a, b, h in under if h is None]
+    if not heights or covered < (hi - lo) - 2 * LANDING_GAP or any(g >= LANDING_GAP for g in gaps):
+        return f"the foot landing at x={x:.3f} m found no ground under it (a ditch or the end of the terrain)"
+    if max(heights) - min(heights) >= LANDING_STEP:
+        return f"the foot landing at x={x:.3f} m straddles a step edge"
+    if abs(max(heights) - z_expected) > LANDING_HEIGHT_TOLERANCE:
+        met = max(heights)
+        return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
+    return ""

@@ -1,0 +1,218 @@
+"""The event-driven engine against the tick-by-tick reference, and the pieces it is made of.
+
+``Walker(..., reference=True)`` is the 1 kHz loop it replaced: the plant one
+servo tick at a time (``PointMassPlant(tick_by_tick=True)``), one stretch per
+sensing sample, the map log compared in full at every change. CI runs the
+presets (with variants) and 20 random terrains; ``MELTRAN_ENGINE_CASES=200``
+runs 200.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import os
+
+import numpy as np
+import pytest
+
+from meltran_viz import Terrain, WalkParams
+from meltran_viz.errors import ParameterError
+from meltran_viz.lipm import Orbit
+from meltran_viz.log import Frame, FrameLog, MapSnapshot, Shared
+from meltran_viz.plant import PitchDeflection, PointMassPlant, make_plant
+from meltran_viz.resources import preset_path
+from meltran_viz.walk import Walker, default_model
+
+TOLERANCE = 1e-9  # [m], [s], [rad]: the two engines must agree this closely
+PRESETS = ("flat", "paper_stairs", "ditch_stop", "ditch_cross", "stepping")
+VARIANTS = (
+    {},
+    {"double_support": True},
+    {"mass_error": 0.1, "y_c_error": -0.05, "pitch_error": 0.017, "sensor_noise": 0.0002},
+    {"push_time": 2.0, "push_impulse": 3.0},  # saturates the ankle torque, then the CoM is lost
+    {"d": 0.01},  # a foot lands across an edge
+)
+RANDOM = int(os.environ.get("MELTRAN_ENGINE_CASES", "20"))
+
+
+def _random_case(seed: int) -> tuple[Terrain, dict[str, object]]:
+    changes: dict[str, object] = {}
+    if seed % 3 == 0:
+        changes["sensor_noise"] = 0.0002
+    if seed % 4 == 1:
+        changes.update(pitch_error=0.017, mass_error=0.1, y_c_error=-0.05)
+    if seed % 5 == 2:
+        changes["double_support"] = True
+    if seed % 7 == 3:
+        changes.update(push_time=1.5, push_impulse=0.5 + 0.3 * (seed % 4))
+    step = {"step": (0.0005, 0.07)} if seed % 2 else {}
+    return Terrain.random(seed, **step), changes  # type: ignore[arg-type]
+
+
+def _frame_values(f: Frame, tau: bool) -> tuple[object, ...]:
+    names = [x.name for x in dataclasses.fields(f) if x.compare and (tau or x.name != "tau")]
+    return tuple(getattr(f, n) for n in names)
+
+
+def _assert_close(a: object, b: object, where: str) -> None:
+    if isinstance(a, float) and isinstance(b, float):
+        assert abs(a - b) <= TOLERANCE * max(1.0, abs(a)), f"{where}: {a!r} != {b!r}"
+    elif isinstance(a, tuple | list) and isinstance(b, tuple | list):
+        assert len(a) == len(b), f"{where}: {len(a)} != {len(b)} items"
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _assert_close(x, y, f"{where}[{i}]")
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+def _everything(w: Walker, tau: bool) -> dict[str, object]:
+    log = w.log
+    return {
+        "outcome": (w.outcome, w.reason, w.stepping_uses),
+        "t": w.t,
+        "max_tracking_error": w.max_tracking_error,
+        "footholds": [dataclasses.astuple(f) for f in log.footholds],
+        "phases": [dataclasses.astuple(p) for p in log.phases],
+        "decisions": [dataclasses.astuple(d) for d in log.decisions],
+        "maps": [m.astuple() for m in log.maps],
+        "profile": [dataclasses.astuple(s) for s in log.profile],
+        "exchanges": list(log.exchanges),
+        "frames": [_frame_values(f, tau) for f in log.frames],
+        "traces": [float(np.sum(tr.x_rel)) for tr in log.traces if len(tr)],
+        "map": (w.map.landing_area_map().intervals, w.map.inhibited().intervals),
+    }
+
+
+def _assert_same_walk(terrain: Terrain, params: WalkParams, seed: int, tau: bool = False) -> None:
+    fast = Walker(terrain, params, seed=seed)
+    fast.run()
+    slow = Walker(terrain, params, seed=seed, reference=True)
+    slow.run()
+    got, want = _everything(fast, tau), _everything(slow, tau)
+    assert len(fast.log.traces) < len(slow.log.traces)  # the fast one really took longer stretches
+    for key in want:
+        if key != "traces":
+            _assert_close(got[key], want[key], key)
+    assert sum(len(t) for t in fast.log.traces) == sum(len(t) for t in slow.log.traces)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_presets_walk_exactly_as_the_tick_by_tick_loop(name: str) -> None:
+    """Every preset, with double support, model errors and noise, a big push, a small d: the event-driven
+    engine gives the tick-by-tick loop's footholds, outcome, reasons, map log and frames (torques too) to 1e-9."""
+    terrain = Terrain.load(preset_path(name))
+    for i, changes in enumerate(VARIANTS):
+        _assert_same_walk(terrain, WalkParams().replace(**changes), seed=i, tau=not changes)
+
+
+@pytest.mark.parametrize("seed", range(RANDOM))
+def test_random_terrains_walk_exactly_as_the_tick_by_tick_loop(seed: int) -> None:
+    """Random staircases (tall and tiny steps, ditches, noise, pitch, model errors, pushes): the same walk."""
+    terrain, changes = _random_case(seed)
+    _assert_same_walk(terrain, WalkParams().replace(**changes), seed=seed)  # type: ignore[arg-type]
+
+
+def test_a_walk_does_not_depend_on_where_it_was_paused() -> None:
+    """Advancing in uneven pieces, to exchanges, or with checkpoint copies gives a walk equal bit for bit."""
+    terrain, params = Terrain.load(preset_path("paper_stairs")), WalkParams(sensor_noise=0.0002, pitch_error=0.01)
+    whole = Walker(terrain, params, seed=3)
+    whole.run()
+    pieces = Walker(terrain, params, seed=3)
+    rng = np.random.default_rng(0)
+    while not pieces.done:
+        if rng.random() < 0.2:
+            pieces.advance_to_exchange()
+        else:
+            pieces.advance(pieces.t + float(rng.uniform(0.0005, 0.3)))
+        pieces = copy.deepcopy(pieces) if rng.random() < 0.3 else pieces
+    assert pieces.log.frames == whole.log.frames
+    assert [m.astuple() for m in pieces.log.maps] == [m.astuple() for m in whole.log.maps]
+    assert (pieces.outcome, pieces.reason, pieces.t) == (whole.outcome, whole.reason, whole.t)
+
+
+def _plant(changes: dict[str, float], tick_by_tick: bool) -> PointMassPlant:
+    from meltran_viz.controller import ConstraintLine
+    from meltran_viz.plant import Motion
+
+    params = WalkParams().replace(**changes)
+    orbit = Orbit(0.0, params.v_bar, 0.2, params.t_c)  # passes over the foot at t = 0.2 s
+    motion = Motion(
+        "right", (0.0, 0.0), orbit, None, ConstraintLine((-1.0, 0.25), (1.0, 0.25)), None, 0.0, None, (0.0, 0.0)
+    )
+    plant = PointMassPlant(params, default_model(), motion, PitchDeflection(0.0, 1.0, 0.0), tick_by_tick=tick_by_tick)
+    plant.x_rel, plant.v = orbit.state(0.0)
+    return plant
+
+
+@pytest.mark.parametrize("impulse", [0.0, 0.4, 3.0])
+def test_point_mass_plant_batched_equals_ticks_through_saturation_and_falls(impulse: float) -> None:
+    """The powers of the transition matrix give the servo loop's states tick for tick, also while the ankle
+    torque saturates at m g d after a push, and find a lost CoM at the same tick."""
+    plants = [_plant({"mass_error": 0.1}, tick_by_tick=t) for t in (False, True)]
+    traces = []
+    for plant in plants:
+        first = plant.advance(0.1, plant.motion, np.empty(0))
+        plant.push(impulse)
+        second = plant.advance(0.5, plant.motion, np.array([0.2, 0.3]))
+        traces.append((first, second))
+    (f1, s1), (f2, s2) = traces
+    for a, b in ((f1.trace, f2.trace), (s1.trace, s2.trace)):
+        assert len(a) == len(b)
+        for name in ("x_rel", "vx", "u1", "x_ref", "v_ref"):
+            assert np.allclose(getattr(a, name), getattr(b, name), rtol=0, atol=TOLERANCE), name
+    u_max = plants[0].pid.u_max
+    saturated = np.isclose(np.abs(s1.trace.u1), u_max).sum()
+    assert (saturated > 0) == (impulse > 0.3)
+    assert (s1.fall is None) == (impulse < 1.0) and (s2.fall is None) == (impulse < 1.0)
+    assert [s.t for s in s1.samples] == [s.t for s in s2.samples]
+
+
+def test_unknown_or_missing_plant_is_refused() -> None:
+    """params.plant must name a plant; one that is not registered is a clear ParameterError."""
+    with pytest.raises(ParameterError, match="plant"):
+        WalkParams(plant="rigid")
+    from meltran_viz import plant as plant_module
+
+    saved = plant_module.PLANTS.pop("multibody", None)
+    try:
+        with pytest.raises(ParameterError, match="not available"):
+            Walker(Terrain.load(preset_path("flat")), WalkParams(plant="multibody"))
+    finally:
+        if saved is not None:
+            plant_module.PLANTS["multibody"] = saved
+    assert make_plant.__name__ == "make_plant"
+
+
+def test_frame_log_reads_like_a_list_and_computes_torques_only_when_read() -> None:
+    """Frames come back by index, slice and iteration; tau is computed on first read, equal to RNEA in batch."""
+    w = Walker(Terrain.load(preset_path("flat")))
+    w.advance(1.0)
+    frames = w.log.frames
+    assert isinstance(frames, FrameLog)
+    assert len(frames) == 101 and frames[-1].t == pytest.approx(1.0) and frames[0].t == 0.0
+    assert frames[10:13] == list(frames)[10:13] and [f.t for f in frames[::50]] == [0.0, 0.5, 1.0]
+    assert frames._torques == {}  # nothing computed yet
+    tau = w.log.torques()
+    assert tau.shape == (101, 6) and np.isfinite(tau).all()
+    assert frames[40].tau == pytest.approx(tuple(tau[40]), abs=1e-12)
+    with pytest.raises(IndexError):
+        frames[101]
+
+
+def test_map_snapshots_share_what_did_not_change() -> None:
+    """The log keeps M when it changed, each snapshot sharing the unchanged intervals with the one before."""
+    w = Walker(Terrain.random(5, length=8.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.06)), WalkParams(max_time=40.0))
+    w.run()
+    maps = w.log.maps
+    bases = {id(m.parts[0].base) for m in maps}
+    assert len(maps) > 100 and len(bases) < len(maps) / 10  # a full copy now and then
+    assert max(len(part.tail) for m in maps for part in m.parts) <= 16  # else a few intervals of its own
+    last = maps[-1]
+    assert last.landing == w.map.landing_area_map().intervals or last.t < w.t
+    shared = Shared.of(((0.0, 1.0), (2.0, 3.0)))
+    nxt = shared.then(1, ((2.0, 3.5),))
+    assert nxt.value() == ((0.0, 1.0), (2.0, 3.5)) and nxt.base is shared.base
+    assert MapSnapshot(1.0, ((0.0, 1.0),)) == MapSnapshot(1.0, ((0.0, 1.0),))
+    assert math.isfinite(last.t)
