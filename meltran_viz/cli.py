@@ -39,7 +39,35 @@ def _parser() -> argparse.ArgumentParser:
         metavar="NAME=VALUE",
         help=f"override a parameter; names: {', '.join(field_names())}",
     )
+    study = sub.add_parser("study", help="run a study: many walks over terrains x parameter grids x seeds (Dask)")
+    study.add_argument("spec", type=Path, help="study spec (meltran-study/1, TOML)")
+    study.add_argument("--out", type=Path, help="output folder (default: studies/out/NAME)")
+    study.add_argument("--workers", type=int, help="local Dask worker processes (default: the number of cores)")
+    study.add_argument("--scheduler", help="run on this Dask scheduler instead, e.g. tcp://HOST:8786")
+    study.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
+
+
+def _study(args: argparse.Namespace) -> int:
+    from .study import StudyInterrupted, load_spec, run_study
+
+    spec = load_spec(args.spec)
+    out = args.out if args.out is not None else Path("studies") / "out" / spec.name
+    try:
+        run = run_study(spec, out, workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress)
+    except StudyInterrupted as stop:
+        print(f"meltran-viz: {stop}", file=sys.stderr)
+        return 130
+    counts = ", ".join(f"{o} {n}" for o, n in sorted(_count(run.rows).items()))
+    print(f"{spec.name}: {run.total} walks ({run.ran} run now), {counts}; results in {run.out}", file=sys.stderr)
+    return 0
+
+
+def _count(rows: list[dict]) -> dict[str, int]:
+    counts: dict[str, int] = {}
+    for row in rows:
+        counts[row["outcome"]] = counts.get(row["outcome"], 0) + 1
+    return counts
 
 
 def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
@@ -94,7 +122,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``meltran-viz``; returns the exit code (0 whatever the outcome, 2 for bad input)."""
     try:
         args = _parser().parse_args(argv)
-        return _walk(args)
+        return _study(args) if args.command == "study" else _walk(args)
     except (_UsageError, MeltranError, OSError, ValueError) as err:
         print(f"meltran-viz: error: {err}", file=sys.stderr)
         return 2

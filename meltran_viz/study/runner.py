@@ -1,0 +1,200 @@
+"""Run a study on Dask: a local cluster by default, or any Dask scheduler, resumable and interruptible.
+
+Walks travel in batches (one Dask task each) so that the scheduler's cost per
+task stays small next to the walks. Each finished batch is written at once as
+a part file (atomic rename) in ``DIR/parts/``; the tables, the summary and the
+report are rebuilt from the parts. A re-run of the same spec into the same
+folder skips every walk whose key is already in a part.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import math
+import os
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .spec import StudyError, StudySpec, WalkJob
+from .walks import error_message, job_row, run_batch
+
+RUN_FORMAT = "meltran-study-run/1"
+
+
+class StudyInterrupted(Exception):
+    """Ctrl-C during a study: what finished is kept."""
+
+    def __init__(self, done: int, total: int, out: Path) -> None:
+        self.done, self.total, self.out = done, total, out
+        super().__init__(f"stopped: {done} of {total} walks kept in {out}; run the same command again to resume")
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """What a finished ``run_study`` left in its folder."""
+
+    out: Path
+    total: int  # walks in the study
+    ran: int  # walks run by this call (the rest were there already)
+    rows: list[dict[str, Any]]  # every walk, in the study's order
+    files: tuple[Path, ...]  # tables, summary, plots, report
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _prepare(spec: StudySpec, out: Path) -> None:
+    """Create the folder, or check that it holds this study (and clear temporary files left by a kill)."""
+    stamp = {"format": RUN_FORMAT, "name": spec.name, "digest": spec.digest, "walks": len(spec.jobs)}
+    try:
+        (out / "parts").mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise StudyError(str(spec.source), "--out", f"a folder that can be created: {err.strerror or err}") from None
+    marker = out / "study.json"
+    if marker.is_file():
+        try:
+            old = json.loads(marker.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            old = {}
+        if old.get("digest") != spec.digest:
+            raise StudyError(
+                str(spec.source), "--out", f"{out} holds another study ({old.get('name', '?')}): choose another folder"
+            )
+    else:
+        _write_atomic(marker, json.dumps(stamp, indent=1) + "\n")
+    for tmp in (out / "parts").glob(".*.tmp"):
+        tmp.unlink(missing_ok=True)
+
+
+def read_parts(out: Path) -> list[dict[str, Any]]:
+    """Every row written so far (each part is a JSON-lines file)."""
+    rows: list[dict[str, Any]] = []
+    for part in sorted((out / "parts").glob("part-*.jsonl")):
+        with part.open(encoding="utf-8") as f:
+            rows += [json.loads(line) for line in f if line.strip()]
+    return rows
+
+
+def _write_part(out: Path, rows: list[dict[str, Any]]) -> None:
+    first = min(r["index"] for r in rows)
+    name = f"part-{first:09d}-{rows[0]['key'][:8]}.jsonl"
+    _write_atomic(out / "parts" / name, "".join(json.dumps(r, allow_nan=False, default=str) + "\n" for r in rows))
+
+
+def _batches(jobs: list[WalkJob], workers: int) -> Iterator[list[WalkJob]]:
+    """Batches of about a tenth of a worker's share, 1 to 20 walks each."""
+    size = max(1, min(20, math.ceil(len(jobs) / (10 * max(1, workers)))))
+    for i in range(0, len(jobs), size):
+        yield jobs[i : i + size]
+
+
+@contextlib.contextmanager
+def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
+    """A Dask client: on ``scheduler`` if given, else on a LocalCluster of ``workers`` processes."""
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise StudyError("--scheduler", scheduler, f"a reachable Dask scheduler: {err}") from None
+        with client:
+            yield client
+        return
+    # A batch whose walk kills its worker is given up after one more try (it becomes error rows).
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,
+        )
+        with cluster, Client(cluster) as client:
+            yield client
+
+
+def _progress(total: int, done: int, enabled: bool) -> Any:
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=done, unit="walk", desc="study", disable=not enabled, file=sys.stderr)
+
+
+def run_study(
+    spec: StudySpec,
+    out: Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    walk: Callable[[WalkJob], dict[str, Any]] | None = None,
+    progress: bool = True,
+    figures: bool = True,
+) -> StudyRun:
+    """Run every walk of ``spec`` not yet in ``out``; write tables, summary, plots and report."""
+    from .tables import write_outputs
+
+    workers = workers or os.cpu_count() or 1
+    if workers < 1 or workers > 256:
+        raise StudyError(str(spec.source), "--workers", f"a whole number in [1, 256], got {workers}")
+    _prepare(spec, out)
+    done = {r["key"] for r in read_parts(out)}
+    todo = [j for j in spec.jobs if j.key not in done]
+    ran = 0
+    if todo:
+        bar = _progress(len(spec.jobs), len(spec.jobs) - len(todo), progress)
+        try:
+            ran = _run(todo, out, workers, scheduler, walk, bar)
+        except KeyboardInterrupt:
+            rows = sorted(read_parts(out), key=lambda r: r["index"])
+            write_outputs(spec, rows, out, figures=False)
+            raise StudyInterrupted(len(rows), len(spec.jobs), out) from None
+    rows = sorted(read_parts(out), key=lambda r: r["index"])
+    files = write_outputs(spec, rows, out, figures=figures)
+    return StudyRun(out, len(spec.jobs), ran, rows, files)
+
+
+def _run(
+    todo: list[WalkJob],
+    out: Path,
+    workers: int,
+    scheduler: str | None,
+    walk: Callable[[WalkJob], dict[str, Any]] | None,
+    bar: Any,
+) -> int:
+    from dask.distributed import as_completed
+
+    ran = 0
+    with bar, _client(workers, scheduler) as client:
+        batches = {client.submit(run_batch, b, walk, pure=False): b for b in _batches(todo, workers)}
+        try:
+            for future in as_completed(batches):
+                try:
+                    rows = future.result()
+                except Exception as err:  # the worker died or the task failed: the walks become error rows
+                    rows = [_failed_row(job, err) for job in batches[future]]
+                _write_part(out, rows)
+                ran += len(rows)
+                bar.update(len(rows))
+        except KeyboardInterrupt:
+            client.cancel(list(batches))
+            raise
+    return ran
+
+
+def _failed_row(job: WalkJob, err: BaseException) -> dict[str, Any]:
+    def raise_it(_: WalkJob) -> dict[str, Any]:
+        raise RuntimeError(f"the walk's worker failed: {error_message(err)}")
+
+    return job_row(job, raise_it)
