@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from .spec import StudyError, StudySpec, WalkJob
-from .walks import error_message, job_row, run_batch
+from .walks import failed_row, run_batch
 
 RUN_FORMAT = "meltran-study-run/1"
 
@@ -183,7 +183,7 @@ def _run(
                 try:
                     rows = future.result()
                 except Exception as err:  # the worker died or the task failed: the walks become error rows
-                    rows = [_failed_row(job, err) for job in batches[future]]
+                    rows = [failed_row(job, err) for job in batches[future]]
                 _write_part(out, rows)
                 ran += len(rows)
                 bar.update(len(rows))
@@ -191,10 +191,3 @@ def _run(
             client.cancel(list(batches))
             raise
     return ran
-
-
-def _failed_row(job: WalkJob, err: BaseException) -> dict[str, Any]:
-    def raise_it(_: WalkJob) -> dict[str, Any]:
-        raise RuntimeError(f"the walk's worker failed: {error_message(err)}")
-
-    return job_row(job, raise_it)

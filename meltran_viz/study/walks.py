@@ -95,6 +95,15 @@ def _all_params(job: WalkJob) -> dict[str, Any]:
         return dict(job.params)
 
 
+def failed_row(job: WalkJob, err: BaseException) -> dict[str, Any]:
+    """The error row of a job whose worker failed (died, or its task could not run)."""
+
+    def raise_it(_: WalkJob) -> dict[str, Any]:
+        raise RuntimeError(f"the walk's worker failed: {error_message(err)}")
+
+    return job_row(job, raise_it)
+
+
 def run_batch(jobs: list[WalkJob], walk: Callable[[WalkJob], dict[str, Any]] | None = None) -> list[dict[str, Any]]:
     """The rows of a batch of jobs (what one Dask task does)."""
     return [job_row(job, walk or simulate_job) for job in jobs]
