@@ -108,6 +108,11 @@ def test_ranges_presets_and_random_terrains(tmp_path: Path) -> None:
         (
             'format = "meltran-study/1"\nname = "x"\n[terrains]\npresets = ["flat"]\n'
             "[params]\ns_max = [0.14, 0.16]\ns_d = 0.15",
+            "params.s_max",
+        ),
+        (
+            'format = "meltran-study/1"\nname = "x"\n[terrains]\npresets = ["flat"]\n'
+            "[params]\ns_max = [0.14, 0.16]\ns_d = [0.12, 0.15]",
             "params",
         ),
         ('format = "meltran-study/1"\nname = "x"\n[terrains]\npresets = ["flat"\n', "<toml>"),

@@ -39,15 +39,21 @@ class Cell:
         return self.counts.get("goal", 0) / self.walks if self.walks else None
 
 
-def live_spec(x: tuple[str, list[Any]], y: tuple[str, list[Any]] | None, terrain: dict[str, Any]) -> StudySpec:
-    """The spec of a live study: parameter x against parameter y on one terrain, or x against random terrains.
+def live_spec(
+    x: tuple[str, list[Any]],
+    y: tuple[str, list[Any]] | None,
+    terrains: dict[str, Any],
+    base: dict[str, Any] | None = None,
+) -> StudySpec:
+    """The spec of a live study: parameter x against parameter y, or (``y`` None) x against ``terrains``.
 
-    ``y`` None means "random staircases": ``terrain`` is then ``{"random": {...}}``.
+    ``terrains`` is the spec's [terrains] table (e.g. ``{"documents": [doc]}`` or ``{"random": {...}}``);
+    ``base`` the other parameters as fixed values (the axes override them).
     """
-    params = {x[0]: x[1]}
+    params = dict(base or {}) | {x[0]: x[1]}
     if y is not None:
         params[y[0]] = y[1]
-    doc = {"format": "meltran-study/1", "name": "live", "terrains": terrain, "params": params}
+    doc = {"format": "meltran-study/1", "name": "live", "terrains": terrains, "params": params}
     spec = parse_spec(doc, "study tab", Path.cwd())
     if len(spec.jobs) > MAX_LIVE_WALKS:
         from .spec import StudyError

@@ -22,7 +22,7 @@ from ..params import WalkParams, field_names
 
 FORMAT = "meltran-study/1"
 TOP_KEYS = ("format", "name", "description", "seeds", "terrains", "params")
-TERRAIN_KEYS = ("files", "presets", "random", "ditch", "stairs")
+TERRAIN_KEYS = ("files", "presets", "documents", "random", "ditch", "stairs")
 RANDOM_KEYS = ("seeds", "length", "tread", "step", "ditch_width", "ditch_probability", "start_flat")
 RANDOM_RANGES = ("tread", "step", "ditch_width")  # Terrain.random takes (lo, hi) for these
 GENERATOR_AXES = {"ditch": {"width": "ditch_width"}, "stairs": {"height": "stair_height", "tread": "stair_tread"}}
@@ -111,21 +111,20 @@ def _values(value: Any, source: str, field: str) -> list[Any]:
 
 
 def _check_params(params: dict[str, Any], source: str) -> dict[str, list[Any]]:
-    """Every [params] entry: a known WalkParams field whose every value is valid alone."""
+    """Every [params] entry: a known WalkParams field; each value valid beside the fixed ones."""
     known = set(field_names())
     grid: dict[str, list[Any]] = {}
     for name, raw in params.items():
         if name not in known:
             raise StudyError(source, f"params.{name}", "not a parameter; see `meltran-viz walk --help`")
-        values = _values(raw, source, f"params.{name}")
+        grid[name] = _values(raw, source, f"params.{name}")
+    fixed = {n: v[0] for n, v in grid.items() if len(v) == 1}
+    for name, values in grid.items():
         for v in values:
             try:
-                WalkParams(**{name: v})
-            except MeltranError as err:
+                WalkParams(**(fixed | {name: v}))
+            except (MeltranError, TypeError) as err:
                 raise StudyError(source, f"params.{name}", f"bad value {v!r}: {err}") from None
-            except TypeError as err:
-                raise StudyError(source, f"params.{name}", f"bad value {v!r}: {err}") from None
-        grid[name] = values
     return grid
 
 
@@ -205,6 +204,15 @@ def _file_sources(table: dict[str, Any], spec_dir: Path, source: str) -> list[Te
                 raise StudyError(source, f"terrains.{key}", str(err)) from None
             doc = terrain.to_dict()
             sources.append(TerrainSource("file", terrain.name, (("document", doc),), ()))
+    documents = table.get("documents", [])
+    if not isinstance(documents, list):
+        raise StudyError(source, "terrains.documents", "a list of meltran-terrain/1 tables")
+    for i, doc in enumerate(documents):
+        try:
+            terrain = Terrain.from_dict(doc, source=f"{source}: terrains.documents[{i}]")
+        except MeltranError as err:
+            raise StudyError(source, f"terrains.documents[{i}]", str(err)) from None
+        sources.append(TerrainSource("file", terrain.name or f"terrain_{i}", (("document", terrain.to_dict()),), ()))
     return sources
 
 

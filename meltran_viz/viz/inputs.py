@@ -89,9 +89,32 @@ class Toggle:
     value: bool
 
 
+@dataclass(frozen=True)
+class RunStudy:
+    """Run a live study (Study tab): parameter ``x`` over ``x_values`` against ``y`` (a parameter or RANDOM)."""
+
+    x: str
+    x_values: str  # comma-separated text
+    y: str
+    y_values: str  # comma-separated text, or the number of random staircases
+
+
+@dataclass(frozen=True)
+class StopStudy:
+    """Drop the live study's walks not started yet."""
+
+
+@dataclass(frozen=True)
+class OpenStudyWalk:
+    """Open the walk of a Study heatmap cell (column ``column`` of row ``row``) in the playground."""
+
+    row: int
+    column: int
+
+
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
-    | RandomTerrain | SaveTerrain | Toggle | EditName
+    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

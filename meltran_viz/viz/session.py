@@ -29,6 +29,7 @@ from ..terrain import Terrain
 from . import editing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
 from .gui_params import ParamsPanel, param_text
+from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
 from .inputs import (
     AddSegment,
@@ -103,6 +104,8 @@ class Session:
                 self.terrain_panel.show_description(terrain, None)
             with tabs.add_tab("Params"):
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
+            with tabs.add_tab("Study"):
+                self.study = StudyControl(client.gui, self.emit)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
 
     # -- life cycle -------------------------------------------------------------------------------
@@ -114,6 +117,7 @@ class Session:
         """Stop the loop (the client is gone) and wait for it."""
         self._stop.set()
         self._wake.set()
+        self.study.stop()
         if self._thread.is_alive() and threading.current_thread() is not self._thread:
             self._thread.join(timeout)
 
@@ -147,6 +151,7 @@ class Session:
             if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
                 break
             self._draw(force_plots=arrived is not None)
+            self.study.refresh()
             done = time.perf_counter()
             self._update_times.append(done)
             self.updates += 1
@@ -228,6 +233,22 @@ class Session:
             self._save(item)
         elif isinstance(item, EditName):
             pass  # it only hid the overwrite confirmation (in ``_run``)
+        elif isinstance(item, STUDY_INPUTS):
+            self._study_input(item)
+
+    def _study_input(self, item: Input) -> None:
+        """A Study tab input; opening a cell's walk loads its terrain and parameters as a new walk."""
+        opened = self.study.apply(item, self.runner.terrain, self.runner.params)
+        if opened is None:
+            return
+        terrain, params, what = opened
+        self.runner.restart(terrain, params)
+        self._terrain_name, self._edited_from = terrain.name, None
+        self.playback.reset()
+        self.terrain_panel.show_terrain(terrain, rebuild=True)
+        self.terrain_panel.show_description(terrain, None)
+        self.params_panel.show_params(params)
+        self.study.panel.say(what, ok=True)
 
     def _set_param(self, item: SetParam) -> None:
         old = self.runner.params
