@@ -1,51 +1,156 @@
-"""Real-time factor of the whole walk pipeline (sensing, maps, planner, LIPM control at 1 kHz).
+"""Speed of the whole headless walk (sensing, maps, planner, LIPM control at 1 kHz, the full log).
 
-Run from the checkout: ``python benchmarks/bench_walk.py`` (``--profile`` adds where the time goes).
-Prints simulated seconds per wall-clock second on terrains/paper_stairs.json and on a 20 m random course.
+Run from the checkout, by hand: ``python benchmarks/bench_walk.py`` (``--profile`` adds where the time goes,
+``--repeats N`` changes the number of interleaved runs). Prints, for the point-mass plant:
+
+- the real-time factor (simulated seconds per CPU second, ``time.process_time``, and per wall second),
+  median and range over the repeats, on terrains/paper_stairs.json, a 20 m and a 100 m random course;
+- the cost per simulated second on a 10 m and an 80 m course and their ratio (linear time: ratio ~ 1);
+- the peak memory the log of each course needs (tracemalloc) per simulated second;
+- the cost of one browser checkpoint (a copy of the walker) early and late in the 80 m walk.
+
+It exits 1 (loudly) when a figure regresses past its threshold: 20 m below MIN_RATE x real time, 100 m above
+MAX_100M_CPU s, the 80 m / 10 m cost ratio above MAX_RATIO, or memory per simulated second growing by more
+than MAX_RATIO.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import cProfile
+import gc
 import pstats
+import statistics
+import sys
 import time
+import tracemalloc
 
-from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
-from meltran_viz.walk import default_model
+from meltran_viz.walk import Walker, default_model
+
+MIN_RATE = 500.0  # [-] the 20 m course must run at least this many times real time (CPU)
+MAX_100M_CPU = 3.0  # [s] CPU for the 100 m course
+MAX_RATIO = 1.2  # [-] cost (and memory) per simulated second at 80 m over 10 m
+PARAMS = WalkParams(max_time=600.0)
 
 
-def _rate(terrain: Terrain, repeats: int) -> tuple[float, str]:
-    best = 0.0
-    outcome = ""
+def course(length: float) -> Terrain:
+    """The random course of this benchmark: treads with room to walk, narrow ditches."""
+    return Terrain.random(7, length=length, tread=(0.26, 0.40), ditch_width=(0.02, 0.06))
+
+
+def _walk(terrain: Terrain) -> tuple[float, float, float, Walker]:
+    """(simulated s, CPU s, wall s, the walker) of one whole walk."""
+    gc.collect()
+    cpu, wall = time.process_time(), time.perf_counter()
+    walker = Walker(terrain, PARAMS, seed=1)
+    walker.run()
+    return walker.t, time.process_time() - cpu, time.perf_counter() - wall, walker
+
+
+def _spread(values: list[float]) -> str:
+    return f"{statistics.median(values):8.1f} [{min(values):.1f}, {max(values):.1f}]"
+
+
+def rates(courses: dict[str, Terrain], repeats: int) -> dict[str, tuple[list[float], list[float], float]]:
+    """Interleaved runs: per course, (CPU real-time factors, wall real-time factors, CPU s per simulated s)."""
+    out: dict[str, tuple[list[float], list[float], float]] = {name: ([], [], 0.0) for name in courses}
     for _ in range(repeats):
-        r = simulate(terrain, WalkParams(max_time=300.0), seed=1)
-        best = max(best, r.sim_time / r.wall_time)
-        outcome = f"{r.outcome}, {r.sim_time:.1f} s simulated, {len(r.log.footholds)} footholds"
-    return best, outcome
+        for name, terrain in courses.items():
+            sim, cpu, wall, w = _walk(terrain)
+            out[name][0].append(sim / cpu)
+            out[name][1].append(sim / wall)
+            out[name] = (out[name][0], out[name][1], sim)
+    for name, (cpu_rates, wall_rates, sim) in out.items():
+        print(
+            f"{name:14s} {sim:6.1f} s simulated  CPU {_spread(cpu_rates)}x  wall {_spread(wall_rates)}x"
+            f"  (median [range] over {repeats})"
+        )
+    return out
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--profile", action="store_true", help="print the 15 costliest functions")
+def memory_per_second(terrain: Terrain) -> float:
+    """[B per simulated s] peak traced memory of one walk (its log included)."""
+    gc.collect()
+    tracemalloc.start()
+    walker = Walker(terrain, PARAMS, seed=1)
+    walker.run()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / walker.t
+
+
+def checkpoint_costs(terrain: Terrain) -> tuple[float, float]:
+    """[s] CPU of one deep copy of the walker (a browser checkpoint) at t = 1 s and at the end of the walk."""
+    walker = Walker(terrain, PARAMS, seed=1)
+    walker.advance(1.0)
+    early = _copy_cost(walker)
+    walker.run()
+    walker.done = False  # the copy of a finished walk costs the same; the browser copies running walks
+    return early, _copy_cost(walker)
+
+
+def _copy_cost(walker: Walker, n: int = 20) -> float:
+    cpu = time.process_time()
+    for _ in range(n):
+        copy.deepcopy(walker)
+    return (time.process_time() - cpu) / n
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--profile", action="store_true", help="print the 25 costliest functions of the 20 m walk")
     args = parser.parse_args()
     default_model()  # load the URDF once, outside the timing
     courses = {
         "paper_stairs": Terrain.load(preset_path("paper_stairs")),
-        "random 20 m": Terrain.random(7, length=20.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.06)),
+        "random 20 m": course(20.0),
+        "random 100 m": course(100.0),
     }
-    for name, terrain in courses.items():
-        rate, outcome = _rate(terrain, args.repeats)
-        print(f"{name:14s} real-time factor {rate:7.1f}x  ({outcome})")
+    failures = []
+    got = rates(courses, args.repeats)
+    rate20 = statistics.median(got["random 20 m"][0])
+    cpu100 = got["random 100 m"][2] / statistics.median(got["random 100 m"][0])
+    print(f"100 m course: {cpu100:.2f} s CPU (median)")
+    if rate20 < MIN_RATE:
+        failures.append(f"20 m course at {rate20:.0f}x real time (CPU) < {MIN_RATE:.0f}x")
+    if cpu100 > MAX_100M_CPU:
+        failures.append(f"100 m course took {cpu100:.2f} s CPU > {MAX_100M_CPU} s")
+    short, long_ = course(10.0), course(80.0)
+    per = {}
+    for name, terrain in (("10 m", short), ("80 m", long_)):
+        costs = []
+        for _ in range(args.repeats):
+            sim, cpu, _, _ = _walk(terrain)
+            costs.append(cpu / sim)
+        per[name] = statistics.median(costs)
+        spread = _spread([c * 1e3 for c in costs])
+        print(f"{name} course: {per[name] * 1e3:.3f} ms CPU per simulated s ({spread} us/ms)")
+    ratio = per["80 m"] / per["10 m"]
+    print(f"cost per simulated second, 80 m / 10 m: {ratio:.2f}")
+    if ratio > MAX_RATIO:
+        failures.append(f"cost per simulated second grows: 80 m / 10 m = {ratio:.2f} > {MAX_RATIO}")
+    mem = {name: memory_per_second(t) for name, t in (("10 m", short), ("80 m", long_))}
+    mem_ratio = mem["80 m"] / mem["10 m"]
+    print(
+        f"peak memory per simulated second: 10 m {mem['10 m'] / 1024:.0f} KiB, 80 m {mem['80 m'] / 1024:.0f} KiB"
+        f" (ratio {mem_ratio:.2f})"
+    )
+    if mem_ratio > MAX_RATIO:
+        failures.append(f"memory per simulated second grows: 80 m / 10 m = {mem_ratio:.2f} > {MAX_RATIO}")
+    early, late = checkpoint_costs(long_)
+    print(f"browser checkpoint (copy of the walker): {early * 1e3:.2f} ms at t = 1 s, {late * 1e3:.2f} ms at the end")
     if args.profile:
-        start = time.perf_counter()
         with cProfile.Profile() as prof:
-            simulate(courses["random 20 m"], WalkParams(max_time=300.0), seed=1)
-        print(f"profiled run: {time.perf_counter() - start:.2f} s wall")
-        pstats.Stats(prof).sort_stats("tottime").print_stats(15)
+            Walker(courses["random 20 m"], PARAMS, seed=1).run()
+        pstats.Stats(prof).sort_stats("tottime").print_stats(25)
+    for failure in failures:
+        print(f"REGRESSION: {failure}", file=sys.stderr)
+    return 1 if failures else 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

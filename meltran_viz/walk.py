@@ -602,6 +602,7 @@ class Walker:
         memo[id(self)] = twin
         for part in (self.model, self.terrain, self.sensor.terrain):
             memo.setdefault(id(part), part)
+        _share_immutables(self.map, memo)
         for name, value in vars(self).items():
             setattr(twin, name, copy.deepcopy(value, memo))
         return twin
@@ -613,6 +614,28 @@ class Walker:
             return 0.0
         step_period = 2.0 * p.t_c * math.asinh(p.s_d / 2.0 / (p.t_c * p.v_bar))
         return p.double_support_fraction * step_period
+
+
+def _share_immutables(obj: object, memo: dict[int, Any]) -> None:
+    """Let a deep copy of ``obj`` share what cannot change: its long lists of immutable records are copied
+    as lists (not item by item), interval sets in its caches are shared (O(1) checkpoints for the browser)."""
+    for value in vars(obj).values():
+        if isinstance(value, list) and value and id(value) not in memo and _immutable(value[0], value[-1]):
+            memo[id(value)] = list(value)
+        elif isinstance(value, dict):
+            for item in value.values():
+                for part in item if isinstance(item, tuple) else (item,):
+                    if isinstance(part, IntervalSet):
+                        memo[id(part)] = part
+
+
+def _immutable(*items: object) -> bool:
+    """True for numbers, tuples of numbers and frozen records (what a copy may share)."""
+    for item in items:
+        frozen = getattr(getattr(type(item), "__dataclass_params__", None), "frozen", False)
+        if not (isinstance(item, float | int) or frozen or (isinstance(item, tuple) and _immutable(*item))):
+            return False
+    return True
 
 
 def _swing(start: Point, end: Point, t0: float, t1: float, apex: float, lift: bool) -> SwingPath:
