@@ -115,7 +115,8 @@ def _first_near(intervals: tuple[Interval, ...], lo: float) -> int:
     """Index of the first interval reaching x >= lo [m] (all before it lie wholly left of lo)."""
     if lo == -np.inf:
         return 0
-    return bisect.bisect_left(intervals, lo, key=lambda i: i[1])
+    i = bisect.bisect_left(intervals, (lo,))  # the first interval starting at or after lo
+    return i - 1 if i > 0 and intervals[i - 1][1] >= lo else i
 
 
 class Recorder:
