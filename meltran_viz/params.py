@@ -64,6 +64,8 @@ class WalkParams:
     # Walk ending.
     max_stepping_cycles: int = 2  # [-] stepping gaits in a row that gain no ground before stopping
     max_time: float = 120.0  # [s] simulated time limit (outcome "timeout")
+    # Contact (multibody plant).
+    mu: float = 0.8  # [-] friction coefficient sole-ground (rubber sheet on plywood)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -89,7 +91,7 @@ class WalkParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ParameterError(name, f"must be > 0, got {getattr(self, name)}")
-        non_negative = ["k_p", "k_d", "k_i", "sensor_noise", "pitch_error", "push_impulse"]
+        non_negative = ["k_p", "k_d", "k_i", "sensor_noise", "pitch_error", "push_impulse", "mu"]
         for name in non_negative:
             if getattr(self, name) < 0:
                 raise ParameterError(name, f"must be >= 0, got {getattr(self, name)}")

@@ -1,0 +1,204 @@
+"""Frictional unilateral point contacts against HC terrain, stepped with Pinocchio's ADMM solver.
+
+The time-stepping (velocity-level) scheme of the Simple simulator (INRIA), with
+Pinocchio's own constraint solver for the contact impulses:
+
+    v_free = v + M_eff^-1 dt (tau - h)          free velocity (servo, gravity, Coriolis)
+    G      = J M_eff^-1 J^T                      Delassus operator of the active contacts
+    find lambda in K (Coulomb cones, mu) with sigma = G lambda + g in K*, lambda . sigma = 0
+    v+     = v_free + M_eff^-1 J^T lambda,       q+ = q + dt v+
+
+``g = J v_free`` plus, on the normal rows, phi / dt for a point a distance phi
+above the surface (the contact acts only if the point would reach it within the
+step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
+(pushes it out over a few steps). ``M_eff = M + dt diag(damping)`` lets a caller
+integrate joint-space damping implicitly (the servo of ``multibody.py``).
+
+Surfaces (CONTRACTS.md §1): every tread is a horizontal plane (normal world +z)
+over its x range; every step or ditch edge is a vertical riser wall (normal -x
+facing a wall that rises ahead, +x for one that falls ahead) from the lower
+side's tread (or -infinity over a ditch) up to the higher tread. The model is
+planar: the cones are 3D, but the lateral (world y) rows of J are zero, so the
+lateral impulse the solver returns is zero.
+
+World (x, z) in [m], times in [s], impulses in [N s], forces in [N].
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import MeltranError
+from .terrain import Terrain
+
+ACTIVE_GAP = 0.005  # [m] a point this close to a surface is a candidate contact of the step
+RISER_REACH = 0.01  # [m] a riser acts on points up to this far in front of it (or inside it)
+CORNER = 0.002  # [m] a point less than this below a riser's top rests on the tread, not the riser
+
+TREAD, RISER_BACK, RISER_FRONT = 0, 1, 2  # surface kinds: tread (+z), riser facing -x, riser facing +x
+# rows (tangent 1, tangent 2, normal) of each surface kind, as indices/signs of world (x, y, z)
+_ROWS = {TREAD: ((0, 1), (1, 1), (2, 1)), RISER_BACK: ((2, 1), (1, 1), (0, -1)), RISER_FRONT: ((2, 1), (1, 1), (0, 1))}
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One candidate contact of a step: a point against one surface."""
+
+    point: int  # index of the contact point
+    kind: int  # TREAD, RISER_BACK or RISER_FRONT
+    phi: float  # [m] signed distance to the surface (negative: inside)
+
+
+class Ground:
+    """The terrain's treads and risers as contact surfaces (CONTRACTS.md §1)."""
+
+    def __init__(self, terrain: Terrain) -> None:
+        self.terrain = terrain
+        self._walls = [(e.x, e.z_left, e.z_right) for e in terrain.edges()]  # [m]
+        self._wall_x = [w[0] for w in self._walls]
+
+    def contacts(self, index: int, x: float, z: float) -> list[Contact]:
+        """Candidate contacts of point ``index`` at world (x, z) [m]."""
+        out = []
+        h = self.terrain.height_at(x)
+        if h is not None and z - h < ACTIVE_GAP:
+            out.append(Contact(index, TREAD, z - h))
+        i = bisect_right(self._wall_x, x + RISER_REACH)
+        for x_e, z_l, z_r in self._walls[max(0, i - 2) : i + 1]:
+            if abs(x - x_e) > RISER_REACH:
+                continue
+            low, high = (
+                (z_l, z_r)
+                if (z_l if z_l is not None else -np.inf) < (z_r if z_r is not None else -np.inf)
+                else (z_r, z_l)
+            )
+            if high is None or z > high - CORNER:
+                continue
+            if high == z_r:  # the wall rises ahead: it faces -x
+                out.append(Contact(index, RISER_BACK, x_e - x))
+            else:
+                out.append(Contact(index, RISER_FRONT, x - x_e))
+        return out
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """One time step of ``ContactStepper``."""
+
+    q: np.ndarray  # (nq,) configuration after the step
+    v: np.ndarray  # (nv,) velocity after the step
+    dv: np.ndarray  # (nv,) v+ - v
+    forces: np.ndarray  # (n_points, 2) [N] mean world (x, z) contact force on each point over the step
+    contacts: tuple[Contact, ...]  # the candidate contacts of the step
+    normal_impulses: np.ndarray  # (n_contacts,) [N s] normal impulse of each candidate
+
+
+class ContactStepper:
+    """Time stepping of a Pinocchio model with point contacts (module docstring).
+
+    ``points`` are (joint id, position in the joint frame [m]) pairs; Pinocchio
+    frames are added to a private copy of ``model`` for them.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        points: list[tuple[int, np.ndarray]],
+        ground: Ground,
+        mu: float,
+        dt: float,
+        baumgarte: float = 0.2,
+    ) -> None:
+        if not mu >= 0:
+            raise MeltranError(f"contact: friction coefficient mu must be >= 0, got {mu}")
+        self.model = pin.Model(model)
+        self.frames = [
+            self.model.addFrame(
+                pin.Frame(f"contact_{k}", jid, pin.SE3(np.eye(3), np.asarray(p, float)), pin.FrameType.OP_FRAME)
+            )
+            for k, (jid, p) in enumerate(points)
+        ]
+        self.data = self.model.createData()
+        self.ground, self.dt, self.baumgarte = ground, dt, baumgarte
+        self._cones: list[pin.StdVec_ConstraintModel] = []
+        self._cone_datas: list[pin.StdVec_ConstraintData] = []
+        for n in range(4 * len(points) + 1):
+            models, datas = pin.StdVec_ConstraintModel(), pin.StdVec_ConstraintData()
+            for _ in range(n):
+                cm = pin.PointContactConstraintModel(self.model, 1)
+                cm.setFriction(mu)
+                models.append(cm)
+                datas.append(cm.createData())
+            self._cones.append(models)
+            self._cone_datas.append(datas)
+        self.solver = pin.ADMMConstraintSolver(3 * len(points))
+        self.settings = pin.ADMMSolverSettings()
+        self.settings.max_iterations = 200
+        self.settings.absolute_feasibility_tol = 1e-10
+        self.settings.absolute_complementarity_tol = 1e-10
+        self.settings.relative_feasibility_tol = 1e-8
+        self.settings.relative_complementarity_tol = 1e-8
+        self.result = pin.ADMMSolverResult()
+
+    def point_positions(self, q: np.ndarray) -> np.ndarray:
+        """(n_points, 2) [m] world (x, z) of the contact points at q."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
+
+    def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, damping: np.ndarray | None = None) -> StepResult:
+        """Advance (q, v) by dt under generalized force ``tau`` (nv,) [N, N m]; ``damping`` (nv,) implicit."""
+        model, data, dt = self.model, self.data, self.dt
+        mass = pin.crba(model, data, q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        if damping is not None:
+            mass[np.diag_indices_from(mass)] += dt * damping
+        h = pin.nonLinearEffects(model, data, q, v)
+        m_inv = np.linalg.inv(mass)
+        v_free = v + dt * (m_inv @ (tau - h))
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        contacts: list[Contact] = []
+        for k, f in enumerate(self.frames):
+            p = data.oMf[f].translation
+            contacts.extend(self.ground.contacts(k, float(p[0]), float(p[2])))
+        forces = np.zeros((len(self.frames), 2))
+        if not contacts:
+            return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
+        jac = self._jacobian(contacts)
+        g = jac @ v_free
+        for i, c in enumerate(contacts):
+            g[3 * i + 2] += (c.phi if c.phi > 0 else self.baumgarte * c.phi) / dt
+        lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
+        v_next = v_free + m_inv @ (jac.T @ lam)
+        for i, c in enumerate(contacts):
+            rows = _ROWS[c.kind]
+            for (axis, sign), value in zip(rows, lam[3 * i : 3 * i + 3], strict=True):
+                if axis != 1:
+                    forces[c.point, axis // 2] += sign * value / dt
+        return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
+
+    def _jacobian(self, contacts: list[Contact]) -> np.ndarray:
+        """(3 n, nv) contact Jacobian, rows (tangent 1, tangent 2, normal) of each contact."""
+        rows: list[np.ndarray] = []
+        cache: dict[int, np.ndarray] = {}
+        for c in contacts:
+            if c.point not in cache:
+                frame = self.frames[c.point]
+                cache[c.point] = pin.getFrameJacobian(self.model, self.data, frame, pin.LOCAL_WORLD_ALIGNED)[:3]
+            lin = cache[c.point]
+            rows.extend(sign * lin[axis] for axis, sign in _ROWS[c.kind])
+        return np.array(rows)
+
+    def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
+        """The contact impulses [N s] from Pinocchio's ADMM solver (NCP with De Saxce correction)."""
+        self.solver.solve(
+            pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
+        )
+        lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
+        if not np.all(np.isfinite(lam)):
+            raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
+        return lam

@@ -1,0 +1,292 @@
+"""The multibody plant: Meltran II as a Pinocchio multibody on frictional point contacts (DESIGN.md, "Two plants").
+
+The robot of ``robot.py`` (PX-PZ-RY base, six leg joints) stands on four point
+contacts, the heel and toe of each sole, against the terrain's treads and risers
+(``contacts.py``: Pinocchio's ADMM constraint solver, time-stepped at the servo
+cycle). The controller is the paper's:
+
+- §3: local position feedback (PD) on each of the six joints at the 1 ms servo
+  cycle, tracking the joint references of the leg IK of the planned motion,
+  torques saturated at the URDF's effort limits. The references are computed
+  from the measured body position relative to the support sole (proprioception):
+  the hip height on the constraint line (§4(a)) at the measured x, the body
+  upright, the swing sole on its path, the support sole where the robot believes it is.
+- §4, eq (2): the support ankle adds the ankle torque u1 of the AnklePID, from the
+  measured CoM relative to the support sole. It is eq (2) alone that moves the
+  CoM along x, as in the paper's point-mass model.
+
+The joint PD is integrated implicitly (its stiffness and damping enter the step's
+mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms.
+
+Falls are physical (``Fall.kind``): ``tip_over`` (the support sole rotates past
+``TIP_ANGLE`` about its toe or heel), ``slip`` (the support sole slides more than
+``SLIP_DISTANCE``), ``pitch`` (the body pitches past ``PITCH_LIMIT``), ``strike`` (a
+swing-foot point hits a riser), ``collapse`` (the hip drops ``COLLAPSE`` below the
+constraint line). After a fall the plant simulates ``FALL_SHOW`` more seconds
+(servo still on, eq (2) off) so the trace shows the robot falling.
+
+World (x, z) in [m], angles in [rad], times in [s], torques in [N m].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .contacts import RISER_BACK, RISER_FRONT, ContactStepper, Ground, StepResult
+from .controller import AnklePID
+from .errors import UnreachableError
+from .params import WalkParams
+from .plant import BodySample, Fall, Motion, Stretch, Trace
+from .robot import LEGS, MeltranModel
+from .terrain import Terrain
+
+TIP_ANGLE = math.radians(5.0)  # [rad] support-sole rotation that counts as tipping over
+SLIP_DISTANCE = 0.005  # [m] support-sole sliding that counts as a slip
+PITCH_LIMIT = math.radians(25.0)  # [rad] body pitch that counts as a fall
+COLLAPSE = 0.06  # [m] hip this far below the constraint line counts as a collapse
+STRIKE_IMPULSE = 2e-4  # [N s] a riser impulse on a swing-foot point above this is a strike (0.2 N over 1 ms)
+FALL_SHOW = 0.5  # [s] simulated after a fall so the log shows the robot falling
+ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
+
+
+@dataclass(frozen=True)
+class ServoGains:
+    """Local position feedback of §3 (the paper does not give its gains)."""
+
+    k_leg: float = 60.0  # [N m / rad] hip and knee stiffness
+    d_leg: float = 1.5  # [N m s / rad] hip and knee damping
+    k_ankle: float = 30.0  # [N m / rad] ankle stiffness
+    d_ankle: float = 0.6  # [N m s / rad] ankle damping
+
+
+class MultibodyPlant:
+    """The ``Plant`` of ``plant.py`` simulated as the Pinocchio multibody (module docstring)."""
+
+    name = "multibody"
+
+    def __init__(
+        self,
+        robot: MeltranModel,
+        terrain: Terrain,
+        params: WalkParams,
+        gains: ServoGains = ServoGains(),
+        q0: np.ndarray | None = None,
+        support: str = "left",
+    ) -> None:
+        self.robot, self.params, self.dt = robot, params, params.dt_control
+        d = robot.d
+        points = []
+        for leg in LEGS:  # heel then toe of each sole, in the ankle joint's frame
+            info = robot.legs[leg]
+            sole = robot.model.frames[info.sole_frame].placement.translation
+            points += [(info.joint_ids[2], sole + [-d, 0.0, 0.0]), (info.joint_ids[2], sole + [d, 0.0, 0.0])]
+        self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt)
+        self.model, self.data = self.stepper.model, self.stepper.data
+        self.pid = AnklePID(params.k_p, params.k_d, params.k_i, self.dt, robot.mass, d)
+        z0 = terrain.height_at(terrain.start) or 0.0
+        self.q = robot.standing(terrain.start, z0, params.y_c) if q0 is None else np.array(q0, float)
+        self.v = np.zeros(self.model.nv)
+        self.t, self.u1, self.support = 0.0, 0.0, support
+        self._forces = np.zeros((len(points), 2))
+        self._kp, self._kd = self._gain_vectors(gains)
+        self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
+        self._q_ref_prev: np.ndarray | None = None
+        self._anchor = self._sole(support)[0]  # [m] support-sole x when it became the support
+        self._ref: tuple[float, float] = (0.0, 0.0)
+
+    def _gain_vectors(self, gains: ServoGains) -> tuple[np.ndarray, np.ndarray]:
+        kp, kd = np.zeros(6), np.zeros(6)
+        for leg in LEGS:
+            hip, knee, ankle = (i - 3 for i in self.robot.legs[leg].q_index)
+            kp[[hip, knee]], kd[[hip, knee]] = gains.k_leg, gains.d_leg
+            kp[ankle], kd[ankle] = gains.k_ankle, gains.d_ankle
+        return kp, kd
+
+    # -- measurements ------------------------------------------------------------------------
+
+    def _sole(self, leg: str) -> tuple[float, float, float]:
+        """World (x, z) [m] and pitch [rad] of a sole frame at the current q."""
+        info = self.robot.legs[leg]
+        pin.framesForwardKinematics(self.model, self.data, self.q)
+        p = self.data.oMf[info.sole_frame].translation
+        angle = float(self.q[2] + sum(self.q[i] for i in info.q_index))
+        return float(p[0]), float(p[2]), angle
+
+    def _com(self) -> tuple[float, float]:
+        """World CoM x [m] and its speed [m/s]."""
+        pin.centerOfMass(self.model, self.data, self.q, self.v, False)
+        return float(self.data.com[0][0]), float(self.data.vcom[0][0])
+
+    def state(self) -> BodySample:
+        """The state now."""
+        com_x, vx = self._com()
+        return BodySample(
+            t=self.t,
+            x_rel=com_x - self._sole(self.support)[0],
+            vx=vx,
+            hip=self.robot.hip_position(self.q),
+            pitch=float(self.q[2]),
+            x_ref=self._ref[0],
+            v_ref=self._ref[1],
+            u1=self.u1,
+            q=self.q.copy(),
+            contact_forces=self._contact_list(),
+        )
+
+    def _contact_list(self) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
+        points = self.stepper.point_positions(self.q)
+        return tuple(
+            ((float(p[0]), float(p[1])), (float(f[0]), float(f[1])))
+            for p, f in zip(points, self._forces, strict=True)
+            if f[1] != 0.0 or f[0] != 0.0
+        )
+
+    # -- events ------------------------------------------------------------------------------
+
+    def push(self, impulse: float) -> None:
+        """A horizontal impulse [N s] at the body origin: dv = M^-1 e_x impulse."""
+        mass = pin.crba(self.model, self.data, self.q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        self.v = self.v + np.linalg.solve(mass, np.eye(self.model.nv)[0] * impulse)
+
+    def exchange(self, motion: Motion) -> None:
+        """The swing foot becomes the support foot of ``motion``: eq (2) restarts from its sole."""
+        self.support = motion.support_foot
+        self.pid.reset()
+        self._anchor = self._sole(self.support)[0]
+
+    # -- the servo ---------------------------------------------------------------------------
+
+    def _reference(self, motion: Motion) -> np.ndarray | None:
+        """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body x."""
+        sx, sz, _ = self._sole(motion.support_foot)
+        hip = self.robot.hip_position(self.q)
+        hip_x = motion.support[0] + hip[0] - sx  # [m] the hip where the robot believes it is
+        line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
+        swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
+        soles = {motion.support_foot: motion.support, _other(motion.support_foot): swing}
+        try:
+            return self.robot.configuration(
+                (hip_x, line.height(hip_x)), 0.0, soles["left"], soles["right"], check_limits=False
+            )
+        except UnreachableError:
+            return None  # out of reach: the servo keeps its last reference
+
+    def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) on the support ankle."""
+        dt = self.dt
+        prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
+        v_ref = (q_ref[3:] - prev[3:]) / dt
+        q, v = self.q[3:], self.v[3:]
+        tau = self._kp * (q_ref[3:] - q) + self._kd * (v_ref - v)
+        tau[self.robot.legs[motion.support_foot].q_index[2] - 3] += ANKLE_SIGN * self.u1
+        free = np.abs(tau - self._kp * dt * v) <= self._limit
+        tau = np.where(free, tau - self._kp * dt * v, np.clip(tau, -self._limit, self._limit))
+        damping = np.where(free, self._kp * dt + self._kd, 0.0)
+        return np.concatenate([np.zeros(3), tau]), np.concatenate([np.zeros(3), damping])
+
+    def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
+        com_x, vx = self._com()
+        x_rel = com_x - self._sole(motion.support_foot)[0]
+        self._ref = motion.reference(self.t)
+        self.u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
+        q_ref = self._reference(motion)
+        if q_ref is None:
+            q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
+        tau, damping = self._servo(motion, q_ref)
+        self._q_ref_prev = q_ref
+        step = self.stepper.step(self.q, self.v, tau, damping)
+        applied = tau[3:] - damping[3:] * step.dv[3:]
+        self.q, self.v, self.t, self._forces = step.q, step.v, self.t + self.dt, step.forces
+        return step, applied
+
+    # -- advancing ---------------------------------------------------------------------------
+
+    def advance(self, until: float, motion: Motion, sample_times: np.ndarray) -> Stretch:
+        """Follow ``motion`` to ``until`` [s] tick by tick; sample at ``sample_times``; stop at a fall.
+
+        A fall ends the stretch: the trace then runs ``FALL_SHOW`` s past it so the
+        log shows the fall, and no sample is taken after it.
+        """
+        self.support = motion.support_foot
+        self._q_ref_prev = None
+        n = max(0, int(round((until - self.t) / self.dt)))
+        rows: list[tuple] = []
+        samples: list[BodySample] = []
+        times = list(np.asarray(sample_times, float))
+        fall: Fall | None = None
+        ticks_after = 0
+        for _ in range(n + int(round(FALL_SHOW / self.dt))):
+            if fall is None and len(rows) >= n:
+                break
+            if fall is not None and ticks_after >= round(FALL_SHOW / self.dt):
+                break
+            step, tau = self._tick(motion, eq2=fall is None)
+            rows.append(self._row(motion, tau))
+            if fall is None:
+                fall = self._check_fall(motion, step)
+                while fall is None and times and times[0] <= self.t + 1e-9:
+                    times.pop(0)
+                    samples.append(self.state())
+            else:
+                ticks_after += 1
+        self._q_ref_prev = None
+        return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
+
+    def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
+        com_x, vx = self._com()
+        x_rel = com_x - self._sole(motion.support_foot)[0]
+        return (self.t, x_rel, vx, self.u1, self.q.copy(), self.v.copy(), tau, self._forces.copy())
+
+    def _trace(self, motion: Motion, rows: list[tuple]) -> Trace:
+        if not rows:
+            empty = np.zeros(0)
+            return Trace(motion, empty, empty, empty, empty)
+        cols = list(zip(*rows, strict=True))
+        return Trace(
+            motion=motion,
+            t=np.array(cols[0]),
+            x_rel=np.array(cols[1]),
+            vx=np.array(cols[2]),
+            u1=np.array(cols[3]),
+            q=np.array(cols[4]),
+            v=np.array(cols[5]),
+            tau=np.array(cols[6]),
+            forces=np.array(cols[7]),
+        )
+
+    # -- falls -------------------------------------------------------------------------------
+
+    def _check_fall(self, motion: Motion, step: StepResult) -> Fall | None:
+        """The first physical failure of this tick, if any (module docstring)."""
+        leg = motion.support_foot
+        sx, sz, angle = self._sole(leg)
+        hip = self.robot.hip_position(self.q)
+        if abs(angle) > TIP_ANGLE:
+            edge = "toe" if angle > 0 else "heel"
+            return self._fall("tip_over", f"the {leg} sole tipped over its {edge} ({math.degrees(angle):+.1f} deg)", sx)
+        if abs(sx - self._anchor) > SLIP_DISTANCE:
+            return self._fall("slip", f"the {leg} sole slipped {1000 * (sx - self._anchor):+.1f} mm", sx)
+        if abs(self.q[2]) > PITCH_LIMIT:
+            return self._fall("pitch", f"the body pitched {math.degrees(self.q[2]):+.1f} deg", hip[0])
+        swing_points = (2, 3) if leg == "left" else (0, 1)
+        for c, impulse in zip(step.contacts, step.normal_impulses, strict=True):
+            if c.kind in (RISER_BACK, RISER_FRONT) and c.point in swing_points and impulse > STRIKE_IMPULSE:
+                where = "toe" if c.point % 2 else "heel"
+                return self._fall("strike", f"the {_other(leg)} {where} struck a riser ({impulse / self.dt:.1f} N)", sx)
+        line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
+        drop = line.height(motion.support[0] + hip[0] - sx) - (motion.support[1] + hip[1] - sz)
+        if drop > COLLAPSE:
+            return self._fall("collapse", f"the hip dropped {100 * drop:.1f} cm below its constraint line", hip[0])
+        return None
+
+    def _fall(self, kind: str, what: str, x: float) -> Fall:
+        return Fall(t=self.t, kind=kind, reason=f"{what} at t={self.t:.3f} s, x={x:.3f} m", x=x)
+
+
+def _other(leg: str) -> str:
+    return "right" if leg == "left" else "left"

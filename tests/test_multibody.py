@@ -1,0 +1,161 @@
+"""Physics of the multibody plant (contacts.py, multibody.py) against closed-form answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from meltran_viz.contacts import ContactStepper, Ground
+from meltran_viz.controller import ConstraintLine
+from meltran_viz.lipm import Orbit
+from meltran_viz.multibody import MultibodyPlant
+from meltran_viz.params import GRAVITY, WalkParams
+from meltran_viz.plant import Motion
+from meltran_viz.robot import MeltranModel, _root_joint
+from meltran_viz.terrain import Segment, Terrain
+
+DT = 1e-3  # [s]
+HALF = 0.05  # [m] half side of the test block
+FLAT = Terrain(segments=(Segment(2.0, 0.0),), goal=1.0, x0=-0.3)
+
+
+def _block(mu: float = 0.8) -> ContactStepper:
+    """A 1 kg cube of side 0.1 m on a PX-PZ-RY base, contacts at its two bottom corners."""
+    model = pin.Model()
+    jid = model.addJoint(0, _root_joint(), pin.SE3.Identity(), "block")
+    model.appendBodyToJoint(jid, pin.Inertia.FromBox(1.0, 2 * HALF, 2 * HALF, 2 * HALF), pin.SE3.Identity())
+    corners = [(jid, np.array([sx * HALF, 0.0, -HALF])) for sx in (-1, 1)]
+    return ContactStepper(model, corners, Ground(FLAT), mu, DT)
+
+
+def _energy(stepper: ContactStepper, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic plus potential energy [J]."""
+    kin = pin.computeKineticEnergy(stepper.model, stepper.data, q, v)
+    return float(kin + pin.computePotentialEnergy(stepper.model, stepper.data, q))
+
+
+def _run(stepper: ContactStepper, q: np.ndarray, v: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(n+1, nq) configurations and (n+1, nv) velocities of n unactuated steps."""
+    qs, vs = [q], [v]
+    tau = np.zeros(stepper.model.nv)
+    for _ in range(n):
+        step = stepper.step(qs[-1], vs[-1], tau)
+        qs.append(step.q)
+        vs.append(step.v)
+    return np.array(qs), np.array(vs)
+
+
+def test_block_free_fall_follows_z0_minus_half_g_t2() -> None:
+    """A block released 0.5 m above the ground falls as z = z0 - g t^2 / 2 (within the O(dt) of the scheme)."""
+    qs, _ = _run(_block(), np.array([0.0, 0.5, 0.0]), np.zeros(3), 200)
+    t = DT * np.arange(201)
+    assert np.allclose(qs[:, 1], 0.5 - 0.5 * GRAVITY * t**2, atol=GRAVITY * t[-1] * DT)
+    assert np.allclose(qs[:, [0, 2]], 0.0)
+
+
+def test_block_slides_with_deceleration_mu_g_and_stops_at_v2_over_2mug() -> None:
+    """A block sliding at 1 m/s on a tread decelerates at mu g and stops after v0^2 / (2 mu g)."""
+    mu = 0.5
+    qs, vs = _run(_block(mu), np.array([0.0, HALF, 0.0]), np.array([1.0, 0.0, 0.0]), 400)
+    decel = -(vs[101, 0] - vs[1, 0]) / (100 * DT)
+    assert decel == pytest.approx(mu * GRAVITY, rel=1e-3)
+    assert qs[-1, 0] == pytest.approx(1.0 / (2 * mu * GRAVITY), abs=2e-3)
+    assert abs(vs[-1, 0]) < 1e-6
+    assert np.all(np.abs(qs[:, 1] - HALF) < 1e-4)  # it neither sinks nor lifts
+
+
+def test_no_energy_gain_without_actuation() -> None:
+    """A spinning, sliding block dropped on the tread never gains energy: E(t) <= E(0), and E decreases overall."""
+    stepper = _block(0.6)
+    q0, v0 = np.array([0.0, 0.15, 0.3]), np.array([0.8, 0.0, 4.0])
+    qs, vs = _run(stepper, q0, v0, 800)
+    energy = np.array([_energy(stepper, q, v) for q, v in zip(qs, vs, strict=True)])
+    assert energy.max() <= energy[0] + 1e-6
+    assert energy[-1] < energy[0] - 0.1
+
+
+def test_touchdown_does_not_bounce() -> None:
+    """A flat block dropped from 2 cm lands and stays down: after first contact it never rises 0.1 mm."""
+    qs, vs = _run(_block(), np.array([0.0, HALF + 0.02, 0.0]), np.zeros(3), 300)
+    landed = int(np.argmax(qs[:, 1] < HALF + 1e-4))
+    assert landed > 0
+    assert np.all(qs[landed:, 1] < HALF + 1e-4)
+    assert np.all(qs[landed:, 1] > HALF - 1e-3)  # and penetrates less than 1 mm
+    assert np.all(np.abs(vs[landed + 1 :, 1]) < 1e-3)
+
+
+# -- the robot -----------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def robot() -> MeltranModel:
+    return MeltranModel()
+
+
+def _rest(params: WalkParams, x_bar: float = 0.0) -> Motion:
+    """Standing on the left foot at x = 0 with the right foot beside it; eq (3) holds x_bar."""
+    line = ConstraintLine((0.0, params.y_c), (1.0, params.y_c))
+    return Motion("left", (0.0, 0.0), Orbit(x_bar, 0.0, 0.0, params.t_c), 0.0, line, None, 1e9, None, (0.0, 0.0))
+
+
+def test_robot_free_fall_com_drops_half_g_t2(robot: MeltranModel) -> None:
+    """Lifted 10 cm, the servoed robot's CoM falls as g t^2 / 2 (internal torques cannot move the CoM)."""
+    params = WalkParams()
+    q0 = robot.standing(0.0, 0.1, params.y_c)
+    plant = MultibodyPlant(robot, FLAT, params, q0=q0)
+    z0 = robot.com(q0)[2]
+    stretch = plant.advance(0.1, _rest(params), np.array([0.1]))
+    assert stretch.end.q is not None
+    drop = z0 - robot.com(stretch.end.q)[2]
+    assert drop == pytest.approx(0.5 * GRAVITY * 0.1**2, abs=GRAVITY * 0.1 * DT)
+    assert not stretch.trace.forces.any()  # no contact in the air
+
+
+def test_robot_stands_still_for_10_s(robot: MeltranModel) -> None:
+    """Under the servo the robot stands 10 s: drift < 1 mm after settling, no creeping, penetration < 1 mm."""
+    params = WalkParams()
+    plant = MultibodyPlant(robot, FLAT, params)
+    stretch = plant.advance(10.0, _rest(params), np.array([1.0, 5.0, 10.0]))
+    assert stretch.fall is None
+    settled, mid, end = stretch.samples
+    for a, b in ((settled, end), (mid, end)):
+        assert abs(a.hip[0] - b.hip[0]) < (1e-3 if a is settled else 1e-4)
+        assert abs(a.hip[1] - b.hip[1]) < (1e-3 if a is settled else 1e-4)
+    soles = [plant.stepper.point_positions(q) for q in stretch.trace.q[::100]]
+    assert np.abs(np.array(soles)[:, :, 0] - soles[0][:, 0]).max() < 1e-3  # no foot slides
+    assert np.array(soles)[:, :, 1].min() > -1e-3  # penetration < 1 mm
+    weight = stretch.trace.forces[-1, :, 1].sum()
+    assert weight == pytest.approx(robot.mass * GRAVITY, rel=1e-3)
+
+
+def test_eq2_moves_the_com_to_its_reference(robot: MeltranModel) -> None:
+    """The support ankle's eq (2) torque brings the CoM to x_bar = 1 cm ahead of the sole (ANKLE_SIGN is right)."""
+    params = WalkParams()
+    plant = MultibodyPlant(robot, FLAT, params)
+    stretch = plant.advance(2.0, _rest(params, x_bar=0.01), np.array([2.0]))
+    assert stretch.samples[0].x_rel == pytest.approx(0.01, abs=2e-4)
+
+
+def test_a_hard_push_tips_the_robot_over(robot: MeltranModel) -> None:
+    """A 2 N s push is more than the ankle can hold: the plant reports a physical fall, and keeps simulating it."""
+    params = WalkParams()
+    plant = MultibodyPlant(robot, FLAT, params)
+    plant.advance(0.2, _rest(params), np.zeros(0))
+    plant.push(2.0)
+    stretch = plant.advance(3.0, _rest(params), np.array([3.0]))
+    assert stretch.fall is not None and stretch.fall.kind in ("tip_over", "slip", "pitch")
+    assert stretch.samples == ()
+    assert stretch.trace.t[-1] > stretch.fall.t + 0.4  # the log shows the fall
+
+
+def test_low_friction_slips(robot: MeltranModel) -> None:
+    """On ice (mu = 0.02) a push that the ankle could hold on rubber makes the sole slide: a slip."""
+    params = WalkParams(mu=0.02)
+    plant = MultibodyPlant(robot, FLAT, params)
+    plant.push(0.3)
+    stretch = plant.advance(2.0, _rest(params), np.zeros(0))
+    assert stretch.fall is not None and stretch.fall.kind == "slip"
+    held = MultibodyPlant(robot, FLAT, WalkParams())
+    held.push(0.3)
+    assert held.advance(2.0, _rest(params), np.zeros(0)).fall is None
