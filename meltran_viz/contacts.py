@@ -12,7 +12,8 @@ Pinocchio's own constraint solver for the contact impulses:
 above the surface (the contact acts only if the point would reach it within the
 step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
 (pushes it out over a few steps). ``M_eff = M + dt diag(damping)`` lets a caller
-integrate joint-space damping implicitly (the servo of ``multibody.py``).
+integrate joint-space damping implicitly (the servo of ``multibody.py``); it is
+passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
 
 Surfaces (CONTRACTS.md §1): every tread is a horizontal plane (normal world +z)
 over its x range; every step or ditch edge is a vertical riser wall (normal -x
@@ -40,8 +41,14 @@ RISER_REACH = 0.01  # [m] a riser acts on points up to this far in front of it (
 CORNER = 0.002  # [m] a point less than this below a riser's top rests on the tread, not the riser
 
 TREAD, RISER_BACK, RISER_FRONT = 0, 1, 2  # surface kinds: tread (+z), riser facing -x, riser facing +x
-# rows (tangent 1, tangent 2, normal) of each surface kind, as indices/signs of world (x, y, z)
-_ROWS = {TREAD: ((0, 1), (1, 1), (2, 1)), RISER_BACK: ((2, 1), (1, 1), (0, -1)), RISER_FRONT: ((2, 1), (1, 1), (0, 1))}
+# the contact frame of each surface kind: rows (tangent 1, tangent 2, normal) in world (x, y, z)
+_FRAMES = np.array(
+    [
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],  # TREAD: normal +z
+        [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]],  # RISER_BACK: normal -x
+        [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]],  # RISER_FRONT: normal +x
+    ]
+)
 
 
 @dataclass(frozen=True)
@@ -138,60 +145,70 @@ class ContactStepper:
         self.solver = pin.ADMMConstraintSolver(3 * len(points))
         self.settings = pin.ADMMSolverSettings()
         self.settings.max_iterations = 200
-        self.settings.absolute_feasibility_tol = 1e-10
-        self.settings.absolute_complementarity_tol = 1e-10
+        self.settings.absolute_feasibility_tol = 1e-9
+        self.settings.absolute_complementarity_tol = 1e-9
         self.settings.relative_feasibility_tol = 1e-8
         self.settings.relative_complementarity_tol = 1e-8
         self.result = pin.ADMMSolverResult()
+        self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
+        self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
+        self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
 
     def point_positions(self, q: np.ndarray) -> np.ndarray:
         """(n_points, 2) [m] world (x, z) of the contact points at q."""
         pin.framesForwardKinematics(self.model, self.data, q)
         return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
 
-    def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, damping: np.ndarray | None = None) -> StepResult:
-        """Advance (q, v) by dt under generalized force ``tau`` (nv,) [N, N m]; ``damping`` (nv,) implicit."""
-        model, data, dt = self.model, self.data, self.dt
-        mass = pin.crba(model, data, q)
-        mass = np.triu(mass) + np.triu(mass, 1).T
-        if damping is not None:
-            mass[np.diag_indices_from(mass)] += dt * damping
-        h = pin.nonLinearEffects(model, data, q, v)
-        m_inv = np.linalg.inv(mass)
-        v_free = v + dt * (m_inv @ (tau - h))
+    def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Compute at (q, v) what a step and its caller read: M, h, J, CoM and frame placements."""
+        model, data = self.model, self.data
+        pin.centerOfMass(model, data, q, v, False)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
+        pin.nonLinearEffects(model, data, q, v)
+        self.positions = [(float(t[0]), float(t[2])) for t in (data.oMf[f].translation for f in self.frames)]
+
+    def step(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        damping: np.ndarray | None = None,
+        prepared: bool = False,
+    ) -> StepResult:
+        """Advance (q, v) by dt under generalized force ``tau`` (nv,) [N, N m]; ``damping`` (nv,) implicit.
+
+        ``prepared``: ``prepare(q, v)`` was the last computation on this stepper's data.
+        """
+        model, data, dt = self.model, self.data, self.dt
+        if not prepared:
+            self.prepare(q, v)
+        model.armature = self._armature if damping is None else self._armature + dt * damping
+        pin.computeMinverse(model, data, q)  # M_eff^-1: the damping enters as armature
+        upper = data.Minv
+        m_inv = np.where(self._upper, upper, upper.T)
+        v_free = v + dt * (m_inv @ (tau - data.nle))
         contacts: list[Contact] = []
-        for k, f in enumerate(self.frames):
-            p = data.oMf[f].translation
-            contacts.extend(self.ground.contacts(k, float(p[0]), float(p[2])))
+        for k, (x, z) in enumerate(self.positions):
+            contacts.extend(self.ground.contacts(k, x, z))
         forces = np.zeros((len(self.frames), 2))
         if not contacts:
             return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
-        jac = self._jacobian(contacts)
+        points = [c.point for c in contacts]
+        frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
+        jac = np.matmul(frames, self._linear_jacobians(points)).reshape(-1, model.nv)
         g = jac @ v_free
-        for i, c in enumerate(contacts):
-            g[3 * i + 2] += (c.phi if c.phi > 0 else self.baumgarte * c.phi) / dt
+        g[2::3] += [(c.phi if c.phi > 0 else self.baumgarte * c.phi) / dt for c in contacts]
         lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
         v_next = v_free + m_inv @ (jac.T @ lam)
-        for i, c in enumerate(contacts):
-            rows = _ROWS[c.kind]
-            for (axis, sign), value in zip(rows, lam[3 * i : 3 * i + 3], strict=True):
-                if axis != 1:
-                    forces[c.point, axis // 2] += sign * value / dt
+        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0]  # (n, 3) impulses in world (x, y, z)
+        np.add.at(forces, points, world[:, [0, 2]] / dt)
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
 
-    def _jacobian(self, contacts: list[Contact]) -> np.ndarray:
-        """(3 n, nv) contact Jacobian, rows (tangent 1, tangent 2, normal) of each contact."""
-        rows: list[np.ndarray] = []
-        cache: dict[int, np.ndarray] = {}
-        for c in contacts:
-            if c.point not in cache:
-                frame = self.frames[c.point]
-                cache[c.point] = pin.getFrameJacobian(self.model, self.data, frame, pin.LOCAL_WORLD_ALIGNED)[:3]
-            lin = cache[c.point]
-            rows.extend(sign * lin[axis] for axis, sign in _ROWS[c.kind])
-        return np.array(rows)
+    def _linear_jacobians(self, points: list[int]) -> np.ndarray:
+        """(n, 3, nv) world-aligned linear Jacobians of the given contact points."""
+        model, data, frames = self.model, self.data, self.frames
+        return np.array([pin.getFrameJacobian(model, data, frames[p], pin.LOCAL_WORLD_ALIGNED)[:3] for p in points])
 
     def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
         """The contact impulses [N s] from Pinocchio's ADMM solver (NCP with De Saxce correction)."""

@@ -92,9 +92,12 @@ class MultibodyPlant:
         self.v = np.zeros(self.model.nv)
         self.t, self.u1, self.support = 0.0, 0.0, support
         self._forces = np.zeros((len(points), 2))
+        self._soles: dict[str, tuple[float, float, float]] = {}
+        self._com_x = self._com_v = 0.0
         self._kp, self._kd = self._gain_vectors(gains)
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._q_ref_prev: np.ndarray | None = None
+        self._measure()
         self._anchor = self._sole(support)[0]  # [m] support-sole x when it became the support
         self._ref: tuple[float, float] = (0.0, 0.0)
 
@@ -108,18 +111,25 @@ class MultibodyPlant:
 
     # -- measurements ------------------------------------------------------------------------
 
+    def _measure(self) -> None:
+        """Kinematics and dynamics terms at the current (q, v): the one Pinocchio pass of a tick."""
+        self.stepper.prepare(self.q, self.v)
+        self._com_x = float(self.data.com[0][0])  # [m] world CoM x
+        self._com_v = float(self.data.vcom[0][0])  # [m/s]
+        points = self.stepper.positions  # heel and toe of each sole: the sole centre is their midpoint
+        self._soles = {}
+        for k, leg in enumerate(LEGS):
+            (hx, hz), (tx, tz) = points[2 * k], points[2 * k + 1]
+            angle = math.atan2(hz - tz, tx - hx)  # [rad] RY angle of the sole: positive toe down
+            self._soles[leg] = (0.5 * (hx + tx), 0.5 * (hz + tz), angle)
+
     def _sole(self, leg: str) -> tuple[float, float, float]:
         """World (x, z) [m] and pitch [rad] of a sole frame at the current q."""
-        info = self.robot.legs[leg]
-        pin.framesForwardKinematics(self.model, self.data, self.q)
-        p = self.data.oMf[info.sole_frame].translation
-        angle = float(self.q[2] + sum(self.q[i] for i in info.q_index))
-        return float(p[0]), float(p[2]), angle
+        return self._soles[leg]
 
     def _com(self) -> tuple[float, float]:
         """World CoM x [m] and its speed [m/s]."""
-        pin.centerOfMass(self.model, self.data, self.q, self.v, False)
-        return float(self.data.com[0][0]), float(self.data.vcom[0][0])
+        return self._com_x, self._com_v
 
     def state(self) -> BodySample:
         """The state now."""
@@ -138,7 +148,7 @@ class MultibodyPlant:
         )
 
     def _contact_list(self) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
-        points = self.stepper.point_positions(self.q)
+        points = self.stepper.positions
         return tuple(
             ((float(p[0]), float(p[1])), (float(f[0]), float(f[1])))
             for p, f in zip(points, self._forces, strict=True)
@@ -152,6 +162,7 @@ class MultibodyPlant:
         mass = pin.crba(self.model, self.data, self.q)
         mass = np.triu(mass) + np.triu(mass, 1).T
         self.v = self.v + np.linalg.solve(mass, np.eye(self.model.nv)[0] * impulse)
+        self._measure()
 
     def exchange(self, motion: Motion) -> None:
         """The swing foot becomes the support foot of ``motion``: eq (2) restarts from its sole."""
@@ -199,9 +210,10 @@ class MultibodyPlant:
             q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
         tau, damping = self._servo(motion, q_ref)
         self._q_ref_prev = q_ref
-        step = self.stepper.step(self.q, self.v, tau, damping)
+        step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
         self.q, self.v, self.t, self._forces = step.q, step.v, self.t + self.dt, step.forces
+        self._measure()
         return step, applied
 
     # -- advancing ---------------------------------------------------------------------------
