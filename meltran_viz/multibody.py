@@ -31,6 +31,7 @@ World (x, z) in [m], angles in [rad], times in [s], torques in [N m].
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,13 +71,16 @@ class MultibodyPlant:
 
     def __init__(
         self,
-        robot: MeltranModel,
-        terrain: Terrain,
         params: WalkParams,
+        robot: MeltranModel,
+        motion: Motion,
+        terrain: Terrain,
+        pitch: Callable[[float], float] | None = None,
+        *,
         gains: ServoGains = ServoGains(),
         q0: np.ndarray | None = None,
-        support: str = "left",
     ) -> None:
+        """At rest at the start of ``motion`` (or at ``q0``); ``pitch(t)`` [rad] offsets the upright reference."""
         self.robot, self.params, self.dt = robot, params, params.dt_control
         d = robot.d
         points = []
@@ -84,13 +88,14 @@ class MultibodyPlant:
             info = robot.legs[leg]
             sole = robot.model.frames[info.sole_frame].placement.translation
             points += [(info.joint_ids[2], sole + [-d, 0.0, 0.0]), (info.joint_ids[2], sole + [d, 0.0, 0.0])]
+        self.terrain = terrain
         self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt)
         self.model, self.data = self.stepper.model, self.stepper.data
         self.pid = AnklePID(params.k_p, params.k_d, params.k_i, self.dt, robot.mass, d)
-        z0 = terrain.height_at(terrain.start) or 0.0
-        self.q = robot.standing(terrain.start, z0, params.y_c) if q0 is None else np.array(q0, float)
+        self.pitch_ref = pitch
+        self.q = self._initial(motion) if q0 is None else np.array(q0, float)
         self.v = np.zeros(self.model.nv)
-        self.t, self.u1, self.support = 0.0, 0.0, support
+        self.k, self.u1, self.support = 0, 0.0, motion.support_foot  # k: servo ticks so far (t = k dt)
         self._forces = np.zeros((len(points), 2))
         self._soles: dict[str, tuple[float, float, float]] = {}
         self._com_x = self._com_v = 0.0
@@ -98,8 +103,22 @@ class MultibodyPlant:
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
-        self._anchor = self._sole(support)[0]  # [m] support-sole x when it became the support
+        self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
         self._ref: tuple[float, float] = (0.0, 0.0)
+
+    @property
+    def t(self) -> float:
+        """[s] the time now."""
+        return self.k * self.dt
+
+    def _initial(self, motion: Motion) -> np.ndarray:
+        """q at rest at the start of ``motion``: CoM at its x_bar over the support sole, soles on the true ground."""
+        x_rel = motion.reference(0.0)[0]
+        hip_x = motion.support[0] + x_rel
+        soles = {motion.support_foot: motion.support[0], _other(motion.support_foot): motion.swing_rest[0]}
+        on_ground = {leg: (x, self.terrain.height_at(x) or 0.0) for leg, x in soles.items()}
+        hip = (hip_x, motion.line_in.height(hip_x) + on_ground[motion.support_foot][1] - motion.support[1])
+        return self.robot.configuration(hip, 0.0, on_ground["left"], on_ground["right"])
 
     def _gain_vectors(self, gains: ServoGains) -> tuple[np.ndarray, np.ndarray]:
         kp, kd = np.zeros(6), np.zeros(6)
@@ -181,8 +200,9 @@ class MultibodyPlant:
         swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
         soles = {motion.support_foot: motion.support, _other(motion.support_foot): swing}
         try:
+            pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
             return self.robot.configuration(
-                (hip_x, line.height(hip_x)), 0.0, soles["left"], soles["right"], check_limits=False
+                (hip_x, line.height(hip_x)), pitch, soles["left"], soles["right"], check_limits=False
             )
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
@@ -212,7 +232,8 @@ class MultibodyPlant:
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
-        self.q, self.v, self.t, self._forces = step.q, step.v, self.t + self.dt, step.forces
+        self.q, self.v, self._forces = step.q, step.v, step.forces
+        self.k += 1
         self._measure()
         return step, applied
 
@@ -226,7 +247,7 @@ class MultibodyPlant:
         """
         self.support = motion.support_foot
         self._q_ref_prev = None
-        n = max(0, int(round((until - self.t) / self.dt)))
+        n = max(0, round(until / self.dt) - self.k)
         rows: list[tuple] = []
         samples: list[BodySample] = []
         times = list(np.asarray(sample_times, float))

@@ -103,7 +103,7 @@ def test_robot_free_fall_com_drops_half_g_t2(robot: MeltranModel) -> None:
     """Lifted 10 cm, the servoed robot's CoM falls as g t^2 / 2 (internal torques cannot move the CoM)."""
     params = WalkParams()
     q0 = robot.standing(0.0, 0.1, params.y_c)
-    plant = MultibodyPlant(robot, FLAT, params, q0=q0)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT, q0=q0)
     z0 = robot.com(q0)[2]
     stretch = plant.advance(0.1, _rest(params), np.array([0.1]))
     assert stretch.end.q is not None
@@ -115,7 +115,7 @@ def test_robot_free_fall_com_drops_half_g_t2(robot: MeltranModel) -> None:
 def test_robot_stands_still_for_10_s(robot: MeltranModel) -> None:
     """Under the servo the robot stands 10 s: drift < 1 mm after settling, no creeping, penetration < 1 mm."""
     params = WalkParams()
-    plant = MultibodyPlant(robot, FLAT, params)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
     stretch = plant.advance(10.0, _rest(params), np.array([1.0, 5.0, 10.0]))
     assert stretch.fall is None
     settled, mid, end = stretch.samples
@@ -132,7 +132,7 @@ def test_robot_stands_still_for_10_s(robot: MeltranModel) -> None:
 def test_eq2_moves_the_com_to_its_reference(robot: MeltranModel) -> None:
     """The support ankle's eq (2) torque brings the CoM to x_bar = 1 cm ahead of the sole (ANKLE_SIGN is right)."""
     params = WalkParams()
-    plant = MultibodyPlant(robot, FLAT, params)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
     stretch = plant.advance(2.0, _rest(params, x_bar=0.01), np.array([2.0]))
     assert stretch.samples[0].x_rel == pytest.approx(0.01, abs=2e-4)
 
@@ -140,7 +140,7 @@ def test_eq2_moves_the_com_to_its_reference(robot: MeltranModel) -> None:
 def test_a_hard_push_tips_the_robot_over(robot: MeltranModel) -> None:
     """A 2 N s push is more than the ankle can hold: the plant reports a physical fall, and keeps simulating it."""
     params = WalkParams()
-    plant = MultibodyPlant(robot, FLAT, params)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
     plant.advance(0.2, _rest(params), np.zeros(0))
     plant.push(2.0)
     stretch = plant.advance(3.0, _rest(params), np.array([3.0]))
@@ -152,10 +152,10 @@ def test_a_hard_push_tips_the_robot_over(robot: MeltranModel) -> None:
 def test_low_friction_slips(robot: MeltranModel) -> None:
     """On ice (mu = 0.02) a push that the ankle could hold on rubber makes the sole slide: a slip."""
     params = WalkParams(mu=0.02)
-    plant = MultibodyPlant(robot, FLAT, params)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
     plant.push(0.3)
     stretch = plant.advance(2.0, _rest(params), np.zeros(0))
     assert stretch.fall is not None and stretch.fall.kind == "slip"
-    held = MultibodyPlant(robot, FLAT, WalkParams())
+    held = MultibodyPlant(WalkParams(), robot, _rest(WalkParams()), FLAT)
     held.push(0.3)
     assert held.advance(2.0, _rest(params), np.zeros(0)).fall is None
