@@ -192,20 +192,36 @@ class MultibodyPlant:
     # -- the servo ---------------------------------------------------------------------------
 
     def _reference(self, motion: Motion) -> np.ndarray | None:
-        """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body x."""
-        sx, sz, _ = self._sole(motion.support_foot)
+        """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body pose.
+
+        Positions are where the robot believes them: its support sole at the
+        planned foothold, its body where its joint angles put it from there. The
+        support leg's reference puts the hip on the constraint line (§4(a)) with
+        the body upright (plus the pitch deflection); the swing leg's reference
+        puts the swing sole on its path from the body as it really is (measured
+        height and pitch), so a body deflection does not throw the foot off its path.
+        """
+        support, swing_leg = motion.support_foot, _other(motion.support_foot)
+        sx, sz, _ = self._sole(support)
         hip = self.robot.hip_position(self.q)
         hip_x = motion.support[0] + hip[0] - sx  # [m] the hip where the robot believes it is
+        hip_z = motion.support[1] + hip[1] - sz
         line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
         swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
-        soles = {motion.support_foot: motion.support, _other(motion.support_foot): swing}
+        soles = {support: motion.support, swing_leg: swing}
+        pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
         try:
-            pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
-            return self.robot.configuration(
+            body = self.robot.configuration(
                 (hip_x, line.height(hip_x)), pitch, soles["left"], soles["right"], check_limits=False
+            )
+            foot = self.robot.configuration(
+                (hip_x, hip_z), float(self.q[2]), soles["left"], soles["right"], check_limits=False
             )
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
+        swing_q = list(self.robot.legs[swing_leg].q_index)
+        body[swing_q] = foot[swing_q]
+        return body
 
     def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) on the support ankle."""
