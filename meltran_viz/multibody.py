@@ -200,6 +200,7 @@ class MultibodyPlant:
         the body upright (plus the pitch deflection); the swing leg's reference
         puts the swing sole on its path from the body as it really is (measured
         height and pitch), so a body deflection does not throw the foot off its path.
+        While both feet carry the body, both legs take the support leg's reference.
         """
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
         sx, sz, _ = self._sole(support)
@@ -219,9 +220,15 @@ class MultibodyPlant:
             )
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        swing_q = list(self.robot.legs[swing_leg].q_index)
-        body[swing_q] = foot[swing_q]
+        if not self._both_feet(motion):
+            swing_q = list(self.robot.legs[swing_leg].q_index)
+            body[swing_q] = foot[swing_q]
         return body
+
+    def _both_feet(self, motion: Motion) -> bool:
+        """True while both soles carry the body: the swing foot at rest, or the double support of §7."""
+        window = motion.double_support
+        return motion.swing is None or (window is not None and window[0] <= self.t < window[1])
 
     def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) on the support ankle."""
