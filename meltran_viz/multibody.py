@@ -201,6 +201,8 @@ class MultibodyPlant:
         puts the swing sole on its path from the body as it really is (measured
         height and pitch), so a body deflection does not throw the foot off its path.
         While both feet carry the body, both legs take the support leg's reference.
+        A sole on the ground has its ankle reference flat on the ground from the
+        measured leg: the support ankle's torque is eq (2)'s, not a posture servo's.
         """
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
         sx, sz, _ = self._sole(support)
@@ -220,9 +222,15 @@ class MultibodyPlant:
             )
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        if not self._both_feet(motion):
+        grounded = [support]
+        if self._both_feet(motion):
+            grounded.append(swing_leg)
+        else:
             swing_q = list(self.robot.legs[swing_leg].q_index)
             body[swing_q] = foot[swing_q]
+        for leg in grounded:  # a sole on the ground: its ankle only keeps it flat (eq (2) does the rest)
+            hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
+            body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])
         return body
 
     def _both_feet(self, motion: Motion) -> bool:
@@ -231,13 +239,17 @@ class MultibodyPlant:
         return motion.swing is None or (window is not None and window[0] <= self.t < window[1])
 
     def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) on the support ankle."""
+        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles."""
         dt = self.dt
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
         v_ref = (q_ref[3:] - prev[3:]) / dt
         q, v = self.q[3:], self.v[3:]
         tau = self._kp * (q_ref[3:] - q) + self._kd * (v_ref - v)
-        tau[self.robot.legs[motion.support_foot].q_index[2] - 3] += ANKLE_SIGN * self.u1
+        grounded = (
+            (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
+        )
+        for leg in grounded:  # eq (2) on the support ankle; shared by both ankles while both feet are down
+            tau[self.robot.legs[leg].q_index[2] - 3] += ANKLE_SIGN * self.u1 / len(grounded)
         free = np.abs(tau - self._kp * dt * v) <= self._limit
         tau = np.where(free, tau - self._kp * dt * v, np.clip(tau, -self._limit, self._limit))
         damping = np.where(free, self._kp * dt + self._kd, 0.0)

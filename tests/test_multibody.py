@@ -132,9 +132,11 @@ def test_robot_stands_still_for_10_s(robot: MeltranModel) -> None:
 def test_eq2_moves_the_com_to_its_reference(robot: MeltranModel) -> None:
     """The support ankle's eq (2) torque brings the CoM to x_bar = 1 cm ahead of the sole (ANKLE_SIGN is right)."""
     params = WalkParams()
-    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
-    stretch = plant.advance(2.0, _rest(params, x_bar=0.01), np.array([2.0]))
-    assert stretch.samples[0].x_rel == pytest.approx(0.01, abs=2e-4)
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT, q0=robot.standing(0.0, 0.0, params.y_c))
+    stretch = plant.advance(2.0, _rest(params, x_bar=0.01), np.array([0.01, 2.0]))
+    start, end = stretch.samples
+    assert abs(start.x_rel) < 2e-3
+    assert end.x_rel == pytest.approx(0.01, abs=2e-4)
 
 
 def test_a_hard_push_tips_the_robot_over(robot: MeltranModel) -> None:
