@@ -19,7 +19,8 @@ The joint PD is integrated implicitly (its stiffness and damping enter the step'
 mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms.
 
 Falls are physical (``Fall.kind``): ``tip_over`` (the support sole rotates past
-``TIP_ANGLE`` about its toe or heel), ``slip`` (the support sole slides more than
+``TIP_ANGLE`` about its toe or heel, still turning away from flat: a sole that
+lands tilted and settles flat has not tipped), ``slip`` (the support sole slides more than
 ``SLIP_DISTANCE``), ``pitch`` (the body pitches past ``PITCH_LIMIT``), ``strike`` (a
 swing-foot point hits a riser), ``collapse`` (the hip drops ``COLLAPSE`` below the
 constraint line). After a fall the plant simulates ``FALL_SHOW`` more seconds
@@ -51,6 +52,8 @@ PITCH_LIMIT = math.radians(25.0)  # [rad] body pitch that counts as a fall
 COLLAPSE = 0.06  # [m] hip this far below the constraint line counts as a collapse
 STRIKE_IMPULSE = 2e-4  # [N s] a riser impulse on a swing-foot point above this is a strike (0.2 N over 1 ms)
 FALL_SHOW = 0.5  # [s] simulated after a fall so the log shows the robot falling
+GROUNDED_ANKLE_DAMPING = 0.05  # [N m s / rad] the only feedback on a grounded ankle besides eq (2)
+ZMP_MARGIN = 0.8  # [-] share of the half sole d the eq (2) torque may move the ZMP
 ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
 
 
@@ -58,8 +61,8 @@ ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint to
 class ServoGains:
     """Local position feedback of §3 (the paper does not give its gains)."""
 
-    k_leg: float = 60.0  # [N m / rad] hip and knee stiffness
-    d_leg: float = 1.5  # [N m s / rad] hip and knee damping
+    k_leg: float = 250.0  # [N m / rad] hip and knee stiffness
+    d_leg: float = 4.0  # [N m s / rad] hip and knee damping
     k_ankle: float = 30.0  # [N m / rad] ankle stiffness
     d_ankle: float = 0.6  # [N m s / rad] ankle damping
 
@@ -194,41 +197,45 @@ class MultibodyPlant:
     def _reference(self, motion: Motion) -> np.ndarray | None:
         """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body pose.
 
-        Positions are where the robot believes them: its support sole at the
-        planned foothold, its body where its joint angles put it from there. The
-        support leg's reference puts the hip on the constraint line (§4(a)) with
-        the body upright (plus the pitch deflection); the swing leg's reference
-        puts the swing sole on its path from the body as it really is (measured
-        height and pitch), so a body deflection does not throw the foot off its path.
-        While both feet carry the body, both legs take the support leg's reference.
-        A sole on the ground has its ankle reference flat on the ground from the
-        measured leg: the support ankle's torque is eq (2)'s, not a posture servo's.
+        Positions are in the world as the body really is (the sensor, eqs 7-10,
+        measures the ground from the real body, so the planned footholds are world
+        positions): the grounded soles where they stand, the swing sole on its
+        planned path. The support leg's reference puts the hip on the constraint
+        line (§4(a), shifted by how far the support sole really stands above or
+        below its believed foothold) with the body upright (plus the pitch
+        deflection); the swing leg's reference puts the swing sole on its path
+        from the body as it really is (measured height and pitch), so a body
+        deflection does not throw the foot off its path. While both feet carry
+        the body, both legs take the support leg's reference. A grounded ankle is
+        torque controlled (``_servo``): eq (2) and a little damping.
         """
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
+        both = self._both_feet(motion)
         sx, sz, _ = self._sole(support)
-        hip = self.robot.hip_position(self.q)
-        hip_x = motion.support[0] + hip[0] - sx  # [m] the hip where the robot believes it is
-        hip_z = motion.support[1] + hip[1] - sz
+        hip_x, hip_z = self.robot.hip_position(self.q)
         line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
-        swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
-        soles = {support: motion.support, swing_leg: swing}
+        if both:
+            ox, oz, _ = self._sole(swing_leg)
+            swing = (ox, oz)
+        else:
+            swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
+        soles = {support: (sx, sz), swing_leg: swing}
+        line_z = line.height(hip_x) + sz - motion.support[1]
         pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
         try:
-            body = self.robot.configuration(
-                (hip_x, line.height(hip_x)), pitch, soles["left"], soles["right"], check_limits=False
-            )
+            body = self.robot.configuration((hip_x, line_z), pitch, soles["left"], soles["right"], check_limits=False)
             foot = self.robot.configuration(
                 (hip_x, hip_z), float(self.q[2]), soles["left"], soles["right"], check_limits=False
             )
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
         grounded = [support]
-        if self._both_feet(motion):
+        if both:
             grounded.append(swing_leg)
         else:
             swing_q = list(self.robot.legs[swing_leg].q_index)
             body[swing_q] = foot[swing_q]
-        for leg in grounded:  # a sole on the ground: its ankle only keeps it flat (eq (2) does the rest)
+        for leg in grounded:  # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
             hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
             body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])
         return body
@@ -244,22 +251,36 @@ class MultibodyPlant:
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
         v_ref = (q_ref[3:] - prev[3:]) / dt
         q, v = self.q[3:], self.v[3:]
-        tau = self._kp * (q_ref[3:] - q) + self._kd * (v_ref - v)
+        kp, kd = self._kp.copy(), self._kd.copy()
         grounded = (
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
-        for leg in grounded:  # eq (2) on the support ankle; shared by both ankles while both feet are down
-            tau[self.robot.legs[leg].q_index[2] - 3] += ANKLE_SIGN * self.u1 / len(grounded)
-        free = np.abs(tau - self._kp * dt * v) <= self._limit
-        tau = np.where(free, tau - self._kp * dt * v, np.clip(tau, -self._limit, self._limit))
-        damping = np.where(free, self._kp * dt + self._kd, 0.0)
+        ankles = [self.robot.legs[leg].q_index[2] - 3 for leg in grounded]
+        kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
+        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v)
+        tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
+        free = np.abs(tau - kp * dt * v) <= self._limit
+        tau = np.where(free, tau - kp * dt * v, np.clip(tau, -self._limit, self._limit))
+        damping = np.where(free, kp * dt + kd, 0.0)
         return np.concatenate([np.zeros(3), tau]), np.concatenate([np.zeros(3), damping])
+
+    def _ankle_limit(self, motion: Motion) -> float:
+        """[N m] the eq (2) torque that keeps the ZMP ``ZMP_MARGIN`` inside the grounded soles.
+
+        The paper bounds |u1| by m g d; here the bound uses the normal force the
+        soles really carry (last tick), which falls below m g while the body
+        accelerates downwards or the other foot still carries part of it.
+        """
+        legs = (0, 1, 2, 3) if self._both_feet(motion) else ((0, 1) if motion.support_foot == "left" else (2, 3))
+        normal = float(self._forces[list(legs), 1].sum())
+        return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
         com_x, vx = self._com()
         x_rel = com_x - self._sole(motion.support_foot)[0]
         self._ref = motion.reference(self.t)
-        self.u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
+        u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
+        self.u1 = float(np.clip(u1, -self._ankle_limit(motion), self._ankle_limit(motion)))
         q_ref = self._reference(motion)
         if q_ref is None:
             q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
@@ -334,7 +355,8 @@ class MultibodyPlant:
         leg = motion.support_foot
         sx, sz, angle = self._sole(leg)
         hip = self.robot.hip_position(self.q)
-        if abs(angle) > TIP_ANGLE:
+        spin = float(self.v[2] + sum(self.v[i] for i in self.robot.legs[leg].q_index))  # [rad/s]
+        if abs(angle) > TIP_ANGLE and angle * spin > 0.0:  # past the limit and still turning away from flat
             edge = "toe" if angle > 0 else "heel"
             return self._fall("tip_over", f"the {leg} sole tipped over its {edge} ({math.degrees(angle):+.1f} deg)", sx)
         if abs(sx - self._anchor) > SLIP_DISTANCE:
@@ -347,7 +369,7 @@ class MultibodyPlant:
                 where = "toe" if c.point % 2 else "heel"
                 return self._fall("strike", f"the {_other(leg)} {where} struck a riser ({impulse / self.dt:.1f} N)", sx)
         line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
-        drop = line.height(motion.support[0] + hip[0] - sx) - (motion.support[1] + hip[1] - sz)
+        drop = line.height(hip[0]) + sz - motion.support[1] - hip[1]
         if drop > COLLAPSE:
             return self._fall("collapse", f"the hip dropped {100 * drop:.1f} cm below its constraint line", hip[0])
         return None
