@@ -150,6 +150,8 @@ class ContactStepper:
         self.settings.relative_feasibility_tol = 1e-8
         self.settings.relative_complementarity_tol = 1e-8
         self.result = pin.ADMMSolverResult()
+        self._last_key: tuple[tuple[int, int], ...] = ()
+        self._last_lam = np.zeros(0)
         self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
         self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
         self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
@@ -199,7 +201,11 @@ class ContactStepper:
         jac = np.matmul(frames, self._linear_jacobians(points)).reshape(-1, model.nv)
         g = jac @ v_free
         g[2::3] += [(c.phi if c.phi > 0 else self.baumgarte * c.phi) / dt for c in contacts]
+        key = tuple((c.point, c.kind) for c in contacts)
+        if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
+            self.result.setConstraintImpulseGuess(self._last_lam)
         lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
+        self._last_key, self._last_lam = key, lam
         v_next = v_free + m_inv @ (jac.T @ lam)
         world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0]  # (n, 3) impulses in world (x, y, z)
         np.add.at(forces, points, world[:, [0, 2]] / dt)

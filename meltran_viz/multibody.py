@@ -280,7 +280,8 @@ class MultibodyPlant:
         x_rel = com_x - self._sole(motion.support_foot)[0]
         self._ref = motion.reference(self.t)
         u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
-        self.u1 = float(np.clip(u1, -self._ankle_limit(motion), self._ankle_limit(motion)))
+        limit = self._ankle_limit(motion)
+        self.u1 = max(-limit, min(limit, u1))
         q_ref = self._reference(motion)
         if q_ref is None:
             q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
