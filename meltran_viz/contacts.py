@@ -11,7 +11,7 @@ Pinocchio's own constraint solver for the contact impulses:
 ``g = J v_free`` plus, on the normal rows, phi / dt for a point a distance phi
 above the surface (the contact acts only if the point would reach it within the
 step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
-(pushes it out over a few steps). ``M_eff = M + dt diag(damping)`` lets a caller
+(pushes it out over a few steps, at most ``MAX_PUSH``). ``M_eff = M + dt diag(damping)`` lets a caller
 integrate joint-space damping implicitly (the servo of ``multibody.py``); it is
 passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
 
@@ -38,6 +38,7 @@ from .terrain import Terrain
 
 ACTIVE_GAP = 0.005  # [m] a point this close to a surface is a candidate contact of the step
 RISER_REACH = 0.01  # [m] a riser acts on points up to this far in front of it (or inside it)
+MAX_PUSH = 0.05  # [m/s] the fastest the Baumgarte correction pushes a penetrating point out
 CORNER = 0.002  # [m] a point less than this below a riser's top rests on the tread, not the riser
 
 TREAD, RISER_BACK, RISER_FRONT = 0, 1, 2  # surface kinds: tread (+z), riser facing -x, riser facing +x
@@ -89,6 +90,10 @@ class Ground:
                 out.append(Contact(index, RISER_BACK, x_e - x))
             else:
                 out.append(Contact(index, RISER_FRONT, x - x_e))
+        inside = [c for c in out if c.phi < 0.0]
+        if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
+            nearest = max(inside, key=lambda c: c.phi)
+            out = [c for c in out if c.phi >= 0.0 or c is nearest]
         return out
 
 
@@ -200,7 +205,7 @@ class ContactStepper:
         frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
         jac = np.matmul(frames, self._linear_jacobians(points)).reshape(-1, model.nv)
         g = jac @ v_free
-        g[2::3] += [(c.phi if c.phi > 0 else self.baumgarte * c.phi) / dt for c in contacts]
+        g[2::3] += [(c.phi / dt if c.phi > 0 else max(self.baumgarte * c.phi / dt, -MAX_PUSH)) for c in contacts]
         key = tuple((c.point, c.kind) for c in contacts)
         if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
             self.result.setConstraintImpulseGuess(self._last_lam)

@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 
 from meltran_viz.contacts import ContactStepper, Ground
-from meltran_viz.controller import ConstraintLine
+from meltran_viz.controller import ConstraintLine, SwingPath
 from meltran_viz.lipm import Orbit
 from meltran_viz.multibody import MultibodyPlant
 from meltran_viz.params import GRAVITY, WalkParams
@@ -161,3 +161,43 @@ def test_low_friction_slips(robot: MeltranModel) -> None:
     held = MultibodyPlant(WalkParams(), robot, _rest(WalkParams()), FLAT)
     held.push(0.3)
     assert held.advance(2.0, _rest(params), np.zeros(0)).fall is None
+
+
+def test_block_stops_against_a_riser_without_bouncing() -> None:
+    """A block sliding into a 20 cm riser stops at the wall: < 1 mm inside it, and does not bounce back.
+
+    Its contact points are its two bottom corners and the centre of its front face (at the height of
+    its centre of mass, so the wall stops it without tipping it).
+    """
+    wall = Terrain(segments=(Segment(0.6, 0.0), Segment(0.5, 0.2)), goal=0.5, x0=-0.3)  # riser at x = 0.3 m
+    model = _block().model
+    points = [(1, np.array([sx * HALF, 0.0, -HALF])) for sx in (-1, 1)] + [(1, np.array([HALF, 0.0, 0.0]))]
+    stepper = ContactStepper(model, points, Ground(wall), 0.3, DT)
+    qs, vs = _run(stepper, np.array([0.2, HALF, 0.0]), np.array([1.0, 0.0, 0.0]), 300)
+    front = qs[:, 0] + HALF  # [m] the front corner (the block barely turns)
+    hit = int(np.argmax(front > 0.3 - 1e-4))
+    assert hit > 0
+    assert front.max() < 0.3 + 1e-3
+    assert front[hit:].max() - front[-1] < 1e-4  # no bounce back: it rests where it struck
+    assert np.all(vs[hit + 10 :, 0] > -1e-3)
+    assert abs(vs[-1, 0]) < 1e-6
+
+
+def _swing_over_step(params: WalkParams, apex: float) -> tuple[Motion, Terrain]:
+    """Standing on the left foot at x = 0, the right sole swings to a 3 cm step at x = 0.06 m."""
+    step = Terrain(segments=(Segment(0.36, 0.0), Segment(0.5, 0.03)), goal=0.5, x0=-0.3)
+    line = ConstraintLine((0.0, params.y_c), (1.0, params.y_c))
+    swing = SwingPath((0.0, 0.0), (0.15, 0.03), 0.0, 0.6, apex, True)
+    motion = Motion("left", (0.0, 0.0), Orbit(0.0, 0.0, 0.0, params.t_c), 0.0, line, None, 1e9, swing, (0.0, 0.0))
+    return motion, step
+
+
+def test_a_swing_foot_striking_a_riser_is_a_fall(robot: MeltranModel) -> None:
+    """A swing apex 1 cm high drives the toe into a 3 cm riser: ``strike``; an apex of 7 cm clears it."""
+    params = WalkParams()
+    low, step = _swing_over_step(params, 0.01)
+    stretch = MultibodyPlant(params, robot, low, step).advance(0.55, low, np.zeros(0))
+    assert stretch.fall is not None and stretch.fall.kind == "strike"
+    assert "right toe" in stretch.fall.reason
+    high, _ = _swing_over_step(params, 0.07)
+    assert MultibodyPlant(params, robot, high, step).advance(0.55, high, np.zeros(0)).fall is None
