@@ -179,6 +179,11 @@ class MultibodyPlant:
 
     # -- events ------------------------------------------------------------------------------
 
+    def set_terrain(self, terrain: Terrain) -> None:
+        """The ground changed under the robot (the playground's editor): contacts use ``terrain`` from now on."""
+        self.terrain = terrain
+        self.stepper.ground = Ground(terrain)
+
     def push(self, impulse: float) -> None:
         """A horizontal impulse [N s] at the body origin: dv = M^-1 e_x impulse."""
         mass = pin.crba(self.model, self.data, self.q)

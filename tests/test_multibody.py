@@ -201,3 +201,13 @@ def test_a_swing_foot_striking_a_riser_is_a_fall(robot: MeltranModel) -> None:
     assert "right toe" in stretch.fall.reason
     high, _ = _swing_over_step(params, 0.07)
     assert MultibodyPlant(params, robot, high, step).advance(0.55, high, np.zeros(0)).fall is None
+
+
+def test_set_terrain_moves_the_ground(robot: MeltranModel) -> None:
+    """After ``set_terrain`` the contacts use the new ground: the robot standing on a tread removed under it falls."""
+    params = WalkParams()
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT)
+    plant.set_terrain(Terrain(segments=(Segment(0.2, 0.0),), goal=0.6, x0=0.5, start=0.6))  # no ground at x = 0
+    stretch = plant.advance(0.2, _rest(params), np.zeros(0))
+    assert not stretch.trace.forces.any()
+    assert stretch.end.hip[1] < params.y_c - 0.1  # fell at least 10 cm
