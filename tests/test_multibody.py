@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from meltran_viz import plant as plant_module
+from meltran_viz import simulate
 from meltran_viz.contacts import ContactStepper, Ground
 from meltran_viz.controller import ConstraintLine, SwingPath
 from meltran_viz.lipm import Orbit
 from meltran_viz.multibody import MultibodyPlant
 from meltran_viz.params import GRAVITY, WalkParams
 from meltran_viz.plant import Motion
+from meltran_viz.resources import preset_path
 from meltran_viz.robot import MeltranModel, _root_joint
 from meltran_viz.terrain import Segment, Terrain
 
@@ -211,3 +216,26 @@ def test_set_terrain_moves_the_ground(robot: MeltranModel) -> None:
     stretch = plant.advance(0.2, _rest(params), np.zeros(0))
     assert not stretch.trace.forces.any()
     assert stretch.end.hip[1] < params.y_c - 0.1  # fell at least 10 cm
+
+
+# -- walks: the event loop driving the multibody plant ------------------------------------------
+
+ALL_WALKS = os.environ.get("MELTRAN_ALL_WALKS") == "1"  # every preset (slow); CI runs two of them
+WALKS = ["flat", "ditch_stop"] + (["paper_stairs", "ditch_cross", "stepping"] if ALL_WALKS else [])
+
+
+@pytest.mark.skipif(not hasattr(plant_module, "make_plant"), reason="the event loop does not drive a Plant yet")
+@pytest.mark.parametrize("name", WALKS)
+def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
+    """In multibody mode a preset ends as in point-mass mode, with the same footholds (count, each within 1 cm).
+
+    The walk is really simulated as a multibody: the log's traces carry the simulated configurations.
+    """
+    terrain = Terrain.load(preset_path(name))
+    point = simulate(terrain, WalkParams(plant="point_mass"))
+    multi = simulate(terrain, WalkParams(plant="multibody"))
+    assert any(trace.q is not None for trace in multi.log.traces)
+    assert multi.outcome == point.outcome, multi.reason
+    a, b = point.to_json()["footholds"], multi.to_json()["footholds"]
+    assert len(b) == len(a)
+    assert max(abs(p["x"] - m["x"]) for p, m in zip(a, b, strict=True)) < 0.01
