@@ -212,8 +212,9 @@ class ContactStepper:
         lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
         self._last_key, self._last_lam = key, lam
         v_next = v_free + m_inv @ (jac.T @ lam)
-        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0]  # (n, 3) impulses in world (x, y, z)
-        np.add.at(forces, points, world[:, [0, 2]] / dt)
+        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0, ::2] / dt  # (n, 2) forces in world (x, z)
+        for i, p in enumerate(points):
+            forces[p] += world[i]
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
 
     def _linear_jacobians(self, points: list[int]) -> np.ndarray:

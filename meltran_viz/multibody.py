@@ -103,6 +103,7 @@ class MultibodyPlant:
         self._soles: dict[str, tuple[float, float, float]] = {}
         self._com_x = self._com_v = 0.0
         self._kp, self._kd = self._gain_vectors(gains)
+        self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
@@ -254,20 +255,30 @@ class MultibodyPlant:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles."""
         dt = self.dt
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
-        v_ref = (q_ref[3:] - prev[3:]) / dt
         q, v = self.q[3:], self.v[3:]
-        kp, kd = self._kp.copy(), self._kd.copy()
         grounded = (
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
-        ankles = [self.robot.legs[leg].q_index[2] - 3 for leg in grounded]
-        kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
-        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v)
+        kp, kd, kp_dt, ankles = self._gains_for(grounded)
+        tau = kp * (q_ref[3:] - q) + kd * ((q_ref[3:] - prev[3:]) / dt - v) - kp_dt * v
         tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
-        free = np.abs(tau - kp * dt * v) <= self._limit
-        tau = np.where(free, tau - kp * dt * v, np.clip(tau, -self._limit, self._limit))
-        damping = np.where(free, kp * dt + kd, 0.0)
-        return np.concatenate([np.zeros(3), tau]), np.concatenate([np.zeros(3), damping])
+        gen, damping = np.zeros(self.model.nv), np.zeros(self.model.nv)
+        free = np.abs(tau) <= self._limit
+        if free.all():
+            gen[3:], damping[3:] = tau, kp_dt + kd
+        else:
+            gen[3:] = np.where(free, tau, np.clip(tau + kp_dt * v, -self._limit, self._limit))
+            damping[3:] = np.where(free, kp_dt + kd, 0.0)
+        return gen, damping
+
+    def _gains_for(self, grounded: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
+        """(kp, kd, kp dt, ankle indices) with the grounded ankles torque controlled (cached per set of legs)."""
+        if grounded not in self._gain_cache:
+            kp, kd = self._kp.copy(), self._kd.copy()
+            ankles = [self.robot.legs[leg].q_index[2] - 3 for leg in grounded]
+            kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
+            self._gain_cache[grounded] = (kp, kd, kp * self.dt, ankles)
+        return self._gain_cache[grounded]
 
     def _ankle_limit(self, motion: Motion) -> float:
         """[N m] the eq (2) torque that keeps the ZMP ``ZMP_MARGIN`` inside the grounded soles.
