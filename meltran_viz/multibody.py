@@ -346,7 +346,8 @@ class MultibodyPlant:
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
         com_x, vx = self._com()
         x_rel = com_x - self._sole(motion.support_foot)[0]
-        return (self.t, x_rel, vx, self.u1, self.q.copy(), self.v.copy(), tau, self._forces.copy())
+        q, v, forces = self.q.copy(), self.v.copy(), self._forces.copy()
+        return (self.t, x_rel, vx, self.u1, q, v, tau, forces, self._ref[0], self._ref[1])
 
     def _trace(self, motion: Motion, rows: list[tuple]) -> Trace:
         if not rows:
