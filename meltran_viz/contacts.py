@@ -128,6 +128,8 @@ class ContactStepper:
         if not mu >= 0:
             raise MeltranError(f"contact: friction coefficient mu must be >= 0, got {mu}")
         self.model = pin.Model(model)
+        if any(self.model.existFrame(f"contact_{k}") for k in range(len(points))):
+            raise MeltranError("contact: the model already has frames named contact_<k>")
         self.frames = [
             self.model.addFrame(
                 pin.Frame(f"contact_{k}", jid, pin.SE3(np.eye(3), np.asarray(p, float)), pin.FrameType.OP_FRAME)

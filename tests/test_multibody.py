@@ -25,13 +25,18 @@ HALF = 0.05  # [m] half side of the test block
 FLAT = Terrain(segments=(Segment(2.0, 0.0),), goal=1.0, x0=-0.3)
 
 
-def _block(mu: float = 0.8) -> ContactStepper:
-    """A 1 kg cube of side 0.1 m on a PX-PZ-RY base, contacts at its two bottom corners."""
+def _block_model() -> pin.Model:
+    """A 1 kg cube of side 0.1 m on a PX-PZ-RY base (joint 1)."""
     model = pin.Model()
     jid = model.addJoint(0, _root_joint(), pin.SE3.Identity(), "block")
     model.appendBodyToJoint(jid, pin.Inertia.FromBox(1.0, 2 * HALF, 2 * HALF, 2 * HALF), pin.SE3.Identity())
-    corners = [(jid, np.array([sx * HALF, 0.0, -HALF])) for sx in (-1, 1)]
-    return ContactStepper(model, corners, Ground(FLAT), mu, DT)
+    return model
+
+
+def _block(mu: float = 0.8) -> ContactStepper:
+    """The cube with contacts at its four corners (in the x-z plane), on the flat tread."""
+    corners = [(1, np.array([sx * HALF, 0.0, sz * HALF])) for sx in (-1, 1) for sz in (-1, 1)]
+    return ContactStepper(_block_model(), corners, Ground(FLAT), mu, DT)
 
 
 def _energy(stepper: ContactStepper, q: np.ndarray, v: np.ndarray) -> float:
@@ -71,13 +76,18 @@ def test_block_slides_with_deceleration_mu_g_and_stops_at_v2_over_2mug() -> None
 
 
 def test_no_energy_gain_without_actuation() -> None:
-    """A spinning, sliding block dropped on the tread never gains energy: E(t) <= E(0), and E decreases overall."""
+    """A spinning, sliding block dropped on the tread never gains energy: E(t) <= E(0), and E decreases overall.
+
+    It comes to rest on one of its faces (its centre HALF above the tread).
+    """
     stepper = _block(0.6)
     q0, v0 = np.array([0.0, 0.15, 0.3]), np.array([0.8, 0.0, 4.0])
-    qs, vs = _run(stepper, q0, v0, 800)
+    qs, vs = _run(stepper, q0, v0, 1500)
     energy = np.array([_energy(stepper, q, v) for q, v in zip(qs, vs, strict=True)])
     assert energy.max() <= energy[0] + 1e-6
     assert energy[-1] < energy[0] - 0.1
+    assert qs[-1, 1] == pytest.approx(HALF, abs=1e-3)
+    assert np.abs(vs[-1]).max() < 1e-3
 
 
 def test_touchdown_does_not_bounce() -> None:
@@ -175,7 +185,7 @@ def test_block_stops_against_a_riser_without_bouncing() -> None:
     its centre of mass, so the wall stops it without tipping it).
     """
     wall = Terrain(segments=(Segment(0.6, 0.0), Segment(0.5, 0.2)), goal=0.5, x0=-0.3)  # riser at x = 0.3 m
-    model = _block().model
+    model = _block_model()
     points = [(1, np.array([sx * HALF, 0.0, -HALF])) for sx in (-1, 1)] + [(1, np.array([HALF, 0.0, 0.0]))]
     stepper = ContactStepper(model, points, Ground(wall), 0.3, DT)
     qs, vs = _run(stepper, np.array([0.2, HALF, 0.0]), np.array([1.0, 0.0, 0.0]), 300)
