@@ -119,7 +119,8 @@ class MultibodyPlant:
         """q at rest at the start of ``motion``: CoM at its x_bar over the support sole, soles on the true ground."""
         x_rel = motion.reference(0.0)[0]
         hip_x = motion.support[0] + x_rel
-        soles = {motion.support_foot: motion.support[0], _other(motion.support_foot): motion.swing_rest[0]}
+        support = motion.support_true or motion.support
+        soles = {motion.support_foot: support[0], _other(motion.support_foot): motion.swing_rest[0]}
         on_ground = {leg: (x, self.terrain.height_at(x) or 0.0) for leg, x in soles.items()}
         hip = (hip_x, motion.line_in.height(hip_x) + on_ground[motion.support_foot][1] - motion.support[1])
         return self.robot.configuration(hip, 0.0, on_ground["left"], on_ground["right"])
@@ -219,7 +220,7 @@ class MultibodyPlant:
         both = self._both_feet(motion)
         sx, sz, _ = self._sole(support)
         hip_x, hip_z = self.robot.hip_position(self.q)
-        line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
+        line = motion.line(self.t)
         if both:
             ox, oz, _ = self._sole(swing_leg)
             swing = (ox, oz)
@@ -248,8 +249,7 @@ class MultibodyPlant:
 
     def _both_feet(self, motion: Motion) -> bool:
         """True while both soles carry the body: the swing foot at rest, or the double support of §7."""
-        window = motion.double_support
-        return motion.swing is None or (window is not None and window[0] <= self.t < window[1])
+        return motion.swing is None or motion.both_feet(self.t)
 
     def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles."""
@@ -364,6 +364,8 @@ class MultibodyPlant:
             v=np.array(cols[5]),
             tau=np.array(cols[6]),
             forces=np.array(cols[7]),
+            x_ref=np.array(cols[8]),
+            v_ref=np.array(cols[9]),
         )
 
     # -- falls -------------------------------------------------------------------------------
@@ -386,7 +388,7 @@ class MultibodyPlant:
             if c.kind in (RISER_BACK, RISER_FRONT) and c.point in swing_points and impulse > STRIKE_IMPULSE:
                 where = "toe" if c.point % 2 else "heel"
                 return self._fall("strike", f"the {_other(leg)} {where} struck a riser ({impulse / self.dt:.1f} N)", sx)
-        line = motion.line_in if (self.t < motion.t_mid or motion.line_out is None) else motion.line_out
+        line = motion.line(self.t)
         drop = line.height(hip[0]) + sz - motion.support[1] - hip[1]
         if drop > COLLAPSE:
             return self._fall("collapse", f"the hip dropped {100 * drop:.1f} cm below its constraint line", hip[0])

@@ -40,6 +40,7 @@ from .params import GRAVITY, WalkParams
 
 if TYPE_CHECKING:
     from .robot import MeltranModel
+    from .terrain import Terrain
 
 Point = tuple[float, float]
 FALL_TRACKING = 0.05  # [m] the CoM is lost when it leaves its reference by more than this
@@ -445,14 +446,33 @@ class PointMassPlant:
 
 
 # ----------------------------------------------------------------------------- the factory
-PlantFactory = Callable[[WalkParams, "MeltranModel", Motion, PitchDeflection], Plant]
-PLANTS: dict[str, PlantFactory] = {"point_mass": PointMassPlant}  # the multibody plant registers itself here
+PlantFactory = Callable[..., Plant]  # (params, model, motion, pitch, *, terrain) -> Plant
+
+
+def _multibody(
+    params: WalkParams, model: MeltranModel, motion: Motion, pitch: PitchDeflection, *, terrain: Terrain | None
+) -> Plant:
+    """The multibody plant (``multibody.py``) on the true ``terrain``; its contact code loads only when asked for."""
+    from .multibody import MultibodyPlant
+
+    if terrain is None:
+        raise ParameterError("plant", "the multibody plant needs the terrain it stands on")
+    return MultibodyPlant(params, model, motion, terrain, pitch.at)
+
+
+PLANTS: dict[str, PlantFactory] = {"point_mass": PointMassPlant, "multibody": _multibody}
 
 
 def make_plant(
-    params: WalkParams, model: MeltranModel, motion: Motion, pitch: PitchDeflection, *, tick_by_tick: bool = False
+    params: WalkParams,
+    model: MeltranModel,
+    motion: Motion,
+    pitch: PitchDeflection,
+    *,
+    tick_by_tick: bool = False,
+    terrain: Terrain | None = None,
 ) -> Plant:
-    """The plant ``params.plant`` names, at rest at the start of ``motion``."""
+    """The plant ``params.plant`` names, at rest at the start of ``motion`` (a ground plant on ``terrain``)."""
     name = params.plant
     if name not in PLANTS:
         raise ParameterError(
@@ -460,4 +480,4 @@ def make_plant(
         )
     if name == "point_mass":
         return PointMassPlant(params, model, motion, pitch, tick_by_tick=tick_by_tick)
-    return PLANTS[name](params, model, motion, pitch)
+    return PLANTS[name](params, model, motion, pitch, terrain=terrain)

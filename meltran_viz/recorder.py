@@ -39,13 +39,17 @@ class Rows:
     x_ref: np.ndarray  # (n,) [m] eq (3) reference, relative to the support foothold
     v_ref: np.ndarray  # (n,) [m/s]
     u1: np.ndarray  # (n,) [N m]
+    q: np.ndarray | None = None  # (n, nq) the simulated configuration (multibody plant): logged as it is
 
     def __len__(self) -> int:
         return len(self.t)
 
     def upto(self, n: int) -> Rows:
         """The first n rows."""
-        return Rows(*(a[:n] for a in vars(self).values()))
+        q = None if self.q is None else self.q[:n]
+        return Rows(
+            self.t[:n], self.hip[:n], self.pitch[:n], self.vx[:n], self.x_ref[:n], self.v_ref[:n], self.u1[:n], q
+        )
 
 
 @dataclass(frozen=True)
@@ -152,7 +156,13 @@ class Recorder:
         feet = np.array(tips)
         sup = np.broadcast_to(np.array(support), (n, 2))
         left, right = (feet, sup) if swing_left else (sup, feet)
-        q, bad = self.model.configurations(rows.hip, rows.pitch, left, right)  # one numpy path: bit-stable
+        if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
+            q, bad = rows.q, n
+            soles = [self.model.frame_positions(row) for row in q]
+            left = np.array([f["left_sole"] for f in soles])
+            right = np.array([f["right_sole"] for f in soles])
+        else:
+            q, bad = self.model.configurations(rows.hip, rows.pitch, left, right)  # one numpy path: bit-stable
         problem = ""
         if bad < n:
             try:

@@ -205,7 +205,9 @@ class Walker:
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
         self._motion = self._make_motion()
-        self.plant = make_plant(self.params, self.model, self._motion, self._pitch, tick_by_tick=reference)
+        self.plant = make_plant(
+            self.params, self.model, self._motion, self._pitch, tick_by_tick=reference, terrain=terrain
+        )
         self._pushed = False
         self.log.footholds.append(Foothold(0, x0, z0, 0.0, "I", "right"))
         self.log.exchanges.append(0.0)
@@ -233,6 +235,9 @@ class Walker:
         """The true ground changes from now on; the robot knows only what it senses next."""
         self.terrain = terrain
         self.sensor.terrain = terrain
+        set_ground = getattr(self.plant, "set_terrain", None)  # a plant that stands on the ground (multibody)
+        if set_ground is not None:
+            set_ground(terrain)
 
     def result(self, wall_time: float = 0.0) -> WalkResult:
         """The walk so far as a ``WalkResult`` (CONTRACTS.md §3)."""
@@ -348,14 +353,18 @@ class Walker:
         zero = np.zeros(len(idx))
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else zero
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else zero
-        return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx])
+        q_sim = None if tr.q is None else tr.q[idx]
+        return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q_sim)
 
     def _sample_now(self) -> None:
         """The sample of the current tick, after its events (the support may have changed)."""
         s = self.plant.state()
         hip = s.hip if s.q is not None else self._motion.hip(s.t, s.x_rel)
         one = np.array
-        rows = Rows(one([self.t]), one([hip]), one([s.pitch]), one([s.vx]), one([s.x_ref]), one([s.v_ref]), one([s.u1]))
+        q_sim = None if s.q is None else one([s.q])
+        rows = Rows(
+            one([self.t]), one([hip]), one([s.pitch]), one([s.vx]), one([s.x_ref]), one([s.v_ref]), one([s.u1]), q_sim
+        )
         _, problem = self.recorder.record(self._motion, self._row_phase(), rows, self.done)
         if problem:
             self._finish("fell", problem)
