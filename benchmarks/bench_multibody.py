@@ -47,7 +47,9 @@ def _standing(seconds: float) -> Callable[[], float]:
 
 def _walk(terrain: Terrain, plant: str) -> Callable[[], float]:
     def run() -> float:
-        return simulate(terrain, WalkParams(plant=plant)).sim_time
+        result = simulate(terrain, WalkParams(plant=plant))
+        print(f"  ({plant} walk: {result.outcome}, {result.reason})")
+        return result.sim_time
 
     return run
 
