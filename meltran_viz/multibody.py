@@ -46,6 +46,7 @@ from .plant import BodySample, Fall, Motion, Stretch, Trace
 from .robot import LEGS, MeltranModel
 from .terrain import Terrain
 
+CONTACT_POINTS = ("left_heel", "left_toe", "right_heel", "right_toe")  # the order of Trace.forces' contacts
 TIP_ANGLE = math.radians(5.0)  # [rad] support-sole rotation that counts as tipping over
 SLIP_DISTANCE = 0.005  # [m] support-sole sliding that counts as a slip
 PITCH_LIMIT = math.radians(25.0)  # [rad] body pitch that counts as a fall
@@ -87,7 +88,7 @@ class MultibodyPlant:
         self.robot, self.params, self.dt = robot, params, params.dt_control
         d = robot.d
         points = []
-        for leg in LEGS:  # heel then toe of each sole, in the ankle joint's frame
+        for leg in LEGS:  # heel then toe of each sole, in the ankle joint's frame (CONTACT_POINTS)
             info = robot.legs[leg]
             sole = robot.model.frames[info.sole_frame].placement.translation
             points += [(info.joint_ids[2], sole + [-d, 0.0, 0.0]), (info.joint_ids[2], sole + [d, 0.0, 0.0])]

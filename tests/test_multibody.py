@@ -13,7 +13,7 @@ from meltran_viz import simulate
 from meltran_viz.contacts import ContactStepper, Ground
 from meltran_viz.controller import ConstraintLine, SwingPath
 from meltran_viz.lipm import Orbit
-from meltran_viz.multibody import MultibodyPlant
+from meltran_viz.multibody import CONTACT_POINTS, MultibodyPlant
 from meltran_viz.params import GRAVITY, WalkParams
 from meltran_viz.plant import Motion
 from meltran_viz.resources import preset_path
@@ -261,3 +261,13 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     a, b = point.to_json()["footholds"], multi.to_json()["footholds"]
     assert len(b) == len(a)
     assert max(abs(p["x"] - m["x"]) for p, m in zip(a, b, strict=True)) < 0.01
+
+
+def test_contact_points_are_heel_and_toe_of_each_sole(robot: MeltranModel) -> None:
+    """The four contact points lie d behind and ahead of each sole centre, in CONTACT_POINTS order."""
+    params = WalkParams()
+    plant = MultibodyPlant(params, robot, _rest(params), FLAT, q0=robot.standing(0.1, 0.0, params.y_c))
+    points = np.array(plant.stepper.positions)
+    expected = [(0.1 - robot.d, 0.0), (0.1 + robot.d, 0.0)] * 2
+    assert CONTACT_POINTS == ("left_heel", "left_toe", "right_heel", "right_toe")
+    assert np.allclose(points, expected, atol=1e-9)
