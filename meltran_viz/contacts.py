@@ -1,0 +1,235 @@
+"""Frictional unilateral point contacts against HC terrain, stepped with Pinocchio's ADMM solver.
+
+The time-stepping (velocity-level) scheme of the Simple simulator (INRIA), with
+Pinocchio's own constraint solver for the contact impulses:
+
+    v_free = v + M_eff^-1 dt (tau - h)          free velocity (servo, gravity, Coriolis)
+    G      = J M_eff^-1 J^T                      Delassus operator of the active contacts
+    find lambda in K (Coulomb cones, mu) with sigma = G lambda + g in K*, lambda . sigma = 0
+    v+     = v_free + M_eff^-1 J^T lambda,       q+ = q + dt v+
+
+``g = J v_free`` plus, on the normal rows, phi / dt for a point a distance phi
+above the surface (the contact acts only if the point would reach it within the
+step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
+(pushes it out over a few steps, at most ``MAX_PUSH``). ``M_eff = M + dt diag(damping)`` lets a caller
+integrate joint-space damping implicitly (the servo of ``multibody.py``); it is
+passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
+
+Surfaces (CONTRACTS.md §1): every tread is a horizontal plane (normal world +z)
+over its x range; every step or ditch edge is a vertical riser wall (normal -x
+facing a wall that rises ahead, +x for one that falls ahead) from the lower
+side's tread (or -infinity over a ditch) up to the higher tread. The model is
+planar: the cones are 3D, but the lateral (world y) rows of J are zero, so the
+lateral impulse the solver returns is zero.
+
+World (x, z) in [m], times in [s], impulses in [N s], forces in [N].
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import MeltranError
+from .terrain import Terrain
+
+ACTIVE_GAP = 0.005  # [m] a point this close to a surface is a candidate contact of the step
+RISER_REACH = 0.01  # [m] a riser acts on points up to this far in front of it (or inside it)
+MAX_PUSH = 0.05  # [m/s] the fastest the Baumgarte correction pushes a penetrating point out
+CORNER = 0.002  # [m] a point less than this below a riser's top rests on the tread, not the riser
+
+TREAD, RISER_BACK, RISER_FRONT = 0, 1, 2  # surface kinds: tread (+z), riser facing -x, riser facing +x
+# the contact frame of each surface kind: rows (tangent 1, tangent 2, normal) in world (x, y, z)
+_FRAMES = np.array(
+    [
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],  # TREAD: normal +z
+        [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]],  # RISER_BACK: normal -x
+        [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]],  # RISER_FRONT: normal +x
+    ]
+)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One candidate contact of a step: a point against one surface."""
+
+    point: int  # index of the contact point
+    kind: int  # TREAD, RISER_BACK or RISER_FRONT
+    phi: float  # [m] signed distance to the surface (negative: inside)
+
+
+class Ground:
+    """The terrain's treads and risers as contact surfaces (CONTRACTS.md §1)."""
+
+    def __init__(self, terrain: Terrain) -> None:
+        self.terrain = terrain
+        self._walls = [(e.x, e.z_left, e.z_right) for e in terrain.edges()]  # [m]
+        self._wall_x = [w[0] for w in self._walls]
+
+    def contacts(self, index: int, x: float, z: float) -> list[Contact]:
+        """Candidate contacts of point ``index`` at world (x, z) [m]."""
+        out = []
+        h = self.terrain.height_at(x)
+        if h is not None and z - h < ACTIVE_GAP:
+            out.append(Contact(index, TREAD, z - h))
+        i = bisect_right(self._wall_x, x + RISER_REACH)
+        for x_e, z_l, z_r in self._walls[max(0, i - 2) : i + 1]:
+            if abs(x - x_e) > RISER_REACH:
+                continue
+            low, high = (
+                (z_l, z_r)
+                if (z_l if z_l is not None else -np.inf) < (z_r if z_r is not None else -np.inf)
+                else (z_r, z_l)
+            )
+            if high is None or z > high - CORNER:
+                continue
+            if high == z_r:  # the wall rises ahead: it faces -x
+                out.append(Contact(index, RISER_BACK, x_e - x))
+            else:
+                out.append(Contact(index, RISER_FRONT, x - x_e))
+        inside = [c for c in out if c.phi < 0.0]
+        if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
+            nearest = max(inside, key=lambda c: c.phi)
+            out = [c for c in out if c.phi >= 0.0 or c is nearest]
+        return out
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """One time step of ``ContactStepper``."""
+
+    q: np.ndarray  # (nq,) configuration after the step
+    v: np.ndarray  # (nv,) velocity after the step
+    dv: np.ndarray  # (nv,) v+ - v
+    forces: np.ndarray  # (n_points, 2) [N] mean world (x, z) contact force on each point over the step
+    contacts: tuple[Contact, ...]  # the candidate contacts of the step
+    normal_impulses: np.ndarray  # (n_contacts,) [N s] normal impulse of each candidate
+
+
+class ContactStepper:
+    """Time stepping of a Pinocchio model with point contacts (module docstring).
+
+    ``points`` are (joint id, position in the joint frame [m]) pairs; Pinocchio
+    frames are added to a private copy of ``model`` for them.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        points: list[tuple[int, np.ndarray]],
+        ground: Ground,
+        mu: float,
+        dt: float,
+        baumgarte: float = 0.2,
+    ) -> None:
+        if not mu >= 0:
+            raise MeltranError(f"contact: friction coefficient mu must be >= 0, got {mu}")
+        self.model = pin.Model(model)
+        if any(self.model.existFrame(f"contact_{k}") for k in range(len(points))):
+            raise MeltranError("contact: the model already has frames named contact_<k>")
+        self.frames = [
+            self.model.addFrame(
+                pin.Frame(f"contact_{k}", jid, pin.SE3(np.eye(3), np.asarray(p, float)), pin.FrameType.OP_FRAME)
+            )
+            for k, (jid, p) in enumerate(points)
+        ]
+        self.data = self.model.createData()
+        self.ground, self.dt, self.baumgarte = ground, dt, baumgarte
+        self._cones: list[pin.StdVec_ConstraintModel] = []
+        self._cone_datas: list[pin.StdVec_ConstraintData] = []
+        for n in range(4 * len(points) + 1):
+            models, datas = pin.StdVec_ConstraintModel(), pin.StdVec_ConstraintData()
+            for _ in range(n):
+                cm = pin.PointContactConstraintModel(self.model, 1)
+                cm.setFriction(mu)
+                models.append(cm)
+                datas.append(cm.createData())
+            self._cones.append(models)
+            self._cone_datas.append(datas)
+        self.solver = pin.ADMMConstraintSolver(3 * len(points))
+        self.settings = pin.ADMMSolverSettings()
+        self.settings.max_iterations = 200
+        self.settings.absolute_feasibility_tol = 1e-9
+        self.settings.absolute_complementarity_tol = 1e-9
+        self.settings.relative_feasibility_tol = 1e-8
+        self.settings.relative_complementarity_tol = 1e-8
+        self.result = pin.ADMMSolverResult()
+        self._last_key: tuple[tuple[int, int], ...] = ()
+        self._last_lam = np.zeros(0)
+        self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
+        self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
+        self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
+
+    def point_positions(self, q: np.ndarray) -> np.ndarray:
+        """(n_points, 2) [m] world (x, z) of the contact points at q."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
+
+    def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Compute at (q, v) what a step and its caller read: M, h, J, CoM and frame placements."""
+        model, data = self.model, self.data
+        pin.centerOfMass(model, data, q, v, False)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        pin.nonLinearEffects(model, data, q, v)
+        self.positions = [(float(t[0]), float(t[2])) for t in (data.oMf[f].translation for f in self.frames)]
+
+    def step(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        damping: np.ndarray | None = None,
+        prepared: bool = False,
+    ) -> StepResult:
+        """Advance (q, v) by dt under generalized force ``tau`` (nv,) [N, N m]; ``damping`` (nv,) implicit.
+
+        ``prepared``: ``prepare(q, v)`` was the last computation on this stepper's data.
+        """
+        model, data, dt = self.model, self.data, self.dt
+        if not prepared:
+            self.prepare(q, v)
+        model.armature = self._armature if damping is None else self._armature + dt * damping
+        pin.computeMinverse(model, data, q)  # M_eff^-1: the damping enters as armature
+        upper = data.Minv
+        m_inv = np.where(self._upper, upper, upper.T)
+        v_free = v + dt * (m_inv @ (tau - data.nle))
+        contacts: list[Contact] = []
+        for k, (x, z) in enumerate(self.positions):
+            contacts.extend(self.ground.contacts(k, x, z))
+        forces = np.zeros((len(self.frames), 2))
+        if not contacts:
+            return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
+        points = [c.point for c in contacts]
+        frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
+        jac = np.matmul(frames, self._linear_jacobians(points)).reshape(-1, model.nv)
+        g = jac @ v_free
+        g[2::3] += [(c.phi / dt if c.phi > 0 else max(self.baumgarte * c.phi / dt, -MAX_PUSH)) for c in contacts]
+        key = tuple((c.point, c.kind) for c in contacts)
+        if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
+            self.result.setConstraintImpulseGuess(self._last_lam)
+        lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
+        self._last_key, self._last_lam = key, lam
+        v_next = v_free + m_inv @ (jac.T @ lam)
+        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0, ::2] / dt  # (n, 2) forces in world (x, z)
+        for i, p in enumerate(points):
+            forces[p] += world[i]
+        return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
+
+    def _linear_jacobians(self, points: list[int]) -> np.ndarray:
+        """(n, 3, nv) world-aligned linear Jacobians of the given contact points."""
+        model, data, frames = self.model, self.data, self.frames
+        return np.array([pin.getFrameJacobian(model, data, frames[p], pin.LOCAL_WORLD_ALIGNED)[:3] for p in points])
+
+    def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
+        """The contact impulses [N s] from Pinocchio's ADMM solver (NCP with De Saxce correction)."""
+        self.solver.solve(
+            pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
+        )
+        lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
+        if not np.all(np.isfinite(lam)):
+            raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
+        return lam
