@@ -121,10 +121,20 @@ def test_a_refused_edit_is_explained_by_what_it_would_do() -> None:
 
 
 def test_an_edited_terrain_says_what_it_was_edited_from() -> None:
-    """The description saved after an edit starts "edited from NAME" once, keeping the old description."""
+    """The description after an edit says "edited from NAME" and what the ground is now, not the old text."""
     described = editing.with_description(STAIRS, "Two steps up.")
-    once = editing.edited_description(described, "paper_stairs")
-    assert once == "edited from paper_stairs: Two steps up."
-    again = editing.edited_description(editing.with_description(STAIRS, once), "paper_stairs")
-    assert again == once
-    assert editing.edited_description(STAIRS, "x") == "edited from x"
+    edited = editing.set_segment(described, 1, "0.30", "0.019")
+    text = editing.edited_description(edited, "paper_stairs")
+    assert text.startswith("edited from paper_stairs: ") and "Two steps up" not in text
+    assert "up 1.9 cm to a 0.3 m tread" in text and text.endswith("goal at x = 1.48 m.")
+    ditch = editing.insert_ditch(STAIRS, 0)
+    assert "a 6 cm ditch" in editing.edited_description(ditch, "x")
+
+
+def test_an_edit_after_the_end_starts_a_new_walk() -> None:
+    """An edit at t = 0 or at the end of a finished walk re-simulates from t = 0; mid-walk only the future."""
+    assert editing.edit_restarts(0.0, done=False, t_end=3.0)
+    assert editing.edit_restarts(6.75, done=True, t_end=6.75)
+    assert editing.edit_restarts(6.745, done=True, t_end=6.75)  # the scrubber rounds to 0.01 s
+    assert not editing.edit_restarts(3.0, done=True, t_end=6.75)  # scrubbed back: the future changes
+    assert not editing.edit_restarts(3.0, done=False, t_end=3.0)  # still simulating

@@ -116,12 +116,9 @@ def test_the_decision_line_says_the_plan_once() -> None:
     assert "P1 = 0.500 m" in bare
 
 
-def test_colliding_labels_are_moved_apart_and_plans_fade() -> None:
-    """Q1 and Q3 at one spot (stepping gait) get distinct heights; a faded colour is lighter."""
-    from meltran_viz.viz.scene import LABEL_CLEAR, _faded, _spread_labels
+def test_plans_fade() -> None:
+    """A faded colour is lighter; no fade leaves it as it is."""
+    from meltran_viz.viz.scene import _faded
 
-    placed = _spread_labels({"Q1": (0.5, 0.0), "Q2": (0.6, 0.0), "Q3": (0.5, 0.005), "R": (0.55, 0.2)})
-    assert placed["Q1"] == (0.5, 0.0) and placed["Q2"] == (0.6, 0.0) and placed["R"] == (0.55, 0.2)
-    assert placed["Q3"][1] - placed["Q1"][1] >= LABEL_CLEAR[1] - 1e-12
     assert _faded((0, 190, 190), 0.0) == (0, 190, 190)
     assert all(f > c for f, c in zip(_faded((0, 190, 190), 0.5), (0, 190, 190), strict=True))

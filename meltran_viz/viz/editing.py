@@ -112,12 +112,29 @@ def _replace(terrain: Terrain, **changes: Any) -> Terrain:
         raise TerrainError("edit", err.field, err.expected) from None
 
 
+def ground_summary(terrain: Terrain) -> str:
+    """The terrain as it is, in words: each tread's extent and rise, each ditch's width, and the goal."""
+    parts, last = [], None
+    for a, b, h in terrain.tread_bounds():
+        if h is None:
+            parts.append(f"a {fmt_m(100 * (b - a))} cm ditch")
+            continue
+        if last is None or abs(h - last) < 1e-9:
+            parts.append(f"{'ground' if last is None else 'on'} at z = {fmt_m(100 * h)} cm to x = {fmt_m(b)} m")
+        else:
+            rise = "up" if h > last else "down"
+            parts.append(f"{rise} {fmt_m(100 * abs(h - last))} cm to a {fmt_m(b - a)} m tread (to x = {fmt_m(b)} m)")
+        last = h
+    return "; ".join(parts) + f"; goal at x = {fmt_m(terrain.goal)} m."
+
+
 def edited_description(terrain: Terrain, edited_from: str) -> str:
-    """The description of a terrain edited in the playground from the one called ``edited_from``."""
+    """The description of a terrain edited in the playground from the one called ``edited_from``.
+
+    The old description no longer holds, so it is replaced by what the ground is now.
+    """
     prefix = f"edited from {edited_from}"
-    if terrain.description.startswith(prefix):
-        return terrain.description
-    return f"{prefix}: {terrain.description}" if terrain.description else prefix
+    return f"{prefix}: {ground_summary(terrain)}"
 
 
 def with_description(terrain: Terrain, description: str) -> Terrain:
@@ -175,6 +192,16 @@ def describe_edit(terrain: Terrain, item: object) -> str:
     if isinstance(item, SetGoal):
         return f"Moving the goal to x = {item.text.strip()} m"
     return "This edit"
+
+
+def edit_restarts(t: float, done: bool, t_end: float, slack: float = 0.01) -> bool:
+    """Whether a terrain edit at playhead t [s] starts a new walk (True) or changes only the future.
+
+    Before the start (t = 0) and once the walk has ended and the playhead stands at its end
+    (``t_end`` [s], within ``slack``), there is no future to change: the walk starts again on the
+    edited ground. Anywhere else the walk up to t is kept.
+    """
+    return t <= 0.0 or (done and t >= t_end - slack)
 
 
 def explain_refusal(terrain: Terrain, item: object, err: TerrainError) -> str:

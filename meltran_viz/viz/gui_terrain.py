@@ -160,8 +160,12 @@ class TerrainPanel:
             self.gui_message.content = message_html(text, ok) if text else ""
 
     def set_presets(self, presets: list[str], current: str | None) -> None:
-        """List the terrain files; select ``current`` if it is one (else the selection stays)."""
+        """List the terrain files and select ``current``; a terrain that is no file ("random seed 3",
+        "(edited from NAME)") gets an entry of its own in brackets, first."""
         options = presets or ["(none)"]
+        if current is not None and current not in options:
+            current = current if current.startswith("(") else f"({current})"
+            options = [current, *presets]
         if list(self.gui_preset.options) != options:
             self.gui_preset.options = options
         if current in options and self.gui_preset.value != current:

@@ -112,9 +112,17 @@ class OpenStudyWalk:
     column: int
 
 
+@dataclass(frozen=True)
+class Viewport:
+    """The tab's canvas has this size (the camera is framed for it)."""
+
+    width: int  # [px]
+    height: int  # [px]
+
+
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
-    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk
+    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

@@ -18,6 +18,7 @@ import viser
 from ..log import Decision, Frame, MapSnapshot, Phase
 from ..robot import MeltranModel
 from ..terrain import Terrain
+from .labels import foothold_labels, point_labels
 from .robot_view import RobotView
 from .timeline import LogIndex
 
@@ -25,14 +26,13 @@ PATTERN_RGB = {"I": (52, 120, 246), "II": (40, 167, 69), "III": (245, 121, 0), "
 PATTERN_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in PATTERN_RGB.items()}
 Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
 TERRAIN_WIDTH = 0.24  # [m] lateral extent of the treads
-FOLLOW_AHEAD = 0.3  # [m] the camera first looks this far ahead of the start (see server.py)
 FOLLOW_DEADBAND = 0.002  # [m] the view follows the robot once it moved this far
 TRAIL_SECONDS = 4.0  # [s] length of the centre-of-mass trail
 TRAIL_POINTS = 200  # at most this many points in the trail
 FOOT_LENGTH = 0.08  # [m] drawn length of a foothold marker
 MAP_DEPTH = 0.010  # [m] M and the inhibited areas are drawn this far below the sensed tread
 FOOTHOLD_DEPTH = 0.024  # [m] foothold markers are drawn this far below their tread
-LABEL_GAP = 0.03  # [m] footholds closer than this share a column of numbers
+GROUND_DEPTH = 0.12  # [m] the ground is drawn this deep under its lowest tread (room for the foothold numbers)
 MAP_RGB = (20, 60, 200)
 INHIBITED_RGB = (220, 30, 30)
 PROFILE_RGB = (30, 30, 30)
@@ -54,19 +54,6 @@ def _segments(points: list[tuple[tuple[float, float], tuple[float, float]]], y: 
     return np.stack([arr[..., 0], np.full(arr.shape[:2], y, np.float32), arr[..., 1]], axis=-1)
 
 
-LABEL_CLEAR = (0.035, 0.016)  # [m] labels nearer than this in x and z are moved apart
-
-
-def _spread_labels(points: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
-    """Label positions (x, z) [m], each raised until it clears the ones placed before it."""
-    placed: dict[str, tuple[float, float]] = {}
-    for name, (x, z) in points.items():
-        while any(abs(x - a) < LABEL_CLEAR[0] and abs(z - b) < LABEL_CLEAR[1] for a, b in placed.values()):
-            z += LABEL_CLEAR[1]
-        placed[name] = (x, z)
-    return placed
-
-
 def _faded(rgb: tuple[int, int, int], fade: float) -> tuple[int, int, int]:
     """``rgb`` blended ``fade`` (0..1) of the way towards white."""
     r, g, b = (int(round(c + (255 - c) * fade)) for c in rgb)
@@ -82,7 +69,8 @@ class SceneView:
         self._anchor = 0.0  # [m] world x shown where the camera first looks
         self.robot = RobotView(scene, model)
         self._terrain_nodes: list[viser.SceneNodeHandle] = []
-        self._footholds: list[tuple[viser.SceneNodeHandle, viser.SceneNodeHandle]] = []
+        self._footholds: list[viser.SceneNodeHandle] = []  # one marker per foothold
+        self._foothold_labels: list[viser.LabelHandle] = []
         self._lines: dict[str, viser.LineSegmentsHandle] = {}
         self._clouds: dict[str, viser.PointCloudHandle] = {}
         self._labels: dict[str, viser.LabelHandle] = {}
@@ -90,6 +78,7 @@ class SceneView:
         self._profile_x = np.zeros(0)
         self._profile_z = np.zeros(0)
         self._profile_step = np.zeros(0, dtype=bool)
+        self._hip: tuple[float, float] = (0.0, 0.0)  # [m] hip (CoM) of the frame shown
         self.invalidate()
 
     def invalidate(self) -> None:
@@ -105,13 +94,13 @@ class SceneView:
 
     def draw_terrain(self, terrain: Terrain) -> None:
         """Solid treads as boxes, ditches as gaps with a dark floor, and the goal flag."""
-        self._anchor = terrain.start + FOLLOW_AHEAD
+        self._anchor = terrain.start  # the followed hip is shown where it starts (camera.py frames it)
         for node in self._terrain_nodes:
             node.remove()
         self._terrain_nodes = []
         bounds = terrain.tread_bounds()
         heights = [h for _, _, h in bounds if h is not None]
-        base = min(heights + [0.0]) - 0.08  # [m] bottom of the drawn ground
+        base = min(heights + [0.0]) - GROUND_DEPTH  # [m] bottom of the drawn ground
         for i, (a, b, h) in enumerate(bounds):
             name = f"/world/terrain/segment{i}"
             if h is None:
@@ -132,8 +121,13 @@ class SceneView:
             self.scene.add_label("/world/terrain/goal_label", "goal", position=(terrain.goal, Y_FRONT, top + 0.41)),
         ]
 
+    @property
+    def anchor(self) -> float:
+        """[m] where the followed hip is shown (the camera is framed around it)."""
+        return self._anchor
+
     def follow(self, x: float | None) -> None:
-        """Slide the world so that x [m] sits where the camera first looked (None: world as it is)."""
+        """Slide the world so that x [m] sits at the anchor, the start (None: world as it is)."""
         target = 0.0 if x is None else self._anchor - x  # [m] world frame position along x
         current = float(self._world.position[0])
         if abs(target - current) > FOLLOW_DEADBAND or (x is None and current != 0.0):
@@ -154,6 +148,7 @@ class SceneView:
         self._draw_profile(index, t)
         self._draw_map(index.map(t))
         self._draw_footholds(index, t)
+        self._hip = frame.com
         self._draw_phase(index.phase(frame.phase))
         decision = index.decision(t)  # the last plan stays drawn, fainter, until the next decision
         self._draw_plan(decision, show_reach, stale=decision is not None and decision.phase != frame.phase)
@@ -200,10 +195,14 @@ class SceneView:
         else:
             handle.points, handle.colors = points, colors
 
-    def _label(self, name: str, text: str, x: float, z: float, visible: bool = True) -> None:
+    def _label(
+        self, name: str, text: str, x: float, z: float, visible: bool = True, anchor: str = "bottom-center"
+    ) -> None:
         handle = self._labels.get(name)
         if handle is None:
-            handle = self._labels[name] = self.scene.add_label(name, text, anchor="bottom-center")
+            handle = self._labels[name] = self.scene.add_label(name, text, anchor=anchor)  # type: ignore[arg-type]
+        if handle.anchor != anchor:
+            handle.anchor = anchor  # type: ignore[assignment]
         handle.text = text
         handle.position = (x, Y_FRONT - 0.01, z)
         handle.visible = visible
@@ -280,28 +279,39 @@ class SceneView:
 
     def _draw_footholds(self, index: LogIndex, t: float) -> None:
         footholds = index.footholds(t)
+        if len(self._footholds) == len(footholds):
+            return
         while len(self._footholds) > len(footholds):
-            for node in self._footholds.pop():
-                node.remove()
+            self._footholds.pop().remove()
         for f in footholds[len(self._footholds) :]:
-            # a foothold revisited (stepping gait) gets its number under the earlier ones
-            below = sum(1 for g in footholds[: f.index] if abs(g.x - f.x) < LABEL_GAP)
-            marker = self.scene.add_box(
-                f"/world/footholds/{f.index}/marker", color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
-                dimensions=(FOOT_LENGTH, 0.004, 0.006), position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH),
-            )  # fmt: skip
-            label = self.scene.add_label(
-                f"/world/footholds/{f.index}/label",
-                f"{f.index}",
-                position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH - 0.005 - 0.014 * below),
-                anchor="top-center",
+            self._footholds.append(
+                self.scene.add_box(
+                    f"/world/footholds/{f.index}/marker",
+                    color=PATTERN_RGB.get(f.pattern, (0, 0, 0)),
+                    dimensions=(FOOT_LENGTH, 0.004, 0.006),
+                    position=(f.x, Y_FRONT, f.z - FOOTHOLD_DEPTH),
+                )  # fmt: skip
             )
-            self._footholds.append((marker, label))
+        labels = foothold_labels(footholds)  # shared and shifted so that no two collide
+        while len(self._foothold_labels) > len(labels):
+            self._foothold_labels.pop().remove()
+        for k, (text, x, z) in enumerate(labels):
+            position = (x, Y_FRONT - 0.01, z)
+            if k == len(self._foothold_labels):
+                name = f"/world/footholds/label{k}"
+                self._foothold_labels.append(self.scene.add_label(name, text, position=position, anchor="top-center"))
+                continue
+            handle = self._foothold_labels[k]
+            if handle.text != text:
+                handle.text = text
+            if tuple(handle.position) != position:
+                handle.position = position
 
     def _draw_phase(self, phase: Phase | None) -> None:
-        if self._shown.get("phase") is phase:
+        hip_x = round(self._hip[0], 2)  # [m] the labels move off the body as the hip passes them
+        if self._shown.get("phase") is phase and self._shown.get("phase_hip") == hip_x:
             return
-        self._shown["phase"] = phase
+        self._shown["phase"], self._shown["phase_hip"] = phase, hip_x
         pairs = []
         if phase is not None:
             pairs.append(phase.line_in)
@@ -313,10 +323,10 @@ class SceneView:
             points = {"Q1": phase.line_in[0], "Q2": phase.line_in[1], "R": phase.r}
             if phase.line_out is not None:
                 points["Q3"] = phase.line_out[1]
-        placed = _spread_labels(points)
+        placed = point_labels(points, self._hip)
         for name in ("Q1", "Q2", "Q3", "R"):
-            x, z = placed.get(name, (0.0, 0.0))
-            self._label(f"/world/plan/{name}", name, x, z + 0.005, visible=name in points)
+            x, z, anchor = placed.get(name, (0.0, 0.0, "top-center"))
+            self._label(f"/world/plan/{name}", name, x, z, visible=name in points, anchor=anchor)
 
     def _draw_plan(self, decision: Decision | None, show_reach: bool, stale: bool = False) -> None:
         """P1, P2 as ghost feet and S1, S2 as lines (§6.3, Fig 9); ``stale``: drawn fainter."""

@@ -16,7 +16,7 @@ from ..resources import terrains_dir
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
-from .scene import FOLLOW_AHEAD
+from .camera import FOV, camera_pose, framing
 from .session import Session
 
 # A session checks its stop flag before each scene update, but a tab can still close while one is being
@@ -49,10 +49,9 @@ class Playground:
         self._lock = threading.Lock()
         self.server = viser.ViserServer(host=host, port=port, label="meltran_viz", verbose=False)
         self.server.scene.set_up_direction("+z")
-        camera = self.server.initial_camera  # a side view from -y, just ahead of the start
-        camera.position = (terrain.start + FOLLOW_AHEAD, -2.1, 0.40)
-        camera.look_at = (terrain.start + FOLLOW_AHEAD, 0.0, 0.10)
-        camera.fov = 0.6
+        camera = self.server.initial_camera  # a side view from -y; each tab is framed again for its canvas
+        camera.position, camera.look_at = camera_pose(terrain.start, framing(1280, 800))
+        camera.fov = FOV
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
 

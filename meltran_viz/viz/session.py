@@ -27,6 +27,7 @@ from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
+from .camera import camera_pose, framing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
 from .gui_params import ParamsPanel, param_text
 from .gui_study import STUDY_INPUTS, StudyControl
@@ -47,6 +48,7 @@ from .inputs import (
     SetParam,
     SetSpeed,
     Toggle,
+    Viewport,
     field_key,
 )  # fmt: skip
 from .playback import Playback
@@ -106,6 +108,8 @@ class Session:
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
             with tabs.add_tab("Study"):
                 self.study = StudyControl(client.gui, self.emit)
+        self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
+        client.camera.on_update(self._camera_moved)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
 
     # -- life cycle -------------------------------------------------------------------------------
@@ -125,6 +129,23 @@ class Session:
         """Record an input (called from viser's callback threads)."""
         self._inputs.put((time.perf_counter(), item))
         self._wake.set()
+
+    def _camera_moved(self, camera: viser.CameraHandle) -> None:
+        """The browser reported its camera (on connect, orbit or resize): note a new canvas size."""
+        size = (int(camera.image_width), int(camera.image_height))
+        if size != self._framed and size[0] > 0 and size[1] > 0:
+            self.emit(Viewport(*size))
+
+    def _frame_camera(self, item: Viewport) -> None:
+        """Frame the robot and the ground ahead of its beam in the part of the canvas the panel leaves free."""
+        size = (item.width, item.height)
+        if size == self._framed:
+            return
+        self._framed = size
+        position, look_at = camera_pose(self.scene.anchor, framing(*size))
+        with self.client.atomic():
+            self.client.camera.look_at = look_at
+            self.client.camera.position = position
 
     @property
     def update_rate(self) -> float:
@@ -169,7 +190,8 @@ class Session:
             except queue.Empty:
                 break
             key = field_key(item)
-            self._settle_refusals(keep=key)
+            if not isinstance(item, Viewport):  # a user's input: a refused field they left gets its value back
+                self._settle_refusals(keep=key)
             if key is not None:  # typed: wait until the field is still
                 self._debounce.hold(key, item, t_in)
                 continue
@@ -201,7 +223,7 @@ class Session:
         # The overwrite confirmation is for the moment it was asked; a late echo of the very name it
         # asks about (the browser may deliver the field's update after the Save click) does not withdraw it.
         same_name = isinstance(item, EditName) and item.text.strip() == self.terrain_panel.confirming
-        if not isinstance(item, SaveTerrain) and not same_name:
+        if not isinstance(item, (SaveTerrain, Viewport)) and not same_name:
             self.terrain_panel.ask_overwrite(None)
         try:
             self._apply(item)
@@ -231,6 +253,8 @@ class Session:
             self._new_terrain(item)
         elif isinstance(item, SaveTerrain):
             self._save(item)
+        elif isinstance(item, Viewport):
+            self._frame_camera(item)
         elif isinstance(item, EditName):
             pass  # it only hid the overwrite confirmation (in ``_run``)
         elif isinstance(item, STUDY_INPUTS):
@@ -292,7 +316,10 @@ class Session:
                 new = editing.remove_segment(terrain, item.index)
             else:
                 new = editing.set_goal(terrain, item.text)
-            if self.playback.t <= 0.0:  # not started: a new walk, which checks the start (CONTRACTS §1)
+            w = self.runner.walker
+            restart = editing.edit_restarts(self.playback.t, w.done, w.t, END_SLACK)
+            ended = restart and self.playback.t > 0.0
+            if restart:  # nothing of the walk is left to change: a new one, which checks the start (CONTRACTS §1)
                 self.runner.restart(new, self.runner.params)
             else:
                 self.runner.edit_terrain(new, self.playback.t)
@@ -309,13 +336,23 @@ class Session:
             self._refused.pop(key, None)
         rebuild = len(new.segments) != len(terrain.segments)
         self.terrain_panel.show_terrain(new, rebuild=rebuild)
-        self.terrain_panel.show_message("")
+        if ended:
+            self.playback.reset()
+            said = "The walk had ended: a new walk on the edited ground from t = 0 (press Walk)."
+        elif restart:
+            said = ""
+        else:
+            said = f"The ground changes from t = {self.playback.t:.2f} s on; the robot learns of it when it senses it."
+        self.terrain_panel.show_message(said, ok=True)
         self._edited_from = self._edited_from or self._terrain_name
         self.terrain_panel.show_description(new, self._edited_from)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), f"(edited from {self._edited_from})")
 
     def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
         try:
             if isinstance(item, LoadPreset):
+                if item.name.startswith("("):  # the entry standing for the terrain in force, not a file
+                    return
                 if item.name not in editing.preset_names(self.folder):
                     self._say_refusal(f"'{item.name}' is not a terrain file in {self.folder}")
                     return

@@ -20,14 +20,20 @@ TIMEOUT = 120_000  # [ms] for anything the tab must show (generous: CI machines 
 STATUS = "#meltran-status"
 
 
+def new_context(chromium: Any, width: int, height: int) -> Any:
+    """A browser context of this viewport whose every action and wait may take up to TIMEOUT."""
+    context = chromium.new_context(viewport={"width": width, "height": height})
+    context.set_default_timeout(TIMEOUT)
+    return context
+
+
 @pytest.fixture
 def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
     """A fresh browser tab on the playground, its status readout shown."""
-    context = chromium.new_context(viewport={"width": 1280, "height": 800})
-    context.set_default_timeout(TIMEOUT)  # every click and wait, not only the explicit ones
+    context = new_context(chromium, 1280, 800)
     tab = context.new_page()
     tab.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
-    tab.wait_for_selector(STATUS, timeout=TIMEOUT)
+    tab.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
     yield tab
     context.close()
 
@@ -225,7 +231,7 @@ def test_a_bad_parameter_is_refused_next_to_its_field(tab: Any, playground: Play
 
 def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: Any, playground: Playground) -> None:
     """Walking and editing in one tab leaves another tab at rest with its own map; a closed tab's session ends."""
-    context = chromium.new_context(viewport={"width": 1280, "height": 800})
+    context = new_context(chromium, 1280, 800)
     other = context.new_page()
     other.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
     other.wait_for_selector(STATUS, timeout=TIMEOUT)
@@ -246,33 +252,57 @@ def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: A
     wait_until(lambda: gone not in playground.sessions, what="the closed tab's session to end")
 
 
-def test_screenshot_shows_the_robot_and_the_terrain(tab: Any, tmp_path: Path) -> None:
-    """A screenshot mid-walk has tread colours, and the robot's slate body and orange sensor head where
-    the followed hip projects (the camera keeps the robot at the middle of the view, at y_c in height)."""
-    button(tab, "Walk").click()
-    wait_status(tab, "Number(s.footholds) >= 4")
-    button(tab, "Pause").click()
-    wait_status(tab, "s.playing === '0'")
-    next_frame(tab)  # the scene sent with the paused status is drawn
-    shot = tmp_path / "walk.png"
-    tab.screenshot(path=str(shot))
-    rgb = iio.imread(shot)[..., :3].astype(int)
-    h, w = rgb.shape[:2]
+def _pixels(tab: Any, path: Path) -> np.ndarray:
+    """A screenshot's masks (3, h, w) of the robot's body, its sensor head and the treads."""
+    tab.screenshot(path=str(path))
+    rgb = iio.imread(path)[..., :3].astype(int)
     r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
-    view = np.zeros((h, w), dtype=bool)
-    view[:, : int(w * 0.7)] = True  # the 3D view, left of the control panel
-    tread = view & (r > 120) & (r > g + 8) & (g > b + 8) & (b > 60)  # beige to brown wood
-    assert tread.sum() > 0.05 * view.sum(), f"terrain: {tread.sum()} pixels"
-    # The body's slate blue-grey (URDF 0.30 0.33 0.38, shaded) is used by nothing else in the scene:
-    # not the black profile dots and motors, the grey ditch floor, the labels or the bright blue map M.
-    body = (b > r + 10) & (b < g + 30) & (r < 70) & (b > 40) & (b < 100)
-    hip = np.zeros_like(view)
-    hip[int(0.2 * h) : int(0.5 * h), w // 2 - 120 : w // 2 + 120] = True  # around the hip: 0.31 h down
-    assert (body & hip).sum() > 2000, f"robot body by the hip: {(body & hip).sum()} pixels"
+    # The body's slate blue-grey (URDF 0.30 0.33 0.38, shaded) is used by nothing else in the scene.
+    body = (b > r + 10) & (b >= g) & (b < g + 30) & (r < 70) & (b > 40) & (b < 100)
     head = (r > 140) & (g > 70) & (g < 125) & (b < 50) & (r > 1.6 * g)  # the orange sensor head, shaded
-    ahead = np.zeros_like(view)
-    ahead[int(0.3 * h) : int(0.5 * h), w // 2 : w // 2 + 300] = True  # in front of the hip, at its height
-    assert (head & ahead).sum() > 150, f"sensor head: {(head & ahead).sum()} pixels"
+    tread = (r > 120) & (r > g + 8) & (g > b + 8) & (b > 60)  # beige to brown wood
+    return np.stack([body, head, tread])
+
+
+def _framed(masks: np.ndarray, panel_left: float) -> str:
+    """'' when the robot and the ground ahead of its beam are left of the panel, else what is wrong."""
+    body, head, tread = masks[:, :, : int(panel_left)]  # the panel has its own blues and oranges
+    if body.sum() < 2000 or head.sum() < 100:
+        return f"robot not seen: body {body.sum()} px, head {head.sum()} px"
+    body_right = np.nonzero(body.any(axis=0))[0].max()
+    head_x = np.nonzero(head.any(axis=0))[0].mean()
+    if body_right > 0.6 * panel_left or head_x > 0.75 * panel_left:
+        return f"robot at x <= {body_right} px, sensor head at {head_x:.0f} px: too near the panel at {panel_left:.0f}"
+    ahead = tread[:, int(head_x) : int(panel_left) - 10].any(axis=0).mean()
+    return "" if ahead > 0.9 else f"ground ahead of the beam shown in only {ahead:.0%} of the columns"
+
+
+def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOUT / 1000) -> None:
+    """Poll screenshots until the view is framed (the camera is set once the tab reported its size)."""
+    deadline = time.monotonic() + timeout
+    while problem := _framed(_pixels(tab, path), panel_left):
+        if time.monotonic() > deadline:
+            pytest.fail(problem)
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
+def test_the_camera_frames_the_robot_beside_the_panel(chromium: Any, playground: Playground, tmp_path: Path,
+                                                     size: tuple[int, int]) -> None:  # fmt: skip
+    """At 1280x800 and 1024x640 the robot (slate body, orange sensor head) and the ground ahead of its
+    beam are in the part of the canvas the panel leaves free: at t = 0 and mid-walk (camera following)."""
+    context = new_context(chromium, *size)
+    tab = context.new_page()
+    try:
+        tab.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
+        tab.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
+        panel_left = button(tab, "Walk").bounding_box()["x"] - 10
+        wait_framed(tab, tmp_path / "start.png", panel_left)
+        for k in (1, 2, 3):  # Step pauses mid-walk whatever the machine's speed
+            button(tab, "Step").click()
+            wait_status(tab, f"s.playing === '0' && s.exchange === '{k}'")
+        wait_framed(tab, tmp_path / "walking.png", panel_left)
+    finally:
+        context.close()
 
 
 def name_then_save(tab: Any, session: Session, name: str) -> None:
@@ -307,3 +337,24 @@ def test_save_asks_before_overwriting(tab: Any, terrains: Path, playground: Play
     tab.wait_for_selector("text=saved", timeout=TIMEOUT)
     assert '"length": 0.25' in saved.read_text()
     assert '"description": "edited from ' in saved.read_text()
+
+
+def test_an_edit_after_the_walk_ended_walks_the_new_ground(tab: Any, playground: Playground) -> None:
+    """Editing once the walk has ended says so and starts a new walk on the edited ground from t = 0;
+    the description tells the ground as it is now, the preset list names what is in force."""
+    session = session_of(tab, playground)
+    button(tab, "Walk").click()
+    wait_status(tab, "s.outcome !== ''", timeout=4 * TIMEOUT)
+    tab.get_by_role("tab", name="Terrain").click()
+    text_field(tab, "2: length [m]").fill("0.30")
+    tab.wait_for_selector("text=The walk had ended", timeout=TIMEOUT)
+    s = wait_status(tab, "s.t === '0.000' && s.outcome === ''")
+    assert s["footholds"] == "1"
+    assert session.runner.ground_at(0.0).segments[1].length == pytest.approx(0.30)  # from the start, not the end
+    description = tab.locator(".meltran-description").inner_text()
+    assert description.startswith("edited from paper_stairs:") and "Two 1.9 cm" not in description
+    assert "0.3 m tread" in description
+    preset = text_field(tab, "Preset")
+    tab.wait_for_function("e => e.value === '(edited from paper_stairs)'", arg=preset.element_handle(), timeout=TIMEOUT)
+    button(tab, "Random terrain").click()
+    tab.wait_for_function("e => e.value === '(random seed 0)'", arg=preset.element_handle(), timeout=TIMEOUT)

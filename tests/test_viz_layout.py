@@ -1,0 +1,92 @@
+"""The layout of the 3D view without a browser: camera framing (camera.py) and label placement (labels.py)."""
+
+from __future__ import annotations
+
+import pytest
+
+from meltran_viz import Terrain, simulate
+from meltran_viz.log import Foothold
+from meltran_viz.resources import preset_path
+from meltran_viz.viz.camera import PANEL_PX, framing
+from meltran_viz.viz.labels import (
+    BODY_HALF_WIDTH,
+    BODY_TOP,
+    CHAR_WIDTH,
+    MAX_ROWS,
+    ROW_HEIGHT,
+    TOP_DROP,
+    foothold_labels,
+    point_labels,
+)
+from meltran_viz.viz.scene import GROUND_DEPTH
+
+S_X = 0.30  # [m] the sensor looks this far ahead of the hip (§5.1)
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
+def test_the_robot_and_the_ground_ahead_of_the_beam_are_left_of_the_panel(size: tuple[int, int]) -> None:
+    """The hip projects into the left part of the canvas the panel leaves free, and the ground 0.6 m ahead
+    (twice the beam's reach) is still left of the panel."""
+    w, h = size
+    f = framing(w, h)
+
+    def px(dx: float) -> float:  # canvas x [px] of a point dx [m] ahead of the hip
+        return w * (0.5 + (dx - f.ahead) / (2 * f.half_width))
+
+    free = w - PANEL_PX
+    assert 0.15 * free < px(-0.1) and px(0.1) < 0.5 * free  # the body (±0.05 m) well inside, on the left
+    assert px(2 * S_X) < free - 10
+    assert f.uncovered_right > 2 * S_X
+
+
+def test_a_phone_canvas_keeps_the_robot_in_view() -> None:
+    """On a narrow canvas (panel below the view) the hip and the beam's spot are both on the canvas."""
+    w, h = 390, 844
+    f = framing(w, h)
+    for dx in (-0.05, S_X):
+        assert 0 < w * (0.5 + (dx - f.ahead) / (2 * f.half_width)) < w
+
+
+def _label_boxes(labels: list[tuple[str, float, float]]) -> list[tuple[float, float, float, float]]:
+    """(left, right, top, bottom) [m] of each label's text."""
+    return [(x - CHAR_WIDTH * len(t) / 2, x + CHAR_WIDTH * len(t) / 2, z, z - ROW_HEIGHT) for t, x, z in labels]
+
+
+@pytest.mark.parametrize("preset", ["ditch_stop", "paper_stairs", "stepping"])
+def test_foothold_numbers_never_overlap_and_stay_on_the_ground(preset: str) -> None:
+    """Every foothold is numbered once; no two labels overlap; each sits on the ground's front face,
+    under its tread and above the bottom of the drawn ground (never floating below it)."""
+    footholds = simulate(Terrain.load(preset_path(preset))).log.footholds
+    labels = foothold_labels(footholds)
+    numbers = sorted(int(n) for text, _, _ in labels for n in text.split("·"))
+    assert numbers == [f.index for f in footholds]
+    boxes = _label_boxes(labels)
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1 :]:
+            tol = 1e-3  # [m] treads that differ by sensing noise
+            assert a[1] <= b[0] or b[1] <= a[0] or a[3] >= b[2] - tol or b[3] >= a[2] - tol, (a, b)
+    bottom = min(f.z for f in footholds) - GROUND_DEPTH  # [m] the drawn ground's lowest edge
+    for text, _, z in labels:
+        tread = footholds[int(text.split("·")[0])].z
+        assert tread - TOP_DROP - ROW_HEIGHT * (MAX_ROWS - 1) - 1e-9 <= z <= tread - TOP_DROP + 1e-9
+        assert z - ROW_HEIGHT > bottom
+
+
+def test_footholds_at_one_spot_share_a_label() -> None:
+    """The stepping gait's return to a foothold ("4·6") is one label, not two stacked ones."""
+    fs = [Foothold(4, 0.50, 0.0, 1.0, "II", "left"), Foothold(5, 0.62, 0.0, 1.5, "III", "right"),
+          Foothold(6, 0.505, 0.0, 2.0, "I", "left")]  # fmt: skip
+    texts = [t for t, _, _ in foothold_labels(fs)]
+    assert texts == ["4·6", "5"]
+
+
+def test_constraint_point_labels_leave_the_body_free() -> None:
+    """No Q1/Q2/Q3/R label lies inside the robot's body box; one hidden by the body goes above it."""
+    hip = (0.50, 0.25)
+    points = {"Q1": (0.38, 0.25), "Q2": (0.50, 0.25), "Q3": (0.62, 0.25), "R": (0.55, 0.29)}
+    placed = point_labels(points, hip)
+    for name, (x, z, _) in placed.items():
+        inside = abs(x - hip[0]) < BODY_HALF_WIDTH and hip[1] - 0.05 < z < hip[1] + BODY_TOP
+        assert not inside, name
+    assert placed["Q2"][2] == "bottom-center" and placed["Q2"][1] > hip[1] + BODY_TOP
+    assert placed["Q1"] == (0.38, 0.25 - 0.012, "top-center")
