@@ -113,6 +113,16 @@ class OpenStudyWalk:
 
 
 @dataclass(frozen=True)
+class StartLesson:
+    key: str  # lessons.Lesson.key
+
+
+@dataclass(frozen=True)
+class LessonMove:
+    step: int  # +1: play on to the next key moment; -1: back to the previous one
+
+
+@dataclass(frozen=True)
 class Viewport:
     """The tab's canvas has this size (the camera is framed for it)."""
 
@@ -122,7 +132,7 @@ class Viewport:
 
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
-    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
+    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport | StartLesson | LessonMove
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

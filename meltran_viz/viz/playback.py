@@ -24,15 +24,25 @@ class Playback:
     playing: bool = False
     speed: float = 1.0  # [-] simulated seconds per wall second
     step_from: float | None = None  # [s] Step pressed here: pause at the next exchange after it
+    until: float | None = None  # [s] play to this time, then pause (a lesson's next key moment)
 
     def walk(self) -> None:
         """Play on until the end of the walk."""
         self.playing = True
-        self.step_from = None
+        self.step_from = self.until = None
 
     def pause(self) -> None:
         self.playing = False
-        self.step_from = None
+        self.step_from = self.until = None
+
+    def play_to(self, t: float) -> None:
+        """Play on to t [s] and pause there (or jump back to it, paused, if it is behind the playhead)."""
+        if t <= self.t:
+            self.t = max(t, 0.0)
+            self.pause()
+            return
+        self.walk()
+        self.until = t
 
     def step(self) -> None:
         """Play to the next support exchange after the playhead, then pause."""
@@ -61,6 +71,10 @@ class Playback:
         if not self.playing:
             return
         target = self.t + dt_wall * self.speed
+        if self.until is not None and target >= self.until and self.until <= simulated:
+            self.t = self.until
+            self.pause()
+            return
         if self.step_from is not None:
             stop = next_exchange(self.step_from)
             if stop is None and done:

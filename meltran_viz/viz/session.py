@@ -29,6 +29,7 @@ from ..terrain import Terrain
 from . import editing
 from .camera import camera_pose, framing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
+from .gui_lessons import LessonsPanel, lesson_html
 from .gui_params import ParamsPanel, param_text
 from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
@@ -38,6 +39,7 @@ from .inputs import (
     EditName,
     EditSegment,
     Input,
+    LessonMove,
     LoadPreset,
     Press,
     RandomTerrain,
@@ -47,10 +49,12 @@ from .inputs import (
     SetGoal,
     SetParam,
     SetSpeed,
+    StartLesson,
     Toggle,
     Viewport,
     field_key,
 )  # fmt: skip
+from .lessons import LESSONS, Ending, Lesson, Moment, key_moments
 from .playback import Playback
 from .plots import Plots
 from .runner import WalkRunner
@@ -61,6 +65,7 @@ RATE = 40.0  # [Hz] scene updates per second while playing
 SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
 END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
+LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
 REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
@@ -96,6 +101,8 @@ class Session:
             tabs = client.gui.add_tab_group()
             with tabs.add_tab("Explain"):
                 self.panel.add_explanations(client.gui)
+            with tabs.add_tab("Lessons"):
+                self.lessons_panel = LessonsPanel(client.gui, self.emit)
             with tabs.add_tab("Plots"):
                 self.plots = Plots(client.gui)
             with tabs.add_tab("Terrain"):
@@ -108,6 +115,9 @@ class Session:
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
             with tabs.add_tab("Study"):
                 self.study = StudyControl(client.gui, self.emit)
+        self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
+        self._moments: list[Moment] = []
+        self._moment = -1
         self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
         client.camera.on_update(self._camera_moved)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
@@ -225,6 +235,8 @@ class Session:
         same_name = isinstance(item, EditName) and item.text.strip() == self.terrain_panel.confirming
         if not isinstance(item, (SaveTerrain, Viewport)) and not same_name:
             self.terrain_panel.ask_overwrite(None)
+        if isinstance(item, REPLANS):  # the walk will no longer be the lesson's
+            self._lesson, self._moments, self._moment = None, [], -1
         try:
             self._apply(item)
         except MeltranError as err:  # any refusal is shown, never raised out of the loop
@@ -255,6 +267,10 @@ class Session:
             self._save(item)
         elif isinstance(item, Viewport):
             self._frame_camera(item)
+        elif isinstance(item, StartLesson):
+            self._start_lesson(item.key)
+        elif isinstance(item, LessonMove):
+            self._move_in_lesson(item.step)
         elif isinstance(item, EditName):
             pass  # it only hid the overwrite confirmation (in ``_run``)
         elif isinstance(item, STUDY_INPUTS):
@@ -377,6 +393,33 @@ class Session:
         self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
         self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
 
+    # -- lessons ----------------------------------------------------------------------------------
+
+    def _start_lesson(self, key: str) -> None:
+        """Load the lesson's terrain and parameters, simulate the walk, find its moments, play to the first."""
+        lesson = next(x for x in LESSONS if x.key == key)
+        terrain = Terrain.load(editing.save_path(lesson.terrain, self.folder))
+        params = lesson.walk_params()
+        self.runner.restart(terrain, params)
+        self.runner.extend(float("inf"), LESSON_BUDGET)  # the moments are found in the whole walk's log
+        self._terrain_name, self._edited_from = lesson.terrain, None
+        self.terrain_panel.show_terrain(terrain, rebuild=True)
+        self.terrain_panel.show_description(terrain, None)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), lesson.terrain)
+        self.params_panel.show_params(params)
+        w = self.runner.walker
+        self._lesson, self._moment = lesson, -1
+        self._moments = key_moments(lesson, w.log, Ending(w.outcome or "running", w.reason, w.t))
+        self.playback.reset()
+        self._move_in_lesson(+1)
+
+    def _move_in_lesson(self, step: int) -> None:
+        """Next: play on to the next key moment; Back: jump back to the previous one, paused."""
+        if self._lesson is None or not self._moments:
+            return
+        self._moment = min(max(self._moment + step, 0), len(self._moments) - 1)
+        self.playback.play_to(self._moments[self._moment].t)
+
     def _save(self, item: SaveTerrain) -> None:
         try:
             terrain = self.runner.terrain
@@ -448,6 +491,7 @@ class Session:
             end = maps[-1] if maps else None
             panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
             panel.show_time(t, self.runner.walker.t)
+            self.lessons_panel.show(lesson_html(self._lesson, self._moments, self._moment, self.playback.playing))
         now = time.perf_counter()
         moved = t != self._plots_t
         due = now - self._plots_at >= PLOT_PERIOD or not self.playback.playing

@@ -358,3 +358,38 @@ def test_an_edit_after_the_walk_ended_walks_the_new_ground(tab: Any, playground:
     tab.wait_for_function("e => e.value === '(edited from paper_stairs)'", arg=preset.element_handle(), timeout=TIMEOUT)
     button(tab, "Random terrain").click()
     tab.wait_for_function("e => e.value === '(random seed 0)'", arg=preset.element_handle(), timeout=TIMEOUT)
+
+
+def wait_lesson(tab: Any, moment: int) -> dict[str, str]:
+    """Wait until the lesson box shows ``moment`` and the playhead is paused; the status and lesson data."""
+    handle = tab.wait_for_function(
+        f"""() => {{
+            const s = document.querySelector('{STATUS}'), l = document.querySelector('#meltran-lesson');
+            if (!s || !l || s.dataset.playing !== '0' || l.dataset.moment !== '{moment}') return false;
+            return Object.assign({{}}, s.dataset, {{lesson: l.dataset.lesson, of: l.dataset.of,
+                                                     lt: l.dataset.t, text: l.innerText}});
+        }}""",
+        timeout=4 * TIMEOUT,
+    )
+    return handle.json_value()
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_each_lesson_plays_to_its_moments_and_back(tab: Any, n: int) -> None:
+    """A lesson loads, pauses at each of its key moments with a text citing the paper (Next), and Back
+    returns to the moment before, paused there."""
+    tab.get_by_role("tab", name="Lessons").click()
+    tab.get_by_role("button", name=f"Lesson {n}:").click()
+    shown = wait_lesson(tab, 1)
+    total = int(shown["of"])
+    assert total >= 2
+    for k in range(1, total + 1):
+        if k > 1:
+            button(tab, "Next").click()
+            shown = wait_lesson(tab, k)
+        assert abs(float(shown["t"]) - float(shown["lt"])) < 0.011  # paused at the moment itself
+        assert any(w in shown["text"] for w in ("§", "eq", "Fig", "Table")) or k == total
+    assert shown["outcome"] != ""  # the last moment is the end of the walk
+    button(tab, "Back").click()
+    back = wait_lesson(tab, total - 1)
+    assert float(back["t"]) < float(shown["t"])
