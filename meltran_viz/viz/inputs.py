@@ -132,7 +132,8 @@ class Viewport:
 
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
-    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport | StartLesson | LessonMove
+    | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
+    | StartLesson | LessonMove
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long
