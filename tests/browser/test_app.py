@@ -354,7 +354,7 @@ def test_an_edit_after_the_walk_ended_walks_the_new_ground(tab: Any, playground:
     description = tab.locator(".meltran-description").inner_text()
     assert description.startswith("edited from paper_stairs:") and "Two 1.9 cm" not in description
     assert "0.3 m tread" in description
-    preset = text_field(tab, "Preset")
+    preset = tab.get_by_role("combobox", name="Preset")
     tab.wait_for_function("e => e.value === '(edited from paper_stairs)'", arg=preset.element_handle(), timeout=TIMEOUT)
     button(tab, "Random terrain").click()
     tab.wait_for_function("e => e.value === '(random seed 0)'", arg=preset.element_handle(), timeout=TIMEOUT)
