@@ -27,7 +27,9 @@ from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
+from .camera import camera_pose, framing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
+from .gui_lessons import LessonsPanel, lesson_html
 from .gui_params import ParamsPanel, param_text
 from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
@@ -37,6 +39,7 @@ from .inputs import (
     EditName,
     EditSegment,
     Input,
+    LessonMove,
     LoadPreset,
     Press,
     RandomTerrain,
@@ -46,9 +49,12 @@ from .inputs import (
     SetGoal,
     SetParam,
     SetSpeed,
+    StartLesson,
     Toggle,
+    Viewport,
     field_key,
 )  # fmt: skip
+from .lessons import LESSONS, Ending, Lesson, Moment, key_moments
 from .playback import Playback
 from .plots import Plots
 from .runner import WalkRunner
@@ -59,6 +65,7 @@ RATE = 40.0  # [Hz] scene updates per second while playing
 SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
 END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
+LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
 REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
@@ -94,6 +101,8 @@ class Session:
             tabs = client.gui.add_tab_group()
             with tabs.add_tab("Explain"):
                 self.panel.add_explanations(client.gui)
+            with tabs.add_tab("Lessons"):
+                self.lessons_panel = LessonsPanel(client.gui, self.emit)
             with tabs.add_tab("Plots"):
                 self.plots = Plots(client.gui)
             with tabs.add_tab("Terrain"):
@@ -106,6 +115,11 @@ class Session:
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
             with tabs.add_tab("Study"):
                 self.study = StudyControl(client.gui, self.emit)
+        self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
+        self._moments: list[Moment] = []
+        self._moment = -1
+        self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
+        client.camera.on_update(self._camera_moved)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
 
     # -- life cycle -------------------------------------------------------------------------------
@@ -125,6 +139,23 @@ class Session:
         """Record an input (called from viser's callback threads)."""
         self._inputs.put((time.perf_counter(), item))
         self._wake.set()
+
+    def _camera_moved(self, camera: viser.CameraHandle) -> None:
+        """The browser reported its camera (on connect, orbit or resize): note a new canvas size."""
+        size = (int(camera.image_width), int(camera.image_height))
+        if size != self._framed and size[0] > 0 and size[1] > 0:
+            self.emit(Viewport(*size))
+
+    def _frame_camera(self, item: Viewport) -> None:
+        """Frame the robot and the ground ahead of its beam in the part of the canvas the panel leaves free."""
+        size = (item.width, item.height)
+        if size == self._framed:
+            return
+        self._framed = size
+        position, look_at = camera_pose(self.scene.anchor, framing(*size))
+        with self.client.atomic():
+            self.client.camera.look_at = look_at
+            self.client.camera.position = position
 
     @property
     def update_rate(self) -> float:
@@ -169,7 +200,8 @@ class Session:
             except queue.Empty:
                 break
             key = field_key(item)
-            self._settle_refusals(keep=key)
+            if not isinstance(item, Viewport):  # a user's input: a refused field they left gets its value back
+                self._settle_refusals(keep=key)
             if key is not None:  # typed: wait until the field is still
                 self._debounce.hold(key, item, t_in)
                 continue
@@ -201,8 +233,10 @@ class Session:
         # The overwrite confirmation is for the moment it was asked; a late echo of the very name it
         # asks about (the browser may deliver the field's update after the Save click) does not withdraw it.
         same_name = isinstance(item, EditName) and item.text.strip() == self.terrain_panel.confirming
-        if not isinstance(item, SaveTerrain) and not same_name:
+        if not isinstance(item, (SaveTerrain, Viewport)) and not same_name:
             self.terrain_panel.ask_overwrite(None)
+        if isinstance(item, REPLANS):  # the walk will no longer be the lesson's
+            self._lesson, self._moments, self._moment = None, [], -1
         try:
             self._apply(item)
         except MeltranError as err:  # any refusal is shown, never raised out of the loop
@@ -231,6 +265,12 @@ class Session:
             self._new_terrain(item)
         elif isinstance(item, SaveTerrain):
             self._save(item)
+        elif isinstance(item, Viewport):
+            self._frame_camera(item)
+        elif isinstance(item, StartLesson):
+            self._start_lesson(item.key)
+        elif isinstance(item, LessonMove):
+            self._move_in_lesson(item.step)
         elif isinstance(item, EditName):
             pass  # it only hid the overwrite confirmation (in ``_run``)
         elif isinstance(item, STUDY_INPUTS):
@@ -292,7 +332,10 @@ class Session:
                 new = editing.remove_segment(terrain, item.index)
             else:
                 new = editing.set_goal(terrain, item.text)
-            if self.playback.t <= 0.0:  # not started: a new walk, which checks the start (CONTRACTS §1)
+            w = self.runner.walker
+            restart = editing.edit_restarts(self.playback.t, w.done, w.t, END_SLACK)
+            ended = restart and self.playback.t > 0.0
+            if restart:  # nothing of the walk is left to change: a new one, which checks the start (CONTRACTS §1)
                 self.runner.restart(new, self.runner.params)
             else:
                 self.runner.edit_terrain(new, self.playback.t)
@@ -309,13 +352,23 @@ class Session:
             self._refused.pop(key, None)
         rebuild = len(new.segments) != len(terrain.segments)
         self.terrain_panel.show_terrain(new, rebuild=rebuild)
-        self.terrain_panel.show_message("")
+        if ended:
+            self.playback.reset()
+            said = "The walk had ended: a new walk on the edited ground from t = 0 (press Walk)."
+        elif restart:
+            said = ""
+        else:
+            said = f"The ground changes from t = {self.playback.t:.2f} s on; the robot learns of it when it senses it."
+        self.terrain_panel.show_message(said, ok=True)
         self._edited_from = self._edited_from or self._terrain_name
         self.terrain_panel.show_description(new, self._edited_from)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), f"(edited from {self._edited_from})")
 
     def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
         try:
             if isinstance(item, LoadPreset):
+                if item.name.startswith("("):  # the entry standing for the terrain in force, not a file
+                    return
                 if item.name not in editing.preset_names(self.folder):
                     self._say_refusal(f"'{item.name}' is not a terrain file in {self.folder}")
                     return
@@ -339,6 +392,33 @@ class Session:
         self.terrain_panel.show_description(new, None)
         self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
         self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
+
+    # -- lessons ----------------------------------------------------------------------------------
+
+    def _start_lesson(self, key: str) -> None:
+        """Load the lesson's terrain and parameters, simulate the walk, find its moments, play to the first."""
+        lesson = next(x for x in LESSONS if x.key == key)
+        terrain = Terrain.load(editing.save_path(lesson.terrain, self.folder))
+        params = lesson.walk_params()
+        self.runner.restart(terrain, params)
+        self.runner.extend(float("inf"), LESSON_BUDGET)  # the moments are found in the whole walk's log
+        self._terrain_name, self._edited_from = lesson.terrain, None
+        self.terrain_panel.show_terrain(terrain, rebuild=True)
+        self.terrain_panel.show_description(terrain, None)
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), lesson.terrain)
+        self.params_panel.show_params(params)
+        w = self.runner.walker
+        self._lesson, self._moment = lesson, -1
+        self._moments = key_moments(lesson, w.log, Ending(w.outcome or "running", w.reason, w.t))
+        self.playback.reset()
+        self._move_in_lesson(+1)
+
+    def _move_in_lesson(self, step: int) -> None:
+        """Next: play on to the next key moment; Back: jump back to the previous one, paused."""
+        if self._lesson is None or not self._moments:
+            return
+        self._moment = min(max(self._moment + step, 0), len(self._moments) - 1)
+        self.playback.play_to(self._moments[self._moment].t)
 
     def _save(self, item: SaveTerrain) -> None:
         try:
@@ -411,6 +491,7 @@ class Session:
             end = maps[-1] if maps else None
             panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
             panel.show_time(t, self.runner.walker.t)
+            self.lessons_panel.show(lesson_html(self._lesson, self._moments, self._moment, self.playback.playing))
         now = time.perf_counter()
         moved = t != self._plots_t
         due = now - self._plots_at >= PLOT_PERIOD or not self.playback.playing
