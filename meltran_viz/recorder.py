@@ -13,7 +13,9 @@ them when someone reads them.
 from __future__ import annotations
 
 import bisect
+import copy
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -73,45 +75,55 @@ class MapLog:
         self.log, self.ground, self.exact = log, ground, exact
         self._version = -1
         self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
+        self._last: tuple[tuple[Interval, ...], tuple[Interval, ...], tuple[float, ...]] = ((), (), ())
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
+        twin = copy.copy(self)
+        twin.log, twin.ground = copy.deepcopy(self.log, memo), copy.deepcopy(self.ground, memo)
+        return twin  # _last holds tuples only: shared
 
     def reading(self, t: float, x: float | None) -> None:
         """After a reading at x [m] (None: no echo): log M if it changed."""
         if x is not None:
-            self._lo, self._hi = min(self._lo, x), max(self._hi, x)
-        if self.ground.version == self._version:
-            return
-        self._version = self.ground.version
-        self._snapshot(t)
+            if x < self._lo:
+                self._lo = x
+            if x > self._hi:
+                self._hi = x
+        if self.ground.version != self._version:
+            self._version = self.ground.version
+            self._snapshot(t)
 
     def _snapshot(self, t: float) -> None:
         m = self.ground
         landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
-        last = self.log.maps[-1] if self.log.maps else None
-        if last is None:
-            heights = tuple(m.height_at(0.5 * (a + b)) or 0.0 for a, b in landing)
-            self.log.maps.append(MapSnapshot(t, landing, inhibited, m.scanned().intervals, heights))
-            self._lo, self._hi = np.inf, -np.inf
-            return
-        lo, hi = (-np.inf, np.inf) if self.exact else (self._lo - _REACH, self._hi + _REACH)
-        old_land, old_inh = last.parts[0], last.parts[1]
+        last_land, last_inh, last_heights = self._last
+        lo = -np.inf if self.exact else self._lo - _REACH
         k_land, k_inh = _first_near(landing, lo), _first_near(inhibited, lo)
-        prev_land = old_land.after(k_land)
-        if len(prev_land) + k_land == len(landing) and old_inh.after(k_inh) == inhibited[k_inh:]:
-            pairs = zip(prev_land, landing[k_land:], strict=True)
-            moved = max((abs(a - b) for old, new in pairs for a, b in zip(old, new, strict=True)), default=0.0)
+        same_count = self.log.maps and len(landing) == len(last_land) and len(inhibited) == len(last_inh)
+        if same_count and (inhibited is last_inh or inhibited[k_inh:] == last_inh[k_inh:]):
+            moved = 0.0
+            for (a0, b0), (a1, b1) in zip(last_land[k_land:], landing[k_land:], strict=True):
+                moved = max(moved, abs(a0 - a1), abs(b0 - b1))
             if moved <= SNAPSHOT_RESOLUTION:
                 return
         scanned = m.scanned().intervals
-        known = dict(zip((a for a, _ in prev_land), last.parts[3].after(k_land), strict=True))
+        known = dict(zip((a for a, _ in last_land[k_land:]), last_heights[k_land:], strict=False))
         fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing[k_land:])
-        k_scan = _first_near(scanned, lo)
-        parts = (
-            old_land.then(k_land, landing[k_land:]),
-            old_inh.then(k_inh, inhibited[k_inh:]),
-            last.parts[2].then(k_scan, scanned[k_scan:]),
-            last.parts[3].then(k_land, fresh),
-        )
-        self.log.maps.append(MapSnapshot(t, parts=parts))
+        heights = last_heights[:k_land] + fresh
+        if not self.log.maps:
+            snapshot = MapSnapshot(t, landing, inhibited, scanned, heights)
+        else:
+            last = self.log.maps[-1].parts
+            k_scan = _first_near(scanned, lo)
+            parts = (
+                last[0].then(k_land, landing[k_land:]),
+                last[1].then(k_inh, inhibited[k_inh:]),
+                last[2].then(k_scan, scanned[k_scan:]),
+                last[3].then(k_land, fresh),
+            )
+            snapshot = MapSnapshot(t, parts=parts)
+        self.log.maps.append(snapshot)
+        self._last = (landing, inhibited, heights)
         self._lo, self._hi = np.inf, -np.inf
 
 
@@ -202,25 +214,26 @@ class Recorder:
 
     def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
         """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m]."""
-        n = len(times)
-        origin, hit = np.empty((n, 2)), np.full((n, 2), np.nan)
+        origins: list[tuple[float, float]] = []
+        hits: list[tuple[float, float]] = []
         model, sensor, ground, maps = self.model, self.sensor, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
-        hips, pitches = rows.hip.tolist(), rows.pitch.tolist()
-        for i, t in enumerate(times):
-            hip, pitch = hips[i], pitches[i]
-            pose = model.sensor_pose((hip[0], hip[1]), pitch)
-            origin[i] = pose.origin
+        correct = self.pitch_correction
+        no_hit = (np.nan, np.nan)
+        for t, (hx, hz), pitch in zip(times, rows.hip.tolist(), rows.pitch.tolist(), strict=True):
+            pose = model.sensor_pose((hx, hz), pitch)
+            origins.append(pose.origin)
             y_sens = sensor.read(pose)
             if y_sens is None:
                 ground.add_no_echo(t)
+                hits.append(no_hit)
                 maps.reading(t, None)
                 continue
-            theta = pitch if self.pitch_correction else 0.0
-            rel = detection_point(hip[0] - fx, hip[1] - fz, y_sens, theta, s_x, s_y)  # eqs (7)-(8)
+            rel = detection_point(hx - fx, hz - fz, y_sens, pitch if correct else 0.0, s_x, s_y)  # eqs (7)-(8)
             x_p, z_p = absolute_point((fx, fz), rel)  # eqs (9)-(10)
             ground.add_echo(t, x_p, z_p)
-            hit[i] = (pose.origin[0] + y_sens * pose.down[0], pose.origin[1] + y_sens * pose.down[1])
+            (ox, oz), (dx, dz) = pose.origin, pose.down
+            hits.append((ox + y_sens * dx, oz + y_sens * dz))
             maps.reading(t, x_p)
-        return origin, hit
+        return np.array(origins, dtype=float).reshape(-1, 2), np.array(hits, dtype=float).reshape(-1, 2)

@@ -7,7 +7,7 @@ same seed) is brought to the playhead on the old ground, then the new ground
 takes over (``Walker.set_terrain``). To make that fast at any playhead, the
 runner keeps checkpoints, deep copies of its walker every ``CHECKPOINT_EVERY``
 of simulated time; the frozen log records and the robot model are shared, not
-copied.
+copied (a copy costs O(1) in the log, see ``WalkLog.__deepcopy__``).
 """
 
 from __future__ import annotations
@@ -27,12 +27,12 @@ EDIT_SLACK = 0.005  # [s] an edit takes effect at the walker's next step after t
 
 
 def _clone(walker: Walker) -> Walker:
-    """A deep copy of ``walker`` that shares its immutable parts (log records, model, terrain)."""
-    log = walker.log
+    """A deep copy of ``walker`` that shares its immutable parts (log records, model, terrain).
+
+    ``Walker.__deepcopy__`` and ``WalkLog.__deepcopy__`` share the records already
+    written, so a checkpoint costs about the same early and late in a walk.
+    """
     memo: dict[int, object] = {id(walker.model): walker.model, id(walker.terrain): walker.terrain}
-    for records in (log.frames, log.footholds, log.phases, log.decisions, log.profile, log.maps):
-        for record in records:
-            memo[id(record)] = record
     return copy.deepcopy(walker, memo)
 
 
