@@ -97,7 +97,8 @@ class MapLog:
         m = self.ground
         landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
         last_land, last_inh, last_heights = self._last
-        lo = -np.inf if self.exact else self._lo - _REACH
+        reach = max(_REACH, getattr(m, "reach", 0.0))  # GroundMap.reach, where the map says how far it changes
+        lo = -np.inf if self.exact else self._lo - reach
         k_land, k_inh = _first_near(landing, lo), _first_near(inhibited, lo)
         same_count = self.log.maps and len(landing) == len(last_land) and len(inhibited) == len(last_inh)
         if same_count and (inhibited is last_inh or inhibited[k_inh:] == last_inh[k_inh:]):
