@@ -216,3 +216,30 @@ def test_map_snapshots_share_what_did_not_change() -> None:
     assert nxt.value() == ((0.0, 1.0), (2.0, 3.5)) and nxt.base is shared.base
     assert MapSnapshot(1.0, ((0.0, 1.0),)) == MapSnapshot(1.0, ((0.0, 1.0),))
     assert math.isfinite(last.t)
+
+
+def test_a_checkpoint_copy_shares_the_log_and_goes_its_own_way() -> None:
+    """A deep copy of a walker (the browser's checkpoint) shares the records written so far (O(1) in the
+    log) and then diverges without touching the original."""
+    w = Walker(Terrain.load(preset_path("paper_stairs")))
+    w.advance(2.0)
+    twin = copy.deepcopy(w)
+    assert twin.log.frames.blocks[0] is w.log.frames.blocks[0]
+    assert twin.log.profile[0] is w.log.profile[0] and twin.log.profile is twin.map.profile
+    assert twin.log.maps[-1] is w.log.maps[-1] and twin.model is w.model
+    n_frames, n_profile, n_maps = len(w.log.frames), len(w.log.profile), len(w.log.maps)
+    twin.run()
+    assert (len(w.log.frames), len(w.log.profile), len(w.log.maps)) == (n_frames, n_profile, n_maps)
+    assert len(twin.log.frames) > n_frames and w.t == pytest.approx(2.0) and not w.done
+    w.run()
+    assert w.log.frames == twin.log.frames and w.outcome == twin.outcome
+
+
+def test_commands_that_do_not_walk_do_not_import_the_engine() -> None:
+    """``import meltran_viz`` and the CLI's parser load neither numpy nor Pinocchio (fast --help)."""
+    import subprocess
+    import sys
+
+    code = "import sys, meltran_viz, meltran_viz.cli; print(sorted({'numpy', 'pinocchio', 'viser'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    assert out.stdout.strip() == "[]"
