@@ -18,7 +18,10 @@ passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
 Surfaces (CONTRACTS.md §1): every tread is a horizontal plane (normal world +z)
 over its x range; every step or ditch edge is a vertical riser wall (normal -x
 facing a wall that rises ahead, +x for one that falls ahead) from the lower
-side's tread (or -infinity over a ditch) up to the higher tread. The model is
+side's tread (or -infinity over a ditch) up to the higher tread; the top corner
+of every edge carries a sole that rests across it (a contact at the point of the
+sole above the corner, its Jacobian and force shared by the sole's two end
+points by the lever rule). The model is
 planar: the cones are 3D, but the lateral (world y) rows of J are zero, so the
 lateral impulse the solver returns is zero.
 
@@ -59,6 +62,8 @@ class Contact:
     point: int  # index of the contact point
     kind: int  # TREAD, RISER_BACK or RISER_FRONT
     phi: float  # [m] signed distance to the surface (negative: inside)
+    other: int = -1  # a ground corner under a sole: the sole's other end point, and ...
+    blend: float = 0.0  # ... where between them: the point (1 - blend) p[point] + blend p[other]
 
 
 class Ground:
@@ -68,6 +73,22 @@ class Ground:
         self.terrain = terrain
         self._walls = [(e.x, e.z_left, e.z_right) for e in terrain.edges()]  # [m]
         self._wall_x = [w[0] for w in self._walls]
+        # the top corner of every edge: where a sole resting across the edge is carried
+        self.corners = [(x, max(z for z in (zl, zr) if z is not None)) for x, zl, zr in self._walls]
+
+    def under(self, heel: int, toe: int, a: tuple[float, float], b: tuple[float, float]) -> list[Contact]:
+        """Candidate contacts of ground corners strictly between the sole end points ``a``, ``b`` (world x, z)."""
+        out: list[Contact] = []
+        (xa, za), (xb, zb) = a, b
+        if xb - xa <= CORNER:  # a sole on end (or turned over): its end points do the work
+            return out
+        for xc, zc in self.corners:
+            if xa < xc < xb:
+                s = (xc - xa) / (xb - xa)
+                phi = za + s * (zb - za) - zc
+                if phi < ACTIVE_GAP:
+                    out.append(Contact(heel, TREAD, phi, toe, s))
+        return out
 
     def contacts(self, index: int, x: float, z: float) -> list[Contact]:
         """Candidate contacts of point ``index`` at world (x, z) [m]."""
@@ -124,6 +145,7 @@ class ContactStepper:
         mu: float,
         dt: float,
         baumgarte: float = 0.2,
+        soles: tuple[tuple[int, int], ...] = (),
     ) -> None:
         if not mu >= 0:
             raise MeltranError(f"contact: friction coefficient mu must be >= 0, got {mu}")
@@ -138,6 +160,7 @@ class ContactStepper:
         ]
         self.data = self.model.createData()
         self.ground, self.dt, self.baumgarte = ground, dt, baumgarte
+        self.soles = soles  # (heel, toe) point pairs on one rigid sole each: ground corners under them carry it
         self._cones: list[pin.StdVec_ConstraintModel] = []
         self._cone_datas: list[pin.StdVec_ConstraintData] = []
         for n in range(4 * len(points) + 1):
@@ -157,7 +180,7 @@ class ContactStepper:
         self.settings.relative_feasibility_tol = 1e-8
         self.settings.relative_complementarity_tol = 1e-8
         self.result = pin.ADMMSolverResult()
-        self._last_key: tuple[tuple[int, int], ...] = ()
+        self._last_key: tuple[tuple[int, int, int], ...] = ()
         self._last_lam = np.zeros(0)
         self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
         self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
@@ -200,29 +223,43 @@ class ContactStepper:
         contacts: list[Contact] = []
         for k, (x, z) in enumerate(self.positions):
             contacts.extend(self.ground.contacts(k, x, z))
+        for heel, toe in self.soles:
+            contacts.extend(self.ground.under(heel, toe, self.positions[heel], self.positions[toe]))
         forces = np.zeros((len(self.frames), 2))
         if not contacts:
             return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
-        points = [c.point for c in contacts]
         frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
-        jac = np.matmul(frames, self._linear_jacobians(points)).reshape(-1, model.nv)
+        jac = np.matmul(frames, self._linear_jacobians(contacts)).reshape(-1, model.nv)
         g = jac @ v_free
         g[2::3] += [(c.phi / dt if c.phi > 0 else max(self.baumgarte * c.phi / dt, -MAX_PUSH)) for c in contacts]
-        key = tuple((c.point, c.kind) for c in contacts)
+        key = tuple((c.point, c.kind, c.other) for c in contacts)
         if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
             self.result.setConstraintImpulseGuess(self._last_lam)
         lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
         self._last_key, self._last_lam = key, lam
         v_next = v_free + m_inv @ (jac.T @ lam)
         world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0, ::2] / dt  # (n, 2) forces in world (x, z)
-        for i, p in enumerate(points):
-            forces[p] += world[i]
+        for i, c in enumerate(contacts):  # a corner's force goes to the sole's ends by the lever rule
+            forces[c.point] += (1.0 - c.blend) * world[i]
+            if c.other >= 0:
+                forces[c.other] += c.blend * world[i]
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
 
-    def _linear_jacobians(self, points: list[int]) -> np.ndarray:
-        """(n, 3, nv) world-aligned linear Jacobians of the given contact points."""
+    def _linear_jacobians(self, contacts: list[Contact]) -> np.ndarray:
+        """(n, 3, nv) world-aligned linear Jacobians of the contacts' points (a corner's: blended on its sole)."""
         model, data, frames = self.model, self.data, self.frames
-        return np.array([pin.getFrameJacobian(model, data, frames[p], pin.LOCAL_WORLD_ALIGNED)[:3] for p in points])
+        cache: dict[int, np.ndarray] = {}
+
+        def point(k: int) -> np.ndarray:
+            if k not in cache:
+                cache[k] = pin.getFrameJacobian(model, data, frames[k], pin.LOCAL_WORLD_ALIGNED)[:3]
+            return cache[k]
+
+        rows = [
+            point(c.point) if c.other < 0 else (1.0 - c.blend) * point(c.point) + c.blend * point(c.other)
+            for c in contacts
+        ]
+        return np.array(rows)
 
     def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
         """The contact impulses [N s] from Pinocchio's ADMM solver (NCP with De Saxce correction)."""

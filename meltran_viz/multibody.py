@@ -93,7 +93,8 @@ class MultibodyPlant:
             sole = robot.model.frames[info.sole_frame].placement.translation
             points += [(info.joint_ids[2], sole + [-d, 0.0, 0.0]), (info.joint_ids[2], sole + [d, 0.0, 0.0])]
         self.terrain = terrain
-        self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt)
+        soles = ((0, 1), (2, 3))  # heel and toe of the left, then the right sole
+        self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt, soles=soles)
         self.model, self.data = self.stepper.model, self.stepper.data
         self.pid = AnklePID(params.k_p, params.k_d, params.k_i, self.dt, robot.mass, d)
         self.pitch_ref = pitch

@@ -271,3 +271,21 @@ def test_contact_points_are_heel_and_toe_of_each_sole(robot: MeltranModel) -> No
     expected = [(0.1 - robot.d, 0.0), (0.1 + robot.d, 0.0)] * 2
     assert CONTACT_POINTS == ("left_heel", "left_toe", "right_heel", "right_toe")
     assert np.allclose(points, expected, atol=1e-9)
+
+
+def test_a_sole_across_a_ditch_edge_rests_on_the_corner(robot: MeltranModel) -> None:
+    """Standing with both toes 1 cm over a ditch edge, the soles rest on its corner: no tipping, no sinking.
+
+    The heel and toe points alone would leave the toes unsupported and the robot would tip into the ditch;
+    the corner carries each sole where it lies, and its force goes to the sole's ends by the lever rule.
+    """
+    params = WalkParams()
+    edge = Terrain(segments=(Segment(0.33, 0.0), Segment(0.1, None), Segment(0.5, 0.0)), goal=0.6, x0=-0.3)
+    motion = _rest(params)  # soles at x = 0: toes at 0.04 m, 1 cm past the edge at 0.03 m
+    plant = MultibodyPlant(params, robot, motion, edge, q0=robot.standing(0.0, 0.0, params.y_c))
+    stretch = plant.advance(2.0, motion, np.array([2.0]))
+    assert stretch.fall is None
+    assert abs(stretch.samples[0].pitch) < 0.05
+    assert np.array(plant.stepper.positions)[:, 1].min() > -1e-3
+    toes = stretch.trace.forces[-1, [1, 3], 1]  # [N] vertical force at the toes, over the ditch
+    assert np.all(toes > 1.0)
