@@ -107,6 +107,7 @@ class MultibodyPlant:
         self._kp, self._kd = self._gain_vectors(gains)
         self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
+        self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
@@ -262,7 +263,9 @@ class MultibodyPlant:
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
         kp, kd, kp_dt, ankles = self._gains_for(grounded)
-        tau = kp * (q_ref[3:] - q) + kd * ((q_ref[3:] - prev[3:]) / dt - v) - kp_dt * v
+        # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
+        v_ref = np.clip((q_ref[3:] - prev[3:]) / dt, -self._speed, self._speed)
+        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v) - kp_dt * v
         tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
         gen, damping = np.zeros(self.model.nv), np.zeros(self.model.nv)
         free = np.abs(tau) <= self._limit
@@ -321,7 +324,6 @@ class MultibodyPlant:
         log shows the fall, and no sample is taken after it.
         """
         self.support = motion.support_foot
-        self._q_ref_prev = None
         n = max(0, round(until / self.dt) - self.k)
         rows: list[tuple] = []
         samples: list[BodySample] = []
@@ -342,7 +344,6 @@ class MultibodyPlant:
                     samples.append(self.state())
             else:
                 ticks_after += 1
-        self._q_ref_prev = None
         return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
 
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
