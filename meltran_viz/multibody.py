@@ -234,17 +234,14 @@ class MultibodyPlant:
         pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
         try:
             body = self.robot.configuration((hip_x, line_z), pitch, soles["left"], soles["right"], check_limits=False)
-            foot = self.robot.configuration(
-                (hip_x, hip_z), float(self.q[2]), soles["left"], soles["right"], check_limits=False
-            )
+            grounded = [support]
+            if both:
+                grounded.append(swing_leg)
+            else:  # the swing leg from the body as it is
+                swing_q = list(self.robot.legs[swing_leg].q_index)
+                body[swing_q] = self.robot.leg_angles(swing_leg, (hip_x, hip_z), float(self.q[2]), swing)
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        grounded = [support]
-        if both:
-            grounded.append(swing_leg)
-        else:
-            swing_q = list(self.robot.legs[swing_leg].q_index)
-            body[swing_q] = foot[swing_q]
         for leg in grounded:  # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
             hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
             body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])

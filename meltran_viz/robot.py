@@ -258,6 +258,15 @@ class MeltranModel:
         bad = np.flatnonzero(~ok)
         return q, int(bad[0]) if len(bad) else n
 
+    def leg_angles(
+        self, side: str, hip: tuple[float, float], pitch: float, sole: tuple[float, float]
+    ) -> tuple[float, float, float]:
+        """(hip, knee, ankle) angles [rad] of one leg putting its sole flat at ``sole`` (world, [m]).
+
+        The IK of ``configuration`` for one leg, limits unchecked; raises UnreachableError out of reach.
+        """
+        return self._leg_ik(self._support(side), hip, math.cos(pitch), math.sin(pitch), pitch, sole)
+
     def _leg_ik(
         self, leg: _Leg, hip: tuple[float, float], c: float, s: float, pitch: float, sole: tuple[float, float]
     ) -> tuple[float, float, float]:
