@@ -192,13 +192,13 @@ class ContactStepper:
         return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
 
     def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Compute at (q, v) what a step and its caller read: M, h, J, CoM and frame placements."""
+        """Compute at (q, v) what a step and its caller read: h, J, CoM and the points' positions."""
         model, data = self.model, self.data
         pin.centerOfMass(model, data, q, v, False)
         pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacements(model, data)
         pin.nonLinearEffects(model, data, q, v)
-        self.positions = [(float(t[0]), float(t[2])) for t in (data.oMf[f].translation for f in self.frames)]
+        places = [pin.updateFramePlacement(model, data, f).translation for f in self.frames]
+        self.positions = [(float(t[0]), float(t[2])) for t in places]
 
     def step(
         self,
