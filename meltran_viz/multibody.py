@@ -290,7 +290,7 @@ class MultibodyPlant:
         accelerates downwards or the other foot still carries part of it.
         """
         legs = (0, 1, 2, 3) if self._both_feet(motion) else ((0, 1) if motion.support_foot == "left" else (2, 3))
-        normal = float(self._forces[list(legs), 1].sum())
+        normal = sum(float(self._forces[k, 1]) for k in legs)
         return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
