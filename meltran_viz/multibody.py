@@ -93,7 +93,8 @@ class MultibodyPlant:
             sole = robot.model.frames[info.sole_frame].placement.translation
             points += [(info.joint_ids[2], sole + [-d, 0.0, 0.0]), (info.joint_ids[2], sole + [d, 0.0, 0.0])]
         self.terrain = terrain
-        self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt)
+        soles = ((0, 1), (2, 3))  # heel and toe of the left, then the right sole
+        self.stepper = ContactStepper(robot.model, points, Ground(terrain), params.mu, self.dt, soles=soles)
         self.model, self.data = self.stepper.model, self.stepper.data
         self.pid = AnklePID(params.k_p, params.k_d, params.k_i, self.dt, robot.mass, d)
         self.pitch_ref = pitch
@@ -106,6 +107,7 @@ class MultibodyPlant:
         self._kp, self._kd = self._gain_vectors(gains)
         self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
+        self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
@@ -232,17 +234,14 @@ class MultibodyPlant:
         pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
         try:
             body = self.robot.configuration((hip_x, line_z), pitch, soles["left"], soles["right"], check_limits=False)
-            foot = self.robot.configuration(
-                (hip_x, hip_z), float(self.q[2]), soles["left"], soles["right"], check_limits=False
-            )
+            grounded = [support]
+            if both:
+                grounded.append(swing_leg)
+            else:  # the swing leg from the body as it is
+                swing_q = list(self.robot.legs[swing_leg].q_index)
+                body[swing_q] = self.robot.leg_angles(swing_leg, (hip_x, hip_z), float(self.q[2]), swing)
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        grounded = [support]
-        if both:
-            grounded.append(swing_leg)
-        else:
-            swing_q = list(self.robot.legs[swing_leg].q_index)
-            body[swing_q] = foot[swing_q]
         for leg in grounded:  # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
             hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
             body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])
@@ -261,7 +260,9 @@ class MultibodyPlant:
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
         kp, kd, kp_dt, ankles = self._gains_for(grounded)
-        tau = kp * (q_ref[3:] - q) + kd * ((q_ref[3:] - prev[3:]) / dt - v) - kp_dt * v
+        # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
+        v_ref = np.clip((q_ref[3:] - prev[3:]) / dt, -self._speed, self._speed)
+        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v) - kp_dt * v
         tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
         gen, damping = np.zeros(self.model.nv), np.zeros(self.model.nv)
         free = np.abs(tau) <= self._limit
@@ -289,7 +290,7 @@ class MultibodyPlant:
         accelerates downwards or the other foot still carries part of it.
         """
         legs = (0, 1, 2, 3) if self._both_feet(motion) else ((0, 1) if motion.support_foot == "left" else (2, 3))
-        normal = float(self._forces[list(legs), 1].sum())
+        normal = sum(float(self._forces[k, 1]) for k in legs)
         return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
@@ -320,7 +321,6 @@ class MultibodyPlant:
         log shows the fall, and no sample is taken after it.
         """
         self.support = motion.support_foot
-        self._q_ref_prev = None
         n = max(0, round(until / self.dt) - self.k)
         rows: list[tuple] = []
         samples: list[BodySample] = []
@@ -341,7 +341,6 @@ class MultibodyPlant:
                     samples.append(self.state())
             else:
                 ticks_after += 1
-        self._q_ref_prev = None
         return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
 
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
