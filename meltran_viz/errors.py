@@ -39,3 +39,15 @@ class ExchangeError(MeltranError):
 
 class ModelError(MeltranError):
     """The robot description (URDF) is missing a frame, a link or a number."""
+
+
+class PlannerError(MeltranError):
+    """A foothold planner could not be loaded, raised, returned something else or took too long (§6).
+
+    The message is one line and names the planner.
+    """
+
+    def __init__(self, planner: str, problem: str) -> None:
+        self.planner = planner
+        self.problem = " ".join(problem.split())  # one line, whatever the planner's own message was
+        super().__init__(f"planner '{planner}': {self.problem}")

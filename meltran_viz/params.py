@@ -66,6 +66,9 @@ class WalkParams:
     max_time: float = 120.0  # [s] simulated time limit (outcome "timeout")
     # Contact (multibody plant).
     mu: float = 0.8  # [-] friction coefficient sole-ground (rubber sheet on plywood)
+    # Foothold planner (CONTRACTS.md §6): a built-in's name ("paper", "longest_step") or "MODULE:NAME".
+    planner: str = "paper"
+    planner_time_limit: float = 0.5  # [s] wall time one planner call may take
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -139,6 +142,10 @@ class WalkParams:
             )
         if self.plant not in PLANT_NAMES:
             raise ParameterError("plant", f"must be one of {', '.join(PLANT_NAMES)}, got {self.plant!r}")
+        if not isinstance(self.planner, str) or not self.planner.strip():
+            raise ParameterError("planner", f"must be a built-in's name or MODULE:NAME, got {self.planner!r}")
+        if not 0 < self.planner_time_limit <= 60.0:
+            raise ParameterError("planner_time_limit", f"must be in (0, 60] s, got {self.planner_time_limit}")
         if self.max_stepping_cycles < 1:
             raise ParameterError("max_stepping_cycles", "must be >= 1")
 

@@ -1,4 +1,4 @@
-"""Foothold selection (§6.3, Fig 9) and the safe walking condition (§6.1).
+"""Foothold selection (§6.3, Fig 9) and the safe walking condition (§6.1): the built-in planner ``paper``.
 
 The planner sees only the landing-area map M (what the sensor has scanned);
 it never reads the true terrain. Positions are world x in [m].
@@ -10,11 +10,15 @@ from dataclasses import dataclass
 
 from .intervals import IntervalSet
 from .params import WalkParams
+from .planning import Plan, View
 
 # Slack on the step-length bounds [m], so that rounding never empties a one-point landing area.
 # Step (1) gets more slack than (2)-(4), so that a P2 chosen now is still in S1 when planning from P1.
 _EPS = 1e-9
 _EPS_FIRST = 1e-8
+# Sensed step heights may exceed max_step_height by this [m] (sensing error). P1 gets twice the slack P2 gets,
+# so that a P2 accepted now is not refused as the next P1 when more samples have moved its sensed height a little.
+_HEIGHT_SLACK = 0.002
 
 
 @dataclass(frozen=True)
@@ -51,8 +55,8 @@ def select_footholds(p: float, m: IntervalSet, limits: WalkParams) -> Selection:
 
 
 @dataclass(frozen=True)
-class Plan:
-    """What the robot does next, with the reason shown to the user."""
+class Choice:
+    """What §6.1 and §6.3 choose next, with the reason shown to the user."""
 
     kind: str  # "walk", "stepping", "stop" (last step on p1), "goal" (last step on p1), "rest" (rest on p), "fall"
     p1: float | None  # [m]
@@ -70,7 +74,7 @@ def decide(
     turning: bool,
     stepping_in_row: int,
     max_stepping: int,
-) -> Plan:
+) -> Choice:
     """The safe walking condition of §6.1 on top of ``select_footholds``.
 
     Footholds two steps ahead must exist; otherwise the stepping gait, and when
@@ -81,11 +85,11 @@ def decide(
     """
     sel = select_footholds(p, m, limits)
     if p >= goal and turning:
-        return Plan("rest", None, None, sel, f"foothold at x={p:.3f} m is past the goal: come to rest")
+        return Choice("rest", None, None, sel, f"foothold at x={p:.3f} m is past the goal: come to rest")
     if sel.p1 is not None and sel.p1 >= goal:
-        return Plan("goal", sel.p1, None, sel, f"P1 = {sel.p1:.3f} m reaches the goal: last step, pattern III")
+        return Choice("goal", sel.p1, None, sel, f"P1 = {sel.p1:.3f} m reaches the goal: last step, pattern III")
     if sel.p1 is not None and not sel.stepping:
-        return Plan(
+        return Choice(
             "walk",
             sel.p1,
             sel.p2,
@@ -93,7 +97,7 @@ def decide(
             f"footholds two steps ahead: P1 = {sel.p1:.3f} m, P2 = {sel.p2:.3f} m",
         )
     if sel.p1 is not None and stepping_in_row < max_stepping:
-        return Plan(
+        return Choice(
             "stepping",
             sel.p1,
             sel.p2,
@@ -106,8 +110,56 @@ def decide(
         else "no foothold two steps ahead and no stepping gait"
     )
     if turning:
-        return Plan("rest", None, None, sel, f"{why}: stop safely here at x={p:.3f} m")
+        return Choice("rest", None, None, sel, f"{why}: stop safely here at x={p:.3f} m")
     last = sel.s1.closest(p + limits.s_d)
     if last is None:
-        return Plan("fall", None, None, sel, f"{why}, and no foothold one step ahead")
-    return Plan("stop", last, None, sel, f"{why}: last step to {last:.3f} m, pattern III, then rest")
+        return Choice("fall", None, None, sel, f"{why}, and no foothold one step ahead")
+    return Choice("stop", last, None, sel, f"{why}: last step to {last:.3f} m, pattern III, then rest")
+
+
+def paper(view: View) -> Plan:
+    """The paper's planner (§6.1, §6.3) on what ``view`` knows, as a ``meltran_viz.planning`` planner.
+
+    ``decide`` on M, leaving out the landing areas the legs cannot step onto
+    (a sensed height more than max_step_height above or below the foothold
+    before), one at a time, until the plan is within the limit. Where §6.1
+    finds no foothold even one step ahead while the CoM passes over the foot,
+    it asks to rest: the robot cannot, and falls.
+    """
+    p = view.params
+    m = view.m
+    left_out = 0
+    while True:
+        choice = decide(
+            view.x,
+            m,
+            p,
+            goal=view.goal,
+            turning=view.turning,
+            stepping_in_row=view.stepping_in_row,
+            max_stepping=p.max_stepping_cycles,
+        )
+        steep = _too_steep(view, choice)
+        if steep is None:
+            break
+        left_out += 1
+        m = IntervalSet(i for i in m if not i[0] <= steep <= i[1])
+    reason = choice.reason
+    if left_out:
+        reason += f" ({left_out} landing area(s) left out: more than {p.max_step_height * 100:.1f} cm up or down)"
+    kind = "rest" if choice.kind == "fall" else choice.kind
+    sel = choice.selection
+    return Plan(kind, choice.p1, choice.p2, reason, s1=sel.s1.intervals, s2=sel.s2.intervals)
+
+
+def _too_steep(view: View, choice: Choice) -> float | None:
+    """The first chosen foothold [m] whose sensed height differs too much from the one before, if any."""
+    z_prev = view.z
+    for x, slack in ((choice.p1, 2 * _HEIGHT_SLACK), (choice.p2, _HEIGHT_SLACK)):
+        if x is None:
+            break
+        z = view.height_at(x)
+        if z is None or abs(z - z_prev) > view.params.max_step_height + slack:
+            return x
+        z_prev = z
+    return None

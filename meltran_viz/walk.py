@@ -24,7 +24,6 @@ limit; then the sample of that tick. Who does what:
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import time
@@ -35,13 +34,12 @@ import numpy as np
 
 from . import lipm
 from .controller import ConstraintLine, SwingPath
-from .errors import ExchangeError, ParameterError, UnreachableError
+from .errors import ExchangeError, ParameterError, PlannerError, UnreachableError
 from .ground_map import GroundMap
-from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
 from .log import Decision, Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
-from .planner import Plan, Selection, decide
+from .planning import Plan, View, call_planner, load_planner, referee, safe_stop
 from .plant import Motion, PitchDeflection, Stretch, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
@@ -158,6 +156,9 @@ class Walker:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ParameterError("seed", f"must be a whole number >= 0, got {seed!r}")
         self.model = model or default_model()
+        self._planner = load_planner(params.planner)  # PlannerError: unknown name, no module, not callable
+        self.error: PlannerError | None = None  # why the planner ended the walk (outcome "error")
+        self._stop_note: str | None = None  # the referee's reason for a safe stop, kept to the end
         d = params.d if params.d is not None else self.model.d
         self.params = params.replace(d=d)
         reach = check_terrain(terrain, self.params, self.model)
@@ -396,7 +397,7 @@ class Walker:
 
     # -------------------------------------------------------------- planning
     def _plan(self) -> None:
-        """At mid-stance (or the turning point): choose the next footholds (§6.3)."""
+        """At mid-stance (or the turning point): ask the planner for the next footholds (§6.3, CONTRACTS §6)."""
         sp = self._support
         sp.planned, sp.t_plan = True, self.t
         if sp.committed is not None:
@@ -406,62 +407,68 @@ class Walker:
                 self._decide_log("step_back", reason, x2, None, pattern2)
             return
         if sp.final:
-            self._rest(f"last foothold at x={sp.x:.3f} m: come to rest")
+            self._rest(self._stop_note or f"last foothold at x={sp.x:.3f} m: come to rest")
             return
-        self._apply(self._decide(sp))
+        plan = self._decide(sp)
+        if plan is not None:
+            self._apply(plan)
 
-    def _decide(self, sp: _Support) -> Plan:
-        """§6.3 on M, leaving out treads the legs cannot step onto (more than max_step_height up or down)."""
-        p = self.params
-        m = self.map.landing_area_map()
-        left_out = 0
-        while True:
-            plan = decide(
-                sp.x,
-                m,
-                p,
-                goal=self.terrain.goal,
-                turning=sp.pattern.turns,
-                stepping_in_row=self._stepping_in_row,
-                max_stepping=p.max_stepping_cycles,
-            )
-            steep = self._too_steep(sp.z, plan)
-            if steep is None:
-                break
-            left_out += 1
-            m = IntervalSet(i for i in m if not i[0] <= steep <= i[1])
-        if left_out:
-            note = f" ({left_out} landing area(s) left out: more than {p.max_step_height * 100:.1f} cm up or down)"
-            plan = dataclasses.replace(plan, reason=plan.reason + note)
-        return plan
+    def _view(self, sp: _Support) -> View:
+        """What the robot knows now (planning.View): the maps, never the true terrain."""
+        scanned = self.map.scanned().intervals
+        return View(
+            x=sp.x,
+            z=sp.z,
+            pattern=sp.pattern.value,
+            landing=self.map.landing_area_map().intervals,
+            height_at=self.map.height_at,
+            params=self.params,
+            goal=self.terrain.goal,
+            turning=sp.pattern.turns,
+            stepping_in_row=self._stepping_in_row,
+            frontier=scanned[-1][1] if scanned else sp.x,
+            inhibited=self.map.inhibited().intervals,
+            t=self.t,
+            index=sp.index,
+        )
 
-    def _too_steep(self, z0: float, plan: Plan) -> float | None:
-        """The first planned foothold [m] whose sensed height differs too much from the one before, if any.
+    def _decide(self, sp: _Support) -> Plan | None:
+        """The planner's plan, checked by the referee; a refused plan becomes the safe stop of §6.1.
 
-        P1 gets twice the sensing slack P2 gets, so that a P2 accepted now is not refused as the next P1
-        when more samples have moved its sensed height a little (the same idea as the planner's _EPS).
+        None when the walk ended: the planner failed (outcome ``error``, ``self.error`` set) or a refused
+        plan left no safe stop (``fell``).
         """
-        z_prev = z0
-        for x, slack in ((plan.p1, 2 * _HEIGHT_SLACK), (plan.p2, _HEIGHT_SLACK)):
-            if x is None:
-                break
-            z = self.map.height_at(x)
-            if z is None or abs(z - z_prev) > self.params.max_step_height + slack:
-                return x
-            z_prev = z
-        return None
+        name, view = self.params.planner, self._view(sp)
+        try:
+            plan = call_planner(self._planner, name, view, self.params.planner_time_limit)
+        except PlannerError as err:
+            self.error = err
+            self._decide_log("error", str(err), None, None, None)
+            self._finish("error", str(err))
+            return None
+        problem = referee(plan, view, (sp.orbit.x_bar, sp.orbit.v_bar))
+        if not problem:
+            return plan
+        why = f"planner '{name}' made an impossible plan ({plan.kind}): {problem}"
+        stop = safe_stop(view, why)
+        if stop is None or referee(stop, view, (sp.orbit.x_bar, sp.orbit.v_bar)):
+            self._decide_log("fall", why, plan.p1, plan.p2, None)
+            self._finish("fell", f"{why}; no safe stop was left")
+            return None
+        self._stop_note = stop.reason
+        return stop
 
     def _apply(self, plan: Plan) -> None:
         sp = self._support
-        sel = plan.selection
-        if plan.kind == "rest":
-            self._decide_log("rest", plan.reason, None, None, None, sel)
-            self._rest(plan.reason)
-            return
-        if plan.kind == "fall" or plan.p1 is None:
-            self._decide_log("fall", plan.reason, None, None, None, sel)
+        if plan.kind == "rest" and not sp.pattern.turns:  # the CoM passes over the foot: it cannot stop here
+            self._decide_log("fall", plan.reason, None, None, None, plan)
             self._finish("fell", plan.reason)
             return
+        if plan.kind == "rest":
+            self._decide_log("rest", plan.reason, None, None, None, plan)
+            self._rest(plan.reason)
+            return
+        assert plan.p1 is not None  # the referee saw to it
         forward = plan.kind == "walk"
         pattern1 = lipm.next_pattern(sp.pattern, s2_forward=forward)  # Fig 10
         committed = None
@@ -474,15 +481,14 @@ class Walker:
         elif forward:
             self._stepping_in_row, self._stepping_best = 0, -math.inf
         if self._commit(plan.p1, pattern1, committed, final=plan.kind in ("stop", "goal")):
-            self._decide_log(plan.kind, plan.reason, plan.p1, plan.p2, pattern1, sel)
+            self._decide_log(plan.kind, plan.reason, plan.p1, plan.p2, pattern1, plan)
 
     def _commit(self, x1: float, pattern1: Pattern, committed: tuple[float, Pattern] | None, final: bool) -> bool:
         """Fix the next foothold, its pattern and the exchange (eqs 4-6); False if the walk ended."""
         sp, p = self._support, self.params
         z1 = self.map.height_at(x1)
-        if z1 is None:
-            self._finish("fell", f"no sensed height at the chosen foothold x={x1:.3f} m")
-            return False
+        if z1 is None:  # a planner chose unsensed ground: the robot expects level ground, the landing tells
+            z1 = sp.z
         xb1, vb1 = lipm.pattern_parameters(pattern1, p.v_bar, p.x_turn)
         try:
             ex = lipm.support_exchange(sp.orbit.x_bar, sp.orbit.v_bar, xb1, vb1, x1 - sp.x, p.t_c)
@@ -559,7 +565,7 @@ class Walker:
         p1: float | None,
         p2: float | None,
         pattern: Pattern | None,
-        sel: Selection | None = None,
+        plan: Plan | None = None,
     ) -> None:
         self.log.decisions.append(
             Decision(
@@ -570,8 +576,8 @@ class Walker:
                 p1=p1,
                 p2=p2,
                 next_pattern=pattern.value if pattern else None,
-                s1=sel.s1.intervals if sel is not None else (),
-                s2=sel.s2.intervals if sel is not None else (),
+                s1=plan.s1 if plan is not None else (),
+                s2=plan.s2 if plan is not None else (),
             )
         )
 
@@ -657,8 +663,14 @@ def _swing(start: Point, end: Point, t0: float, t1: float, apex: float, lift: bo
 
 
 def simulate(terrain: Terrain, params: WalkParams | None = None, seed: int = 0) -> WalkResult:
-    """Simulate a whole walk headless; ``wall_time`` is the time this call took [s]."""
+    """Simulate a whole walk headless; ``wall_time`` is the time this call took [s].
+
+    Raises ``PlannerError`` when the planner (``params.planner``) cannot be loaded, raises, returns
+    something other than a ``Plan`` or exceeds ``params.planner_time_limit``.
+    """
     start = time.perf_counter()
     walker = Walker(terrain, params, seed)
     walker.run()
+    if walker.error is not None:
+        raise walker.error
     return walker.result(wall_time=time.perf_counter() - start)

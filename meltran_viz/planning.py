@@ -1,0 +1,232 @@
+"""Foothold planners you can bring: the View a planner sees, the Plan it returns, and the referee (CONTRACTS.md §6).
+
+A planner is a plain callable ``plan(view) -> Plan``, called at mid-stance of
+each support phase (or at its turning point, patterns I/III), the instant §6.3
+chooses P1 and P2. The ``View`` holds only what the robot knows then: its
+foothold, the landing-area map M (§5.2), the heights the sensor measured, the
+parameters and the goal. It never holds the true terrain.
+
+The simulator stays the referee: ``referee`` checks every plan before it is
+carried out (finite numbers, step lengths in [s_min, s_max], step heights
+within max_step_height, the support exchange of eqs 4-6 into the pattern
+Fig 10 gives, P2 behind P1 for a stepping gait, ``goal`` only at or past the
+goal). ``safe_stop`` is what the walker does instead of a refused plan.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import ExchangeError, PlannerError
+from .intervals import IntervalSet
+from .lipm import Pattern, next_pattern, pattern_parameters, support_exchange
+from .params import WalkParams
+
+Interval = tuple[float, float]  # [start, end] in [m]
+KINDS = ("walk", "stepping", "stop", "goal", "rest")
+BUILTINS: dict[str, str] = {
+    "paper": "meltran_viz.planner:paper",
+    "longest_step": "meltran_viz.longest_step:longest_step",
+}
+STEP_TOLERANCE = 1e-6  # [m] step lengths may exceed [s_min, s_max] by this much (rounding)
+HEIGHT_SLACK = 0.004  # [m] sensed step heights may exceed max_step_height by this much (sensing error)
+
+
+@dataclass(frozen=True)
+class View:
+    """What the robot knows at a planning instant (§6.3): nothing the sensor has not seen. Positions world [m]."""
+
+    x: float  # [m] current foothold P
+    z: float  # [m] its height, as the robot believes it (dead reckoning, eqs 9-10)
+    pattern: str  # "I".."IV": the pattern of the current support phase (Table 1)
+    landing: tuple[Interval, ...]  # M, sorted disjoint (a, b) intervals [m] (§5.2)
+    height_at: Callable[[float], float | None]  # sensed height [m] at x [m], None where nothing was scanned
+    params: WalkParams  # the parameters in force (s_min, s_max, s_d, s_step, max_step_height, ...)
+    goal: float  # [m] the walk succeeds once a foothold reaches x >= goal and the robot rests
+    turning: bool  # the CoM turns on this foot (patterns I/III): the robot may rest here
+    stepping_in_row: int  # stepping gaits in a row that gained no ground
+    frontier: float  # [m] the farthest x the sensor has scanned so far
+    inhibited: tuple[Interval, ...] = ()  # landing-inhibited areas of eq (12) [m]
+    t: float = 0.0  # [s] simulated time of the planning instant
+    index: int = 0  # index of the current foothold (P0 = 0)
+
+    @property
+    def m(self) -> IntervalSet:
+        """M as an ``IntervalSet`` (intersection, reachable areas, closest points)."""
+        return IntervalSet(self.landing)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What a planner asks for (CONTRACTS.md §6).
+
+    ``kind``: ``walk`` (P1 then P2 ahead), ``stepping`` (P1 ahead, P2 behind
+    it: Fig 8), ``stop`` (a last step to P1, then rest), ``goal`` (a last step
+    to P1 at or past the goal), ``rest`` (stay on the current foothold; only a
+    CoM turning on it, I/III, can stop there). ``s1``, ``s2`` are optional: the
+    landing areas the planner considered, drawn in the browser.
+    """
+
+    kind: str
+    p1: float | None = None  # [m]
+    p2: float | None = None  # [m]
+    reason: str = ""
+    s1: tuple[Interval, ...] = ()
+    s2: tuple[Interval, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"Plan.kind must be one of {', '.join(KINDS)}; got {self.kind!r}")
+
+
+Planner = Callable[[View], Plan]
+
+
+def load_planner(name: str) -> Planner:
+    """The planner called ``name``: a built-in (``paper``, ``longest_step``) or ``MODULE:NAME``.
+
+    Raises ``PlannerError`` (one line, naming the planner) when the module
+    cannot be imported, has no such name, or the name is not callable.
+    """
+    target = BUILTINS.get(name, name)
+    module_name, sep, attr = target.partition(":")
+    if not sep or not module_name or not attr:
+        known = ", ".join(BUILTINS)
+        raise PlannerError(name, f"not a built-in ({known}) and not MODULE:NAME")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as err:
+        raise PlannerError(name, f"module '{module_name}' not found ({err})") from None
+    except Exception as err:  # the user's module itself failed while importing
+        raise PlannerError(name, f"importing '{module_name}' raised {type(err).__name__}: {err}") from None
+    planner = getattr(module, attr, None)
+    if planner is None:
+        raise PlannerError(name, f"module '{module_name}' has no '{attr}'")
+    if not callable(planner):
+        raise PlannerError(name, f"'{attr}' in '{module_name}' is not callable ({type(planner).__name__})")
+    return planner  # type: ignore[no-any-return]
+
+
+def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> Plan:
+    """``planner(view)`` in a worker thread, at most ``time_limit`` [s] of wall time.
+
+    Raises ``PlannerError`` when it raises, returns anything but a ``Plan`` or
+    takes longer (a planner that hangs is left behind in its daemon thread; it
+    cannot freeze the simulator or a browser tab).
+    """
+    box: dict[str, Any] = {}
+
+    def run() -> None:
+        try:
+            box["plan"] = planner(view)
+        except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported
+            box["error"] = err
+
+    worker = threading.Thread(target=run, name=f"planner-{name}", daemon=True)
+    worker.start()
+    worker.join(time_limit)
+    if worker.is_alive():
+        raise PlannerError(name, f"took longer than planner_time_limit = {time_limit:g} s at x={view.x:.3f} m")
+    if "error" in box:
+        err = box["error"]
+        raise PlannerError(name, f"raised {type(err).__name__}: {err}")
+    plan = box.get("plan")
+    if not isinstance(plan, Plan):
+        raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
+    return plan
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _step_problem(label: str, s: float, p: WalkParams) -> str:
+    if p.s_min - STEP_TOLERANCE <= s <= p.s_max + STEP_TOLERANCE:
+        return ""
+    return f"{label} step {s:.3f} m is outside [s_min, s_max] = [{p.s_min:g}, {p.s_max:g}] m"
+
+
+def _height_problem(label: str, x: float, z_from: float, view: View) -> str:
+    z = view.height_at(x)
+    limit = view.params.max_step_height
+    if z is None or abs(z - z_from) <= limit + HEIGHT_SLACK:
+        return ""  # unsensed ground: the physics (the landing check) decides
+    return f"{label} at x={x:.3f} m is {abs(z - z_from) * 100:.1f} cm up or down, more than max_step_height"
+
+
+def _exchange_problem(view: View, orbit: tuple[float, float], plan: Plan) -> str:
+    """The exchanges of eqs (4)-(6) into the patterns of Fig 10 must exist: onto P1 (and P2 when committed)."""
+    p = view.params
+    pattern1 = next_pattern(Pattern(view.pattern), s2_forward=plan.kind == "walk")
+    xb1, vb1 = pattern_parameters(pattern1, p.v_bar, p.x_turn)
+    assert plan.p1 is not None
+    try:
+        support_exchange(orbit[0], orbit[1], xb1, vb1, plan.p1 - view.x, p.t_c)
+    except ExchangeError as err:
+        return f"no support exchange onto P1 = {plan.p1:.3f} m with pattern {pattern1.value}: {err}"
+    if plan.kind == "stepping":
+        assert plan.p2 is not None
+        xb2, vb2 = pattern_parameters(next_pattern(pattern1, s2_forward=True), p.v_bar, p.x_turn)
+        try:
+            support_exchange(xb1, vb1, xb2, vb2, plan.p2 - plan.p1, p.t_c)
+        except ExchangeError as err:
+            return f"no support exchange back onto P2 = {plan.p2:.3f} m: {err}"
+    return ""
+
+
+def referee(plan: Plan, view: View, orbit: tuple[float, float]) -> str:
+    """Why ``plan`` cannot be carried out from ``view`` ('' if it can); ``orbit`` is the current (x_bar, v_bar).
+
+    A ``rest`` is never refused here: resting while the CoM passes over the
+    foot (II/IV) is physically a fall, and the walker lets it happen.
+    """
+    p = view.params
+    for label, value in (("P1", plan.p1), ("P2", plan.p2)):
+        if value is not None and not _is_number(value):
+            return f"{label} = {value!r} is not a finite number [m]"
+    if plan.kind == "rest":
+        return ""
+    if plan.p1 is None:
+        return f"a '{plan.kind}' plan needs P1"
+    if plan.kind in ("walk", "stepping") and plan.p2 is None:
+        return f"a '{plan.kind}' plan needs P2"
+    checks = [_step_problem("P1", plan.p1 - view.x, p), _height_problem("P1", plan.p1, view.z, view)]
+    if plan.kind == "walk":
+        assert plan.p2 is not None
+        checks.append(_step_problem("P1 to P2", plan.p2 - plan.p1, p))
+    elif plan.kind == "stepping":
+        assert plan.p2 is not None
+        checks.append(_step_problem("P2 behind P1: the", plan.p1 - plan.p2, p))
+        z1 = view.height_at(plan.p1)
+        checks.append(_height_problem("P2", plan.p2, view.z if z1 is None else z1, view))
+    elif plan.kind == "goal" and plan.p1 < view.goal - STEP_TOLERANCE:
+        checks.append(f"'goal' but P1 = {plan.p1:.3f} m is short of the goal at {view.goal:.3f} m")
+    problem = next((c for c in checks if c), "")
+    return problem or _exchange_problem(view, orbit, plan)
+
+
+def safe_stop(view: View, why: str) -> Plan | None:
+    """The safe stop of §6.1 in place of a refused plan: rest at a turning point, else a last step into S1.
+
+    The last step goes to the point of S1 (M one step ahead, within the step
+    height limit) closest to P + s_d. None when there is none: the robot falls.
+    """
+    p = view.params
+    if view.turning:
+        return Plan("rest", reason=f"{why}: the referee stops the walk here at x={view.x:.3f} m")
+    s1 = view.m & IntervalSet.of(view.x + p.s_min, view.x + p.s_max)
+    while s1:
+        last = s1.closest(view.x + p.s_d)
+        assert last is not None
+        if not _height_problem("P1", last, view.z, view):
+            return Plan("stop", last, None, f"{why}: the referee stops the walk with a last step to {last:.3f} m")
+        s1 = IntervalSet(i for i in s1 if not i[0] <= last <= i[1])
+    return None
+
+
+__all__ = ["BUILTINS", "KINDS", "Plan", "Planner", "View", "call_planner", "load_planner", "referee", "safe_stop"]
