@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
+import sys
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -90,7 +92,8 @@ Planner = Callable[[View], Plan]
 def load_planner(name: str) -> Planner:
     """The planner called ``name``: a built-in (``paper``, ``longest_step``) or ``MODULE:NAME``.
 
-    Raises ``PlannerError`` (one line, naming the planner) when the module
+    MODULE is imported from sys.path, else from the current folder. Raises
+    ``PlannerError`` (one line, naming the planner) when the module
     cannot be imported, has no such name, or the name is not callable.
     """
     target = BUILTINS.get(name, name)
@@ -99,7 +102,7 @@ def load_planner(name: str) -> Planner:
         known = ", ".join(BUILTINS)
         raise PlannerError(name, f"not a built-in ({known}) and not MODULE:NAME")
     try:
-        module = importlib.import_module(module_name)
+        module = _import(module_name)
     except ImportError as err:
         raise PlannerError(name, f"module '{module_name}' not found ({err})") from None
     except Exception as err:  # the user's module itself failed while importing
@@ -110,6 +113,18 @@ def load_planner(name: str) -> Planner:
     if not callable(planner):
         raise PlannerError(name, f"'{attr}' in '{module_name}' is not callable ({type(planner).__name__})")
     return planner  # type: ignore[no-any-return]
+
+
+def _import(module_name: str) -> Any:
+    """Import ``module_name``; when it is not on sys.path, from the current folder too (as ``python -m`` would)."""
+    try:
+        return importlib.import_module(module_name)
+    except ModuleNotFoundError as err:
+        cwd = os.getcwd()
+        if err.name != module_name.split(".")[0] or cwd in sys.path or "" in sys.path:
+            raise
+        sys.path.append(cwd)  # last: never shadows an installed module
+        return importlib.import_module(module_name)
 
 
 def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> Plan:
