@@ -33,6 +33,11 @@ def _parser() -> argparse.ArgumentParser:
     walk.add_argument("--seed", type=int, default=0, help="random seed (sensor noise, pitch phase)")
     walk.add_argument("--max-time", type=float, help="simulated time limit [s] (default 120)")
     walk.add_argument(
+        "--planner",
+        metavar="NAME|MODULE:NAME",
+        help="foothold planner: a built-in (paper, the default; longest_step) or MODULE:NAME (CONTRACTS §6)",
+    )
+    walk.add_argument(
         "--set",
         action="append",
         default=[],
@@ -104,6 +109,8 @@ def _walk(args: argparse.Namespace) -> int:
     from .walk import check_terrain, simulate
 
     params = _params(args.set, args.max_time)
+    if args.planner is not None:
+        params = params.with_text("planner", args.planner)
     terrain = Terrain.load(args.terrain)
     check_terrain(terrain, params, source=str(args.terrain))
     if args.out is not None and not args.out.parent.is_dir():

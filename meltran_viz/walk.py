@@ -415,13 +415,18 @@ class Walker:
 
     def _view(self, sp: _Support) -> View:
         """What the robot knows now (planning.View): the maps, never the true terrain."""
-        scanned = self.map.scanned().intervals
+        scanned_set = self.map.scanned()
+        scanned = scanned_set.intervals
+
+        def height_at(x: float) -> float | None:  # nothing scanned after this instant, even if asked later
+            return self.map.height_at(x) if scanned_set.contains(x) else None
+
         return View(
             x=sp.x,
             z=sp.z,
             pattern=sp.pattern.value,
             landing=self.map.landing_area_map().intervals,
-            height_at=self.map.height_at,
+            height_at=height_at,
             params=self.params,
             goal=self.terrain.goal,
             turning=sp.pattern.turns,

@@ -1,0 +1,57 @@
+"""Planners that misbehave on purpose, loaded by name (``tests.planner_samples:NAME``) in the planner tests."""
+
+from __future__ import annotations
+
+import threading
+
+from meltran_viz.planner import paper
+from meltran_viz.planning import Plan, View
+
+RELEASE = threading.Event()  # ``hangs`` waits on it; the test sets it when done
+VIEWS: list[View] = []  # every view ``spy`` was given
+NOT_CALLABLE = 42
+
+
+def raises(view: View) -> Plan:
+    raise RuntimeError("my planner broke\non two lines")
+
+
+def wrong_type(view: View) -> dict:
+    return {"kind": "walk"}
+
+
+def hangs(view: View) -> Plan:
+    RELEASE.wait(30.0)
+    return paper(view)
+
+
+def spy(view: View) -> Plan:
+    VIEWS.append(view)
+    return paper(view)
+
+
+def too_long(view: View) -> Plan:
+    return Plan("walk", view.x + view.params.s_max + 0.05, view.x + 2 * view.params.s_max, "giant steps")
+
+
+def not_a_number(view: View) -> Plan:
+    return Plan("walk", float("nan"), view.x + 0.24, "nan")
+
+
+def stepping_ahead(view: View) -> Plan:
+    return Plan("stepping", view.x + 0.12, view.x + 0.24, "stepping, but P2 ahead")
+
+
+def early_goal(view: View) -> Plan:
+    return Plan("goal", view.x + 0.12, None, "goal already")
+
+
+def blind(view: View) -> Plan:
+    """Always s_d ahead, whatever M says: steps into ditches."""
+    return Plan("walk", view.x + view.params.s_d, view.x + 2 * view.params.s_d, "blind")
+
+
+def rests_while_walking(view: View) -> Plan:
+    if view.turning or view.index < 2:
+        return paper(view)
+    return Plan("rest", reason="tired")
