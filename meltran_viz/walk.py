@@ -36,6 +36,7 @@ from . import lipm
 from .controller import ConstraintLine, SwingPath
 from .errors import ExchangeError, ParameterError, PlannerError, UnreachableError
 from .ground_map import GroundMap
+from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
 from .log import Decision, Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams

@@ -14,12 +14,16 @@ import viser
 
 from ..params import WalkParams
 from .gui import on_user
+from .gui_planners import add_planner_choice
 from .inputs import Input, SetParam
 
 Emit = Callable[[Input], None]
 
 # (folder, ((field, label), ...)): every WalkParams field the playground lets you change.
 GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
+    ("Planner (§6.3 or yours)", (
+        ("planner", "name or MODULE:NAME"), ("planner_time_limit", "time limit per call [s]"),
+    )),
     ("Step length (Table 2)", (
         ("s_max", "s_max [m]"), ("s_min", "s_min [m]"), ("s_d", "s_d [m]"), ("s_step", "s_step [m]"),
     )),
@@ -63,11 +67,13 @@ class ParamsPanel:
         self._errors: dict[str, viser.GuiHtmlHandle] = {}
         gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
         for title, fields in GROUPS:
-            with gui.add_folder(title, expand_by_default=title.startswith("Step")):
+            with gui.add_folder(title, expand_by_default=title.startswith(("Step", "Planner"))):
                 for name, label in fields:
                     value = getattr(params, name)
                     field: viser.GuiInputHandle = (
-                        gui.add_checkbox(label, initial_value=value)
+                        add_planner_choice(gui, params, label, emit)  # a dropdown of built-ins above the text
+                        if name == "planner"
+                        else gui.add_checkbox(label, initial_value=value)
                         if isinstance(value, bool)
                         else gui.add_text(label, param_text(value), hint=name)
                     )

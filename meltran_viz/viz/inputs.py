@@ -130,10 +130,18 @@ class Viewport:
     height: int  # [px]
 
 
+@dataclass(frozen=True)
+class ComparePlanners:
+    """The Compare button: walk planners ``a`` and ``b`` (names or MODULE:NAME) on the ground in force."""
+
+    a: str
+    b: str
+
+
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
     | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
-    | StartLesson | LessonMove
+    | StartLesson | LessonMove | ComparePlanners
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import viser
 
-from ..errors import MeltranError, ParameterError, TerrainError
+from ..errors import MeltranError, ParameterError, PlannerError, TerrainError
 from ..log import Frame
 from ..params import WalkParams
 from ..robot import MeltranModel
@@ -31,10 +31,12 @@ from .camera import camera_pose, framing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
 from .gui_lessons import LessonsPanel, lesson_html
 from .gui_params import ParamsPanel, param_text
+from .gui_planners import ComparePanel
 from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
 from .inputs import (
     AddSegment,
+    ComparePlanners,
     Debouncer,
     EditName,
     EditSegment,
@@ -115,6 +117,8 @@ class Session:
                 self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
             with tabs.add_tab("Study"):
                 self.study = StudyControl(client.gui, self.emit)
+            with tabs.add_tab("Compare"):
+                self.compare = ComparePanel(client.gui, client.scene, self.emit)
         self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
         self._moments: list[Moment] = []
         self._moment = -1
@@ -271,6 +275,8 @@ class Session:
             self._start_lesson(item.key)
         elif isinstance(item, LessonMove):
             self._move_in_lesson(item.step)
+        elif isinstance(item, ComparePlanners):
+            self.compare.start(item, self.runner.terrain, self.runner.params, self.runner.seed)
         elif isinstance(item, EditName):
             pass  # it only hid the overwrite confirmation (in ``_run``)
         elif isinstance(item, STUDY_INPUTS):
@@ -295,7 +301,7 @@ class Session:
         try:
             new = old.with_text(item.name, item.text)
             self.runner.restart(self.runner.terrain, new)
-        except (ParameterError, TerrainError) as err:
+        except (ParameterError, TerrainError, PlannerError) as err:
             self.params_panel.show_error(item.name, f"{err} — keeping {param_text(getattr(old, item.name))}")
             if item.typed:  # what was typed stays: the user may still be typing (0 on the way to 0.15)
                 self._refuse(("param", item.name), lambda: self._settle_param(item.name))
@@ -475,6 +481,7 @@ class Session:
         t, index, panel = self.playback.t, self.index, self.panel
         ground = self.runner.ground_at(t)
         with self.client.atomic():
+            self.compare.poll()
             if ground is not self._ground:  # the ground in force at the playhead (edits have a time)
                 self._ground = ground
                 self.scene.draw_terrain(ground)

@@ -1,0 +1,159 @@
+"""The planner choice (Params tab) and the planner comparison (Compare tab) of one browser tab (CONTRACTS §6).
+
+The comparison walks two planners on the ground in force, headless, in a
+worker thread (``simulate``: the engine's physics, none here), so that a slow
+or hanging planner never freezes the tab: each planner call is bounded by
+``planner_time_limit`` and a failure is shown as that planner's row. Both
+sets of footholds are drawn under the walk's own, in two colours.
+"""
+
+from __future__ import annotations
+
+import html
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import viser
+
+from ..errors import MeltranError
+from ..params import WalkParams
+from ..planning import BUILTINS
+from ..terrain import Terrain
+from ..walk import simulate
+from .inputs import ComparePlanners, Input, SetParam
+
+Emit = Callable[[Input], None]
+CUSTOM = "your own (MODULE:NAME)"
+COMPARE_RGB = {"A": (25, 25, 25), "B": (160, 82, 0)}  # dark grey and brown: not a pattern colour, not S1/S2
+COMPARE_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in COMPARE_RGB.items()}
+COMPARE_DEPTH = {"A": 0.045, "B": 0.058}  # [m] drawn this far below the tread, under the walk's own footholds
+COMPARE_Y = -0.14  # [m] the overlay plane of scene.py (Y_FRONT)
+MARK = (0.03, 0.004, 0.008)  # [m] size of one compared foothold marker
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One planner's walk in a comparison."""
+
+    label: str  # "A" or "B"
+    planner: str
+    outcome: str  # goal, stopped, fell, timeout, or "error" (the planner failed; ``reason`` says how)
+    reason: str
+    footholds: tuple[tuple[float, float], ...]  # (x, z) [m]
+    sim_time: float  # [s] simulated
+    wall_time: float  # [s]
+    cpu_time: float  # [s] of this worker thread
+
+
+def add_planner_choice(gui: viser.GuiApi, params: WalkParams, label: str, emit: Emit) -> viser.GuiInputHandle:
+    """A dropdown of the built-ins above the planner's text field (returned: the panel owns it)."""
+    initial = params.planner if params.planner in BUILTINS else CUSTOM
+    choice = gui.add_dropdown("planner", (*BUILTINS, CUSTOM), initial_value=initial, hint="built-in planners")
+    text = gui.add_text(label, params.planner, hint="a built-in's name or MODULE:NAME (an importable callable)")
+
+    def picked(event: viser.GuiEvent) -> None:
+        if event.client is not None and choice.value in BUILTINS:
+            text.value = choice.value  # type: ignore[misc]
+            emit(SetParam("planner", choice.value, typed=False))
+
+    def typed(_: viser.GuiEvent) -> None:
+        shown = text.value.strip() if text.value.strip() in BUILTINS else CUSTOM
+        if choice.value != shown:
+            choice.value = shown  # type: ignore[misc]
+
+    choice.on_update(picked)
+    text.on_update(typed)
+    return text
+
+
+def walk_entry(label: str, planner: str, terrain: Terrain, params: WalkParams, seed: int) -> Entry:
+    """Walk ``planner`` on ``terrain`` headless; a planner that fails is an ``error`` entry, never a raise."""
+    start, cpu = time.perf_counter(), time.thread_time()
+    try:
+        result = simulate(terrain, params.replace(planner=planner), seed=seed)
+    except MeltranError as err:
+        wall, used = time.perf_counter() - start, time.thread_time() - cpu
+        return Entry(label, planner, "error", str(err), (), 0.0, wall, used)
+    steps = tuple((f.x, f.z) for f in result.log.footholds)
+    wall, used = time.perf_counter() - start, time.thread_time() - cpu
+    return Entry(label, planner, result.outcome, result.reason, steps, result.sim_time, wall, used)
+
+
+def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
+    """The side-by-side table; its data-* attributes carry each planner's outcome and foothold count."""
+    if entries is None:
+        note = html.escape(running) or "Press <b>Compare planners</b> to walk both on this terrain."
+        state = "running" if running else "idle"
+        return f'<div id="meltran-compare" data-state="{state}" style="font-size:0.85em;padding:0 1em">{note}</div>'
+    attrs = " ".join(
+        f'data-planner-{e.label.lower()}="{html.escape(e.planner)}" data-outcome-{e.label.lower()}="{e.outcome}" '
+        f'data-footholds-{e.label.lower()}="{len(e.footholds)}"'
+        for e in entries
+    )
+    rows = "".join(
+        f'<tr><td><span style="color:{COMPARE_HEX[e.label]}">■</span> {e.label}: '
+        f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td>"
+        f"<td>{e.sim_time:.2f}</td><td>{e.wall_time:.2f} ({e.cpu_time:.2f})</td></tr>"
+        f'<tr><td colspan="5" style="color:#555">{html.escape(e.reason)}</td></tr>'
+        for e in entries
+    )
+    head = "<tr><th>planner</th><th>outcome</th><th>footholds</th><th>sim [s]</th><th>wall (CPU) [s]</th></tr>"
+    table = f'<table style="width:100%;border-collapse:collapse">{head}{rows}</table>'
+    return f'<div id="meltran-compare" data-state="done" {attrs} style="font-size:0.8em;padding:0 1em">{table}</div>'
+
+
+class ComparePanel:
+    """Two planner fields, a Compare button, the table; ``poll`` draws a finished comparison."""
+
+    def __init__(self, gui: viser.GuiApi, scene: viser.SceneApi, emit: Emit) -> None:
+        self.scene = scene
+        gui.add_markdown("Walk **two planners on the same terrain**; both sets of footholds are drawn.")
+        self.gui_a = gui.add_text("planner A", "paper", hint="a built-in's name or MODULE:NAME")
+        self.gui_b = gui.add_text("planner B", "longest_step", hint="a built-in's name or MODULE:NAME")
+        button = gui.add_button("Compare planners")
+        button.on_click(lambda _: emit(ComparePlanners(self.gui_a.value.strip(), self.gui_b.value.strip())))
+        self.gui_table = gui.add_html(compare_html(None))
+        self._lock = threading.Lock()
+        self._request = 0  # the newest comparison asked for; older ones finishing are dropped
+        self._done: tuple[int, tuple[Entry, ...]] | None = None
+        self._nodes: list[viser.SceneNodeHandle] = []
+
+    def start(self, item: ComparePlanners, terrain: Terrain, params: WalkParams, seed: int) -> None:
+        """Walk both planners in a worker thread (called from the session loop)."""
+        with self._lock:
+            self._request += 1
+            request = self._request
+        self.gui_table.content = compare_html(None, running=f"walking {item.a} and {item.b} ...")
+
+        def work() -> None:
+            entries = tuple(walk_entry(k, p, terrain, params, seed) for k, p in (("A", item.a), ("B", item.b)))
+            with self._lock:
+                if request == self._request:
+                    self._done = (request, entries)
+
+        threading.Thread(target=work, name="compare-planners", daemon=True).start()
+
+    def poll(self) -> bool:
+        """Show a comparison that finished since the last call (session thread); True if one was shown."""
+        with self._lock:
+            done, self._done = self._done, None
+        if done is None:
+            return False
+        entries = done[1]
+        self.gui_table.content = compare_html(entries)
+        self._draw(entries)
+        return True
+
+    def _draw(self, entries: tuple[Entry, ...]) -> None:
+        for node in self._nodes:
+            node.remove()
+        self._nodes = []
+        for e in entries:
+            for i, (x, z) in enumerate(e.footholds):
+                node = self.scene.add_box(
+                    f"/world/compare/{e.label}/{i}", color=COMPARE_RGB[e.label], dimensions=MARK,
+                    position=(x, COMPARE_Y, z - COMPARE_DEPTH[e.label]),
+                )  # fmt: skip
+                self._nodes.append(node)

@@ -1,0 +1,82 @@
+"""The planner choice and the planner comparison in a real browser (Chromium via Playwright)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from meltran_viz.viz.server import Playground
+
+TIMEOUT = 60_000  # [ms] for anything the tab must show (two walks on a loaded machine)
+STATUS = "#meltran-status"
+COMPARE = "#meltran-compare"
+
+
+@pytest.fixture
+def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
+    """A fresh browser tab on the playground (the paper's stairs), its status readout shown."""
+    context = chromium.new_context(viewport={"width": 1280, "height": 800})
+    page = context.new_page()
+    page.set_default_timeout(TIMEOUT)
+    page.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
+    page.wait_for_selector(STATUS, timeout=TIMEOUT)
+    yield page
+    context.close()
+
+
+def text_field(tab: Any, label: str) -> Any:
+    """The input of a viser text field, found by its label."""
+    row = f"xpath=//label[normalize-space(.)='{label}']/ancestor::div[contains(@class,'mantine-Flex-root')][1]"
+    return tab.locator(f"{row}//input")
+
+
+def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:
+    """Compare walks paper and longest_step on the same stairs: both outcomes and foothold counts are shown,
+    side by side, and they differ (longest_step takes fewer footholds); the tab stays live."""
+    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
+    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
+    tab.wait_for_selector(f"{COMPARE}[data-state='done']", timeout=TIMEOUT)
+    data = tab.eval_on_selector(COMPARE, "e => Object.assign({}, e.dataset)")
+    assert (data["plannerA"], data["plannerB"]) == ("paper", "longest_step")
+    assert data["outcomeA"] == "goal" and data["outcomeB"] == "goal"
+    assert int(data["footholdsB"]) < int(data["footholdsA"])
+    text = tab.locator(COMPARE).inner_text()
+    assert "paper" in text and "longest_step" in text and "reached the goal" in text
+    tab.screenshot(path=str(tmp_path / "compare.png"))
+    tab.get_by_role("button", name="Walk", exact=True).click(no_wait_after=True)
+    tab.wait_for_function(
+        f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT
+    )
+
+
+def test_a_broken_planner_in_the_comparison_is_its_row(tab: Any) -> None:
+    """A planner that raises is shown as that planner's 'error' row, naming it; the other still walks."""
+    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
+    field = text_field(tab, "planner B")
+    field.fill("tests.planner_samples:raises")
+    field.press("Enter")
+    tab.wait_for_function("e => e.value === 'tests.planner_samples:raises'", arg=field.element_handle())
+    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
+    tab.wait_for_selector(f"{COMPARE}[data-outcome-b='error']", timeout=TIMEOUT)
+    data = tab.eval_on_selector(COMPARE, "e => Object.assign({}, e.dataset)")
+    assert data["outcomeA"] == "goal"
+    assert "planner 'tests.planner_samples:raises': raised RuntimeError" in tab.locator(COMPARE).inner_text()
+
+
+def test_choosing_a_planner_restarts_the_walk_with_it(tab: Any, playground: Playground) -> None:
+    """Picking longest_step in the Params tab puts its name in the field and restarts the walk with it;
+    an unknown MODULE:NAME is refused under the field and the planner in force stays."""
+    tab.get_by_role("tab", name="Params").click(no_wait_after=True)
+    text_field(tab, "planner").first.click(no_wait_after=True)  # the dropdown of built-ins
+    tab.get_by_role("option", name="longest_step", exact=True).click(no_wait_after=True)
+    field = text_field(tab, "name or MODULE:NAME")
+    tab.wait_for_function("e => e.value === 'longest_step'", arg=field.element_handle(), timeout=TIMEOUT)
+    session = next(iter(playground.sessions.values()))
+    field.fill("no_such_module_xyz:plan")
+    tab.wait_for_selector(".meltran-param-error", timeout=TIMEOUT)
+    message = tab.locator(".meltran-param-error").first.inner_text()
+    assert "planner 'no_such_module_xyz:plan'" in message and "keeping longest_step" in message
+    assert session.runner.params.planner == "longest_step"
