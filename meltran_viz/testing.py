@@ -24,7 +24,7 @@ from .lipm import Pattern, next_pattern
 from .params import WalkParams
 from .planning import load_planner
 from .result import WalkResult
-from .terrain import Terrain
+from .terrain import Edge, Terrain
 from .walk import default_model, simulate
 
 OVERHANG = 0.002  # [m] by default a sole may reach past a true edge by at most this (the walker tolerates 5 mm)
@@ -66,9 +66,7 @@ def walk_problems(result: WalkResult, terrain: Terrain, *, overhang: float = OVE
     d = p.d if p.d is not None else default_model().d
     problems = [] if result.outcome in ("goal", "stopped") else [f"outcome {result.outcome}: {result.reason}"]
     footholds = result.log.footholds
-    edges = [
-        e for e in terrain.edges() if e.z_left is None or e.z_right is None or abs(e.z_left - e.z_right) >= SMALL_STEP
-    ]
+    edges = _edges(terrain)
     for f in footholds[1:]:
         z_true = terrain.height_at(f.x)
         if z_true is None:
@@ -91,6 +89,22 @@ def walk_problems(result: WalkResult, terrain: Terrain, *, overhang: float = OVE
             problems.append(f"step {a.index}->{b.index} is {abs(zb - za) * 100:.1f} cm up or down")
     problems.extend(_pattern_problems(result))
     return problems
+
+
+def _edges(terrain: Terrain) -> list[Edge]:
+    """The true edges a sole must keep off: ditches, the ends, and steps of SMALL_STEP or more."""
+    return [
+        e for e in terrain.edges() if e.z_left is None or e.z_right is None or abs(e.z_left - e.z_right) >= SMALL_STEP
+    ]
+
+
+def edge_clearance(result: WalkResult, terrain: Terrain) -> float | None:
+    """The smallest gap [m] between a sole (half length d) and a true edge over the walk's footholds after P0
+    (negative: the sole reached past the edge); None without such footholds or edges."""
+    d = result.params.d if result.params.d is not None else default_model().d
+    edges = _edges(terrain)
+    gaps = [abs(e.x - f.x) - d for f in result.log.footholds[1:] for e in edges]
+    return min(gaps) if gaps else None
 
 
 def _pattern_problems(result: WalkResult) -> list[str]:
@@ -139,6 +153,8 @@ class RaceRow:
     unsafe: int  # walks (of any outcome) that ``walk_problems`` finds something wrong with
     mean_time: float | None  # [s] simulated time to the goal, over the walks that reached it
     mean_footholds: float | None  # [-] footholds to the goal, over the walks that reached it
+    mean_stepping: float  # [-] stepping gaits per walk
+    min_clearance: float | None  # [m] smallest gap between a sole and a true edge over all walks
     cpu_time: float  # [s] CPU time of all its walks
 
 
@@ -159,13 +175,17 @@ class RaceTable:
 
     def to_markdown(self) -> str:
         """The table as Markdown (the README's race table)."""
-        head = "| planner | goal | stopped | fell | timeout | error | unsafe | mean time to goal [s] | mean footholds |"
-        lines = [head, "|---|---|---|---|---|---|---|---|---|"]
+        head = (
+            "| planner | goal | stopped | fell | timeout | error | unsafe | mean time to goal [s] | mean footholds"
+            " | stepping gaits per walk | min edge clearance [mm] |"
+        )
+        lines = [head, "|---" * 11 + "|"]
         for r in self.rows:
             t = "-" if r.mean_time is None else f"{r.mean_time:.2f}"
             k = "-" if r.mean_footholds is None else f"{r.mean_footholds:.1f}"
             counts = f"{r.goal} | {r.stopped} | {r.fell} | {r.timeout} | {r.error} | {r.unsafe}"
-            lines.append(f"| {r.planner} | {counts} | {t} | {k} |")
+            c = "-" if r.min_clearance is None else f"{r.min_clearance * 1000:.1f}"
+            lines.append(f"| {r.planner} | {counts} | {t} | {k} | {r.mean_stepping:.2f} | {c} |")
         return "\n".join(lines)
 
     __str__ = to_markdown
@@ -196,7 +216,7 @@ def race(
     for name in planners:
         load_planner(name)  # a planner that cannot be loaded raises here, before any walk
         counts = {"goal": 0, "stopped": 0, "fell": 0, "timeout": 0, "error": 0}
-        times, steps, unsafe = [], [], 0
+        times, steps, unsafe, stepping, gaps = [], [], 0, 0, []
         start = time.process_time()
         for i, terrain in enumerate(terrains):
             try:
@@ -206,12 +226,25 @@ def race(
                 continue
             counts[result.outcome] = counts.get(result.outcome, 0) + 1
             unsafe += bool(walk_problems(result, terrain))
+            stepping += result.stepping_gait_uses
+            gap = edge_clearance(result, terrain)
+            gaps += [] if gap is None else [gap]
             if result.outcome == "goal":
                 times.append(result.sim_time)
                 steps.append(len(result.log.footholds))
         cpu = time.process_time() - start
         rows.append(
-            RaceRow(name, n, unsafe=unsafe, mean_time=_mean(times), mean_footholds=_mean(steps), cpu_time=cpu, **counts)
+            RaceRow(
+                name,
+                n,
+                unsafe=unsafe,
+                mean_time=_mean(times),
+                mean_footholds=_mean(steps),
+                mean_stepping=stepping / n,
+                min_clearance=min(gaps, default=None),
+                cpu_time=cpu,
+                **counts,
+            )
         )
     return RaceTable(tuple(rows), n, seed)
 
@@ -220,6 +253,7 @@ __all__ = [
     "RaceRow",
     "RaceTable",
     "assert_safe_walk",
+    "edge_clearance",
     "race",
     "random_staircase",
     "staircases",

@@ -10,7 +10,7 @@ from meltran_viz import WalkParams, simulate
 from meltran_viz.errors import PlannerError
 from meltran_viz.log import Foothold
 from meltran_viz.result import WalkResult
-from meltran_viz.testing import assert_safe_walk, race, random_staircase, staircases, walk_problems
+from meltran_viz.testing import assert_safe_walk, edge_clearance, race, random_staircase, staircases, walk_problems
 
 
 def test_random_staircases_are_seeded_and_within_their_ranges() -> None:
@@ -56,6 +56,10 @@ def test_assert_safe_walk_passes_a_safe_walk_and_names_each_problem() -> None:
         with pytest.raises(AssertionError, match=words.replace("[", r"\[")):
             assert_safe_walk(bad, terrain)
     assert isinstance(result.log.footholds[0], Foothold)
+    clearance = edge_clearance(result, terrain)
+    assert clearance is not None and clearance >= -0.002
+    on_edge = edge_clearance(_moved(result, 3, x=edge), terrain)
+    assert on_edge == pytest.approx(-result.params.d)
 
 
 def test_race_counts_every_walk_of_every_planner() -> None:

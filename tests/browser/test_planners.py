@@ -10,7 +10,7 @@ import pytest
 
 from meltran_viz.viz.server import Playground
 
-TIMEOUT = 60_000  # [ms] for anything the tab must show (two walks on a loaded machine)
+TIMEOUT = 120_000  # [ms] for anything the tab must show (two walks on a busy machine; a pass is quick)
 STATUS = "#meltran-status"
 COMPARE = "#meltran-compare"
 
@@ -19,8 +19,8 @@ COMPARE = "#meltran-compare"
 def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
     """A fresh browser tab on the playground (the paper's stairs), its status readout shown."""
     context = chromium.new_context(viewport={"width": 1280, "height": 800})
+    context.set_default_timeout(TIMEOUT)  # every click and wait, not only the explicit ones
     page = context.new_page()
-    page.set_default_timeout(TIMEOUT)
     page.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
     page.wait_for_selector(STATUS, timeout=TIMEOUT)
     yield page
@@ -47,9 +47,7 @@ def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:
     assert "paper" in text and "longest_step" in text and "reached the goal" in text
     tab.screenshot(path=str(tmp_path / "compare.png"))
     tab.get_by_role("button", name="Walk", exact=True).click(no_wait_after=True)
-    tab.wait_for_function(
-        f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT
-    )
+    tab.wait_for_function(f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT)
 
 
 def test_a_broken_planner_in_the_comparison_is_its_row(tab: Any) -> None:
