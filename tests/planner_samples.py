@@ -55,3 +55,7 @@ def rests_while_walking(view: View) -> Plan:
     if view.turning or view.index < 2:
         return paper(view)
     return Plan("rest", reason="tired")
+
+
+def bad_kind(view: View) -> Plan:
+    return Plan("jump", view.x + 0.12, None, "jump")

@@ -101,7 +101,11 @@ def test_loader_errors_name_the_planner(name: str, words: str) -> None:
 
 @pytest.mark.parametrize(
     ("sample", "words"),
-    [("raises", "raised RuntimeError: my planner broke on two lines"), ("wrong_type", "returned dict, not a")],
+    [
+        ("raises", "raised RuntimeError: my planner broke on two lines"),
+        ("wrong_type", "returned dict, not a"),
+        ("bad_kind", "Plan.kind must be one of walk, stepping, stop, goal, rest; got 'jump'"),
+    ],
 )
 def test_a_failing_planner_ends_the_walk_with_a_planner_error(sample: str, words: str) -> None:
     """A planner that raises or returns the wrong type: simulate raises PlannerError (one line, naming it);
@@ -188,3 +192,27 @@ def test_cli_planner_flag_and_one_line_errors(capsys: pytest.CaptureFixture[str]
         assert captured.out == ""
         lines = captured.err.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith(f"meltran-viz: error: planner '{bad}'")
+
+
+@settings(max_examples=80, deadline=None)
+@given(m=intervals, x=st.floats(0.0, 1.0), planner=st.sampled_from(["paper", "longest_step"]))
+def test_built_in_plans_always_pass_the_referee(m: IntervalSet, x: float, planner: str) -> None:
+    """Whatever M looks like, a built-in's plan from a pattern II phase is one the referee accepts."""
+    view = flat_view(x, m)
+    plan = load_planner(planner)(view)
+    assert referee(plan, view, (0.0, WalkParams().v_bar)) == ""
+
+
+def test_a_failing_planner_leaves_the_browser_runner_live() -> None:
+    """The browser's runner: a planner that raises ends its walk ('error', the reason naming it) and
+    extending it again neither raises nor hangs."""
+    from meltran_viz.viz.runner import WalkRunner
+    from meltran_viz.walk import default_model
+
+    runner = WalkRunner(terrain("flat"), WalkParams(planner=f"{SAMPLES}:raises"), default_model())
+    runner.extend(10.0, budget=5.0)
+    walker = runner.walker
+    assert walker.done and walker.outcome == "error" and f"planner '{SAMPLES}:raises'" in walker.reason
+    runner.restart(terrain("flat"), WalkParams())
+    runner.extend(1.0, budget=5.0)
+    assert runner.walker.outcome is None and runner.walker.t > 0
