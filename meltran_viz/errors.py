@@ -51,3 +51,6 @@ class PlannerError(MeltranError):
         self.planner = planner
         self.problem = " ".join(problem.split())  # one line, whatever the planner's own message was
         super().__init__(f"planner '{planner}': {self.problem}")
+
+    def __reduce__(self) -> tuple[type[PlannerError], tuple[str, str]]:
+        return (PlannerError, (self.planner, self.problem))  # copy and pickle (checkpoints, process pools)
