@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -216,3 +217,21 @@ def test_a_failing_planner_leaves_the_browser_runner_live() -> None:
     runner.restart(terrain("flat"), WalkParams())
     runner.extend(1.0, budget=5.0)
     assert runner.walker.outcome is None and runner.walker.t > 0
+
+
+def test_planner_is_a_study_grid_axis(tmp_path: Path) -> None:
+    """A study spec's `planner = [...]` is a grid axis: one walk per planner, built-ins and MODULE:NAME."""
+    from meltran_viz.study.spec import load_spec
+
+    spec_file = tmp_path / "spec.toml"
+    spec_file.write_text(
+        'format = "meltran-study/1"\nname = "planners"\nseeds = [0]\n[terrains]\npresets = ["flat"]\n'
+        '[params]\nplanner = ["paper", "longest_step", "examples.my_planner:plan"]\n'
+    )
+    spec = load_spec(spec_file)
+    assert "planner" in spec.axes
+    assert sorted(dict(job.params)["planner"] for job in spec.jobs) == [
+        "examples.my_planner:plan",
+        "longest_step",
+        "paper",
+    ]
