@@ -6,10 +6,12 @@ possible, then P1 as far ahead as P2 lets it, each at least ``MARGIN`` inside
 the ends of M and within max_step_height of the foothold before. Without a
 two-step plan it falls back on the paper (stepping gait, safe stop, rest).
 
-Better: fewer footholds and less time to the goal on open ground. Worse:
-every step sits near s_max and near the end of a landing area, so there is
-less slack for sensing error, and the next step has fewer choices (on narrow
-treads it needs the stepping gait or stops where the paper walks on).
+Better: fewer footholds, less time to the goal and fewer stepping gaits (a
+far P2 often clears a short tread the paper would step back from); see the
+race table in README.md. Worse: every step sits near s_max, so the CoM moves
+faster at each exchange (eqs 4-5: peak 0.57 against 0.53 m/s on the paper's
+stairs) and no step is left to lengthen after a push or a re-plan; and it
+has no rule of its own where no two-step plan exists (it defers to §6.1).
 """
 
 from __future__ import annotations
