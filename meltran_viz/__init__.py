@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from .errors import MeltranError, ParameterError, TerrainError
+from .errors import MeltranError, ParameterError, PlannerError, TerrainError
 from .params import WalkParams
 
 if TYPE_CHECKING:
@@ -32,6 +32,7 @@ def __getattr__(name: str) -> Any:
 __all__ = [
     "MeltranError",
     "ParameterError",
+    "PlannerError",
     "Terrain",
     "TerrainError",
     "WalkParams",

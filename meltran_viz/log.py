@@ -56,7 +56,8 @@ class Decision:
 
     t: float  # [s] when it was made
     phase: int  # index of the support phase (= foothold) it was made in
-    kind: str  # "walk", "stepping", "step_back" (the committed P2 of a stepping gait), "stop", "goal", "rest", "fall"
+    kind: str  # "walk", "stepping", "step_back" (the committed P2 of a stepping gait), "stop", "goal", "rest", "fall",
+    # or "error" (the planner raised, returned something else or took too long: planning.py)
     reason: str  # one line, for people
     p1: float | None  # [m] foothold one step ahead, world x
     p2: float | None  # [m] foothold two steps ahead, world x

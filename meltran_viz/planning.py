@@ -15,8 +15,10 @@ goal). ``safe_stop`` is what the walker does instead of a refused plan.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
+import numbers
 import os
 import sys
 import threading
@@ -157,7 +159,15 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
 
 
 def _is_number(value: object) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite real number (numpy's too), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value))
+
+
+def as_floats(plan: Plan) -> Plan:
+    """``plan`` with P1 and P2 as plain floats (a planner may return numpy numbers)."""
+    p1 = None if plan.p1 is None else float(plan.p1)
+    p2 = None if plan.p2 is None else float(plan.p2)
+    return dataclasses.replace(plan, p1=p1, p2=p2)
 
 
 def _step_problem(label: str, s: float, p: WalkParams) -> str:
@@ -244,4 +254,15 @@ def safe_stop(view: View, why: str) -> Plan | None:
     return None
 
 
-__all__ = ["BUILTINS", "KINDS", "Plan", "Planner", "View", "call_planner", "load_planner", "referee", "safe_stop"]
+__all__ = [
+    "BUILTINS",
+    "KINDS",
+    "Plan",
+    "Planner",
+    "View",
+    "as_floats",
+    "call_planner",
+    "load_planner",
+    "referee",
+    "safe_stop",
+]

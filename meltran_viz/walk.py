@@ -40,7 +40,7 @@ from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
 from .log import Decision, Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
-from .planning import Plan, View, call_planner, load_planner, referee, safe_stop
+from .planning import Plan, View, as_floats, call_planner, load_planner, referee, safe_stop
 from .plant import Motion, PitchDeflection, Stretch, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
@@ -454,7 +454,7 @@ class Walker:
             return None
         problem = referee(plan, view, (sp.orbit.x_bar, sp.orbit.v_bar))
         if not problem:
-            return plan
+            return as_floats(plan)
         why = f"planner '{name}' made an impossible plan ({plan.kind}): {problem}"
         stop = safe_stop(view, why)
         if stop is None or referee(stop, view, (sp.orbit.x_bar, sp.orbit.v_bar)):

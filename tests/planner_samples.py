@@ -59,3 +59,12 @@ def rests_while_walking(view: View) -> Plan:
 
 def bad_kind(view: View) -> Plan:
     return Plan("jump", view.x + 0.12, None, "jump")
+
+
+def numpy_numbers(view: View) -> Plan:
+    """The paper's plan with P1 and P2 as numpy float32."""
+    import numpy as np
+
+    plan = paper(view)
+    to32 = lambda v: None if v is None else np.float32(v)  # noqa: E731
+    return Plan(plan.kind, to32(plan.p1), to32(plan.p2), plan.reason)  # type: ignore[arg-type]

@@ -235,3 +235,13 @@ def test_planner_is_a_study_grid_axis(tmp_path: Path) -> None:
         "longest_step",
         "paper",
     ]
+
+
+def test_numpy_numbers_in_a_plan_are_accepted_and_written_as_json() -> None:
+    """P1, P2 as numpy float32 pass the referee; the walk reaches the goal and its JSON has plain floats."""
+    import json
+
+    result = walk("flat", f"{SAMPLES}:numpy_numbers")
+    assert result.outcome == "goal", result.reason
+    doc = json.loads(json.dumps(result.to_json(), allow_nan=False))
+    assert all(isinstance(f["x"], float) for f in doc["footholds"])
