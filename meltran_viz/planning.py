@@ -86,6 +86,8 @@ class Plan:
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"Plan.kind must be one of {', '.join(KINDS)}; got {self.kind!r}")
+        if not isinstance(self.reason, str):
+            raise ValueError(f"Plan.reason must be a str (one line for people), got {type(self.reason).__name__}")
 
 
 Planner = Callable[[View], Plan]
