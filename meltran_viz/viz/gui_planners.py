@@ -151,6 +151,13 @@ class ComparePanel:
             node.remove()
         self._nodes = []
         for e in entries:
+            if e.footholds:  # the row's name at its start, in the row's colour on the table
+                x0, z0 = e.footholds[0]
+                label = self.scene.add_label(
+                    f"/world/compare/{e.label}/name", f"{e.label}: {e.planner}",
+                    position=(x0 - 0.03, COMPARE_Y, z0 - COMPARE_DEPTH[e.label]), anchor="center-right",
+                )  # fmt: skip
+                self._nodes.append(label)
             for i, (x, z) in enumerate(e.footholds):
                 node = self.scene.add_box(
                     f"/world/compare/{e.label}/{i}", color=COMPARE_RGB[e.label], dimensions=MARK,
