@@ -1,4 +1,10 @@
-"""The headless command line: ``meltran-viz walk`` (CONTRACTS.md §2)."""
+"""The command line ``meltran-viz``: ``walk``, ``app`` and ``figures`` (docs/formats.md, docs/cli.md).
+
+Each subcommand is one ``_add_*`` function that builds its parser and names the
+function that runs it (``set_defaults(run=...)``); a new subcommand or flag is one
+more such function or one more ``add_argument`` line. Heavy modules (the
+simulation, viser, matplotlib) are imported only by the subcommand that needs them.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +18,11 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import MeltranError
-from .params import WalkParams, field_names
+from .param_docs import parameters_help
+from .params import WalkParams
+from .resources import find_terrain, preset_names
+
+PROG = "meltran-viz"
 
 
 class _UsageError(Exception):
@@ -24,33 +34,81 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(message)
 
 
-def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="meltran-viz", description="Meltran II adaptive walking over sensed ground.")
-    sub = parser.add_subparsers(dest="command", required=True)
-    walk = sub.add_parser("walk", help="simulate a whole walk headless and write the result JSON")
-    walk.add_argument("terrain", type=Path, help="terrain file (meltran-terrain/1)")
-    walk.add_argument("--out", type=Path, help="write the result here (default: stdout)")
-    walk.add_argument("--seed", type=int, default=0, help="random seed (sensor noise, pitch phase)")
+def _terrain_help() -> str:
+    return f"terrain file (meltran-terrain/1, docs/formats.md) or a preset's name: {', '.join(preset_names())}"
+
+
+def _parser(prog: str = PROG) -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog=prog,
+        description="Meltran II walking over ground it senses 30 cm ahead (Kajita & Tani): "
+        "headless walks, the browser playground, and the paper's figures. Units are SI (m, s, kg, N).",
+        epilog=f"'{prog} COMMAND --help' explains each command and its parameters with units.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
+    _add_walk(sub)
+    _add_app(sub)
+    _add_figures(sub)
+    _add_study(sub)
+    return parser
+
+
+def _add_walk(sub: argparse._SubParsersAction) -> None:
+    walk = sub.add_parser(
+        "walk",
+        help="simulate a whole walk headless and write the result JSON (meltran-walk/1)",
+        description="Simulate a whole walk (sensing, maps, foothold planning, LIPM control) without a\n"
+        "browser; write the result JSON (docs/formats.md) and a one-line summary to stderr.\n"
+        "Exit 0 whatever the outcome, 2 on bad input.",
+        epilog=parameters_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    walk.add_argument("terrain", help=_terrain_help())
+    walk.add_argument("--out", help="write the result JSON to this file ('-' or absent: stdout)")
+    walk.add_argument("--seed", type=int, default=0, help="random seed of sensor noise and dropouts (default 0)")
     walk.add_argument("--max-time", type=float, help="simulated time limit [s] (default 120)")
-    walk.add_argument(
-        "--planner",
-        metavar="NAME|MODULE:NAME",
-        help="foothold planner: a built-in (paper, the default; longest_step) or MODULE:NAME (CONTRACTS §6)",
+    walk.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a parameter, see below")
+    walk.set_defaults(run=_walk)
+
+
+def _add_app(sub: argparse._SubParsersAction) -> None:
+    app = sub.add_parser("app", help="serve the browser playground (also: python app.py)", description=_APP_ABOUT)
+    app_arguments(app)
+
+
+_APP_ABOUT = "Serve the playground: each browser tab gets its own terrain, walk and controls. Ctrl-C stops it."
+
+
+def app_arguments(app: argparse.ArgumentParser) -> None:
+    """The words of ``meltran-viz app`` and ``python app.py`` (the same command)."""
+    app.add_argument("--terrain", default="paper_stairs", help=_terrain_help() + " (default paper_stairs)")
+    app.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine "
+                     "only; 0.0.0.0: every interface, reachable from other machines)")  # fmt: skip
+    app.add_argument("--port", type=int, default=8080, help="port (default 8080; if busy, the next free one)")
+    app.set_defaults(run=_app)
+
+
+def _add_figures(sub: argparse._SubParsersAction) -> None:
+    figures = sub.add_parser(
+        "figures",
+        help="draw the paper's Figs 6, 11, 12 and x/x_ref from a result JSON (PNG and SVG)",
+        description="Draw paper-style figures from a 'walk' result: Fig 6 (sensed profile, dy of eq 11, "
+        "detected steps, landing-area map), Fig 11 (stick picture, footholds by pattern), Fig 12 (each foot's "
+        "displacement from the hip) and x / x_ref of eq (3). Needs matplotlib: pip install 'meltran_viz[figures]'.",
     )
-    walk.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help=f"override a parameter; names: {', '.join(field_names())}",
-    )
+    figures.add_argument("result", help="a result JSON written by 'meltran-viz walk --out'")
+    figures.add_argument("--out", default="figures", help="folder for the PNG and SVG files (default ./figures)")
+    figures.set_defaults(run=_figures)
+
+
+def _add_study(sub: argparse._SubParsersAction) -> None:
     study = sub.add_parser("study", help="run a study: many walks over terrains x parameter grids x seeds (Dask)")
     study.add_argument("spec", type=Path, help="study spec (meltran-study/1, TOML)")
     study.add_argument("--out", type=Path, help="output folder (default: studies/out/NAME)")
     study.add_argument("--workers", type=int, help="local Dask worker processes (default: the number of cores)")
     study.add_argument("--scheduler", help="run on this Dask scheduler instead, e.g. tcp://HOST:8786")
     study.add_argument("--no-progress", action="store_true", help="no progress bar")
-    return parser
+    study.set_defaults(run=_study)
 
 
 def _study(args: argparse.Namespace) -> int:
@@ -89,7 +147,27 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
     return params
 
 
-def _write_atomic(path: Path, text: str) -> None:
+def _terrain_path(text: str) -> Path:
+    """The terrain file ``text`` names (a path or a preset), or a usage error listing the presets."""
+    path = find_terrain(text)
+    if not path.exists() and path.name == text:
+        raise _UsageError(f"terrain '{text}': no such file, and no preset of that name ({', '.join(preset_names())})")
+    return path
+
+
+def _out_path(text: str | None) -> Path | None:
+    """Where ``--out`` writes (None: stdout); refused before any work if it cannot be a file."""
+    if text is None or text == "-":
+        return None
+    path = Path(text)
+    if path.is_dir():
+        raise _UsageError(f"--out: {path} is a folder; give a file name, e.g. {path / 'result.json'}")
+    if not path.parent.is_dir():
+        raise _UsageError(f"--out: folder {path.parent} does not exist")
+    return path
+
+
+def write_atomic(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     umask = os.umask(0)
@@ -109,29 +187,61 @@ def _walk(args: argparse.Namespace) -> int:
     from .walk import check_terrain, simulate
 
     params = _params(args.set, args.max_time)
-    if args.planner is not None:
-        params = params.with_text("planner", args.planner)
-    terrain = Terrain.load(args.terrain)
-    check_terrain(terrain, params, source=str(args.terrain))
-    if args.out is not None and not args.out.parent.is_dir():
-        raise _UsageError(f"--out: folder {args.out.parent} does not exist")
+    out = _out_path(args.out)
+    source = _terrain_path(args.terrain)
+    terrain = Terrain.load(source)
+    check_terrain(terrain, params, source=str(source))
     result = simulate(terrain, params, seed=args.seed)
     text = json.dumps(result.to_json(), allow_nan=False)
-    if args.out is None:
+    if out is None:
         sys.stdout.write(text + "\n")
     else:
-        _write_atomic(args.out, text + "\n")
+        write_atomic(out, text + "\n")
     print(result.summary(), file=sys.stderr)
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def _app(args: argparse.Namespace) -> int:
+    from .netcheck import free_port
+
+    free_port(args.host, args.port)  # port range, host, bind: refused before the (slower) model and viser load
+    terrain = _terrain_path(args.terrain)
+    from .viz.launch import serve
+
+    serve(terrain, host=args.host, port=args.port, say=lambda line: print(line, flush=True))
+    return 0
+
+
+def _figures(args: argparse.Namespace) -> int:
+    from .figures import draw_figures, load_result
+
+    doc = load_result(Path(args.result))
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise _UsageError(f"--out: {out} is a file; give a folder for the figures")
+    written = draw_figures(doc, out)
+    print(f"{len(written)} files in {out}: {', '.join(p.name for p in written)}", file=sys.stderr)
+    return 0
+
+
+def app_main(argv: Sequence[str] | None = None, prog: str = "app.py") -> int:
+    """``python app.py``: the ``app`` command on its own; returns the exit code."""
+    parser = _Parser(prog=prog, description=_APP_ABOUT)
+    app_arguments(parser)
+    return _run(parser, argv, prog)
+
+
+def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     """Entry point of ``meltran-viz``; returns the exit code (0 whatever the outcome, 2 for bad input)."""
+    return _run(_parser(prog), argv, prog)
+
+
+def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None, prog: str) -> int:
     try:
-        args = _parser().parse_args(argv)
-        return _study(args) if args.command == "study" else _walk(args)
+        args = parser.parse_args(argv)
+        return int(args.run(args))
     except (_UsageError, MeltranError, OSError, ValueError) as err:
-        print(f"meltran-viz: error: {err}", file=sys.stderr)
+        print(f"{prog}: error: {err}", file=sys.stderr)
         return 2
 
 

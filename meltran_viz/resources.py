@@ -41,3 +41,23 @@ def preset_path(name: str) -> Path:
     """The preset terrain file called ``name`` (with or without ``.json``)."""
     stem = name[:-5] if name.endswith(".json") else name
     return terrains_dir() / f"{stem}.json"
+
+
+def preset_names() -> list[str]:
+    """The names of the terrain presets, sorted."""
+    return sorted(p.stem for p in terrains_dir().glob("*.json"))
+
+
+def find_terrain(text: str | Path) -> Path:
+    """The terrain file that ``text`` names: an existing path, else a preset's name (``paper_stairs``).
+
+    A bare name (no folder) that is not a file here is looked up among the presets,
+    with or without ``.json``, so ``meltran-viz walk paper_stairs`` works from any
+    folder and from an installed wheel. Anything else is returned as given, for
+    the loader to refuse with the file's name.
+    """
+    path = Path(text)
+    if path.exists() or path.name != str(text) or not path.name:
+        return path
+    preset = preset_path(path.name)
+    return preset if preset.is_file() else path

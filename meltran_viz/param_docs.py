@@ -1,0 +1,120 @@
+"""The parameters of ``WalkParams`` explained: meaning, unit, default, allowed range.
+
+Meaning and unit come from each field's comment in ``params.py`` (``# [m] ...``),
+so they are written once; the allowed ranges mirror ``WalkParams.__post_init__``
+and are listed in ``RANGES``. The README's parameter table and the CLI's
+``--set`` help are made from here (``python tools/param_table.py``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import re
+from dataclasses import dataclass
+
+from . import params as _params_module
+from .params import WalkParams
+
+# field -> allowed range, in the words of WalkParams.__post_init__ (keep in step with it)
+RANGES: dict[str, str] = {
+    "s_max": "> s_min",
+    "s_min": "> 0, < s_max",
+    "s_d": "s_min ... s_max",
+    "s_step": "> 0, < s_min",
+    "d": "model, or (0, s_min/2)",
+    "step_threshold": "> 0",
+    "max_step_height": "(0, 0.10]",
+    "y_c": "> 0 (the legs must reach it)",
+    "v_bar": "(0, omega sqrt(s_min² - x_turn²))",
+    "x_turn": "(0, s_min/2)",
+    "k_p": ">= 0",
+    "k_d": ">= 0",
+    "k_i": ">= 0",
+    "dt_control": "[0.0001, 0.005]",
+    "dt_sense": "[dt_control, 0.02], a whole multiple of dt_control",
+    "swing_clearance": "(0, 0.10]",
+    "rest_swing_time": "> 0",
+    "double_support": "true / false",
+    "double_support_fraction": "(0, 0.5)",
+    "sensor_noise": ">= 0",
+    "sensor_dropout": "[0, 1)",
+    "pitch_error": "[0, 0.0873] (5°)",
+    "pitch_period": "any",
+    "pitch_correction": "true / false",
+    "mass_error": "(-0.5, 1.0)",
+    "y_c_error": "(-0.3, 0.3)",
+    "push_time": "any (< 0: no push)",
+    "push_impulse": ">= 0",
+    "max_stepping_cycles": ">= 1",
+    "max_time": "(0, 600]",
+}
+
+_COMMENT = re.compile(r"^\s+(\w+)\s*:[^=]+=[^#]*#\s*(?:\[([^\]]*)\])?\s*(.*)$")
+
+
+@dataclass(frozen=True)
+class ParamDoc:
+    """One row of the parameter table."""
+
+    name: str
+    meaning: str
+    unit: str  # "m", "N m / m", "-" for none
+    default: str
+    allowed: str
+
+
+def _comments() -> dict[str, tuple[str, str]]:
+    """field -> (unit, meaning) from the field comments of WalkParams' source."""
+    out: dict[str, tuple[str, str]] = {}
+    for line in inspect.getsource(_params_module.WalkParams).splitlines():
+        match = _COMMENT.match(line)
+        if match:
+            out[match.group(1)] = ((match.group(2) or "-").strip() or "-", match.group(3).strip())
+    return out
+
+
+def _default(value: object) -> str:
+    if value is None:
+        return "model"
+    if isinstance(value, bool):
+        return str(value).lower()
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def param_docs() -> list[ParamDoc]:
+    """One row per field of ``WalkParams``, in declaration order; missing facts are left empty."""
+    comments = _comments()
+    rows = []
+    for f in dataclasses.fields(WalkParams):
+        unit, meaning = comments.get(f.name, ("", ""))
+        if not meaning and f.name in _PID:
+            meaning = _PID[f.name]
+        rows.append(ParamDoc(f.name, meaning, unit, _default(f.default), RANGES.get(f.name, "")))
+    return rows
+
+
+_PID = {
+    "k_p": "proportional gain of the ankle-torque PID, eq (2)",
+    "k_d": "derivative gain of the ankle-torque PID, eq (2)",
+    "k_i": "integral gain of the ankle-torque PID, eq (2)",
+}
+
+
+def markdown_table() -> str:
+    """The README's parameter table (Markdown), one line per field."""
+    lines = ["| name | meaning | unit | default | allowed |", "|---|---|---|---|---|"]
+    for row in param_docs():
+        unit = "" if row.unit == "-" else row.unit
+        cells = (f"`{row.name}`", row.meaning, unit, row.default, row.allowed)
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def parameters_help() -> str:
+    """The parameter list of ``meltran-viz walk --help``: name [unit] default, meaning, allowed range."""
+    lines = ["parameters for --set NAME=VALUE (SI units):"]
+    for row in param_docs():
+        unit = "" if row.unit in ("-", "") else f" [{row.unit}]"
+        lines.append(f"  {row.name}{unit} = {row.default}: {row.meaning}; allowed {row.allowed}")
+    return "\n".join(lines)
