@@ -9,6 +9,7 @@ from .log import Interval, WalkLog
 from .params import WalkParams
 
 FORMAT = "meltran-walk/1"
+DIGITS = 6  # decimals kept in the JSON: 1 µs on times (the servo tick is 1 ms), 1 µm on positions
 OUTCOMES = ("goal", "stopped", "fell", "timeout")
 
 
@@ -45,7 +46,7 @@ class WalkResult:
         """The ``meltran-walk/1`` document of CONTRACTS.md §3."""
         log = self.log
         frames = log.frames
-        return {
+        doc = {
             "format": FORMAT,
             "terrain": self.terrain,
             "outcome": self.outcome,
@@ -65,6 +66,15 @@ class WalkResult:
                 "x": [f.com[0] for f in frames],
                 "z": [f.com[1] for f in frames],
                 "vx": [f.com_vx for f in frames],
+                "x_ref": [f.x_ref for f in frames],
+                "u1": [f.u1 for f in frames],
+            },
+            "feet": {
+                "t": [f.t for f in frames],
+                "left_x": [f.left[0] for f in frames],
+                "left_z": [f.left[1] for f in frames],
+                "right_x": [f.right[0] for f in frames],
+                "right_z": [f.right[1] for f in frames],
             },
             "decisions": [
                 {"t": d.t, "phase": d.phase, "kind": d.kind, "reason": d.reason, "p1": d.p1, "p2": d.p2}
@@ -74,3 +84,20 @@ class WalkResult:
             "sim_time": self.sim_time,
             "wall_time": self.wall_time,
         }
+        return {**rounded(doc), "params": doc["params"]}  # parameters exactly as given
+
+
+def rounded(value: Any, digits: int = DIGITS) -> Any:
+    """``value`` with every float rounded to ``digits`` decimals (lists and dicts walked through).
+
+    The walk adds 1 ms ticks, so its times carry float noise (2.6390000000000002);
+    the document keeps what the numbers mean, not the noise. The simulation itself
+    is untouched: only its JSON is rounded.
+    """
+    if isinstance(value, float):
+        return round(value, digits)
+    if isinstance(value, dict):
+        return {k: rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [rounded(v, digits) for v in value]
+    return value

@@ -1,0 +1,125 @@
+"""``python app.py`` and ``meltran-viz app`` (issue 11): one command, bad addresses refused, installed as a tool."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from meltran_viz.netcheck import AddressError, check_port, free_port, resolve_host
+
+ROOT = Path(__file__).resolve().parent.parent
+APP = ROOT / "app.py"
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--port", "99999"], "--port"),
+        (["--port", "-1"], "--port"),
+        (["--port", "eighty"], "--port"),
+        (["--host", "256.1.1.1"], "256.1.1.1"),
+        (["--host", "192.0.2.1"], "192.0.2.1"),  # TEST-NET: a valid address, but not this machine's
+        (["--terrain", "no_such_preset"], "no_such_preset"),
+    ],
+)
+def test_bad_addresses_exit_2_with_one_line(args: list[str], words: str) -> None:
+    """A port out of range, a host that is no address or not this machine's: exit 2, one line, no hang."""
+    run = subprocess.run([sys.executable, str(APP), *args], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2, run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and lines[0].startswith("app.py: error:"), run.stderr
+    assert "Traceback" not in run.stderr and run.stdout == ""
+
+
+def test_port_and_host_checks() -> None:
+    """check_port accepts 0..65535; resolve_host passes addresses through and resolves names; bind is checked."""
+    assert check_port(0) == 0 and check_port(65535) == 65535
+    for bad in (-1, 65536, True):
+        with pytest.raises(AddressError):
+            check_port(bad)  # type: ignore[arg-type]
+    assert resolve_host("127.0.0.1") == "127.0.0.1" and resolve_host("localhost") in ("127.0.0.1", "::1")
+    with pytest.raises(AddressError, match="not an IP address"):
+        resolve_host("256.1.1.1")
+    with pytest.raises(AddressError, match="cannot listen"):
+        free_port("192.0.2.1", 8080)
+    assert 0 < free_port("127.0.0.1", 0) <= 65535
+
+
+def _serve_and_fetch(command: list[str], cwd: Path, env: dict[str, str] | None = None) -> str:
+    """Start the app with --port 0, wait for its address line, fetch the page, stop it; return the line."""
+    app = subprocess.Popen(
+        [*command, "--port", "0"], cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert app.stdout is not None
+        line = ""
+        for _ in range(50):  # viser prints its banner first; ours says the address
+            line = app.stdout.readline()
+            if "meltran_viz playground" in line or not line:
+                break
+        assert "meltran_viz playground on http://127.0.0.1:" in line, (line, app.stderr.read() if app.stderr else "")
+        url = line.split("on ")[1].split(";")[0]
+        with urllib.request.urlopen(url, timeout=30) as page:
+            assert page.status == 200 and b"<html" in page.read(2000).lower()
+        return line
+    finally:
+        app.terminate()
+        try:
+            app.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            app.kill()
+            pytest.fail("the app did not stop on SIGTERM")
+
+
+def test_meltran_viz_app_serves_a_preset_by_name(tmp_path: Path) -> None:
+    """``meltran-viz app --terrain flat`` (here via python -m) serves the page from any folder."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    _serve_and_fetch([sys.executable, "-m", "meltran_viz", "app", "--terrain", "flat"], tmp_path, env)
+
+
+def _build_wheel(tmp_path: Path) -> Path:
+    wheels = tmp_path / "wheels"
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(wheels)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    if build.returncode != 0:
+        pytest.skip(f"cannot build a wheel here (pip wheel: {build.stderr.strip().splitlines()[-1:]})")
+    return next(wheels.glob("meltran_viz-*.whl"))
+
+
+def test_an_installed_wheel_walks_presets_by_name(tmp_path: Path) -> None:
+    """Installed from a wheel (not editable), ``meltran-viz walk paper_stairs`` finds the preset in the package."""
+    site = tmp_path / "site"
+    wheel = _build_wheel(tmp_path)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(site), str(wheel)],
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"} | {"PYTHONPATH": str(site)}
+    here = tmp_path / "elsewhere"
+    here.mkdir()
+    where = subprocess.run(
+        [sys.executable, "-c", "import meltran_viz.resources as r; print(r.terrains_dir())"],
+        cwd=here, env=env, capture_output=True, text=True, timeout=120, check=True,
+    )  # fmt: skip
+    assert Path(where.stdout.strip()).is_relative_to(site), where.stdout
+    script = site / "bin" / "meltran-viz"
+    command = [sys.executable, str(script)] if script.is_file() else [sys.executable, "-m", "meltran_viz"]
+    run = subprocess.run(
+        [*command, "walk", "paper_stairs", "--max-time", "2", "--out", "r.json"],
+        cwd=here, env=env, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert json.loads((here / "r.json").read_text())["terrain"] == "paper_stairs"
+    _serve_and_fetch([*command, "app", "--terrain", "ditch_stop"], here, env)

@@ -1,0 +1,166 @@
+"""The command line as a tool (issue 11): presets by name, --out, help with units, result keys and rounding."""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from meltran_viz.cli import main
+from meltran_viz.param_docs import param_docs
+from meltran_viz.params import field_names
+from meltran_viz.resources import find_terrain, preset_names, preset_path
+
+
+@functools.cache
+def stairs_doc() -> dict[str, Any]:
+    """The result document of the paper's stairs, through the CLI (cached: one simulation for the module)."""
+    import contextlib
+    import io
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        assert main(["walk", "paper_stairs"]) == 0
+    return json.loads(out.getvalue())
+
+
+def test_presets_are_found_by_name_from_any_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A bare preset name, with or without .json, names the preset wherever the command runs."""
+    monkeypatch.chdir(tmp_path)
+    assert find_terrain("paper_stairs") == preset_path("paper_stairs")
+    assert find_terrain("flat.json") == preset_path("flat")
+    assert {"flat", "paper_stairs", "ditch_stop", "ditch_cross", "stepping"} <= set(preset_names())
+    assert main(["walk", "flat.json", "--max-time", "1", "--out", "r.json"]) == 0
+    assert json.loads((tmp_path / "r.json").read_text())["terrain"] == "flat"
+
+
+def test_a_file_here_wins_over_a_preset_of_the_same_name(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """An existing file named like a preset is that file, not the preset."""
+    monkeypatch.chdir(tmp_path)
+    own = json.loads(preset_path("flat").read_text())
+    own["name"] = "my_flat"
+    (tmp_path / "flat.json").write_text(json.dumps(own))
+    assert find_terrain("flat.json") == Path("flat.json")
+
+
+def test_an_unknown_name_lists_the_presets(capsys: pytest.CaptureFixture[str]) -> None:
+    """A name that is neither a file nor a preset: exit 2, one line naming it and the presets there are."""
+    assert main(["walk", "no_such_preset"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no_such_preset" in err[0] and "paper_stairs" in err[0]
+
+
+def test_out_folder_is_refused_before_simulating(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--out naming a folder: exit 2 with one line, and no walk is simulated first."""
+    import meltran_viz.walk
+
+    def no_walk(*args: object, **kwargs: object) -> None:
+        raise AssertionError("simulated before refusing --out")
+
+    monkeypatch.setattr(meltran_viz.walk, "simulate", no_walk)
+    assert main(["walk", "flat", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is a folder" in err[0] and "Traceback" not in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_out_dash_writes_to_stdout(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]):
+    """--out - writes the document to stdout and no file called '-'."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["walk", "flat", "--max-time", "1", "--out", "-"]) == 0
+    assert json.loads(capsys.readouterr().out)["format"] == "meltran-walk/1"
+    assert not (tmp_path / "-").exists()
+
+
+def test_help_explains_every_parameter_with_its_unit(capsys: pytest.CaptureFixture[str]) -> None:
+    """'walk --help' lists every WalkParams field with its unit and default; the top help lists the commands."""
+    with pytest.raises(SystemExit):
+        main(["walk", "--help"])
+    text = capsys.readouterr().out
+    for row in param_docs():
+        line = next((ln for ln in text.splitlines() if ln.strip().startswith(row.name + " ")), "")
+        assert line, f"{row.name} missing from walk --help"
+        assert f"= {row.default}" in line and row.meaning[:20] in line
+        if row.unit not in ("", "-"):
+            assert f"[{row.unit}]" in line
+    assert "s_max [m] = 0.16" in text
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    top = capsys.readouterr().out
+    assert all(command in top for command in ("walk", "app", "figures"))
+
+
+def test_every_parameter_has_a_meaning_a_unit_and_a_range() -> None:
+    """Each WalkParams field has a comment (unit, meaning) and an allowed range in param_docs.RANGES.
+
+    A new field fails here: give it a ``# [unit] meaning`` comment in params.py and a range in
+    meltran_viz/param_docs.py RANGES, then run ``python tools/param_table.py --write`` for the README.
+    """
+    rows = {row.name: row for row in param_docs()}
+    assert list(rows) == field_names()
+    for name, row in rows.items():
+        assert row.meaning, f"give WalkParams.{name} a '# [unit] meaning' comment in meltran_viz/params.py"
+        assert row.allowed, f"add '{name}' with its allowed range to RANGES in meltran_viz/param_docs.py"
+
+
+def test_result_has_the_feet_x_ref_and_u1_every_10_ms() -> None:
+    """feet (left/right sole x, z), com.x_ref and com.u1 share com.t: every 10 ms (the last at the end)."""
+    doc = stairs_doc()
+    com, feet = doc["com"], doc["feet"]
+    n = len(com["t"])
+    assert n > 100 and feet["t"] == com["t"]
+    assert all(len(v) == n for v in (*com.values(), *feet.values()))
+    steps = [b - a for a, b in zip(com["t"], com["t"][1:], strict=False)]
+    assert all(math.isclose(s, 0.01, abs_tol=1e-9) for s in steps[:-1]) and 0 < steps[-1] <= 0.01 + 1e-9
+    # the reference of eq (3) is tracked within millimetres, the torque bounded by the ZMP limit |u1| <= m g d
+    assert max(abs(x - r) for x, r in zip(com["x"], com["x_ref"], strict=True)) < 0.005
+    assert max(abs(u) for u in com["u1"]) <= 4.7 * 1.2 * 9.81 * 0.04
+    assert any(abs(u) > 0.01 for u in com["u1"])
+
+
+def test_feet_stand_on_the_footholds() -> None:
+    """At each touchdown the landing foot's sole is at that foothold's x (a foot is where the footholds say)."""
+    doc = stairs_doc()
+    feet, t = doc["feet"], doc["feet"]["t"]
+    for f in doc["footholds"][1:]:
+        i = min(range(len(t)), key=lambda k: abs(t[k] - f["t"]))
+        if abs(t[i] - f["t"]) < 0.006:
+            x = feet[f"{f['foot']}_x"][min(i + 1, len(t) - 1)]
+            assert x == pytest.approx(f["x"], abs=0.003), f
+    assert feet["left_x"][0] == pytest.approx(0.0, abs=0.003) and feet["right_x"][0] == pytest.approx(0.0, abs=0.003)
+
+
+def _floats(value: Any) -> list[float]:
+    if isinstance(value, float):
+        return [value]
+    if isinstance(value, dict):
+        return [x for v in value.values() for x in _floats(v)]
+    if isinstance(value, list):
+        return [x for v in value for x in _floats(v)]
+    return []
+
+
+def test_result_json_carries_no_float_noise() -> None:
+    """Times and positions are rounded to 1 µs / 1 µm: no '2.6390000000000002' in the document."""
+    doc = stairs_doc()
+    text = json.dumps({k: v for k, v in doc.items() if k != "params"})
+    assert not re.search(r"\d\.\d{7,}", text), re.search(r".{20}\d\.\d{7,}", text)
+    assert all(round(x, 6) == x for x in _floats(doc["footholds"]) + doc["com"]["t"] + doc["feet"]["left_x"])
+
+
+def test_rounding_leaves_the_parameters_and_the_outcome_alone() -> None:
+    """Rounding changes only the JSON: parameters are given exactly, and the walk is the same as unrounded."""
+    from meltran_viz import Terrain, WalkParams, simulate
+
+    result = simulate(Terrain.load(preset_path("flat")), WalkParams(sensor_noise=1e-7, max_time=1.0))
+    doc = result.to_json()
+    assert doc["params"]["sensor_noise"] == 1e-7
+    assert doc["footholds"][-1]["t"] == round(result.log.footholds[-1].t, 6)
+    assert len(doc["com"]["t"]) == len(result.log.frames)
