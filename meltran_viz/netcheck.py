@@ -43,7 +43,7 @@ def resolve_host(host: str, timeout: float = RESOLVE_TIMEOUT) -> str:
 
     def lookup() -> None:
         try:
-            found.append(socket.getaddrinfo(host, None, type=socket.SOCK_STREAM)[0][4][0])
+            found.append(str(socket.getaddrinfo(host, None, type=socket.SOCK_STREAM)[0][4][0]))
         except (OSError, UnicodeError) as err:
             failed.append(str(getattr(err, "strerror", None) or err))
 
