@@ -1,4 +1,4 @@
-"""The result of one walk, as the JSON document of CONTRACTS.md §3 (format ``meltran-walk/1``)."""
+"""The result of one walk, as the JSON document of docs/formats.md (format ``meltran-walk/1``)."""
 
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ class WalkResult:
         )
 
     def to_json(self) -> dict[str, Any]:
-        """The ``meltran-walk/1`` document of CONTRACTS.md §3."""
+        """The ``meltran-walk/1`` document of docs/formats.md."""
         log = self.log
         frames = log.frames
         doc = {
@@ -60,6 +60,8 @@ class WalkResult:
                 "t": [s.t for s in log.profile],
                 "x": [s.x for s in log.profile],
                 "z": [s.z for s in log.profile],
+                "dy": [s.dy for s in log.profile],
+                "step": [s.step for s in log.profile],
             },
             "com": {
                 "t": [f.t for f in frames],
