@@ -36,6 +36,7 @@ MAX_COORDINATE = 1000.0  # [m] no length, height or position in a terrain file m
 EDGE_TOLERANCE = 1e-9  # [m] an edge this close to an end of the check_start range counts as outside it
 HEIGHT_LIMIT = 0.20  # [m] Terrain.random keeps tread heights within [-HEIGHT_LIMIT, HEIGHT_LIMIT]
 RANDOM_LAST_TREAD = 0.60  # [m] length of the last tread of Terrain.random
+_EDGE_WORDS = {"start": "the start edge", "end": "the end edge", "step": "a step edge", "ditch": "a ditch edge"}
 RANDOM_GOAL_MARGIN = 0.30  # [m] Terrain.random puts the goal this far before the end
 
 
@@ -293,6 +294,8 @@ class Terrain:
         for name, value in (("d", d), ("reach", reach)):
             if not (math.isfinite(value) and value >= 0):
                 raise ParameterError(name, f"must be a finite number >= 0 [m], got {value}")
+        if not self.goal > self.start:
+            raise TerrainError(source, "goal", f"a position ahead of start={self.start:.4g} m, got {self.goal:.4g}")
         lo, hi = self.start - d, self.start + reach
         for edge in self.edges():
             if lo + EDGE_TOLERANCE < edge.x < hi - EDGE_TOLERANCE:
@@ -300,7 +303,7 @@ class Terrain:
                     source,
                     "start",
                     f"the ground on one flat tread from start-d={lo:.4g} to start+reach={hi:.4g} m "
-                    f"(the robot takes it as known); found a {edge.kind} edge at x={edge.x:.4g} m",
+                    f"(the robot takes it as known); found {_EDGE_WORDS[edge.kind]} at x={edge.x:.4g} m",
                 )
 
     def with_segments(self, segments: Iterable[Segment]) -> Terrain:

@@ -164,3 +164,29 @@ def test_rounding_leaves_the_parameters_and_the_outcome_alone() -> None:
     assert doc["params"]["sensor_noise"] == 1e-7
     assert doc["footholds"][-1]["t"] == round(result.log.footholds[-1].t, 6)
     assert len(doc["com"]["t"]) == len(result.log.frames)
+
+
+def _terrain_file(tmp_path: Path, **changes: object) -> Path:
+    doc = {"format": "meltran-terrain/1", "goal": 1.0, "segments": [{"length": 2.0, "height": 0.0}], **changes}
+    path = tmp_path / "t.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+@pytest.mark.parametrize(("start", "goal"), [(0.5, 0.2), (0.5, 0.5)])
+def test_a_goal_behind_or_at_the_start_is_refused(
+    start: float, goal: float, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The goal must lie ahead of the start: a walk toward a goal behind it is refused (exit 2), not 'reached'."""
+    path = _terrain_file(tmp_path, start=start, goal=goal)
+    assert main(["walk", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "field 'goal'" in err[0] and "ahead of start" in err[0] and "t.json" in err[0]
+
+
+def test_the_start_check_names_an_edge_in_good_english(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A terrain ending inside the robot's first view says 'found the end edge' (not 'a end edge')."""
+    path = _terrain_file(tmp_path, segments=[{"length": 0.5, "height": 0.0}], goal=0.1)
+    assert main(["walk", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "found the end edge at x=0.2 m" in err and "a end" not in err

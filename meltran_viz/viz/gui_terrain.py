@@ -9,6 +9,7 @@ from the session loop.
 from __future__ import annotations
 
 import html
+import math
 from collections.abc import Callable
 
 import viser
@@ -96,7 +97,8 @@ class TerrainPanel:
         self.gui_add_step = gui.add_button("Add step after #")
         self.gui_add_ditch = gui.add_button("Add ditch after #")
         self.gui_remove = gui.add_button("Remove segment #")
-        self.gui_seed = gui.add_number("Seed", 0, step=1)  # no min: a bad seed is refused with a message
+        # text, not a number field: viser casts a number typed into an int field (2.5 became 2 silently)
+        self.gui_seed = gui.add_text("Seed", "0", hint="a whole number >= 0")
         self.gui_random = gui.add_button("Random terrain")
         self.gui_message = gui.add_html("")
         self._segments = gui.add_folder("Segments")
@@ -116,7 +118,7 @@ class TerrainPanel:
         self.gui_add_step.on_click(lambda _: emit(AddSegment("step", int(self.gui_segment.value) - 1)))
         self.gui_add_ditch.on_click(lambda _: emit(AddSegment("ditch", int(self.gui_segment.value) - 1)))
         self.gui_remove.on_click(lambda _: emit(RemoveSegment(int(self.gui_segment.value) - 1)))
-        self.gui_random.on_click(lambda _: emit(RandomTerrain(float(self.gui_seed.value))))
+        self.gui_random.on_click(lambda _: emit(self.random_request()))
         self.gui_save.on_click(lambda _: emit(SaveTerrain(self.gui_name.value, overwrite=False)))
         # the confirmation is for the name it was asked about, whatever the name field says now
         self.gui_overwrite.on_click(lambda _: emit(SaveTerrain(self._confirm, overwrite=True)))
@@ -147,9 +149,17 @@ class TerrainPanel:
                 if field.value != text:
                     field.value = text  # type: ignore[misc]
 
+    def random_request(self) -> RandomTerrain:
+        """The seed as typed (NaN if it is no number): the session refuses anything but a whole number >= 0."""
+        try:
+            seed = float(self.gui_seed.value.strip())
+        except ValueError:
+            seed = math.nan
+        return RandomTerrain(seed)
+
     def show_seed(self, seed: int) -> None:
-        if self.gui_seed.value != seed:
-            self.gui_seed.value = seed  # type: ignore[misc]
+        if self.gui_seed.value != str(seed):
+            self.gui_seed.value = str(seed)  # type: ignore[misc]
 
     def show_message(self, text: str, ok: bool = False, segment: int | None = None) -> None:
         """A message next to the segment's fields (or under the terrain buttons)."""
