@@ -1,6 +1,6 @@
 """meltran_viz: Kajita & Tani's adaptive biped walking over sensed ground, headless and in the browser.
 
-``from meltran_viz import Terrain, WalkParams, simulate`` (CONTRACTS.md §3).
+``from meltran_viz import Terrain, WalkParams, simulate`` (docs/formats.md §3).
 The engine (numpy, Pinocchio) is imported when first used, so that commands
 that do not walk (``meltran-viz --help``) start fast.
 """

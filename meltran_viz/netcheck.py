@@ -1,4 +1,4 @@
-"""Checks of the playground's --host and --port before a server is started (CONTRACTS.md §4).
+"""Checks of the playground's --host and --port before a server is started (docs/formats.md §4).
 
 viser binds in a thread of its own and retries the next port on any error, so a
 port out of range kills that thread (OverflowError) and an address that is not

@@ -1,7 +1,7 @@
 """HC terrain (§2 of the paper): flat treads joined by vertical steps, plus ditches.
 
 This is the ground truth the plant and the sensor use; the maps and the planner
-never read it. The file format is ``meltran-terrain/1`` (CONTRACTS.md §1):
+never read it. The file format is ``meltran-terrain/1`` (docs/formats.md §1):
 segments laid left to right from ``x0``, each a tread of some height or a ditch
 (``height`` null), a ``start`` foothold and a ``goal``. Every refusal is a
 ``TerrainError`` naming the source, the field and what was expected.
@@ -286,7 +286,7 @@ class Terrain:
         return tuple(out)
 
     def check_start(self, d: float, reach: float, source: str = "<terrain>") -> None:
-        """CONTRACTS §1: the ground from start - d to start + reach must be one flat tread.
+        """docs/formats.md §1: the ground from start - d to start + reach must be one flat tread.
 
         ``d`` is the half foot length [m] and ``reach`` the sensor's look-ahead S_x
         [m], both from the robot model: the robot takes this stretch as known.

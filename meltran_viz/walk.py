@@ -2,7 +2,7 @@
 
 ``Walker`` is steppable (the browser plays it back and edits the ground while
 it walks); ``simulate`` runs a whole walk and returns a ``WalkResult``
-(CONTRACTS.md §3). The robot knows only what its sensor saw: the true terrain
+(docs/formats.md §3). The robot knows only what its sensor saw: the true terrain
 is read by the sensor and by the plant (where a foot really lands), never by
 the maps or the planner.
 
@@ -62,7 +62,7 @@ def default_model() -> MeltranModel:
 def check_terrain(
     terrain: Terrain, params: WalkParams | None = None, model: MeltranModel | None = None, source: str = ""
 ) -> float:
-    """Refuse a terrain the robot cannot start on (CONTRACTS.md §1); return the known reach [m].
+    """Refuse a terrain the robot cannot start on (docs/formats.md §1); return the known reach [m].
 
     Standing at rest the CoM is x_turn ahead of P0 (pattern I), so the first
     reading is S_x + x_turn ahead of P0: the ground from start - d up to there
@@ -242,7 +242,7 @@ class Walker:
             set_ground(terrain)
 
     def result(self, wall_time: float = 0.0) -> WalkResult:
-        """The walk so far as a ``WalkResult`` (CONTRACTS.md §3)."""
+        """The walk so far as a ``WalkResult`` (docs/formats.md §3)."""
         return WalkResult(
             terrain=self.terrain.name,
             outcome=self.outcome or "timeout",

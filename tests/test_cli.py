@@ -1,4 +1,4 @@
-"""``meltran-viz walk`` exactly as CONTRACTS.md §2-3."""
+"""``meltran-viz walk`` exactly as docs/formats.md §2-3."""
 
 from __future__ import annotations
 

@@ -190,3 +190,51 @@ def test_the_start_check_names_an_edge_in_good_english(tmp_path: Path, capsys: p
     assert main(["walk", str(path)]) == 2
     err = capsys.readouterr().err
     assert "found the end edge at x=0.2 m" in err and "a end" not in err
+
+
+def test_readme_parameter_table_is_in_step_with_walkparams() -> None:
+    """README's parameter table is exactly the one made from WalkParams (name, meaning, unit, default, range).
+
+    When it fails: give the new field a '# [unit] meaning' comment in meltran_viz/params.py and a range in
+    RANGES of meltran_viz/param_docs.py, then run ``python tools/param_table.py --write``.
+    """
+    import importlib.util
+
+    tool = Path(__file__).resolve().parent.parent / "tools" / "param_table.py"
+    spec = importlib.util.spec_from_file_location("param_table", tool)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    from meltran_viz.param_docs import markdown_table
+
+    readme = module.README.read_text(encoding="utf-8")
+    assert module.readme_table(readme) == markdown_table(), (
+        "README.md's parameter table is out of date: run python tools/param_table.py --write "
+        "(a new WalkParams field also needs a '# [unit] meaning' comment and an entry in param_docs.RANGES)"
+    )
+    for name in field_names():
+        assert f"| `{name}` |" in readme
+
+
+def test_the_format_doc_documents_every_result_key() -> None:
+    """docs/formats.md names every key of the result document, and its terrain example is a valid terrain."""
+    from meltran_viz import Terrain
+
+    doc_text = (Path(__file__).resolve().parent.parent / "docs" / "formats.md").read_text(encoding="utf-8")
+    doc = stairs_doc()
+    keys = set(doc) | {f"{k}.{c}" for k in ("profile", "com", "feet") for c in doc[k]}
+    for key in sorted(keys):
+        assert f"`{key.split('.')[-1]}`" in doc_text, f"document the result key '{key}' in docs/formats.md §2"
+    example = doc_text.split("```json", 1)[1].split("```", 1)[0]
+    assert Terrain.from_dict(json.loads(example)).name == "paper_stairs"
+
+
+def test_readme_opens_with_exactly_the_two_set_up_commands() -> None:
+    """README's first code block is the two set-up commands (start the app; run the whole suite), after the
+    preamble that names the Python version and the virtual environment."""
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+    preamble, block = readme.split("```bash\n", 1)
+    lines = [ln for ln in block.split("```", 1)[0].splitlines() if ln.strip()]
+    assert len(lines) == 2 and "python app.py" in lines[0] and "python -m pytest" in lines[1]
+    assert lines[1].startswith("pip install -e '.[test]' && python -m pytest")
+    assert "Python 3.10" in preamble and "python3 -m venv .venv" in preamble

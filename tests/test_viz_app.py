@@ -1,4 +1,4 @@
-"""The command line of the playground, app.py (CONTRACTS.md §4), run as a subprocess."""
+"""The command line of the playground, app.py (docs/formats.md §4), run as a subprocess."""
 
 from __future__ import annotations
 

@@ -25,7 +25,7 @@ def status(**changes: object) -> Status:
 
 @pytest.mark.parametrize("pattern", ["I", "II", "III", "IV"])
 def test_status_shows_the_contract_text(pattern: str) -> None:
-    """The readout says 'Pattern: X', the foothold count and the simulated time (CONTRACTS §4)."""
+    """The readout says 'Pattern: X', the foothold count and the simulated time (docs/formats.md §4)."""
     text = re.sub(r"<[^>]+>", " ", status_html(status(pattern=pattern)))
     assert f"Pattern: {pattern} " in text
     assert "Footholds: 5" in text and "stepping-gait uses: 1" in text and "t = 1.50 s" in text

@@ -1,4 +1,4 @@
-"""The walk controls and readouts of one browser tab (CONTRACTS.md §4).
+"""The walk controls and readouts of one browser tab (docs/formats.md §4).
 
 Buttons ``Walk``, ``Pause``, ``Step``, ``Reset``; speed 0.1x-4x; a time
 scrubber over what has been simulated; the status readout (``Pattern: I`` ...

@@ -1,4 +1,4 @@
-"""Start the playground from the command line: ``meltran-viz app`` and ``python app.py`` (CONTRACTS.md §4).
+"""Start the playground from the command line: ``meltran-viz app`` and ``python app.py`` (docs/formats.md §4).
 
 The host and port are checked before viser starts (``netcheck``): a port out of
 range or an address this machine does not have is one line and exit 2, never a

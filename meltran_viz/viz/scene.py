@@ -1,6 +1,6 @@
 """The 3D side view of one session: terrain, robot, sensing, maps, footholds and the plan.
 
-World frame of CONTRACTS.md: x forward, z up, y lateral. The walk is drawn in
+World frame of docs/formats.md: x forward, z up, y lateral. The walk is drawn in
 the x-z plane; the overlays (profile, landing-area map M, footholds, plan) lie
 in a plane just in front of the terrain (``Y_FRONT``) so a side camera sees
 them. Everything comes from the walk log as of the playhead: the sensed

@@ -27,7 +27,7 @@ warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection"
 def load_start_terrain(path: Path, model: MeltranModel) -> Terrain:
     """The terrain every new tab starts on; raises ``TerrainError`` if it cannot be walked from its start."""
     terrain = Terrain.load(path)
-    Walker(terrain, model=model)  # checks the start (CONTRACTS.md §1)
+    Walker(terrain, model=model)  # checks the start (docs/formats.md §1)
     return terrain
 
 

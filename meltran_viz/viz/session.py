@@ -341,7 +341,7 @@ class Session:
             w = self.runner.walker
             restart = editing.edit_restarts(self.playback.t, w.done, w.t, END_SLACK)
             ended = restart and self.playback.t > 0.0
-            if restart:  # nothing of the walk is left to change: a new one, which checks the start (CONTRACTS §1)
+            if restart:  # nothing of the walk is left to change: a new one, which checks the start (docs/formats.md §1)
                 self.runner.restart(new, self.runner.params)
             else:
                 self.runner.edit_terrain(new, self.playback.t)
