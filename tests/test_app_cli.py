@@ -123,3 +123,26 @@ def test_an_installed_wheel_walks_presets_by_name(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     assert json.loads((here / "r.json").read_text())["terrain"] == "paper_stairs"
     _serve_and_fetch([*command, "app", "--terrain", "ditch_stop"], here, env)
+
+
+def test_ctrl_c_stops_the_app_cleanly() -> None:
+    """Ctrl-C (SIGINT) stops the server and exits 0, without a KeyboardInterrupt traceback."""
+    import signal
+
+    app = subprocess.Popen(
+        [sys.executable, str(APP), "--port", "0", "--terrain", "flat"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert app.stdout is not None
+        for _ in range(50):
+            line = app.stdout.readline()
+            if "meltran_viz playground" in line or not line:
+                break
+        assert "meltran_viz playground" in line
+        app.send_signal(signal.SIGINT)
+        _, err = app.communicate(timeout=30)
+        assert app.returncode == 0 and "Traceback" not in err, err
+    finally:
+        if app.poll() is None:
+            app.kill()
