@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from .log import Interval, WalkLog
 from .params import WalkParams
 
@@ -101,5 +103,10 @@ def rounded(value: Any, digits: int = DIGITS) -> Any:
     if isinstance(value, dict):
         return {k: rounded(v, digits) for k, v in value.items()}
     if isinstance(value, list | tuple):
+        if value and type(value[0]) is float:  # a column of numbers: rounded at once
+            try:
+                return np.round(np.asarray(value, dtype=float), digits).tolist()
+            except (TypeError, ValueError):
+                pass
         return [rounded(v, digits) for v in value]
     return value
