@@ -105,7 +105,7 @@ def markdown_table() -> str:
     """The README's parameter table (Markdown), one line per field."""
     lines = ["| name | meaning | unit | default | allowed |", "|---|---|---|---|---|"]
     for row in param_docs():
-        unit = "" if row.unit == "-" else row.unit
+        unit = "—" if row.unit in ("-", "") else row.unit
         cells = (f"`{row.name}`", row.meaning, unit, row.default, row.allowed)
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(lines)
