@@ -65,7 +65,9 @@ def _add_walk(sub: argparse._SubParsersAction) -> None:
     )
     walk.add_argument("terrain", help=_terrain_help())
     walk.add_argument("--out", help="write the result JSON to this file ('-' or absent: stdout)")
-    walk.add_argument("--seed", type=int, default=0, help="random seed: sensor noise and dropouts, body-pitch phase (default 0)")
+    walk.add_argument(
+        "--seed", type=int, default=0, help="random seed: sensor noise and dropouts, body-pitch phase (default 0)"
+    )
     walk.add_argument("--max-time", type=float, help="simulated time limit [s] (default 120)")
     walk.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a parameter, see below")
     walk.set_defaults(run=_walk)

@@ -1,8 +1,10 @@
 """The parameters of ``WalkParams`` explained: meaning, unit, default, allowed range.
 
 Meaning and unit come from each field's comment in ``params.py`` (``# [m] ...``),
-so they are written once; the allowed ranges mirror ``WalkParams.__post_init__``
-and are listed in ``RANGES``. The README's parameter table and the CLI's
+so they are written once. The allowed range is the physical span of
+``params.RANGES`` where that table exists, plus the limits that depend on other
+fields (``COMBINATIONS``); otherwise the words of ``ALLOWED``, which mirror
+``WalkParams.__post_init__``. The README's parameter table and the CLI's
 ``--set`` help are made from here (``python tools/param_table.py``).
 """
 
@@ -16,8 +18,21 @@ from dataclasses import dataclass
 from . import params as _params_module
 from .params import WalkParams
 
-# field -> allowed range, in the words of WalkParams.__post_init__ (keep in step with it)
-RANGES: dict[str, str] = {
+# field -> limits that depend on other fields (added to the physical span of params.RANGES)
+COMBINATIONS: dict[str, str] = {
+    "s_max": "> s_min",
+    "s_min": "< s_max",
+    "s_d": "within [s_min, s_max]",
+    "s_step": "< s_min",
+    "d": "< s_min/2 (model: from the URDF)",
+    "y_c": "the legs must reach it",
+    "v_bar": "< omega sqrt(s_min² - x_turn²) (eq 4)",
+    "x_turn": "< s_min/2",
+    "dt_sense": ">= dt_control, a whole multiple of it",
+}
+
+# field -> allowed range in words, for fields without a span in params.RANGES (keep in step with params.py)
+ALLOWED: dict[str, str] = {
     "s_max": "> s_min",
     "s_min": "> 0, < s_max",
     "s_d": "s_min ... s_max",
@@ -90,8 +105,19 @@ def param_docs() -> list[ParamDoc]:
         unit, meaning = comments.get(f.name, ("", ""))
         if not meaning and f.name in _PID:
             meaning = _PID[f.name]
-        rows.append(ParamDoc(f.name, meaning, unit, _default(f.default), RANGES.get(f.name, "")))
+        rows.append(ParamDoc(f.name, meaning, unit, _default(f.default), _allowed(f.name)))
     return rows
+
+
+def _allowed(name: str) -> str:
+    """The allowed range of ``name`` as the table shows it ('' if nothing says)."""
+    spans = getattr(_params_module, "RANGES", None)
+    if isinstance(spans, dict) and name in spans:
+        lo, hi, lo_open, hi_open = spans[name][:4]
+        text = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+        extra = COMBINATIONS.get(name)
+        return f"{text}, {extra}" if extra else text
+    return ALLOWED.get(name, "")
 
 
 _PID = {

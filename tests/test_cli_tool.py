@@ -98,16 +98,16 @@ def test_help_explains_every_parameter_with_its_unit(capsys: pytest.CaptureFixtu
 
 
 def test_every_parameter_has_a_meaning_a_unit_and_a_range() -> None:
-    """Each WalkParams field has a comment (unit, meaning) and an allowed range in param_docs.RANGES.
+    """Each WalkParams field has a comment (unit, meaning) and an allowed range (params.RANGES or param_docs.ALLOWED).
 
     A new field fails here: give it a ``# [unit] meaning`` comment in params.py and a range in
-    meltran_viz/param_docs.py RANGES, then run ``python tools/param_table.py --write`` for the README.
+    meltran_viz/param_docs.py ALLOWED, then run ``python tools/param_table.py --write`` for the README.
     """
     rows = {row.name: row for row in param_docs()}
     assert list(rows) == field_names()
     for name, row in rows.items():
         assert row.meaning, f"give WalkParams.{name} a '# [unit] meaning' comment in meltran_viz/params.py"
-        assert row.allowed, f"add '{name}' with its allowed range to RANGES in meltran_viz/param_docs.py"
+        assert row.allowed, f"add '{name}' with its allowed range to ALLOWED in meltran_viz/param_docs.py"
 
 
 def test_result_has_the_feet_x_ref_and_u1_every_10_ms() -> None:
@@ -196,7 +196,7 @@ def test_readme_parameter_table_is_in_step_with_walkparams() -> None:
     """README's parameter table is exactly the one made from WalkParams (name, meaning, unit, default, range).
 
     When it fails: give the new field a '# [unit] meaning' comment in meltran_viz/params.py and a range in
-    RANGES of meltran_viz/param_docs.py, then run ``python tools/param_table.py --write``.
+    ALLOWED of meltran_viz/param_docs.py, then run ``python tools/param_table.py --write``.
     """
     import importlib.util
 
@@ -210,7 +210,7 @@ def test_readme_parameter_table_is_in_step_with_walkparams() -> None:
     readme = module.README.read_text(encoding="utf-8")
     assert module.readme_table(readme) == markdown_table(), (
         "README.md's parameter table is out of date: run python tools/param_table.py --write "
-        "(a new WalkParams field also needs a '# [unit] meaning' comment and an entry in param_docs.RANGES)"
+        "(a new WalkParams field also needs a '# [unit] meaning' comment and an entry in param_docs.ALLOWED)"
     )
     for name in field_names():
         assert f"| `{name}` |" in readme
@@ -238,3 +238,15 @@ def test_readme_opens_with_exactly_the_two_set_up_commands() -> None:
     assert len(lines) == 2 and "python app.py" in lines[0] and "python -m pytest" in lines[1]
     assert lines[1].startswith("pip install -e '.[test]' && python -m pytest")
     assert "Python 3.10" in preamble and "python3 -m venv .venv" in preamble
+
+
+def test_a_range_table_in_params_gives_the_allowed_spans(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where params.py has a RANGES table (low, high, low open, high open, unit), the table shows that span
+    and adds the limits that depend on other fields."""
+    import meltran_viz.params as params_module
+    from meltran_viz.param_docs import param_docs as docs
+
+    monkeypatch.setattr(params_module, "RANGES", {"s_max": (0.0, 0.4, True, False, "[m]")}, raising=False)
+    rows = {row.name: row for row in docs()}
+    assert rows["s_max"].allowed == "(0, 0.4], > s_min"
+    assert rows["double_support"].allowed == "true / false"
