@@ -63,8 +63,17 @@ ALLOWED: dict[str, str] = {
     "push_impulse": ">= 0",
     "max_stepping_cycles": ">= 1",
     "max_time": "(0, 600]",
+    # fields other branches add (their ranges as their checks say)
+    "swing_margin": "[0, swing_clearance]",
+    "line_blend": "[0, 0.2]",
+    "mu": "(0, 2]",
+    "landing_margin": "[0, 0.03]",
+    "planner": "paper, longest_step, or MODULE:NAME",
+    "planner_time_limit": "(0, 60]",
+    "plant": "point_mass or multibody",
 }
 
+_FIELD = re.compile(r"^\s+(\w+)\s*:[^=]+=")
 _COMMENT = re.compile(r"^\s+(\w+)\s*:[^=]+=[^#]*#\s*(?:\[([^\]]*)\])?\s*(.*)$")
 
 
@@ -80,12 +89,26 @@ class ParamDoc:
 
 
 def _comments() -> dict[str, tuple[str, str]]:
-    """field -> (unit, meaning) from the field comments of WalkParams' source."""
+    """field -> (unit, meaning) from the field comments of WalkParams' source.
+
+    A field without a comment of its own takes the comment line just above it
+    (a group heading such as ``# Foothold planner: ...``).
+    """
     out: dict[str, tuple[str, str]] = {}
+    heading = ""
     for line in inspect.getsource(_params_module.WalkParams).splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            heading = stripped.lstrip("# ").strip()
+            continue
         match = _COMMENT.match(line)
         if match:
             out[match.group(1)] = ((match.group(2) or "-").strip() or "-", match.group(3).strip())
+        else:
+            field = _FIELD.match(line)
+            if field and heading:
+                out[field.group(1)] = ("-", heading)
+        heading = heading if not stripped else ""
     return out
 
 

@@ -250,3 +250,23 @@ def test_a_range_table_in_params_gives_the_allowed_spans(monkeypatch: pytest.Mon
     rows = {row.name: row for row in docs()}
     assert rows["s_max"].allowed == "(0, 0.4], > s_min"
     assert rows["double_support"].allowed == "true / false"
+
+
+def test_a_field_without_its_own_comment_takes_the_heading_above(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A field whose meaning is in the comment line just above it gets that meaning; one with none gets none."""
+    import inspect
+
+    import meltran_viz.param_docs as param_docs_module
+
+    source = (
+        "class WalkParams:\n"
+        "    # Foothold planner: a built-in's name or MODULE:NAME.\n"
+        '    planner: str = "paper"\n'
+        "    planner_time_limit: float = 0.5  # [s] wall time one planner call may take\n"
+        "    bare: int = 3\n"
+    )
+    monkeypatch.setattr(inspect, "getsource", lambda obj: source)
+    comments = param_docs_module._comments()
+    assert comments["planner"] == ("-", "Foothold planner: a built-in's name or MODULE:NAME.")
+    assert comments["planner_time_limit"] == ("s", "wall time one planner call may take")
+    assert "bare" not in comments
