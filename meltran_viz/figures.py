@@ -185,6 +185,10 @@ def draw_fig11(fig: Any, doc: dict[str, Any]) -> None:
         ax.annotate(str(f.get("index", "")), (f["x"], f["z"]), xytext=(0, -11 - 8 * below),
                     textcoords="offset points", ha="center", fontsize=7, color=colour)  # fmt: skip
     _pattern_legend(ax, seen)
+    if doc.get("outcome") == "fell":  # where the walk ended: the foremost sole at the last sample
+        side = "left" if feet["left_x"][-1] >= feet["right_x"][-1] else "right"
+        end = (feet[f"{side}_x"][-1], feet[f"{side}_z"][-1])
+        ax.plot(*end, "x", ms=11, mew=2.5, color=STEP_COLOUR, label="fell here")
     z_low = min(min(prof["z"], default=0.0), min(f["z"] for f in holds))
     ax.set_ylim(z_low - 0.07, max(com["z"], default=0.3) + 0.12)
     ax.set_aspect("equal", adjustable="box")

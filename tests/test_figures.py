@@ -11,7 +11,7 @@ from typing import Any
 
 import pytest
 
-from meltran_viz import Terrain, simulate
+from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.cli import main
 from meltran_viz.figures import STICK_PERIOD, FigureError, draw_fig6, draw_fig11, draw_fig12, load_result
 from meltran_viz.resources import preset_path
@@ -130,3 +130,17 @@ def test_missing_matplotlib_is_one_line(
         from meltran_viz.figures import draw_figures
 
         draw_figures(load_result(result_file), tmp_path / "g")
+
+
+def test_fig11_marks_where_a_walk_fell() -> None:
+    """A walk that fell gets a red cross at the foremost sole where it ended; one that did not gets none."""
+    fell = simulate(Terrain.load(preset_path("paper_stairs")), WalkParams(d=0.01)).to_json()
+    assert fell["outcome"] == "fell"
+    marks = {}
+    for name, doc in (("fell", fell), ("goal", stairs_doc())):
+        fig = Figure()
+        draw_fig11(fig, doc)
+        marks[name] = [ln for ln in fig.axes[0].lines if ln.get_label() == "fell here"]
+    assert marks["goal"] == [] and len(marks["fell"]) == 1
+    x_end = max(fell["feet"]["left_x"][-1], fell["feet"]["right_x"][-1])
+    assert tuple(marks["fell"][0].get_xdata()) == (x_end,)
