@@ -151,6 +151,8 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
 
 def _terrain_path(text: str) -> Path:
     """The terrain file ``text`` names (a path or a preset), or a usage error listing the presets."""
+    if not text.strip():
+        raise _UsageError(f"terrain: give a file or a preset's name ({', '.join(preset_names())})")
     path = find_terrain(text)
     if not path.exists() and path.name == text:
         raise _UsageError(f"terrain '{text}': no such file, and no preset of that name ({', '.join(preset_names())})")

@@ -48,11 +48,12 @@ def test_a_file_here_wins_over_a_preset_of_the_same_name(tmp_path: Path, monkeyp
     assert find_terrain("flat.json") == Path("flat.json")
 
 
-def test_an_unknown_name_lists_the_presets(capsys: pytest.CaptureFixture[str]) -> None:
-    """A name that is neither a file nor a preset: exit 2, one line naming it and the presets there are."""
-    assert main(["walk", "no_such_preset"]) == 2
+@pytest.mark.parametrize("name", ["no_such_preset", ""])
+def test_an_unknown_name_lists_the_presets(name: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """A name that is neither a file nor a preset (or none): exit 2, one line naming it and the presets."""
+    assert main(["walk", name]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "no_such_preset" in err[0] and "paper_stairs" in err[0]
+    assert len(err) == 1 and name in err[0] and "paper_stairs" in err[0]
 
 
 def test_out_folder_is_refused_before_simulating(
