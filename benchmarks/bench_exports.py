@@ -22,7 +22,10 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 from unittest import mock
+
+import numpy as np
 
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.resources import preset_path
@@ -49,6 +52,17 @@ def show(name: str, cpu: list[float], wall: list[float]) -> float:
     return statistics.median(cpu)
 
 
+def plain(value: Any, digits: int = 6) -> Any:
+    """The document as ``rounded`` makes it, without the rounding (arrays become lists)."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
@@ -61,7 +75,7 @@ def main() -> None:
         result = simulate(terrain, WalkParams(max_time=300.0), seed=1)
         print(f"{name}: {result.outcome}, {result.sim_time:.1f} s simulated, {len(result.log.frames)} frames")
         rounded = show("to_json (rounded)", *timed(result.to_json, args.repeats))
-        with mock.patch("meltran_viz.result.rounded", lambda value, digits=6: value):
+        with mock.patch("meltran_viz.result.rounded", plain):
             raw = show("to_json (not rounded)", *timed(result.to_json, args.repeats))
         print(f"  {'rounding costs':28s} x{rounded / raw:.2f} of the unrounded document")
         doc = result.to_json()

@@ -47,7 +47,8 @@ class WalkResult:
     def to_json(self) -> dict[str, Any]:
         """The ``meltran-walk/1`` document of docs/formats.md."""
         log = self.log
-        frames = log.frames
+        column = log.frames.column
+        t, com, left, right = column("t"), column("com").reshape(-1, 2), *_soles(column)
         doc = {
             "format": FORMAT,
             "terrain": self.terrain,
@@ -66,19 +67,19 @@ class WalkResult:
                 "step": [s.step for s in log.profile],
             },
             "com": {
-                "t": [f.t for f in frames],
-                "x": [f.com[0] for f in frames],
-                "z": [f.com[1] for f in frames],
-                "vx": [f.com_vx for f in frames],
-                "x_ref": [f.x_ref for f in frames],
-                "u1": [f.u1 for f in frames],
+                "t": t,
+                "x": com[:, 0],
+                "z": com[:, 1],
+                "vx": column("com_vx"),
+                "x_ref": column("x_ref"),
+                "u1": column("u1"),
             },
             "feet": {
-                "t": [f.t for f in frames],
-                "left_x": [f.left[0] for f in frames],
-                "left_z": [f.left[1] for f in frames],
-                "right_x": [f.right[0] for f in frames],
-                "right_z": [f.right[1] for f in frames],
+                "t": t,
+                "left_x": left[:, 0],
+                "left_z": left[:, 1],
+                "right_x": right[:, 0],
+                "right_z": right[:, 1],
             },
             "decisions": [
                 {"t": d.t, "phase": d.phase, "kind": d.kind, "reason": d.reason, "p1": d.p1, "p2": d.p2}
@@ -91,6 +92,11 @@ class WalkResult:
         return {**rounded(doc), "params": doc["params"]}  # parameters exactly as given
 
 
+def _soles(column: Any) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 2) world (x, z) of the left and right soles of every frame [m]."""
+    return column("left").reshape(-1, 2), column("right").reshape(-1, 2)
+
+
 def rounded(value: Any, digits: int = DIGITS) -> Any:
     """``value`` with every float rounded to ``digits`` decimals (lists and dicts walked through).
 
@@ -100,6 +106,8 @@ def rounded(value: Any, digits: int = DIGITS) -> Any:
     """
     if isinstance(value, float):
         return round(value, digits)
+    if isinstance(value, np.ndarray):
+        return np.round(value.astype(float), digits).tolist()
     if isinstance(value, dict):
         return {k: rounded(v, digits) for k, v in value.items()}
     if isinstance(value, list | tuple):
