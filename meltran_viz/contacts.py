@@ -15,7 +15,7 @@ step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
 integrate joint-space damping implicitly (the servo of ``multibody.py``); it is
 passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
 
-Surfaces (CONTRACTS.md §1): every tread is a horizontal plane (normal world +z)
+Surfaces (docs/formats.md §1): every tread is a horizontal plane (normal world +z)
 over its x range; every step or ditch edge is a vertical riser wall (normal -x
 facing a wall that rises ahead, +x for one that falls ahead) from the lower
 side's tread (or -infinity over a ditch) up to the higher tread; the top corner
@@ -67,7 +67,7 @@ class Contact:
 
 
 class Ground:
-    """The terrain's treads and risers as contact surfaces (CONTRACTS.md §1)."""
+    """The terrain's treads and risers as contact surfaces (docs/formats.md §1)."""
 
     def __init__(self, terrain: Terrain) -> None:
         self.terrain = terrain

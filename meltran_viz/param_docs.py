@@ -66,7 +66,7 @@ ALLOWED: dict[str, str] = {
     # fields other branches add (their ranges as their checks say)
     "swing_margin": "[0, swing_clearance]",
     "line_blend": "[0, 0.2]",
-    "mu": "(0, 2]",
+    "mu": ">= 0",
     "landing_margin": "[0, 0.03]",
     "planner": "paper, longest_step, or MODULE:NAME",
     "planner_time_limit": "(0, 60]",
