@@ -238,7 +238,9 @@ def test_readme_opens_with_exactly_the_two_set_up_commands() -> None:
     lines = [ln for ln in block.split("```", 1)[0].splitlines() if ln.strip()]
     assert len(lines) == 2 and "python app.py" in lines[0] and "python -m pytest" in lines[1]
     assert lines[1].startswith("pip install -e '.[test]' && python -m pytest")
-    assert "Python 3.10" in preamble and "python3 -m venv .venv" in preamble
+    root = Path(__file__).resolve().parent.parent
+    needed = re.search(r'requires-python = ">=(\d+\.\d+)"', (root / "pyproject.toml").read_text()).group(1)
+    assert f"Python {needed} or newer" in preamble and "python3 -m venv .venv" in preamble
 
 
 def test_a_range_table_in_params_gives_the_allowed_spans(monkeypatch: pytest.MonkeyPatch) -> None:
