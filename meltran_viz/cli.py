@@ -42,7 +42,8 @@ def _parser(prog: str = PROG) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=prog,
         description="Meltran II walking over ground it senses 30 cm ahead (Kajita & Tani): "
-        "headless walks, the browser playground, and the paper's figures. Units are SI (m, s, kg, N).",
+        "headless walks, the browser playground, the paper's figures and studies of many walks. "
+        "Units are SI (m, s, kg, N).",
         epilog=f"'{prog} COMMAND --help' explains each command and its parameters with units.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
