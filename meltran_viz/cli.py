@@ -70,6 +70,11 @@ def _add_walk(sub: argparse._SubParsersAction) -> None:
         "--seed", type=int, default=0, help="random seed: sensor noise and dropouts, body-pitch phase (default 0)"
     )
     walk.add_argument("--max-time", type=float, help="simulated time limit [s] (default 120)")
+    walk.add_argument(
+        "--planner",
+        metavar="NAME|MODULE:NAME",
+        help="foothold planner: a built-in (paper, the default; longest_step) or MODULE:NAME (docs/formats.md §6)",
+    )
     walk.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a parameter, see below")
     walk.set_defaults(run=_walk)
 
@@ -192,6 +197,8 @@ def _walk(args: argparse.Namespace) -> int:
     from .walk import check_terrain, simulate
 
     params = _params(args.set, args.max_time)
+    if args.planner is not None:
+        params = params.with_text("planner", args.planner)
     out = _out_path(args.out)
     source = _terrain_path(args.terrain)
     terrain = Terrain.load(source)
@@ -248,6 +255,9 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None, prog: str)
     except (_UsageError, MeltranError, OSError, ValueError) as err:
         print(f"{prog}: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

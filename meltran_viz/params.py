@@ -66,7 +66,7 @@ class WalkParams:
     max_time: float = 120.0  # [s] simulated time limit (outcome "timeout")
     # Contact (multibody plant).
     mu: float = 0.8  # [-] friction coefficient sole-ground (rubber sheet on plywood)
-    # Foothold planner (CONTRACTS.md §6): a built-in's name ("paper", "longest_step") or "MODULE:NAME".
+    # Foothold planner (docs/formats.md §6): a built-in's name ("paper", "longest_step") or "MODULE:NAME".
     planner: str = "paper"
     planner_time_limit: float = 0.5  # [s] wall time one planner call may take
 

@@ -1,4 +1,4 @@
-"""Foothold planners you can bring: the View a planner sees, the Plan it returns, and the referee (CONTRACTS.md §6).
+"""Foothold planners you can bring: the View a planner sees, the Plan it returns, and the referee (docs/formats.md §6).
 
 A planner is a plain callable ``plan(view) -> Plan``, called at mid-stance of
 each support phase (or at its turning point, patterns I/III), the instant §6.3
@@ -67,7 +67,7 @@ class View:
 
 @dataclass(frozen=True)
 class Plan:
-    """What a planner asks for (CONTRACTS.md §6).
+    """What a planner asks for (docs/formats.md §6).
 
     ``kind``: ``walk`` (P1 then P2 ahead), ``stepping`` (P1 ahead, P2 behind
     it: Fig 8), ``stop`` (a last step to P1, then rest), ``goal`` (a last step

@@ -398,7 +398,7 @@ class Walker:
 
     # -------------------------------------------------------------- planning
     def _plan(self) -> None:
-        """At mid-stance (or the turning point): ask the planner for the next footholds (§6.3, CONTRACTS §6)."""
+        """At mid-stance (or the turning point): ask the planner for the next footholds (§6.3, docs/formats.md §6)."""
         sp = self._support
         sp.planned, sp.t_plan = True, self.t
         if sp.committed is not None:

@@ -1,4 +1,4 @@
-"""Planners you bring (CONTRACTS.md §6): the loader, the built-ins, the time limit and the referee."""
+"""Planners you bring (docs/formats.md §6): the loader, the built-ins, the time limit and the referee."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The planner choice (Params tab) and the planner comparison (Compare tab) of one browser tab (CONTRACTS §6).
+"""The planner choice (Params tab) and the planner comparison (Compare tab) of one browser tab (docs/formats.md §6).
 
 The comparison walks two planners on the ground in force, headless, in a
 worker thread (``simulate``: the engine's physics, none here), so that a slow

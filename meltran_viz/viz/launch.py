@@ -35,8 +35,8 @@ def serve(
     taken = playground.port
     note = f" (port {port} was busy)" if port and taken != port else ""
     shown = f"[{host}]" if ":" in host else host
-    say(f"meltran_viz playground on http://{shown}:{taken}{note}; Ctrl-C to stop")
-    try:
+    try:  # from the line on, Ctrl-C is a clean stop (it may come as soon as the line is read)
+        say(f"meltran_viz playground on http://{shown}:{taken}{note}; Ctrl-C to stop")
         (stop or threading.Event()).wait()
     except KeyboardInterrupt:
         pass
