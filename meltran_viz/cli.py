@@ -5,13 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import MeltranError
+from .errors import MeltranError, one_line, safe_text
+from .files import write_atomic
 from .params import WalkParams, field_names
 
 
@@ -80,7 +79,7 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
     for item in settings:
         name, sep, value = item.partition("=")
         if not sep:
-            raise _UsageError(f"--set expects NAME=VALUE, got '{item}'")
+            raise _UsageError(f"--set expects NAME=VALUE, got '{safe_text(item, 60)}'")
         params = params.with_text(name.strip(), value)
     if max_time is not None:
         if not (math.isfinite(max_time) and max_time > 0):
@@ -90,24 +89,16 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
 
 
 def _write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        os.chmod(tmp, 0o666 & ~umask)  # as an ordinary new file, not mkstemp's 0600
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write ``text`` to ``path`` through a temporary file and a rename (``files.write_atomic``)."""
+    write_atomic(path, text, overwrite=True)
 
 
 def _walk(args: argparse.Namespace) -> int:
     from .terrain import Terrain
     from .walk import check_terrain, simulate
 
+    if not 0 <= args.seed < 2**63:
+        raise _UsageError(f"--seed must be a whole number in [0, 2**63), got {one_line(args.seed)[:40]}")
     params = _params(args.set, args.max_time)
     if args.planner is not None:
         params = params.with_text("planner", args.planner)
@@ -126,13 +117,23 @@ def _walk(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``meltran-viz``; returns the exit code (0 whatever the outcome, 2 for bad input)."""
+    """Entry point of ``meltran-viz``; returns the exit code (0 whatever the outcome, 2 for bad input).
+
+    Every refusal is one printable line (``errors.one_line``); an unexpected
+    error is one line too, with exit status 1, never a traceback.
+    """
     try:
         args = _parser().parse_args(argv)
         return _study(args) if args.command == "study" else _walk(args)
-    except (_UsageError, MeltranError, OSError, ValueError) as err:
-        print(f"meltran-viz: error: {err}", file=sys.stderr)
+    except (_UsageError, MeltranError, OSError, ValueError, OverflowError, RecursionError) as err:
+        print(f"meltran-viz: error: {one_line(err)}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("meltran-viz: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:  # a bug: say so in one line, never a traceback
+        print(f"meltran-viz: internal error: {type(err).__name__}: {one_line(err)}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -8,14 +8,97 @@ meaning "take it from the robot model".
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import ParameterError
+from .errors import ParameterError, safe_text
 
 GRAVITY = 9.81  # [m/s^2]
 PLANT_NAMES = ("point_mass", "multibody")  # the bodies a walk can simulate (plant.py's make_plant)
+
+
+# (low, high, low open, high open, unit): the physical range of each parameter. Combinations
+# (s_min < s_max, d < s_min/2, v_bar below eq (4)'s limit, ...) are checked after these.
+RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
+    "s_max": (0.0, 0.40, True, False, "[m]"),
+    "s_min": (0.0, 0.40, True, False, "[m]"),
+    "s_d": (0.0, 0.40, True, False, "[m]"),
+    "s_step": (0.0, 0.40, True, False, "[m]"),
+    "d": (0.0, 0.20, True, False, "[m]"),
+    "step_threshold": (0.0, 0.05, True, False, "[m]"),
+    "max_step_height": (0.0, 0.10, True, False, "[m]"),
+    "y_c": (0.0, 1.0, True, False, "[m]"),
+    "v_bar": (0.0, 2.0, True, False, "[m/s]"),
+    "x_turn": (0.001, 0.20, False, False, "[m]"),
+    "k_p": (0.0, 1e5, False, False, "[N m/m]"),
+    "k_d": (0.0, 1e4, False, False, "[N m s/m]"),
+    "k_i": (0.0, 1e6, False, False, "[N m/(m s)]"),
+    "dt_control": (1e-4, 0.005, False, False, "[s]"),
+    "dt_sense": (1e-4, 0.02, False, False, "[s] (samples about 1 cm apart at most)"),
+    "swing_clearance": (0.0, 0.10, True, False, "[m]"),
+    "rest_swing_time": (0.0, 5.0, True, False, "[s]"),
+    "double_support_fraction": (0.0, 0.5, True, True, "[-]"),
+    "sensor_noise": (0.0, 0.01, False, False, "[m]"),
+    "sensor_dropout": (0.0, 1.0, False, True, "[-]"),
+    "pitch_error": (0.0, math.radians(5), False, False, "[rad] (5 deg at most)"),
+    "pitch_period": (0.1, 60.0, False, False, "[s]"),
+    "mass_error": (-0.5, 1.0, True, True, "[-]"),
+    "y_c_error": (-0.3, 0.3, True, True, "[-]"),
+    "push_time": (-600.0, 600.0, False, False, "[s] (negative: no push)"),
+    "push_impulse": (0.0, 20.0, False, False, "[N s]"),
+    "max_stepping_cycles": (1, 100, False, False, "[-]"),
+    "max_time": (0.0, 600.0, True, False, "[s] of simulated time"),
+    "mu": (0.0, 5.0, False, False, "[-]"),
+    "planner_time_limit": (0.0, 60.0, True, False, "[s]"),
+}
+
+
+def _num(value: object) -> str:
+    """A number as a message shows it (short), anything else as safe text."""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return safe_text(value, 40)
+
+
+def _span(name: str, lo: float, hi: float) -> str:
+    _, _, lo_open, hi_open, _ = RANGES[name]
+    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
+def _within(name: str, value: float, lo: float, hi: float) -> bool:
+    _, _, lo_open, hi_open, _ = RANGES[name]
+    above = value > lo if lo_open else value >= lo
+    below = value < hi if hi_open else value <= hi
+    return above and below
+
+
+def _checked(name: str, value: object, default: object, kind: object) -> object:
+    """``value`` of the field ``name`` in the type of its default (ints become floats), or a ParameterError."""
+    if isinstance(default, bool) or isinstance(value, bool):
+        if not isinstance(value, bool) or not isinstance(default, bool):
+            raise ParameterError(name, f"must be {'true or false' if isinstance(default, bool) else 'a number'}")
+        return value
+    if isinstance(default, int):
+        if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+            return int(value)
+        if not isinstance(value, int):
+            raise ParameterError(name, f"must be a whole number, got {_num(value)}")
+        return value
+    if isinstance(default, float) or (value is not None and "float" in str(kind)):
+        if not isinstance(value, int | float):
+            raise ParameterError(name, f"must be a number, got {safe_text(type(value).__name__)}")
+        try:
+            number = float(value)
+        except OverflowError:
+            raise ParameterError(name, "must be a finite number, got an integer too large for a float") from None
+        if not math.isfinite(number):
+            raise ParameterError(name, f"must be a finite number, got {number}")
+        return number
+    if isinstance(default, str) and not isinstance(value, str):
+        raise ParameterError(name, f"must be text, got {safe_text(type(value).__name__)}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -71,68 +154,32 @@ class WalkParams:
     planner_time_limit: float = 0.5  # [s] wall time one planner call may take
 
     def __post_init__(self) -> None:
+        """Refuse any value outside its physical range, naming that parameter; then the combinations."""
         for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, float) and not math.isfinite(value):
-                raise ParameterError(f.name, f"must be a finite number, got {value}")
-        positive = [
-            "s_max",
-            "s_min",
-            "s_d",
-            "s_step",
-            "step_threshold",
-            "max_step_height",
-            "y_c",
-            "v_bar",
-            "x_turn",
-            "dt_control",
-            "dt_sense",
-            "swing_clearance",
-            "rest_swing_time",
-            "max_time",
-        ]
-        for name in positive:
-            if getattr(self, name) <= 0:
-                raise ParameterError(name, f"must be > 0, got {getattr(self, name)}")
-        non_negative = ["k_p", "k_d", "k_i", "sensor_noise", "pitch_error", "push_impulse", "mu"]
-        for name in non_negative:
-            if getattr(self, name) < 0:
-                raise ParameterError(name, f"must be >= 0, got {getattr(self, name)}")
-        if self.d is not None and not (0 < self.d < self.s_min / 2):
-            raise ParameterError("d", f"must be in (0, s_min/2) = (0, {self.s_min / 2}), got {self.d}")
+            object.__setattr__(self, f.name, _checked(f.name, getattr(self, f.name), f.default, f.type))
+        for name, (lo, hi, _, _, unit) in RANGES.items():
+            value = getattr(self, name)
+            if value is not None and not _within(name, value, lo, hi):
+                raise ParameterError(name, f"must be in {_span(name, lo, hi)} {unit}, got {_num(value)}")
+        self._check_combinations()
+
+    def _check_combinations(self) -> None:
+        """Ranges that depend on other parameters (Table 2's order, eq (4)'s exchange point)."""
         if self.s_min >= self.s_max:
-            raise ParameterError("s_min", f"must be < s_max = {self.s_max}, got {self.s_min}")
+            raise ParameterError("s_min", f"must be < s_max = {_num(self.s_max)} [m], got {_num(self.s_min)}")
         if not self.s_min <= self.s_d <= self.s_max:
-            raise ParameterError("s_d", f"must lie in [s_min, s_max] = [{self.s_min}, {self.s_max}]")
+            raise ParameterError("s_d", f"must lie in [s_min, s_max] = [{self.s_min}, {self.s_max}] [m]")
         if self.s_step >= self.s_min:
-            raise ParameterError("s_step", f"must be < s_min = {self.s_min}, got {self.s_step}")
+            raise ParameterError("s_step", f"must be < s_min = {self.s_min} [m], got {_num(self.s_step)}")
+        if self.d is not None and not self.d < self.s_min / 2:
+            raise ParameterError("d", f"must be in (0, s_min/2) = (0, {self.s_min / 2}) [m], got {_num(self.d)}")
         if self.x_turn >= self.s_min / 2:
-            raise ParameterError("x_turn", f"must be < s_min/2 = {self.s_min / 2}, got {self.x_turn}")
-        if not 0 <= self.sensor_dropout < 1:
-            raise ParameterError("sensor_dropout", f"must be in [0, 1), got {self.sensor_dropout}")
-        if not 0 < self.double_support_fraction < 0.5:
-            raise ParameterError("double_support_fraction", "must be in (0, 0.5)")
-        if not -0.5 < self.mass_error < 1.0:
-            raise ParameterError("mass_error", f"must be in (-0.5, 1.0), got {self.mass_error}")
-        if not -0.3 < self.y_c_error < 0.3:
-            raise ParameterError("y_c_error", f"must be in (-0.3, 0.3), got {self.y_c_error}")
-        if self.pitch_error > math.radians(5):
-            raise ParameterError("pitch_error", "must be at most 5 deg (0.0873 rad)")
-        if not 1e-4 <= self.dt_control <= 0.005:
-            raise ParameterError("dt_control", f"must be in [0.0001, 0.005] s, got {self.dt_control}")
-        if not self.dt_control <= self.dt_sense <= 0.02:
-            raise ParameterError(
-                "dt_sense", f"must be in [dt_control, 0.02] s (samples 1 cm apart), got {self.dt_sense}"
-            )
+            raise ParameterError("x_turn", f"must be < s_min/2 = {self.s_min / 2} [m], got {_num(self.x_turn)}")
+        if not self.dt_control <= self.dt_sense:
+            raise ParameterError("dt_sense", f"must be >= dt_control = {self.dt_control} [s]")
         ratio = self.dt_sense / self.dt_control
         if abs(ratio - round(ratio)) > 1e-6:
             raise ParameterError("dt_sense", f"must be a whole multiple of dt_control = {self.dt_control} s")
-        if self.max_time > 600.0:
-            raise ParameterError("max_time", f"must be at most 600 s of simulated time, got {self.max_time}")
-        if self.swing_clearance > 0.10:
-            raise ParameterError("swing_clearance", f"must be at most 0.10 m, got {self.swing_clearance}")
-        if self.max_step_height > 0.10:
-            raise ParameterError("max_step_height", f"must be at most 0.10 m, got {self.max_step_height}")
         v_limit = self.omega * math.sqrt(self.s_min**2 - self.x_turn**2)
         if self.v_bar >= v_limit:
             raise ParameterError(
@@ -141,13 +188,12 @@ class WalkParams:
                 " falls outside the step",
             )
         if self.plant not in PLANT_NAMES:
-            raise ParameterError("plant", f"must be one of {', '.join(PLANT_NAMES)}, got {self.plant!r}")
+            names = ", ".join(PLANT_NAMES)
+            raise ParameterError("plant", f"must be one of {names}, got {safe_text(self.plant, 40)!r}")
         if not isinstance(self.planner, str) or not self.planner.strip():
-            raise ParameterError("planner", f"must be a built-in's name or MODULE:NAME, got {self.planner!r}")
-        if not 0 < self.planner_time_limit <= 60.0:
-            raise ParameterError("planner_time_limit", f"must be in (0, 60] s, got {self.planner_time_limit}")
-        if self.max_stepping_cycles < 1:
-            raise ParameterError("max_stepping_cycles", "must be >= 1")
+            raise ParameterError(
+                "planner", f"must be a built-in's name or MODULE:NAME, got {safe_text(self.planner, 60)!r}"
+            )
 
     @property
     def omega(self) -> float:
@@ -183,30 +229,35 @@ def field_names() -> list[str]:
 def parse_value(name: str, text: str) -> Any:
     """Parse the text of one parameter value by the type of the field ``name``."""
     if name not in _FIELDS:
-        raise ParameterError(name, f"unknown parameter; known: {', '.join(_FIELDS)}")
+        near = difflib.get_close_matches(name, list(_FIELDS), n=3)
+        hint = f"did you mean {', '.join(near)}?" if near else "see --help or WalkParams for the names"
+        raise ParameterError(name, f"unknown parameter; {hint}")
     default = _FIELDS[name].default
+    if not isinstance(text, str):
+        raise ParameterError(name, f"expected text, got {safe_text(type(text).__name__)}")
     text = text.strip()
+    shown = f"'{safe_text(text, 40)}'"
     if isinstance(default, bool):
         if text.lower() in ("1", "true", "yes", "on"):
             return True
         if text.lower() in ("0", "false", "no", "off"):
             return False
-        raise ParameterError(name, f"expected true or false, got '{text}'")
+        raise ParameterError(name, f"expected true or false, got {shown}")
     if isinstance(default, str):
         return text
     if isinstance(default, int):
         try:
-            return int(text)
+            return int(text) if len(text) <= 40 else int("x")
         except ValueError:
-            raise ParameterError(name, f"expected a whole number, got '{text}'") from None
+            raise ParameterError(name, f"expected a whole number, got {shown}") from None
     if name == "d" and text.lower() in ("none", "model", ""):
         return None
     try:
-        value = float(text)
+        value = float(text) if len(text) <= 400 else float("x")
     except ValueError:
-        raise ParameterError(name, f"expected a number, got '{text}'") from None
+        raise ParameterError(name, f"expected a number, got {shown}") from None
     if not math.isfinite(value):
-        raise ParameterError(name, f"must be a finite number, got '{text}'")
+        raise ParameterError(name, f"must be a finite number, got {shown}")
     return value
 
 

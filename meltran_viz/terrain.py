@@ -9,12 +9,9 @@ segments laid left to right from ``x0``, each a tread of some height or a ditch
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
 import math
-import os
-import secrets
 from bisect import bisect_right
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -25,14 +22,20 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ParameterError, TerrainError
+from .errors import ParameterError, TerrainError, TerrainExistsError, safe_text
+from .files import MAX_FILE_BYTES, FileTooLarge, NotRegularFile, read_bounded, write_atomic
 
 FORMAT = "meltran-terrain/1"
 TOP_KEYS = ("format", "name", "description", "x0", "start", "goal", "segments")
 SEGMENT_KEYS = ("length", "height")
 X0_DEFAULT = -0.30  # [m]
 START_DEFAULT = 0.0  # [m]
-MAX_COORDINATE = 1000.0  # [m] no length, height or position in a terrain file may exceed this
+MAX_COORDINATE = 1000.0  # [m] no length or position in a terrain file may exceed this
+MAX_HEIGHT = 10.0  # [m] no tread lies further than this above or below z = 0
+MIN_LENGTH = 1e-4  # [m] shortest segment (well below the sensor's 1 cm sample spacing)
+MAX_SEGMENTS = 1000  # [-] most segments a terrain may have
+MAX_NAME = 120  # [chars] longest terrain name (one line)
+MAX_DESCRIPTION = 4000  # [chars] longest description
 EDGE_TOLERANCE = 1e-9  # [m] an edge this close to an end of the check_start range counts as outside it
 HEIGHT_LIMIT = 0.20  # [m] Terrain.random keeps tread heights within [-HEIGHT_LIMIT, HEIGHT_LIMIT]
 RANDOM_LAST_TREAD = 0.60  # [m] length of the last tread of Terrain.random
@@ -40,13 +43,19 @@ RANDOM_GOAL_MARGIN = 0.30  # [m] Terrain.random puts the goal this far before th
 
 
 def _show(value: object) -> str:
-    """A value as a message shows it: JSON spelling and, for non-numbers, the JSON type."""
+    """A value as a message shows it: short JSON spelling and, for non-numbers, the JSON type."""
+    if isinstance(value, list):
+        return f"an array of {len(value)} items"
+    if isinstance(value, dict):
+        return f"an object with {len(value)} keys"
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**15:
+        return f"an integer of {len(str(abs(value))) if abs(value) < 10**4000 else 'over 4000'} digits"
     try:
-        text = json.dumps(value)
+        text = json.dumps(value[:200] if isinstance(value, str) else value)
     except (TypeError, ValueError):
-        return repr(value)
-    kind = {bool: "boolean", str: "string", list: "array", dict: "object"}.get(type(value))
-    return f"{text} ({kind})" if kind else text
+        text = repr(value)
+    kind = {bool: "boolean", str: "string"}.get(type(value))
+    return f"{safe_text(text, 60)} ({kind})" if kind else safe_text(text, 60)
 
 
 class _DuplicateKey(Exception):
@@ -61,15 +70,25 @@ def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return dict(pairs)
 
 
-def _number(value: object, field: str, unit: str = "[m]") -> float:
-    """``value`` as a finite float, or a TerrainError; booleans are not numbers."""
+def _number(value: object, field: str, unit: str = "[m]", bound: float = MAX_COORDINATE) -> float:
+    """``value`` as a finite float within +-``bound``, or a TerrainError; booleans are not numbers."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise TerrainError("<terrain>", field, f"a number {unit}, got {_show(value)}")
-    if not math.isfinite(value):
+    if isinstance(value, float) and not math.isfinite(value):
         raise TerrainError("<terrain>", field, f"a finite number {unit}, got {_show(value)}")
-    if abs(value) > MAX_COORDINATE:
-        raise TerrainError("<terrain>", field, f"a number within +-{MAX_COORDINATE:g} {unit}, got {_show(value)}")
+    if abs(value) > bound:  # exact for ints of any size: no OverflowError
+        raise TerrainError("<terrain>", field, f"a number within +-{bound:g} {unit}, got {_show(value)}")
     return float(value)
+
+
+def _text(value: object, field: str, limit: int, one_line: bool) -> str:
+    if not isinstance(value, str):
+        raise TerrainError("<terrain>", field, f"a string, got {_show(value)}")
+    if len(value) > limit:
+        raise TerrainError("<terrain>", field, f"at most {limit} characters, got {len(value)}")
+    if one_line and not all(ch.isprintable() for ch in value):
+        raise TerrainError("<terrain>", field, f"one line of printable text, got {_show(value)}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -83,9 +102,11 @@ class Segment:
         length = _number(self.length, "length")
         if length <= 0:
             raise TerrainError("<terrain>", "length", f"a length > 0 [m], got {_show(self.length)}")
+        if length < MIN_LENGTH:
+            raise TerrainError("<terrain>", "length", f"a length >= {MIN_LENGTH:g} [m], got {_show(self.length)}")
         object.__setattr__(self, "length", length)
         if self.height is not None:
-            object.__setattr__(self, "height", _number(self.height, "height", "[m] or null for a ditch"))
+            object.__setattr__(self, "height", _number(self.height, "height", "[m] or null for a ditch", MAX_HEIGHT))
 
     @property
     def is_ditch(self) -> bool:
@@ -128,9 +149,12 @@ class Terrain:
         object.__setattr__(self, "segments", tuple(self.segments))
         for field in ("x0", "start", "goal"):
             object.__setattr__(self, field, _number(getattr(self, field), field))
-        for field in ("name", "description"):
-            if not isinstance(getattr(self, field), str):
-                raise TerrainError("<terrain>", field, f"a string, got {_show(getattr(self, field))}")
+        if len(self.segments) > MAX_SEGMENTS:
+            raise TerrainError("<terrain>", "segments", f"at most {MAX_SEGMENTS} segments, got {len(self.segments)}")
+        _text(self.name, "name", MAX_NAME, one_line=True)
+        _text(self.description, "description", MAX_DESCRIPTION, one_line=False)
+        if self.x_end - self.x0 > MAX_COORDINATE:
+            raise TerrainError("<terrain>", "segments", f"a total length within {MAX_COORDINATE:g} [m]")
         span = f"[x0={self.x0:.4g}, x_end={self.x_end:.4g}] m"
         if not self.x0 <= self.goal <= self.x_end:
             raise TerrainError("<terrain>", "goal", f"a position within the terrain {span}, got {self.goal:.4g}")
@@ -157,6 +181,8 @@ class Terrain:
         raw = data["segments"]
         if not isinstance(raw, list) or not raw:
             raise TerrainError(source, "segments", f"a non-empty list of segment objects, got {_show(raw)}")
+        if len(raw) > MAX_SEGMENTS:
+            raise TerrainError(source, "segments", f"at most {MAX_SEGMENTS} segments, got {len(raw)}")
         segments = tuple(_segment_from_dict(item, f"segments[{i}]", source) for i, item in enumerate(raw))
         try:
             return cls(
@@ -175,9 +201,12 @@ class Terrain:
         """Read and validate a terrain file; any problem is a TerrainError naming the file."""
         source = str(path)
         try:
-            text = Path(path).read_text(encoding="utf-8")
+            text = read_bounded(path, MAX_FILE_BYTES).decode("utf-8")
         except UnicodeDecodeError as err:
             raise TerrainError(source, "<file>", f"UTF-8 text: {err.reason} at byte {err.start}") from None
+        except (NotRegularFile, FileTooLarge) as err:
+            expected = f"a regular terrain file of at most {MAX_FILE_BYTES} bytes: {err}"
+            raise TerrainError(source, "<file>", expected) from None
         except OSError as err:
             raise TerrainError(source, "<file>", f"a readable file: {err.strerror or err}") from None
         try:
@@ -189,9 +218,11 @@ class Terrain:
             raise TerrainError(source, "<json>", expected) from None
         except RecursionError:
             raise TerrainError(source, "<json>", "valid JSON: nested too deeply") from None
+        except ValueError as err:  # an integer of more than 4300 digits
+            raise TerrainError(source, "<json>", f"valid JSON numbers: {err}") from None
         terrain = cls.from_dict(data, source)
         if not terrain.name:  # a file without a name is called after itself
-            terrain = dataclasses.replace(terrain, name=Path(path).stem)
+            terrain = dataclasses.replace(terrain, name=safe_text(Path(path).stem, MAX_NAME))
         return terrain
 
     def to_dict(self) -> dict[str, Any]:
@@ -207,28 +238,20 @@ class Terrain:
         }
 
     def save(self, path: str | Path, *, overwrite: bool = False) -> None:
-        """Write the terrain file atomically: a temporary file beside it, fsync, then os.replace.
+        """Write the terrain file atomically (``files.write_atomic``): a temporary file, fsync, then a link or rename.
 
-        Refuses to replace an existing file unless ``overwrite``; a failed save
-        leaves the old file as it was and no temporary file behind.
+        A new file is created exclusively: if another writer creates ``path``
+        first (or it exists), this raises ``TerrainExistsError`` and writes
+        nothing; ``overwrite`` replaces it. A failed save leaves the old file as
+        it was and no temporary file behind.
         """
         path, source = Path(path), str(path)
-        if not overwrite and path.exists():
-            raise TerrainError(source, "<file>", "a new file: it exists already (pass overwrite=True)")
-        tmp = path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp")
         try:
-            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(_dumps(self.to_dict()))
-                f.flush()
-                os.fsync(f.fileno())
-            os.replace(tmp, path)
-        except BaseException as err:
-            tmp.unlink(missing_ok=True)
-            if isinstance(err, OSError):
-                raise TerrainError(source, "<file>", f"a writable file: {err.strerror or err}") from err
-            raise
-        _fsync_dir(path.parent)
+            write_atomic(path, _dumps(self.to_dict()), overwrite=overwrite)
+        except FileExistsError:
+            raise TerrainExistsError(source, "<file>", "a new file: it exists already (pass overwrite=True)") from None
+        except OSError as err:
+            raise TerrainError(source, "<file>", f"a writable file: {err.strerror or err}") from err
 
     # -- geometry ------------------------------------------------------------------------------------
 
@@ -385,16 +408,6 @@ def _dumps(doc: dict[str, Any]) -> str:
     head = [f"  {json.dumps(k)}: {json.dumps(v, allow_nan=False)}" for k, v in doc.items() if k != "segments"]
     rows = ",\n".join(f"    {json.dumps(s, allow_nan=False)}" for s in doc["segments"])
     return "{\n" + ",\n".join(head) + ',\n  "segments": [\n' + rows + "\n  ]\n}\n"
-
-
-def _fsync_dir(folder: Path) -> None:
-    """Make a rename in ``folder`` durable where the platform allows it."""
-    with contextlib.suppress(OSError):
-        fd = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
 
 
 def _check_random_args(

@@ -12,7 +12,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ..errors import TerrainError
+from ..errors import TerrainError, TerrainExistsError
 from ..terrain import Segment, Terrain
 
 SAVE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
@@ -167,7 +167,10 @@ def save_terrain(terrain: Terrain, name: str, folder: Path, overwrite: bool = Fa
     if path.exists() and not overwrite:
         raise FileExistsError(path)
     named = _replace(terrain, name=name.strip())
-    named.save(path, overwrite=overwrite)
+    try:
+        named.save(path, overwrite=overwrite)
+    except TerrainExistsError:  # another tab created it since the check above: ask, never replace silently
+        raise FileExistsError(path) from None
     return path
 
 
