@@ -20,6 +20,7 @@ from ..lipm import Pattern, next_pattern
 from ..log import Decision, MapSnapshot
 from .inputs import Input, Press, Scrub, SetSpeed, Toggle
 from .playback import SPEED_MAX, SPEED_MIN
+from .safety import guarded
 from .scene import PATTERN_HEX
 
 Emit = Callable[[Input], None]
@@ -32,7 +33,7 @@ def on_user(handle: viser.GuiInputHandle, emit: Emit, make: Callable[[], Input])
         if event.client is not None:
             emit(make())
 
-    handle.on_update(callback)
+    handle.on_update(guarded(callback, f"field {handle.label!r}"))
 
 
 _FIG10_AT = {"I": (55, 75), "II": (185, 75), "III": (55, 195), "IV": (185, 195)}  # node centres in the SVG
@@ -206,7 +207,7 @@ class WalkPanel:
         self.gui_status = gui.add_html("")
         buttons = (self.gui_walk, self.gui_pause, self.gui_step, self.gui_reset)
         for name, button in zip(("walk", "pause", "step", "reset"), buttons, strict=True):
-            button.on_click(lambda _, name=name: emit(Press(name)))  # type: ignore[misc]
+            button.on_click(guarded(lambda _, name=name: emit(Press(name))))  # type: ignore[misc]
         on_user(self.gui_speed, emit, lambda: SetSpeed(float(self.gui_speed.value)))
         on_user(self.gui_time, emit, lambda: Scrub(float(self.gui_time.value)))
 

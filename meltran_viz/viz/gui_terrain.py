@@ -27,6 +27,7 @@ from .inputs import (
     SaveTerrain,
     SetGoal,
 )
+from .safety import guarded
 
 Emit = Callable[[Input], None]
 
@@ -92,11 +93,11 @@ class TerrainPanel:
         self.gui_description = gui.add_html("")
         self.gui_load = gui.add_button("Load preset")
         self.gui_goal = gui.add_text("Goal x [m]", "")
-        self.gui_segment = gui.add_number("Segment #", 1, min=1, step=1)
+        self.gui_segment = gui.add_number("Segment #", 1.0, min=1, step=1)  # a float: a typed 1e30 stays a number
         self.gui_add_step = gui.add_button("Add step after #")
         self.gui_add_ditch = gui.add_button("Add ditch after #")
         self.gui_remove = gui.add_button("Remove segment #")
-        self.gui_seed = gui.add_number("Seed", 0, step=1)  # no min: a bad seed is refused with a message
+        self.gui_seed = gui.add_number("Seed", 0.0, step=1)  # no min: a bad seed is refused with a message
         self.gui_random = gui.add_button("Random terrain")
         self.gui_message = gui.add_html("")
         self._segments = gui.add_folder("Segments")
@@ -110,16 +111,26 @@ class TerrainPanel:
     def _connect(self) -> None:
         emit = self._emit
         on_user(self.gui_preset, emit, lambda: LoadPreset(self.gui_preset.value))
-        self.gui_load.on_click(lambda _: emit(LoadPreset(self.gui_preset.value)))
+        self.gui_load.on_click(guarded(lambda _: emit(LoadPreset(self.gui_preset.value)), "button load"))
         on_user(self.gui_goal, emit, lambda: SetGoal(self.gui_goal.value))
         on_user(self.gui_name, emit, lambda: EditName(self.gui_name.value))
-        self.gui_add_step.on_click(lambda _: emit(AddSegment("step", int(self.gui_segment.value) - 1)))
-        self.gui_add_ditch.on_click(lambda _: emit(AddSegment("ditch", int(self.gui_segment.value) - 1)))
-        self.gui_remove.on_click(lambda _: emit(RemoveSegment(int(self.gui_segment.value) - 1)))
-        self.gui_random.on_click(lambda _: emit(RandomTerrain(float(self.gui_seed.value))))
-        self.gui_save.on_click(lambda _: emit(SaveTerrain(self.gui_name.value, overwrite=False)))
+        self.gui_add_step.on_click(
+            guarded(lambda _: emit(AddSegment("step", int(self.gui_segment.value) - 1)), "button add_step")
+        )
+        self.gui_add_ditch.on_click(
+            guarded(lambda _: emit(AddSegment("ditch", int(self.gui_segment.value) - 1)), "button add_ditch")
+        )
+        self.gui_remove.on_click(
+            guarded(lambda _: emit(RemoveSegment(int(self.gui_segment.value) - 1)), "button remove")
+        )
+        self.gui_random.on_click(guarded(lambda _: emit(RandomTerrain(float(self.gui_seed.value))), "button random"))
+        self.gui_save.on_click(
+            guarded(lambda _: emit(SaveTerrain(self.gui_name.value, overwrite=False)), "button save")
+        )
         # the confirmation is for the name it was asked about, whatever the name field says now
-        self.gui_overwrite.on_click(lambda _: emit(SaveTerrain(self._confirm, overwrite=True)))
+        self.gui_overwrite.on_click(
+            guarded(lambda _: emit(SaveTerrain(self._confirm, overwrite=True)), "button overwrite")
+        )
 
     def show_terrain(self, terrain: Terrain, rebuild: bool) -> None:
         """Show the terrain in the fields; ``rebuild`` lays the segment rows out again."""
@@ -149,7 +160,7 @@ class TerrainPanel:
 
     def show_seed(self, seed: int) -> None:
         if self.gui_seed.value != seed:
-            self.gui_seed.value = seed  # type: ignore[misc]
+            self.gui_seed.value = float(seed)  # type: ignore[misc]
 
     def show_message(self, text: str, ok: bool = False, segment: int | None = None) -> None:
         """A message next to the segment's fields (or under the terrain buttons)."""

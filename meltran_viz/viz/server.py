@@ -2,22 +2,38 @@
 
 A tab that connects gets its own session (terrain, walk, controls); closing
 it frees the session. All sessions share one robot model (read-only).
+Only the playground's own pages drive it (``access.AccessPolicy``, enforced by
+``gatekeeper.Gatekeeper``): other Hosts and Origins are refused, a server bound
+beyond loopback needs its access token, at most ``max_sessions`` tabs are
+served, and a client that stops reading is cut off so its session is freed.
+At start, temporary files of saves that were killed are removed from the
+terrains folder.
 """
 
 from __future__ import annotations
 
+import re
 import threading
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import viser
 
+from ..errors import safe_text
+from ..files import clean_stale_temps
 from ..resources import terrains_dir
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
 from .camera import FOV, camera_pose, framing
+from .access import AccessError, AccessPolicy, normalise_origin
+from .gatekeeper import HELLO_TIMEOUT, STALL_TIMEOUT, Gatekeeper
 from .session import Session
+
+MAX_SESSIONS = 16  # [-] browser tabs served at once (each is a thread and a walk)
+WATCH_PERIOD = 0.5  # [s] between sweeps for clients that do not read
+HOST_NAME = re.compile(r"[A-Za-z0-9._:-]{1,253}")  # an IPv4/IPv6 address or a DNS name
 
 # A session checks its stop flag before each scene update, but a tab can still close while one is being
 # sent; viser then warns once that the update will never be delivered. That is expected: not shown.
@@ -31,6 +47,18 @@ def load_start_terrain(path: Path, model: MeltranModel) -> Terrain:
     return terrain
 
 
+def check_server_args(host: str, port: int, allow_origins: Sequence[str], max_sessions: int) -> None:
+    """Refuse server options that cannot work (``AccessError``, one line naming the option)."""
+    if not isinstance(port, int) or not 0 <= port <= 65535:
+        raise AccessError(f"--port: a port number in 0..65535, got {safe_text(port, 20)}")
+    if not isinstance(max_sessions, int) or not 1 <= max_sessions <= 1024:
+        raise AccessError(f"--max-sessions: a whole number in 1..1024, got {safe_text(max_sessions, 20)}")
+    if not HOST_NAME.fullmatch(host):
+        raise AccessError(f"--host: an address or host name, got {safe_text(host, 60)!r}")
+    for origin in allow_origins:
+        normalise_origin(origin)  # raises AccessError naming the origin
+
+
 class Playground:
     """A running viser server with its sessions; ``stop()`` ends both."""
 
@@ -41,13 +69,30 @@ class Playground:
         port: int = 8080,
         model: MeltranModel | None = None,
         folder: Path | None = None,
+        *,
+        allow_origins: Sequence[str] = (),
+        max_sessions: int = MAX_SESSIONS,
+        stall_timeout: float = STALL_TIMEOUT,
+        hello_timeout: float = HELLO_TIMEOUT,
+        require_token: bool | None = None,
     ) -> None:
         self.terrain = terrain
         self.model = model or default_model()
         self.folder = folder or terrains_dir()  # presets are listed from and saved into this folder only
         self.sessions: dict[int, Session] = {}
         self._lock = threading.Lock()
+        clean_stale_temps(self.folder)
         self.server = viser.ViserServer(host=host, port=port, label="meltran_viz", verbose=False)
+        policy = AccessPolicy.for_server(host, self.port, allow_origins, require_token)
+        self.gate = Gatekeeper(policy, max_sessions, stall_timeout=stall_timeout, hello_timeout=hello_timeout)
+        try:
+            self.gate.install(self.server)
+        except RuntimeError:
+            self.server.stop()
+            raise
+        self._stop = threading.Event()
+        self._watch = threading.Thread(target=self._watch_clients, name="playground-watch", daemon=True)
+        self._watch.start()
         self.server.scene.set_up_direction("+z")
         camera = self.server.initial_camera  # a side view from -y; each tab is framed again for its canvas
         camera.position, camera.look_at = camera_pose(terrain.start, framing(1280, 800))
@@ -60,11 +105,33 @@ class Playground:
         """The port actually served (viser moves on when the one asked for is busy)."""
         return self.server.get_port()
 
+    @property
+    def token(self) -> str | None:
+        """The access token every request needs (None on loopback)."""
+        return self.gate.policy.token
+
+    def url(self, host: str | None = None) -> str:
+        """The address to open, with the token when there is one."""
+        name = host or self.gate.policy.host
+        name = f"[{name}]" if ":" in name else name
+        return f"http://{name}:{self.port}/" + (f"?token={self.token}" if self.token else "")
+
     def _connect(self, client: viser.ClientHandle) -> None:
+        with self._lock:
+            full = len(self.sessions) >= self.gate.max_sessions
+        if full:  # two tabs raced past the door's count: this one gets a line, not a session
+            client.gui.add_markdown(f"**Too many sessions** ({self.gate.max_sessions}): close a tab and reload.")
+            return
         session = Session(client, self.model, self.terrain, self.folder)
         with self._lock:
             self.sessions[client.client_id] = session
         session.start()
+
+    def _watch_clients(self) -> None:
+        while not self._stop.wait(WATCH_PERIOD):
+            with self._lock:
+                ids = set(self.sessions)
+            self.gate.sweep(ids)
 
     def _disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
@@ -73,6 +140,7 @@ class Playground:
             session.close()
 
     def stop(self) -> None:
+        self._stop.set()
         with self._lock:
             sessions, self.sessions = list(self.sessions.values()), {}
         for session in sessions:

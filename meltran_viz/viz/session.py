@@ -12,6 +12,7 @@ was applied to the end of the scene update that shows the new walk [ms].
 
 from __future__ import annotations
 
+import math
 import queue
 import threading
 import time
@@ -21,7 +22,7 @@ from pathlib import Path
 
 import viser
 
-from ..errors import MeltranError, ParameterError, PlannerError, TerrainError
+from ..errors import MeltranError, ParameterError, PlannerError, TerrainError, safe_text
 from ..log import Frame
 from ..params import WalkParams
 from ..robot import MeltranModel
@@ -60,6 +61,7 @@ from .lessons import LESSONS, Ending, Lesson, Moment, key_moments
 from .playback import Playback
 from .plots import Plots
 from .runner import WalkRunner
+from .safety import report
 from .scene import SceneView
 from .timeline import LogIndex
 
@@ -69,6 +71,17 @@ PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
 END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
 LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
 REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
+
+
+class InputError(MeltranError):
+    """A control sent a value it can never hold (not a finite number)."""
+
+
+def _finite(value: float, label: str) -> float:
+    """``value`` if it is a finite number, else an InputError naming the control."""
+    if not (isinstance(value, int | float) and math.isfinite(value)):
+        raise InputError(f"{label}: a finite number, got {safe_text(value, 40)}; kept the value in force")
+    return float(value)
 
 
 class Session:
@@ -86,6 +99,7 @@ class Session:
         self.runner = WalkRunner(terrain, WalkParams(), model)
         self.index = LogIndex(self.runner.walker.log)
         self._generation = self.runner.generation
+        self._failed = -1  # generation of a walk whose simulation raised (not simulated further)
         self.show_reach, self.follow = True, True
         self.replan_ms: deque[float] = deque(maxlen=200)  # [ms] edit -> scene updated
         self._update_times: deque[float] = deque(maxlen=2 * int(RATE))
@@ -174,26 +188,40 @@ class Session:
     def _loop(self) -> None:
         last = time.perf_counter()
         while not self._stop.is_set():
-            began = time.perf_counter()
-            arrived = self._apply_inputs()
-            if arrived is None:  # after an edit, show the new walk first; simulate ahead from the next update
+            try:
+                last = self._update(last)
+            except Exception as err:  # the safety net: the tab hears of it in one line, the loop goes on
+                report(self.client, "session", err)
+                self._wake.wait(1.0 / RATE)
+                self._wake.clear()
+
+    def _update(self, last: float) -> float:
+        """One update of the loop: inputs, simulation ahead, playback, drawing; returns its time [s]."""
+        began = time.perf_counter()
+        arrived = self._apply_inputs()
+        if arrived is None and self._failed != self.runner.generation:  # after an edit, show the new walk first
+            try:
                 self.runner.extend(float("inf"), SIM_BUDGET)
-            now = time.perf_counter()
-            w = self.runner.walker
-            self.index.sync()
-            self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
-            last = now
-            if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
-                break
-            self._draw(force_plots=arrived is not None)
-            self.study.refresh()
-            done = time.perf_counter()
-            self._update_times.append(done)
-            self.updates += 1
-            if arrived is not None:
-                self.replan_ms.append(1e3 * (done - arrived))
-            self._wake.wait(max(0.0, 1.0 / RATE - (done - began)))
-            self._wake.clear()
+            except Exception as err:  # this walk cannot go on; an edit, a parameter or a preset starts another
+                self._failed = self.runner.generation
+                report(self.client, "simulation", err)
+        now = time.perf_counter()
+        w = self.runner.walker
+        self.index.sync()
+        self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
+        last = now
+        if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
+            return last
+        self._draw(force_plots=arrived is not None)
+        self.study.refresh()
+        done = time.perf_counter()
+        self._update_times.append(done)
+        self.updates += 1
+        if arrived is not None:
+            self.replan_ms.append(1e3 * (done - arrived))
+        self._wake.wait(max(0.0, 1.0 / RATE - (done - began)))
+        self._wake.clear()
+        return last
 
     def _apply_inputs(self) -> float | None:
         """Apply the queued inputs and the typed edits now due; returns when the first re-plan was applied."""
@@ -243,8 +271,12 @@ class Session:
             self._lesson, self._moments, self._moment = None, [], -1
         try:
             self._apply(item)
+        except InputError as err:  # a value no field may hold (nan, inf): said in the tab
+            report(self.client, type(item).__name__, err)
         except MeltranError as err:  # any refusal is shown, never raised out of the loop
             self._say_refusal(str(err))
+        except Exception as err:  # a bug must not end the tab's session: one line, and go on
+            report(self.client, type(item).__name__, err)
         return arrived
 
     def _apply(self, item: Input) -> None:
@@ -255,10 +287,10 @@ class Session:
                 pb.t = 0.0  # at the end of the walk (the scrubber rounds to 0.01 s): play it again
             {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
         elif isinstance(item, SetSpeed):
-            pb.set_speed(item.speed)
+            pb.set_speed(_finite(item.speed, "Speed"))
             self.panel.show_speed(pb.speed)
         elif isinstance(item, Scrub):
-            pb.scrub(item.t, self.runner.walker.t)
+            pb.scrub(_finite(item.t, "Time"), self.runner.walker.t)
         elif isinstance(item, Toggle):
             setattr(self, "show_reach" if item.name == "reach" else "follow", item.value)
         elif isinstance(item, SetParam):

@@ -1,0 +1,80 @@
+"""The safety net of a browser tab: what a callback or the session loop raises is shown, not fatal.
+
+viser runs GUI callbacks in a thread pool and prints the traceback of any that
+raises; the tab learns nothing. ``guarded`` wraps a callback so that an
+exception becomes one line in the server log and one red notification in the
+tab that caused it, and the session goes on. ``report`` does the same for the
+session loop.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import sys
+import threading
+import time
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import viser
+
+from ..errors import MeltranError, one_line
+
+NOTICE_SECONDS = 8.0  # [s] a notification closes itself after this long
+LOG_EVERY = 1.0  # [s] at most one log line per tab and interval (the rest are counted)
+
+F = TypeVar("F", bound=Callable[..., Any])
+_lock = threading.Lock()
+_last_logged: dict[int, tuple[float, int]] = {}  # client id -> (time of the last line [s], lines held back)
+
+
+def describe(err: BaseException) -> str:
+    """One printable line for an exception: a refusal as it reads, anything else with its type."""
+    if isinstance(err, MeltranError):
+        return one_line(err)
+    return one_line(f"{type(err).__name__}: {err}")
+
+
+def report(client: viser.ClientHandle | None, where: str, err: BaseException) -> str:
+    """Log one line for ``err`` raised in ``where`` and show it in ``client``'s tab; returns the line."""
+    line = one_line(f"{where}: {describe(err)}")
+    shown = _log(client.client_id if client is not None else -1, line)
+    if client is not None and shown:
+        with contextlib.suppress(Exception):  # the tab may be gone
+            client.add_notification(
+                "Refused", line, auto_close_seconds=NOTICE_SECONDS, color="red", with_close_button=True
+            )
+    return line
+
+
+def _log(client_id: int, line: str) -> bool:
+    """Print ``line`` unless this tab had a line less than ``LOG_EVERY`` ago; True if printed."""
+    now = time.monotonic()
+    with _lock:
+        last, held = _last_logged.get(client_id, (-1e9, 0))
+        if now - last < LOG_EVERY:
+            _last_logged[client_id] = (last, held + 1)
+            return False
+        if len(_last_logged) > 1024:  # ids of tabs long gone
+            _last_logged.clear()
+        _last_logged[client_id] = (now, 0)
+    more = f" ({held} more held back)" if held else ""
+    print(f"meltran_viz: tab {client_id}: {line}{more}", file=sys.stderr)
+    return True
+
+
+def guarded(callback: F, where: str = "") -> F:
+    """``callback`` for a viser GUI event, made safe: an exception is reported to the event's tab."""
+    name = where or getattr(callback, "__name__", "callback")
+
+    @functools.wraps(callback)
+    def safe(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return callback(*args, **kwargs)
+        except Exception as err:
+            event = args[0] if args else None
+            report(getattr(event, "client", None), name, err)
+            return None
+
+    return safe  # type: ignore[return-value]
