@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import http.client
 import sys
 import threading
 import time
@@ -58,6 +59,7 @@ class Gatekeeper:
     dropped: int = 0  # clients closed by the sweep
     _seen: dict[int, _Seen] = field(default_factory=dict)
     _lock: threading.Lock = field(default_factory=threading.Lock)
+    _probing: bool = False  # the start-up self-check is under way (its refusal is not logged)
     _logged_at: float = -1e9
     _unlogged: int = 0
 
@@ -80,6 +82,25 @@ class Gatekeeper:
         ws_server.process_request = process_request
         for connection in list(self._infra._live_connections.values()):  # none should have come in before
             self._close(connection)
+        self._probe(server.get_host(), server.get_port())
+
+    def _probe(self, host: str, port: int) -> None:
+        """Fail closed: a request naming a foreign Host must be refused, or the server does not start."""
+        address = {"0.0.0.0": "127.0.0.1", "::": "::1", "": "127.0.0.1"}.get(host, host)
+        self._probing = True
+        try:
+            conn = http.client.HTTPConnection(address, port, timeout=10.0)
+            conn.putrequest("GET", "/", skip_host=True)
+            conn.putheader("Host", "probe.invalid")
+            conn.endheaders()
+            status = conn.getresponse().status
+            conn.close()
+        except OSError as err:
+            raise RuntimeError(f"cannot check the request guard on {host}:{port}: {err}") from None
+        finally:
+            self._probing = False
+        if status != 403:
+            raise RuntimeError(f"the request guard is not in place (a foreign Host got {status}): refusing to serve")
 
     def check(self, path: str, headers: Any) -> Refusal | None:
         """The refusal for one request (logged and counted), or None to serve it."""
@@ -87,7 +108,7 @@ class Gatekeeper:
         upgrade = (headers.get("Upgrade") or "").lower() == "websocket"
         if refusal is None and upgrade and len(self._infra._live_connections) >= self.max_sessions:
             refusal = Refusal(503, f"too many sessions: {self.max_sessions} are open; close a tab and reload")
-        if refusal is not None:
+        if refusal is not None and not self._probing:
             self._log(refusal)
         return refusal
 
