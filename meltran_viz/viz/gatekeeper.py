@@ -8,9 +8,11 @@ or an upgrade beyond ``max_sessions`` live connections, gets a plain HTTP
 refusal (403 or 503) and one line in the server log.
 
 ``Gatekeeper.sweep`` (called periodically by the playground) closes clients
-that do not read: a client whose outgoing data has been stuck in its socket
-for ``stall_timeout`` or whose queue holds more than ``max_queue`` messages is
-cut off, which frees its session; a connection that never became a session
+that do not read: a client that has left more than ``STALL_BYTES`` unread (in
+the transport's buffer and the socket's send queue) for ``stall_timeout``, or
+whose queue holds more than ``max_queue`` messages, is cut off, which frees
+its session (viser keeps only the latest update of each element in a queue,
+so a queue stays short; the unread bytes are what grows); a connection that never became a session
 (it never sent the page's hello) is closed after ``hello_timeout``.
 """
 
@@ -18,8 +20,11 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import fcntl
 import http.client
+import struct
 import sys
+import termios
 import threading
 import time
 from collections.abc import Container
@@ -32,7 +37,8 @@ import websockets.asyncio.server
 from ..errors import one_line
 from .access import AccessPolicy, Refusal
 
-STALL_TIMEOUT = 10.0  # [s] a client whose socket stays full this long is not reading: it is closed
+STALL_TIMEOUT = 10.0  # [s] a client that leaves more than STALL_BYTES unread this long is closed
+STALL_BYTES = 1 << 20  # [bytes] unread data a client may leave in its socket without being deemed stalled
 HELLO_TIMEOUT = 15.0  # [s] a connection that has not become a session by then is closed
 MAX_QUEUE = 5000  # [messages] most messages waiting for one client before it is closed
 LOG_EVERY = 1.0  # [s] at most one refusal line per this interval (the rest are counted)
@@ -144,11 +150,10 @@ class Gatekeeper:
         return closed
 
     def _stuck(self, client_id: int, connection: Any, seen: _Seen, now: float) -> bool:
+        """True once the client left over ``STALL_BYTES`` unread for ``stall_timeout``, or its queue is full."""
         state = self._infra._client_state_from_id.get(client_id)
         queued = len(state.message_buffer.message_from_id) if state is not None else 0
-        transport = connection.transport
-        full = transport is not None and transport.get_write_buffer_size() > 0
-        if not full:
+        if unread_bytes(connection.transport) <= STALL_BYTES:
             seen.stalled_since = None
         elif seen.stalled_since is None:
             seen.stalled_since = now
@@ -161,6 +166,18 @@ class Gatekeeper:
         if loop is not None and connection.transport is not None:
             with contextlib.suppress(RuntimeError):  # the loop is closed: the server is stopping
                 loop.call_soon_threadsafe(connection.transport.abort)
+
+
+def unread_bytes(transport: Any) -> int:
+    """[bytes] sent to a client and not yet read by it: the transport's buffer plus the socket's send queue."""
+    if transport is None:
+        return 0
+    pending = transport.get_write_buffer_size()
+    sock = transport.get_extra_info("socket")
+    if sock is not None and hasattr(termios, "TIOCOUTQ"):
+        with contextlib.suppress(OSError, ValueError):
+            pending += struct.unpack("i", fcntl.ioctl(sock.fileno(), termios.TIOCOUTQ, b"\0\0\0\0"))[0]
+    return int(pending)
 
 
 def _websockets_server(infra: Any) -> Any:
