@@ -112,7 +112,7 @@ def _walk(args: argparse.Namespace) -> int:
         sys.stdout.write(text + "\n")
     else:
         _write_atomic(args.out, text + "\n")
-    print(result.summary(), file=sys.stderr)
+    print(one_line(result.summary()), file=sys.stderr)
     return 0
 
 

@@ -212,7 +212,7 @@ class Terrain:
         try:
             data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
         except _DuplicateKey as err:
-            raise TerrainError(source, str(err), "each key once in its object (found it twice)") from None
+            raise TerrainError(source, _key(str(err)), "each key once in its object (found it twice)") from None
         except json.JSONDecodeError as err:
             expected = f"valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
             raise TerrainError(source, "<json>", expected) from None
@@ -383,10 +383,15 @@ def load_terrain_file(path: str | Path) -> Terrain:
     return Terrain.load(path)
 
 
+def _key(key: str) -> str:
+    """A JSON key as a field name: as it is if it reads as a name, else in JSON quotes ("" for the empty key)."""
+    return key if key.isidentifier() else json.dumps(key[:60])
+
+
 def _refuse_unknown(data: dict, allowed: tuple[str, ...], prefix: str, source: str) -> None:
     for key in data:
         if key not in allowed:
-            raise TerrainError(source, f"{prefix}{key}", f"no such key; allowed keys: {', '.join(allowed)}")
+            raise TerrainError(source, f"{prefix}{_key(key)}", f"no such key; allowed keys: {', '.join(allowed)}")
 
 
 def _segment_from_dict(item: object, field: str, source: str) -> Segment:
