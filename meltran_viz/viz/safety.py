@@ -2,8 +2,9 @@
 
 viser runs GUI callbacks in a thread pool and prints the traceback of any that
 raises; the tab learns nothing. ``guarded`` wraps a callback so that an
-exception becomes one line in the server log and one red notification in the
-tab that caused it, and the session goes on. ``report`` does the same for the
+exception becomes one line in the server log (at most one a second per tab,
+the rest counted) and one red notification in the tab that caused it (the
+same line not again within a second), and the session goes on. ``report`` does the same for the
 session loop.
 """
 
@@ -27,6 +28,7 @@ LOG_EVERY = 1.0  # [s] at most one log line per tab and interval (the rest are c
 F = TypeVar("F", bound=Callable[..., Any])
 _lock = threading.Lock()
 _last_logged: dict[int, tuple[float, int]] = {}  # client id -> (time of the last line [s], lines held back)
+_last_shown: dict[int, tuple[str, float]] = {}  # client id -> (last line shown in the tab, when [s])
 
 
 def describe(err: BaseException) -> str:
@@ -39,13 +41,27 @@ def describe(err: BaseException) -> str:
 def report(client: viser.ClientHandle | None, where: str, err: BaseException) -> str:
     """Log one line for ``err`` raised in ``where`` and show it in ``client``'s tab; returns the line."""
     line = one_line(f"{where}: {describe(err)}")
-    shown = _log(client.client_id if client is not None else -1, line)
-    if client is not None and shown:
+    client_id = client.client_id if client is not None else -1
+    _log(client_id, line)
+    if client is not None and _fresh(client_id, line):
         with contextlib.suppress(Exception):  # the tab may be gone
             client.add_notification(
                 "Refused", line, auto_close_seconds=NOTICE_SECONDS, color="red", with_close_button=True
             )
     return line
+
+
+def _fresh(client_id: int, line: str) -> bool:
+    """False if this tab was shown this very line less than ``LOG_EVERY`` ago (a flood of one error)."""
+    now = time.monotonic()
+    with _lock:
+        if len(_last_shown) > 1024:
+            _last_shown.clear()
+        last_line, at = _last_shown.get(client_id, ("", -1e9))
+        if line == last_line and now - at < LOG_EVERY:
+            return False
+        _last_shown[client_id] = (line, now)
+    return True
 
 
 def _log(client_id: int, line: str) -> bool:
