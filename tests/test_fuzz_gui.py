@@ -198,12 +198,12 @@ def test_non_numbers_in_time_speed_and_huge_segment_numbers(tab: Tab, capfd: pyt
     """nan into Time or Speed never reaches the playback; Segment # 1e30 is refused and the connection stays."""
     tab.send("Time [s]", float("nan"))
     tab.send("Speed ×", float("inf"))
-    tab.send("Segment #", 1e30)
-    tab.send("Add step after #", True)
-    tab.settle()
     both = lambda: all(any(f" {w}: " in n for n in tab.tab.notifications()) for w in ("Time", "Speed"))  # noqa: E731
     tab.run(tab.tab.wait_for(both, 30.0, "notifications for Time and Speed"))
+    tab.send("Segment #", 1e30)
+    tab.send("Add step after #", True)  # (the refusal is cleared by the next input: wait for it first)
     refused = lambda: [m for m in tab.tab.html("meltran-message") if "segment number" in m]  # noqa: E731
     tab.run(tab.tab.wait_for(refused, 30.0, "the refusal of segment 1e30"))
+    tab.settle()
     assert_alive_and_clean(tab)
     assert "Traceback" not in capfd.readouterr().err
