@@ -43,7 +43,7 @@ from viser_client import RawTab, stalled_session  # noqa: E402
 from meltran_viz.cli import main as cli  # noqa: E402
 from meltran_viz.resources import preset_path, terrains_dir  # noqa: E402
 from meltran_viz.terrain import Terrain  # noqa: E402
-from meltran_viz.viz.server import Playground  # noqa: E402
+from meltran_viz.viz.server import WATCH_PERIOD, Playground  # noqa: E402
 from meltran_viz.walk import default_model  # noqa: E402
 
 NUMBERS = [0, -0.0, 1e-300, 5e-324, 1e59, 1e308, 10**400, -(10**400), 0.3, 1.0, 0.019, -1, "NaN", "Infinity", True]
@@ -283,6 +283,7 @@ def soak(tmp: Path, loop: _Loop, tabs: int, cycles: int) -> list[tuple[str, floa
     try:
         for i in range(cycles):
             loop.run(cycle(), 600.0)
+            time.sleep(2 * WATCH_PERIOD)  # the playground's watch gives the closed tabs' memory back
             gc.collect()
             rows.append((f"after cycle {i + 1}", _rss_mb(), threading.active_count()))
     finally:

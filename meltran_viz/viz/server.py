@@ -12,6 +12,9 @@ terrains folder.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import gc
 import re
 import threading
 import warnings
@@ -45,6 +48,17 @@ def load_start_terrain(path: Path, model: MeltranModel) -> Terrain:
     terrain = Terrain.load(path)
     Walker(terrain, model=model)  # checks the start (CONTRACTS.md §1)
     return terrain
+
+
+def release_memory() -> None:
+    """Collect cycles and hand freed heap pages back to the system (glibc's malloc_trim; a no-op elsewhere).
+
+    Without it the heap a closed tab used stays mapped in the process, and the
+    RSS of a server whose tabs come and go keeps creeping up.
+    """
+    gc.collect()
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
 
 
 def check_server_args(host: str, port: int, allow_origins: Sequence[str], max_sessions: int) -> None:
@@ -91,6 +105,7 @@ class Playground:
             self.server.stop()
             raise
         self._stop = threading.Event()
+        self._freed = threading.Event()  # a session ended since the last sweep
         self._watch = threading.Thread(target=self._watch_clients, name="playground-watch", daemon=True)
         self._watch.start()
         self.server.scene.set_up_direction("+z")
@@ -132,12 +147,16 @@ class Playground:
             with self._lock:
                 ids = set(self.sessions)
             self.gate.sweep(ids)
+            if self._freed.is_set():  # sessions ended: give their memory back to the system
+                self._freed.clear()
+                release_memory()
 
     def _disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
             session = self.sessions.pop(client.client_id, None)
         if session is not None:
             session.close()
+            self._freed.set()
 
     def stop(self) -> None:
         self._stop.set()
