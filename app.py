@@ -19,6 +19,9 @@ printed in the URL, and other pages need ``--allow-origin``.
 
 from __future__ import annotations
 
+import contextlib
+import functools
+import io
 import socket
 import sys
 import time
@@ -82,5 +85,21 @@ def main(
         playground.stop()
 
 
+def cli() -> None:
+    """``tyro.cli(main)``, with a bad command line told in one line (exit 2) instead of tyro's box."""
+    errors = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(errors):
+            kwargs = tyro.cli(functools.wraps(main)(lambda **kw: kw))
+    except SystemExit as stop:
+        if stop.code in (0, None):
+            raise
+        body = [ln.strip(" │─") for ln in errors.getvalue().splitlines() if ln.startswith("│")]
+        reason = next((ln for ln in body if ln), "bad arguments")
+        print(f"app.py: error: {one_line(reason)} (python app.py --help)", file=sys.stderr)
+        raise SystemExit(2) from None
+    main(**kwargs)
+
+
 if __name__ == "__main__":
-    tyro.cli(main)
+    cli()

@@ -259,3 +259,25 @@ def test_policy_beyond_loopback_needs_a_token_and_names() -> None:
     assert policy.check("/", up) is None
     assert policy.check("/", {**up, "Origin": "https://evil.example"}) is not None
     assert policy.check("/", {"Host": "192.168.1.5:8080"}) is not None  # no token
+
+
+@pytest.mark.parametrize(
+    ("args", "word"),
+    [
+        (["--port", "abc"], "--port"),
+        (["--port", "99999"], "--port"),
+        (["--max-sessions", "0"], "--max-sessions"),
+        (["--allow-origin", "evil.example"], "origin"),
+        (["--bogus"], "--bogus"),
+    ],
+)
+def test_app_arguments_are_refused_in_one_line(args: list[str], word: str) -> None:
+    """python app.py with a bad option: exit 2 and one line naming it (not tyro's box), nothing served."""
+    import subprocess
+    import sys
+
+    app = Path(__file__).resolve().parent.parent / "app.py"
+    run = subprocess.run([sys.executable, str(app), *args], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and run.stdout == ""
+    (line,) = run.stderr.splitlines()
+    assert line.startswith("app.py: error: ") and word in line and line.isprintable()
