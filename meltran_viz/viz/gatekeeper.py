@@ -37,9 +37,9 @@ import websockets.asyncio.server
 from ..errors import one_line
 from .access import AccessPolicy, Refusal
 
-STALL_TIMEOUT = 10.0  # [s] a client that leaves more than STALL_BYTES unread this long is closed
+STALL_TIMEOUT = 30.0  # [s] a client that leaves more than STALL_BYTES unread this long is closed
 STALL_BYTES = 1 << 20  # [bytes] unread data a client may leave in its socket without being deemed stalled
-HELLO_TIMEOUT = 15.0  # [s] a connection that has not become a session by then is closed
+HELLO_TIMEOUT = 60.0  # [s] a connection that has not said hello (become a session) by then is closed
 MAX_QUEUE = 5000  # [messages] most messages waiting for one client before it is closed
 LOG_EVERY = 1.0  # [s] at most one refusal line per this interval (the rest are counted)
 
@@ -141,9 +141,11 @@ class Gatekeeper:
         closed = []
         for client_id, connection in live.items():
             seen = self._seen.setdefault(client_id, _Seen(now))
-            if self._stuck(client_id, connection, seen, now) or (
-                client_id not in sessions and now - seen.since > self.hello_timeout
-            ):
+            why = "it does not read what it is sent" if self._stuck(client_id, connection, seen, now) else ""
+            if not why and client_id not in sessions and now - seen.since > self.hello_timeout:
+                why = f"it did not open a session within {self.hello_timeout:g} s"
+            if why:
+                print(f"meltran_viz: closed connection {client_id}: {why}", file=sys.stderr)
                 self._close(connection)
                 closed.append(client_id)
         self.dropped += len(closed)

@@ -106,6 +106,7 @@ class Playground:
             raise
         self._stop = threading.Event()
         self._freed = threading.Event()  # a session ended since the last sweep
+        self._greeted: set[int] = set()  # clients that said hello (their session may still be being made)
         self._watch = threading.Thread(target=self._watch_clients, name="playground-watch", daemon=True)
         self._watch.start()
         self.server.scene.set_up_direction("+z")
@@ -133,6 +134,7 @@ class Playground:
 
     def _connect(self, client: viser.ClientHandle) -> None:
         with self._lock:
+            self._greeted.add(client.client_id)  # it said hello: the door's hello timeout no longer applies
             full = len(self.sessions) >= self.gate.max_sessions
         if full:  # two tabs raced past the door's count: this one gets a line, not a session
             client.gui.add_markdown(f"**Too many sessions** ({self.gate.max_sessions}): close a tab and reload.")
@@ -145,7 +147,7 @@ class Playground:
     def _watch_clients(self) -> None:
         while not self._stop.wait(WATCH_PERIOD):
             with self._lock:
-                ids = set(self.sessions)
+                ids = set(self.sessions) | self._greeted
             self.gate.sweep(ids)
             if self._freed.is_set():  # sessions ended: give their memory back to the system
                 self._freed.clear()
@@ -154,6 +156,7 @@ class Playground:
     def _disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
             session = self.sessions.pop(client.client_id, None)
+            self._greeted.discard(client.client_id)
         if session is not None:
             session.close()
             self._freed.set()
