@@ -29,8 +29,8 @@ from ..resources import terrains_dir
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
-from .camera import FOV, camera_pose, framing
 from .access import AccessError, AccessPolicy, normalise_origin
+from .camera import FOV, camera_pose, framing
 from .gatekeeper import HELLO_TIMEOUT, STALL_TIMEOUT, Gatekeeper
 from .session import Session
 
