@@ -9,8 +9,12 @@ plays the simulated walk back at wall-clock speed times the speed factor.
 Usage (the same command as ``meltran-viz app``):
 
     python app.py [--terrain NAME|FILE] [--host 127.0.0.1] [--port 8080]
+                  [--allow-origin https://NAME[:PORT] ...] [--max-sessions 16]
 
 If the port is busy, the next free one is taken; the line printed at start says which.
+Only the playground's own page may drive it (README, "Security and reliability"):
+served beyond loopback (``--host 0.0.0.0``), every request needs the access token
+printed in the URL, and other pages need ``--allow-origin``.
 """
 
 from __future__ import annotations

@@ -11,13 +11,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import MeltranError
+from .errors import MeltranError, one_line, safe_text
+from .files import write_atomic as _write_file
 from .param_docs import parameters_help
 from .params import WalkParams
 from .resources import find_terrain, preset_names
@@ -93,6 +92,14 @@ def app_arguments(app: argparse.ArgumentParser) -> None:
     app.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine "
                      "only; 0.0.0.0: every interface, reachable from other machines)")  # fmt: skip
     app.add_argument("--port", type=int, default=8080, help="port (default 8080; if busy, the next free one)")
+    app.add_argument(
+        "--allow-origin",
+        action="append",
+        default=[],
+        metavar="https://NAME[:PORT]",
+        help="another web origin whose pages may drive the playground (repeatable; default: none)",
+    )
+    app.add_argument("--max-sessions", type=int, default=16, help="browser tabs served at once (default 16)")
     app.set_defaults(run=_app)
 
 
@@ -146,7 +153,7 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
     for item in settings:
         name, sep, value = item.partition("=")
         if not sep:
-            raise _UsageError(f"--set expects NAME=VALUE, got '{item}'")
+            raise _UsageError(f"--set expects NAME=VALUE, got '{safe_text(item, 60)}'")
         params = params.with_text(name.strip(), value)
     if max_time is not None:
         if not (math.isfinite(max_time) and max_time > 0):
@@ -178,24 +185,16 @@ def _out_path(text: str | None) -> Path | None:
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        os.chmod(tmp, 0o666 & ~umask)  # as an ordinary new file, not mkstemp's 0600
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write ``text`` to ``path`` through a temporary file and a rename (``files.write_atomic``)."""
+    _write_file(path, text, overwrite=True)
 
 
 def _walk(args: argparse.Namespace) -> int:
     from .terrain import Terrain
     from .walk import check_terrain, simulate
 
+    if not 0 <= args.seed < 2**63:
+        raise _UsageError(f"--seed must be a whole number in [0, 2**63), got {one_line(args.seed)[:40]}")
     params = _params(args.set, args.max_time)
     if args.planner is not None:
         params = params.with_text("planner", args.planner)
@@ -209,18 +208,27 @@ def _walk(args: argparse.Namespace) -> int:
         sys.stdout.write(text + "\n")
     else:
         write_atomic(out, text + "\n")
-    print(result.summary(), file=sys.stderr)
+    print(one_line(result.summary()), file=sys.stderr)
     return 0
 
 
 def _app(args: argparse.Namespace) -> int:
     from .netcheck import free_port
+    from .viz.server import check_server_args
 
+    check_server_args(args.host, args.port, args.allow_origin, args.max_sessions)
     free_port(args.host, args.port)  # port range, host, bind: refused before the (slower) model and viser load
     terrain = _terrain_path(args.terrain)
     from .viz.launch import serve
 
-    serve(terrain, host=args.host, port=args.port, say=lambda line: print(line, flush=True))
+    serve(
+        terrain,
+        host=args.host,
+        port=args.port,
+        say=lambda line: print(line, flush=True),
+        allow_origins=tuple(args.allow_origin),
+        max_sessions=args.max_sessions,
+    )
     return 0
 
 
@@ -252,12 +260,15 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None, prog: str)
     try:
         args = parser.parse_args(argv)
         return int(args.run(args))
-    except (_UsageError, MeltranError, OSError, ValueError) as err:
-        print(f"{prog}: error: {err}", file=sys.stderr)
+    except (_UsageError, MeltranError, OSError, ValueError, OverflowError, RecursionError) as err:
+        print(f"{prog}: error: {one_line(err)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+    except Exception as err:  # a bug: say so in one line, never a traceback
+        print(f"{prog}: internal error: {type(err).__name__}: {one_line(err)}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
