@@ -9,6 +9,9 @@ import math
 from dataclasses import dataclass
 
 from .params import GRAVITY
+from .swing import SwingPath, minimum_jerk
+
+__all__ = ["AnklePID", "ConstraintLine", "Plant", "SwingPath", "hip_height"]
 
 Point = tuple[float, float]
 
@@ -35,6 +38,24 @@ class ConstraintLine:
     def height(self, x: float) -> float:
         """Height [m] of the line at world x [m]."""
         return self.a[1] + self.slope * (x - self.a[0])
+
+
+def hip_height(
+    line_in: ConstraintLine, line_out: ConstraintLine | None, t_mid: float, blend: float, t: float, x: float
+) -> float:
+    """Hip height [m] at time t [s] and world x [m] on the constraint lines of §4(a).
+
+    Before mid-stance ``t_mid`` the hip is on ``line_in``; after it, it moves to
+    ``line_out`` with a minimum-jerk weight over ``blend`` [s], so the vertical
+    speed changes smoothly from k1 xdot to k2 xdot instead of jumping at the
+    corner (the lines meet at the hip's x at t_mid). The blend starts at t_mid
+    because ``line_out`` is planned then.
+    """
+    z_in = line_in.height(x)
+    if line_out is None or t <= t_mid:
+        return z_in
+    w = 1.0 if blend <= 0.0 else minimum_jerk((t - t_mid) / blend)
+    return z_in + w * (line_out.height(x) - z_in)
 
 
 class AnklePID:
@@ -73,43 +94,3 @@ class Plant:
         x_eq = -u1 / (self.mass * GRAVITY)  # equilibrium: g x + u1 / m = 0
         dx, w = x - x_eq, self._w
         return x_eq + dx * self._c + v / w * self._s, dx * w * self._s + v * self._c
-
-
-def _smooth(s: float) -> float:
-    """Smoothstep on [0, 1], clamped."""
-    s = min(1.0, max(0.0, s))
-    return s * s * (3.0 - 2.0 * s)
-
-
-@dataclass(frozen=True)
-class SwingPath:
-    """The swing-leg tip from ``start`` to ``end`` between times t0 and t1 [s] (§4(c)).
-
-    The first half P_prev -> R rises before it moves forward; the latter half
-    R -> P_next moves at the apex height and descends onto the foothold last.
-    ``lift`` says which of the two halves this is.
-    """
-
-    start: Point  # [m]
-    end: Point  # [m]
-    t0: float  # [s]
-    t1: float  # [s]
-    apex: float  # [m] world z the tip keeps while it moves horizontally
-    lift: bool  # True: the first half (leaves the ground), False: the latter half (lands)
-
-    def at(self, t: float) -> Point:
-        """Tip position [m] at time t [s]."""
-        span = self.t1 - self.t0
-        s = 1.0 if span <= 0.0 else min(1.0, max(0.0, (t - self.t0) / span))
-        (x0, z0), (x1, z1) = self.start, self.end
-        if self.lift:
-            x = x0 + (x1 - x0) * _smooth((s - 0.2) / 0.8)
-            z = z0 + (self.apex - z0) * _smooth(s / 0.4)
-            if s > 0.4:
-                z = self.apex + (z1 - self.apex) * _smooth((s - 0.4) / 0.6)
-        else:
-            x = x0 + (x1 - x0) * _smooth(s / 0.8)
-            z = z0 + (self.apex - z0) * _smooth(s / 0.3)
-            if s > 0.75:
-                z = self.apex + (z1 - self.apex) * _smooth((s - 0.75) / 0.25)
-        return x, z

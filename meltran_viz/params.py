@@ -52,6 +52,8 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
     "max_time": (0.0, 600.0, True, False, "[s] of simulated time"),
     "mu": (0.0, 5.0, False, False, "[-]"),
     "planner_time_limit": (0.0, 60.0, True, False, "[s]"),
+    "swing_margin": (0.0, 0.10, False, False, "[m] (at most swing_clearance)"),
+    "line_blend": (0.0, 0.2, False, False, "[s]"),
 }
 
 
@@ -128,6 +130,8 @@ class WalkParams:
     # Swing leg.
     swing_clearance: float = 0.03  # [m] height of R above the highest of the three footholds
     rest_swing_time: float = 0.30  # [s] time to bring the swing foot beside the support foot at rest
+    swing_margin: float = 0.015  # [m] the swing sole moves horizontally only this far above the highest sensed ground
+    line_blend: float = 0.10  # [s] blend of the constraint lines' corner at mid-stance (0: a sharp corner)
     # Exchange.
     plant: str = "point_mass"  # "point_mass" (§4 model) or "multibody"
     double_support: bool = False  # exchange legs through a short double support (§7)
@@ -180,6 +184,10 @@ class WalkParams:
         ratio = self.dt_sense / self.dt_control
         if abs(ratio - round(ratio)) > 1e-6:
             raise ParameterError("dt_sense", f"must be a whole multiple of dt_control = {self.dt_control} s")
+        if self.swing_margin > self.swing_clearance:
+            raise ParameterError(
+                "swing_margin", f"must be at most swing_clearance = {self.swing_clearance} m, got {self.swing_margin}"
+            )
         v_limit = self.omega * math.sqrt(self.s_min**2 - self.x_turn**2)
         if self.v_bar >= v_limit:
             raise ParameterError(

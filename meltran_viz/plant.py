@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from .controller import AnklePID, ConstraintLine, SwingPath
+from .controller import AnklePID, ConstraintLine, SwingPath, hip_height
 from .controller import Plant as PendulumBody
 from .errors import ParameterError
 from .lipm import Orbit
@@ -62,6 +62,7 @@ class Motion:
     double_support: tuple[float, float] | None = None  # [s] both feet down in [t0, t1) around an exchange
     double_support_in: float | None = None  # [s] both feet down until then, after the exchange into this phase
     support_true: Point | None = None  # [m] where the support sole really stands (None: at ``support``)
+    blend: float = 0.0  # [s] the hip moves from line_in to line_out over this long after t_mid (``hip_height``)
 
     def reference(self, t: float) -> tuple[float, float]:
         """(x_ref, v_ref) of eq (3) at time t [s], relative to the support foothold [m], [m/s]."""
@@ -76,16 +77,22 @@ class Motion:
     def hip(self, t: float, x_rel: float) -> Point:
         """[m] world hip (= CoM of §4) at time t [s] for the CoM at x_rel [m] from the support foothold."""
         x = self.support[0] + x_rel
-        return x, self.line(t).height(x)
+        if self.blend <= 0.0:
+            return x, self.line(t).height(x)
+        return x, hip_height(self.line_in, self.line_out, self.t_mid, self.blend, t, x)
 
     def hips(self, t: np.ndarray, x_rel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``hip`` for arrays of times [s] and positions [m]: world hip x and z [m]."""
         x = self.support[0] + x_rel
-        z = np.empty_like(x)
-        late = np.zeros(len(t), dtype=bool) if self.line_out is None else t >= self.t_mid
-        for line, where in ((self.line_in, ~late), (self.line_out, late)):
-            if line is not None and where.any():
-                z[where] = line.a[1] + line.slope * (x[where] - line.a[0])
+        z = self.line_in.a[1] + self.line_in.slope * (x - self.line_in.a[0])
+        out = self.line_out
+        if out is not None:
+            z_out = out.a[1] + out.slope * (x - out.a[0])
+            if self.blend > 0.0:
+                s = np.clip((t - self.t_mid) / self.blend, 0.0, 1.0)
+                z = z + s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * (z_out - z)
+            else:
+                z = np.where(t >= self.t_mid, z_out, z)
         return x, z
 
     def tip(self, t: float) -> Point:

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .log import Interval, WalkLog
 from .params import WalkParams
+
+if TYPE_CHECKING:
+    from .dynamics import Verdict
+    from .terrain import Terrain
 
 FORMAT = "meltran-walk/1"
 DIGITS = 6  # decimals kept in the JSON: 1 µs on times (the servo tick is 1 ms), 1 µm on positions
@@ -30,6 +35,22 @@ class WalkResult:
     sim_time: float  # [s] simulated
     wall_time: float  # [s] spent by simulate()
     max_tracking_error: float  # [m] largest |x_ref - x| of the eq (2) PID
+    truth: Terrain | None = None  # the true ground at the end of the walk (for the verdict's clearance)
+
+    @cached_property
+    def dynamics(self) -> Verdict | None:
+        """The full-body verdict (``dynamics.judge``), computed when first read; None without traces or truth."""
+        if self.truth is None or not self.log.traces:
+            return None
+        from .dynamics import judge
+        from .walk import default_model
+
+        return judge(self.log, self.params, default_model(), self.truth, plant=self.plant)
+
+    @property
+    def plant(self) -> str:
+        """``params.plant``: which plant moved the robot (``point_mass`` until the field exists)."""
+        return str(getattr(self.params, "plant", "point_mass"))
 
     @property
     def real_time_factor(self) -> float:
@@ -49,12 +70,15 @@ class WalkResult:
         log = self.log
         column = log.frames.column
         t, com, left, right = column("t"), column("com").reshape(-1, 2), *_soles(column)
+        verdict = self.dynamics
+        params = self.params.to_json()
+        params.setdefault("plant", self.plant)
         doc = {
             "format": FORMAT,
             "terrain": self.terrain,
             "outcome": self.outcome,
             "reason": self.reason,
-            "params": self.params.to_json(),
+            "params": params,
             "footholds": [f.to_json() for f in log.footholds],
             "stepping_gait_uses": self.stepping_gait_uses,
             "landing_area_map": [list(i) for i in self.landing_area_map],
@@ -86,6 +110,7 @@ class WalkResult:
                 for d in log.decisions
             ],
             "max_tracking_error": self.max_tracking_error,
+            **({} if verdict is None else {"zmp": verdict.zmp_json(), "dynamics": verdict.to_json()}),
             "sim_time": self.sim_time,
             "wall_time": self.wall_time,
         }

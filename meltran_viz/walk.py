@@ -33,7 +33,8 @@ from typing import Any
 import numpy as np
 
 from . import lipm
-from .controller import ConstraintLine, SwingPath
+from .controller import ConstraintLine, SwingPath, hip_height
+from .dynamics import nominal_step
 from .errors import ExchangeError, ParameterError, PlannerError, UnreachableError
 from .ground_map import GroundMap
 from .intervals import IntervalSet
@@ -48,9 +49,12 @@ from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel
 from .sensor import SensorParams, UltrasonicSensor
+from .swing import Ground, Reach, land_path, lift_path
 from .terrain import Terrain
 
 _HEIGHT_SLACK = 0.002  # [m] sensed step heights may exceed max_step_height by this (sensing error)
+_GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
+_REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
 
 
 @functools.lru_cache(maxsize=1)
@@ -97,6 +101,24 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
             raise ParameterError(
                 name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
             ) from None
+    check_motors(params, model)
+
+
+def check_motors(params: WalkParams, model: MeltranModel) -> None:
+    """Refuse parameters whose nominal step (pattern II at v_bar, step s_max, on flat ground) needs more joint
+    speed or torque than the URDF's limits (derived from the paper's motors, §3): ``ParameterError`` on v_bar."""
+    verdict = nominal_step(params, model)
+    for name, joint in verdict.joints.items():
+        for what, value, limit, unit in (
+            ("speed", joint.speed_max, joint.speed_limit, "rad/s"),
+            ("torque", joint.torque_max, joint.torque_limit, "N m"),
+        ):
+            if value > limit:
+                raise ParameterError(
+                    "v_bar",
+                    f"a nominal step of s_max = {params.s_max} m at v_bar = {params.v_bar} m/s needs a {name} {what}"
+                    f" of {value:.1f} {unit}, more than its motor's {limit:.1f} {unit}",
+                )
 
 
 @dataclass
@@ -206,6 +228,9 @@ class Walker:
             r=(x0, z0 + p.swing_clearance),
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
+        known = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
+        self._known_points = len(known)
+        self._sensed = (known, np.full(len(known), self.map.known[2]))  # (x, z) [m] of the profile, in time order
         self._motion = self._make_motion()
         self.plant = make_plant(
             self.params, self.model, self._motion, self._pitch, tick_by_tick=reference, terrain=terrain
@@ -255,6 +280,7 @@ class Walker:
             sim_time=self.t,
             wall_time=wall_time,
             max_tracking_error=self.max_tracking_error,
+            truth=self.terrain,
         )
 
     # ---------------------------------------------------------- the event loop
@@ -389,6 +415,7 @@ class Walker:
             line_in=sp.line_in,
             line_out=sp.line_out if sp.planned else None,
             t_mid=sp.t_plan,
+            blend=self.params.line_blend,
             swing=sp.swing,
             swing_rest=self._swing_rest,
             double_support=window,
@@ -505,14 +532,14 @@ class Walker:
         turn_x = sp.x + sp.orbit.x_bar
         sp.line_out = ConstraintLine((turn_x, sp.line_in.height(turn_x)), (x1, z1 + p.y_c))
         sp.next = _Next(x1, z1, pattern1, ex, t_ex, committed, final)
-        sp.swing = _swing(self._tip_now(), (x1, z1), self.t, t_ex - self._t_ds / 2, z1 + p.swing_clearance, False)
+        sp.swing = self._land((x1, z1), t_ex - self._t_ds / 2, p.swing_clearance)
         return True
 
     def _rest(self, reason: str) -> None:
         """Hold the CoM at the turning point and put the swing foot down beside the support foot."""
         sp, p = self._support, self.params
         sp.rest_until = self.t + p.rest_swing_time
-        sp.swing = _swing(self._tip_now(), (sp.x, sp.z), self.t, sp.rest_until, sp.z + 0.5 * p.swing_clearance, False)
+        sp.swing = self._land((sp.x, sp.z), sp.rest_until, 0.5 * p.swing_clearance)
         self.reason = reason
 
     def _finish_at_rest(self) -> None:
@@ -552,7 +579,8 @@ class Walker:
             committed=nxt.committed,
             final=nxt.final,
         )
-        new.swing = _swing((old.x, old.z_true), new.r, nxt.t_ex + self._t_ds / 2, orbit.t_bar, new.r[1], True)
+        new.swing = self._lift(old, new)
+        new.r = (new.x, new.swing.apex)
         self._support = new
         self._motion = self._make_motion()
         self.plant.exchange(self._motion)
@@ -562,6 +590,74 @@ class Walker:
     def _tip_now(self) -> Point:
         swing = self._support.swing
         return self._swing_rest if swing is None else swing.at(self.t)
+
+    # ------------------------------------------------------------ the swing (§4(c), swing.py)
+    def _ground(self, a: float, b: float) -> Ground:
+        """The sensed profile (and the tread known at the start) near [a, b] [m], as the swing's obstacle map."""
+        profile = self.map.profile
+        if len(profile) > len(self._sensed[0]) - self._known_points:
+            new = profile[len(self._sensed[0]) - self._known_points :]
+            self._sensed = (
+                np.concatenate([self._sensed[0], [s.x for s in new]]),
+                np.concatenate([self._sensed[1], [s.z for s in new]]),
+            )
+        xs, zs = self._sensed
+        near = (xs >= min(a, b) - _GROUND_WINDOW) & (xs <= max(a, b) + _GROUND_WINDOW)
+        order = np.argsort(xs[near], kind="stable")
+        return Ground(xs[near][order], zs[near][order], self.model.d)
+
+    def _land(self, end: Point, t1: float, clearance: float) -> SwingPath:
+        """The latter half of the swing: from the sole's state now to rest on ``end`` at t1 [s]."""
+        swing, t = self._support.swing, self.t
+        start = ((self._swing_rest[0], 0.0, 0.0), (self._swing_rest[1], 0.0, 0.0)) if swing is None else swing.state(t)
+        x0 = start[0][0]
+        ground = self._ground(x0, end[0])
+        top = max(ground.top(min(x0, end[0]) - ground.d, max(x0, end[0]) + ground.d), end[1])
+        reach = self._reach(self._support)
+        return land_path(start, end, t, t1, ground, top, self.params.swing_margin, clearance, reach)
+
+    def _lift(self, old: _Support, new: _Support) -> SwingPath:
+        """The first half of the new swing: from the old foothold over R, clearing the sensed ground on to where
+        the next foothold may be (s_max on) if the leg can, else the ground between (the second half, planned at
+        mid-stance, rises further if the ground on to the next foothold needs it)."""
+        p = self.params
+        far = new.x + (p.s_max if new.x >= old.x else -p.s_max)
+        ground = self._ground(old.x, far)
+        t0, reach, start = new.t_start + self._t_ds / 2, self._reach(new), (old.x, old.z)
+        floor = max(old.z, new.z)
+        for a, b, strict in ((old.x, far, True), (old.x, new.x, False)):
+            top = max(ground.top(min(a, b) - ground.d, max(a, b) + ground.d), floor)
+            path = lift_path(start, new.x, t0, new.orbit.t_bar, ground, top, p.swing_margin, p.swing_clearance, reach,
+                             strict=strict)  # fmt: skip
+            if path is not None:
+                return path
+        raise AssertionError("a lift path that is not strict is always returned")
+
+    def _reach(self, sp: _Support) -> Reach:
+        """The leg's reach along the hip's planned motion in support phase ``sp`` (eq 3 and the lines)."""
+        orbit, blend, line_out = sp.orbit, self.params.line_blend, sp.line_out if sp.planned else None
+        hold = orbit.t_bar if sp.rest_until is not None else math.inf
+        t_mid = sp.t_plan
+
+        def hip(t: np.ndarray) -> np.ndarray:
+            tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
+            x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
+            z = [hip_height(sp.line_in, line_out, t_mid, blend, float(a), float(b)) for a, b in zip(t, x, strict=True)]
+            return np.stack([x, np.array(z)], axis=1)
+
+        def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
+            n = len(soles)
+            support = np.tile((sp.x, sp.z_true), (n, 1))
+            left, right = (soles, support) if sp.foot == "right" else (support, soles)
+            tilt, shifts = self.params.pitch_error, ((-_REACH_SLACK, 0.0), (_REACH_SLACK, 0.0))
+            return all(
+                self.model.configurations(hips + np.array(dx), np.full(n, a), left, right)[1] == n
+                for a in {tilt, -tilt}
+                for dx in shifts
+            )
+
+        r_min, r_max = self.model.reach
+        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
 
     # ------------------------------------------------------------ bookkeeping
     def _decide_log(
@@ -657,15 +753,6 @@ def _immutable(*items: object) -> bool:
         if not (isinstance(item, float | int) or frozen or (isinstance(item, tuple) and _immutable(*item))):
             return False
     return True
-
-
-def _swing(start: Point, end: Point, t0: float, t1: float, apex: float, lift: bool) -> SwingPath:
-    """The swing sole's path from ``start`` to ``end`` [m] between t0 and t1 [s], over ``apex`` [m] (§4(c)).
-
-    ``lift``: the first half of a swing (off the ground, up to R); else the latter half (down onto the foothold).
-    """
-    top = apex if lift else max(start[1], apex)
-    return SwingPath(start, end, t0, t1, top, lift=lift)
 
 
 def simulate(terrain: Terrain, params: WalkParams | None = None, seed: int = 0) -> WalkResult:

@@ -66,6 +66,7 @@ class Status:
     replan_ms: float | None  # [ms] last edit -> scene updated
     rate_hz: float  # scene updates per second
     session: int = 0  # the client id of the tab (scripts and tests find its session by it)
+    dynamics: str = ""  # the full-body verdict line (``dynamics_view.verdict_html``)
 
 
 def status_html(s: Status) -> str:
@@ -84,7 +85,7 @@ def status_html(s: Status) -> str:
         f'<div style="font-size:1.15em"><b style="color:{colour}">Pattern: {s.pattern}</b></div>'
         f"<div>Footholds: {s.footholds} · stepping-gait uses: {s.stepping_uses}</div>"
         f"<div>t = {s.t:.2f} s of {s.simulated:.2f} s simulated · {state}</div>"
-        f"<div>{outcome}</div>"
+        f"<div>{outcome}</div>{s.dynamics}"
         f'<div style="color:#888">re-plan {replan} · scene {s.rate_hz:.0f} updates/s</div></div>'
     )
 

@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import viser
 
-from ..params import WalkParams
+from ..params import WalkParams, field_names
 from .gui import on_user
 from .gui_planners import add_planner_choice
 from .inputs import Input, SetParam
@@ -45,6 +45,9 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
 )  # fmt: skip
 
 
+PLANTS = ("point_mass", "multibody")  # the values of ``params.plant``
+
+
 def param_text(value: object) -> str:
     """A parameter value as its field shows it (None for ``d`` is "model")."""
     if value is None:
@@ -66,6 +69,7 @@ class ParamsPanel:
         self._fields: dict[str, viser.GuiInputHandle] = {}
         self._errors: dict[str, viser.GuiHtmlHandle] = {}
         gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
+        self._add_plant(gui, params, emit)
         for title, fields in GROUPS:
             with gui.add_folder(title, expand_by_default=title.startswith(("Step", "Planner"))):
                 for name, label in fields:
@@ -80,6 +84,27 @@ class ParamsPanel:
                     on_user(field, emit, self._reader(name, field))
                     self._fields[name] = field
                     self._errors[name] = gui.add_html("", visible=False)
+
+    def _add_plant(self, gui: viser.GuiApi, params: WalkParams, emit: Emit) -> None:
+        """The plant switch: point mass (§4, the default) or the full-body multibody plant."""
+        current = str(getattr(params, "plant", "point_mass"))
+        field = gui.add_dropdown(
+            "plant", PLANTS, initial_value=current, hint="point_mass: §4 model; multibody: full body"
+        )
+        self._errors["plant"] = gui.add_html("", visible=False)
+
+        @field.on_update
+        def _(event: viser.GuiEvent) -> None:
+            if event.client is None:  # written back by the server, not chosen
+                return
+            if "plant" in field_names():
+                emit(SetParam("plant", str(field.value), typed=False))
+            elif field.value != "point_mass":
+                self.show_error("plant", "the multibody plant is not in this build yet: the walk stays point_mass")
+                field.value = "point_mass"  # type: ignore[misc]
+
+        if "plant" in field_names():
+            self._fields["plant"] = field
 
     @staticmethod
     def _reader(name: str, field: viser.GuiInputHandle) -> Callable[[], Input]:

@@ -18,6 +18,7 @@ import viser
 from ..log import Decision, Frame, MapSnapshot, Phase
 from ..robot import MeltranModel
 from ..terrain import Terrain
+from .dynamics_view import POLYGON_RGB, ZMP_RGB
 from .labels import foothold_labels, point_labels
 from .robot_view import RobotView
 from .timeline import LogIndex
@@ -165,6 +166,19 @@ class SceneView:
         self._line("/world/fell/cross", cross, FALL_RGB, 0.006)
         # under the foothold numbers: above the foot are the R, P1 and P2 labels
         self._label("/world/fell/label", "✕ fell here", x, z - FELL_LABEL_DROP, visible=fell is not None)
+
+    def show_zmp(self, zmp: tuple[float, float, float, float] | None) -> None:
+        """The full-body ZMP (a red tick) and the support polygon (orange) on the ground; None hides them.
+
+        ``zmp`` = (ZMP x, polygon from, to, ground height) [m], from the verdict (``dynamics_view.zmp_at``).
+        """
+        if self._shown.get("zmp") == zmp:
+            return
+        self._shown["zmp"] = zmp
+        x, lo, hi, z = zmp if zmp is not None else (0.0, 0.0, 0.0, -10.0)
+        self._line("/world/zmp/polygon", _segments([((lo, z + 0.002), (hi, z + 0.002))], LINE_Y - 0.006),
+                   POLYGON_RGB, 0.006)  # fmt: skip
+        self._line("/world/zmp/marker", _segments([((x, z - 0.012), (x, z + 0.016))], LINE_Y - 0.008), ZMP_RGB, 0.008)
 
     def _line(self, name: str, points: np.ndarray, color: tuple[int, int, int], thickness: float) -> None:
         """Line segments ``name``: created once, then their points, colour and thickness updated."""

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import viser
 
+from ..dynamics import Verdict
 from ..errors import MeltranError, ParameterError, PlannerError, TerrainError, safe_text
 from ..log import Frame
 from ..params import WalkParams
@@ -29,6 +30,7 @@ from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
 from .camera import camera_pose, framing
+from .dynamics_view import DynamicsPlots, verdict_html, zmp_at
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
 from .gui_lessons import LessonsPanel, lesson_html
 from .gui_params import ParamsPanel, param_text
@@ -111,6 +113,7 @@ class Session:
         # another input shows the user moved on; then the value in force goes back and the message goes.
         self._refused: dict[tuple[str, object], Callable[[], None]] = {}
         self.updates = 0  # scene updates sent so far (tests wait on it)
+        self._verdict: tuple[object, Verdict | None] = (None, None)  # (walk it belongs to, the full-body verdict)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
             self.panel = WalkPanel(client.gui, self.emit)
@@ -121,6 +124,7 @@ class Session:
                 self.lessons_panel = LessonsPanel(client.gui, self.emit)
             with tabs.add_tab("Plots"):
                 self.plots = Plots(client.gui)
+                self.dynamics_plots = DynamicsPlots(client.gui, model.joint_names)
             with tabs.add_tab("Terrain"):
                 self.terrain_panel = TerrainPanel(
                     client.gui, editing.preset_names(folder), self._terrain_name, self.emit
@@ -479,6 +483,16 @@ class Session:
 
     # -- drawing ----------------------------------------------------------------------------------
 
+    def verdict(self) -> Verdict | None:
+        """The full-body verdict of the walk, once it is simulated to its end (computed once per walk)."""
+        w = self.runner.walker
+        key = (self.runner.generation, id(w), w.t)
+        if not w.done:
+            return None
+        if self._verdict[0] != key:
+            self._verdict = (key, w.result().dynamics)
+        return self._verdict[1]
+
     def status(self) -> Status:
         """The status readout as of the playhead."""
         t, w, index = self.playback.t, self.runner.walker, self.index
@@ -499,6 +513,7 @@ class Session:
             replan_ms=self.replan_ms[-1] if self.replan_ms else None,
             rate_hz=self.update_rate,
             session=self.client.client_id,
+            dynamics=verdict_html(self.verdict()),
         )
 
     def _fall_mark(self, frame: Frame | None) -> tuple[float, float] | None:
@@ -519,6 +534,7 @@ class Session:
                 self.scene.draw_terrain(ground)
             frame = self.scene.draw(index, t, self.show_reach)
             self.scene.show_end(self._fall_mark(frame))
+            self.scene.show_zmp(zmp_at(self.verdict(), t))
             panel.show("status", panel.gui_status, status_html(self.status()))
             panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
             if frame is not None:
@@ -538,3 +554,4 @@ class Session:
             self._plots_at, self._plots_t = now, t
             params = self.runner.walker.params
             self.plots.update(index, t, params.step_threshold, params.t_c)
+            self.dynamics_plots.update(self.verdict(), t)

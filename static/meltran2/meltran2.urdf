@@ -8,7 +8,20 @@
      Collision geometry: only the sole plates, the feet's contact boxes (d = half their length).
      Joint limits cover steps up to 0.16 m and +-4 cm stairs with the hip 0.23-0.27 m above the
      support foot, knee bent forward (knee angle > 0).
-     Inertias are those of the drawn shapes (boxes, cylinders) about each link CoM. -->
+     Inertias are those of the drawn shapes (boxes, cylinders) about each link CoM.
+     Actuator limits (effort [N m], velocity [rad/s]) from section 3 of the paper: hip and knee are driven by
+     11 W DC motors through a 1/69.3 reduction, the ankles by 6.4 W motors through 1/34.7. The paper gives no
+     motor constants; assumed, for small ironless Maxon-class motors of that power on a 12 V winding:
+       no-load speed n0 = 10,000 rpm (w0 = 1047 rad/s);
+       the torque-speed line tau = tau_s (1 - w / w0), whose top output tau_s w0 / 4 is 3x the rated power
+         (catalogue lines of that size give 2-5x), so tau_s = 12 P / w0;
+       gearhead efficiency eta = 0.7 (three planetary stages).
+     Joint limits: velocity = w0 / N, effort = tau_s N eta (the short-time peak torque; the continuous,
+     thermal rating is lower and not checked). The limits are a box: the corner (full torque at full speed)
+     is optimistic, the motor gives neither at once.
+       hip, knee: N = 69.3, tau_s = 12 * 11 / 1047 = 0.126 N m -> effort 6.1 N m, velocity 15.1 rad/s;
+       ankle:     N = 34.7, tau_s = 12 * 6.4 / 1047 = 0.0733 N m -> effort 1.78 N m, velocity 30.2 rad/s.
+     (The ankle's 1.78 N m is just below m g d = 1.84 N m, the eq (2) torque that puts the ZMP at the toe.) -->
 <robot name="meltran2">
   <material name="body_grey"><color rgba="0.3 0.33 0.38 1"/></material>
   <material name="motor_black"><color rgba="0.08 0.08 0.09 1"/></material>
@@ -129,7 +142,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0.05 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.8" upper="1.2" effort="4.0" velocity="8"/>
+    <limit lower="-1.8" upper="1.2" effort="6.1" velocity="15.1"/>
   </joint>
   <link name="left_shank">
     <inertial>
@@ -163,7 +176,7 @@
     <child link="left_shank"/>
     <origin xyz="0 0 -0.14" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.0" upper="2.2" effort="4.0" velocity="8"/>
+    <limit lower="0.0" upper="2.2" effort="6.1" velocity="15.1"/>
   </joint>
   <link name="left_foot">
     <inertial>
@@ -196,7 +209,7 @@
     <child link="left_foot"/>
     <origin xyz="0 0 -0.14" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5" upper="1.0" effort="2.0" velocity="8"/>
+    <limit lower="-1.5" upper="1.0" effort="1.78" velocity="30.2"/>
   </joint>
   <link name="left_sole"/>
   <joint name="left_sole_frame" type="fixed">
@@ -233,7 +246,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 -0.05 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.8" upper="1.2" effort="4.0" velocity="8"/>
+    <limit lower="-1.8" upper="1.2" effort="6.1" velocity="15.1"/>
   </joint>
   <link name="right_shank">
     <inertial>
@@ -267,7 +280,7 @@
     <child link="right_shank"/>
     <origin xyz="0 0 -0.14" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.0" upper="2.2" effort="4.0" velocity="8"/>
+    <limit lower="0.0" upper="2.2" effort="6.1" velocity="15.1"/>
   </joint>
   <link name="right_foot">
     <inertial>
@@ -300,7 +313,7 @@
     <child link="right_foot"/>
     <origin xyz="0 0 -0.14" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5" upper="1.0" effort="2.0" velocity="8"/>
+    <limit lower="-1.5" upper="1.0" effort="1.78" velocity="30.2"/>
   </joint>
   <link name="right_sole"/>
   <joint name="right_sole_frame" type="fixed">

@@ -1,0 +1,197 @@
+"""The full-body verdict (dynamics.py): its equations against Pinocchio, the presets, and the violations it catches."""
+
+from __future__ import annotations
+
+import functools
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz import dynamics as dyn
+from meltran_viz.params import GRAVITY
+from meltran_viz.resources import preset_path, urdf_path
+from meltran_viz.result import WalkResult
+from meltran_viz.robot import MeltranModel
+from meltran_viz.terrain import Segment
+from meltran_viz.walk import Walker, default_model
+
+PRESETS = ("flat", "paper_stairs", "ditch_cross", "ditch_stop", "stepping")
+
+
+@functools.cache
+def walk(name: str, **changes: object) -> WalkResult:
+    return simulate(Terrain.load(preset_path(name)), WalkParams().replace(**changes))
+
+
+def kinematics(result: WalkResult, model: MeltranModel | None = None) -> dyn.Kinematics:
+    frames = result.log.frames
+    pitch = (np.array([f.t for f in frames]), np.array([f.pitch for f in frames]))
+    return dyn.kinematics_from_traces(result.log.traces, model or default_model(), result.params, pitch)
+
+
+def block_terrain() -> Terrain:
+    """Flat ground with a block 6 cm long and 4 cm high at x = 0.65-0.71 m (the issue's example)."""
+    return Terrain(segments=(Segment(0.95, 0.0), Segment(0.06, 0.04), Segment(1.0, 0.0)), goal=1.6, name="block")
+
+
+def test_planar_newton_euler_matches_pinocchio_rnea() -> None:
+    """At ticks of a walk in single support, the vectorised joint torques and ZMP equal MeltranModel's RNEA ones."""
+    model = default_model()
+    kin = kinematics(walk("paper_stairs"), model)
+    w = dyn.inverse_dynamics(kin, dyn.PlanarChain(model))
+    v = np.gradient(kin.q, kin.dt, axis=0)
+    a = np.gradient(v, kin.dt, axis=0)
+    ticks = [i for i in range(50, len(kin.t) - 50, 397) if not kin.double[i]]
+    assert len(ticks) > 10
+    for i in ticks:
+        support = "left" if kin.support[i] == 0 else "right"
+        np.testing.assert_allclose(w.tau[i], model.joint_torques(kin.q[i], v[i], a[i], support), atol=2e-3)
+        fx, fz, _ = model.contact_wrench(kin.q[i], v[i], a[i], support)
+        np.testing.assert_allclose(w.force[i], (fx, fz), atol=0.01)  # FD of link CoMs vs of q: O(dt^2)
+        assert w.zmp[i] == pytest.approx(model.zmp(kin.q[i], v[i], a[i], support), abs=1e-3)
+
+
+def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
+    """The robot standing on its right foot with the base at heights z (N,) [m], 1 ms apart."""
+    n = len(z)
+    q = np.tile(model.standing(0.0, 0.0), (n, 1))
+    q[:, 1] += z - z[0]
+    soles = np.zeros((n, 2, 2))
+    soles[:, :, 1] = (z - z[0])[:, None]
+    ones = np.ones(n, dtype=bool)
+    return dyn.Kinematics(0.001, np.arange(n) * 0.001, q, soles, np.ones(n, dtype=np.int8), ~ones, ones)
+
+
+def test_closed_forms_standing_and_free_fall() -> None:
+    """Standing still the ground carries m g at the CoM's x; in free fall (z'' = -g) it carries nothing."""
+    model = default_model()
+    chain = dyn.PlanarChain(model)
+    t = np.arange(200) * 0.001
+    still = dyn.inverse_dynamics(_still(model, np.zeros(200)), chain)
+    np.testing.assert_allclose(still.force[50], (0.0, model.mass * GRAVITY), atol=1e-9)
+    assert still.zmp[50] == pytest.approx(model.com(model.standing(0.0, 0.0))[0], abs=1e-9)
+    fall = dyn.inverse_dynamics(_still(model, -0.5 * GRAVITY * t * t), chain)
+    np.testing.assert_allclose(fall.force[10:-10], 0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_every_preset_is_feasible_for_the_full_body(name: str) -> None:
+    """Point-mass walks of every preset pass the verdict: ZMP inside, F_z > 0, friction, limits, clearance."""
+    r = walk(name)
+    doc = r.to_json()
+    d = doc["dynamics"]
+    assert d["feasible"], d["first_violation"]
+    assert d["first_violation"] is None and d["plant"] == "point_mass" and doc["params"]["plant"] == "point_mass"
+    assert d["zmp_margin_min"] > 0.005 and d["zmp_outside_time"] == 0.0
+    assert d["normal_force_min"] > 0.0 and d["friction_ratio_max"] < r.params.mu
+    assert 0.0 < d["swing_clearance_min"] < 0.05
+    assert set(d["joints"]) == set(default_model().joint_names)
+    for j in d["joints"].values():
+        assert j["speed_max"] <= j["speed_limit"] and j["torque_max"] <= j["torque_limit"]
+    assert len(doc["zmp"]["t"]) == len(doc["zmp"]["x"]) >= r.sim_time / 0.002 - 2
+    assert all(np.isfinite(doc["zmp"]["x"]))
+
+
+def test_issue_defects_are_gone_on_paper_stairs() -> None:
+    """The issue's paper_stairs numbers: ZMP out of the sole 2.1 %, knee 24 rad/s, hip 7-8 N m; now none of them."""
+    d = walk("paper_stairs").dynamics
+    assert d is not None and d.zmp_outside_time == 0.0
+    for name, j in d.joints.items():
+        assert j.speed_max < 15.0, name
+        assert j.torque_max < (6.0 if "ankle" not in name else 1.5), name
+
+
+def test_swing_clears_a_block_it_sensed_by_the_margin() -> None:
+    """A block 6 cm long, 4 cm high on flat ground: the swing sole passes over it at least swing_margin high."""
+    terrain = block_terrain()
+    r = simulate(terrain)
+    assert r.outcome == "goal", r.reason
+    model = default_model()
+    kin = kinematics(r, model)
+    i = np.arange(len(kin.t))
+    sole = kin.soles[i, 1 - kin.support]
+    over = ~kin.double & (sole[:, 0] + model.d > 0.65) & (sole[:, 0] - model.d < 0.71)
+    assert over.sum() > 20
+    assert (sole[over, 1] - 0.04).min() >= r.params.swing_margin - 0.001
+    assert r.dynamics is not None and r.dynamics.first_violation is not None
+    assert r.dynamics.first_violation.kind != "clearance"
+
+
+def test_an_unseen_block_is_a_clearance_violation() -> None:
+    """A block put on ground the robot has already sensed: its swing goes through it, and the verdict says so."""
+    terrain = Terrain.load(preset_path("flat"))
+    walker = Walker(terrain)
+    walker.advance(2.0)
+    x_s = walker.log.footholds[-1].x
+    a = x_s + 0.165 - terrain.x0
+    walker.set_terrain(terrain.with_segments([Segment(a, 0.0), Segment(0.03, 0.04), Segment(3.0 - a, 0.0)]))
+    walker.run()
+    r = walker.result()
+    assert r.dynamics is not None and r.dynamics.first_violation is not None
+    assert r.dynamics.first_violation.kind == "clearance"
+    assert "inside the true ground" in r.dynamics.first_violation.detail
+
+
+def test_a_big_push_the_point_mass_absorbs_is_caught() -> None:
+    """A 0.6 N s push on flat: the point-mass walk reaches the goal, the full body's ZMP leaves the sole."""
+    r = walk("flat", push_time=2.0, push_impulse=0.6)
+    assert r.outcome == "goal"
+    d = r.dynamics
+    assert d is not None and not d.feasible and d.first_violation is not None
+    assert d.first_violation.kind == "zmp" and d.first_violation.t > 2.0
+    assert d.zmp_outside_time > 0.01
+    assert walk("flat", push_time=2.0, push_impulse=0.3).dynamics.feasible  # type: ignore[union-attr]
+
+
+def test_a_fast_gait_is_caught() -> None:
+    """v_bar = 0.5 m/s (short swings): the point mass walks it, the full body cannot keep its ZMP in the sole."""
+    r = walk("flat", v_bar=0.5)
+    assert r.outcome == "goal"
+    assert r.dynamics is not None and r.dynamics.first_violation is not None
+    assert r.dynamics.first_violation.kind == "zmp"
+
+
+def test_low_friction_is_caught() -> None:
+    """With mu = 0.2 (ice-like) the soles would slip: a friction violation."""
+    r = walk("flat", mu=0.2)
+    assert r.dynamics is not None and r.dynamics.first_violation is not None
+    assert r.dynamics.first_violation.kind == "friction"
+    assert walk("flat").dynamics.friction_ratio_max > 0.2  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize(("attribute", "kind"), [("velocity", "speed"), ("effort", "torque")])
+def test_joint_limits_are_checked(tmp_path: Path, attribute: str, kind: str) -> None:
+    """The same walk judged against a URDF with half the speed (or torque) limits: a speed (torque) violation."""
+    text = urdf_path().read_text(encoding="utf-8")
+    halved = re.sub(rf'{attribute}="([0-9.]+)"', lambda m: f'{attribute}="{float(m.group(1)) / 2:g}"', text)
+    path = tmp_path / "meltran2.urdf"
+    path.write_text(halved, encoding="utf-8")
+    model = MeltranModel(path)
+    r = walk("paper_stairs")
+    assert r.truth is not None
+    verdict = dyn.judge(r.log, r.params, model, r.truth)
+    assert verdict.first_violation is not None and verdict.first_violation.kind == kind
+    assert "limit" in verdict.first_violation.detail
+
+
+def test_the_verdict_does_not_change_the_walk() -> None:
+    """Reading the verdict leaves the outcome, footholds and log as they were."""
+    r = simulate(Terrain.load(preset_path("stepping")))
+    before = (r.outcome, [(f.x, f.t) for f in r.log.footholds], len(r.log.frames))
+    assert r.dynamics is not None
+    assert (r.outcome, [(f.x, f.t) for f in r.log.footholds], len(r.log.frames)) == before
+    assert r.to_json()["footholds"] == simulate(Terrain.load(preset_path("stepping"))).to_json()["footholds"]
+
+
+def test_parameters_beyond_the_motors_are_refused() -> None:
+    """A gait whose nominal step needs more joint speed than the motors give is refused before it starts."""
+    from meltran_viz.errors import ParameterError
+
+    fast = WalkParams(v_bar=0.6, double_support=True, double_support_fraction=0.45)
+    with pytest.raises(ParameterError, match=r"v_bar.*speed of 1\d\.\d rad/s, more than its motor's 15\.1 rad/s"):
+        simulate(Terrain.load(preset_path("flat")), fast)
+    nominal = dyn.nominal_step(WalkParams(), default_model())
+    assert all(j.speed_max < j.speed_limit and j.torque_max < j.torque_limit for j in nominal.joints.values())
