@@ -33,6 +33,7 @@ from .robot import MeltranModel
 from .terrain import Terrain
 
 KINDS = ("zmp", "normal_force", "friction", "torque", "speed", "clearance")
+Point = tuple[float, float]  # (x, z) [m] or (F_x, F_z) [N]
 _PENETRATION = 0.002  # [m] a swing sole this far inside the true ground is a collision (sensing resolution slack)
 _OBSTACLE = 0.002  # [m] true ground this much above a swing's lift-off and landing treads is an obstacle
 _PUSH_WINDOW = 0.003  # [s] ticks this close to a push are not judged: the push, not the ground, moves the body then
@@ -454,3 +455,28 @@ def _flat_segment() -> Any:
     from .terrain import Segment  # noqa: PLC0415
 
     return Segment(2.0, 0.0)
+
+
+def contact_forces_at(log: WalkLog, t: float, model: MeltranModel) -> tuple[tuple[Point, Point], ...]:
+    """((point, force), ...) [m], [N] of the simulated contacts (heel, toe of each sole) at time t [s].
+
+    Only a plant that simulates contacts (multibody) logs them in its traces; otherwise (). The points are
+    the soles' heel and toe (sole centre -+ d along the sole) of the simulated configuration.
+    """
+    for tr in log.traces:
+        if tr.forces is None or tr.q is None or len(tr.t) == 0 or not tr.t[0] <= t <= tr.t[-1]:
+            continue
+        i = min(int(np.searchsorted(tr.t, t)), len(tr.t) - 1)
+        frames = model.frame_positions(tr.q[i])
+        out = []
+        for k, (leg, end) in enumerate((("left", -1), ("left", 1), ("right", -1), ("right", 1))):
+            fx, fz = (float(a) for a in tr.forces[i, k])
+            if fz <= 0.0 and fx == 0.0:
+                continue
+            x, z = frames[f"{leg}_sole"]
+            joints = [3 + model.joint_names.index(f"{leg}_{j}") for j in ("hip_pitch", "knee", "ankle")]
+            foot = float(tr.q[i, 2] + tr.q[i, joints].sum())  # [rad] the sole's pitch in the world
+            c, s = np.cos(foot), np.sin(foot)
+            out.append(((float(x + end * model.d * c), float(z - end * model.d * s)), (fx, fz)))
+        return tuple(out)
+    return ()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+import pytest
 
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.dynamics import Verdict
@@ -38,3 +39,19 @@ def test_columns_stop_at_the_playhead_and_keep_the_limits() -> None:
     x, lo, hi, _ = zmp_at(v, 3.0) or (0.0, 0.0, 0.0, 0.0)
     assert lo <= x <= hi and hi - lo >= 0.08 - 1e-9
     assert zmp_at(v, -1.0) is None and zmp_at(None, 1.0) is None
+
+
+def test_contact_arrows_come_from_the_multibody_plant_only() -> None:
+    """Full-body mode: the arrows are the simulated heel/toe forces, carrying the weight; point mass: none."""
+    from meltran_viz.dynamics import contact_forces_at
+    from meltran_viz.params import GRAVITY
+    from meltran_viz.walk import default_model
+
+    model = default_model()
+    r = simulate(Terrain.load(preset_path("flat")), WalkParams(plant="multibody", max_time=0.5))
+    arrows = contact_forces_at(r.log, 0.2, model)
+    assert 2 <= len(arrows) <= 4
+    assert sum(f[1] for _, f in arrows) == pytest.approx(model.mass * GRAVITY, rel=0.3)
+    assert all(abs(z) < 0.002 for (_, z), _ in arrows)  # at the soles, on the ground
+    point_mass = simulate(Terrain.load(preset_path("flat")), WalkParams(max_time=0.5))
+    assert contact_forces_at(point_mass.log, 0.2, model) == ()

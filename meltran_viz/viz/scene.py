@@ -44,6 +44,7 @@ LINE_Y = Y_FRONT - 0.012  # [m] constraint lines a little nearer the camera (at 
 FALL_RGB = (220, 0, 0)
 FELL_LABEL_DROP = 0.085  # [m] the "fell" label sits this far below the sole
 PLAN_FADE = 0.55  # [-] a plan older than the support phase shown is blended this much towards white
+FORCE_SCALE = 0.002  # [m/N] contact-force arrows
 S_RGB = {"S1": (0, 190, 190), "S2": (230, 180, 0)}
 
 
@@ -166,6 +167,14 @@ class SceneView:
         self._line("/world/fell/cross", cross, FALL_RGB, 0.006)
         # under the foothold numbers: above the foot are the R, P1 and P2 labels
         self._label("/world/fell/label", "✕ fell here", x, z - FELL_LABEL_DROP, visible=fell is not None)
+
+    def show_contacts(self, contacts: tuple[tuple[tuple[float, float], tuple[float, float]], ...]) -> None:
+        """Contact-force arrows (full-body mode): ((point [m], force [N]), ...), drawn 2 mm per newton."""
+        if self._shown.get("contacts") == contacts:
+            return
+        self._shown["contacts"] = contacts
+        pairs = [((x, z), (x + FORCE_SCALE * fx, z + FORCE_SCALE * fz)) for (x, z), (fx, fz) in contacts]
+        self._line("/world/contacts", _segments(pairs, LINE_Y - 0.01), ZMP_RGB, 0.004)
 
     def show_zmp(self, zmp: tuple[float, float, float, float] | None) -> None:
         """The full-body ZMP (a red tick) and the support polygon (orange) on the ground; None hides them.

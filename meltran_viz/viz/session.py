@@ -22,7 +22,7 @@ from pathlib import Path
 
 import viser
 
-from ..dynamics import Verdict
+from ..dynamics import Verdict, contact_forces_at
 from ..errors import MeltranError, ParameterError, PlannerError, TerrainError, safe_text
 from ..log import Frame
 from ..params import WalkParams
@@ -535,6 +535,7 @@ class Session:
             frame = self.scene.draw(index, t, self.show_reach)
             self.scene.show_end(self._fall_mark(frame))
             self.scene.show_zmp(zmp_at(self.verdict(), t))
+            self.scene.show_contacts(contact_forces_at(index.log, t, self.runner.model))
             panel.show("status", panel.gui_status, status_html(self.status()))
             panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
             if frame is not None:
