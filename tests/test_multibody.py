@@ -18,6 +18,7 @@ from meltran_viz.params import GRAVITY, WalkParams
 from meltran_viz.plant import Motion
 from meltran_viz.resources import preset_path
 from meltran_viz.robot import MeltranModel, _root_joint
+from meltran_viz.swing import Profile, Quintic
 from meltran_viz.terrain import Segment, Terrain
 
 DT = 1e-3  # [s]
@@ -202,7 +203,12 @@ def _swing_over_step(params: WalkParams, apex: float) -> tuple[Motion, Terrain]:
     """Standing on the left foot at x = 0, the right sole swings to a 3 cm step at x = 0.06 m."""
     step = Terrain(segments=(Segment(0.36, 0.0), Segment(0.5, 0.03)), goal=0.5, x0=-0.3)
     line = ConstraintLine((0.0, params.y_c), (1.0, params.y_c))
-    swing = SwingPath((0.0, 0.0), (0.15, 0.03), 0.0, 0.6, apex, True)
+    x = Profile((Quintic.between(0.12, 0.6, (0.0, 0.0, 0.0), (0.15, 0.0, 0.0)),))  # moves after 20 %
+    z = Profile(  # up to the apex over the first 40 %, then down onto the step
+        (Quintic.between(0.0, 0.24, (0.0, 0.0, 0.0), (apex, 0.0, 0.0)),
+         Quintic.between(0.24, 0.6, (apex, 0.0, 0.0), (0.03, 0.0, 0.0)))
+    )  # fmt: skip
+    swing = SwingPath((0.0, 0.0), (0.15, 0.03), 0.0, 0.6, apex, x, z)
     motion = Motion("left", (0.0, 0.0), Orbit(0.0, 0.0, 0.0, params.t_c), 0.0, line, None, 1e9, swing, (0.0, 0.0))
     return motion, step
 
