@@ -167,7 +167,7 @@ def test_a_callback_that_raises_is_reported_in_one_line_and_the_session_answers(
     assert_alive_and_clean(tab)
     err = capfd.readouterr().err
     assert "Traceback" not in err
-    assert [line for line in err.splitlines() if "add_step" in line][0].startswith("meltran_viz: tab ")
+    assert [line for line in err.splitlines() if "add_step" in line][0].startswith("meltran_viz: tab "), err[-3000:]
 
 
 @pytest.mark.parametrize(

@@ -27,8 +27,8 @@ LOG_EVERY = 1.0  # [s] at most one log line per tab and interval (the rest are c
 
 F = TypeVar("F", bound=Callable[..., Any])
 _lock = threading.Lock()
-_last_logged: dict[int, tuple[float, int]] = {}  # client id -> (time of the last line [s], lines held back)
-_last_shown: dict[int, tuple[str, float]] = {}  # client id -> (last line shown in the tab, when [s])
+_last_logged: dict[tuple[int, int], tuple[float, int]] = {}  # tab -> (time of the last line [s], lines held back)
+_last_shown: dict[tuple[int, int], tuple[str, float]] = {}  # tab -> (last line shown in the tab, when [s])
 
 
 def describe(err: BaseException) -> str:
@@ -42,8 +42,9 @@ def report(client: viser.ClientHandle | None, where: str, err: BaseException) ->
     """Log one line for ``err`` raised in ``where`` and show it in ``client``'s tab; returns the line."""
     line = one_line(f"{where}: {describe(err)}")
     client_id = client.client_id if client is not None else -1
-    _log(client_id, line)
-    if client is not None and _fresh(client_id, line):
+    tab = (id(client), client_id)  # per tab: client ids restart at 0 in every server of the process
+    _log(tab, line)
+    if client is not None and _fresh(tab, line):
         with contextlib.suppress(Exception):  # the tab may be gone
             client.add_notification(
                 "Refused", line, auto_close_seconds=NOTICE_SECONDS, color="red", with_close_button=True
@@ -51,32 +52,32 @@ def report(client: viser.ClientHandle | None, where: str, err: BaseException) ->
     return line
 
 
-def _fresh(client_id: int, line: str) -> bool:
+def _fresh(tab: tuple[int, int], line: str) -> bool:
     """False if this tab was shown this very line less than ``LOG_EVERY`` ago (a flood of one error)."""
     now = time.monotonic()
     with _lock:
         if len(_last_shown) > 1024:
             _last_shown.clear()
-        last_line, at = _last_shown.get(client_id, ("", -1e9))
+        last_line, at = _last_shown.get(tab, ("", -1e9))
         if line == last_line and now - at < LOG_EVERY:
             return False
-        _last_shown[client_id] = (line, now)
+        _last_shown[tab] = (line, now)
     return True
 
 
-def _log(client_id: int, line: str) -> bool:
+def _log(tab: tuple[int, int], line: str) -> bool:
     """Print ``line`` unless this tab had a line less than ``LOG_EVERY`` ago; True if printed."""
     now = time.monotonic()
     with _lock:
-        last, held = _last_logged.get(client_id, (-1e9, 0))
+        last, held = _last_logged.get(tab, (-1e9, 0))
         if now - last < LOG_EVERY:
-            _last_logged[client_id] = (last, held + 1)
+            _last_logged[tab] = (last, held + 1)
             return False
         if len(_last_logged) > 1024:  # ids of tabs long gone
             _last_logged.clear()
-        _last_logged[client_id] = (now, 0)
+        _last_logged[tab] = (now, 0)
     more = f" ({held} more held back)" if held else ""
-    print(f"meltran_viz: tab {client_id}: {line}{more}", file=sys.stderr)
+    print(f"meltran_viz: tab {tab[1]}: {line}{more}", file=sys.stderr)
     return True
 
 
