@@ -66,6 +66,9 @@ def _add_walk(sub: argparse._SubParsersAction) -> None:
     walk.add_argument("terrain", help=_terrain_help())
     walk.add_argument("--out", help="write the result JSON to this file ('-' or absent: stdout)")
     walk.add_argument(
+        "--html", help="also write a self-contained HTML replay of the walk (the 3D scene, plays offline)"
+    )
+    walk.add_argument(
         "--seed", type=int, default=0, help="random seed: sensor noise and dropouts, body-pitch phase (default 0)"
     )
     walk.add_argument("--max-time", type=float, help="simulated time limit [s] (default 120)")
@@ -184,6 +187,18 @@ def _out_path(text: str | None) -> Path | None:
     return path
 
 
+def _html_path(text: str | None) -> Path | None:
+    """Where ``--html`` writes the replay; refused before any work if it cannot be a file."""
+    if text is None:
+        return None
+    path = Path(text)
+    if path.is_dir():
+        raise _UsageError(f"--html: {path} is a folder; give a file name, e.g. {path / 'walk.html'}")
+    if not path.parent.is_dir():
+        raise _UsageError(f"--html: folder {path.parent} does not exist")
+    return path
+
+
 def write_atomic(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename (``files.write_atomic``)."""
     _write_file(path, text, overwrite=True)
@@ -202,12 +217,18 @@ def _walk(args: argparse.Namespace) -> int:
     source = _terrain_path(args.terrain)
     terrain = Terrain.load(source)
     check_terrain(terrain, params, source=str(source))
+    html = _html_path(args.html)
     result = simulate(terrain, params, seed=args.seed)
     text = json.dumps(result.to_json(), allow_nan=False)
     if out is None:
         sys.stdout.write(text + "\n")
     else:
         write_atomic(out, text + "\n")
+    if html is not None:  # viser is imported only for this (the core never needs it)
+        from .viz.export import write_replay
+        from .walk import default_model
+
+        write_replay(html, result.log, terrain, default_model(), result.sim_time)
     print(one_line(result.summary()), file=sys.stderr)
     return 0
 

@@ -18,7 +18,7 @@ import viser
 
 from ..lipm import Pattern, next_pattern
 from ..log import Decision, MapSnapshot
-from .inputs import Input, Press, Scrub, SetSpeed, Toggle
+from .inputs import ExportReplay, Input, Press, Scrub, SetSpeed, Toggle
 from .playback import SPEED_MAX, SPEED_MIN
 from .safety import guarded
 from .scene import PATTERN_HEX
@@ -205,6 +205,10 @@ class WalkPanel:
         self.gui_speed = gui.add_slider("Speed ×", min=SPEED_MIN, max=SPEED_MAX, step=0.1, initial_value=1.0)
         self.gui_time = gui.add_slider("Time [s]", min=0.0, max=0.01, step=0.01, initial_value=0.0)
         self.gui_status = gui.add_html("")
+        self.gui_export = gui.add_button(
+            "Download replay (HTML)", hint="The whole walk as one HTML file that plays in any browser, offline"
+        )
+        self.gui_export.on_click(lambda _: emit(ExportReplay()))
         buttons = (self.gui_walk, self.gui_pause, self.gui_step, self.gui_reset)
         for name, button in zip(("walk", "pause", "step", "reset"), buttons, strict=True):
             button.on_click(guarded(lambda _, name=name: emit(Press(name))))  # type: ignore[misc]

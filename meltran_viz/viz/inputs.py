@@ -123,6 +123,11 @@ class LessonMove:
 
 
 @dataclass(frozen=True)
+class ExportReplay:
+    """Download the walk as a self-contained HTML replay (export.py)."""
+
+
+@dataclass(frozen=True)
 class Viewport:
     """The tab's canvas has this size (the camera is framed for it)."""
 
@@ -141,7 +146,7 @@ class ComparePlanners:
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
     | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
-    | StartLesson | LessonMove | ComparePlanners
+    | StartLesson | LessonMove | ComparePlanners | ExportReplay
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

@@ -41,6 +41,7 @@ from .inputs import (
     Debouncer,
     EditName,
     EditSegment,
+    ExportReplay,
     Input,
     LessonMove,
     LoadPreset,
@@ -303,6 +304,8 @@ class Session:
             self._save(item)
         elif isinstance(item, Viewport):
             self._frame_camera(item)
+        elif isinstance(item, ExportReplay):
+            self._export()
         elif isinstance(item, StartLesson):
             self._start_lesson(item.key)
         elif isinstance(item, LessonMove):
@@ -430,6 +433,16 @@ class Session:
         self.terrain_panel.show_description(new, None)
         self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
         self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
+
+    def _export(self) -> None:
+        """Send the whole walk (simulated to its end first) as a self-contained HTML replay."""
+        from .export import replay_html  # a second, private viser server: only when asked
+
+        self.runner.extend(float("inf"), LESSON_BUDGET)
+        w = self.runner.walker
+        text = replay_html(w.log, self.runner.terrain, self.runner.model, w.t)
+        name = f"meltran_{self._terrain_name}.html".replace(" ", "_").replace("(", "").replace(")", "")
+        self.client.send_file_download(name, text.encode("utf-8"), save_immediately=True)
 
     # -- lessons ----------------------------------------------------------------------------------
 

@@ -393,3 +393,28 @@ def test_each_lesson_plays_to_its_moments_and_back(tab: Any, n: int) -> None:
     button(tab, "Back").click()
     back = wait_lesson(tab, total - 1)
     assert float(back["t"]) < float(shown["t"])
+
+
+def test_the_downloaded_replay_plays_offline(tab: Any, chromium: Any, tmp_path: Path) -> None:
+    """The page's "Download replay (HTML)" gives a file that, opened from file:// with the network off,
+    shows the scene: the treads and the robot's body."""
+    with tab.expect_download(timeout=4 * TIMEOUT) as download:
+        button(tab, "Download replay (HTML)").click()
+    page = tmp_path / "replay.html"
+    download.value.save_as(page)
+    context = new_context(chromium, 1280, 800)
+    context.set_offline(True)
+    asked: list[str] = []
+    context.route("**/*", lambda route: (asked.append(route.request.url), route.continue_()))
+    try:
+        replay = context.new_page()
+        replay.goto(page.as_uri(), timeout=TIMEOUT)
+
+        def seen() -> bool:
+            body, _, tread = _pixels(replay, tmp_path / "replay.png")
+            return body.sum() > 1000 and tread.sum() > 20_000
+
+        wait_until(seen, what="the replayed scene")
+        assert all(url.startswith(("file:", "data:", "blob:")) for url in asked), asked
+    finally:
+        context.close()
