@@ -29,8 +29,9 @@ def test_walk_html_writes_a_self_contained_replay_and_keeps_stdout_json(tmp_path
 
 def test_walk_html_into_a_missing_folder_is_refused_before_simulating(tmp_path: Path) -> None:
     """A --html path in a folder that does not exist exits 2 with one line, and no result is written."""
+    page = tmp_path / "missing" / "w.html"
     run = subprocess.run(
-        [sys.executable, "-m", "meltran_viz", "walk", str(preset_path("flat")), "--html", str(tmp_path / "n" / "w.html")],
+        [sys.executable, "-m", "meltran_viz", "walk", str(preset_path("flat")), "--html", str(page)],
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert run.returncode == 2 and run.stdout == ""
