@@ -43,7 +43,7 @@ def test_fig10_draws_every_transition_and_lights_the_current_pattern() -> None:
     """The diagram has one arrow per (pattern, sign of s2) of lipm.next_pattern, the current node filled."""
     svg = fig10_html("III", "II")
     assert svg.count("marker-end=") == 2 * len(Pattern)
-    assert svg.count('marker-end="url(#fig10-lit)"') == 1  # II -> III, the transition just taken
+    assert svg.count('marker-end="url(#fig10-lit-III)"') == 1  # II -> III, the transition just taken
     assert next_pattern(Pattern.II, s2_forward=False) is Pattern.III
     assert 'data-current="III"' in svg
 
@@ -82,7 +82,7 @@ def test_phase_portrait_draws_a_turning_orbit_whole() -> None:
     frames = [frame(t, x, v) for t, x, v in zip(ts, xs, vs, strict=True)]
     svg = phase_svg(frames, foothold=0.0, t_c=0.16, index=4)
     assert 'data-points="101"' in svg and "support 4 (pattern I)" in svg
-    polylines = re.findall(r'<polyline points="([^"]+)" stroke="#c8008c"', svg)
+    polylines = re.findall(r'<polyline points="([^"]+)" stroke="#784828"', svg)
     assert len(polylines) == 1
     points = [tuple(map(float, p.split(","))) for p in polylines[0].split()]
     assert len(points) == 101
@@ -122,3 +122,37 @@ def test_plans_fade() -> None:
 
     assert _faded((0, 190, 190), 0.0) == (0, 190, 190)
     assert all(f > c for f, c in zip(_faded((0, 190, 190), 0.5), (0, 190, 190), strict=True))
+
+
+def test_each_meaning_has_its_own_colour_and_the_legend_shows_them() -> None:
+    """No two meanings share a colour (patterns, profile, steps, M, inhibited, beam, trail, lines, S1, S2,
+    ghosts, fall, goal), and the legend has one swatch per meaning in the colour drawn."""
+    from meltran_viz.viz import palette
+
+    colours = [c for c, _ in palette.LEGEND]
+    assert len(set(colours)) == len(colours)
+    html = palette.legend_html()
+    assert html.count('class="meltran-swatch"') == len(colours)
+    for c in (palette.STEP_RGB, palette.INHIBITED_RGB, palette.FALL_RGB, palette.MAP_RGB, palette.PATTERN_RGB["I"]):
+        assert f'data-colour="{palette.hex_of(c)}"' in html
+    svg = fig10_html("III", "II")  # the lit arrow takes the new pattern's colour, not a red of its own
+    assert f'stroke="{palette.PATTERN_HEX["III"]}" stroke-width="3.5"' in svg
+
+
+def test_the_status_keeps_developer_metrics_in_details() -> None:
+    """Re-plan latency and update rate are inside a collapsed details element, not the readout itself."""
+    html = status_html(status())
+    before, _, inside = html.partition("<details")
+    assert "updates/s" not in before and "updates/s" in inside
+
+
+def test_every_parameter_field_says_what_it_means_with_a_unit() -> None:
+    """Each field of the panel has a hint in words (not just its internal name), with a unit or a range."""
+    from meltran_viz.viz.gui_params import HINTS, hint
+
+    for _, fields in GROUPS:
+        for name, _label in fields:
+            assert name in HINTS, name
+            text = hint(name)
+            assert len(text.split()) >= 4 and text.endswith(name)
+            assert "[" in text or "eqs" in text or "exchange" in text, name

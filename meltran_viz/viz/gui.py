@@ -19,9 +19,9 @@ import viser
 from ..lipm import Pattern, next_pattern
 from ..log import Decision, MapSnapshot
 from .inputs import ExportReplay, Input, Press, Scrub, SetSpeed, Toggle
+from .palette import PATTERN_HEX, legend_html
 from .playback import SPEED_MAX, SPEED_MIN
 from .safety import guarded
-from .scene import PATTERN_HEX
 
 Emit = Callable[[Input], None]
 
@@ -85,7 +85,8 @@ def status_html(s: Status) -> str:
         f"<div>Footholds: {s.footholds} · stepping-gait uses: {s.stepping_uses}</div>"
         f"<div>t = {s.t:.2f} s of {s.simulated:.2f} s simulated · {state}</div>"
         f"<div>{outcome}</div>"
-        f'<div style="color:#888">re-plan {replan} · scene {s.rate_hz:.0f} updates/s</div></div>'
+        f'<details style="color:#888;font-size:0.85em"><summary>details</summary>'
+        f"re-plan {replan} · scene {s.rate_hz:.0f} updates/s</details></div>"
     )
 
 
@@ -128,7 +129,7 @@ def decision_html(decision: Decision | None) -> str:
 
 def _arrow(a: str, b: str, sign: str, lit: bool) -> str:
     (x1, y1), (x2, y2) = _FIG10_AT[a], _FIG10_AT[b]
-    colour, width = ("#d00", 3) if lit else ("#777", 1.5)
+    colour, width = (PATTERN_HEX[b], 3.5) if lit else ("#999", 1.5)  # the transition just taken: its new pattern
     if a == b:  # self loop above the top row, below the bottom row
         dy = -1 if y1 < 130 else 1
         y_a, y_b = y1 + dy * 18, y1 + dy * 72
@@ -140,7 +141,7 @@ def _arrow(a: str, b: str, sign: str, lit: bool) -> str:
         sx, sy, ex, ey = x1 + ox + 22 * ux, y1 + oy + 22 * uy, x2 + ox - 24 * ux, y2 + oy - 24 * uy
         path = f"M{sx:.1f},{sy:.1f} L{ex:.1f},{ey:.1f}"
     lx, ly = _FIG10_LABEL[(a, b)]
-    marker = "url(#fig10-lit)" if lit else "url(#fig10-arrow)"
+    marker = f"url(#fig10-lit-{b})" if lit else "url(#fig10-arrow)"
     return (
         f'<path d="{path}" fill="none" stroke="{colour}" stroke-width="{width}" marker-end="{marker}"/>'
         f'<text x="{lx:.1f}" y="{ly:.1f}" font-size="11" text-anchor="middle" fill="{colour}">'
@@ -154,9 +155,12 @@ def fig10_html(current: str, previous: str | None) -> str:
         '<svg viewBox="0 0 250 270" width="100%" style="max-width:250px">',
         "<defs>",
         '<marker id="fig10-arrow" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
-        '<path d="M0,0 L6,3 L0,6 z" fill="#777"/></marker>',
-        '<marker id="fig10-lit" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
-        '<path d="M0,0 L6,3 L0,6 z" fill="#d00"/></marker>',
+        '<path d="M0,0 L6,3 L0,6 z" fill="#999"/></marker>',
+        *(
+            f'<marker id="fig10-lit-{p}" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
+            f'<path d="M0,0 L6,3 L0,6 z" fill="{c}"/></marker>'
+            for p, c in PATTERN_HEX.items()
+        ),
         "</defs>",
     ]
     for p in Pattern:
@@ -180,16 +184,20 @@ def fig10_html(current: str, previous: str | None) -> str:
     )
 
 
-_SWATCH = ", ".join(f"<span style='color:{c}'>{p}</span>" for p, c in PATTERN_HEX.items())
-LEGEND = (
-    "**Scene**: black dots = sensed profile (eqs 9–10), red = detected steps (eq 11); "
-    "thick blue = landing-area map M with its ends (Fig 6), red = inhibited (eq 12); "
-    f"numbered marks = footholds in landing order, coloured by pattern ({_SWATCH}); "
-    "magenta = CoM trail; olive lines = constraint lines Q1Q2, Q2Q3 and R (Fig 2); "
-    "grey ghosts = planned P1, P2; cyan/yellow = landing areas S1, S2 (Fig 9), fainter once the robot "
-    "stands on P1 until the next decision; orange = sensor beam (grey stub: no echo); "
-    "robot soles: light grey = left, dark grey = right; a red ✕ marks where a walk fell."
+PAGE_TITLE = "Meltran II playground"
+# viser's page is titled "Viser"; the browser runs this one-line handler when the (empty) image fails to load.
+_SET_TITLE = f'<img alt="" src="data:," style="display:none" onerror="document.title=\'{PAGE_TITLE}\'">'
+INTRO = (
+    "<b>Meltran II</b> (Kajita &amp; Tani) walks over stairs it has never seen: its sensor reads the ground "
+    "30 cm ahead, builds a map of where a foot may land, and picks each foothold two steps ahead. "
+    "Press <b>Walk</b> to watch, <b>Step</b> to go one footstep at a time, or open <b>Lessons</b>."
 )
+
+
+def intro_html() -> str:
+    """The short introduction at the top of the panel, and the page title."""
+    style = "font-size:0.85em;line-height:1.4;padding:0 0.8em"
+    return f'<div id="meltran-intro" style="{style}">{INTRO}{_SET_TITLE}</div>'
 
 
 class WalkPanel:
@@ -198,6 +206,7 @@ class WalkPanel:
     def __init__(self, gui: viser.GuiApi, emit: Emit) -> None:
         self._emit = emit
         self._shown: dict[str, object] = {}
+        self.gui_intro = gui.add_html(intro_html())
         self.gui_walk = gui.add_button("Walk", color="green")
         self.gui_pause = gui.add_button("Pause")
         self.gui_step = gui.add_button("Step", hint="Run to the next support exchange, then pause")
@@ -222,7 +231,7 @@ class WalkPanel:
         self.gui_map = gui.add_html("")
         self.gui_reach = gui.add_checkbox("Show S1, S2", initial_value=True)
         self.gui_follow = gui.add_checkbox("Camera follows", initial_value=True)
-        gui.add_markdown(LEGEND)
+        gui.add_html(legend_html())
         on_user(self.gui_reach, self._emit, lambda: Toggle("reach", self.gui_reach.value))
         on_user(self.gui_follow, self._emit, lambda: Toggle("follow", self.gui_follow.value))
 

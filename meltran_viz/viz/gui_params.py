@@ -15,7 +15,7 @@ import viser
 from ..params import WalkParams
 from .gui import on_user
 from .gui_planners import add_planner_choice
-from .inputs import Input, SetParam
+from .inputs import Input, RestoreDefaults, SetParam
 
 Emit = Callable[[Input], None]
 
@@ -45,6 +45,40 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
 )  # fmt: skip
 
 
+HINTS: dict[str, str] = {
+    "s_max": "longest step allowed [m] (Table 2)",
+    "s_min": "shortest step allowed [m] (Table 2)",
+    "s_d": "desired step length on open ground [m] (Table 2)",
+    "s_step": "step back of the stepping gait [m] (Table 2, §6.3)",
+    "y_c": "height of the constraint line above the footholds [m] (§4, Fig 2)",
+    "v_bar": "mid-stance speed of patterns II and IV [m/s] (Table 1)",
+    "x_turn": "turning point of patterns I and III from the foot [m] (Table 1)",
+    "swing_clearance": "swing foot clearance R above the highest sensed ground [m] (Fig 2)",
+    "max_step_height": "highest step up or down the legs can take [m]",
+    "step_threshold": "jump in the profile that counts as a step [m] (eq 11)",
+    "d": "half the foot length, the margin of eq 12 [m]; 'model' takes it from the URDF",
+    "sensor_noise": "standard deviation of the sensor reading [m] (§5.1)",
+    "sensor_dropout": "share of readings lost [-] (0..1)",
+    "pitch_error": "amplitude of the body's pitch wobble [rad] (§5.1: about 1° = 0.017)",
+    "pitch_period": "period of the pitch wobble [s]",
+    "pitch_correction": "correct the sensed point for the body pitch, eqs 7-8",
+    "mass_error": "relative error of the mass the controller assumes [-]",
+    "y_c_error": "relative error of the height the controller assumes [-]",
+    "push_time": "time of a push on the body [s]; negative: no push",
+    "push_impulse": "impulse of the push [N s]",
+    "k_p": "ankle PID proportional gain [N m/m] (eq 2)",
+    "k_d": "ankle PID derivative gain [N m s/m] (eq 2)",
+    "k_i": "ankle PID integral gain [N m/(m s)] (eq 2)",
+    "double_support": "keep both feet down around each exchange (§7) instead of exchanging at once",
+    "double_support_fraction": "share of a nominal step spent in double support [-]",
+}
+
+
+def hint(name: str) -> str:
+    """What field ``name`` means, with its unit, and the name ``--set`` knows it by."""
+    return f"{HINTS.get(name, name)} — {name}"
+
+
 def param_text(value: object) -> str:
     """A parameter value as its field shows it (None for ``d`` is "model")."""
     if value is None:
@@ -66,6 +100,8 @@ class ParamsPanel:
         self._fields: dict[str, viser.GuiInputHandle] = {}
         self._errors: dict[str, viser.GuiHtmlHandle] = {}
         gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
+        self.gui_defaults = gui.add_button("Restore defaults", hint="Every parameter back to its default; a new walk")
+        self.gui_defaults.on_click(lambda _: emit(RestoreDefaults()))
         for title, fields in GROUPS:
             with gui.add_folder(title, expand_by_default=title.startswith(("Step", "Planner"))):
                 for name, label in fields:
@@ -73,9 +109,9 @@ class ParamsPanel:
                     field: viser.GuiInputHandle = (
                         add_planner_choice(gui, params, label, emit)  # a dropdown of built-ins above the text
                         if name == "planner"
-                        else gui.add_checkbox(label, initial_value=value)
+                        else gui.add_checkbox(label, initial_value=value, hint=hint(name))
                         if isinstance(value, bool)
-                        else gui.add_text(label, param_text(value), hint=name)
+                        else gui.add_text(label, param_text(value), hint=hint(name))
                     )
                     on_user(field, emit, self._reader(name, field))
                     self._fields[name] = field
@@ -85,6 +121,10 @@ class ParamsPanel:
     def _reader(name: str, field: viser.GuiInputHandle) -> Callable[[], Input]:
         typed = not isinstance(field.value, bool)  # text fields are debounced, checkboxes are not
         return lambda: SetParam(name, str(field.value), typed=typed)
+
+    def clear_errors(self) -> None:
+        for name in self._errors:
+            self.show_error(name, "")
 
     def show_error(self, name: str, message: str) -> None:
         """Show (or clear, with '') the message under the field ``name``."""

@@ -123,6 +123,11 @@ class LessonMove:
 
 
 @dataclass(frozen=True)
+class RestoreDefaults:
+    """Every parameter back to its default (a new walk)."""
+
+
+@dataclass(frozen=True)
 class ExportReplay:
     """Download the walk as a self-contained HTML replay (export.py)."""
 
@@ -146,7 +151,7 @@ class ComparePlanners:
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
     | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
-    | StartLesson | LessonMove | ComparePlanners | ExportReplay
+    | StartLesson | LessonMove | ComparePlanners | ExportReplay | RestoreDefaults
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

@@ -14,7 +14,9 @@ import html
 from collections.abc import Sequence
 
 from ..log import Frame
-from .scene import PATTERN_HEX
+from .palette import PATTERN_HEX, REF_RGB, TRAIL_RGB, hex_of
+
+COM, REF = hex_of(TRAIL_RGB), hex_of(REF_RGB)
 
 W, H, PAD = 300, 210, 26  # SVG size and margin [px]
 MIN_X, MIN_V = 0.06, 0.35  # [m], [m/s] smallest half-ranges of the axes
@@ -51,19 +53,24 @@ def phase_svg(frames: Sequence[Frame], foothold: float, t_c: float, index: int) 
         parts.append(f'<text x="{x}" y="{y}" font-size="12" font-weight="{weight}" text-anchor="middle" '
                      f'fill="{PATTERN_HEX[name]}">{name}</text>')  # fmt: skip
     if len(ref) > 1:
-        parts.append(f'<polyline points="{_poly(ref, sx, sv)}" stroke="#0096c8" stroke-dasharray="4,3" fill="none"/>')
+        parts.append(
+            f'<polyline points="{_poly(ref, sx, sv)}" stroke="{REF}" stroke-width="6" '
+            'stroke-opacity="0.35" stroke-linecap="round" fill="none"/>'
+        )  # wide under the CoM: seen
     if len(actual) > 1:
-        parts.append(f'<polyline points="{_poly(actual, sx, sv)}" stroke="#c8008c" stroke-width="2" fill="none"/>')
+        parts.append(f'<polyline points="{_poly(actual, sx, sv)}" stroke="{COM}" stroke-width="1.6" fill="none"/>')
     if actual:
         x, v = actual[-1]
-        parts.append(f'<circle cx="{W / 2 + x * sx:.1f}" cy="{H / 2 - v * sv:.1f}" r="3.5" fill="#c8008c"/>')
+        parts.append(f'<circle cx="{W / 2 + x * sx:.1f}" cy="{H / 2 - v * sv:.1f}" r="3.5" fill="{COM}"/>')
     parts.append(f'<text x="{W - 4}" y="{H / 2 + 12}" font-size="10" text-anchor="end" fill="#666">'
                  f"x−p [m] ±{x_max:.2f}</text>")  # fmt: skip
     parts.append(
         f'<text x="{W / 2 - 6}" y="12" font-size="10" text-anchor="end" fill="#666">ẋ [m/s] ±{v_max:.2f}</text>'
     )
     parts.append("</svg>")
-    title = html.escape(f"Phase portrait of support {index} (pattern {pattern}): CoM (magenta), reference (blue)")
+    title = html.escape(
+        f"Phase portrait of support {index} (pattern {pattern}): CoM (brown), eq 3 reference (light blue)"
+    )
     return (
         f'<div id="meltran-phase" data-points="{len(actual)}" style="padding:0 0.8em;font-size:0.8em">'
         f"<b>{title}</b><br>{''.join(parts)}<br>dashed: E = 0 of eq (3), the borders of the patterns' regions</div>"

@@ -19,11 +19,14 @@ import viser
 import viser.uplot as uplot
 
 from ..log import Frame, ProfileSample
+from .palette import REF_RGB, TRAIL_RGB, hex_of
 from .phase_portrait import phase_svg
 from .timeline import LogIndex
 
 MAX_POINTS = 400  # per chart: the series are decimated to about this many points
 _X_TIME: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
+_LEGEND: uplot.Legend = {"show": True, "live": False}  # series names and colours, no "--" until hovered
+_X_AXIS: uplot.Axis = {"space": 40}  # [px] between x ticks: several, even on a short range
 
 Columns = tuple[np.ndarray, ...]
 
@@ -81,6 +84,9 @@ def profile_columns(samples: Sequence[ProfileSample], threshold: float) -> Colum
     )
 
 
+_TITLE = "font-size:0.85em;font-weight:600;padding:0.4em 0.8em 0;margin-right:2.2em"
+
+
 def _series(label: str, stroke: str, **extra: object) -> uplot.Series:
     return {"label": label, "stroke": stroke, "width": 1.5, **extra}  # type: ignore[typeddict-item]
 
@@ -91,11 +97,13 @@ class Plots:
     def __init__(self, gui: viser.GuiApi) -> None:
         def chart(title: str, n: int, series: tuple[uplot.Series, ...], **kw: object) -> viser.GuiUplotHandle:
             data = tuple(np.zeros(1) for _ in range(n))
-            return gui.add_uplot(data, series, title=title, scales=_X_TIME, aspect=1.7, **kw)  # type: ignore[arg-type]
+            gui.add_html(f'<div class="meltran-plot-title" style="{_TITLE}">{title}</div>')  # clear of the icons
+            kw.setdefault("axes", (_X_AXIS, {}))
+            return gui.add_uplot(data, series, scales=_X_TIME, legend=_LEGEND, aspect=1.7, **kw)  # type: ignore[arg-type]
 
         self.com = chart(
             "CoM x and x_ref [m]; foothold (jumps = exchanges)", 4,
-            ({"label": "t [s]"}, _series("x", "#c8008c"), _series("x_ref", "#0096c8", dash=(4, 3)),
+            ({"label": "t [s]"}, _series("x", hex_of(TRAIL_RGB)), _series("x_ref", hex_of(REF_RGB), dash=(4, 3)),
              _series("foothold", "#555555")),
         )  # fmt: skip
         self.feet = chart(
@@ -107,7 +115,7 @@ class Plots:
             ({"label": "x [m]"}, _series("z", "#222222", scale="z"), _series("dy", "#dd2222", scale="dy"),
              _series("+thr", "#999999", scale="dy", dash=(2, 3)),
              _series("-thr", "#999999", scale="dy", dash=(2, 3))),
-            axes=({}, {"scale": "z", "label": "z [m]"}, {"scale": "dy", "side": 1, "label": "dy [m]"}),
+            axes=(_X_AXIS, {"scale": "z", "label": "z [m]"}, {"scale": "dy", "side": 1, "label": "dy [m]"}),
         )  # fmt: skip
         self.torque = chart("Ankle torque u1 [N m] (eq 2)", 2, ({"label": "t [s]"}, _series("u1", "#7744aa")))
         self._phase_shown = phase_svg([], 0.0, 1.0, 0)

@@ -19,11 +19,27 @@ from ..log import Decision, Frame, MapSnapshot, Phase
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from .labels import foothold_labels, point_labels
+from .palette import (
+    BEAM_RGB,
+    FALL_RGB,
+    GHOST_RGB,
+    GOAL_RGB,
+    INHIBITED_RGB,
+    LINE_RGB,
+    MAP_RGB,
+    NO_ECHO_RGB,
+    PATTERN_HEX,
+    PATTERN_RGB,
+    PROFILE_RGB,
+    S_RGB,
+    STEP_RGB,
+    TRAIL_RGB,
+)  # fmt: skip
+
+__all__ = ["PATTERN_HEX", "PATTERN_RGB", "SceneView"]
 from .robot_view import RobotView
 from .timeline import LogIndex
 
-PATTERN_RGB = {"I": (52, 120, 246), "II": (40, 167, 69), "III": (245, 121, 0), "IV": (142, 68, 173)}
-PATTERN_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in PATTERN_RGB.items()}
 Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
 TERRAIN_WIDTH = 0.24  # [m] lateral extent of the treads
 FOLLOW_DEADBAND = 0.002  # [m] the view follows the robot once it moved this far
@@ -33,17 +49,9 @@ FOOT_LENGTH = 0.08  # [m] drawn length of a foothold marker
 MAP_DEPTH = 0.010  # [m] M and the inhibited areas are drawn this far below the sensed tread
 FOOTHOLD_DEPTH = 0.024  # [m] foothold markers are drawn this far below their tread
 GROUND_DEPTH = 0.12  # [m] the ground is drawn this deep under its lowest tread (room for the foothold numbers)
-MAP_RGB = (20, 60, 200)
-INHIBITED_RGB = (220, 30, 30)
-PROFILE_RGB = (30, 30, 30)
-BEAM_RGB = (255, 140, 0)
-TRAIL_RGB = (200, 0, 140)
-LINE_RGB = (120, 110, 0)  # olive: not S1's cyan, not the magenta trail
 LINE_Y = Y_FRONT - 0.012  # [m] constraint lines a little nearer the camera (at -y) than the trail
-FALL_RGB = (220, 0, 0)
 FELL_LABEL_DROP = 0.085  # [m] the "fell" label sits this far below the sole
 PLAN_FADE = 0.55  # [-] a plan older than the support phase shown is blended this much towards white
-S_RGB = {"S1": (0, 190, 190), "S2": (230, 180, 0)}
 
 
 def _segments(points: list[tuple[tuple[float, float], tuple[float, float]]], y: float) -> np.ndarray:
@@ -114,7 +122,7 @@ class SceneView:
         self._terrain_nodes += [
             self.scene.add_box(
                 "/world/terrain/goal",
-                color=(20, 170, 60),
+                color=GOAL_RGB,
                 dimensions=(0.006, 0.006, 0.40),
                 position=(terrain.goal, Y_FRONT, top + 0.20),
             ),  # fmt: skip
@@ -212,7 +220,7 @@ class SceneView:
         if frame.sensor_hit is not None:
             self._line("/world/sensor/beam", _segments([(o, frame.sensor_hit)], 0.0), BEAM_RGB, 0.003)
         else:  # no echo: a short grey stub
-            self._line("/world/sensor/beam", _segments([(o, (o[0], o[1] - 0.08))], 0.0), (150, 150, 150), 0.002)
+            self._line("/world/sensor/beam", _segments([(o, (o[0], o[1] - 0.08))], 0.0), NO_ECHO_RGB, 0.002)
 
     def _draw_trail(self, index: LogIndex, t: float) -> None:
         frames = index.frames_between(t - TRAIL_SECONDS, t)
@@ -239,7 +247,7 @@ class SceneView:
         if n == 0:
             x, z, step = np.zeros(1), np.full(1, -10.0), np.zeros(1, dtype=bool)
         pts = np.stack([x, np.full_like(x, Y_FRONT), z], axis=-1).astype(np.float32)
-        colors = np.where(step[:, None], np.array(INHIBITED_RGB), np.array(PROFILE_RGB)).astype(np.uint8)
+        colors = np.where(step[:, None], np.array(STEP_RGB), np.array(PROFILE_RGB)).astype(np.uint8)
         self._cloud("/world/sensing/profile", pts, colors, 0.005)
 
     def sensed_height(self, a: float, b: float) -> float | None:
@@ -342,7 +350,7 @@ class SceneView:
             ghost = self._ghosts.get(name)
             if ghost is None:
                 ghost = self._ghosts[name] = self.scene.add_box(
-                    f"/world/plan/{name}", color=(90, 90, 90), dimensions=(FOOT_LENGTH, 0.05, 0.01), opacity=0.45
+                    f"/world/plan/{name}", color=GHOST_RGB, dimensions=(FOOT_LENGTH, 0.05, 0.01), opacity=0.45
                 )
             if visible:
                 assert x is not None and z is not None

@@ -48,6 +48,7 @@ from .inputs import (
     Press,
     RandomTerrain,
     RemoveSegment,
+    RestoreDefaults,
     SaveTerrain,
     Scrub,
     SetGoal,
@@ -71,7 +72,7 @@ SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
 END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
 LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
-REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
+REPLANS = (RestoreDefaults, SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
 class InputError(MeltranError):
@@ -137,6 +138,12 @@ class Session:
         self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
         self._moments: list[Moment] = []
         self._moment = -1
+        client.add_notification(
+            "Welcome to the Meltran II playground",
+            "A biped senses the ground ahead and plans its footholds (Kajita & Tani). Press Walk, "
+            "or try the Lessons tab. Drag to orbit, scroll to zoom.",
+            auto_close_seconds=25.0,
+        )
         self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
         client.camera.on_update(self._camera_moved)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
@@ -304,6 +311,12 @@ class Session:
             self._save(item)
         elif isinstance(item, Viewport):
             self._frame_camera(item)
+        elif isinstance(item, RestoreDefaults):
+            self.runner.restart(self.runner.terrain, WalkParams())
+            self._refused = {k: v for k, v in self._refused.items() if k[0] != "param"}
+            self.params_panel.show_params(WalkParams())
+            self.params_panel.clear_errors()
+            self.playback.reset()
         elif isinstance(item, ExportReplay):
             self._export()
         elif isinstance(item, StartLesson):

@@ -418,3 +418,20 @@ def test_the_downloaded_replay_plays_offline(tab: Any, chromium: Any, tmp_path: 
         assert all(url.startswith(("file:", "data:", "blob:")) for url in asked), asked
     finally:
         context.close()
+
+
+def test_title_intro_legend_and_restore_defaults(tab: Any, playground: Playground) -> None:
+    """The tab is titled for the app, the panel opens with an introduction, Explain has a legend of
+    swatches, and Restore defaults puts a changed parameter back (field and walk)."""
+    tab.wait_for_function("() => document.title === 'Meltran II playground'")
+    assert "Press Walk" in tab.locator("#meltran-intro").inner_text().replace("\n", " ")
+    tab.get_by_role("tab", name="Explain").click()
+    assert tab.locator("#meltran-legend .meltran-swatch").count() >= 12
+    session = session_of(tab, playground)
+    tab.get_by_role("tab", name="Params").click()
+    text_field(tab, "s_max [m]").fill("0.15")
+    wait_until(lambda: session.runner.params.s_max == pytest.approx(0.15), what="s_max = 0.15")
+    button(tab, "Restore defaults").click()
+    wait_until(lambda: session.runner.params.s_max == pytest.approx(0.16), what="s_max back to 0.16")
+    field = text_field(tab, "s_max [m]")
+    tab.wait_for_function("e => e.value === '0.16'", arg=field.element_handle())
