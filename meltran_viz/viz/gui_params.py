@@ -71,6 +71,8 @@ HINTS: dict[str, str] = {
     "k_i": "ankle PID integral gain [N m/(m s)] (eq 2)",
     "double_support": "keep both feet down around each exchange (§7) instead of exchanging at once",
     "double_support_fraction": "share of a nominal step spent in double support [-]",
+    "planner": "foothold planner: a built-in's name (paper = §6.3) or MODULE:NAME [-]",
+    "planner_time_limit": "longest time one planner call may take [s]",
 }
 
 
