@@ -90,3 +90,22 @@ def test_constraint_point_labels_leave_the_body_free() -> None:
         assert not inside, name
     assert placed["Q2"][2] == "bottom-center" and placed["Q2"][1] > hip[1] + BODY_TOP
     assert placed["Q1"] == (0.38, 0.25 - 0.012, "top-center")
+
+
+def test_a_fall_is_drawn_tipped_over_about_the_sole() -> None:
+    """At the end of a walk that fell the robot is drawn turned about its foremost sole: the hip keeps its
+    distance to the sole but drops below its upright height, and the body pitch grows by the tilt."""
+    import math
+
+    from meltran_viz import WalkParams
+    from meltran_viz.viz.robot_view import FALL_TILT, fallen_pose
+
+    result = simulate(Terrain.load(preset_path("paper_stairs")), WalkParams(pitch_error=0.02, pitch_correction=False))
+    assert result.outcome == "fell"
+    frame = result.log.frames[-1]
+    sole = max(frame.left, frame.right, key=lambda p: p[0])
+    q = fallen_pose(frame.q, sole)
+    before = math.dist(frame.q[:2], sole)
+    assert math.dist(q[:2], sole) == pytest.approx(before)
+    assert q[1] < frame.q[1] - 0.05 and q[2] == pytest.approx(frame.q[2] + FALL_TILT)
+    assert q[3:] == frame.q[3:]

@@ -65,3 +65,19 @@ class RobotView:
             T_world_joint = self._data.oMi[joint]
             handle.position = T_world_joint.translation
             handle.wxyz = _wxyz(T_world_joint.rotation)
+
+
+FALL_TILT = 1.1  # [rad] how far the drawn robot has tipped over at the end of a walk that fell
+
+
+def fallen_pose(q: tuple[float, ...], pivot: tuple[float, float], tilt: float = FALL_TILT) -> tuple[float, ...]:
+    """``q`` (nq,) turned about the sole at ``pivot`` (x, z) [m] by ``tilt`` [rad] forward, to draw a fall.
+
+    The base is PX-PZ-RY (robot.py): q[0] = x, q[1] = z, q[2] = pitch, positive forward. A rigid
+    rotation of the whole robot about the pivot: the hip swings forward and down around it, the
+    joint angles stay as they were. Drawing only; the walk log ends where the robot fell.
+    """
+    c, s = np.cos(tilt), np.sin(tilt)
+    dx, dz = q[0] - pivot[0], q[1] - pivot[1]
+    x, z = pivot[0] + c * dx + s * dz, pivot[1] - s * dx + c * dz
+    return (float(x), float(z), float(q[2] + tilt), *q[3:])

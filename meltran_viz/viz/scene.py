@@ -37,7 +37,7 @@ from .palette import (
 )  # fmt: skip
 
 __all__ = ["PATTERN_HEX", "PATTERN_RGB", "SceneView"]
-from .robot_view import RobotView
+from .robot_view import RobotView, fallen_pose
 from .timeline import LogIndex
 
 Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
@@ -162,11 +162,14 @@ class SceneView:
         self._draw_plan(decision, show_reach, stale=decision is not None and decision.phase != frame.phase)
         return frame
 
-    def show_end(self, fell: tuple[float, float] | None) -> None:
-        """A red cross and "fell" at (x, z) [m] where a walk that fell ended; None hides it."""
+    def show_end(self, fell: tuple[float, float] | None, frame: Frame | None = None) -> None:
+        """A cross and "fell" at (x, z) [m] where a walk that fell ended, the robot drawn tipped over about
+        that sole; None hides the mark (the robot stands as logged)."""
         if self._shown.get("fell") == fell:
             return
         self._shown["fell"] = fell
+        if frame is not None:
+            self.robot.show(fallen_pose(frame.q, fell) if fell is not None else frame.q)
         x, z = fell if fell is not None else (0.0, -10.0)
         d = 0.025  # [m] half size of the cross
         cross = _segments([((x - d, z - d), (x + d, z + d)), ((x - d, z + d), (x + d, z - d))], LINE_Y - 0.004)

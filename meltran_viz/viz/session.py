@@ -544,7 +544,7 @@ class Session:
                 self._ground = ground
                 self.scene.draw_terrain(ground)
             frame = self.scene.draw(index, t, self.show_reach)
-            self.scene.show_end(self._fall_mark(frame))
+            self.scene.show_end(self._fall_mark(frame), frame)
             panel.show("status", panel.gui_status, status_html(self.status()))
             panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
             if frame is not None:
