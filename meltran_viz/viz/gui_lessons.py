@@ -45,7 +45,7 @@ class LessonsPanel:
     def __init__(self, gui: viser.GuiApi, emit: Emit) -> None:
         self._shown = ""
         for n, lesson in enumerate(LESSONS, start=1):
-            b = gui.add_button(f"Lesson {n}: {lesson.title}", hint=lesson.intro)
+            b = gui.add_button(f"Lesson {n}: {lesson.short or lesson.title}", hint=f"{lesson.title}: {lesson.intro}")
             b.on_click(lambda _, key=lesson.key: emit(StartLesson(key)))  # type: ignore[misc]
         self.gui_text = gui.add_html(lesson_html(None, [], -1, False))
         with gui.add_folder("Moments", expand_by_default=True):

@@ -44,6 +44,7 @@ class Lesson:
     intro: str
     find: Finder
     params: dict[str, object] = field(default_factory=dict)  # WalkParams fields changed from the defaults
+    short: str = ""  # the button's label (the title when empty)
 
     def walk_params(self) -> WalkParams:
         return WalkParams().replace(**self.params)
@@ -148,14 +149,17 @@ def _transitions(log: WalkLog, e: Ending) -> list[Moment]:
 
 LESSONS: tuple[Lesson, ...] = (
     Lesson("stepping", "The stepping gait on the paper's stairs", "paper_stairs",
-           "Why the robot steps forward and back before climbing (§6.3, §7).", _stepping),
+           "Why the robot steps forward and back before climbing (§6.3, §7).", _stepping,
+           short="Stepping gait"),
     Lesson("stop", "A safe stop before a ditch too wide to cross", "ditch_stop",
-           "The safe-walking condition of §6.3: no landable area within reach means stop.", _safe_stop),
+           "The safe-walking condition of §6.3: no landable area within reach means stop.", _safe_stop,
+           short="Safe stop at a ditch"),
     Lesson("pitch", "Body pitch without the eqs 7–8 correction", "paper_stairs",
            "The body pitches by about 1°; without eqs (7)–(8) the sensed stairs are wrong (§5.1).", _pitch_off,
-           {"pitch_error": 0.02, "pitch_correction": False}),
+           {"pitch_error": 0.02, "pitch_correction": False}, short="Pitch correction off"),
     Lesson("fig10", "The pattern transitions of Fig 10", "paper_stairs",
-           "Patterns I–IV (Table 1) and how the sign of s2 picks the next one (Fig 10, §4).", _transitions),
+           "Patterns I–IV (Table 1) and how the sign of s2 picks the next one (Fig 10, §4).", _transitions,
+           short="Fig 10 transitions"),
 )  # fmt: skip
 
 
