@@ -123,6 +123,16 @@ class LessonMove:
 
 
 @dataclass(frozen=True)
+class RestoreDefaults:
+    """Every parameter back to its default (a new walk)."""
+
+
+@dataclass(frozen=True)
+class ExportReplay:
+    """Download the walk as a self-contained HTML replay (export.py)."""
+
+
+@dataclass(frozen=True)
 class Viewport:
     """The tab's canvas has this size (the camera is framed for it)."""
 
@@ -141,7 +151,7 @@ class ComparePlanners:
 Input = (
     Press | SetSpeed | Scrub | SetParam | EditSegment | AddSegment | RemoveSegment | SetGoal | LoadPreset
     | RandomTerrain | SaveTerrain | Toggle | EditName | RunStudy | StopStudy | OpenStudyWalk | Viewport
-    | StartLesson | LessonMove | ComparePlanners
+    | StartLesson | LessonMove | ComparePlanners | ExportReplay | RestoreDefaults
 )  # fmt: skip
 
 DEBOUNCE = 0.4  # [s] a text edit is applied once its field has not changed for this long

@@ -43,12 +43,14 @@ from .inputs import (
     Debouncer,
     EditName,
     EditSegment,
+    ExportReplay,
     Input,
     LessonMove,
     LoadPreset,
     Press,
     RandomTerrain,
     RemoveSegment,
+    RestoreDefaults,
     SaveTerrain,
     Scrub,
     SetGoal,
@@ -72,7 +74,7 @@ SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
 PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
 END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
 LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
-REPLANS = (SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
+REPLANS = (RestoreDefaults, SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
 class InputError(MeltranError):
@@ -140,6 +142,12 @@ class Session:
         self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
         self._moments: list[Moment] = []
         self._moment = -1
+        client.add_notification(
+            "Welcome to the Meltran II playground",
+            "A biped senses the ground ahead and plans its footholds (Kajita & Tani). Press Walk, "
+            "or try the Lessons tab. Drag to orbit, scroll to zoom.",
+            auto_close_seconds=25.0,
+        )
         self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
         client.camera.on_update(self._camera_moved)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
@@ -307,6 +315,14 @@ class Session:
             self._save(item)
         elif isinstance(item, Viewport):
             self._frame_camera(item)
+        elif isinstance(item, RestoreDefaults):
+            self.runner.restart(self.runner.terrain, WalkParams())
+            self._refused = {k: v for k, v in self._refused.items() if k[0] != "param"}
+            self.params_panel.show_params(WalkParams())
+            self.params_panel.clear_errors()
+            self.playback.reset()
+        elif isinstance(item, ExportReplay):
+            self._export()
         elif isinstance(item, StartLesson):
             self._start_lesson(item.key)
         elif isinstance(item, LessonMove):
@@ -435,6 +451,16 @@ class Session:
         self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
         self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
 
+    def _export(self) -> None:
+        """Send the whole walk (simulated to its end first) as a self-contained HTML replay."""
+        from .export import replay_html  # a second, private viser server: only when asked
+
+        self.runner.extend(float("inf"), LESSON_BUDGET)
+        w = self.runner.walker
+        text = replay_html(w.log, self.runner.terrain, self.runner.model, w.t)
+        name = f"meltran_{self._terrain_name}.html".replace(" ", "_").replace("(", "").replace(")", "")
+        self.client.send_file_download(name, text.encode("utf-8"), save_immediately=True)
+
     # -- lessons ----------------------------------------------------------------------------------
 
     def _start_lesson(self, key: str) -> None:
@@ -533,7 +559,7 @@ class Session:
                 self._ground = ground
                 self.scene.draw_terrain(ground)
             frame = self.scene.draw(index, t, self.show_reach)
-            self.scene.show_end(self._fall_mark(frame))
+            self.scene.show_end(self._fall_mark(frame), frame)
             self.scene.show_zmp(zmp_at(self.verdict(), t))
             self.scene.show_contacts(contact_forces_at(index.log, t, self.runner.model))
             panel.show("status", panel.gui_status, status_html(self.status()))

@@ -174,7 +174,10 @@ def segment_lengths(session: Session, index: int) -> list[float]:
 
 
 def test_typing_a_length_changes_the_ground_once(tab: Any, playground: Playground) -> None:
-    """Typing "0.305" key by key while walking changes the ground to 0.305 m, not once per key."""
+    """Typing "0.305" key by key while walking ends with the ground at 0.305 m, and every change on the
+    way was a number typed so far (never a refused key's leftovers, never 1.305 or 15.0). How many
+    changes the keys make depends on the machine's pauses between them (one per 0.4 s of stillness:
+    tests/test_viz_inputs.py checks that); here only what was applied is checked."""
     session = session_of(tab, playground)
     button(tab, "Walk").click()
     wait_status(tab, "Number(s.footholds) >= 2")
@@ -185,9 +188,8 @@ def test_typing_a_length_changes_the_ground_once(tab: Any, playground: Playgroun
     lengths = wait_until(
         lambda: (ls := segment_lengths(session, 3))[-1] == pytest.approx(0.305) and ls, what="the edit to 0.305"
     )
-    assert lengths[0] == pytest.approx(1.0)
-    # per key it would be 0.3, 0.30 and 0.305; a stalled machine may let one prefix through
-    assert len(lengths) - 1 <= 2, lengths
+    # (if the walk ended while typing, the edit started a new walk: then the history begins at 0.305)
+    assert all(any(x == pytest.approx(v) for v in (1.0, 0.3, 0.305)) for x in lengths), lengths
 
 
 def test_a_refused_half_typed_value_keeps_what_was_typed(tab: Any, playground: Playground) -> None:
@@ -393,3 +395,45 @@ def test_each_lesson_plays_to_its_moments_and_back(tab: Any, n: int) -> None:
     button(tab, "Back").click()
     back = wait_lesson(tab, total - 1)
     assert float(back["t"]) < float(shown["t"])
+
+
+def test_the_downloaded_replay_plays_offline(tab: Any, chromium: Any, tmp_path: Path) -> None:
+    """The page's "Download replay (HTML)" gives a file that, opened from file:// with the network off,
+    shows the scene: the treads and the robot's body."""
+    with tab.expect_download(timeout=4 * TIMEOUT) as download:
+        button(tab, "Download replay (HTML)").click()
+    page = tmp_path / "replay.html"
+    download.value.save_as(page)
+    context = new_context(chromium, 1280, 800)
+    context.set_offline(True)
+    asked: list[str] = []
+    context.route("**/*", lambda route: (asked.append(route.request.url), route.continue_()))
+    try:
+        replay = context.new_page()
+        replay.goto(page.as_uri(), timeout=TIMEOUT)
+
+        def seen() -> bool:
+            body, _, tread = _pixels(replay, tmp_path / "replay.png")
+            return body.sum() > 1000 and tread.sum() > 20_000
+
+        wait_until(seen, what="the replayed scene")
+        assert all(url.startswith(("file:", "data:", "blob:")) for url in asked), asked
+    finally:
+        context.close()
+
+
+def test_title_intro_legend_and_restore_defaults(tab: Any, playground: Playground) -> None:
+    """The tab is titled for the app, the panel opens with an introduction, Explain has a legend of
+    swatches, and Restore defaults puts a changed parameter back (field and walk)."""
+    tab.wait_for_function("() => document.title === 'Meltran II playground'")
+    assert "Press Walk" in tab.locator("#meltran-intro").inner_text().replace("\n", " ")
+    tab.get_by_role("tab", name="Explain").click()
+    assert tab.locator("#meltran-legend .meltran-swatch").count() >= 12
+    session = session_of(tab, playground)
+    tab.get_by_role("tab", name="Params").click()
+    text_field(tab, "s_max [m]").fill("0.15")
+    wait_until(lambda: session.runner.params.s_max == pytest.approx(0.15), what="s_max = 0.15")
+    button(tab, "Restore defaults").click()
+    wait_until(lambda: session.runner.params.s_max == pytest.approx(0.16), what="s_max back to 0.16")
+    field = text_field(tab, "s_max [m]")
+    tab.wait_for_function("e => e.value === '0.16'", arg=field.element_handle())
