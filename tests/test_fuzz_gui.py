@@ -157,9 +157,10 @@ def test_a_callback_that_raises_is_reported_in_one_line_and_the_session_answers(
     """Segment # = nan, then Add step: the callback raises; the tab gets one red line, the log one line, and goes on."""
     tab.send("Segment #", float("nan"))
     tab.send("Add step after #", True)
-    tab.run(tab.tab.wait_for(lambda: tab.tab.notifications(), 30.0, "a notification"))
-    (note,) = tab.tab.notifications()
-    assert "add_step" in note and "NaN" in note
+    refusals = lambda: [n for n in tab.tab.notifications() if "add_step" in n]  # noqa: E731 (the welcome note aside)
+    tab.run(tab.tab.wait_for(refusals, 30.0, "a notification"))
+    (note,) = refusals()
+    assert "NaN" in note
     assert_one_line(note)
     before = len(tab.tab.html("Pattern"))
     tab.send("Walk", True)
