@@ -21,10 +21,16 @@ Modelling decisions (the paper leaves them open):
   jump inside the window and inhibit from the sample before it minus d to the
   sample after it plus d (the hull of their two eq (12) areas). The true edge
   lies between those samples, up to the beam's radius, however wide the gap.
+- Eq (11) firing is a proposal, not a detection: ``map_parts.StepJudge``
+  confirms it on the heights either side (issue 12; README "Step detection
+  under noise"), so noise and re-scans do not inhibit flat ground.
+- ``margin`` (WalkParams.landing_margin) is the sensing tolerance on top of
+  eq (12)'s d: bands and the ends of M keep d + margin from what was sensed.
 """
 
 from __future__ import annotations
 
+import math
 import statistics
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Sequence
@@ -32,8 +38,9 @@ from collections.abc import Callable, Sequence
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import ProfileSample
+from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, splice
 
-HEIGHT_WINDOW = 0.005  # [m] half width of the neighbourhood height_at takes the median over
+HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
 
 def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float) -> tuple[float, float]:
@@ -66,45 +73,9 @@ def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
     return (x_p - d, x_p + d)
 
 
-class _Cover:
-    """A growing union of closed intervals, as sorted disjoint lists of starts and ends.
-
-    Adding to the interval touched last costs O(1), elsewhere O(log n) plus a
-    list insertion: cheap enough to call on every 10 ms sample.
-    """
-
-    __slots__ = ("_a", "_b", "_last", "changes")
-
-    def __init__(self) -> None:
-        self._a: list[float] = []
-        self._b: list[float] = []
-        self._last = -1
-        self.changes = 0
-
-    def add(self, a: float, b: float) -> bool:
-        """Add [a, b] (a <= b); True if the union grew."""
-        starts, ends = self._a, self._b
-        i = self._last
-        if not (0 <= i < len(starts) and starts[i] <= a <= ends[i]):
-            i = bisect_right(starts, a) - 1
-        if i >= 0 and a <= ends[i]:
-            if b <= ends[i]:
-                self._last = i
-                return False
-            ends[i] = b
-        else:
-            i += 1
-            starts.insert(i, a)
-            ends.insert(i, b)
-        while i + 1 < len(starts) and starts[i + 1] <= ends[i]:
-            ends[i] = max(ends[i], ends[i + 1])
-            del starts[i + 1], ends[i + 1]
-        self._last = i
-        self.changes += 1
-        return True
-
-    def to_set(self) -> IntervalSet:
-        return IntervalSet(zip(self._a, self._b, strict=True))
+def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
+    """The hull (lo - r, hi + r) [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
+    return (lo - r, hi + r)
 
 
 class GroundMap:
@@ -114,11 +85,22 @@ class GroundMap:
     |dy| of eq (11); ``known = (x_lo, x_hi, z)`` [m] the flat tread the robot
     takes as known at the start (from start - d to the first sensed point),
     counted as scanned at height z; ``max_gap`` [m] the farthest apart two
-    echoes may be and still cover the ground between them.
+    echoes may be and still cover the ground between them; ``margin`` [m] the
+    sensing tolerance kept on top of d: every inhibited area and every end of
+    M (ditch, terrain end, scan frontier) is kept d + margin from what was sensed.
+
+    M is kept up to date locally: a sample changes it only within d + margin of
+    where it fell, so each sample costs O(log n) and M is wrapped into an
+    ``IntervalSet`` only when read.
     """
 
     def __init__(
-        self, d: float, step_threshold: float, known: tuple[float, float, float], max_gap: float = 0.01
+        self,
+        d: float,
+        step_threshold: float,
+        known: tuple[float, float, float],
+        max_gap: float = 0.01,
+        margin: float = 0.0,
     ) -> None:
         if not d > 0:
             raise ParameterError("d", f"eq (12) half width must be > 0 m, got {d}")
@@ -126,29 +108,42 @@ class GroundMap:
             raise ParameterError("step_threshold", f"must be > 0 m, got {step_threshold}")
         if not max_gap >= 0:
             raise ParameterError("max_gap", f"must be >= 0 m, got {max_gap}")
+        if not margin >= 0:
+            raise ParameterError("landing_margin", f"must be >= 0 m, got {margin}")
         if not known[0] <= known[1]:
             raise ParameterError("known", f"needs x_lo <= x_hi, got ({known[0]}, {known[1]})")
         self.d = d  # [m]
         self.step_threshold = step_threshold  # [m]
         self.max_gap = max_gap  # [m]
+        self.margin = margin  # [m]
+        self._r = d + margin  # [m] how far M keeps from every sensed edge
         self.known = known
         self.profile: list[ProfileSample] = []  # append-only, eqs (9)-(10)
-        self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each detected step
+        self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each confirmed step
+        self._found: set[tuple[float, float]] = set()
         self.no_echoes = 0  # [-] readings that returned no echo
-        self._scanned = _Cover()
-        self._scanned.add(known[0], known[1])
-        self._inhibited = _Cover()
+        self._scanned = Cover()
+        self._inhibited = Cover()
+        self._steps = StepJudge(step_threshold)
+        self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
         self._chain_x: list[float] = [known[1]]
         self._chain_z: list[float] = [known[2]]
-        self._by_x: list[float] = []  # profile x, sorted, for height_at
+        self._by_x: list[float] = []  # profile x, sorted, for height_at and the step judge
         self._z_by_x: list[float] = []  # the matching heights
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
+        self._scanned.add(known[0], known[1])
+        self._refresh(known[0] - self._r, known[1] + self._r)
+
+    @property
+    def reach(self) -> float:
+        """How far [m] from the newest reading M, the scanned and the inhibited ground may change."""
+        return self._steps.reach(self.max_gap) + self._r + PAD
 
     @property
     def version(self) -> int:
-        """A counter that grows whenever M may have changed (for the log's snapshots)."""
-        return self._scanned.changes + self._inhibited.changes
+        """A counter that grows whenever M (or the scanned or inhibited ground) may have changed."""
+        return self._scanned.changes + self._inhibited.changes + self._steps.changes
 
     def add_reading(
         self,
@@ -173,10 +168,19 @@ class GroundMap:
         return self.add_echo(t, x, z)
 
     def add_echo(self, t: float, x: float, z: float) -> ProfileSample:
-        """Append the absolute point (x, z) [m] sensed at time t [s]; detect steps with eq (11)."""
+        """Append the absolute point (x, z) [m] sensed at time t [s]; detect steps with eq (11).
+
+        Eq (11) only proposes a step (as does a jump of over twice its threshold
+        between two consecutive echoes, where dropouts leave the chain too short
+        for eq 11); ``StepJudge`` confirms it on the median
+        heights either side, so one noisy or re-scanned sample cannot inhibit
+        ground. A proposed step is avoided like a confirmed one until judged.
+        """
         cx, cz = self._chain_x, self._chain_z
         if cx and abs(x - cx[-1]) <= self.max_gap:
-            self._scanned.add(min(x, cx[-1]), max(x, cx[-1]))
+            a, b = min(x, cx[-1]), max(x, cx[-1])
+            if self._scanned.add(a, b):
+                self._refresh(a - self._r, b + self._r)
         else:
             cx.clear()
             cz.clear()
@@ -188,15 +192,24 @@ class GroundMap:
         if len(cz) == 4:
             dy = step_indicator(cz)
             step = abs(dy) > self.step_threshold
-            if step:
-                lo, hi = self._jump_bracket()
-                self.detections.append((lo, hi))
-                self._inhibited.add(inhibited_area(lo, self.d)[0], inhibited_area(hi, self.d)[1])
         sample = ProfileSample(t=t, x=x, z=z, dy=dy, step=step)
         self.profile.append(sample)
         i = bisect_right(self._by_x, x)
         self._by_x.insert(i, x)
         self._z_by_x.insert(i, z)
+        jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > 2.0 * self.step_threshold  # a chain too short for eq 11
+        if abs(dy) > PROPOSE_LEVEL * self.step_threshold or jump:
+            lo, hi = self._jump_bracket() if len(cz) == 4 else (min(cx[-2], cx[-1]), max(cx[-2], cx[-1]))
+            if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
+                self._refresh(lo - self._r, hi + self._r)
+        for (lo, hi), found in self._steps.judge(x, self._by_x, self._z_by_x):
+            if found is not None and found not in self._found:
+                self._found.add(found)
+                self.detections.append(found)
+                band = inhibited_band(*found, self._r)
+                if self._inhibited.add(*band):
+                    self._refresh(*band)
+            self._refresh(lo - self._r, hi + self._r)
         return sample
 
     def add_no_echo(self, t: float) -> None:
@@ -214,6 +227,23 @@ class GroundMap:
         j = max(range(1, 4), key=lambda k: abs(cz[k] - cz[k - 1]))
         return (min(cx[j - 1], cx[j]), max(cx[j - 1], cx[j]))
 
+    def _bands(self, lo: float, hi: float) -> IntervalSet:
+        """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""
+        r = self._r
+        pending = [(a - r, b + r) for a, b in self._steps.pending if a - r <= hi and b + r >= lo]
+        return IntervalSet(self._inhibited.overlapping(lo, hi) + pending)
+
+    def _refresh(self, lo: float, hi: float) -> None:
+        """Recompute M on [lo, hi] [m] (padded) after the scanned or inhibited ground changed inside it."""
+        lo, hi, r = lo - PAD, hi + PAD, self._r
+        eroded = []
+        for a, b in self._scanned.overlapping(lo - r, hi + r):
+            a, b = max(a + r, lo), min(b - r, hi)
+            if a <= b:
+                eroded.append((a, b))
+        fresh = (IntervalSet._normalised(tuple(eroded)) - self._bands(lo, hi)).intervals
+        splice(self._m, lo, hi, fresh)
+
     def _cached(self, name: str, changes: int, build: Callable[[], IntervalSet]) -> IntervalSet:
         hit = self._cache.get(name)
         if hit is None or hit[0] != changes:
@@ -226,25 +256,39 @@ class GroundMap:
         return self._cached("scanned", self._scanned.changes, self._scanned.to_set)
 
     def inhibited(self) -> IntervalSet:
-        """The union of the landing-inhibited areas of eq (12) [m] (open intervals, stored closed)."""
-        return self._cached("inhibited", self._inhibited.changes, self._inhibited.to_set)
+        """The landing-inhibited areas of eq (12), widened by the margin [m] (open intervals, stored closed).
+
+        Steps eq (11) proposed and the judge has not yet confirmed are included.
+        """
+        changes = self._inhibited.changes + self._steps.changes
+        return self._cached("inhibited", changes, lambda: self._bands(-math.inf, math.inf))
 
     def landing_area_map(self) -> IntervalSet:
-        """M (§5.2): the scanned ground eroded by d, minus the inhibited areas of eq (12) [m].
+        """M (§5.2): the scanned ground eroded by d + margin, minus the inhibited areas [m].
 
-        Eroding by d keeps a foot wholly on seen ground: ditch edges, gaps wider
-        than max_gap and the scan frontier are kept d away like steps.
-        Unscanned ground is never landable.
+        Eroding keeps a foot wholly on seen ground: ditch edges, gaps wider
+        than max_gap and the scan frontier are kept d + margin away like steps.
+        Unscanned ground is never landable. Equal to
+        ``scanned().erode(d + margin) - inhibited()``, maintained locally.
         """
-        return self._cached("landing", self.version, lambda: self.scanned().erode(self.d) - self.inhibited())
+        return self._cached("landing", self.version, lambda: IntervalSet._normalised(tuple(self._m)))
+
+    def relaxed_landing_area_map(self) -> IntervalSet:
+        """M without the margin or unconfirmed steps: scanned ground eroded by d, minus eq (12) itself [m].
+
+        Only for a last step when M leaves no foothold (built in full, O(n)).
+        """
+        bands = IntervalSet((lo - self.d, hi + self.d) for lo, hi in self.detections)
+        return self.scanned().erode(self.d) - bands
 
     def height_at(self, x: float) -> float | None:
         """The sensed height [m] at x [m], for dead reckoning of footholds (eqs 9-10); None if unscanned.
 
-        The median of the profile within +-5 mm of x; else the known tread's
+        The median of the profile within +-12 mm of x (M keeps d + margin from steps, so
+        a foothold's window holds one tread); else the known tread's
         height if x lies on it; else the nearest sample within d.
         """
-        if not self.scanned().contains(x):
+        if not self._scanned.contains(x):
             return None
         xs = self._by_x
         lo = bisect_left(xs, x - HEIGHT_WINDOW)

@@ -17,6 +17,7 @@ from .errors import ParameterError, safe_text
 
 GRAVITY = 9.81  # [m/s^2]
 PLANT_NAMES = ("point_mass", "multibody")  # the bodies a walk can simulate (plant.py's make_plant)
+MAX_LANDING_MARGIN = 0.03  # [m] largest landing_margin (wider, most treads of HC terrain would vanish from M)
 
 
 # (low, high, low open, high open, unit): the physical range of each parameter. Combinations
@@ -27,6 +28,7 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
     "s_d": (0.0, 0.40, True, False, "[m]"),
     "s_step": (0.0, 0.40, True, False, "[m]"),
     "d": (0.0, 0.20, True, False, "[m]"),
+    "landing_margin": (0.0, MAX_LANDING_MARGIN, False, False, "[m]"),
     "step_threshold": (0.0, 0.05, True, False, "[m]"),
     "max_step_height": (0.0, 0.10, True, False, "[m]"),
     "y_c": (0.0, 1.0, True, False, "[m]"),
@@ -112,6 +114,7 @@ class WalkParams:
     s_step: float = 0.02  # [m] stepping-gait pitch
     # Landing-area map (§5.2).
     d: float | None = None  # [m] eq (12) half-width; None = half foot length from the URDF
+    landing_margin: float = 0.01  # [m] sensing tolerance kept on top of d from every sensed edge and end of M
     step_threshold: float = 0.002  # [m] |dy| of eq (11) above which a step is detected (finds steps > 2x this)
     max_step_height: float = 0.05  # [m] largest height difference between consecutive footholds the legs allow
     # LIPM (§4).

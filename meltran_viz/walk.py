@@ -187,7 +187,8 @@ class Walker:
         )
         z0 = terrain.height_at(terrain.start)
         assert z0 is not None  # check_start guarantees ground under the start
-        self.map = GroundMap(d, p.step_threshold, known=(terrain.start - d, terrain.start + reach, z0))
+        known = (terrain.start - d, terrain.start + reach, z0)
+        self.map = GroundMap(d, p.step_threshold, known=known, margin=p.landing_margin)
         self.log.profile = self.map.profile  # the append-only profile map, shared
         self.recorder = Recorder(self.log, self.model, self.sensor, self.map, p.pitch_correction, exact=reference)
         self._t_ds = self._double_support_time()
@@ -403,16 +404,42 @@ class Walker:
         sp.planned, sp.t_plan = True, self.t
         if sp.committed is not None:
             x2, pattern2 = sp.committed
-            if self._commit(x2, pattern2, None, final=False):
-                reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
-                self._decide_log("step_back", reason, x2, None, pattern2)
+            if self.map.landing_area_map().contains(x2):
+                if self._commit(x2, pattern2, None, final=False):
+                    reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
+                    self._decide_log("step_back", reason, x2, None, pattern2)
+                return
+            # New data took the committed P2 out of M; at this turning point (speed zero) stop safely.
+            self._decide_log(
+                "rest", f"the committed P2 = {x2:.3f} m left M (newly sensed): stop safely", None, None, None
+            )
+            self._rest(f"the committed P2 = {x2:.3f} m left the landing-area map: stop safely here at x={sp.x:.3f} m")
             return
         if sp.final:
             self._rest(self._stop_note or f"last foothold at x={sp.x:.3f} m: come to rest")
             return
         plan = self._decide(sp)
-        if plan is not None:
-            self._apply(plan)
+        if plan is None:
+            return
+        if plan.kind == "rest" and not sp.pattern.turns:  # no foothold one step ahead while moving on
+            plan = self._last_resort(sp, plan)
+        self._apply(plan)
+
+    def _last_resort(self, sp: _Support, plan: Plan) -> Plan:
+        """Moving on with no foothold in M one step ahead (new data took it away): a last step onto ground
+        kept d, not d + margin, from confirmed edges, else onto the P2 planned a step ago, then rest; the
+        fall stands if neither exists."""
+        p = self.params
+        reach = IntervalSet.of(sp.x + p.s_min - 1e-6, sp.x + p.s_max + 1e-6)  # the slack of planner._EPS_FIRST
+        last = (self.map.relaxed_landing_area_map() & reach).closest(sp.x + p.s_d)
+        how = "kept d from the confirmed edges"
+        planned = next((d.p2 for d in reversed(self.log.decisions) if d.kind == "walk"), None)
+        if last is None and planned is not None and reach.contains(planned) and self.map.height_at(planned) is not None:
+            last, how = planned, "the P2 planned a step ago, now contradicted by newer samples"
+        if last is None:
+            return plan
+        why = f"{plan.reason}; last step to {last:.3f} m ({how}), pattern III, then rest"
+        return Plan("stop", last, None, why, s1=plan.s1, s2=plan.s2)
 
     def _view(self, sp: _Support) -> View:
         """What the robot knows now (planning.View): the maps, never the true terrain."""

@@ -189,8 +189,9 @@ def test_random_terrains_are_walked_safely(seed: int, noise: float) -> None:
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000))
 def test_random_terrains_with_room_reach_the_goal(seed: int) -> None:
-    """Where a way clearly exists (treads >= s_max + 2d + 2 cm, ditches <= 6 cm), the robot reaches the goal."""
-    terrain = Terrain.random(seed, tread=(0.26, 0.40), ditch_width=(0.02, 0.06))
+    """Where a way clearly exists (treads >= s_max + 2 (d + landing_margin) + 2 cm, ditches <= 4 cm), the robot
+    reaches the goal."""
+    terrain = Terrain.random(seed, tread=(0.28, 0.42), ditch_width=(0.02, 0.04))
     r = simulate(terrain, seed=seed)
     assert r.outcome == "goal", r.reason
     assert _way_exists(terrain, r.params)

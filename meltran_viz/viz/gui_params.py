@@ -32,7 +32,8 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
         ("swing_clearance", "R above feet [m]"), ("max_step_height", "max step up/down [m]"),
     )),
     ("Sensing and maps", (
-        ("step_threshold", "step threshold [m]"), ("d", "d [m] ('model')"), ("sensor_noise", "noise σ [m]"),
+        ("step_threshold", "step threshold [m]"), ("d", "d [m] ('model')"), ("landing_margin", "margin on d [m]"),
+        ("sensor_noise", "noise σ [m]"),
         ("sensor_dropout", "dropout [-]"), ("pitch_error", "pitch error [rad]"),
         ("pitch_period", "pitch period [s]"), ("pitch_correction", "eqs 7-8 correction"),
     )),

@@ -1,0 +1,151 @@
+"""Reliability of walks: goal / stopped / fell per condition on N random staircases (issue 12).
+
+For each condition (nominal, paper-like model errors, range noise, dropouts,
+pushes) the robot walks ``Terrain.random(seed)`` for seeds 0..N-1 and the
+table counts the outcomes, the falls by cause (a planning decision, or the
+physics: a push or model error the PID could not reject) and the closest any
+sole came to a true edge of the terrain (negative: it overhung the edge).
+
+    python -m benchmarks.reliability_walks [--n 200] [--jobs 2]   (from the checkout root)
+
+Prints a Markdown table, then the CPU and wall time it took.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections import Counter
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from meltran_viz.params import WalkParams
+from meltran_viz.terrain import Terrain
+from meltran_viz.walk import default_model, simulate
+
+
+def paper_like(seed: int) -> WalkParams:
+    """Paper-like errors (§5.1, §7): pitch +-1 deg, mass +-5 %, y_c +-3 %, a push of at most 0.1 N s."""
+    rng = np.random.default_rng(10_000 + seed)
+    return WalkParams(
+        pitch_error=math.radians(1.0),
+        mass_error=float(rng.uniform(-0.05, 0.05)),
+        y_c_error=float(rng.uniform(-0.03, 0.03)),
+        push_time=float(rng.uniform(0.5, 4.0)),
+        push_impulse=float(rng.uniform(0.0, 0.1)),
+    )
+
+
+def pushed(seed: int) -> WalkParams:
+    """A push of 0.2-1.2 N s at a random time (the larger ones exceed what the PID rejects)."""
+    rng = np.random.default_rng(20_000 + seed)
+    return WalkParams(push_time=float(rng.uniform(0.5, 4.0)), push_impulse=float(rng.uniform(0.2, 1.2)))
+
+
+CONDITIONS: dict[str, Callable[[int], WalkParams]] = {
+    "nominal": lambda seed: WalkParams(),
+    "paper-like errors": paper_like,
+    "noise 1 mm": lambda seed: WalkParams(sensor_noise=0.001),
+    "noise 1.5 mm": lambda seed: WalkParams(sensor_noise=0.0015),
+    "noise 2 mm": lambda seed: WalkParams(sensor_noise=0.002),
+    "dropout 10 %": lambda seed: WalkParams(sensor_dropout=0.10),
+    "dropout 20 %": lambda seed: WalkParams(sensor_dropout=0.20),
+    "noise 2 mm + dropout 20 %": lambda seed: WalkParams(sensor_noise=0.002, sensor_dropout=0.20),
+    "pushes 0.2-1.2 N s": pushed,
+}
+
+PHYSICS_FALLS = ("centre of mass left its reference", "leg cannot reach")
+
+
+def fall_cause(reason: str) -> str:
+    """'physics' for a fall the plant caused (CoM lost, legs out of reach), else 'planning'."""
+    return "physics" if any(key in reason for key in PHYSICS_FALLS) else "planning"
+
+
+def edge_clearance(terrain: Terrain, footholds: list[float], half: float) -> float:
+    """The smallest distance [m] from a sole (half length ``half``) to a true edge; negative: overhang."""
+    edges = [e.x for e in terrain.edges() if e.kind != "start"]
+    return min((abs(x - e) - half for x in footholds for e in edges), default=math.inf)
+
+
+@dataclass(frozen=True)
+class Walk:
+    """One walk's outcome, its fall cause ('' unless it fell), its reason and its edge clearance [m]."""
+
+    outcome: str
+    cause: str
+    reason: str
+    clearance: float  # [m]
+
+
+def walk(condition: str, seed: int) -> Walk:
+    """Walk random staircase ``seed`` under ``condition``."""
+    terrain = Terrain.random(seed)
+    r = simulate(terrain, CONDITIONS[condition](seed), seed=seed)
+    xs = [f.x for f in r.log.footholds[1:]]
+    cause = fall_cause(r.reason) if r.outcome == "fell" else ""
+    return Walk(r.outcome, cause, r.reason, edge_clearance(terrain, xs, default_model().d))
+
+
+def _walk_args(args: tuple[str, int]) -> Walk:
+    return walk(*args)
+
+
+def run(conditions: list[str], n: int, jobs: int) -> dict[str, list[Walk]]:
+    """Every condition on seeds 0..n-1, over ``jobs`` processes."""
+    tasks = [(c, seed) for c in conditions for seed in range(n)]
+    if jobs <= 1:
+        walks = [_walk_args(t) for t in tasks]
+    else:
+        with ProcessPoolExecutor(jobs) as pool:
+            walks = list(pool.map(_walk_args, tasks, chunksize=8))
+    out: dict[str, list[Walk]] = {c: [] for c in conditions}
+    for (c, _), w in zip(tasks, walks, strict=True):
+        out[c].append(w)
+    return out
+
+
+def table(results: dict[str, list[Walk]]) -> str:
+    """The Markdown table of outcomes per condition."""
+    rows = [
+        "| condition | walks | goal | stopped | fell (planning / physics) | closest sole to an edge |",
+        "|---|---|---|---|---|---|",
+    ]
+    for condition, walks in results.items():
+        outcomes = Counter(w.outcome for w in walks)
+        causes = Counter(w.cause for w in walks if w.cause)
+        closest = min(w.clearance for w in walks)
+        rows.append(
+            f"| {condition} | {len(walks)} | {outcomes['goal']} | {outcomes['stopped']} | "
+            f"{outcomes['fell']} ({causes['planning']} / {causes['physics']}) | {closest * 1000:.1f} mm |"
+        )
+    return "\n".join(rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=200, help="random staircases per condition")
+    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
+    parser.add_argument("--only", action="append", choices=list(CONDITIONS), help="run only these conditions")
+    parser.add_argument("--reasons", action="store_true", help="also print every planning fall's reason")
+    args = parser.parse_args()
+    wall, cpu = time.perf_counter(), time.process_time()
+    results = run(args.only or list(CONDITIONS), args.n, args.jobs)
+    print(table(results))
+    if args.reasons:
+        for condition, walks in results.items():
+            for seed, w in enumerate(walks):
+                if w.cause == "planning" or w.clearance < 0.005:
+                    print(f"{condition} seed {seed}: {w.outcome} {w.clearance * 1000:.1f} mm: {w.reason}")
+    print(
+        f"\n{args.n} staircases x {len(results)} conditions: wall {time.perf_counter() - wall:.1f} s, "
+        f"CPU of the parent {time.process_time() - cpu:.1f} s, {args.jobs} processes"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,218 @@
+"""Pieces of the ground map (§5): a growing cover of intervals, the local update of M, the step judge.
+
+The landing-area map M changes only near where a sample falls, so the ground
+map recomputes it on a short window and splices the result in (``splice``),
+rather than rebuilding it on every sample.
+
+Step detection (issue 12): eq (11) on four consecutive heights fires on a
+single noisy sample as readily as on a step (with 2 mm range noise, dy of eq
+11 has a 1 mm standard deviation, against a 2 mm threshold). So eq (11) only
+*proposes* a step (already at half its threshold, so that a small step noise
+hides from eq 11 is still judged); ``StepJudge`` confirms it once ``CONFIRM_SAMPLES`` sensed
+heights lie within ``CONFIRM_WINDOW`` on each side of the jump, if the
+trimmed means of the nearest ones on the two sides differ by more than 1.5
+times the eq (11) threshold (eq 11 itself finds steps over twice it, and the
+feet tolerate steps under 5 mm). Every sample ever sensed there counts,
+re-scans included, so going back over ground merges evidence instead of
+giving noise another chance. Until judged, a proposed step is avoided exactly
+like a confirmed one, so waiting changes nothing but what a rejection frees.
+"""
+
+from __future__ import annotations
+
+import statistics
+from bisect import bisect_left, bisect_right
+from itertools import accumulate
+
+from .intervals import Interval, IntervalSet
+
+PAD = 1e-6  # [m] a local update of M reaches this much past the ground that changed
+CONFIRM_WINDOW = 0.07  # [m] how far from a proposed step the heights judged on each side may lie
+CONFIRM_SAMPLES = 12  # [-] heights judged on each side (the nearest), needed before a proposed step is judged
+RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
+EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
+CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
+PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
+
+
+class Cover:
+    """A growing union of closed intervals, as sorted disjoint lists of starts and ends.
+
+    Adding to the interval touched last costs O(1), elsewhere O(log n) plus a
+    list insertion: cheap enough to call on every 10 ms sample.
+    """
+
+    __slots__ = ("_a", "_b", "_last", "changes")
+
+    def __init__(self) -> None:
+        self._a: list[float] = []
+        self._b: list[float] = []
+        self._last = -1
+        self.changes = 0
+
+    def add(self, a: float, b: float) -> bool:
+        """Add [a, b] (a <= b); True if the union grew."""
+        starts, ends = self._a, self._b
+        i = self._last
+        if not (0 <= i < len(starts) and starts[i] <= a <= ends[i]):
+            i = bisect_right(starts, a) - 1
+        if i >= 0 and a <= ends[i]:
+            if b <= ends[i]:
+                self._last = i
+                return False
+            ends[i] = b
+        else:
+            i += 1
+            starts.insert(i, a)
+            ends.insert(i, b)
+        while i + 1 < len(starts) and starts[i + 1] <= ends[i]:
+            ends[i] = max(ends[i], ends[i + 1])
+            del starts[i + 1], ends[i + 1]
+        self._last = i
+        self.changes += 1
+        return True
+
+    def contains(self, x: float) -> bool:
+        """True if x lies in the union (O(log n))."""
+        i = bisect_right(self._a, x) - 1
+        return i >= 0 and x <= self._b[i]
+
+    def overlapping(self, lo: float, hi: float) -> list[tuple[float, float]]:
+        """The intervals that meet [lo, hi], in order (O(log n) plus their number)."""
+        i = bisect_left(self._b, lo)
+        out = []
+        while i < len(self._a) and self._a[i] <= hi:
+            if self._b[i] >= lo:
+                out.append((self._a[i], self._b[i]))
+            i += 1
+        return out
+
+    def covers(self, lo: float, hi: float) -> bool:
+        """True if one interval of the union holds all of [lo, hi]."""
+        i = bisect_right(self._a, lo) - 1
+        return i >= 0 and hi <= self._b[i]
+
+    def to_set(self) -> IntervalSet:
+        return IntervalSet(zip(self._a, self._b, strict=True))
+
+
+def _start(interval: Interval) -> float:
+    return interval[0]
+
+
+def _end(interval: Interval) -> float:
+    return interval[1]
+
+
+def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> None:
+    """Replace the part of the sorted disjoint intervals ``m`` on [lo, hi] [m] by ``fresh`` (inside [lo, hi]).
+
+    ``m`` must not change at lo and hi themselves: the pieces cut there join again.
+    """
+    i = bisect_left(m, lo, key=_end)
+    j = bisect_right(m, hi, key=_start)
+    pieces = list(fresh)
+    if i < j:
+        if m[i][0] < lo:
+            pieces.insert(0, (m[i][0], lo))
+        if m[j - 1][1] > hi:
+            pieces.append((hi, m[j - 1][1]))
+    merged: list[Interval] = []
+    for a, b in pieces:
+        if merged and a <= merged[-1][1]:
+            if b > merged[-1][1]:
+                merged[-1] = (merged[-1][0], b)
+        else:
+            merged.append((a, b))
+    m[i:j] = merged
+
+
+class StepJudge:
+    """Steps eq (11) proposed, waiting for enough heights on both sides to be confirmed or rejected.
+
+    ``threshold`` [m] is eq (11)'s; a step is real when the heights of the two
+    sides differ by more than ``CONFIRM_LEVEL`` times it.
+    """
+
+    __slots__ = ("level", "pending", "changes")
+
+    def __init__(self, threshold: float) -> None:
+        self.level = CONFIRM_LEVEL * threshold  # [m]
+        self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
+        self.changes = 0
+
+    @staticmethod
+    def reach(bracket: float) -> float:
+        """How far [m] from the newest sample a verdict may move the step's bracket (wide up to ``bracket``)."""
+        return CONFIRM_WINDOW + RELOCATE + bracket
+
+    def propose(self, lo: float, hi: float) -> bool:
+        """Add the jump between samples lo and hi [m]; False if it was already proposed."""
+        if (lo, hi) in self.pending:
+            return False
+        self.pending.append((lo, hi))
+        self.changes += 1
+        return True
+
+    def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
+        """After a sample at x [m]: the proposals near it that can now be judged, each with its verdict.
+
+        The verdict is the bracket (x_lo, x_hi) [m] of the step found, or None
+        if there is none. ``xs`` are every sensed x, sorted, ``zs`` their heights [m].
+        """
+        decided: list[tuple[Interval, Interval | None]] = []
+        kept: list[Interval] = []
+        for lo, hi in self.pending:
+            verdict: Interval | None | bool = False
+            if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW:
+                verdict = self._verdict(lo, hi, xs, zs)
+            if verdict is False:
+                kept.append((lo, hi))
+            else:
+                decided.append(((lo, hi), verdict if isinstance(verdict, tuple) else None))
+        if decided:
+            self.pending = kept
+            self.changes += len(decided)
+        return decided
+
+    def _verdict(self, lo: float, hi: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
+        """False: not enough heights yet; None: no step; else the bracket of the step, re-located.
+
+        The step is placed at the split of the heights near the proposal that
+        best separates the means of the ``CONFIRM_SAMPLES`` heights on either
+        side (a change point: eq 11's largest jump may be a noisy sample's), and
+        it is real if the trimmed means there differ by more than ``level``. A
+        best split at the end of the range means the change lies farther off.
+        """
+        k = CONFIRM_SAMPLES
+        i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
+        first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
+        if first - i0 < k + 2 or i1 - last < k + 2:
+            e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
+            if e < EARLY_SAMPLES:
+                return False
+            early = abs(_trimmed_mean(zs[last : last + e]) - _trimmed_mean(zs[first - e : first]))
+            return None if early < 0.5 * self.level else False  # plainly no step: free the ground at once
+        lo_x, hi_x = lo - RELOCATE, hi + RELOCATE
+        splits = range(max(i0 + k, bisect_left(xs, lo_x)), min(i1 - k, bisect_right(xs, hi_x) - 1) + 1)
+        if len(splits) < 3:
+            return False
+        sums = [0.0, *accumulate(zs[i0:i1])]  # prefix sums: every split's means in O(1)
+        centre = 0.5 * (lo + hi)
+
+        def score(j: int) -> tuple[float, float]:
+            before, after = sums[j - i0] - sums[j - i0 - k], sums[j - i0 + k] - sums[j - i0]
+            return (-abs(after - before) / k, abs(0.5 * (xs[j - 1] + xs[j]) - centre))
+
+        j = min(splits, key=score)
+        if j in (splits[0], splits[-1]):
+            return None  # the heights change most farther away: a step there is judged on its own proposal
+        if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
+            return None
+        return (xs[j - 1], xs[j])
+
+
+def _trimmed_mean(values: list[float]) -> float:
+    """The mean [m] without the lowest and the highest value (one outlier moves it little)."""
+    ordered = sorted(values)
+    return statistics.fmean(ordered[1:-1])

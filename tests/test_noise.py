@@ -1,0 +1,146 @@
+"""Noise degrades to a safe stop, never a fall (issue 12): the step judge and re-planning (§5 eq 11, §6.1)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz.ground_map import GroundMap
+from meltran_viz.intervals import IntervalSet
+from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
+from meltran_viz.terrain import Segment
+from meltran_viz.walk import Walker
+
+D = 0.04  # [m] eq (12) half width
+THRESHOLD = 0.002  # [m] eq (11) threshold (the WalkParams default)
+S_X, S_Y = 0.30, 0.05  # [m] sensor head from the hip
+Y_C = 0.25  # [m]
+SPEED = 0.3  # [m/s] hip speed: 3 mm between samples
+PHYSICS = ("centre of mass left its reference", "leg cannot reach")
+
+
+def scan(ground: Terrain, noise: float, dropout: float, seed: int, passes: int = 1) -> GroundMap:
+    """Scan ``ground`` from the start to its end (and back, for ``passes`` > 1), the hip Y_C above it."""
+    sensor = UltrasonicSensor(ground, SensorParams(noise=noise, dropout=dropout), seed)
+    gmap = GroundMap(D, THRESHOLD, (ground.start - D, ground.start + S_X, 0.0), margin=0.01)
+    n = int((ground.x_end - S_X - ground.start) / (SPEED * 0.01))
+    order = [k if p % 2 == 0 else n - 1 - k for p in range(passes) for k in range(n)]
+    for t, k in enumerate(order):
+        x_h = ground.start + SPEED * 0.01 * k
+        z_h = (ground.height_at(x_h) or 0.0) + Y_C
+        y = sensor.read(hip_pitch_pose((x_h, z_h), 0.0, S_X, S_Y))
+        gmap.add_reading(0.01 * t, (ground.start, 0.0), (x_h - ground.start, z_h), y, 0.0, S_X, S_Y)
+    return gmap
+
+
+def flat(length: float = 6.0) -> Terrain:
+    """One flat tread from x0 = -0.3 m, ``length`` [m] past the start."""
+    return Terrain((Segment(length + 0.3, 0.0),), goal=length - 0.3)
+
+
+@pytest.mark.parametrize("noise", [0.001, 0.0015, 0.002])
+def test_noise_on_flat_ground_inhibits_almost_nothing(noise: float) -> None:
+    """On 6 m of flat ground, range noise sigma 1-2 mm makes eq (11) alone flag samples (about 13 per
+    metre at 2 mm) but the judged detections stay under 0.4 per metre (none at 1 mm); M loses under 5 %."""
+    ground = flat()
+    gmap = scan(ground, noise, 0.0, seed=3)
+    metres = ground.x_end - S_X - ground.start
+    assert len(gmap.detections) / metres <= (0.0 if noise <= 0.001 else 0.4)
+    judged = IntervalSet.of(ground.start, ground.start + metres - 0.1)  # the last 10 cm may still be pending
+    assert (gmap.inhibited() & judged).total_length() <= 0.05 * metres
+    if noise == 0.002:
+        assert sum(s.step for s in gmap.profile) / metres > 5  # eq (11) on its own would be fooled
+
+
+def test_one_outlier_or_a_rescan_cannot_make_a_step() -> None:
+    """A single reading 1.5 cm off on flat ground fires eq (11) but is judged no step; scanning the same
+    noisy ground back and forth three times inhibits nothing more than once."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), margin=0.01)
+    for k in range(200):
+        x = S_X + 0.003 * k
+        gmap.add_echo(0.01 * k, x, 0.015 if k == 60 else 0.0)
+    assert any(s.step for s in gmap.profile)
+    assert not gmap.detections and not gmap.inhibited()
+    ground = flat(3.0)
+    once = scan(ground, 0.0015, 0.0, seed=5)
+    thrice = scan(ground, 0.0015, 0.0, seed=5, passes=3)
+    assert len(thrice.detections) <= len(once.detections)
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), noise=st.sampled_from([0.0, 0.001, 0.002]), dropout=st.sampled_from([0.0, 0.2]))
+def test_every_step_of_5_mm_or_more_is_inhibited_under_noise(seed: int, noise: float, dropout: float) -> None:
+    """On random staircases scanned with sigma up to 2 mm and 20 % dropouts, every true step of 5 mm or
+    more (what a sole cannot rest across) scanned on both sides lies inside an inhibited area."""
+    ground = Terrain.random(seed, length=3.0)
+    gmap = scan(ground, noise, dropout, seed)
+    inhibited, scanned = gmap.inhibited(), gmap.scanned()
+    for e in ground.edges():
+        if e.kind == "step" and abs((e.z_right or 0.0) - (e.z_left or 0.0)) >= 0.005 and e.x < ground.x_end - S_X:
+            seen = scanned.contains(e.x - 0.002) and scanned.contains(e.x + 0.002)  # beyond the beam's radius
+            assert inhibited.contains(e.x) or not seen, e
+
+
+def test_incremental_m_equals_the_full_rebuild_after_every_sample() -> None:
+    """M kept locally equals scanned().erode(d + margin) - inhibited() after every sample, on a noisy scan
+    with dropouts going forward and back over steps and ditches."""
+    ground = Terrain.random(7, length=2.0)
+    sensor = UltrasonicSensor(ground, SensorParams(noise=0.0015, dropout=0.1), 7)
+    gmap = GroundMap(D, THRESHOLD, (ground.start - D, ground.start + S_X, 0.0), margin=0.01)
+    n = int((ground.x_end - S_X - ground.start) / 0.004)
+    for t, k in enumerate([*range(n), *range(n - 1, n // 2, -1), *range(n // 2, n)]):
+        x_h = ground.start + 0.004 * k
+        z_h = (ground.height_at(x_h) or 0.0) + Y_C
+        y = sensor.read(hip_pitch_pose((x_h, z_h), 0.0, S_X, S_Y))
+        gmap.add_reading(0.01 * t, (ground.start, 0.0), (x_h - ground.start, z_h), y, 0.0, S_X, S_Y)
+        assert gmap.landing_area_map() == gmap.scanned().erode(D + 0.01) - gmap.inhibited()
+
+
+def test_a_committed_foothold_that_new_data_inhibit_is_not_stepped_on() -> None:
+    """In a stepping gait P2 is committed with P1; when samples sensed after that show a step at P2, the
+    robot does not step back onto it: it stops safely at its turning point (speed zero), never falls."""
+    walker = Walker(Terrain.load("terrains/paper_stairs.json"))
+    while not walker.done and not (walker.log.decisions and walker.log.decisions[-1].kind == "stepping"):
+        walker.advance(walker.t + 0.01)
+    walker.advance_to_exchange()
+    committed = walker._support.committed
+    assert committed is not None
+    x2 = committed[0]
+    z = walker.map.height_at(x2)
+    assert z is not None
+    for k in [*range(241), *range(240, -1, -1)]:  # a 2 cm step at x2 sensed now, twice, densely
+        x = x2 - 0.06 + 0.0005 * k  # (the true ground stays flat: as if it was edited after it was sensed)
+        walker.map.add_echo(walker.t, x, z + (0.02 if x > x2 else 0.0))
+    assert not walker.map.landing_area_map().contains(x2)
+    t_sensed = walker.t
+    walker.run()
+    assert walker.outcome != "fell", walker.reason
+    later = [f.x for f in walker.log.footholds if f.t > t_sensed]
+    assert all(abs(x - x2) > D for x in later)
+    assert walker.outcome == "stopped" and "left the landing-area map" in walker.reason
+
+
+CONDITIONS = {
+    "noise 2 mm": WalkParams(sensor_noise=0.002),
+    "dropout 20 %": WalkParams(sensor_dropout=0.2),
+    "noise 2 mm, dropout 20 %": WalkParams(sensor_noise=0.002, sensor_dropout=0.2),
+    "paper-like, noise 1.5 mm": WalkParams(
+        sensor_noise=0.0015, pitch_error=math.radians(1.0), mass_error=0.04, y_c_error=-0.02
+    ),
+}
+
+
+@pytest.mark.parametrize("condition", sorted(CONDITIONS))
+def test_noise_and_dropouts_never_make_a_planning_fall(condition: str) -> None:
+    """A bounded copy of benchmarks/reliability_walks.py: on 10 random staircases per condition, no walk
+    falls from a planning decision (only a push or model error may make it fall, and its reason says so)."""
+    rng = np.random.default_rng(1)
+    for seed in rng.integers(0, 10_000, size=10):
+        result = simulate(Terrain.random(int(seed)), CONDITIONS[condition], seed=int(seed))
+        if result.outcome == "fell":
+            assert any(key in result.reason for key in PHYSICS), (int(seed), result.reason)
