@@ -421,7 +421,7 @@ class Walker:
         plan = self._decide(sp)
         if plan is None:
             return
-        if plan.kind == "rest" and not sp.pattern.turns:  # no foothold one step ahead while moving on
+        if plan.kind == "rest" and not sp.pattern.turns and "no foothold one step ahead" in plan.reason:
             plan = self._last_resort(sp, plan)
         self._apply(plan)
 
