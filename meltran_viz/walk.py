@@ -229,9 +229,9 @@ class Walker:
             r=(x0, z0 + p.swing_clearance),
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
-        known = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
-        self._known_points = len(known)
-        self._sensed = (known, np.full(len(known), self.map.known[2]))  # (x, z) [m] of the profile, in time order
+        known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
+        self._known_points = len(known_x)
+        self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] of the profile, in time order
         self._motion = self._make_motion()
         self.plant = make_plant(
             self.params, self.model, self._motion, self._pitch, tick_by_tick=reference, terrain=terrain
