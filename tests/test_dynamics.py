@@ -105,9 +105,13 @@ def test_issue_defects_are_gone_on_paper_stairs() -> None:
 
 
 def test_swing_clears_a_block_it_sensed_by_the_margin() -> None:
-    """A block 6 cm long, 4 cm high on flat ground: the swing sole passes over it at least swing_margin high."""
+    """A block 6 cm long, 4 cm high on flat ground: the swing sole passes over it at least swing_margin high.
+
+    As measured in the issue, without the landing margin: with it (1 cm each side of each edge) the block
+    and its margins span 16 cm = s_max, and the robot stops safely before it instead of striding over.
+    """
     terrain = block_terrain()
-    r = simulate(terrain)
+    r = simulate(terrain, WalkParams(landing_margin=0.0))
     assert r.outcome == "goal", r.reason
     model = default_model()
     kin = kinematics(r, model)

@@ -119,7 +119,7 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # any free port (None would mean the scheduler's default 8787)
             silence_logs=logging.CRITICAL,
         )
         with cluster, Client(cluster) as client:

@@ -77,6 +77,7 @@ HINTS: dict[str, str] = {
     "double_support_fraction": "share of a nominal step spent in double support [-]",
     "planner": "foothold planner: a built-in's name (paper = §6.3) or MODULE:NAME [-]",
     "planner_time_limit": "longest time one planner call may take [s]",
+    "landing_margin": "extra distance kept from every detected edge, beyond d [m] (eq 12 plus sensing tolerance)",
     "swing_margin": "the swing sole clears the highest sensed ground by this much [m]",
     "line_blend": "time over which the constraint line's mid-stance corner is blended [s] (§4(a))",
     "mu": "friction coefficient of sole on ground [-] (rubber on plywood: 0.8)",
