@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import websockets
-from viser_client import SUBPROTOCOL, RawTab, stalled_session
+from viser_client import SUBPROTOCOL, RawTab, run_async, stalled_session
 
 from meltran_viz.resources import terrains_dir
 from meltran_viz.terrain import Terrain
@@ -109,7 +109,7 @@ def test_websocket_from_a_foreign_origin_is_refused(playground: Playground, orig
     """A page of another origin (or null, or a look-alike name, or another port) cannot open a session."""
     port = playground.port
     origin = origin.format(port=port, other=port + 1)
-    assert asyncio.run(upgrade(f"ws://127.0.0.1:{port}", origin)) == 403
+    assert run_async(upgrade(f"ws://127.0.0.1:{port}", origin)) == 403
     assert playground.sessions == {}
     assert playground.gate.refused.get("origin", 0) >= 1
 
@@ -123,13 +123,13 @@ def test_the_own_page_gets_a_session(playground: Playground) -> None:
             async with RawTab(f"ws://127.0.0.1:{port}", origin=origin) as tab:
                 await tab.wait_for(lambda tab=tab: "Walk" in tab.gui, what="the Walk button")
 
-    asyncio.run(run())
+    run_async(run())
 
 
 def test_a_websocket_with_a_foreign_host_is_refused(playground: Playground) -> None:
     """The upgrade request itself must name this server in Host."""
     port = playground.port
-    status = asyncio.run(upgrade(f"ws://evil.example:{port}", host="127.0.0.1", port=port))
+    status = run_async(upgrade(f"ws://evil.example:{port}", host="127.0.0.1", port=port))
     assert status == 403
 
 
@@ -147,11 +147,11 @@ def test_the_token_is_needed_everywhere(tmp_path: Path) -> None:
         name_value = cookie.split(";")[0]
         assert get(port, host, "/", {"Cookie": name_value})[0] == 200
         url = f"ws://127.0.0.1:{port}"
-        assert asyncio.run(upgrade(url)) == 403
-        assert asyncio.run(upgrade(url + "/?token=" + "x" * len(token))) == 403
-        assert asyncio.run(upgrade(url + f"/?token={token}")) == 101
-        assert asyncio.run(upgrade(url, headers={"Cookie": name_value})) == 101
-        assert asyncio.run(upgrade(url, headers={"Authorization": f"token {token}"})) == 101
+        assert run_async(upgrade(url)) == 403
+        assert run_async(upgrade(url + "/?token=" + "x" * len(token))) == 403
+        assert run_async(upgrade(url + f"/?token={token}")) == 101
+        assert run_async(upgrade(url, headers={"Cookie": name_value})) == 101
+        assert run_async(upgrade(url, headers={"Authorization": f"token {token}"})) == 101
     finally:
         pg.stop()
 
@@ -179,7 +179,7 @@ def test_more_clients_than_the_cap_leave_the_server_responsive(tmp_path: Path) -
                 await tab.set("Walk", True)  # the legitimate tab still drives its walk
                 await tab.wait_for(lambda: len(tab.html("Pattern")) > before + 5, what="status updates after Walk")
 
-        asyncio.run(run())
+        run_async(run())
     finally:
         for sock in stalled:
             sock.close()
@@ -203,7 +203,7 @@ def test_a_client_that_does_not_read_is_dropped_and_its_session_freed(tmp_path: 
             async with RawTab(f"ws://127.0.0.1:{port}") as tab:
                 await tab.wait_for(lambda: "Walk" in tab.gui, what="a new tab's controls")
 
-        asyncio.run(run())
+        run_async(run())
     finally:
         if sock is not None:
             sock.close()
@@ -226,7 +226,7 @@ def test_a_connection_that_never_says_hello_is_closed(tmp_path: Path) -> None:
                     while True:  # the server's messages, until it closes the connection
                         await asyncio.wait_for(ws.recv(), 30.0)
 
-        asyncio.run(run())
+        run_async(run())
         wait_until(lambda: not pg.server._websock_server._live_connections, what="the connection closed")
     finally:
         pg.stop()

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import asyncio
 import math
 
 import pytest
 import viser
 from viser import _messages
+from viser_client import run_async
 
 from meltran_viz.viz.gui_terrain import TerrainPanel
 from meltran_viz.viz.inputs import RandomTerrain
@@ -25,7 +25,7 @@ def panel():
 def _typed(panel: TerrainPanel, value: object) -> RandomTerrain:
     """Deliver a value typed in the page to the seed field (viser's own update path), then press Random."""
     message = _messages.GuiUpdateMessage(panel.gui_seed._impl.uuid, {"value": value})
-    asyncio.run(panel._gui._handle_gui_updates(viser.infra.ClientId(0), message))  # type: ignore[attr-defined]
+    run_async(panel._gui._handle_gui_updates(viser.infra.ClientId(0), message))  # type: ignore[attr-defined]
     return panel.random_request()
 
 

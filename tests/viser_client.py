@@ -10,6 +10,7 @@ with a deadline.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import socket
 import time
 from collections.abc import Callable
@@ -21,6 +22,14 @@ import websockets
 import zstandard
 from websockets.client import ClientProtocol
 from websockets.uri import parse_uri
+
+
+def run_async(coroutine: Any, timeout: float = 300.0) -> Any:
+    """``asyncio.run(coroutine)`` in a thread of its own: the browser tests' Playwright keeps an event loop
+    running in the main thread for the whole session, and ``asyncio.run`` refuses to nest in it."""
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        return pool.submit(asyncio.run, coroutine).result(timeout)
+
 
 SUBPROTOCOL = f"viser-v{viser.__version__}"
 
