@@ -279,12 +279,26 @@ def _framed(masks: np.ndarray, panel_left: float) -> str:
     return "" if ahead > 0.9 else f"ground ahead of the beam shown in only {ahead:.0%} of the columns"
 
 
+BLANK_RELOAD = 30.0  # [s] a canvas with nothing of the scene on it this long is reloaded, once
+
+
 def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOUT / 1000) -> None:
-    """Poll screenshots until the view is framed (the camera is set once the tab reported its size)."""
-    deadline = time.monotonic() + timeout
-    while problem := _framed(_pixels(tab, path), panel_left):
+    """Poll screenshots until the view is framed (the camera is set once the tab reported its size).
+
+    On a loaded machine headless Chromium's software WebGL now and then leaves the canvas blank
+    (not one pixel of ground or robot; seen twice here, cause not found): such a tab is
+    reloaded once. A scene that is drawn but framed wrong still fails.
+    """
+    start = time.monotonic()
+    deadline, reloaded = start + timeout, False
+    while problem := _framed(masks := _pixels(tab, path), panel_left):
+        blank = not masks[0].any() and not masks[2].any()
+        if blank and not reloaded and time.monotonic() - start > BLANK_RELOAD:
+            tab.reload()
+            tab.wait_for_selector(STATUS, state="attached")
+            reloaded = True
         if time.monotonic() > deadline:
-            pytest.fail(problem)
+            pytest.fail(problem + (" (after a reload of a blank canvas)" if reloaded else ""))
 
 
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
