@@ -23,21 +23,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from meltran_viz import testing
 from meltran_viz.params import WalkParams
 from meltran_viz.terrain import Terrain
 from meltran_viz.walk import default_model, simulate
 
 
 def paper_like(seed: int) -> WalkParams:
-    """Paper-like errors (§5.1, §7): pitch +-1 deg, mass +-5 %, y_c +-3 %, a push of at most 0.1 N s."""
-    rng = np.random.default_rng(10_000 + seed)
-    return WalkParams(
-        pitch_error=math.radians(1.0),
-        mass_error=float(rng.uniform(-0.05, 0.05)),
-        y_c_error=float(rng.uniform(-0.03, 0.03)),
-        push_time=float(rng.uniform(0.5, 4.0)),
-        push_impulse=float(rng.uniform(0.0, 0.1)),
-    )
+    """The harness's paper-like errors, drawn apart from the terrain's seed."""
+    return testing.paper_like(10_000 + seed)
 
 
 def pushed(seed: int) -> WalkParams:

@@ -15,9 +15,12 @@ a walk from outside, as the paper's experiment does (§7).
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from .errors import PlannerError
 from .lipm import Pattern, next_pattern
@@ -96,6 +99,19 @@ def _edges(terrain: Terrain) -> list[Edge]:
     return [
         e for e in terrain.edges() if e.z_left is None or e.z_right is None or abs(e.z_left - e.z_right) >= SMALL_STEP
     ]
+
+
+def paper_like(seed: int) -> WalkParams:
+    """Paper-like model errors (§5.1, §7), drawn from ``seed``: pitch +-1 deg (corrected by eqs 7-8),
+    mass +-5 %, y_c +-3 %, one push of at most 0.1 N s between 0.5 and 4 s."""
+    rng = np.random.default_rng(seed)
+    return WalkParams(
+        pitch_error=math.radians(1.0),
+        mass_error=float(rng.uniform(-0.05, 0.05)),
+        y_c_error=float(rng.uniform(-0.03, 0.03)),
+        push_time=float(rng.uniform(0.5, 4.0)),
+        push_impulse=float(rng.uniform(0.0, 0.1)),
+    )
 
 
 def edge_clearance(result: WalkResult, terrain: Terrain) -> float | None:
@@ -250,6 +266,7 @@ def race(
 
 
 __all__ = [
+    "paper_like",
     "RaceRow",
     "RaceTable",
     "assert_safe_walk",

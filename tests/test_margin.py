@@ -5,7 +5,6 @@ from __future__ import annotations
 import functools
 import math
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -15,6 +14,7 @@ from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.resources import preset_path
 from meltran_viz.result import WalkResult
+from meltran_viz.testing import paper_like
 from meltran_viz.walk import default_model
 
 CLEARANCE = 0.005  # [m] the least distance from a sole's end to a true edge the issue asks for
@@ -27,18 +27,6 @@ def clearance(result: WalkResult, terrain: Terrain) -> float:
     half = default_model().d
     edges = [e.x for e in terrain.edges() if e.kind != "start"]
     return min(abs(f.x - x) - half for f in result.log.footholds[1:] for x in edges)
-
-
-def paper_like(seed: int) -> WalkParams:
-    """Pitch +-1 deg (corrected by eqs 7-8), mass +-5 %, y_c +-3 %, a push up to 0.1 N s."""
-    rng = np.random.default_rng(seed)
-    return WalkParams(
-        pitch_error=math.radians(1.0),
-        mass_error=float(rng.uniform(-0.05, 0.05)),
-        y_c_error=float(rng.uniform(-0.03, 0.03)),
-        push_time=float(rng.uniform(0.5, 4.0)),
-        push_impulse=float(rng.uniform(0.0, 0.1)),
-    )
 
 
 def test_margin_widens_each_inhibited_band_and_trims_the_ends_of_m() -> None:

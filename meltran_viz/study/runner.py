@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..files import write_atomic
 from .spec import StudyError, StudySpec, WalkJob
 from .walks import failed_row, run_batch
 
@@ -45,15 +46,6 @@ class StudyRun:
     files: tuple[Path, ...]  # tables, summary, plots, report
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
 def _prepare(spec: StudySpec, out: Path) -> None:
     """Create the folder, or check that it holds this study (and clear temporary files left by a kill)."""
     stamp = {"format": RUN_FORMAT, "name": spec.name, "digest": spec.digest, "walks": len(spec.jobs)}
@@ -72,7 +64,7 @@ def _prepare(spec: StudySpec, out: Path) -> None:
                 str(spec.source), "--out", f"{out} holds another study ({old.get('name', '?')}): choose another folder"
             )
     else:
-        _write_atomic(marker, json.dumps(stamp, indent=1) + "\n")
+        write_atomic(marker, json.dumps(stamp, indent=1) + "\n", overwrite=True)
     for tmp in (out / "parts").glob(".*.tmp"):
         tmp.unlink(missing_ok=True)
 
@@ -89,7 +81,9 @@ def read_parts(out: Path) -> list[dict[str, Any]]:
 def _write_part(out: Path, rows: list[dict[str, Any]]) -> None:
     first = min(r["index"] for r in rows)
     name = f"part-{first:09d}-{rows[0]['key'][:8]}.jsonl"
-    _write_atomic(out / "parts" / name, "".join(json.dumps(r, allow_nan=False, default=str) + "\n" for r in rows))
+    write_atomic(
+        out / "parts" / name, "".join(json.dumps(r, allow_nan=False, default=str) + "\n" for r in rows), overwrite=True
+    )
 
 
 def _batches(jobs: list[WalkJob], workers: int) -> Iterator[list[WalkJob]]:
