@@ -177,25 +177,23 @@ def _terrain_path(text: str) -> Path:
 
 def _out_path(text: str | None) -> Path | None:
     """Where ``--out`` writes (None: stdout); refused before any work if it cannot be a file."""
-    if text is None or text == "-":
-        return None
-    path = Path(text)
-    if path.is_dir():
-        raise _UsageError(f"--out: {path} is a folder; give a file name, e.g. {path / 'result.json'}")
-    if not path.parent.is_dir():
-        raise _UsageError(f"--out: folder {path.parent} does not exist")
-    return path
+    return None if text == "-" else _file_path(text, "--out", "result.json")
 
 
 def _html_path(text: str | None) -> Path | None:
     """Where ``--html`` writes the replay; refused before any work if it cannot be a file."""
+    return _file_path(text, "--html", "walk.html")
+
+
+def _file_path(text: str | None, option: str, example: str) -> Path | None:
+    """The file ``option`` names (None when not given), refused if it is a folder or its folder is missing."""
     if text is None:
         return None
     path = Path(text)
     if path.is_dir():
-        raise _UsageError(f"--html: {path} is a folder; give a file name, e.g. {path / 'walk.html'}")
+        raise _UsageError(f"{option}: {path} is a folder; give a file name, e.g. {path / example}")
     if not path.parent.is_dir():
-        raise _UsageError(f"--html: folder {path.parent} does not exist")
+        raise _UsageError(f"{option}: folder {path.parent} does not exist")
     return path
 
 

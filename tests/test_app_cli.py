@@ -10,6 +10,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from waiting import banner_line
 
 from meltran_viz.netcheck import AddressError, check_port, free_port, resolve_host
 
@@ -57,12 +58,7 @@ def _serve_and_fetch(command: list[str], cwd: Path, env: dict[str, str] | None =
         [*command, "--port", "0"], cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
     try:
-        assert app.stdout is not None
-        line = ""
-        for _ in range(50):  # viser prints its banner first; ours says the address
-            line = app.stdout.readline()
-            if "meltran_viz playground" in line or not line:
-                break
+        line = banner_line(app)
         assert "meltran_viz playground on http://127.0.0.1:" in line, (line, app.stderr.read() if app.stderr else "")
         url = line.split("on ")[1].split(";")[0]
         with urllib.request.urlopen(url, timeout=30) as page:

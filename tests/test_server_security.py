@@ -10,13 +10,13 @@ import asyncio
 import http.client
 import shutil
 import socket
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 import websockets
 from viser_client import SUBPROTOCOL, RawTab, run_async, stalled_session
+from waiting import wait_until
 
 from meltran_viz.resources import terrains_dir
 from meltran_viz.terrain import Terrain
@@ -26,17 +26,6 @@ from meltran_viz.viz.server import Playground, check_server_args
 from meltran_viz.walk import default_model
 
 MODEL = default_model()
-
-
-def wait_until(condition: Callable[[], object], timeout: float = 30.0, what: str = "") -> object:
-    deadline = time.monotonic() + timeout
-    while True:
-        value = condition()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"not within {timeout} s: {what}")
-        time.sleep(0.02)
 
 
 def serve(tmp_path: Path, **options: object) -> Playground:
@@ -272,7 +261,7 @@ def test_policy_beyond_loopback_needs_a_token_and_names() -> None:
     ],
 )
 def test_app_arguments_are_refused_in_one_line(args: list[str], word: str) -> None:
-    """python app.py with a bad option: exit 2 and one line naming it (not tyro's box), nothing served."""
+    """python app.py with a bad option: exit 2 and one line naming it (not a library's usage box), nothing served."""
     import subprocess
     import sys
 

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from waiting import banner_line
 
 APP = Path(__file__).resolve().parent.parent / "app.py"
 
@@ -39,12 +40,7 @@ def test_a_busy_port_is_left_for_the_next_and_said() -> None:
             text=True,
         )
         try:
-            assert app.stdout is not None
-            line = ""
-            for _ in range(50):  # viser prints its banner first; ours says the port
-                line = app.stdout.readline()
-                if "meltran_viz playground" in line or not line:
-                    break
+            line = banner_line(app)
             assert f"port {port} was busy" in line, line
             taken = int(line.split("http://127.0.0.1:")[1].split()[0].rstrip(";"))
             assert taken != port

@@ -12,7 +12,6 @@ from __future__ import annotations
 import asyncio
 import concurrent.futures
 import socket
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -20,6 +19,7 @@ import msgspec
 import viser
 import websockets
 import zstandard
+from waiting import wait_until_async
 from websockets.client import ClientProtocol
 from websockets.uri import parse_uri
 
@@ -113,14 +113,7 @@ class RawTab:
 
     async def wait_for(self, condition: Callable[[], object], timeout: float = 30.0, what: str = "") -> Any:
         """Wait until ``condition()`` is truthy (checked as messages arrive); its value, or TimeoutError."""
-        deadline = time.monotonic() + timeout
-        while True:
-            value = condition()
-            if value:
-                return value
-            if time.monotonic() > deadline:
-                raise TimeoutError(f"waited {timeout} s for {what or condition}")
-            await asyncio.sleep(0.02)
+        return await wait_until_async(condition, timeout, what)
 
     async def set(self, label: str, value: Any) -> None:
         """Send what the page sends when the user sets the element ``label`` to ``value`` (or clicks it)."""
