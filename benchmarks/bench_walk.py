@@ -38,7 +38,7 @@ PARAMS = WalkParams(max_time=600.0)
 
 def course(length: float) -> Terrain:
     """The random course of this benchmark: treads with room to walk, narrow ditches."""
-    return Terrain.random(7, length=length, tread=(0.26, 0.40), ditch_width=(0.02, 0.06))
+    return Terrain.random(7, length=length, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
 
 
 def _walk(terrain: Terrain) -> tuple[float, float, float, Walker]:

@@ -353,8 +353,11 @@ class PointMassPlant:
         self._anchor = None
 
     def exchange(self, motion: Motion) -> None:
-        """Re-base x on the new support foothold of ``motion``; the PID's integral starts again (eq 2)."""
-        self.x_rel -= motion.support[0] - self.motion.support[0]
+        """Re-base x (and the last tick's reference) on the new support foothold of ``motion``; the PID's integral
+        starts again (eq 2). An exchange on a sensing instant logs that sample after it: its x_ref must not jump."""
+        shift = motion.support[0] - self.motion.support[0]
+        self.x_rel -= shift
+        self.x_ref -= shift
         self.pid.reset()
         self.motion = motion
         self._anchor = None

@@ -666,22 +666,36 @@ class Walker:
         hold = orbit.t_bar if sp.rest_until is not None else math.inf
         t_mid = sp.t_plan
 
-        def hip(t: np.ndarray) -> np.ndarray:
+        line_in = sp.line_in
+        cache: dict[tuple[float, float, int], np.ndarray] = {}
+
+        def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised; the swing asks again for the same times
+            key = (float(t[0]), float(t[-1]), len(t)) if len(t) else (0.0, 0.0, 0)
+            hit = cache.get(key)
+            if hit is not None:
+                return hit
             tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
             x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
-            z = [hip_height(sp.line_in, line_out, t_mid, blend, float(a), float(b)) for a, b in zip(t, x, strict=True)]
-            return np.stack([x, np.array(z)], axis=1)
+            z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
+            if line_out is not None:
+                after = t > t_mid
+                s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
+                w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+                z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
+                z = np.where(after, z + w * (z_out - z), z)
+            cache[key] = out = np.stack([x, z], axis=1)
+            return out
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
             n = len(soles)
-            support = np.tile((sp.x, sp.z_true), (n, 1))
-            left, right = (soles, support) if sp.foot == "right" else (support, soles)
-            tilt, shifts = self.params.pitch_error, ((-_REACH_SLACK, 0.0), (_REACH_SLACK, 0.0))
-            return all(
-                self.model.configurations(hips + np.array(dx), np.full(n, a), left, right)[1] == n
-                for a in {tilt, -tilt}
-                for dx in shifts
-            )
+            tilt = self.params.pitch_error
+            cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
+            support = np.tile((sp.x, sp.z_true), (n * len(cases), 1))
+            many = np.tile(soles, (len(cases), 1))
+            left, right = (many, support) if sp.foot == "right" else (support, many)
+            shifted = np.concatenate([hips + np.array((dx, 0.0)) for _, dx in cases])
+            pitch = np.repeat([a for a, _ in cases], n)
+            return self.model.configurations(shifted, pitch, left, right)[1] == len(pitch)  # one numpy pass
 
         r_min, r_max = self.model.reach
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)

@@ -219,6 +219,18 @@ def test_swing_foot_lands_on_each_foothold_at_the_exchange() -> None:
             assert foot[1] == pytest.approx(fh.z, abs=2e-3), (name, fh)
 
 
+def test_logged_reference_does_not_jump_at_an_exchange_on_a_sensing_instant() -> None:
+    """Eq (3)'s x_ref in the log is world x: at an exchange that falls exactly on a 10 ms sample (the sample is
+    logged after the exchange, against the new foothold) it stays within a few mm of the CoM, never a step away."""
+    t = Terrain.random(0)
+    r = simulate(t, WalkParams())
+    on_sample = [e for e in r.log.exchanges[1:] if abs(round(e / 0.01) * 0.01 - e) < 1e-9]
+    assert on_sample  # the case this test is about happens on this terrain
+    x_ref, com = r.log.frames.column("x_ref"), r.log.frames.column("com")[:, 0]
+    assert float(np.max(np.abs(x_ref - com))) < 0.01
+    assert float(np.max(np.abs(np.diff(x_ref)))) < 0.01  # [m] per 10 ms: no jump by a step length
+
+
 def test_com_height_follows_the_constraint_lines_without_jumps() -> None:
     """§4(a): the CoM stays about y_c over the footholds and its height never jumps, I/III phases included."""
     r = walk("paper_stairs")
