@@ -214,27 +214,26 @@ class Recorder:
         return n, problem
 
     def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
-        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m]."""
-        origins: list[tuple[float, float]] = []
-        hits: list[tuple[float, float]] = []
-        model, sensor, ground, maps = self.model, self.sensor, self.ground, self.maps
+        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m].
+
+        The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
+        the readings into the maps in time order.
+        """
+        model, ground, maps = self.model, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
-        correct = self.pitch_correction
-        no_hit = (np.nan, np.nan)
-        for t, (hx, hz), pitch in zip(times, rows.hip.tolist(), rows.pitch.tolist(), strict=True):
-            pose = model.sensor_pose((hx, hz), pitch)
-            origins.append(pose.origin)
-            y_sens = sensor.read(pose)
-            if y_sens is None:
+        origins, downs = model.sensor_poses(rows.hip, rows.pitch)
+        y = self.sensor.read_many(origins, downs)
+        theta = rows.pitch if self.pitch_correction else np.zeros(len(y))
+        x_h, y_h = rows.hip[:, 0] - fx, rows.hip[:, 1] - fz
+        x_p = fx + (x_h + s_x - (s_y + y) * theta)  # eqs (7)-(10), as detection_point and absolute_point
+        z_p = fz + (y_h - y - s_y - s_x * theta)
+        hits = origins + y[:, None] * downs
+        for t, x, z in zip(times, x_p.tolist(), z_p.tolist(), strict=True):
+            if x != x:  # no echo
                 ground.add_no_echo(t)
-                hits.append(no_hit)
                 maps.reading(t, None)
-                continue
-            rel = detection_point(hx - fx, hz - fz, y_sens, pitch if correct else 0.0, s_x, s_y)  # eqs (7)-(8)
-            x_p, z_p = absolute_point((fx, fz), rel)  # eqs (9)-(10)
-            ground.add_echo(t, x_p, z_p)
-            (ox, oz), (dx, dz) = pose.origin, pose.down
-            hits.append((ox + y_sens * dx, oz + y_sens * dz))
-            maps.reading(t, x_p)
-        return np.array(origins, dtype=float).reshape(-1, 2), np.array(hits, dtype=float).reshape(-1, 2)
+            else:
+                ground.add_echo(t, x, z)
+                maps.reading(t, x)
+        return origins, hits

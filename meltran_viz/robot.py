@@ -343,6 +343,19 @@ class MeltranModel:
         hx, hz = self.hip_position(q)
         return float(c[0] - hx), float(c[2] - hz)
 
+    def sensor_poses(self, hip: np.ndarray, pitch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``sensor_pose`` for N instants: (origins (N, 2), beam directions (N, 2)), bit for bit the same numbers."""
+        if np.any(pitch):
+            c = np.array([math.cos(a) for a in pitch.tolist()])
+            s = np.array([math.sin(a) for a in pitch.tolist()])
+        else:
+            c, s = np.ones(len(pitch)), np.zeros(len(pitch))
+        px, pz = self._sensor_in_hip
+        bx, bz = self._beam_in_hip
+        origins = np.column_stack((hip[:, 0] + c * px + s * pz, hip[:, 1] - s * px + c * pz))
+        downs = np.column_stack((c * bx + s * bz, -s * bx + c * bz))
+        return origins, downs
+
     def sensor_pose(self, hip: tuple[float, float], pitch: float) -> SensorPose:
         """Sensor head origin and beam direction for hip world (x, z) [m] and body pitch [rad].
 

@@ -79,7 +79,7 @@ def beam_point(pose: SensorPose, distance: float) -> tuple[float, float]:
 class _Treads:
     """The echoing treads of a terrain, sorted by x, for bisection."""
 
-    __slots__ = ("starts", "ends", "heights", "z_low", "z_high")
+    __slots__ = ("starts", "ends", "heights", "z_low", "z_high", "arrays")
 
     def __init__(self, terrain: Terrain) -> None:
         treads = [(a, b, h) for a, b, h in terrain.tread_bounds() if h is not None]
@@ -88,6 +88,7 @@ class _Treads:
         self.heights = [float(h) for _, _, h in treads]  # [m]
         self.z_low = min(self.heights, default=0.0)  # [m]
         self.z_high = max(self.heights, default=0.0)  # [m]
+        self.arrays = (np.array(self.starts), np.array(self.ends), np.array(self.heights))  # for ``ranges``
 
 
 class UltrasonicSensor:
@@ -146,6 +147,73 @@ class UltrasonicSensor:
                         best = t
             i += 1
         return best
+
+    def echo_ranges(self, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
+        """``echo_range`` for N poses at once (origins, beam directions (N, 2)): ranges [m], NaN for no echo.
+
+        The same arithmetic in the same order, element by element, so the numbers are bit for bit those of
+        ``echo_range``; the treads each beam may meet are visited a candidate at a time for all beams together.
+        """
+        n = len(origins)
+        out = np.full(n, np.nan)
+        treads = self._treads
+        if n == 0 or not treads.starts:
+            return out
+        ox, oz, dx, dz = origins[:, 0], origins[:, 1], downs[:, 0], downs[:, 1]
+        norm = np.array([math.hypot(a, b) for a, b in zip(dx.tolist(), dz.tolist(), strict=True)])
+        cos_tilt = -dz / norm
+        live = (cos_tilt >= self._cos_max) & (treads.z_low < oz)
+        if not live.any():
+            return out
+        z_top = np.minimum(treads.z_high, oz)
+        drift = dx / norm / cos_tilt
+        half = 0.5 * self.params.beam_diameter / cos_tilt
+        x_a = ox + (oz - z_top) * drift
+        x_b = ox + (oz - treads.z_low) * drift
+        lo, hi = np.minimum(x_a, x_b) - half, np.maximum(x_a, x_b) + half
+        starts, ends, heights = treads.arrays
+        first = np.searchsorted(ends, lo, side="right")
+        last = np.searchsorted(starts, hi, side="left")  # the candidates of beam j: first[j] <= i < last[j]
+        for k in range(int(np.max(last - first, initial=0))):
+            i = first + k
+            cand = live & (i < last)
+            if not cand.any():
+                continue
+            i = np.minimum(i, len(starts) - 1)
+            z = heights[i]
+            centre = ox + (oz - z) * drift
+            meets = cand & (z < oz) & (starts[i] < centre + half) & (ends[i] > centre - half)
+            t = (oz - z) / cos_tilt
+            better = meets & ~(t >= out)  # NaN (no echo yet) or farther
+            out = np.where(better, t, out)
+        return out
+
+    def read_many(self, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
+        """``read`` for N poses in order (origins, beam directions (N, 2)): readings [m], NaN for no echo.
+
+        Equal to N calls of ``read``: the geometry for all at once, then noise and dropouts drawn from the
+        same generator in the same order (only for the echoes, as ``read`` draws them).
+        """
+        p = self.params
+        y = self.echo_ranges(origins, downs)
+        if p.noise > 0 or p.dropout > 0:
+            return np.array([self._fault(float(v)) for v in y.tolist()])
+        y = np.round(y / p.resolution) * p.resolution
+        return np.where((p.range_min <= y) & (y <= p.range_max), y, np.nan)
+
+    def _fault(self, y: float) -> float:
+        """One exact range (NaN: none) through noise, quantisation, the range window and dropout, as ``read``."""
+        if y != y:
+            return math.nan
+        p = self.params
+        if p.noise > 0:
+            y += float(self._rng.normal(0.0, p.noise))
+        y = round(y / p.resolution) * p.resolution
+        if not p.range_min <= y <= p.range_max:
+            return math.nan
+        if p.dropout > 0 and self._rng.random() < p.dropout:
+            return math.nan
+        return y
 
     def read(self, pose: SensorPose) -> float | None:
         """One reading y_sens [m] for the head at ``pose``, or None when no echo comes back.

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from . import lipm
-from .controller import ConstraintLine, SwingPath, hip_height
+from .controller import ConstraintLine, SwingPath
 from .dynamics import nominal_step
 from .errors import ExchangeError, ParameterError, PlannerError, UnreachableError
 from .ground_map import GroundMap
