@@ -38,7 +38,7 @@ from collections.abc import Callable, Sequence
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import ProfileSample
-from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, splice
+from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, _end, splice
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
@@ -241,8 +241,19 @@ class GroundMap:
             a, b = max(a + r, lo), min(b - r, hi)
             if a <= b:
                 eroded.append((a, b))
-        fresh = (IntervalSet._normalised(tuple(eroded)) - self._bands(lo, hi)).intervals
+        bands = self._bands(lo, hi) if self._inhibited.meets(lo, hi) or self._steps.pending else None
+        fresh = tuple(eroded) if bands is None else (IntervalSet._normalised(tuple(eroded)) - bands).intervals
         splice(self._m, lo, hi, fresh)
+
+    def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
+        """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
+        m = self._m
+        k = 0 if lo == -math.inf else bisect_left(m, lo, key=_end)
+        return len(m), k, tuple(m[k:])
+
+    def scanned_tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:
+        """(index k of the first scanned interval reaching x >= lo [m], the scanned intervals from k on)."""
+        return self._scanned.tail(lo)
 
     def _cached(self, name: str, changes: int, build: Callable[[], IntervalSet]) -> IntervalSet:
         hit = self._cache.get(name)

@@ -156,6 +156,9 @@ class Shared:
         value = tuple(value)
         return cls(value, len(value), ())
 
+    def __len__(self) -> int:
+        return self.keep + len(self.tail)
+
     def value(self) -> tuple[Any, ...]:
         if not self.tail and self.keep == len(self.base):
             return self.base

@@ -20,6 +20,7 @@ like a confirmed one, so waiting changes nothing but what a rejection frees.
 
 from __future__ import annotations
 
+import math
 import statistics
 from bisect import bisect_left, bisect_right
 from itertools import accumulate
@@ -86,6 +87,16 @@ class Cover:
                 out.append((self._a[i], self._b[i]))
             i += 1
         return out
+
+    def meets(self, lo: float, hi: float) -> bool:
+        """True if an interval of the union meets [lo, hi] (O(log n))."""
+        i = bisect_left(self._b, lo)
+        return i < len(self._a) and self._a[i] <= hi
+
+    def tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:
+        """(index k of the first interval reaching x >= lo, the intervals from k on), O(log n) plus their number."""
+        k = 0 if lo == -math.inf else bisect_left(self._b, lo)
+        return k, tuple(zip(self._a[k:], self._b[k:], strict=True))
 
     def covers(self, lo: float, hi: float) -> bool:
         """True if one interval of the union holds all of [lo, hi]."""

@@ -24,7 +24,6 @@ Times in [s], positions in world [m] (x forward, z up), angles in [rad].
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -32,13 +31,13 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from .controller import AnklePID, ConstraintLine, SwingPath, hip_height
-from .controller import Plant as PendulumBody
+from .controller import ConstraintLine, SwingPath, hip_height
 from .errors import ParameterError
 from .lipm import Orbit
-from .params import GRAVITY, WalkParams
+from .params import WalkParams
 
 if TYPE_CHECKING:
+    from .point_mass import PointMassPlant, closed_loop  # noqa: F401  (re-exported: see __getattr__)
     from .robot import MeltranModel
     from .terrain import Terrain
 
@@ -219,18 +218,6 @@ class PitchDeflection:
         return np.asarray(self.amplitude * np.sin(2.0 * math.pi * t / self.period + self.phase))
 
 
-def _apply(matrices: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """matrices @ z for a stack (m, r, 5) as plain products and sums in a fixed order.
-
-    Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
-    reductions are not): a walk must not depend on where a caller paused it.
-    """
-    out = matrices[..., 0] * z[0]
-    for i in range(1, matrices.shape[-1]):
-        out = out + matrices[..., i] * z[i]
-    return np.asarray(out)
-
-
 def first_tick(threshold: float, dt: float, after: int) -> int:
     """The first servo tick k > ``after`` whose time k dt [s] is >= ``threshold`` [s] (as the servo loop compares)."""
     k = max(after + 1, math.ceil(threshold / dt) if math.isfinite(threshold) else after + 1)
@@ -239,220 +226,6 @@ def first_tick(threshold: float, dt: float, after: int) -> int:
     while k * dt < threshold:
         k += 1
     return k
-
-
-_CHUNK = 256  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
-
-
-@functools.lru_cache(maxsize=16)
-def closed_loop(
-    k_p: float, k_d: float, k_i: float, dt: float, mass: float, y_c: float, t_c: float, hold: bool
-) -> tuple[np.ndarray, np.ndarray]:
-    """Eq (1) under the unsaturated eq (2) PID as one linear map per servo tick, and its powers.
-
-    The state z = (x, v, I, x_ref, v_ref) [m, m/s, m s, m, m/s]: the CoM relative
-    to the support foothold, the PID's integral, and the eq (3) reference at the
-    tick's start. One tick: e = x_ref - x, I += e dt, u = kP e + kD (v_ref - v)
-    + kI I, then eq (1) exactly over dt with u held (the pendulum of true mass
-    and height), and the reference moves along its orbit (cosh/sinh of dt/T_c),
-    or stays put when ``hold``. Returns (g, P): u = g . z for the tick that
-    starts at z, and P[j] = Phi^(j+1), j < _CHUNK.
-    """
-    w = math.sqrt(GRAVITY / y_c)
-    c, s = math.cosh(w * dt), math.sinh(w * dt)
-    g = np.array([-k_p - k_i * dt, -k_d, k_i, k_p + k_i * dt, k_d])  # u = g . z
-    integral = np.array([-dt, 0.0, 1.0, dt, 0.0])  # I' = integral . z
-    eq = -g / (mass * GRAVITY)  # x_eq = -u / (m g)
-    phi = np.zeros((5, 5))
-    phi[0] = (1.0 - c) * eq
-    phi[0, 0] += c
-    phi[0, 1] += s / w
-    phi[1] = -w * s * eq
-    phi[1, 0] += w * s
-    phi[1, 1] += c
-    phi[2] = integral
-    if hold:
-        phi[3, 3] = phi[4, 4] = 1.0
-    else:
-        ch, sh = math.cosh(dt / t_c), math.sinh(dt / t_c)
-        phi[3, 3:] = (ch, t_c * sh)
-        phi[4, 3:] = (sh / t_c, ch)
-    powers = np.empty((_CHUNK, 5, 5))
-    powers[0] = phi
-    for j in range(1, _CHUNK):
-        powers[j] = phi @ powers[j - 1]
-    return g, powers
-
-
-class PointMassPlant:
-    """The paper's §4 model: eq (1) with the true mass and pendulum height under the eq (2) PID.
-
-    The controller uses the nominal model (its mass for the torque limit
-    |u1| <= m g d); the body has the mass and height errors of ``params``. Between
-    two events the closed loop is linear and time invariant, so ``advance``
-    moves a whole chunk of servo ticks with one product of precomputed powers of
-    its transition matrix (``closed_loop``), falling back to single ticks only
-    while the torque saturates. ``tick_by_tick=True`` runs the servo loop one
-    tick at a time instead (the reference the regression tests compare with).
-    """
-
-    name = "point_mass"
-
-    def __init__(
-        self,
-        params: WalkParams,
-        model: MeltranModel,
-        motion: Motion,
-        pitch: PitchDeflection,
-        *,
-        tick_by_tick: bool = False,
-    ) -> None:
-        p = params
-        self.dt = p.dt_control  # [s]
-        self.t_c = p.t_c  # [s] of the reference (nominal y_c)
-        self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=model.mass, d=model.d)
-        self.body = PendulumBody(model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)
-        self.pitch = pitch
-        self.tick_by_tick = tick_by_tick
-        self.k = 0  # [-] servo ticks so far (t = k dt)
-        self.x_rel, self.v = motion.orbit.x_bar, 0.0  # [m], [m/s] at rest at the start
-        self.x_ref, self.v_ref, self.u1 = self.x_rel, 0.0, 0.0  # of the last tick
-        self.motion = motion
-        self._anchor: tuple[int, np.ndarray, bool, Motion] | None = None  # (tick, state z, hold, motion)
-
-    # -- the protocol
-    def state(self) -> BodySample:
-        """The state now (hip on the current motion's constraint line, pitch of the deflection)."""
-        t = self.k * self.dt
-        return BodySample(
-            t, self.x_rel, self.v, self.motion.hip(t, self.x_rel), self.pitch.at(t), self.x_ref, self.v_ref, self.u1
-        )
-
-    def advance(self, until: float, motion: Motion, sample_times: np.ndarray) -> Stretch:
-        """Follow ``motion`` to ``until`` [s] (a whole servo tick), or to the tick the CoM is lost."""
-        self.motion = motion
-        n = max(0, round(until / self.dt) - self.k)
-        cols = np.empty((6, n))  # x, v, u1, x_ref, v_ref over the ticks, and |x_ref - x|
-        done = self._run_ticks(motion, cols, n) if self.tick_by_tick else self._run_batched(motion, cols, n)
-        k0 = self.k - done
-        t = np.arange(k0 + 1, self.k + 1) * self.dt
-        cols = cols[:, :done]
-        trace = Trace(motion, t, cols[0], cols[1], cols[2], x_ref=cols[3], v_ref=cols[4])
-        fall = None
-        if done < n:
-            err = float(cols[5, -1])
-            x = motion.support[0] + self.x_rel
-            fall = Fall(t[-1], "tracking", f"the centre of mass left its reference by {err * 100:.1f} cm", x)
-        ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
-        samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
-        return Stretch(samples, self.state(), trace, fall)
-
-    def push(self, impulse: float) -> None:
-        """A horizontal impulse [N s] on the (true) mass, now."""
-        self.v += impulse / self.body.mass
-        self._anchor = None
-
-    def exchange(self, motion: Motion) -> None:
-        """Re-base x (and the last tick's reference) on the new support foothold of ``motion``; the PID's integral
-        starts again (eq 2). An exchange on a sensing instant logs that sample after it: its x_ref must not jump."""
-        shift = motion.support[0] - self.motion.support[0]
-        self.x_rel -= shift
-        self.x_ref -= shift
-        self.pid.reset()
-        self.motion = motion
-        self._anchor = None
-
-    # -- the servo loop
-    def _sample(self, trace: Trace, i: int) -> BodySample:
-        t = float(trace.t[i])
-        x = float(trace.x_rel[i])
-        assert trace.x_ref is not None and trace.v_ref is not None
-        hip, pitch = trace.motion.hip(t, x), self.pitch.at(t)
-        return BodySample(
-            t, x, float(trace.vx[i]), hip, pitch, float(trace.x_ref[i]), float(trace.v_ref[i]), float(trace.u1[i])
-        )
-
-    def _tick(self, motion: Motion) -> float:
-        """One servo cycle exactly as eq (2) then eq (1); returns |x_ref - x| after it."""
-        x_ref, v_ref = motion.reference(self.k * self.dt)
-        u1 = self.pid.torque(x_ref, v_ref, self.x_rel, self.v)  # eq (2)
-        self.x_rel, self.v = self.body.step(self.x_rel, self.v, u1)  # eq (1)
-        self.k += 1
-        self.x_ref, self.v_ref, self.u1 = x_ref, v_ref, u1
-        return abs(x_ref - self.x_rel)
-
-    def _keep(self, cols: np.ndarray, j: int, err: float) -> None:
-        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, err)
-
-    def _run_ticks(self, motion: Motion, cols: np.ndarray, n: int) -> int:
-        for j in range(n):
-            err = self._tick(motion)
-            self._keep(cols, j, err)
-            if err > FALL_TRACKING:
-                return j + 1
-        return n
-
-    def _run_batched(self, motion: Motion, cols: np.ndarray, n: int) -> int:
-        """Advance n ticks in chunks of matrix powers; single ticks where the torque saturates."""
-        j = 0
-        while j < n:
-            t = self.k * self.dt
-            hold = motion.hold_from is not None and t >= motion.hold_from
-            m = min(n - j, _CHUNK)
-            if not hold and motion.hold_from is not None:  # the reference switches to holding at a tick start
-                m = min(m, first_tick(motion.hold_from, self.dt, self.k) - self.k)
-            got = self._chunk(motion, hold, cols, j, m)
-            if got < 0:  # the CoM was lost at tick j - got - 1
-                return j - got
-            if got == 0:  # the torque saturates at once: one exact tick
-                self._anchor = None
-                err = self._tick(motion)
-                self._keep(cols, j, err)
-                j += 1
-                if err > FALL_TRACKING:
-                    return j
-            j += got
-        return n
-
-    def _chunk(self, motion: Motion, hold: bool, cols: np.ndarray, j: int, m: int) -> int:
-        """Up to m ticks by powers of the transition matrix; returns ticks done (-done if the CoM was lost).
-
-        The powers apply to the state at an anchor tick (where the motion, the
-        reference's mode or the state last changed, or every _CHUNK ticks since),
-        so the result does not depend on where callers stopped in between.
-        """
-        pid, body = self.pid, self.body
-        g, powers = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)
-        anchor = self._anchor
-        if anchor is None or self.k - anchor[0] >= _CHUNK or anchor[2] != hold or anchor[3] != motion:
-            x_ref, v_ref = motion.reference(self.k * self.dt)
-            anchor = (self.k, np.array([self.x_rel, self.v, pid.integral, x_ref, v_ref]), hold, motion)
-            self._anchor = anchor
-        o = self.k - anchor[0]
-        m = min(m, _CHUNK - o)
-        z = _apply(powers[o : o + m], anchor[1])  # (m, 5): the state after each tick
-        z0 = anchor[1] if o == 0 else _apply(powers[o - 1 : o], anchor[1])[0]
-        before = np.vstack((z0, z[:-1]))  # the state each tick starts from
-        u = _apply(before[:, None, :], g)[:, 0]
-        over = np.flatnonzero(np.abs(u) > pid.u_max)
-        if len(over):
-            m = int(over[0])
-            if m == 0:
-                return 0
-        err = np.abs(before[:m, 3] - z[:m, 0])
-        lost = np.flatnonzero(err > FALL_TRACKING)
-        if len(lost):
-            m = int(lost[0]) + 1
-        cols[0, j : j + m] = z[:m, 0]
-        cols[1, j : j + m] = z[:m, 1]
-        cols[2, j : j + m] = u[:m]
-        cols[3, j : j + m] = before[:m, 3]
-        cols[4, j : j + m] = before[:m, 4]
-        cols[5, j : j + m] = err[:m]
-        self.x_rel, self.v, pid.integral = float(z[m - 1, 0]), float(z[m - 1, 1]), float(z[m - 1, 2])
-        self.x_ref, self.v_ref, self.u1 = float(before[m - 1, 3]), float(before[m - 1, 4]), float(u[m - 1])
-        self.k += m
-        return -m if len(lost) else m
 
 
 # ----------------------------------------------------------------------------- the factory
@@ -470,7 +243,17 @@ def _multibody(
     return MultibodyPlant(params, model, motion, terrain, pitch.at)
 
 
-PLANTS: dict[str, PlantFactory] = {"point_mass": PointMassPlant, "multibody": _multibody}
+def _point_mass(
+    params: WalkParams, model: MeltranModel, motion: Motion, pitch: PitchDeflection, *, terrain: Terrain | None
+) -> Plant:
+    """The point mass of §4 (``point_mass.py``)."""
+    from .point_mass import PointMassPlant
+
+    del terrain  # it stands on its footholds, wherever they are
+    return PointMassPlant(params, model, motion, pitch)
+
+
+PLANTS: dict[str, PlantFactory] = {"point_mass": _point_mass, "multibody": _multibody}
 
 
 def make_plant(
@@ -488,6 +271,21 @@ def make_plant(
         raise ParameterError(
             "plant", f"the {name!r} plant is not available here; available: {', '.join(sorted(PLANTS))}"
         )
-    if name == "point_mass":
-        return PointMassPlant(params, model, motion, pitch, tick_by_tick=tick_by_tick)
+    if name == "point_mass" and tick_by_tick:
+        from .point_mass import PointMassPlant
+
+        return PointMassPlant(params, model, motion, pitch, tick_by_tick=True)
     return PLANTS[name](params, model, motion, pitch, terrain=terrain)
+
+
+def __getattr__(name: str) -> object:
+    """``plant.PointMassPlant`` and ``plant.closed_loop`` live in ``point_mass.py`` (which builds on this module)."""
+    if name in ("PointMassPlant", "closed_loop"):
+        from . import point_mass
+
+        return getattr(point_mass, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["BodySample", "Fall", "Motion", "PitchDeflection", "Plant", "PointMassPlant", "Stretch", "Trace",
+           "closed_loop", "first_tick", "make_plant"]  # fmt: skip

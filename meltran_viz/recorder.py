@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .errors import UnreachableError
-from .ground_map import GroundMap, absolute_point, detection_point
+from .ground_map import GroundMap
 from .log import FrameBlock, Interval, MapSnapshot, WalkLog
 from .plant import Motion
 from .robot import MeltranModel
@@ -75,12 +75,12 @@ class MapLog:
         self.log, self.ground, self.exact = log, ground, exact
         self._version = -1
         self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
-        self._last: tuple[tuple[Interval, ...], tuple[Interval, ...], tuple[float, ...]] = ((), (), ())
+        self._last_inhibited: tuple[Interval, ...] = ()  # the inhibited areas of the last snapshot
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
         twin.log, twin.ground = copy.deepcopy(self.log, memo), copy.deepcopy(self.ground, memo)
-        return twin  # _last holds tuples only: shared
+        return twin  # _last_inhibited is a tuple: shared
 
     def reading(self, t: float, x: float | None) -> None:
         """After a reading at x [m] (None: no echo): log M if it changed."""
@@ -94,37 +94,40 @@ class MapLog:
             self._snapshot(t)
 
     def _snapshot(self, t: float) -> None:
-        m = self.ground
-        landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
-        last_land, last_inh, last_heights = self._last
+        """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
+        m, maps = self.ground, self.log.maps
+        inhibited = m.inhibited().intervals
         reach = max(_REACH, getattr(m, "reach", 0.0))  # GroundMap.reach, where the map says how far it changes
         lo = -np.inf if self.exact else self._lo - reach
-        k_land, k_inh = _first_near(landing, lo), _first_near(inhibited, lo)
-        same_count = self.log.maps and len(landing) == len(last_land) and len(inhibited) == len(last_inh)
+        n_land, k_land, land = m.landing_tail(lo)
+        k_inh = _first_near(inhibited, lo)
+        last = maps[-1].parts if maps else None
+        last_inh = self._last_inhibited
+        same_count = last is not None and n_land == len(last[0]) and len(inhibited) == len(last_inh)
         if same_count and (inhibited is last_inh or inhibited[k_inh:] == last_inh[k_inh:]):
+            assert last is not None
             moved = 0.0
-            for (a0, b0), (a1, b1) in zip(last_land[k_land:], landing[k_land:], strict=True):
+            for (a0, b0), (a1, b1) in zip(last[0].after(k_land), land, strict=True):
                 moved = max(moved, abs(a0 - a1), abs(b0 - b1))
             if moved <= SNAPSHOT_RESOLUTION:
                 return
-        scanned = m.scanned().intervals
-        known = dict(zip((a for a, _ in last_land[k_land:]), last_heights[k_land:], strict=False))
-        fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing[k_land:])
-        heights = last_heights[:k_land] + fresh
-        if not self.log.maps:
-            snapshot = MapSnapshot(t, landing, inhibited, scanned, heights)
+        before = last[0].after(k_land) if last is not None else ()
+        known = dict(zip((a for a, _ in before), last[3].after(k_land) if last is not None else (), strict=False))
+        fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in land)
+        if last is None:
+            snapshot = MapSnapshot(t, land if k_land == 0 else m.landing_tail(-np.inf)[2], inhibited,
+                                   m.scanned_tail(-np.inf)[1], fresh)  # fmt: skip
         else:
-            last = self.log.maps[-1].parts
-            k_scan = _first_near(scanned, lo)
+            k_scan, scanned = m.scanned_tail(lo)
             parts = (
-                last[0].then(k_land, landing[k_land:]),
+                last[0].then(k_land, land),
                 last[1].then(k_inh, inhibited[k_inh:]),
-                last[2].then(k_scan, scanned[k_scan:]),
+                last[2].then(k_scan, scanned),
                 last[3].then(k_land, fresh),
             )
             snapshot = MapSnapshot(t, parts=parts)
-        self.log.maps.append(snapshot)
-        self._last = (landing, inhibited, heights)
+        maps.append(snapshot)
+        self._last_inhibited = inhibited
         self._lo, self._hi = np.inf, -np.inf
 
 

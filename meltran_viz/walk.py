@@ -16,32 +16,33 @@ plant). Every event happens at a servo tick and in the order of the 1 kHz loop
 this replaces: (tracking lost) or plan, or exchange, or rest over; then the time
 limit; then the sample of that tick. Who does what:
 
-- the event loop and the walk's state: here (``Walker``);
-- the planning glue (§6.3 through the map, Fig 10, eqs 4-6): ``Walker._plan`` ... ``_commit``, together below;
-- the swing path: ``_swing`` (one helper); the landing check: ``referee.py``;
-- the body: ``plant.py`` (``make_plant``); sensing, maps and the log: ``recorder.py``.
+- the event loop, the walk's state and the exchange: here (``Walker``);
+- the decisions at mid-stance (§6.3 through the map, Fig 10, eqs 4-6, the safe stop of §6.1):
+  ``decisions.py``, a part of ``Walker``; the swing leg's paths (§4(c)) through the sensed ground:
+  ``swing_legs.py`` (over ``swing.py``); the support phase's working state: ``support.py``;
+- the body: ``plant.py`` (``make_plant``; the point mass in ``point_mass.py``); sensing, maps and the
+  log: ``recorder.py``; the landing check: ``referee.py``; what a walk refuses before it starts: ``checks.py``.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from . import lipm
-from .controller import ConstraintLine, SwingPath
-from .dynamics import nominal_step
-from .errors import ExchangeError, ParameterError, PlannerError, UnreachableError
+from .checks import check_motors, check_params, check_terrain, default_model
+from .controller import ConstraintLine
+from .decisions import Decisions
+from .errors import ParameterError, PlannerError
 from .ground_map import GroundMap
 from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
-from .log import Decision, Foothold, FrameLog, Phase, Point, WalkLog
+from .log import Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
-from .planning import Plan, View, as_floats, call_planner, load_planner, referee, safe_stop
+from .planning import load_planner
 from .plant import Motion, PitchDeflection, Stretch, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
@@ -49,116 +50,13 @@ from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel
 from .sensor import SensorParams, UltrasonicSensor
-from .swing import Ground, Reach, land_path, lift_path
+from .support import Support
 from .terrain import Terrain
 
-_HEIGHT_SLACK = 0.002  # [m] sensed step heights may exceed max_step_height by this (sensing error)
-_GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
-_REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
+__all__ = ["Walker", "simulate", "default_model", "check_terrain", "check_params", "check_motors"]
 
 
-@functools.lru_cache(maxsize=1)
-def default_model() -> MeltranModel:
-    """The Meltran II model from the packaged URDF (loaded once per process)."""
-    return MeltranModel()
-
-
-def check_terrain(
-    terrain: Terrain, params: WalkParams | None = None, model: MeltranModel | None = None, source: str = ""
-) -> float:
-    """Refuse a terrain the robot cannot start on (docs/formats.md §1); return the known reach [m].
-
-    Standing at rest the CoM is x_turn ahead of P0 (pattern I), so the first
-    reading is S_x + x_turn ahead of P0: the ground from start - d up to there
-    must be one flat tread, which the robot takes as known.
-    """
-    params = params or WalkParams()
-    model = model or default_model()
-    check_params(params, model)
-    d = params.d if params.d is not None else model.d
-    reach = model.sensor_offset[0] + params.x_turn
-    terrain.check_start(d, reach, source=source or terrain.name or "<terrain>")
-    return reach
-
-
-def check_params(params: WalkParams, model: MeltranModel) -> None:
-    """Refuse parameters the legs of ``model`` cannot carry out (``ParameterError``).
-
-    Three extreme poses of a walk, relative to the lower foot: standing at the
-    start; the exchange onto a foot max_step_height lower, s_max/2 away; the
-    swing sole at its apex over a foot max_step_height higher.
-    """
-    y_c, dz, clear = params.y_c, params.max_step_height + 2 * _HEIGHT_SLACK, params.swing_clearance
-    poses = {
-        "y_c": ((params.x_turn, y_c), (0.0, 0.0)),
-        "max_step_height": ((params.s_max / 2, y_c + dz / 2), (0.0, 0.0)),
-        "swing_clearance": ((0.0, y_c), (0.0, dz + clear)),
-    }
-    for name, (hip, sole) in poses.items():
-        try:
-            model.configuration(hip, 0.0, sole, (hip[0], 0.0) if name == "swing_clearance" else sole)
-        except UnreachableError as err:
-            raise ParameterError(
-                name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
-            ) from None
-    check_motors(params, model)
-
-
-def check_motors(params: WalkParams, model: MeltranModel) -> None:
-    """Refuse parameters whose nominal step (pattern II at v_bar, step s_max, on flat ground) needs more joint
-    speed or torque than the URDF's limits (derived from the paper's motors, §3): ``ParameterError`` on v_bar."""
-    verdict = nominal_step(params, model)
-    for name, joint in verdict.joints.items():
-        for what, value, limit, unit in (
-            ("speed", joint.speed_max, joint.speed_limit, "rad/s"),
-            ("torque", joint.torque_max, joint.torque_limit, "N m"),
-        ):
-            if value > limit:
-                raise ParameterError(
-                    "v_bar",
-                    f"a nominal step of s_max = {params.s_max} m at v_bar = {params.v_bar} m/s needs a {name} {what}"
-                    f" of {value:.1f} {unit}, more than its motor's {limit:.1f} {unit}",
-                )
-
-
-@dataclass
-class _Next:
-    """The exchange planned at mid-stance into the next support phase."""
-
-    x: float  # [m] believed foothold
-    z: float  # [m] believed tread height
-    pattern: Pattern
-    exchange: lipm.Exchange
-    t_ex: float  # [s]
-    committed: tuple[float, Pattern] | None  # stepping gait: P2 and its pattern, fixed together with P1
-    final: bool  # the walk ends at rest on this foothold
-
-
-@dataclass
-class _Support:
-    """Working state of the current support phase."""
-
-    index: int
-    foot: str
-    x: float  # [m] believed foothold x
-    z: float  # [m] believed height (dead reckoning from sensed heights)
-    z_true: float  # [m] where the foot really stands
-    pattern: Pattern
-    orbit: Orbit
-    t_start: float  # [s]
-    line_in: ConstraintLine
-    r: Point
-    committed: tuple[float, Pattern] | None = None
-    final: bool = False
-    line_out: ConstraintLine | None = None
-    next: _Next | None = None
-    planned: bool = False
-    rest_until: float | None = None  # [s] resting: when the swing foot is down beside the support foot
-    swing: SwingPath | None = None
-    t_plan: float = 0.0  # [s] when it was planned (the hip switches to line_out then)
-
-
-class Walker:
+class Walker(Decisions):
     """The whole walk of one robot on one terrain, advanced from event to event (see the module docstring).
 
     ``reference=True`` runs the same walk the slow way, for the regression
@@ -216,7 +114,7 @@ class Walker:
         self._t_ds = self._double_support_time()
         x0 = terrain.start
         q0 = (x0, z0 + p.y_c)
-        self._support = _Support(
+        self._support = Support(
             index=0,
             foot="right",
             x=x0,
@@ -424,158 +322,6 @@ class Walker:
             support_true=(sp.x, sp.z_true),
         )
 
-    # -------------------------------------------------------------- planning
-    def _plan(self) -> None:
-        """At mid-stance (or the turning point): ask the planner for the next footholds (§6.3, docs/formats.md §6)."""
-        sp = self._support
-        sp.planned, sp.t_plan = True, self.t
-        if sp.committed is not None:
-            x2, pattern2 = sp.committed
-            if self.map.landing_area_map().contains(x2):
-                if self._commit(x2, pattern2, None, final=False):
-                    reason = f"stepping gait: back to P2 = {x2:.3f} m, committed with P1"
-                    self._decide_log("step_back", reason, x2, None, pattern2)
-                return
-            # New data took the committed P2 out of M; at this turning point (speed zero) stop safely.
-            self._decide_log(
-                "rest", f"the committed P2 = {x2:.3f} m left M (newly sensed): stop safely", None, None, None
-            )
-            self._rest(f"the committed P2 = {x2:.3f} m left the landing-area map: stop safely here at x={sp.x:.3f} m")
-            return
-        if sp.final:
-            self._rest(self._stop_note or f"last foothold at x={sp.x:.3f} m: come to rest")
-            return
-        plan = self._decide(sp)
-        if plan is None:
-            return
-        if plan.kind == "rest" and not sp.pattern.turns and "no foothold one step ahead" in plan.reason:
-            plan = self._last_resort(sp, plan)
-        self._apply(plan)
-
-    def _last_resort(self, sp: _Support, plan: Plan) -> Plan:
-        """Moving on with no foothold in M one step ahead (new data took it away): a last step onto ground
-        kept d, not d + margin, from confirmed edges, else onto the P2 planned a step ago, then rest; the
-        fall stands if neither exists."""
-        p = self.params
-        reach = IntervalSet.of(sp.x + p.s_min - 1e-6, sp.x + p.s_max + 1e-6)  # the slack of planner._EPS_FIRST
-        last = (self.map.relaxed_landing_area_map() & reach).closest(sp.x + p.s_d)
-        how = "kept d from the confirmed edges"
-        planned = next((d.p2 for d in reversed(self.log.decisions) if d.kind == "walk"), None)
-        if last is None and planned is not None and reach.contains(planned) and self.map.height_at(planned) is not None:
-            last, how = planned, "the P2 planned a step ago, now contradicted by newer samples"
-        if last is None:
-            return plan
-        why = f"{plan.reason}; last step to {last:.3f} m ({how}), pattern III, then rest"
-        return Plan("stop", last, None, why, s1=plan.s1, s2=plan.s2)
-
-    def _view(self, sp: _Support) -> View:
-        """What the robot knows now (planning.View): the maps, never the true terrain."""
-        scanned_set = self.map.scanned()
-        scanned = scanned_set.intervals
-
-        def height_at(x: float) -> float | None:  # nothing scanned after this instant, even if asked later
-            return self.map.height_at(x) if scanned_set.contains(x) else None
-
-        return View(
-            x=sp.x,
-            z=sp.z,
-            pattern=sp.pattern.value,
-            landing=self.map.landing_area_map().intervals,
-            height_at=height_at,
-            params=self.params,
-            goal=self.terrain.goal,
-            turning=sp.pattern.turns,
-            stepping_in_row=self._stepping_in_row,
-            frontier=scanned[-1][1] if scanned else sp.x,
-            inhibited=self.map.inhibited().intervals,
-            t=self.t,
-            index=sp.index,
-        )
-
-    def _decide(self, sp: _Support) -> Plan | None:
-        """The planner's plan, checked by the referee; a refused plan becomes the safe stop of §6.1.
-
-        None when the walk ended: the planner failed (outcome ``error``, ``self.error`` set) or a refused
-        plan left no safe stop (``fell``).
-        """
-        name, view = self.params.planner, self._view(sp)
-        try:
-            plan = call_planner(self._planner, name, view, self.params.planner_time_limit)
-        except PlannerError as err:
-            self.error = err
-            self._decide_log("error", str(err), None, None, None)
-            self._finish("error", str(err))
-            return None
-        problem = referee(plan, view, (sp.orbit.x_bar, sp.orbit.v_bar))
-        if not problem:
-            return as_floats(plan)
-        why = f"planner '{name}' made an impossible plan ({plan.kind}): {problem}"
-        stop = safe_stop(view, why)
-        if stop is None or referee(stop, view, (sp.orbit.x_bar, sp.orbit.v_bar)):
-            self._decide_log("fall", why, plan.p1, plan.p2, None)
-            self._finish("fell", f"{why}; no safe stop was left")
-            return None
-        self._stop_note = stop.reason
-        return stop
-
-    def _apply(self, plan: Plan) -> None:
-        sp = self._support
-        if plan.kind == "rest" and not sp.pattern.turns:  # the CoM passes over the foot: it cannot stop here
-            self._decide_log("fall", plan.reason, None, None, None, plan)
-            self._finish("fell", plan.reason)
-            return
-        if plan.kind == "rest":
-            self._decide_log("rest", plan.reason, None, None, None, plan)
-            self._rest(plan.reason)
-            return
-        assert plan.p1 is not None  # the referee saw to it
-        forward = plan.kind == "walk"
-        pattern1 = lipm.next_pattern(sp.pattern, s2_forward=forward)  # Fig 10
-        committed = None
-        if plan.kind == "stepping" and plan.p2 is not None:
-            committed = (plan.p2, lipm.next_pattern(pattern1, s2_forward=True))
-            self.stepping_uses += 1
-            if plan.p2 <= self._stepping_best + 1e-3:
-                self._stepping_in_row += 1
-            self._stepping_best = max(self._stepping_best, plan.p2)
-        elif forward:
-            self._stepping_in_row, self._stepping_best = 0, -math.inf
-        if self._commit(plan.p1, pattern1, committed, final=plan.kind in ("stop", "goal")):
-            self._decide_log(plan.kind, plan.reason, plan.p1, plan.p2, pattern1, plan)
-
-    def _commit(self, x1: float, pattern1: Pattern, committed: tuple[float, Pattern] | None, final: bool) -> bool:
-        """Fix the next foothold, its pattern and the exchange (eqs 4-6); False if the walk ended."""
-        sp, p = self._support, self.params
-        z1 = self.map.height_at(x1)
-        if z1 is None:  # a planner chose unsensed ground: the robot expects level ground, the landing tells
-            z1 = sp.z
-        xb1, vb1 = lipm.pattern_parameters(pattern1, p.v_bar, p.x_turn)
-        try:
-            ex = lipm.support_exchange(sp.orbit.x_bar, sp.orbit.v_bar, xb1, vb1, x1 - sp.x, p.t_c)
-        except ExchangeError as err:
-            self._finish("fell", f"impossible support exchange to x={x1:.3f} m: {err}")
-            return False
-        t_ex = sp.orbit.t_bar + ex.tau
-        turn_x = sp.x + sp.orbit.x_bar
-        sp.line_out = ConstraintLine((turn_x, sp.line_in.height(turn_x)), (x1, z1 + p.y_c))
-        sp.next = _Next(x1, z1, pattern1, ex, t_ex, committed, final)
-        sp.swing = self._land((x1, z1), t_ex - self._t_ds / 2, p.swing_clearance)
-        return True
-
-    def _rest(self, reason: str) -> None:
-        """Hold the CoM at the turning point and put the swing foot down beside the support foot."""
-        sp, p = self._support, self.params
-        sp.rest_until = self.t + p.rest_swing_time
-        sp.swing = self._land((sp.x, sp.z), sp.rest_until, 0.5 * p.swing_clearance)
-        self.reason = reason
-
-    def _finish_at_rest(self) -> None:
-        sp = self._support
-        if sp.x >= self.terrain.goal:
-            self._finish("goal", f"foothold {sp.index} reached the goal at x={sp.x:.3f} m; robot at rest")
-        else:
-            self._finish("stopped", f"{self.reason}; robot at rest at x={sp.x:.3f} m")
-
     # -------------------------------------------------------------- exchange
     def _exchange(self) -> None:
         """Support exchange (Fig 4): the swing foot lands on P1 and takes the support."""
@@ -592,7 +338,7 @@ class Walker:
         orbit = lipm.orbit_through(xb, vb, x_f_new, nxt.exchange.v_f, nxt.t_ex, p.t_c)
         self._close_phase(old, nxt.t_ex)
         z_true = self.terrain.height_at(nxt.x)
-        new = _Support(
+        new = Support(
             index=old.index + 1,
             foot="left" if old.foot == "right" else "right",
             x=nxt.x,
@@ -618,113 +364,8 @@ class Walker:
         swing = self._support.swing
         return self._swing_rest if swing is None else swing.at(self.t)
 
-    # ------------------------------------------------------------ the swing (§4(c), swing.py)
-    def _ground(self, a: float, b: float) -> Ground:
-        """The sensed profile (and the tread known at the start) near [a, b] [m], as the swing's obstacle map."""
-        profile = self.map.profile
-        if len(profile) > len(self._sensed[0]) - self._known_points:
-            new = profile[len(self._sensed[0]) - self._known_points :]
-            self._sensed = (
-                np.concatenate([self._sensed[0], [s.x for s in new]]),
-                np.concatenate([self._sensed[1], [s.z for s in new]]),
-            )
-        xs, zs = self._sensed
-        near = (xs >= min(a, b) - _GROUND_WINDOW) & (xs <= max(a, b) + _GROUND_WINDOW)
-        order = np.argsort(xs[near], kind="stable")
-        return Ground(xs[near][order], zs[near][order], self.model.d)
-
-    def _land(self, end: Point, t1: float, clearance: float) -> SwingPath:
-        """The latter half of the swing: from the sole's state now to rest on ``end`` at t1 [s]."""
-        swing, t = self._support.swing, self.t
-        start = ((self._swing_rest[0], 0.0, 0.0), (self._swing_rest[1], 0.0, 0.0)) if swing is None else swing.state(t)
-        x0 = start[0][0]
-        ground = self._ground(x0, end[0])
-        top = max(ground.top(min(x0, end[0]) - ground.d, max(x0, end[0]) + ground.d), end[1])
-        reach = self._reach(self._support)
-        return land_path(start, end, t, t1, ground, top, self.params.swing_margin, clearance, reach)
-
-    def _lift(self, old: _Support, new: _Support) -> SwingPath:
-        """The first half of the new swing: from the old foothold over R, clearing the sensed ground on to where
-        the next foothold may be (s_max on) if the leg can, else the ground between (the second half, planned at
-        mid-stance, rises further if the ground on to the next foothold needs it)."""
-        p = self.params
-        far = new.x + (p.s_max if new.x >= old.x else -p.s_max)
-        ground = self._ground(old.x, far)
-        t0, reach, start = new.t_start + self._t_ds / 2, self._reach(new), (old.x, old.z)
-        floor = max(old.z, new.z)
-        for a, b, strict in ((old.x, far, True), (old.x, new.x, False)):
-            top = max(ground.top(min(a, b) - ground.d, max(a, b) + ground.d), floor)
-            path = lift_path(start, new.x, t0, new.orbit.t_bar, ground, top, p.swing_margin, p.swing_clearance, reach,
-                             strict=strict)  # fmt: skip
-            if path is not None:
-                return path
-        raise AssertionError("a lift path that is not strict is always returned")
-
-    def _reach(self, sp: _Support) -> Reach:
-        """The leg's reach along the hip's planned motion in support phase ``sp`` (eq 3 and the lines)."""
-        orbit, blend, line_out = sp.orbit, self.params.line_blend, sp.line_out if sp.planned else None
-        hold = orbit.t_bar if sp.rest_until is not None else math.inf
-        t_mid = sp.t_plan
-
-        line_in = sp.line_in
-        cache: dict[tuple[float, float, int], np.ndarray] = {}
-
-        def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised; the swing asks again for the same times
-            key = (float(t[0]), float(t[-1]), len(t)) if len(t) else (0.0, 0.0, 0)
-            hit = cache.get(key)
-            if hit is not None:
-                return hit
-            tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
-            x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
-            z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
-            if line_out is not None:
-                after = t > t_mid
-                s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
-                w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
-                z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
-                z = np.where(after, z + w * (z_out - z), z)
-            cache[key] = out = np.stack([x, z], axis=1)
-            return out
-
-        def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
-            n = len(soles)
-            tilt = self.params.pitch_error
-            cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
-            support = np.tile((sp.x, sp.z_true), (n * len(cases), 1))
-            many = np.tile(soles, (len(cases), 1))
-            left, right = (many, support) if sp.foot == "right" else (support, many)
-            shifted = np.concatenate([hips + np.array((dx, 0.0)) for _, dx in cases])
-            pitch = np.repeat([a for a, _ in cases], n)
-            return self.model.configurations(shifted, pitch, left, right)[1] == len(pitch)  # one numpy pass
-
-        r_min, r_max = self.model.reach
-        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
-
     # ------------------------------------------------------------ bookkeeping
-    def _decide_log(
-        self,
-        kind: str,
-        reason: str,
-        p1: float | None,
-        p2: float | None,
-        pattern: Pattern | None,
-        plan: Plan | None = None,
-    ) -> None:
-        self.log.decisions.append(
-            Decision(
-                t=self.t,
-                phase=self._support.index,
-                kind=kind,
-                reason=reason,
-                p1=p1,
-                p2=p2,
-                next_pattern=pattern.value if pattern else None,
-                s1=plan.s1 if plan is not None else (),
-                s2=plan.s2 if plan is not None else (),
-            )
-        )
-
-    def _close_phase(self, sp: _Support, t_end: float | None) -> None:
+    def _close_phase(self, sp: Support, t_end: float | None) -> None:
         nxt = sp.next
         self.log.phases.append(
             Phase(

@@ -1,0 +1,78 @@
+"""What a walk refuses before it starts: a terrain the robot cannot stand on, legs or motors that cannot
+carry the parameters out (docs/formats.md §1; README "Parameters"). And the packaged robot model, loaded once."""
+
+from __future__ import annotations
+
+import functools
+
+from .dynamics import nominal_step
+from .errors import ParameterError, UnreachableError
+from .params import WalkParams
+from .robot import MeltranModel
+from .terrain import Terrain
+
+_HEIGHT_SLACK = 0.002  # [m] sensed step heights may exceed max_step_height by this (sensing error)
+
+
+@functools.lru_cache(maxsize=1)
+def default_model() -> MeltranModel:
+    """The Meltran II model from the packaged URDF (loaded once per process)."""
+    return MeltranModel()
+
+
+def check_terrain(
+    terrain: Terrain, params: WalkParams | None = None, model: MeltranModel | None = None, source: str = ""
+) -> float:
+    """Refuse a terrain the robot cannot start on (docs/formats.md §1); return the known reach [m].
+
+    Standing at rest the CoM is x_turn ahead of P0 (pattern I), so the first
+    reading is S_x + x_turn ahead of P0: the ground from start - d up to there
+    must be one flat tread, which the robot takes as known.
+    """
+    params = params or WalkParams()
+    model = model or default_model()
+    check_params(params, model)
+    d = params.d if params.d is not None else model.d
+    reach = model.sensor_offset[0] + params.x_turn
+    terrain.check_start(d, reach, source=source or terrain.name or "<terrain>")
+    return reach
+
+
+def check_params(params: WalkParams, model: MeltranModel) -> None:
+    """Refuse parameters the legs of ``model`` cannot carry out (``ParameterError``).
+
+    Three extreme poses of a walk, relative to the lower foot: standing at the
+    start; the exchange onto a foot max_step_height lower, s_max/2 away; the
+    swing sole at its apex over a foot max_step_height higher.
+    """
+    y_c, dz, clear = params.y_c, params.max_step_height + 2 * _HEIGHT_SLACK, params.swing_clearance
+    poses = {
+        "y_c": ((params.x_turn, y_c), (0.0, 0.0)),
+        "max_step_height": ((params.s_max / 2, y_c + dz / 2), (0.0, 0.0)),
+        "swing_clearance": ((0.0, y_c), (0.0, dz + clear)),
+    }
+    for name, (hip, sole) in poses.items():
+        try:
+            model.configuration(hip, 0.0, sole, (hip[0], 0.0) if name == "swing_clearance" else sole)
+        except UnreachableError as err:
+            raise ParameterError(
+                name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
+            ) from None
+    check_motors(params, model)
+
+
+def check_motors(params: WalkParams, model: MeltranModel) -> None:
+    """Refuse parameters whose nominal step (pattern II at v_bar, step s_max, on flat ground) needs more joint
+    speed or torque than the URDF's limits (derived from the paper's motors, §3): ``ParameterError`` on v_bar."""
+    verdict = nominal_step(params, model)
+    for name, joint in verdict.joints.items():
+        for what, value, limit, unit in (
+            ("speed", joint.speed_max, joint.speed_limit, "rad/s"),
+            ("torque", joint.torque_max, joint.torque_limit, "N m"),
+        ):
+            if value > limit:
+                raise ParameterError(
+                    "v_bar",
+                    f"a nominal step of s_max = {params.s_max} m at v_bar = {params.v_bar} m/s needs a {name} {what}"
+                    f" of {value:.1f} {unit}, more than its motor's {limit:.1f} {unit}",
+                )

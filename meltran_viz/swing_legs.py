@@ -1,0 +1,118 @@
+"""The walker's swing leg (§4(c)): the sensed ground the swing must clear and the leg's reach along the
+planned hip motion, handed to ``swing.py``'s two half paths (lift-off at the exchange, landing at mid-stance).
+
+``SwingLegs`` is a part of ``walk.Walker`` (a mixin): it reads the walker's support phase, the sensed
+profile and the parameters, and changes nothing but its own cache of the sensed points.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .controller import SwingPath
+from .ground_map import GroundMap
+from .log import Point
+from .params import WalkParams
+from .robot import MeltranModel
+from .support import Support
+from .swing import Ground, Reach, land_path, lift_path
+
+_GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
+_REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
+
+
+class SwingLegs:
+    """The swing paths of the walker's legs through what the sensor saw (see the module docstring)."""
+
+    model: MeltranModel
+    params: WalkParams
+    map: GroundMap
+    t: float  # [s]
+    _support: Support
+    _swing_rest: Point  # [m] where the swing sole stands until it first moves
+    _t_ds: float  # [s] double support time
+    _known_points: int  # [-] points of the known starting tread at the head of ``_sensed``
+    _sensed: tuple[np.ndarray, np.ndarray]  # (x, z) [m] of the profile, in time order
+
+    def _ground(self, a: float, b: float) -> Ground:
+        """The sensed profile (and the tread known at the start) near [a, b] [m], as the swing's obstacle map."""
+        profile = self.map.profile
+        if len(profile) > len(self._sensed[0]) - self._known_points:
+            new = profile[len(self._sensed[0]) - self._known_points :]
+            self._sensed = (
+                np.concatenate([self._sensed[0], [s.x for s in new]]),
+                np.concatenate([self._sensed[1], [s.z for s in new]]),
+            )
+        xs, zs = self._sensed
+        near = (xs >= min(a, b) - _GROUND_WINDOW) & (xs <= max(a, b) + _GROUND_WINDOW)
+        order = np.argsort(xs[near], kind="stable")
+        return Ground(xs[near][order], zs[near][order], self.model.d)
+
+    def _land(self, end: Point, t1: float, clearance: float) -> SwingPath:
+        """The latter half of the swing: from the sole's state now to rest on ``end`` at t1 [s]."""
+        swing, t = self._support.swing, self.t
+        start = ((self._swing_rest[0], 0.0, 0.0), (self._swing_rest[1], 0.0, 0.0)) if swing is None else swing.state(t)
+        x0 = start[0][0]
+        ground = self._ground(x0, end[0])
+        top = max(ground.top(min(x0, end[0]) - ground.d, max(x0, end[0]) + ground.d), end[1])
+        reach = self._reach(self._support)
+        return land_path(start, end, t, t1, ground, top, self.params.swing_margin, clearance, reach)
+
+    def _lift(self, old: Support, new: Support) -> SwingPath:
+        """The first half of the new swing: from the old foothold over R, clearing the sensed ground on to where
+        the next foothold may be (s_max on) if the leg can, else the ground between (the second half, planned at
+        mid-stance, rises further if the ground on to the next foothold needs it)."""
+        p = self.params
+        far = new.x + (p.s_max if new.x >= old.x else -p.s_max)
+        ground = self._ground(old.x, far)
+        t0, reach, start = new.t_start + self._t_ds / 2, self._reach(new), (old.x, old.z)
+        floor = max(old.z, new.z)
+        for a, b, strict in ((old.x, far, True), (old.x, new.x, False)):
+            top = max(ground.top(min(a, b) - ground.d, max(a, b) + ground.d), floor)
+            path = lift_path(start, new.x, t0, new.orbit.t_bar, ground, top, p.swing_margin, p.swing_clearance, reach,
+                             strict=strict)  # fmt: skip
+            if path is not None:
+                return path
+        raise AssertionError("a lift path that is not strict is always returned")
+
+    def _reach(self, sp: Support) -> Reach:
+        """The leg's reach along the hip's planned motion in support phase ``sp`` (eq 3 and the lines)."""
+        orbit, blend, line_out = sp.orbit, self.params.line_blend, sp.line_out if sp.planned else None
+        hold = orbit.t_bar if sp.rest_until is not None else math.inf
+        t_mid = sp.t_plan
+
+        line_in = sp.line_in
+        cache: dict[tuple[float, float, int], np.ndarray] = {}
+
+        def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised; the swing asks again for the same times
+            key = (float(t[0]), float(t[-1]), len(t)) if len(t) else (0.0, 0.0, 0)
+            hit = cache.get(key)
+            if hit is not None:
+                return hit
+            tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
+            x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
+            z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
+            if line_out is not None:
+                after = t > t_mid
+                s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
+                w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+                z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
+                z = np.where(after, z + w * (z_out - z), z)
+            cache[key] = out = np.stack([x, z], axis=1)
+            return out
+
+        def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
+            n = len(soles)
+            tilt = self.params.pitch_error
+            cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
+            support = np.tile((sp.x, sp.z_true), (n * len(cases), 1))
+            many = np.tile(soles, (len(cases), 1))
+            left, right = (many, support) if sp.foot == "right" else (support, many)
+            shifted = np.concatenate([hips + np.array((dx, 0.0)) for _, dx in cases])
+            pitch = np.repeat([a for a, _ in cases], n)
+            return self.model.configurations(shifted, pitch, left, right)[1] == len(pitch)  # one numpy pass
+
+        r_min, r_max = self.model.reach
+        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
