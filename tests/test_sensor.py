@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from meltran_viz.errors import ParameterError
 from meltran_viz.robot import MeltranModel
@@ -173,3 +176,38 @@ def test_bad_sensor_params_are_refused(field: str, value: float) -> None:
     """Impossible sensor parameters raise ParameterError naming the field."""
     with pytest.raises(ParameterError, match=field):
         SensorParams(**{field: value})
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.sampled_from([0.0, 0.0005, 0.003]),
+    dropout=st.sampled_from([0.0, 0.2]),
+    pitch=st.floats(-0.25, 0.25),
+    n=st.integers(0, 40),
+)
+def test_batch_readings_equal_one_reading_at_a_time(seed: int, noise: float, dropout: float, pitch: float, n: int) -> None:
+    """read_many over N poses returns exactly (bit for bit) the N readings read() gives one at a time, noise
+    and dropouts included (the same generator draws in the same order), over steps, ditches and the end."""
+    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
+    rng = np.random.default_rng(seed)
+    hips = np.column_stack((rng.uniform(-0.4, 2.0, n), rng.uniform(0.2, 0.5, n)))
+    pitches = np.where(rng.random(n) < 0.5, 0.0, rng.uniform(-abs(pitch), abs(pitch) + 1e-9, n))
+    model = _model()
+    params = SensorParams(noise=noise, dropout=dropout)
+    one, many = UltrasonicSensor(ground, params, seed=seed), UltrasonicSensor(ground, params, seed=seed)
+    expected = []
+    for hip, p in zip(hips.tolist(), pitches.tolist(), strict=True):
+        y = one.read(model.sensor_pose((hip[0], hip[1]), p))
+        expected.append(math.nan if y is None else y)
+    origins, downs = model.sensor_poses(hips, pitches)
+    for i, (hip, p) in enumerate(zip(hips.tolist(), pitches.tolist(), strict=True)):
+        pose = model.sensor_pose((hip[0], hip[1]), p)
+        assert (tuple(origins[i]), tuple(downs[i])) == (pose.origin, pose.down)
+    got = many.read_many(origins, downs)
+    assert np.array_equal(got, np.array(expected), equal_nan=True)
+
+
+@functools.cache
+def _model() -> MeltranModel:
+    return MeltranModel()
