@@ -38,7 +38,7 @@ from collections.abc import Callable, Sequence
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import ProfileSample
-from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, _end, splice
+from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, splice
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
@@ -132,6 +132,7 @@ class GroundMap:
         self._by_x: list[float] = []  # profile x, sorted, for height_at and the step judge
         self._z_by_x: list[float] = []  # the matching heights
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
+        self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -243,12 +244,15 @@ class GroundMap:
                 eroded.append((a, b))
         bands = self._bands(lo, hi) if self._inhibited.meets(lo, hi) or self._steps.pending else None
         fresh = tuple(eroded) if bands is None else (IntervalSet._normalised(tuple(eroded)) - bands).intervals
-        splice(self._m, lo, hi, fresh)
+        if splice(self._m, lo, hi, fresh):
+            self.landing_changes += 1
 
     def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
         """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
         m = self._m
-        k = 0 if lo == -math.inf else bisect_left(m, lo, key=_end)
+        k = 0 if lo == -math.inf else bisect_left(m, (lo,))  # the first starting at or after lo, or the one before
+        if k > 0 and m[k - 1][1] >= lo:
+            k -= 1
         return len(m), k, tuple(m[k:])
 
     def scanned_tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:

@@ -115,10 +115,10 @@ def _end(interval: Interval) -> float:
     return interval[1]
 
 
-def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> None:
+def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> bool:
     """Replace the part of the sorted disjoint intervals ``m`` on [lo, hi] [m] by ``fresh`` (inside [lo, hi]).
 
-    ``m`` must not change at lo and hi themselves: the pieces cut there join again.
+    ``m`` must not change at lo and hi themselves: the pieces cut there join again. True if ``m`` changed.
     """
     i = bisect_left(m, lo, key=_end)
     j = bisect_right(m, hi, key=_start)
@@ -135,7 +135,10 @@ def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...])
                 merged[-1] = (merged[-1][0], b)
         else:
             merged.append((a, b))
+    if m[i:j] == merged:
+        return False
     m[i:j] = merged
+    return True
 
 
 class StepJudge:

@@ -76,6 +76,7 @@ class MapLog:
         self._version = -1
         self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
         self._last_inhibited: tuple[Interval, ...] = ()  # the inhibited areas of the last snapshot
+        self._seen: tuple[int, tuple[Interval, ...]] = (-1, ())  # (M's changes, inhibited areas) at the last look
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
@@ -89,9 +90,13 @@ class MapLog:
                 self._lo = x
             if x > self._hi:
                 self._hi = x
-        if self.ground.version != self._version:
-            self._version = self.ground.version
-            self._snapshot(t)
+        ground = self.ground
+        if ground.version != self._version:
+            self._version = ground.version
+            seen = (getattr(ground, "landing_changes", ground.version), ground.inhibited().intervals)
+            if self.exact or seen[0] != self._seen[0] or seen[1] is not self._seen[1]:
+                self._seen = seen  # M or the inhibited areas changed since the last look: compare with the snapshot
+                self._snapshot(t)
 
     def _snapshot(self, t: float) -> None:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""

@@ -186,7 +186,9 @@ def test_bad_sensor_params_are_refused(field: str, value: float) -> None:
     pitch=st.floats(-0.25, 0.25),
     n=st.integers(0, 40),
 )
-def test_batch_readings_equal_one_reading_at_a_time(seed: int, noise: float, dropout: float, pitch: float, n: int) -> None:
+def test_batch_readings_equal_one_reading_at_a_time(
+    seed: int, noise: float, dropout: float, pitch: float, n: int
+) -> None:
     """read_many over N poses returns exactly (bit for bit) the N readings read() gives one at a time, noise
     and dropouts included (the same generator draws in the same order), over steps, ditches and the end."""
     ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
