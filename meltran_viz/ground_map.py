@@ -132,6 +132,7 @@ class GroundMap:
         self._by_x: list[float] = []  # profile x, sorted, for height_at and the step judge
         self._z_by_x: list[float] = []  # the matching heights
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
+        self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -241,8 +242,22 @@ class GroundMap:
             a, b = max(a + r, lo), min(b - r, hi)
             if a <= b:
                 eroded.append((a, b))
-        fresh = (IntervalSet._normalised(tuple(eroded)) - self._bands(lo, hi)).intervals
-        splice(self._m, lo, hi, fresh)
+        bands = self._bands(lo, hi) if self._inhibited.meets(lo, hi) or self._steps.pending else None
+        fresh = tuple(eroded) if bands is None else (IntervalSet._normalised(tuple(eroded)) - bands).intervals
+        if splice(self._m, lo, hi, fresh):
+            self.landing_changes += 1
+
+    def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
+        """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
+        m = self._m
+        k = 0 if lo == -math.inf else bisect_left(m, (lo,))  # the first starting at or after lo, or the one before
+        if k > 0 and m[k - 1][1] >= lo:
+            k -= 1
+        return len(m), k, tuple(m[k:])
+
+    def scanned_tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:
+        """(index k of the first scanned interval reaching x >= lo [m], the scanned intervals from k on)."""
+        return self._scanned.tail(lo)
 
     def _cached(self, name: str, changes: int, build: Callable[[], IntervalSet]) -> IntervalSet:
         hit = self._cache.get(name)

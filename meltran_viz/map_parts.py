@@ -20,6 +20,7 @@ like a confirmed one, so waiting changes nothing but what a rejection frees.
 
 from __future__ import annotations
 
+import math
 import statistics
 from bisect import bisect_left, bisect_right
 from itertools import accumulate
@@ -87,6 +88,16 @@ class Cover:
             i += 1
         return out
 
+    def meets(self, lo: float, hi: float) -> bool:
+        """True if an interval of the union meets [lo, hi] (O(log n))."""
+        i = bisect_left(self._b, lo)
+        return i < len(self._a) and self._a[i] <= hi
+
+    def tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:
+        """(index k of the first interval reaching x >= lo, the intervals from k on), O(log n) plus their number."""
+        k = 0 if lo == -math.inf else bisect_left(self._b, lo)
+        return k, tuple(zip(self._a[k:], self._b[k:], strict=True))
+
     def covers(self, lo: float, hi: float) -> bool:
         """True if one interval of the union holds all of [lo, hi]."""
         i = bisect_right(self._a, lo) - 1
@@ -104,10 +115,10 @@ def _end(interval: Interval) -> float:
     return interval[1]
 
 
-def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> None:
+def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> bool:
     """Replace the part of the sorted disjoint intervals ``m`` on [lo, hi] [m] by ``fresh`` (inside [lo, hi]).
 
-    ``m`` must not change at lo and hi themselves: the pieces cut there join again.
+    ``m`` must not change at lo and hi themselves: the pieces cut there join again. True if ``m`` changed.
     """
     i = bisect_left(m, lo, key=_end)
     j = bisect_right(m, hi, key=_start)
@@ -124,7 +135,10 @@ def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...])
                 merged[-1] = (merged[-1][0], b)
         else:
             merged.append((a, b))
+    if m[i:j] == merged:
+        return False
     m[i:j] = merged
+    return True
 
 
 class StepJudge:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .errors import UnreachableError
-from .ground_map import GroundMap, absolute_point, detection_point
+from .ground_map import GroundMap
 from .log import FrameBlock, Interval, MapSnapshot, WalkLog
 from .plant import Motion
 from .robot import MeltranModel
@@ -75,12 +75,13 @@ class MapLog:
         self.log, self.ground, self.exact = log, ground, exact
         self._version = -1
         self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
-        self._last: tuple[tuple[Interval, ...], tuple[Interval, ...], tuple[float, ...]] = ((), (), ())
+        self._last_inhibited: tuple[Interval, ...] = ()  # the inhibited areas of the last snapshot
+        self._seen: tuple[int, tuple[Interval, ...]] = (-1, ())  # (M's changes, inhibited areas) at the last look
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
         twin.log, twin.ground = copy.deepcopy(self.log, memo), copy.deepcopy(self.ground, memo)
-        return twin  # _last holds tuples only: shared
+        return twin  # _last_inhibited is a tuple: shared
 
     def reading(self, t: float, x: float | None) -> None:
         """After a reading at x [m] (None: no echo): log M if it changed."""
@@ -89,42 +90,49 @@ class MapLog:
                 self._lo = x
             if x > self._hi:
                 self._hi = x
-        if self.ground.version != self._version:
-            self._version = self.ground.version
-            self._snapshot(t)
+        ground = self.ground
+        if ground.version != self._version:
+            self._version = ground.version
+            seen = (getattr(ground, "landing_changes", ground.version), ground.inhibited().intervals)
+            if self.exact or seen[0] != self._seen[0] or seen[1] is not self._seen[1]:
+                self._seen = seen  # M or the inhibited areas changed since the last look: compare with the snapshot
+                self._snapshot(t)
 
     def _snapshot(self, t: float) -> None:
-        m = self.ground
-        landing, inhibited = m.landing_area_map().intervals, m.inhibited().intervals
-        last_land, last_inh, last_heights = self._last
+        """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
+        m, maps = self.ground, self.log.maps
+        inhibited = m.inhibited().intervals
         reach = max(_REACH, getattr(m, "reach", 0.0))  # GroundMap.reach, where the map says how far it changes
         lo = -np.inf if self.exact else self._lo - reach
-        k_land, k_inh = _first_near(landing, lo), _first_near(inhibited, lo)
-        same_count = self.log.maps and len(landing) == len(last_land) and len(inhibited) == len(last_inh)
+        n_land, k_land, land = m.landing_tail(lo)
+        k_inh = _first_near(inhibited, lo)
+        last = maps[-1].parts if maps else None
+        last_inh = self._last_inhibited
+        same_count = last is not None and n_land == len(last[0]) and len(inhibited) == len(last_inh)
         if same_count and (inhibited is last_inh or inhibited[k_inh:] == last_inh[k_inh:]):
+            assert last is not None
             moved = 0.0
-            for (a0, b0), (a1, b1) in zip(last_land[k_land:], landing[k_land:], strict=True):
+            for (a0, b0), (a1, b1) in zip(last[0].after(k_land), land, strict=True):
                 moved = max(moved, abs(a0 - a1), abs(b0 - b1))
             if moved <= SNAPSHOT_RESOLUTION:
                 return
-        scanned = m.scanned().intervals
-        known = dict(zip((a for a, _ in last_land[k_land:]), last_heights[k_land:], strict=False))
-        fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in landing[k_land:])
-        heights = last_heights[:k_land] + fresh
-        if not self.log.maps:
-            snapshot = MapSnapshot(t, landing, inhibited, scanned, heights)
+        before = last[0].after(k_land) if last is not None else ()
+        known = dict(zip((a for a, _ in before), last[3].after(k_land) if last is not None else (), strict=False))
+        fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in land)
+        if last is None:
+            snapshot = MapSnapshot(t, land if k_land == 0 else m.landing_tail(-np.inf)[2], inhibited,
+                                   m.scanned_tail(-np.inf)[1], fresh)  # fmt: skip
         else:
-            last = self.log.maps[-1].parts
-            k_scan = _first_near(scanned, lo)
+            k_scan, scanned = m.scanned_tail(lo)
             parts = (
-                last[0].then(k_land, landing[k_land:]),
+                last[0].then(k_land, land),
                 last[1].then(k_inh, inhibited[k_inh:]),
-                last[2].then(k_scan, scanned[k_scan:]),
+                last[2].then(k_scan, scanned),
                 last[3].then(k_land, fresh),
             )
             snapshot = MapSnapshot(t, parts=parts)
-        self.log.maps.append(snapshot)
-        self._last = (landing, inhibited, heights)
+        maps.append(snapshot)
+        self._last_inhibited = inhibited
         self._lo, self._hi = np.inf, -np.inf
 
 
@@ -214,27 +222,26 @@ class Recorder:
         return n, problem
 
     def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
-        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m]."""
-        origins: list[tuple[float, float]] = []
-        hits: list[tuple[float, float]] = []
-        model, sensor, ground, maps = self.model, self.sensor, self.ground, self.maps
+        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m].
+
+        The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
+        the readings into the maps in time order.
+        """
+        model, ground, maps = self.model, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
-        correct = self.pitch_correction
-        no_hit = (np.nan, np.nan)
-        for t, (hx, hz), pitch in zip(times, rows.hip.tolist(), rows.pitch.tolist(), strict=True):
-            pose = model.sensor_pose((hx, hz), pitch)
-            origins.append(pose.origin)
-            y_sens = sensor.read(pose)
-            if y_sens is None:
+        origins, downs = model.sensor_poses(rows.hip, rows.pitch)
+        y = self.sensor.read_many(origins, downs)
+        theta = rows.pitch if self.pitch_correction else np.zeros(len(y))
+        x_h, y_h = rows.hip[:, 0] - fx, rows.hip[:, 1] - fz
+        x_p = fx + (x_h + s_x - (s_y + y) * theta)  # eqs (7)-(10), as detection_point and absolute_point
+        z_p = fz + (y_h - y - s_y - s_x * theta)
+        hits = origins + y[:, None] * downs
+        for t, x, z in zip(times, x_p.tolist(), z_p.tolist(), strict=True):
+            if x != x:  # no echo
                 ground.add_no_echo(t)
-                hits.append(no_hit)
                 maps.reading(t, None)
-                continue
-            rel = detection_point(hx - fx, hz - fz, y_sens, pitch if correct else 0.0, s_x, s_y)  # eqs (7)-(8)
-            x_p, z_p = absolute_point((fx, fz), rel)  # eqs (9)-(10)
-            ground.add_echo(t, x_p, z_p)
-            (ox, oz), (dx, dz) = pose.origin, pose.down
-            hits.append((ox + y_sens * dx, oz + y_sens * dz))
-            maps.reading(t, x_p)
-        return np.array(origins, dtype=float).reshape(-1, 2), np.array(hits, dtype=float).reshape(-1, 2)
+            else:
+                ground.add_echo(t, x, z)
+                maps.reading(t, x)
+        return origins, hits
