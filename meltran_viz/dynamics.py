@@ -1,22 +1,23 @@
-"""The physical verdict of a walk: full-body inverse dynamics of Meltran II along the logged motion.
+"""The physical verdict of a walk: full-body dynamics of Meltran II along the logged motion.
 
 The point-mass plant (§4, eq 1) moves only the centre of mass; the real robot
-also swings 1.1 kg of legs. Here the whole motion (hip on its constraint line,
-the body pitch, both soles) is turned into the model's configuration at every
-servo tick by the leg IK, differentiated, and the planar Newton-Euler equations
-of the seven links give what the ground and the motors would have to supply:
+also swings 1.1 kg of legs. For a point-mass walk the whole planned motion (hip
+on its constraint line, the body pitch, both soles) is rebuilt at every 2 ms
+sample (``motion_samples.py``), turned into the seven links' poses by the leg
+IK and differentiated, and the planar Newton-Euler equations (``planar.py``)
+give what the ground and the motors would have to supply. A multibody walk is
+judged from what its plant simulated: the contact forces at heel and toe, the
+applied (saturated) motor torques and the joint speeds. Either way:
 
 - the ground reaction (F_x, F_z) and its centre of pressure, the ZMP, against
-  the support polygon (the support sole, or both soles in double support);
+  the support polygon (the support sole, or both soles in double support; for
+  the multibody, the soles that touch);
 - F_z > 0 (the foot must not lift) and |F_x| / F_z <= mu (it must not slip);
 - the six joint torques and speeds against the URDF's effort and velocity limits;
 - the swing sole's clearance over the TRUE ground.
 
 Nothing here changes the walk; it says whether Meltran II could have done it.
-The planar equations are those of Pinocchio's RNEA restricted to the x-z plane
-(tests/test_dynamics.py checks them against ``MeltranModel.joint_torques``);
-being numpy over all ticks at once, they cost milliseconds, not one Pinocchio
-call per tick. Units: [m], [s], [N], [N m], [rad/s].
+Everything is numpy over all samples at once. Units: [m], [s], [N], [N m], [rad/s].
 """
 
 from __future__ import annotations
@@ -27,10 +28,14 @@ from typing import Any
 import numpy as np
 
 from .log import WalkLog
-from .params import GRAVITY, WalkParams
+from .motion_samples import MotionSamples, sample_motion
+from .params import WalkParams
+from .planar import Links, PlanarChain, chain_of, first_difference, flat_feet_links, joint_torques, link_loads
 from .plant import Trace
 from .robot import MeltranModel
 from .terrain import Terrain
+
+__all__ = ["Kinematics", "PlanarChain", "Verdict", "Violation", "inverse_dynamics", "judge", "kinematics_from_traces"]
 
 KINDS = ("zmp", "normal_force", "friction", "torque", "speed", "clearance")
 Point = tuple[float, float]  # (x, z) [m] or (F_x, F_z) [N]
@@ -38,19 +43,38 @@ _PENETRATION = 0.002  # [m] a swing sole this far inside the true ground is a co
 _OBSTACLE = 0.002  # [m] true ground this much above a swing's lift-off and landing treads is an obstacle
 _PUSH_WINDOW = 0.003  # [s] ticks this close to a push are not judged: the push, not the ground, moves the body then
 _ZMP_SLACK = 1e-4  # [m] round-off allowed at the sole's edge
+_CONE_SLACK = 1e-3  # [-] relative slack on mu and the effort limits for simulated forces (solver tolerance)
 
 
 @dataclass(frozen=True)
 class Kinematics:
-    """The whole robot's motion at every servo tick (N ticks, uniform step ``dt``)."""
+    """The whole robot's motion at N samples (uniform step ``dt``)."""
 
     dt: float  # [s]
     t: np.ndarray  # (N,) [s]
-    q: np.ndarray  # (N, 9) Pinocchio configuration
-    soles: np.ndarray  # (N, 2, 2) [m] world (x, z) of the left [:, 0] and right [:, 1] sole centres
+    links: Links  # every link's pose, (L, N)
+    soles: np.ndarray  # (2, 2, N) [m] world (x [:, 0], z [:, 1]) of the left [0] and right [1] sole centres
     support: np.ndarray  # (N,) 0: left, 1: right
     double: np.ndarray  # (N,) bool: both soles on the ground
     judged: np.ndarray  # (N,) bool: False during a push
+
+    @property
+    def q(self) -> np.ndarray:
+        """(N, 9) the Pinocchio configurations."""
+        return self.links.q.T
+
+
+def _judged(t: np.ndarray, params: WalkParams) -> np.ndarray:
+    judged = np.ones(len(t), dtype=bool)
+    if params.push_time >= 0.0 and params.push_impulse > 0.0:
+        judged &= np.abs(t - params.push_time) > _PUSH_WINDOW
+    return judged
+
+
+def _kept(traces: list[Trace], samples: MotionSamples, every: int, name: str) -> np.ndarray:
+    """The traces' ``name`` column (multibody) at the kept ticks, concatenated."""
+    cols = [getattr(tr, name)[o::every] for tr, o in zip(traces, samples.offsets, strict=True)]
+    return np.concatenate(cols)
 
 
 def kinematics_from_traces(
@@ -60,158 +84,118 @@ def kinematics_from_traces(
     pitch: tuple[np.ndarray, np.ndarray],
     every: int = 1,
 ) -> Kinematics:
-    """Rebuild every tick's configuration from the plant's traces (hip from x_rel and the lines, soles from the
-    swing paths); ``pitch`` = (t, pitch) samples of the body pitch [s], [rad], interpolated. Multibody traces
-    carry the simulated q and are used as they are. ``every``: keep one servo tick in this many (2: every 2 ms)."""
-    dt = params.dt_control
-    picks = [np.flatnonzero(np.round(tr.t / dt).astype(np.int64) % every == 0) for tr in traces]
-    t = np.concatenate([tr.t[p] for tr, p in zip(traces, picks, strict=True)])
-    n = len(t)
-    hip, soles = np.empty((n, 2)), np.empty((n, 2, 2))
-    support, double = np.empty(n, dtype=np.int8), np.zeros(n, dtype=bool)
-    qs: list[np.ndarray] = []
-    i = 0
-    for tr, pick in zip(traces, picks, strict=True):
-        m, k, tt = tr.motion, len(pick), tr.t[pick]
-        sl = slice(i, i + k)
-        s = 0 if m.support_foot == "left" else 1
-        support[sl] = s
-        hip[sl, 0], hip[sl, 1] = m.hips(tt, tr.x_rel[pick])
-        soles[sl, s] = m.support
-        if m.swing is None:
-            soles[sl, 1 - s] = m.swing_rest
-        else:
-            path = m.swing
-            soles[sl, 1 - s] = path.sample(tt)
-        if m.double_support is not None:
-            double[sl] |= (tt >= m.double_support[0]) & (tt < m.double_support[1])
-        if m.double_support_in is not None:
-            double[sl] |= tt < m.double_support_in
-        if tr.q is not None:
-            qs.append(tr.q[pick])
-        i += k
-    switch = np.flatnonzero(np.diff(support) != 0)  # an instantaneous exchange: both soles touch at that tick
-    double[switch] = double[np.minimum(switch + 1, n - 1)] = True
-    theta = np.interp(t, pitch[0], pitch[1])
-    q = np.concatenate(qs) if len(qs) == len(traces) else model.configurations(hip, theta, soles[:, 0], soles[:, 1])[0]
-    judged = np.ones(n, dtype=bool)
-    if params.push_time >= 0.0 and params.push_impulse > 0.0:
-        judged &= np.abs(t - params.push_time) > _PUSH_WINDOW
-    return Kinematics(dt * every, t, q, soles, support, double, judged)
+    """Rebuild every kept tick's pose from the plant's traces (hip from x_rel and the lines, soles from the
+    swing paths, feet flat); ``pitch`` = (t, pitch) samples of the body pitch [s], [rad], interpolated.
+    Multibody traces carry the simulated q and are used as they are. ``every``: keep one tick in this many."""
+    s = sample_motion(traces, params.dt_control, every)
+    return _kinematics(traces, s, chain_of(model), params, None if _simulated(traces) else pitch, every)
 
 
-class PlanarChain:
-    """The seven links of the model as a planar tree (x-z plane, rotations about y), read from Pinocchio."""
-
-    def __init__(self, model: MeltranModel) -> None:
-        pm = model.model
-        self.parents = [int(pm.parents[j]) for j in range(1, pm.njoints)]  # joint j+1's parent joint id
-        self.offsets = np.array([pm.jointPlacements[j].translation[[0, 2]] for j in range(1, pm.njoints)])
-        inertias = [pm.inertias[j] for j in range(1, pm.njoints)]
-        self.mass = np.array([float(i.mass) for i in inertias])  # (L,) [kg]
-        self.lever = np.array([np.asarray(i.lever)[[0, 2]] for i in inertias])  # (L, 2) [m] link CoM, local
-        self.inertia = np.array([float(i.inertia[1, 1]) for i in inertias])  # (L,) [kg m^2] about the CoM
-        self.q_index = [int(pm.joints[j].idx_q) for j in range(1, pm.njoints)]
-        self.effort = np.asarray(pm.effortLimit[3:], dtype=float)  # (6,) [N m]
-        self.velocity = np.asarray(pm.velocityLimit[3:], dtype=float)  # (6,) [rad/s]
-        self.names = model.joint_names
-        n = len(self.parents)
-        self.subtree = np.zeros((n, n), dtype=bool)  # [j, i]: link i is in the subtree of joint j
-        for i in range(n):
-            j = i
-            while j >= 0:
-                self.subtree[j, i] = True
-                j = self.parents[j] - 1
-        self.foot_link = {leg: model.legs[leg].joint_ids[2] - 1 for leg in ("left", "right")}
-
-    def links(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(joint origins (N, L, 2) [m], link angles (N, L) [rad], link CoMs (N, L, 2) [m]) for q (N, 9)."""
-        n, count = len(q), len(self.parents)
-        origin, angle = np.zeros((n, count, 2)), np.zeros((n, count))
-        for i, parent in enumerate(self.parents):
-            if parent == 0:  # the PX-PZ-RY root: origin (q0, q1), angle q2
-                origin[:, i], angle[:, i] = q[:, :2], q[:, 2]
-                continue
-            p = parent - 1
-            origin[:, i] = origin[:, p] + _rotate(angle[:, p], self.offsets[i])
-            angle[:, i] = angle[:, p] + q[:, self.q_index[i]]
-        com = origin + np.stack([_rotate(angle[:, i], self.lever[i]) for i in range(count)], axis=1)
-        return origin, angle, com
-
-
-def _rotate(theta: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """R_y(theta) (x, z) for each theta (N,): (c x + s z, -s x + c z), (N, 2)."""
-    c, s = np.cos(theta), np.sin(theta)
-    return np.stack([c * v[0] + s * v[1], -s * v[0] + c * v[1]], axis=-1)
+def _kinematics(
+    traces: list[Trace],
+    s: MotionSamples,
+    chain: PlanarChain,
+    params: WalkParams,
+    pitch: tuple[np.ndarray, np.ndarray] | None,
+    every: int,
+) -> Kinematics:
+    """The poses at the samples ``s``: from the simulated q (``pitch`` None), else by the flat-feet IK."""
+    if pitch is None:
+        links = chain.links(_kept(traces, s, every, "q"))
+        soles = chain.soles(links)
+    else:
+        links = flat_feet_links(chain, s.hip, np.interp(s.t, pitch[0], pitch[1]), s.soles)
+        soles = s.soles
+    return Kinematics(params.dt_control * every, s.t, links, soles, s.support, s.double, _judged(s.t, params))
 
 
 @dataclass(frozen=True)
 class Wrenches:
-    """What the ground and the motors supply along the motion (N ticks)."""
+    """What the ground and the motors supply along the motion (N samples)."""
 
-    force: np.ndarray  # (N, 2) [N] total ground reaction (F_x, F_z)
+    fx: np.ndarray  # (N,) [N] total ground reaction, x
+    fz: np.ndarray  # (N,) [N] ... and z
     zmp: np.ndarray  # (N,) [m] world x of the centre of pressure
-    cop: np.ndarray  # (N, 2) [m] centre of pressure of each sole (x), NaN where the sole carries nothing
-    share: np.ndarray  # (N, 2) [-] share of the reaction each sole carries
-    tau: np.ndarray  # (N, 6) [N m] joint torques
-    dq: np.ndarray  # (N, 6) [rad/s] joint speeds
+    cop: np.ndarray  # (2, N) [m] centre of pressure of each sole (x), NaN where the sole carries nothing
+    share: np.ndarray  # (2, N) [-] share of the vertical reaction each sole carries
+    tau: np.ndarray  # (6, N) [N m] joint torques
+    dq: np.ndarray  # (6, N) [rad/s] joint speeds
+
+    @property
+    def force(self) -> np.ndarray:
+        """(N, 2) [N] (F_x, F_z)."""
+        return np.stack([self.fx, self.fz], axis=1)
 
 
 def inverse_dynamics(kin: Kinematics, chain: PlanarChain) -> Wrenches:
     """Planar Newton-Euler: the ground reaction and joint torques the motion ``kin`` needs.
 
-    Each link needs m (a - g) and I alpha; the ground supplies the sum over all
-    links. In single support it acts on the support sole at the ZMP (the moment
-    about it vanishes); in double support it is shared between the soles, each
-    at its centre if that balances the moment, else the nearer sole carries it
-    all at the ZMP. A joint's torque balances the moment, about its axis, of
-    what its distal links need less the ground force on them.
+    The ground supplies the sum of what the links need. In single support it acts
+    on the support sole at the ZMP (the moment about it vanishes); in double
+    support it is shared between the soles, each at its centre if that balances
+    the moment, else the nearer sole carries it all at the ZMP.
     """
-    origin, angle, com = chain.links(kin.q)
-    dt = kin.dt
-    acc = np.gradient(np.gradient(com, dt, axis=0), dt, axis=0)  # (N, L, 2)
-    alpha = np.gradient(np.gradient(angle, dt, axis=0), dt, axis=0)  # (N, L)
-    fx = chain.mass * acc[..., 0]  # (N, L) [N] m (a - g), x
-    fz = chain.mass * (acc[..., 1] + GRAVITY)
-    mo = com[..., 1] * fx - com[..., 0] * fz + chain.inertia * alpha  # (N, L) [N m] moment needed, about the origin
-    force = np.stack([fx.sum(1), fz.sum(1)], axis=1)
-    share, cop, zmp = _contacts(kin, force, mo.sum(1), chain)
-    s_fx, s_fz, s_mo = fx @ chain.subtree.T, fz @ chain.subtree.T, mo @ chain.subtree.T  # (N, L) per joint subtree
-    tau = s_mo - origin[..., 1] * s_fx + origin[..., 0] * s_fz  # about each joint's axis
-    for k, leg in enumerate(("left", "right")):
-        foot = chain.foot_link[leg]
-        w = share[:, k : k + 1]
-        fkx, fkz = w * force[:, 0:1], w * force[:, 1:2]
-        px = np.where(np.isnan(cop[:, k : k + 1]), 0.0, cop[:, k : k + 1])
-        pz = kin.soles[:, k, 1:2]
-        ground = (pz - origin[..., 1]) * fkx - (px - origin[..., 0]) * fkz
-        tau -= np.where(chain.subtree[:, foot][None, :], ground, 0.0)
-    dq = np.gradient(kin.q[:, 3:], dt, axis=0)
-    return Wrenches(force, zmp, cop, share, tau[:, 1:], dq)
+    loads = link_loads(chain, kin.links, kin.dt)
+    fx, fz, moment = loads.fx.sum(0), loads.fz.sum(0), loads.moment.sum(0)
+    share, cop, zmp = _contacts(kin, fx, fz, moment)
+    gx, gz = share * fx, share * fz
+    gm = kin.soles[:, 1] * gx - np.where(share > 0.0, cop, 0.0) * gz
+    tau = joint_torques(chain, kin.links, loads, (gx, gz, gm))
+    return Wrenches(fx, fz, zmp, cop, share, tau, first_difference(kin.links.q[3:], kin.dt))
 
 
 def _contacts(
-    kin: Kinematics, force: np.ndarray, moment: np.ndarray, chain: PlanarChain
+    kin: Kinematics, fx: np.ndarray, fz: np.ndarray, moment: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(share (N, 2), cop (N, 2), zmp (N,)) of the ground reaction ``force`` whose moment about the origin is
+    """(share (2, N), cop (2, N), zmp (N,)) of the ground reaction (fx, fz) whose moment about the origin is
     ``moment``: a force share w at sole point (x, z) gives w (z F_x - x F_z)."""
-    n = len(kin.t)
-    fx, fz = force[:, 0], force[:, 1]
     safe_fz = np.where(np.abs(fz) > 1e-9, fz, 1e-9)
-    sole_x, sole_z = kin.soles[..., 0], kin.soles[..., 1]  # (N, 2)
-    own = sole_z * fx[:, None] - sole_x * fz[:, None]  # (N, 2) moment if a sole carried it all at its centre
-    denom = own[:, 0] - own[:, 1]
-    alpha = np.where(np.abs(denom) > 1e-12, (moment - own[:, 1]) / np.where(denom == 0, 1.0, denom), 0.5)
-    alpha = np.where(kin.double, np.clip(alpha, 0.0, 1.0), (kin.support == 0).astype(float))
-    share = np.stack([alpha, 1.0 - alpha], axis=1)
-    cop = np.full((n, 2), np.nan)
-    for k in range(2):
-        carries = share[:, k] > 0.0
-        shifted = (sole_z[:, k] * fx - moment) / safe_fz  # the whole reaction on sole k
-        alone = share[:, k] >= 1.0
-        cop[:, k] = np.where(carries, np.where(alone, shifted, sole_x[:, k]), np.nan)
-    zmp = np.nansum(share * np.nan_to_num(cop), axis=1)
+    sole_x, sole_z = kin.soles[:, 0], kin.soles[:, 1]  # (2, N)
+    own = sole_z * fx - sole_x * fz  # (2, N) moment if a sole carried it all at its centre
+    alpha = (kin.support == 0).astype(float)
+    if kin.double.any():
+        denom = own[0] - own[1]
+        split = np.where(np.abs(denom) > 1e-12, (moment - own[1]) / np.where(denom == 0, 1.0, denom), 0.5)
+        alpha = np.where(kin.double, np.clip(split, 0.0, 1.0), alpha)
+    share = np.stack([alpha, 1.0 - alpha])
+    shifted = (sole_z * fx - moment) / safe_fz  # (2, N) the whole reaction on sole k
+    cop = np.where(share >= 1.0, shifted, sole_x)
+    cop[share <= 0.0] = np.nan
+    zmp = np.where(share > 0.0, share * cop, 0.0).sum(0)
     return share, cop, zmp
+
+
+def contact_wrenches(
+    traces: list[Trace], s: MotionSamples, kin: Kinematics, chain: PlanarChain, every: int
+) -> Wrenches:
+    """The multibody plant's own wrenches: its simulated contact forces at heel and toe (``multibody.
+    CONTACT_POINTS`` order), its applied (saturated) motor torques and its simulated joint speeds.
+
+    The ZMP is the centre of pressure of the vertical contact forces, sum f_z x / sum f_z (the plant's
+    sole-end forces carry a force on a tread corner by the lever rule, so this is its centre too)."""
+    forces = _kept(traces, s, every, "forces")  # (N, 4, 2) [N]
+    fx, fz = forces[..., 0].sum(1), forces[..., 1].sum(1)
+    ends = _sole_ends(kin, chain)  # (2 soles, 2 ends, N) world x
+    pz = forces[..., 1].T.reshape(2, 2, -1)  # (2 soles, 2 ends, N) [N]
+    sole_fz = pz.sum(1)
+    moment = (pz * ends).sum(1)  # (2, N) sum f_z x per sole
+    total = np.where(fz > 0.0, fz, 1.0)
+    share = np.where(fz > 0.0, sole_fz / total, 0.0)
+    cop = np.where(sole_fz > 0.0, moment / np.where(sole_fz > 0.0, sole_fz, 1.0), np.nan)
+    support_x = np.where(kin.support == 0, kin.soles[0, 0], kin.soles[1, 0])
+    zmp = np.where(fz > 0.0, moment.sum(0) / total, support_x)
+    tau = _kept(traces, s, every, "tau").T
+    dq = _kept(traces, s, every, "v")[:, 3:].T
+    return Wrenches(fx, fz, zmp, cop, share, np.ascontiguousarray(tau), np.ascontiguousarray(dq))
+
+
+def _sole_ends(kin: Kinematics, chain: PlanarChain) -> np.ndarray:
+    """(2, 2, N) [m] world x of the heel [:, 0] and toe [:, 1] of each sole (centre -+ d along the sole)."""
+    out = np.empty((2, 2, len(kin.t)))
+    for k, leg in enumerate(("left", "right")):
+        c = np.cos(kin.links.angle[chain.foot_link[leg]])
+        out[k, 0], out[k, 1] = kin.soles[k, 0] - chain.d * c, kin.soles[k, 0] + chain.d * c
+    return out
 
 
 @dataclass(frozen=True)
@@ -289,22 +273,29 @@ def ground_top(terrain: Terrain, x: np.ndarray, half: float) -> np.ndarray:
     first = np.searchsorted(ends, x - half, side="right")  # the first tread ending after the sole's heel
     reach = int(np.ceil(2 * half / max(float((ends - starts).min()), 1e-6))) + 1  # treads one sole can cover
     top = np.full(len(x), -np.inf)
+    last = len(treads) - 1
     for k in range(min(reach, len(treads))):
-        i = np.minimum(first + k, len(treads) - 1)
-        under = (first + k < len(treads)) & (starts[i] < x + half) & (ends[i] > x - half)
+        i = np.minimum(first + k, last)
+        under = (first + k <= last) & (starts[i] < x + half)  # ends[i] > x - half by the choice of first
         top = np.where(under, np.maximum(top, heights[i]), top)
     return top
 
 
-def _in_flight(sole: np.ndarray, swinging: np.ndarray, terrain: Terrain, d: float) -> np.ndarray:
-    """(N,) bool: the swing sole is in flight, its centre more than d from where it lifted off and from where it
-    lands, or over true ground higher than both those treads (an obstacle it must clear)."""
-    out = np.zeros(len(sole), dtype=bool)
+def _in_flight(sole: np.ndarray, top: np.ndarray, swinging: np.ndarray, d: float) -> np.ndarray:
+    """(N,) bool: the swing sole (2, N) is in flight, its centre more than d from where it lifted off and from
+    where it lands, or over true ground (``top``) higher than both those treads (an obstacle it must clear)."""
     edges = np.flatnonzero(np.diff(np.concatenate([[0], swinging.astype(np.int8), [0]])))
-    for a, b in zip(edges[::2], edges[1::2], strict=True):  # one swing: ticks [a, b)
-        x, (x_lift, z_lift), (x_land, z_land) = sole[a:b, 0], sole[a], sole[b - 1]
-        away = (np.abs(x - x_lift) > d) & (np.abs(x - x_land) > d)
-        out[a:b] = away | (ground_top(terrain, x, d) > max(z_lift, z_land) + _OBSTACLE)
+    a, b = edges[::2], edges[1::2]  # swings: ticks [a, b)
+    if len(a) == 0:
+        return np.zeros(len(swinging), dtype=bool)
+    lengths = b - a
+    x, z = sole[0][swinging], sole[1][swinging]
+    x_lift, x_land = np.repeat(sole[0][a], lengths), np.repeat(sole[0][b - 1], lengths)
+    z_high = np.repeat(np.maximum(sole[1][a], sole[1][b - 1]), lengths)
+    away = (np.abs(x - x_lift) > d) & (np.abs(x - x_land) > d)
+    out = np.zeros(len(swinging), dtype=bool)
+    out[swinging] = away | (top[swinging] > z_high + _OBSTACLE)
+    del z
     return out
 
 
@@ -317,49 +308,78 @@ def pitch_samples(log: WalkLog) -> tuple[np.ndarray, np.ndarray]:
     return np.array([f.t for f in frames]), np.array([f.pitch for f in frames])
 
 
+def _simulated(traces: list[Trace]) -> bool:
+    """Do the traces carry what a multibody plant simulated (q, v, applied torques, contact forces)?"""
+    return all(tr.q is not None and tr.v is not None and tr.tau is not None and tr.forces is not None for tr in traces)
+
+
 def judge(
     log: WalkLog, params: WalkParams, model: MeltranModel, terrain: Terrain, plant: str = "point_mass", every: int = 2
 ) -> Verdict:
-    """The verdict of a logged walk: every check every ``every`` servo ticks (2 ms), the first violation in time."""
-    kin = kinematics_from_traces(log.traces, model, params, pitch_samples(log), every)
-    chain = PlanarChain(model)
-    w = inverse_dynamics(kin, chain)
-    return _verdict(kin, w, chain, model.d, params, terrain, plant)
+    """The verdict of a logged walk: every check every ``every`` servo ticks (2 ms), the first violation in time.
+
+    Point-mass traces: inverse dynamics of the planned motion. Multibody traces: the simulated contact
+    forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them."""
+    traces, chain = log.traces, chain_of(model)
+    s = sample_motion(traces, params.dt_control, every)
+    simulated = _simulated(traces)
+    kin = _kinematics(traces, s, chain, params, None if simulated else pitch_samples(log), every)
+    w = contact_wrenches(traces, s, kin, chain, every) if simulated else inverse_dynamics(kin, chain)
+    return _verdict(kin, w, chain, params, terrain, plant, simulated)
+
+
+def _polygon(kin: Kinematics, w: Wrenches, chain: PlanarChain, simulated: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(from, to) [m] world x of the support polygon: the support sole, or both soles in double support;
+    for simulated contacts the soles that carry a force (heel to toe as they lie), else the planned ones."""
+    d, soles = chain.d, kin.soles[:, 0]
+    sup_x = np.where(kin.support == 0, soles[0], soles[1])
+    lo = np.where(kin.double, soles.min(0), sup_x) - d
+    hi = np.where(kin.double, soles.max(0), sup_x) + d
+    if simulated:
+        ends = _sole_ends(kin, chain)
+        touching = (w.share > 0.0)[:, None, :]
+        t_lo = np.where(touching, ends, np.inf).min((0, 1))
+        t_hi = np.where(touching, ends, -np.inf).max((0, 1))
+        lo, hi = np.where(np.isfinite(t_lo), t_lo, lo), np.where(np.isfinite(t_hi), t_hi, hi)
+    return lo, hi
 
 
 def _verdict(
-    kin: Kinematics, w: Wrenches, chain: PlanarChain, d: float, params: WalkParams, terrain: Terrain, plant: str
+    kin: Kinematics,
+    w: Wrenches,
+    chain: PlanarChain,
+    params: WalkParams,
+    terrain: Terrain,
+    plant: str,
+    simulated: bool = False,
 ) -> Verdict:
-    n = len(kin.t)
-    idx = np.arange(n)
-    sup_x = kin.soles[idx, kin.support, 0]
-    lo = np.where(kin.double, kin.soles[..., 0].min(1), sup_x) - d
-    hi = np.where(kin.double, kin.soles[..., 0].max(1), sup_x) + d
+    d, support, judged = chain.d, kin.support, kin.judged
+    lo, hi = _polygon(kin, w, chain, simulated)
     margin = np.minimum(w.zmp - lo, hi - w.zmp)
-    fz, fx = w.force[:, 1], w.force[:, 0]
+    fz, fx = w.fz, w.fx
     ratio = np.where(fz > 0, np.abs(fx) / np.where(fz > 0, fz, 1.0), np.inf)
+    slack = 1.0 + _CONE_SLACK if simulated else 1.0
     swinging = ~kin.double
-    swing_sole = kin.soles[idx, 1 - kin.support]
-    gap = swing_sole[:, 1] - ground_top(terrain, swing_sole[:, 0], d)
-    flight = swinging & _in_flight(swing_sole, swinging, terrain, d)
+    swing_sole = np.where(support == 0, kin.soles[1], kin.soles[0])  # (2, N)
+    top = ground_top(terrain, swing_sole[0], d)
+    gap = swing_sole[1] - top
+    flight = _in_flight(swing_sole, top, swinging, d)
+    tau_bad = (np.abs(w.tau) > chain.effort[:, None] * slack).any(0)
     bad = {
-        "normal_force": kin.judged & (fz <= 0.0),
-        "zmp": kin.judged & (margin < -_ZMP_SLACK),
-        "friction": kin.judged & (ratio > params.mu),
-        "torque": kin.judged & (np.abs(w.tau) > chain.effort).any(1),
-        "speed": kin.judged & (np.abs(w.dq) > chain.velocity).any(1),
+        "normal_force": judged & (fz <= 0.0),
+        "zmp": judged & (margin < -_ZMP_SLACK),
+        "friction": judged & (ratio > params.mu * slack),
+        "torque": judged & tau_bad,
+        "speed": judged & (np.abs(w.dq) > chain.velocity[:, None]).any(0),
         "clearance": swinging & ((flight & (gap < 0.0)) | (gap < -_PENETRATION)),
     }
-    first = _first(kin, w, chain, bad, margin, ratio, gap, fz, params.mu)
+    first = _first(kin, w, chain, bad, margin, ratio, gap, params.mu)
     flight_gap = gap[flight]
-    judged = kin.judged
+    all_judged = bool(judged.all())
+    dq, tau = (np.abs(w.dq), np.abs(w.tau)) if all_judged else (np.abs(w.dq[:, judged]), np.abs(w.tau[:, judged]))
+    speed_max, torque_max = dq.max(1), tau.max(1)
     joints = {
-        name: JointVerdict(
-            float(np.abs(w.dq[judged, j]).max()),
-            float(chain.velocity[j]),
-            float(np.abs(w.tau[judged, j]).max()),
-            float(chain.effort[j]),
-        )
+        name: JointVerdict(float(speed_max[j]), float(chain.velocity[j]), float(torque_max[j]), float(chain.effort[j]))
         for j, name in enumerate(chain.names)
     }
     return Verdict(
@@ -374,10 +394,10 @@ def _verdict(
         joints=joints,
         t=kin.t,
         zmp=w.zmp,
-        support_x=sup_x,
+        support_x=np.where(support == 0, kin.soles[0, 0], kin.soles[1, 0]),
         polygon=np.stack([lo, hi], axis=1),
-        ground_z=kin.soles[idx, kin.support, 1],
-        tau=w.tau,
+        ground_z=np.where(support == 0, kin.soles[0, 1], kin.soles[1, 1]),
+        tau=w.tau.T,
     )
 
 
@@ -389,7 +409,6 @@ def _first(
     margin: np.ndarray,
     ratio: np.ndarray,
     gap: np.ndarray,
-    fz: np.ndarray,
     mu: float,
 ) -> Violation | None:
     """The earliest violation (ties in the order of ``KINDS``), with its one-line detail."""
@@ -401,16 +420,16 @@ def _first(
     if kind == "zmp":
         detail = f"the ZMP left the support polygon by {-margin[i] * 1000:.1f} mm"
     elif kind == "normal_force":
-        detail = f"the ground would have to pull the foot down ({fz[i]:.1f} N): the foot lifts"
+        detail = f"the ground would have to pull the foot down ({w.fz[i]:.1f} N): the foot lifts"
     elif kind == "friction":
         detail = f"the sole needs a friction ratio |F_x|/F_z of {ratio[i]:.2f}, more than mu = {mu:g}: it slips"
     elif kind in ("torque", "speed"):
-        values, limits = (w.tau, chain.effort) if kind == "torque" else (w.dq, chain.velocity)
-        j = int(np.argmax(np.abs(values[i]) / limits))
+        values, limits = (w.tau[:, i], chain.effort) if kind == "torque" else (w.dq[:, i], chain.velocity)
+        j = int(np.argmax(np.abs(values) / limits))
         unit = "N m" if kind == "torque" else "rad/s"
-        detail = f"{chain.names[j]} needs {abs(values[i, j]):.2f} {unit} > its limit {limits[j]:.2f} {unit}"
+        detail = f"{chain.names[j]} needs {abs(values[j]):.2f} {unit} > its limit {limits[j]:.2f} {unit}"
     else:
-        x = kin.soles[i, 1 - kin.support[i], 0]
+        x = kin.soles[1 - kin.support[i], 0, i]
         detail = f"the swing sole at x={x:.3f} m is {-gap[i] * 1000:.1f} mm inside the true ground"
     return Violation(t, kind, detail)
 
@@ -437,18 +456,17 @@ def nominal_step(params: WalkParams, model: MeltranModel) -> Verdict:
     dt = params.dt_control
     t = np.arange(-tau + half_ds, tau - half_ds, dt)
     n = len(t)
-    hip = np.stack([t_c * v * np.sinh(t / t_c), np.full(n, params.y_c)], axis=1)
-    swing = np.where((t < 0.0)[:, None], first.sample(t), second.sample(t))
-    soles = np.zeros((n, 2, 2))
-    soles[:, 0] = swing  # left swings, right supports at x = 0
-    q = model.configurations(hip, np.zeros(n), soles[:, 0], soles[:, 1])[0]
+    hip = np.stack([t_c * v * np.sinh(t / t_c), np.full(n, params.y_c)])
+    soles = np.zeros((2, 2, n))
+    soles[0] = np.where(t < 0.0, first.sample(t).T, second.sample(t).T)  # left swings, right supports at x = 0
+    chain = chain_of(model)
+    links = flat_feet_links(chain, hip, np.zeros(n), soles)
     ones = np.ones(n, dtype=bool)
     judged = ones.copy()
     judged[:3] = judged[-3:] = False  # one-sided differences at the ends of the step
-    kin = Kinematics(dt, t, q, soles, np.ones(n, dtype=np.int8), ~ones, judged)
-    chain = PlanarChain(model)
+    kin = Kinematics(dt, t, links, soles, np.ones(n, dtype=np.int8), ~ones, judged)
     flat_terrain = Terrain(segments=(_flat_segment(),), goal=1.0, x0=-1.0, start=0.0)
-    return _verdict(kin, inverse_dynamics(kin, chain), chain, model.d, params, flat_terrain, "point_mass")
+    return _verdict(kin, inverse_dynamics(kin, chain), chain, params, flat_terrain, "point_mass")
 
 
 def _flat_segment() -> Any:

@@ -38,20 +38,38 @@ def block_terrain() -> Terrain:
 
 
 def test_planar_newton_euler_matches_pinocchio_rnea() -> None:
-    """At ticks of a walk in single support, the vectorised joint torques and ZMP equal MeltranModel's RNEA ones."""
+    """At random samples of a walk in single support, the vectorised joint torques, ground force and ZMP equal
+    MeltranModel's RNEA ones for the same motion (q and its 3-point finite differences)."""
     model = default_model()
     kin = kinematics(walk("paper_stairs"), model)
     w = dyn.inverse_dynamics(kin, dyn.PlanarChain(model))
-    v = np.gradient(kin.q, kin.dt, axis=0)
-    a = np.gradient(v, kin.dt, axis=0)
-    ticks = [i for i in range(50, len(kin.t) - 50, 397) if not kin.double[i]]
+    q, h = kin.q, kin.dt
+    rng = np.random.default_rng(8)
+    ticks = [int(i) for i in rng.integers(50, len(kin.t) - 50, 40) if not kin.double[i]]
     assert len(ticks) > 10
     for i in ticks:
+        v = (q[i + 1] - q[i - 1]) / (2 * h)
+        a = (q[i + 1] - 2 * q[i] + q[i - 1]) / (h * h)
         support = "left" if kin.support[i] == 0 else "right"
-        np.testing.assert_allclose(w.tau[i], model.joint_torques(kin.q[i], v[i], a[i], support), atol=2e-3)
-        fx, fz, _ = model.contact_wrench(kin.q[i], v[i], a[i], support)
-        np.testing.assert_allclose(w.force[i], (fx, fz), atol=0.01)  # FD of link CoMs vs of q: O(dt^2)
-        assert w.zmp[i] == pytest.approx(model.zmp(kin.q[i], v[i], a[i], support), abs=1e-3)
+        np.testing.assert_allclose(w.tau[:, i], model.joint_torques(q[i], v, a, support), atol=2e-3)
+        fx, fz, _ = model.contact_wrench(q[i], v, a, support)
+        np.testing.assert_allclose((w.fx[i], w.fz[i]), (fx, fz), atol=0.01)  # FD of link CoMs vs of q: O(dt^2)
+        assert w.zmp[i] == pytest.approx(model.zmp(q[i], v, a, support), abs=1e-3)
+
+
+def test_flat_feet_links_match_the_leg_ik_and_the_chain() -> None:
+    """The unit-vector IK of planar.flat_feet_links gives MeltranModel.configurations' q and the same link
+    poses as the generic chain recursion from that q."""
+    model = default_model()
+    r = walk("stepping")
+    kin = kinematics(r, model)
+    hip = np.stack([kin.links.origin_x[0], kin.links.origin_z[0]])  # hip frame = body origin in this URDF
+    pitch = kin.links.angle[0]
+    q, _ = model.configurations(hip.T, pitch, kin.soles[0].T, kin.soles[1].T)
+    np.testing.assert_allclose(kin.q, q, atol=1e-9)
+    generic = dyn.PlanarChain(model).links(q)
+    for name in ("origin_x", "origin_z", "angle", "com_x", "com_z"):
+        np.testing.assert_allclose(getattr(kin.links, name), getattr(generic, name), atol=1e-9, err_msg=name)
 
 
 def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
@@ -59,10 +77,11 @@ def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
     n = len(z)
     q = np.tile(model.standing(0.0, 0.0), (n, 1))
     q[:, 1] += z - z[0]
-    soles = np.zeros((n, 2, 2))
-    soles[:, :, 1] = (z - z[0])[:, None]
+    soles = np.zeros((2, 2, n))
+    soles[:, 1] = z - z[0]
     ones = np.ones(n, dtype=bool)
-    return dyn.Kinematics(0.001, np.arange(n) * 0.001, q, soles, np.ones(n, dtype=np.int8), ~ones, ones)
+    links = dyn.PlanarChain(model).links(q)
+    return dyn.Kinematics(0.001, np.arange(n) * 0.001, links, soles, np.ones(n, dtype=np.int8), ~ones, ones)
 
 
 def test_closed_forms_standing_and_free_fall() -> None:
@@ -116,7 +135,7 @@ def test_swing_clears_a_block_it_sensed_by_the_margin() -> None:
     model = default_model()
     kin = kinematics(r, model)
     i = np.arange(len(kin.t))
-    sole = kin.soles[i, 1 - kin.support]
+    sole = kin.soles[1 - kin.support, :, i]
     over = ~kin.double & (sole[:, 0] + model.d > 0.65) & (sole[:, 0] - model.d < 0.71)
     assert over.sum() > 20
     assert (sole[over, 1] - 0.04).min() >= r.params.swing_margin - 0.001
