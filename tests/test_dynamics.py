@@ -218,3 +218,50 @@ def test_parameters_beyond_the_motors_are_refused() -> None:
         simulate(Terrain.load(preset_path("flat")), fast)
     nominal = dyn.nominal_step(WalkParams(), default_model())
     assert all(j.speed_max < j.speed_limit and j.torque_max < j.torque_limit for j in nominal.joints.values())
+
+
+def test_a_multibody_walk_is_judged_from_its_simulated_contact_forces() -> None:
+    """A multibody walk's verdict reads what the plant simulated: the ZMP is the centre of pressure of the
+    contact forces at heel and toe, the normal force their sum, the torques the applied (saturated) motor
+    torques and the speeds the simulated joint velocities, all at the 2 ms samples."""
+    r = walk("flat", plant="multibody")
+    d, model = r.dynamics, default_model()
+    assert r.outcome == "goal" and d is not None and d.plant == "multibody"
+    ticks = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    assert len(ticks) == len(d.t)
+    forces = np.array([tr.forces[i] for tr, i in ticks])  # type: ignore[index]
+    assert d.normal_force_min == pytest.approx(forces[..., 1].sum(1).min(), rel=1e-12)
+    tau = np.abs(np.array([tr.tau[i] for tr, i in ticks]))  # type: ignore[index]
+    speed = np.abs(np.array([tr.v[i][3:] for tr, i in ticks]))  # type: ignore[index]
+    for j, name in enumerate(model.joint_names):
+        assert d.joints[name].torque_max == pytest.approx(tau[:, j].max(), rel=1e-12)
+        assert d.joints[name].speed_max == pytest.approx(speed[:, j].max(), rel=1e-12)
+    rng = np.random.default_rng(3)
+    for k in rng.integers(0, len(d.t), 25):
+        contacts = dyn.contact_forces_at(r.log, float(d.t[k]), model)
+        fz = sum(f[1] for _, f in contacts)
+        assert fz > 0.0
+        assert d.zmp[k] == pytest.approx(sum(p[0] * f[1] for p, f in contacts) / fz, abs=1e-9)
+        lo, hi = d.polygon[k]
+        assert lo - 1e-9 <= d.zmp[k] <= hi + 1e-9  # real contact forces keep their centre inside the soles
+    doc = r.to_json()["dynamics"]
+    assert doc["plant"] == "multibody" and set(doc["joints"]) == set(model.joint_names)
+
+
+def test_a_multibody_walk_faster_than_the_motors_is_a_speed_violation(tmp_path: Path) -> None:
+    """The multibody walk judged against a URDF with a third of the speed limits: its simulated joint speeds
+    exceed them, a speed violation at the first sample that does."""
+    text = urdf_path().read_text(encoding="utf-8")
+    slow = re.sub(r'velocity="([0-9.]+)"', lambda m: f'velocity="{float(m.group(1)) / 3:g}"', text)
+    path = tmp_path / "meltran2.urdf"
+    path.write_text(slow, encoding="utf-8")
+    model = MeltranModel(path)
+    r = walk("flat", plant="multibody")
+    assert r.truth is not None
+    verdict = dyn.judge(r.log, r.params, model, r.truth, plant="multibody")
+    v = verdict.first_violation
+    assert v is not None and v.kind == "speed" and "limit" in v.detail
+    limits = np.asarray(model.model.velocityLimit[3:])
+    ticks = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    first = next(float(tr.t[i]) for tr, i in ticks if (np.abs(tr.v[i][3:]) > limits).any())  # type: ignore[index]
+    assert v.t == pytest.approx(first)
