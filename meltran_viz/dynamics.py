@@ -22,6 +22,7 @@ Everything is numpy over all samples at once. Units: [m], [s], [N], [N m], [rad/
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,7 +31,7 @@ import numpy as np
 from .log import WalkLog
 from .motion_samples import MotionSamples, sample_motion
 from .params import WalkParams
-from .planar import Links, PlanarChain, chain_of, first_difference, flat_feet_links, joint_torques, link_loads
+from .planar import Links, PlanarChain, Pose, chain_of, flat_feet_links, flat_feet_poses, joint_torques, newton_euler
 from .plant import Trace
 from .robot import MeltranModel
 from .terrain import Terrain
@@ -52,7 +53,7 @@ class Kinematics:
 
     dt: float  # [s]
     t: np.ndarray  # (N,) [s]
-    links: Links  # every link's pose, (L, N)
+    links: Links | None  # every link's pose (None: the judge streams them, see ``judge``)
     soles: np.ndarray  # (2, 2, N) [m] world (x [:, 0], z [:, 1]) of the left [0] and right [1] sole centres
     support: np.ndarray  # (N,) 0: left, 1: right
     double: np.ndarray  # (N,) bool: both soles on the ground
@@ -61,6 +62,7 @@ class Kinematics:
     @property
     def q(self) -> np.ndarray:
         """(N, 9) the Pinocchio configurations."""
+        assert self.links is not None  # kept by kinematics_from_traces
         return self.links.q.T
 
 
@@ -127,21 +129,24 @@ class Wrenches:
         return np.stack([self.fx, self.fz], axis=1)
 
 
-def inverse_dynamics(kin: Kinematics, chain: PlanarChain) -> Wrenches:
-    """Planar Newton-Euler: the ground reaction and joint torques the motion ``kin`` needs.
+def inverse_dynamics(kin: Kinematics, chain: PlanarChain, poses: Iterable[Pose] | None = None) -> Wrenches:
+    """Planar Newton-Euler: the ground reaction and joint torques the motion ``kin`` needs (its link poses,
+    or ``poses`` streamed in the chain's order).
 
     The ground supplies the sum of what the links need. In single support it acts
     on the support sole at the ZMP (the moment about it vanishes); in double
     support it is shared between the soles, each at its centre if that balances
     the moment, else the nearer sole carries it all at the ZMP.
     """
-    loads = link_loads(chain, kin.links, kin.dt)
-    fx, fz, moment = loads.fx.sum(0), loads.fz.sum(0), loads.moment.sum(0)
-    share, cop, zmp = _contacts(kin, fx, fz, moment)
-    gx, gz = share * fx, share * fz
-    gm = kin.soles[:, 1] * gx - np.where(share > 0.0, cop, 0.0) * gz
-    tau = joint_torques(chain, kin.links, loads, (gx, gz, gm))
-    return Wrenches(fx, fz, zmp, cop, share, tau, first_difference(kin.links.q[3:], kin.dt))
+    if poses is None:
+        assert kin.links is not None
+        poses = kin.links.poses
+    loads = newton_euler(chain, poses, kin.dt)
+    fx, fz = loads.fx, loads.fz
+    share, cop, zmp = _contacts(kin, fx, fz, loads.moment)
+    px = np.where(share > 0.0, cop, 0.0)
+    tau = joint_torques(chain, loads, (share * fx, share * fz, px, kin.soles[:, 1]))
+    return Wrenches(fx, fz, zmp, cop, share, tau, loads.dq)
 
 
 def _contacts(
@@ -193,7 +198,8 @@ def _sole_ends(kin: Kinematics, chain: PlanarChain) -> np.ndarray:
     """(2, 2, N) [m] world x of the heel [:, 0] and toe [:, 1] of each sole (centre -+ d along the sole)."""
     out = np.empty((2, 2, len(kin.t)))
     for k, leg in enumerate(("left", "right")):
-        c = np.cos(kin.links.angle[chain.foot_link[leg]])
+        assert kin.links is not None  # simulated q
+        c = np.cos(kin.links.angle(chain.foot_link[leg]))
         out[k, 0], out[k, 1] = kin.soles[k, 0] - chain.d * c, kin.soles[k, 0] + chain.d * c
     return out
 
@@ -322,10 +328,13 @@ def judge(
     forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them."""
     traces, chain = log.traces, chain_of(model)
     s = sample_motion(traces, params.dt_control, every)
-    simulated = _simulated(traces)
-    kin = _kinematics(traces, s, chain, params, None if simulated else pitch_samples(log), every)
-    w = contact_wrenches(traces, s, kin, chain, every) if simulated else inverse_dynamics(kin, chain)
-    return _verdict(kin, w, chain, params, terrain, plant, simulated)
+    if _simulated(traces):
+        kin = _kinematics(traces, s, chain, params, None, every)
+        return _verdict(kin, contact_wrenches(traces, s, kin, chain, every), chain, params, terrain, plant, True)
+    kin = Kinematics(params.dt_control * every, s.t, None, s.soles, s.support, s.double, _judged(s.t, params))
+    pitch = pitch_samples(log)
+    poses = flat_feet_poses(chain, s.hip, np.interp(s.t, pitch[0], pitch[1]), s.soles)  # streamed, not kept
+    return _verdict(kin, inverse_dynamics(kin, chain, poses), chain, params, terrain, plant)
 
 
 def _polygon(kin: Kinematics, w: Wrenches, chain: PlanarChain, simulated: bool) -> tuple[np.ndarray, np.ndarray]:

@@ -21,6 +21,7 @@ Units: [m], [s], [rad], [kg], [N], [N m], [rad/s].
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,15 +31,33 @@ from .robot import LEGS, MeltranModel
 
 
 @dataclass(frozen=True)
-class Links:
-    """Every link's pose at N samples: (L, N) arrays in world (x, z) [m] and pitch [rad]."""
+class Pose:
+    """One link's pose at N samples, world (x, z) [m] and pitch [rad], (N,) arrays."""
 
-    origin_x: np.ndarray
+    origin_x: np.ndarray  # its joint's axis
     origin_z: np.ndarray
-    angle: np.ndarray
-    com_x: np.ndarray
+    com_x: np.ndarray  # its centre of mass
     com_z: np.ndarray
-    q: np.ndarray  # (9, N) the Pinocchio configuration, rows in q order
+    angle: np.ndarray | None  # its pitch; None: it stays level (a flat foot)
+    joint: np.ndarray  # its joint's angle (the body: its pitch)
+
+
+@dataclass(frozen=True)
+class Links:
+    """Every link's pose at N samples, in the chain's order (body, then each leg from the hip down)."""
+
+    poses: tuple[Pose, ...]
+
+    @property
+    def q(self) -> np.ndarray:
+        """(9, N) the Pinocchio configuration, rows in q order."""
+        body = self.poses[0]
+        return np.stack([body.origin_x, body.origin_z, body.joint, *(p.joint for p in self.poses[1:])])
+
+    def angle(self, i: int) -> np.ndarray:
+        """(N,) [rad] link i's pitch."""
+        a = self.poses[i].angle
+        return np.zeros_like(self.poses[i].joint) if a is None else a
 
 
 class PlanarChain:
@@ -60,34 +79,36 @@ class PlanarChain:
         self.leg_links = {leg: tuple(j - 1 for j in model.legs[leg].joint_ids) for leg in LEGS}
         self.leg_joints = {leg: tuple(i - 3 for i in model.legs[leg].q_index) for leg in LEGS}
         self.foot_link = {leg: self.leg_links[leg][2] for leg in LEGS}
+        self.leg_of = {link: (leg, depth) for leg in LEGS for depth, link in enumerate(self.leg_links[leg])}
         self.sole_offset = {leg: _sole_offset(model, leg) for leg in LEGS}  # (x, z) [m] in the foot link
         self.hip_in_body = model._hip_in_body
         self.thigh, self.shank, self.ankle_height, self.d = model.thigh, model.shank, model.ankle_height, model.d
 
     def links(self, q: np.ndarray) -> Links:
         """Every link's pose for configurations q (N, 9), any foot orientation."""
-        count, qt = len(self.parents), np.ascontiguousarray(q.T)
-        shape = (count, len(q))
-        ox, oz, ang, cx, cz = (np.empty(shape) for _ in range(5))
-        cos, sin = np.empty(shape), np.empty(shape)
+        qt = np.ascontiguousarray(q.T)
+        poses: list[Pose] = []
+        trig: list[tuple[np.ndarray, np.ndarray]] = []
         for i, parent in enumerate(self.parents):
             if parent == 0:  # the PX-PZ-RY root: origin (q0, q1), angle q2
-                ox[i], oz[i], ang[i] = qt[0], qt[1], qt[2]
+                ox, oz, ang = qt[0], qt[1], qt[2]
             else:
                 p = parent - 1
-                ox[i], oz[i] = _turn(cos[p], sin[p], self.offsets[i], ox[p], oz[p])
-                ang[i] = ang[p] + qt[self.q_index[i]]
-            cos[i], sin[i] = np.cos(ang[i]), np.sin(ang[i])
-            cx[i], cz[i] = _turn(cos[i], sin[i], self.lever[i], ox[i], oz[i])
-        return Links(ox, oz, ang, cx, cz, qt)
+                ox, oz = _turn(*trig[p], self.offsets[i], poses[p].origin_x, poses[p].origin_z)
+                ang = poses[p].angle + qt[self.q_index[i]]  # type: ignore[operator]
+            trig.append((np.cos(ang), np.sin(ang)))
+            cx, cz = _turn(*trig[i], self.lever[i], ox, oz)
+            poses.append(Pose(ox, oz, cx, cz, ang, qt[2] if parent == 0 else qt[self.q_index[i]]))
+        return Links(tuple(poses))
 
     def soles(self, links: Links) -> np.ndarray:
-        """(2, 2, N) [m] world (x, z) of the left [0] and right [1] sole centres, and (2, N) their pitch [rad]."""
-        out = np.empty((2, 2, links.angle.shape[1]))
+        """(2, 2, N) [m] world (x, z) of the left [0] and right [1] sole centres."""
+        out = np.empty((2, 2, len(links.poses[0].joint)))
         for k, leg in enumerate(LEGS):
             f = self.foot_link[leg]
-            c, s = np.cos(links.angle[f]), np.sin(links.angle[f])
-            out[k] = _turn(c, s, self.sole_offset[leg], links.origin_x[f], links.origin_z[f])
+            ang = links.angle(f)
+            c, s = np.cos(ang), np.sin(ang)
+            out[k] = _turn(c, s, self.sole_offset[leg], links.poses[f].origin_x, links.poses[f].origin_z)
         return out
 
 
@@ -105,55 +126,60 @@ def _sole_offset(model: MeltranModel, leg: str) -> np.ndarray:
 def _turn(c: np.ndarray, s: np.ndarray, v: np.ndarray, x0: np.ndarray, z0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(x0, z0) + R_y(theta) v with c = cos theta, s = sin theta: (x0 + c vx + s vz, z0 - s vx + c vz)."""
     vx, vz = float(v[0]), float(v[1])
+    if vx == 0.0 and vz == 0.0:
+        return x0, z0
     if vx == 0.0:
         return x0 + s * vz, z0 + c * vz
     return x0 + c * vx + s * vz, z0 - s * vx + c * vz
 
 
-def flat_feet_links(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, soles: np.ndarray) -> Links:
-    """Every link's pose with the hip (2, N) [m], body pitch (N,) [rad] and flat soles (2, 2, N) [m] given.
+def flat_feet_poses(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, soles: np.ndarray) -> Iterator[Pose]:
+    """Every link's pose, one after the other in the chain's order, with the hip (2, N) [m], body pitch (N,)
+    [rad] and flat soles (2, 2, N) [m] given.
 
     The IK of ``MeltranModel.configurations`` (knee bent forward, foot flat): the
     thigh's direction is the hip-ankle direction turned back by the angle beta of
     the knee triangle, the shank's is the thigh's turned by the knee angle.
     """
-    count, n = len(chain.parents), len(pitch)
-    ox, oz, ang, cx, cz = (np.empty((count, n)) for _ in range(5))
-    q = np.empty((9, n))
     cp, sp = np.cos(pitch), np.sin(pitch)
-    ox[0], oz[0] = _turn(cp, sp, -np.asarray(chain.hip_in_body), hip[0], hip[1])
-    ang[0] = q[2] = pitch
-    q[0], q[1] = ox[0], oz[0]
-    cx[0], cz[0] = _turn(cp, sp, chain.lever[0], ox[0], oz[0])
+    bx, bz = _turn(cp, sp, -np.asarray(chain.hip_in_body), hip[0], hip[1])
+    yield Pose(bx, bz, *_turn(cp, sp, chain.lever[0], bx, bz), pitch, pitch)
     l1, l2 = chain.thigh, chain.shank
     for k, leg in enumerate(LEGS):
         th, sh, ft = chain.leg_links[leg]
-        ox[th], oz[th] = _turn(cp, sp, chain.offsets[th], ox[0], oz[0])
-        dx, dz = soles[k, 0] - ox[th], soles[k, 1] + chain.ankle_height - oz[th]
+        hx, hz = _turn(cp, sp, chain.offsets[th], bx, bz)
+        dx, dz = soles[k, 0] - hx, soles[k, 1] + chain.ankle_height - hz
         r2 = dx * dx + dz * dz
-        ck = np.clip((r2 - (l1 * l1 + l2 * l2)) / (2.0 * l1 * l2), -1.0, 1.0)  # cos of the knee angle
+        ck = np.clip((r2 - (l1 * l1 + l2 * l2)) * (0.5 / (l1 * l2)), -1.0, 1.0)  # cos of the knee angle
         sk = np.sqrt(1.0 - ck * ck)
         knee = np.arccos(ck)
         thigh = np.arctan2(-dx, -dz) - np.arctan2(l2 * sk, l1 + l2 * ck)  # world angle of the thigh
-        rho = np.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * ck)  # = the hip-ankle distance when reachable
-        r = np.sqrt(r2)
-        s_psi, c_psi, c_b, s_b = -dx / r, -dz / r, (l1 + l2 * ck) / rho, l2 * sk / rho
+        r_inv = 1.0 / np.sqrt(r2)
+        rho_inv = 1.0 / np.sqrt((l1 * l1 + l2 * l2) + (2.0 * l1 * l2) * ck)  # 1 / the hip-ankle distance
+        s_psi, c_psi = dx * -r_inv, dz * -r_inv
+        c_b, s_b = (l1 + l2 * ck) * rho_inv, (l2 * rho_inv) * sk
         c_t, s_t = c_psi * c_b + s_psi * s_b, s_psi * c_b - c_psi * s_b
+        yield Pose(hx, hz, *_turn(c_t, s_t, chain.lever[th], hx, hz), thigh, thigh - pitch)
+        kx, kz = _turn(c_t, s_t, chain.offsets[sh], hx, hz)
         c_s, s_s = c_t * ck - s_t * sk, s_t * ck + c_t * sk
-        ang[th], ang[sh], ang[ft] = thigh, thigh + knee, 0.0
-        ox[sh], oz[sh] = _turn(c_t, s_t, chain.offsets[sh], ox[th], oz[th])
-        ox[ft], oz[ft] = _turn(c_s, s_s, chain.offsets[ft], ox[sh], oz[sh])
-        cx[th], cz[th] = _turn(c_t, s_t, chain.lever[th], ox[th], oz[th])
-        cx[sh], cz[sh] = _turn(c_s, s_s, chain.lever[sh], ox[sh], oz[sh])
-        cx[ft], cz[ft] = ox[ft] + chain.lever[ft, 0], oz[ft] + chain.lever[ft, 1]
-        q[chain.q_index[th]], q[chain.q_index[sh]], q[chain.q_index[ft]] = thigh - pitch, knee, -(thigh + knee)
-    return Links(ox, oz, ang, cx, cz, q)
+        yield Pose(kx, kz, *_turn(c_s, s_s, chain.lever[sh], kx, kz), thigh + knee, knee)
+        ax, az = _turn(c_s, s_s, chain.offsets[ft], kx, kz)
+        yield Pose(ax, az, ax + chain.lever[ft, 0], az + chain.lever[ft, 1], None, -(thigh + knee))
 
 
-def second_difference(a: np.ndarray, dt: float) -> np.ndarray:
-    """d^2 a / dt^2 along the last axis (3-point stencil; the end samples take their neighbour's value)."""
+def flat_feet_links(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, soles: np.ndarray) -> Links:
+    """``flat_feet_poses``, all kept."""
+    return Links(tuple(flat_feet_poses(chain, hip, pitch, soles)))
+
+
+def second_difference(a: np.ndarray, scale: float) -> np.ndarray:
+    """scale * (a[k+1] - 2 a[k] + a[k-1]) along the last axis (the end samples take their neighbour's value)."""
     out = np.empty_like(a)
-    out[..., 1:-1] = (a[..., 2:] + a[..., :-2] - 2.0 * a[..., 1:-1]) * (1.0 / (dt * dt))
+    mid = out[..., 1:-1]
+    np.add(a[..., 2:], a[..., :-2], out=mid)
+    mid -= a[..., 1:-1]
+    mid -= a[..., 1:-1]
+    mid *= scale
     out[..., 0], out[..., -1] = out[..., 1], out[..., -2]
     return out
 
@@ -161,40 +187,70 @@ def second_difference(a: np.ndarray, dt: float) -> np.ndarray:
 def first_difference(a: np.ndarray, dt: float) -> np.ndarray:
     """d a / dt along the last axis (central differences, one-sided at the ends)."""
     out = np.empty_like(a)
-    out[..., 1:-1] = (a[..., 2:] - a[..., :-2]) * (0.5 / dt)
+    mid = out[..., 1:-1]
+    np.subtract(a[..., 2:], a[..., :-2], out=mid)
+    mid *= 0.5 / dt
     out[..., 0] = (a[..., 1] - a[..., 0]) / dt
     out[..., -1] = (a[..., -1] - a[..., -2]) / dt
     return out
 
 
 @dataclass(frozen=True)
-class LinkLoads:
-    """What each link needs at N samples: m (a - g) (x, z) [N] and its moment about the world origin [N m]."""
+class Loads:
+    """What the links need at N samples, summed: the ground must supply fx, fz [N] and the moment about the
+    world origin [N m]; each joint's torque before the ground's push on its leg, and where the joints are."""
 
-    fx: np.ndarray  # (L, N)
-    fz: np.ndarray  # (L, N)
-    moment: np.ndarray  # (L, N)
+    fx: np.ndarray  # (N,)
+    fz: np.ndarray  # (N,)
+    moment: np.ndarray  # (N,)
+    tau_free: np.ndarray  # (6, N) [N m] joint order
+    joints: dict[str, tuple[tuple[np.ndarray, np.ndarray], ...]]  # per leg, (x, z) of hip, knee, ankle axes
+    dq: np.ndarray  # (6, N) [rad/s] joint speeds
 
 
-def link_loads(chain: PlanarChain, links: Links, dt: float) -> LinkLoads:
-    """Newton-Euler per link: f = m (a - g), moment about the origin z f_x - x f_z + I alpha."""
-    m = chain.mass[:, None]
-    fx = m * second_difference(links.com_x, dt)
-    fz = m * (second_difference(links.com_z, dt) + GRAVITY)
-    mo = links.com_z * fx - links.com_x * fz + chain.inertia[:, None] * second_difference(links.angle, dt)
-    return LinkLoads(fx, fz, mo)
+def newton_euler(chain: PlanarChain, poses: Iterable[Pose], dt: float) -> Loads:
+    """Newton-Euler per link, one link at a time: f = m (a - g), moment about the origin z f_x - x f_z + I alpha
+    (second differences, 3-point stencil). Each joint's torque (before the ground) balances the moment, about
+    its axis, of what its distal links need: each link adds its share to every joint above it in its leg."""
+    h2 = 1.0 / (dt * dt)
+    n = -1
+    tau = dq = fx_all = fz_all = mo_all = np.empty(0)
+    joints: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {leg: [] for leg in LEGS}
+    for i, pose in enumerate(poses):
+        m = float(chain.mass[i])
+        fx = second_difference(pose.com_x, m * h2)
+        fz = second_difference(pose.com_z, m * h2)
+        fz += m * GRAVITY
+        mo = pose.com_z * fx
+        mo -= pose.com_x * fz
+        if pose.angle is not None:
+            mo += second_difference(pose.angle, float(chain.inertia[i]) * h2)
+        if i == 0:
+            n = len(fx)
+            fx_all, fz_all, mo_all, tau, dq = fx, fz, mo, np.zeros((6, n)), np.empty((6, n))
+            continue
+        fx_all += fx
+        fz_all += fz
+        mo_all += mo
+        leg, depth = chain.leg_of[i]
+        joints[leg].append((pose.origin_x, pose.origin_z))
+        dq[chain.leg_joints[leg][depth]] = first_difference(pose.joint, dt)
+        for j, (ox, oz) in enumerate(joints[leg]):  # this link's share of every joint above it
+            row = tau[chain.leg_joints[leg][j]]
+            row += mo
+            row -= oz * fx
+            row += ox * fz
+    return Loads(fx_all, fz_all, mo_all, tau, {leg: tuple(v) for leg, v in joints.items()}, dq)
 
 
 def joint_torques(
-    chain: PlanarChain, links: Links, loads: LinkLoads, ground: tuple[np.ndarray, np.ndarray, np.ndarray]
+    chain: PlanarChain, loads: Loads, ground: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 ) -> np.ndarray:
-    """(6, N) [N m] joint torques, in joint order; ``ground`` = per sole (2, N) the ground force x, z and its
-    moment about the origin. Each joint carries its leg below it: what those links need less the ground's push."""
-    gx, gz, gm = ground
-    tau = np.empty((6, links.angle.shape[1]))
+    """(6, N) [N m] joint torques: ``loads.tau_free`` less the moment of the ground's push on each leg,
+    ``ground`` = per sole (2, N) the force x, z and the (x, z) of its point of action."""
+    gx, gz, px, pz = ground
+    tau = loads.tau_free
     for k, leg in enumerate(LEGS):
-        sfx, sfz, smo = -gx[k], -gz[k], -gm[k]
-        for link, col in reversed(tuple(zip(chain.leg_links[leg], chain.leg_joints[leg], strict=True))):
-            sfx, sfz, smo = sfx + loads.fx[link], sfz + loads.fz[link], smo + loads.moment[link]
-            tau[col] = smo - links.origin_z[link] * sfx + links.origin_x[link] * sfz
+        for col, (ox, oz) in zip(chain.leg_joints[leg], loads.joints[leg], strict=True):
+            tau[col] -= (pz[k] - oz) * gx[k] - (px[k] - ox) * gz[k]
     return tau

@@ -63,13 +63,16 @@ def test_flat_feet_links_match_the_leg_ik_and_the_chain() -> None:
     model = default_model()
     r = walk("stepping")
     kin = kinematics(r, model)
-    hip = np.stack([kin.links.origin_x[0], kin.links.origin_z[0]])  # hip frame = body origin in this URDF
-    pitch = kin.links.angle[0]
-    q, _ = model.configurations(hip.T, pitch, kin.soles[0].T, kin.soles[1].T)
+    assert kin.links is not None
+    body = kin.links.poses[0]
+    hip = np.stack([body.origin_x, body.origin_z])  # hip frame = body origin in this URDF
+    q, _ = model.configurations(hip.T, body.joint, kin.soles[0].T, kin.soles[1].T)
     np.testing.assert_allclose(kin.q, q, atol=1e-9)
     generic = dyn.PlanarChain(model).links(q)
-    for name in ("origin_x", "origin_z", "angle", "com_x", "com_z"):
-        np.testing.assert_allclose(getattr(kin.links, name), getattr(generic, name), atol=1e-9, err_msg=name)
+    for i, (fast, slow) in enumerate(zip(kin.links.poses, generic.poses, strict=True)):
+        for name in ("origin_x", "origin_z", "com_x", "com_z", "joint"):
+            np.testing.assert_allclose(getattr(fast, name), getattr(slow, name), atol=1e-9, err_msg=f"{i} {name}")
+        np.testing.assert_allclose(kin.links.angle(i), generic.angle(i), atol=1e-9)
 
 
 def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
