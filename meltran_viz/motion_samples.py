@@ -32,7 +32,7 @@ class MotionSamples:
     soles: np.ndarray  # (2, 2, N) [m] world (x [:, 0], z [:, 1]) of the left [0] and right [1] sole centres
     support: np.ndarray  # (N,) int8: 0 left, 1 right
     double: np.ndarray  # (N,) bool: both soles on the ground
-    owner: np.ndarray  # (N,) index of the trace each sample comes from
+    counts: np.ndarray  # (T,) samples kept of each trace
     offsets: np.ndarray  # (T,) per trace, its first kept tick: it keeps tr.t[offset::every]
 
 
@@ -67,36 +67,41 @@ def _pieces(profile: Profile | None, rest: float) -> list[tuple[float, ...]]:
 
 
 def _path_table(motions: list[Motion]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(pieces (M, 8), first piece (T, 2), piece count (T, 2)) of the swing sole's x [:, 0] and z [:, 1] paths."""
+    """(pieces (8, M), first piece (2, T), piece count (2, T)) of the swing sole's x [0] and z [1] paths."""
     rows: list[tuple[float, ...]] = []
-    first = np.empty((len(motions), 2), dtype=np.int64)
-    count = np.empty((len(motions), 2), dtype=np.int64)
-    for k, m in enumerate(motions):
+    first: tuple[list[int], list[int]] = ([], [])
+    count: tuple[list[int], list[int]] = ([], [])
+    for m in motions:
         path = m.swing
-        for c, (profile, rest) in enumerate(
-            ((None, m.swing_rest[0]), (None, m.swing_rest[1])) if path is None else ((path.x, 0.0), (path.z, 0.0))
-        ):
-            pieces = _pieces(profile, rest)
-            first[k, c], count[k, c] = len(rows), len(pieces)
+        for c in range(2):
+            pieces = _pieces(None if path is None else (path.x, path.z)[c], m.swing_rest[c])
+            first[c].append(len(rows))
+            count[c].append(len(pieces))
             rows.extend(pieces)
-    return np.array(rows), first, count
+    return np.array(rows).T.copy(), np.array(first), np.array(count)
 
 
-def _swing_soles(t: np.ndarray, owner: np.ndarray, motions: list[Motion]) -> np.ndarray:
-    """(2, N) [m] the swing sole's (x, z) on its stretch's path at each sample (``Profile.state``'s position:
-    the piece that started last, its time clamped into the piece, the ends held)."""
+def _swing_soles(t: np.ndarray, counts: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.ndarray]:
+    """(x, z) [m] of the swing sole on its stretch's path at each sample (``Profile.state``'s position: the
+    piece that started last, its time clamped into the piece, the ends held); ``counts``: samples per stretch."""
     table, first, count = _path_table(motions)
-    base, cnt = first[owner].T, count[owner].T  # (2, N)
-    piece = base.copy()
-    for j in range(1, int(count.max())):
-        nxt = np.minimum(base + j, len(table) - 1)
-        piece += (j < cnt) & (t >= table[nxt, 0])
-    rows = table.T[:, piece]  # (8, 2, N)
-    tau = np.minimum(np.maximum(t, rows[0]), rows[1]) - rows[0]
-    p = rows[7]
-    for c in range(6, 1, -1):
-        p = rows[c] + tau * p
-    return p
+    last = table.shape[1] - 1
+    out = []
+    for c in range(2):
+        piece = np.repeat(first[c], counts)
+        if count[c].max() > 1:
+            base, cnt = piece.copy(), np.repeat(count[c], counts)
+            for j in range(1, int(count[c].max())):
+                piece += (j < cnt) & (t >= table[0].take(np.minimum(base + j, last)))
+        t0, t1 = table[0].take(piece), table[1].take(piece)
+        tau = np.minimum(np.maximum(t, t0), t1)
+        tau -= t0
+        p = table[7].take(piece)
+        for k in range(6, 1, -1):
+            p *= tau
+            p += table[k].take(piece)
+        out.append(p)
+    return out[0], out[1]
 
 
 def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
@@ -106,10 +111,9 @@ def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
     offsets = [(-round(float(tr.t[0]) / dt)) % every if len(tr.t) else 0 for tr in traces]
     t = np.concatenate([tr.t[o::every] for tr, o in zip(traces, offsets, strict=True)])
     x_rel = np.concatenate([tr.x_rel[o::every] for tr, o in zip(traces, offsets, strict=True)])
-    counts = [len(range(o, len(tr.t), every)) for tr, o in zip(traces, offsets, strict=True)]
-    owner = np.repeat(np.arange(len(traces)), counts)
+    counts = np.array([len(range(o, len(tr.t), every)) for tr, o in zip(traces, offsets, strict=True)])
     motions = [tr.motion for tr in traces]
-    rows = np.array([_motion_row(m) for m in motions]).reshape(-1, _COLUMNS).T[:, owner]  # (14, N)
+    rows = np.repeat(np.array([_motion_row(m) for m in motions]).reshape(-1, _COLUMNS).T, counts, axis=1)  # (14, N)
     sx, sz, side, ia, iz, islope, oa, oz, oslope, t_mid, blend, ds0, ds1, ds_in = rows
     x = sx + x_rel
     z_in = iz + islope * (x - ia)
@@ -121,13 +125,14 @@ def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
         s = np.clip((t - t_mid) / np.where(blend > 0.0, blend, 1.0), 0.0, 1.0)
         weight = np.where(blend > 0.0, s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), t >= t_mid)
     hip = np.stack([x, z_in + weight * (z_out - z_in)])
-    swing = _swing_soles(t, owner, motions)
+    swing_x, swing_z = _swing_soles(t, counts, motions)
     left = side == 0.0
-    planted = np.stack([sx, sz])
-    soles = np.stack([np.where(left, planted, swing), np.where(left, swing, planted)])
+    soles = np.empty((2, 2, len(t)))
+    soles[0, 0], soles[0, 1] = np.where(left, sx, swing_x), np.where(left, sz, swing_z)
+    soles[1, 0], soles[1, 1] = np.where(left, swing_x, sx), np.where(left, swing_z, sz)
     support = side.astype(np.int8)
     double = ((t >= ds0) & (t < ds1)) | (t < ds_in)
     switch = np.flatnonzero(support[1:] != support[:-1])  # an instantaneous exchange: both soles touch then
     double[switch] = True
     double[np.minimum(switch + 1, len(t) - 1)] = True
-    return MotionSamples(t, hip, soles, support, double, owner, np.array(offsets))
+    return MotionSamples(t, hip, soles, support, double, counts, np.array(offsets))

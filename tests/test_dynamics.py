@@ -268,3 +268,26 @@ def test_a_multibody_walk_faster_than_the_motors_is_a_speed_violation(tmp_path: 
     ticks = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
     first = next(float(tr.t[i]) for tr, i in ticks if (np.abs(tr.v[i][3:]) > limits).any())  # type: ignore[index]
     assert v.t == pytest.approx(first)
+
+
+@pytest.mark.parametrize("name", ["paper_stairs", "ditch_stop"])
+def test_sampled_motion_is_the_motion_of_each_stretch(name: str) -> None:
+    """motion_samples evaluates all samples at once what each stretch's Motion gives one instant at a time:
+    the hip (``Motion.hip``), the support sole where it stands and the swing sole on its path (``Motion.tip``)."""
+    from meltran_viz.motion_samples import sample_motion
+
+    r = walk(name)
+    s = sample_motion(r.log.traces, r.params.dt_control, 2)
+    rows = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    assert len(rows) == len(s.t) == int(s.counts.sum())
+    rng = np.random.default_rng(5)
+    for k in rng.integers(0, len(s.t), 200):
+        tr, i = rows[k]
+        m, t = tr.motion, float(tr.t[i])
+        assert s.t[k] == t
+        np.testing.assert_allclose(s.hip[:, k], m.hip(t, float(tr.x_rel[i])), atol=1e-12)
+        side = 0 if m.support_foot == "left" else 1
+        assert s.support[k] == side
+        np.testing.assert_allclose(s.soles[side, :, k], m.support, atol=0.0)
+        np.testing.assert_allclose(s.soles[1 - side, :, k], m.tip(t), atol=1e-12)
+        assert s.double[k] or not m.both_feet(t)
