@@ -149,16 +149,19 @@ def flat_feet_poses(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, sole
         th, sh, ft = chain.leg_links[leg]
         hx, hz = _turn(cp, sp, chain.offsets[th], bx, bz)
         dx, dz = soles[k, 0] - hx, soles[k, 1] + chain.ankle_height - hz
-        r2 = dx * dx + dz * dz
-        ck = np.clip((r2 - (l1 * l1 + l2 * l2)) * (0.5 / (l1 * l2)), -1.0, 1.0)  # cos of the knee angle
+        ck = dx * dx
+        ck += dz * dz  # the hip-ankle distance squared, then the cosine of the knee angle:
+        r_inv = 1.0 / np.sqrt(ck)
+        ck -= l1 * l1 + l2 * l2
+        ck *= 0.5 / (l1 * l2)
+        np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)
         sk = np.sqrt(1.0 - ck * ck)
         knee = np.arccos(ck)
-        thigh = np.arctan2(-dx, -dz) - np.arctan2(l2 * sk, l1 + l2 * ck)  # world angle of the thigh
-        r_inv = 1.0 / np.sqrt(r2)
         rho_inv = 1.0 / np.sqrt((l1 * l1 + l2 * l2) + (2.0 * l1 * l2) * ck)  # 1 / the hip-ankle distance
-        s_psi, c_psi = dx * -r_inv, dz * -r_inv
-        c_b, s_b = (l1 + l2 * ck) * rho_inv, (l2 * rho_inv) * sk
+        s_psi, c_psi = dx * -r_inv, dz * -r_inv  # the hip-ankle direction is (-sin psi, -cos psi)
+        c_b, s_b = (l1 + l2 * ck) * rho_inv, (l2 * rho_inv) * sk  # beta: the thigh's angle to it
         c_t, s_t = c_psi * c_b + s_psi * s_b, s_psi * c_b - c_psi * s_b
+        thigh = np.arctan2(s_t, c_t)  # world angle of the thigh, psi - beta
         yield Pose(hx, hz, *_turn(c_t, s_t, chain.lever[th], hx, hz), thigh, thigh - pitch)
         kx, kz = _turn(c_t, s_t, chain.offsets[sh], hx, hz)
         c_s, s_s = c_t * ck - s_t * sk, s_t * ck + c_t * sk
@@ -173,14 +176,10 @@ def flat_feet_links(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, sole
 
 
 def second_difference(a: np.ndarray, scale: float) -> np.ndarray:
-    """scale * (a[k+1] - 2 a[k] + a[k-1]) along the last axis (the end samples take their neighbour's value)."""
-    out = np.empty_like(a)
-    mid = out[..., 1:-1]
-    np.add(a[..., 2:], a[..., :-2], out=mid)
-    mid -= a[..., 1:-1]
-    mid -= a[..., 1:-1]
-    mid *= scale
-    out[..., 0], out[..., -1] = out[..., 1], out[..., -2]
+    """scale * (a[k+1] - 2 a[k] + a[k-1]) at the interior samples k = 1 .. N-2 (N-2 values)."""
+    d = a[1:] - a[:-1]
+    out = d[1:] - d[:-1]
+    out *= scale
     return out
 
 
@@ -209,38 +208,54 @@ class Loads:
 
 
 def newton_euler(chain: PlanarChain, poses: Iterable[Pose], dt: float) -> Loads:
-    """Newton-Euler per link, one link at a time: f = m (a - g), moment about the origin z f_x - x f_z + I alpha
-    (second differences, 3-point stencil). Each joint's torque (before the ground) balances the moment, about
-    its axis, of what its distal links need: each link adds its share to every joint above it in its leg."""
+    """Newton-Euler per link: f = m (a - g), moment about the origin z f_x - x f_z + I alpha (3-point second
+    differences; the end samples take their neighbour's values). A joint's torque (before the ground's push)
+    balances the moment, about its axis, of what the links below it in its leg need."""
     h2 = 1.0 / (dt * dt)
-    n = -1
-    tau = dq = fx_all = fz_all = mo_all = np.empty(0)
-    joints: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {leg: [] for leg in LEGS}
-    for i, pose in enumerate(poses):
-        m = float(chain.mass[i])
-        fx = second_difference(pose.com_x, m * h2)
-        fz = second_difference(pose.com_z, m * h2)
-        fz += m * GRAVITY
-        mo = pose.com_z * fx
-        mo -= pose.com_x * fz
-        if pose.angle is not None:
-            mo += second_difference(pose.angle, float(chain.inertia[i]) * h2)
-        if i == 0:
-            n = len(fx)
-            fx_all, fz_all, mo_all, tau, dq = fx, fz, mo, np.zeros((6, n)), np.empty((6, n))
-            continue
-        fx_all += fx
-        fz_all += fz
-        mo_all += mo
-        leg, depth = chain.leg_of[i]
-        joints[leg].append((pose.origin_x, pose.origin_z))
-        dq[chain.leg_joints[leg][depth]] = first_difference(pose.joint, dt)
-        for j, (ox, oz) in enumerate(joints[leg]):  # this link's share of every joint above it
-            row = tau[chain.leg_joints[leg][j]]
-            row += mo
-            row -= oz * fx
-            row += ox * fz
-    return Loads(fx_all, fz_all, mo_all, tau, {leg: tuple(v) for leg, v in joints.items()}, dq)
+    it = iter(poses)
+    fx, fz, mo = _link_loads(chain, 0, next(it), h2)  # the body
+    n = len(fx) + 2
+    total = np.empty((3, n))
+    tau, dq = np.empty((6, n)), np.empty((6, n))
+    total[0, 1:-1], total[1, 1:-1], total[2, 1:-1] = fx, fz, mo
+    joints: dict[str, tuple[tuple[np.ndarray, np.ndarray], ...]] = {}
+    for leg in LEGS:
+        links = chain.leg_links[leg]
+        legs = [(i, next(it)) for i in links]
+        loads = [_link_loads(chain, i, pose, h2) for i, pose in legs]
+        sfx, sfz, smo = (x.copy() for x in loads[-1])
+        for depth in (2, 1, 0):  # from the ankle up: add the link, then balance about its joint
+            if depth < 2:
+                sfx += loads[depth][0]
+                sfz += loads[depth][1]
+                smo += loads[depth][2]
+            pose, col = legs[depth][1], chain.leg_joints[leg][depth]
+            row = tau[col, 1:-1]
+            np.multiply(pose.origin_x[1:-1], sfz, out=row)
+            row += smo
+            row -= pose.origin_z[1:-1] * sfx
+            np.subtract(pose.joint[2:], pose.joint[:-2], out=dq[col, 1:-1])
+        total[0, 1:-1] += sfx
+        total[1, 1:-1] += sfz
+        total[2, 1:-1] += smo
+        joints[leg] = tuple((pose.origin_x, pose.origin_z) for _, pose in legs)
+    dq[:, 1:-1] *= 0.5 / dt
+    for a in (total, tau, dq):
+        a[:, 0], a[:, -1] = a[:, 1], a[:, -2]
+    return Loads(total[0], total[1], total[2], tau, joints, dq)
+
+
+def _link_loads(chain: PlanarChain, i: int, pose: Pose, h2: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(m a_x, m (a_z + g), moment about the origin) [N], [N m] link i needs at the interior samples."""
+    m = float(chain.mass[i])
+    fx = second_difference(pose.com_x, m * h2)
+    fz = second_difference(pose.com_z, m * h2)
+    fz += m * GRAVITY
+    mo = pose.com_z[1:-1] * fx
+    mo -= pose.com_x[1:-1] * fz
+    if pose.angle is not None:
+        mo += second_difference(pose.angle, float(chain.inertia[i]) * h2)
+    return fx, fz, mo
 
 
 def joint_torques(
