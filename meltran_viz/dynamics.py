@@ -156,17 +156,24 @@ def _contacts(
     ``moment``: a force share w at sole point (x, z) gives w (z F_x - x F_z)."""
     safe_fz = np.where(np.abs(fz) > 1e-9, fz, 1e-9)
     sole_x, sole_z = kin.soles[:, 0], kin.soles[:, 1]  # (2, N)
-    own = sole_z * fx - sole_x * fz  # (2, N) moment if a sole carried it all at its centre
-    alpha = (kin.support == 0).astype(float)
-    if kin.double.any():
+    shifted = sole_z * fx  # (2, N) the ZMP if sole k carried the whole reaction
+    shifted -= moment
+    shifted /= safe_fz
+    left = kin.support == 0
+    share = np.stack([left, ~left]).astype(float)  # single support: the support sole carries it all
+    cop, zmp = np.where(share > 0.0, shifted, np.nan), np.where(left, shifted[0], shifted[1])
+    both = np.flatnonzero(kin.double)
+    if len(both):  # shared: each sole at its centre if that balances the moment, else the nearer one alone
+        x, z, f_x, f_z, m = sole_x[:, both], sole_z[:, both], fx[both], fz[both], moment[both]
+        own = z * f_x - x * f_z  # (2, n) moment if a sole carried it all at its centre
         denom = own[0] - own[1]
-        split = np.where(np.abs(denom) > 1e-12, (moment - own[1]) / np.where(denom == 0, 1.0, denom), 0.5)
-        alpha = np.where(kin.double, np.clip(split, 0.0, 1.0), alpha)
-    share = np.stack([alpha, 1.0 - alpha])
-    shifted = (sole_z * fx - moment) / safe_fz  # (2, N) the whole reaction on sole k
-    cop = np.where(share >= 1.0, shifted, sole_x)
-    cop[share <= 0.0] = np.nan
-    zmp = np.where(share > 0.0, share * cop, 0.0).sum(0)
+        split = np.where(np.abs(denom) > 1e-12, (m - own[1]) / np.where(denom == 0, 1.0, denom), 0.5)
+        alpha = np.clip(split, 0.0, 1.0)
+        part = np.stack([alpha, 1.0 - alpha])
+        c = np.where(part >= 1.0, shifted[:, both], x)
+        c[part <= 0.0] = np.nan
+        share[:, both], cop[:, both] = part, c
+        zmp[both] = np.where(part > 0.0, part * c, 0.0).sum(0)
     return share, cop, zmp
 
 

@@ -183,17 +183,6 @@ def second_difference(a: np.ndarray, scale: float) -> np.ndarray:
     return out
 
 
-def first_difference(a: np.ndarray, dt: float) -> np.ndarray:
-    """d a / dt along the last axis (central differences, one-sided at the ends)."""
-    out = np.empty_like(a)
-    mid = out[..., 1:-1]
-    np.subtract(a[..., 2:], a[..., :-2], out=mid)
-    mid *= 0.5 / dt
-    out[..., 0] = (a[..., 1] - a[..., 0]) / dt
-    out[..., -1] = (a[..., -1] - a[..., -2]) / dt
-    return out
-
-
 @dataclass(frozen=True)
 class Loads:
     """What the links need at N samples, summed: the ground must supply fx, fz [N] and the moment about the
