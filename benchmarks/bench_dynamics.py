@@ -2,9 +2,10 @@
 
 Run from the checkout: ``python benchmarks/bench_dynamics.py [--repeats 5]``. For each course it times, over
 repeats, the point-mass walk (``simulate``) and then the verdict computed from its log (the result's lazy
-``dynamics``), in CPU time (``time.process_time``) and wall time, and prints median, range and the ratio
-verdict / walk. The verdict is computed when the result is read, so the walk's own speed benchmark
-(bench_walk.py) does not include it.
+``dynamics``), in CPU time (``time.process_time``) and wall time, and prints median and range, the verdict's
+CPU and wall time per simulated second, the ratio verdict / walk, and the verdict's CPU per simulated second
+as a share of a walk running 1,000x faster than real time (1 ms of CPU per simulated second; issue 8's aim:
+at most 20 %). The verdict is computed when the result is read, so bench_walk.py does not include it.
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ def _timed(run: object) -> tuple[float, float, object]:
     return time.process_time() - cpu, time.perf_counter() - wall, value
 
 
-def _stats(values: list[float]) -> str:
-    return f"{statistics.median(values) * 1e3:7.1f} ms [{min(values) * 1e3:.1f}, {max(values) * 1e3:.1f}]"
+def _stats(values: list[float], unit: str = "ms", scale: float = 1e3) -> str:
+    return f"{statistics.median(values) * scale:7.2f} {unit} [{min(values) * scale:.2f}, {max(values) * scale:.2f}]"
 
 
 def main() -> None:
@@ -52,13 +53,14 @@ def main() -> None:
             verdict_wall.append(w)
             summary = f"{result.sim_time:.1f} s simulated, {len(verdict.t)} ticks, {verdict.summary()}"  # type: ignore[attr-defined]
         ratios = [v / w for v, w in zip(verdict_cpu, walk_cpu, strict=True)]
+        sim = result.sim_time  # type: ignore[attr-defined]
+        per_cpu, per_wall = [c / sim for c in verdict_cpu], [w / sim for w in verdict_wall]
         print(f"{name}: {summary}")
         print(f"  walk    CPU {_stats(walk_cpu)}   wall {_stats(walk_wall)}")
         print(f"  verdict CPU {_stats(verdict_cpu)}   wall {_stats(verdict_wall)}")
-        print(
-            f"  verdict / walk (CPU): median {statistics.median(ratios) * 100:.0f} %"
-            f" [{min(ratios) * 100:.0f}, {max(ratios) * 100:.0f}]"
-        )
+        print(f"  verdict per simulated second: CPU {_stats(per_cpu)}   wall {_stats(per_wall)}")
+        print(f"  verdict / walk (CPU): {_stats(ratios, '%', 100.0)}")
+        print(f"  verdict / a 1,000x-real-time walk (CPU): {_stats(per_cpu, '%', 1e5)}")
 
 
 if __name__ == "__main__":
