@@ -31,7 +31,17 @@ import numpy as np
 from .log import WalkLog
 from .motion_samples import MotionSamples, sample_motion
 from .params import WalkParams
-from .planar import Links, PlanarChain, Pose, chain_of, flat_feet_links, flat_feet_poses, joint_torques, newton_euler
+from .planar import (
+    Links,
+    PlanarChain,
+    Pose,
+    chain_of,
+    flat_feet_links,
+    flat_feet_poses,
+    joint_rows,
+    joint_torques,
+    newton_euler,
+)
 from .plant import Trace
 from .robot import MeltranModel
 from .terrain import Terrain
@@ -140,13 +150,13 @@ def inverse_dynamics(kin: Kinematics, chain: PlanarChain, poses: Iterable[Pose] 
     """
     if poses is None:
         assert kin.links is not None
-        poses = kin.links.poses
+        poses = (kin.links.body, *kin.links.legs)
     loads = newton_euler(chain, poses, kin.dt)
     fx, fz = loads.fx, loads.fz
     share, cop, zmp = _contacts(kin, fx, fz, loads.moment)
     px = np.where(share > 0.0, cop, 0.0)
     tau = joint_torques(chain, loads, (share * fx, share * fz, px, kin.soles[:, 1]))
-    return Wrenches(fx, fz, zmp, cop, share, tau, loads.dq)
+    return Wrenches(fx, fz, zmp, cop, share, tau, joint_rows(chain, loads.dq))
 
 
 def _contacts(
@@ -203,11 +213,10 @@ def contact_wrenches(
 
 def _sole_ends(kin: Kinematics, chain: PlanarChain) -> np.ndarray:
     """(2, 2, N) [m] world x of the heel [:, 0] and toe [:, 1] of each sole (centre -+ d along the sole)."""
+    assert kin.links is not None  # simulated q
+    c = np.cos(kin.links.foot_angle())  # (2, N)
     out = np.empty((2, 2, len(kin.t)))
-    for k, leg in enumerate(("left", "right")):
-        assert kin.links is not None  # simulated q
-        c = np.cos(kin.links.angle(chain.foot_link[leg]))
-        out[k, 0], out[k, 1] = kin.soles[k, 0] - chain.d * c, kin.soles[k, 0] + chain.d * c
+    out[:, 0], out[:, 1] = kin.soles[:, 0] - chain.d * c, kin.soles[:, 0] + chain.d * c
     return out
 
 

@@ -64,15 +64,16 @@ def test_flat_feet_links_match_the_leg_ik_and_the_chain() -> None:
     r = walk("stepping")
     kin = kinematics(r, model)
     assert kin.links is not None
-    body = kin.links.poses[0]
+    body = kin.links.body
     hip = np.stack([body.origin_x, body.origin_z])  # hip frame = body origin in this URDF
     q, _ = model.configurations(hip.T, body.joint, kin.soles[0].T, kin.soles[1].T)
     np.testing.assert_allclose(kin.q, q, atol=1e-9)
     generic = dyn.PlanarChain(model).links(q)
-    for i, (fast, slow) in enumerate(zip(kin.links.poses, generic.poses, strict=True)):
+    pairs = zip((kin.links.body, *kin.links.legs), (generic.body, *generic.legs), strict=True)
+    for i, (fast, slow) in enumerate(pairs):
         for name in ("origin_x", "origin_z", "com_x", "com_z", "joint"):
             np.testing.assert_allclose(getattr(fast, name), getattr(slow, name), atol=1e-9, err_msg=f"{i} {name}")
-        np.testing.assert_allclose(kin.links.angle(i), generic.angle(i), atol=1e-9)
+    np.testing.assert_allclose(kin.links.foot_angle(), generic.foot_angle(), atol=1e-9)
 
 
 def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
