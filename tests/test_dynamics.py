@@ -38,20 +38,42 @@ def block_terrain() -> Terrain:
 
 
 def test_planar_newton_euler_matches_pinocchio_rnea() -> None:
-    """At ticks of a walk in single support, the vectorised joint torques and ZMP equal MeltranModel's RNEA ones."""
+    """At random samples of a walk in single support, the vectorised joint torques, ground force and ZMP equal
+    MeltranModel's RNEA ones for the same motion (q and its 3-point finite differences)."""
     model = default_model()
     kin = kinematics(walk("paper_stairs"), model)
     w = dyn.inverse_dynamics(kin, dyn.PlanarChain(model))
-    v = np.gradient(kin.q, kin.dt, axis=0)
-    a = np.gradient(v, kin.dt, axis=0)
-    ticks = [i for i in range(50, len(kin.t) - 50, 397) if not kin.double[i]]
+    q, h = kin.q, kin.dt
+    rng = np.random.default_rng(8)
+    ticks = [int(i) for i in rng.integers(50, len(kin.t) - 50, 40) if not kin.double[i]]
     assert len(ticks) > 10
     for i in ticks:
+        v = (q[i + 1] - q[i - 1]) / (2 * h)
+        a = (q[i + 1] - 2 * q[i] + q[i - 1]) / (h * h)
         support = "left" if kin.support[i] == 0 else "right"
-        np.testing.assert_allclose(w.tau[i], model.joint_torques(kin.q[i], v[i], a[i], support), atol=2e-3)
-        fx, fz, _ = model.contact_wrench(kin.q[i], v[i], a[i], support)
-        np.testing.assert_allclose(w.force[i], (fx, fz), atol=0.01)  # FD of link CoMs vs of q: O(dt^2)
-        assert w.zmp[i] == pytest.approx(model.zmp(kin.q[i], v[i], a[i], support), abs=1e-3)
+        np.testing.assert_allclose(w.tau[:, i], model.joint_torques(q[i], v, a, support), atol=2e-3)
+        fx, fz, _ = model.contact_wrench(q[i], v, a, support)
+        np.testing.assert_allclose((w.fx[i], w.fz[i]), (fx, fz), atol=0.01)  # FD of link CoMs vs of q: O(dt^2)
+        assert w.zmp[i] == pytest.approx(model.zmp(q[i], v, a, support), abs=1e-3)
+
+
+def test_flat_feet_links_match_the_leg_ik_and_the_chain() -> None:
+    """The unit-vector IK of planar.flat_feet_links gives MeltranModel.configurations' q and the same link
+    poses as the generic chain recursion from that q."""
+    model = default_model()
+    r = walk("stepping")
+    kin = kinematics(r, model)
+    assert kin.links is not None
+    body = kin.links.body
+    hip = np.stack([body.origin_x, body.origin_z])  # hip frame = body origin in this URDF
+    q, _ = model.configurations(hip.T, body.joint, kin.soles[0].T, kin.soles[1].T)
+    np.testing.assert_allclose(kin.q, q, atol=1e-9)
+    generic = dyn.PlanarChain(model).links(q)
+    pairs = zip((kin.links.body, *kin.links.legs), (generic.body, *generic.legs), strict=True)
+    for i, (fast, slow) in enumerate(pairs):
+        for name in ("origin_x", "origin_z", "com_x", "com_z", "joint"):
+            np.testing.assert_allclose(getattr(fast, name), getattr(slow, name), atol=1e-9, err_msg=f"{i} {name}")
+    np.testing.assert_allclose(kin.links.foot_angle(), generic.foot_angle(), atol=1e-9)
 
 
 def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
@@ -59,10 +81,11 @@ def _still(model: MeltranModel, z: np.ndarray) -> dyn.Kinematics:
     n = len(z)
     q = np.tile(model.standing(0.0, 0.0), (n, 1))
     q[:, 1] += z - z[0]
-    soles = np.zeros((n, 2, 2))
-    soles[:, :, 1] = (z - z[0])[:, None]
+    soles = np.zeros((2, 2, n))
+    soles[:, 1] = z - z[0]
     ones = np.ones(n, dtype=bool)
-    return dyn.Kinematics(0.001, np.arange(n) * 0.001, q, soles, np.ones(n, dtype=np.int8), ~ones, ones)
+    links = dyn.PlanarChain(model).links(q)
+    return dyn.Kinematics(0.001, np.arange(n) * 0.001, links, soles, np.ones(n, dtype=np.int8), ~ones, ones)
 
 
 def test_closed_forms_standing_and_free_fall() -> None:
@@ -116,7 +139,7 @@ def test_swing_clears_a_block_it_sensed_by_the_margin() -> None:
     model = default_model()
     kin = kinematics(r, model)
     i = np.arange(len(kin.t))
-    sole = kin.soles[i, 1 - kin.support]
+    sole = kin.soles[1 - kin.support, :, i]
     over = ~kin.double & (sole[:, 0] + model.d > 0.65) & (sole[:, 0] - model.d < 0.71)
     assert over.sum() > 20
     assert (sole[over, 1] - 0.04).min() >= r.params.swing_margin - 0.001
@@ -199,3 +222,73 @@ def test_parameters_beyond_the_motors_are_refused() -> None:
         simulate(Terrain.load(preset_path("flat")), fast)
     nominal = dyn.nominal_step(WalkParams(), default_model())
     assert all(j.speed_max < j.speed_limit and j.torque_max < j.torque_limit for j in nominal.joints.values())
+
+
+def test_a_multibody_walk_is_judged_from_its_simulated_contact_forces() -> None:
+    """A multibody walk's verdict reads what the plant simulated: the ZMP is the centre of pressure of the
+    contact forces at heel and toe, the normal force their sum, the torques the applied (saturated) motor
+    torques and the speeds the simulated joint velocities, all at the 2 ms samples."""
+    r = walk("flat", plant="multibody")
+    d, model = r.dynamics, default_model()
+    assert r.outcome == "goal" and d is not None and d.plant == "multibody"
+    ticks = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    assert len(ticks) == len(d.t)
+    forces = np.array([tr.forces[i] for tr, i in ticks])  # type: ignore[index]
+    assert d.normal_force_min == pytest.approx(forces[..., 1].sum(1).min(), rel=1e-12)
+    tau = np.abs(np.array([tr.tau[i] for tr, i in ticks]))  # type: ignore[index]
+    speed = np.abs(np.array([tr.v[i][3:] for tr, i in ticks]))  # type: ignore[index]
+    for j, name in enumerate(model.joint_names):
+        assert d.joints[name].torque_max == pytest.approx(tau[:, j].max(), rel=1e-12)
+        assert d.joints[name].speed_max == pytest.approx(speed[:, j].max(), rel=1e-12)
+    rng = np.random.default_rng(3)
+    for k in rng.integers(0, len(d.t), 25):
+        contacts = dyn.contact_forces_at(r.log, float(d.t[k]), model)
+        fz = sum(f[1] for _, f in contacts)
+        assert fz > 0.0
+        assert d.zmp[k] == pytest.approx(sum(p[0] * f[1] for p, f in contacts) / fz, abs=1e-9)
+        lo, hi = d.polygon[k]
+        assert lo - 1e-9 <= d.zmp[k] <= hi + 1e-9  # real contact forces keep their centre inside the soles
+    doc = r.to_json()["dynamics"]
+    assert doc["plant"] == "multibody" and set(doc["joints"]) == set(model.joint_names)
+
+
+def test_a_multibody_walk_faster_than_the_motors_is_a_speed_violation(tmp_path: Path) -> None:
+    """The multibody walk judged against a URDF with a third of the speed limits: its simulated joint speeds
+    exceed them, a speed violation at the first sample that does."""
+    text = urdf_path().read_text(encoding="utf-8")
+    slow = re.sub(r'velocity="([0-9.]+)"', lambda m: f'velocity="{float(m.group(1)) / 3:g}"', text)
+    path = tmp_path / "meltran2.urdf"
+    path.write_text(slow, encoding="utf-8")
+    model = MeltranModel(path)
+    r = walk("flat", plant="multibody")
+    assert r.truth is not None
+    verdict = dyn.judge(r.log, r.params, model, r.truth, plant="multibody")
+    v = verdict.first_violation
+    assert v is not None and v.kind == "speed" and "limit" in v.detail
+    limits = np.asarray(model.model.velocityLimit[3:])
+    ticks = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    first = next(float(tr.t[i]) for tr, i in ticks if (np.abs(tr.v[i][3:]) > limits).any())  # type: ignore[index]
+    assert v.t == pytest.approx(first)
+
+
+@pytest.mark.parametrize("name", ["paper_stairs", "ditch_stop"])
+def test_sampled_motion_is_the_motion_of_each_stretch(name: str) -> None:
+    """motion_samples evaluates all samples at once what each stretch's Motion gives one instant at a time:
+    the hip (``Motion.hip``), the support sole where it stands and the swing sole on its path (``Motion.tip``)."""
+    from meltran_viz.motion_samples import sample_motion
+
+    r = walk(name)
+    s = sample_motion(r.log.traces, r.params.dt_control, 2)
+    rows = [(tr, i) for tr in r.log.traces for i in range(len(tr.t)) if round(tr.t[i] / 0.001) % 2 == 0]
+    assert len(rows) == len(s.t) == int(s.counts.sum())
+    rng = np.random.default_rng(5)
+    for k in rng.integers(0, len(s.t), 200):
+        tr, i = rows[k]
+        m, t = tr.motion, float(tr.t[i])
+        assert s.t[k] == t
+        np.testing.assert_allclose(s.hip[:, k], m.hip(t, float(tr.x_rel[i])), atol=1e-12)
+        side = 0 if m.support_foot == "left" else 1
+        assert s.support[k] == side
+        np.testing.assert_allclose(s.soles[side, :, k], m.support, atol=0.0)
+        np.testing.assert_allclose(s.soles[1 - side, :, k], m.tip(t), atol=1e-12)
+        assert s.double[k] or not m.both_feet(t)
