@@ -12,8 +12,14 @@ cycle). The controller is the paper's:
   the hip height on the constraint line (§4(a)) at the measured x, the body
   upright, the swing sole on its path, the support sole where the robot believes it is.
 - §4, eq (2): the support ankle adds the ankle torque u1 of the AnklePID, from the
-  measured CoM relative to the support sole. It is eq (2) alone that moves the
-  CoM along x, as in the paper's point-mass model.
+  measured hip relative to the support sole. It is eq (2) alone that moves the
+  body along x, as in the paper's point-mass model. §4 takes the hip as the CoM,
+  and the planned motion (the orbit of eq (3), the swing path) puts the *hip* on
+  the orbit, so the loop measures the hip: the robot's own CoM also carries the
+  swing leg, which shifts it by up to a centimetre against the hip within a
+  step, and a loop on it reads that shift as a tracking error (with kP = 840
+  N m/m a few mm saturate the ankle at m g d, the ZMP on the heel: the sole tipped
+  over on ``paper_stairs``' step down).
 
 The joint PD is integrated implicitly (its stiffness and damping enter the step's
 mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms.
@@ -103,15 +109,21 @@ class MultibodyPlant:
         self.k, self.u1, self.support = 0, 0.0, motion.support_foot  # k: servo ticks so far (t = k dt)
         self._forces = np.zeros((len(points), 2))
         self._soles: dict[str, tuple[float, float, float]] = {}
-        self._com_x = self._com_v = 0.0
+        self._hip_x = self._hip_v = 0.0
         self._kp, self._kd = self._gain_vectors(gains)
         self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
+        self._hip_in_body = self._hip_offset()
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
         self._ref: tuple[float, float] = (0.0, 0.0)
+
+    def _hip_offset(self) -> tuple[float, float]:
+        """[m] body-frame (x, z) of the hip: its world position is q[:2] + R(pitch) of it."""
+        zero = np.zeros(self.model.nq)
+        return self.robot.hip_position(zero)
 
     @property
     def t(self) -> float:
@@ -141,8 +153,10 @@ class MultibodyPlant:
     def _measure(self) -> None:
         """Kinematics and dynamics terms at the current (q, v): the one Pinocchio pass of a tick."""
         self.stepper.prepare(self.q, self.v)
-        self._com_x = float(self.data.com[0][0])  # [m] world CoM x
-        self._com_v = float(self.data.vcom[0][0])  # [m/s]
+        (hx, hz), (v_x, v_pitch) = self._hip_in_body, (float(self.v[0]), float(self.v[2]))
+        c, s = math.cos(self.q[2]), math.sin(self.q[2])
+        self._hip_x = float(self.q[0]) + c * hx + s * hz  # [m] world hip x (the CoM of §4)
+        self._hip_v = v_x + (-s * hx + c * hz) * v_pitch  # [m/s] its speed
         points = self.stepper.positions  # heel and toe of each sole: the sole centre is their midpoint
         self._soles = {}
         for k, leg in enumerate(LEGS):
@@ -154,16 +168,16 @@ class MultibodyPlant:
         """World (x, z) [m] and pitch [rad] of a sole frame at the current q."""
         return self._soles[leg]
 
-    def _com(self) -> tuple[float, float]:
-        """World CoM x [m] and its speed [m/s]."""
-        return self._com_x, self._com_v
+    def _hip(self) -> tuple[float, float]:
+        """World x [m] of the hip (the CoM of §4, module docstring) and its speed [m/s]."""
+        return self._hip_x, self._hip_v
 
     def state(self) -> BodySample:
         """The state now."""
-        com_x, vx = self._com()
+        hip_x, vx = self._hip()
         return BodySample(
             t=self.t,
-            x_rel=com_x - self._sole(self.support)[0],
+            x_rel=hip_x - self._sole(self.support)[0],
             vx=vx,
             hip=self.robot.hip_position(self.q),
             pitch=float(self.q[2]),
@@ -294,8 +308,8 @@ class MultibodyPlant:
         return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
-        com_x, vx = self._com()
-        x_rel = com_x - self._sole(motion.support_foot)[0]
+        hip_x, vx = self._hip()
+        x_rel = hip_x - self._sole(motion.support_foot)[0]
         self._ref = motion.reference(self.t)
         u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
         limit = self._ankle_limit(motion)
@@ -344,8 +358,8 @@ class MultibodyPlant:
         return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
 
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
-        com_x, vx = self._com()
-        x_rel = com_x - self._sole(motion.support_foot)[0]
+        hip_x, vx = self._hip()
+        x_rel = hip_x - self._sole(motion.support_foot)[0]
         q, v, forces = self.q.copy(), self.v.copy(), self._forces.copy()
         return (self.t, x_rel, vx, self.u1, q, v, tau, forces, self._ref[0], self._ref[1])
 

@@ -145,14 +145,39 @@ def test_robot_stands_still_for_10_s(robot: MeltranModel) -> None:
     assert weight == pytest.approx(robot.mass * GRAVITY, rel=1e-3)
 
 
-def test_eq2_moves_the_com_to_its_reference(robot: MeltranModel) -> None:
-    """The support ankle's eq (2) torque brings the CoM to x_bar = 1 cm ahead of the sole (ANKLE_SIGN is right)."""
+def test_eq2_moves_the_hip_to_its_reference(robot: MeltranModel) -> None:
+    """The support ankle's eq (2) torque brings the hip (§4's CoM) to x_bar = 1 cm ahead of the sole (ANKLE_SIGN)."""
     params = WalkParams()
     plant = MultibodyPlant(params, robot, _rest(params), FLAT, q0=robot.standing(0.0, 0.0, params.y_c))
     stretch = plant.advance(2.0, _rest(params, x_bar=0.01), np.array([0.01, 2.0]))
     start, end = stretch.samples
     assert abs(start.x_rel) < 2e-3
     assert end.x_rel == pytest.approx(0.01, abs=2e-4)
+
+
+def test_eq2_tracks_the_hip_not_the_swing_legs_com(robot: MeltranModel) -> None:
+    """Standing on the left foot while the right sole swings 15 cm forward, eq (2) keeps the hip at x_bar.
+
+    §4 takes the hip as the CoM and the planned motion puts the hip on the orbit; the robot's own CoM
+    moves with the swing leg (several mm here), and a loop on it would pull the hip back by as much.
+    """
+    params = WalkParams()
+    line = ConstraintLine((0.0, params.y_c), (1.0, params.y_c))
+    x = Profile((Quintic.between(0.0, 0.6, (0.0, 0.0, 0.0), (0.15, 0.0, 0.0)),))
+    z = Profile(
+        (Quintic.between(0.0, 0.3, (0.0, 0.0, 0.0), (0.03, 0.0, 0.0)),
+         Quintic.between(0.3, 0.6, (0.03, 0.0, 0.0), (0.0, 0.0, 0.0)))
+    )  # fmt: skip
+    swing = SwingPath((0.0, 0.0), (0.15, 0.0), 0.0, 0.6, 0.03, x, z)
+    motion = Motion("left", (0.0, 0.0), Orbit(0.0, 0.0, 0.0, params.t_c), 0.0, line, None, 1e9, swing, (0.0, 0.0))
+    plant = MultibodyPlant(params, robot, motion, FLAT, q0=robot.standing(0.0, 0.0, params.y_c))
+    stretch = plant.advance(0.55, motion, np.array([0.55]))  # before the swing sole lands
+    assert stretch.fall is None
+    end = stretch.samples[0]
+    assert abs(end.hip[0]) < 1e-3  # the hip held over the sole (at x = 0)
+    assert end.q is not None
+    com_shift = robot.com(end.q)[0] - end.hip[0]
+    assert com_shift > 3e-3  # while the robot's own CoM moved ahead with the leg
 
 
 def test_a_hard_push_tips_the_robot_over(robot: MeltranModel) -> None:
