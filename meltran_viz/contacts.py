@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -55,9 +56,8 @@ _FRAMES = np.array(
 )
 
 
-@dataclass(frozen=True)
-class Contact:
-    """One candidate contact of a step: a point against one surface."""
+class Contact(NamedTuple):
+    """One candidate contact of a step: a point against one surface (a named tuple: a step makes several)."""
 
     point: int  # index of the contact point
     kind: int  # TREAD, RISER_BACK or RISER_FRONT
@@ -179,9 +179,11 @@ class ContactStepper:
         self.settings.absolute_complementarity_tol = 1e-9
         self.settings.relative_feasibility_tol = 1e-8
         self.settings.relative_complementarity_tol = 1e-8
+        self.settings.anderson_capacity = 5  # Anderson acceleration: about half the iterations on these problems
         self.result = pin.ADMMSolverResult()
         self._last_key: tuple[tuple[int, int, int], ...] = ()
         self._last_lam = np.zeros(0)
+        self._damping_key: bytes | None = None  # the damping the model's armature holds
         self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
         self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
         self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
@@ -192,13 +194,12 @@ class ContactStepper:
         return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
 
     def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Compute at (q, v) what a step and its caller read: h, J, CoM and the points' positions."""
+        """Compute at (q, v) what a step and its caller read: h, J and the points' positions."""
         model, data = self.model, self.data
-        pin.centerOfMass(model, data, q, v, False)
-        pin.computeJointJacobians(model, data, q)
+        pin.computeJointJacobians(model, data, q)  # forward kinematics and the joint Jacobians
         pin.nonLinearEffects(model, data, q, v)
-        places = [pin.updateFramePlacement(model, data, f).translation for f in self.frames]
-        self.positions = [(float(t[0]), float(t[2])) for t in places]
+        update = pin.updateFramePlacement
+        self.positions = [(float(t[0]), float(t[2])) for t in (update(model, data, f).translation for f in self.frames)]
 
     def step(
         self,
@@ -215,35 +216,62 @@ class ContactStepper:
         model, data, dt = self.model, self.data, self.dt
         if not prepared:
             self.prepare(q, v)
-        model.armature = self._armature if damping is None else self._armature + dt * damping
-        pin.computeMinverse(model, data, q)  # M_eff^-1: the damping enters as armature
+        key = None if damping is None else damping.tobytes()
+        if key != self._damping_key:  # M_eff changes with the damping only: set the armature when it does
+            model.armature = self._armature if damping is None else self._armature + dt * damping
+            self._damping_key = key
+        pin.computeMinverse(model, data, q)  # M_eff^-1 (upper triangle): the damping enters as armature
         upper = data.Minv
         m_inv = np.where(self._upper, upper, upper.T)
         v_free = v + dt * (m_inv @ (tau - data.nle))
-        contacts: list[Contact] = []
-        for k, (x, z) in enumerate(self.positions):
-            contacts.extend(self.ground.contacts(k, x, z))
-        for heel, toe in self.soles:
-            contacts.extend(self.ground.under(heel, toe, self.positions[heel], self.positions[toe]))
-        forces = np.zeros((len(self.frames), 2))
+        contacts = self._candidates()
         if not contacts:
+            forces = np.zeros((len(self.frames), 2))
             return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
-        frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
-        jac = np.matmul(frames, self._linear_jacobians(contacts)).reshape(-1, model.nv)
+        jac = self._jacobian(contacts)  # (3n, nv) rows (tangent 1, tangent 2, normal) of each contact
+        m_jt = m_inv @ jac.T  # (nv, 3n)
         g = jac @ v_free
         g[2::3] += [(c.phi / dt if c.phi > 0 else max(self.baumgarte * c.phi / dt, -MAX_PUSH)) for c in contacts]
-        key = tuple((c.point, c.kind, c.other) for c in contacts)
-        if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
+        key_c = tuple((c.point, c.kind, c.other) for c in contacts)
+        if key_c == self._last_key:  # the same contacts as the last step: warm start from its impulses
             self.result.setConstraintImpulseGuess(self._last_lam)
-        lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
-        self._last_key, self._last_lam = key, lam
-        v_next = v_free + m_inv @ (jac.T @ lam)
-        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0, ::2] / dt  # (n, 2) forces in world (x, z)
-        for i, c in enumerate(contacts):  # a corner's force goes to the sole's ends by the lever rule
-            forces[c.point] += (1.0 - c.blend) * world[i]
-            if c.other >= 0:
-                forces[c.other] += c.blend * world[i]
+        lam = self._solve(jac @ m_jt, g, len(contacts))
+        self._last_key, self._last_lam = key_c, lam
+        v_next = v_free + m_jt @ lam
+        forces = self._point_forces(contacts, lam)
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
+
+    def _candidates(self) -> list[Contact]:
+        """The candidate contacts at the prepared q: each point against the surfaces, then corners under soles."""
+        contacts: list[Contact] = []
+        ground, positions = self.ground, self.positions
+        for k, (x, z) in enumerate(positions):
+            contacts.extend(ground.contacts(k, x, z))
+        for heel, toe in self.soles:
+            contacts.extend(ground.under(heel, toe, positions[heel], positions[toe]))
+        return contacts
+
+    def _jacobian(self, contacts: list[Contact]) -> np.ndarray:
+        """(3n, nv) contact-frame Jacobian: each contact's (tangent 1, tangent 2, normal) rows."""
+        points = self._linear_jacobians(contacts)  # (n, 3, nv) world-aligned
+        if any(c.kind != TREAD for c in contacts):  # a riser's frame turns the world axes
+            points = np.matmul(_FRAMES[[c.kind for c in contacts]], points)
+        return points.reshape(-1, self.model.nv)
+
+    def _point_forces(self, contacts: list[Contact], lam: np.ndarray) -> np.ndarray:
+        """(n_points, 2) [N] mean world (x, z) force on each point; a corner's goes to its sole by the lever rule."""
+        out = [[0.0, 0.0] for _ in self.frames]
+        values = (lam / self.dt).tolist()
+        for i, c in enumerate(contacts):
+            t1, n = values[3 * i], values[3 * i + 2]
+            fx, fz = (t1, n) if c.kind == TREAD else ((-n if c.kind == RISER_BACK else n), t1)
+            w = 1.0 - c.blend
+            out[c.point][0] += w * fx
+            out[c.point][1] += w * fz
+            if c.other >= 0:
+                out[c.other][0] += c.blend * fx
+                out[c.other][1] += c.blend * fz
+        return np.array(out)
 
     def _linear_jacobians(self, contacts: list[Contact]) -> np.ndarray:
         """(n, 3, nv) world-aligned linear Jacobians of the contacts' points (a corner's: blended on its sole)."""
