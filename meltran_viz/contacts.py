@@ -30,8 +30,8 @@ World (x, z) in [m], times in [s], impulses in [N s], forces in [N].
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -75,6 +75,9 @@ class Ground:
         self._wall_x = [w[0] for w in self._walls]
         # the top corner of every edge: where a sole resting across the edge is carried
         self.corners = [(x, max(z for z in (zl, zr) if z is not None)) for x, zl, zr in self._walls]
+        self._risers = [(x, *_riser(zl, zr)) for x, zl, zr in self._walls]  # (x, top [m] or None, facing)
+        heights = [seg.height for seg in terrain.segments if seg.height is not None]
+        self._top = max(heights, default=-np.inf)  # [m] the highest tread
 
     def under(self, heel: int, toe: int, a: tuple[float, float], b: tuple[float, float]) -> list[Contact]:
         """Candidate contacts of ground corners strictly between the sole end points ``a``, ``b`` (world x, z)."""
@@ -92,35 +95,27 @@ class Ground:
 
     def contacts(self, index: int, x: float, z: float) -> list[Contact]:
         """Candidate contacts of point ``index`` at world (x, z) [m]."""
+        if z - self._top >= ACTIVE_GAP:  # above every tread and riser: nothing to touch
+            return []
         out = []
         h = self.terrain.height_at(x)
         if h is not None and z - h < ACTIVE_GAP:
             out.append(Contact(index, TREAD, z - h))
         i = bisect_right(self._wall_x, x + RISER_REACH)
-        for x_e, z_l, z_r in self._walls[max(0, i - 2) : i + 1]:
-            if abs(x - x_e) > RISER_REACH:
+        for x_e, high, kind in self._risers[max(0, i - 2) : i + 1]:
+            if abs(x - x_e) > RISER_REACH or high is None or z > high - CORNER:
                 continue
-            low, high = (
-                (z_l, z_r)
-                if (z_l if z_l is not None else -np.inf) < (z_r if z_r is not None else -np.inf)
-                else (z_r, z_l)
-            )
-            if high is None or z > high - CORNER:
-                continue
-            if high == z_r:  # the wall rises ahead: it faces -x
-                out.append(Contact(index, RISER_BACK, x_e - x))
-            else:
-                out.append(Contact(index, RISER_FRONT, x - x_e))
-        inside = [c for c in out if c.phi < 0.0]
-        if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
-            nearest = max(inside, key=lambda c: c.phi)
-            out = [c for c in out if c.phi >= 0.0 or c is nearest]
+            out.append(Contact(index, kind, x_e - x if kind == RISER_BACK else x - x_e))
+        if len(out) > 1:
+            inside = [c for c in out if c.phi < 0.0]
+            if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
+                nearest = max(inside, key=lambda c: c.phi)
+                out = [c for c in out if c.phi >= 0.0 or c is nearest]
         return out
 
 
-@dataclass(frozen=True)
-class StepResult:
-    """One time step of ``ContactStepper``."""
+class StepResult(NamedTuple):
+    """One time step of ``ContactStepper`` (a named tuple: one per servo tick)."""
 
     q: np.ndarray  # (nq,) configuration after the step
     v: np.ndarray  # (nv,) velocity after the step
@@ -276,17 +271,17 @@ class ContactStepper:
     def _linear_jacobians(self, contacts: list[Contact]) -> np.ndarray:
         """(n, 3, nv) world-aligned linear Jacobians of the contacts' points (a corner's: blended on its sole)."""
         model, data, frames = self.model, self.data, self.frames
-        cache: dict[int, np.ndarray] = {}
-
-        def point(k: int) -> np.ndarray:
-            if k not in cache:
-                cache[k] = pin.getFrameJacobian(model, data, frames[k], pin.LOCAL_WORLD_ALIGNED)[:3]
-            return cache[k]
-
-        rows = [
-            point(c.point) if c.other < 0 else (1.0 - c.blend) * point(c.point) + c.blend * point(c.other)
-            for c in contacts
-        ]
+        jacobian, world = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
+        cache = {k: jacobian(model, data, frames[k], world)[:3] for k in {c.point for c in contacts}}
+        rows = []
+        for c in contacts:
+            if c.other < 0:
+                rows.append(cache[c.point])
+            else:
+                other = cache.get(c.other)
+                if other is None:
+                    other = cache[c.other] = jacobian(model, data, frames[c.other], world)[:3]
+                rows.append((1.0 - c.blend) * cache[c.point] + c.blend * other)
         return np.array(rows)
 
     def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
@@ -295,6 +290,14 @@ class ContactStepper:
             pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
         )
         lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
-        if not np.all(np.isfinite(lam)):
+        if not math.isfinite(float(lam.sum())):  # a NaN or an infinity anywhere makes the sum one
             raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
         return lam
+
+
+def _riser(z_left: float | None, z_right: float | None) -> tuple[float | None, int]:
+    """(top [m], facing) of the riser of an edge between treads at z_left, z_right (None: a ditch)."""
+    left = z_left if z_left is not None else -np.inf
+    right = z_right if z_right is not None else -np.inf
+    high = z_right if left < right else z_left
+    return high, (RISER_BACK if high == z_right else RISER_FRONT)

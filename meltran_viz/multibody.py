@@ -63,6 +63,8 @@ GROUNDED_ANKLE_DAMPING = 0.05  # [N m s / rad] the only feedback on a grounded a
 ZMP_MARGIN = 0.8  # [-] share of the half sole d the eq (2) torque may move the ZMP
 ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
 
+_Gains = tuple[list[float], list[float], list[int], np.ndarray]  # kp, kd (six joints), ankles, damping (nv,)
+
 
 @dataclass(frozen=True)
 class ServoGains:
@@ -111,10 +113,11 @@ class MultibodyPlant:
         self._soles: dict[str, tuple[float, float, float]] = {}
         self._hip_x = self._hip_v = 0.0
         self._kp, self._kd = self._gain_vectors(gains)
-        self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
+        self._gain_cache: dict[tuple[str, ...], _Gains] = {}
         self._hip_in_body = self._hip_offset()
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
+        self._limits, self._speeds = self._limit.tolist(), self._speed.tolist()
         self._q_ref_prev: np.ndarray | None = None
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
@@ -266,34 +269,48 @@ class MultibodyPlant:
         return motion.swing is None or motion.both_feet(self.t)
 
     def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles."""
-        dt = self.dt
+        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles.
+
+        A joint whose PD torque would pass its effort limit gets the saturated torque
+        explicitly (no implicit damping); ``_tick`` saturates too a joint that the
+        implicit damping would carry past its limit within the step. Six joints:
+        plain Python floats cost less than numpy's per-call overhead here.
+        """
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
-        q, v = self.q[3:], self.v[3:]
         grounded = (
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
-        kp, kd, kp_dt, ankles = self._gains_for(grounded)
-        # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
-        v_ref = np.clip((q_ref[3:] - prev[3:]) / dt, -self._speed, self._speed)
-        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v) - kp_dt * v
-        tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
-        gen, damping = np.zeros(self.model.nv), np.zeros(self.model.nv)
-        free = np.abs(tau) <= self._limit
-        if free.all():
-            gen[3:], damping[3:] = tau, kp_dt + kd
-        else:
-            gen[3:] = np.where(free, tau, np.clip(tau + kp_dt * v, -self._limit, self._limit))
-            damping[3:] = np.where(free, kp_dt + kd, 0.0)
-        return gen, damping
+        kp, kd, ankles, damping_free = self._gains_for(grounded)
+        q, v, ref, last = self.q.tolist(), self.v.tolist(), q_ref.tolist(), prev.tolist()
+        share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
+        gen, damping, saturated = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], False
+        dt = self.dt
+        for j, (k_p, k_d, limit, speed) in enumerate(zip(kp, kd, self._limits, self._speeds, strict=True)):
+            i = j + 3
+            # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
+            v_ref = min(speed, max(-speed, (ref[i] - last[i]) / dt))
+            tau = k_p * (ref[i] - q[i]) + k_d * (v_ref - v[i]) - k_p * dt * v[i] + (share if j in ankles else 0.0)
+            if -limit <= tau <= limit:
+                gen.append(tau)
+                damping.append(k_p * dt + k_d)
+            else:
+                saturated = True
+                gen.append(min(limit, max(-limit, tau + k_p * dt * v[i])))
+                damping.append(0.0)
+        return np.array(gen), (np.array(damping) if saturated else damping_free)
 
-    def _gains_for(self, grounded: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
-        """(kp, kd, kp dt, ankle indices) with the grounded ankles torque controlled (cached per set of legs)."""
+    def _gains_for(self, grounded: tuple[str, ...]) -> _Gains:
+        """(kp, kd, ankle indices, implicit damping (nv,)) with the grounded ankles torque controlled.
+
+        Cached per set of grounded legs (the damping array is shared: callers must not change it).
+        """
         if grounded not in self._gain_cache:
             kp, kd = self._kp.copy(), self._kd.copy()
             ankles = [self.robot.legs[leg].q_index[2] - 3 for leg in grounded]
             kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
-            self._gain_cache[grounded] = (kp, kd, kp * self.dt, ankles)
+            damping = np.zeros(self.model.nv)
+            damping[3:] = kp * self.dt + kd
+            self._gain_cache[grounded] = (kp.tolist(), kd.tolist(), ankles, damping)
         return self._gain_cache[grounded]
 
     def _ankle_limit(self, motion: Motion) -> float:
@@ -321,6 +338,13 @@ class MultibodyPlant:
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
+        over = np.abs(applied) > self._limit * (1.0 + 1e-9)
+        if over.any():  # the implicit damping took a joint past its effort (an impact): saturate it and redo
+            tau, damping = tau.copy(), damping.copy()
+            tau[3:][over] = np.clip(applied[over], -self._limit[over], self._limit[over])
+            damping[3:][over] = 0.0
+            step = self.stepper.step(self.q, self.v, tau, damping)
+            applied = tau[3:] - damping[3:] * step.dv[3:]
         self.q, self.v, self._forces = step.q, step.v, step.forces
         self.k += 1
         self._measure()
@@ -360,8 +384,8 @@ class MultibodyPlant:
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
         hip_x, vx = self._hip()
         x_rel = hip_x - self._sole(motion.support_foot)[0]
-        q, v, forces = self.q.copy(), self.v.copy(), self._forces.copy()
-        return (self.t, x_rel, vx, self.u1, q, v, tau, forces, self._ref[0], self._ref[1])
+        # q, v and the forces are new arrays every tick (the step's): kept without a copy
+        return (self.t, x_rel, vx, self.u1, self.q, self.v, tau, self._forces, self._ref[0], self._ref[1])
 
     def _trace(self, motion: Motion, rows: list[tuple]) -> Trace:
         if not rows:
