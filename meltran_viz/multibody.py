@@ -111,14 +111,18 @@ class MultibodyPlant:
         self.k, self.u1, self.support = 0, 0.0, motion.support_foot  # k: servo ticks so far (t = k dt)
         self._forces = np.zeros((len(points), 2))
         self._soles: dict[str, tuple[float, float, float]] = {}
-        self._hip_x = self._hip_v = 0.0
+        self._hip_x = self._hip_z = self._hip_v = 0.0
+        self._path: tuple[Motion, int, list[list[float]]] | None = None  # the swing path of a stretch, per tick
         self._kp, self._kd = self._gain_vectors(gains)
         self._gain_cache: dict[tuple[str, ...], _Gains] = {}
         self._hip_in_body = self._hip_offset()
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._limits, self._speeds = self._limit.tolist(), self._speed.tolist()
-        self._q_ref_prev: np.ndarray | None = None
+        self._q_ref_prev: list[float] | None = None
+        self._q: list[float] = []
+        self._v: list[float] = []
+        self._pitch = 0.0  # [rad]
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
         self._ref: tuple[float, float] = (0.0, 0.0)
@@ -156,10 +160,12 @@ class MultibodyPlant:
     def _measure(self) -> None:
         """Kinematics and dynamics terms at the current (q, v): the one Pinocchio pass of a tick."""
         self.stepper.prepare(self.q, self.v)
-        (hx, hz), (v_x, v_pitch) = self._hip_in_body, (float(self.v[0]), float(self.v[2]))
-        c, s = math.cos(self.q[2]), math.sin(self.q[2])
-        self._hip_x = float(self.q[0]) + c * hx + s * hz  # [m] world hip x (the CoM of §4)
-        self._hip_v = v_x + (-s * hx + c * hz) * v_pitch  # [m/s] its speed
+        self._q, self._v = q, v = self.q.tolist(), self.v.tolist()  # plain floats for the scalar code of the tick
+        self._pitch = q[2]  # [rad] body pitch
+        (hx, hz), c, s = self._hip_in_body, math.cos(q[2]), math.sin(q[2])
+        self._hip_x = q[0] + c * hx + s * hz  # [m] world hip x (the CoM of §4)
+        self._hip_z = q[1] - s * hx + c * hz  # [m] world hip z
+        self._hip_v = v[0] + (-s * hx + c * hz) * v[2]  # [m/s] its speed
         points = self.stepper.positions  # heel and toe of each sole: the sole centre is their midpoint
         self._soles = {}
         for k, leg in enumerate(LEGS):
@@ -221,7 +227,7 @@ class MultibodyPlant:
 
     # -- the servo ---------------------------------------------------------------------------
 
-    def _reference(self, motion: Motion) -> np.ndarray | None:
+    def _reference(self, motion: Motion) -> list[float] | None:
         """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body pose.
 
         Positions are in the world as the body really is (the sensor, eqs 7-10,
@@ -239,36 +245,51 @@ class MultibodyPlant:
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
         both = self._both_feet(motion)
         sx, sz, _ = self._sole(support)
-        hip_x, hip_z = self.robot.hip_position(self.q)
-        line = motion.line(self.t)
+        hip_x, hip_z = self._hip_x, self._hip_z
         if both:
             ox, oz, _ = self._sole(swing_leg)
             swing = (ox, oz)
         else:
-            swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
-        soles = {support: (sx, sz), swing_leg: swing}
-        line_z = line.height(hip_x) + sz - motion.support[1]
+            swing = self._swing_at(motion)
+        line_z = motion.line(self.t).height(hip_x) + sz - motion.support[1]
         pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
+        c, s = math.cos(pitch), math.sin(pitch)
+        hx, hz = self._hip_in_body
+        body = [hip_x - (c * hx + s * hz), line_z - (-s * hx + c * hz), pitch] + [0.0] * 6
+        legs = self.robot.legs
         try:
-            body = self.robot.configuration((hip_x, line_z), pitch, soles["left"], soles["right"], check_limits=False)
-            grounded = [support]
-            if both:
-                grounded.append(swing_leg)
-            else:  # the swing leg from the body as it is
-                swing_q = list(self.robot.legs[swing_leg].q_index)
-                body[swing_q] = self.robot.leg_angles(swing_leg, (hip_x, hip_z), float(self.q[2]), swing)
+            for leg, sole, hip, body_pitch in (
+                (support, (sx, sz), (hip_x, line_z), pitch),
+                # the swing leg from the body as it is (a grounded one from the reference body)
+                (swing_leg, swing, (hip_x, line_z), pitch) if both else (swing_leg, swing, (hip_x, hip_z), self._pitch),
+            ):
+                angles = self.robot.leg_angles(leg, hip, body_pitch, sole)
+                for i, a in zip(legs[leg].q_index, angles, strict=True):
+                    body[i] = a
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        for leg in grounded:  # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
-            hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
-            body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])
+        q = self._q
+        for leg in (support, swing_leg) if both else (support,):
+            # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
+            hip_i, knee_i, ankle_i = legs[leg].q_index
+            body[ankle_i] = -(q[2] + q[hip_i] + q[knee_i])
         return body
+
+    def _swing_at(self, motion: Motion) -> tuple[float, float]:
+        """[m] the swing sole's planned position now: from the stretch's path, sampled once per stretch."""
+        if motion.swing is None:
+            return motion.swing_rest
+        path = self._path
+        if path is not None and path[0] is motion and 0 <= self.k - path[1] < len(path[2]):
+            x, z = path[2][self.k - path[1]]
+            return x, z
+        return motion.swing.at(self.t)
 
     def _both_feet(self, motion: Motion) -> bool:
         """True while both soles carry the body: the swing foot at rest, or the double support of §7."""
         return motion.swing is None or motion.both_feet(self.t)
 
-    def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _servo(self, motion: Motion, q_ref: list[float]) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles.
 
         A joint whose PD torque would pass its effort limit gets the saturated torque
@@ -281,7 +302,7 @@ class MultibodyPlant:
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
         kp, kd, ankles, damping_free = self._gains_for(grounded)
-        q, v, ref, last = self.q.tolist(), self.v.tolist(), q_ref.tolist(), prev.tolist()
+        q, v, ref, last = self._q, self._v, q_ref, prev
         share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
         gen, damping, saturated = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], False
         dt = self.dt
@@ -333,7 +354,7 @@ class MultibodyPlant:
         self.u1 = max(-limit, min(limit, u1))
         q_ref = self._reference(motion)
         if q_ref is None:
-            q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
+            q_ref = self._q_ref_prev if self._q_ref_prev is not None else list(self._q)
         tau, damping = self._servo(motion, q_ref)
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
@@ -365,7 +386,11 @@ class MultibodyPlant:
         times = list(np.asarray(sample_times, float))
         fall: Fall | None = None
         ticks_after = 0
-        for _ in range(n + int(round(FALL_SHOW / self.dt))):
+        total = n + int(round(FALL_SHOW / self.dt))
+        if motion.swing is not None:  # the swing sole's path at every tick of the stretch, in one call
+            path = motion.swing.sample((self.k + np.arange(total)) * self.dt).tolist()
+            self._path = (motion, self.k, path)
+        for _ in range(total):
             if fall is None and len(rows) >= n:
                 break
             if fall is not None and ticks_after >= round(FALL_SHOW / self.dt):
