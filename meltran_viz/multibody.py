@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .contacts import RISER_BACK, RISER_FRONT, ContactStepper, Ground, StepResult
+from .contacts import TREAD, ContactStepper, Ground, StepResult
 from .controller import AnklePID
 from .errors import UnreachableError
 from .params import WalkParams
@@ -119,6 +119,7 @@ class MultibodyPlant:
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._limits, self._speeds = self._limit.tolist(), self._speed.tolist()
+        self._limit_over = self._limit * (1.0 + 1e-9)  # [N m] an applied torque past this is over the limit
         self._q_ref_prev: list[float] | None = None
         self._q: list[float] = []
         self._v: list[float] = []
@@ -359,7 +360,7 @@ class MultibodyPlant:
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
-        over = np.abs(applied) > self._limit * (1.0 + 1e-9)
+        over = np.abs(applied) > self._limit_over
         if over.any():  # the implicit damping took a joint past its effort (an impact): saturate it and redo
             tau, damping = tau.copy(), damping.copy()
             tau[3:][over] = np.clip(applied[over], -self._limit[over], self._limit[over])
@@ -437,18 +438,19 @@ class MultibodyPlant:
         """The first physical failure of this tick, if any (module docstring)."""
         leg = motion.support_foot
         sx, sz, angle = self._sole(leg)
-        hip = self.robot.hip_position(self.q)
-        spin = float(self.v[2] + sum(self.v[i] for i in self.robot.legs[leg].q_index))  # [rad/s]
+        hip, v = (self._hip_x, self._hip_z), self._v
+        hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
+        spin = v[2] + v[hip_i] + v[knee_i] + v[ankle_i]  # [rad/s] the sole's pitch rate
         if abs(angle) > TIP_ANGLE and angle * spin > 0.0:  # past the limit and still turning away from flat
             edge = "toe" if angle > 0 else "heel"
             return self._fall("tip_over", f"the {leg} sole tipped over its {edge} ({math.degrees(angle):+.1f} deg)", sx)
         if abs(sx - self._anchor) > SLIP_DISTANCE:
             return self._fall("slip", f"the {leg} sole slipped {1000 * (sx - self._anchor):+.1f} mm", sx)
-        if abs(self.q[2]) > PITCH_LIMIT:
-            return self._fall("pitch", f"the body pitched {math.degrees(self.q[2]):+.1f} deg", hip[0])
+        if abs(self._pitch) > PITCH_LIMIT:
+            return self._fall("pitch", f"the body pitched {math.degrees(self._pitch):+.1f} deg", hip[0])
         swing_points = (2, 3) if leg == "left" else (0, 1)
-        for c, impulse in zip(step.contacts, step.normal_impulses, strict=True):
-            if c.kind in (RISER_BACK, RISER_FRONT) and c.point in swing_points and impulse > STRIKE_IMPULSE:
+        for c, impulse in zip(step.contacts, step.normal_impulses.tolist(), strict=True):
+            if c.kind != TREAD and c.point in swing_points and impulse > STRIKE_IMPULSE:
                 where = "toe" if c.point % 2 else "heel"
                 return self._fall("strike", f"the {_other(leg)} {where} struck a riser ({impulse / self.dt:.1f} N)", sx)
         line = motion.line(self.t)
