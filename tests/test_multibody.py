@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -261,8 +259,7 @@ def test_set_terrain_moves_the_ground(robot: MeltranModel) -> None:
 
 # -- walks: the event loop driving the multibody plant ------------------------------------------
 
-ALL_WALKS = os.environ.get("MELTRAN_ALL_WALKS") == "1"  # every preset (slow); CI runs two of them
-WALKS = ["flat", "ditch_stop"] + (["paper_stairs", "ditch_cross", "stepping"] if ALL_WALKS else [])
+WALKS = ["flat", "ditch_stop", "paper_stairs", "ditch_cross", "stepping"]  # every preset: about 2 s each
 
 
 def _knee_margin() -> float:
@@ -282,7 +279,8 @@ def _knee_margin() -> float:
 def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     """In multibody mode a preset ends as in point-mass mode, with the same footholds (count, each within 1 cm).
 
-    The walk is really simulated as a multibody: the log's traces carry the simulated configurations.
+    The walk is really simulated as a multibody: the log's traces carry the simulated configurations, and
+    the motor torques it logs stay within the URDF's effort limits.
     """
     terrain = Terrain.load(preset_path(name))
     point = simulate(terrain, WalkParams(plant="point_mass"))
@@ -292,6 +290,9 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     a, b = point.to_json()["footholds"], multi.to_json()["footholds"]
     assert len(b) == len(a)
     assert max(abs(p["x"] - m["x"]) for p, m in zip(a, b, strict=True)) < 0.01
+    limit = MeltranModel().model.effortLimit[3:]
+    logged = [trace.tau for trace in multi.log.traces if len(trace)]
+    assert all(tau is not None and np.all(np.abs(tau) <= limit * (1 + 1e-9)) for tau in logged)
 
 
 def test_contact_points_are_heel_and_toe_of_each_sole(robot: MeltranModel) -> None:
