@@ -30,8 +30,9 @@ World (x, z) in [m], times in [s], impulses in [N s], forces in [N].
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -55,9 +56,8 @@ _FRAMES = np.array(
 )
 
 
-@dataclass(frozen=True)
-class Contact:
-    """One candidate contact of a step: a point against one surface."""
+class Contact(NamedTuple):
+    """One candidate contact of a step: a point against one surface (a named tuple: a step makes several)."""
 
     point: int  # index of the contact point
     kind: int  # TREAD, RISER_BACK or RISER_FRONT
@@ -75,6 +75,9 @@ class Ground:
         self._wall_x = [w[0] for w in self._walls]
         # the top corner of every edge: where a sole resting across the edge is carried
         self.corners = [(x, max(z for z in (zl, zr) if z is not None)) for x, zl, zr in self._walls]
+        self._risers = [(x, *_riser(zl, zr)) for x, zl, zr in self._walls]  # (x, top [m] or None, facing)
+        heights = [seg.height for seg in terrain.segments if seg.height is not None]
+        self._top = max(heights, default=-np.inf)  # [m] the highest tread
 
     def under(self, heel: int, toe: int, a: tuple[float, float], b: tuple[float, float]) -> list[Contact]:
         """Candidate contacts of ground corners strictly between the sole end points ``a``, ``b`` (world x, z)."""
@@ -92,35 +95,27 @@ class Ground:
 
     def contacts(self, index: int, x: float, z: float) -> list[Contact]:
         """Candidate contacts of point ``index`` at world (x, z) [m]."""
+        if z - self._top >= ACTIVE_GAP:  # above every tread and riser: nothing to touch
+            return []
         out = []
         h = self.terrain.height_at(x)
         if h is not None and z - h < ACTIVE_GAP:
             out.append(Contact(index, TREAD, z - h))
         i = bisect_right(self._wall_x, x + RISER_REACH)
-        for x_e, z_l, z_r in self._walls[max(0, i - 2) : i + 1]:
-            if abs(x - x_e) > RISER_REACH:
+        for x_e, high, kind in self._risers[max(0, i - 2) : i + 1]:
+            if abs(x - x_e) > RISER_REACH or high is None or z > high - CORNER:
                 continue
-            low, high = (
-                (z_l, z_r)
-                if (z_l if z_l is not None else -np.inf) < (z_r if z_r is not None else -np.inf)
-                else (z_r, z_l)
-            )
-            if high is None or z > high - CORNER:
-                continue
-            if high == z_r:  # the wall rises ahead: it faces -x
-                out.append(Contact(index, RISER_BACK, x_e - x))
-            else:
-                out.append(Contact(index, RISER_FRONT, x - x_e))
-        inside = [c for c in out if c.phi < 0.0]
-        if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
-            nearest = max(inside, key=lambda c: c.phi)
-            out = [c for c in out if c.phi >= 0.0 or c is nearest]
+            out.append(Contact(index, kind, x_e - x if kind == RISER_BACK else x - x_e))
+        if len(out) > 1:
+            inside = [c for c in out if c.phi < 0.0]
+            if len(inside) > 1:  # inside a corner of the ground: it leaves by the nearest face only
+                nearest = max(inside, key=lambda c: c.phi)
+                out = [c for c in out if c.phi >= 0.0 or c is nearest]
         return out
 
 
-@dataclass(frozen=True)
-class StepResult:
-    """One time step of ``ContactStepper``."""
+class StepResult(NamedTuple):
+    """One time step of ``ContactStepper`` (a named tuple: one per servo tick)."""
 
     q: np.ndarray  # (nq,) configuration after the step
     v: np.ndarray  # (nv,) velocity after the step
@@ -179,9 +174,11 @@ class ContactStepper:
         self.settings.absolute_complementarity_tol = 1e-9
         self.settings.relative_feasibility_tol = 1e-8
         self.settings.relative_complementarity_tol = 1e-8
+        self.settings.anderson_capacity = 5  # Anderson acceleration: about half the iterations on these problems
         self.result = pin.ADMMSolverResult()
         self._last_key: tuple[tuple[int, int, int], ...] = ()
         self._last_lam = np.zeros(0)
+        self._damping_key: bytes | None = None  # the damping the model's armature holds
         self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
         self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
         self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
@@ -192,13 +189,12 @@ class ContactStepper:
         return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
 
     def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Compute at (q, v) what a step and its caller read: h, J, CoM and the points' positions."""
+        """Compute at (q, v) what a step and its caller read: h, J and the points' positions."""
         model, data = self.model, self.data
-        pin.centerOfMass(model, data, q, v, False)
-        pin.computeJointJacobians(model, data, q)
+        pin.computeJointJacobians(model, data, q)  # forward kinematics and the joint Jacobians
         pin.nonLinearEffects(model, data, q, v)
-        places = [pin.updateFramePlacement(model, data, f).translation for f in self.frames]
-        self.positions = [(float(t[0]), float(t[2])) for t in places]
+        update = pin.updateFramePlacement
+        self.positions = [(float(t[0]), float(t[2])) for t in (update(model, data, f).translation for f in self.frames)]
 
     def step(
         self,
@@ -215,50 +211,77 @@ class ContactStepper:
         model, data, dt = self.model, self.data, self.dt
         if not prepared:
             self.prepare(q, v)
-        model.armature = self._armature if damping is None else self._armature + dt * damping
-        pin.computeMinverse(model, data, q)  # M_eff^-1: the damping enters as armature
+        key = None if damping is None else damping.tobytes()
+        if key != self._damping_key:  # M_eff changes with the damping only: set the armature when it does
+            model.armature = self._armature if damping is None else self._armature + dt * damping
+            self._damping_key = key
+        pin.computeMinverse(model, data, q)  # M_eff^-1 (upper triangle): the damping enters as armature
         upper = data.Minv
         m_inv = np.where(self._upper, upper, upper.T)
         v_free = v + dt * (m_inv @ (tau - data.nle))
-        contacts: list[Contact] = []
-        for k, (x, z) in enumerate(self.positions):
-            contacts.extend(self.ground.contacts(k, x, z))
-        for heel, toe in self.soles:
-            contacts.extend(self.ground.under(heel, toe, self.positions[heel], self.positions[toe]))
-        forces = np.zeros((len(self.frames), 2))
+        contacts = self._candidates()
         if not contacts:
+            forces = np.zeros((len(self.frames), 2))
             return StepResult(q + dt * v_free, v_free, v_free - v, forces, (), np.zeros(0))
-        frames = _FRAMES[[c.kind for c in contacts]]  # (n, 3, 3)
-        jac = np.matmul(frames, self._linear_jacobians(contacts)).reshape(-1, model.nv)
+        jac = self._jacobian(contacts)  # (3n, nv) rows (tangent 1, tangent 2, normal) of each contact
+        m_jt = m_inv @ jac.T  # (nv, 3n)
         g = jac @ v_free
         g[2::3] += [(c.phi / dt if c.phi > 0 else max(self.baumgarte * c.phi / dt, -MAX_PUSH)) for c in contacts]
-        key = tuple((c.point, c.kind, c.other) for c in contacts)
-        if key == self._last_key:  # the same contacts as the last step: warm start from its impulses
+        key_c = tuple((c.point, c.kind, c.other) for c in contacts)
+        if key_c == self._last_key:  # the same contacts as the last step: warm start from its impulses
             self.result.setConstraintImpulseGuess(self._last_lam)
-        lam = self._solve(jac @ m_inv @ jac.T, g, len(contacts))
-        self._last_key, self._last_lam = key, lam
-        v_next = v_free + m_inv @ (jac.T @ lam)
-        world = np.matmul(lam.reshape(-1, 1, 3), frames)[:, 0, ::2] / dt  # (n, 2) forces in world (x, z)
-        for i, c in enumerate(contacts):  # a corner's force goes to the sole's ends by the lever rule
-            forces[c.point] += (1.0 - c.blend) * world[i]
-            if c.other >= 0:
-                forces[c.other] += c.blend * world[i]
+        lam = self._solve(jac @ m_jt, g, len(contacts))
+        self._last_key, self._last_lam = key_c, lam
+        v_next = v_free + m_jt @ lam
+        forces = self._point_forces(contacts, lam)
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
+
+    def _candidates(self) -> list[Contact]:
+        """The candidate contacts at the prepared q: each point against the surfaces, then corners under soles."""
+        contacts: list[Contact] = []
+        ground, positions = self.ground, self.positions
+        for k, (x, z) in enumerate(positions):
+            contacts.extend(ground.contacts(k, x, z))
+        for heel, toe in self.soles:
+            contacts.extend(ground.under(heel, toe, positions[heel], positions[toe]))
+        return contacts
+
+    def _jacobian(self, contacts: list[Contact]) -> np.ndarray:
+        """(3n, nv) contact-frame Jacobian: each contact's (tangent 1, tangent 2, normal) rows."""
+        points = self._linear_jacobians(contacts)  # (n, 3, nv) world-aligned
+        if any(c.kind != TREAD for c in contacts):  # a riser's frame turns the world axes
+            points = np.matmul(_FRAMES[[c.kind for c in contacts]], points)
+        return points.reshape(-1, self.model.nv)
+
+    def _point_forces(self, contacts: list[Contact], lam: np.ndarray) -> np.ndarray:
+        """(n_points, 2) [N] mean world (x, z) force on each point; a corner's goes to its sole by the lever rule."""
+        out = [[0.0, 0.0] for _ in self.frames]
+        values = (lam / self.dt).tolist()
+        for i, c in enumerate(contacts):
+            t1, n = values[3 * i], values[3 * i + 2]
+            fx, fz = (t1, n) if c.kind == TREAD else ((-n if c.kind == RISER_BACK else n), t1)
+            w = 1.0 - c.blend
+            out[c.point][0] += w * fx
+            out[c.point][1] += w * fz
+            if c.other >= 0:
+                out[c.other][0] += c.blend * fx
+                out[c.other][1] += c.blend * fz
+        return np.array(out)
 
     def _linear_jacobians(self, contacts: list[Contact]) -> np.ndarray:
         """(n, 3, nv) world-aligned linear Jacobians of the contacts' points (a corner's: blended on its sole)."""
         model, data, frames = self.model, self.data, self.frames
-        cache: dict[int, np.ndarray] = {}
-
-        def point(k: int) -> np.ndarray:
-            if k not in cache:
-                cache[k] = pin.getFrameJacobian(model, data, frames[k], pin.LOCAL_WORLD_ALIGNED)[:3]
-            return cache[k]
-
-        rows = [
-            point(c.point) if c.other < 0 else (1.0 - c.blend) * point(c.point) + c.blend * point(c.other)
-            for c in contacts
-        ]
+        jacobian, world = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
+        cache = {k: jacobian(model, data, frames[k], world)[:3] for k in {c.point for c in contacts}}
+        rows = []
+        for c in contacts:
+            if c.other < 0:
+                rows.append(cache[c.point])
+            else:
+                other = cache.get(c.other)
+                if other is None:
+                    other = cache[c.other] = jacobian(model, data, frames[c.other], world)[:3]
+                rows.append((1.0 - c.blend) * cache[c.point] + c.blend * other)
         return np.array(rows)
 
     def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
@@ -267,6 +290,14 @@ class ContactStepper:
             pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
         )
         lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
-        if not np.all(np.isfinite(lam)):
+        if not math.isfinite(float(lam.sum())):  # a NaN or an infinity anywhere makes the sum one
             raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
         return lam
+
+
+def _riser(z_left: float | None, z_right: float | None) -> tuple[float | None, int]:
+    """(top [m], facing) of the riser of an edge between treads at z_left, z_right (None: a ditch)."""
+    left = z_left if z_left is not None else -np.inf
+    right = z_right if z_right is not None else -np.inf
+    high = z_right if left < right else z_left
+    return high, (RISER_BACK if high == z_right else RISER_FRONT)

@@ -12,8 +12,14 @@ cycle). The controller is the paper's:
   the hip height on the constraint line (§4(a)) at the measured x, the body
   upright, the swing sole on its path, the support sole where the robot believes it is.
 - §4, eq (2): the support ankle adds the ankle torque u1 of the AnklePID, from the
-  measured CoM relative to the support sole. It is eq (2) alone that moves the
-  CoM along x, as in the paper's point-mass model.
+  measured hip relative to the support sole. It is eq (2) alone that moves the
+  body along x, as in the paper's point-mass model. §4 takes the hip as the CoM,
+  and the planned motion (the orbit of eq (3), the swing path) puts the *hip* on
+  the orbit, so the loop measures the hip: the robot's own CoM also carries the
+  swing leg, which shifts it by up to a centimetre against the hip within a
+  step, and a loop on it reads that shift as a tracking error (with kP = 840
+  N m/m a few mm saturate the ankle at m g d, the ZMP on the heel: the sole tipped
+  over on ``paper_stairs``' step down).
 
 The joint PD is integrated implicitly (its stiffness and damping enter the step's
 mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms.
@@ -38,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .contacts import RISER_BACK, RISER_FRONT, ContactStepper, Ground, StepResult
+from .contacts import TREAD, ContactStepper, Ground, StepResult
 from .controller import AnklePID
 from .errors import UnreachableError
 from .params import WalkParams
@@ -56,6 +62,8 @@ FALL_SHOW = 0.5  # [s] simulated after a fall so the log shows the robot falling
 GROUNDED_ANKLE_DAMPING = 0.05  # [N m s / rad] the only feedback on a grounded ankle besides eq (2)
 ZMP_MARGIN = 0.8  # [-] share of the half sole d the eq (2) torque may move the ZMP
 ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
+
+_Gains = tuple[list[float], list[float], list[int], np.ndarray]  # kp, kd (six joints), ankles, damping (nv,)
 
 
 @dataclass(frozen=True)
@@ -103,15 +111,27 @@ class MultibodyPlant:
         self.k, self.u1, self.support = 0, 0.0, motion.support_foot  # k: servo ticks so far (t = k dt)
         self._forces = np.zeros((len(points), 2))
         self._soles: dict[str, tuple[float, float, float]] = {}
-        self._com_x = self._com_v = 0.0
+        self._hip_x = self._hip_z = self._hip_v = 0.0
+        self._path: tuple[Motion, int, list[list[float]]] | None = None  # the swing path of a stretch, per tick
         self._kp, self._kd = self._gain_vectors(gains)
-        self._gain_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]] = {}
+        self._gain_cache: dict[tuple[str, ...], _Gains] = {}
+        self._hip_in_body = self._hip_offset()
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
-        self._q_ref_prev: np.ndarray | None = None
+        self._limits, self._speeds = self._limit.tolist(), self._speed.tolist()
+        self._limit_over = self._limit * (1.0 + 1e-9)  # [N m] an applied torque past this is over the limit
+        self._q_ref_prev: list[float] | None = None
+        self._q: list[float] = []
+        self._v: list[float] = []
+        self._pitch = 0.0  # [rad]
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
         self._ref: tuple[float, float] = (0.0, 0.0)
+
+    def _hip_offset(self) -> tuple[float, float]:
+        """[m] body-frame (x, z) of the hip: its world position is q[:2] + R(pitch) of it."""
+        zero = np.zeros(self.model.nq)
+        return self.robot.hip_position(zero)
 
     @property
     def t(self) -> float:
@@ -141,8 +161,12 @@ class MultibodyPlant:
     def _measure(self) -> None:
         """Kinematics and dynamics terms at the current (q, v): the one Pinocchio pass of a tick."""
         self.stepper.prepare(self.q, self.v)
-        self._com_x = float(self.data.com[0][0])  # [m] world CoM x
-        self._com_v = float(self.data.vcom[0][0])  # [m/s]
+        self._q, self._v = q, v = self.q.tolist(), self.v.tolist()  # plain floats for the scalar code of the tick
+        self._pitch = q[2]  # [rad] body pitch
+        (hx, hz), c, s = self._hip_in_body, math.cos(q[2]), math.sin(q[2])
+        self._hip_x = q[0] + c * hx + s * hz  # [m] world hip x (the CoM of §4)
+        self._hip_z = q[1] - s * hx + c * hz  # [m] world hip z
+        self._hip_v = v[0] + (-s * hx + c * hz) * v[2]  # [m/s] its speed
         points = self.stepper.positions  # heel and toe of each sole: the sole centre is their midpoint
         self._soles = {}
         for k, leg in enumerate(LEGS):
@@ -154,16 +178,16 @@ class MultibodyPlant:
         """World (x, z) [m] and pitch [rad] of a sole frame at the current q."""
         return self._soles[leg]
 
-    def _com(self) -> tuple[float, float]:
-        """World CoM x [m] and its speed [m/s]."""
-        return self._com_x, self._com_v
+    def _hip(self) -> tuple[float, float]:
+        """World x [m] of the hip (the CoM of §4, module docstring) and its speed [m/s]."""
+        return self._hip_x, self._hip_v
 
     def state(self) -> BodySample:
         """The state now."""
-        com_x, vx = self._com()
+        hip_x, vx = self._hip()
         return BodySample(
             t=self.t,
-            x_rel=com_x - self._sole(self.support)[0],
+            x_rel=hip_x - self._sole(self.support)[0],
             vx=vx,
             hip=self.robot.hip_position(self.q),
             pitch=float(self.q[2]),
@@ -204,7 +228,7 @@ class MultibodyPlant:
 
     # -- the servo ---------------------------------------------------------------------------
 
-    def _reference(self, motion: Motion) -> np.ndarray | None:
+    def _reference(self, motion: Motion) -> list[float] | None:
         """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body pose.
 
         Positions are in the world as the body really is (the sensor, eqs 7-10,
@@ -222,64 +246,93 @@ class MultibodyPlant:
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
         both = self._both_feet(motion)
         sx, sz, _ = self._sole(support)
-        hip_x, hip_z = self.robot.hip_position(self.q)
-        line = motion.line(self.t)
+        hip_x, hip_z = self._hip_x, self._hip_z
         if both:
             ox, oz, _ = self._sole(swing_leg)
             swing = (ox, oz)
         else:
-            swing = motion.swing.at(self.t) if motion.swing is not None else motion.swing_rest
-        soles = {support: (sx, sz), swing_leg: swing}
-        line_z = line.height(hip_x) + sz - motion.support[1]
+            swing = self._swing_at(motion)
+        line_z = motion.line(self.t).height(hip_x) + sz - motion.support[1]
         pitch = 0.0 if self.pitch_ref is None else self.pitch_ref(self.t)
+        c, s = math.cos(pitch), math.sin(pitch)
+        hx, hz = self._hip_in_body
+        body = [hip_x - (c * hx + s * hz), line_z - (-s * hx + c * hz), pitch] + [0.0] * 6
+        legs = self.robot.legs
         try:
-            body = self.robot.configuration((hip_x, line_z), pitch, soles["left"], soles["right"], check_limits=False)
-            grounded = [support]
-            if both:
-                grounded.append(swing_leg)
-            else:  # the swing leg from the body as it is
-                swing_q = list(self.robot.legs[swing_leg].q_index)
-                body[swing_q] = self.robot.leg_angles(swing_leg, (hip_x, hip_z), float(self.q[2]), swing)
+            for leg, sole, hip, body_pitch in (
+                (support, (sx, sz), (hip_x, line_z), pitch),
+                # the swing leg from the body as it is (a grounded one from the reference body)
+                (swing_leg, swing, (hip_x, line_z), pitch) if both else (swing_leg, swing, (hip_x, hip_z), self._pitch),
+            ):
+                angles = self.robot.leg_angles(leg, hip, body_pitch, sole)
+                for i, a in zip(legs[leg].q_index, angles, strict=True):
+                    body[i] = a
         except UnreachableError:
             return None  # out of reach: the servo keeps its last reference
-        for leg in grounded:  # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
-            hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
-            body[ankle_i] = -(self.q[2] + self.q[hip_i] + self.q[knee_i])
+        q = self._q
+        for leg in (support, swing_leg) if both else (support,):
+            # a sole on the ground: its ankle's damping keeps it from rocking (eq (2) does the rest)
+            hip_i, knee_i, ankle_i = legs[leg].q_index
+            body[ankle_i] = -(q[2] + q[hip_i] + q[knee_i])
         return body
+
+    def _swing_at(self, motion: Motion) -> tuple[float, float]:
+        """[m] the swing sole's planned position now: from the stretch's path, sampled once per stretch."""
+        if motion.swing is None:
+            return motion.swing_rest
+        path = self._path
+        if path is not None and path[0] is motion and 0 <= self.k - path[1] < len(path[2]):
+            x, z = path[2][self.k - path[1]]
+            return x, z
+        return motion.swing.at(self.t)
 
     def _both_feet(self, motion: Motion) -> bool:
         """True while both soles carry the body: the swing foot at rest, or the double support of §7."""
         return motion.swing is None or motion.both_feet(self.t)
 
-    def _servo(self, motion: Motion, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles."""
-        dt = self.dt
+    def _servo(self, motion: Motion, q_ref: list[float]) -> tuple[np.ndarray, np.ndarray]:
+        """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles.
+
+        A joint whose PD torque would pass its effort limit gets the saturated torque
+        explicitly (no implicit damping); ``_tick`` saturates too a joint that the
+        implicit damping would carry past its limit within the step. Six joints:
+        plain Python floats cost less than numpy's per-call overhead here.
+        """
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
-        q, v = self.q[3:], self.v[3:]
         grounded = (
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
-        kp, kd, kp_dt, ankles = self._gains_for(grounded)
-        # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
-        v_ref = np.clip((q_ref[3:] - prev[3:]) / dt, -self._speed, self._speed)
-        tau = kp * (q_ref[3:] - q) + kd * (v_ref - v) - kp_dt * v
-        tau[ankles] += ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
-        gen, damping = np.zeros(self.model.nv), np.zeros(self.model.nv)
-        free = np.abs(tau) <= self._limit
-        if free.all():
-            gen[3:], damping[3:] = tau, kp_dt + kd
-        else:
-            gen[3:] = np.where(free, tau, np.clip(tau + kp_dt * v, -self._limit, self._limit))
-            damping[3:] = np.where(free, kp_dt + kd, 0.0)
-        return gen, damping
+        kp, kd, ankles, damping_free = self._gains_for(grounded)
+        q, v, ref, last = self._q, self._v, q_ref, prev
+        share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
+        gen, damping, saturated = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], False
+        dt = self.dt
+        for j, (k_p, k_d, limit, speed) in enumerate(zip(kp, kd, self._limits, self._speeds, strict=True)):
+            i = j + 3
+            # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
+            v_ref = min(speed, max(-speed, (ref[i] - last[i]) / dt))
+            tau = k_p * (ref[i] - q[i]) + k_d * (v_ref - v[i]) - k_p * dt * v[i] + (share if j in ankles else 0.0)
+            if -limit <= tau <= limit:
+                gen.append(tau)
+                damping.append(k_p * dt + k_d)
+            else:
+                saturated = True
+                gen.append(min(limit, max(-limit, tau + k_p * dt * v[i])))
+                damping.append(0.0)
+        return np.array(gen), (np.array(damping) if saturated else damping_free)
 
-    def _gains_for(self, grounded: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
-        """(kp, kd, kp dt, ankle indices) with the grounded ankles torque controlled (cached per set of legs)."""
+    def _gains_for(self, grounded: tuple[str, ...]) -> _Gains:
+        """(kp, kd, ankle indices, implicit damping (nv,)) with the grounded ankles torque controlled.
+
+        Cached per set of grounded legs (the damping array is shared: callers must not change it).
+        """
         if grounded not in self._gain_cache:
             kp, kd = self._kp.copy(), self._kd.copy()
             ankles = [self.robot.legs[leg].q_index[2] - 3 for leg in grounded]
             kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
-            self._gain_cache[grounded] = (kp, kd, kp * self.dt, ankles)
+            damping = np.zeros(self.model.nv)
+            damping[3:] = kp * self.dt + kd
+            self._gain_cache[grounded] = (kp.tolist(), kd.tolist(), ankles, damping)
         return self._gain_cache[grounded]
 
     def _ankle_limit(self, motion: Motion) -> float:
@@ -294,19 +347,26 @@ class MultibodyPlant:
         return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
-        com_x, vx = self._com()
-        x_rel = com_x - self._sole(motion.support_foot)[0]
+        hip_x, vx = self._hip()
+        x_rel = hip_x - self._sole(motion.support_foot)[0]
         self._ref = motion.reference(self.t)
         u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
         limit = self._ankle_limit(motion)
         self.u1 = max(-limit, min(limit, u1))
         q_ref = self._reference(motion)
         if q_ref is None:
-            q_ref = self._q_ref_prev if self._q_ref_prev is not None else self.q.copy()
+            q_ref = self._q_ref_prev if self._q_ref_prev is not None else list(self._q)
         tau, damping = self._servo(motion, q_ref)
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
+        over = np.abs(applied) > self._limit_over
+        if over.any():  # the implicit damping took a joint past its effort (an impact): saturate it and redo
+            tau, damping = tau.copy(), damping.copy()
+            tau[3:][over] = np.clip(applied[over], -self._limit[over], self._limit[over])
+            damping[3:][over] = 0.0
+            step = self.stepper.step(self.q, self.v, tau, damping)
+            applied = tau[3:] - damping[3:] * step.dv[3:]
         self.q, self.v, self._forces = step.q, step.v, step.forces
         self.k += 1
         self._measure()
@@ -327,7 +387,11 @@ class MultibodyPlant:
         times = list(np.asarray(sample_times, float))
         fall: Fall | None = None
         ticks_after = 0
-        for _ in range(n + int(round(FALL_SHOW / self.dt))):
+        total = n + int(round(FALL_SHOW / self.dt))
+        if motion.swing is not None:  # the swing sole's path at every tick of the stretch, in one call
+            path = motion.swing.sample((self.k + np.arange(total)) * self.dt).tolist()
+            self._path = (motion, self.k, path)
+        for _ in range(total):
             if fall is None and len(rows) >= n:
                 break
             if fall is not None and ticks_after >= round(FALL_SHOW / self.dt):
@@ -344,10 +408,10 @@ class MultibodyPlant:
         return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
 
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
-        com_x, vx = self._com()
-        x_rel = com_x - self._sole(motion.support_foot)[0]
-        q, v, forces = self.q.copy(), self.v.copy(), self._forces.copy()
-        return (self.t, x_rel, vx, self.u1, q, v, tau, forces, self._ref[0], self._ref[1])
+        hip_x, vx = self._hip()
+        x_rel = hip_x - self._sole(motion.support_foot)[0]
+        # q, v and the forces are new arrays every tick (the step's): kept without a copy
+        return (self.t, x_rel, vx, self.u1, self.q, self.v, tau, self._forces, self._ref[0], self._ref[1])
 
     def _trace(self, motion: Motion, rows: list[tuple]) -> Trace:
         if not rows:
@@ -374,18 +438,19 @@ class MultibodyPlant:
         """The first physical failure of this tick, if any (module docstring)."""
         leg = motion.support_foot
         sx, sz, angle = self._sole(leg)
-        hip = self.robot.hip_position(self.q)
-        spin = float(self.v[2] + sum(self.v[i] for i in self.robot.legs[leg].q_index))  # [rad/s]
+        hip, v = (self._hip_x, self._hip_z), self._v
+        hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
+        spin = v[2] + v[hip_i] + v[knee_i] + v[ankle_i]  # [rad/s] the sole's pitch rate
         if abs(angle) > TIP_ANGLE and angle * spin > 0.0:  # past the limit and still turning away from flat
             edge = "toe" if angle > 0 else "heel"
             return self._fall("tip_over", f"the {leg} sole tipped over its {edge} ({math.degrees(angle):+.1f} deg)", sx)
         if abs(sx - self._anchor) > SLIP_DISTANCE:
             return self._fall("slip", f"the {leg} sole slipped {1000 * (sx - self._anchor):+.1f} mm", sx)
-        if abs(self.q[2]) > PITCH_LIMIT:
-            return self._fall("pitch", f"the body pitched {math.degrees(self.q[2]):+.1f} deg", hip[0])
+        if abs(self._pitch) > PITCH_LIMIT:
+            return self._fall("pitch", f"the body pitched {math.degrees(self._pitch):+.1f} deg", hip[0])
         swing_points = (2, 3) if leg == "left" else (0, 1)
-        for c, impulse in zip(step.contacts, step.normal_impulses, strict=True):
-            if c.kind in (RISER_BACK, RISER_FRONT) and c.point in swing_points and impulse > STRIKE_IMPULSE:
+        for c, impulse in zip(step.contacts, step.normal_impulses.tolist(), strict=True):
+            if c.kind != TREAD and c.point in swing_points and impulse > STRIKE_IMPULSE:
                 where = "toe" if c.point % 2 else "heel"
                 return self._fall("strike", f"the {_other(leg)} {where} struck a riser ({impulse / self.dt:.1f} N)", sx)
         line = motion.line(self.t)
