@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .plant import Motion, Trace
-from .swing import Profile
 
 _COLUMNS = 14  # per-stretch columns of ``_motion_row``
 _PIECE = 8  # per-piece columns: t0, t1, c0 .. c5
@@ -59,25 +58,23 @@ def _motion_row(m: Motion) -> tuple[float, ...]:
     )
 
 
-def _pieces(profile: Profile | None, rest: float) -> list[tuple[float, ...]]:
-    """(t0, t1, c0 .. c5) of each quintic piece of a path coordinate (a constant ``rest`` without a path)."""
-    if profile is None:
-        return [(0.0, 0.0, rest, 0.0, 0.0, 0.0, 0.0, 0.0)]
-    return [(q.t0, q.t1, *q.c) for q in profile.pieces]
-
-
 def _path_table(motions: list[Motion]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(pieces (8, M), first piece (2, T), piece count (2, T)) of the swing sole's x [0] and z [1] paths."""
+    """(pieces (8, M): t0, t1, c0 .. c5 of each quintic piece, first piece (2, T), piece count (2, T)) of the
+    swing sole's x [0] and z [1] paths (a constant piece at the rest position where a stretch has no swing)."""
     rows: list[tuple[float, ...]] = []
     first: tuple[list[int], list[int]] = ([], [])
     count: tuple[list[int], list[int]] = ([], [])
     for m in motions:
         path = m.swing
         for c in range(2):
-            pieces = _pieces(None if path is None else (path.x, path.z)[c], m.swing_rest[c])
             first[c].append(len(rows))
+            if path is None:
+                rows.append((0.0, 0.0, m.swing_rest[c], 0.0, 0.0, 0.0, 0.0, 0.0))
+                count[c].append(1)
+                continue
+            pieces = (path.x if c == 0 else path.z).pieces
+            rows.extend([(q.t0, q.t1, *q.c) for q in pieces])
             count[c].append(len(pieces))
-            rows.extend(pieces)
     return np.array(rows).T.copy(), np.array(first), np.array(count)
 
 
