@@ -353,13 +353,15 @@ def judge(
     return _verdict(kin, inverse_dynamics(kin, chain, poses), chain, params, terrain, plant)
 
 
-def _polygon(kin: Kinematics, w: Wrenches, chain: PlanarChain, simulated: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(from, to) [m] world x of the support polygon: the support sole, or both soles in double support;
-    for simulated contacts the soles that carry a force (heel to toe as they lie), else the planned ones."""
+def _polygon(
+    kin: Kinematics, w: Wrenches, chain: PlanarChain, simulated: bool, sup_x: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(from, to) [m] world x of the support polygon: the support sole (centre ``sup_x``), or both soles in
+    double support; for simulated contacts the soles that carry a force (heel to toe as they lie)."""
     d, soles = chain.d, kin.soles[:, 0]
-    sup_x = np.where(kin.support == 0, soles[0], soles[1])
-    lo = np.where(kin.double, soles.min(0), sup_x) - d
-    hi = np.where(kin.double, soles.max(0), sup_x) + d
+    lo, hi = sup_x - d, sup_x + d
+    both = np.flatnonzero(kin.double)
+    lo[both], hi[both] = soles[:, both].min(0) - d, soles[:, both].max(0) + d
     if simulated:
         ends = _sole_ends(kin, chain)
         touching = (w.share > 0.0)[:, None, :]
@@ -378,30 +380,43 @@ def _verdict(
     plant: str,
     simulated: bool = False,
 ) -> Verdict:
-    d, support, judged = chain.d, kin.support, kin.judged
-    lo, hi = _polygon(kin, w, chain, simulated)
+    d, judged = chain.d, kin.judged
+    left = kin.support == 0
+    sup_x, ground_z = np.where(left, kin.soles[0, 0], kin.soles[1, 0]), np.where(left, kin.soles[0, 1], kin.soles[1, 1])
+    lo, hi = _polygon(kin, w, chain, simulated, sup_x)
     margin = np.minimum(w.zmp - lo, hi - w.zmp)
     fz, fx = w.fz, w.fx
-    ratio = np.where(fz > 0, np.abs(fx) / np.where(fz > 0, fz, 1.0), np.inf)
+    pushing = fz > 0.0
+    ratio = np.where(pushing, np.abs(fx) / np.where(pushing, fz, 1.0), np.inf)
     slack = 1.0 + _CONE_SLACK if simulated else 1.0
     swinging = ~kin.double
-    swing_sole = np.where(support == 0, kin.soles[1], kin.soles[0])  # (2, N)
+    swing_sole = np.where(left, kin.soles[1], kin.soles[0])  # (2, N)
     top = ground_top(terrain, swing_sole[0], d)
     gap = swing_sole[1] - top
     flight = _in_flight(swing_sole, top, swinging, d)
-    tau_bad = (np.abs(w.tau) > chain.effort[:, None] * slack).any(0)
+    tau, dq = np.abs(w.tau), np.abs(w.dq)
+    everywhere = bool(judged.all())
     bad = {
-        "normal_force": judged & (fz <= 0.0),
-        "zmp": judged & (margin < -_ZMP_SLACK),
-        "friction": judged & (ratio > params.mu * slack),
-        "torque": judged & tau_bad,
-        "speed": judged & (np.abs(w.dq) > chain.velocity[:, None]).any(0),
-        "clearance": swinging & ((flight & (gap < 0.0)) | (gap < -_PENETRATION)),
+        "normal_force": ~pushing,
+        "zmp": margin < -_ZMP_SLACK,
+        "friction": ratio > params.mu * slack,
+        "torque": (tau > chain.effort[:, None] * slack).any(0),
+        "speed": (dq > chain.velocity[:, None]).any(0),
     }
+    if not everywhere:
+        bad = {kind: mask & judged for kind, mask in bad.items()}
+        margin_j, fz_j, ratio_j, tau, dq = (
+            margin[judged],
+            fz[judged],
+            ratio[judged & pushing],
+            tau[:, judged],
+            dq[:, judged],
+        )
+    else:
+        margin_j, fz_j, ratio_j = margin, fz, ratio[pushing]
+    bad["clearance"] = swinging & ((flight & (gap < 0.0)) | (gap < -_PENETRATION))
     first = _first(kin, w, chain, bad, margin, ratio, gap, params.mu)
     flight_gap = gap[flight]
-    all_judged = bool(judged.all())
-    dq, tau = (np.abs(w.dq), np.abs(w.tau)) if all_judged else (np.abs(w.dq[:, judged]), np.abs(w.tau[:, judged]))
     speed_max, torque_max = dq.max(1), tau.max(1)
     joints = {
         name: JointVerdict(float(speed_max[j]), float(chain.velocity[j]), float(torque_max[j]), float(chain.effort[j]))
@@ -411,17 +426,17 @@ def _verdict(
         plant=plant,
         feasible=first is None,
         first_violation=first,
-        zmp_margin_min=float(margin[judged].min()),
+        zmp_margin_min=float(margin_j.min()),
         zmp_outside_time=float(np.count_nonzero(bad["zmp"]) * kin.dt),
-        normal_force_min=float(fz[judged].min()),
-        friction_ratio_max=float(min(ratio[judged & (fz > 0)].max(initial=0.0), 1e3)),
+        normal_force_min=float(fz_j.min()),
+        friction_ratio_max=float(min(ratio_j.max(initial=0.0), 1e3)),
         swing_clearance_min=float(flight_gap.min()) if len(flight_gap) else 0.0,
         joints=joints,
         t=kin.t,
         zmp=w.zmp,
-        support_x=np.where(support == 0, kin.soles[0, 0], kin.soles[1, 0]),
+        support_x=sup_x,
         polygon=np.stack([lo, hi], axis=1),
-        ground_z=np.where(support == 0, kin.soles[0, 1], kin.soles[1, 1]),
+        ground_z=ground_z,
         tau=w.tau.T,
     )
 

@@ -105,11 +105,15 @@ def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
     """The planned motion at every ``every``-th servo tick (``dt`` [s]) of the traces, all samples at once.
 
     A trace holds one entry per servo tick from its first, so its kept ticks are a regular slice of it."""
-    offsets = [(-round(float(tr.t[0]) / dt)) % every if len(tr.t) else 0 for tr in traces]
+    offsets, counts, motions = [], [], []
+    for tr in traces:
+        n = len(tr.t)
+        o = (-round(float(tr.t[0]) / dt)) % every if n else 0
+        offsets.append(o)
+        counts.append((n - o + every - 1) // every if n > o else 0)
+        motions.append(tr.motion)
     t = np.concatenate([tr.t[o::every] for tr, o in zip(traces, offsets, strict=True)])
     x_rel = np.concatenate([tr.x_rel[o::every] for tr, o in zip(traces, offsets, strict=True)])
-    counts = np.array([len(range(o, len(tr.t), every)) for tr, o in zip(traces, offsets, strict=True)])
-    motions = [tr.motion for tr in traces]
     rows = np.repeat(np.array([_motion_row(m) for m in motions]).reshape(-1, _COLUMNS).T, counts, axis=1)  # (14, N)
     sx, sz, side, ia, iz, islope, oa, oz, oslope, t_mid, blend, ds0, ds1, ds_in = rows
     x = sx + x_rel
@@ -122,7 +126,7 @@ def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
         s = np.clip((t - t_mid) / np.where(blend > 0.0, blend, 1.0), 0.0, 1.0)
         weight = np.where(blend > 0.0, s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), t >= t_mid)
     hip = np.stack([x, z_in + weight * (z_out - z_in)])
-    swing_x, swing_z = _swing_soles(t, counts, motions)
+    swing_x, swing_z = _swing_soles(t, np.array(counts), motions)
     left = side == 0.0
     soles = np.empty((2, 2, len(t)))
     soles[0, 0], soles[0, 1] = np.where(left, sx, swing_x), np.where(left, sz, swing_z)
@@ -132,4 +136,4 @@ def sample_motion(traces: list[Trace], dt: float, every: int) -> MotionSamples:
     switch = np.flatnonzero(support[1:] != support[:-1])  # an instantaneous exchange: both soles touch then
     double[switch] = True
     double[np.minimum(switch + 1, len(t) - 1)] = True
-    return MotionSamples(t, hip, soles, support, double, counts, np.array(offsets))
+    return MotionSamples(t, hip, soles, support, double, np.array(counts), np.array(offsets))

@@ -151,9 +151,13 @@ def _vec(values: list[tuple[float, float]]) -> Vec:
     return np.array([v[0] for v in values])[:, None], np.array([v[1] for v in values])[:, None]
 
 
-def _turn(c: np.ndarray, s: np.ndarray, v: Vec, x0: np.ndarray, z0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _turn(
+    c: np.ndarray | float, s: np.ndarray | float, v: Vec, x0: np.ndarray, z0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """(x0, z0) + R_y(theta) v with c = cos theta, s = sin theta: (x0 + c vx + s vz, z0 - s vx + c vz)."""
     vx, vz = v
+    if isinstance(c, float) and c == 1.0 and s == 0.0:
+        return (x0, z0) if vx == 0.0 and vz == 0.0 else (x0 + vx, z0 + vz)  # type: ignore[return-value]
     if isinstance(vx, float) and isinstance(vz, float):
         if vx == 0.0 and vz == 0.0:
             return x0, z0
@@ -170,13 +174,14 @@ def flat_feet_poses(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, sole
     thigh's direction is the hip-ankle direction turned back by the angle beta of
     the knee triangle, the shank's is the thigh's turned by the knee angle.
     """
-    cp, sp = np.cos(pitch), np.sin(pitch)
+    upright = not pitch.any()  # the point-mass plant keeps the body upright
+    cp, sp = (1.0, 0.0) if upright else (np.cos(pitch), np.sin(pitch))
     bx, bz = _turn(cp, sp, (-chain.hip_in_body[0], -chain.hip_in_body[1]), hip[0], hip[1])
     yield Pose(bx, bz, *_turn(cp, sp, chain.body_lever, bx, bz), pitch, pitch)
     l1, l2 = chain.thigh, chain.shank
     hx, hz = _turn(cp, sp, chain.offsets[0], bx, bz)  # (N,) or (2, N)
     dx, dz = soles[:, 0] - hx, soles[:, 1] + chain.ankle_height - hz  # (2, N) hip to ankle
-    hx, hz = hx + 0.0 * dx, hz + 0.0 * dz  # (2, N) whatever the hip offsets
+    hx, hz = np.broadcast_to(hx, dx.shape), np.broadcast_to(hz, dz.shape)  # (2, N) whatever the hip offsets
     ck = dx * dx
     ck += dz * dz  # the hip-ankle distance squared, then the cosine of the knee angle:
     r_inv = 1.0 / np.sqrt(ck)
@@ -190,7 +195,7 @@ def flat_feet_poses(chain: PlanarChain, hip: np.ndarray, pitch: np.ndarray, sole
     c_b, s_b = (l1 + l2 * ck) * rho_inv, (l2 * rho_inv) * sk  # beta: the thigh's angle to it
     c_t, s_t = c_psi * c_b + s_psi * s_b, s_psi * c_b - c_psi * s_b
     thigh = np.arctan2(s_t, c_t)  # world angle of the thigh, psi - beta
-    yield Pose(hx, hz, *_turn(c_t, s_t, chain.lever[0], hx, hz), thigh, thigh - pitch)
+    yield Pose(hx, hz, *_turn(c_t, s_t, chain.lever[0], hx, hz), thigh, thigh if upright else thigh - pitch)
     kx, kz = _turn(c_t, s_t, chain.offsets[1], hx, hz)
     c_s, s_s = c_t * ck - s_t * sk, s_t * ck + c_t * sk
     yield Pose(kx, kz, *_turn(c_s, s_s, chain.lever[1], kx, kz), thigh + knee, knee)
