@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import MeltranError
 from .log import WalkLog
 from .motion_samples import MotionSamples, sample_motion
 from .params import WalkParams
@@ -344,6 +345,10 @@ def judge(
     forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them."""
     traces, chain = log.traces, chain_of(model)
     s = sample_motion(traces, params.dt_control, every)
+    if len(s.t) < 3 and every > 1:  # a walk of a few ticks: judge every tick
+        s, every = sample_motion(traces, params.dt_control, 1), 1
+    if len(s.t) == 0:
+        raise MeltranError("the verdict needs at least one servo tick of the walk")
     if _simulated(traces):
         kin = _kinematics(traces, s, chain, params, None, every)
         return _verdict(kin, contact_wrenches(traces, s, kin, chain, every), chain, params, terrain, plant, True)

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ModelError
+from .errors import MeltranError, ModelError
 from .params import GRAVITY
 from .robot import LEGS, MeltranModel
 
@@ -237,6 +237,8 @@ def newton_euler(chain: PlanarChain, poses: Iterable[Pose], dt: float) -> Loads:
     balances the moment, about its axis, of what the links below it in its leg need."""
     h2 = 1.0 / (dt * dt)
     body, *legs = poses
+    if body.com_x.shape[-1] < 3:  # too few samples to differentiate: the robot is judged at rest at each
+        return _at_rest(chain, [body, *legs], dt)
     fx, fz, mo = _link_loads(body, chain.body_mass, chain.body_inertia, h2)
     n = len(fx) + 2
     total, tau, dq = np.empty((3, n)), np.empty((3, 2, n)), np.empty((3, 2, n))
@@ -257,6 +259,30 @@ def newton_euler(chain: PlanarChain, poses: Iterable[Pose], dt: float) -> Loads:
     for a in (total, tau, dq):
         a[..., 0], a[..., -1] = a[..., 1], a[..., -2]
     return Loads(total[0], total[1], total[2], tau, tuple((p.origin_x, p.origin_z) for p in legs), dq)
+
+
+def _at_rest(chain: PlanarChain, poses: list[Pose], dt: float) -> Loads:
+    """``newton_euler`` of each of fewer than three samples held still (no accelerations, no speeds)."""
+    fields = ("origin_x", "origin_z", "com_x", "com_z", "angle", "joint")
+
+    def still(a: np.ndarray | None, k: int) -> np.ndarray | None:
+        return None if a is None else np.repeat(a[..., k : k + 1], 3, axis=-1)
+
+    each = [
+        newton_euler(chain, [Pose(*(still(getattr(p, f), k) for f in fields)) for p in poses], dt)  # type: ignore[arg-type]
+        for k in range(poses[0].com_x.shape[-1])
+    ]
+    if not each:
+        raise MeltranError("newton_euler: no samples")
+    joints = tuple(
+        (
+            np.concatenate([e.joints[d][0][..., :1] for e in each], -1),
+            np.concatenate([e.joints[d][1][..., :1] for e in each], -1),
+        )
+        for d in range(3)
+    )
+    cat = [np.concatenate([getattr(e, f)[..., :1] for e in each], -1) for f in ("fx", "fz", "moment", "tau_free", "dq")]
+    return Loads(cat[0], cat[1], cat[2], cat[3], joints, cat[4])
 
 
 def _link_loads(

@@ -292,3 +292,16 @@ def test_sampled_motion_is_the_motion_of_each_stretch(name: str) -> None:
         np.testing.assert_allclose(s.soles[side, :, k], m.support, atol=0.0)
         np.testing.assert_allclose(s.soles[1 - side, :, k], m.tip(t), atol=1e-12)
         assert s.double[k] or not m.both_feet(t)
+
+
+@pytest.mark.parametrize("max_time", [0.001, 0.002, 0.004, 0.006])
+def test_a_walk_of_a_few_ticks_gets_a_verdict(max_time: float) -> None:
+    """A walk cut off after a few servo ticks is still judged (every tick; fewer than three held still):
+    finite figures, one ZMP sample per judged tick, no error."""
+    r = simulate(Terrain.load(preset_path("flat")), WalkParams(max_time=max_time))
+    d = r.dynamics
+    assert d is not None and len(d.t) >= 1
+    doc = r.to_json()
+    assert len(doc["zmp"]["x"]) == len(d.t) and all(np.isfinite(doc["zmp"]["x"]))
+    assert np.isfinite(d.zmp_margin_min) and d.normal_force_min > 0.0
+    assert all(np.isfinite(j.torque_max) and np.isfinite(j.speed_max) for j in d.joints.values())
