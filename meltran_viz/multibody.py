@@ -62,6 +62,7 @@ FALL_SHOW = 0.5  # [s] simulated after a fall so the log shows the robot falling
 GROUNDED_ANKLE_DAMPING = 0.05  # [N m s / rad] the only feedback on a grounded ankle besides eq (2)
 ZMP_MARGIN = 0.8  # [-] share of the half sole d the eq (2) torque may move the ZMP
 ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
+SATURATION_PASSES = 3  # [-] steps redone at most per tick while a joint's implicit torque passes its limit
 
 _Gains = tuple[list[float], list[float], list[int], np.ndarray]  # kp, kd (six joints), ankles, damping (nv,)
 
@@ -118,7 +119,7 @@ class MultibodyPlant:
         self._hip_in_body = self._hip_offset()
         self._limit = np.array(self.model.effortLimit[3:], float)  # [N m] URDF effort of the six joints
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
-        self._limits, self._speeds = self._limit.tolist(), self._speed.tolist()
+        self._speeds = self._speed.tolist()
         self._limit_over = self._limit * (1.0 + 1e-9)  # [N m] an applied torque past this is over the limit
         self._q_ref_prev: list[float] | None = None
         self._q: list[float] = []
@@ -293,33 +294,24 @@ class MultibodyPlant:
     def _servo(self, motion: Motion, q_ref: list[float]) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles.
 
-        A joint whose PD torque would pass its effort limit gets the saturated torque
-        explicitly (no implicit damping); ``_tick`` saturates too a joint that the
-        implicit damping would carry past its limit within the step. Six joints:
-        plain Python floats cost less than numpy's per-call overhead here.
+        The PD is implicit: the torque of joint j over the step is ``tau_j - damping_j dv_j``
+        (``_tick`` saturates a joint whose torque that way passes its effort limit). Six
+        joints: plain Python floats cost less than numpy's per-call overhead here.
         """
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
         grounded = (
             (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
         )
-        kp, kd, ankles, damping_free = self._gains_for(grounded)
+        kp, kd, ankles, damping = self._gains_for(grounded)
         q, v, ref, last = self._q, self._v, q_ref, prev
         share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
-        gen, damping, saturated = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], False
-        dt = self.dt
-        for j, (k_p, k_d, limit, speed) in enumerate(zip(kp, kd, self._limits, self._speeds, strict=True)):
+        gen, dt = [0.0, 0.0, 0.0], self.dt
+        for j, (k_p, k_d, speed) in enumerate(zip(kp, kd, self._speeds, strict=True)):
             i = j + 3
             # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
             v_ref = min(speed, max(-speed, (ref[i] - last[i]) / dt))
-            tau = k_p * (ref[i] - q[i]) + k_d * (v_ref - v[i]) - k_p * dt * v[i] + (share if j in ankles else 0.0)
-            if -limit <= tau <= limit:
-                gen.append(tau)
-                damping.append(k_p * dt + k_d)
-            else:
-                saturated = True
-                gen.append(min(limit, max(-limit, tau + k_p * dt * v[i])))
-                damping.append(0.0)
-        return np.array(gen), (np.array(damping) if saturated else damping_free)
+            gen.append(k_p * (ref[i] - q[i]) + k_d * (v_ref - v[i]) - k_p * dt * v[i] + (share if j in ankles else 0.0))
+        return np.array(gen), damping
 
     def _gains_for(self, grounded: tuple[str, ...]) -> _Gains:
         """(kp, kd, ankle indices, implicit damping (nv,)) with the grounded ankles torque controlled.
@@ -360,10 +352,13 @@ class MultibodyPlant:
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
-        over = np.abs(applied) > self._limit_over
-        if over.any():  # the implicit damping took a joint past its effort (an impact): saturate it and redo
+        for _ in range(SATURATION_PASSES):
+            over = np.abs(applied) > self._limit_over
+            if not over.any():
+                break
+            # a joint past its effort: it gets the limit (explicitly, no damping) and the step is redone
             tau, damping = tau.copy(), damping.copy()
-            tau[3:][over] = np.clip(applied[over], -self._limit[over], self._limit[over])
+            tau[3:][over] = np.copysign(self._limit[over], applied[over])
             damping[3:][over] = 0.0
             step = self.stepper.step(self.q, self.v, tau, damping)
             applied = tau[3:] - damping[3:] * step.dv[3:]

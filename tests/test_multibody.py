@@ -280,7 +280,7 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     """In multibody mode a preset ends as in point-mass mode, with the same footholds (count, each within 1 cm).
 
     The walk is really simulated as a multibody: the log's traces carry the simulated configurations, and
-    the motor torques it logs stay within the URDF's effort limits.
+    the motor torques it logs stay within the URDF's effort limits, at a limit in under 2 % of the ticks.
     """
     terrain = Terrain.load(preset_path(name))
     point = simulate(terrain, WalkParams(plant="point_mass"))
@@ -292,7 +292,11 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     assert max(abs(p["x"] - m["x"]) for p, m in zip(a, b, strict=True)) < 0.01
     limit = MeltranModel().model.effortLimit[3:]
     logged = [trace.tau for trace in multi.log.traces if len(trace)]
-    assert all(tau is not None and np.all(np.abs(tau) <= limit * (1 + 1e-9)) for tau in logged)
+    assert all(tau is not None for tau in logged)
+    torques = np.abs(np.concatenate([tau for tau in logged if tau is not None]))
+    assert np.all(torques <= limit * (1 + 1e-9))
+    # a servo saturated at its limit (a swing ankle chattering at the 1 ms cycle, say) stays a rare event
+    assert np.mean(torques >= limit * (1 - 1e-9), axis=0).max() < 0.02
 
 
 def test_contact_points_are_heel_and_toe_of_each_sole(robot: MeltranModel) -> None:
