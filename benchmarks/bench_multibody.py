@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import os
 import pstats
 import statistics
 import time
@@ -81,6 +82,7 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true", help="print the 15 costliest functions of one walk")
     args = parser.parse_args()
     default_model()  # load the URDF once, outside the timing
+    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} (1 min) at the start")
     stairs = Terrain.load(preset_path("paper_stairs"))
     _measure("plant alone (standing 2 s)", _standing(2.0), args.repeats)
     if not hasattr(plant_module, "make_plant"):
@@ -90,6 +92,7 @@ def main() -> None:
     multi = _measure("paper_stairs multibody", _walk(stairs, "multibody"), args.repeats)
     if point and multi:
         print(f"multibody / point_mass CPU cost ratio: {point / multi:.0f}x")
+    print(f"load average {os.getloadavg()[0]:.1f} (1 min) at the end")
     if args.profile:
         with cProfile.Profile() as prof:
             _walk(stairs, "multibody")()
