@@ -22,7 +22,15 @@ cycle). The controller is the paper's:
   over on ``paper_stairs``' step down).
 
 The joint PD is integrated implicitly (its stiffness and damping enter the step's
-mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms.
+mass matrix), so the stiff servo on the light feet is stable at dt = 1 ms. A joint
+whose torque over the step (the implicit PD's) would pass its effort limit gets
+the limit instead and the step is redone: saturating from the explicit torque
+estimate removed the implicit damping on a joint that did not need it and made
+the light swing ankle chatter bang-bang at the servo cycle.
+
+``Trace.tau`` logs the motor torques applied over each tick (the six joints, within
+the URDF's effort), ``Trace.forces`` each contact point's mean world (x, z) force
+over the tick (``CONTACT_POINTS`` order) and ``Trace.x_rel`` the hip (§4's CoM).
 
 Falls are physical (``Fall.kind``): ``tip_over`` (the support sole rotates past
 ``TIP_ANGLE`` about its toe or heel, still turning away from flat: a sole that
