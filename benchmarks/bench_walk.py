@@ -7,11 +7,13 @@ Run from the checkout, by hand: ``python benchmarks/bench_walk.py`` (``--profile
   median and range over the repeats, on terrains/paper_stairs.json, a 20 m and a 100 m random course;
 - the cost per simulated second on a 10 m and an 80 m course and their ratio (linear time: ratio ~ 1);
 - the peak memory the log of each course needs (tracemalloc) per simulated second;
-- the cost of one browser checkpoint (a copy of the walker) early and late in the 80 m walk.
+- the cost of one browser checkpoint (a copy of the walker) early and late in the 80 m walk;
+- ``meltran-viz walk paper_stairs --out FILE`` as a whole process (imports included), CPU and wall.
 
-It exits 1 (loudly) when a figure regresses past its threshold: 20 m below MIN_RATE x real time, 100 m above
-MAX_100M_CPU s, the 80 m / 10 m cost ratio above MAX_RATIO, or memory per simulated second growing by more
-than MAX_RATIO.
+Every course must be walked to its goal (a course the robot stops on early measures nothing). It exits 1
+(loudly) when a figure misses its threshold, the issue's targets: 20 m below MIN_RATE x real time, 100 m
+above MAX_100M_CPU s, the 80 m / 10 m cost ratio above MAX_RATIO, memory per simulated second growing by more
+than MAX_RATIO, the CLI above MAX_CLI_CPU s, or a walk that does not reach its goal.
 """
 
 from __future__ import annotations
@@ -20,9 +22,13 @@ import argparse
 import copy
 import cProfile
 import gc
+import os
 import pstats
+import resource
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
 
@@ -30,14 +36,16 @@ from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
 from meltran_viz.walk import Walker, default_model
 
-MIN_RATE = 500.0  # [-] the 20 m course must run at least this many times real time (CPU)
+MIN_RATE = 1000.0  # [-] the 20 m course must run at least this many times real time (CPU)
 MAX_100M_CPU = 3.0  # [s] CPU for the 100 m course
 MAX_RATIO = 1.2  # [-] cost (and memory) per simulated second at 80 m over 10 m
+MAX_CLI_CPU = 0.5  # [s] CPU of the whole `meltran-viz walk paper_stairs --out FILE` process
 PARAMS = WalkParams(max_time=600.0)
 
 
 def course(length: float) -> Terrain:
-    """The random course of this benchmark: treads with room to walk, narrow ditches."""
+    """The random course of this benchmark: treads with room to walk, ditches the landing margin lets it cross
+    (the robot walks every length of it to the goal: ``_walk`` checks)."""
     return Terrain.random(7, length=length, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
 
 
@@ -47,11 +55,18 @@ def _walk(terrain: Terrain) -> tuple[float, float, float, Walker]:
     cpu, wall = time.process_time(), time.perf_counter()
     walker = Walker(terrain, PARAMS, seed=1)
     walker.run()
-    return walker.t, time.process_time() - cpu, time.perf_counter() - wall, walker
+    cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
+    if walker.outcome != "goal" and not any(terrain.name in f for f in FAILURES):
+        FAILURES.append(f"{terrain.name} ({len(terrain.segments)} segments) ended {walker.outcome}: {walker.reason}")
+    return walker.t, cpu, wall, walker
+
+
+FAILURES: list[str] = []
 
 
 def _spread(values: list[float]) -> str:
-    return f"{statistics.median(values):8.1f} [{min(values):.1f}, {max(values):.1f}]"
+    digits = 1 if statistics.median(values) >= 10 else 2
+    return f"{statistics.median(values):8.{digits}f} [{min(values):.{digits}f}, {max(values):.{digits}f}]"
 
 
 def rates(courses: dict[str, Terrain], repeats: int) -> dict[str, tuple[list[float], list[float], float]]:
@@ -99,6 +114,25 @@ def _copy_cost(walker: Walker, n: int = 20) -> float:
     return (time.process_time() - cpu) / n
 
 
+def cli_cost(repeats: int) -> tuple[list[float], list[float]]:
+    """[s] CPU (the child's user + system) and wall of whole `meltran-viz walk paper_stairs --out FILE` processes."""
+    cpus, walls = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "result.json")
+        for _ in range(repeats):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            wall = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "meltran_viz", "walk", "paper_stairs", "--out", out],
+                check=True,
+                stderr=subprocess.DEVNULL,
+            )
+            walls.append(time.perf_counter() - wall)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return cpus, walls
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
@@ -110,7 +144,7 @@ def main() -> int:
         "random 20 m": course(20.0),
         "random 100 m": course(100.0),
     }
-    failures = []
+    failures = FAILURES
     got = rates(courses, args.repeats)
     rate20 = statistics.median(got["random 20 m"][0])
     cpu100 = got["random 100 m"][2] / statistics.median(got["random 100 m"][0])
@@ -143,6 +177,10 @@ def main() -> int:
         failures.append(f"memory per simulated second grows: 80 m / 10 m = {mem_ratio:.2f} > {MAX_RATIO}")
     early, late = checkpoint_costs(long_)
     print(f"browser checkpoint (copy of the walker): {early * 1e3:.2f} ms at t = 1 s, {late * 1e3:.2f} ms at the end")
+    cli_cpu, cli_wall = cli_cost(args.repeats)
+    print(f"meltran-viz walk paper_stairs --out FILE: CPU {_spread(cli_cpu)} s, wall {_spread(cli_wall)} s")
+    if statistics.median(cli_cpu) > MAX_CLI_CPU:
+        failures.append(f"the CLI walk of paper_stairs took {statistics.median(cli_cpu):.2f} s CPU > {MAX_CLI_CPU} s")
     if args.profile:
         with cProfile.Profile() as prof:
             Walker(courses["random 20 m"], PARAMS, seed=1).run()

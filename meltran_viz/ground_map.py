@@ -247,6 +247,11 @@ class GroundMap:
         if splice(self._m, lo, hi, fresh):
             self.landing_changes += 1
 
+    def profile_between(self, lo: float, hi: float) -> tuple[list[float], list[float]]:
+        """The sensed points with lo <= x <= hi [m], sorted by x (equal x in the order they were sensed): (x, z)."""
+        i, j = bisect_left(self._by_x, lo), bisect_right(self._by_x, hi)
+        return self._by_x[i:j], self._z_by_x[i:j]
+
     def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
         """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
         m = self._m
@@ -276,7 +281,11 @@ class GroundMap:
         Steps eq (11) proposed and the judge has not yet confirmed are included.
         """
         changes = self._inhibited.changes + self._steps.changes
-        return self._cached("inhibited", changes, lambda: self._bands(-math.inf, math.inf))
+        return self._cached("inhibited", changes, self._all_bands)
+
+    def _all_bands(self) -> IntervalSet:
+        """``_bands`` over the whole axis; without proposals the confirmed areas as they are (O(n) in C)."""
+        return self._bands(-math.inf, math.inf) if self._steps.pending else self._inhibited.to_set()
 
     def landing_area_map(self) -> IntervalSet:
         """M (§5.2): the scanned ground eroded by d + margin, minus the inhibited areas [m].

@@ -104,7 +104,8 @@ class Cover:
         return i >= 0 and hi <= self._b[i]
 
     def to_set(self) -> IntervalSet:
-        return IntervalSet(zip(self._a, self._b, strict=True))
+        """The union as an ``IntervalSet`` (already sorted, disjoint and apart: wrapped as it is, O(n) in C)."""
+        return IntervalSet._normalised(tuple(zip(self._a, self._b, strict=True)))
 
 
 def _start(interval: Interval) -> float:

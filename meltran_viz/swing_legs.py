@@ -33,22 +33,21 @@ class SwingLegs:
     _support: Support
     _swing_rest: Point  # [m] where the swing sole stands until it first moves
     _t_ds: float  # [s] double support time
-    _known_points: int  # [-] points of the known starting tread at the head of ``_sensed``
-    _sensed: tuple[np.ndarray, np.ndarray]  # (x, z) [m] of the profile, in time order
+    _sensed: tuple[np.ndarray, np.ndarray]  # (x, z) [m] of the tread known at the start, as points
 
     def _ground(self, a: float, b: float) -> Ground:
-        """The sensed profile (and the tread known at the start) near [a, b] [m], as the swing's obstacle map."""
-        profile = self.map.profile
-        if len(profile) > len(self._sensed[0]) - self._known_points:
-            new = profile[len(self._sensed[0]) - self._known_points :]
-            self._sensed = (
-                np.concatenate([self._sensed[0], [s.x for s in new]]),
-                np.concatenate([self._sensed[1], [s.z for s in new]]),
-            )
-        xs, zs = self._sensed
-        near = (xs >= min(a, b) - _GROUND_WINDOW) & (xs <= max(a, b) + _GROUND_WINDOW)
-        order = np.argsort(xs[near], kind="stable")
-        return Ground(xs[near][order], zs[near][order], self.model.d)
+        """The sensed profile (and the tread known at the start) near [a, b] [m], as the swing's obstacle map.
+
+        Sorted by x, equal x in the order known tread first, then as sensed; O(log n) plus the window.
+        """
+        lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
+        known_x, known_z = self._sensed
+        near = (known_x >= lo) & (known_x <= hi)
+        px, pz = self.map.profile_between(lo, hi)
+        xs = np.concatenate([known_x[near], np.array(px, dtype=float)])
+        zs = np.concatenate([known_z[near], np.array(pz, dtype=float)])
+        order = np.argsort(xs, kind="stable")
+        return Ground(xs[order], zs[order], self.model.d)
 
     def _land(self, end: Point, t1: float, clearance: float) -> SwingPath:
         """The latter half of the swing: from the sole's state now to rest on ``end`` at t1 [s]."""

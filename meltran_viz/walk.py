@@ -128,8 +128,7 @@ class Walker(Decisions):
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
-        self._known_points = len(known_x)
-        self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] of the profile, in time order
+        self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
         self.plant = make_plant(
             self.params, self.model, self._motion, self._pitch, tick_by_tick=reference, terrain=terrain

@@ -19,6 +19,7 @@ import pytest
 
 from meltran_viz import Terrain, WalkParams
 from meltran_viz.errors import ParameterError
+from meltran_viz.intervals import IntervalSet
 from meltran_viz.lipm import Orbit
 from meltran_viz.log import Frame, FrameLog, MapSnapshot, Shared
 from meltran_viz.plant import PitchDeflection, PointMassPlant, make_plant
@@ -243,3 +244,24 @@ def test_commands_that_do_not_walk_do_not_import_the_engine() -> None:
     code = "import sys, meltran_viz, meltran_viz.cli; print(sorted({'numpy', 'pinocchio', 'viser'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_map_reads_near_the_robot_equal_the_whole_map() -> None:
+    """What the recorder and the swing read of the maps near the robot (M's and the scanned ground's tails, the
+    sensed points in a window, the inhibited areas wrapped as they are) equals the same taken from the whole."""
+    w = Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(sensor_noise=0.0005), seed=3)
+    for until in (1.0, 2.5, 4.0, 9.0):
+        w.advance(until)
+        m = w.map
+        landing, scanned = m.landing_area_map().intervals, m.scanned().intervals
+        assert scanned == m._scanned.to_set().intervals == tuple(IntervalSet(scanned))
+        assert m.inhibited() == m._bands(-math.inf, math.inf)
+        for lo in (-math.inf, -1.0, 0.3, 0.71, 1.2, 5.0):
+            k = next((i for i, (_, b) in enumerate(landing) if b >= lo), len(landing))
+            assert m.landing_tail(lo) == (len(landing), k, landing[k:])
+            j = next((i for i, (_, b) in enumerate(scanned) if b >= lo), len(scanned))
+            assert m.scanned_tail(lo) == (j, scanned[j:])
+            hi = lo + 0.4
+            inside = sorted(((s.x, s.z) for s in m.profile if lo <= s.x <= hi), key=lambda p: p[0])  # stable
+            xs, zs = m.profile_between(lo, hi)
+            assert list(zip(xs, zs, strict=True)) == inside
