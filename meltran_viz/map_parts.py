@@ -175,6 +175,8 @@ class StepJudge:
         The verdict is the bracket (x_lo, x_hi) [m] of the step found, or None
         if there is none. ``xs`` are every sensed x, sorted, ``zs`` their heights [m].
         """
+        if not self.pending:  # nothing waits to be judged (most samples)
+            return []
         decided: list[tuple[Interval, Interval | None]] = []
         kept: list[Interval] = []
         for lo, hi in self.pending:

@@ -136,6 +136,16 @@ class MapLog:
         self._lo, self._hi = np.inf, -np.inf
 
 
+def _both_feet(motion: Motion, t: np.ndarray) -> np.ndarray:
+    """``Motion.both_feet`` at times t (n,) [s]."""
+    both = np.zeros(len(t), dtype=bool)
+    if motion.double_support_in is not None:
+        both |= t < motion.double_support_in
+    if motion.double_support is not None:
+        both |= t >= motion.double_support[0]
+    return both
+
+
 def _first_near(intervals: tuple[Interval, ...], lo: float) -> int:
     """Index of the first interval reaching x >= lo [m] (all before it lie wholly left of lo)."""
     if lo == -np.inf:
@@ -173,9 +183,9 @@ class Recorder:
             return 0, ""
         support = motion.support_true or motion.support
         times = rows.t.tolist()
-        tips = [motion.tip(t) for t in times]
+        # the swing sole: SwingPath.sample is SwingPath.at for many times, bit for bit
+        feet = np.tile(motion.swing_rest, (n, 1)) if motion.swing is None else motion.swing.sample(rows.t)
         swing_left = phase.foot == "right"
-        feet = np.array(tips)
         sup = np.broadcast_to(np.array(support), (n, 2))
         left, right = (feet, sup) if swing_left else (sup, feet)
         if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
@@ -213,7 +223,7 @@ class Recorder:
             "pitch": rows.pitch,
             "left": np.array(left, dtype=float),
             "right": np.array(right, dtype=float),
-            "double": np.array([motion.both_feet(t) for t in times], dtype=bool),
+            "double": _both_feet(motion, rows.t),
             "q": q,
             "origin": origin,
             "hit": hit,
