@@ -77,6 +77,7 @@ class MapLog:
         self._lo, self._hi = np.inf, -np.inf  # [m] x range of the readings since the last snapshot
         self._last_inhibited: tuple[Interval, ...] = ()  # the inhibited areas of the last snapshot
         self._seen: tuple[int, tuple[Interval, ...]] = (-1, ())  # (M's changes, inhibited areas) at the last look
+        self._reach: float | None = None  # [m] how far from a reading the maps can change (from the map, once)
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
@@ -102,21 +103,21 @@ class MapLog:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
         m, maps = self.ground, self.log.maps
         inhibited = m.inhibited().intervals
-        reach = max(_REACH, getattr(m, "reach", 0.0))  # GroundMap.reach, where the map says how far it changes
-        lo = -np.inf if self.exact else self._lo - reach
+        if self._reach is None:  # GroundMap.reach (constant for a map), where the map says how far it changes
+            self._reach = max(_REACH, getattr(m, "reach", 0.0))
+        lo = -np.inf if self.exact else self._lo - self._reach
         n_land, k_land, land = m.landing_tail(lo)
         k_inh = _first_near(inhibited, lo)
         last = maps[-1].parts if maps else None
         last_inh = self._last_inhibited
+        before = last[0].after(k_land) if last is not None else ()
         same_count = last is not None and n_land == len(last[0]) and len(inhibited) == len(last_inh)
         if same_count and (inhibited is last_inh or inhibited[k_inh:] == last_inh[k_inh:]):
-            assert last is not None
             moved = 0.0
-            for (a0, b0), (a1, b1) in zip(last[0].after(k_land), land, strict=True):
+            for (a0, b0), (a1, b1) in zip(before, land, strict=True):
                 moved = max(moved, abs(a0 - a1), abs(b0 - b1))
             if moved <= SNAPSHOT_RESOLUTION:
                 return
-        before = last[0].after(k_land) if last is not None else ()
         known = dict(zip((a for a, _ in before), last[3].after(k_land) if last is not None else (), strict=False))
         fresh = tuple(known[a] if a in known else (m.height_at(0.5 * (a + b)) or 0.0) for a, b in land)
         if last is None:
