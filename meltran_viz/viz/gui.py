@@ -191,7 +191,8 @@ _SET_TITLE = f'<img alt="" src="data:," style="display:none" onerror="document.t
 INTRO = (
     "<b>Meltran II</b> (Kajita &amp; Tani) walks over stairs it has never seen: its sensor reads the ground "
     "30 cm ahead, builds a map of where a foot may land, and picks each foothold two steps ahead. "
-    "Press <b>Walk</b> to watch, <b>Step</b> to go one footstep at a time, or open <b>Lessons</b>."
+    "Press <b>Walk</b> to watch, <b>Step</b> to go one footstep at a time, or open <b>Lessons</b>. "
+    "Drag the view to orbit, scroll to zoom."
 )
 
 

@@ -88,6 +88,14 @@ def _finite(value: float, label: str) -> float:
     return float(value)
 
 
+def canvas_size(camera: viser.CameraHandle) -> tuple[int, int] | None:
+    """The canvas size [px] the tab last reported with its camera; None before its first report."""
+    try:
+        return int(camera.image_width), int(camera.image_height)
+    except AssertionError:  # viser asserts on a camera no message has described yet
+        return None
+
+
 class Session:
     """The playground of one client; ``close()`` stops its loop."""
 
@@ -142,14 +150,14 @@ class Session:
         self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
         self._moments: list[Moment] = []
         self._moment = -1
-        client.add_notification(
-            "Welcome to the Meltran II playground",
-            "A biped senses the ground ahead and plans its footholds (Kajita & Tani). Press Walk, "
-            "or try the Lessons tab. Drag to orbit, scroll to zoom.",
-            auto_close_seconds=25.0,
-        )
-        self._framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
+        # No welcome notification: viser stacks them at the top left, over the robot on a 1024x640
+        # canvas; the panel opens with the introduction instead (gui.intro_html).
+        self.framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
         client.camera.on_update(self._camera_moved)
+        # The tab reports its camera (and canvas size) once on connect, often while this session was
+        # still being built: that report came before the callback above and is not sent again.
+        if canvas_size(client.camera) is not None:
+            self._camera_moved(client.camera)
         self._thread = threading.Thread(target=self._loop, name=f"session-{client.client_id}", daemon=True)
 
     # -- life cycle -------------------------------------------------------------------------------
@@ -172,16 +180,16 @@ class Session:
 
     def _camera_moved(self, camera: viser.CameraHandle) -> None:
         """The browser reported its camera (on connect, orbit or resize): note a new canvas size."""
-        size = (int(camera.image_width), int(camera.image_height))
-        if size != self._framed and size[0] > 0 and size[1] > 0:
+        size = canvas_size(camera)
+        if size is not None and size != self.framed and size[0] > 0 and size[1] > 0:
             self.emit(Viewport(*size))
 
     def _frame_camera(self, item: Viewport) -> None:
         """Frame the robot and the ground ahead of its beam in the part of the canvas the panel leaves free."""
         size = (item.width, item.height)
-        if size == self._framed:
+        if size == self.framed:
             return
-        self._framed = size
+        self.framed = size
         position, look_at = camera_pose(self.scene.anchor, framing(*size))
         with self.client.atomic():
             self.client.camera.look_at = look_at

@@ -280,19 +280,27 @@ def _framed(masks: np.ndarray, panel_left: float) -> str:
 
 
 BLANK_RELOAD = 30.0  # [s] a canvas with nothing of the scene on it this long is reloaded, once
+BLANK_PX = 500  # [px] fewer tread and body pixels left of the panel than this: nothing of the scene is drawn
+
+
+def _blank(masks: np.ndarray, panel_left: float) -> bool:
+    """No ground and no robot left of the panel (viser's orange toast bar and axes gizmo alone give ~20 px)."""
+    body, _, tread = masks[:, :, : int(panel_left)]
+    return int(body.sum()) + int(tread.sum()) < BLANK_PX
 
 
 def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOUT / 1000) -> None:
     """Poll screenshots until the view is framed (the camera is set once the tab reported its size).
 
     On a loaded machine headless Chromium's software WebGL now and then leaves the canvas blank
-    (not one pixel of ground or robot; seen twice here, cause not found): such a tab is
-    reloaded once. A scene that is drawn but framed wrong still fails.
+    (no ground or robot; the session had framed the camera for the tab's canvas; about 1 tab in
+    25 with both cores busy; cause inside the browser not found): such a tab is reloaded once. A scene
+    that is drawn but framed wrong, or covered, still fails.
     """
     start = time.monotonic()
     deadline, reloaded = start + timeout, False
     while problem := _framed(masks := _pixels(tab, path), panel_left):
-        blank = not masks[0].any() and not masks[2].any()
+        blank = _blank(masks, panel_left)
         if blank and not reloaded and time.monotonic() - start > BLANK_RELOAD:
             tab.reload()
             tab.wait_for_selector(STATUS, state="attached")
@@ -304,13 +312,16 @@ def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOU
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
 def test_the_camera_frames_the_robot_beside_the_panel(chromium: Any, playground: Playground, tmp_path: Path,
                                                      size: tuple[int, int]) -> None:  # fmt: skip
-    """At 1280x800 and 1024x640 the robot (slate body, orange sensor head) and the ground ahead of its
-    beam are in the part of the canvas the panel leaves free: at t = 0 and mid-walk (camera following)."""
+    """At 1280x800 and 1024x640 the camera is framed for the tab's own canvas, and the robot (slate body,
+    orange sensor head) and the ground ahead of its beam are in the part of the canvas the panel leaves
+    free, covered by nothing: at t = 0 and mid-walk (camera following)."""
     context = new_context(chromium, *size)
     tab = context.new_page()
     try:
         tab.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
         tab.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
+        session = session_of(tab, playground)  # the tab's size report may precede its session: still framed
+        wait_until(lambda: session.framed == size, what=f"the camera framed for {size} (framed {session.framed})")
         panel_left = button(tab, "Walk").bounding_box()["x"] - 10
         wait_framed(tab, tmp_path / "start.png", panel_left)
         for k in (1, 2, 3):  # Step pauses mid-walk whatever the machine's speed
