@@ -223,10 +223,11 @@ def _walk(args: argparse.Namespace) -> int:
     else:
         write_atomic(out, text + "\n")
     if html is not None:  # viser is imported only for this (the core never needs it)
-        from .viz.export import write_replay
+        from .viz.export import Ending, write_replay
         from .walk import default_model
 
-        write_replay(html, result.log, terrain, default_model(), result.sim_time)
+        ending = Ending(fell=result.outcome == "fell", plant=result.plant)
+        write_replay(html, result.log, terrain, default_model(), result.sim_time, ending)
     print(one_line(result.summary()), file=sys.stderr)
     return 0
 

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from meltran_viz.resources import preset_path
 
@@ -36,3 +39,53 @@ def test_walk_html_into_a_missing_folder_is_refused_before_simulating(tmp_path: 
     )  # fmt: skip
     assert run.returncode == 2 and run.stdout == ""
     assert run.stderr.strip().startswith("meltran-viz: error: --html") and len(run.stderr.strip().splitlines()) == 1
+
+
+def _stairs_fall() -> object:
+    from meltran_viz import Terrain, WalkParams, simulate
+
+    result = simulate(Terrain.load(preset_path("paper_stairs")), WalkParams(pitch_error=0.02, pitch_correction=False))
+    assert result.outcome == "fell"
+    return result
+
+
+def test_the_replay_shows_the_ground_as_edited_during_the_walk() -> None:
+    """A ground edited at t = 1.0 s is the start ground in the replay's frames before 1.0 s and the
+    edited one from then on (the page's ground at each instant), whatever the walk did."""
+    from meltran_viz import Terrain, simulate
+    from meltran_viz.viz.editing import insert_ditch
+    from meltran_viz.viz.export import Ending, replay_frames
+
+    start = Terrain.load(preset_path("flat"))
+    result = simulate(start)
+    edited = insert_ditch(start, 0)
+    frames = replay_frames(result.log, [(0.0, start), (1.0, edited)], result.sim_time, Ending(), 0.05)
+    assert frames[0].t == 0.0 and frames[-1].t == pytest.approx(result.sim_time, abs=1 / 15)
+    assert all(f.ground is (start if f.t < 1.0 - 1e-9 else edited) for f in frames)
+    assert any(f.ground is start for f in frames) and any(f.ground is edited for f in frames)
+
+
+def test_a_point_mass_fall_is_replayed_tipping_over_and_a_multibody_fall_as_logged() -> None:
+    """Point mass: after the log's end the replay adds FALL_DRAW of frames, each tipped further (pitch
+    grows to FALL_TILT), marked "tipping drawn, not simulated". Multibody: no frame added, the end is marked
+    as a simulated fall and drawn as logged."""
+    from meltran_viz import Terrain
+    from meltran_viz.viz.export import Ending, replay_frames
+    from meltran_viz.viz.fall import DRAWN_NOTE, FALL_DRAW, SIMULATED_NOTE
+    from meltran_viz.viz.robot_view import FALL_TILT
+
+    result = _stairs_fall()
+    grounds = [(0.0, Terrain.load(preset_path("paper_stairs")))]
+    walked = replay_frames(result.log, grounds, result.sim_time, Ending(), 0.05)
+    drawn = replay_frames(result.log, grounds, result.sim_time, Ending(fell=True), 0.05)
+    extra = drawn[len(walked) :]
+    assert len(extra) == math.ceil(FALL_DRAW * 15)
+    last = result.log.frames[-1]
+    pitches = [f.q[2] - last.q[2] for f in extra]
+    assert all(abs(b) > abs(a) for a, b in zip(pitches, pitches[1:], strict=False))
+    assert abs(pitches[-1]) == pytest.approx(FALL_TILT)
+    assert all(f.note == DRAWN_NOTE and f.fell is not None for f in extra)
+    assert extra[-1].t == pytest.approx(result.sim_time + FALL_DRAW, abs=1 / 15)
+    multibody = replay_frames(result.log, grounds, result.sim_time, Ending(fell=True, plant="multibody"), 0.05)
+    assert len(multibody) == len(walked)
+    assert multibody[-1].note == SIMULATED_NOTE and multibody[-1].q is None and multibody[-1].fell is not None

@@ -67,6 +67,15 @@ class WalkRunner:
             ground = edited
         return ground
 
+    def ground_changes(self) -> list[tuple[float, Terrain]]:
+        """The ground edits of this walk: (t [s] from which it holds, the ground), in time order."""
+        return list(self._edits)
+
+    @property
+    def start_ground(self) -> Terrain:
+        """The true ground at t = 0 (before any edit)."""
+        return self._base
+
     def restart(self, terrain: Terrain, params: WalkParams) -> None:
         """A new walk from t = 0; raises ``TerrainError``/``ParameterError`` and keeps the old one."""
         walker = Walker(terrain, params, seed=self.seed, model=self.model)

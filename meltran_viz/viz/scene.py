@@ -38,7 +38,7 @@ from .palette import (
 )  # fmt: skip
 
 __all__ = ["PATTERN_HEX", "PATTERN_RGB", "SceneView"]
-from .robot_view import RobotView, fallen_pose
+from .robot_view import RobotView
 from .timeline import LogIndex
 
 Y_FRONT = -0.14  # [m] plane of the overlays, in front of the terrain
@@ -164,20 +164,25 @@ class SceneView:
         self._draw_plan(decision, show_reach, stale=decision is not None and decision.phase != frame.phase)
         return frame
 
-    def show_end(self, fell: tuple[float, float] | None, frame: Frame | None = None) -> None:
-        """A cross and "fell" at (x, z) [m] where a walk that fell ended, the robot drawn tipped over about
-        that sole; None hides the mark (the robot stands as logged)."""
-        if self._shown.get("fell") == fell:
+    def show_end(self, fell: tuple[float, float] | None, q: tuple[float, ...] | None = None, note: str = "") -> None:
+        """A cross and "fell here" (and ``note``) at (x, z) [m] where a walk that fell ended, the robot drawn
+        in configuration ``q`` (fall.py: tipping over, or as simulated); None hides the mark."""
+        before = self._shown.get("fell")
+        if before == (fell, q, note):
             return
-        self._shown["fell"] = fell
-        if frame is not None:
-            self.robot.show(fallen_pose(frame.q, fell) if fell is not None else frame.q)
+        self._shown["fell"] = (fell, q, note)
+        shown = self._shown.get("frame")
+        if q is None and isinstance(before, tuple) and before[0] is not None and isinstance(shown, Frame):
+            q = shown.q  # the mark goes: the robot stands as logged again
+        if q is not None:
+            self.robot.show(q)
         x, z = fell if fell is not None else (0.0, -10.0)
         d = 0.025  # [m] half size of the cross
         cross = _segments([((x - d, z - d), (x + d, z + d)), ((x - d, z + d), (x + d, z - d))], LINE_Y - 0.004)
         self._line("/world/fell/cross", cross, FALL_RGB, 0.006)
         # under the foothold numbers: above the foot are the R, P1 and P2 labels
-        self._label("/world/fell/label", "✕ fell here", x, z - FELL_LABEL_DROP, visible=fell is not None)
+        text = "✕ fell here" + (f" ({note})" if note else "")
+        self._label("/world/fell/label", text, x, z - FELL_LABEL_DROP, visible=fell is not None)
 
     def show_contacts(self, contacts: tuple[tuple[tuple[float, float], tuple[float, float]], ...]) -> None:
         """Contact-force arrows (full-body mode): ((point [m], force [N]), ...), drawn 2 mm per newton."""

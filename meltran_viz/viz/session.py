@@ -31,6 +31,7 @@ from ..terrain import Terrain
 from . import editing
 from .camera import camera_pose, framing
 from .dynamics_view import DynamicsPlots, verdict_html, zmp_at
+from .fall import DRAWN_NOTE, SIMULATED_NOTE, FallDrawing
 from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
 from .gui_lessons import LessonsPanel, lesson_html
 from .gui_params import ParamsPanel, param_text
@@ -123,6 +124,8 @@ class Session:
         # another input shows the user moved on; then the value in force goes back and the message goes.
         self._refused: dict[tuple[str, object], Callable[[], None]] = {}
         self.updates = 0  # scene updates sent so far (tests wait on it)
+        self.fall = FallDrawing()  # the point-mass robot drawn tipping over at the end of a fall
+        self._dt = 0.0  # [s] wall time between the last two updates
         self._verdict: tuple[object, Verdict | None] = (None, None)  # (walk it belongs to, the full-body verdict)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
@@ -229,7 +232,7 @@ class Session:
         w = self.runner.walker
         self.index.sync()
         self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
-        last = now
+        self._dt, last = now - last, now  # [s] since the last update (the drawn fall advances by it)
         if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
             return last
         self._draw(force_plots=arrived is not None)
@@ -461,11 +464,13 @@ class Session:
 
     def _export(self) -> None:
         """Send the whole walk (simulated to its end first) as a self-contained HTML replay."""
-        from .export import replay_html  # a second, private viser server: only when asked
+        from .export import Ending, replay_html  # a second, private viser server: only when asked
 
-        self.runner.extend(float("inf"), LESSON_BUDGET)
-        w = self.runner.walker
-        text = replay_html(w.log, self.runner.terrain, self.runner.model, w.t)
+        r = self.runner
+        r.extend(float("inf"), LESSON_BUDGET)
+        w = r.walker
+        ending = Ending(fell=w.done and w.outcome == "fell", plant=w.params.plant)
+        text = replay_html(w.log, r.start_ground, r.model, w.t, grounds=r.ground_changes(), ending=ending)
         name = f"meltran_{self._terrain_name}.html".replace(" ", "_").replace("(", "").replace(")", "")
         self.client.send_file_download(name, text.encode("utf-8"), save_immediately=True)
 
@@ -558,6 +563,19 @@ class Session:
         sole = max(frame.left, frame.right, key=lambda p: p[0])
         return (sole[0], sole[1])
 
+    def _show_fall(self, frame: Frame | None) -> None:
+        """At the end of a walk that fell: the mark, and the robot falling (fall.py) — as simulated by the
+        multibody plant (its log holds the fall), drawn tipping over for the point mass (its log stops)."""
+        mark, w = self._fall_mark(frame), self.runner.walker
+        if mark is None or frame is None:
+            self.fall.reset()
+            self.scene.show_end(None)
+        elif w.params.plant == "multibody":
+            self.scene.show_end(mark, frame.q, SIMULATED_NOTE)
+        else:
+            self.fall.advance((self.runner.generation, id(w), w.t), self._dt, self.playback.speed)
+            self.scene.show_end(mark, self.fall.pose(frame, self.runner.model.d), DRAWN_NOTE)
+
     def _draw(self, force_plots: bool) -> None:
         t, index, panel = self.playback.t, self.index, self.panel
         ground = self.runner.ground_at(t)
@@ -567,7 +585,7 @@ class Session:
                 self._ground = ground
                 self.scene.draw_terrain(ground)
             frame = self.scene.draw(index, t, self.show_reach)
-            self.scene.show_end(self._fall_mark(frame), frame)
+            self._show_fall(frame)
             self.scene.show_zmp(zmp_at(self.verdict(), t))
             self.scene.show_contacts(contact_forces_at(index.log, t, self.runner.model))
             panel.show("status", panel.gui_status, status_html(self.status()))
