@@ -8,13 +8,26 @@ that a foot stands wholly on ground that was seen, minus the inhibited areas.
 
 Modelling decisions (the paper leaves them open):
 
-- Two echoes are *consecutive* when no more than ``max_gap`` apart in x. They
-  cover the ground between them and chain for eq (11); no-echoes between them
-  (dropouts) are bridged: a hole narrower than ``max_gap`` (1 cm, an eighth of
-  a foot) is taken as ground, and a step hidden by a dropout is still found.
-  Farther apart, the chain restarts and the ground between stays unscanned (a
-  ditch, the terrain's end, a long dropout). The far end of the known starting
-  tread counts as the first echo, so the first reading joins it.
+- Two echoes are *consecutive* when the ground between them counts as
+  scanned (``map_parts.HoleRule``): always when they are at most 1 cm apart
+  (the sampling; lost readings there are surely dropouts); up to ``max_gap``
+  (WalkParams.bridge_gap, 2.2 cm: over a quarter of the 8 cm sole) when the run of
+  lost readings between them is plausible at the dropout rate the robot has
+  seen (q**k >= 1e-5 for k lost readings: seven in a row at q = 20 %, none
+  without dropouts). Consecutive echoes cover the ground between them and
+  chain for eq (11): the hole is ground the sole spans. Whatever gave no echo
+  there is narrower than the hole plus the 2 mm beam (an echo means ground
+  within the beam's radius), so under 2.4 cm, and the referee's sole stands
+  across a crack under 2.5 cm. If the heights either side disagree, the jump
+  between them is a proposed step like any other, and its band (the hole
+  plus d + margin either side) keeps the feet off the hole unless the step
+  judge finds the two sides level. Otherwise the chain restarts and the
+  ground between stays unscanned (a ditch, the terrain's end, a long
+  dropout). At 3 mm between readings (0.3 m/s, 10 ms), 20 % dropouts leave a
+  hole over 1 cm (three lost in a row) about every 45 cm, and five in a row
+  (1.8 cm, 2.6 cm at the fastest 4.4 mm between readings) about every 12 m;
+  README "Walks". The far end of the known starting tread counts as the
+  first echo, so the first reading joins it.
 - Eq (12) is applied to the two samples that bracket the step. Eq (11) smooths
   over four samples, so its newest sample (the paper's x_p[i]) lags the step by
   one to two samples (3-6 mm at 0.3 m/s); instead we take the largest height
@@ -38,7 +51,7 @@ from collections.abc import Callable, Sequence
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import ProfileSample
-from .map_parts import PAD, PROPOSE_LEVEL, Cover, StepJudge, splice
+from .map_parts import PAD, PROPOSE_LEVEL, Cover, HoleRule, StepJudge, splice
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
@@ -99,7 +112,7 @@ class GroundMap:
         d: float,
         step_threshold: float,
         known: tuple[float, float, float],
-        max_gap: float = 0.01,
+        max_gap: float = 0.022,
         margin: float = 0.0,
     ) -> None:
         if not d > 0:
@@ -125,6 +138,7 @@ class GroundMap:
         self._scanned = Cover()
         self._inhibited = Cover()
         self._steps = StepJudge(step_threshold)
+        self._holes = HoleRule(max_gap)
         self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
         self._chain_x: list[float] = [known[1]]
@@ -178,7 +192,7 @@ class GroundMap:
         ground. A proposed step is avoided like a confirmed one until judged.
         """
         cx, cz = self._chain_x, self._chain_z
-        if cx and abs(x - cx[-1]) <= self.max_gap:
+        if cx and self._holes.echo(abs(x - cx[-1])):
             a, b = min(x, cx[-1]), max(x, cx[-1])
             if self._scanned.add(a, b):
                 self._refresh(a - self._r, b + self._r)
@@ -221,6 +235,7 @@ class GroundMap:
         """
         del t  # the time is not needed: the gap is judged in space
         self.no_echoes += 1
+        self._holes.no_echo()
 
     def _jump_bracket(self) -> tuple[float, float]:
         """The x [m] of the two samples either side of the largest jump in eq (11)'s window, sorted."""

@@ -34,6 +34,8 @@ RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
 CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
+SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
+DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
 
 
 class Cover:
@@ -230,3 +232,46 @@ def _trimmed_mean(values: list[float]) -> float:
     """The mean [m] without the lowest and the highest value (one outlier moves it little)."""
     ordered = sorted(values)
     return statistics.fmean(ordered[1:-1])
+
+
+class HoleRule:
+    """Which holes in the echoes (§5.1: readings that gave no echo) are ground the sole spans.
+
+    A hole up to ``SURE_GAP`` wide is always ground (the old rule: the
+    readings' spacing, a crack an eighth of the sole). A wider one, up to
+    ``max_gap`` [m], is ground only if the run of lost readings in it is
+    plausible as dropouts: the robot estimates its dropout rate q from the
+    readings lost in the holes it is sure of, and bridges a run of k lost
+    readings if q**k >= ``DROPOUT_CHANCE``. A ditch too narrow to tell from
+    a dropout run is narrower than max_gap plus the beam, which the sole
+    spans (referee.LANDING_GAP). With no dropouts q is 0 and every hole over
+    ``SURE_GAP`` stays unscanned: a ditch of 2 cm is never bridged by a
+    robot whose sensor does not drop readings.
+    """
+
+    __slots__ = ("max_gap", "readings", "lost", "run")
+
+    def __init__(self, max_gap: float) -> None:
+        self.max_gap = max_gap  # [m]
+        self.readings = 0  # [-] every reading so far, echo or not
+        self.lost = 0  # [-] readings lost in holes up to SURE_GAP (surely dropouts)
+        self.run = 0  # [-] readings lost since the last echo
+
+    def no_echo(self) -> None:
+        self.readings += 1
+        self.run += 1
+
+    def echo(self, gap: float) -> bool:
+        """An echo ``gap`` [m] from the last one: True if the ground between them counts as scanned."""
+        self.readings += 1
+        run, self.run = self.run, 0
+        if gap <= min(SURE_GAP, self.max_gap):
+            self.lost += run
+            return True
+        if gap > self.max_gap or run == 0:
+            return False
+        return self.rate() ** run >= DROPOUT_CHANCE
+
+    def rate(self) -> float:
+        """The estimated share [-] of readings lost to dropouts."""
+        return self.lost / self.readings if self.readings else 0.0

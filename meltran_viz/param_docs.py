@@ -68,6 +68,7 @@ ALLOWED: dict[str, str] = {
     "line_blend": "[0, 0.2]",
     "mu": ">= 0",
     "landing_margin": "[0, 0.03]",
+    "bridge_gap": "[0, 0.022]",
     "planner": "paper, longest_step, or MODULE:NAME",
     "planner_time_limit": "(0, 60]",
     "plant": "point_mass or multibody",

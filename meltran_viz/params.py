@@ -17,6 +17,7 @@ from .errors import ParameterError, safe_text
 
 GRAVITY = 9.81  # [m/s^2]
 PLANT_NAMES = ("point_mass", "multibody")  # the bodies a walk can simulate (plant.py's make_plant)
+MAX_BRIDGE_GAP = 0.022  # [m] widest bridge_gap: the referee's 2.5 cm crack, less the 2 mm beam and 1 mm
 MAX_LANDING_MARGIN = 0.03  # [m] largest landing_margin (wider, most treads of HC terrain would vanish from M)
 
 
@@ -29,6 +30,7 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
     "s_step": (0.0, 0.40, True, False, "[m]"),
     "d": (0.0, 0.20, True, False, "[m]"),
     "landing_margin": (0.0, MAX_LANDING_MARGIN, False, False, "[m]"),
+    "bridge_gap": (0.0, MAX_BRIDGE_GAP, False, False, "[m]"),
     "step_threshold": (0.0, 0.05, True, False, "[m]"),
     "max_step_height": (0.0, 0.10, True, False, "[m]"),
     "y_c": (0.0, 1.0, True, False, "[m]"),
@@ -117,6 +119,7 @@ class WalkParams:
     # Landing-area map (§5.2).
     d: float | None = None  # [m] eq (12) half-width; None = half foot length from the URDF
     landing_margin: float = 0.01  # [m] sensing tolerance kept on top of d from every sensed edge and end of M
+    bridge_gap: float = 0.022  # [m] a hole in the echoes (lost readings) up to this wide is ground the sole spans
     step_threshold: float = 0.002  # [m] |dy| of eq (11) above which a step is detected (finds steps > 2x this)
     max_step_height: float = 0.05  # [m] largest height difference between consecutive footholds the legs allow
     # LIPM (§4).

@@ -11,7 +11,8 @@ from .terrain import Terrain
 LANDING_HEIGHT_TOLERANCE = 0.005  # [m] a foot finding the ground this far from where it expected it stumbles
 LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the sensing tolerance) and still stand
 LANDING_STEP = 0.005  # [m] a sole rests across a step lower than this (eq 11 may not see it)
-LANDING_GAP = 0.01  # [m] and bridges a crack narrower than this (the map's max_gap)
+LANDING_GAP = 0.025  # [m] and bridges a crack narrower than this (under a third of the 8 cm sole; the map's
+# bridge_gap plus the beam's 2 mm stays below it, so a hole the map bridges never hides a crack the sole cannot span)
 
 
 def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: float) -> str:

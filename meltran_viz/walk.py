@@ -108,7 +108,7 @@ class Walker(Decisions):
         z0 = terrain.height_at(terrain.start)
         assert z0 is not None  # check_start guarantees ground under the start
         known = (terrain.start - d, terrain.start + reach, z0)
-        self.map = GroundMap(d, p.step_threshold, known=known, margin=p.landing_margin)
+        self.map = GroundMap(d, p.step_threshold, known=known, max_gap=p.bridge_gap, margin=p.landing_margin)
         self.log.profile = self.map.profile  # the append-only profile map, shared
         self.recorder = Recorder(self.log, self.model, self.sensor, self.map, p.pitch_correction, exact=reference)
         self._t_ds = self._double_support_time()

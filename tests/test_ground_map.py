@@ -18,6 +18,8 @@ from meltran_viz.ground_map import (
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
+from meltran_viz.params import MAX_BRIDGE_GAP
+from meltran_viz.referee import LANDING_GAP
 from meltran_viz.resources import preset_path
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
 from meltran_viz.terrain import Terrain
@@ -123,18 +125,67 @@ def test_small_height_changes_are_not_steps() -> None:
 
 
 def test_gaps_wider_than_max_gap_stay_unscanned() -> None:
-    """Echoes 3 mm apart cover the ground, a 2 cm hole (a ditch) does not: M keeps d from it."""
+    """Echoes 3 mm apart cover the ground, a 2.5 cm hole (wider than max_gap = 2.2 cm: a ditch) does not:
+    M keeps d from it."""
     gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
     for x in grid(0.30, 0.50):
         gmap.add_echo(0.0, x, 0.0)
-    for _ in range(6):
+    for _ in range(7):
         gmap.add_no_echo(0.0)
-    for x in grid(0.52, 0.70):
+    for x in grid(0.525, 0.70):
         gmap.add_echo(0.0, x, 0.0)
-    assert same(gmap.scanned(), ((-D, 0.50), (0.52, 0.70)))
-    assert same(gmap.landing_area_map(), ((0.0, 0.46), (0.56, 0.66)))
+    assert same(gmap.scanned(), ((-D, 0.50), (0.525, 0.70)))
+    assert same(gmap.landing_area_map(), ((0.0, 0.46), (0.565, 0.66)))
     assert gmap.height_at(0.51) is None
-    assert gmap.no_echoes == 6
+    assert gmap.no_echoes == 7
+
+
+def lossy(gmap: GroundMap, xs: list[float], height: Callable[[float], float], lost: Callable[[float], bool]) -> None:
+    """Feed ``gmap`` the readings at xs [m]: an echo of ``height`` unless ``lost(x)``."""
+    for x in xs:
+        if lost(x):
+            gmap.add_no_echo(0.0)
+        else:
+            gmap.add_echo(0.0, x, height(x))
+
+
+def every_fifth(x: float) -> bool:
+    """A reading lost in five (20 % dropouts, lone): samples 0.3 + 3 mm k for k = 2 mod 5, before 0.398."""
+    k = round((x - 0.30) / 0.003)
+    return x < 0.398 and k % 5 == 2
+
+
+def test_a_hole_of_lost_readings_is_ground_when_dropouts_explain_it() -> None:
+    """After lone losses at a 20 % rate, five lost readings in a row (1.8 cm between echoes, under
+    max_gap = 2.2 cm) on level ground are bridged: 0.2**5 >= 1e-5; M runs across the hole. Without
+    dropouts before, the same hole is a possible ditch: M keeps d from it."""
+    hole = lambda x: 0.400 < x < 0.417  # noqa: E731 - 0.402 .. 0.414 lost: echoes at 0.399 and 0.417
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    lossy(gmap, grid(0.30, 0.60), lambda x: 0.0, lambda x: every_fifth(x) or hole(x))
+    assert same(gmap.scanned(), ((-D, 0.60),))
+    assert same(gmap.landing_area_map(), ((0.0, 0.56),))
+    clean = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    lossy(clean, grid(0.30, 0.60), lambda x: 0.0, hole)
+    assert same(clean.landing_area_map(), ((0.0, 0.399 - D), (0.417 + D, 0.56)), tol=1e-6)
+    narrow = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.01)
+    lossy(narrow, grid(0.30, 0.60), lambda x: 0.0, lambda x: every_fifth(x) or hole(x))
+    assert same(narrow.landing_area_map(), ((0.0, 0.399 - D), (0.417 + D, 0.56)), tol=1e-6)
+
+
+def test_a_step_inside_a_bridged_hole_is_still_inhibited() -> None:
+    """A 19 mm step hidden in a bridged hole of five lost readings is proposed from the jump across
+    the hole and confirmed: the band (0.399 - d, 0.417 + d) keeps the feet off the hole and the step."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    lossy(gmap, grid(0.30, 0.60), lambda x: 0.019 if x > 0.408 else 0.0, lambda x: every_fifth(x) or 0.400 < x < 0.417)
+    assert same(gmap.scanned(), ((-D, 0.60),))
+    assert same(gmap.inhibited(), ((0.399 - D, 0.417 + D),), tol=1e-6)
+    assert not gmap.landing_area_map().contains(0.41)
+
+
+def test_the_widest_bridged_hole_hides_only_cracks_the_sole_spans() -> None:
+    """A hole of max_gap between echoes hides at most max_gap plus the beam's width of missing ground,
+    which stays under the crack the referee lets a sole stand across."""
+    assert MAX_BRIDGE_GAP + SensorParams().beam_diameter < LANDING_GAP
 
 
 def test_a_dropout_is_bridged_and_cannot_hide_a_step() -> None:

@@ -33,6 +33,7 @@ GROUPS: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
     )),
     ("Sensing and maps", (
         ("step_threshold", "step threshold [m]"), ("d", "d [m] ('model')"), ("landing_margin", "margin on d [m]"),
+        ("bridge_gap", "bridged echo hole [m]"),
         ("sensor_noise", "noise σ [m]"),
         ("sensor_dropout", "dropout [-]"), ("pitch_error", "pitch error [rad]"),
         ("pitch_period", "pitch period [s]"), ("pitch_correction", "eqs 7-8 correction"),
@@ -77,6 +78,7 @@ HINTS: dict[str, str] = {
     "double_support_fraction": "share of a nominal step spent in double support [-]",
     "planner": "foothold planner: a built-in's name (paper = §6.3) or MODULE:NAME [-]",
     "planner_time_limit": "longest time one planner call may take [s]",
+    "bridge_gap": "a hole in the echoes (lost readings) up to this wide is ground the sole spans; wider: a ditch [m]",
     "landing_margin": "extra distance kept from every detected edge, beyond d [m] (eq 12 plus sensing tolerance)",
     "swing_margin": "the swing sole clears the highest sensed ground by this much [m]",
     "line_blend": "time over which the constraint line's mid-stance corner is blended [s] (§4(a))",
