@@ -26,7 +26,7 @@ import numpy as np
 from meltran_viz import testing
 from meltran_viz.params import WalkParams
 from meltran_viz.terrain import Terrain
-from meltran_viz.walk import default_model, simulate
+from meltran_viz.walk import simulate
 
 
 def paper_like(seed: int) -> WalkParams:
@@ -60,12 +60,6 @@ def fall_cause(reason: str) -> str:
     return "physics" if any(key in reason for key in PHYSICS_FALLS) else "planning"
 
 
-def edge_clearance(terrain: Terrain, footholds: list[float], half: float) -> float:
-    """The smallest distance [m] from a sole (half length ``half``) to a true edge; negative: overhang."""
-    edges = [e.x for e in terrain.edges() if e.kind != "start"]
-    return min((abs(x - e) - half for x in footholds for e in edges), default=math.inf)
-
-
 @dataclass(frozen=True)
 class Walk:
     """One walk's outcome, its fall cause ('' unless it fell), its reason and its edge clearance [m]."""
@@ -80,9 +74,9 @@ def walk(condition: str, seed: int) -> Walk:
     """Walk random staircase ``seed`` under ``condition``."""
     terrain = Terrain.random(seed)
     r = simulate(terrain, CONDITIONS[condition](seed), seed=seed)
-    xs = [f.x for f in r.log.footholds[1:]]
     cause = fall_cause(r.reason) if r.outcome == "fell" else ""
-    return Walk(r.outcome, cause, r.reason, edge_clearance(terrain, xs, default_model().d))
+    gap = testing.edge_clearance(r, terrain)
+    return Walk(r.outcome, cause, r.reason, math.inf if gap is None else gap)
 
 
 def _walk_args(args: tuple[str, int]) -> Walk:

@@ -115,10 +115,11 @@ def paper_like(seed: int) -> WalkParams:
 
 
 def edge_clearance(result: WalkResult, terrain: Terrain) -> float | None:
-    """The smallest gap [m] between a sole (half length d) and a true edge over the walk's footholds after P0
-    (negative: the sole reached past the edge); None without such footholds or edges."""
-    d = result.params.d if result.params.d is not None else default_model().d
-    edges = _edges(terrain)
+    """The smallest gap [m] between a sole (the model's half length d, as the referee's) and a true edge over
+    the walk's footholds after P0 (negative: the sole reached past the edge); None without such footholds or
+    edges. The one clearance the margin tests and benchmarks/reliability_walks.py use."""
+    d = default_model().d
+    edges = [e for e in _edges(terrain) if e.kind != "start"]
     gaps = [abs(e.x - f.x) - d for f in result.log.footholds[1:] for e in edges]
     return min(gaps) if gaps else None
 

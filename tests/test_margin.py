@@ -14,8 +14,7 @@ from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.resources import preset_path
 from meltran_viz.result import WalkResult
-from meltran_viz.testing import paper_like
-from meltran_viz.walk import default_model
+from meltran_viz.testing import edge_clearance, paper_like
 
 CLEARANCE = 0.005  # [m] the least distance from a sole's end to a true edge the issue asks for
 D = 0.04  # [m] eq (12) half width
@@ -23,10 +22,9 @@ S_X = 0.30  # [m] the sensor's look-ahead
 
 
 def clearance(result: WalkResult, terrain: Terrain) -> float:
-    """The smallest distance [m] from any sole that landed (P1 on) to any true edge; negative: overhang."""
-    half = default_model().d
-    edges = [e.x for e in terrain.edges() if e.kind != "start"]
-    return min(abs(f.x - x) - half for f in result.log.footholds[1:] for x in edges)
+    """testing.edge_clearance [m], +inf when no sole landed (P1 on) or the terrain has no edge."""
+    gap = edge_clearance(result, terrain)
+    return math.inf if gap is None else gap
 
 
 def test_margin_widens_each_inhibited_band_and_trims_the_ends_of_m() -> None:
