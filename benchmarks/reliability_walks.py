@@ -5,6 +5,10 @@ pushes) the robot walks ``Terrain.random(seed)`` for seeds 0..N-1 and the
 table counts the outcomes, the falls by cause (a planning decision, or the
 physics: a push or model error the PID could not reject) and the closest any
 sole came to a true edge of the terrain (negative: it overhung the edge).
+A stop is counted apart when the true ground had a way to the goal
+(``testing.way_to_goal``: treads eroded by d + landing_margin + 1 mm, steps
+in [s_min, s_max], stepping back allowed): there the planner gave up or the
+sensing cost the way; elsewhere no planner could have gone on.
 
     python -m benchmarks.reliability_walks [--n 200] [--jobs 2]   (from the checkout root)
 
@@ -52,6 +56,7 @@ CONDITIONS: dict[str, Callable[[int], WalkParams]] = {
     "pushes 0.2-1.2 N s": pushed,
 }
 
+BEAM_RADIUS = 0.001  # [m] a sensed edge may lie this far off (sensor.py's 2 mm beam): the way-to-goal check's slack
 PHYSICS_FALLS = ("centre of mass left its reference", "leg cannot reach")
 
 
@@ -62,21 +67,25 @@ def fall_cause(reason: str) -> str:
 
 @dataclass(frozen=True)
 class Walk:
-    """One walk's outcome, its fall cause ('' unless it fell), its reason and its edge clearance [m]."""
+    """One walk's outcome, its fall cause ('' unless it fell), its reason, its edge clearance [m] and
+    whether the true ground has a way to the goal."""
 
     outcome: str
     cause: str
     reason: str
     clearance: float  # [m]
+    way: bool  # a foothold sequence to the goal exists on the true ground (testing.way_to_goal)
 
 
 def walk(condition: str, seed: int) -> Walk:
     """Walk random staircase ``seed`` under ``condition``."""
     terrain = Terrain.random(seed)
-    r = simulate(terrain, CONDITIONS[condition](seed), seed=seed)
+    params = CONDITIONS[condition](seed)
+    r = simulate(terrain, params, seed=seed)
     cause = fall_cause(r.reason) if r.outcome == "fell" else ""
     gap = testing.edge_clearance(r, terrain)
-    return Walk(r.outcome, cause, r.reason, math.inf if gap is None else gap)
+    way = testing.way_to_goal(terrain, params, slack=BEAM_RADIUS)
+    return Walk(r.outcome, cause, r.reason, math.inf if gap is None else gap, way)
 
 
 def _walk_args(args: tuple[str, int]) -> Walk:
@@ -100,15 +109,17 @@ def run(conditions: list[str], n: int, jobs: int) -> dict[str, list[Walk]]:
 def table(results: dict[str, list[Walk]]) -> str:
     """The Markdown table of outcomes per condition."""
     rows = [
-        "| condition | walks | goal | stopped | fell (planning / physics) | closest sole to an edge |",
+        "| condition | walks | goal | stopped (with a way on the true ground) | fell (planning / physics) "
+        "| closest sole to an edge |",
         "|---|---|---|---|---|---|",
     ]
     for condition, walks in results.items():
         outcomes = Counter(w.outcome for w in walks)
         causes = Counter(w.cause for w in walks if w.cause)
         closest = min(w.clearance for w in walks)
+        way = sum(w.way for w in walks if w.outcome == "stopped")
         rows.append(
-            f"| {condition} | {len(walks)} | {outcomes['goal']} | {outcomes['stopped']} | "
+            f"| {condition} | {len(walks)} | {outcomes['goal']} | {outcomes['stopped']} ({way}) | "
             f"{outcomes['fell']} ({causes['planning']} / {causes['physics']}) | {closest * 1000:.1f} mm |"
         )
     return "\n".join(rows)

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import PlannerError
+from .intervals import IntervalSet
 from .lipm import Pattern, next_pattern
 from .params import WalkParams
 from .planning import load_planner
@@ -122,6 +123,27 @@ def edge_clearance(result: WalkResult, terrain: Terrain) -> float | None:
     edges = [e for e in _edges(terrain) if e.kind != "start"]
     gaps = [abs(e.x - f.x) - d for f in result.log.footholds[1:] for e in edges]
     return min(gaps) if gaps else None
+
+
+def way_to_goal(terrain: Terrain, params: WalkParams, slack: float = 0.0) -> bool:
+    """Whether any foothold sequence reaches the goal on the true ground, an upper bound for every planner.
+
+    The landing area is M as a perfect sensor would give it (§5.2 with the margin of issue 12): every
+    tread eroded by d + landing_margin (+ ``slack`` [m]) from its true edges (steps of any height, ditches,
+    the ends).
+    From the start, steps of length [s_min, s_max] forward, and back as a stepping gait does (§6.1),
+    are taken until nothing new is reached; True if a foothold at or past the goal is.
+    """
+    r = (params.d if params.d is not None else default_model().d) + params.landing_margin + slack
+    m = IntervalSet((a + r, b - r) for a, b, h in terrain.tread_bounds() if h is not None and b - a > 2 * r)
+    reached = IntervalSet.of(terrain.start, terrain.start)
+    for _ in range(10_000):
+        forward = m & reached.reachable(params.s_min, params.s_max)
+        grown = reached | forward | (m & forward.reachable(params.s_min, params.s_max, backward=True))
+        if grown == reached:
+            break
+        reached = grown
+    return any(b >= terrain.goal for _, b in reached)
 
 
 def _pattern_problems(result: WalkResult) -> list[str]:
@@ -272,6 +294,7 @@ __all__ = [
     "RaceTable",
     "assert_safe_walk",
     "edge_clearance",
+    "way_to_goal",
     "race",
     "random_staircase",
     "staircases",

@@ -14,7 +14,7 @@ from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.resources import preset_path
 from meltran_viz.result import WalkResult
-from meltran_viz.testing import edge_clearance, paper_like
+from meltran_viz.testing import edge_clearance, paper_like, way_to_goal
 
 CLEARANCE = 0.005  # [m] the least distance from a sole's end to a true edge the issue asks for
 D = 0.04  # [m] eq (12) half width
@@ -94,3 +94,17 @@ def test_random_staircases_keep_5_mm_from_every_true_edge(seed: int, errors: boo
     assert result.outcome in ("goal", "stopped"), result.reason
     if len(result.log.footholds) > 1:
         assert clearance(result, terrain) >= CLEARANCE
+
+
+def test_way_to_goal_tells_a_ditch_too_wide_from_ground_with_a_way() -> None:
+    """testing.way_to_goal is an upper bound no planner beats: flat ground and the crossable ditch have a
+    way, the 25 cm ditch has none; and on random staircases every walk that reached the goal had one."""
+    assert way_to_goal(Terrain.load(preset_path("flat")), WalkParams())
+    assert way_to_goal(Terrain.load(preset_path("ditch_cross")), WalkParams())
+    assert not way_to_goal(Terrain.load(preset_path("ditch_stop")), WalkParams())
+    for seed in range(8):
+        terrain = Terrain.random(seed)
+        if simulate(terrain, WalkParams(), seed=seed).outcome == "goal":
+            assert way_to_goal(terrain, WalkParams()), seed
+    wide = Terrain.load(preset_path("ditch_cross"))
+    assert not way_to_goal(wide, WalkParams(s_max=0.11, s_d=0.105))
