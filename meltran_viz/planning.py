@@ -136,20 +136,14 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
 
     Raises ``PlannerError`` when it raises, returns anything but a ``Plan`` or
     takes longer (a planner that hangs is left behind in its daemon thread; it
-    cannot freeze the simulator or a browser tab).
+    cannot freeze the simulator or a browser tab). The worker threads are kept
+    for the next calls (``_Worker``): starting a thread per call cost about as
+    much as a step's planning.
     """
     box: dict[str, Any] = {}
-
-    def run() -> None:
-        try:
-            box["plan"] = planner(view)
-        except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported
-            box["error"] = err
-
-    worker = threading.Thread(target=run, name=f"planner-{name}", daemon=True)
-    worker.start()
-    worker.join(time_limit)
-    if worker.is_alive():
+    done = threading.Event()
+    _Worker.take().run(planner, view, box, done)
+    if not done.wait(time_limit):
         raise PlannerError(name, f"took longer than planner_time_limit = {time_limit:g} s at x={view.x:.3f} m")
     if "error" in box:
         err = box["error"]
@@ -158,6 +152,56 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
     if not isinstance(plan, Plan):
         raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
     return plan
+
+
+class _Worker:
+    """A daemon thread that runs planners one after another; idle ones wait in ``_IDLE`` for the next call.
+
+    A worker goes back to ``_IDLE`` once its planner returned (before the caller is told), so callers in
+    several threads (browser sessions) each get their own; one whose planner hangs is simply never idle again.
+    """
+
+    _IDLE: list[_Worker] = []
+    _LOCK = threading.Lock()
+
+    def __init__(self) -> None:
+        self._jobs: list[tuple[Planner, View, dict[str, Any], threading.Event]] = []
+        self._ready = threading.Condition(threading.Lock())
+        threading.Thread(target=self._serve, name="planner", daemon=True).start()
+
+    @classmethod
+    def take(cls) -> _Worker:
+        with cls._LOCK:
+            return cls._IDLE.pop() if cls._IDLE else cls()
+
+    def run(self, planner: Planner, view: View, box: dict[str, Any], done: threading.Event) -> None:
+        with self._ready:
+            self._jobs.append((planner, view, box, done))
+            self._ready.notify()
+
+    def _serve(self) -> None:
+        while True:
+            with self._ready:
+                while not self._jobs:
+                    self._ready.wait()
+                planner, view, box, done = self._jobs.pop()
+            try:
+                box["plan"] = planner(view)
+            except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported
+                box["error"] = err
+            del planner, view  # hold nothing of the walk while idle
+            with _Worker._LOCK:
+                _Worker._IDLE.append(self)
+            done.set()
+
+    @classmethod
+    def forget_all(cls) -> None:
+        """In a forked child: the parent's threads do not exist there."""
+        cls._IDLE, cls._LOCK = [], threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_Worker.forget_all)
 
 
 def _is_number(value: object) -> bool:

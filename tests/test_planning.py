@@ -245,3 +245,30 @@ def test_numpy_numbers_in_a_plan_are_accepted_and_written_as_json() -> None:
     assert result.outcome == "goal", result.reason
     doc = json.loads(json.dumps(result.to_json(), allow_nan=False))
     assert all(isinstance(f["x"], float) for f in doc["footholds"])
+
+
+def test_planner_workers_are_reused_and_a_hung_one_is_left_behind() -> None:
+    """call_planner keeps its worker threads for the next calls (no thread per call), and a planner that
+    hangs past the time limit keeps its worker: the next call gets another one and answers in time."""
+    import threading
+
+    from meltran_viz import planning
+
+    walker = Walker(terrain("flat"))
+    view = walker._view(walker._support)
+    plan = Plan("rest", None, None, "test")
+    ran_in: list[threading.Thread] = []
+
+    def quick(v: View) -> Plan:
+        ran_in.append(threading.current_thread())
+        return plan
+
+    for _ in range(20):
+        assert planning.call_planner(quick, "quick", view, 5.0) is plan
+    assert len(set(ran_in)) == 1  # one thread served them all (not a thread per call)
+    release = threading.Event()
+    with pytest.raises(PlannerError, match="longer"):
+        planning.call_planner(lambda v: release.wait(10.0) and plan, "hangs", view, 0.05)
+    assert planning.call_planner(quick, "quick", view, 5.0) is plan
+    assert ran_in[-1] is not ran_in[0]  # the hung planner still holds the first worker
+    release.set()
