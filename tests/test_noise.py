@@ -144,3 +144,16 @@ def test_noise_and_dropouts_never_make_a_planning_fall(condition: str) -> None:
         result = simulate(Terrain.random(int(seed)), CONDITIONS[condition], seed=int(seed))
         if result.outcome == "fell":
             assert any(key in result.reason for key in PHYSICS), (int(seed), result.reason)
+
+
+@pytest.mark.parametrize("dropout", [0.1, 0.2])
+def test_dropouts_cost_few_goals(dropout: float) -> None:
+    """Holes of lost readings that the dropout rate explains are bridged (map_parts.HoleRule), so with
+    10-20 % dropouts the robot reaches the goal on 30 random staircases nearly as often as without
+    (15 goals; 14 and 11 with dropouts, where the old 1 cm bridge gave 0 at 20 %): a bounded copy of
+    benchmarks/reliability_walks.py."""
+    goals = {
+        q: sum(simulate(Terrain.random(s), WalkParams(sensor_dropout=q), seed=s).outcome == "goal" for s in range(30))
+        for q in (0.0, dropout)
+    }
+    assert goals[dropout] >= goals[0.0] - 4, goals
