@@ -244,7 +244,7 @@ class HoleRule:
     readings' spacing, a crack an eighth of the sole). A wider one, up to
     ``max_gap`` [m], is ground only if the run of lost readings in it is
     plausible as dropouts: the robot estimates its dropout rate q from the
-    readings lost in the holes it is sure of, and bridges a run of k lost
+    readings lost in the holes it bridged, and bridges a run of k lost
     readings if q**k >= ``DROPOUT_CHANCE``. A ditch too narrow to tell from
     a dropout run is narrower than max_gap plus the beam, which the sole
     spans (referee.LANDING_GAP). With no dropouts q is 0 and every hole over
@@ -257,7 +257,7 @@ class HoleRule:
     def __init__(self, max_gap: float) -> None:
         self.max_gap = max_gap  # [m]
         self.readings = 0  # [-] every reading so far, echo or not
-        self.lost = 0  # [-] readings lost in holes up to SURE_GAP (surely dropouts)
+        self.lost = 0  # [-] readings lost in the holes bridged (up to SURE_GAP surely dropouts)
         self.run = 0  # [-] readings lost since the last echo
 
     def no_echo(self) -> None:
@@ -271,9 +271,10 @@ class HoleRule:
         if gap <= min(SURE_GAP, self.max_gap):
             self.lost += run
             return True
-        if gap > self.max_gap or run == 0:
+        if gap > self.max_gap or run == 0 or self.rate() ** run < DROPOUT_CHANCE:
             return False
-        return self.rate() ** run >= DROPOUT_CHANCE
+        self.lost += run  # judged dropouts too: only the short runs would bias it low
+        return True
 
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""
