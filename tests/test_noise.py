@@ -157,3 +157,19 @@ def test_dropouts_cost_few_goals(dropout: float) -> None:
         for q in (0.0, dropout)
     }
     assert goals[dropout] >= goals[0.0] - 4, goals
+
+
+def test_every_sole_lands_in_m_as_it_is_at_touchdown_or_on_a_declared_last_step() -> None:
+    """Under 2 mm noise, data sensed between a plan and its touchdown never leave a foothold outside M
+    unnoticed: every foothold is in M as it was just before touchdown, except a last step the walker
+    took because newer samples emptied M one step ahead (its reason says so), after which it rests."""
+    for seed in range(10):
+        result = simulate(Terrain.random(seed), WalkParams(sensor_noise=0.002), seed=seed)
+        for f in result.log.footholds[1:]:
+            snapshot = result.log.map_at(f.t - 1e-6)
+            assert snapshot is not None
+            if any(a - 1e-6 <= f.x <= b + 1e-6 for a, b in snapshot.landing):
+                continue
+            chose = [d for d in result.log.decisions if d.t < f.t][-1]
+            assert chose.kind == "stop" and "no foothold one step ahead" in chose.reason, (seed, f.x, chose)
+            assert f is result.log.footholds[-1] and result.outcome == "stopped"
