@@ -144,3 +144,32 @@ def test_noise_and_dropouts_never_make_a_planning_fall(condition: str) -> None:
         result = simulate(Terrain.random(int(seed)), CONDITIONS[condition], seed=int(seed))
         if result.outcome == "fell":
             assert any(key in result.reason for key in PHYSICS), (int(seed), result.reason)
+
+
+@pytest.mark.parametrize("dropout", [0.1, 0.2])
+def test_dropouts_cost_few_goals(dropout: float) -> None:
+    """Holes of lost readings that the dropout rate explains are bridged (map_parts.HoleRule), so with
+    10-20 % dropouts the robot reaches the goal on 30 random staircases nearly as often as without
+    (15 goals; 14 and 11 with dropouts, where the old 1 cm bridge gave 0 at 20 %): a bounded copy of
+    benchmarks/reliability_walks.py."""
+    goals = {
+        q: sum(simulate(Terrain.random(s), WalkParams(sensor_dropout=q), seed=s).outcome == "goal" for s in range(30))
+        for q in (0.0, dropout)
+    }
+    assert goals[dropout] >= goals[0.0] - 4, goals
+
+
+def test_every_sole_lands_in_m_as_it_is_at_touchdown_or_on_a_declared_last_step() -> None:
+    """Under 2 mm noise, data sensed between a plan and its touchdown never leave a foothold outside M
+    unnoticed: every foothold is in M as it was just before touchdown, except a last step the walker
+    took because newer samples emptied M one step ahead (its reason says so), after which it rests."""
+    for seed in range(10):
+        result = simulate(Terrain.random(seed), WalkParams(sensor_noise=0.002), seed=seed)
+        for f in result.log.footholds[1:]:
+            snapshot = result.log.map_at(f.t - 1e-6)
+            assert snapshot is not None
+            if any(a - 1e-6 <= f.x <= b + 1e-6 for a, b in snapshot.landing):
+                continue
+            chose = [d for d in result.log.decisions if d.t < f.t][-1]
+            assert chose.kind == "stop" and "no foothold one step ahead" in chose.reason, (seed, f.x, chose)
+            assert f is result.log.footholds[-1] and result.outcome == "stopped"
