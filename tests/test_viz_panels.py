@@ -39,6 +39,13 @@ def test_status_shows_the_outcome_and_the_exchange() -> None:
     assert "Outcome: —" in status_html(status())
 
 
+def test_status_names_the_plant_that_moves_the_robot() -> None:
+    """The readout says which plant moves the robot, in words and as data-plant (point mass by default)."""
+    assert "Plant: point mass" in status_html(status()) and 'data-plant="point_mass"' in status_html(status())
+    html = status_html(status(plant="multibody"))
+    assert "Plant: full body" in html and 'data-plant="multibody"' in html
+
+
 def test_fig10_draws_every_transition_and_lights_the_current_pattern() -> None:
     """The diagram has one arrow per (pattern, sign of s2) of lipm.next_pattern, the current node filled."""
     svg = fig10_html("III", "II")

@@ -67,6 +67,13 @@ class Status:
     rate_hz: float  # scene updates per second
     session: int = 0  # the client id of the tab (scripts and tests find its session by it)
     dynamics: str = ""  # the full-body verdict line (``dynamics_view.verdict_html``)
+    plant: str = "point_mass"  # what moves the robot (``WalkParams.plant``)
+
+
+PLANT_TEXT = {
+    "point_mass": "point mass (the paper's §4 model)",
+    "multibody": "full body (multibody, simulated contacts: arrows at the soles)",
+}
 
 
 def status_html(s: Status) -> str:
@@ -81,10 +88,12 @@ def status_html(s: Status) -> str:
         f'<div id="meltran-status" data-pattern="{s.pattern}" data-footholds="{s.footholds}" '
         f'data-stepping="{s.stepping_uses}" data-t="{s.t:.3f}" data-playing="{int(s.playing)}" '
         f'data-exchange="{s.exchange or ""}" data-outcome="{s.outcome or ""}" data-session="{s.session}" '
+        f'data-plant="{html.escape(s.plant)}" '
         f'style="font-size:0.9em;line-height:1.5;padding:0 0.8em">'
         f'<div style="font-size:1.15em"><b style="color:{colour}">Pattern: {s.pattern}</b></div>'
         f"<div>Footholds: {s.footholds} · stepping-gait uses: {s.stepping_uses}</div>"
         f"<div>t = {s.t:.2f} s of {s.simulated:.2f} s simulated · {state}</div>"
+        f"<div>Plant: {html.escape(PLANT_TEXT.get(s.plant, s.plant))}</div>"
         f"<div>{outcome}</div>{s.dynamics}"
         f'<details style="color:#888;font-size:0.85em"><summary>details</summary>'
         f"re-plan {replan} · scene {s.rate_hz:.0f} updates/s</details></div>"

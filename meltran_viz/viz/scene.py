@@ -89,6 +89,7 @@ class SceneView:
         self._profile_z = np.zeros(0)
         self._profile_step = np.zeros(0, dtype=bool)
         self._hip: tuple[float, float] = (0.0, 0.0)  # [m] hip (CoM) of the frame shown
+        self.contacts_shown = 0  # contact-force arrows drawn now
         self.invalidate()
 
     def invalidate(self) -> None:
@@ -189,6 +190,7 @@ class SceneView:
         if self._shown.get("contacts") == contacts:
             return
         self._shown["contacts"] = contacts
+        self.contacts_shown = len(contacts)  # arrows drawn now (tests read it)
         pairs = [((x, z), (x + FORCE_SCALE * fx, z + FORCE_SCALE * fz)) for (x, z), (fx, fz) in contacts]
         self._line("/world/contacts", _segments(pairs, LINE_Y - 0.01), ZMP_RGB, 0.004)
 
@@ -233,6 +235,11 @@ class SceneView:
             )
         else:
             handle.points, handle.colors = points, colors
+
+    def label_shown(self, name: str) -> str | None:
+        """The text of the scene label ``name`` if it is shown, else None (labels are drawn in WebGL)."""
+        handle = self._labels.get(name)
+        return handle.text if handle is not None and handle.visible else None
 
     def _label(
         self, name: str, text: str, x: float, z: float, visible: bool = True, anchor: str = "bottom-center"

@@ -553,6 +553,7 @@ class Session:
             rate_hz=self.update_rate,
             session=self.client.client_id,
             dynamics=verdict_html(self.verdict()),
+            plant=w.params.plant,
         )
 
     def _fall_mark(self, frame: Frame | None) -> tuple[float, float] | None:
