@@ -194,9 +194,9 @@ class Session:
             return
         self.framed = size
         position, look_at = camera_pose(self.scene.anchor, framing(*size))
-        with self.client.atomic():
-            self.client.camera.look_at = look_at
+        with self.client.atomic():  # position first: viser's position setter shifts look_at along with it
             self.client.camera.position = position
+            self.client.camera.look_at = look_at
 
     @property
     def update_rate(self) -> float:

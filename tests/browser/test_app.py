@@ -11,6 +11,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
+from meltran_viz.viz.camera import camera_pose, framing
 from meltran_viz.viz.server import Playground
 from meltran_viz.viz.session import Session
 
@@ -309,6 +310,13 @@ def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOU
             pytest.fail(problem + (" (after a reload of a blank canvas)" if reloaded else ""))
 
 
+def assert_camera_framed(session: Session, size: tuple[int, int]) -> None:
+    """The tab's camera stands where camera.py puts it for this canvas and looks at the point it gives."""
+    position, look_at = camera_pose(session.scene.anchor, framing(*size))
+    camera = session.client.camera
+    assert np.allclose(camera.position, position, atol=1e-3) and np.allclose(camera.look_at, look_at, atol=1e-3)
+
+
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
 def test_the_camera_frames_the_robot_beside_the_panel(chromium: Any, playground: Playground, tmp_path: Path,
                                                      size: tuple[int, int]) -> None:  # fmt: skip
@@ -322,6 +330,7 @@ def test_the_camera_frames_the_robot_beside_the_panel(chromium: Any, playground:
         tab.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
         session = session_of(tab, playground)  # the tab's size report may precede its session: still framed
         wait_until(lambda: session.framed == size, what=f"the camera framed for {size} (framed {session.framed})")
+        assert_camera_framed(session, size)
         panel_left = button(tab, "Walk").bounding_box()["x"] - 10
         wait_framed(tab, tmp_path / "start.png", panel_left)
         for k in (1, 2, 3):  # Step pauses mid-walk whatever the machine's speed
