@@ -8,6 +8,7 @@ edits are debounced per field (``inputs.Debouncer``): "0.305" is applied once,
 after the field has been still for ``DEBOUNCE``, not as "0", "0.", "0.3", ...
 It measures the re-plan latency: from the moment an edit that changes the walk
 was applied to the end of the scene update that shows the new walk [ms].
+What each input does is in session_inputs.py, what the tab shows in session_view.py.
 """
 
 from __future__ import annotations
@@ -22,19 +23,18 @@ from pathlib import Path
 
 import viser
 
-from ..dynamics import Verdict, contact_forces_at
-from ..errors import MeltranError, ParameterError, PlannerError, TerrainError, safe_text
-from ..log import Frame
+from ..dynamics import Verdict
+from ..errors import MeltranError, safe_text
 from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
 from .camera import camera_pose, framing
-from .dynamics_view import DynamicsPlots, verdict_html, zmp_at
-from .fall import DRAWN_NOTE, SIMULATED_NOTE, FallDrawing
-from .gui import Status, WalkPanel, decision_html, fig10_html, map_html, status_html
-from .gui_lessons import LessonsPanel, lesson_html
-from .gui_params import ParamsPanel, param_text
+from .dynamics_view import DynamicsPlots
+from .fall import FallDrawing
+from .gui import WalkPanel
+from .gui_lessons import LessonsPanel
+from .gui_params import ParamsPanel
 from .gui_planners import ComparePanel
 from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
@@ -62,19 +62,18 @@ from .inputs import (
     Viewport,
     field_key,
 )  # fmt: skip
-from .lessons import LESSONS, Ending, Lesson, Moment, key_moments
+from .lessons import Lesson, Moment
 from .playback import Playback
 from .plots import Plots
 from .runner import WalkRunner
 from .safety import report
 from .scene import SceneView
+from .session_inputs import END_SLACK, SessionInputs
+from .session_view import SessionView
 from .timeline import LogIndex
 
 RATE = 40.0  # [Hz] scene updates per second while playing
 SIM_BUDGET = 0.010  # [s] of wall time per update spent simulating ahead
-PLOT_PERIOD = 0.25  # [s] between plot refreshes while playing
-END_SLACK = 0.01  # [s] a playhead this close to the end of a finished walk is at its end (scrubber step)
-LESSON_BUDGET = 20.0  # [s] of wall time at most to simulate a lesson's walk before finding its moments
 REPLANS = (RestoreDefaults, SetParam, EditSegment, AddSegment, RemoveSegment, SetGoal, LoadPreset, RandomTerrain)
 
 
@@ -97,7 +96,7 @@ def canvas_size(camera: viser.CameraHandle) -> tuple[int, int] | None:
         return None
 
 
-class Session:
+class Session(SessionInputs, SessionView):
     """The playground of one client; ``close()`` stops its loop."""
 
     def __init__(self, client: viser.ClientHandle, model: MeltranModel, terrain: Terrain, folder: Path) -> None:
@@ -198,14 +197,6 @@ class Session:
             self.client.camera.position = position
             self.client.camera.look_at = look_at
 
-    @property
-    def update_rate(self) -> float:
-        """[Hz] scene updates per second over the last couple of seconds."""
-        times = self._update_times
-        if len(times) < 2 or times[-1] == times[0]:
-            return 0.0
-        return (len(times) - 1) / (times[-1] - times[0])
-
     # -- the loop ---------------------------------------------------------------------------------
 
     def _loop(self) -> None:
@@ -272,15 +263,6 @@ class Session:
             self.scene.invalidate()
         return arrived
 
-    def _settle_refusals(self, keep: tuple[str, object] | None) -> None:
-        """An input arrived: every refused field but ``keep`` (still being typed) gets its value in force back."""
-        for key in [k for k in self._refused if k != keep]:
-            self._refused.pop(key)()
-
-    def _refuse(self, key: tuple[str, object], settle: Callable[[], None]) -> None:
-        """Remember that field ``key`` holds a refused text; ``settle`` restores it and clears its message."""
-        self._refused[key] = settle
-
     def _run(self, item: Input, arrived: float | None) -> float | None:
         """Apply one input; returns when the first re-plan of this update was applied [s]."""
         if isinstance(item, REPLANS) and arrived is None:
@@ -345,267 +327,4 @@ class Session:
         elif isinstance(item, STUDY_INPUTS):
             self._study_input(item)
 
-    def _study_input(self, item: Input) -> None:
-        """A Study tab input; opening a cell's walk loads its terrain and parameters as a new walk."""
-        opened = self.study.apply(item, self.runner.terrain, self.runner.params)
-        if opened is None:
-            return
-        terrain, params, what = opened
-        self.runner.restart(terrain, params)
-        self._terrain_name, self._edited_from = terrain.name, None
-        self.playback.reset()
-        self.terrain_panel.show_terrain(terrain, rebuild=True)
-        self.terrain_panel.show_description(terrain, None)
-        self.params_panel.show_params(params)
-        self.study.panel.say(what, ok=True)
-
-    def _set_param(self, item: SetParam) -> None:
-        old = self.runner.params
-        try:
-            new = old.with_text(item.name, item.text)
-            self.runner.restart(self.runner.terrain, new)
-        except (ParameterError, TerrainError, PlannerError) as err:
-            self.params_panel.show_error(item.name, f"{err} — keeping {param_text(getattr(old, item.name))}")
-            if item.typed:  # what was typed stays: the user may still be typing (0 on the way to 0.15)
-                self._refuse(("param", item.name), lambda: self._settle_param(item.name))
-            else:
-                self.params_panel.show_params(old, item.name)
-            return
-        self._refused.pop(("param", item.name), None)
-        self.params_panel.show_error(item.name, "")
-        self.playback.t = 0.0
-
-    def _say_refusal(self, text: str) -> None:
-        """A refusal under the terrain buttons; the next input clears it."""
-        self.terrain_panel.show_message(text)
-        self._refuse(("message", None), lambda: self.terrain_panel.show_message(""))
-
-    def _settle_param(self, name: str) -> None:
-        self.params_panel.show_params(self.runner.params, name)  # the value in force back into the field
-        self.params_panel.show_error(name, "")
-
-    def _settle_terrain(self, segment: int | None) -> None:
-        self.terrain_panel.restore(self.runner.terrain, segment)  # the values in force back into the fields
-        self.terrain_panel.show_message("", segment=segment)
-
-    def _edit_terrain(self, item: EditSegment | AddSegment | RemoveSegment | SetGoal) -> None:
-        terrain = self.runner.terrain
-        segment = item.index if isinstance(item, (EditSegment, RemoveSegment)) else None
-        try:
-            if isinstance(item, EditSegment):
-                new = editing.set_segment(terrain, item.index, item.length, item.height)
-            elif isinstance(item, AddSegment):
-                insert = editing.insert_step if item.kind == "step" else editing.insert_ditch
-                new = insert(terrain, item.after)
-            elif isinstance(item, RemoveSegment):
-                new = editing.remove_segment(terrain, item.index)
-            else:
-                new = editing.set_goal(terrain, item.text)
-            w = self.runner.walker
-            restart = editing.edit_restarts(self.playback.t, w.done, w.t, END_SLACK)
-            ended = restart and self.playback.t > 0.0
-            if restart:  # nothing of the walk is left to change: a new one, which checks the start (docs/formats.md §1)
-                self.runner.restart(new, self.runner.params)
-            else:
-                self.runner.edit_terrain(new, self.playback.t)
-        except TerrainError as err:
-            self.terrain_panel.show_message(editing.explain_refusal(terrain, item, err), segment=segment)
-            key = field_key(item)
-            if key is not None:  # a typed field keeps its text until the user moves on
-                self._refuse(key, lambda: self._settle_terrain(segment))
-            else:
-                self._refuse(("terrain", None), lambda: self._settle_terrain(segment))
-            return
-        key = field_key(item)
-        if key is not None:
-            self._refused.pop(key, None)
-        rebuild = len(new.segments) != len(terrain.segments)
-        self.terrain_panel.show_terrain(new, rebuild=rebuild)
-        if ended:
-            self.playback.reset()
-            said = "The walk had ended: a new walk on the edited ground from t = 0 (press Walk)."
-        elif restart:
-            said = ""
-        else:
-            said = f"The ground changes from t = {self.playback.t:.2f} s on; the robot learns of it when it senses it."
-        self.terrain_panel.show_message(said, ok=True)
-        self._edited_from = self._edited_from or self._terrain_name
-        self.terrain_panel.show_description(new, self._edited_from)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), f"(edited from {self._edited_from})")
-
-    def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
-        try:
-            if isinstance(item, LoadPreset):
-                if item.name.startswith("("):  # the entry standing for the terrain in force, not a file
-                    return
-                if item.name not in editing.preset_names(self.folder):
-                    self._say_refusal(f"'{item.name}' is not a terrain file in {self.folder}")
-                    return
-                new = Terrain.load(editing.save_path(item.name, self.folder))
-                name = item.name
-            else:
-                seed = item.seed
-                if not (seed == seed and seed >= 0 and float(seed).is_integer()):
-                    self._say_refusal(f"seed: a whole number >= 0, got {seed:g}; the terrain stays")
-                    self.terrain_panel.show_seed(0 if seed != seed or seed < 0 else int(seed))
-                    return
-                new = Terrain.random(int(seed))
-                name = f"random seed {int(seed)}"
-            self.runner.restart(new, self.runner.params)
-        except (TerrainError, ParameterError) as err:
-            self._say_refusal(str(err))
-            return
-        self._terrain_name, self._edited_from = name, None
-        self.playback.reset()
-        self.terrain_panel.show_terrain(new, rebuild=True)
-        self.terrain_panel.show_description(new, None)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
-        self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
-
-    def _export(self) -> None:
-        """Send the whole walk (simulated to its end first) as a self-contained HTML replay."""
-        from .export import Ending, replay_html  # a second, private viser server: only when asked
-
-        r = self.runner
-        r.extend(float("inf"), LESSON_BUDGET)
-        w = r.walker
-        ending = Ending(fell=w.done and w.outcome == "fell", plant=w.params.plant)
-        text = replay_html(w.log, r.start_ground, r.model, w.t, grounds=r.ground_changes(), ending=ending)
-        name = f"meltran_{self._terrain_name}.html".replace(" ", "_").replace("(", "").replace(")", "")
-        self.client.send_file_download(name, text.encode("utf-8"), save_immediately=True)
-
     # -- lessons ----------------------------------------------------------------------------------
-
-    def _start_lesson(self, key: str) -> None:
-        """Load the lesson's terrain and parameters, simulate the walk, find its moments, play to the first."""
-        lesson = next(x for x in LESSONS if x.key == key)
-        terrain = Terrain.load(editing.save_path(lesson.terrain, self.folder))
-        params = lesson.walk_params()
-        self.runner.restart(terrain, params)
-        self.runner.extend(float("inf"), LESSON_BUDGET)  # the moments are found in the whole walk's log
-        self._terrain_name, self._edited_from = lesson.terrain, None
-        self.terrain_panel.show_terrain(terrain, rebuild=True)
-        self.terrain_panel.show_description(terrain, None)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), lesson.terrain)
-        self.params_panel.show_params(params)
-        w = self.runner.walker
-        self._lesson, self._moment = lesson, -1
-        self._moments = key_moments(lesson, w.log, Ending(w.outcome or "running", w.reason, w.t))
-        self.playback.reset()
-        self._move_in_lesson(+1)
-
-    def _move_in_lesson(self, step: int) -> None:
-        """Next: play on to the next key moment; Back: jump back to the previous one, paused."""
-        if self._lesson is None or not self._moments:
-            return
-        self._moment = min(max(self._moment + step, 0), len(self._moments) - 1)
-        self.playback.play_to(self._moments[self._moment].t)
-
-    def _save(self, item: SaveTerrain) -> None:
-        try:
-            terrain = self.runner.terrain
-            if self._edited_from is not None:  # the file says what it was edited from
-                terrain = editing.with_description(terrain, editing.edited_description(terrain, self._edited_from))
-            path = editing.save_terrain(terrain, item.name, self.folder, overwrite=item.overwrite)
-        except FileExistsError:
-            self.terrain_panel.ask_overwrite(item.name.strip())
-            return
-        except TerrainError as err:
-            self.terrain_panel.ask_overwrite(None)
-            self.terrain_panel.show_save_message(str(err))
-            return
-        self.terrain_panel.ask_overwrite(None)
-        self.terrain_panel.show_save_message(f"saved {path.parent.name}/{path.name}", ok=True)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), path.stem)
-        self._terrain_name, self._edited_from = path.stem, None
-        self.terrain_panel.show_description(terrain, None)
-
-    # -- drawing ----------------------------------------------------------------------------------
-
-    def verdict(self) -> Verdict | None:
-        """The full-body verdict of the walk, once it is simulated to its end (computed once per walk)."""
-        w = self.runner.walker
-        key = (self.runner.generation, id(w), w.t)
-        if not w.done:
-            return None
-        if self._verdict[0] != key:
-            self._verdict = (key, w.result().dynamics)
-        return self._verdict[1]
-
-    def status(self) -> Status:
-        """The status readout as of the playhead."""
-        t, w, index = self.playback.t, self.runner.walker, self.index
-        frame = index.frame(t)
-        at_end = w.done and t >= w.t - END_SLACK
-        exchange = index.exchange_number(t)
-        return Status(
-            pattern=frame.pattern if frame else "I",
-            footholds=len(index.footholds(t)),
-            stepping_uses=index.stepping_uses(t),
-            t=t,
-            simulated=w.t,
-            playing=self.playback.playing,
-            speed=self.playback.speed,
-            exchange=exchange if exchange else None,
-            outcome=w.outcome if at_end else None,
-            reason=w.reason if at_end else "",
-            replan_ms=self.replan_ms[-1] if self.replan_ms else None,
-            rate_hz=self.update_rate,
-            session=self.client.client_id,
-            dynamics=verdict_html(self.verdict()),
-            plant=w.params.plant,
-        )
-
-    def _fall_mark(self, frame: Frame | None) -> tuple[float, float] | None:
-        """(x, z) [m] of the foremost sole when the playhead is at the end of a walk that fell, else None."""
-        w = self.runner.walker
-        if frame is None or not (w.done and w.outcome == "fell" and self.playback.t >= w.t - END_SLACK):
-            return None
-        sole = max(frame.left, frame.right, key=lambda p: p[0])
-        return (sole[0], sole[1])
-
-    def _show_fall(self, frame: Frame | None) -> None:
-        """At the end of a walk that fell: the mark, and the robot falling (fall.py) — as simulated by the
-        multibody plant (its log holds the fall), drawn tipping over for the point mass (its log stops)."""
-        mark, w = self._fall_mark(frame), self.runner.walker
-        if mark is None or frame is None:
-            self.fall.reset()
-            self.scene.show_end(None)
-        elif w.params.plant == "multibody":
-            self.scene.show_end(mark, frame.q, SIMULATED_NOTE)
-        else:
-            self.fall.advance((self.runner.generation, id(w), w.t), self._dt, self.playback.speed)
-            self.scene.show_end(mark, self.fall.pose(frame, self.runner.model.d), DRAWN_NOTE)
-
-    def _draw(self, force_plots: bool) -> None:
-        t, index, panel = self.playback.t, self.index, self.panel
-        ground = self.runner.ground_at(t)
-        with self.client.atomic():
-            self.compare.poll()
-            if ground is not self._ground:  # the ground in force at the playhead (edits have a time)
-                self._ground = ground
-                self.scene.draw_terrain(ground)
-            frame = self.scene.draw(index, t, self.show_reach)
-            self._show_fall(frame)
-            self.scene.show_zmp(zmp_at(self.verdict(), t))
-            self.scene.show_contacts(contact_forces_at(index.log, t, self.runner.model))
-            panel.show("status", panel.gui_status, status_html(self.status()))
-            panel.show("decision", panel.gui_decision, decision_html(index.decision(t)))
-            if frame is not None:
-                footholds = index.log.footholds
-                previous = footholds[frame.phase - 1].pattern if 0 < frame.phase <= len(footholds) else None
-                panel.show("fig10", panel.gui_fig10, fig10_html(frame.pattern, previous))
-                self.scene.follow(frame.com[0] if self.follow else None)
-            maps = index.log.maps
-            end = maps[-1] if maps else None
-            panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
-            panel.show_time(t, self.runner.walker.t)
-            self.lessons_panel.show(lesson_html(self._lesson, self._moments, self._moment, self.playback.playing))
-        now = time.perf_counter()
-        moved = t != self._plots_t
-        due = now - self._plots_at >= PLOT_PERIOD or not self.playback.playing
-        if force_plots or (moved and due):
-            self._plots_at, self._plots_t = now, t
-            params = self.runner.walker.params
-            self.plots.update(index, t, params.step_threshold, params.t_c)
-            self.dynamics_plots.update(self.verdict(), t)
