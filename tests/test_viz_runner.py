@@ -132,3 +132,20 @@ def test_ground_at_gives_the_ground_in_force_at_each_time() -> None:
     assert runner.ground_at(2.0005) is third and runner.ground_at(1.99) is second
     runner.restart(second, WalkParams())
     assert runner.ground_at(0.6) is second
+
+
+def test_ground_changes_list_the_edits_the_replay_draws() -> None:
+    """The start ground and the edits with their times, as the page's replay export receives them: the
+    replay's ground at every frame is the page's ground_at; a restart leaves the new ground, no edits."""
+    from meltran_viz.viz.export import ground_in_force
+
+    runner = WalkRunner(STAIRS, WalkParams(), default_model())
+    first = editing.set_segment(STAIRS, 3, "1.0", "0.01")
+    runner.extend(1.0, 10.0)
+    runner.edit_terrain(first, 0.5)
+    changes = runner.ground_changes()
+    assert runner.start_ground is STAIRS and [g for _, g in changes] == [first]
+    grounds = [(0.0, runner.start_ground), *changes]
+    assert all(ground_in_force(grounds, t) is runner.ground_at(t) for t in (0.0, 0.3, 0.49, 0.6, 0.9))
+    runner.restart(first, WalkParams())
+    assert runner.start_ground is first and runner.ground_changes() == []

@@ -54,7 +54,7 @@ class ReplayFrame:
     note: str = ""
 
 
-def _ground_at(grounds: Sequence[tuple[float, Terrain]], t: float) -> Terrain:
+def ground_in_force(grounds: Sequence[tuple[float, Terrain]], t: float) -> Terrain:
     """The last ground of ``grounds`` ((t_from [s], ground), sorted) in force at ``t`` [s]."""
     ground = grounds[0][1]
     for t_from, g in grounds:
@@ -80,7 +80,8 @@ def replay_frames(
 ) -> list[ReplayFrame]:  # fmt: skip
     """The frames of the replay from t = 0 to ``t_end`` [s], then the fall: ``grounds`` (t_from [s], ground)
     starts with (0, the start terrain); ``half_foot`` [m] is half the sole length (the tipping's pivot)."""
-    frames = [ReplayFrame(float(t), _ground_at(grounds, float(t))) for t in np.arange(0.0, t_end + 0.5 / fps, 1 / fps)]
+    times = np.arange(0.0, t_end + 0.5 / fps, 1 / fps)  # [s]
+    frames = [ReplayFrame(float(t), ground_in_force(grounds, float(t))) for t in times]
     last = log.frame_at(t_end)
     if not ending.fell or last is None or not frames:
         return frames
