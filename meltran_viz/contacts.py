@@ -13,7 +13,7 @@ above the surface (the contact acts only if the point would reach it within the
 step) or a Baumgarte term ``baumgarte * phi / dt`` for a point phi < 0 inside it
 (pushes it out over a few steps, at most ``MAX_PUSH``). ``M_eff = M + dt diag(damping)`` lets a caller
 integrate joint-space damping implicitly (the servo of ``multibody.py``); it is
-passed to Pinocchio as extra armature, so ``computeMinverse`` gives M_eff^-1.
+passed to Pinocchio as extra armature, so the CRBA's mass matrix is M_eff (its Cholesky gives M_eff^-1).
 
 Surfaces (docs/formats.md §1): every tread is a horizontal plane (normal world +z)
 over its x range; every step or ditch edge is a vertical riser wall (normal -x
@@ -180,7 +180,6 @@ class ContactStepper:
         self._last_lam = np.zeros(0)
         self._damping_key: bytes | None = None  # the damping the model's armature holds
         self.positions: list[tuple[float, float]] = []  # [m] world (x, z) of the points at the prepared q
-        self._upper = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool))
         self._armature = np.array(self.model.armature, float)  # [kg m^2] the model's own rotor inertias
 
     def point_positions(self, q: np.ndarray) -> np.ndarray:
@@ -194,7 +193,7 @@ class ContactStepper:
         pin.computeJointJacobians(model, data, q)  # forward kinematics and the joint Jacobians
         pin.nonLinearEffects(model, data, q, v)
         update = pin.updateFramePlacement
-        self.positions = [(float(t[0]), float(t[2])) for t in (update(model, data, f).translation for f in self.frames)]
+        self.positions = [(x, z) for x, _, z in (update(model, data, f).translation.tolist() for f in self.frames)]
 
     def step(
         self,
@@ -215,9 +214,9 @@ class ContactStepper:
         if key != self._damping_key:  # M_eff changes with the damping only: set the armature when it does
             model.armature = self._armature if damping is None else self._armature + dt * damping
             self._damping_key = key
-        pin.computeMinverse(model, data, q)  # M_eff^-1 (upper triangle): the damping enters as armature
-        upper = data.Minv
-        m_inv = np.where(self._upper, upper, upper.T)
+        pin.crba(model, data, q)  # M_eff: the damping enters as armature
+        pin.cholesky.decompose(model, data)
+        m_inv = pin.cholesky.computeMinv(model, data)  # M_eff^-1, both triangles
         v_free = v + dt * (m_inv @ (tau - data.nle))
         contacts = self._candidates()
         if not contacts:
@@ -234,7 +233,7 @@ class ContactStepper:
         self._last_key, self._last_lam = key_c, lam
         v_next = v_free + m_jt @ lam
         forces = self._point_forces(contacts, lam)
-        return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3].copy())
+        return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3])
 
     def _candidates(self) -> list[Contact]:
         """The candidate contacts at the prepared q: each point against the surfaces, then corners under soles."""
@@ -248,10 +247,10 @@ class ContactStepper:
 
     def _jacobian(self, contacts: list[Contact]) -> np.ndarray:
         """(3n, nv) contact-frame Jacobian: each contact's (tangent 1, tangent 2, normal) rows."""
-        points = self._linear_jacobians(contacts)  # (n, 3, nv) world-aligned
-        if any(c.kind != TREAD for c in contacts):  # a riser's frame turns the world axes
-            points = np.matmul(_FRAMES[[c.kind for c in contacts]], points)
-        return points.reshape(-1, self.model.nv)
+        rows = self._linear_jacobians(contacts)  # n (3, nv) world-aligned blocks
+        if all(c.kind == TREAD for c in contacts):  # a tread's frame is the world's
+            return np.concatenate(rows)
+        return np.matmul(_FRAMES[[c.kind for c in contacts]], np.array(rows)).reshape(-1, self.model.nv)
 
     def _point_forces(self, contacts: list[Contact], lam: np.ndarray) -> np.ndarray:
         """(n_points, 2) [N] mean world (x, z) force on each point; a corner's goes to its sole by the lever rule."""
@@ -268,21 +267,21 @@ class ContactStepper:
                 out[c.other][1] += c.blend * fz
         return np.array(out)
 
-    def _linear_jacobians(self, contacts: list[Contact]) -> np.ndarray:
-        """(n, 3, nv) world-aligned linear Jacobians of the contacts' points (a corner's: blended on its sole)."""
+    def _linear_jacobians(self, contacts: list[Contact]) -> list[np.ndarray]:
+        """(3, nv) world-aligned linear Jacobian of each contact's point (a corner's: blended on its sole)."""
         model, data, frames = self.model, self.data, self.frames
         jacobian, world = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
-        cache = {k: jacobian(model, data, frames[k], world)[:3] for k in {c.point for c in contacts}}
+        cache: dict[int, np.ndarray] = {}
         rows = []
         for c in contacts:
+            for k in (c.point, c.other) if c.other >= 0 else (c.point,):
+                if k not in cache:
+                    cache[k] = jacobian(model, data, frames[k], world)[:3]
             if c.other < 0:
                 rows.append(cache[c.point])
             else:
-                other = cache.get(c.other)
-                if other is None:
-                    other = cache[c.other] = jacobian(model, data, frames[c.other], world)[:3]
-                rows.append((1.0 - c.blend) * cache[c.point] + c.blend * other)
-        return np.array(rows)
+                rows.append((1.0 - c.blend) * cache[c.point] + c.blend * cache[c.other])
+        return rows
 
     def _solve(self, delassus: np.ndarray, g: np.ndarray, n: int) -> np.ndarray:
         """The contact impulses [N s] from Pinocchio's ADMM solver (NCP with De Saxce correction)."""
@@ -290,7 +289,7 @@ class ContactStepper:
             pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
         )
         lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
-        if not math.isfinite(float(lam.sum())):  # a NaN or an infinity anywhere makes the sum one
+        if not math.isfinite(lam @ lam):  # a NaN or an infinity anywhere makes the sum of squares one
             raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
         return lam
 

@@ -46,6 +46,7 @@ World (x, z) in [m], angles in [rad], times in [s], torques in [N m].
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -129,6 +130,7 @@ class MultibodyPlant:
         self._speed = np.array(self.model.velocityLimit[3:], float)  # [rad/s] URDF speed of the six joints
         self._speeds = self._speed.tolist()
         self._limit_over = self._limit * (1.0 + 1e-9)  # [N m] an applied torque past this is over the limit
+        self._limits_over = self._limit_over.tolist()
         self._q_ref_prev: list[float] | None = None
         self._q: list[float] = []
         self._v: list[float] = []
@@ -361,9 +363,9 @@ class MultibodyPlant:
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
         for _ in range(SATURATION_PASSES):
-            over = np.abs(applied) > self._limit_over
-            if not over.any():
+            if not any(map(operator.gt, map(abs, applied.tolist()), self._limits_over)):  # six floats: no numpy
                 break
+            over = np.abs(applied) > self._limit_over
             # a joint past its effort: it gets the limit (explicitly, no damping) and the step is redone
             tau, damping = tau.copy(), damping.copy()
             tau[3:][over] = np.copysign(self._limit[over], applied[over])
