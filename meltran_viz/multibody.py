@@ -239,7 +239,7 @@ class MultibodyPlant:
 
     # -- the servo ---------------------------------------------------------------------------
 
-    def _reference(self, motion: Motion) -> list[float] | None:
+    def _reference(self, motion: Motion, both: bool) -> list[float] | None:
         """Joint references q_ref (nq,) from the leg IK of the planned motion at the measured body pose.
 
         Positions are in the world as the body really is (the sensor, eqs 7-10,
@@ -252,14 +252,13 @@ class MultibodyPlant:
         from the body as it really is (measured height and pitch), so a body
         deflection does not throw the foot off its path. While both feet carry
         the body, both legs take the support leg's reference. A grounded ankle is
-        torque controlled (``_servo``): eq (2) and a little damping.
+        torque controlled (``_servo``): eq (2) and a little damping. ``both``: both feet are down.
         """
         support, swing_leg = motion.support_foot, _other(motion.support_foot)
-        both = self._both_feet(motion)
-        sx, sz, _ = self._sole(support)
+        sx, sz, _ = self._soles[support]
         hip_x, hip_z = self._hip_x, self._hip_z
         if both:
-            ox, oz, _ = self._sole(swing_leg)
+            ox, oz, _ = self._soles[swing_leg]
             swing = (ox, oz)
         else:
             swing = self._swing_at(motion)
@@ -301,7 +300,7 @@ class MultibodyPlant:
         """True while both soles carry the body: the swing foot at rest, or the double support of §7."""
         return motion.swing is None or motion.both_feet(self.t)
 
-    def _servo(self, motion: Motion, q_ref: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    def _servo(self, motion: Motion, q_ref: list[float], both: bool) -> tuple[np.ndarray, np.ndarray]:
         """Generalized torque (nv,) and implicit damping (nv,) of the joint PD plus eq (2) at the ankles.
 
         The PD is implicit: the torque of joint j over the step is ``tau_j - damping_j dv_j``
@@ -309,9 +308,7 @@ class MultibodyPlant:
         joints: plain Python floats cost less than numpy's per-call overhead here.
         """
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
-        grounded = (
-            (motion.support_foot, _other(motion.support_foot)) if self._both_feet(motion) else (motion.support_foot,)
-        )
+        grounded = (motion.support_foot, _other(motion.support_foot)) if both else (motion.support_foot,)
         kp, kd, ankles, damping = self._gains_for(grounded)
         q, v, ref, last = self._q, self._v, q_ref, prev
         share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
@@ -337,28 +334,30 @@ class MultibodyPlant:
             self._gain_cache[grounded] = (kp.tolist(), kd.tolist(), ankles, damping)
         return self._gain_cache[grounded]
 
-    def _ankle_limit(self, motion: Motion) -> float:
+    def _ankle_limit(self, motion: Motion, both: bool) -> float:
         """[N m] the eq (2) torque that keeps the ZMP ``ZMP_MARGIN`` inside the grounded soles.
 
         The paper bounds |u1| by m g d; here the bound uses the normal force the
         soles really carry (last tick), which falls below m g while the body
         accelerates downwards or the other foot still carries part of it.
         """
-        legs = (0, 1, 2, 3) if self._both_feet(motion) else ((0, 1) if motion.support_foot == "left" else (2, 3))
-        normal = sum(float(self._forces[k, 1]) for k in legs)
+        forces = self._forces.tolist()
+        legs = (0, 1, 2, 3) if both else ((0, 1) if motion.support_foot == "left" else (2, 3))
+        normal = sum(forces[k][1] for k in legs)
         return max(0.0, normal) * self.robot.d * ZMP_MARGIN
 
     def _tick(self, motion: Motion, eq2: bool) -> tuple[StepResult, np.ndarray]:
-        hip_x, vx = self._hip()
-        x_rel = hip_x - self._sole(motion.support_foot)[0]
-        self._ref = motion.reference(self.t)
-        u1 = self.pid.torque(self._ref[0], self._ref[1], x_rel, vx) if eq2 else 0.0
-        limit = self._ankle_limit(motion)
+        t = self.k * self.dt
+        both = motion.swing is None or motion.both_feet(t)  # _both_feet, once a tick
+        x_rel = self._hip_x - self._soles[motion.support_foot][0]
+        self._ref = ref = motion.reference(t)
+        u1 = self.pid.torque(ref[0], ref[1], x_rel, self._hip_v) if eq2 else 0.0
+        limit = self._ankle_limit(motion, both)
         self.u1 = max(-limit, min(limit, u1))
-        q_ref = self._reference(motion)
+        q_ref = self._reference(motion, both)
         if q_ref is None:
             q_ref = self._q_ref_prev if self._q_ref_prev is not None else list(self._q)
-        tau, damping = self._servo(motion, q_ref)
+        tau, damping = self._servo(motion, q_ref, both)
         self._q_ref_prev = q_ref
         step = self.stepper.step(self.q, self.v, tau, damping, prepared=True)
         applied = tau[3:] - damping[3:] * step.dv[3:]
@@ -413,10 +412,10 @@ class MultibodyPlant:
         return Stretch(samples=tuple(samples), end=self.state(), trace=self._trace(motion, rows), fall=fall)
 
     def _row(self, motion: Motion, tau: np.ndarray) -> tuple:
-        hip_x, vx = self._hip()
-        x_rel = hip_x - self._sole(motion.support_foot)[0]
+        x_rel = self._hip_x - self._soles[motion.support_foot][0]
         # q, v and the forces are new arrays every tick (the step's): kept without a copy
-        return (self.t, x_rel, vx, self.u1, self.q, self.v, tau, self._forces, self._ref[0], self._ref[1])
+        ref = self._ref
+        return (self.k * self.dt, x_rel, self._hip_v, self.u1, self.q, self.v, tau, self._forces, ref[0], ref[1])
 
     def _trace(self, motion: Motion, rows: list[tuple]) -> Trace:
         if not rows:
@@ -442,7 +441,7 @@ class MultibodyPlant:
     def _check_fall(self, motion: Motion, step: StepResult) -> Fall | None:
         """The first physical failure of this tick, if any (module docstring)."""
         leg = motion.support_foot
-        sx, sz, angle = self._sole(leg)
+        sx, sz, angle = self._soles[leg]
         hip, v = (self._hip_x, self._hip_z), self._v
         hip_i, knee_i, ankle_i = self.robot.legs[leg].q_index
         spin = v[2] + v[hip_i] + v[knee_i] + v[ankle_i]  # [rad/s] the sole's pitch rate
