@@ -75,6 +75,7 @@ class Ground:
         self._wall_x = [w[0] for w in self._walls]
         # the top corner of every edge: where a sole resting across the edge is carried
         self.corners = [(x, max(z for z in (zl, zr) if z is not None)) for x, zl, zr in self._walls]
+        self._corner_x = [c[0] for c in self.corners]  # [m] sorted (edges run left to right)
         self._risers = [(x, *_riser(zl, zr)) for x, zl, zr in self._walls]  # (x, top [m] or None, facing)
         heights = [seg.height for seg in terrain.segments if seg.height is not None]
         self._top = max(heights, default=-np.inf)  # [m] the highest tread
@@ -85,12 +86,14 @@ class Ground:
         (xa, za), (xb, zb) = a, b
         if xb - xa <= CORNER:  # a sole on end (or turned over): its end points do the work
             return out
-        for xc, zc in self.corners:
-            if xa < xc < xb:
-                s = (xc - xa) / (xb - xa)
-                phi = za + s * (zb - za) - zc
-                if phi < ACTIVE_GAP:
-                    out.append(Contact(heel, TREAD, phi, toe, s))
+        corners, k = self.corners, bisect_right(self._corner_x, xa)  # the first corner right of xa
+        while k < len(corners) and corners[k][0] < xb:
+            xc, zc = corners[k]
+            k += 1
+            s = (xc - xa) / (xb - xa)
+            phi = za + s * (zb - za) - zc
+            if phi < ACTIVE_GAP:
+                out.append(Contact(heel, TREAD, phi, toe, s))
         return out
 
     def contacts(self, index: int, x: float, z: float) -> list[Contact]:
@@ -101,9 +104,13 @@ class Ground:
         h = self.terrain.height_at(x)
         if h is not None and z - h < ACTIVE_GAP:
             out.append(Contact(index, TREAD, z - h))
-        i = bisect_right(self._wall_x, x + RISER_REACH)
-        for x_e, high, kind in self._risers[max(0, i - 2) : i + 1]:
-            if abs(x - x_e) > RISER_REACH or high is None or z > high - CORNER:
+        walls = self._wall_x
+        i = bisect_right(walls, x + RISER_REACH)  # walls[:i] are left of x + RISER_REACH: the last two may act
+        for j in range(max(0, i - 2), i):
+            if walls[j] < x - RISER_REACH:
+                continue
+            x_e, high, kind = self._risers[j]
+            if high is None or z > high - CORNER:
                 continue
             out.append(Contact(index, kind, x_e - x if kind == RISER_BACK else x - x_e))
         if len(out) > 1:
@@ -255,7 +262,7 @@ class ContactStepper:
     def _point_forces(self, contacts: list[Contact], lam: np.ndarray) -> np.ndarray:
         """(n_points, 2) [N] mean world (x, z) force on each point; a corner's goes to its sole by the lever rule."""
         out = [[0.0, 0.0] for _ in self.frames]
-        values = (lam / self.dt).tolist()
+        values = [x / self.dt for x in lam.tolist()]
         for i, c in enumerate(contacts):
             t1, n = values[3 * i], values[3 * i + 2]
             fx, fz = (t1, n) if c.kind == TREAD else ((-n if c.kind == RISER_BACK else n), t1)

@@ -73,7 +73,8 @@ ZMP_MARGIN = 0.8  # [-] share of the half sole d the eq (2) torque may move the 
 ANKLE_SIGN = -1.0  # the eq (2) torque u1 on the body is -1 x the ankle joint torque on the foot
 SATURATION_PASSES = 3  # [-] steps redone at most per tick while a joint's implicit torque passes its limit
 
-_Gains = tuple[list[float], list[float], list[int], np.ndarray]  # kp, kd (six joints), ankles, damping (nv,)
+# per joint (kp, kd, speed limit, is a grounded ankle) as four 6-tuples, the grounded ankles, damping (nv,)
+_Gains = tuple[tuple[tuple[float, ...], ...], list[int], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -309,19 +310,18 @@ class MultibodyPlant:
         """
         prev = self._q_ref_prev if self._q_ref_prev is not None else q_ref
         grounded = (motion.support_foot, _other(motion.support_foot)) if both else (motion.support_foot,)
-        kp, kd, ankles, damping = self._gains_for(grounded)
-        q, v, ref, last = self._q, self._v, q_ref, prev
+        joints, ankles, damping = self._gains_for(grounded)
         share = ANKLE_SIGN * self.u1 / len(ankles)  # eq (2), shared while both feet are down
         gen, dt = [0.0, 0.0, 0.0], self.dt
-        for j, (k_p, k_d, speed) in enumerate(zip(kp, kd, self._speeds, strict=True)):
-            i = j + 3
+        rows = zip(*joints, q_ref[3:], prev[3:], self._q[3:], self._v[3:], strict=True)
+        for k_p, k_d, speed, ankle, ref, last, q, v in rows:
             # the reference's speed, kept across events; bounded by the URDF's joint speed (a jump is not a speed)
-            v_ref = min(speed, max(-speed, (ref[i] - last[i]) / dt))
-            gen.append(k_p * (ref[i] - q[i]) + k_d * (v_ref - v[i]) - k_p * dt * v[i] + (share if j in ankles else 0.0))
+            v_ref = min(speed, max(-speed, (ref - last) / dt))
+            gen.append(k_p * (ref - q) + k_d * (v_ref - v) - k_p * dt * v + (share if ankle else 0.0))
         return np.array(gen), damping
 
     def _gains_for(self, grounded: tuple[str, ...]) -> _Gains:
-        """(kp, kd, ankle indices, implicit damping (nv,)) with the grounded ankles torque controlled.
+        """(kp, kd, speed, is-ankle per joint; ankles; implicit damping (nv,)): grounded ankles torque controlled.
 
         Cached per set of grounded legs (the damping array is shared: callers must not change it).
         """
@@ -331,7 +331,8 @@ class MultibodyPlant:
             kp[ankles], kd[ankles] = 0.0, GROUNDED_ANKLE_DAMPING  # a grounded ankle is torque controlled
             damping = np.zeros(self.model.nv)
             damping[3:] = kp * self.dt + kd
-            self._gain_cache[grounded] = (kp.tolist(), kd.tolist(), ankles, damping)
+            joints = (tuple(kp.tolist()), tuple(kd.tolist()), tuple(self._speeds), tuple(j in ankles for j in range(6)))
+            self._gain_cache[grounded] = (joints, ankles, damping)
         return self._gain_cache[grounded]
 
     def _ankle_limit(self, motion: Motion, both: bool) -> float:
