@@ -394,7 +394,8 @@ class MultibodyPlant:
         ticks_after = 0
         total = n + int(round(FALL_SHOW / self.dt))
         if motion.swing is not None:  # the swing sole's path at every tick of the stretch, in one call
-            path = motion.swing.sample((self.k + np.arange(total)) * self.dt).tolist()
+            # (the ticks past a fall, if any, read SwingPath.at: the same numbers)
+            path = motion.swing.sample((self.k + np.arange(n)) * self.dt).tolist()
             self._path = (motion, self.k, path)
         for _ in range(total):
             if fall is None and len(rows) >= n:
