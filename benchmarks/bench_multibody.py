@@ -71,7 +71,7 @@ def _measure(name: str, run: Callable[[], float], repeats: int) -> float | None:
     print(
         f"{name:28s} {outcome_sim:5.2f} s simulated; per simulated s: CPU {med_c:.3f} s"
         f" [{min(cpu):.3f}, {max(cpu):.3f}], wall {med_w:.3f} s [{min(wall):.3f}, {max(wall):.3f}];"
-        f" real-time factor (CPU) {1.0 / med_c:.1f}x"
+        f" real-time factor (CPU) {1.0 / med_c:.1f}x, {1e3 * med_c:.0f} us CPU per 1 ms servo tick"
     )
     return 1.0 / med_c
 
