@@ -195,10 +195,9 @@ class ContactStepper:
         return np.array([self.data.oMf[f].translation[[0, 2]] for f in self.frames])
 
     def prepare(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Compute at (q, v) what a step and its caller read: h, J and the points' positions."""
+        """Compute at (q, v) what a step and its caller read: J and the points' positions (``v``: unused)."""
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, q)  # forward kinematics and the joint Jacobians
-        pin.nonLinearEffects(model, data, q, v)
         update = pin.updateFramePlacement
         self.positions = [(x, z) for x, _, z in (update(model, data, f).translation.tolist() for f in self.frames)]
 
@@ -224,7 +223,7 @@ class ContactStepper:
         pin.crba(model, data, q)  # M_eff: the damping enters as armature
         pin.cholesky.decompose(model, data)
         m_inv = pin.cholesky.computeMinv(model, data)  # M_eff^-1, both triangles
-        v_free = v + dt * (m_inv @ (tau - data.nle))
+        v_free = v + dt * pin.aba(model, data, q, v, tau)  # ABA: M_eff^-1 (tau - h) in one pass
         contacts = self._candidates()
         if not contacts:
             forces = np.zeros((len(self.frames), 2))
@@ -237,9 +236,12 @@ class ContactStepper:
         if key_c == self._last_key:  # the same contacts as the last step: warm start from its impulses
             self.result.setConstraintImpulseGuess(self._last_lam)
         lam = self._solve(jac @ m_jt, g, len(contacts))
+        values = lam.tolist()
+        if not math.isfinite(sum(values)):  # a NaN or an infinity anywhere makes the sum one
+            raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
         self._last_key, self._last_lam = key_c, lam
         v_next = v_free + m_jt @ lam
-        forces = self._point_forces(contacts, lam)
+        forces = self._point_forces(contacts, values)
         return StepResult(q + dt * v_next, v_next, v_next - v, forces, tuple(contacts), lam[2::3])
 
     def _candidates(self) -> list[Contact]:
@@ -259,10 +261,10 @@ class ContactStepper:
             return np.concatenate(rows)
         return np.matmul(_FRAMES[[c.kind for c in contacts]], np.array(rows)).reshape(-1, self.model.nv)
 
-    def _point_forces(self, contacts: list[Contact], lam: np.ndarray) -> np.ndarray:
+    def _point_forces(self, contacts: list[Contact], lam: list[float]) -> np.ndarray:
         """(n_points, 2) [N] mean world (x, z) force on each point; a corner's goes to its sole by the lever rule."""
         out = [[0.0, 0.0] for _ in self.frames]
-        values = [x / self.dt for x in lam.tolist()]
+        values = [x / self.dt for x in lam]
         for i, c in enumerate(contacts):
             t1, n = values[3 * i], values[3 * i + 2]
             fx, fz = (t1, n) if c.kind == TREAD else ((-n if c.kind == RISER_BACK else n), t1)
@@ -295,10 +297,7 @@ class ContactStepper:
         self.solver.solve(
             pin.DelassusOperatorDense(delassus), g, self._cones[n], self._cone_datas[n], self.settings, self.result
         )
-        lam = np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
-        if not math.isfinite(lam @ lam):  # a NaN or an infinity anywhere makes the sum of squares one
-            raise MeltranError("contact: the ADMM solver returned a non-finite impulse")
-        return lam
+        return np.asarray(self.result.retrieveConstraintImpulses(), dtype=float)
 
 
 def _riser(z_left: float | None, z_right: float | None) -> tuple[float | None, int]:
