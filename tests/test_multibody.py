@@ -325,3 +325,22 @@ def test_a_sole_across_a_ditch_edge_rests_on_the_corner(robot: MeltranModel) -> 
     assert np.array(plant.stepper.positions)[:, 1].min() > -1e-3
     toes = stretch.trace.forces[-1, [1, 3], 1]  # [N] vertical force at the toes, over the ditch
     assert np.all(toes > 1.0)
+
+
+def test_implicit_damping_enters_the_free_velocity(robot: MeltranModel) -> None:
+    """In the air, one step gives v + dt (M + diag(armature + dt damping))^-1 (tau - h): the damping is implicit."""
+    params = WalkParams()
+    q = robot.standing(0.0, 0.1, params.y_c)  # 10 cm above the tread: no contact
+    stepper = MultibodyPlant(params, robot, _rest(params), FLAT, q0=q).stepper
+    rng = np.random.default_rng(3)
+    v, tau = rng.normal(0.0, 0.5, robot.model.nv), rng.normal(0.0, 1.0, robot.model.nv)
+    damping = np.r_[np.zeros(3), np.linspace(1.0, 3.0, 6)]  # [N m s / rad]
+    step = stepper.step(q, v, tau, damping)
+    model = pin.Model(robot.model)  # the model's own armature
+    data = model.createData()
+    mass = pin.crba(model, data, q)
+    mass = np.triu(mass) + np.triu(mass, 1).T + np.diag(DT * damping)
+    h = pin.nonLinearEffects(model, data, q, v)
+    assert np.allclose(step.v, v + DT * np.linalg.solve(mass, tau - h), rtol=0.0, atol=1e-10)
+    assert np.allclose(step.q, q + DT * step.v, rtol=0.0, atol=1e-12)
+    assert not step.contacts
