@@ -74,6 +74,12 @@ class Quintic:
         a = 2 * c[2] + tau * (6 * c[3] + tau * (12 * c[4] + tau * 20 * c[5]))
         return p, v, a
 
+    def position(self, t: np.ndarray) -> np.ndarray:
+        """p at times t (clamped into [t0, t1]): the p of ``state``, bit for bit, without v and a."""
+        tau = np.clip(t, self.t0, self.t1) - self.t0
+        c = self.c
+        return c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))))
+
 
 @dataclass(frozen=True)
 class Profile:
@@ -105,6 +111,24 @@ class Profile:
         hold = (t < self.pieces[0].t0) | (t > self.pieces[-1].t1)
         return p, np.where(hold, 0.0, v), np.where(hold, 0.0, a)
 
+    def position(self, t: np.ndarray) -> np.ndarray:
+        """p at times t (N,): the p of ``state``, bit for bit. Sorted times (the swing's samples) take each
+        piece's run of them as a slice, not a mask per piece."""
+        t = np.asarray(t, dtype=float)
+        pieces = self.pieces
+        if len(pieces) == 1:
+            return pieces[0].position(t)
+        if t.ndim != 1 or bool(np.any(t[1:] < t[:-1])):
+            return self.state(t)[0]
+        # piece i takes the times from the first one >= its start (a later piece of equal start wins, as in state)
+        cuts = [*np.searchsorted(t, [q.t0 for q in pieces[1:]], side="left").tolist(), len(t)]
+        out, lo = np.empty_like(t), 0
+        for piece, hi in zip(pieces, cuts, strict=True):
+            if hi > lo:
+                out[lo:hi] = piece.position(t[lo:hi])
+                lo = hi
+        return out
+
 
 @dataclass(frozen=True)
 class SwingPath:
@@ -124,7 +148,7 @@ class SwingPath:
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """Sole centres (N, 2) [m] at times t (N,) [s]."""
-        return np.stack([self.x.state(t)[0], self.z.state(t)[0]], axis=1)
+        return np.stack([self.x.position(t), self.z.position(t)], axis=1)
 
     def state(self, t: float) -> tuple[State, State]:
         """((x, vx, ax), (z, vz, az)) at time t [s]."""
@@ -183,11 +207,48 @@ class Reach:
         return self.joints is None or self.joints(hip, sole)
 
 
-def _fits(
-    path: SwingPath, ts: np.ndarray, ground: Ground, above: float, margin: float, foothold: float, reach: Reach | None
-) -> bool:
-    sole = path.sample(ts)
-    return ground.clears(sole, above, margin, foothold) and (reach is None or reach.ok(ts, sole))
+class _Search:
+    """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once:
+    the sensed points off the foothold and the height each needs, the planned hip at the sample times.
+
+    ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
+    bit, but tests the cheapest thing first (the reach distances) and drops the sensed points no sample can be
+    under-clear of (a point needing less than the lowest sole sample): a candidate costs a few numpy operations.
+    """
+
+    def __init__(
+        self, ground: Ground, ts: np.ndarray, above: float, margin: float, foothold: float, reach: Reach | None
+    ) -> None:
+        keep = np.abs(ground.x - foothold) > ground.d  # the points under the standing sole are left out
+        px, pz = ground.x[keep], ground.z[keep]
+        self.x, self.d = px, ground.d
+        self.need = pz + np.where(pz > above, margin, -_TOUCH)  # [m] the sole height each point asks for
+        self.ts, self.reach = ts, reach
+        self.hip = None if reach is None else reach.hip(ts)
+
+    def fits(self, sx: np.ndarray, sz: np.ndarray) -> bool:
+        """Do the sole samples (x (N,), z (N,)) [m] at ``ts`` clear the sensed ground within the leg's reach?"""
+        reach, hip = self.reach, self.hip
+        if reach is not None and hip is not None:
+            r = np.hypot(sx - hip[:, 0], sz + reach.ankle - hip[:, 1])
+            if not np.all((r >= reach.r_min) & (r <= reach.r_max)):
+                return False
+        if not self._clears(sx, sz):
+            return False
+        return reach is None or hip is None or reach.joints is None or reach.joints(hip, np.stack([sx, sz], axis=1))
+
+    def _clears(self, sx: np.ndarray, sz: np.ndarray) -> bool:
+        """``Ground.clears`` on the precomputed points: max(need under a sample) - 1e-9 <= its z for every
+        sample; a point whose need - 1e-9 is at most the lowest sample's z cannot break it (rounding is
+        monotone, so the max and the subtraction commute)."""
+        lo, hi = np.searchsorted(self.x, [sx.min() - self.d, sx.max() + self.d], side="left")
+        px, need = self.x[lo:hi], self.need[lo:hi] - 1e-9
+        high = need > sz.min()
+        if not high.any():
+            return True
+        px, need = px[high], need[high]
+        under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
+        return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
 
 
 def _first_half_x(t_start: float, t_mid: float, x0: float, x_r: float) -> tuple[Quintic, ...]:
@@ -227,15 +288,17 @@ def lift_path(
     apex = top + max(clearance, margin)
     span = max(t_mid - t0, 1e-6)
     ts = np.linspace(t0, t_mid, _SAMPLES)
+    search = _Search(ground, ts, z0 + _OBSTACLE, margin, x0, reach)
     for rise in (1.0, 0.8, 0.6, 0.4):
         t_rise = t0 + rise * span
         z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
+        zs = z.position(ts)  # the same for every lead
         for lead in (0.0, 0.3, 0.5, 0.7, 0.9):
             x = Profile(_first_half_x(t0 + lead * rise * span, t_mid, x0, x_r))
-            path = SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
-            if _fits(path, ts, ground, z0 + _OBSTACLE, margin, x0, reach):
-                return path
-    return None if strict else path  # the most cautious timing; the verdict judges it against the true ground
+            if search.fits(x.position(ts), zs):
+                return SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
+    # the most cautious timing; the verdict judges it against the true ground
+    return None if strict else SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
 
 
 def land_path(
@@ -263,24 +326,25 @@ def land_path(
     above = (max(z0, z1) if grounded else z1) + _OBSTACLE
     span = max(t1 - t0, 1e-6)
     ts = np.linspace(t0, t1, _SAMPLES)
+    search = _Search(ground, ts, above, margin, x1, reach)
     for fall in (0.5, 0.4, 0.3) if grounded else (1.0, 0.8, 0.6, 0.45, 0.3):
         t_fall = t1 - fall * span
+        hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))
+        z = Profile(
+            (
+                hold,
+                Quintic.between(
+                    t_fall,
+                    t1,
+                    (apex if t_fall > t0 else z0, vz0 if t_fall <= t0 else 0.0, az0 if t_fall <= t0 else 0.0),
+                    (z1, 0.0, 0.0),
+                ),
+            )
+        )
+        zs = z.position(ts)  # the same for every overlap
         for overlap in (1.0, 0.7, 0.5, 0.3, 0.0):
             t_x = t_fall + overlap * fall * span
             x = Profile((Quintic.between(t0, t_x, (x0, vx0, ax0), (x1, 0.0, 0.0)),))
-            hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))
-            z = Profile(
-                (
-                    hold,
-                    Quintic.between(
-                        t_fall,
-                        t1,
-                        (apex if t_fall > t0 else z0, vz0 if t_fall <= t0 else 0.0, az0 if t_fall <= t0 else 0.0),
-                        (z1, 0.0, 0.0),
-                    ),
-                )
-            )
-            path = SwingPath((x0, z0), end, t0, t1, apex, x, z)
-            if _fits(path, ts, ground, above, margin, x1, reach):
-                return path
-    return path  # the most cautious timing; the verdict judges it against the true ground
+            if search.fits(x.position(ts), zs):
+                return SwingPath((x0, z0), end, t0, t1, apex, x, z)
+    return SwingPath((x0, z0), end, t0, t1, apex, x, z)  # the most cautious timing; the verdict judges it
