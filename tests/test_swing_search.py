@@ -130,3 +130,30 @@ def test_walks_choose_the_reference_paths_at_every_step(name: str, monkeypatch: 
     walker = Walker(terrain, WalkParams(), seed=1)
     walker.run()
     assert len(calls) > 10
+
+
+@settings(max_examples=80, deadline=None)
+@given(i=st.integers(0, 59), delta=st.sampled_from([-2e-3, -1e-9, -5e-10, 0.0, 5e-10, 1e-9, 2e-9, 1e-3]))
+def test_search_agrees_with_the_reference_at_the_clearance_boundary(i: int, delta: float) -> None:
+    """A sensed point placed right at the height the first candidate's sample i clears by (delta [m] off the
+    boundary, both sides of the 1e-9 m slack): both searches reject or keep that candidate alike and choose the
+    same path."""
+    x = np.linspace(-0.1, 0.4, 101)
+    new_g = Ground(x, np.zeros_like(x), 0.001)
+    first = lift_path((0.0, 0.0), 0.15, 0.0, 0.4, new_g, 0.0, 0.02, 0.03)
+    assert first is not None
+    ts = np.linspace(0.0, 0.4, 60)
+    sx, sz = first.sample(ts)[i]
+    if abs(sx) <= 0.001 + 1e-6:
+        return  # under the lift-off sole: left out by both
+    need = sz + delta  # the sole height the new point asks for: its own height + margin (it is an obstacle)
+    z = need - 0.02 if need - 0.02 > 0.0021 else need + 0.001  # an obstacle asks 20 mm more, the tread 1 mm less
+    if 0.0019 < z < 0.0021:
+        return  # at the obstacle threshold itself: which of the two it asks is not this test's question
+    order = np.argsort(np.append(x, sx), kind="stable")
+    gx, gz = np.append(x, sx)[order], np.append(np.zeros_like(x), z)[order]
+    for strict in (True, False):
+        _same_path(
+            lift_path((0.0, 0.0), 0.15, 0.0, 0.4, Ground(gx, gz, 0.001), 0.0, 0.02, 0.03, None, strict),
+            ref.lift_path((0.0, 0.0), 0.15, 0.0, 0.4, ref.Ground(gx, gz, 0.001), 0.0, 0.02, 0.03, None, strict),
+        )
