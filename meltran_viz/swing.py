@@ -17,6 +17,7 @@ World (x, z) in [m], times in [s].
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -75,10 +76,19 @@ class Quintic:
         return p, v, a
 
     def position(self, t: np.ndarray) -> np.ndarray:
-        """p at times t (clamped into [t0, t1]): the p of ``state``, bit for bit, without v and a."""
-        tau = np.clip(t, self.t0, self.t1) - self.t0
-        c = self.c
-        return c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))))
+        """p at times t (clamped into [t0, t1]): the p of ``state``, bit for bit, without v and a.
+
+        The same Horner steps in the same order, in place (+ and * commute exactly in IEEE arithmetic);
+        np.minimum/np.maximum clamp as np.clip does, at a fraction of its call overhead."""
+        tau = np.minimum(np.maximum(t, self.t0), self.t1)
+        tau -= self.t0
+        c0, c1, c2, c3, c4, c5 = self.c
+        p = tau * c5
+        for ck in (c4, c3, c2, c1):
+            p += ck
+            p *= tau
+        p += c0
+        return p
 
 
 @dataclass(frozen=True)
@@ -118,10 +128,10 @@ class Profile:
         pieces = self.pieces
         if len(pieces) == 1:
             return pieces[0].position(t)
-        if t.ndim != 1 or bool(np.any(t[1:] < t[:-1])):
+        if t.ndim != 1 or bool((t[1:] < t[:-1]).any()):
             return self.state(t)[0]
         # piece i takes the times from the first one >= its start (a later piece of equal start wins, as in state)
-        cuts = [*np.searchsorted(t, [q.t0 for q in pieces[1:]], side="left").tolist(), len(t)]
+        cuts = [*(bisect.bisect_left(t, q.t0) for q in pieces[1:]), len(t)]
         out, lo = np.empty_like(t), 0
         for piece, hi in zip(pieces, cuts, strict=True):
             if hi > lo:
