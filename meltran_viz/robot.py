@@ -242,19 +242,29 @@ class MeltranModel:
         q[:, 2] = pitch
         ok = np.ones(n, dtype=bool)
         l1, l2 = self.thigh, self.shank
-        r_min, r_max = self.reach
+        r_lo, r_hi = self.reach[0] - _TOL, self.reach[1] + _TOL
+        l11, l22, l12 = l1 * l1, l2 * l2, 2.0 * l1 * l2
+        hip_x, hip_z = hip[:, 0], hip[:, 1]
+        # the same arithmetic as ``_leg_ik``, operation for operation (bit for bit), fewer temporaries: the
+        # ankle-to-hip vector is -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot ignores signs
         for leg, sole in ((self.legs["left"], left_sole), (self.legs["right"], right_sole)):
             ox, oz = leg.hip_offset
-            dx = sole[:, 0] - (hip[:, 0] + c * ox + s * oz)
-            dz = sole[:, 1] + self.ankle_height - (hip[:, 1] - s * ox + c * oz)
-            r = np.hypot(dx, dz)
-            ok &= (r_min - _TOL <= r) & (r <= r_max + _TOL)
-            knee = np.arccos(np.clip((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0))
-            thigh = np.arctan2(-dx, -dz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-            for i, angle in zip(leg.q_index, (thigh - pitch, knee, -(thigh + knee)), strict=True):
-                j = leg.q_index.index(i)
-                ok &= (leg.lower[j] - _TOL <= angle) & (angle <= leg.upper[j] + _TOL)
-                q[:, i] = angle
+            ndx = hip_x + c * ox + s * oz - sole[:, 0]
+            ndz = hip_z - s * ox + c * oz - (sole[:, 1] + self.ankle_height)
+            r = np.hypot(ndx, ndz)
+            ok &= r_lo <= r
+            ok &= r <= r_hi
+            ck = r * r
+            ck -= l11
+            ck -= l22
+            ck /= l12
+            np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)  # np.clip, bit for bit, cheaper
+            knee = np.arccos(ck)
+            thigh = np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
+            for j, angle in enumerate((thigh - pitch, knee, -(thigh + knee))):
+                ok &= leg.lower[j] - _TOL <= angle
+                ok &= angle <= leg.upper[j] + _TOL
+                q[:, leg.q_index[j]] = angle
         bad = np.flatnonzero(~ok)
         return q, int(bad[0]) if len(bad) else n
 

@@ -15,6 +15,7 @@ from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
 from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, land_path, lift_path
 from meltran_viz.walk import Walker, default_model
+from tests import ik_reference
 from tests import swing_reference as ref
 
 
@@ -40,6 +41,23 @@ def test_profile_position_is_the_position_of_state_bit_for_bit() -> None:
     for profile in (Profile((a,)), Profile((a, c)), Profile((a, b, c))):
         for t in (np.linspace(-0.1, 0.7, 61), rng.uniform(-0.1, 0.7, 40), np.array([0.3, 0.3, 0.3]), np.array([])):
             assert np.array_equal(profile.position(t), profile.state(t)[0])
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(0, 300), spread=st.sampled_from([0.02, 0.15, 0.6]))
+def test_configurations_equal_the_reference_bit_for_bit(seed: int, n: int, spread: float) -> None:
+    """MeltranModel.configurations returns exactly the reference's q and first unreachable index, on soles
+    within reach, at the edge of it and far out of it (past the knee limits, out of reach), any body pitch."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    hip = np.column_stack([rng.uniform(-0.1, 0.1, n), rng.uniform(0.2, 0.35, n)])
+    pitch = rng.uniform(-0.3, 0.3, n) * (rng.uniform(size=n) < 0.7)
+    left = np.column_stack([rng.normal(0.0, spread, n), rng.normal(0.0, spread / 4, n)])
+    right = np.column_stack([rng.normal(0.0, spread, n), rng.normal(0.0, spread / 4, n)])
+    q, bad = model.configurations(hip, pitch, left, right)
+    q_ref, bad_ref = ik_reference.configurations(model, hip, pitch, left, right)
+    assert bad == bad_ref
+    assert np.array_equal(q, q_ref)
 
 
 def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
