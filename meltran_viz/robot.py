@@ -15,6 +15,7 @@ the paper's clockwise-positive theta_body of eqs (7)-(8).
 
 from __future__ import annotations
 
+import functools
 import math
 import threading
 from dataclasses import dataclass
@@ -240,33 +241,46 @@ class MeltranModel:
         q[:, 0] = hip[:, 0] - (c * hx + s * hz)
         q[:, 1] = hip[:, 1] - (-s * hx + c * hz)
         q[:, 2] = pitch
-        ok = np.ones(n, dtype=bool)
         l1, l2 = self.thigh, self.shank
         r_lo, r_hi = self.reach[0] - _TOL, self.reach[1] + _TOL
         l11, l22, l12 = l1 * l1, l2 * l2, 2.0 * l1 * l2
-        hip_x, hip_z = hip[:, 0], hip[:, 1]
-        # the same arithmetic as ``_leg_ik``, operation for operation (bit for bit), fewer temporaries: the
-        # ankle-to-hip vector is -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot ignores signs
-        for leg, sole in ((self.legs["left"], left_sole), (self.legs["right"], right_sole)):
-            ox, oz = leg.hip_offset
-            ndx = hip_x + c * ox + s * oz - sole[:, 0]
-            ndz = hip_z - s * ox + c * oz - (sole[:, 1] + self.ankle_height)
-            r = np.hypot(ndx, ndz)
-            ok &= r_lo <= r
-            ok &= r <= r_hi
-            ck = r * r
-            ck -= l11
-            ck -= l22
-            ck /= l12
-            np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)  # np.clip, bit for bit, cheaper
-            knee = np.arccos(ck)
-            thigh = np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-            for j, angle in enumerate((thigh - pitch, knee, -(thigh + knee))):
-                ok &= leg.lower[j] - _TOL <= angle
-                ok &= angle <= leg.upper[j] + _TOL
-                q[:, leg.q_index[j]] = angle
+        ox, oz, lower, upper, columns = self._both_legs
+        # both legs at once, (2, N) (row 0 left): the arithmetic of ``_leg_ik``, operation for operation, so bit
+        # for bit; the ankle-to-hip vector is -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot
+        # ignores signs, np.minimum/np.maximum clamp as np.clip does
+        sx = np.stack([left_sole[:, 0], right_sole[:, 0]])
+        sz = np.stack([left_sole[:, 1], right_sole[:, 1]])
+        ndx = hip[:, 0] + c * ox + s * oz - sx
+        ndz = hip[:, 1] - s * ox + c * oz - (sz + self.ankle_height)
+        r = np.hypot(ndx, ndz)
+        ok = r_lo <= r
+        ok &= r <= r_hi
+        ck = r * r
+        ck -= l11
+        ck -= l22
+        ck /= l12
+        np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)
+        knee = np.arccos(ck)
+        thigh = np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
+        for j, angle in enumerate((thigh - pitch, knee, -(thigh + knee))):
+            ok &= lower[j] <= angle
+            ok &= angle <= upper[j]
+            q[:, columns[j]] = angle.T
+        ok = ok.all(axis=0)
         bad = np.flatnonzero(~ok)
         return q, int(bad[0]) if len(bad) else n
+
+    @functools.cached_property
+    def _both_legs(self) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...], tuple[np.ndarray, ...], tuple]:
+        """What ``configurations`` needs of the left and right legs, as (2, 1) columns: hip offsets x and z [m],
+        per joint (hip, knee, ankle) its lower and upper limit less/plus the slack [rad], and its two q indices."""
+        legs = (self.legs["left"], self.legs["right"])
+        ox = np.array([[leg.hip_offset[0]] for leg in legs])
+        oz = np.array([[leg.hip_offset[1]] for leg in legs])
+        lower = tuple(np.array([[leg.lower[j] - _TOL] for leg in legs]) for j in range(3))
+        upper = tuple(np.array([[leg.upper[j] + _TOL] for leg in legs]) for j in range(3))
+        columns = tuple([leg.q_index[j] for leg in legs] for j in range(3))
+        return ox, oz, lower, upper, columns
 
     def leg_angles(
         self, side: str, hip: tuple[float, float], pitch: float, sole: tuple[float, float]
