@@ -138,7 +138,7 @@ class MultibodyPlant:
         self._pitch = 0.0  # [rad]
         self._measure()
         self._anchor = self._sole(self.support)[0]  # [m] support-sole x when it became the support
-        self._ref: tuple[float, float] = (0.0, 0.0)
+        self._ref: tuple[float, float] = (self._hip_x - self._anchor, 0.0)  # at rest: x_ref = x, as the point mass
 
     def _hip_offset(self) -> tuple[float, float]:
         """[m] body-frame (x, z) of the hip: its world position is q[:2] + R(pitch) of it."""
@@ -233,9 +233,11 @@ class MultibodyPlant:
         self._measure()
 
     def exchange(self, motion: Motion) -> None:
-        """The swing foot becomes the support foot of ``motion``: eq (2) restarts from its sole."""
+        """The swing foot becomes the support foot of ``motion``: eq (2) restarts from its sole. The reference
+        is re-read against the new foothold, so a sample logged at the exchange instant has no x_ref jump."""
         self.support = motion.support_foot
         self.pid.reset()
+        self._ref = motion.reference(self.k * self.dt)
         self._anchor = self._sole(self.support)[0]
 
     # -- the servo ---------------------------------------------------------------------------

@@ -281,6 +281,8 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
 
     The walk is really simulated as a multibody: the log's traces carry the simulated configurations, and
     the motor torques it logs stay within the URDF's effort limits, at a limit in under 2 % of the ticks.
+    The logged eq (3) reference x_ref (world x) follows the hip and never jumps, at t = 0 or at an exchange
+    that falls on a 10 ms sample (`ditch_stop` has one: the plant re-reads its reference at the exchange).
     """
     terrain = Terrain.load(preset_path(name))
     point = simulate(terrain, WalkParams(plant="point_mass"))
@@ -290,6 +292,11 @@ def test_multibody_walk_keeps_the_point_mass_footholds(name: str) -> None:
     a, b = point.to_json()["footholds"], multi.to_json()["footholds"]
     assert len(b) == len(a)
     assert max(abs(p["x"] - m["x"]) for p, m in zip(a, b, strict=True)) < 0.01
+    x_ref, hip = multi.log.frames.column("x_ref"), multi.log.frames.column("com")[:, 0]
+    assert float(np.max(np.abs(x_ref - hip))) < 0.01
+    assert float(np.max(np.abs(np.diff(x_ref)))) < 0.01  # [m] per 10 ms: no jump by a step length
+    if name == "ditch_stop":
+        assert any(abs(round(e / 0.01) * 0.01 - e) < 1e-9 for e in multi.log.exchanges[1:])
     limit = MeltranModel().model.effortLimit[3:]
     logged = [trace.tau for trace in multi.log.traces if len(trace)]
     assert all(tau is not None for tau in logged)
