@@ -161,7 +161,7 @@ class WalkParams:
     mu: float = 0.8  # [-] friction coefficient sole-ground (rubber sheet on plywood)
     # Foothold planner (docs/formats.md §6): a built-in's name ("paper", "longest_step") or "MODULE:NAME".
     planner: str = "paper"
-    planner_time_limit: float = 0.5  # [s] wall time one planner call may take
+    planner_time_limit: float = 0.5  # [s] CPU time one planner call may take (10 times it of waiting)
 
     def __post_init__(self) -> None:
         """Refuse any value outside its physical range, naming that parameter; then the combinations."""

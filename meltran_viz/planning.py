@@ -22,6 +22,7 @@ import numbers
 import os
 import sys
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -132,19 +133,27 @@ def _import(module_name: str) -> Any:
 
 
 def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> Plan:
-    """``planner(view)`` in a worker thread, at most ``time_limit`` [s] of wall time.
+    """``planner(view)`` in a worker thread, at most ``time_limit`` [s] of its CPU time.
 
     Raises ``PlannerError`` when it raises, returns anything but a ``Plan`` or
-    takes longer (a planner that hangs is left behind in its daemon thread; it
-    cannot freeze the simulator or a browser tab). The worker threads are kept
+    takes longer: ``time_limit`` of the worker thread's CPU time, or ``WAIT_FACTOR``
+    times it of wall time for a planner that waits instead of computing (a planner
+    that hangs is left behind in its daemon thread; it cannot freeze the simulator
+    or a browser tab). CPU time, so that a busy machine that leaves a quick planner
+    without a core for a moment does not end the walk. The worker threads are kept
     for the next calls (``_Worker``): starting a thread per call cost about as
     much as a step's planning.
     """
     box: dict[str, Any] = {}
     done = threading.Event()
-    _Worker.take().run(planner, view, box, done)
-    if not done.wait(time_limit):
-        raise PlannerError(name, f"took longer than planner_time_limit = {time_limit:g} s at x={view.x:.3f} m")
+    worker = _Worker.take()
+    worker.run(planner, view, box, done)
+    if not done.wait(time_limit) and not _finishes(worker, box, done, time_limit):
+        raise PlannerError(
+            name,
+            f"took longer than planner_time_limit = {time_limit:g} s (of CPU time, or {WAIT_FACTOR * time_limit:g} s"
+            f" of waiting) at x={view.x:.3f} m",
+        )
     if "error" in box:
         err = box["error"]
         raise PlannerError(name, f"raised {type(err).__name__}: {err}")
@@ -152,6 +161,19 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
     if not isinstance(plan, Plan):
         raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
     return plan
+
+
+WAIT_FACTOR = 10.0  # a planner call may wait (not compute) this many times planner_time_limit of wall time
+
+
+def _finishes(worker: _Worker, box: dict[str, Any], done: threading.Event, time_limit: float) -> bool:
+    """Whether a call already ``time_limit`` [s] of wall time old ends before its CPU time or waiting runs out."""
+    deadline = time.monotonic() + (WAIT_FACTOR - 1.0) * time_limit
+    poll = min(max(time_limit / 10.0, 1e-3), 0.05)  # [s]
+    while not done.wait(poll):
+        if worker.cpu_time(box) >= time_limit or time.monotonic() >= deadline:
+            return done.is_set()
+    return True
 
 
 class _Worker:
@@ -167,7 +189,18 @@ class _Worker:
     def __init__(self) -> None:
         self._jobs: list[tuple[Planner, View, dict[str, Any], threading.Event]] = []
         self._ready = threading.Condition(threading.Lock())
-        threading.Thread(target=self._serve, name="planner", daemon=True).start()
+        self._thread = threading.Thread(target=self._serve, name="planner", daemon=True)
+        self._thread.start()
+
+    def cpu_time(self, box: dict[str, Any]) -> float:
+        """[s] CPU time the worker thread spent on the call of ``box`` so far (0 where the OS cannot say)."""
+        start, ident = box.get("cpu0"), self._thread.ident
+        if start is None or ident is None or not hasattr(time, "pthread_getcpuclockid"):
+            return 0.0
+        try:
+            return time.clock_gettime(time.pthread_getcpuclockid(ident)) - float(start)
+        except OSError:  # the thread ended meanwhile
+            return 0.0
 
     @classmethod
     def take(cls) -> _Worker:
@@ -185,6 +218,7 @@ class _Worker:
                 while not self._jobs:
                     self._ready.wait()
                 planner, view, box, done = self._jobs.pop()
+            box["cpu0"] = time.thread_time()
             try:
                 box["plan"] = planner(view)
             except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported

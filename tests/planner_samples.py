@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+import time
 
 from meltran_viz.planner import paper
 from meltran_viz.planning import Plan, View
@@ -22,6 +23,25 @@ def wrong_type(view: View) -> dict:
 
 def hangs(view: View) -> Plan:
     RELEASE.wait(30.0)
+    return paper(view)
+
+
+SLEPT: list[float] = []  # ``sleepy`` sleeps on its first call only
+
+
+def sleepy(view: View) -> Plan:
+    """Waits 0.25 s (no CPU) on its first call, as a planner starved of a core on a busy machine would."""
+    if not SLEPT:
+        SLEPT.append(0.25)
+        time.sleep(0.25)
+    return paper(view)
+
+
+def busy(view: View) -> Plan:
+    """Computes (burns CPU) until released or 5 s of its CPU time have gone."""
+    start = time.thread_time()
+    while not RELEASE.is_set() and time.thread_time() - start < 5.0:
+        pass
     return paper(view)
 
 

@@ -130,6 +130,25 @@ def test_a_planner_over_its_time_limit_ends_the_walk() -> None:
         planner_samples.RELEASE.set()
 
 
+def test_a_computing_planner_over_its_cpu_time_limit_ends_the_walk() -> None:
+    """A planner that computes past planner_time_limit of CPU time ends the walk: PlannerError 'took longer'."""
+    planner_samples.RELEASE.clear()
+    try:
+        with pytest.raises(PlannerError, match="took longer than planner_time_limit = 0.05 s"):
+            walk("flat", f"{SAMPLES}:busy", planner_time_limit=0.05)
+    finally:
+        planner_samples.RELEASE.set()
+
+
+def test_a_planner_kept_waiting_within_its_allowance_is_not_cut_off() -> None:
+    """The limit is CPU time: a call that waits 0.25 s of wall time (a busy machine's scheduler, say) while its
+    limit is 0.1 s is not cut off (it waits up to WAIT_FACTOR = 10 times the limit); the walk is the paper's."""
+    planner_samples.SLEPT.clear()
+    result = walk("flat", f"{SAMPLES}:sleepy", planner_time_limit=0.1)
+    assert planner_samples.SLEPT == [0.25]
+    assert result.outcome == walk("flat", "paper").outcome == "goal"
+
+
 def test_the_view_holds_only_what_was_sensed() -> None:
     """Every view: M lies within the scanned frontier, no height is known beyond it, and it is frozen."""
     planner_samples.VIEWS.clear()

@@ -77,7 +77,7 @@ HINTS: dict[str, str] = {
     "double_support": "keep both feet down around each exchange (§7) instead of exchanging at once",
     "double_support_fraction": "share of a nominal step spent in double support [-]",
     "planner": "foothold planner: a built-in's name (paper = §6.3) or MODULE:NAME [-]",
-    "planner_time_limit": "longest time one planner call may take [s]",
+    "planner_time_limit": "longest CPU time one planner call may take [s]",
     "bridge_gap": "a hole in the echoes (lost readings) up to this wide is ground the sole spans; wider: a ditch [m]",
     "landing_margin": "extra distance kept from every detected edge, beyond d [m] (eq 12 plus sensing tolerance)",
     "swing_margin": "the swing sole clears the highest sensed ground by this much [m]",
