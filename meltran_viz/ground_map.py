@@ -51,7 +51,7 @@ from collections.abc import Callable, Sequence
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import ProfileSample
-from .map_parts import PAD, PROPOSE_LEVEL, Cover, HoleRule, StepJudge, splice
+from .map_parts import PAD, PROPOSE_LEVEL, SURE_GAP, WIDE_HALF, Cover, HoleRule, NoiseGauge, StepJudge, splice
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
@@ -139,6 +139,7 @@ class GroundMap:
         self._inhibited = Cover()
         self._steps = StepJudge(step_threshold)
         self._holes = HoleRule(max_gap)
+        self.noise = NoiseGauge()  # the range noise measured on the profile
         self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
         self._chain_x: list[float] = [known[1]]
@@ -153,7 +154,8 @@ class GroundMap:
     @property
     def reach(self) -> float:
         """How far [m] from the newest reading M, the scanned and the inhibited ground may change."""
-        return self._steps.reach(self.max_gap) + self._r + PAD
+        wide = WIDE_HALF * max(self.max_gap, SURE_GAP)  # the wide window proposes this far behind the newest echo
+        return self._steps.reach(self.max_gap) + wide + self._r + PAD
 
     @property
     def version(self) -> int:
@@ -201,10 +203,12 @@ class GroundMap:
             cz.clear()
         cx.append(x)
         cz.append(z)
-        if len(cx) > 4:
+        if len(cz) >= 2:
+            self.noise.add(cz[-1] - cz[-2])
+        if len(cx) > 2 * WIDE_HALF:
             del cx[0], cz[0]
         dy, step = 0.0, False
-        if len(cz) == 4:
+        if len(cz) >= 4:
             dy = step_indicator(cz)
             step = abs(dy) > self.step_threshold
         sample = ProfileSample(t=t, x=x, z=z, dy=dy, step=step)
@@ -212,9 +216,7 @@ class GroundMap:
         i = bisect_right(self._by_x, x)
         self._by_x.insert(i, x)
         self._z_by_x.insert(i, z)
-        jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > 2.0 * self.step_threshold  # a chain too short for eq 11
-        if abs(dy) > PROPOSE_LEVEL * self.step_threshold or jump:
-            lo, hi = self._jump_bracket() if len(cz) == 4 else (min(cx[-2], cx[-1]), max(cx[-2], cx[-1]))
+        for lo, hi in self._proposals(dy):
             if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
                 self._refresh(lo - self._r, hi + self._r)
         for (lo, hi), found in self._steps.judge(x, self._by_x, self._z_by_x):
@@ -237,9 +239,34 @@ class GroundMap:
         self.no_echoes += 1
         self._holes.no_echo()
 
+    def _proposals(self, dy: float) -> list[tuple[float, float]]:
+        """The brackets (x_lo, x_hi) [m] of the steps the newest echo proposes (none on most echoes).
+
+        Eq (11) proposes above ``PROPOSE_LEVEL`` of its threshold, or above 3 of
+        its own standard deviations under the noise the robot measured
+        (``NoiseGauge``), and so does a jump between two consecutive echoes
+        over twice the threshold where the chain is too short for eq 11. Once
+        noise raised that level, a wider window (the means of ``WIDE_HALF``
+        heights either side) proposes too: it sees a step's whole height at
+        a fraction of eq (11)'s spread, so small steps are still proposed.
+        """
+        cx, cz = self._chain_x, self._chain_z
+        floor = PROPOSE_LEVEL * self.step_threshold
+        level = self.noise.propose_level(floor)
+        out = []
+        noisy = level > floor
+        jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > 2.0 * self.step_threshold and (len(cz) < 4 or not noisy)
+        if abs(dy) > level or jump:
+            out.append(self._jump_bracket() if len(cz) >= 4 else (min(cx[-2], cx[-1]), max(cx[-2], cx[-1])))
+        if noisy and len(cz) == 2 * WIDE_HALF:
+            k = WIDE_HALF
+            if abs(statistics.fmean(cz[k:]) - statistics.fmean(cz[:k])) > self.noise.wide_level():
+                out.append((min(cx[k - 1], cx[k]), max(cx[k - 1], cx[k])))
+        return out
+
     def _jump_bracket(self) -> tuple[float, float]:
         """The x [m] of the two samples either side of the largest jump in eq (11)'s window, sorted."""
-        cx, cz = self._chain_x, self._chain_z
+        cx, cz = self._chain_x[-4:], self._chain_z[-4:]
         j = max(range(1, 4), key=lambda k: abs(cz[k] - cz[k - 1]))
         return (min(cx[j - 1], cx[j]), max(cx[j - 1], cx[j]))
 

@@ -279,3 +279,46 @@ class HoleRule:
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""
         return self.lost / self.readings if self.readings else 0.0
+
+
+NOISE_SAMPLES = 256  # [-] height differences of consecutive echoes the noise gauge keeps
+NOISE_EVERY = 32  # [-] the gauge re-estimates the noise after this many new differences
+PROPOSE_SIGMAS = 3.0  # [-] eq (11) proposes only above this many of its own standard deviations
+WIDE_HALF = 6  # [-] heights a side of the wide window that proposes steps once noise is measured
+WIDE_SIGMAS = 2.5  # [-] the wide window proposes above this many of its standard deviations
+
+
+class NoiseGauge:
+    """The range noise the robot measures on its own profile (issue 12 item 5).
+
+    The height differences of consecutive echoes are noise on a tread (their
+    spread is sigma * sqrt 2) and a step now and then; their median absolute
+    value, over the last ``NOISE_SAMPLES``, gives a robust sigma that steps
+    hardly move. Without noise it is 0 (treads are flat), so thresholds tied to
+    it stay at their noise-free values.
+    """
+
+    __slots__ = ("_diffs", "_new", "sigma")
+
+    def __init__(self) -> None:
+        self._diffs: list[float] = []
+        self._new = 0
+        self.sigma = 0.0  # [m] the estimated standard deviation of one height
+
+    def add(self, diff: float) -> None:
+        """One height difference [m] of two consecutive echoes."""
+        self._diffs.append(abs(diff))
+        if len(self._diffs) > NOISE_SAMPLES:
+            del self._diffs[0]
+        self._new += 1
+        if self._new >= NOISE_EVERY:
+            self._new = 0
+            self.sigma = statistics.median(self._diffs) / (0.6745 * math.sqrt(2.0))
+
+    def propose_level(self, floor: float) -> float:
+        """The |dy| [m] above which eq (11) proposes: ``floor``, or 3 sigma of dy (sigma / 2) if larger."""
+        return max(floor, PROPOSE_SIGMAS * 0.5 * self.sigma)
+
+    def wide_level(self) -> float:
+        """The difference [m] of the wide window's two means above which it proposes (2.5 of its sigmas)."""
+        return WIDE_SIGMAS * self.sigma * math.sqrt(2.0 / WIDE_HALF)
