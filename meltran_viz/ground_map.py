@@ -158,6 +158,11 @@ class GroundMap:
         return self._steps.reach(self.max_gap) + wide + self._r + PAD
 
     @property
+    def proposals(self) -> int:
+        """How many steps eq (11) (or the wide window) has proposed so far [-]."""
+        return self._steps.proposed
+
+    @property
     def version(self) -> int:
         """A counter that grows whenever M (or the scanned or inhibited ground) may have changed."""
         return self._scanned.changes + self._inhibited.changes + self._steps.changes

@@ -151,12 +151,13 @@ class StepJudge:
     sides differ by more than ``CONFIRM_LEVEL`` times it.
     """
 
-    __slots__ = ("level", "pending", "changes")
+    __slots__ = ("level", "pending", "changes", "proposed")
 
     def __init__(self, threshold: float) -> None:
         self.level = CONFIRM_LEVEL * threshold  # [m]
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
+        self.proposed = 0  # [-] proposals made so far
 
     @staticmethod
     def reach(bracket: float) -> float:
@@ -169,6 +170,7 @@ class StepJudge:
             return False
         self.pending.append((lo, hi))
         self.changes += 1
+        self.proposed += 1
         return True
 
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:

@@ -57,6 +57,25 @@ def test_noise_on_flat_ground_inhibits_almost_nothing(noise: float) -> None:
         assert sum(s.step for s in gmap.profile) / metres > 5  # eq (11) on its own would be fooled
 
 
+def test_the_robot_measures_its_range_noise_on_the_profile() -> None:
+    """map_parts.NoiseGauge: on flat ground scanned with sigma = 1 or 2 mm the map's estimate is within 15 %
+    of it; on a noise-free random staircase (steps every 10-40 cm) it is 0, so noise-free maps are unchanged."""
+    for noise in (0.001, 0.002):
+        gmap = scan(flat(), noise, 0.0, seed=5)
+        assert abs(gmap.noise.sigma - noise) <= 0.15 * noise, (noise, gmap.noise.sigma)
+    assert scan(Terrain.random(4), 0.0, 0.0, seed=5).noise.sigma == 0.0
+
+
+@pytest.mark.parametrize("noise", [0.001, 0.0015, 0.002])
+def test_proposals_are_rare_under_the_noise_the_robot_measured(noise: float) -> None:
+    """With the proposal level at 3 sigma of eq (11) under the measured noise (and a 6|6 window for small
+    steps), 6 m of flat ground with 1-2 mm noise gives under 10 proposals a metre (at half eq 11's
+    threshold alone: about 14, 52 and 92), each of which bands the ground until it is judged."""
+    ground = flat()
+    gmap = scan(ground, noise, 0.0, seed=3)
+    assert gmap.proposals / (ground.x_end - S_X - ground.start) < 10
+
+
 def test_one_outlier_or_a_rescan_cannot_make_a_step() -> None:
     """A single reading 1.5 cm off on flat ground fires eq (11) but is judged no step; scanning the same
     noisy ground back and forth three times inhibits nothing more than once."""
@@ -157,6 +176,17 @@ def test_dropouts_cost_few_goals(dropout: float) -> None:
         for q in (0.0, dropout)
     }
     assert goals[dropout] >= goals[0.0] - 4, goals
+
+
+def test_2_mm_noise_costs_few_goals() -> None:
+    """Proposals tied to the measured noise leave M nearly as long as without noise, so with sigma = 2 mm
+    the robot reaches the goal on 30 random staircases nearly as often as without (15 goals; 13 with
+    noise, where proposals at half eq 11's threshold gave 6): a bounded copy of benchmarks/reliability_walks.py."""
+    goals = {
+        n: sum(simulate(Terrain.random(s), WalkParams(sensor_noise=n), seed=s).outcome == "goal" for s in range(30))
+        for n in (0.0, 0.002)
+    }
+    assert goals[0.002] >= goals[0.0] - 3, goals
 
 
 def test_every_sole_lands_in_m_as_it_is_at_touchdown_or_on_a_declared_last_step() -> None:
