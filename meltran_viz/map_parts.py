@@ -34,6 +34,7 @@ RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
 CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
+LOCATE_SIGMAS = 2.0  # [-] a confirmed step spans every split whose difference of means is this close to the best
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
 DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
 
@@ -151,10 +152,11 @@ class StepJudge:
     sides differ by more than ``CONFIRM_LEVEL`` times it.
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack")
 
-    def __init__(self, threshold: float) -> None:
+    def __init__(self, threshold: float, slack: float = 0.0) -> None:
         self.level = CONFIRM_LEVEL * threshold  # [m]
+        self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
         self.proposed = 0  # [-] proposals made so far
@@ -204,6 +206,11 @@ class StepJudge:
         side (a change point: eq 11's largest jump may be a noisy sample's), and
         it is real if the trimmed means there differ by more than ``level``. A
         best split at the end of the range means the change lies farther off.
+        Under noise the best split may miss a small step's edge by a few
+        samples (16 mm for 5 mm under 2 mm noise), so the bracket also spans
+        the splits whose difference of means lies within ``LOCATE_SIGMAS`` of
+        its spread (from the heights' own scatter) of the best, less the
+        ``slack`` the landing margin already covers: without noise, the best alone.
         """
         k = CONFIRM_SAMPLES
         i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
@@ -230,7 +237,12 @@ class StepJudge:
             return None  # the heights change most farther away: a step there is judged on its own proposal
         if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
             return None
-        return (xs[j - 1], xs[j])
+        spread = math.sqrt(0.5 * (statistics.pvariance(zs[j - k : j]) + statistics.pvariance(zs[j : j + k])))
+        tol = LOCATE_SIGMAS * spread * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
+        best = -score(j)[0]
+        near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
+        lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
+        return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
 
 
 def _trimmed_mean(values: list[float]) -> float:

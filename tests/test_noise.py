@@ -76,6 +76,21 @@ def test_proposals_are_rare_under_the_noise_the_robot_measured(noise: float) -> 
     assert gmap.proposals / (ground.x_end - S_X - ground.start) < 10
 
 
+@pytest.mark.parametrize("height", [0.005, 0.007])
+def test_a_small_step_under_noise_is_located_within_the_margin(height: float) -> None:
+    """Under 2 mm noise the judge's best split can miss a 5-7 mm step's edge by up to 16 mm (2 of 60
+    seeds), more than the 1 cm landing margin; the confirmed bracket spans the splits the noise cannot
+    tell apart, so on 60 seeds the true edge lies within the margin of the brackets confirmed near it."""
+    edge = 0.7  # [m]
+    ground = Terrain((Segment(1.0, 0.0), Segment(1.0, height)), goal=1.4)
+    for seed in range(60):
+        gmap = scan(ground, 0.002, 0.0, seed=seed)
+        near = [(a, b) for a, b in gmap.detections if abs(0.5 * (a + b) - edge) < 0.06]
+        assert near, seed
+        lo, hi = min(a for a, _ in near), max(b for _, b in near)  # their bands overlap: one inhibited area
+        assert lo - 0.01 <= edge <= hi + 0.01, (seed, near)
+
+
 def test_one_outlier_or_a_rescan_cannot_make_a_step() -> None:
     """A single reading 1.5 cm off on flat ground fires eq (11) but is judged no step; scanning the same
     noisy ground back and forth three times inhibits nothing more than once."""
