@@ -210,6 +210,7 @@ class GroundMap:
         cz.append(z)
         if len(cz) >= 2:
             self.noise.add(cz[-1] - cz[-2])
+            self._steps.sigma = self.noise.sigma
         if len(cx) > 2 * WIDE_HALF:
             del cx[0], cz[0]
         dy, step = 0.0, False

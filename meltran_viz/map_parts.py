@@ -152,11 +152,12 @@ class StepJudge:
     sides differ by more than ``CONFIRM_LEVEL`` times it.
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed", "slack")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma")
 
     def __init__(self, threshold: float, slack: float = 0.0) -> None:
         self.level = CONFIRM_LEVEL * threshold  # [m]
         self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
+        self.sigma = 0.0  # [m] the range noise the robot measured (``NoiseGauge``), set by the map
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
         self.proposed = 0  # [-] proposals made so far
@@ -209,7 +210,7 @@ class StepJudge:
         Under noise the best split may miss a small step's edge by a few
         samples (16 mm for 5 mm under 2 mm noise), so the bracket also spans
         the splits whose difference of means lies within ``LOCATE_SIGMAS`` of
-        its spread (from the heights' own scatter) of the best, less the
+        its spread (from the measured noise ``sigma``) of the best, less the
         ``slack`` the landing margin already covers: without noise, the best alone.
         """
         k = CONFIRM_SAMPLES
@@ -237,8 +238,7 @@ class StepJudge:
             return None  # the heights change most farther away: a step there is judged on its own proposal
         if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
             return None
-        spread = math.sqrt(0.5 * (statistics.pvariance(zs[j - k : j]) + statistics.pvariance(zs[j : j + k])))
-        tol = LOCATE_SIGMAS * spread * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
+        tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
         best = -score(j)[0]
         near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
