@@ -137,7 +137,7 @@ class GroundMap:
         self.no_echoes = 0  # [-] readings that returned no echo
         self._scanned = Cover()
         self._inhibited = Cover()
-        self._steps = StepJudge(step_threshold, margin)
+        self._steps = StepJudge(step_threshold, margin, (known[1], known[2]))
         self._holes = HoleRule(max_gap)
         self.noise = NoiseGauge()  # the range noise measured on the profile
         self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally

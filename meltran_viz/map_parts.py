@@ -149,12 +149,16 @@ class StepJudge:
     """Steps eq (11) proposed, waiting for enough heights on both sides to be confirmed or rejected.
 
     ``threshold`` [m] is eq (11)'s; a step is real when the heights of the two
-    sides differ by more than ``CONFIRM_LEVEL`` times it.
+    sides differ by more than ``CONFIRM_LEVEL`` times it. ``known`` (x_end, z)
+    [m] is the far end and height of the known starting tread: a proposal
+    whose window on that side reaches into it lacks sensed heights there and
+    would wait forever; it is judged against z (the tread it lies on).
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known")
 
-    def __init__(self, threshold: float, slack: float = 0.0) -> None:
+    def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
+        self.known = known
         self.level = CONFIRM_LEVEL * threshold  # [m]
         self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
         self.sigma = 0.0  # [m] the range noise the robot measured (``NoiseGauge``), set by the map
@@ -216,6 +220,8 @@ class StepJudge:
         k = CONFIRM_SAMPLES
         i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
+        if self.known is not None and lo - CONFIRM_WINDOW < self.known[0] and first - i0 < k + 2:
+            return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
             if e < EARLY_SAMPLES:
@@ -243,6 +249,11 @@ class StepJudge:
         near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+
+    def _against_known(self, lo: float, hi: float, after: list[float]) -> Interval | None:
+        """The verdict on the proposal (lo, hi) [m] at the known tread's end, from the heights [m] past it."""
+        assert self.known is not None
+        return None if abs(_trimmed_mean(after) - self.known[1]) <= self.level else (lo, hi)
 
 
 def _trimmed_mean(values: list[float]) -> float:

@@ -91,6 +91,17 @@ def test_a_small_step_under_noise_is_located_within_the_margin(height: float) ->
         assert lo - 0.01 <= edge <= hi + 0.01, (seed, near)
 
 
+def test_a_proposal_at_the_known_treads_end_is_judged_against_its_height() -> None:
+    """The known starting tread has no sensed heights, so a proposal that noise makes at its far end
+    used to wait forever, its band cutting M there (Terrain.random(11) stopped on it under 2 mm noise);
+    judged against the known height, on flat ground no band is left at that end (20 seeds)."""
+    ground = flat(1.0)
+    end = ground.start + S_X  # [m] the known tread's far end in ``scan``
+    for seed in range(20):
+        gmap = scan(ground, 0.002, 0.0, seed=seed)
+        assert not gmap.inhibited() & IntervalSet.of(end - 0.005, end + 0.005), seed
+
+
 def test_one_outlier_or_a_rescan_cannot_make_a_step() -> None:
     """A single reading 1.5 cm off on flat ground fires eq (11) but is judged no step; scanning the same
     noisy ground back and forth three times inhibits nothing more than once."""
