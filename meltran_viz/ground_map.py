@@ -36,7 +36,9 @@ Modelling decisions (the paper leaves them open):
   lies between those samples, up to the beam's radius, however wide the gap.
 - Eq (11) firing is a proposal, not a detection: ``map_parts.StepJudge``
   confirms it on the heights either side (issue 12; README "Step detection
-  under noise"), so noise and re-scans do not inhibit flat ground.
+  under noise"), so noise and re-scans do not inhibit flat ground. How
+  readily it proposes follows the noise the robot measures on its profile
+  (``map_parts.NoiseGauge``; README "Walks"): without noise, as before.
 - ``margin`` (WalkParams.landing_margin) is the sensing tolerance on top of
   eq (12)'s d: bands and the ends of M keep d + margin from what was sensed.
 """

@@ -7,8 +7,9 @@ rather than rebuilding it on every sample.
 Step detection (issue 12): eq (11) on four consecutive heights fires on a
 single noisy sample as readily as on a step (with 2 mm range noise, dy of eq
 11 has a 1 mm standard deviation, against a 2 mm threshold). So eq (11) only
-*proposes* a step (already at half its threshold, so that a small step noise
-hides from eq 11 is still judged); ``StepJudge`` confirms it once ``CONFIRM_SAMPLES`` sensed
+*proposes* a step (at half its threshold, or at 3 of its own standard
+deviations under the range noise the robot measures, ``NoiseGauge``, where a
+wider window proposes the small steps eq 11 then misses); ``StepJudge`` confirms it once ``CONFIRM_SAMPLES`` sensed
 heights lie within ``CONFIRM_WINDOW`` on each side of the jump, if the
 trimmed means of the nearest ones on the two sides differ by more than 1.5
 times the eq (11) threshold (eq 11 itself finds steps over twice it, and the
