@@ -221,7 +221,7 @@ class StepJudge:
         k = CONFIRM_SAMPLES
         i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
-        if self.known is not None and lo - CONFIRM_WINDOW < self.known[0] and first - i0 < k + 2:
+        if self.known is not None and lo - CONFIRM_WINDOW < self.known[0] <= hi and first - i0 < k + 2:
             return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
