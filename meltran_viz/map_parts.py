@@ -7,8 +7,9 @@ rather than rebuilding it on every sample.
 Step detection (issue 12): eq (11) on four consecutive heights fires on a
 single noisy sample as readily as on a step (with 2 mm range noise, dy of eq
 11 has a 1 mm standard deviation, against a 2 mm threshold). So eq (11) only
-*proposes* a step (already at half its threshold, so that a small step noise
-hides from eq 11 is still judged); ``StepJudge`` confirms it once ``CONFIRM_SAMPLES`` sensed
+*proposes* a step (at half its threshold, or at 3 of its own standard
+deviations under the range noise the robot measures, ``NoiseGauge``, where a
+wider window proposes the small steps eq 11 then misses); ``StepJudge`` confirms it once ``CONFIRM_SAMPLES`` sensed
 heights lie within ``CONFIRM_WINDOW`` on each side of the jump, if the
 trimmed means of the nearest ones on the two sides differ by more than 1.5
 times the eq (11) threshold (eq 11 itself finds steps over twice it, and the
@@ -34,6 +35,7 @@ RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
 CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
+LOCATE_SIGMAS = 2.0  # [-] a confirmed step spans every split whose difference of means is this close to the best
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
 DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
 
@@ -148,15 +150,22 @@ class StepJudge:
     """Steps eq (11) proposed, waiting for enough heights on both sides to be confirmed or rejected.
 
     ``threshold`` [m] is eq (11)'s; a step is real when the heights of the two
-    sides differ by more than ``CONFIRM_LEVEL`` times it.
+    sides differ by more than ``CONFIRM_LEVEL`` times it. ``known`` (x_end, z)
+    [m] is the far end and height of the known starting tread: a proposal
+    whose window on that side reaches into it lacks sensed heights there and
+    would wait forever; it is judged against z (the tread it lies on).
     """
 
-    __slots__ = ("level", "pending", "changes")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known")
 
-    def __init__(self, threshold: float) -> None:
+    def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
+        self.known = known
         self.level = CONFIRM_LEVEL * threshold  # [m]
+        self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
+        self.sigma = 0.0  # [m] the range noise the robot measured (``NoiseGauge``), set by the map
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
+        self.proposed = 0  # [-] proposals made so far
 
     @staticmethod
     def reach(bracket: float) -> float:
@@ -169,6 +178,7 @@ class StepJudge:
             return False
         self.pending.append((lo, hi))
         self.changes += 1
+        self.proposed += 1
         return True
 
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
@@ -202,10 +212,17 @@ class StepJudge:
         side (a change point: eq 11's largest jump may be a noisy sample's), and
         it is real if the trimmed means there differ by more than ``level``. A
         best split at the end of the range means the change lies farther off.
+        Under noise the best split may miss a small step's edge by a few
+        samples (16 mm for 5 mm under 2 mm noise), so the bracket also spans
+        the splits whose difference of means lies within ``LOCATE_SIGMAS`` of
+        its spread (from the measured noise ``sigma``) of the best, less the
+        ``slack`` the landing margin already covers: without noise, the best alone.
         """
         k = CONFIRM_SAMPLES
         i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
+        if self.known is not None and lo - CONFIRM_WINDOW < self.known[0] <= hi and first - i0 < k + 2:
+            return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
             if e < EARLY_SAMPLES:
@@ -228,7 +245,16 @@ class StepJudge:
             return None  # the heights change most farther away: a step there is judged on its own proposal
         if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
             return None
-        return (xs[j - 1], xs[j])
+        tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
+        best = -score(j)[0]
+        near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
+        lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
+        return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+
+    def _against_known(self, lo: float, hi: float, after: list[float]) -> Interval | None:
+        """The verdict on the proposal (lo, hi) [m] at the known tread's end, from the heights [m] past it."""
+        assert self.known is not None
+        return None if abs(_trimmed_mean(after) - self.known[1]) <= self.level else (lo, hi)
 
 
 def _trimmed_mean(values: list[float]) -> float:
@@ -279,3 +305,46 @@ class HoleRule:
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""
         return self.lost / self.readings if self.readings else 0.0
+
+
+NOISE_SAMPLES = 256  # [-] height differences of consecutive echoes the noise gauge keeps
+NOISE_EVERY = 32  # [-] the gauge re-estimates the noise after this many new differences
+PROPOSE_SIGMAS = 3.0  # [-] eq (11) proposes only above this many of its own standard deviations
+WIDE_HALF = 6  # [-] heights a side of the wide window that proposes steps once noise is measured
+WIDE_SIGMAS = 2.5  # [-] the wide window proposes above this many of its standard deviations
+
+
+class NoiseGauge:
+    """The range noise the robot measures on its own profile (issue 12 item 5).
+
+    The height differences of consecutive echoes are noise on a tread (their
+    spread is sigma * sqrt 2) and a step now and then; their median absolute
+    value, over the last ``NOISE_SAMPLES``, gives a robust sigma that steps
+    hardly move. Without noise it is 0 (treads are flat), so thresholds tied to
+    it stay at their noise-free values.
+    """
+
+    __slots__ = ("_diffs", "_new", "sigma")
+
+    def __init__(self) -> None:
+        self._diffs: list[float] = []
+        self._new = 0
+        self.sigma = 0.0  # [m] the estimated standard deviation of one height
+
+    def add(self, diff: float) -> None:
+        """One height difference [m] of two consecutive echoes."""
+        self._diffs.append(abs(diff))
+        if len(self._diffs) > NOISE_SAMPLES:
+            del self._diffs[0]
+        self._new += 1
+        if self._new >= NOISE_EVERY:
+            self._new = 0
+            self.sigma = statistics.median(self._diffs) / (0.6745 * math.sqrt(2.0))
+
+    def propose_level(self, floor: float) -> float:
+        """The |dy| [m] above which eq (11) proposes: ``floor``, or 3 sigma of dy (sigma / 2) if larger."""
+        return max(floor, PROPOSE_SIGMAS * 0.5 * self.sigma)
+
+    def wide_level(self) -> float:
+        """The difference [m] of the wide window's two means above which it proposes (2.5 of its sigmas)."""
+        return WIDE_SIGMAS * self.sigma * math.sqrt(2.0 / WIDE_HALF)
