@@ -23,7 +23,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -57,7 +57,6 @@ CONDITIONS: dict[str, Callable[[int], WalkParams]] = {
 }
 
 BEAM_RADIUS = 0.001  # [m] a sensed edge may lie this far off (sensor.py's 2 mm beam): the way-to-goal check's slack
-PLANNER_TIME_LIMIT = 10.0  # [s] a planner call's wall-time limit here (2 shared cores can stall it past 0.5 s)
 PHYSICS_FALLS = ("centre of mass left its reference", "leg cannot reach")
 
 
@@ -81,7 +80,7 @@ class Walk:
 def walk(condition: str, seed: int) -> Walk:
     """Walk random staircase ``seed`` under ``condition``."""
     terrain = Terrain.random(seed)
-    params = replace(CONDITIONS[condition](seed), planner_time_limit=PLANNER_TIME_LIMIT)  # outcomes, not speed
+    params = CONDITIONS[condition](seed)
     r = simulate(terrain, params, seed=seed)
     cause = fall_cause(r.reason) if r.outcome == "fell" else ""
     gap = testing.edge_clearance(r, terrain)
