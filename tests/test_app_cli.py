@@ -122,22 +122,27 @@ def test_an_installed_wheel_walks_presets_by_name(tmp_path: Path) -> None:
 
 
 def test_ctrl_c_stops_the_app_cleanly() -> None:
-    """Ctrl-C (SIGINT) stops the server and exits 0, without a KeyboardInterrupt traceback."""
+    """Ctrl-C (SIGINT) stops the server and exits 0, without a KeyboardInterrupt traceback.
+
+    The exit may take a while on a loaded machine (viser joins its threads with timeouts); after 120 s the
+    app is aborted and the failure shows where each of its threads was (faulthandler)."""
     import signal
 
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1"}
     app = subprocess.Popen(
         [sys.executable, str(APP), "--port", "0", "--terrain", "flat"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
     )  # fmt: skip
     try:
-        assert app.stdout is not None
-        for _ in range(50):
-            line = app.stdout.readline()
-            if "meltran_viz playground" in line or not line:
-                break
+        line = banner_line(app)
         assert "meltran_viz playground" in line
         app.send_signal(signal.SIGINT)
-        _, err = app.communicate(timeout=30)
+        try:
+            _, err = app.communicate(timeout=120)
+        except subprocess.TimeoutExpired:
+            app.send_signal(signal.SIGABRT)  # faulthandler prints every thread's stack
+            _, err = app.communicate(timeout=30)
+            pytest.fail(f"the app did not exit within 120 s of Ctrl-C; its threads:\n{err[-6000:]}")
         assert app.returncode == 0 and "Traceback" not in err, err
     finally:
         if app.poll() is None:
