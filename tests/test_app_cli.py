@@ -147,3 +147,35 @@ def test_ctrl_c_stops_the_app_cleanly() -> None:
     finally:
         if app.poll() is None:
             app.kill()
+
+
+CTRL_C_ELSEWHERE = """
+import signal, sys, threading, time
+from meltran_viz.resources import preset_path
+from meltran_viz.viz.launch import serve
+
+def ctrl_c_to_another_thread() -> None:
+    time.sleep(1.0)  # let the main thread settle into its wait (sooner only makes the test easier)
+    signal.pthread_kill(threading.get_ident(), signal.SIGINT)  # the OS may hand Ctrl-C to any thread
+
+def say(line: str) -> None:
+    print(line, flush=True)
+    threading.Thread(target=ctrl_c_to_another_thread).start()
+
+serve(preset_path("flat"), port=0, say=say)
+print("stopped", flush=True)
+"""
+
+
+def test_ctrl_c_handed_to_another_thread_still_stops_the_app() -> None:
+    """A SIGINT the OS delivers to a thread other than the main one still stops the server: Python runs the
+    handler only in the main thread, so the main thread's wait must wake (it once waited without a timeout
+    and the app never exited)."""
+    app = subprocess.Popen([sys.executable, "-c", CTRL_C_ELSEWHERE], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)  # fmt: skip
+    try:
+        out, err = app.communicate(timeout=120)
+    finally:
+        if app.poll() is None:
+            app.kill()
+    assert app.returncode == 0 and "stopped" in out and "Traceback" not in err, (out, err[-2000:])

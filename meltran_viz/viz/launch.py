@@ -17,6 +17,9 @@ from ..walk import default_model
 from .access import WILDCARDS
 from .server import MAX_SESSIONS, Playground, load_start_terrain
 
+SIGNAL_POLL = 0.2  # [s] how often the main thread wakes while serving: Python runs a signal's handler (Ctrl-C)
+# only in the main thread, and a wait without a timeout is not woken when the OS hands SIGINT to another thread
+
 
 def serve(
     terrain: Path,
@@ -47,7 +50,9 @@ def serve(
         else:  # served beyond loopback: the URL carries the access token (README "Security and reliability")
             shown = socket.gethostname() if host in WILDCARDS else host
             say(f"meltran_viz playground on {playground.url(shown)}{note} (open it with the token); Ctrl-C to stop")
-        (stop or threading.Event()).wait()
+        stopping = stop or threading.Event()
+        while not stopping.wait(SIGNAL_POLL):  # a Ctrl-C the OS gave another thread is seen within SIGNAL_POLL
+            pass
     except KeyboardInterrupt:
         pass
     finally:
