@@ -121,6 +121,14 @@ def test_an_installed_wheel_walks_presets_by_name(tmp_path: Path) -> None:
     _serve_and_fetch([*command, "app", "--terrain", "ditch_stop"], here, env)
 
 
+# Run a script as from a terminal's foreground: a job started in the background by a non-interactive shell
+# (a CI script's `&`) inherits SIGINT ignored, and Python then installs no KeyboardInterrupt handler.
+AS_IN_A_TERMINAL = (
+    "import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+    "sys.argv = sys.argv[1:]; runpy.run_path(sys.argv[0], run_name='__main__')"
+)
+
+
 def test_ctrl_c_stops_the_app_cleanly() -> None:
     """Ctrl-C (SIGINT) stops the server and exits 0, without a KeyboardInterrupt traceback.
 
@@ -130,7 +138,7 @@ def test_ctrl_c_stops_the_app_cleanly() -> None:
 
     env = {**os.environ, "PYTHONFAULTHANDLER": "1"}
     app = subprocess.Popen(
-        [sys.executable, str(APP), "--port", "0", "--terrain", "flat"],
+        [sys.executable, "-c", AS_IN_A_TERMINAL, str(APP), "--port", "0", "--terrain", "flat"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
     )  # fmt: skip
     try:
@@ -151,6 +159,7 @@ def test_ctrl_c_stops_the_app_cleanly() -> None:
 
 CTRL_C_ELSEWHERE = """
 import signal, sys, threading, time
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal's foreground (AS_IN_A_TERMINAL)
 from meltran_viz.resources import preset_path
 from meltran_viz.viz.launch import serve
 
