@@ -10,6 +10,7 @@ from typing import Any, TypeVar
 import imageio.v3 as iio
 import numpy as np
 import pytest
+import waiting
 
 from meltran_viz.viz.camera import camera_pose, framing
 from meltran_viz.viz.server import Playground
@@ -59,15 +60,8 @@ def wait_status(tab: Any, condition: str, timeout: int = TIMEOUT) -> dict[str, s
 
 
 def wait_until(check: Callable[[], T], timeout: float = TIMEOUT / 1000, what: str = "condition") -> T:
-    """Poll ``check()`` until it returns something truthy, and return that value (fail after ``timeout`` [s])."""
-    deadline = time.monotonic() + timeout
-    while True:
-        value = check()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            pytest.fail(f"timed out waiting for {what}")
-        time.sleep(0.02)
+    """``waiting.wait_until`` with the browser tests' deadline (TIMEOUT)."""
+    return waiting.wait_until(check, timeout, what)
 
 
 def session_of(tab: Any, playground: Playground) -> Session:
