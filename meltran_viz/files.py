@@ -72,8 +72,9 @@ def temp_path(path: Path) -> Path:
     return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(6)}.tmp")
 
 
-def write_atomic(path: str | Path, text: str, *, overwrite: bool, mode: int = 0o666) -> None:
-    """Write ``text`` to ``path`` so a reader sees the old file or the whole new one, never a part.
+def write_atomic(path: str | Path, text: str | bytes, *, overwrite: bool, mode: int = 0o666) -> None:
+    """Write ``text`` (UTF-8 text, or bytes as they are) to ``path`` so a reader sees the old file or the whole
+    new one, never a part.
 
     With ``overwrite`` False the file must not exist: the temporary file is
     hard-linked to ``path`` (atomic exclusive create; ``FileExistsError`` if
@@ -88,8 +89,9 @@ def write_atomic(path: str | Path, text: str, *, overwrite: bool, mode: int = 0o
     tmp = temp_path(path)
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
+        data = text.encode("utf-8") if isinstance(text, str) else text
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
             f.flush()
             os.fsync(f.fileno())
         if overwrite:

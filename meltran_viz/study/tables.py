@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import csv
 import io
-import os
 from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Any
 
+from ..files import write_atomic
 from .spec import StudySpec
 from .walks import RESULT_COLUMNS, ROW_FIRST
 
@@ -30,15 +30,6 @@ def _csv_text(header: list[str], rows: list[dict[str, Any]]) -> str:
     writer.writeheader()
     writer.writerows(rows)
     return buffer.getvalue()
-
-
-def _replace(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def _cell(row: dict[str, Any], axes: tuple[str, ...]) -> tuple[Any, ...]:
@@ -82,12 +73,12 @@ def write_outputs(spec: StudySpec, rows: list[dict[str, Any]], out: Path, *, fig
     """walks.csv (and walks.parquet where pyarrow is installed), summary.csv, plots and report.html."""
     header = columns(spec, rows)
     written = [out / "walks.csv", out / "summary.csv"]
-    _replace(written[0], _csv_text(header, rows).encode())
+    write_atomic(written[0], _csv_text(header, rows), overwrite=True)
     cells = summary(spec, rows)
-    _replace(written[1], _csv_text(list(cells[0]) if cells else list(spec.axes), cells).encode())
+    write_atomic(written[1], _csv_text(list(cells[0]) if cells else list(spec.axes), cells), overwrite=True)
     data = _parquet(rows, header)
     if data is not None:
-        _replace(out / "walks.parquet", data)
+        write_atomic(out / "walks.parquet", data, overwrite=True)
         written.append(out / "walks.parquet")
     if figures and rows:
         from .report import write_report
