@@ -16,6 +16,7 @@ import pytest
 from meltran_viz.resources import preset_path
 from meltran_viz.viz.server import Playground, load_start_terrain
 from meltran_viz.walk import default_model
+from tests.browser.pages import open_tab
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = [
@@ -77,3 +78,11 @@ def playground(chromium_path: str, terrains: Path) -> Iterator[Playground]:
         yield server
     finally:
         server.stop()
+
+
+@pytest.fixture
+def tab(chromium: object, playground: Playground) -> Iterator[object]:
+    """A fresh 1280x800 browser tab on the playground (the paper's stairs), its status readout there."""
+    context, page = open_tab(chromium, playground.port)
+    yield page
+    context.close()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -15,29 +15,9 @@ import waiting
 from meltran_viz.viz.camera import camera_pose, framing
 from meltran_viz.viz.server import Playground
 from meltran_viz.viz.session import Session
+from tests.browser.pages import STATUS, TIMEOUT, new_context, text_field
 
 T = TypeVar("T")
-
-TIMEOUT = 120_000  # [ms] for anything the tab must show (generous: CI machines are busy; a pass is quick)
-STATUS = "#meltran-status"
-
-
-def new_context(chromium: Any, width: int, height: int) -> Any:
-    """A browser context of this viewport whose every action and wait may take up to TIMEOUT."""
-    context = chromium.new_context(viewport={"width": width, "height": height})
-    context.set_default_timeout(TIMEOUT)
-    return context
-
-
-@pytest.fixture
-def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
-    """A fresh browser tab on the playground, its status readout shown."""
-    context = new_context(chromium, 1280, 800)
-    tab = context.new_page()
-    tab.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
-    tab.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
-    yield tab
-    context.close()
 
 
 def status(tab: Any) -> dict[str, str]:
@@ -83,12 +63,6 @@ def next_frame(tab: Any) -> None:
 
 def button(tab: Any, label: str) -> Any:
     return tab.get_by_role("button", name=label, exact=True)
-
-
-def text_field(tab: Any, label: str) -> Any:
-    """The input of a viser text field, found by its label."""
-    row = f"xpath=//label[normalize-space(.)='{label}']/ancestor::div[contains(@class,'mantine-Flex-root')][1]"
-    return tab.locator(f"{row}//input")
 
 
 def m_at_end(tab: Any) -> str:

@@ -10,19 +10,15 @@ from typing import Any
 import pytest
 
 from meltran_viz.viz.server import Playground
+from tests.browser.pages import TIMEOUT, open_tab
 
-TIMEOUT = 120_000  # [ms] for anything the tab must show (a busy machine loads the page slowly)
 VERDICT = "#meltran-dynamics"
 
 
 @pytest.fixture
 def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
     """A fresh browser tab on the playground (paper's stairs), its status readout shown."""
-    context = chromium.new_context(viewport={"width": 1280, "height": 900})
-    context.set_default_timeout(TIMEOUT)
-    page = context.new_page()
-    page.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
-    page.wait_for_selector("#meltran-status", timeout=TIMEOUT)
+    context, page = open_tab(chromium, playground.port, 1280, 900)  # taller: the ZMP plot below the others
     yield page
     context.close()
 

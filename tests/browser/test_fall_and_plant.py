@@ -2,20 +2,15 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
-
-import pytest
 
 from meltran_viz.viz.fall import DRAWN_NOTE, FALL_DRAW
 from meltran_viz.viz.robot_view import FALL_TILT
 from meltran_viz.viz.server import Playground
 from tests.browser.test_app import (
-    STATUS,
     TIMEOUT,
     button,
-    new_context,
     session_of,
     wait_lesson,
     wait_status,
@@ -23,17 +18,6 @@ from tests.browser.test_app import (
 )
 
 SHOTS = Path(__file__).resolve().parents[2] / "build" / "screenshots"  # not committed (.gitignore: build/)
-
-
-@pytest.fixture
-def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
-    """A fresh 1280x800 tab on the playground (the paper's stairs), its status readout shown."""
-    context = new_context(chromium, 1280, 800)
-    page = context.new_page()
-    page.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
-    page.wait_for_selector(STATUS, state="attached", timeout=TIMEOUT)
-    yield page
-    context.close()
 
 
 def test_a_point_mass_fall_is_drawn_tipping_over_and_said_to_be_drawn(tab: Any, playground: Playground) -> None:

@@ -2,35 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-import pytest
-
 from meltran_viz.viz.server import Playground
+from tests.browser.pages import STATUS, TIMEOUT, text_field
 
-TIMEOUT = 120_000  # [ms] for anything the tab must show (two walks on a busy machine; a pass is quick)
-STATUS = "#meltran-status"
 COMPARE = "#meltran-compare"
-
-
-@pytest.fixture
-def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
-    """A fresh browser tab on the playground (the paper's stairs), its status readout shown."""
-    context = chromium.new_context(viewport={"width": 1280, "height": 800})
-    context.set_default_timeout(TIMEOUT)  # every click and wait, not only the explicit ones
-    page = context.new_page()
-    page.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
-    page.wait_for_selector(STATUS, timeout=TIMEOUT)
-    yield page
-    context.close()
-
-
-def text_field(tab: Any, label: str) -> Any:
-    """The input of a viser text field, found by its label."""
-    row = f"xpath=//label[normalize-space(.)='{label}']/ancestor::div[contains(@class,'mantine-Flex-root')][1]"
-    return tab.locator(f"{row}//input")
 
 
 def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:

@@ -2,31 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import Any
 
-import pytest
-
-from meltran_viz.viz.server import Playground
-
-TIMEOUT = 120_000  # [ms] generous: a busy machine; passing runs are quick
-
-
-def text_field(tab: Any, label: str) -> Any:
-    """The input of a viser text field, found by its label."""
-    row = f"xpath=//label[normalize-space(.)='{label}']/ancestor::div[contains(@class,'mantine-Flex-root')][1]"
-    return tab.locator(f"{row}//input")
-
-
-@pytest.fixture
-def tab(chromium: Any, playground: Playground) -> Iterator[Any]:
-    context = chromium.new_context(viewport={"width": 1280, "height": 800})
-    context.set_default_timeout(TIMEOUT)
-    page = context.new_page()
-    page.goto(f"http://127.0.0.1:{playground.port}/")
-    page.wait_for_selector("#meltran-status")
-    yield page
-    context.close()
+from tests.browser.pages import text_field
 
 
 def test_a_live_study_fills_its_heatmap_and_opens_a_cell(tab: Any) -> None:
