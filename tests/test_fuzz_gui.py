@@ -21,6 +21,7 @@ from fuzzing import EXAMPLES, FUZZ, assert_one_line
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from viser_client import RawTab
+from waiting import wait_until
 
 from meltran_viz.errors import MAX_MESSAGE
 from meltran_viz.resources import terrains_dir
@@ -78,7 +79,9 @@ class Tab:
         self.thread.start()
         self.tab = self.run(RawTab(f"ws://127.0.0.1:{self.pg.port}").__aenter__())
         self.run(self.tab.wait_for(lambda: "Walk" in self.tab.gui and "1: length [m]" in self.tab.gui))
-        self.session: Session = next(iter(self.pg.sessions.values()))
+        # the tab sees its controls before the server files the session: wait for that too
+        sessions = wait_until(lambda: list(self.pg.sessions.values()), 60.0, "the tab's session registered")
+        self.session: Session = sessions[0]
         self.follow = True
 
     def run(self, coroutine: Coroutine[Any, Any, Any], timeout: float = 60.0) -> Any:

@@ -7,6 +7,7 @@ from typing import Any
 
 from meltran_viz.viz.server import Playground
 from tests.browser.pages import STATUS, TIMEOUT, text_field
+from tests.browser.test_app import session_of
 
 COMPARE = "#meltran-compare"
 
@@ -50,7 +51,7 @@ def test_choosing_a_planner_restarts_the_walk_with_it(tab: Any, playground: Play
     tab.get_by_role("option", name="longest_step", exact=True).click(no_wait_after=True)
     field = text_field(tab, "name or MODULE:NAME")
     tab.wait_for_function("e => e.value === 'longest_step'", arg=field.element_handle(), timeout=TIMEOUT)
-    session = next(iter(playground.sessions.values()))
+    session = session_of(tab, playground)  # this tab's (an earlier test's tab may not be gone yet)
     field.fill("no_such_module_xyz:plan")
     tab.wait_for_selector(".meltran-param-error", timeout=TIMEOUT)
     message = tab.locator(".meltran-param-error").first.inner_text()
