@@ -206,7 +206,7 @@ def test_two_tabs_are_independent_and_closing_one_frees_it(tab: Any, chromium: A
     other = context.new_page()
     other.goto(f"http://127.0.0.1:{playground.port}/", timeout=TIMEOUT)
     other.wait_for_selector(STATUS, timeout=TIMEOUT)
-    assert len(playground.sessions) >= 2
+    wait_until(lambda: len(playground.sessions) >= 2, what="both tabs' sessions filed")  # filed after the GUI
     m_other = m_at_end(other)
     button(tab, "Walk").click()
     wait_status(tab, "Number(s.footholds) >= 3")
