@@ -66,6 +66,12 @@ def _xz(v: np.ndarray) -> tuple[float, float]:
     return float(v[0]), float(v[2])
 
 
+def _columns(indices: object) -> slice | list[int]:
+    """The q columns of a joint in both legs (left, right): a slice if they can be one (a view, not a copy)."""
+    a, b = list(indices)  # type: ignore[call-overload]
+    return slice(a, b + 1, b - a) if b > a else [a, b]
+
+
 class MeltranModel:
     """Meltran II: 6-DoF planar biped on a PX-PZ-RY base, loaded from the URDF.
 
@@ -236,22 +242,54 @@ class MeltranModel:
         """
         n = len(pitch)
         q = np.zeros((n, self.nq))
+        if n == 0:
+            return q, 0
         c, s = np.cos(pitch), np.sin(pitch)
         hx, hz = self._hip_in_body
         q[:, 0] = hip[:, 0] - (c * hx + s * hz)
         q[:, 1] = hip[:, 1] - (-s * hx + c * hz)
         q[:, 2] = pitch
+        sx = np.empty((2, n))
+        sx[0], sx[1] = left_sole[:, 0], right_sole[:, 0]
+        sz = np.empty((2, n))
+        sz[0], sz[1] = left_sole[:, 1], right_sole[:, 1]
+        ok, angles = self._both_legs_ik(hip[:, 0], hip[:, 1], c, s, pitch, sx, sz)
+        for columns, angle in zip(self._both_legs[4], angles, strict=True):
+            q[:, columns] = angle.T
+        each: np.ndarray = ok.all(axis=0)
+        bad = int(each.argmin())  # the first False, or 0 if all are True
+        return q, n if each[bad] else bad
+
+    def within_limits(
+        self, hip_x: np.ndarray, hip_z: np.ndarray, pitch: np.ndarray, sole_x: np.ndarray, sole_z: np.ndarray
+    ) -> bool:
+        """Do the legs reach the soles within the URDF's limits at every instant? ``configurations``' verdict
+        (its index == N), bit for bit, for arrays that broadcast to (..., 2, N): axis -2 the leg (0 left),
+        ``hip_x``, ``hip_z`` (..., 1, N), ``pitch`` [rad] (..., 1, 1) or (..., 1, N); no q is built."""
+        return bool(self._both_legs_ik(hip_x, hip_z, np.cos(pitch), np.sin(pitch), pitch, sole_x, sole_z)[0].all())
+
+    def _both_legs_ik(
+        self,
+        hip_x: np.ndarray,
+        hip_z: np.ndarray,
+        c: np.ndarray,
+        s: np.ndarray,
+        pitch: np.ndarray,
+        sole_x: np.ndarray,
+        sole_z: np.ndarray,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """(within reach and limits, (hip, knee, ankle) angles [rad]) of both legs at once, arrays broadcasting
+        to (..., 2, N) (c, s: cos and sin of the pitch).
+
+        The arithmetic of ``_leg_ik``, operation for operation, so bit for bit; the ankle-to-hip vector is
+        -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot ignores signs, np.minimum/np.maximum
+        clamp as np.clip does."""
         l1, l2 = self.thigh, self.shank
         r_lo, r_hi = self.reach[0] - _TOL, self.reach[1] + _TOL
         l11, l22, l12 = l1 * l1, l2 * l2, 2.0 * l1 * l2
-        ox, oz, lower, upper, columns = self._both_legs
-        # both legs at once, (2, N) (row 0 left): the arithmetic of ``_leg_ik``, operation for operation, so bit
-        # for bit; the ankle-to-hip vector is -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot
-        # ignores signs, np.minimum/np.maximum clamp as np.clip does
-        sx = np.stack([left_sole[:, 0], right_sole[:, 0]])
-        sz = np.stack([left_sole[:, 1], right_sole[:, 1]])
-        ndx = hip[:, 0] + c * ox + s * oz - sx
-        ndz = hip[:, 1] - s * ox + c * oz - (sz + self.ankle_height)
+        ox, oz, lower, upper, _ = self._both_legs
+        ndx = hip_x + c * ox + s * oz - sole_x
+        ndz = hip_z - s * ox + c * oz - (sole_z + self.ankle_height)
         r = np.hypot(ndx, ndz)
         ok = r_lo <= r
         ok &= r <= r_hi
@@ -262,13 +300,11 @@ class MeltranModel:
         np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)
         knee = np.arccos(ck)
         thigh = np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-        for j, angle in enumerate((thigh - pitch, knee, -(thigh + knee))):
+        angles = (thigh - pitch, knee, -(thigh + knee))
+        for j, angle in enumerate(angles):
             ok &= lower[j] <= angle
             ok &= angle <= upper[j]
-            q[:, columns[j]] = angle.T
-        ok = ok.all(axis=0)
-        bad = np.flatnonzero(~ok)
-        return q, int(bad[0]) if len(bad) else n
+        return ok, angles
 
     @functools.cached_property
     def _both_legs(self) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...], tuple[np.ndarray, ...], tuple]:
@@ -279,7 +315,7 @@ class MeltranModel:
         oz = np.array([[leg.hip_offset[1]] for leg in legs])
         lower = tuple(np.array([[leg.lower[j] - _TOL] for leg in legs]) for j in range(3))
         upper = tuple(np.array([[leg.upper[j] + _TOL] for leg in legs]) for j in range(3))
-        columns = tuple([leg.q_index[j] for leg in legs] for j in range(3))
+        columns = tuple(_columns(leg.q_index[j] for leg in legs) for j in range(3))
         return ox, oz, lower, upper, columns
 
     def leg_angles(

@@ -18,6 +18,8 @@ World (x, z) in [m], times in [s].
 from __future__ import annotations
 
 import bisect
+import functools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -125,19 +127,60 @@ class Profile:
         """p at times t (N,): the p of ``state``, bit for bit. Sorted times (the swing's samples) take each
         piece's run of them as a slice, not a mask per piece."""
         t = np.asarray(t, dtype=float)
-        pieces = self.pieces
-        if len(pieces) == 1:
-            return pieces[0].position(t)
+        if len(self.pieces) == 1:
+            return self.pieces[0].position(t)
         if t.ndim != 1 or bool((t[1:] < t[:-1]).any()):
             return self.state(t)[0]
-        # piece i takes the times from the first one >= its start (a later piece of equal start wins, as in state)
-        cuts = [*(bisect.bisect_left(t, q.t0) for q in pieces[1:]), len(t)]
-        out, lo = np.empty_like(t), 0
+        return self.position_sorted(t, t.tolist())
+
+    def position_sorted(self, t: np.ndarray, times: list[float]) -> np.ndarray:
+        """``position`` at sorted times t (N,), given also as a list: piece i takes the times from the first
+        one >= its start (a later piece of equal start wins, as in ``state``). A piece that takes at most
+        ``_FEW`` times is evaluated in Python floats (the same operations in the same order: IEEE arithmetic
+        rounds alike in numpy and Python), one that takes them all clamps only if a time lies outside it."""
+        pieces = self.pieces
+        n = len(times)
+        if len(pieces) == 1:
+            return np.asarray(_piece_position(pieces[0], t, times, 0, n), dtype=float)
+        cuts = [*(bisect.bisect_left(times, q.t0) for q in pieces[1:]), n]
+        out, lo = np.empty(n), 0
         for piece, hi in zip(pieces, cuts, strict=True):
             if hi > lo:
-                out[lo:hi] = piece.position(t[lo:hi])
+                out[lo:hi] = _piece_position(piece, t, times, lo, hi)
                 lo = hi
         return out
+
+
+_FEW = 3  # [-] a piece taking at most this many sample times is evaluated in Python floats
+
+
+def _piece_position(q: Quintic, t: np.ndarray, times: list[float], lo: int, hi: int) -> np.ndarray | list[float]:
+    """``q.position(t[lo:hi])`` bit for bit, t sorted: a clamp that changes no time is left out (max(t, t0) is t
+    when t >= t0), a few times are computed in Python floats."""
+    t0, t1 = q.t0, q.t1
+    c0, c1, c2, c3, c4, c5 = q.c
+    if hi - lo <= _FEW:
+        out = []
+        for v in times[lo:hi]:
+            h = min(max(v, t0), t1) - t0
+            f = h * c5
+            for ck in (c4, c3, c2, c1):
+                f += ck
+                f *= h
+            out.append(f + c0)
+        return out
+    tau = t[lo:hi]
+    if times[lo] < t0:
+        tau = np.maximum(tau, t0)
+    if times[hi - 1] > t1:
+        tau = np.minimum(tau, t1)
+    tau = tau - t0
+    p = tau * c5
+    for ck in (c4, c3, c2, c1):
+        p += ck
+        p *= tau
+    p += c0
+    return p
 
 
 @dataclass(frozen=True)
@@ -157,8 +200,16 @@ class SwingPath:
         return self.x.value(t)[0], self.z.value(t)[0]
 
     def sample(self, t: np.ndarray) -> np.ndarray:
-        """Sole centres (N, 2) [m] at times t (N,) [s]."""
-        return np.stack([self.x.position(t), self.z.position(t)], axis=1)
+        """Sole centres (N, 2) [m] at times t (N,) [s]: x and z as ``Profile.position``, bit for bit, the
+        times' order checked once for both."""
+        t = np.asarray(t, dtype=float)
+        out = np.empty((2, len(t)))
+        if t.ndim == 1 and not bool((t[1:] < t[:-1]).any()):
+            times = t.tolist()
+            out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
+        else:
+            out[0], out[1] = self.x.position(t), self.z.position(t)
+        return out.T
 
     def state(self, t: float) -> tuple[State, State]:
         """((x, vx, ax), (z, vz, az)) at time t [s]."""
@@ -173,9 +224,14 @@ class Ground:
     z: np.ndarray  # (M,) [m]
     d: float  # [m]
 
+    @functools.cached_property
+    def xs(self) -> list[float]:
+        """``x`` as a list [m] (bisect on it is the numpy searchsorted, at a fraction of its call cost)."""
+        return self.x.tolist()
+
     def top(self, lo: float, hi: float) -> float:
         """[m] the highest sensed point in [lo, hi] (-inf: none)."""
-        i, j = np.searchsorted(self.x, lo), np.searchsorted(self.x, hi, side="right")
+        i, j = bisect.bisect_left(self.xs, lo), bisect.bisect_right(self.xs, hi)
         return float(self.z[i:j].max()) if j > i else -np.inf
 
     def clears(self, sole: np.ndarray, above: float, margin: float, foothold: float) -> bool:
@@ -219,46 +275,89 @@ class Reach:
 
 class _Search:
     """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once:
-    the sensed points off the foothold and the height each needs, the planned hip at the sample times.
+    the height each sensed point asks of the sole, the planned hip at the sample times, and per height
+    profile what the reach check needs of it.
 
     ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
-    bit, but tests the cheapest thing first (the reach distances) and drops the sensed points no sample can be
-    under-clear of (a point needing less than the lowest sole sample): a candidate costs a few numpy operations.
+    bit, testing the cheapest things first: the reach distances, then whether any sensed point in the sole's x
+    range asks more than the lowest sole sample (one max: rounding is monotone, so the max and the
+    subtraction of the slack commute); only then the points against each sample, and last the joint limits.
     """
 
     def __init__(
         self, ground: Ground, ts: np.ndarray, above: float, margin: float, foothold: float, reach: Reach | None
     ) -> None:
-        keep = np.abs(ground.x - foothold) > ground.d  # the points under the standing sole are left out
-        px, pz = ground.x[keep], ground.z[keep]
-        self.x, self.d = px, ground.d
-        self.need = pz + np.where(pz > above, margin, -_TOUCH)  # [m] the sole height each point asks for
-        self.ts, self.reach = ts, reach
+        self.ts, self.times, self.xs, self.x, self.d = ts, ts.tolist(), ground.xs, ground.x, ground.d
+        self.ordered = not bool((ts[1:] < ts[:-1]).any())  # else positions as Profile.position has them
+        need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
+        need -= 1e-9
+        # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
+        # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
+        d, f = ground.d, foothold
+        i = bisect.bisect_left(self.xs, -d, key=lambda v: v - f)
+        need[i : bisect.bisect_right(self.xs, d, lo=i, key=lambda v: v - f)] = -np.inf
+        self.need, self.reach = need, reach
         self.hip = None if reach is None else reach.hip(ts)
 
-    def fits(self, sx: np.ndarray, sz: np.ndarray) -> bool:
-        """Do the sole samples (x (N,), z (N,)) [m] at ``ts`` clear the sensed ground within the leg's reach?"""
-        reach, hip = self.reach, self.hip
-        if reach is not None and hip is not None:
-            r = np.hypot(sx - hip[:, 0], sz + reach.ankle - hip[:, 1])
-            if not np.all((r >= reach.r_min) & (r <= reach.r_max)):
-                return False
-        if not self._clears(sx, sz):
-            return False
-        return reach is None or hip is None or reach.joints is None or reach.joints(hip, np.stack([sx, sz], axis=1))
+    def positions(self, p: Profile) -> np.ndarray:
+        """``p.position(ts)``, bit for bit."""
+        return p.position_sorted(self.ts, self.times) if self.ordered else p.position(self.ts)
 
-    def _clears(self, sx: np.ndarray, sz: np.ndarray) -> bool:
-        """``Ground.clears`` on the precomputed points: max(need under a sample) - 1e-9 <= its z for every
-        sample; a point whose need - 1e-9 is at most the lowest sample's z cannot break it (rounding is
-        monotone, so the max and the subtraction commute)."""
-        lo, hi = np.searchsorted(self.x, [sx.min() - self.d, sx.max() + self.d], side="left")
-        px, need = self.x[lo:hi], self.need[lo:hi] - 1e-9
-        high = need > sz.min()
-        if not high.any():
+    def heights(self, z: Profile) -> tuple[np.ndarray, float, np.ndarray | None]:
+        """(the sole heights at ``ts`` [m], the lowest, sole height + ankle - hip height for the reach)."""
+        zs = self.positions(z)
+        dz = None
+        if self.reach is not None and self.hip is not None:
+            dz = zs + self.reach.ankle
+            dz -= self.hip[:, 1]
+        return zs, float(zs[zs.argmin()]), dz
+
+    def fits(self, x: Profile, heights: tuple[np.ndarray, float, np.ndarray | None]) -> bool:
+        """Do the sole samples (x of ``x``, ``heights``) at ``ts`` clear the sensed ground within the leg's reach?"""
+        sx = self.positions(x)
+        sz, z_low, dz = heights
+        reach, hip = self.reach, self.hip
+        if reach is not None and hip is not None and dz is not None:
+            r = np.hypot(sx - hip[:, 0], dz)  # NaN: argmin finds it and fails the test, as np.all did
+            if not (r[r.argmin()] >= reach.r_min and r[r.argmax()] <= reach.r_max):
+                return False
+        if not self._clears(sx, sz, z_low):
+            return False
+        if reach is None or hip is None or reach.joints is None:
             return True
-        px, need = px[high], need[high]
+        soles = np.empty((2, len(sx)))
+        soles[0], soles[1] = sx, sz
+        return reach.joints(hip, soles.T)
+
+    def _clears(self, sx: np.ndarray, sz: np.ndarray, z_low: float) -> bool:
+        """``Ground.clears`` on the precomputed needs: max(need under a sample) - 1e-9 <= its z for every
+        sample, the points in [min x - d, max x + d) of the samples considered."""
+        lo = bisect.bisect_left(self.xs, float(sx[sx.argmin()]) - self.d)
+        hi = bisect.bisect_left(self.xs, float(sx[sx.argmax()]) + self.d)
+        if hi <= lo:
+            return True
+        need = self.need[lo:hi]
+        if not need[need.argmax()] > z_low:
+            return True
+        high = need > z_low
+        px, need = self.x[lo:hi][high], need[high]
         under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
         return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
+
+
+def sample_times(t0: float, t1: float) -> np.ndarray:
+    """``np.linspace(t0, t1, _SAMPLES)`` [s], bit for bit, without its call overhead: the same arithmetic
+    (0, 1, 2 ... times the step (t1 - t0) / (_SAMPLES - 1), plus t0; the last one t1)."""
+    step = (t1 - t0) / (_SAMPLES - 1)
+    if step == 0.0 or not math.isfinite(step):
+        return np.linspace(t0, t1, _SAMPLES)
+    ts = _GRID * step
+    ts += t0
+    ts[-1] = t1
+    return ts
+
+
+_GRID = np.arange(_SAMPLES, dtype=float)
 
 
 def _first_half_x(t_start: float, t_mid: float, x0: float, x_r: float) -> tuple[Quintic, ...]:
@@ -297,15 +396,14 @@ def lift_path(
     x0, z0 = start
     apex = top + max(clearance, margin)
     span = max(t_mid - t0, 1e-6)
-    ts = np.linspace(t0, t_mid, _SAMPLES)
-    search = _Search(ground, ts, z0 + _OBSTACLE, margin, x0, reach)
+    search = _Search(ground, sample_times(t0, t_mid), z0 + _OBSTACLE, margin, x0, reach)
     for rise in (1.0, 0.8, 0.6, 0.4):
         t_rise = t0 + rise * span
         z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
-        zs = z.position(ts)  # the same for every lead
+        heights = search.heights(z)  # the same for every lead
         for lead in (0.0, 0.3, 0.5, 0.7, 0.9):
             x = Profile(_first_half_x(t0 + lead * rise * span, t_mid, x0, x_r))
-            if search.fits(x.position(ts), zs):
+            if search.fits(x, heights):
                 return SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
     # the most cautious timing; the verdict judges it against the true ground
     return None if strict else SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
@@ -335,8 +433,7 @@ def land_path(
     grounded = vx0 == 0.0 and abs(z0 - ground.top(x0 - ground.d, x0 + ground.d)) < _OBSTACLE
     above = (max(z0, z1) if grounded else z1) + _OBSTACLE
     span = max(t1 - t0, 1e-6)
-    ts = np.linspace(t0, t1, _SAMPLES)
-    search = _Search(ground, ts, above, margin, x1, reach)
+    search = _Search(ground, sample_times(t0, t1), above, margin, x1, reach)
     for fall in (0.5, 0.4, 0.3) if grounded else (1.0, 0.8, 0.6, 0.45, 0.3):
         t_fall = t1 - fall * span
         hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))
@@ -351,10 +448,10 @@ def land_path(
                 ),
             )
         )
-        zs = z.position(ts)  # the same for every overlap
+        heights = search.heights(z)  # the same for every overlap
         for overlap in (1.0, 0.7, 0.5, 0.3, 0.0):
             t_x = t_fall + overlap * fall * span
             x = Profile((Quintic.between(t0, t_x, (x0, vx0, ax0), (x1, 0.0, 0.0)),))
-            if search.fits(x.position(ts), zs):
+            if search.fits(x, heights):
                 return SwingPath((x0, z0), end, t0, t1, apex, x, z)
     return SwingPath((x0, z0), end, t0, t1, apex, x, z)  # the most cautious timing; the verdict judges it

@@ -42,8 +42,12 @@ class SwingLegs:
         """
         lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
         known_x, known_z = self._sensed
-        near = (known_x >= lo) & (known_x <= hi)
         px, pz = self.map.profile_between(lo, hi)
+        if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:  # no known point near (they are sorted):
+            ground = Ground(np.array(px, dtype=float), np.array(pz, dtype=float), self.model.d)  # sorted already
+            ground.__dict__["xs"] = px  # Ground.xs, cached: the same floats
+            return ground
+        near = (known_x >= lo) & (known_x <= hi)
         xs = np.concatenate([known_x[near], np.array(px, dtype=float)])
         zs = np.concatenate([known_z[near], np.array(pz, dtype=float)])
         order = np.argsort(xs, kind="stable")
@@ -90,28 +94,32 @@ class SwingLegs:
             hit = cache.get(key)
             if hit is not None:
                 return hit
-            tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
+            tau = np.minimum(t, hold) if hold < math.inf else t  # min(t, inf) is t
+            tau = (tau - orbit.t_bar) / orbit.t_c
             x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
             z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
-            if line_out is not None:
+            if line_out is not None and len(t) and float(t.max()) > t_mid:  # else the blend changes nothing
                 after = t > t_mid
                 s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
                 w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
                 z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
                 z = np.where(after, z + w * (z_out - z), z)
-            cache[key] = out = np.stack([x, z], axis=1)
-            return out
+            out = np.empty((2, len(t)))  # (N, 2) as its transpose: the x and z columns are contiguous
+            out[0], out[1] = x, z
+            cache[key] = out.T
+            return out.T
+
+        tilt = self.params.pitch_error
+        cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
+        pitch = np.array([a for a, _ in cases])[:, None, None]  # (cases, 1, 1) [rad]
+        shift = np.array([dx for _, dx in cases])[:, None, None]  # (cases, 1, 1) [m]
+        swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
-            n = len(soles)
-            tilt = self.params.pitch_error
-            cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
-            support = np.tile((sp.x, sp.z_true), (n * len(cases), 1))
-            many = np.tile(soles, (len(cases), 1))
-            left, right = (many, support) if sp.foot == "right" else (support, many)
-            shifted = np.concatenate([hips + np.array((dx, 0.0)) for _, dx in cases])
-            pitch = np.repeat([a for a, _ in cases], n)
-            return self.model.configurations(shifted, pitch, left, right)[1] == len(pitch)  # one numpy pass
+            sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
+            sx[swing_row], sx[1 - swing_row] = soles[:, 0], sp.x
+            sz[swing_row], sz[1 - swing_row] = soles[:, 1], sp.z_true
+            return self.model.within_limits(hips[:, 0] + shift, hips[:, 1], pitch, sx, sz)  # one numpy pass
 
         r_min, r_max = self.model.reach
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
