@@ -256,7 +256,7 @@ class MeltranModel:
         ok, angles = self._both_legs_ik(hip[:, 0], hip[:, 1], c, s, pitch, sx, sz)
         for columns, angle in zip(self._both_legs[4], angles, strict=True):
             q[:, columns] = angle.T
-        each: np.ndarray = ok.all(axis=0)
+        each = np.asarray(ok.all(axis=0))
         bad = int(each.argmin())  # the first False, or 0 if all are True
         return q, n if each[bad] else bad
 
