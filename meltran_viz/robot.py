@@ -66,6 +66,13 @@ def _xz(v: np.ndarray) -> tuple[float, float]:
     return float(v[0]), float(v[2])
 
 
+def _extremes(a: np.ndarray) -> tuple[float, float]:
+    """(min, max) of an array, NaN if it holds one (argmin/argmax find the first NaN), by index: cheaper than
+    a.min() and a.max()."""
+    flat = a.reshape(-1)
+    return float(flat[flat.argmin()]), float(flat[flat.argmax()])
+
+
 def _columns(indices: object) -> slice | list[int]:
     """The q columns of a joint in both legs (left, right): a slice if they can be one (a view, not a copy)."""
     a, b = list(indices)  # type: ignore[call-overload]
@@ -244,20 +251,30 @@ class MeltranModel:
         q = np.zeros((n, self.nq))
         if n == 0:
             return q, 0
-        c, s = np.cos(pitch), np.sin(pitch)
         hx, hz = self._hip_in_body
-        q[:, 0] = hip[:, 0] - (c * hx + s * hz)
-        q[:, 1] = hip[:, 1] - (-s * hx + c * hz)
+        c = s = None
+        if self._offsets_zero and hx == 0.0 and hz == 0.0:  # the body frame is the hip: no pitch turns an offset
+            q[:, 0], q[:, 1] = hip[:, 0], hip[:, 1]  # hip - (c 0 + s 0) is the hip (but the sign of a zero)
+        else:
+            c, s = np.cos(pitch), np.sin(pitch)
+            q[:, 0] = hip[:, 0] - (c * hx + s * hz)
+            q[:, 1] = hip[:, 1] - (-s * hx + c * hz)
         q[:, 2] = pitch
         sx = np.empty((2, n))
         sx[0], sx[1] = left_sole[:, 0], right_sole[:, 0]
         sz = np.empty((2, n))
         sz[0], sz[1] = left_sole[:, 1], right_sole[:, 1]
-        ok, angles = self._both_legs_ik(hip[:, 0], hip[:, 1], c, s, pitch, sx, sz)
+        ndx, ndz = self._hip_to_ankle(hip[:, 0], hip[:, 1], c, s, sx, sz)
+        r = np.hypot(ndx, ndz)
+        r_min, r_max = _extremes(r)
+        knee, thigh = self._knee_thigh(r, ndx, ndz, r_min, r_max)
+        angles = (thigh - pitch, knee, -(thigh + knee))
         for columns, angle in zip(self._both_legs[4], angles, strict=True):
             q[:, columns] = angle.T
-        each = np.asarray(ok.all(axis=0))
-        bad = int(each.argmin())  # the first False, or 0 if all are True
+        if self._within(r_min, r_max, angles):
+            return q, n
+        each = np.asarray(self._each_within(r, angles).all(axis=0))
+        bad = int(each.argmin())  # the first False (some row is)
         return q, n if each[bad] else bad
 
     def within_limits(
@@ -265,46 +282,89 @@ class MeltranModel:
     ) -> bool:
         """Do the legs reach the soles within the URDF's limits at every instant? ``configurations``' verdict
         (its index == N), bit for bit, for arrays that broadcast to (..., 2, N): axis -2 the leg (0 left),
-        ``hip_x``, ``hip_z`` (..., 1, N), ``pitch`` [rad] (..., 1, 1) or (..., 1, N); no q is built."""
-        return bool(self._both_legs_ik(hip_x, hip_z, np.cos(pitch), np.sin(pitch), pitch, sole_x, sole_z)[0].all())
+        ``hip_x``, ``hip_z`` (..., 1, N), ``pitch`` [rad] (..., 1, 1) or (..., 1, N); no q is built, and the
+        distances are tested before any angle is computed."""
+        c, s = (None, None) if self._offsets_zero else (np.cos(pitch), np.sin(pitch))
+        ndx, ndz = self._hip_to_ankle(hip_x, hip_z, c, s, sole_x, sole_z)
+        r = np.hypot(ndx, ndz)
+        r_min, r_max = _extremes(r)
+        if not self.reach[0] - _TOL <= r_min or not r_max <= self.reach[1] + _TOL:  # NaN: not within either
+            return False
+        knee, thigh = self._knee_thigh(r, ndx, ndz, r_min, r_max)
+        return self._within(r_min, r_max, (thigh - pitch, knee, -(thigh + knee)))
 
-    def _both_legs_ik(
+    def _hip_to_ankle(
         self,
         hip_x: np.ndarray,
         hip_z: np.ndarray,
-        c: np.ndarray,
-        s: np.ndarray,
-        pitch: np.ndarray,
-        sole_x: np.ndarray,
-        sole_z: np.ndarray,
-    ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        """(within reach and limits, (hip, knee, ankle) angles [rad]) of both legs at once, arrays broadcasting
-        to (..., 2, N) (c, s: cos and sin of the pitch).
+        c: np.ndarray | None,
+        s: np.ndarray | None,
+        sx: np.ndarray,
+        sz: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(x, z) [m] from each leg's ankle axis to its hip pitch axis, broadcasting to (..., 2, N) (c, s: the
+        cosine and sine of the body pitch): ``_leg_ik``'s -(dx, dz) exactly (IEEE subtraction is antisymmetric).
+        Hip pitch axes on the hip (offsets 0): the turned offsets are zeros, and adding a zero changes no number
+        (but the sign of a zero), so they are not added (and c, s may be None)."""
+        ox, oz = self._both_legs[0], self._both_legs[1]
+        if self._offsets_zero or c is None or s is None:
+            return hip_x - sx, hip_z - (sz + self.ankle_height)
+        return hip_x + c * ox + s * oz - sx, hip_z - s * ox + c * oz - (sz + self.ankle_height)
 
-        The arithmetic of ``_leg_ik``, operation for operation, so bit for bit; the ankle-to-hip vector is
-        -(dx, dz) exactly (IEEE subtraction is antisymmetric), hypot ignores signs, np.minimum/np.maximum
-        clamp as np.clip does."""
+    def _knee_thigh(
+        self, r: np.ndarray, ndx: np.ndarray, ndz: np.ndarray, r_min: float, r_max: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(knee angle, thigh's world angle) [rad] by the law of cosines, ``_leg_ik``'s arithmetic operation
+        for operation. The knee's cosine is clamped into [-1, 1] unless the distances r_min..r_max [m] keep
+        it inside by far more than its rounding (then the clamp changes nothing)."""
         l1, l2 = self.thigh, self.shank
-        r_lo, r_hi = self.reach[0] - _TOL, self.reach[1] + _TOL
-        l11, l22, l12 = l1 * l1, l2 * l2, 2.0 * l1 * l2
-        ox, oz, lower, upper, _ = self._both_legs
-        ndx = hip_x + c * ox + s * oz - sole_x
-        ndz = hip_z - s * ox + c * oz - (sole_z + self.ankle_height)
-        r = np.hypot(ndx, ndz)
-        ok = r_lo <= r
-        ok &= r <= r_hi
         ck = r * r
-        ck -= l11
-        ck -= l22
-        ck /= l12
-        np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)
+        ck -= l1 * l1
+        ck -= l2 * l2
+        ck /= 2.0 * l1 * l2
+        if not (abs(l1 - l2) + 1e-6 * (l1 + l2) <= r_min and r_max <= (l1 + l2) * (1.0 - 1e-9)):
+            np.minimum(np.maximum(ck, -1.0, out=ck), 1.0, out=ck)
         knee = np.arccos(ck)
-        thigh = np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
-        angles = (thigh - pitch, knee, -(thigh + knee))
+        return knee, np.arctan2(ndx, ndz) - np.arctan2(l2 * np.sin(knee), l1 + l2 * np.cos(knee))
+
+    def _within(self, r_min: float, r_max: float, angles: tuple[np.ndarray, np.ndarray, np.ndarray]) -> bool:
+        """Are the hip-ankle distances r_min..r_max [m] within reach and every (hip, knee, ankle) angle [rad]
+        within its limits (plus the slack)? ``_each_within(r, angles).all()``, by each array's extremes
+        (a NaN fails both, as it fails each comparison); per element if the legs' limits differ."""
+        if not (self.reach[0] - _TOL <= r_min and r_max <= self.reach[1] + _TOL):
+            return False
+        alike = self._limits_alike
+        if alike is None:
+            _, _, lower, upper, _ = self._both_legs
+            return all(bool(((lo <= a) & (a <= hi)).all()) for lo, hi, a in zip(lower, upper, angles, strict=True))
+        for (lo, hi), angle in zip(alike, angles, strict=True):
+            a_min, a_max = _extremes(angle)
+            if not (lo <= a_min and a_max <= hi):
+                return False
+        return True
+
+    def _each_within(self, r: np.ndarray, angles: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
+        """Per element: the distance within reach and the three angles within their limits plus the slack."""
+        ok = self.reach[0] - _TOL <= r
+        ok &= r <= self.reach[1] + _TOL
+        _, _, lower, upper, _ = self._both_legs
         for j, angle in enumerate(angles):
             ok &= lower[j] <= angle
             ok &= angle <= upper[j]
-        return ok, angles
+        return ok
+
+    @functools.cached_property
+    def _offsets_zero(self) -> bool:
+        """Do both legs' hip pitch axes lie on the hip frame (zero offsets)?"""
+        return all(leg.hip_offset == (0.0, 0.0) for leg in self.legs.values())
+
+    @functools.cached_property
+    def _limits_alike(self) -> tuple[tuple[float, float], ...] | None:
+        """Per joint (hip, knee, ankle) its (lower - slack, upper + slack) [rad] if both legs share them, else None."""
+        _, _, lower, upper, _ = self._both_legs
+        if any(lo[0, 0] != lo[1, 0] or hi[0, 0] != hi[1, 0] for lo, hi in zip(lower, upper, strict=True)):
+            return None
+        return tuple((float(lo[0, 0]), float(hi[0, 0])) for lo, hi in zip(lower, upper, strict=True))
 
     @functools.cached_property
     def _both_legs(self) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...], tuple[np.ndarray, ...], tuple]:

@@ -285,10 +285,16 @@ class _Search:
     """
 
     def __init__(
-        self, ground: Ground, ts: np.ndarray, above: float, margin: float, foothold: float, reach: Reach | None
+        self,
+        ground: Ground,
+        times: tuple[np.ndarray, bool],
+        above: float,
+        margin: float,
+        foothold: float,
+        reach: Reach | None,
     ) -> None:
+        ts, self.ordered = times  # the sample times [s], and whether they are sorted (else as Profile.position)
         self.ts, self.times, self.xs, self.x, self.d = ts, ts.tolist(), ground.xs, ground.x, ground.d
-        self.ordered = not bool((ts[1:] < ts[:-1]).any())  # else positions as Profile.position has them
         need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
         need -= 1e-9
         # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
@@ -345,16 +351,19 @@ class _Search:
         return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
 
 
-def sample_times(t0: float, t1: float) -> np.ndarray:
-    """``np.linspace(t0, t1, _SAMPLES)`` [s], bit for bit, without its call overhead: the same arithmetic
-    (0, 1, 2 ... times the step (t1 - t0) / (_SAMPLES - 1), plus t0; the last one t1)."""
+def sample_times(t0: float, t1: float) -> tuple[np.ndarray, bool]:
+    """(``np.linspace(t0, t1, _SAMPLES)`` [s], bit for bit, whether they are sorted), without linspace's call
+    overhead: the same arithmetic (0, 1, 2 ... times the step (t1 - t0) / (_SAMPLES - 1), plus t0; the last
+    one t1). With a step > 0 the times before the last are sorted (rounding is monotone)."""
     step = (t1 - t0) / (_SAMPLES - 1)
-    if step == 0.0 or not math.isfinite(step):
-        return np.linspace(t0, t1, _SAMPLES)
+    if not step > 0.0 or not math.isfinite(step):
+        ts = np.linspace(t0, t1, _SAMPLES)
+        return ts, not bool((ts[1:] < ts[:-1]).any())
     ts = _GRID * step
     ts += t0
+    ordered = float(ts[-2]) <= t1
     ts[-1] = t1
-    return ts
+    return ts, ordered
 
 
 _GRID = np.arange(_SAMPLES, dtype=float)

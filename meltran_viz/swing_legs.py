@@ -7,6 +7,7 @@ profile and the parameters, and changes nothing but its own cache of the sensed 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -100,7 +101,7 @@ class SwingLegs:
             z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
             if line_out is not None and len(t) and float(t.max()) > t_mid:  # else the blend changes nothing
                 after = t > t_mid
-                s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
+                s = np.ones(len(t)) if blend <= 0.0 else np.minimum(np.maximum((t - t_mid) / blend, 0.0), 1.0)
                 w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
                 z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
                 z = np.where(after, z + w * (z_out - z), z)
@@ -109,10 +110,7 @@ class SwingLegs:
             cache[key] = out.T
             return out.T
 
-        tilt = self.params.pitch_error
-        cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
-        pitch = np.array([a for a, _ in cases])[:, None, None]  # (cases, 1, 1) [rad]
-        shift = np.array([dx for _, dx in cases])[:, None, None]  # (cases, 1, 1) [m]
+        pitch, shift = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
@@ -123,3 +121,11 @@ class SwingLegs:
 
         r_min, r_max = self.model.reach
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
+
+
+@functools.lru_cache(maxsize=8)
+def _reach_cases(tilt: float) -> tuple[np.ndarray, np.ndarray]:
+    """The cases the joint limits are checked in: body pitch +-tilt [rad] and the hip shifted by +-_REACH_SLACK
+    [m], as (cases, 1, 1) arrays (not to be written to: they are shared)."""
+    cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
+    return np.array([a for a, _ in cases])[:, None, None], np.array([dx for _, dx in cases])[:, None, None]
