@@ -20,6 +20,7 @@ from __future__ import annotations
 import bisect
 import functools
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -204,8 +205,8 @@ class SwingPath:
         times' order checked once for both."""
         t = np.asarray(t, dtype=float)
         out = np.empty((2, len(t)))
-        if t.ndim == 1 and not bool((t[1:] < t[:-1]).any()):
-            times = t.tolist()
+        times = t.tolist() if t.ndim == 1 else []
+        if t.ndim == 1 and not any(map(operator.lt, times[1:], times[:-1])):  # (t[1:] < t[:-1]).any(), for few
             out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
         else:
             out[0], out[1] = self.x.position(t), self.z.position(t)

@@ -45,7 +45,8 @@ class SwingLegs:
         known_x, known_z = self._sensed
         px, pz = self.map.profile_between(lo, hi)
         if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:  # no known point near (they are sorted):
-            ground = Ground(np.array(px, dtype=float), np.array(pz, dtype=float), self.model.d)  # sorted already
+            n = len(px)
+            ground = Ground(np.fromiter(px, float, n), np.fromiter(pz, float, n), self.model.d)  # sorted already
             ground.__dict__["xs"] = px  # Ground.xs, cached: the same floats
             return ground
         near = (known_x >= lo) & (known_x <= hi)
@@ -100,11 +101,13 @@ class SwingLegs:
             x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
             z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
             if line_out is not None and len(t) and float(t.max()) > t_mid:  # else the blend changes nothing
-                after = t > t_mid
-                s = np.ones(len(t)) if blend <= 0.0 else np.minimum(np.maximum((t - t_mid) / blend, 0.0), 1.0)
+                if blend <= 0.0:
+                    s = np.where(t > t_mid, 1.0, 0.0)
+                else:
+                    s = np.minimum(np.maximum((t - t_mid) / blend, 0.0), 1.0)  # 0 up to t_mid
                 w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
                 z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
-                z = np.where(after, z + w * (z_out - z), z)
+                z = z + w * (z_out - z)  # where w is 0, z + 0 (or -0) is z: the blend starts after t_mid
             out = np.empty((2, len(t)))  # (N, 2) as its transpose: the x and z columns are contiguous
             out[0], out[1] = x, z
             cache[key] = out.T

@@ -1,10 +1,13 @@
 """The swing path search of meltran_viz/swing.py as it was before issue 9 (commit 11e9b8e), kept verbatim as the
-reference the faster search must reproduce bit for bit (tests/test_swing_search.py)."""
+reference the faster search must reproduce bit for bit (tests/test_swing_search.py); and the walker's leg reach
+(``reach``: the planned hip and the joint-limit check) as it was before the second round of issue 9."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -270,3 +273,50 @@ def land_path(
             if _fits(path, ts, ground, above, margin, x1, reach):
                 return path
     return path  # the most cautious timing; the verdict judges it against the true ground
+
+
+_REACH_SLACK = 0.004  # [m] meltran_viz/swing_legs.py's
+
+
+def reach(legs: Any, sp: Any) -> Reach:
+    """``SwingLegs._reach`` of meltran_viz/swing_legs.py as it was before issue 9 (commit ca0f537), kept
+    verbatim but for the joint check's IK, which is the reference IK (tests/ik_reference.py)."""
+    from tests import ik_reference
+
+    orbit, blend, line_out = sp.orbit, legs.params.line_blend, sp.line_out if sp.planned else None
+    hold = orbit.t_bar if sp.rest_until is not None else math.inf
+    t_mid = sp.t_plan
+
+    line_in = sp.line_in
+    cache: dict[tuple[float, float, int], np.ndarray] = {}
+
+    def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised; the swing asks again for the same times
+        key = (float(t[0]), float(t[-1]), len(t)) if len(t) else (0.0, 0.0, 0)
+        hit = cache.get(key)
+        if hit is not None:
+            return hit
+        tau = (np.minimum(t, hold) - orbit.t_bar) / orbit.t_c
+        x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
+        z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
+        if line_out is not None:
+            after = t > t_mid
+            s = np.ones(len(t)) if blend <= 0.0 else np.clip((t - t_mid) / blend, 0.0, 1.0)
+            w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+            z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
+            z = np.where(after, z + w * (z_out - z), z)
+        cache[key] = out = np.stack([x, z], axis=1)
+        return out
+
+    def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
+        n = len(soles)
+        tilt = legs.params.pitch_error
+        cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
+        support = np.tile((sp.x, sp.z_true), (n * len(cases), 1))
+        many = np.tile(soles, (len(cases), 1))
+        left, right = (many, support) if sp.foot == "right" else (support, many)
+        shifted = np.concatenate([hips + np.array((dx, 0.0)) for _, dx in cases])
+        pitch = np.repeat([a for a, _ in cases], n)
+        return bool(ik_reference.configurations(legs.model, shifted, pitch, left, right)[1] == len(pitch))
+
+    r_min, r_max = legs.model.reach
+    return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, legs.model.ankle_height, joints)

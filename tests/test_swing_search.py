@@ -13,7 +13,9 @@ from hypothesis import strategies as st
 import meltran_viz.swing_legs as swing_legs
 from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
-from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, land_path, lift_path
+from meltran_viz.robot import MeltranModel
+from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, land_path, lift_path, sample_times
+from meltran_viz.swing_legs import SwingLegs
 from meltran_viz.walk import Walker, default_model
 from tests import ik_reference
 from tests import swing_reference as ref
@@ -175,3 +177,149 @@ def test_search_agrees_with_the_reference_at_the_clearance_boundary(i: int, delt
             lift_path((0.0, 0.0), 0.15, 0.0, 0.4, Ground(gx, gz, 0.001), 0.0, 0.02, 0.03, None, strict),
             ref.lift_path((0.0, 0.0), 0.15, 0.0, 0.4, ref.Ground(gx, gz, 0.001), 0.0, 0.02, 0.03, None, strict),
         )
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    t0=st.floats(-5.0, 100.0),
+    span=st.one_of(st.floats(-1.0, 2.0), st.sampled_from([0.0, 1e-300, 5e-324, -1e-12, 1e-15])),
+)
+def test_sample_times_are_linspace_bit_for_bit(t0: float, span: float) -> None:
+    """swing.sample_times(t0, t1) is np.linspace(t0, t1, 60) exactly (steps > 0, = 0, < 0, denormal) and says
+    rightly whether the times are sorted."""
+    t1 = t0 + span
+    ts, ordered = sample_times(t0, t1)
+    assert np.array_equal(ts, np.linspace(t0, t1, 60))
+    assert ordered == (not bool((ts[1:] < ts[:-1]).any()))
+
+
+def test_swing_sample_equals_the_reference_on_few_unsorted_and_outside_times() -> None:
+    """SwingPath.sample equals the reference's on one to three times (the Python-float path), unsorted times
+    (the mask path), times before and after the half swing, and an empty array."""
+    rng = np.random.default_rng(5)
+    ground = Ground(np.linspace(-0.2, 0.6, 300), np.zeros(300), 0.04)
+    old_g = ref.Ground(ground.x, ground.z, 0.04)
+    new = lift_path((0.0, 0.0), 0.15, 0.0, 0.4, ground, 0.0, 0.02, 0.03)
+    old = ref.lift_path((0.0, 0.0), 0.15, 0.0, 0.4, old_g, 0.0, 0.02, 0.03)
+    assert new is not None and old is not None
+    land_new = land_path(new.state(0.4), (0.3, 0.0), 0.4, 0.8, ground, 0.0, 0.02, 0.03)
+    land_old = ref.land_path(old.state(0.4), (0.3, 0.0), 0.4, 0.8, old_g, 0.0, 0.02, 0.03)
+    for a, b in ((new, old), (land_new, land_old)):
+        for n in (0, 1, 2, 3, 4, 17):
+            for t in (np.sort(rng.uniform(-0.1, 0.9, n)), rng.uniform(-0.1, 0.9, n), np.full(n, 0.4)):
+                assert np.array_equal(a.sample(t), b.sample(t))
+
+
+class _CheckedReach:
+    """``SwingLegs._reach`` asserting, on every call of its hip and joint check, that the reference's
+    (tests/swing_reference.py) answers the same; the joint check also on soles moved off the searched ones."""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng, self.hips, self.verdicts = rng, 0, {True: 0, False: 0}
+        self.fast = SwingLegs._reach
+
+    def __call__(self, legs: SwingLegs, sp):  # type: ignore[no-untyped-def]
+        new, old = self.fast(legs, sp), ref.reach(legs, sp)
+        assert (new.r_min, new.r_max, new.ankle) == (old.r_min, old.r_max, old.ankle)
+        assert new.joints is not None and old.joints is not None
+
+        def hip(t: np.ndarray) -> np.ndarray:
+            a = new.hip(t)
+            assert np.array_equal(a, old.hip(t))
+            self.hips += 1
+            return a
+
+        def joints(hips: np.ndarray, soles: np.ndarray) -> bool:
+            for moved in (soles, soles + self.rng.normal(0.0, 0.08, soles.shape)):
+                verdict = new.joints(hips, moved)  # type: ignore[misc]
+                assert verdict == old.joints(hips, moved)  # type: ignore[misc]
+                self.verdicts[verdict] += 1
+            return new.joints(hips, soles)  # type: ignore[misc]
+
+        return Reach(hip, new.r_min, new.r_max, new.ankle, joints)
+
+
+@pytest.mark.parametrize(
+    ("name", "pitch_error"), [("paper_stairs", 0.0), ("stepping", 0.02), ("random", 0.0), ("random", 0.05)]
+)
+def test_walks_reach_equals_the_reference(name: str, pitch_error: float, monkeypatch: pytest.MonkeyPatch) -> None:
+    """In walks (with and without a body-pitch error), the planned hip the swing checks its reach against is
+    the reference's bit for bit, and the joint-limit verdict is the reference's, on the searched soles and on
+    soles moved off them (both verdicts occur)."""
+    checked = _CheckedReach(np.random.default_rng(2))
+    monkeypatch.setattr(SwingLegs, "_reach", lambda legs, sp: checked(legs, sp))
+    if name == "random":
+        terrain = Terrain.random(11, length=6.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
+    else:
+        terrain = Terrain.load(preset_path(name))
+    Walker(terrain, WalkParams(pitch_error=pitch_error), seed=1).run()
+    assert checked.hips > 10 and checked.verdicts[True] > 10 and checked.verdicts[False] > 0
+
+
+def _generic(model: MeltranModel) -> MeltranModel:
+    """The model with its IK's general paths forced: hip offsets treated as nonzero, limits as per leg."""
+    model.__dict__["_offsets_zero"] = False
+    model.__dict__["_limits_alike"] = None
+    return model
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(1, 120), spread=st.sampled_from([0.02, 0.15, 0.6]))
+def test_ik_general_paths_equal_the_reference(seed: int, n: int, spread: float) -> None:
+    """With the shortcuts for zero hip offsets and legs of equal limits switched off, configurations still
+    returns the reference's q and first bad index, and within_limits (in the swing's (cases, 2, N) layout) its
+    verdict; with them on, within_limits is the reference's verdict too."""
+    rng = np.random.default_rng(seed)
+    hip = np.column_stack([rng.uniform(-0.1, 0.1, n), rng.uniform(0.2, 0.35, n)])
+    pitch = rng.uniform(-0.3, 0.3, n) * (rng.uniform(size=n) < 0.7)
+    left = np.column_stack([rng.normal(0.0, spread, n), rng.normal(0.0, spread / 4, n)])
+    right = np.column_stack([rng.normal(0.0, spread, n), rng.normal(0.0, spread / 4, n)])
+    q_ref, bad_ref = ik_reference.configurations(default_model(), hip, pitch, left, right)
+    generic = _generic(MeltranModel())
+    q, bad = generic.configurations(hip, pitch, left, right)
+    assert bad == bad_ref and np.array_equal(q, q_ref)
+    cases = np.array([-0.02, 0.0, 0.02])[:, None, None]
+    many = np.tile(hip, (3, 1))
+    expected = ik_reference.configurations(default_model(), many, np.repeat(cases[:, 0, 0], n), np.tile(left, (3, 1)),
+                                           np.tile(right, (3, 1)))[1] == 3 * n  # fmt: skip
+    sx, sz = np.stack([left[:, 0], right[:, 0]]), np.stack([left[:, 1], right[:, 1]])
+    for model in (generic, default_model()):
+        assert model.within_limits(hip[:, 0] + 0.0 * cases, hip[:, 1], cases, sx, sz) == expected
+
+
+def _soles_at_angles(model: MeltranModel, hip: np.ndarray, pitch: np.ndarray, thigh: np.ndarray, knee: np.ndarray):  # type: ignore[no-untyped-def]
+    """Flat soles (N, 2) [m] putting one leg at world thigh angle ``thigh`` and knee angle ``knee`` [rad]
+    (forward kinematics: ankle = hip + l1 u(thigh) + l2 u(thigh + knee), u(phi) = (-sin phi, -cos phi))."""
+    ax = hip[:, 0] - model.thigh * np.sin(thigh) - model.shank * np.sin(thigh + knee)
+    az = hip[:, 1] - model.thigh * np.cos(thigh) - model.shank * np.cos(thigh + knee)
+    return np.column_stack([ax, az - model.ankle_height])
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(1, 90), generic=st.booleans())
+def test_ik_verdicts_at_the_joint_limits(seed: int, n: int, generic: bool) -> None:
+    """Soles placed by forward kinematics at joint angles around every limit (hip, knee and ankle, each side,
+    within 0.05 rad; about half the instants are past one): configurations' first bad index and q, and
+    within_limits' verdict, are the reference's, with the shortcuts (zero hip offsets, equal limits) on and off."""
+    model = _generic(MeltranModel()) if generic else default_model()
+    rng = np.random.default_rng(seed)
+    leg = model.legs["left"]
+    hip = np.column_stack([rng.uniform(-0.1, 0.1, n), rng.uniform(0.2, 0.35, n)])
+    pitch = rng.uniform(-0.1, 0.1, n) * (rng.uniform(size=n) < 0.5)
+    which = rng.integers(0, 6, n)  # the limit each instant sits near: hip, knee, ankle x lower, upper
+    near = np.array([leg.lower[j // 2] if j % 2 == 0 else leg.upper[j // 2] for j in which])
+    off = rng.uniform(-0.05, 0.05, n)
+    knee = np.where(which // 2 == 1, near + off, rng.uniform(0.3, 1.5, n))
+    hip_angle = np.where(which // 2 == 0, near + off, rng.uniform(-0.5, 0.3, n))
+    thigh = np.where(which // 2 == 2, -(near + off) - knee, hip_angle + pitch)  # ankle = -(thigh + knee)
+    left = _soles_at_angles(model, hip, pitch, thigh, knee)
+    right = _soles_at_angles(model, hip, pitch, pitch - 0.4, np.full(n, 0.8))  # well within its limits
+    q, bad = model.configurations(hip, pitch, left, right)
+    q_ref, bad_ref = ik_reference.configurations(default_model(), hip, pitch, left, right)
+    assert bad == bad_ref and np.array_equal(q, q_ref)
+    sx, sz = np.stack([left[:, 0], right[:, 0]]), np.stack([left[:, 1], right[:, 1]])
+    for k in range(n):  # each instant alone: its own verdict
+        one = ik_reference.configurations(default_model(), hip[k : k + 1], pitch[k : k + 1], left[k : k + 1],
+                                          right[k : k + 1])[1] == 1  # fmt: skip
+        assert model.within_limits(hip[k : k + 1, 0], hip[k : k + 1, 1], pitch[k : k + 1], sx[:, k : k + 1],
+                                   sz[:, k : k + 1]) == one  # fmt: skip
