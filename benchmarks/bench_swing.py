@@ -1,11 +1,18 @@
 """Speed of the swing path search and the leg IK (issue 9), against the versions kept in tests/ as references.
 
-Run from the checkout, by hand: ``python benchmarks/bench_swing.py [--repeats N]``. It walks the 20 m course of
-``bench_walk.py`` once, recording every half-swing search the walker asks for (its sensed ground, reach and
-joint checks), then replays them all with ``swing.lift_path``/``land_path`` and with the reference search
-(tests/swing_reference.py), interleaved; and times ``MeltranModel.configurations`` against the reference
-(tests/ik_reference.py) on the reach check's 240 rows. Prints CPU (``time.process_time``) and wall time, median
-and range over the repeats, and the ratios; exits 1 if a replayed search chooses another path than the reference.
+Run from the checkout, by hand: ``python benchmarks/bench_swing.py [--repeats N]``. It
+
+- walks the 20 m course of ``bench_walk.py`` (the planner called inline, as it costs the same in its thread)
+  and times what the swing and the IK cost inside it: the walker's two half-swing searches with their glue
+  (``SwingLegs._lift``/``_land``: the sensed ground, the reach, the search), and the recorder's leg IK
+  (``MeltranModel.configurations``) and swing soles (``SwingPath.sample``); ``--in-walk`` prints only this;
+- replays every half-swing search of that walk (its sensed ground, reach and joint checks) with
+  ``swing.lift_path``/``land_path`` and with the reference search (tests/swing_reference.py), interleaved;
+- times ``MeltranModel.configurations`` against the reference (tests/ik_reference.py) on 240 rows, and the
+  joint-limit check of a search (``within_limits`` in the swing's layout) against the reference's.
+
+Prints CPU (``time.process_time``) and wall time, median and range over the repeats, and the ratios; exits 1 if
+a replayed search chooses another path than the reference.
 """
 
 from __future__ import annotations
@@ -71,10 +78,69 @@ def _spread(values: list[float], unit: float, fmt: str) -> str:
     return f"{statistics.median(v):{fmt}} [{min(v):{fmt}}, {max(v):{fmt}}]"
 
 
+def in_walk(repeats: int) -> None:
+    """Print the CPU the swing and the IK take inside the 20 m walk, and the walk's, median [range]."""
+    import meltran_viz.decisions as decisions
+    from meltran_viz import robot
+
+    parts: dict[str, list[float]] = {}
+    spent: dict[str, float] = {}
+    inside = [0]
+
+    def timed(owner: object, name: str, key: str) -> Callable[[], None]:
+        f = getattr(owner, name)
+
+        def g(*a: object, **k: object) -> object:
+            if inside[0]:  # the reach check's IK inside a search counts as the search's
+                return f(*a, **k)
+            inside[0] += 1
+            cpu = time.process_time()
+            try:
+                return f(*a, **k)
+            finally:
+                spent[key] = spent.get(key, 0.0) + time.process_time() - cpu
+                inside[0] -= 1
+
+        setattr(owner, name, g)
+        return lambda: setattr(owner, name, f)
+
+    call_planner = decisions.call_planner
+    decisions.call_planner = lambda planner, name, view, limit: planner(view)  # type: ignore[assignment]
+    undo = [
+        timed(swing_legs.SwingLegs, "_lift", "search + glue (lift)"),
+        timed(swing_legs.SwingLegs, "_land", "search + glue (land)"),
+        timed(robot.MeltranModel, "configurations", "recorder IK"),
+        timed(swing.SwingPath, "sample", "recorder soles"),
+    ]
+    try:
+        terrain = course(20.0)
+        for _ in range(repeats):
+            spent.clear()
+            cpu = time.process_time()
+            walker = Walker(terrain, PARAMS, seed=1)
+            walker.run()
+            walk = time.process_time() - cpu
+            spent["swing and IK, all"] = sum(spent.values())
+            spent["the whole walk"] = walk
+            for key, value in spent.items():
+                parts.setdefault(key, []).append(value)
+    finally:
+        decisions.call_planner = call_planner  # type: ignore[assignment]
+        for f in undo:
+            f()
+    print(f"inside the 20 m walk ({walker.t:.1f} s simulated, {len(walker.log.footholds)} footholds), CPU:")
+    for key, values in parts.items():
+        print(f"  {key:22}: {_spread(values, 1e3, '.1f')} ms")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--in-walk", action="store_true", help="only the CPU of the swing and IK inside the walk")
     args = parser.parse_args()
+    in_walk(args.repeats)
+    if args.in_walk:
+        return 0
     calls = record()
     times: dict[str, tuple[list[float], list[float]]] = {"new": ([], []), "reference": ([], [])}
     same = True
@@ -115,9 +181,43 @@ def main() -> int:
     print(
         f"configurations CPU, reference / new: {statistics.median(ik['reference']) / statistics.median(ik['new']):.2f}"
     )
+    limits(args.repeats)
     if not same:
         print("REGRESSION: a search chose another path than the reference")
     return 0 if same else 1
+
+
+def limits(repeats: int) -> None:
+    """Time the joint-limit check of the walker's searches (the reach's ``joints``) against the reference's
+    (tests/swing_reference.py ``reach``), on the hips and soles of every check the 20 m walk makes."""
+    checks: list[tuple[object, object, np.ndarray, np.ndarray]] = []
+    fast = swing_legs.SwingLegs._reach
+
+    def keep(legs: swing_legs.SwingLegs, sp: object) -> swing.Reach:
+        new, old = fast(legs, sp), ref.reach(legs, sp)  # type: ignore[arg-type]
+
+        def joints(hips: np.ndarray, soles: np.ndarray) -> bool:
+            checks.append((new.joints, old.joints, hips, soles))
+            return new.joints(hips, soles)  # type: ignore[misc]
+
+        return swing.Reach(new.hip, new.r_min, new.r_max, new.ankle, joints)
+
+    swing_legs.SwingLegs._reach = keep  # type: ignore[method-assign,assignment]
+    try:
+        Walker(course(20.0), PARAMS, seed=1).run()
+    finally:
+        swing_legs.SwingLegs._reach = fast  # type: ignore[method-assign]
+    cpu: dict[str, list[float]] = {"new": [], "reference": []}
+    for _ in range(repeats):
+        for name, k in (("new", 0), ("reference", 1)):
+            start = time.process_time()
+            for c in checks:
+                c[k](c[2], c[3])  # type: ignore[operator]
+            cpu[name].append((time.process_time() - start) / len(checks))
+    for name, values in cpu.items():
+        print(f"joint-limit check of a search ({len(checks)}), {name:9}: CPU {_spread(values, 1e6, '.1f')} us")
+    ratio = statistics.median(cpu["reference"]) / statistics.median(cpu["new"])
+    print(f"joint-limit check CPU, reference / new: {ratio:.2f}")
 
 
 if __name__ == "__main__":
