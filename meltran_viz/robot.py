@@ -69,8 +69,8 @@ def _xz(v: np.ndarray) -> tuple[float, float]:
 def _extremes(a: np.ndarray) -> tuple[float, float]:
     """(min, max) of an array, NaN if it holds one (argmin/argmax find the first NaN), by index: cheaper than
     a.min() and a.max()."""
-    flat = a.reshape(-1)
-    return float(flat[flat.argmin()]), float(flat[flat.argmax()])
+    flat = a.ravel()
+    return flat.item(flat.argmin()), flat.item(flat.argmax())
 
 
 def _columns(indices: object) -> slice | list[int]:
@@ -464,16 +464,28 @@ class MeltranModel:
         return float(c[0] - hx), float(c[2] - hz)
 
     def sensor_poses(self, hip: np.ndarray, pitch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``sensor_pose`` for N instants: (origins (N, 2), beam directions (N, 2)), bit for bit the same numbers."""
-        if np.any(pitch):
-            c = np.array([math.cos(a) for a in pitch.tolist()])
-            s = np.array([math.sin(a) for a in pitch.tolist()])
-        else:
-            c, s = np.ones(len(pitch)), np.zeros(len(pitch))
+        """``sensor_pose`` for N instants: (origins (N, 2), beam directions (N, 2)), bit for bit the same numbers.
+
+        An upright body (every pitch 0: cos 1, sin 0) turns nothing: the same sums with scalar 1.0 and 0.0,
+        and the beam is one direction for all."""
+        pitch = np.asarray(pitch, dtype=float)
         px, pz = self._sensor_in_hip
         bx, bz = self._beam_in_hip
-        origins = np.column_stack((hip[:, 0] + c * px + s * pz, hip[:, 1] - s * px + c * pz))
-        downs = np.column_stack((c * bx + s * bz, -s * bx + c * bz))
+        n = len(pitch)
+        origins, downs = np.empty((n, 2)), np.empty((n, 2))
+        if not pitch.any():
+            c, s = 1.0, 0.0
+            origins[:, 0] = hip[:, 0] + c * px + s * pz
+            origins[:, 1] = hip[:, 1] - s * px + c * pz
+            downs[:] = (c * bx + s * bz, -s * bx + c * bz)
+            return origins, downs
+        angles = pitch.tolist()
+        cs = np.array([math.cos(a) for a in angles])
+        sn = np.array([math.sin(a) for a in angles])
+        origins[:, 0] = hip[:, 0] + cs * px + sn * pz
+        origins[:, 1] = hip[:, 1] - sn * px + cs * pz
+        downs[:, 0] = cs * bx + sn * bz
+        downs[:, 1] = -sn * bx + cs * bz
         return origins, downs
 
     def sensor_pose(self, hip: tuple[float, float], pitch: float) -> SensorPose:

@@ -269,3 +269,21 @@ def test_threads_sharing_one_model_get_their_own_workspace() -> None:
     for t in threads:
         t.join(timeout=60)
     assert not wrong
+
+
+@pytest.mark.parametrize("kind", ["upright", "mixed", "tilted", "empty"])
+def test_sensor_poses_are_sensor_pose_bit_for_bit(kind: str) -> None:
+    """MeltranModel.sensor_poses gives, at every instant, exactly sensor_pose's origin and beam direction:
+    with the body upright throughout (the scalar path), partly tilted, tilted throughout, and for no instant."""
+    model = MeltranModel()
+    rng = np.random.default_rng(4)
+    n = 0 if kind == "empty" else 40
+    hips = np.column_stack((rng.uniform(-0.4, 2.0, n), rng.uniform(0.2, 0.5, n)))
+    pitch = {"upright": np.zeros(n), "tilted": rng.uniform(-0.1, 0.1, n), "empty": np.zeros(0)}.get(
+        kind, np.where(rng.random(n) < 0.5, 0.0, rng.uniform(-0.1, 0.1, n))
+    )
+    origins, downs = model.sensor_poses(hips, pitch)
+    assert origins.shape == downs.shape == (n, 2)
+    for i, (hip, p) in enumerate(zip(hips.tolist(), pitch.tolist(), strict=True)):
+        pose = model.sensor_pose((hip[0], hip[1]), p)
+        assert (tuple(origins[i]), tuple(downs[i])) == (pose.origin, pose.down)
