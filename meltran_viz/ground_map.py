@@ -201,7 +201,9 @@ class GroundMap:
         ground. A proposed step is avoided like a confirmed one until judged.
         """
         cx, cz = self._chain_x, self._chain_z
-        if cx and self._holes.echo(abs(x - cx[-1])):
+        bridged = bool(cx) and self._holes.echo(abs(x - cx[-1]))
+        self._steps.dropout = self._holes.rate()
+        if bridged:
             a, b = min(x, cx[-1]), max(x, cx[-1])
             if self._scanned.add(a, b):
                 self._refresh(a - self._r, b + self._r)

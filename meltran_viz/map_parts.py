@@ -29,7 +29,8 @@ from itertools import accumulate
 from .intervals import Interval, IntervalSet
 
 PAD = 1e-6  # [m] a local update of M reaches this much past the ground that changed
-CONFIRM_WINDOW = 0.07  # [m] how far from a proposed step the heights judged on each side may lie
+CONFIRM_WINDOW = 0.07  # [m] how far from a proposed step the heights judged on each side may lie (no dropouts)
+MAX_CONFIRM_WINDOW = 0.14  # [m] the farthest that window widens when readings are lost (``StepJudge.window``)
 CONFIRM_SAMPLES = 12  # [-] heights judged on each side (the nearest), needed before a proposed step is judged
 RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
@@ -156,13 +157,14 @@ class StepJudge:
     would wait forever; it is judged against z (the tread it lies on).
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout")
 
     def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
         self.known = known
         self.level = CONFIRM_LEVEL * threshold  # [m]
         self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
         self.sigma = 0.0  # [m] the range noise the robot measured (``NoiseGauge``), set by the map
+        self.dropout = 0.0  # [-] the share of readings the robot measured lost (``HoleRule.rate``), set by the map
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
         self.proposed = 0  # [-] proposals made so far
@@ -170,7 +172,14 @@ class StepJudge:
     @staticmethod
     def reach(bracket: float) -> float:
         """How far [m] from the newest sample a verdict may move the step's bracket (wide up to ``bracket``)."""
-        return CONFIRM_WINDOW + RELOCATE + bracket
+        return MAX_CONFIRM_WINDOW + RELOCATE + bracket
+
+    @property
+    def window(self) -> float:
+        """How far [m] from a proposal the judged heights may lie: ``CONFIRM_WINDOW`` over the share of readings
+        that echo, so that as many heights are expected there as without dropouts (at 20 % lost, the 7 cm
+        window holds 13 echoes on average against the 14 a verdict needs: most proposals waited forever)."""
+        return min(CONFIRM_WINDOW / (1.0 - min(self.dropout, 0.5)), MAX_CONFIRM_WINDOW)
 
     def propose(self, lo: float, hi: float) -> bool:
         """Add the jump between samples lo and hi [m]; False if it was already proposed."""
@@ -191,9 +200,10 @@ class StepJudge:
             return []
         decided: list[tuple[Interval, Interval | None]] = []
         kept: list[Interval] = []
+        w = self.window
         for lo, hi in self.pending:
             verdict: Interval | None | bool = False
-            if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW:
+            if lo - w <= x <= hi + w:
                 verdict = self._verdict(lo, hi, xs, zs)
             if verdict is False:
                 kept.append((lo, hi))
@@ -218,10 +228,10 @@ class StepJudge:
         its spread (from the measured noise ``sigma``) of the best, less the
         ``slack`` the landing margin already covers: without noise, the best alone.
         """
-        k = CONFIRM_SAMPLES
-        i0, i1 = bisect_left(xs, lo - CONFIRM_WINDOW), bisect_right(xs, hi + CONFIRM_WINDOW)
+        k, w = CONFIRM_SAMPLES, self.window
+        i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
-        if self.known is not None and lo - CONFIRM_WINDOW < self.known[0] <= hi and first - i0 < k + 2:
+        if self.known is not None and lo - w < self.known[0] <= hi and first - i0 < k + 2:
             return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
