@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from bisect import bisect_left, bisect_right
+from bisect import bisect_left, bisect_right, insort
 from itertools import accumulate
 
 from .intervals import Interval, IntervalSet
@@ -157,7 +157,7 @@ class StepJudge:
     would wait forever; it is judged against z (the tread it lies on).
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout")
+    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout", "_starts", "_ends")
 
     def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
         self.known = known
@@ -168,6 +168,8 @@ class StepJudge:
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
         self.proposed = 0  # [-] proposals made so far
+        self._starts: list[float] = []  # [m] x_lo of every step confirmed so far, sorted
+        self._ends: list[float] = []  # [m] their x_hi, sorted
 
     @staticmethod
     def reach(bracket: float) -> float:
@@ -209,6 +211,9 @@ class StepJudge:
                 kept.append((lo, hi))
             else:
                 decided.append(((lo, hi), verdict if isinstance(verdict, tuple) else None))
+                if isinstance(verdict, tuple):
+                    insort(self._starts, verdict[0])
+                    insort(self._ends, verdict[1])
         if decided:
             self.pending = kept
             self.changes += len(decided)
@@ -255,11 +260,43 @@ class StepJudge:
             return None  # the heights change most farther away: a step there is judged on its own proposal
         if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
             return None
+        if self._one_tread(lo, hi, w, j, xs, zs):
+            return None
         tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
         best = -score(j)[0]
         near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+
+    def _one_tread(self, lo: float, hi: float, w: float, j: int, xs: list[float], zs: list[float]) -> bool:
+        """True if the step found at split j for the proposal (lo, hi) [m] is the edge of another tread.
+
+        The heights judged may reach past a step already confirmed near the
+        proposal (up to ``w`` [m] away); they lie on another tread, and a
+        proposal a few cm from a confirmed step, seeing part of it, was
+        confirmed as a second step. Judged again on the heights between the
+        confirmed steps alone (at least ``EARLY_SAMPLES`` a side, else the
+        step stands): no step if their trimmed means differ by under ``level``.
+        """
+        c0, c1 = self._tread(lo, hi, w, xs)
+        if c0 <= j - CONFIRM_SAMPLES and c1 >= j + CONFIRM_SAMPLES:
+            return False  # the heights judged lay on the two treads of this step alone
+        e = min(CONFIRM_SAMPLES, j - c0, c1 - j)
+        if e < EARLY_SAMPLES:
+            return False
+        return abs(_trimmed_mean(zs[j : j + e]) - _trimmed_mean(zs[j - e : j])) <= self.level
+
+    def _tread(self, lo: float, hi: float, w: float, xs: list[float]) -> tuple[int, int]:
+        """The index range of the heights within ``w`` [m] of the proposal (lo, hi) [m] and not past a step
+        already confirmed on either side; one confirmed within ``RELOCATE`` of it is the same step."""
+        lo_x, hi_x = lo - w, hi + w
+        i = bisect_right(self._ends, lo - RELOCATE) - 1  # the nearest confirmed step well behind the proposal
+        if i >= 0:
+            lo_x = max(lo_x, self._ends[i])
+        j = bisect_left(self._starts, hi + RELOCATE)  # the nearest one well ahead of it
+        if j < len(self._starts):
+            hi_x = min(hi_x, self._starts[j])
+        return bisect_left(xs, lo_x), bisect_right(xs, hi_x)
 
     def _against_known(self, lo: float, hi: float, after: list[float]) -> Interval | None:
         """The verdict on the proposal (lo, hi) [m] at the known tread's end, from the heights [m] past it."""
