@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.intervals import IntervalSet
+from meltran_viz.map_parts import StepJudge
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
 from meltran_viz.terrain import Segment
 from meltran_viz.walk import Walker
@@ -229,3 +230,39 @@ def test_every_sole_lands_in_m_as_it_is_at_touchdown_or_on_a_declared_last_step(
             chose = [d for d in result.log.decisions if d.t < f.t][-1]
             assert chose.kind == "stop" and "no foothold one step ahead" in chose.reason, (seed, f.x, chose)
             assert f is result.log.footholds[-1] and result.outcome == "stopped"
+
+
+def _judge_two_steps(dropout: float) -> tuple[list, list]:
+    """A StepJudge on heights 6 mm apart (what 20-30 % lost readings leave at 4.4 mm a reading): a 8 mm step
+    at 0.5 m, then on the upper tread a 4 mm dip (noise) at 0.53-0.556 m and 9 mm past it."""
+
+    def height(x: float) -> float:
+        return 0.0 if x < 0.5 else 0.008 if x < 0.53 else 0.004 if x < 0.556 else 0.009
+
+    xs = [round(0.302 + 0.006 * i, 6) for i in range(80)]
+    zs = [height(x) for x in xs]
+    judge = StepJudge(THRESHOLD)
+    judge.dropout = dropout
+    judge.propose(0.494, 0.5)
+    first = judge.judge(0.5, xs, zs)
+    judge.propose(0.554, 0.56)
+    return first, judge.judge(0.56, xs, zs)
+
+
+def test_the_judged_window_widens_with_the_dropout_rate_the_robot_measured() -> None:
+    """Without dropouts the judge takes heights within 7 cm of a proposal; at 25 % lost readings 7 cm holds
+    12 heights 6 mm apart, under the 14 a verdict needs, so the proposal waited forever (and stayed
+    inhibited); over the share of readings that echo (9.3 cm) it is judged, and the step is found."""
+    assert StepJudge(THRESHOLD).window == pytest.approx(0.07)
+    assert _judge_two_steps(0.0)[0] == []  # not enough heights: still waiting
+    assert _judge_two_steps(0.25)[0] == [((0.494, 0.5), (0.494, 0.5))]
+
+
+def test_a_proposal_next_to_a_confirmed_step_is_judged_on_its_own_tread() -> None:
+    """A proposal 5 cm past a confirmed 8 mm step, whose 12 heights behind reach back past that step, is no
+    second step when the heights of its own tread (from the confirmed step on) differ by under 1.5 eq (11)
+    thresholds: the step judged on both treads used to be confirmed (with 20 % dropouts and 2 mm noise,
+    such doubles cost the landing area past true steps)."""
+    first, second = _judge_two_steps(0.25)
+    assert first == [((0.494, 0.5), (0.494, 0.5))]
+    assert second == [((0.554, 0.56), None)]
