@@ -35,6 +35,8 @@ CONFIRM_SAMPLES = 12  # [-] heights judged on each side (the nearest), needed be
 RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
 CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
+CONFIRM_SIGMAS = 4.0  # [-] under measured noise a step also needs its sides to differ by this many spreads
+TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for normal noise and 12 heights
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
 LOCATE_SIGMAS = 2.0  # [-] a confirmed step spans every split whose difference of means is this close to the best
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
@@ -202,7 +204,7 @@ class StepJudge:
             return []
         decided: list[tuple[Interval, Interval | None]] = []
         kept: list[Interval] = []
-        w = self.window
+        w = MAX_CONFIRM_WINDOW if self.sigma > 0 else self.window  # a doubtful step is judged on more heights
         for lo, hi in self.pending:
             verdict: Interval | None | bool = False
             if lo - w <= x <= hi + w:
@@ -258,8 +260,15 @@ class StepJudge:
         j = min(splits, key=score)
         if j in (splits[0], splits[-1]):
             return None  # the heights change most farther away: a step there is judged on its own proposal
-        if abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j])) <= self.level:
+        diff = abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j]))
+        if diff <= self.level:
             return None
+        if diff <= self.sure_level(k):  # within the noise of the level: judged again on twice the heights
+            c0, c1 = self._tread(lo, hi, MAX_CONFIRM_WINDOW, xs)
+            if j - c0 < 2 * k or c1 - j < 2 * k:
+                return False  # not yet (or never: still avoided, as a confirmed step would be)
+            if abs(_trimmed_mean(zs[j : j + 2 * k]) - _trimmed_mean(zs[j - 2 * k : j])) <= self.level:
+                return None
         if self._one_tread(lo, hi, w, j, xs, zs):
             return None
         tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
@@ -267,6 +276,15 @@ class StepJudge:
         near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+
+    def sure_level(self, k: int) -> float:
+        """The difference [m] of two sides' trimmed means of k heights that makes a step surely: ``level``, or
+        under the measured noise ``CONFIRM_SIGMAS`` of its spread if that is more. The proposals come where
+        the noise already made the means differ, and the best of many splits is judged: at 3 mm against a
+        0.85 mm spread at 2 mm noise, false steps took the ground in a third of the stops under noise. A
+        difference between ``level`` and this is judged again on 2k heights a side (half the spread); not
+        rejected outright, as a 5 mm step measured under it would be missed."""
+        return max(self.level, CONFIRM_SIGMAS * TRIM_SPREAD * self.sigma * math.sqrt(2.0 / k))
 
     def _one_tread(self, lo: float, hi: float, w: float, j: int, xs: list[float], zs: list[float]) -> bool:
         """True if the step found at split j for the proposal (lo, hi) [m] is the edge of another tread.
