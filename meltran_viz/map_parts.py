@@ -208,7 +208,7 @@ class StepJudge:
         for lo, hi in self.pending:
             verdict: Interval | None | bool = False
             if lo - w <= x <= hi + w:
-                verdict = self._verdict(lo, hi, xs, zs)
+                verdict = self._verdict(lo, hi, x, xs, zs)
             if verdict is False:
                 kept.append((lo, hi))
             else:
@@ -221,7 +221,7 @@ class StepJudge:
             self.changes += len(decided)
         return decided
 
-    def _verdict(self, lo: float, hi: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
+    def _verdict(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """False: not enough heights yet; None: no step; else the bracket of the step, re-located.
 
         The step is placed at the split of the heights near the proposal that
@@ -234,8 +234,11 @@ class StepJudge:
         the splits whose difference of means lies within ``LOCATE_SIGMAS`` of
         its spread (from the measured noise ``sigma``) of the best, less the
         ``slack`` the landing margin already covers: without noise, the best alone.
+        The heights judged lie within ``CONFIRM_WINDOW`` of the proposal while
+        the newest sample x [m] does, within ``window`` once the sensor is past.
         """
-        k, w = CONFIRM_SAMPLES, self.window
+        k = CONFIRM_SAMPLES
+        w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
         i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
         if self.known is not None and lo - w < self.known[0] <= hi and first - i0 < k + 2:

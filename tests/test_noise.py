@@ -244,9 +244,9 @@ def _judge_two_steps(dropout: float) -> tuple[list, list]:
     judge = StepJudge(THRESHOLD)
     judge.dropout = dropout
     judge.propose(0.494, 0.5)
-    first = judge.judge(0.5, xs, zs)
+    first = judge.judge(0.58, xs, zs)  # the sensor is past the plain 7 cm window
     judge.propose(0.554, 0.56)
-    return first, judge.judge(0.56, xs, zs)
+    return first, judge.judge(0.64, xs, zs)
 
 
 def test_the_judged_window_widens_with_the_dropout_rate_the_robot_measured() -> None:
