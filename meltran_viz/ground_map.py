@@ -141,6 +141,7 @@ class GroundMap:
         self._inhibited = Cover()
         self._steps = StepJudge(step_threshold, margin, (known[1], known[2]))
         self._holes = HoleRule(max_gap)
+        self._steps.scanned = self._scanned
         self.noise = NoiseGauge()  # the range noise measured on the profile
         self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.

@@ -105,6 +105,13 @@ class Cover:
         k = 0 if lo == -math.inf else bisect_left(self._b, lo)
         return k, tuple(zip(self._a[k:], self._b[k:], strict=True))
 
+    def stretch(self, x: float) -> tuple[float, float]:
+        """The interval [m] holding x, its end +inf if it is the last (the scan goes on there); else (x, x)."""
+        i = bisect_right(self._a, x) - 1
+        if i < 0 or x > self._b[i]:
+            return (x, x)
+        return (self._a[i], self._b[i] if i + 1 < len(self._a) else math.inf)
+
     def covers(self, lo: float, hi: float) -> bool:
         """True if one interval of the union holds all of [lo, hi]."""
         i = bisect_right(self._a, lo) - 1
@@ -159,7 +166,9 @@ class StepJudge:
     would wait forever; it is judged against z (the tread it lies on).
     """
 
-    __slots__ = ("level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout", "_starts", "_ends")
+    __slots__ = (
+        "level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout", "scanned", "_starts", "_ends"
+    )  # fmt: skip
 
     def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
         self.known = known
@@ -170,6 +179,7 @@ class StepJudge:
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
         self.proposed = 0  # [-] proposals made so far
+        self.scanned: Cover | None = None  # the map's scanned ground: a hole in it ends the heights judged
         self._starts: list[float] = []  # [m] x_lo of every step confirmed so far, sorted
         self._ends: list[float] = []  # [m] their x_hi, sorted
 
@@ -243,6 +253,11 @@ class StepJudge:
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
         if self.known is not None and lo - w < self.known[0] <= hi and first - i0 < k + 2:
             return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
+        if self.scanned is not None:
+            a, b = self.scanned.stretch(0.5 * (lo + hi))
+            i0, i1 = max(i0, bisect_left(xs, a)), min(i1, bisect_right(xs, b))
+            if (first - i0 < k + 2 and a > lo - w) or (i1 - last < k + 2 and b < hi + w):
+                return self._short_tread(lo, hi, zs, min(k, first - i0, i1 - last), first, last)
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
             if e < EARLY_SAMPLES:
@@ -279,6 +294,24 @@ class StepJudge:
         near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+
+    def _short_tread(
+        self, lo: float, hi: float, zs: list[float], e: int, first: int, last: int
+    ) -> Interval | None | bool:
+        """The verdict on the proposal (lo, hi) [m] next to a hole in the scanned ground (a ditch, or readings
+        lost past ``HoleRule``'s bridge) with fewer heights than a full verdict needs between it and the hole.
+
+        Heights across a hole may lie on another tread: with them, such a proposal waited forever (with 2 mm
+        noise and 20 % dropouts, its band was the ground lost in 11 of 35 stops, all next to ditches). It is
+        judged on the ``e`` heights a side there are (at least ``EARLY_SAMPLES``), in place: no step if their
+        trimmed means differ by under ``level``, a step if by over ``sure_level(e)``; in between it waits.
+        """
+        if e < EARLY_SAMPLES:
+            return False
+        diff = abs(_trimmed_mean(zs[last : last + e]) - _trimmed_mean(zs[first - e : first]))
+        if diff <= self.level:
+            return None
+        return (lo, hi) if diff > self.sure_level(e) else False
 
     def sure_level(self, k: int) -> float:
         """The difference [m] of two sides' trimmed means of k heights that makes a step surely: ``level``, or

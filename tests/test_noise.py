@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.intervals import IntervalSet
-from meltran_viz.map_parts import StepJudge
+from meltran_viz.map_parts import Cover, StepJudge
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
 from meltran_viz.terrain import Segment
 from meltran_viz.walk import Walker
@@ -266,3 +266,27 @@ def test_a_proposal_next_to_a_confirmed_step_is_judged_on_its_own_tread() -> Non
     first, second = _judge_two_steps(0.25)
     assert first == [((0.494, 0.5), (0.494, 0.5))]
     assert second == [((0.554, 0.56), None)]
+
+
+def _judge_next_to_a_ditch(rise: float) -> list:
+    """A proposal 2.4 cm before a 4 cm ditch (heights 4 mm apart, the far tread 30 mm lower, both scanned),
+    its 7 heights up to the ditch ``rise`` [m] above the tread behind it."""
+    near = [round(0.302 + 0.004 * i, 6) for i in range(43)]  # up to the ditch at 0.47 m
+    far = [round(0.51 + 0.004 * i, 6) for i in range(23)]
+    xs = near + far
+    zs = [0.0 if x < 0.446 else rise for x in near] + [-0.03] * len(far)
+    scanned = Cover()
+    scanned.add(0.30, 0.47)
+    scanned.add(0.51, 0.60)
+    judge = StepJudge(THRESHOLD)
+    judge.scanned = scanned
+    judge.propose(0.442, 0.446)
+    return judge.judge(0.5, xs, zs)
+
+
+def test_a_proposal_next_to_a_ditch_is_judged_on_the_heights_before_the_ditch() -> None:
+    """Heights across a hole in the scanned ground lie on another tread: with them a proposal 2.4 cm before
+    a ditch waited forever, its band cutting M (11 of 35 stops under 2 mm + 20 % dropouts). Judged on the
+    7 heights before the ditch: no step on flat ground, a step where they rise 8 mm."""
+    assert _judge_next_to_a_ditch(0.0) == [((0.442, 0.446), None)]
+    assert _judge_next_to_a_ditch(0.008) == [((0.442, 0.446), (0.442, 0.446))]
