@@ -290,3 +290,22 @@ def test_a_proposal_next_to_a_ditch_is_judged_on_the_heights_before_the_ditch() 
     7 heights before the ditch: no step on flat ground, a step where they rise 8 mm."""
     assert _judge_next_to_a_ditch(0.0) == [((0.442, 0.446), None)]
     assert _judge_next_to_a_ditch(0.008) == [((0.442, 0.446), (0.442, 0.446))]
+
+
+def _judge_a_plateau(sigma: float) -> list:
+    """A proposal before 12 heights (4 mm apart) 3.2 mm above flat ground on both sides: on 12 heights a
+    side just over the 3 mm level, on 24 heights half of it; ``sigma`` [m] the noise the robot measured."""
+    xs = [round(0.2 + 0.004 * i, 6) for i in range(150)]
+    zs = [0.0032 if 0.504 <= x < 0.552 else 0.0 for x in xs]
+    judge = StepJudge(THRESHOLD)
+    judge.sigma = sigma
+    judge.propose(0.5, 0.504)
+    return judge.judge(0.56, xs, zs)
+
+
+def test_a_step_within_the_noise_of_the_level_is_judged_again_on_twice_the_heights() -> None:
+    """Under 2 mm measured noise, sides differing by 3.2 mm on 12 heights (under 4 spreads, 3.4 mm: the
+    proposals come where noise made the means differ) are judged again on 24 heights a side, where the
+    difference is 1.6 mm: no step. Without noise 3.2 mm over the level is a step, as before."""
+    assert _judge_a_plateau(0.002) == [((0.5, 0.504), None)]
+    assert _judge_a_plateau(0.0) == [((0.5, 0.504), (0.5, 0.504))]
