@@ -17,6 +17,10 @@ feet tolerate steps under 5 mm). Every sample ever sensed there counts,
 re-scans included, so going back over ground merges evidence instead of
 giving noise another chance. Until judged, a proposed step is avoided exactly
 like a confirmed one, so waiting changes nothing but what a rejection frees.
+With lost readings the judged window widens by the dropout rate the robot
+measured; the heights judged stay on the proposal's own tread (not past a
+confirmed step, not across a hole in the scanned ground); and under noise a
+difference within the noise of the level is judged again on twice the heights.
 """
 
 from __future__ import annotations
