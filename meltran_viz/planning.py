@@ -142,28 +142,59 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
     or a browser tab). CPU time, so that a busy machine that leaves a quick planner
     without a core for a moment does not end the walk. The worker threads are kept
     for the next calls (``_Worker``): starting a thread per call cost about as
-    much as a step's planning.
+    much as a step's planning. The built-in planners run in the caller's thread (``_runs_inline``).
     """
+    if _runs_inline(planner):
+        return _call_inline(planner, name, view, time_limit)
     box: dict[str, Any] = {}
     done = threading.Event()
     worker = _Worker.take()
     worker.run(planner, view, box, done)
     if not done.wait(time_limit) and not _finishes(worker, box, done, time_limit):
-        raise PlannerError(
-            name,
-            f"took longer than planner_time_limit = {time_limit:g} s (of CPU time, or {WAIT_FACTOR * time_limit:g} s"
-            f" of waiting) at x={view.x:.3f} m",
-        )
+        raise _too_long(name, view, time_limit)
     if "error" in box:
         err = box["error"]
         raise PlannerError(name, f"raised {type(err).__name__}: {err}")
-    plan = box.get("plan")
-    if not isinstance(plan, Plan):
-        raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
-    return plan
+    return _checked(box.get("plan"), name)
 
 
 WAIT_FACTOR = 10.0  # a planner call may wait (not compute) this many times planner_time_limit of wall time
+_INLINE = frozenset(BUILTINS.values())  # "module:name" of the planners that run in the caller's thread
+
+
+def _runs_inline(planner: Planner) -> bool:
+    """A built-in planner (``BUILTINS``) runs in the caller's thread: it only computes on the view (never
+    waits, never loops without end: each pass of ``paper`` leaves one interval of M out), so it always
+    returns, and the limit can be checked when it does with the same verdict a worker thread would give."""
+    return f"{getattr(planner, '__module__', '')}:{getattr(planner, '__qualname__', '')}" in _INLINE
+
+
+def _call_inline(planner: Planner, name: str, view: View, time_limit: float) -> Plan:
+    """``planner(view)`` in this thread, held to the limits of ``call_planner`` once it returned: at least
+    ``time_limit`` [s] of this thread's CPU time, or ``WAIT_FACTOR`` times it of wall time, is too long.
+    (The hand-off to a worker thread cost a built-in planner's call as much CPU as the planning.)"""
+    cpu, wall = time.thread_time(), time.monotonic()
+    try:
+        plan = planner(view)
+    except Exception as err:  # noqa: BLE001 - reported as a worker's error would be
+        raise PlannerError(name, f"raised {type(err).__name__}: {err}") from None
+    if time.thread_time() - cpu >= time_limit or time.monotonic() - wall >= WAIT_FACTOR * time_limit:
+        raise _too_long(name, view, time_limit)
+    return _checked(plan, name)
+
+
+def _too_long(name: str, view: View, time_limit: float) -> PlannerError:
+    return PlannerError(
+        name,
+        f"took longer than planner_time_limit = {time_limit:g} s (of CPU time, or {WAIT_FACTOR * time_limit:g} s"
+        f" of waiting) at x={view.x:.3f} m",
+    )
+
+
+def _checked(plan: object, name: str) -> Plan:
+    if not isinstance(plan, Plan):
+        raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
+    return plan
 
 
 def _finishes(worker: _Worker, box: dict[str, Any], done: threading.Event, time_limit: float) -> bool:

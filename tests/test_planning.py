@@ -291,3 +291,25 @@ def test_planner_workers_are_reused_and_a_hung_one_is_left_behind() -> None:
     assert planning.call_planner(quick, "quick", view, 5.0) is plan
     assert ran_in[-1] is not ran_in[0]  # the hung planner still holds the first worker
     release.set()
+
+
+def test_built_in_planners_run_in_the_callers_thread_under_the_same_limit(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The built-in planners run in the calling thread (no worker thread is taken) and are held to the same
+    limit: a call that took planner_time_limit of CPU time or more raises PlannerError 'took longer'; a
+    planner you bring still runs in a worker thread."""
+    from meltran_viz import planning
+    from meltran_viz.longest_step import longest_step
+
+    walker = Walker(terrain("flat"))
+    view = walker._view(walker._support)
+
+    def no_worker(cls: type) -> None:
+        raise AssertionError("a worker thread was taken")
+
+    monkeypatch.setattr(planning._Worker, "take", classmethod(no_worker))
+    for planner, name in ((paper, "paper"), (longest_step, "longest_step")):
+        assert planning.call_planner(planner, name, view, 5.0) == planner(view)
+        with pytest.raises(PlannerError, match="took longer than planner_time_limit = 1e-09 s"):
+            planning.call_planner(planner, name, view, 1e-9)  # any call takes more than a nanosecond of CPU
+    with pytest.raises(AssertionError, match="worker thread was taken"):
+        planning.call_planner(lambda v: paper(v), "mine", view, 5.0)
