@@ -45,6 +45,8 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
     start; the exchange onto a foot max_step_height lower, s_max/2 away; the
     swing sole at its apex over a foot max_step_height higher.
     """
+    if _PASSED.get(params) is model:  # checked before, with this model: the same verdict
+        return
     y_c, dz, clear = params.y_c, params.max_step_height + 2 * _HEIGHT_SLACK, params.swing_clearance
     poses = {
         "y_c": ((params.x_turn, y_c), (0.0, 0.0)),
@@ -59,6 +61,13 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
                 name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
             ) from None
     check_motors(params, model)
+    if len(_PASSED) >= _PASSED_MAX:
+        _PASSED.clear()
+    _PASSED[params] = model
+
+
+_PASSED: dict[WalkParams, MeltranModel] = {}  # parameters that passed check_params, and the model they passed on
+_PASSED_MAX = 256  # [-] remembered at most (a study's grid walks a few parameter sets many times)
 
 
 def check_motors(params: WalkParams, model: MeltranModel) -> None:

@@ -71,12 +71,15 @@ def pattern_of(x_bar: float, v_bar: float) -> Pattern:
 
 def pattern_parameters(pattern: Pattern, v_bar: float, x_turn: float) -> tuple[float, float]:
     """(x_bar, v_bar) of Table 1 for ``pattern``, from the nominal speed [m/s] and turning offset [m]."""
-    return {
-        Pattern.I: (x_turn, 0.0),
-        Pattern.II: (0.0, v_bar),
-        Pattern.III: (-x_turn, 0.0),
-        Pattern.IV: (0.0, -v_bar),
-    }[pattern]
+    if pattern is Pattern.II:
+        return 0.0, v_bar
+    if pattern is Pattern.I:
+        return x_turn, 0.0
+    if pattern is Pattern.III:
+        return -x_turn, 0.0
+    if pattern is Pattern.IV:
+        return 0.0, -v_bar
+    raise KeyError(pattern)
 
 
 def next_pattern(current: Pattern, s2_forward: bool) -> Pattern:

@@ -271,14 +271,21 @@ if hasattr(os, "register_at_fork"):
 
 def _is_number(value: object) -> bool:
     """A finite real number (numpy's too), not a bool."""
+    if type(value) is float:  # the common case, without the numbers.Real ABC check
+        return math.isfinite(value)
     return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value))
 
 
 def as_floats(plan: Plan) -> Plan:
     """``plan`` with P1 and P2 as plain floats (a planner may return numpy numbers)."""
+    if type(plan.p1) in _PLAIN and type(plan.p2) in _PLAIN:
+        return plan
     p1 = None if plan.p1 is None else float(plan.p1)
     p2 = None if plan.p2 is None else float(plan.p2)
     return dataclasses.replace(plan, p1=p1, p2=p2)
+
+
+_PLAIN = (float, type(None))
 
 
 def _step_problem(label: str, s: float, p: WalkParams) -> str:

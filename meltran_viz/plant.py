@@ -85,14 +85,18 @@ class Motion:
         x = self.support[0] + x_rel
         z = self.line_in.a[1] + self.line_in.slope * (x - self.line_in.a[0])
         out = self.line_out
-        if out is not None:
-            z_out = out.a[1] + out.slope * (x - out.a[0])
-            if self.blend > 0.0:
-                s = np.clip((t - self.t_mid) / self.blend, 0.0, 1.0)
-                z = z + s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * (z_out - z)
-            else:
-                z = np.where(t >= self.t_mid, z_out, z)
-        return x, z
+        if out is None or not len(t):
+            return x, z
+        if self.blend <= 0.0:
+            return x, np.where(t >= self.t_mid, out.a[1] + out.slope * (x - out.a[0]), z)
+        s = (t - self.t_mid) / self.blend
+        if s.max() <= 0.0:  # all before the blend: its weight is 0 (z + 0 (z_out - z) = z)
+            return x, z
+        z_out = out.a[1] + out.slope * (x - out.a[0])
+        if s.min() >= 1.0:  # all after it: its weight is 1, as the polynomial gives at s = 1
+            return x, z + (z_out - z)
+        s = np.minimum(np.maximum(s, 0.0), 1.0)
+        return x, z + s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * (z_out - z)
 
     def tip(self, t: float) -> Point:
         """[m] the swing sole at time t [s] (§4(c))."""

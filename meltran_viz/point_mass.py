@@ -22,19 +22,20 @@ if TYPE_CHECKING:
     from .robot import MeltranModel
 
 
-def _apply(matrices: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """matrices @ z for a stack (m, r, 5) as plain products and sums in a fixed order.
+def _apply(table: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """``sum_i table[i] z[i]`` for a table (5, r, m) as plain products and sums in a fixed order.
 
     Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
     reductions are not): a walk must not depend on where a caller paused it.
     """
-    out = matrices[..., 0] * z[0]
-    for i in range(1, matrices.shape[-1]):
-        out = out + matrices[..., i] * z[i]
-    return np.asarray(out)
+    zs = z.tolist()
+    out = table[0] * zs[0]
+    for i in range(1, len(zs)):
+        out += table[i] * zs[i]
+    return out
 
 
-_CHUNK = 256  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
+_CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
 
 
 @functools.lru_cache(maxsize=16)
@@ -48,8 +49,11 @@ def closed_loop(
     tick's start. One tick: e = x_ref - x, I += e dt, u = kP e + kD (v_ref - v)
     + kI I, then eq (1) exactly over dt with u held (the pendulum of true mass
     and height), and the reference moves along its orbit (cosh/sinh of dt/T_c),
-    or stays put when ``hold``. Returns (g, P): u = g . z for the tick that
-    starts at z, and P[j] = Phi^(j+1), j < _CHUNK.
+    or stays put when ``hold``. Returns (g, T): u = g . z for the tick that
+    starts at z, and the rows of T (5, 6, _CHUNK) give, from the state z at an
+    anchor tick, what the loop logs of the j-th tick after it (j < _CHUNK):
+    ``sum_i T[i, :, j] z[i]`` = (x, v after it, u of it, x_ref, v_ref at its
+    start, I after it), i.e. rows of Phi^(j+1), g Phi^j and Phi^j.
     """
     w = math.sqrt(GRAVITY / y_c)
     c, s = math.cosh(w * dt), math.sinh(w * dt)
@@ -70,11 +74,13 @@ def closed_loop(
         ch, sh = math.cosh(dt / t_c), math.sinh(dt / t_c)
         phi[3, 3:] = (ch, t_c * sh)
         phi[4, 3:] = (sh / t_c, ch)
-    powers = np.empty((_CHUNK, 5, 5))
-    powers[0] = phi
-    for j in range(1, _CHUNK):
+    powers = np.empty((_CHUNK + 1, 5, 5))  # Phi^0 .. Phi^_CHUNK
+    powers[0] = np.eye(5)
+    for j in range(1, _CHUNK + 1):
         powers[j] = phi @ powers[j - 1]
-    return g, powers
+    after, before = powers[1:], powers[:-1]
+    rows = np.stack([after[:, 0], after[:, 1], g @ before, before[:, 3], before[:, 4], after[:, 2]], axis=1)
+    return g, np.ascontiguousarray(rows.transpose(2, 1, 0))
 
 
 class PointMassPlant:
@@ -112,6 +118,7 @@ class PointMassPlant:
         self.x_ref, self.v_ref, self.u1 = self.x_rel, 0.0, 0.0  # of the last tick
         self.motion = motion
         self._anchor: tuple[int, np.ndarray, bool, Motion] | None = None  # (tick, state z, hold, motion)
+        self._tables: dict[bool, np.ndarray] = {}  # hold -> closed_loop's table
 
     # -- the protocol
     def state(self) -> BodySample:
@@ -136,8 +143,10 @@ class PointMassPlant:
             err = float(cols[5, -1])
             x = motion.support[0] + self.x_rel
             fall = Fall(t[-1], "tracking", f"the centre of mass left its reference by {err * 100:.1f} cm", x)
-        ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
-        samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
+        samples: tuple[BodySample, ...] = ()
+        if len(sample_times):
+            ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
+            samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
         return Stretch(samples, self.state(), trace, fall)
 
     def push(self, impulse: float) -> None:
@@ -214,35 +223,44 @@ class PointMassPlant:
         reference's mode or the state last changed, or every _CHUNK ticks since),
         so the result does not depend on where callers stopped in between.
         """
-        pid, body = self.pid, self.body
-        g, powers = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)
+        pid = self.pid
+        table = self._table(hold)
         anchor = self._anchor
-        if anchor is None or self.k - anchor[0] >= _CHUNK or anchor[2] != hold or anchor[3] != motion:
+        if (
+            anchor is None
+            or self.k - anchor[0] >= _CHUNK
+            or anchor[2] != hold
+            or (anchor[3] is not motion and anchor[3] != motion)
+        ):
             x_ref, v_ref = motion.reference(self.k * self.dt)
             anchor = (self.k, np.array([self.x_rel, self.v, pid.integral, x_ref, v_ref]), hold, motion)
             self._anchor = anchor
         o = self.k - anchor[0]
         m = min(m, _CHUNK - o)
-        z = _apply(powers[o : o + m], anchor[1])  # (m, 5): the state after each tick
-        z0 = anchor[1] if o == 0 else _apply(powers[o - 1 : o], anchor[1])[0]
-        before = np.vstack((z0, z[:-1]))  # the state each tick starts from
-        u = _apply(before[:, None, :], g)[:, 0]
-        over = np.flatnonzero(np.abs(u) > pid.u_max)
-        if len(over):
-            m = int(over[0])
+        out = _apply(table[:, :, o : o + m], anchor[1])  # (6, m): x, v, u, x_ref, v_ref, I of each tick
+        over = np.abs(out[2]) > pid.u_max
+        first = int(over.argmax())  # the first saturated tick, if any
+        if over[first]:
+            m = first
             if m == 0:
                 return 0
-        err = np.abs(before[:m, 3] - z[:m, 0])
-        lost = np.flatnonzero(err > FALL_TRACKING)
-        if len(lost):
-            m = int(lost[0]) + 1
-        cols[0, j : j + m] = z[:m, 0]
-        cols[1, j : j + m] = z[:m, 1]
-        cols[2, j : j + m] = u[:m]
-        cols[3, j : j + m] = before[:m, 3]
-        cols[4, j : j + m] = before[:m, 4]
+        err = np.abs(out[3, :m] - out[0, :m])
+        far = err > FALL_TRACKING
+        first = int(far.argmax())
+        lost = bool(far[first])
+        if lost:
+            m = first + 1
+        cols[:5, j : j + m] = out[:5, :m]
         cols[5, j : j + m] = err[:m]
-        self.x_rel, self.v, pid.integral = float(z[m - 1, 0]), float(z[m - 1, 1]), float(z[m - 1, 2])
-        self.x_ref, self.v_ref, self.u1 = float(before[m - 1, 3]), float(before[m - 1, 4]), float(u[m - 1])
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, pid.integral = out[:, m - 1].tolist()
         self.k += m
-        return -m if len(lost) else m
+        return -m if lost else m
+
+    def _table(self, hold: bool) -> np.ndarray:
+        """The transition table of ``closed_loop`` for this plant (kept per plant: a lookup per chunk)."""
+        table = self._tables.get(hold)
+        if table is None:
+            pid, body = self.pid, self.body
+            table = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)[1]
+            self._tables[hold] = table
+        return table

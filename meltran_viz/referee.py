@@ -26,7 +26,7 @@ def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: fl
     """
     half = half_sole - LANDING_OVERHANG
     lo, hi = x - half, x + half
-    under = [(max(a, lo), min(b, hi), h) for a, b, h in terrain.tread_bounds() if a < hi and b > lo]
+    under = [(max(a, lo), min(b, hi), h) for a, b, h in terrain.tread_bounds(lo, hi)]
     covered = sum(b - a for a, b, h in under if h is not None)
     heights = [h for _, _, h in under if h is not None]
     gaps = [b - a for a, b, h in under if h is None]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from bisect import bisect_right
+from bisect import bisect_left, bisect_right
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
@@ -267,10 +267,13 @@ class Terrain:
         """[m] the end of the last segment; no ground beyond it."""
         return self._boundaries[-1]
 
-    def tread_bounds(self) -> list[tuple[float, float, float | None]]:
-        """(x_start [m], x_end [m], height [m] or None for a ditch) of every segment."""
-        b = self._boundaries
-        return [(b[i], b[i + 1], s.height) for i, s in enumerate(self.segments)]
+    def tread_bounds(self, lo: float = -math.inf, hi: float = math.inf) -> list[tuple[float, float, float | None]]:
+        """(x_start [m], x_end [m], height [m] or None for a ditch) of every segment reaching into (lo, hi) [m]
+        (all of them by default); O(log n) plus the segments returned."""
+        b, segments = self._boundaries, self.segments
+        first = max(bisect_right(b, lo) - 1, 0) if lo > -math.inf else 0
+        last = min(bisect_left(b, hi), len(segments)) if hi < math.inf else len(segments)
+        return [(b[i], b[i + 1], segments[i].height) for i in range(first, last) if b[i] < hi and b[i + 1] > lo]
 
     def _sides(self, i: int) -> tuple[float | None, float | None]:
         """Ground heights left and right of boundary i (None: ditch or outside)."""

@@ -26,6 +26,7 @@ limit; then the sample of that tick. Who does what:
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from typing import Any
@@ -43,7 +44,7 @@ from .lipm import Orbit, Pattern
 from .log import Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
 from .planning import load_planner
-from .plant import Motion, PitchDeflection, Stretch, first_tick, make_plant
+from .plant import Motion, PitchDeflection, Stretch, Trace, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
 from .referee import landing_problem
@@ -81,7 +82,7 @@ class Walker(Decisions):
         self.error: PlannerError | None = None  # why the planner ended the walk (outcome "error")
         self._stop_note: str | None = None  # the referee's reason for a safe stop, kept to the end
         d = params.d if params.d is not None else self.model.d
-        self.params = params.replace(d=d)
+        self.params = params if params.d == d else _with_d(params, d)
         reach = check_terrain(terrain, self.params, self.model)
         self.terrain = terrain
         self.seed = seed
@@ -219,13 +220,11 @@ class Walker(Decisions):
         stretch = self.plant.advance(k_end * p.dt_control, self._motion, np.empty(0))
         trace = stretch.trace
         k1 = k0 + len(trace)
-        first = (k0 // every + 1) * every
-        ticks = np.arange(first, k1, every)  # the samples before the stretch's last tick
-        done, problem = self.recorder.record(
-            self._motion, self._row_phase(), self._rows(stretch, ticks - k0 - 1), False
-        )
+        first = (k0 // every + 1) * every  # the samples before the stretch's last tick: first, first + every, ...
+        rows = self._rows(stretch, slice(first - k0 - 1, max(k1 - k0 - 1, 0), every))
+        done, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
         if problem:  # the legs could not reach at a sample: the walk ends there
-            k1 = int(ticks[done - 1])
+            k1 = first + (done - 1) * every
             trace = trace.upto(k1 - k0)
         self._keep_trace(trace)
         self._k, self.t = k1, k1 * p.dt_control
@@ -256,17 +255,15 @@ class Walker(Decisions):
         if self._k % self._sense_every == 0 or self.done:
             self._sample_now()
 
-    def _keep_trace(self, trace: object) -> None:
-        from .plant import Trace
-
-        assert isinstance(trace, Trace)
+    def _keep_trace(self, trace: Trace) -> None:
         if len(trace):
-            x_ref = trace.x_ref if trace.x_ref is not None else np.zeros(len(trace))
-            self.max_tracking_error = max(self.max_tracking_error, float(np.max(np.abs(x_ref - trace.x_rel))))
+            err = trace.x_rel if trace.x_ref is None else trace.x_ref - trace.x_rel  # x_ref None: zero
+            self.max_tracking_error = max(self.max_tracking_error, float(np.abs(err).max()))
             self.log.traces.append(trace)
 
-    def _rows(self, stretch: Stretch, idx: np.ndarray) -> Rows:
-        """The trace's states at the sample ticks ``idx`` (indices into the trace) as recorder rows."""
+    def _rows(self, stretch: Stretch, idx: slice) -> Rows:
+        """The trace's states at the sample ticks ``idx`` (a slice of the trace: views, no copies) as recorder
+        rows."""
         tr = stretch.trace
         t = tr.t[idx]
         if tr.q is not None:
@@ -274,9 +271,10 @@ class Walker(Decisions):
             hip = np.array([self.model.hip_position(row) for row in q]).reshape(-1, 2)
             pitch = q[:, 2]
         else:
-            hx, hz = self._motion.hips(t, tr.x_rel[idx])
-            hip, pitch = np.column_stack((hx, hz)), self._pitch.many(t)
-        zero = np.zeros(len(idx))
+            hip = np.empty((len(t), 2))
+            hip[:, 0], hip[:, 1] = self._motion.hips(t, tr.x_rel[idx])
+            pitch = self._pitch.many(t)
+        zero = np.zeros(len(t))
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else zero
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else zero
         q_sim = None if tr.q is None else tr.q[idx]
@@ -434,6 +432,12 @@ def _immutable(*items: object) -> bool:
         if not (isinstance(item, float | int) or frozen or (isinstance(item, tuple) and _immutable(*item))):
             return False
     return True
+
+
+@functools.lru_cache(maxsize=64)
+def _with_d(params: WalkParams, d: float) -> WalkParams:
+    """``params`` with eq (12)'s d [m] set (validated once per parameter set)."""
+    return params.replace(d=d)
 
 
 def simulate(terrain: Terrain, params: WalkParams | None = None, seed: int = 0) -> WalkResult:

@@ -265,3 +265,18 @@ def test_map_reads_near_the_robot_equal_the_whole_map() -> None:
             inside = sorted(((s.x, s.z) for s in m.profile if lo <= s.x <= hi), key=lambda p: p[0])  # stable
             xs, zs = m.profile_between(lo, hi)
             assert list(zip(xs, zs, strict=True)) == inside
+
+
+def test_tread_bounds_in_a_range_are_those_of_the_whole_terrain() -> None:
+    """``Terrain.tread_bounds(lo, hi)`` (the landing check's O(log n) look-up) lists exactly the segments of
+    ``tread_bounds()`` that reach into (lo, hi), in order, for ranges inside, across and outside the terrain
+    and on its boundaries."""
+    rng = np.random.default_rng(2)
+    for seed in range(5):
+        terrain = Terrain.random(seed, ditch_width=(0.02, 0.06))
+        whole = terrain.tread_bounds()
+        ends = [a for a, _, _ in whole] + [whole[-1][1]]
+        for _ in range(200):
+            lo = float(rng.choice(ends)) if rng.random() < 0.3 else float(rng.uniform(ends[0] - 1.0, ends[-1] + 1.0))
+            hi = lo + float(rng.choice([0.0, 0.07, 0.5, 3.0]))
+            assert terrain.tread_bounds(lo, hi) == [(a, b, h) for a, b, h in whole if a < hi and b > lo]

@@ -339,3 +339,27 @@ def test_walker_steps_to_each_support_exchange() -> None:
     whole = walk("paper_stairs")
     assert [f.x for f in w.log.footholds] == [f.x for f in whole.log.footholds]
     assert w.outcome == whole.outcome
+
+
+def test_parameters_are_checked_once_per_set_and_model(monkeypatch: pytest.MonkeyPatch) -> None:
+    """check_params runs the nominal-step check once per parameter set and model (walkers of a study re-use the
+    verdict); parameters that fail are refused every time, and a new model is checked again."""
+    from meltran_viz import checks
+    from meltran_viz.errors import ParameterError
+    from meltran_viz.robot import MeltranModel
+
+    calls: list[WalkParams] = []
+    real = checks.nominal_step
+    monkeypatch.setattr(checks, "nominal_step", lambda p, m: calls.append(p) or real(p, m))
+    monkeypatch.setattr(checks, "_PASSED", {})
+    terrain, params = Terrain.load(preset_path("flat")), WalkParams(v_bar=0.29)
+    Walker(terrain, params)
+    Walker(terrain, WalkParams(v_bar=0.29))  # equal, not the same object
+    assert len(calls) == 1
+    for _ in range(2):
+        with pytest.raises(ParameterError, match="y_c"):
+            checks.check_params(WalkParams(y_c=0.31), checks.default_model())
+    checks.check_params(params.replace(d=0.03), checks.default_model())
+    assert len(calls) == 2
+    checks.check_params(params, MeltranModel())
+    assert len(calls) == 3
