@@ -7,6 +7,7 @@ ankle torque saturates. ``plant.py`` holds the interface (``Plant``) and the fac
 
 from __future__ import annotations
 
+import bisect
 import functools
 import math
 from typing import TYPE_CHECKING
@@ -117,7 +118,7 @@ class PointMassPlant:
         self.x_rel, self.v = motion.orbit.x_bar, 0.0  # [m], [m/s] at rest at the start
         self.x_ref, self.v_ref, self.u1 = self.x_rel, 0.0, 0.0  # of the last tick
         self.motion = motion
-        self._anchor: tuple[int, np.ndarray, bool, Motion] | None = None  # (tick, state z, hold, motion)
+        self._anchor: _Anchor | None = None  # where the powers of the transition matrix start from
         self._tables: dict[bool, np.ndarray] = {}  # hold -> closed_loop's table
 
     # -- the protocol
@@ -219,40 +220,29 @@ class PointMassPlant:
     def _chunk(self, motion: Motion, hold: bool, cols: np.ndarray, j: int, m: int) -> int:
         """Up to m ticks by powers of the transition matrix; returns ticks done (-done if the CoM was lost).
 
-        The powers apply to the state at an anchor tick (where the motion, the
-        reference's mode or the state last changed, or every _CHUNK ticks since),
-        so the result does not depend on where callers stopped in between.
+        The powers apply to the state at an anchor tick (where the reference, its
+        mode or the state last changed, or every _CHUNK ticks since), so the result
+        does not depend on where callers stopped in between.
         """
-        pid = self.pid
-        table = self._table(hold)
-        anchor = self._anchor
-        if (
-            anchor is None
-            or self.k - anchor[0] >= _CHUNK
-            or anchor[2] != hold
-            or (anchor[3] is not motion and anchor[3] != motion)
-        ):
+        a = self._anchor
+        if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
-            anchor = (self.k, np.array([self.x_rel, self.v, pid.integral, x_ref, v_ref]), hold, motion)
-            self._anchor = anchor
-        o = self.k - anchor[0]
-        m = min(m, _CHUNK - o)
-        out = _apply(table[:, :, o : o + m], anchor[1])  # (6, m): x, v, u, x_ref, v_ref, I of each tick
-        over = np.abs(out[2]) > pid.u_max
-        first = int(over.argmax())  # the first saturated tick, if any
-        if over[first]:
-            m = first
-            if m == 0:
+            z = np.array([self.x_rel, self.v, self.pid.integral, x_ref, v_ref])
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max)
+        o = self.k - a.k
+        end = min(o + m, _CHUNK)
+        saturated = _first_from(a.over, o)
+        if saturated < end:
+            end = saturated
+            if end == o:
                 return 0
-        err = np.abs(out[3, :m] - out[0, :m])
-        far = err > FALL_TRACKING
-        first = int(far.argmax())
-        lost = bool(far[first])
+        lost = _first_from(a.lost, o) < end
         if lost:
-            m = first + 1
-        cols[:5, j : j + m] = out[:5, :m]
-        cols[5, j : j + m] = err[:m]
-        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, pid.integral = out[:, m - 1].tolist()
+            end = _first_from(a.lost, o) + 1
+        m = end - o
+        cols[:5, j : j + m] = a.out[:5, o:end]
+        cols[5, j : j + m] = a.err[o:end]
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral = a.out[:, end - 1].tolist()
         self.k += m
         return -m if lost else m
 
@@ -264,3 +254,33 @@ class PointMassPlant:
             table = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)[1]
             self._tables[hold] = table
         return table
+
+
+def _first_from(ticks: list[int], o: int) -> int:
+    """The first of the sorted ``ticks`` at or after o (_CHUNK if none)."""
+    i = bisect.bisect_left(ticks, o)
+    return ticks[i] if i < len(ticks) else _CHUNK
+
+
+class _Anchor:
+    """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
+    (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
+
+    __slots__ = ("k", "hold", "motion", "out", "err", "over", "lost")
+
+    def __init__(self, k: int, z: np.ndarray, hold: bool, motion: Motion, table: np.ndarray, u_max: float) -> None:
+        self.k, self.hold, self.motion = k, hold, motion
+        self.out = _apply(table, z)  # (6, _CHUNK): x, v, u, x_ref, v_ref, I of each tick after k
+        self.err = np.abs(self.out[3] - self.out[0])  # [m] |x_ref - x|
+        self.over: list[int] = np.flatnonzero(np.abs(self.out[2]) > u_max).tolist()  # where the torque saturates
+        self.lost: list[int] = np.flatnonzero(self.err > FALL_TRACKING).tolist()  # where the CoM is lost
+
+    def follows(self, motion: Motion) -> bool:
+        """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""
+        m = self.motion
+        return m is motion or (
+            m.orbit == motion.orbit and m.hold_from == motion.hold_from and m.support == motion.support
+        )
+
+    def __deepcopy__(self, memo: dict[int, object]) -> _Anchor:
+        return self  # never changed once made: a checkpoint shares it

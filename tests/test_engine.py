@@ -280,3 +280,24 @@ def test_tread_bounds_in_a_range_are_those_of_the_whole_terrain() -> None:
             lo = float(rng.choice(ends)) if rng.random() < 0.3 else float(rng.uniform(ends[0] - 1.0, ends[-1] + 1.0))
             hi = lo + float(rng.choice([0.0, 0.07, 0.5, 3.0]))
             assert terrain.tread_bounds(lo, hi) == [(a, b, h) for a, b, h in whole if a < hi and b > lo]
+
+
+def test_point_mass_plant_starts_its_powers_once_per_reference(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plant starts the powers of its transition matrix (an anchor) once per eq (3) reference (each support
+    phase, the rest, and every _CHUNK ticks), not at every event: the plan at mid-stance keeps the anchor, and
+    the walk is the tick-by-tick loop's (the tests above)."""
+    from meltran_viz import point_mass
+
+    made: list[int] = []
+    real = point_mass._Anchor.__init__
+
+    def counted(self: point_mass._Anchor, k: int, *args: object) -> None:
+        made.append(k)
+        real(self, k, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(point_mass._Anchor, "__init__", counted)
+    w = Walker(Terrain.load(preset_path("paper_stairs")))
+    w.run()
+    phases, ticks = len(w.log.exchanges), round(w.t / w.params.dt_control)
+    assert len(w.log.traces) > 1.8 * phases  # two stretches a step at least (plan, exchange)
+    assert phases <= len(made) <= phases + ticks // point_mass._CHUNK + 2
