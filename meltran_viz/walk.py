@@ -128,6 +128,7 @@ class Walker(Decisions):
             r=(x0, z0 + p.swing_clearance),
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
+        self._phase_row: tuple[Support, RowPhase] | None = None  # (support phase, what the log needs of it)
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
         self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
@@ -245,13 +246,13 @@ class Walker(Decisions):
             pass
         elif not sp.planned and self.t >= sp.orbit.t_bar - 1e-9:
             self._plan()
+            self._motion = self._make_motion()  # the plan changed the phase (the exchange makes its own)
         elif sp.next is not None and self.t >= sp.next.t_ex - 1e-9:
             self._exchange()
         elif sp.rest_until is not None and self.t >= sp.rest_until:
             self._finish_at_rest()
         if not self.done and self.t >= p.max_time:
             self._finish("timeout", f"max_time = {p.max_time:g} s of simulated time reached")
-        self._motion = self._make_motion()
         if self._k % self._sense_every == 0 or self.done:
             self._sample_now()
 
@@ -294,8 +295,11 @@ class Walker(Decisions):
             self._finish("fell", problem)
 
     def _row_phase(self) -> RowPhase:
-        sp = self._support
-        return RowPhase(sp.index, sp.pattern.value, sp.foot, (sp.x, sp.z))
+        """What the log needs of the support phase (made once per phase)."""
+        sp, made = self._support, self._phase_row
+        if made is None or made[0] is not sp:
+            made = self._phase_row = (sp, RowPhase(sp.index, sp.pattern.value, sp.foot, (sp.x, sp.z)))
+        return made[1]
 
     def _make_motion(self) -> Motion:
         """The current support phase as the plant's reference (plant.py)."""
