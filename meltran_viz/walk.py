@@ -129,6 +129,7 @@ class Walker(Decisions):
         )
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
         self._phase_row: tuple[Support, RowPhase] | None = None  # (support phase, what the log needs of it)
+        self._pending: Rows | None = None  # the sample of an event's tick, logged with the next stretch's
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
         self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
@@ -140,7 +141,7 @@ class Walker(Decisions):
         self.log.exchanges.append(0.0)
         self._plan()
         self._motion = self._make_motion()
-        self._sample_now()
+        self._sample_now(defer=False)
 
     # ------------------------------------------------------------------ public
     def advance(self, until: float) -> None:
@@ -194,7 +195,8 @@ class Walker(Decisions):
             if self._stretch(k_end):
                 self._events()
             if (k_stop is not None and self._k >= k_stop) or (stop_on_exchange and len(self.log.exchanges) > exchanges):
-                return
+                break
+        self._flush()
 
     def _next_event(self, k_stop: int | None) -> int:
         """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""
@@ -223,9 +225,12 @@ class Walker(Decisions):
         k1 = k0 + len(trace)
         first = (k0 // every + 1) * every  # the samples before the stretch's last tick: first, first + every, ...
         rows = self._rows(stretch, slice(first - k0 - 1, max(k1 - k0 - 1, 0), every))
+        pending, self._pending = self._pending, None
+        if pending is not None:  # the sample of tick k0, after its events: sensed and logged with this stretch's
+            rows = _joined(pending, rows)
         done, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
         if problem:  # the legs could not reach at a sample: the walk ends there
-            k1 = first + (done - 1) * every
+            k1 = k0 if pending is not None and done == 1 else first + (done - 1 - (pending is not None)) * every
             trace = trace.upto(k1 - k0)
         self._keep_trace(trace)
         self._k, self.t = k1, k1 * p.dt_control
@@ -281,8 +286,13 @@ class Walker(Decisions):
         q_sim = None if tr.q is None else tr.q[idx]
         return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q_sim)
 
-    def _sample_now(self) -> None:
-        """The sample of the current tick, after its events (the support may have changed)."""
+    def _sample_now(self, defer: bool = True) -> None:
+        """The sample of the current tick, after its events (the support may have changed).
+
+        Unless the walk ended (or runs as the reference), it waits to be sensed and logged together with
+        the samples of the next stretch (``_pending``): nothing reads the maps in between (the plant does not,
+        the next events come after that stretch's samples), and ``_run`` logs it before it returns.
+        """
         s = self.plant.state()
         hip = s.hip if s.q is not None else self._motion.hip(s.t, s.x_rel)
         one = np.array
@@ -290,9 +300,20 @@ class Walker(Decisions):
         rows = Rows(
             one([self.t]), one([hip]), one([s.pitch]), one([s.vx]), one([s.x_ref]), one([s.v_ref]), one([s.u1]), q_sim
         )
+        if defer and not self.done and not self.reference:
+            self._pending = rows
+            return
         _, problem = self.recorder.record(self._motion, self._row_phase(), rows, self.done)
         if problem:
             self._finish("fell", problem)
+
+    def _flush(self) -> None:
+        """Sense and log the sample waiting for the next stretch (the caller reads the walk now)."""
+        rows, self._pending = self._pending, None
+        if rows is not None:
+            _, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
+            if problem:
+                self._finish("fell", problem)
 
     def _row_phase(self) -> RowPhase:
         """What the log needs of the support phase (made once per phase)."""
@@ -414,6 +435,16 @@ class Walker(Decisions):
             return 0.0
         step_period = 2.0 * p.t_c * math.asinh(p.s_d / 2.0 / (p.t_c * p.v_bar))
         return p.double_support_fraction * step_period
+
+
+def _joined(a: Rows, b: Rows) -> Rows:
+    """The rows of ``a`` then those of ``b``."""
+    if not len(b):
+        return a
+    q = None if a.q is None or b.q is None else np.concatenate((a.q, b.q))
+    cat = np.concatenate
+    return Rows(cat((a.t, b.t)), cat((a.hip, b.hip)), cat((a.pitch, b.pitch)), cat((a.vx, b.vx)),
+                cat((a.x_ref, b.x_ref)), cat((a.v_ref, b.v_ref)), cat((a.u1, b.u1)), q)  # fmt: skip
 
 
 def _share_immutables(obj: object, memo: dict[int, Any]) -> None:

@@ -301,3 +301,25 @@ def test_point_mass_plant_starts_its_powers_once_per_reference(monkeypatch: pyte
     phases, ticks = len(w.log.exchanges), round(w.t / w.params.dt_control)
     assert len(w.log.traces) > 1.8 * phases  # two stretches a step at least (plan, exchange)
     assert phases <= len(made) <= phases + ticks // point_mass._CHUNK + 2
+
+
+def test_the_sample_after_an_event_is_logged_with_the_next_stretch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sample of an event's tick is sensed and logged in one batch with the next stretch's samples (one
+    recorder call per stretch), and a walk paused right after such an event has that sample in its log."""
+    from meltran_viz.recorder import Recorder
+
+    calls: list[int] = []
+    real = Recorder.record
+    monkeypatch.setattr(Recorder, "record", lambda self, *a: calls.append(len(a[2])) or real(self, *a))
+    terrain = Terrain.random(7, length=3.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
+    w = Walker(terrain)
+    w.run()
+    events = sorted({*w.log.exchanges[1:], *(d.t for d in w.log.decisions[1:])})
+    on_sample = [t for t in events if abs(t / 0.01 - round(t / 0.01)) < 1e-6]
+    assert on_sample  # events on a sensing instant happen
+    assert len(calls) <= len(w.log.traces) + 2  # the start, the end: else one call per stretch
+    paused = Walker(terrain)
+    paused.advance(on_sample[0])
+    n = len(paused.log.frames)
+    assert paused.log.frames[-1].t == pytest.approx(on_sample[0]) == paused.t
+    assert paused.log.frames[-1] == w.log.frames[n - 1]  # logged after the event, as in the whole walk
