@@ -176,6 +176,7 @@ class Stretch:
     end: BodySample  # the state at the end of the stretch (at ``until``, or at the fall)
     trace: Trace  # every servo tick of the stretch
     fall: Fall | None = None
+    tracking: float | None = None  # [m] the largest |x_ref - x| over the trace, if the plant measured it
 
 
 class Plant(Protocol):

@@ -148,7 +148,8 @@ class PointMassPlant:
         if len(sample_times):
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
-        return Stretch(samples, self.state(), trace, fall)
+        tracking = float(cols[5].max()) if done else None
+        return Stretch(samples, self.state(), trace, fall, tracking)
 
     def push(self, impulse: float) -> None:
         """A horizontal impulse [N s] on the (true) mass, now."""

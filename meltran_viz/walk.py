@@ -130,6 +130,7 @@ class Walker(Decisions):
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
         self._phase_row: tuple[Support, RowPhase] | None = None  # (support phase, what the log needs of it)
         self._pending: Rows | None = None  # the sample of an event's tick, logged with the next stretch's
+        self._event_ticks: dict[float, int] = {}  # threshold [s] -> the first servo tick at or after it
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
         self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
@@ -200,22 +201,32 @@ class Walker(Decisions):
 
     def _next_event(self, k_stop: int | None) -> int:
         """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""
-        sp, p, k, dt = self._support, self.params, self._k, self.params.dt_control
-        ticks = [first_tick(p.max_time, dt, k)]
+        sp, p, k, at = self._support, self.params, self._k, self._tick_at
+        ticks = [at(p.max_time)]
         if k_stop is not None:
             ticks.append(k_stop)
         if not sp.planned:
-            ticks.append(first_tick(sp.orbit.t_bar - 1e-9, dt, k))
+            ticks.append(at(sp.orbit.t_bar - 1e-9))
         if sp.next is not None:
-            ticks.append(first_tick(sp.next.t_ex - 1e-9, dt, k))
+            ticks.append(at(sp.next.t_ex - 1e-9))
         if sp.rest_until is not None:
-            ticks.append(first_tick(sp.rest_until, dt, k))
+            ticks.append(at(sp.rest_until))
         if not self._pushed and p.push_time >= 0.0:
-            ticks.append(first_tick(p.push_time, dt, k))
-        k_end = min(ticks)
+            ticks.append(at(p.push_time))
+        k_end = max(min(ticks), k + 1)  # first_tick(threshold, dt, k) for each
         if self.reference:  # one stretch per sensing sample at most
             k_end = min(k_end, (k // self._sense_every + 1) * self._sense_every)
         return k_end
+
+    def _tick_at(self, threshold: float) -> int:
+        """The first servo tick whose time is >= ``threshold`` [s] (as the servo loop compares), remembered for
+        the thresholds of the phase (``first_tick``)."""
+        k = self._event_ticks.get(threshold)
+        if k is None:
+            if len(self._event_ticks) > 16:  # the thresholds of past phases
+                self._event_ticks.clear()
+            k = self._event_ticks[threshold] = first_tick(threshold, self.params.dt_control, -1)
+        return k
 
     def _stretch(self, k_end: int) -> bool:
         """The plant to tick ``k_end`` and the samples before it; False if the walk ended inside the stretch."""
@@ -232,7 +243,7 @@ class Walker(Decisions):
         if problem:  # the legs could not reach at a sample: the walk ends there
             k1 = k0 if pending is not None and done == 1 else first + (done - 1 - (pending is not None)) * every
             trace = trace.upto(k1 - k0)
-        self._keep_trace(trace)
+        self._keep_trace(trace, stretch.tracking if trace is stretch.trace else None)
         self._k, self.t = k1, k1 * p.dt_control
         if problem:
             self._finish("fell", problem)
@@ -261,10 +272,13 @@ class Walker(Decisions):
         if self._k % self._sense_every == 0 or self.done:
             self._sample_now()
 
-    def _keep_trace(self, trace: Trace) -> None:
+    def _keep_trace(self, trace: Trace, tracking: float | None) -> None:
+        """Log the stretch's servo ticks; ``tracking`` [m]: their largest |x_ref - x| (None: measure it)."""
         if len(trace):
-            err = trace.x_rel if trace.x_ref is None else trace.x_ref - trace.x_rel  # x_ref None: zero
-            self.max_tracking_error = max(self.max_tracking_error, float(np.abs(err).max()))
+            if tracking is None:
+                err = trace.x_rel if trace.x_ref is None else trace.x_ref - trace.x_rel  # x_ref None: zero
+                tracking = float(np.abs(err).max())
+            self.max_tracking_error = max(self.max_tracking_error, tracking)
             self.log.traces.append(trace)
 
     def _rows(self, stretch: Stretch, idx: slice) -> Rows:
