@@ -8,7 +8,9 @@ Run from the checkout, by hand: ``python benchmarks/bench_walk.py`` (``--profile
 - the cost per simulated second on a 10 m and an 80 m course and their ratio (linear time: ratio ~ 1);
 - the peak memory the log of each course needs (tracemalloc) per simulated second;
 - the cost of one browser checkpoint (a copy of the walker) early and late in the 80 m walk;
-- ``meltran-viz walk paper_stairs --out FILE`` as a whole process (imports included), CPU and wall.
+- ``meltran-viz walk paper_stairs --out FILE`` as a whole process (imports included), CPU and wall;
+- with ``--parts``: the CPU of each piece of the 20 m walk (the plant, sensing and the log, the swing paths,
+  the planner, and the event loop with its decisions: the rest), per walk, median over the repeats.
 
 Every course must be walked to its goal (a course the robot stops on early measures nothing). It exits 1
 (loudly) when a figure misses its threshold, the issue's targets: 20 m below MIN_RATE x real time, 100 m
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import copy
 import cProfile
+import functools
 import gc
 import os
 import pstats
@@ -31,6 +34,7 @@ import sys
 import tempfile
 import time
 import tracemalloc
+from typing import Any
 
 from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
@@ -133,10 +137,61 @@ def cli_cost(repeats: int) -> tuple[list[float], list[float]]:
     return cpus, walls
 
 
+def parts(terrain: Terrain, repeats: int) -> None:
+    """[ms per walk] process_time inside each piece's entry points (inclusive; they do not nest), the rest
+    being the event loop, the decisions and the planning glue; about 1 us of timing per call is included."""
+    from meltran_viz.point_mass import PointMassPlant
+    from meltran_viz.recorder import Recorder
+    from meltran_viz.swing_legs import SwingLegs
+
+    spent: dict[str, float] = {}
+    pieces = {
+        "plant (point mass)": [(PointMassPlant, "advance"), (PointMassPlant, "exchange")],
+        "sensing, maps, log": [(Recorder, "record")],
+        "swing paths": [(SwingLegs, "_lift"), (SwingLegs, "_land")],
+    }
+    saved = [(owner, name, owner.__dict__[name]) for group in pieces.values() for owner, name in group]
+    for piece, group in pieces.items():
+        for owner, name in group:
+            setattr(owner, name, _timed(owner.__dict__[name], piece, spent))
+    totals: dict[str, list[float]] = {}
+    try:
+        for _ in range(repeats):
+            spent.clear()
+            gc.collect()
+            cpu = time.process_time()
+            walker = Walker(terrain, PARAMS, seed=1)
+            walker._planner = _timed(walker._planner, "planner (paper)", spent)
+            walker.run()
+            total = time.process_time() - cpu
+            spent["event loop, decisions, glue (the rest)"] = total - sum(spent.values())
+            spent["whole walk"] = total
+            for piece, value in spent.items():
+                totals.setdefault(piece, []).append(value * 1e3)
+    finally:
+        for owner, name, method in saved:
+            setattr(owner, name, method)
+    for piece in (*pieces, "planner (paper)", "event loop, decisions, glue (the rest)", "whole walk"):
+        print(f"  {piece:40s} {_spread(totals.get(piece, [0.0]))} ms CPU per walk")
+
+
+def _timed(function: Any, piece: str, spent: dict[str, float]) -> Any:
+    @functools.wraps(function)
+    def timed(*args: Any, **kwargs: Any) -> Any:
+        cpu = time.process_time()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            spent[piece] = spent.get(piece, 0.0) + time.process_time() - cpu
+
+    return timed
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print the 25 costliest functions of the 20 m walk")
+    parser.add_argument("--parts", action="store_true", help="print the CPU of each piece of the 20 m walk")
     args = parser.parse_args()
     default_model()  # load the URDF once, outside the timing
     courses = {
@@ -181,6 +236,9 @@ def main() -> int:
     print(f"meltran-viz walk paper_stairs --out FILE: CPU {_spread(cli_cpu)} s, wall {_spread(cli_wall)} s")
     if statistics.median(cli_cpu) > MAX_CLI_CPU:
         failures.append(f"the CLI walk of paper_stairs took {statistics.median(cli_cpu):.2f} s CPU > {MAX_CLI_CPU} s")
+    if args.parts:
+        print(f"the pieces of the 20 m walk (median [range] over {args.repeats}):")
+        parts(courses["random 20 m"], args.repeats)
     if args.profile:
         with cProfile.Profile() as prof:
             Walker(courses["random 20 m"], PARAMS, seed=1).run()

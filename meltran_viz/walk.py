@@ -20,8 +20,9 @@ limit; then the sample of that tick. Who does what:
 - the decisions at mid-stance (§6.3 through the map, Fig 10, eqs 4-6, the safe stop of §6.1):
   ``decisions.py``, a part of ``Walker``; the swing leg's paths (§4(c)) through the sensed ground:
   ``swing_legs.py`` (over ``swing.py``); the support phase's working state: ``support.py``;
-- the body: ``plant.py`` (``make_plant``; the point mass in ``point_mass.py``); sensing, maps and the
-  log: ``recorder.py``; the landing check: ``referee.py``; what a walk refuses before it starts: ``checks.py``.
+- the body: ``plant.py`` (``make_plant``; the point mass in ``point_mass.py``); the samples of each
+  stretch handed to the recorder in one batch: ``sampling.py``, a part of ``Walker``; sensing, maps and
+  the log: ``recorder.py``; the landing check: ``referee.py``; what a walk refuses before it starts: ``checks.py``.
 """
 
 from __future__ import annotations
@@ -44,12 +45,13 @@ from .lipm import Orbit, Pattern
 from .log import Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
 from .planning import load_planner
-from .plant import Motion, PitchDeflection, Stretch, Trace, first_tick, make_plant
+from .plant import Motion, PitchDeflection, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
 from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel
+from .sampling import Sampling
 from .sensor import SensorParams, UltrasonicSensor
 from .support import Support
 from .terrain import Terrain
@@ -57,7 +59,7 @@ from .terrain import Terrain
 __all__ = ["Walker", "simulate", "default_model", "check_terrain", "check_params", "check_motors"]
 
 
-class Walker(Decisions):
+class Walker(Decisions, Sampling):
     """The whole walk of one robot on one terrain, advanced from event to event (see the module docstring).
 
     ``reference=True`` runs the same walk the slow way, for the regression
@@ -235,13 +237,10 @@ class Walker(Decisions):
         trace = stretch.trace
         k1 = k0 + len(trace)
         first = (k0 // every + 1) * every  # the samples before the stretch's last tick: first, first + every, ...
-        rows = self._rows(stretch, slice(first - k0 - 1, max(k1 - k0 - 1, 0), every))
-        pending, self._pending = self._pending, None
-        if pending is not None:  # the sample of tick k0, after its events: sensed and logged with this stretch's
-            rows = _joined(pending, rows)
+        rows, pending = self._samples(stretch, first - k0 - 1, k1 - k0 - 1)
         done, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
         if problem:  # the legs could not reach at a sample: the walk ends there
-            k1 = k0 if pending is not None and done == 1 else first + (done - 1 - (pending is not None)) * every
+            k1 = k0 if pending and done == 1 else first + (done - 1 - pending) * every
             trace = trace.upto(k1 - k0)
         self._keep_trace(trace, stretch.tracking if trace is stretch.trace else None)
         self._k, self.t = k1, k1 * p.dt_control
@@ -271,70 +270,6 @@ class Walker(Decisions):
             self._finish("timeout", f"max_time = {p.max_time:g} s of simulated time reached")
         if self._k % self._sense_every == 0 or self.done:
             self._sample_now()
-
-    def _keep_trace(self, trace: Trace, tracking: float | None) -> None:
-        """Log the stretch's servo ticks; ``tracking`` [m]: their largest |x_ref - x| (None: measure it)."""
-        if len(trace):
-            if tracking is None:
-                err = trace.x_rel if trace.x_ref is None else trace.x_ref - trace.x_rel  # x_ref None: zero
-                tracking = float(np.abs(err).max())
-            self.max_tracking_error = max(self.max_tracking_error, tracking)
-            self.log.traces.append(trace)
-
-    def _rows(self, stretch: Stretch, idx: slice) -> Rows:
-        """The trace's states at the sample ticks ``idx`` (a slice of the trace: views, no copies) as recorder
-        rows."""
-        tr = stretch.trace
-        t = tr.t[idx]
-        if tr.q is not None:
-            q = tr.q[idx]
-            hip = np.array([self.model.hip_position(row) for row in q]).reshape(-1, 2)
-            pitch = q[:, 2]
-        else:
-            hip = np.empty((len(t), 2))
-            hip[:, 0], hip[:, 1] = self._motion.hips(t, tr.x_rel[idx])
-            pitch = self._pitch.many(t)
-        zero = np.zeros(len(t))
-        x_ref = tr.x_ref[idx] if tr.x_ref is not None else zero
-        v_ref = tr.v_ref[idx] if tr.v_ref is not None else zero
-        q_sim = None if tr.q is None else tr.q[idx]
-        return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q_sim)
-
-    def _sample_now(self, defer: bool = True) -> None:
-        """The sample of the current tick, after its events (the support may have changed).
-
-        Unless the walk ended (or runs as the reference), it waits to be sensed and logged together with
-        the samples of the next stretch (``_pending``): nothing reads the maps in between (the plant does not,
-        the next events come after that stretch's samples), and ``_run`` logs it before it returns.
-        """
-        s = self.plant.state()
-        hip = s.hip if s.q is not None else self._motion.hip(s.t, s.x_rel)
-        one = np.array
-        q_sim = None if s.q is None else one([s.q])
-        rows = Rows(
-            one([self.t]), one([hip]), one([s.pitch]), one([s.vx]), one([s.x_ref]), one([s.v_ref]), one([s.u1]), q_sim
-        )
-        if defer and not self.done and not self.reference:
-            self._pending = rows
-            return
-        _, problem = self.recorder.record(self._motion, self._row_phase(), rows, self.done)
-        if problem:
-            self._finish("fell", problem)
-
-    def _flush(self) -> None:
-        """Sense and log the sample waiting for the next stretch (the caller reads the walk now)."""
-        rows, self._pending = self._pending, None
-        if rows is not None:
-            _, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
-            if problem:
-                self._finish("fell", problem)
-
-    def _row_phase(self) -> RowPhase:
-        """What the log needs of the support phase (made once per phase)."""
-        sp, made = self._support, self._phase_row
-        if made is None or made[0] is not sp:
-            made = self._phase_row = (sp, RowPhase(sp.index, sp.pattern.value, sp.foot, (sp.x, sp.z)))
-        return made[1]
 
     def _make_motion(self) -> Motion:
         """The current support phase as the plant's reference (plant.py)."""
@@ -449,16 +384,6 @@ class Walker(Decisions):
             return 0.0
         step_period = 2.0 * p.t_c * math.asinh(p.s_d / 2.0 / (p.t_c * p.v_bar))
         return p.double_support_fraction * step_period
-
-
-def _joined(a: Rows, b: Rows) -> Rows:
-    """The rows of ``a`` then those of ``b``."""
-    if not len(b):
-        return a
-    q = None if a.q is None or b.q is None else np.concatenate((a.q, b.q))
-    cat = np.concatenate
-    return Rows(cat((a.t, b.t)), cat((a.hip, b.hip)), cat((a.pitch, b.pitch)), cat((a.vx, b.vx)),
-                cat((a.x_ref, b.x_ref)), cat((a.v_ref, b.v_ref)), cat((a.u1, b.u1)), q)  # fmt: skip
 
 
 def _share_immutables(obj: object, memo: dict[int, Any]) -> None:
