@@ -49,6 +49,7 @@ import math
 import statistics
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Sequence
+from typing import NamedTuple, Protocol
 
 from .errors import ParameterError
 from .intervals import IntervalSet
@@ -91,6 +92,28 @@ def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
 def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
     """The hull (lo - r, hi + r) [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
     return (lo - r, hi + r)
+
+
+class Run(NamedTuple):
+    """Readings the map took in at once (``GroundMap.add_readings``): echoes on the growing scan frontier only."""
+
+    t: list[float]  # [s]
+    x: list[float]  # [m] each echo's x
+    scan_end: list[float]  # [m] the end of the last scanned interval after each reading
+    land_end: list[float] | None  # [m] the end of M's last interval after each reading; None: M did not change
+
+
+class ReadingObserver(Protocol):
+    """What follows the map's readings (the recorder's map log)."""
+
+    def reading(self, t: float, x: float | None) -> None:
+        """After one reading taken alone at time t [s] (x [m]; None: no echo)."""
+
+    def can_run(self, lo: float, moves: bool) -> bool:
+        """Whether a run whose readings reach down to x = lo [m] may go at once (``moves``: M's end moves)."""
+
+    def run(self, run: Run) -> None:
+        """After a run of readings taken at once."""
 
 
 class GroundMap:
@@ -151,6 +174,7 @@ class GroundMap:
         self._z_by_x: list[float] = []  # the matching heights
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
+        self._moves = False  # whether M's end follows the scan frontier in the run ``_run_end`` found
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -239,6 +263,166 @@ class GroundMap:
                     self._refresh(*band)
             self._refresh(lo - self._r, hi + self._r)
         return sample
+
+    def add_readings(
+        self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
+    ) -> None:
+        """Readings at times ts [s]: echoes at (xs, zs) [m], NaN for no echo; exactly ``add_echo`` /
+        ``add_no_echo`` one by one.
+
+        Runs of plain readings go at once: echoes right after echoes (within ``HoleRule.sure``) that
+        extend the last scanned interval, with nothing for eq (11) or a jump to propose (``_quiet_bounds``),
+        no proposal waiting to be judged near them (``StepJudge.watched``), no band where M's end would
+        move and the noise estimate not due (``NoiseGauge.room``). The rest go one by one. ``observer``
+        hears of each (``reading``) or of each run (``run``, if its ``can_run`` agrees).
+        """
+        n = len(ts)
+        quiet, dy = self._quiet_mask(xs, zs)
+        i = 0
+        while i < n:
+            if quiet[i]:
+                j, ends = self._run_end(i, quiet, xs)
+                if j > i:
+                    moves = self._moves
+                    if observer is None or observer.can_run(min(xs[i:j]), moves):
+                        run = self._take_run(ts[i:j], xs[i:j], zs[i:j], dy[i:j], ends)
+                        if observer is not None:
+                            observer.run(run)
+                        i = j
+                        continue
+            x = xs[i]
+            if x != x:
+                self.add_no_echo(ts[i])
+                if observer is not None:
+                    observer.reading(ts[i], None)
+            else:
+                self.add_echo(ts[i], x, zs[i])
+                if observer is not None:
+                    observer.reading(ts[i], x)
+            i += 1
+
+    def _quiet_bounds(self) -> tuple[float, float] | None:
+        """(largest |dy| of eq 11, largest jump between consecutive echoes) [m] for which ``_proposals``
+        proposes nothing, whatever else the chain holds; None if no such bounds are simple (noise beyond
+        eq 11's floor lets the wide window propose)."""
+        floor = PROPOSE_LEVEL * self.step_threshold
+        if self.noise.propose_level(floor) > floor:
+            return None
+        return floor, 2.0 * self.step_threshold
+
+    def _quiet_mask(self, xs: Sequence[float], zs: Sequence[float]) -> tuple[list[bool], list[float]]:
+        """(readings of a batch that may go in a run as far as their own data says, eq 11's dy at each).
+
+        Assumes the chain of consecutive echoes goes on through the batch; where it cannot (a hole, no
+        echo: NaN), the readings up to eq (11)'s window past it are not quiet.
+        """
+        bounds = self._quiet_bounds()
+        n = len(xs)
+        if bounds is None:
+            return [False] * n, [0.0] * n
+        top_dy, top_jump = bounds
+        sure, tail = self._holes.sure, self._chain_z[-3:]
+        z = [math.nan] * (3 - len(tail)) + tail + list(zs)
+        x = [self._chain_x[-1], *xs]
+        joined = [abs(b - a) <= sure for a, b in zip(x, x[1:], strict=False)]
+        dy = [(z3 + z2 - z1 - z0) / 4.0 for z0, z1, z2, z3 in zip(z, z[1:], z[2:], z[3:], strict=False)]  # eq (11)
+        quiet = [
+            j0 and j1 and j2 and abs(d) <= top_dy and abs(z3 - z2) <= top_jump
+            for j0, j1, j2, d, z2, z3 in zip(
+                joined, [True, *joined], [True, True, *joined], dy, z[2:], z[3:], strict=False
+            )
+        ]
+        return quiet, dy
+
+    def _run_end(self, i: int, quiet: list[bool], xs: Sequence[float]) -> tuple[int, list[float]]:
+        """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
+        frontier's end after each); j = i: none. Sets ``_moves`` (M's end follows the frontier)."""
+        frontier, last = self._scanned.last(), self._chain_x[-1]
+        if self._holes.run or len(self._chain_z) < 3 or frontier is None or self._quiet_bounds() is None:
+            return i, []
+        s, e = frontier
+        if not s <= last <= e:
+            return i, []
+        limit = self._frontier_limit(s, e)
+        if limit is None:
+            return i, []
+        watched, r = self._steps.watched(), self._r
+        ends: list[float] = []
+        stop = min(len(xs), i + self.noise.room())
+        j = i
+        while j < stop and quiet[j]:
+            x = xs[j]
+            if x < s or any(a <= x <= b for a, b in watched):
+                break
+            if x > e:
+                if x - r >= limit:
+                    break
+                e = x
+            ends.append(e)
+            j += 1
+        return j, ends
+
+    def _frontier_limit(self, s: float, e: float) -> float | None:
+        """How far [m] M's end may follow the frontier (scanned up to e, from s) before a band changes how.
+
+        Sets ``_moves``: True if M's last interval ends at e - d - margin (it grows with the frontier
+        until the next band starts), False if M has nothing there (it stays so until the ground past the
+        bands over the frontier); None if neither holds.
+        """
+        r, m = self._r, self._m
+        c0 = e - r
+        bands = self._bands(min(c0, s + r) - PAD, math.inf).intervals if self._banded(c0) else ()
+        self._moves = bool(m) and m[-1][1] == c0 and m[-1][0] <= c0
+        if self._moves:
+            return min((p for p, _ in bands if p >= c0), default=math.inf)
+        if m and m[-1][1] > c0:
+            return None
+        x = max(s + r, c0)
+        for p, q in bands:
+            if q <= x:
+                continue
+            if p < x:
+                x = q
+            else:
+                break
+        return x if x > c0 else None
+
+    def _banded(self, lo: float) -> bool:
+        """True if an inhibited area or a proposal may reach x >= lo [m]."""
+        return bool(self._steps.pending) or self._inhibited.meets(lo, math.inf)
+
+    def _take_run(
+        self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
+    ) -> Run:
+        """Take in readings ``_run_end`` found plain, at once (as ``add_echo`` one by one)."""
+        n, r = len(ts), self._r
+        cx, cz = self._chain_x, self._chain_z
+        xl, zl = list(xs), list(zs)
+        a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
+        diffs = [q - p for p, q in zip([cz[-1], *zl], zl, strict=False)]
+        self._holes.sure_echoes(n)
+        grew = self._scanned.add(a, b)
+        cx.extend(xl)
+        cz.extend(zl)
+        if len(cx) > 2 * WIDE_HALF:
+            del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
+        self.noise.add_quiet(diffs)
+        self._steps.sigma = self.noise.sigma
+        threshold = self.step_threshold
+        self.profile.extend(map(ProfileSample, ts, xl, zl, dy, [abs(d) > threshold for d in dy]))
+        by_x = self._by_x
+        if (not by_x or xl[0] >= by_x[-1]) and all(p <= q for p, q in zip(xl, xl[1:], strict=False)):
+            by_x.extend(xl)
+            self._z_by_x.extend(zl)
+        else:
+            for x, z in zip(xl, zl, strict=True):
+                k = bisect_right(by_x, x)
+                by_x.insert(k, x)
+                self._z_by_x.insert(k, z)
+        if grew:
+            self._refresh(a - r, b + r)
+        land = [e - r for e in ends] if self._moves and grew else None
+        return Run(list(ts), xl, ends, land)
 
     def add_no_echo(self, t: float) -> None:
         """Record a reading at time t [s] that gave no echo.

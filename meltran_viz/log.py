@@ -16,7 +16,7 @@ import bisect
 import copy
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, overload
+from typing import TYPE_CHECKING, Any, NamedTuple, overload
 
 import numpy as np
 
@@ -179,6 +179,32 @@ class Shared:
         return Shared(self.base, keep, tail)
 
 
+class Frontier(NamedTuple):
+    """How a map snapshot differs from ``base`` when only the scan frontier moved (``recorder.MapLog.run``).
+
+    Its landing intervals are base's first ``k_land``, then ``land_head``, then (``land_start``,
+    ``land_end``); its scanned ones base's first ``k_scan``, then ``scan_head``, then (``scan_start``,
+    ``scan_end``) [m]; its inhibited areas ``inhibited``; its heights base's (the same intervals' starts).
+    """
+
+    base: MapSnapshot
+    k_land: int
+    land_head: tuple[Interval, ...]
+    land_start: float  # [m]
+    land_end: float  # [m]
+    k_scan: int
+    scan_head: tuple[Interval, ...]
+    scan_start: float  # [m]
+    scan_end: float  # [m]
+    inhibited: Shared
+
+    def parts(self) -> tuple[Shared, Shared, Shared, Shared]:
+        base = self.base.parts
+        land = base[0].then(self.k_land, (*self.land_head, (self.land_start, self.land_end)))
+        scan = base[2].then(self.k_scan, (*self.scan_head, (self.scan_start, self.scan_end)))
+        return (land, self.inhibited, scan, base[3])
+
+
 class MapSnapshot:
     """The landing-area map M as it was from time ``t`` on (§5.2).
 
@@ -187,7 +213,7 @@ class MapSnapshot:
     midpoint). Stored as ``Shared`` parts (see there); read as tuples.
     """
 
-    __slots__ = ("t", "parts")
+    __slots__ = ("t", "_parts", "_delta")
 
     def __init__(
         self,
@@ -200,7 +226,27 @@ class MapSnapshot:
         parts: tuple[Shared, Shared, Shared, Shared] | None = None,
     ) -> None:
         self.t = t  # [s]
-        self.parts = parts or (Shared.of(landing), Shared.of(inhibited), Shared.of(scanned), Shared.of(heights))
+        self._parts: tuple[Shared, Shared, Shared, Shared] | None = parts or (
+            Shared.of(landing),
+            Shared.of(inhibited),
+            Shared.of(scanned),
+            Shared.of(heights),
+        )
+        self._delta: Frontier | None = None
+
+    @classmethod
+    def frontier(cls, t: float, delta: Frontier) -> MapSnapshot:
+        """The map at time t [s] that differs from ``delta.base`` only as ``delta`` says (its parts built when read)."""
+        new = cls.__new__(cls)
+        new.t, new._parts, new._delta = t, None, delta
+        return new
+
+    @property
+    def parts(self) -> tuple[Shared, Shared, Shared, Shared]:
+        if self._parts is None:
+            assert self._delta is not None
+            self._parts, self._delta = self._delta.parts(), None
+        return self._parts
 
     @property
     def landing(self) -> tuple[Interval, ...]:

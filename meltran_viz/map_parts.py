@@ -121,6 +121,10 @@ class Cover:
         i = bisect_right(self._a, lo) - 1
         return i >= 0 and hi <= self._b[i]
 
+    def last(self) -> Interval | None:
+        """The last interval of the union (the largest x), or None if empty."""
+        return (self._a[-1], self._b[-1]) if self._a else None
+
     def to_set(self) -> IntervalSet:
         """The union as an ``IntervalSet`` (already sorted, disjoint and apart: wrapped as it is, O(n) in C)."""
         return IntervalSet._normalised(tuple(zip(self._a, self._b, strict=True)))
@@ -207,6 +211,10 @@ class StepJudge:
         self.changes += 1
         self.proposed += 1
         return True
+
+    def watched(self) -> list[Interval]:
+        """The x ranges [m] where a new sample makes ``judge`` look at a proposal (elsewhere it returns [])."""
+        return [(lo - CONFIRM_WINDOW, hi + CONFIRM_WINDOW) for lo, hi in self.pending]
 
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
         """After a sample at x [m]: the proposals near it that can now be judged, each with its verdict.
@@ -407,6 +415,16 @@ class HoleRule:
         self.lost += run  # judged dropouts too: only the short runs would bias it low
         return True
 
+    @property
+    def sure(self) -> float:
+        """[m] the widest hole an echo right after another always bridges (``echo`` True without lost readings)."""
+        return min(SURE_GAP, self.max_gap)
+
+    def sure_echoes(self, n: int) -> None:
+        """n echoes in a row, each within ``sure`` of the last and none lost before them: ``echo`` n times."""
+        assert self.run == 0
+        self.readings += n
+
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""
         return self.lost / self.readings if self.readings else 0.0
@@ -445,6 +463,19 @@ class NoiseGauge:
         if self._new >= NOISE_EVERY:
             self._new = 0
             self.sigma = statistics.median(self._diffs) / (0.6745 * math.sqrt(2.0))
+
+    def room(self) -> int:
+        """How many differences ``add`` takes before the one that re-estimates sigma [-]."""
+        return NOISE_EVERY - 1 - self._new
+
+    def add_quiet(self, diffs: list[float]) -> None:
+        """``add`` for each of at most ``room()`` differences [m] (none re-estimates sigma), at once."""
+        assert len(diffs) <= self.room()
+        kept = self._diffs
+        kept.extend([abs(d) for d in diffs])
+        if len(kept) > NOISE_SAMPLES:
+            del kept[: len(kept) - NOISE_SAMPLES]
+        self._new += len(diffs)
 
     def propose_level(self, floor: float) -> float:
         """The |dy| [m] above which eq (11) proposes: ``floor``, or 3 sigma of dy (sigma / 2) if larger."""

@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from .errors import UnreachableError
-from .ground_map import GroundMap
-from .log import FrameBlock, Interval, MapSnapshot, WalkLog
+from .ground_map import GroundMap, Run
+from .log import FrameBlock, Frontier, Interval, MapSnapshot, WalkLog
 from .plant import Motion
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
@@ -78,6 +78,7 @@ class MapLog:
         self._last_inhibited: tuple[Interval, ...] = ()  # the inhibited areas of the last snapshot
         self._seen: tuple[int, tuple[Interval, ...]] = (-1, ())  # (M's changes, inhibited areas) at the last look
         self._reach: float | None = None  # [m] how far from a reading the maps can change (from the map, once)
+        self._prep: tuple[Any, ...] = ()  # what ``can_run`` found for ``run``
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
@@ -98,6 +99,57 @@ class MapLog:
             if self.exact or seen[0] != self._seen[0] or seen[1] is not self._seen[1]:
                 self._seen = seen  # M or the inhibited areas changed since the last look: compare with the snapshot
                 self._snapshot(t)
+
+    def can_run(self, lo: float, moves: bool) -> bool:
+        """Whether a run of readings down to x = lo [m] (``GroundMap.add_readings``) can be logged at once.
+
+        Not in ``exact`` mode, nor before the first snapshot. If M's end moves with the run, M must have
+        the intervals (by their starts) of the last snapshot near the readings: then the run changes only
+        that end, and a snapshot is due where it moved more than ``SNAPSHOT_RESOLUTION`` from the last.
+        """
+        maps = self.log.maps
+        if self.exact or not maps:
+            return False
+        if not moves:
+            return True
+        m, base = self.ground, maps[-1]
+        if self._reach is None:
+            self._reach = max(_REACH, getattr(m, "reach", 0.0))
+        near = min(self._lo, lo) - self._reach
+        n_land, k_land, land = m.landing_tail(near)
+        before = base.parts[0].after(k_land)
+        inhibited = m.inhibited().intervals
+        if not land or n_land != len(base.parts[0]) or len(inhibited) != len(self._last_inhibited):
+            return False
+        if any(a0 != a1 for (a0, _), (a1, _) in zip(before, land, strict=True)):
+            return False  # an interval starts elsewhere: its height is looked up when logged
+        k_inh = _first_near(inhibited, near)
+        self._prep = (base, near, k_land, land, before[-1][1], base.parts[1].then(k_inh, inhibited[k_inh:]))
+        return True
+
+    def run(self, run: Run) -> None:
+        """After readings taken at once: the snapshots the one-by-one ``reading`` would have logged."""
+        lo, hi = self._lo, self._hi
+        ground = self.ground
+        if run.land_end is not None:
+            base, near, k_land, land, logged, inhibited = self._prep
+            k_scan, scanned = ground.scanned_tail(near)
+            head, start, scan_head, scan_start = land[:-1], land[-1][0], scanned[:-1], scanned[-1][0]
+            prev, maps = land[-1][1], self.log.maps
+            for t, x, c, e in zip(run.t, run.x, run.land_end, run.scan_end, strict=True):
+                lo, hi = min(lo, x), max(hi, x)
+                if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
+                    prev = c
+                    if abs(c - logged) > SNAPSHOT_RESOLUTION:
+                        delta = Frontier(base, k_land, head, start, c, k_scan, scan_head, scan_start, e, inhibited)
+                        maps.append(MapSnapshot.frontier(t, delta))
+                        logged, lo, hi = c, np.inf, -np.inf
+            self._last_inhibited = ground.inhibited().intervals
+            self._seen = (ground.landing_changes, self._last_inhibited)
+        else:
+            lo, hi = min(lo, min(run.x)), max(hi, max(run.x))
+        self._lo, self._hi = lo, hi
+        self._version = ground.version
 
     def _snapshot(self, t: float) -> None:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
@@ -248,7 +300,10 @@ class Recorder:
         x_p = fx + (x_h + s_x - (s_y + y) * theta)  # eqs (7)-(10), as detection_point and absolute_point
         z_p = fz + (y_h - y - s_y - s_x * theta)
         hits = origins + y[:, None] * downs
-        for t, x, z in zip(times, x_p.tolist(), z_p.tolist(), strict=True):
+        if not maps.exact:
+            ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)
+            return origins, hits
+        for t, x, z in zip(times, x_p.tolist(), z_p.tolist(), strict=True):  # the reference: one by one
             if x != x:  # no echo
                 ground.add_no_echo(t)
                 maps.reading(t, None)

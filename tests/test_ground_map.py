@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -12,13 +14,16 @@ from hypothesis import strategies as st
 from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import (
     GroundMap,
+    Run,
     absolute_point,
     detection_point,
     inhibited_area,
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
+from meltran_viz.log import WalkLog
 from meltran_viz.params import MAX_BRIDGE_GAP
+from meltran_viz.recorder import MapLog
 from meltran_viz.referee import LANDING_GAP
 from meltran_viz.resources import preset_path
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
@@ -407,3 +412,103 @@ def test_random_terrain_maps_are_safe(seed: int, noise: float, dropout: float, p
         assert min(max(lo - x, x - hi, 0.0) for x in edges) <= tol
     if dropout == 0.0:
         assert max(shortfall(m, lo, hi) for lo, hi in flat_stretches(ground) if hi - lo > 0.01) <= 0.005
+
+
+# -- readings in batches (``GroundMap.add_readings``) equal readings one by one ----------------------------------
+
+
+def readings(seed: int, noise: float, dropout: float, back: float, n: int) -> list[tuple[float, float, float]]:
+    """n readings (t [s], x [m], z [m]; NaN for no echo) along random ground: treads with steps of 0-40 mm,
+    ditches of 1-6 cm (no echo), range noise, dropouts, and the head going back now and then (``back``)."""
+    rng = np.random.default_rng(seed)
+    edges = np.cumsum(rng.uniform(0.05, 0.4, 40)) + S_X
+    heights = np.cumsum(rng.choice([0.0, 0.0, 0.003, 0.012, 0.04, -0.02], 40))
+    ditches = [(a, a + w) for a, w in zip(edges, rng.uniform(0.01, 0.06, 40), strict=True) if rng.random() < 0.2]
+    out, x, v = [], S_X, 0.003
+    for k in range(n):
+        if rng.random() < 0.02:
+            v = -0.002 if rng.random() < back else float(rng.uniform(0.002, 0.0045))
+        x += v + float(rng.normal(0.0, 0.0003))
+        z = float(heights[np.searchsorted(edges, x)]) + float(rng.normal(0.0, noise))
+        lost = rng.random() < dropout or any(a <= x <= b for a, b in ditches)
+        out.append((k * PERIOD, math.nan if lost else x, math.nan if lost else z))
+    return out
+
+
+def fed(batches: list[list[tuple[float, float, float]]], batched: bool) -> tuple[object, ...]:
+    """Everything a map and its log hold after the readings, taken in batches or one by one."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+    log = WalkLog()
+    maps = MapLog(log, gmap)
+    for batch in batches:
+        ts, xs, zs = ([r[i] for r in batch] for i in range(3))
+        if batched:
+            gmap.add_readings(ts, xs, zs, maps)
+        else:
+            for t, x, z in batch:
+                if x != x:
+                    gmap.add_no_echo(t)
+                    maps.reading(t, None)
+                else:
+                    gmap.add_echo(t, x, z)
+                    maps.reading(t, x)
+        gmap.landing_area_map()  # read between batches, as the planner does
+    return (
+        [m.astuple() for m in log.maps],
+        [dataclasses.astuple(s) for s in gmap.profile],
+        gmap.landing_area_map(),
+        gmap.inhibited(),
+        gmap.scanned(),
+        gmap.detections,
+        gmap.profile_between(-1.0, 100.0),
+        (gmap.noise.sigma, gmap.no_echoes, gmap.proposals, gmap.height_at(S_X + 0.5)),
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.sampled_from([0.0, 0.0, 0.0002, 0.001, 0.002]),
+    dropout=st.sampled_from([0.0, 0.0, 0.05, 0.2]),
+    back=st.sampled_from([0.0, 0.3]),
+    cuts=st.lists(st.integers(1, 60), min_size=1, max_size=40),
+)
+def test_readings_in_batches_equal_readings_one_by_one(
+    seed: int, noise: float, dropout: float, back: float, cuts: list[int]
+) -> None:
+    """``add_readings`` over batches of any size (the recorder's stretches) leaves the map, the profile and
+    the map log exactly as the same readings one at a time do (``add_echo``/``add_no_echo`` and
+    ``MapLog.reading``): over steps, ditches, range noise up to 2 mm, dropouts up to 20 % and re-scans."""
+    rows = readings(seed, noise, dropout, back, 600)
+    batches, i = [], 0
+    for size in cuts * 20:
+        if i >= len(rows):
+            break
+        batches.append(rows[i : i + size])
+        i += size
+    batches.append(rows[i:])
+    assert fed(batches, batched=True) == fed(batches, batched=False)
+
+
+def test_plain_readings_go_at_once() -> None:
+    """On a flat tread most readings of a batch go in one run, and the log still gets a snapshot whenever M's
+    end moved more than SNAPSHOT_RESOLUTION: a run changes how readings are taken in, not what is logged."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.0) for k in range(1, 200)]
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    log = WalkLog()
+    maps = MapLog(log, gmap)
+    taken: list[int] = []
+    original = maps.run
+
+    def run(r: Run) -> None:
+        taken.append(len(r.t))
+        original(r)
+
+    maps.run = run  # type: ignore[method-assign]
+    for k in range(0, len(rows), 20):
+        batch = rows[k : k + 20]
+        gmap.add_readings([r[0] for r in batch], [r[1] for r in batch], [r[2] for r in batch], maps)
+    assert sum(taken) > 0.8 * len(rows)
+    ends = [m.landing[-1][1] for m in log.maps]
+    assert all(0.002 < b - a <= 0.0031 for a, b in zip(ends, ends[1:], strict=False))
+    assert ends[-1] == pytest.approx(S_X + 0.003 * 199 - D)
