@@ -53,7 +53,7 @@ from typing import NamedTuple, Protocol
 
 from .errors import ParameterError
 from .intervals import IntervalSet
-from .log import ProfileSample
+from .log import Profile, ProfileSample
 from .map_parts import PAD, PROPOSE_LEVEL, SURE_GAP, WIDE_HALF, Cover, HoleRule, NoiseGauge, StepJudge, splice
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
@@ -156,7 +156,7 @@ class GroundMap:
         self.margin = margin  # [m]
         self._r = d + margin  # [m] how far M keeps from every sensed edge
         self.known = known
-        self.profile: list[ProfileSample] = []  # append-only, eqs (9)-(10)
+        self.profile = Profile()  # append-only, eqs (9)-(10)
         self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each confirmed step
         self._found: set[tuple[float, float]] = set()
         self.no_echoes = 0  # [-] readings that returned no echo
@@ -246,7 +246,7 @@ class GroundMap:
         if len(cz) >= 4:
             dy = step_indicator(cz)
             step = abs(dy) > self.step_threshold
-        sample = ProfileSample(t=t, x=x, z=z, dy=dy, step=step)
+        sample = ProfileSample(t, x, z, dy, step)  # positional: a third of the keyword call's cost
         self.profile.append(sample)
         i = bisect_right(self._by_x, x)
         self._by_x.insert(i, x)
@@ -337,16 +337,17 @@ class GroundMap:
     def _run_end(self, i: int, quiet: list[bool], xs: Sequence[float]) -> tuple[int, list[float]]:
         """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
         frontier's end after each); j = i: none. Sets ``_moves`` (M's end follows the frontier)."""
+        watched, x = self._steps.watched(), xs[i]
+        if self._holes.run or len(self._chain_z) < 3 or any(a <= x <= b for a, b in watched):
+            return i, []  # the cheap tests first: near a proposal, readings go one by one for a while
         frontier, last = self._scanned.last(), self._chain_x[-1]
-        if self._holes.run or len(self._chain_z) < 3 or frontier is None or self._quiet_bounds() is None:
+        if frontier is None or not frontier[0] <= last <= frontier[1] or self._quiet_bounds() is None:
             return i, []
         s, e = frontier
-        if not s <= last <= e:
-            return i, []
         limit = self._frontier_limit(s, e)
         if limit is None:
             return i, []
-        watched, r = self._steps.watched(), self._r
+        r = self._r
         ends: list[float] = []
         stop = min(len(xs), i + self.noise.room())
         j = i
@@ -409,7 +410,7 @@ class GroundMap:
         self.noise.add_quiet(diffs)
         self._steps.sigma = self.noise.sigma
         threshold = self.step_threshold
-        self.profile.extend(map(ProfileSample, ts, xl, zl, dy, [abs(d) > threshold for d in dy]))
+        self.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])
         by_x = self._by_x
         if (not by_x or xl[0] >= by_x[-1]) and all(p <= q for p, q in zip(xl, xl[1:], strict=False)):
             by_x.extend(xl)

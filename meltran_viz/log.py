@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import bisect
 import copy
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NamedTuple, overload
 
@@ -139,6 +139,100 @@ class ProfileSample:
     step: bool  # |dy| exceeded the threshold: a step was detected here
 
 
+class Profile(Sequence[ProfileSample]):
+    """The ground-profile map (eqs 9-10): an append-only sequence of ``ProfileSample``, kept as columns.
+
+    Samples taken in at once (``extend``) become objects only when read, each once (the same object on
+    every read); ``append`` keeps the object it is given. A copy shares the objects already made.
+    """
+
+    __slots__ = ("t", "x", "z", "dy", "step", "_made", "_built")
+
+    def __init__(self, samples: Iterable[ProfileSample] = ()) -> None:
+        self.t: list[float] = []  # [s]
+        self.x: list[float] = []  # [m]
+        self.z: list[float] = []  # [m]
+        self.dy: list[float] = []  # [m] eq (11)
+        self.step: list[bool] = []
+        self._made: list[ProfileSample | None] = []  # the objects, None where not made yet
+        self._built = 0  # every object before this index is made
+        for sample in samples:
+            self.append(sample)
+
+    def append(self, sample: ProfileSample) -> None:
+        self.t.append(sample.t)
+        self.x.append(sample.x)
+        self.z.append(sample.z)
+        self.dy.append(sample.dy)
+        self.step.append(sample.step)
+        self._made.append(sample)
+
+    def extend(self, t: list[float], x: list[float], z: list[float], dy: list[float], step: list[bool]) -> None:
+        """Append samples given as columns (equal lengths)."""
+        self.t.extend(t)
+        self.x.extend(x)
+        self.z.extend(z)
+        self.dy.extend(dy)
+        self.step.extend(step)
+        self._made.extend([None] * len(t))
+
+    def _build(self, lo: int, hi: int) -> None:
+        """Make the objects of samples lo..hi-1 that are not made yet."""
+        made = self._made
+        lo = max(lo, self._built)
+        for k in range(lo, hi):
+            if made[k] is None:
+                made[k] = ProfileSample(self.t[k], self.x[k], self.z[k], self.dy[k], self.step[k])
+        if lo == self._built and hi > lo:
+            self._built = hi
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @overload
+    def __getitem__(self, i: int) -> ProfileSample: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[ProfileSample]: ...
+
+    def __getitem__(self, i: int | slice) -> ProfileSample | list[ProfileSample]:
+        n = len(self.t)
+        if isinstance(i, slice):
+            start, stop, _ = i.indices(n)
+            self._build(start, stop) if i.step in (None, 1) else self._build(0, n)
+            return self._made[i]  # type: ignore[return-value]  # all made
+        if i < 0:
+            i += n
+        if not 0 <= i < n:
+            raise IndexError("profile index out of range")
+        self._build(i, i + 1)
+        return self._made[i]  # type: ignore[return-value]
+
+    def __iter__(self) -> Iterator[ProfileSample]:
+        n = len(self.t)
+        self._build(0, n)
+        return iter(self._made[:n])  # type: ignore[arg-type]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Profile | list):
+            return len(self) == len(other) and list(self) == list(other)
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def copy(self) -> Profile:
+        twin = Profile()
+        twin.t, twin.x, twin.z, twin.dy = list(self.t), list(self.x), list(self.z), list(self.dy)
+        twin.step = list(self.step)
+        twin._made, twin._built = list(self._made), self._built
+        return twin
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Profile:
+        twin = self.copy()
+        memo[id(self)] = twin
+        return twin
+
+
 class Shared:
     """A tuple kept as the first ``keep`` items of an earlier tuple ``base`` plus a short ``tail``.
 
@@ -180,28 +274,28 @@ class Shared:
 
 
 class Frontier(NamedTuple):
-    """How a map snapshot differs from ``base`` when only the scan frontier moved (``recorder.MapLog.run``).
+    """What the snapshots of one run of readings (``recorder.MapLog.run``) share: they differ from ``base``
+    only where the scan frontier moved.
 
-    Its landing intervals are base's first ``k_land``, then ``land_head``, then (``land_start``,
-    ``land_end``); its scanned ones base's first ``k_scan``, then ``scan_head``, then (``scan_start``,
-    ``scan_end``) [m]; its inhibited areas ``inhibited``; its heights base's (the same intervals' starts).
+    A snapshot's landing intervals are base's first ``k_land``, then ``land_head``, then (``land_start``,
+    its own end); its scanned ones base's first ``k_scan``, then ``scan_head``, then (``scan_start``, its
+    own end) [m]; its inhibited areas ``inhibited``; its heights base's (the same intervals' starts).
     """
 
     base: MapSnapshot
     k_land: int
     land_head: tuple[Interval, ...]
     land_start: float  # [m]
-    land_end: float  # [m]
     k_scan: int
     scan_head: tuple[Interval, ...]
     scan_start: float  # [m]
-    scan_end: float  # [m]
     inhibited: Shared
 
-    def parts(self) -> tuple[Shared, Shared, Shared, Shared]:
+    def parts(self, land_end: float, scan_end: float) -> tuple[Shared, Shared, Shared, Shared]:
+        """The parts of the snapshot whose M ends at ``land_end`` and scanned ground at ``scan_end`` [m]."""
         base = self.base.parts
-        land = base[0].then(self.k_land, (*self.land_head, (self.land_start, self.land_end)))
-        scan = base[2].then(self.k_scan, (*self.scan_head, (self.scan_start, self.scan_end)))
+        land = base[0].then(self.k_land, (*self.land_head, (self.land_start, land_end)))
+        scan = base[2].then(self.k_scan, (*self.scan_head, (self.scan_start, scan_end)))
         return (land, self.inhibited, scan, base[3])
 
 
@@ -232,11 +326,11 @@ class MapSnapshot:
             Shared.of(scanned),
             Shared.of(heights),
         )
-        self._delta: Frontier | None = None
+        self._delta: tuple[Frontier, float, float] | None = None
 
     @classmethod
-    def frontier(cls, t: float, delta: Frontier) -> MapSnapshot:
-        """The map at time t [s] that differs from ``delta.base`` only as ``delta`` says (its parts built when read)."""
+    def frontier(cls, t: float, delta: tuple[Frontier, float, float]) -> MapSnapshot:
+        """The map at time t [s] of ``delta`` = (frontier, M's end, the scanned end) [m], built when read."""
         new = cls.__new__(cls)
         new.t, new._parts, new._delta = t, None, delta
         return new
@@ -245,7 +339,8 @@ class MapSnapshot:
     def parts(self) -> tuple[Shared, Shared, Shared, Shared]:
         if self._parts is None:
             assert self._delta is not None
-            self._parts, self._delta = self._delta.parts(), None
+            frontier, land_end, scan_end = self._delta
+            self._parts, self._delta = frontier.parts(land_end, scan_end), None
         return self._parts
 
     @property
@@ -498,7 +593,7 @@ class WalkLog:
     footholds: list[Foothold] = field(default_factory=list)
     phases: list[Phase] = field(default_factory=list)
     decisions: list[Decision] = field(default_factory=list)
-    profile: list[ProfileSample] = field(default_factory=list)
+    profile: Profile = field(default_factory=Profile)
     maps: list[MapSnapshot] = field(default_factory=list)
     exchanges: list[float] = field(default_factory=list)  # [s] touchdown times
     traces: list[Trace] = field(default_factory=list)  # every servo tick, one Trace per stretch (plant.py)
@@ -526,7 +621,7 @@ class WalkLog:
             footholds=list(self.footholds),
             phases=list(self.phases),
             decisions=list(self.decisions),
-            profile=memo[id(self.profile)] if id(self.profile) in memo else list(self.profile),
+            profile=memo[id(self.profile)] if id(self.profile) in memo else copy.deepcopy(self.profile, memo),
             maps=list(self.maps),
             exchanges=list(self.exchanges),
             traces=list(self.traces),

@@ -129,26 +129,26 @@ class MapLog:
 
     def run(self, run: Run) -> None:
         """After readings taken at once: the snapshots the one-by-one ``reading`` would have logged."""
-        lo, hi = self._lo, self._hi
-        ground = self.ground
-        if run.land_end is not None:
+        ground, ends = self.ground, run.land_end
+        last = -1  # the run's reading of the last snapshot
+        if ends is not None:
             base, near, k_land, land, logged, inhibited = self._prep
             k_scan, scanned = ground.scanned_tail(near)
-            head, start, scan_head, scan_start = land[:-1], land[-1][0], scanned[:-1], scanned[-1][0]
-            prev, maps = land[-1][1], self.log.maps
-            for t, x, c, e in zip(run.t, run.x, run.land_end, run.scan_end, strict=True):
-                lo, hi = min(lo, x), max(hi, x)
+            frontier = Frontier(base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited)
+            maps, prev, times, scan_ends = self.log.maps, land[-1][1], run.t, run.scan_end
+            for i, c in enumerate(ends):
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        delta = Frontier(base, k_land, head, start, c, k_scan, scan_head, scan_start, e, inhibited)
-                        maps.append(MapSnapshot.frontier(t, delta))
-                        logged, lo, hi = c, np.inf, -np.inf
-            self._last_inhibited = ground.inhibited().intervals
-            self._seen = (ground.landing_changes, self._last_inhibited)
-        else:
-            lo, hi = min(lo, min(run.x)), max(hi, max(run.x))
-        self._lo, self._hi = lo, hi
+                        maps.append(MapSnapshot.frontier(times[i], (frontier, c, scan_ends[i])))
+                        logged, last = c, i
+            if last >= 0:
+                self._last_inhibited = ground.inhibited().intervals
+                self._lo, self._hi = np.inf, -np.inf
+            self._seen = (ground.landing_changes, ground.inhibited().intervals)
+        xs = run.x[last + 1 :]
+        if xs:
+            self._lo, self._hi = min(self._lo, min(xs)), max(self._hi, max(xs))
         self._version = ground.version
 
     def _snapshot(self, t: float) -> None:

@@ -152,7 +152,7 @@ class UltrasonicSensor:
         """``echo_range`` for N poses at once (origins, beam directions (N, 2)): ranges [m], NaN for no echo.
 
         The same arithmetic in the same order, element by element, so the numbers are bit for bit those of
-        ``echo_range``; the treads each beam may meet are visited a candidate at a time for all beams together.
+        ``echo_range``; the treads each beam may meet are tried all at once (beams x candidates).
         """
         n = len(origins)
         out = np.full(n, np.nan)
@@ -160,7 +160,7 @@ class UltrasonicSensor:
         if n == 0 or not treads.starts:
             return out
         ox, oz, dx, dz = origins[:, 0], origins[:, 1], downs[:, 0], downs[:, 1]
-        norm = np.array([math.hypot(a, b) for a, b in zip(dx.tolist(), dz.tolist(), strict=True)])
+        norm = np.array(list(map(math.hypot, dx.tolist(), dz.tolist())))
         cos_tilt = -dz / norm
         live = (cos_tilt >= self._cos_max) & (treads.z_low < oz)
         if not live.any():
@@ -174,19 +174,18 @@ class UltrasonicSensor:
         starts, ends, heights = treads.arrays
         first = np.searchsorted(ends, lo, side="right")
         last = np.searchsorted(starts, hi, side="left")  # the candidates of beam j: first[j] <= i < last[j]
-        for k in range(int(np.max(last - first, initial=0))):
-            i = first + k
-            cand = live & (i < last)
-            if not cand.any():
-                continue
-            i = np.minimum(i, len(starts) - 1)
-            z = heights[i]
-            centre = ox + (oz - z) * drift
-            meets = cand & (z < oz) & (starts[i] < centre + half) & (ends[i] > centre - half)
-            t = (oz - z) / cos_tilt
-            better = meets & ~(t >= out)  # NaN (no echo yet) or farther
-            out = np.where(better, t, out)
-        return out
+        k = int(np.max(last - first, initial=0))
+        if k <= 0:
+            return out
+        i = first[:, None] + np.arange(k)  # (n, k): every beam's candidates at once
+        cand = live[:, None] & (i < last[:, None])
+        i = np.minimum(i, len(starts) - 1)
+        z, oz2 = heights[i], oz[:, None]
+        centre = ox[:, None] + (oz2 - z) * drift[:, None]
+        half2 = half[:, None]
+        meets = cand & (z < oz2) & (starts[i] < centre + half2) & (ends[i] > centre - half2)
+        best = np.where(meets, (oz2 - z) / cos_tilt[:, None], np.inf).min(axis=1)  # the nearest echoing tread
+        return np.where(best < np.inf, best, out)
 
     def read_many(self, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
         """``read`` for N poses in order (origins, beam directions (N, 2)): readings [m], NaN for no echo.
