@@ -277,19 +277,15 @@ class GroundMap:
         hears of each (``reading``) or of each run (``run``, if its ``can_run`` agrees).
         """
         n = len(ts)
-        quiet, dy = self._quiet_mask(xs, zs)
         i = 0
         while i < n:
-            if quiet[i]:
-                j, ends = self._run_end(i, quiet, xs)
-                if j > i:
-                    moves = self._moves
-                    if observer is None or observer.can_run(min(xs[i:j]), moves):
-                        run = self._take_run(ts[i:j], xs[i:j], zs[i:j], dy[i:j], ends)
-                        if observer is not None:
-                            observer.run(run)
-                        i = j
-                        continue
+            j, ends, dy = self._run_end(i, xs, zs)
+            if j > i and (observer is None or observer.can_run(min(xs[i:j]), self._moves)):
+                run = self._take_run(ts[i:j], xs[i:j], zs[i:j], dy, ends)
+                if observer is not None:
+                    observer.run(run)
+                i = j
+                continue
             x = xs[i]
             if x != x:
                 self.add_no_echo(ts[i])
@@ -310,58 +306,45 @@ class GroundMap:
             return None
         return floor, 2.0 * self.step_threshold
 
-    def _quiet_mask(self, xs: Sequence[float], zs: Sequence[float]) -> tuple[list[bool], list[float]]:
-        """(readings of a batch that may go in a run as far as their own data says, eq 11's dy at each).
-
-        Assumes the chain of consecutive echoes goes on through the batch; where it cannot (a hole, no
-        echo: NaN), the readings up to eq (11)'s window past it are not quiet.
-        """
-        bounds = self._quiet_bounds()
-        n = len(xs)
-        if bounds is None:
-            return [False] * n, [0.0] * n
-        top_dy, top_jump = bounds
-        sure, tail = self._holes.sure, self._chain_z[-3:]
-        z = [math.nan] * (3 - len(tail)) + tail + list(zs)
-        x = [self._chain_x[-1], *xs]
-        joined = [abs(b - a) <= sure for a, b in zip(x, x[1:], strict=False)]
-        dy = [(z3 + z2 - z1 - z0) / 4.0 for z0, z1, z2, z3 in zip(z, z[1:], z[2:], z[3:], strict=False)]  # eq (11)
-        quiet = [
-            j0 and j1 and j2 and abs(d) <= top_dy and abs(z3 - z2) <= top_jump
-            for j0, j1, j2, d, z2, z3 in zip(
-                joined, [True, *joined], [True, True, *joined], dy, z[2:], z[3:], strict=False
-            )
-        ]
-        return quiet, dy
-
-    def _run_end(self, i: int, quiet: list[bool], xs: Sequence[float]) -> tuple[int, list[float]]:
+    def _run_end(self, i: int, xs: Sequence[float], zs: Sequence[float]) -> tuple[int, list[float], list[float]]:
         """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
-        frontier's end after each); j = i: none. Sets ``_moves`` (M's end follows the frontier)."""
+        frontier's end after each, eq 11's dy at each); j = i: none. Sets ``_moves`` (M's end follows the
+        frontier)."""
         watched, x = self._steps.watched(), xs[i]
-        if self._holes.run or len(self._chain_z) < 3 or any(a <= x <= b for a, b in watched):
-            return i, []  # the cheap tests first: near a proposal, readings go one by one for a while
-        frontier, last = self._scanned.last(), self._chain_x[-1]
-        if frontier is None or not frontier[0] <= last <= frontier[1] or self._quiet_bounds() is None:
-            return i, []
+        cz = self._chain_z
+        if self._holes.run or len(cz) < 3 or x != x or any(a <= x <= b for a, b in watched):
+            return i, [], []  # the cheap tests first: near a proposal, readings go one by one for a while
+        frontier, px = self._scanned.last(), self._chain_x[-1]
+        bounds = self._quiet_bounds()
+        if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
+            return i, [], []
         s, e = frontier
         limit = self._frontier_limit(s, e)
         if limit is None:
-            return i, []
-        r = self._r
+            return i, [], []
+        top_dy, top_jump = bounds
+        r, sure = self._r, self._holes.sure
+        z3, z2, z1 = cz[-3:]
         ends: list[float] = []
+        dys: list[float] = []
         stop = min(len(xs), i + self.noise.room())
         j = i
-        while j < stop and quiet[j]:
-            x = xs[j]
-            if x < s or any(a <= x <= b for a, b in watched):
+        while j < stop:
+            x, z = xs[j], zs[j]
+            if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
+                break
+            dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
+            if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump) or any(a <= x <= b for a, b in watched):
                 break
             if x > e:
                 if x - r >= limit:
                     break
                 e = x
             ends.append(e)
+            dys.append(dy)
+            z3, z2, z1, px = z2, z1, z, x
             j += 1
-        return j, ends
+        return j, ends, dys
 
     def _frontier_limit(self, s: float, e: float) -> float | None:
         """How far [m] M's end may follow the frontier (scanned up to e, from s) before a band changes how.

@@ -213,8 +213,10 @@ class StepJudge:
         return True
 
     def watched(self) -> list[Interval]:
-        """The x ranges [m] where a new sample makes ``judge`` look at a proposal (elsewhere it returns [])."""
-        return [(lo - CONFIRM_WINDOW, hi + CONFIRM_WINDOW) for lo, hi in self.pending]
+        """x ranges [m] outside which a new sample leaves every proposal as it is (``judge`` returns []):
+        within ``reach(0)`` of each, which holds the window ``judge`` looks in."""
+        w = self.reach(0.0)
+        return [(lo - w, hi + w) for lo, hi in self.pending]
 
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
         """After a sample at x [m]: the proposals near it that can now be judged, each with its verdict.
