@@ -54,7 +54,18 @@ from typing import NamedTuple, Protocol
 from .errors import ParameterError
 from .intervals import IntervalSet
 from .log import Profile, ProfileSample
-from .map_parts import PAD, PROPOSE_LEVEL, SURE_GAP, WIDE_HALF, Cover, HoleRule, NoiseGauge, StepJudge, splice
+from .map_parts import (
+    NOISE_EVERY,
+    PAD,
+    PROPOSE_LEVEL,
+    SURE_GAP,
+    WIDE_HALF,
+    Cover,
+    HoleRule,
+    NoiseGauge,
+    StepJudge,
+    splice,
+)
 
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
@@ -175,6 +186,7 @@ class GroundMap:
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._moves = False  # whether M's end follows the scan frontier in the run ``_run_end`` found
+        self._run_diffs: list[float] = []  # [m] that run's height differences of consecutive echoes
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -272,9 +284,10 @@ class GroundMap:
 
         Runs of plain readings go at once: echoes right after echoes (within ``HoleRule.sure``) that
         extend the last scanned interval, with nothing for eq (11) or a jump to propose (``_quiet_bounds``),
-        no proposal waiting to be judged near them (``StepJudge.watched``), no band where M's end would
-        move and the noise estimate not due (``NoiseGauge.room``). The rest go one by one. ``observer``
-        hears of each (``reading``) or of each run (``run``, if its ``can_run`` agrees).
+        no proposal that could be judged on them (``StepJudge.watched``, ``StepJudge.patience``), no band
+        where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
+        bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
+        run (``run``, if its ``can_run`` agrees).
         """
         n = len(ts)
         i = 0
@@ -297,12 +310,13 @@ class GroundMap:
                     observer.reading(ts[i], x)
             i += 1
 
-    def _quiet_bounds(self) -> tuple[float, float] | None:
+    def _quiet_bounds(self, noise: NoiseGauge | None = None) -> tuple[float, float] | None:
         """(largest |dy| of eq 11, largest jump between consecutive echoes) [m] for which ``_proposals``
-        proposes nothing, whatever else the chain holds; None if no such bounds are simple (noise beyond
-        eq 11's floor lets the wide window propose)."""
+        proposes nothing, whatever else the chain holds, under the noise ``noise`` measures (the map's
+        gauge by default); None if no such bounds are simple (noise beyond eq 11's floor lets the wide
+        window propose)."""
         floor = PROPOSE_LEVEL * self.step_threshold
-        if self.noise.propose_level(floor) > floor:
+        if (noise or self.noise).propose_level(floor) > floor:
             return None
         return floor, 2.0 * self.step_threshold
 
@@ -312,8 +326,11 @@ class GroundMap:
         frontier)."""
         watched, x = self._steps.watched(), xs[i]
         cz = self._chain_z
-        if self._holes.run or len(cz) < 3 or x != x or any(a <= x <= b for a, b in watched):
-            return i, [], []  # the cheap tests first: near a proposal, readings go one by one for a while
+        if self._holes.run or len(cz) < 3 or x != x:
+            return i, [], []
+        patience = self._steps.patience(self._by_x) if watched else 0  # samples near proposals the run may take
+        if not patience and any(a <= x <= b for a, b in watched):
+            return i, [], []
         frontier, px = self._scanned.last(), self._chain_x[-1]
         bounds = self._quiet_bounds()
         if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
@@ -327,23 +344,34 @@ class GroundMap:
         z3, z2, z1 = cz[-3:]
         ends: list[float] = []
         dys: list[float] = []
-        stop = min(len(xs), i + self.noise.room())
+        diffs: list[float] = []
+        room = self.noise.room()
         j = i
-        while j < stop:
+        while j < len(xs):
             x, z = xs[j], zs[j]
+            if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
+                if self._quiet_bounds(self.noise.peek([*diffs, z - z1])) != bounds:
+                    break
+                room += NOISE_EVERY
             if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
                 break
             dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
-            if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump) or any(a <= x <= b for a, b in watched):
+            if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump):
                 break
+            if watched and any(a <= x <= b for a, b in watched):
+                if not patience:
+                    break
+                patience -= 1
             if x > e:
                 if x - r >= limit:
                     break
                 e = x
             ends.append(e)
             dys.append(dy)
+            diffs.append(z - z1)
             z3, z2, z1, px = z2, z1, z, x
             j += 1
+        self._run_diffs = diffs
         return j, ends, dys
 
     def _frontier_limit(self, s: float, e: float) -> float | None:
@@ -383,14 +411,14 @@ class GroundMap:
         cx, cz = self._chain_x, self._chain_z
         xl, zl = list(xs), list(zs)
         a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
-        diffs = [q - p for p, q in zip([cz[-1], *zl], zl, strict=False)]
+        diffs = self._run_diffs  # the run's height differences of consecutive echoes, from ``_run_end``
         self._holes.sure_echoes(n)
         grew = self._scanned.add(a, b)
         cx.extend(xl)
         cz.extend(zl)
         if len(cx) > 2 * WIDE_HALF:
             del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
-        self.noise.add_quiet(diffs)
+        self.noise.add_many(diffs)
         self._steps.sigma = self.noise.sigma
         threshold = self.step_threshold
         self.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])

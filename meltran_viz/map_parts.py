@@ -218,6 +218,23 @@ class StepJudge:
         w = self.reach(0.0)
         return [(lo - w, hi + w) for lo, hi in self.pending]
 
+    def patience(self, xs: list[float]) -> int:
+        """How many more samples [-] ``judge`` surely answers [] for, given every sensed x so far (sorted).
+
+        Each proposal still lacks heights on a side for even the early verdict of ``_verdict``
+        (``EARLY_SAMPLES`` a side; ``CONFIRM_SAMPLES`` past the known tread's end), counted within
+        ``reach(0)``, which holds any window it judges on; a new sample adds a height to a side at most.
+        """
+        w, need = self.reach(0.0), EARLY_SAMPLES
+        for lo, hi in self.pending:
+            left = bisect_right(xs, lo) - bisect_left(xs, lo - w)
+            right = bisect_right(xs, hi + w) - bisect_left(xs, hi)
+            n = EARLY_SAMPLES - min(left, right)
+            if self.known is not None and lo - w < self.known[0] <= hi:
+                n = min(n, CONFIRM_SAMPLES - right)
+            need = min(need, n)
+        return max(need - 1, 0)
+
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
         """After a sample at x [m]: the proposals near it that can now be judged, each with its verdict.
 
@@ -470,14 +487,26 @@ class NoiseGauge:
         """How many differences ``add`` takes before the one that re-estimates sigma [-]."""
         return NOISE_EVERY - 1 - self._new
 
-    def add_quiet(self, diffs: list[float]) -> None:
-        """``add`` for each of at most ``room()`` differences [m] (none re-estimates sigma), at once."""
-        assert len(diffs) <= self.room()
-        kept = self._diffs
-        kept.extend([abs(d) for d in diffs])
-        if len(kept) > NOISE_SAMPLES:
-            del kept[: len(kept) - NOISE_SAMPLES]
-        self._new += len(diffs)
+    def add_many(self, diffs: list[float]) -> None:
+        """``add`` for each difference [m], at once (re-estimating sigma after the same ones)."""
+        kept, i = self._diffs, 0
+        while i < len(diffs):
+            take = min(len(diffs) - i, NOISE_EVERY - self._new)
+            kept.extend([abs(d) for d in diffs[i : i + take]])
+            if len(kept) > NOISE_SAMPLES:
+                del kept[: len(kept) - NOISE_SAMPLES]
+            self._new += take
+            i += take
+            if self._new >= NOISE_EVERY:
+                self._new = 0
+                self.sigma = statistics.median(kept) / (0.6745 * math.sqrt(2.0))
+
+    def peek(self, diffs: list[float]) -> NoiseGauge:
+        """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
+        twin = NoiseGauge()
+        twin._diffs, twin._new, twin.sigma = list(self._diffs), self._new, self.sigma
+        twin.add_many(diffs)
+        return twin
 
     def propose_level(self, floor: float) -> float:
         """The |dy| [m] above which eq (11) proposes: ``floor``, or 3 sigma of dy (sigma / 2) if larger."""

@@ -461,7 +461,7 @@ def fed(batches: list[list[tuple[float, float, float]]], batched: bool) -> tuple
         gmap.scanned(),
         gmap.detections,
         gmap.profile_between(-1.0, 100.0),
-        (gmap.noise.sigma, gmap.no_echoes, gmap.proposals, gmap.height_at(S_X + 0.5)),
+        (gmap.noise.sigma, gmap.noise.room(), gmap.no_echoes, gmap.proposals, gmap.height_at(S_X + 0.5)),
     )
 
 
