@@ -187,6 +187,7 @@ class GroundMap:
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._moves = False  # whether M's end follows the scan frontier in the run ``_run_end`` found
         self._run_diffs: list[float] = []  # [m] that run's height differences of consecutive echoes
+        self._probe: tuple[NoiseGauge, int] | None = None  # and the noise gauge after its last re-estimate in it
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -345,14 +346,11 @@ class GroundMap:
         ends: list[float] = []
         dys: list[float] = []
         diffs: list[float] = []
+        probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
         room = self.noise.room()
         j = i
         while j < len(xs):
             x, z = xs[j], zs[j]
-            if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
-                if self._quiet_bounds(self.noise.peek([*diffs, z - z1])) != bounds:
-                    break
-                room += NOISE_EVERY
             if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
                 break
             dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
@@ -362,16 +360,20 @@ class GroundMap:
                 if not patience:
                     break
                 patience -= 1
-            if x > e:
-                if x - r >= limit:
+            if x > e and x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
+                break
+            if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
+                gauge = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else self.noise.peek([*diffs, z - z1])
+                if self._quiet_bounds(gauge) != bounds:
                     break
-                e = x
+                probe, room = (gauge, room + 1), room + NOISE_EVERY
+            e = max(e, x)
             ends.append(e)
             dys.append(dy)
             diffs.append(z - z1)
             z3, z2, z1, px = z2, z1, z, x
             j += 1
-        self._run_diffs = diffs
+        self._run_diffs, self._probe = diffs, probe
         return j, ends, dys
 
     def _frontier_limit(self, s: float, e: float) -> float | None:
@@ -418,7 +420,10 @@ class GroundMap:
         cz.extend(zl)
         if len(cx) > 2 * WIDE_HALF:
             del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
-        self.noise.add_many(diffs)
+        done = 0
+        if self._probe is not None:  # the gauge ``_run_end`` already took through the re-estimates: the rest
+            self.noise, done = self._probe
+        self.noise.add_many(diffs[done:])
         self._steps.sigma = self.noise.sigma
         threshold = self.step_threshold
         self.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])
