@@ -45,11 +45,12 @@ Modelling decisions (the paper leaves them open):
 
 from __future__ import annotations
 
+import copy
 import math
 import statistics
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Sequence
-from typing import NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol
 
 from .errors import ParameterError
 from .intervals import IntervalSet
@@ -190,6 +191,24 @@ class GroundMap:
         self._probe: tuple[NoiseGauge, int] | None = None  # and the noise gauge after its last re-estimate in it
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
+
+    _FLAT = frozenset(("_by_x", "_z_by_x", "_m", "detections", "_chain_x", "_chain_z", "_run_diffs"))
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> GroundMap:
+        """A copy (the browser's checkpoints): the long lists of floats and intervals copied flat (in C), the
+        rest deep; the profile is the log's copy when the log was copied first."""
+        twin = copy.copy(self)
+        memo[id(self)] = twin
+        for name, value in vars(self).items():
+            if name in self._FLAT:
+                setattr(twin, name, list(value))
+            elif name == "_found":
+                twin._found = set(value)
+            elif name == "_cache":
+                twin._cache = dict(value)
+            else:
+                setattr(twin, name, copy.deepcopy(value, memo))
+        return twin
 
     @property
     def reach(self) -> float:

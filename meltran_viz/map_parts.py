@@ -29,6 +29,7 @@ import math
 import statistics
 from bisect import bisect_left, bisect_right, insort
 from itertools import accumulate
+from typing import Any
 
 from .intervals import Interval, IntervalSet
 
@@ -61,6 +62,11 @@ class Cover:
         self._b: list[float] = []
         self._last = -1
         self.changes = 0
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Cover:
+        twin = Cover()
+        twin._a, twin._b, twin._last, twin.changes = list(self._a), list(self._b), self._last, self.changes
+        return twin
 
     def add(self, a: float, b: float) -> bool:
         """Add [a, b] (a <= b); True if the union grew."""
