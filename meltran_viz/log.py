@@ -143,51 +143,60 @@ class Profile(Sequence[ProfileSample]):
     """The ground-profile map (eqs 9-10): an append-only sequence of ``ProfileSample``, kept as columns.
 
     Samples taken in at once (``extend``) become objects only when read, each once (the same object on
-    every read); ``append`` keeps the object it is given. A copy shares the objects already made.
+    every read); ``append`` keeps the object it is given. The columns come in chunks of ``CHUNK``
+    samples: a copy shares the full ones (they never change but for objects made on reading, which
+    both copies would make alike) and copies the last, so it costs O(1) in the length of the walk.
     """
 
-    __slots__ = ("t", "x", "z", "dy", "step", "_made", "_built")
+    CHUNK = 1024  # [-] samples a chunk holds
+    __slots__ = ("_chunks", "_n")
 
     def __init__(self, samples: Iterable[ProfileSample] = ()) -> None:
-        self.t: list[float] = []  # [s]
-        self.x: list[float] = []  # [m]
-        self.z: list[float] = []  # [m]
-        self.dy: list[float] = []  # [m] eq (11)
-        self.step: list[bool] = []
-        self._made: list[ProfileSample | None] = []  # the objects, None where not made yet
-        self._built = 0  # every object before this index is made
+        # each chunk: [t [s], x [m], z [m], dy [m], step, the objects (None where not made yet)]
+        self._chunks: list[list[list[Any]]] = []
+        self._n = 0
         for sample in samples:
             self.append(sample)
 
+    def _last(self) -> list[list[Any]]:
+        """The chunk the next sample goes to."""
+        if not self._chunks or len(self._chunks[-1][0]) >= self.CHUNK:
+            self._chunks.append([[], [], [], [], [], []])
+        return self._chunks[-1]
+
     def append(self, sample: ProfileSample) -> None:
-        self.t.append(sample.t)
-        self.x.append(sample.x)
-        self.z.append(sample.z)
-        self.dy.append(sample.dy)
-        self.step.append(sample.step)
-        self._made.append(sample)
+        t, x, z, dy, step, made = self._last()
+        t.append(sample.t)
+        x.append(sample.x)
+        z.append(sample.z)
+        dy.append(sample.dy)
+        step.append(sample.step)
+        made.append(sample)
+        self._n += 1
 
     def extend(self, t: list[float], x: list[float], z: list[float], dy: list[float], step: list[bool]) -> None:
         """Append samples given as columns (equal lengths)."""
-        self.t.extend(t)
-        self.x.extend(x)
-        self.z.extend(z)
-        self.dy.extend(dy)
-        self.step.extend(step)
-        self._made.extend([None] * len(t))
+        i = 0
+        while i < len(t):
+            chunk = self._last()
+            j = min(len(t), i + self.CHUNK - len(chunk[0]))
+            columns: tuple[list[Any], ...] = (t, x, z, dy, step)
+            for column, values in zip(chunk, columns, strict=False):
+                column.extend(values[i:j])
+            chunk[5].extend([None] * (j - i))
+            self._n += j - i
+            i = j
 
-    def _build(self, lo: int, hi: int) -> None:
-        """Make the objects of samples lo..hi-1 that are not made yet."""
-        made = self._made
-        lo = max(lo, self._built)
-        for k in range(lo, hi):
-            if made[k] is None:
-                made[k] = ProfileSample(self.t[k], self.x[k], self.z[k], self.dy[k], self.step[k])
-        if lo == self._built and hi > lo:
-            self._built = hi
+    def _get(self, i: int) -> ProfileSample:
+        chunk = self._chunks[i // self.CHUNK]
+        k = i % self.CHUNK
+        sample = chunk[5][k]
+        if sample is None:
+            sample = chunk[5][k] = ProfileSample(chunk[0][k], chunk[1][k], chunk[2][k], chunk[3][k], chunk[4][k])
+        return sample  # type: ignore[no-any-return]
 
     def __len__(self) -> int:
-        return len(self.t)
+        return self._n
 
     @overload
     def __getitem__(self, i: int) -> ProfileSample: ...
@@ -196,22 +205,16 @@ class Profile(Sequence[ProfileSample]):
     def __getitem__(self, i: slice) -> list[ProfileSample]: ...
 
     def __getitem__(self, i: int | slice) -> ProfileSample | list[ProfileSample]:
-        n = len(self.t)
         if isinstance(i, slice):
-            start, stop, _ = i.indices(n)
-            self._build(start, stop) if i.step in (None, 1) else self._build(0, n)
-            return self._made[i]  # type: ignore[return-value]  # all made
+            return [self._get(k) for k in range(*i.indices(self._n))]
         if i < 0:
-            i += n
-        if not 0 <= i < n:
+            i += self._n
+        if not 0 <= i < self._n:
             raise IndexError("profile index out of range")
-        self._build(i, i + 1)
-        return self._made[i]  # type: ignore[return-value]
+        return self._get(i)
 
     def __iter__(self) -> Iterator[ProfileSample]:
-        n = len(self.t)
-        self._build(0, n)
-        return iter(self._made[:n])  # type: ignore[arg-type]
+        return iter(self[:])
 
     def __eq__(self, other: object) -> bool:
         if isinstance(other, Profile | list):
@@ -221,10 +224,11 @@ class Profile(Sequence[ProfileSample]):
     __hash__ = None  # type: ignore[assignment]
 
     def copy(self) -> Profile:
+        """A copy sharing the full chunks (O(1) in the length of the profile)."""
         twin = Profile()
-        twin.t, twin.x, twin.z, twin.dy = list(self.t), list(self.x), list(self.z), list(self.dy)
-        twin.step = list(self.step)
-        twin._made, twin._built = list(self._made), self._built
+        twin._chunks, twin._n = list(self._chunks), self._n
+        if twin._chunks:
+            twin._chunks[-1] = [list(column) for column in twin._chunks[-1]]
         return twin
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Profile:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from collections.abc import Callable
@@ -21,7 +22,7 @@ from meltran_viz.ground_map import (
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
-from meltran_viz.log import WalkLog
+from meltran_viz.log import Profile, ProfileSample, WalkLog
 from meltran_viz.params import MAX_BRIDGE_GAP
 from meltran_viz.recorder import MapLog
 from meltran_viz.referee import LANDING_GAP
@@ -512,3 +513,27 @@ def test_plain_readings_go_at_once() -> None:
     ends = [m.landing[-1][1] for m in log.maps]
     assert all(0.002 < b - a <= 0.0031 for a, b in zip(ends, ends[1:], strict=False))
     assert ends[-1] == pytest.approx(S_X + 0.003 * 199 - D)
+
+
+def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
+    """``log.Profile`` (samples appended one by one or as columns) reads exactly as the list of the same
+    ``ProfileSample`` objects, each read giving the same object; a copy goes its own way and shares the full
+    chunks (not their contents copied)."""
+    profile, ref = Profile(), []
+    rng = np.random.default_rng(1)
+    for k in range(3000):
+        if rng.random() < 0.3:
+            sample = ProfileSample(k, k * 0.1, 0.0, 0.0, False)
+            profile.append(sample)
+            ref.append(sample)
+        else:
+            ts = [float(t) for t in range(k, k + int(rng.integers(1, 50)))]
+            n = len(ts)
+            profile.extend(ts, [t * 0.1 for t in ts], [0.01] * n, [0.0] * n, [True] * n)
+            ref.extend(ProfileSample(t, t * 0.1, 0.01, 0.0, True) for t in ts)
+    assert profile == ref and profile[-1] == ref[-1] and profile[3:17] == ref[3:17] and len(profile) == len(ref)
+    assert profile[5] is profile[5] and list(profile)[5] is profile[5]
+    twin = copy.deepcopy(profile)
+    assert twin._chunks[0] is profile._chunks[0] and twin[0] is profile[0]
+    twin.append(ProfileSample(-1.0, 0.0, 0.0, 0.0, False))
+    assert len(twin) == len(profile) + 1 and profile == ref
