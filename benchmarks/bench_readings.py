@@ -1,0 +1,131 @@
+"""The sensing path alone: a walk's readings into the ground map and the map log, one by one or in batches.
+
+Records the readings of the 20 m course of ``bench_walk.py`` (each stretch's batch, as the recorder hands
+them over), then replays them into a fresh ``GroundMap`` and ``MapLog``: once one reading at a time
+(``add_echo``/``add_no_echo`` and ``MapLog.reading``, the reference walker's path) and once per batch
+(``GroundMap.add_readings``). Prints CPU (``time.process_time``) and wall time per walk and per reading,
+median [range] over interleaved repeats, the ratio, and how many readings went in runs; exits 1 if the two
+replays leave different maps or logs.
+
+    python benchmarks/bench_readings.py [--repeats 5]   (from the checkout root)
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import statistics
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+from bench_walk import PARAMS, course
+
+from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
+from meltran_viz.log import WalkLog
+from meltran_viz.recorder import MapLog
+from meltran_viz.walk import Walker, default_model
+
+Batch = tuple[list[float], list[float], list[float]]
+
+
+def record() -> tuple[tuple[Any, ...], list[Batch]]:
+    """(the map's arguments, every batch of readings (t [s], x [m], z [m]; NaN: no echo)) of the 20 m walk."""
+    batches: list[Batch] = []
+    original = GroundMap.add_readings
+
+    def spy(
+        self: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], obs: ReadingObserver | None
+    ) -> None:
+        batches.append((list(ts), list(xs), list(zs)))
+        original(self, ts, xs, zs, obs)
+
+    GroundMap.add_readings = spy  # type: ignore[method-assign]
+    try:
+        walker = Walker(course(20.0), PARAMS, seed=1)
+        walker.run()
+    finally:
+        GroundMap.add_readings = original  # type: ignore[method-assign]
+    g = walker.map
+    return (g.d, g.step_threshold, g.known, g.max_gap, g.margin), batches
+
+
+def replay(args: tuple[Any, ...], batches: list[Batch], batched: bool) -> tuple[GroundMap, WalkLog, int]:
+    """Feed the batches to a fresh map and log (M read after each, as the planner does); readings in runs."""
+    d, threshold, known, max_gap, margin = args
+    gmap = GroundMap(d, threshold, known, max_gap=max_gap, margin=margin)
+    log = WalkLog()
+    maps = MapLog(log, gmap)
+    taken = [0]
+    if batched:
+        run = maps.run
+
+        def counted(r: Run) -> None:
+            taken[0] += len(r.t)
+            run(r)
+
+        maps.run = counted  # type: ignore[method-assign]
+    for ts, xs, zs in batches:
+        if batched:
+            gmap.add_readings(ts, xs, zs, maps)
+        else:
+            for t, x, z in zip(ts, xs, zs, strict=True):
+                if x != x:
+                    gmap.add_no_echo(t)
+                    maps.reading(t, None)
+                else:
+                    gmap.add_echo(t, x, z)
+                    maps.reading(t, x)
+        gmap.landing_area_map()
+    return gmap, log, taken[0]
+
+
+def _state(gmap: GroundMap, log: WalkLog) -> tuple[Any, ...]:
+    return (
+        [m.astuple() for m in log.maps],
+        [dataclasses.astuple(s) for s in gmap.profile],
+        gmap.landing_area_map(),
+        gmap.inhibited(),
+        gmap.scanned(),
+        gmap.detections,
+    )
+
+
+def _spread(values: list[float], scale: float) -> str:
+    v = [x * scale for x in values]
+    return f"{statistics.median(v):.2f} [{min(v):.2f}, {max(v):.2f}]"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    default_model()
+    map_args, batches = record()
+    n = sum(len(b[0]) for b in batches)
+    times: dict[bool, tuple[list[float], list[float]]] = {False: ([], []), True: ([], [])}
+    for _ in range(args.repeats):
+        for batched in (False, True):
+            cpu, wall = time.process_time(), time.perf_counter()
+            replay(map_args, batches, batched)
+            times[batched][0].append(time.process_time() - cpu)
+            times[batched][1].append(time.perf_counter() - wall)
+    one, one_log, _ = replay(map_args, batches, False)
+    many, many_log, taken = replay(map_args, batches, True)
+    print(f"20 m course: {n} readings in {len(batches)} batches; {taken} ({100 * taken / n:.0f} %) went in runs")
+    for batched, name in ((False, "one by one"), (True, "batched")):
+        cpu, wall = times[batched]
+        print(
+            f"{name:11s} CPU {_spread(cpu, 1e3)} ms ({_spread(cpu, 1e6 / n)} us a reading),"
+            f" wall {_spread(wall, 1e3)} ms  (median [range] over {args.repeats})"
+        )
+    print(f"CPU one by one / batched: {statistics.median(times[False][0]) / statistics.median(times[True][0]):.2f}")
+    if _state(one, one_log) != _state(many, many_log):
+        print("REGRESSION: the batched readings left a different map or log", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
