@@ -214,7 +214,13 @@ class Profile(Sequence[ProfileSample]):
         return self._get(i)
 
     def __iter__(self) -> Iterator[ProfileSample]:
-        return iter(self[:])
+        for c, chunk in enumerate(list(self._chunks)):
+            made = chunk[5]
+            if None in made:  # make the chunk's objects not made yet (a scan in C when all are)
+                for k, sample in enumerate(made):
+                    if sample is None:
+                        self._get(c * self.CHUNK + k)
+            yield from made[: self._n - c * self.CHUNK]
 
     def __eq__(self, other: object) -> bool:
         if isinstance(other, Profile | list):

@@ -3,11 +3,13 @@
 For each stretch between two events the event loop hands over the sampled
 states; the recorder, in one batch, places both soles (the swing path of §4(c),
 the support foothold), solves the legs' IK (vectorised), takes one sensor
-reading per instant into the maps (eqs 7-12, §5) and appends the frames as one
-column block (``log.FrameBlock``). The landing-area map is logged only when it
-changed visibly (``MapLog``), each snapshot sharing what did not change with the
-one before it. Joint torques are not computed here: ``FrameLog.tau`` computes
-them when someone reads them.
+reading per instant into the maps (eqs 7-12, §5; ``GroundMap.add_readings``
+takes the plain runs of them at once) and appends the frames as one column
+block (``log.FrameBlock``). The landing-area map is logged only when it changed
+visibly (``MapLog``), each snapshot sharing what did not change with the one
+before it (a run's snapshots are deltas of the frontier, ``log.Frontier``).
+Joint torques are not computed here: ``FrameLog.tau`` computes them when
+someone reads them.
 """
 
 from __future__ import annotations
