@@ -65,6 +65,7 @@ class Cover:
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Cover:
         twin = Cover()
+        memo[id(self)] = twin  # the step judge reads the same cover (``StepJudge.scanned``)
         twin._a, twin._b, twin._last, twin.changes = list(self._a), list(self._b), self._last, self.changes
         return twin
 

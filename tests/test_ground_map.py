@@ -537,3 +537,17 @@ def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
     assert twin._chunks[0] is profile._chunks[0] and twin[0] is profile[0]
     twin.append(ProfileSample(-1.0, 0.0, 0.0, 0.0, False))
     assert len(twin) == len(profile) + 1 and profile == ref
+
+
+def test_a_copied_map_goes_its_own_way() -> None:
+    """A deep copy of a map (a checkpoint) holds its own scanned ground, read by its own step judge, and
+    its own profile: readings into the copy leave the original as it was, and give what they give the original."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    ramp(gmap, grid(0.30, 0.45), lambda x: 0.0)
+    twin = copy.deepcopy(gmap)
+    assert twin._steps.scanned is twin._scanned and gmap._steps.scanned is gmap._scanned
+    before = (gmap.landing_area_map(), len(gmap.profile), gmap.scanned())
+    ramp(twin, grid(0.453, 0.60), lambda x: 0.019 if x > 0.5 else 0.0)
+    assert (gmap.landing_area_map(), len(gmap.profile), gmap.scanned()) == before
+    ramp(gmap, grid(0.453, 0.60), lambda x: 0.019 if x > 0.5 else 0.0)
+    assert twin.landing_area_map() == gmap.landing_area_map() and twin.detections == gmap.detections
