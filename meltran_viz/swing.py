@@ -23,6 +23,7 @@ import math
 import operator
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -85,13 +86,7 @@ class Quintic:
         np.minimum/np.maximum clamp as np.clip does, at a fraction of its call overhead."""
         tau = np.minimum(np.maximum(t, self.t0), self.t1)
         tau -= self.t0
-        c0, c1, c2, c3, c4, c5 = self.c
-        p = tau * c5
-        for ck in (c4, c3, c2, c1):
-            p += ck
-            p *= tau
-        p += c0
-        return p
+        return _horner(tau, self.c)
 
 
 @dataclass(frozen=True)
@@ -159,23 +154,20 @@ def _piece_position(q: Quintic, t: np.ndarray, times: list[float], lo: int, hi: 
     """``q.position(t[lo:hi])`` bit for bit, t sorted: a clamp that changes no time is left out (max(t, t0) is t
     when t >= t0), a few times are computed in Python floats."""
     t0, t1 = q.t0, q.t1
-    c0, c1, c2, c3, c4, c5 = q.c
     if hi - lo <= _FEW:
-        out = []
-        for v in times[lo:hi]:
-            h = min(max(v, t0), t1) - t0
-            f = h * c5
-            for ck in (c4, c3, c2, c1):
-                f += ck
-                f *= h
-            out.append(f + c0)
-        return out
+        return [_horner(min(max(v, t0), t1) - t0, q.c) for v in times[lo:hi]]
     tau = t[lo:hi]
     if times[lo] < t0:
         tau = np.maximum(tau, t0)
     if times[hi - 1] > t1:
         tau = np.minimum(tau, t1)
-    tau = tau - t0
+    return _horner(tau - t0, q.c)
+
+
+def _horner(tau: Any, c: tuple[float, ...]) -> Any:
+    """The p of ``Quintic.state`` at tau = t - t0 [s] (an array or a float), the same Horner steps in the same
+    order (+ and * commute exactly in IEEE arithmetic), in place on ``p``: a fresh array, never ``tau``."""
+    c0, c1, c2, c3, c4, c5 = c
     p = tau * c5
     for ck in (c4, c3, c2, c1):
         p += ck
