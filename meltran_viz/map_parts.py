@@ -40,10 +40,10 @@ CONFIRM_SAMPLES = 12  # [-] heights judged on each side (the nearest), needed be
 RELOCATE = 0.02  # [m] how far from eq (11)'s bracket the judge may move a step
 EARLY_SAMPLES = 6  # [-] heights a side enough to reject a proposal whose sides differ by under half the level
 CONFIRM_LEVEL = 1.5  # [-] the two sides' heights must differ by this many eq (11) thresholds
-CONFIRM_SIGMAS = 4.0  # [-] under measured noise a step also needs its sides to differ by this many spreads
+CONFIRM_SIGMAS = 4.5  # [-] under measured noise a step also needs its sides to differ by this many spreads
 TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for normal noise and 12 heights
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
-LOCATE_SIGMAS = 2.0  # [-] a confirmed step spans every split whose difference of means is this close to the best
+LOCATE_SIGMAS = 1.5  # [-] a confirmed step spans every split whose difference of means is this close to the best
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
 DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
 

@@ -292,11 +292,12 @@ def test_a_proposal_next_to_a_ditch_is_judged_on_the_heights_before_the_ditch() 
     assert _judge_next_to_a_ditch(0.008) == [((0.442, 0.446), (0.442, 0.446))]
 
 
-def _judge_a_plateau(sigma: float) -> list:
-    """A proposal before 12 heights (4 mm apart) 3.2 mm above flat ground on both sides: on 12 heights a
-    side just over the 3 mm level, on 24 heights half of it; ``sigma`` [m] the noise the robot measured."""
+def _judge_a_plateau(sigma: float, height: float = 0.0032) -> list:
+    """A proposal before 12 heights (4 mm apart) ``height`` [m] (3.2 mm) above flat ground on both sides: on
+    12 heights a side just over the 3 mm level, on 24 heights half of it; ``sigma`` [m] the noise the robot
+    measured."""
     xs = [round(0.2 + 0.004 * i, 6) for i in range(150)]
-    zs = [0.0032 if 0.504 <= x < 0.552 else 0.0 for x in xs]
+    zs = [height if 0.504 <= x < 0.552 else 0.0 for x in xs]
     judge = StepJudge(THRESHOLD)
     judge.sigma = sigma
     judge.propose(0.5, 0.504)
@@ -309,3 +310,19 @@ def test_a_step_within_the_noise_of_the_level_is_judged_again_on_twice_the_heigh
     difference is 1.6 mm: no step. Without noise 3.2 mm over the level is a step, as before."""
     assert _judge_a_plateau(0.002) == [((0.5, 0.504), None)]
     assert _judge_a_plateau(0.0) == [((0.5, 0.504), (0.5, 0.504))]
+
+
+def test_sides_within_4_5_spreads_are_judged_again_and_a_step_is_located_on_1_5_spreads() -> None:
+    """Under 2 mm measured noise: sides differing by 3.6 mm on 12 heights (over 4 spreads, 3.4 mm, under
+    4.5, 3.9 mm) are judged again on 24 heights (1.8 mm there: no step), as false steps took the ground
+    in 4 stops under 2 mm + 20 % dropouts; a clean 8 mm step's bracket spans the splits within 1.5 spreads
+    of the best (one sample either side, 12 mm), not 2 (two a side, 20 mm): 2 mm + 20 % dropouts 86 goals
+    of 200 (80 with 4 and 2 spreads), 2 mm noise 105 (101)."""
+    assert _judge_a_plateau(0.002, 0.0036) == [((0.5, 0.504), None)]
+    xs = [round(0.2 + 0.004 * i, 6) for i in range(150)]
+    zs = [0.008 if x >= 0.504 else 0.0 for x in xs]
+    judge = StepJudge(THRESHOLD)
+    judge.sigma = 0.002
+    judge.propose(0.5, 0.504)
+    [(_, found)] = judge.judge(0.56, xs, zs)
+    assert found == pytest.approx((0.496, 0.508))
