@@ -2,7 +2,8 @@
 
 For each condition (nominal, paper-like model errors, range noise, dropouts,
 pushes) the robot walks ``Terrain.random(seed)`` for seeds 0..N-1 and the
-table counts the outcomes, the falls by cause (a planning decision, or the
+table counts the outcomes (``--first K``: seeds K..K+N-1, staircases the
+rules were not tuned on), the falls by cause (a planning decision, or the
 physics: a push or model error the PID could not reject) and the closest any
 sole came to a true edge of the terrain (negative: it overhung the edge).
 A stop is counted apart when the true ground had a way to the goal
@@ -10,7 +11,7 @@ A stop is counted apart when the true ground had a way to the goal
 in [s_min, s_max], stepping back allowed): there the planner gave up or the
 sensing cost the way; elsewhere no planner could have gone on.
 
-    python -m benchmarks.reliability_walks [--n 200] [--jobs 2]   (from the checkout root)
+    python -m benchmarks.reliability_walks [--n 200] [--first 0] [--jobs 2]   (from the checkout root)
 
 Prints a Markdown table, then the CPU and wall time it took.
 """
@@ -92,9 +93,9 @@ def _walk_args(args: tuple[str, int]) -> Walk:
     return walk(*args)
 
 
-def run(conditions: list[str], n: int, jobs: int) -> dict[str, list[Walk]]:
-    """Every condition on seeds 0..n-1, over ``jobs`` processes."""
-    tasks = [(c, seed) for c in conditions for seed in range(n)]
+def run(conditions: list[str], n: int, jobs: int, first: int = 0) -> dict[str, list[Walk]]:
+    """Every condition on seeds first..first+n-1, over ``jobs`` processes."""
+    tasks = [(c, seed) for c in conditions for seed in range(first, first + n)]
     if jobs <= 1:
         walks = [_walk_args(t) for t in tasks]
     else:
@@ -128,20 +129,24 @@ def table(results: dict[str, list[Walk]]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=200, help="random staircases per condition")
+    parser.add_argument("--first", type=int, default=0, help="the first staircase's seed (a held-out set: 200)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--only", action="append", choices=list(CONDITIONS), help="run only these conditions")
     parser.add_argument("--reasons", action="store_true", help="also print every planning fall's reason")
     args = parser.parse_args()
     wall, cpu = time.perf_counter(), time.process_time()
-    results = run(args.only or list(CONDITIONS), args.n, args.jobs)
+    if not 0 <= args.first <= 10_000 - args.n:  # paper-like errors and pushes draw from 10,000 + seed on
+        parser.error("--first must be in [0, 10000 - N]")
+    results = run(args.only or list(CONDITIONS), args.n, args.jobs, args.first)
     print(table(results))
     if args.reasons:
         for condition, walks in results.items():
-            for seed, w in enumerate(walks):
+            for seed, w in enumerate(walks, start=args.first):
                 if w.cause == "planning" or w.clearance < 0.005:
                     print(f"{condition} seed {seed}: {w.outcome} {w.clearance * 1000:.1f} mm: {w.reason}")
     print(
-        f"\n{args.n} staircases x {len(results)} conditions: wall {time.perf_counter() - wall:.1f} s, "
+        f"\n{args.n} staircases (seeds {args.first}..{args.first + args.n - 1}) x {len(results)} conditions: "
+        f"wall {time.perf_counter() - wall:.1f} s, "
         f"CPU of the parent {time.process_time() - cpu:.1f} s, {args.jobs} processes"
     )
 
