@@ -70,13 +70,7 @@ def replay(args: tuple[Any, ...], batches: list[Batch], batched: bool) -> tuple[
         if batched:
             gmap.add_readings(ts, xs, zs, maps)
         else:
-            for t, x, z in zip(ts, xs, zs, strict=True):
-                if x != x:
-                    gmap.add_no_echo(t)
-                    maps.reading(t, None)
-                else:
-                    gmap.add_echo(t, x, z)
-                    maps.reading(t, x)
+            gmap.add_readings_one_by_one(ts, xs, zs, maps)
         gmap.landing_area_map()
     return gmap, log, taken[0]
 

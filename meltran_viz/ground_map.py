@@ -319,16 +319,26 @@ class GroundMap:
                     observer.run(run)
                 i = j
                 continue
-            x = xs[i]
-            if x != x:
-                self.add_no_echo(ts[i])
-                if observer is not None:
-                    observer.reading(ts[i], None)
-            else:
-                self.add_echo(ts[i], x, zs[i])
-                if observer is not None:
-                    observer.reading(ts[i], x)
+            self._add_alone(ts[i], xs[i], zs[i], observer)
             i += 1
+
+    def add_readings_one_by_one(
+        self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
+    ) -> None:
+        """``add_readings`` one reading at a time, ``observer`` told of each: the reference it must equal."""
+        for t, x, z in zip(ts, xs, zs, strict=True):
+            self._add_alone(t, x, z, observer)
+
+    def _add_alone(self, t: float, x: float, z: float, observer: ReadingObserver | None) -> None:
+        """One reading at time t [s] (x NaN: no echo) through ``add_echo`` / ``add_no_echo``, then ``observer``."""
+        if x != x:
+            self.add_no_echo(t)
+            if observer is not None:
+                observer.reading(t, None)
+        else:
+            self.add_echo(t, x, z)
+            if observer is not None:
+                observer.reading(t, x)
 
     def _quiet_bounds(self, noise: NoiseGauge | None = None) -> tuple[float, float] | None:
         """(largest |dy| of eq 11, largest jump between consecutive echoes) [m] for which ``_proposals``

@@ -305,11 +305,5 @@ class Recorder:
         if not maps.exact:
             ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)
             return origins, hits
-        for t, x, z in zip(times, x_p.tolist(), z_p.tolist(), strict=True):  # the reference: one by one
-            if x != x:  # no echo
-                ground.add_no_echo(t)
-                maps.reading(t, None)
-            else:
-                ground.add_echo(t, x, z)
-                maps.reading(t, x)
+        ground.add_readings_one_by_one(times, x_p.tolist(), z_p.tolist(), maps)  # the reference
         return origins, hits

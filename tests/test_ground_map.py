@@ -446,13 +446,7 @@ def fed(batches: list[list[tuple[float, float, float]]], batched: bool) -> tuple
         if batched:
             gmap.add_readings(ts, xs, zs, maps)
         else:
-            for t, x, z in batch:
-                if x != x:
-                    gmap.add_no_echo(t)
-                    maps.reading(t, None)
-                else:
-                    gmap.add_echo(t, x, z)
-                    maps.reading(t, x)
+            gmap.add_readings_one_by_one(ts, xs, zs, maps)
         gmap.landing_area_map()  # read between batches, as the planner does
     return (
         [m.astuple() for m in log.maps],
