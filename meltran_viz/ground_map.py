@@ -41,6 +41,9 @@ Modelling decisions (the paper leaves them open):
   (``map_parts.NoiseGauge``; README "Walks"): without noise, as before.
 - ``margin`` (WalkParams.landing_margin) is the sensing tolerance on top of
   eq (12)'s d: bands and the ends of M keep d + margin from what was sensed.
+
+The equations are in ``map_equations``; runs of plain readings are taken in at
+once by ``map_batch`` (``add_readings``), equal to this module's one by one.
 """
 
 from __future__ import annotations
@@ -50,13 +53,15 @@ import math
 import statistics
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Sequence
-from typing import Any, NamedTuple, Protocol
+from typing import Any
 
+from . import map_batch
 from .errors import ParameterError
+from .ground_profile import Profile, ProfileSample
 from .intervals import IntervalSet
-from .log import Profile, ProfileSample
+from .map_batch import ReadingObserver, Run
+from .map_equations import absolute_point, detection_point, inhibited_area, inhibited_band, step_indicator
 from .map_parts import (
-    NOISE_EVERY,
     PAD,
     PROPOSE_LEVEL,
     SURE_GAP,
@@ -68,64 +73,18 @@ from .map_parts import (
     splice,
 )
 
+__all__ = [
+    "GroundMap",
+    "ReadingObserver",
+    "Run",
+    "absolute_point",
+    "detection_point",
+    "inhibited_area",
+    "inhibited_band",
+    "step_indicator",
+]
+
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
-
-
-def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float) -> tuple[float, float]:
-    """The detection point (x, y) [m] relative to the current foothold P_n, eqs (7)-(8).
-
-    x = x_h + S_x - (S_y + y_sens) theta and y = y_h - y_sens - S_y - S_x theta,
-    for the hip at (x_h, y_h) [m] from P_n, the range y_sens [m], the body
-    inclination theta [rad] (clockwise, i.e. leaning forward, positive) and the
-    sensor head at (S_x, S_y) [m] from the hip (S_y downwards).
-    """
-    x = x_h + s_x - (s_y + y_sens) * theta
-    y = y_h - y_sens - s_y - s_x * theta
-    return (x, y)
-
-
-def absolute_point(foothold: tuple[float, float], rel: tuple[float, float]) -> tuple[float, float]:
-    """The absolute point (0x_p, 0y_p) [m], eqs (9)-(10): foothold (0x_n, 0y_n) plus (nx_p, ny_p)."""
-    return (foothold[0] + rel[0], foothold[1] + rel[1])
-
-
-def step_indicator(y: Sequence[float]) -> float:
-    """Eq (11) on the last four heights [m]: dy = (y[i] + y[i-1] - y[i-2] - y[i-3]) / 4."""
-    if len(y) < 4:
-        raise ParameterError("step_indicator.y", f"eq (11) needs at least 4 heights, got {len(y)}")
-    return (y[-1] + y[-2] - y[-3] - y[-4]) / 4.0
-
-
-def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
-    """The landing-inhibited area of eq (12): x_p - d < x < x_p + d [m] (returned as its ends)."""
-    return (x_p - d, x_p + d)
-
-
-def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
-    """The hull (lo - r, hi + r) [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
-    return (lo - r, hi + r)
-
-
-class Run(NamedTuple):
-    """Readings the map took in at once (``GroundMap.add_readings``): echoes on the growing scan frontier only."""
-
-    t: list[float]  # [s]
-    x: list[float]  # [m] each echo's x
-    scan_end: list[float]  # [m] the end of the last scanned interval after each reading
-    land_end: list[float] | None  # [m] the end of M's last interval after each reading; None: M did not change
-
-
-class ReadingObserver(Protocol):
-    """What follows the map's readings (the recorder's map log)."""
-
-    def reading(self, t: float, x: float | None) -> None:
-        """After one reading taken alone at time t [s] (x [m]; None: no echo)."""
-
-    def can_run(self, lo: float, moves: bool) -> bool:
-        """Whether a run whose readings reach down to x = lo [m] may go at once (``moves``: M's end moves)."""
-
-    def run(self, run: Run) -> None:
-        """After a run of readings taken at once."""
 
 
 class GroundMap:
@@ -186,7 +145,7 @@ class GroundMap:
         self._z_by_x: list[float] = []  # the matching heights
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
-        self._moves = False  # whether M's end follows the scan frontier in the run ``_run_end`` found
+        self._moves = False  # whether M's end follows the scan frontier in the run ``map_batch.run_end`` found
         self._run_diffs: list[float] = []  # [m] that run's height differences of consecutive echoes
         self._probe: tuple[NoiseGauge, int] | None = None  # and the noise gauge after its last re-estimate in it
         self._scanned.add(known[0], known[1])
@@ -300,27 +259,8 @@ class GroundMap:
         self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
     ) -> None:
         """Readings at times ts [s]: echoes at (xs, zs) [m], NaN for no echo; exactly ``add_echo`` /
-        ``add_no_echo`` one by one.
-
-        Runs of plain readings go at once: echoes right after echoes (within ``HoleRule.sure``) that
-        extend the last scanned interval, with nothing for eq (11) or a jump to propose (``_quiet_bounds``),
-        no proposal that could be judged on them (``StepJudge.watched``, ``StepJudge.patience``), no band
-        where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
-        bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
-        run (``run``, if its ``can_run`` agrees).
-        """
-        n = len(ts)
-        i = 0
-        while i < n:
-            j, ends, dy = self._run_end(i, xs, zs)
-            if j > i and (observer is None or observer.can_run(min(xs[i:j]), self._moves)):
-                run = self._take_run(ts[i:j], xs[i:j], zs[i:j], dy, ends)
-                if observer is not None:
-                    observer.run(run)
-                i = j
-                continue
-            self._add_alone(ts[i], xs[i], zs[i], observer)
-            i += 1
+        ``add_no_echo`` one by one, plain runs of them at once (``map_batch.add_readings``)."""
+        map_batch.add_readings(self, ts, xs, zs, observer)
 
     def add_readings_one_by_one(
         self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
@@ -339,136 +279,6 @@ class GroundMap:
             self.add_echo(t, x, z)
             if observer is not None:
                 observer.reading(t, x)
-
-    def _quiet_bounds(self, noise: NoiseGauge | None = None) -> tuple[float, float] | None:
-        """(largest |dy| of eq 11, largest jump between consecutive echoes) [m] for which ``_proposals``
-        proposes nothing, whatever else the chain holds, under the noise ``noise`` measures (the map's
-        gauge by default); None if no such bounds are simple (noise beyond eq 11's floor lets the wide
-        window propose)."""
-        floor = PROPOSE_LEVEL * self.step_threshold
-        if (noise or self.noise).propose_level(floor) > floor:
-            return None
-        return floor, 2.0 * self.step_threshold
-
-    def _run_end(self, i: int, xs: Sequence[float], zs: Sequence[float]) -> tuple[int, list[float], list[float]]:
-        """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
-        frontier's end after each, eq 11's dy at each); j = i: none. Sets ``_moves`` (M's end follows the
-        frontier)."""
-        watched, x = self._steps.watched(), xs[i]
-        cz = self._chain_z
-        if self._holes.run or len(cz) < 3 or x != x:
-            return i, [], []
-        patience = self._steps.patience(self._by_x) if watched else 0  # samples near proposals the run may take
-        if not patience and any(a <= x <= b for a, b in watched):
-            return i, [], []
-        frontier, px = self._scanned.last(), self._chain_x[-1]
-        bounds = self._quiet_bounds()
-        if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
-            return i, [], []
-        s, e = frontier
-        limit = self._frontier_limit(s, e)
-        if limit is None:
-            return i, [], []
-        top_dy, top_jump = bounds
-        r, sure = self._r, self._holes.sure
-        z3, z2, z1 = cz[-3:]
-        ends: list[float] = []
-        dys: list[float] = []
-        diffs: list[float] = []
-        probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
-        room = self.noise.room()
-        j = i
-        while j < len(xs):
-            x, z = xs[j], zs[j]
-            if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
-                break
-            dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
-            if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump):
-                break
-            if watched and any(a <= x <= b for a, b in watched):
-                if not patience:
-                    break
-                patience -= 1
-            if x > e and x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
-                break
-            if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
-                gauge = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else self.noise.peek([*diffs, z - z1])
-                if self._quiet_bounds(gauge) != bounds:
-                    break
-                probe, room = (gauge, room + 1), room + NOISE_EVERY
-            e = max(e, x)
-            ends.append(e)
-            dys.append(dy)
-            diffs.append(z - z1)
-            z3, z2, z1, px = z2, z1, z, x
-            j += 1
-        self._run_diffs, self._probe = diffs, probe
-        return j, ends, dys
-
-    def _frontier_limit(self, s: float, e: float) -> float | None:
-        """How far [m] M's end may follow the frontier (scanned up to e, from s) before a band changes how.
-
-        Sets ``_moves``: True if M's last interval ends at e - d - margin (it grows with the frontier
-        until the next band starts), False if M has nothing there (it stays so until the ground past the
-        bands over the frontier); None if neither holds.
-        """
-        r, m = self._r, self._m
-        c0 = e - r
-        bands = self._bands(min(c0, s + r) - PAD, math.inf).intervals if self._banded(c0) else ()
-        self._moves = bool(m) and m[-1][1] == c0 and m[-1][0] <= c0
-        if self._moves:
-            return min((p for p, _ in bands if p >= c0), default=math.inf)
-        if m and m[-1][1] > c0:
-            return None
-        x = max(s + r, c0)
-        for p, q in bands:
-            if q <= x:
-                continue
-            if p < x:
-                x = q
-            else:
-                break
-        return x if x > c0 else None
-
-    def _banded(self, lo: float) -> bool:
-        """True if an inhibited area or a proposal may reach x >= lo [m]."""
-        return bool(self._steps.pending) or self._inhibited.meets(lo, math.inf)
-
-    def _take_run(
-        self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
-    ) -> Run:
-        """Take in readings ``_run_end`` found plain, at once (as ``add_echo`` one by one)."""
-        n, r = len(ts), self._r
-        cx, cz = self._chain_x, self._chain_z
-        xl, zl = list(xs), list(zs)
-        a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
-        diffs = self._run_diffs  # the run's height differences of consecutive echoes, from ``_run_end``
-        self._holes.sure_echoes(n)
-        grew = self._scanned.add(a, b)
-        cx.extend(xl)
-        cz.extend(zl)
-        if len(cx) > 2 * WIDE_HALF:
-            del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
-        done = 0
-        if self._probe is not None:  # the gauge ``_run_end`` already took through the re-estimates: the rest
-            self.noise, done = self._probe
-        self.noise.add_many(diffs[done:])
-        self._steps.sigma = self.noise.sigma
-        threshold = self.step_threshold
-        self.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])
-        by_x = self._by_x
-        if (not by_x or xl[0] >= by_x[-1]) and all(p <= q for p, q in zip(xl, xl[1:], strict=False)):
-            by_x.extend(xl)
-            self._z_by_x.extend(zl)
-        else:
-            for x, z in zip(xl, zl, strict=True):
-                k = bisect_right(by_x, x)
-                by_x.insert(k, x)
-                self._z_by_x.insert(k, z)
-        if grew:
-            self._refresh(a - r, b + r)
-        land = [e - r for e in ends] if self._moves and grew else None
-        return Run(list(ts), xl, ends, land)
 
     def add_no_echo(self, t: float) -> None:
         """Record a reading at time t [s] that gave no echo.

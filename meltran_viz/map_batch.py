@@ -1,0 +1,210 @@
+"""The map's batch path (§5): runs of plain readings taken in at once, equal to one by one.
+
+``GroundMap.add_readings`` lands here. Most readings are plain: an echo right
+after an echo, extending the scan frontier, with nothing for eq (11) or a jump
+to propose and no proposal to judge. A run of them changes the map in a way
+known in advance (the profile grows, the scanned frontier and M's end follow
+it), so it goes at once; every other reading goes through
+``GroundMap.add_echo`` / ``add_no_echo`` as before. The one-by-one path is the
+reference (``GroundMap.add_readings_one_by_one``; tests/test_ground_map.py).
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NamedTuple, Protocol
+
+from .map_parts import NOISE_EVERY, PAD, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
+
+if TYPE_CHECKING:
+    from .ground_map import GroundMap
+
+
+class Run(NamedTuple):
+    """Readings the map took in at once (``GroundMap.add_readings``): echoes on the growing scan frontier only."""
+
+    t: list[float]  # [s]
+    x: list[float]  # [m] each echo's x
+    scan_end: list[float]  # [m] the end of the last scanned interval after each reading
+    land_end: list[float] | None  # [m] the end of M's last interval after each reading; None: M did not change
+
+
+class ReadingObserver(Protocol):
+    """What follows the map's readings (the recorder's map log)."""
+
+    def reading(self, t: float, x: float | None) -> None:
+        """After one reading taken alone at time t [s] (x [m]; None: no echo)."""
+
+    def can_run(self, lo: float, moves: bool) -> bool:
+        """Whether a run whose readings reach down to x = lo [m] may go at once (``moves``: M's end moves)."""
+
+    def run(self, run: Run) -> None:
+        """After a run of readings taken at once."""
+
+
+def add_readings(
+    gm: GroundMap,
+    ts: Sequence[float],
+    xs: Sequence[float],
+    zs: Sequence[float],
+    observer: ReadingObserver | None = None,
+) -> None:
+    """Readings at times ts [s]: echoes at (xs, zs) [m], NaN for no echo; exactly ``add_echo`` /
+    ``add_no_echo`` one by one.
+
+    Runs of plain readings go at once: echoes right after echoes (within ``HoleRule.sure``) that
+    extend the last scanned interval, with nothing for eq (11) or a jump to propose (``quiet_bounds``),
+    no proposal that could be judged on them (``StepJudge.watched``, ``StepJudge.patience``), no band
+    where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
+    bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
+    run (``run``, if its ``can_run`` agrees).
+    """
+    n = len(ts)
+    i = 0
+    while i < n:
+        j, ends, dy = run_end(gm, i, xs, zs)
+        if j > i and (observer is None or observer.can_run(min(xs[i:j]), gm._moves)):
+            run = take_run(gm, ts[i:j], xs[i:j], zs[i:j], dy, ends)
+            if observer is not None:
+                observer.run(run)
+            i = j
+            continue
+        gm._add_alone(ts[i], xs[i], zs[i], observer)
+        i += 1
+
+
+def quiet_bounds(gm: GroundMap, noise: NoiseGauge | None = None) -> tuple[float, float] | None:
+    """(largest |dy| of eq 11, largest jump between consecutive echoes) [m] for which ``_proposals``
+    proposes nothing, whatever else the chain holds, under the noise ``noise`` measures (the map's
+    gauge by default); None if no such bounds are simple (noise beyond eq 11's floor lets the wide
+    window propose)."""
+    floor = PROPOSE_LEVEL * gm.step_threshold
+    if (noise or gm.noise).propose_level(floor) > floor:
+        return None
+    return floor, 2.0 * gm.step_threshold
+
+
+def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> tuple[int, list[float], list[float]]:
+    """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
+    frontier's end after each, eq 11's dy at each); j = i: none. Sets ``_moves`` (M's end follows the
+    frontier)."""
+    watched, x = gm._steps.watched(), xs[i]
+    cz = gm._chain_z
+    if gm._holes.run or len(cz) < 3 or x != x:
+        return i, [], []
+    patience = gm._steps.patience(gm._by_x) if watched else 0  # samples near proposals the run may take
+    if not patience and any(a <= x <= b for a, b in watched):
+        return i, [], []
+    frontier, px = gm._scanned.last(), gm._chain_x[-1]
+    bounds = quiet_bounds(gm)
+    if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
+        return i, [], []
+    s, e = frontier
+    limit = frontier_limit(gm, s, e)
+    if limit is None:
+        return i, [], []
+    top_dy, top_jump = bounds
+    r, sure = gm._r, gm._holes.sure
+    z3, z2, z1 = cz[-3:]
+    ends: list[float] = []
+    dys: list[float] = []
+    diffs: list[float] = []
+    probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
+    room = gm.noise.room()
+    j = i
+    while j < len(xs):
+        x, z = xs[j], zs[j]
+        if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
+            break
+        dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
+        if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump):
+            break
+        if watched and any(a <= x <= b for a, b in watched):
+            if not patience:
+                break
+            patience -= 1
+        if x > e and x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
+            break
+        if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
+            gauge = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else gm.noise.peek([*diffs, z - z1])
+            if quiet_bounds(gm, gauge) != bounds:
+                break
+            probe, room = (gauge, room + 1), room + NOISE_EVERY
+        e = max(e, x)
+        ends.append(e)
+        dys.append(dy)
+        diffs.append(z - z1)
+        z3, z2, z1, px = z2, z1, z, x
+        j += 1
+    gm._run_diffs, gm._probe = diffs, probe
+    return j, ends, dys
+
+
+def frontier_limit(gm: GroundMap, s: float, e: float) -> float | None:
+    """How far [m] M's end may follow the frontier (scanned up to e, from s) before a band changes how.
+
+    Sets ``_moves``: True if M's last interval ends at e - d - margin (it grows with the frontier
+    until the next band starts), False if M has nothing there (it stays so until the ground past the
+    bands over the frontier); None if neither holds.
+    """
+    r, m = gm._r, gm._m
+    c0 = e - r
+    bands = gm._bands(min(c0, s + r) - PAD, math.inf).intervals if banded(gm, c0) else ()
+    gm._moves = bool(m) and m[-1][1] == c0 and m[-1][0] <= c0
+    if gm._moves:
+        return min((p for p, _ in bands if p >= c0), default=math.inf)
+    if m and m[-1][1] > c0:
+        return None
+    x = max(s + r, c0)
+    for p, q in bands:
+        if q <= x:
+            continue
+        if p < x:
+            x = q
+        else:
+            break
+    return x if x > c0 else None
+
+
+def banded(gm: GroundMap, lo: float) -> bool:
+    """True if an inhibited area or a proposal may reach x >= lo [m]."""
+    return bool(gm._steps.pending) or gm._inhibited.meets(lo, math.inf)
+
+
+def take_run(
+    gm: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
+) -> Run:
+    """Take in readings ``run_end`` found plain, at once (as ``add_echo`` one by one)."""
+    n, r = len(ts), gm._r
+    cx, cz = gm._chain_x, gm._chain_z
+    xl, zl = list(xs), list(zs)
+    a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
+    diffs = gm._run_diffs  # the run's height differences of consecutive echoes, from ``run_end``
+    gm._holes.sure_echoes(n)
+    grew = gm._scanned.add(a, b)
+    cx.extend(xl)
+    cz.extend(zl)
+    if len(cx) > 2 * WIDE_HALF:
+        del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
+    done = 0
+    if gm._probe is not None:  # the gauge ``run_end`` already took through the re-estimates: the rest
+        gm.noise, done = gm._probe
+    gm.noise.add_many(diffs[done:])
+    gm._steps.sigma = gm.noise.sigma
+    threshold = gm.step_threshold
+    gm.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])
+    by_x = gm._by_x
+    if (not by_x or xl[0] >= by_x[-1]) and all(p <= q for p, q in zip(xl, xl[1:], strict=False)):
+        by_x.extend(xl)
+        gm._z_by_x.extend(zl)
+    else:
+        for x, z in zip(xl, zl, strict=True):
+            k = bisect_right(by_x, x)
+            by_x.insert(k, x)
+            gm._z_by_x.insert(k, z)
+    if grew:
+        gm._refresh(a - r, b + r)
+    land = [e - r for e in ends] if gm._moves and grew else None
+    return Run(list(ts), xl, ends, land)

@@ -1,0 +1,43 @@
+"""The map's equations (§5): the detection point (eqs 7-8), the absolute point (eqs 9-10), the step
+indicator (eq 11) and the landing-inhibited area (eq 12), as pure functions of floats [m], [rad]."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .errors import ParameterError
+
+
+def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float) -> tuple[float, float]:
+    """The detection point (x, y) [m] relative to the current foothold P_n, eqs (7)-(8).
+
+    x = x_h + S_x - (S_y + y_sens) theta and y = y_h - y_sens - S_y - S_x theta,
+    for the hip at (x_h, y_h) [m] from P_n, the range y_sens [m], the body
+    inclination theta [rad] (clockwise, i.e. leaning forward, positive) and the
+    sensor head at (S_x, S_y) [m] from the hip (S_y downwards).
+    """
+    x = x_h + s_x - (s_y + y_sens) * theta
+    y = y_h - y_sens - s_y - s_x * theta
+    return (x, y)
+
+
+def absolute_point(foothold: tuple[float, float], rel: tuple[float, float]) -> tuple[float, float]:
+    """The absolute point (0x_p, 0y_p) [m], eqs (9)-(10): foothold (0x_n, 0y_n) plus (nx_p, ny_p)."""
+    return (foothold[0] + rel[0], foothold[1] + rel[1])
+
+
+def step_indicator(y: Sequence[float]) -> float:
+    """Eq (11) on the last four heights [m]: dy = (y[i] + y[i-1] - y[i-2] - y[i-3]) / 4."""
+    if len(y) < 4:
+        raise ParameterError("step_indicator.y", f"eq (11) needs at least 4 heights, got {len(y)}")
+    return (y[-1] + y[-2] - y[-3] - y[-4]) / 4.0
+
+
+def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
+    """The landing-inhibited area of eq (12): x_p - d < x < x_p + d [m] (returned as its ends)."""
+    return (x_p - d, x_p + d)
+
+
+def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
+    """The hull (lo - r, hi + r) [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
+    return (lo - r, hi + r)
