@@ -18,7 +18,7 @@ has always met a nearer tread first, so nothing is occluded that this misses.
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +26,8 @@ import numpy as np
 from .errors import ParameterError
 from .robot import SensorPose
 from .terrain import Terrain
+
+_SLACK = 1e-9  # [m] widens the bounds on the beams' footprints past any rounding in them
 
 
 @dataclass(frozen=True)
@@ -152,40 +154,43 @@ class UltrasonicSensor:
         """``echo_range`` for N poses at once (origins, beam directions (N, 2)): ranges [m], NaN for no echo.
 
         The same arithmetic in the same order, element by element, so the numbers are bit for bit those of
-        ``echo_range``; the treads each beam may meet are tried all at once (beams x candidates).
+        ``echo_range``. The treads tried are those any live beam's footprint may reach (found once for all
+        beams, from bounds on the footprints: a superset of each beam's own, which changes nothing, as a
+        tread no footprint reaches meets no beam); each is tried on every beam at once.
         """
         n = len(origins)
-        out = np.full(n, np.nan)
         treads = self._treads
         if n == 0 or not treads.starts:
-            return out
+            return np.full(n, np.nan)
         ox, oz, dx, dz = origins[:, 0], origins[:, 1], downs[:, 0], downs[:, 1]
         norm = np.array(list(map(math.hypot, dx.tolist(), dz.tolist())))
         cos_tilt = -dz / norm
         live = (cos_tilt >= self._cos_max) & (treads.z_low < oz)
-        if not live.any():
-            return out
-        z_top = np.minimum(treads.z_high, oz)
         drift = dx / norm / cos_tilt
         half = 0.5 * self.params.beam_diameter / cos_tilt
-        x_a = ox + (oz - z_top) * drift
-        x_b = ox + (oz - treads.z_low) * drift
-        lo, hi = np.minimum(x_a, x_b) - half, np.maximum(x_a, x_b) + half
-        starts, ends, heights = treads.arrays
-        first = np.searchsorted(ends, lo, side="right")
-        last = np.searchsorted(starts, hi, side="left")  # the candidates of beam j: first[j] <= i < last[j]
-        k = int(np.max(last - first, initial=0))
-        if k <= 0:
-            return out
-        i = first[:, None] + np.arange(k)  # (n, k): every beam's candidates at once
-        cand = live[:, None] & (i < last[:, None])
-        i = np.minimum(i, len(starts) - 1)
-        z, oz2 = heights[i], oz[:, None]
-        centre = ox[:, None] + (oz2 - z) * drift[:, None]
-        half2 = half[:, None]
-        meets = cand & (z < oz2) & (starts[i] < centre + half2) & (ends[i] > centre - half2)
-        best = np.where(meets, (oz2 - z) / cos_tilt[:, None], np.inf).min(axis=1)  # the nearest echoing tread
-        return np.where(best < np.inf, best, out)
+        everyone = bool(live.all())
+        if not everyone and not live.any():
+            return np.full(n, np.nan)
+        # every footprint lies within |drift| (oz - z_low) + half of ox: the drops to the treads span at most that
+        reach = np.abs(drift) * (oz - treads.z_low) + half
+        near, far = ox - reach, ox + reach
+        if not everyone:
+            near, far = near[live], far[live]
+        lo, hi = float(near.min()) - _SLACK, float(far.max()) + _SLACK
+        first, last = bisect_right(treads.ends, lo), bisect_left(treads.starts, hi)
+        best = None
+        for i in range(first, last):
+            z = treads.heights[i]
+            drop = oz - z  # > 0 exactly when the tread lies below the head
+            centre = ox + drop * drift
+            meets = (drop > 0.0) & (treads.starts[i] < centre + half) & (treads.ends[i] > centre - half)
+            t = np.where(meets, drop / cos_tilt, np.nan)
+            best = t if best is None else np.fmin(best, t)  # the nearest echoing tread (fmin passes NaN over)
+        if best is None:
+            return np.full(n, np.nan)
+        if not everyone:
+            best[~live] = np.nan
+        return best
 
     def read_many(self, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
         """``read`` for N poses in order (origins, beam directions (N, 2)): readings [m], NaN for no echo.

@@ -213,3 +213,35 @@ def test_batch_readings_equal_one_reading_at_a_time(
 @functools.cache
 def _model() -> MeltranModel:
     return MeltranModel()
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    edge=st.integers(0, 100),
+    offset=st.floats(-0.01, 0.01),
+    span=st.sampled_from([0.0, 0.002, 0.03, 0.3]),
+    height=st.floats(-0.02, 0.5),
+    pitch=st.floats(-0.25, 0.25),
+    n=st.integers(1, 40),
+)
+def test_echo_ranges_equal_echo_range_on_short_stretches(
+    seed: int, edge: int, offset: float, span: float, height: float, pitch: float, n: int
+) -> None:
+    """echo_ranges over N heads close together near a tread's edge (one stretch's readings: the treads are
+    looked up once for all) gives bit for bit echo_range's exact range of each, heads below some treads and
+    beams past 9 degrees included."""
+    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
+    edges = [a for a, _, _ in ground.tread_bounds()]
+    start = edges[edge % len(edges)] - S_X + offset  # the heads' beams fall around the edge
+    rng = np.random.default_rng(seed)
+    hips = np.column_stack((start + span * rng.random(n), height + 0.01 * rng.random(n)))
+    pitches = rng.uniform(-abs(pitch), abs(pitch) + 1e-9, n)
+    model = _model()
+    sensor = UltrasonicSensor(ground)
+    origins, downs = model.sensor_poses(hips, pitches)
+    expected = []
+    for hip, p in zip(hips.tolist(), pitches.tolist(), strict=True):
+        y = sensor.echo_range(model.sensor_pose((hip[0], hip[1]), p))
+        expected.append(math.nan if y is None else y)
+    assert np.array_equal(sensor.echo_ranges(origins, downs), np.array(expected), equal_nan=True)
