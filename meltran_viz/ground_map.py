@@ -58,7 +58,7 @@ from typing import Any
 from . import map_batch
 from .errors import ParameterError
 from .ground_profile import Profile, ProfileSample
-from .intervals import IntervalSet
+from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_equations import absolute_point, detection_point, inhibited_area, inhibited_band, step_indicator
 from .map_parts import (
@@ -325,7 +325,10 @@ class GroundMap:
         """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""
         r = self._r
         pending = [(a - r, b + r) for a, b in self._steps.pending if a - r <= hi and b + r >= lo]
-        return IntervalSet(self._inhibited.overlapping(lo, hi) + pending)
+        confirmed = self._inhibited.overlapping(lo, hi)  # sorted, disjoint and apart already (``Cover``)
+        if not pending:
+            return IntervalSet._normalised(tuple(confirmed))
+        return IntervalSet._normalised(merge_sorted(sorted(confirmed + pending)))  # as IntervalSet(...): floats
 
     def _refresh(self, lo: float, hi: float) -> None:
         """Recompute M on [lo, hi] [m] (padded) after the scanned or inhibited ground changed inside it."""

@@ -60,11 +60,18 @@ class Profile(Sequence[ProfileSample]):
 
     def extend(self, t: list[float], x: list[float], z: list[float], dy: list[float], step: list[bool]) -> None:
         """Append samples given as columns (equal lengths)."""
+        chunk = self._last()
+        columns: tuple[list[Any], ...] = (t, x, z, dy, step)
+        if len(chunk[0]) + len(t) <= self.CHUNK:  # the run fits in the last chunk (most runs)
+            for column, values in zip(chunk, columns, strict=False):
+                column.extend(values)
+            chunk[5].extend([None] * len(t))
+            self._n += len(t)
+            return
         i = 0
         while i < len(t):
             chunk = self._last()
             j = min(len(t), i + self.CHUNK - len(chunk[0]))
-            columns: tuple[list[Any], ...] = (t, x, z, dy, step)
             for column, values in zip(chunk, columns, strict=False):
                 column.extend(values[i:j])
             chunk[5].extend([None] * (j - i))

@@ -25,7 +25,7 @@ from .errors import ParameterError
 Interval = tuple[float, float]
 
 
-def _merge_sorted(intervals: list[Interval]) -> tuple[Interval, ...]:
+def merge_sorted(intervals: list[Interval]) -> tuple[Interval, ...]:
     """Merge intervals already sorted by start; touching or overlapping ones join."""
     out: list[Interval] = []
     for a, b in intervals:
@@ -55,7 +55,7 @@ class IntervalSet:
             if a <= b:
                 pieces.append((a, b))
         pieces.sort()
-        self._intervals: tuple[Interval, ...] = _merge_sorted(pieces)
+        self._intervals: tuple[Interval, ...] = merge_sorted(pieces)
         self._starts: tuple[float, ...] | None = None
 
     @classmethod
@@ -107,7 +107,7 @@ class IntervalSet:
 
     def union(self, other: IntervalSet) -> IntervalSet:
         """Points in either set."""
-        return IntervalSet._normalised(_merge_sorted(sorted(self._intervals + other._intervals)))
+        return IntervalSet._normalised(merge_sorted(sorted(self._intervals + other._intervals)))
 
     def intersection(self, other: IntervalSet) -> IntervalSet:
         """Points in both sets: the "product" of §6.3. Touching ends give a single point."""
@@ -159,7 +159,7 @@ class IntervalSet:
         """The Minkowski sum ``{x + s : x in self, lo <= s <= hi}``; lo and hi may be negative."""
         if not lo <= hi:
             raise ParameterError("minkowski", f"needs lo <= hi, got lo={lo}, hi={hi}")
-        return IntervalSet._normalised(_merge_sorted([(a + lo, b + hi) for a, b in self._intervals]))
+        return IntervalSet._normalised(merge_sorted([(a + lo, b + hi) for a, b in self._intervals]))
 
     def reachable(self, s_min: float, s_max: float, backward: bool = False) -> IntervalSet:
         """The reachable area of §6.3: every foothold one step of length in [s_min, s_max] [m] away.

@@ -66,7 +66,7 @@ def add_readings(
     while i < n:
         j, ends, dy = run_end(gm, i, xs, zs)
         if j > i and (observer is None or observer.can_run(min(xs[i:j]), gm._moves)):
-            run = take_run(gm, ts[i:j], xs[i:j], zs[i:j], dy, ends)
+            run = take_run(gm, list(ts[i:j]), xs[i:j], zs[i:j], dy, ends)
             if observer is not None:
                 observer.run(run)
             i = j
@@ -90,24 +90,29 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
     frontier's end after each, eq 11's dy at each); j = i: none. Sets ``_moves`` (M's end follows the
     frontier)."""
-    watched, x = gm._steps.watched(), xs[i]
-    cz = gm._chain_z
+    x, cz = xs[i], gm._chain_z
     if gm._holes.run or len(cz) < 3 or x != x:
-        return i, [], []
-    patience = gm._steps.patience(gm._by_x) if watched else 0  # samples near proposals the run may take
-    if not patience and any(a <= x <= b for a, b in watched):
         return i, [], []
     frontier, px = gm._scanned.last(), gm._chain_x[-1]
     bounds = quiet_bounds(gm)
     if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
         return i, [], []
     s, e = frontier
+    z3, z2, z1 = cz[-3:]
+    z = zs[i]  # the first reading's own tests first: they end most runs that do not start
+    if not (abs(x - px) <= gm._holes.sure and x >= s and abs(z - z1) <= bounds[1]):
+        return i, [], []
+    if not abs((z + z1 - z2 - z3) / 4.0) <= bounds[0]:
+        return i, [], []
+    watched = gm._steps.watched()
+    patience = gm._steps.patience(gm._by_x) if watched else 0  # samples near proposals the run may take
+    if not patience and any(a <= x <= b for a, b in watched):
+        return i, [], []
     limit = frontier_limit(gm, s, e)
     if limit is None:
         return i, [], []
     top_dy, top_jump = bounds
     r, sure = gm._r, gm._holes.sure
-    z3, z2, z1 = cz[-3:]
     ends: list[float] = []
     dys: list[float] = []
     diffs: list[float] = []
@@ -174,7 +179,7 @@ def banded(gm: GroundMap, lo: float) -> bool:
 
 
 def take_run(
-    gm: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
+    gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
 ) -> Run:
     """Take in readings ``run_end`` found plain, at once (as ``add_echo`` one by one)."""
     n, r = len(ts), gm._r
@@ -194,17 +199,28 @@ def take_run(
     gm.noise.add_many(diffs[done:])
     gm._steps.sigma = gm.noise.sigma
     threshold = gm.step_threshold
-    gm.profile.extend(list(ts), xl, zl, dy, [abs(d) > threshold for d in dy])
-    by_x = gm._by_x
-    if (not by_x or xl[0] >= by_x[-1]) and all(p <= q for p, q in zip(xl, xl[1:], strict=False)):
-        by_x.extend(xl)
-        gm._z_by_x.extend(zl)
-    else:
-        for x, z in zip(xl, zl, strict=True):
-            k = bisect_right(by_x, x)
-            by_x.insert(k, x)
-            gm._z_by_x.insert(k, z)
+    quiet = PROPOSE_LEVEL < 1.0  # a run's |dy| stays within PROPOSE_LEVEL of the threshold: no step flagged
+    gm.profile.extend(ts, xl, zl, dy, [False] * n if quiet else [abs(d) > threshold for d in dy])
+    _insert_sorted(gm._by_x, gm._z_by_x, xl, zl)
     if grew:
         gm._refresh(a - r, b + r)
     land = [e - r for e in ends] if gm._moves and grew else None
-    return Run(list(ts), xl, ends, land)
+    return Run(ts, xl, ends, land)
+
+
+def _insert_sorted(by_x: list[float], by_z: list[float], xl: list[float], zl: list[float]) -> None:
+    """Insert the points (xl, zl) [m] into the x-sorted lists (by_x, by_z), each after the equal x already there
+    (``bisect_right`` and insert, one by one): appended when they go forward past the end, else one stable sort
+    of the tail from the first place they go to (O(tail), not O(n) a point)."""
+    if (not by_x or xl[0] >= by_x[-1]) and sorted(xl) == xl:  # forward past the end (a sort in C: O(n) here)
+        by_x.extend(xl)
+        by_z.extend(zl)
+        return
+    k = bisect_right(by_x, min(xl))
+    merged = sorted(zip(by_x[k:] + xl, by_z[k:] + zl, strict=True), key=_first)  # stable: the old ones first
+    by_x[k:] = [p for p, _ in merged]
+    by_z[k:] = [q for _, q in merged]
+
+
+def _first(point: tuple[float, float]) -> float:
+    return point[0]
