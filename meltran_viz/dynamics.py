@@ -343,7 +343,7 @@ def judge(
 
     Point-mass traces: inverse dynamics of the planned motion. Multibody traces: the simulated contact
     forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them."""
-    traces, chain = log.traces, chain_of(model)
+    traces, chain = list(log.traces), chain_of(model)
     s = sample_motion(traces, params.dt_control, every)
     if len(s.t) < 3 and every > 1:  # a walk of a few ticks: judge every tick
         s, every = sample_motion(traces, params.dt_control, 1), 1

@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, Any, overload
 
 import numpy as np
 
+from .chunked import Chunked
+
 if TYPE_CHECKING:
     from .robot import MeltranModel
 
@@ -136,8 +138,8 @@ class FrameLog(Sequence[Frame]):
     def __init__(self, model: MeltranModel | None = None, dt: float = 0.01) -> None:
         self.model = model
         self.dt = dt  # [s] nominal time between frames (dt_sense)
-        self.blocks: list[FrameBlock] = []
-        self.starts: list[int] = []  # index of each block's first frame
+        self.blocks: Chunked[FrameBlock] = Chunked()  # (a copy shares their full chunks)
+        self.starts: Chunked[int] = Chunked()  # index of each block's first frame
         self._n = 0
         self._torques: dict[int, np.ndarray] = {}  # chunk index -> (chunk, 6) torques of full chunks
 
@@ -272,5 +274,5 @@ class FrameLog(Sequence[Frame]):
 
     def __deepcopy__(self, memo: dict[int, Any]) -> FrameLog:
         twin = copy.copy(self)
-        twin.blocks, twin.starts, twin._torques = list(self.blocks), list(self.starts), dict(self._torques)
+        twin.blocks, twin.starts, twin._torques = self.blocks.copy(), self.starts.copy(), dict(self._torques)
         return twin

@@ -72,6 +72,7 @@ from .map_parts import (
     StepJudge,
     splice,
 )
+from .map_points import KEEP, SortedPoints
 
 __all__ = [
     "GroundMap",
@@ -141,8 +142,7 @@ class GroundMap:
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
         self._chain_x: list[float] = [known[1]]
         self._chain_z: list[float] = [known[2]]
-        self._by_x: list[float] = []  # profile x, sorted, for height_at and the step judge
-        self._z_by_x: list[float] = []  # the matching heights
+        self._points = SortedPoints()  # the profile sorted by x, for height_at and the step judge
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._moves = False  # whether M's end follows the scan frontier in the run ``map_batch.run_end`` found
@@ -151,11 +151,13 @@ class GroundMap:
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
-    _FLAT = frozenset(("_by_x", "_z_by_x", "_m", "detections", "_chain_x", "_chain_z", "_run_diffs"))
+    _FLAT = frozenset(("_m", "detections", "_chain_x", "_chain_z", "_run_diffs"))
 
     def __deepcopy__(self, memo: dict[int, Any]) -> GroundMap:
-        """A copy (the browser's checkpoints): the long lists of floats and intervals copied flat (in C), the
-        rest deep; the profile is the log's copy when the log was copied first."""
+        """A copy (the browser's checkpoints), O(1) in the length of the walk: the sorted points share their
+        frozen chunks (``SortedPoints``), the profile its full chunks; the short lists are copied flat (in C),
+        the step judge's and the noise gauge's too (their records are floats); the rest deep. The profile
+        is the log's copy when the log was copied first."""
         twin = copy.copy(self)
         memo[id(self)] = twin
         for name, value in vars(self).items():
@@ -165,8 +167,10 @@ class GroundMap:
                 twin._found = set(value)
             elif name == "_cache":
                 twin._cache = dict(value)
-            else:
+            elif name not in ("_steps", "noise", "_probe"):
                 setattr(twin, name, copy.deepcopy(value, memo))
+        twin._steps, twin.noise = _copied(self._steps, memo), _copied(self.noise, memo)
+        twin._probe = None if self._probe is None else (_copied(self._probe[0], memo), self._probe[1])
         return twin
 
     @property
@@ -239,13 +243,12 @@ class GroundMap:
             step = abs(dy) > self.step_threshold
         sample = ProfileSample(t, x, z, dy, step)  # positional: a third of the keyword call's cost
         self.profile.append(sample)
-        i = bisect_right(self._by_x, x)
-        self._by_x.insert(i, x)
-        self._z_by_x.insert(i, z)
+        self._points.insert(x, z)
+        self._points.freeze(self._frozen_below(x))
         for lo, hi in self._proposals(dy):
             if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
                 self._refresh(lo - self._r, hi + self._r)
-        for (lo, hi), found in self._steps.judge(x, self._by_x, self._z_by_x):
+        for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
             if found is not None and found not in self._found:
                 self._found.add(found)
                 self.detections.append(found)
@@ -345,8 +348,25 @@ class GroundMap:
 
     def profile_between(self, lo: float, hi: float) -> tuple[list[float], list[float]]:
         """The sensed points with lo <= x <= hi [m], sorted by x (equal x in the order they were sensed): (x, z)."""
-        i, j = bisect_left(self._by_x, lo), bisect_right(self._by_x, hi)
-        return self._by_x[i:j], self._z_by_x[i:j]
+        xs, zs = self._points.read(lo - PAD)
+        i, j = bisect_left(xs, lo), bisect_right(xs, hi)
+        return xs[i:j], zs[i:j]
+
+    def judged_points(self) -> tuple[list[float], list[float]]:
+        """The sensed points (x, z) [m] sorted by x the step judge reads: every point within ``StepJudge.reach``
+        of a proposal (its windows) and on (the lists change with the map: read them, do not keep them)."""
+        pending = self._steps.pending
+        lo = min(a for a, _ in pending) - self._steps.reach(0.0) - PAD if pending else math.inf
+        return self._points.view(lo)
+
+    def _frozen_below(self, x: float) -> float:
+        """How far [m] the sorted points may be frozen after a point at x [m]: ``map_points.KEEP`` behind it, and
+        behind every proposal's windows (the judge reads the live points only)."""
+        upto = x - KEEP
+        pending = self._steps.pending
+        if pending:
+            upto = min(upto, min(a for a, _ in pending) - self._steps.reach(0.0) - KEEP)
+        return upto
 
     def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
         """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
@@ -410,15 +430,32 @@ class GroundMap:
         """
         if not self._scanned.contains(x):
             return None
-        xs = self._by_x
+        xs, zs = self._points.read(x - max(HEIGHT_WINDOW, self.d) - PAD)
         lo = bisect_left(xs, x - HEIGHT_WINDOW)
         hi = bisect_right(xs, x + HEIGHT_WINDOW)
         if hi > lo:
-            return statistics.median(self._z_by_x[lo:hi])
+            return statistics.median(zs[lo:hi])
         if self.known[0] <= x <= self.known[1]:
             return self.known[2]
         i = bisect_left(xs, x)
         near = [j for j in (i - 1, i) if 0 <= j < len(xs) and abs(xs[j] - x) <= self.d]
         if not near:
             return None
-        return self._z_by_x[min(near, key=lambda j: abs(xs[j] - x))]
+        return zs[min(near, key=lambda j: abs(xs[j] - x))]
+
+
+def _copied(part: Any, memo: dict[int, Any]) -> Any:
+    """A copy of ``part`` (the step judge, the noise gauge): numbers and tuples shared, lists of them copied
+    flat (in C, not item by item), anything else deep."""
+    twin = copy.copy(part)
+    memo[id(part)] = twin
+    names = getattr(type(part), "__slots__", None) or list(vars(part))
+    for name in names:
+        value = getattr(part, name, None)
+        if value is None or isinstance(value, float | int | str | tuple):
+            continue
+        if isinstance(value, list) and (not value or isinstance(value[0], float | tuple)):
+            setattr(twin, name, list(value))  # floats or (x_lo, x_hi) brackets [m]
+        else:
+            setattr(twin, name, copy.deepcopy(value, memo))
+    return twin

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .chunked import Chunked
 from .frame_log import Frame, FrameBlock, FrameLog
 from .ground_profile import Profile, ProfileSample
 from .map_snapshots import Frontier, Interval, MapSnapshot, Shared
@@ -110,17 +111,17 @@ class WalkLog:
     """Everything the walk produced, appended as it goes."""
 
     frames: FrameLog = field(default_factory=FrameLog)
-    footholds: list[Foothold] = field(default_factory=list)
-    phases: list[Phase] = field(default_factory=list)
-    decisions: list[Decision] = field(default_factory=list)
+    footholds: Chunked[Foothold] = field(default_factory=Chunked)  # (each list: a copy shares its full chunks)
+    phases: Chunked[Phase] = field(default_factory=Chunked)
+    decisions: Chunked[Decision] = field(default_factory=Chunked)
     profile: Profile = field(default_factory=Profile)
-    maps: list[MapSnapshot] = field(default_factory=list)
-    exchanges: list[float] = field(default_factory=list)  # [s] touchdown times
-    traces: list[Trace] = field(default_factory=list)  # every servo tick, one Trace per stretch (plant.py)
+    maps: Chunked[MapSnapshot] = field(default_factory=Chunked)
+    exchanges: Chunked[float] = field(default_factory=Chunked)  # [s] touchdown times
+    traces: Chunked[Trace] = field(default_factory=Chunked)  # every servo tick, one Trace per stretch (plant.py)
 
     def map_at(self, t: float) -> MapSnapshot | None:
         """The map in force at time ``t`` (the last snapshot at or before it)."""
-        i = bisect.bisect_right([m.t for m in self.maps], t) - 1
+        i = bisect.bisect_right(self.maps, t, key=_time) - 1
         return self.maps[i] if i >= 0 else None
 
     def frame_at(self, t: float) -> Frame | None:
@@ -138,14 +139,18 @@ class WalkLog:
         """A copy for a checkpoint: new lists that share the records (all immutable) and the frame blocks."""
         twin = WalkLog(
             frames=copy.deepcopy(self.frames, memo),
-            footholds=list(self.footholds),
-            phases=list(self.phases),
-            decisions=list(self.decisions),
+            footholds=self.footholds.copy(),
+            phases=self.phases.copy(),
+            decisions=self.decisions.copy(),
             profile=memo[id(self.profile)] if id(self.profile) in memo else copy.deepcopy(self.profile, memo),
-            maps=list(self.maps),
-            exchanges=list(self.exchanges),
-            traces=list(self.traces),
+            maps=self.maps.copy(),
+            exchanges=self.exchanges.copy(),
+            traces=self.traces.copy(),
         )
         memo[id(self)] = twin
         memo.setdefault(id(self.profile), twin.profile)
         return twin
+
+
+def _time(record: MapSnapshot) -> float:
+    return record.t

@@ -12,7 +12,6 @@ reference (``GroundMap.add_readings_one_by_one``; tests/test_ground_map.py).
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
@@ -105,7 +104,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     if not abs((z + z1 - z2 - z3) / 4.0) <= bounds[0]:
         return i, [], []
     watched = gm._steps.watched()
-    patience = gm._steps.patience(gm._by_x) if watched else 0  # samples near proposals the run may take
+    patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
     if not patience and any(a <= x <= b for a, b in watched):
         return i, [], []
     limit = frontier_limit(gm, s, e)
@@ -201,26 +200,9 @@ def take_run(
     threshold = gm.step_threshold
     quiet = PROPOSE_LEVEL < 1.0  # a run's |dy| stays within PROPOSE_LEVEL of the threshold: no step flagged
     gm.profile.extend(ts, xl, zl, dy, [False] * n if quiet else [abs(d) > threshold for d in dy])
-    _insert_sorted(gm._by_x, gm._z_by_x, xl, zl)
+    gm._points.insert_many(xl, zl)
+    gm._points.freeze(gm._frozen_below(ends[-1]))
     if grew:
         gm._refresh(a - r, b + r)
     land = [e - r for e in ends] if gm._moves and grew else None
     return Run(ts, xl, ends, land)
-
-
-def _insert_sorted(by_x: list[float], by_z: list[float], xl: list[float], zl: list[float]) -> None:
-    """Insert the points (xl, zl) [m] into the x-sorted lists (by_x, by_z), each after the equal x already there
-    (``bisect_right`` and insert, one by one): appended when they go forward past the end, else one stable sort
-    of the tail from the first place they go to (O(tail), not O(n) a point)."""
-    if (not by_x or xl[0] >= by_x[-1]) and sorted(xl) == xl:  # forward past the end (a sort in C: O(n) here)
-        by_x.extend(xl)
-        by_z.extend(zl)
-        return
-    k = bisect_right(by_x, min(xl))
-    merged = sorted(zip(by_x[k:] + xl, by_z[k:] + zl, strict=True), key=_first)  # stable: the old ones first
-    by_x[k:] = [p for p, _ in merged]
-    by_z[k:] = [q for _, q in merged]
-
-
-def _first(point: tuple[float, float]) -> float:
-    return point[0]

@@ -17,9 +17,11 @@ has always met a nearer tread first, so nothing is occluded that this misses.
 
 from __future__ import annotations
 
+import copy
 import math
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -105,6 +107,14 @@ class UltrasonicSensor:
         self._rng = np.random.default_rng(seed)
         self._cos_max = math.cos(self.params.max_incidence)
         self.terrain = terrain
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> UltrasonicSensor:
+        """A copy (the browser's checkpoints) drawing the same noise from then on; the terrain, its treads and
+        the parameters are shared (never changed: a new terrain replaces them)."""
+        twin = copy.copy(self)
+        memo[id(self)] = twin
+        twin._rng = copy.deepcopy(self._rng, memo)
+        return twin
 
     @property
     def terrain(self) -> Terrain:

@@ -1,0 +1,112 @@
+"""The sensed points of the ground profile sorted by x (§5.1, eqs 9-10), for height look-ups and the step judge.
+
+A walk senses about 100 points a second and inserts each where its x falls,
+almost always near the newest ones. ``SortedPoints`` keeps the old points in
+frozen chunks (tuples, never changed) and the recent ones in a live tail that
+takes the inserts, so a copy (the browser's checkpoints) shares the chunks and
+copies only the tail: O(1) in the length of the walk. Positions in world [m].
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from itertools import chain
+from typing import Any
+
+CHUNK = 512  # [-] points a frozen chunk holds
+KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
+
+
+class SortedPoints:
+    """Points (x, z) [m] sorted by x, equal x in the order they came (each after the equal ones already there).
+
+    Every point of the frozen chunks lies at x <= ``bound`` and every point of the live tail at x >= it.
+    ``view(lo)`` gives lists holding, as a contiguous suffix of the whole order, every point at x >= lo: the
+    live tail itself when lo is past ``bound`` (the usual case), else all points, the chunks merged back.
+    """
+
+    __slots__ = ("_chunks_x", "_chunks_z", "_x", "_z", "bound", "_flat")
+
+    def __init__(self) -> None:
+        self._chunks_x: list[tuple[float, ...]] = []  # frozen, oldest first
+        self._chunks_z: list[tuple[float, ...]] = []
+        self._x: list[float] = []  # [m] the live tail, sorted
+        self._z: list[float] = []  # [m] its heights
+        self.bound = -float("inf")  # [m] the largest x of the frozen chunks
+        self._flat: tuple[list[float], list[float]] | None = None  # every point, built when read, until a change
+
+    def __len__(self) -> int:
+        return CHUNK * len(self._chunks_x) + len(self._x)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> SortedPoints:
+        twin = SortedPoints.__new__(SortedPoints)
+        memo[id(self)] = twin
+        twin._chunks_x, twin._chunks_z = list(self._chunks_x), list(self._chunks_z)  # the chunks are shared
+        twin._x, twin._z, twin.bound, twin._flat = list(self._x), list(self._z), self.bound, self._flat
+        return twin
+
+    def insert(self, x: float, z: float) -> None:
+        """Insert the point (x, z) [m] after the points at x or before it (``bisect_right``)."""
+        if x < self.bound:
+            self._thaw()
+        self._flat = None
+        i = bisect_right(self._x, x)
+        self._x.insert(i, x)
+        self._z.insert(i, z)
+
+    def insert_many(self, xl: list[float], zl: list[float]) -> None:
+        """``insert`` each point of (xl, zl) [m] in order: appended when they go forward past the end, else by
+        one stable sort of the tail from where the first of them goes (O(tail), not O(n) a point)."""
+        if not xl:
+            return
+        self._flat = None
+        xs, zs = self._x, self._z
+        if (not xs or xl[0] >= xs[-1]) and sorted(xl) == xl and xl[0] >= self.bound:
+            xs.extend(xl)
+            zs.extend(zl)
+            return
+        low = min(xl)
+        if low < self.bound:
+            self._thaw()
+        k = bisect_right(xs, low)
+        merged = sorted(zip(xs[k:] + xl, zs[k:] + zl, strict=True), key=_first)  # stable: the old ones first
+        xs[k:] = [p for p, _ in merged]
+        zs[k:] = [q for _, q in merged]
+
+    def freeze(self, upto: float) -> None:
+        """Freeze whole chunks of the oldest tail points while they lie below x = upto [m] and the tail keeps
+        at least a chunk (the copies share them from then on)."""
+        xs, zs = self._x, self._z
+        while len(xs) >= 2 * CHUNK and xs[CHUNK - 1] < upto:
+            self._chunks_x.append(tuple(xs[:CHUNK]))
+            self._chunks_z.append(tuple(zs[:CHUNK]))
+            self.bound = xs[CHUNK - 1]
+            del xs[:CHUNK], zs[:CHUNK]
+
+    def view(self, lo: float) -> tuple[list[float], list[float]]:
+        """(x, z) lists [m] holding every point at x >= lo as their suffix: the live tail (merged with the
+        chunks first if lo is not past ``bound``). The lists change with the points: read, do not keep."""
+        if not lo > self.bound:
+            self._thaw()
+        return self._x, self._z
+
+    def read(self, lo: float) -> tuple[list[float], list[float]]:
+        """``view(lo)`` without merging: every point, as lists built once until the next change, if lo is not
+        past ``bound``. Read only."""
+        if lo > self.bound:
+            return self._x, self._z
+        if self._flat is None:
+            self._flat = ([*chain(*self._chunks_x), *self._x], [*chain(*self._chunks_z), *self._z])
+        return self._flat
+
+    def _thaw(self) -> None:
+        """Merge the frozen chunks back into the live tail (a point goes, or a look reaches, behind them)."""
+        if self._chunks_x:
+            self._x[:0] = list(chain(*self._chunks_x))
+            self._z[:0] = list(chain(*self._chunks_z))
+            self._chunks_x, self._chunks_z = [], []
+        self.bound = -float("inf")
+
+
+def _first(point: tuple[float, float]) -> float:
+    return point[0]
