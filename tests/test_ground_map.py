@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import copy
 import dataclasses
 import math
@@ -12,6 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from meltran_viz import ground_map, map_points
+from meltran_viz.chunked import Chunked
 from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import (
     GroundMap,
@@ -23,12 +26,14 @@ from meltran_viz.ground_map import (
 )
 from meltran_viz.intervals import IntervalSet
 from meltran_viz.log import Profile, ProfileSample, WalkLog
-from meltran_viz.params import MAX_BRIDGE_GAP
+from meltran_viz.map_points import SortedPoints
+from meltran_viz.params import MAX_BRIDGE_GAP, WalkParams
 from meltran_viz.recorder import MapLog
 from meltran_viz.referee import LANDING_GAP
 from meltran_viz.resources import preset_path
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
 from meltran_viz.terrain import Terrain
+from meltran_viz.walk import Walker
 
 S_X, S_Y = 0.30, 0.05  # [m] sensor head from the hip
 D = 0.04  # [m] eq (12) half width
@@ -545,3 +550,118 @@ def test_a_copied_map_goes_its_own_way() -> None:
     assert (gmap.landing_area_map(), len(gmap.profile), gmap.scanned()) == before
     ramp(gmap, grid(0.453, 0.60), lambda x: 0.019 if x > 0.5 else 0.0)
     assert twin.landing_area_map() == gmap.landing_area_map() and twin.detections == gmap.detections
+
+
+def test_sorted_points_equal_a_sorted_list_through_freezing_and_thawing(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``SortedPoints`` (old points frozen in chunks, a live tail) holds exactly the list a bisect_right insert
+    of each point builds, equal x in the order they came, whatever the inserts (forward runs, re-scans behind
+    the frozen chunks); ``view``/``read`` give that list's suffix from any x; a copy shares the frozen chunks
+    and goes its own way."""
+    monkeypatch.setattr(map_points, "CHUNK", 8)
+    points, ref_x, ref_z = SortedPoints(), [], []
+    rng = np.random.default_rng(3)
+    front = 0.0
+    for k in range(400):
+        if rng.random() < 0.7:  # a run forward, sometimes with x repeated
+            xl = sorted(float(v) for v in np.round(front + rng.uniform(0.0, 0.05, int(rng.integers(1, 12))), 2))
+            front = max(front, xl[-1])
+        else:  # single points, some behind everything frozen
+            xl = [float(np.round(front - rng.uniform(0.0, 0.6 if rng.random() < 0.9 else 3.0), 2))]
+        zl = [float(k) + i / 100 for i in range(len(xl))]
+        if len(xl) == 1 and rng.random() < 0.5:
+            points.insert(xl[0], zl[0])
+        else:
+            points.insert_many(xl, zl)
+        for x, z in zip(xl, zl, strict=True):
+            i = bisect.bisect_right(ref_x, x)
+            ref_x.insert(i, x)
+            ref_z.insert(i, z)
+        points.freeze(front - 0.3)
+        lo = front - float(rng.uniform(0.0, 1.0))
+        for xs, zs in (points.read(lo), points.view(lo)):
+            cut = len(ref_x) - len(xs)
+            assert xs == ref_x[cut:] and zs == ref_z[cut:] and (cut == 0 or ref_x[cut - 1] < lo)
+        points.freeze(front - 0.3)
+    assert len(points._chunks_x) > 3 and points.read(-math.inf) == (ref_x, ref_z) and len(points) == len(ref_x)
+    twin = copy.deepcopy(points)
+    assert twin._chunks_x[0] is points._chunks_x[0]
+    twin.insert(front + 1.0, -1.0)
+    twin.insert(-10.0, -2.0)
+    assert points.read(-math.inf) == (ref_x, ref_z) and len(twin) == len(ref_x) + 2
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.sampled_from([0.0, 0.001, 0.002]),
+    dropout=st.sampled_from([0.0, 0.2]),
+    back=st.sampled_from([0.0, 0.3]),
+    size=st.integers(1, 40),
+)
+def test_frozen_points_change_nothing_the_map_does(
+    seed: int, noise: float, dropout: float, back: float, size: int
+) -> None:
+    """A map whose sorted points freeze after a few readings (chunks of 8 points, 5 cm behind the newest)
+    gives exactly what one that never freezes gives: profile, M, inhibited areas, detections and the map log,
+    in batches as one by one, over steps, noise, dropouts and re-scans (the judge and height_at read across
+    the frozen chunks)."""
+    rows = readings(seed, noise, dropout, back, 900)
+    batches = [rows[i : i + size] for i in range(0, len(rows), size)]
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(map_points, "CHUNK", 10**9)
+        never = fed(batches, batched=True)
+        patch.setattr(map_points, "CHUNK", 8)
+        patch.setattr(ground_map, "KEEP", 0.05)
+        assert fed(batches, batched=True) == never
+        assert fed(batches, batched=False) == never
+
+
+def test_chunked_reads_as_a_list_and_copies_share_full_chunks() -> None:
+    """``Chunked`` (the log's record lists) reads like the list of the same records (index, slice, iterate,
+    compare, bisect); a copy shares the full chunks, and the copy and the original then append apart."""
+    records, ref = Chunked[tuple[int, int]](), []
+    for k in range(3 * Chunked.CHUNK + 17):
+        record = (k, -k)
+        records.append(record)
+        ref.append(record)
+    assert records == ref and list(records) == ref and records[-1] == ref[-1] and len(records) == len(ref)
+    assert records[500:1100] == ref[500:1100] and records[::7] == ref[::7] and records[3] is ref[3]
+    assert bisect.bisect_right(records, 1000, key=lambda r: r[0]) == 1001
+    twin = copy.deepcopy(records)
+    assert twin._chunks[0] is records._chunks[0] and twin == records
+    twin.append((-1, -1))
+    records.append((-2, -2))
+    assert twin[-1] == (-1, -1) and records[-1] == (-2, -2) and twin[:-1] == records[:-1] == ref
+    with pytest.raises(IndexError):
+        records[len(records)]
+
+
+def test_a_checkpoint_copy_of_a_walker_and_its_original_walk_apart() -> None:
+    """A walker copied late in a walk (the browser's checkpoint, its map points partly frozen and its log
+    chunked) and the original, then walked on different ground (an edit in the copy), do not touch each other:
+    the original ends exactly as a walker never copied, and the copy as one given the same edit at that time."""
+    course = Terrain.random(7, length=8.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
+    edited = Terrain.random(8, length=8.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
+    params = WalkParams(max_time=60.0)
+    w = Walker(course, params, seed=1)
+    w.advance(15.0)
+    assert w.map._points._chunks_x and len(w.log.maps) > Chunked.CHUNK  # the shared parts are in play
+    twin = copy.deepcopy(w)
+    assert twin.map._points._chunks_x[0] is w.map._points._chunks_x[0]
+    assert twin.log.maps._chunks[0] is w.log.maps._chunks[0]
+    twin.set_terrain(edited)
+    twin.run()
+    w.run()
+    alone = Walker(course, params, seed=1)
+    alone.run()
+    again = Walker(course, params, seed=1)
+    again.advance(15.0)
+    again.set_terrain(edited)
+    again.run()
+    for a, b in ((w, alone), (twin, again)):
+        assert (a.outcome, list(a.log.footholds), [m.astuple() for m in a.log.maps]) == (
+            b.outcome,
+            list(b.log.footholds),
+            [m.astuple() for m in b.log.maps],
+        )
+        assert a.map.landing_area_map() == b.map.landing_area_map() and a.log.profile == b.log.profile
