@@ -178,15 +178,16 @@ class UltrasonicSensor:
         live = (cos_tilt >= self._cos_max) & (treads.z_low < oz)
         drift = dx / norm / cos_tilt
         half = 0.5 * self.params.beam_diameter / cos_tilt
-        everyone = bool(live.all())
-        if not everyone and not live.any():
+        flags = live.tolist()  # (plain Python: numpy's own all/any/min cost more on a stretch's few rows)
+        everyone = False not in flags
+        if not everyone and True not in flags:
             return np.full(n, np.nan)
         # every footprint lies within |drift| (oz - z_low) + half of ox: the drops to the treads span at most that
         reach = np.abs(drift) * (oz - treads.z_low) + half
         near, far = ox - reach, ox + reach
         if not everyone:
             near, far = near[live], far[live]
-        lo, hi = float(near.min()) - _SLACK, float(far.max()) + _SLACK
+        lo, hi = min(near.tolist()) - _SLACK, max(far.tolist()) + _SLACK
         first, last = bisect_right(treads.ends, lo), bisect_left(treads.starts, hi)
         best = None
         for i in range(first, last):
@@ -212,7 +213,7 @@ class UltrasonicSensor:
         y = self.echo_ranges(origins, downs)
         if p.noise > 0 or p.dropout > 0:
             return np.array([self._fault(float(v)) for v in y.tolist()])
-        y = np.round(y / p.resolution) * p.resolution
+        y = np.rint(y / p.resolution) * p.resolution  # as round(): to the nearest, ties to even
         return np.where((p.range_min <= y) & (y <= p.range_max), y, np.nan)
 
     def _fault(self, y: float) -> float:
