@@ -1,11 +1,12 @@
-"""The sensing path alone: a walk's readings into the ground map and the map log, one by one or in batches.
+"""The sensing path alone: a walk's ray casts, and its readings into the ground map and the map log.
 
 Records the readings of the 20 m course of ``bench_walk.py`` (each stretch's batch, as the recorder hands
-them over), then replays them into a fresh ``GroundMap`` and ``MapLog``: once one reading at a time
-(``add_echo``/``add_no_echo`` and ``MapLog.reading``, the reference walker's path) and once per batch
-(``GroundMap.add_readings``). Prints CPU (``time.process_time``) and wall time per walk and per reading,
-median [range] over interleaved repeats, the ratio, and how many readings went in runs; exits 1 if the two
-replays leave different maps or logs.
+them over) and the sensor poses they were read from, then replays them: the ray casts of every stretch
+(``UltrasonicSensor.read_many``), and the readings into a fresh ``GroundMap`` and ``MapLog`` once one
+reading at a time (``add_echo``/``add_no_echo`` and ``MapLog.reading``, the reference walker's path) and
+once per batch (``GroundMap.add_readings``). Prints CPU (``time.process_time``) and wall time per walk and
+per reading, median [range] over interleaved repeats, the ratio, and how many readings went in runs; exits 1
+if the two replays leave different maps or logs.
 
     python benchmarks/bench_readings.py [--repeats 5]   (from the checkout root)
 """
@@ -20,20 +21,29 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from bench_walk import PARAMS, course
 
 from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
 from meltran_viz.log import WalkLog
 from meltran_viz.recorder import MapLog
+from meltran_viz.sensor import UltrasonicSensor
 from meltran_viz.walk import Walker, default_model
 
 Batch = tuple[list[float], list[float], list[float]]
 
 
-def record() -> tuple[tuple[Any, ...], list[Batch]]:
-    """(the map's arguments, every batch of readings (t [s], x [m], z [m]; NaN: no echo)) of the 20 m walk."""
+def record() -> tuple[tuple[Any, ...], list[Batch], list[tuple[np.ndarray, np.ndarray]], UltrasonicSensor]:
+    """(the map's arguments, every batch of readings (t [s], x [m], z [m]; NaN: no echo), every stretch's
+    sensor poses (origins, beam directions (n, 2)), the sensor) of the 20 m walk."""
     batches: list[Batch] = []
+    poses: list[tuple[np.ndarray, np.ndarray]] = []
     original = GroundMap.add_readings
+    read_many = UltrasonicSensor.read_many
+
+    def seen(self: UltrasonicSensor, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
+        poses.append((origins.copy(), downs.copy()))
+        return read_many(self, origins, downs)
 
     def spy(
         self: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], obs: ReadingObserver | None
@@ -42,13 +52,15 @@ def record() -> tuple[tuple[Any, ...], list[Batch]]:
         original(self, ts, xs, zs, obs)
 
     GroundMap.add_readings = spy  # type: ignore[method-assign]
+    UltrasonicSensor.read_many = seen  # type: ignore[method-assign]
     try:
         walker = Walker(course(20.0), PARAMS, seed=1)
         walker.run()
     finally:
         GroundMap.add_readings = original  # type: ignore[method-assign]
+        UltrasonicSensor.read_many = read_many  # type: ignore[method-assign]
     g = walker.map
-    return (g.d, g.step_threshold, g.known, g.max_gap, g.margin), batches
+    return (g.d, g.step_threshold, g.known, g.max_gap, g.margin), batches, poses, UltrasonicSensor(course(20.0))
 
 
 def replay(args: tuple[Any, ...], batches: list[Batch], batched: bool) -> tuple[GroundMap, WalkLog, int]:
@@ -96,18 +108,28 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     default_model()
-    map_args, batches = record()
+    map_args, batches, poses, sensor = record()
     n = sum(len(b[0]) for b in batches)
     times: dict[bool, tuple[list[float], list[float]]] = {False: ([], []), True: ([], [])}
+    casts: tuple[list[float], list[float]] = ([], [])
     for _ in range(args.repeats):
         for batched in (False, True):
             cpu, wall = time.process_time(), time.perf_counter()
             replay(map_args, batches, batched)
             times[batched][0].append(time.process_time() - cpu)
             times[batched][1].append(time.perf_counter() - wall)
+        cpu, wall = time.process_time(), time.perf_counter()
+        for origins, downs in poses:
+            sensor.read_many(origins, downs)
+        casts[0].append(time.process_time() - cpu)
+        casts[1].append(time.perf_counter() - wall)
     one, one_log, _ = replay(map_args, batches, False)
     many, many_log, taken = replay(map_args, batches, True)
     print(f"20 m course: {n} readings in {len(batches)} batches; {taken} ({100 * taken / n:.0f} %) went in runs")
+    print(
+        f"ray casts   CPU {_spread(casts[0], 1e3)} ms ({_spread(casts[0], 1e6 / n)} us a reading),"
+        f" wall {_spread(casts[1], 1e3)} ms  (read_many, {len(poses)} stretches)"
+    )
     for batched, name in ((False, "one by one"), (True, "batched")):
         cpu, wall = times[batched]
         print(

@@ -36,8 +36,18 @@ class Chunked(Sequence[T], Generic[T]):
         self._n += 1
 
     def extend(self, items: Iterable[T]) -> None:
-        for item in items:
-            self.append(item)
+        """Append each of ``items`` (a chunk at a time: one list extend per chunk they reach)."""
+        chunks, size = self._chunks, self.CHUNK
+        items = list(items)
+        i = 0
+        while i < len(items):
+            if not chunks or len(chunks[-1]) >= size:
+                chunks.append([])
+            last = chunks[-1]
+            j = min(len(items), i + size - len(last))
+            last.extend(items[i:j])
+            i = j
+        self._n += len(items)
 
     def __len__(self) -> int:
         return self._n

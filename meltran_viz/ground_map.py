@@ -243,8 +243,8 @@ class GroundMap:
             step = abs(dy) > self.step_threshold
         sample = ProfileSample(t, x, z, dy, step)  # positional: a third of the keyword call's cost
         self.profile.append(sample)
-        self._points.insert(x, z)
-        self._points.freeze(self._frozen_below(x))
+        if self._points.insert(x, z):
+            self._points.freeze(self._frozen_below(x))
         for lo, hi in self._proposals(dy):
             if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
                 self._refresh(lo - self._r, hi + self._r)

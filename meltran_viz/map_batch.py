@@ -200,8 +200,8 @@ def take_run(
     threshold = gm.step_threshold
     quiet = PROPOSE_LEVEL < 1.0  # a run's |dy| stays within PROPOSE_LEVEL of the threshold: no step flagged
     gm.profile.extend(ts, xl, zl, dy, [False] * n if quiet else [abs(d) > threshold for d in dy])
-    gm._points.insert_many(xl, zl)
-    gm._points.freeze(gm._frozen_below(ends[-1]))
+    if gm._points.insert_many(xl, zl):
+        gm._points.freeze(gm._frozen_below(ends[-1]))
     if grew:
         gm._refresh(a - r, b + r)
     land = [e - r for e in ends] if gm._moves and grew else None

@@ -45,33 +45,36 @@ class SortedPoints:
         twin._x, twin._z, twin.bound, twin._flat = list(self._x), list(self._z), self.bound, self._flat
         return twin
 
-    def insert(self, x: float, z: float) -> None:
-        """Insert the point (x, z) [m] after the points at x or before it (``bisect_right``)."""
+    def insert(self, x: float, z: float) -> bool:
+        """Insert the point (x, z) [m] after the points at x or before it (``bisect_right``); True if the tail
+        is long enough for ``freeze`` to freeze a chunk."""
         if x < self.bound:
             self._thaw()
         self._flat = None
-        i = bisect_right(self._x, x)
-        self._x.insert(i, x)
+        xs = self._x
+        i = bisect_right(xs, x)
+        xs.insert(i, x)
         self._z.insert(i, z)
+        return len(xs) >= 2 * CHUNK
 
-    def insert_many(self, xl: list[float], zl: list[float]) -> None:
-        """``insert`` each point of (xl, zl) [m] in order: appended when they go forward past the end, else by
-        one stable sort of the tail from where the first of them goes (O(tail), not O(n) a point)."""
-        if not xl:
-            return
+    def insert_many(self, xl: list[float], zl: list[float]) -> bool:
+        """``insert`` each point of (xl, zl) [m] in order (appended at once when they go forward past the end);
+        True if the tail is long enough for ``freeze`` to freeze a chunk."""
         self._flat = None
         xs, zs = self._x, self._z
+        if not xl:
+            return len(xs) >= 2 * CHUNK
         if (not xs or xl[0] >= xs[-1]) and sorted(xl) == xl and xl[0] >= self.bound:
             xs.extend(xl)
             zs.extend(zl)
-            return
-        low = min(xl)
-        if low < self.bound:
+            return len(xs) >= 2 * CHUNK
+        if min(xl) < self.bound:
             self._thaw()
-        k = bisect_right(xs, low)
-        merged = sorted(zip(xs[k:] + xl, zs[k:] + zl, strict=True), key=_first)  # stable: the old ones first
-        xs[k:] = [p for p, _ in merged]
-        zs[k:] = [q for _, q in merged]
+        for x, z in zip(xl, zl, strict=True):  # into the live tail, short: each insert moves little
+            i = bisect_right(xs, x)
+            xs.insert(i, x)
+            zs.insert(i, z)
+        return len(xs) >= 2 * CHUNK
 
     def freeze(self, upto: float) -> None:
         """Freeze whole chunks of the oldest tail points while they lie below x = upto [m] and the tail keeps
@@ -106,7 +109,3 @@ class SortedPoints:
             self._z[:0] = list(chain(*self._chunks_z))
             self._chunks_x, self._chunks_z = [], []
         self.bound = -float("inf")
-
-
-def _first(point: tuple[float, float]) -> float:
-    return point[0]

@@ -137,13 +137,14 @@ class MapLog:
             base, near, k_land, land, logged, inhibited = self._prep
             k_scan, scanned = ground.scanned_tail(near)
             frontier = Frontier(base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited)
-            maps, prev, times, scan_ends = self.log.maps, land[-1][1], run.t, run.scan_end
+            fresh, prev, times, scan_ends = [], land[-1][1], run.t, run.scan_end
             for i, c in enumerate(ends):
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        maps.append(MapSnapshot.frontier(times[i], (frontier, c, scan_ends[i])))
+                        fresh.append(MapSnapshot.frontier(times[i], (frontier, c, scan_ends[i])))
                         logged, last = c, i
+            self.log.maps.extend(fresh)
             if last >= 0:
                 self._last_inhibited = ground.inhibited().intervals
                 self._lo, self._hi = np.inf, -np.inf
