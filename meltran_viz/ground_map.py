@@ -48,7 +48,6 @@ once by ``map_batch`` (``add_readings``), equal to this module's one by one.
 
 from __future__ import annotations
 
-import copy
 import math
 import statistics
 from bisect import bisect_left, bisect_right
@@ -60,6 +59,7 @@ from .errors import ParameterError
 from .ground_profile import Profile, ProfileSample
 from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
+from .map_copy import copy_map
 from .map_equations import absolute_point, detection_point, inhibited_area, inhibited_band, step_indicator
 from .map_parts import (
     PAD,
@@ -151,27 +151,9 @@ class GroundMap:
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
-    _FLAT = frozenset(("_m", "detections", "_chain_x", "_chain_z", "_run_diffs"))
-
     def __deepcopy__(self, memo: dict[int, Any]) -> GroundMap:
-        """A copy (the browser's checkpoints), O(1) in the length of the walk: the sorted points share their
-        frozen chunks (``SortedPoints``), the profile its full chunks; the short lists are copied flat (in C),
-        the step judge's and the noise gauge's too (their records are floats); the rest deep. The profile
-        is the log's copy when the log was copied first."""
-        twin = copy.copy(self)
-        memo[id(self)] = twin
-        for name, value in vars(self).items():
-            if name in self._FLAT:
-                setattr(twin, name, list(value))
-            elif name == "_found":
-                twin._found = set(value)
-            elif name == "_cache":
-                twin._cache = dict(value)
-            elif name not in ("_steps", "noise", "_probe"):
-                setattr(twin, name, copy.deepcopy(value, memo))
-        twin._steps, twin.noise = _copied(self._steps, memo), _copied(self.noise, memo)
-        twin._probe = None if self._probe is None else (_copied(self._probe[0], memo), self._probe[1])
-        return twin
+        """A copy (the browser's checkpoints), O(1) in the length of the walk (``map_copy.copy_map``)."""
+        return copy_map(self, memo)
 
     @property
     def reach(self) -> float:
@@ -430,32 +412,4 @@ class GroundMap:
         """
         if not self._scanned.contains(x):
             return None
-        xs, zs = self._points.read(x - max(HEIGHT_WINDOW, self.d) - PAD)
-        lo = bisect_left(xs, x - HEIGHT_WINDOW)
-        hi = bisect_right(xs, x + HEIGHT_WINDOW)
-        if hi > lo:
-            return statistics.median(zs[lo:hi])
-        if self.known[0] <= x <= self.known[1]:
-            return self.known[2]
-        i = bisect_left(xs, x)
-        near = [j for j in (i - 1, i) if 0 <= j < len(xs) and abs(xs[j] - x) <= self.d]
-        if not near:
-            return None
-        return zs[min(near, key=lambda j: abs(xs[j] - x))]
-
-
-def _copied(part: Any, memo: dict[int, Any]) -> Any:
-    """A copy of ``part`` (the step judge, the noise gauge): numbers and tuples shared, lists of them copied
-    flat (in C, not item by item), anything else deep."""
-    twin = copy.copy(part)
-    memo[id(part)] = twin
-    names = getattr(type(part), "__slots__", None) or list(vars(part))
-    for name in names:
-        value = getattr(part, name, None)
-        if value is None or isinstance(value, float | int | str | tuple):
-            continue
-        if isinstance(value, list) and (not value or isinstance(value[0], float | tuple)):
-            setattr(twin, name, list(value))  # floats or (x_lo, x_hi) brackets [m]
-        else:
-            setattr(twin, name, copy.deepcopy(value, memo))
-    return twin
+        return self._points.height_near(x, HEIGHT_WINDOW, self.known, self.d)

@@ -9,11 +9,13 @@ copies only the tail: O(1) in the length of the walk. Positions in world [m].
 
 from __future__ import annotations
 
-from bisect import bisect_right
+import statistics
+from bisect import bisect_left, bisect_right
 from itertools import chain
 from typing import Any
 
 CHUNK = 512  # [-] points a frozen chunk holds
+_PAD = 1e-6  # [m] a look reaches this much past the points it needs
 KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
 
 
@@ -101,6 +103,23 @@ class SortedPoints:
         if self._flat is None:
             self._flat = ([*chain(*self._chunks_x), *self._x], [*chain(*self._chunks_z), *self._z])
         return self._flat
+
+    def height_near(self, x: float, window: float, known: tuple[float, float, float], d: float) -> float | None:
+        """The sensed height [m] at x [m] (``GroundMap.height_at``, on scanned ground): the median of the points
+        within ``window`` [m] of x; else the known tread's height z if x lies on it (``known`` = (x_lo, x_hi,
+        z) [m]); else the nearest point's within d [m]; else None."""
+        xs, zs = self.read(x - max(window, d) - _PAD)
+        lo = bisect_left(xs, x - window)
+        hi = bisect_right(xs, x + window)
+        if hi > lo:
+            return statistics.median(zs[lo:hi])
+        if known[0] <= x <= known[1]:
+            return known[2]
+        i = bisect_left(xs, x)
+        near = [j for j in (i - 1, i) if 0 <= j < len(xs) and abs(xs[j] - x) <= d]
+        if not near:
+            return None
+        return zs[min(near, key=lambda j: abs(xs[j] - x))]
 
     def _thaw(self) -> None:
         """Merge the frozen chunks back into the live tail (a point goes, or a look reaches, behind them)."""
