@@ -20,7 +20,7 @@ class Chunked(Sequence[T], Generic[T]):
     The records must be immutable: a copy and the original read the same objects.
     """
 
-    CHUNK = 512  # [-] records a chunk holds
+    CHUNK = 256  # [-] records a chunk holds
     __slots__ = ("_chunks", "_n")
 
     def __init__(self, items: Iterable[T] = ()) -> None:

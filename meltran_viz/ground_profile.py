@@ -32,7 +32,7 @@ class Profile(Sequence[ProfileSample]):
     both copies would make alike) and copies the last, so it costs O(1) in the length of the walk.
     """
 
-    CHUNK = 1024  # [-] samples a chunk holds
+    CHUNK = 256  # [-] samples a chunk holds
     __slots__ = ("_chunks", "_n")
 
     def __init__(self, samples: Iterable[ProfileSample] = ()) -> None:

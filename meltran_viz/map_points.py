@@ -14,7 +14,7 @@ from bisect import bisect_left, bisect_right
 from itertools import chain
 from typing import Any
 
-CHUNK = 512  # [-] points a frozen chunk holds
+CHUNK = 256  # [-] points a frozen chunk holds
 _PAD = 1e-6  # [m] a look reaches this much past the points it needs
 KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
 

@@ -625,8 +625,9 @@ def test_chunked_reads_as_a_list_and_copies_share_full_chunks() -> None:
         records.append(record)
         ref.append(record)
     assert records == ref and list(records) == ref and records[-1] == ref[-1] and len(records) == len(ref)
-    assert records[500:1100] == ref[500:1100] and records[::7] == ref[::7] and records[3] is ref[3]
-    assert bisect.bisect_right(records, 1000, key=lambda r: r[0]) == 1001
+    n = len(ref)
+    assert records[n // 3 : n - 5] == ref[n // 3 : n - 5] and records[::7] == ref[::7] and records[3] is ref[3]
+    assert bisect.bisect_right(records, n // 2, key=lambda r: r[0]) == n // 2 + 1
     twin = copy.deepcopy(records)
     assert twin._chunks[0] is records._chunks[0] and twin == records
     twin.append((-1, -1))
