@@ -195,6 +195,7 @@ def take_run(
     done = 0
     if gm._probe is not None:  # the gauge ``run_end`` already took through the re-estimates: the rest
         gm.noise, done = gm._probe
+        gm._probe = None
     gm.noise.add_many(diffs[done:])
     gm._steps.sigma = gm.noise.sigma
     threshold = gm.step_threshold
@@ -202,7 +203,10 @@ def take_run(
     gm.profile.extend(ts, xl, zl, dy, [False] * n if quiet else [abs(d) > threshold for d in dy])
     if gm._points.insert_many(xl, zl):
         gm._points.freeze(gm._frozen_below(ends[-1]))
-    if grew:
-        gm._refresh(a - r, b + r)
+    if grew and gm._moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives
+        m = gm._m
+        m[-1] = (m[-1][0], b - r)
+        gm.landing_changes += 1
+    # else M has nothing there and the run's ground stays inside bands (``frontier_limit``): M is as it was
     land = [e - r for e in ends] if gm._moves and grew else None
     return Run(ts, xl, ends, land)
