@@ -180,7 +180,10 @@ def banded(gm: GroundMap, lo: float) -> bool:
 def take_run(
     gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
 ) -> Run:
-    """Take in readings ``run_end`` found plain, at once (as ``add_echo`` one by one)."""
+    """Take in readings ``run_end`` found plain, at once (as ``add_echo`` one by one): the chain, the hole
+    rule's count, the noise gauge, the profile's columns and the sorted points; the scanned ground grows to
+    the run's frontier, and M's last interval with it where ``frontier_limit`` found it follows the frontier
+    (M changes nowhere else: the local refresh ``add_echo`` does would give the same)."""
     n, r = len(ts), gm._r
     cx, cz = gm._chain_x, gm._chain_z
     xl, zl = list(xs), list(zs)
