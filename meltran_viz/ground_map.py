@@ -338,8 +338,7 @@ class GroundMap:
         """The sensed points (x, z) [m] sorted by x the step judge reads: every point within ``StepJudge.reach``
         of a proposal (its windows) and on (the lists change with the map: read them, do not keep them)."""
         pending = self._steps.pending
-        lo = min(a for a, _ in pending) - self._steps.reach(0.0) - PAD if pending else math.inf
-        return self._points.view(lo)
+        return self._points.view(min(pending)[0] - self._steps.reach(0.0) - PAD if pending else math.inf)
 
     def _frozen_below(self, x: float) -> float:
         """How far [m] the sorted points may be frozen after a point at x [m]: ``map_points.KEEP`` behind it, and
@@ -347,7 +346,7 @@ class GroundMap:
         upto = x - KEEP
         pending = self._steps.pending
         if pending:
-            upto = min(upto, min(a for a, _ in pending) - self._steps.reach(0.0) - KEEP)
+            upto = min(upto, min(pending)[0] - self._steps.reach(0.0) - KEEP)
         return upto
 
     def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
