@@ -8,7 +8,11 @@ once per batch (``GroundMap.add_readings``). Prints CPU (``time.process_time``) 
 per reading, median [range] over interleaved repeats, the ratio, and how many readings went in runs; exits 1
 if the two replays leave different maps or logs.
 
-    python benchmarks/bench_readings.py [--repeats 5]   (from the checkout root)
+With ``--in-walk`` it also times the pieces inside whole 20 m walks (process_time around each entry point,
+inclusive): ``Recorder._sense`` (poses, ray casts, eqs 7-10, maps, map log), ``UltrasonicSensor.read_many``
+and ``GroundMap.add_readings``, median [range] over the repeats.
+
+    python benchmarks/bench_readings.py [--repeats 5] [--in-walk]   (from the checkout root)
 """
 
 from __future__ import annotations
@@ -98,6 +102,42 @@ def _state(gmap: GroundMap, log: WalkLog) -> tuple[Any, ...]:
     )
 
 
+def in_walk(repeats: int) -> None:
+    """Print the CPU [ms] inside ``Recorder._sense``, ``read_many`` and ``add_readings`` per 20 m walk."""
+    from meltran_viz.recorder import Recorder
+
+    spent: dict[str, float] = {}
+    pieces = [(Recorder, "_sense"), (UltrasonicSensor, "read_many"), (GroundMap, "add_readings")]
+    saved = [(owner, name, owner.__dict__[name]) for owner, name in pieces]
+
+    def timed(function: Any, label: str) -> Any:
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            cpu = time.process_time()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[label] = spent.get(label, 0.0) + time.process_time() - cpu
+
+        return wrapper
+
+    for owner, name, function in saved:
+        setattr(owner, name, timed(function, f"{owner.__name__}.{name}"))
+    totals: dict[str, list[float]] = {}
+    try:
+        for _ in range(repeats):
+            spent.clear()
+            cpu = time.process_time()
+            Walker(course(20.0), PARAMS, seed=1).run()
+            spent["whole walk"] = time.process_time() - cpu
+            for label, value in spent.items():
+                totals.setdefault(label, []).append(value)
+    finally:
+        for owner, name, function in saved:
+            setattr(owner, name, function)
+    for label, values in totals.items():
+        print(f"  in the walk: {label:30s} {_spread(values, 1e3)} ms CPU")
+
+
 def _spread(values: list[float], scale: float) -> str:
     v = [x * scale for x in values]
     return f"{statistics.median(v):.2f} [{min(v):.2f}, {max(v):.2f}]"
@@ -106,6 +146,7 @@ def _spread(values: list[float], scale: float) -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--in-walk", action="store_true", help="also time the pieces inside whole walks")
     args = parser.parse_args()
     default_model()
     map_args, batches, poses, sensor = record()
@@ -137,6 +178,8 @@ def main() -> int:
             f" wall {_spread(wall, 1e3)} ms  (median [range] over {args.repeats})"
         )
     print(f"CPU one by one / batched: {statistics.median(times[False][0]) / statistics.median(times[True][0]):.2f}")
+    if args.in_walk:
+        in_walk(args.repeats)
     if _state(one, one_log) != _state(many, many_log):
         print("REGRESSION: the batched readings left a different map or log", file=sys.stderr)
         return 1
