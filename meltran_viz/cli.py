@@ -120,7 +120,12 @@ def _add_figures(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_study(sub: argparse._SubParsersAction) -> None:
-    study = sub.add_parser("study", help="run a study: many walks over terrains x parameter grids x seeds (Dask)")
+    study = sub.add_parser(
+        "study",
+        help="run a study: many walks over terrains x parameter grids x seeds (Dask)",
+        description="Run every walk of a study spec (meltran-study/1, TOML) on Dask and write walks.csv/.parquet, "
+        "summary.csv, plots and report.html into the output folder; run it again to resume where it stopped.",
+    )
     study.add_argument("spec", type=Path, help="study spec (meltran-study/1, TOML)")
     study.add_argument("--out", type=Path, help="output folder (default: studies/out/NAME)")
     study.add_argument("--workers", type=int, help="local Dask worker processes (default: the number of cores)")

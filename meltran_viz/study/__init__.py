@@ -1,4 +1,4 @@
-"""Studies: many walks over terrains x parameter grids x seeds, on Dask (DESIGN.md layer 5; docs in README "Studies").
+"""Studies: many walks over terrains x parameter grids x seeds, on Dask (the README section "Studies").
 
 ``load_spec(path)`` reads a ``meltran-study/1`` TOML spec; ``run_study(spec, out)``
 runs what is not yet in ``out`` and writes the tables, summary, plots and report.
