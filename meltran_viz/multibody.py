@@ -1,4 +1,4 @@
-"""The multibody plant: Meltran II as a Pinocchio multibody on frictional point contacts (README "Physics: plants and the verdict").
+"""The multibody plant: Meltran II as a Pinocchio multibody on frictional point contacts (README "Physics").
 
 The robot of ``robot.py`` (PX-PZ-RY base, six leg joints) stands on four point
 contacts, the heel and toe of each sole, against the terrain's treads and risers
