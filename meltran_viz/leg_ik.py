@@ -19,6 +19,8 @@ from .errors import ParameterError, UnreachableError
 LEGS = ("left", "right")
 _LEG_JOINTS = ("hip_pitch", "knee", "ankle")
 _TOL = 1e-9  # [m], [rad] slack on reach and joint limits for round-off
+_ANGLE_MARGIN = 1e-6  # [rad] a bound clears a limit by this much: >> the ~1e-7 rad the law of cosines can round off
+_LENGTH_MARGIN = 1e-10  # [m] a bound on a length covers this much rounding (> a few ulp of coordinates up to 10 km)
 
 
 @dataclass(frozen=True)
@@ -141,6 +143,71 @@ class LegIK:
             return False
         knee, thigh = self._knee_thigh(r, ndx, ndz, r_min, r_max)
         return self._within(r_min, r_max, (thigh - pitch, knee, -(thigh + knee)))
+
+    def surely_within(
+        self,
+        hip_x: np.ndarray,
+        hip_z: np.ndarray,
+        sole_x: np.ndarray | float,
+        sole_z: np.ndarray | float,
+        shift: float,
+        pitch: tuple[float, float],
+    ) -> bool:
+        """A cheap sufficient condition for ``within_limits`` on one leg: True only if, with the hips (N,) [m]
+        moved in x by anything in [-shift, shift] [m] and any body pitch in ``pitch`` = (min, max) [rad], the
+        leg reaches the soles (N,) (or one sole) [m] with every angle inside its limits by _ANGLE_MARGIN, so
+        that the exact check says True as well; False says nothing (then ask ``within_limits``).
+
+        Bounds instead of angles: the direction psi = atan(ndx / ndz) of the hip seen from the ankle (ndz > 0)
+        and the distance r; r fixes the knee and the leg triangle's two other angles, alpha at the hip and beta
+        at the ankle (knee = alpha + beta), each decreasing in r (``_bounded``). The hip angle is
+        psi - alpha - pitch, the ankle's -(psi + beta): each is bounded by the extremes of psi and r."""
+        if not self._bounded:
+            return False
+        ndx = hip_x - sole_x
+        ndz = hip_z - (sole_z + self.ankle_height)  # the exact check's numbers (hip pitch axes on the hip)
+        z_low = _extremes(ndz)[0]
+        if not z_low > 0.0:  # NaN too
+            return False
+        r_low, r_high = _extremes(np.hypot(ndx, ndz))
+        q_low, q_high = _extremes(ndx / ndz)
+        dq = (shift + _LENGTH_MARGIN) / z_low  # what the shift and the rounding of ndx change in ndx / ndz
+        span = (r_low - shift - _LENGTH_MARGIN, r_high + shift + _LENGTH_MARGIN)
+        return self._bounds_within(span, (q_low - dq - 1e-12 * abs(q_low), q_high + dq + 1e-12 * abs(q_high)), pitch)
+
+    def _bounds_within(self, r: tuple[float, float], ratio: tuple[float, float], pitch: tuple[float, float]) -> bool:
+        """Are the angles of every leg with hip-ankle distance in r [m], ndx / ndz in ratio and body pitch in
+        ``pitch`` [rad] inside the limits (with the slack) by _ANGLE_MARGIN? (``surely_within``)"""
+        if not (self.reach[0] - _TOL <= r[0] and r[1] <= self.reach[1] + _TOL):
+            return False
+        knee_s, alpha_s, beta_s = self._triangle(r[1])  # the straightest leg: the smallest knee, alpha and beta
+        knee_b, alpha_b, beta_b = self._triangle(r[0])  # the most bent: the largest
+        psi_low, psi_high = math.atan(ratio[0]), math.atan(ratio[1])
+        (h_lo, h_hi), (k_lo, k_hi), (a_lo, a_hi) = self._limits_alike or ((0.0, 0.0),) * 3
+        m = _ANGLE_MARGIN
+        return (
+            h_lo + m <= psi_low - alpha_b - pitch[1]
+            and psi_high - alpha_s - pitch[0] <= h_hi - m
+            and (k_lo <= 0.0 or k_lo + m <= knee_s)  # an arc cosine is never below 0 nor above pi
+            and (k_hi >= math.pi or knee_b <= k_hi - m)
+            and a_lo + m <= -(psi_high + beta_b)
+            and -(psi_low + beta_s) <= a_hi - m
+        )
+
+    def _triangle(self, r: float) -> tuple[float, float, float]:
+        """(knee, alpha, beta) [rad] of the leg at hip-ankle distance r [m], by ``_knee_thigh``'s formulas."""
+        l1, l2 = self.thigh, self.shank
+        knee = math.acos(min(1.0, max(-1.0, (r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2))))
+        alpha = math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
+        return knee, alpha, knee - alpha
+
+    @functools.cached_property
+    def _bounded(self) -> bool:
+        """Can ``surely_within`` bound the angles? The hip pitch axes on the hip, both legs' limits alike, and
+        alpha and beta decreasing in r over the whole reach: r^2 >= |thigh^2 - shank^2| (the law of cosines)."""
+        l1, l2 = self.thigh, self.shank
+        r_low = self.reach[0] - 2.0 * _TOL
+        return self._offsets_zero and self._limits_alike is not None and r_low > 0.0 and r_low**2 >= abs(l1**2 - l2**2)
 
     def _hip_to_ankle(
         self,

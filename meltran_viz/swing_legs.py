@@ -115,8 +115,16 @@ class SwingLegs:
 
         pitch, shift = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
+        tilt = (float(pitch.min()), float(pitch.max()))
+        model = self.model
+        stance: list[object] = [None, False]  # the last hips, and whether the support leg surely fits them
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
+            hx, hz = hips[:, 0], hips[:, 1]
+            if stance[0] is not hips:  # the support leg's check depends on the hips alone: once per search
+                stance[:] = hips, model.surely_within(hx, hz, sp.x, sp.z_true, _REACH_SLACK, tilt)
+            if stance[1] and model.surely_within(hx, hz, soles[:, 0], soles[:, 1], _REACH_SLACK, tilt):
+                return True  # by bounds: then the exact check below says True as well
             sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
             sx[swing_row], sx[1 - swing_row] = soles[:, 0], sp.x
             sz[swing_row], sz[1 - swing_row] = soles[:, 1], sp.z_true

@@ -323,3 +323,53 @@ def test_ik_verdicts_at_the_joint_limits(seed: int, n: int, generic: bool) -> No
                                           right[k : k + 1])[1] == 1  # fmt: skip
         assert model.within_limits(hip[k : k + 1, 0], hip[k : k + 1, 1], pitch[k : k + 1], sx[:, k : k + 1],
                                    sz[:, k : k + 1]) == one  # fmt: skip
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(20, 60), tilt=st.sampled_from([0.0, 0.02, 0.08]))
+def test_surely_within_never_says_true_where_the_exact_check_says_false(seed: int, n: int, tilt: float) -> None:
+    """MeltranModel.surely_within (bounds) is a sufficient condition for within_limits: on one leg's soles placed
+    around every joint limit (within 0.05 rad), and on soles within the limits, for the hips shifted by +-4 mm
+    and pitched by +-tilt, it says True only where the exact check (the other leg well within) says True, for
+    all instants and for each alone; and it says True for some instants well within."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    leg = model.legs["left"]
+    hip = np.column_stack([rng.uniform(-0.1, 0.1, n), rng.uniform(0.2, 0.35, n)])
+    which = rng.integers(0, 6, n)
+    near = np.array([leg.lower[j // 2] if j % 2 == 0 else leg.upper[j // 2] for j in which])
+    off = rng.uniform(-0.05, 0.05, n) * (rng.uniform(size=n) < 0.7)
+    knee = np.where(which // 2 == 1, near + off, rng.uniform(0.3, 1.5, n))
+    hip_angle = np.where(which // 2 == 0, near + off, rng.uniform(-0.5, 0.3, n))
+    thigh = np.where(which // 2 == 2, -(near + off) - knee, hip_angle)
+    calm = _soles_at_angles(model, hip, np.zeros(n), rng.uniform(-0.3, 0.3, n), rng.uniform(0.6, 1.2, n))
+    pitch = np.array(sorted({-tilt, tilt}))[:, None, None]
+    shift = np.array([-0.004, 0.004])[:, None, None]
+    cases_pitch = np.repeat(pitch, 2, axis=0)
+    cases_shift = np.tile(shift, (len(pitch), 1, 1))
+    said_true, exact_false = 0, 0
+    for soles in (_soles_at_angles(model, hip, np.zeros(n), thigh, knee), calm):
+        sx, sz = np.stack([soles[:, 0], hip[:, 0]]), np.stack([soles[:, 1], hip[:, 1] - 0.2])  # right: bent
+        for k in [slice(0, n), *(slice(i, i + 1) for i in range(n))]:
+            surely = model.surely_within(hip[k, 0], hip[k, 1], soles[k, 0], soles[k, 1], 0.004, (-tilt, tilt))
+            exact = model.within_limits(hip[k, 0] + cases_shift, hip[k, 1], cases_pitch, sx[:, k], sz[:, k])
+            assert exact or not surely
+            said_true, exact_false = said_true + surely, exact_false + (not exact)
+    assert said_true > 0 and exact_false > 0
+
+
+def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
+    """In a walk, the swing's joint-limit checks are answered by surely_within's bounds (the exact angles are
+    computed for few of them): the cheap test decides."""
+    calls = {True: 0, False: 0}
+    fast = MeltranModel.surely_within
+
+    def counted(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
+        verdict = fast(self, *args)
+        calls[verdict] += 1
+        return verdict
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(MeltranModel, "surely_within", counted)
+        Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=1).run()
+    assert calls[True] > 20 and calls[False] <= calls[True] // 10
