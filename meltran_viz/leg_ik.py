@@ -162,18 +162,30 @@ class LegIK:
         and the distance r; r fixes the knee and the leg triangle's two other angles, alpha at the hip and beta
         at the ankle (knee = alpha + beta), each decreasing in r (``_bounded``). The hip angle is
         psi - alpha - pitch, the ankle's -(psi + beta): each is bounded by the extremes of psi and r."""
-        if not self._bounded:
-            return False
         ndx = hip_x - sole_x
         ndz = hip_z - (sole_z + self.ankle_height)  # the exact check's numbers (hip pitch axes on the hip)
         z_low = _extremes(ndz)[0]
         if not z_low > 0.0:  # NaN too
             return False
-        r_low, r_high = _extremes(np.hypot(ndx, ndz))
-        q_low, q_high = _extremes(ndx / ndz)
+        return self.bounds_within(_extremes(np.hypot(ndx, ndz)), _extremes(ndx / ndz), z_low, shift, pitch)
+
+    def bounds_within(
+        self,
+        r: tuple[float, float],
+        ratio: tuple[float, float],
+        z_low: float,
+        shift: float,
+        pitch: tuple[float, float],
+    ) -> bool:
+        """``surely_within`` from the extremes of one leg's hip-ankle distances r [m] and directions ndx / ndz
+        [-] at the unshifted hips, and the lowest ndz [m] (the hip's height above the ankle)."""
+        if not self._bounded or not z_low > 0.0:
+            return False
         dq = (shift + _LENGTH_MARGIN) / z_low  # what the shift and the rounding of ndx change in ndx / ndz
-        span = (r_low - shift - _LENGTH_MARGIN, r_high + shift + _LENGTH_MARGIN)
-        return self._bounds_within(span, (q_low - dq - 1e-12 * abs(q_low), q_high + dq + 1e-12 * abs(q_high)), pitch)
+        q_low, q_high = ratio[0] - dq - 1e-12 * abs(ratio[0]), ratio[1] + dq + 1e-12 * abs(ratio[1])
+        return self._bounds_within(
+            (r[0] - shift - _LENGTH_MARGIN, r[1] + shift + _LENGTH_MARGIN), (q_low, q_high), pitch
+        )
 
     def _bounds_within(self, r: tuple[float, float], ratio: tuple[float, float], pitch: tuple[float, float]) -> bool:
         """Are the angles of every leg with hip-ankle distance in r [m], ndx / ndz in ratio and body pitch in

@@ -256,6 +256,10 @@ class Reach:
     r_max: float  # [m] largest hip-ankle distance
     ankle: float  # [m] height of the ankle axis above the sole
     joints: Callable[[np.ndarray, np.ndarray], bool] | None = None  # (hips, soles) (N, 2) -> within joint limits
+    # a sufficient condition for ``joints`` by bounds: (hips (N, 2), the swing leg's (min, max) hip-ankle distance
+    # [m] and (min, max) ratio (hip - ankle) x / z [-] over the samples, the lowest (hip - ankle) z [m]) -> True
+    # only if ``joints`` says True (False says nothing)
+    bounds: Callable[[np.ndarray, tuple[float, float], tuple[float, float], float], bool] | None = None
 
     def ok(self, t: np.ndarray, sole: np.ndarray) -> bool:
         """Can the leg reach every sole position (N, 2) at times t (N,), within its joint limits?"""
@@ -316,14 +320,25 @@ class _Search:
         sx = self.positions(x)
         sz, z_low, dz = heights
         reach, hip = self.reach, self.hip
-        if reach is not None and hip is not None and dz is not None:
-            r = np.hypot(sx - hip[:, 0], dz)  # NaN: argmin finds it and fails the test, as np.all did
-            if not (r[r.argmin()] >= reach.r_min and r[r.argmax()] <= reach.r_max):
-                return False
+        if reach is None or hip is None or dz is None:
+            return self._clears(sx, sz, z_low)
+        dx = sx - hip[:, 0]
+        r = np.hypot(dx, dz)  # NaN: argmin finds it and fails the test, as np.all did
+        r_low, r_high = r.item(r.argmin()), r.item(r.argmax())
+        if not (r_low >= reach.r_min and r_high <= reach.r_max):
+            return False
         if not self._clears(sx, sz, z_low):
             return False
-        if reach is None or hip is None or reach.joints is None:
+        if reach.joints is None:
             return True
+        if reach.bounds is not None and len(dz):
+            z_high = dz.item(dz.argmax())  # dz = -(hip - ankle) z, dx = -(hip - ankle) x, exactly
+            if z_high < 0.0:
+                ratio = dx / dz
+                if reach.bounds(
+                    hip, (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax())), -z_high
+                ):
+                    return True
         soles = np.empty((2, len(sx)))
         soles[0], soles[1] = sx, sz
         return reach.joints(hip, soles.T)

@@ -119,19 +119,19 @@ class SwingLegs:
         model = self.model
         stance: list[object] = [None, False]  # the last hips, and whether the support leg surely fits them
 
+        def bounds(hips: np.ndarray, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
+            if stance[0] is not hips:  # the support leg's bounds depend on the hips alone: once per search
+                stance[:] = hips, model.surely_within(hips[:, 0], hips[:, 1], sp.x, sp.z_true, _REACH_SLACK, tilt)
+            return bool(stance[1]) and model.bounds_within(r, ratio, z_low, _REACH_SLACK, tilt)
+
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
-            hx, hz = hips[:, 0], hips[:, 1]
-            if stance[0] is not hips:  # the support leg's check depends on the hips alone: once per search
-                stance[:] = hips, model.surely_within(hx, hz, sp.x, sp.z_true, _REACH_SLACK, tilt)
-            if stance[1] and model.surely_within(hx, hz, soles[:, 0], soles[:, 1], _REACH_SLACK, tilt):
-                return True  # by bounds: then the exact check below says True as well
             sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
             sx[swing_row], sx[1 - swing_row] = soles[:, 0], sp.x
             sz[swing_row], sz[1 - swing_row] = soles[:, 1], sp.z_true
             return self.model.within_limits(hips[:, 0] + shift, hips[:, 1], pitch, sx, sz)  # one numpy pass
 
         r_min, r_max = self.model.reach
-        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints)
+        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints, bounds)
 
 
 @functools.lru_cache(maxsize=8)
