@@ -187,6 +187,25 @@ class LegIK:
             (r[0] - shift - _LENGTH_MARGIN, r[1] + shift + _LENGTH_MARGIN), (q_low, q_high), pitch
         )
 
+    def box_within(
+        self,
+        hip_x: tuple[float, float],
+        hip_z: tuple[float, float],
+        sole: tuple[float, float],
+        shift: float,
+        pitch: tuple[float, float],
+    ) -> bool:
+        """``surely_within`` for one sole (x, z) [m] and hips anywhere in the box hip_x x hip_z = (min, max)
+        [m]: the distances and directions of the box's corners and its point nearest the ankle bound them."""
+        x_lo, x_hi = hip_x[0] - sole[0], hip_x[1] - sole[0]
+        z_lo, z_hi = hip_z[0] - (sole[1] + self.ankle_height), hip_z[1] - (sole[1] + self.ankle_height)
+        if not (z_lo > 0.0 and x_lo <= x_hi and z_lo <= z_hi):  # NaN too
+            return False
+        near = 0.0 if x_lo <= 0.0 <= x_hi else min(abs(x_lo), abs(x_hi))
+        r = (math.hypot(near, z_lo), math.hypot(max(abs(x_lo), abs(x_hi)), z_hi))
+        ratio = (x_lo / (z_lo if x_lo < 0.0 else z_hi), x_hi / (z_hi if x_hi < 0.0 else z_lo))
+        return self.bounds_within(r, ratio, z_lo, shift, pitch)
+
     def _bounds_within(self, r: tuple[float, float], ratio: tuple[float, float], pitch: tuple[float, float]) -> bool:
         """Are the angles of every leg with hip-ankle distance in r [m], ndx / ndz in ratio and body pitch in
         ``pitch`` [rad] inside the limits (with the slack) by _ANGLE_MARGIN? (``surely_within``)"""

@@ -121,7 +121,8 @@ class SwingLegs:
 
         def bounds(hips: np.ndarray, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
             if stance[0] is not hips:  # the support leg's bounds depend on the hips alone: once per search
-                stance[:] = hips, model.surely_within(hips[:, 0], hips[:, 1], sp.x, sp.z_true, _REACH_SLACK, tilt)
+                box = _extremes(hips[:, 0]), _extremes(hips[:, 1])
+                stance[:] = hips, model.box_within(*box, (sp.x, sp.z_true), _REACH_SLACK, tilt)
             return bool(stance[1]) and model.bounds_within(r, ratio, z_low, _REACH_SLACK, tilt)
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
@@ -132,6 +133,11 @@ class SwingLegs:
 
         r_min, r_max = self.model.reach
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints, bounds)
+
+
+def _extremes(a: np.ndarray) -> tuple[float, float]:
+    """(min, max) of an array (NaN if it holds one: argmin and argmax find it)."""
+    return a.item(a.argmin()), a.item(a.argmax())
 
 
 @functools.lru_cache(maxsize=8)

@@ -359,10 +359,10 @@ def test_surely_within_never_says_true_where_the_exact_check_says_false(seed: in
 
 
 def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
-    """In a walk, the swing's joint-limit checks are answered by surely_within's bounds (the exact angles are
-    computed for few of them): the cheap test decides."""
+    """In a walk, the swing's joint-limit checks are answered by bounds (LegIK.bounds_within, for the swing
+    leg's samples and the support leg's box of hips): the exact angles are computed for few of them."""
     calls = {True: 0, False: 0}
-    fast = MeltranModel.surely_within
+    fast = MeltranModel.bounds_within
 
     def counted(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
         verdict = fast(self, *args)
@@ -370,6 +370,35 @@ def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
         return verdict
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(MeltranModel, "surely_within", counted)
+        patch.setattr(MeltranModel, "bounds_within", counted)
         Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=1).run()
     assert calls[True] > 20 and calls[False] <= calls[True] // 10
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    width=st.sampled_from([0.001, 0.05, 0.2]),
+    height=st.floats(0.13, 0.33),
+    tilt=st.sampled_from([0.0, 0.05]),
+)
+def test_box_within_never_says_true_where_the_exact_check_says_false(
+    seed: int, width: float, height: float, tilt: float
+) -> None:
+    """MeltranModel.box_within (hips anywhere in a box over one sole) is a sufficient condition: where it says
+    True, the exact check on hips spread over the box (its corners included), shifted by +-4 mm and pitched by
+    +-tilt, says True; it says True for a box of comfortable hips."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    x0 = rng.uniform(-0.2, 0.2)
+    hx = np.concatenate([[x0, x0 + width, x0, x0 + width], rng.uniform(x0, x0 + width, 60)])
+    hz = np.concatenate([[height, height, height + 0.02, height + 0.02], rng.uniform(height, height + 0.02, 60)])
+    sole = (rng.uniform(-0.15, 0.15), rng.uniform(-0.01, 0.01))
+    pitch = np.repeat(np.array(sorted({-tilt, tilt})), 2)[:, None, None]
+    shift = np.tile(np.array([-0.004, 0.004]), len(pitch) // 2)[:, None, None]
+    other = np.stack([hx, hz - 0.2])  # the other leg bent, well within its limits
+    sx, sz = np.stack([np.full_like(hx, sole[0]), other[0]]), np.stack([np.full_like(hx, sole[1]), other[1] - 0.03])
+    box = ((x0, x0 + width), (height, height + 0.02))
+    if model.box_within(*box, sole, 0.004, (-tilt, tilt)):
+        assert model.within_limits(hx + shift, hz, pitch, sx, sz)
+    assert model.box_within((-0.03, 0.03), (0.24, 0.25), (0.0, 0.0), 0.004, (-tilt, tilt))
