@@ -73,14 +73,19 @@ class SwingPath:
 class Ground:
     """The sensed profile (x sorted) the swing must clear, and the sole's half length ``d`` [m]."""
 
-    x: np.ndarray  # (M,) [m]
+    x: np.ndarray | list[float]  # (M,) [m], an array or a list (then made an array only if one is asked for)
     z: np.ndarray  # (M,) [m]
     d: float  # [m]
 
     @functools.cached_property
     def xs(self) -> list[float]:
         """``x`` as a list [m] (bisect on it is the numpy searchsorted, at a fraction of its call cost)."""
-        return self.x.tolist()
+        return self.x if isinstance(self.x, list) else self.x.tolist()
+
+    @functools.cached_property
+    def x_array(self) -> np.ndarray:
+        """``x`` as an array (M,) [m]."""
+        return np.asarray(self.x, dtype=float)
 
     def top(self, lo: float, hi: float) -> float:
         """[m] the highest sensed point in [lo, hi] (-inf: none)."""
@@ -91,8 +96,9 @@ class Ground:
         """Does every sole position (N, 2) stay out of the sensed ground, and ``margin`` over the points higher
         than ``above`` (the lift-off and landing treads themselves are touched, not cleared)? The points
         under the sole standing on ``foothold`` [m] (where it lifts off or lands) are left out."""
-        lo, hi = np.searchsorted(self.x, [sole[:, 0].min() - self.d, sole[:, 0].max() + self.d], side="left")
-        px, pz = self.x[lo:hi], self.z[lo:hi]
+        x = self.x_array
+        lo, hi = np.searchsorted(x, [sole[:, 0].min() - self.d, sole[:, 0].max() + self.d], side="left")
+        px, pz = x[lo:hi], self.z[lo:hi]
         keep = np.abs(px - foothold) > self.d
         px, pz = px[keep], pz[keep]
         if len(px) == 0:
@@ -151,14 +157,14 @@ class _Search:
         reach: Reach | None,
     ) -> None:
         ts, self.ordered = times  # the sample times [s], and whether they are sorted (else as Profile.position)
-        self.ts, self.times, self.xs, self.x, self.d = ts, ts.tolist(), ground.xs, ground.x, ground.d
+        self.ts, self.times, self.xs, self.ground, self.d = ts, ts.tolist(), ground.xs, ground, ground.d
         need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
         need -= 1e-9
         # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
         # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
-        d, f = ground.d, foothold
-        i = bisect.bisect_left(self.xs, -d, key=lambda v: v - f)
-        need[i : bisect.bisect_right(self.xs, d, lo=i, key=lambda v: v - f)] = -np.inf
+        d, f, xs = ground.d, foothold, self.xs
+        i = _first(xs, bisect.bisect_left(xs, f - d), lambda v: v - f >= -d)
+        need[i : _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)] = -np.inf
         self.need, self.reach = need, reach
         self.hip = None if reach is None else reach.hip(ts)
 
@@ -214,9 +220,21 @@ class _Search:
         if not need[need.argmax()] > z_low:
             return True
         high = need > z_low
-        px, need = self.x[lo:hi][high], need[high]
+        px, need = self.ground.x_array[lo:hi][high], need[high]
         under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
         return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
+
+
+def _first(xs: list[float], guess: int, past: Callable[[float], bool]) -> int:
+    """The first index of sorted ``xs`` whose value is ``past`` (a test monotone along xs: False, then True),
+    from a ``guess`` near it (a bisection on a nearby value): the bisection with that test as its key, without
+    calling the key at every step."""
+    i = guess
+    while i > 0 and past(xs[i - 1]):
+        i -= 1
+    while i < len(xs) and not past(xs[i]):
+        i += 1
+    return i
 
 
 def sample_times(t0: float, t1: float) -> tuple[np.ndarray, bool]:

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .controller import SwingPath
+from .controller import ConstraintLine, SwingPath
 from .ground_map import GroundMap
 from .log import Point
 from .params import WalkParams
@@ -45,10 +45,7 @@ class SwingLegs:
         known_x, known_z = self._sensed
         px, pz = self.map.profile_between(lo, hi)
         if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:  # no known point near (they are sorted):
-            n = len(px)
-            ground = Ground(np.fromiter(px, float, n), np.fromiter(pz, float, n), self.model.d)  # sorted already
-            ground.__dict__["xs"] = px  # Ground.xs, cached: the same floats
-            return ground
+            return Ground(px, np.fromiter(pz, float, len(pz)), self.model.d)  # sorted already
         near = (known_x >= lo) & (known_x <= hi)
         xs = np.concatenate([known_x[near], np.array(px, dtype=float)])
         zs = np.concatenate([known_z[near], np.array(pz, dtype=float)])
@@ -97,25 +94,38 @@ class SwingLegs:
             if hit is not None:
                 return hit
             tau = np.minimum(t, hold) if hold < math.inf else t  # min(t, inf) is t
-            tau = (tau - orbit.t_bar) / orbit.t_c
-            x = sp.x + orbit.x_bar * np.cosh(tau) + orbit.t_c * orbit.v_bar * np.sinh(tau)
-            z = line_in.a[1] + line_in.slope * (x - line_in.a[0])
+            tau = tau - orbit.t_bar
+            tau /= orbit.t_c
+            out = np.empty((2, len(t)))  # (N, 2) as its transpose: the x and z columns are contiguous
+            # in place, the same operations in the same order (+ and * commute exactly in IEEE arithmetic):
+            x = np.cosh(tau, out=out[0])  # x = sp.x + x_bar cosh(tau) + (t_c v_bar) sinh(tau), eq (3)
+            x *= orbit.x_bar
+            x += sp.x
+            sinh = np.sinh(tau)
+            sinh *= orbit.t_c * orbit.v_bar
+            x += sinh
+            z = _on_line(line_in, x, out[1])
             if line_out is not None and len(t) and float(t.max()) > t_mid:  # else the blend changes nothing
                 if blend <= 0.0:
                     s = np.where(t > t_mid, 1.0, 0.0)
                 else:
-                    s = np.minimum(np.maximum((t - t_mid) / blend, 0.0), 1.0)  # 0 up to t_mid
-                w = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
-                z_out = line_out.a[1] + line_out.slope * (x - line_out.a[0])
-                z = z + w * (z_out - z)  # where w is 0, z + 0 (or -0) is z: the blend starts after t_mid
-            out = np.empty((2, len(t)))  # (N, 2) as its transpose: the x and z columns are contiguous
-            out[0], out[1] = x, z
+                    s = t - t_mid
+                    s /= blend
+                    np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)  # 0 up to t_mid
+                w = s * 6.0  # w = s^3 (10 + s (-15 + 6 s)), minimum_jerk
+                w += -15.0
+                w *= s
+                w += 10.0
+                w *= s * s * s
+                z_out = _on_line(line_out, x, tau)  # tau is not needed any more
+                z_out -= z
+                z_out *= w
+                z += z_out  # z + w (z_out - z): where w is 0, z + 0 (or -0) is z: the blend starts after t_mid
             cache[key] = out.T
             return out.T
 
-        pitch, shift = _reach_cases(self.params.pitch_error)
+        pitch, shift, tilt = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
-        tilt = (float(pitch.min()), float(pitch.max()))
         model = self.model
         stance: list[object] = [None, False]  # the last hips, and whether the support leg surely fits them
 
@@ -135,14 +145,23 @@ class SwingLegs:
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints, bounds)
 
 
+def _on_line(line: ConstraintLine, x: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The heights [m] of the constraint line at the hip's x [m], ``a_z + slope (x - a_x)``, into ``out``."""
+    np.subtract(x, line.a[0], out=out)
+    out *= line.slope
+    out += line.a[1]
+    return out
+
+
 def _extremes(a: np.ndarray) -> tuple[float, float]:
     """(min, max) of an array (NaN if it holds one: argmin and argmax find it)."""
     return a.item(a.argmin()), a.item(a.argmax())
 
 
 @functools.lru_cache(maxsize=8)
-def _reach_cases(tilt: float) -> tuple[np.ndarray, np.ndarray]:
+def _reach_cases(tilt: float) -> tuple[np.ndarray, np.ndarray, tuple[float, float]]:
     """The cases the joint limits are checked in: body pitch +-tilt [rad] and the hip shifted by +-_REACH_SLACK
-    [m], as (cases, 1, 1) arrays (not to be written to: they are shared)."""
+    [m], as (cases, 1, 1) arrays (not to be written to: they are shared), and the pitches' (min, max) [rad]."""
     cases = [(a, dx) for a in sorted({tilt, -tilt}) for dx in (-_REACH_SLACK, _REACH_SLACK)]
-    return np.array([a for a, _ in cases])[:, None, None], np.array([dx for _, dx in cases])[:, None, None]
+    pitch = np.array([a for a, _ in cases])[:, None, None]
+    return pitch, np.array([dx for _, dx in cases])[:, None, None], (float(pitch.min()), float(pitch.max()))
