@@ -122,7 +122,7 @@ class LegIK:
         angles = (thigh - pitch, knee, -(thigh + knee))
         for columns, angle in zip(self._both_legs[4], angles, strict=True):
             q[:, columns] = angle.T
-        if self._within(r_min, r_max, angles):
+        if self._surely_all(ndx, ndz, (r_min, r_max), pitch) or self._within(r_min, r_max, angles):
             return q, n
         each = np.asarray(self._each_within(r, angles).all(axis=0))
         bad = int(each.argmin())  # the first False (some row is)
@@ -169,6 +169,16 @@ class LegIK:
             return False
         return self.bounds_within(_extremes(np.hypot(ndx, ndz)), _extremes(ndx / ndz), z_low, shift, pitch)
 
+    def _surely_all(self, ndx: np.ndarray, ndz: np.ndarray, r: tuple[float, float], pitch: np.ndarray) -> bool:
+        """``bounds_within`` for the (2, N) hip-ankle vectors of ``configurations`` (r: their distances'
+        extremes [m]) at body pitches (N,) [rad]: True only if ``_within`` says True (fewer reductions)."""
+        if not self._bounded or not len(pitch):
+            return False
+        z_low = _extremes(ndz)[0]
+        if not z_low > 0.0:
+            return False
+        return self.bounds_within(r, _extremes(ndx / ndz), z_low, 0.0, _extremes(pitch))
+
     def bounds_within(
         self,
         r: tuple[float, float],
@@ -195,16 +205,23 @@ class LegIK:
         shift: float,
         pitch: tuple[float, float],
     ) -> bool:
-        """``surely_within`` for one sole (x, z) [m] and hips anywhere in the box hip_x x hip_z = (min, max)
-        [m]: the distances and directions of the box's corners and its point nearest the ankle bound them."""
+        """``surely_within`` for one sole (x, z) [m] and hips anywhere in the box hip_x x hip_z = (min, max) [m]."""
+        box = self.box_bounds(hip_x, hip_z, sole)
+        return box is not None and self.bounds_within(*box, shift, pitch)
+
+    def box_bounds(
+        self, hip_x: tuple[float, float], hip_z: tuple[float, float], sole: tuple[float, float]
+    ) -> tuple[tuple[float, float], tuple[float, float], float] | None:
+        """What ``bounds_within`` needs of hips anywhere in the box hip_x x hip_z = (min, max) [m] over one
+        sole (x, z) [m]: the (min, max) distance and ndx / ndz, from the box's corners and its point nearest
+        the ankle, and the lowest ndz; None if the box reaches down to the ankle's height."""
         x_lo, x_hi = hip_x[0] - sole[0], hip_x[1] - sole[0]
         z_lo, z_hi = hip_z[0] - (sole[1] + self.ankle_height), hip_z[1] - (sole[1] + self.ankle_height)
         if not (z_lo > 0.0 and x_lo <= x_hi and z_lo <= z_hi):  # NaN too
-            return False
+            return None
         near = 0.0 if x_lo <= 0.0 <= x_hi else min(abs(x_lo), abs(x_hi))
         r = (math.hypot(near, z_lo), math.hypot(max(abs(x_lo), abs(x_hi)), z_hi))
-        ratio = (x_lo / (z_lo if x_lo < 0.0 else z_hi), x_hi / (z_hi if x_hi < 0.0 else z_lo))
-        return self.bounds_within(r, ratio, z_lo, shift, pitch)
+        return r, (x_lo / (z_lo if x_lo < 0.0 else z_hi), x_hi / (z_hi if x_hi < 0.0 else z_lo)), z_lo
 
     def _bounds_within(self, r: tuple[float, float], ratio: tuple[float, float], pitch: tuple[float, float]) -> bool:
         """Are the angles of every leg with hip-ankle distance in r [m], ndx / ndz in ratio and body pitch in

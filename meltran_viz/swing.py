@@ -77,10 +77,15 @@ class Ground:
     z: np.ndarray  # (M,) [m]
     d: float  # [m]
 
-    @functools.cached_property
+    @property
     def xs(self) -> list[float]:
         """``x`` as a list [m] (bisect on it is the numpy searchsorted, at a fraction of its call cost)."""
-        return self.x if isinstance(self.x, list) else self.x.tolist()
+        if isinstance(self.x, list):
+            return self.x
+        xs = self.__dict__.get("_xs")  # converted once (a plain property: no cached_property lock per ground)
+        if xs is None:
+            xs = self.__dict__["_xs"] = self.x.tolist()
+        return xs
 
     @functools.cached_property
     def x_array(self) -> np.ndarray:
@@ -166,6 +171,7 @@ class _Search:
         i = _first(xs, bisect.bisect_left(xs, f - d), lambda v: v - f >= -d)
         need[i : _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)] = -np.inf
         self.need, self.reach = need, reach
+        self.need_top = need.max() if len(need) else -np.inf  # [m] the most any point asks (NaN if one is NaN)
         self.hip = None if reach is None else reach.hip(ts)
 
     def positions(self, p: Profile) -> np.ndarray:
@@ -179,7 +185,7 @@ class _Search:
         if self.reach is not None and self.hip is not None:
             dz = zs + self.reach.ankle
             dz -= self.hip[:, 1]
-        return zs, float(zs[zs.argmin()]), dz
+        return zs, zs.item(zs.argmin()), dz
 
     def fits(self, x: Profile, heights: tuple[np.ndarray, float, np.ndarray | None]) -> bool:
         """Do the sole samples (x of ``x``, ``heights``) at ``ts`` clear the sensed ground within the leg's reach?"""
@@ -211,7 +217,10 @@ class _Search:
 
     def _clears(self, sx: np.ndarray, sz: np.ndarray, z_low: float) -> bool:
         """``Ground.clears`` on the precomputed needs: max(need under a sample) - 1e-9 <= its z for every
-        sample, the points in [min x - d, max x + d) of the samples considered."""
+        sample, the points in [min x - d, max x + d) of the samples considered; none of them if no point at all
+        asks more than the lowest sample (the max over all is at least that over some)."""
+        if self.need_top <= z_low:
+            return True
         lo = bisect.bisect_left(self.xs, float(sx[sx.argmin()]) - self.d)
         hi = bisect.bisect_left(self.xs, float(sx[sx.argmax()]) + self.d)
         if hi <= lo:
@@ -221,6 +230,10 @@ class _Search:
             return True
         high = need > z_low
         px, need = self.ground.x_array[lo:hi][high], need[high]
+        top = need.max()
+        if top == top:  # not NaN: only the samples lower than the highest need can fail (the others pass)
+            low = sz < top
+            sx, sz = sx[low], sz[low]
         under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
         return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
 

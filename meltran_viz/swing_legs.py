@@ -127,13 +127,16 @@ class SwingLegs:
         pitch, shift, tilt = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
         model = self.model
-        stance: list[object] = [None, False]  # the last hips, and whether the support leg surely fits them
+        stance: list = [None, None]  # the last hips, and the support leg's bounds along them (LegIK.box_bounds)
 
         def bounds(hips: np.ndarray, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
             if stance[0] is not hips:  # the support leg's bounds depend on the hips alone: once per search
-                box = _extremes(hips[:, 0]), _extremes(hips[:, 1])
-                stance[:] = hips, model.box_within(*box, (sp.x, sp.z_true), _REACH_SLACK, tilt)
-            return bool(stance[1]) and model.bounds_within(r, ratio, z_low, _REACH_SLACK, tilt)
+                stance[:] = hips, model.box_bounds(_extremes(hips[:, 0]), _extremes(hips[:, 1]), (sp.x, sp.z_true))
+            if stance[1] is None:
+                return False
+            (r_lo, r_hi), (q_lo, q_hi), z = stance[1]  # both legs at once: the union of their ranges
+            both = (min(r[0], r_lo), max(r[1], r_hi)), (min(ratio[0], q_lo), max(ratio[1], q_hi)), min(z_low, z)
+            return model.bounds_within(*both, _REACH_SLACK, tilt)
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
             sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
