@@ -13,6 +13,11 @@ Run from the checkout, by hand: ``python benchmarks/bench_swing.py [--repeats N]
 
 Prints CPU (``time.process_time``) and wall time, median and range over the repeats, and the ratios; exits 1 if
 a replayed search chooses another path than the reference.
+
+``--twice PART`` (``none``, ``search``: the half-swing searches with their glue, ``ik``: the recorder's IK and
+swing soles) walks the 20 m course once with that part done twice (the same results) and prints nothing: under
+an instruction counter, the difference to ``--twice none`` is what the part costs, whatever the machine's load:
+``valgrind --tool=callgrind --callgrind-out-file=/dev/null python benchmarks/bench_swing.py --twice search``.
 """
 
 from __future__ import annotations
@@ -133,11 +138,40 @@ def in_walk(repeats: int) -> None:
         print(f"  {key:22}: {_spread(values, 1e3, '.1f')} ms")
 
 
+def twice(part: str) -> None:
+    """Walk the 20 m course (after a short one, so that both runs load the same) with ``part`` done twice."""
+    import meltran_viz.decisions as decisions
+    from meltran_viz.robot import MeltranModel
+
+    def doubled(owner: object, name: str) -> None:
+        f = getattr(owner, name)
+
+        def g(*a: object, **k: object) -> object:
+            f(*a, **k)
+            return f(*a, **k)
+
+        setattr(owner, name, g)
+
+    decisions.call_planner = lambda planner, name, view, limit: planner(view)  # type: ignore[assignment]
+    Walker(course(2.0), PARAMS, seed=1).run()
+    if part == "search":
+        doubled(swing_legs.SwingLegs, "_lift")
+        doubled(swing_legs.SwingLegs, "_land")
+    elif part == "ik":
+        doubled(MeltranModel, "configurations")
+        doubled(swing.SwingPath, "sample")
+    Walker(course(20.0), PARAMS, seed=1).run()
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--in-walk", action="store_true", help="only the CPU of the swing and IK inside the walk")
+    parser.add_argument("--twice", choices=("none", "search", "ik"), help="one walk with PART done twice")
     args = parser.parse_args()
+    if args.twice:
+        twice(args.twice)
+        return 0
     in_walk(args.repeats)
     if args.in_walk:
         return 0
