@@ -95,7 +95,7 @@ class Ground:
     def top(self, lo: float, hi: float) -> float:
         """[m] the highest sensed point in [lo, hi] (-inf: none)."""
         i, j = bisect.bisect_left(self.xs, lo), bisect.bisect_right(self.xs, hi)
-        return float(self.z[i:j].max()) if j > i else -np.inf
+        return self.z.item(i + int(self.z[i:j].argmax())) if j > i else -np.inf  # max, without its wrapper
 
     def clears(self, sole: np.ndarray, above: float, margin: float, foothold: float) -> bool:
         """Does every sole position (N, 2) stay out of the sensed ground, and ``margin`` over the points higher
@@ -171,7 +171,7 @@ class _Search:
         i = _first(xs, bisect.bisect_left(xs, f - d), lambda v: v - f >= -d)
         need[i : _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)] = -np.inf
         self.need, self.reach = need, reach
-        self.need_top = need.max() if len(need) else -np.inf  # [m] the most any point asks (NaN if one is NaN)
+        self.need_top = need.item(need.argmax()) if len(need) else -np.inf  # [m] the most any point asks (or NaN)
         self.hip = None if reach is None else reach.hip(ts)
 
     def positions(self, p: Profile) -> np.ndarray:
@@ -230,12 +230,12 @@ class _Search:
             return True
         high = need > z_low
         px, need = self.ground.x_array[lo:hi][high], need[high]
-        top = need.max()
+        top = need.item(need.argmax())
         if top == top:  # not NaN: only the samples lower than the highest need can fail (the others pass)
             low = sz < top
             sx, sz = sx[low], sz[low]
         under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
-        return bool(np.all(sz >= np.where(under, need[None, :], -np.inf).max(axis=1)))
+        return bool((sz >= np.maximum.reduce(np.where(under, need[None, :], -np.inf), axis=1)).all())
 
 
 def _first(xs: list[float], guess: int, past: Callable[[float], bool]) -> int:

@@ -105,7 +105,7 @@ class SwingLegs:
             sinh *= orbit.t_c * orbit.v_bar
             x += sinh
             z = _on_line(line_in, x, out[1])
-            if line_out is not None and len(t) and float(t.max()) > t_mid:  # else the blend changes nothing
+            if line_out is not None and len(t) and t.item(t.argmax()) > t_mid:  # else the blend changes nothing
                 if blend <= 0.0:
                     s = np.where(t > t_mid, 1.0, 0.0)
                 else:
