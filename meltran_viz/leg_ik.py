@@ -122,7 +122,7 @@ class LegIK:
         angles = (thigh - pitch, knee, -(thigh + knee))
         for columns, angle in zip(self._both_legs[4], angles, strict=True):
             q[:, columns] = angle.T
-        if self._surely_all(ndx, ndz, (r_min, r_max), pitch) or self._within(r_min, r_max, angles):
+        if self._within(r_min, r_max, angles):
             return q, n
         each = np.asarray(self._each_within(r, angles).all(axis=0))
         bad = int(each.argmin())  # the first False (some row is)
@@ -168,16 +168,6 @@ class LegIK:
         if not z_low > 0.0:  # NaN too
             return False
         return self.bounds_within(_extremes(np.hypot(ndx, ndz)), _extremes(ndx / ndz), z_low, shift, pitch)
-
-    def _surely_all(self, ndx: np.ndarray, ndz: np.ndarray, r: tuple[float, float], pitch: np.ndarray) -> bool:
-        """``bounds_within`` for the (2, N) hip-ankle vectors of ``configurations`` (r: their distances'
-        extremes [m]) at body pitches (N,) [rad]: True only if ``_within`` says True (fewer reductions)."""
-        if not self._bounded or not len(pitch):
-            return False
-        z_low = _extremes(ndz)[0]
-        if not z_low > 0.0:
-            return False
-        return self.bounds_within(r, _extremes(ndx / ndz), z_low, 0.0, _extremes(pitch))
 
     def bounds_within(
         self,
