@@ -229,7 +229,7 @@ class _Search:
         if not need[need.argmax()] > z_low:
             return True
         high = need > z_low
-        px, need = self.ground.x_array[lo:hi][high], need[high]
+        px, need = np.array(self.xs[lo:hi])[high], need[high]  # the window's x as an array: only this run
         top = need.item(need.argmax())
         if top == top:  # not NaN: only the samples lower than the highest need can fail (the others pass)
             low = sz < top
