@@ -149,7 +149,9 @@ class _Search:
     ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
     bit, testing the cheapest things first: the reach distances, then whether any sensed point in the sole's x
     range asks more than the lowest sole sample (one max: rounding is monotone, so the max and the
-    subtraction of the slack commute); only then the points against each sample, and last the joint limits.
+    subtraction of the slack commute); only then the points against each sample, and last the joint limits:
+    by ``Reach.bounds`` from the reach check's own distances and directions, the exact ``Reach.joints`` only
+    if the bounds cannot say.
     """
 
     def __init__(
