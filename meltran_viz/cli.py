@@ -1,4 +1,4 @@
-"""The command line ``meltran-viz``: ``walk``, ``app`` and ``figures`` (docs/formats.md; README "Command line").
+"""The command line ``meltran-viz``: ``walk``, ``app``, ``figures`` and ``study`` (docs/formats.md; README).
 
 Each subcommand is one ``_add_*`` function that builds its parser and names the
 function that runs it (``set_defaults(run=...)``); a new subcommand or flag is one
