@@ -85,6 +85,7 @@ class Decisions(SwingLegs):
         """What the robot knows now (planning.View): the maps, never the true terrain."""
         scanned_set = self.map.scanned()
         scanned = scanned_set.intervals
+        landing = self.map.landing_area_map()
 
         def height_at(x: float) -> float | None:  # nothing scanned after this instant, even if asked later
             return self.map.height_at(x) if scanned_set.contains(x) else None
@@ -93,7 +94,7 @@ class Decisions(SwingLegs):
             x=sp.x,
             z=sp.z,
             pattern=sp.pattern.value,
-            landing=self.map.landing_area_map().intervals,
+            landing=landing.intervals,
             height_at=height_at,
             params=self.params,
             goal=self.terrain.goal,
@@ -103,6 +104,7 @@ class Decisions(SwingLegs):
             inhibited=self.map.inhibited().intervals,
             t=self.t,
             index=sp.index,
+            landing_map=landing,
         )
 
     def _decide(self, sp: Support) -> Plan | None:

@@ -44,7 +44,7 @@ class IntervalSet:
     part of the ground. Instances are immutable and hashable.
     """
 
-    __slots__ = ("_intervals", "_starts")
+    __slots__ = ("_intervals",)
 
     def __init__(self, intervals: Iterable[tuple[float, float]] = ()) -> None:
         pieces: list[Interval] = []
@@ -56,14 +56,12 @@ class IntervalSet:
                 pieces.append((a, b))
         pieces.sort()
         self._intervals: tuple[Interval, ...] = merge_sorted(pieces)
-        self._starts: tuple[float, ...] | None = None
 
     @classmethod
     def _normalised(cls, intervals: tuple[Interval, ...]) -> IntervalSet:
         """Wrap intervals that are already sorted, disjoint and non-empty (no checks)."""
         new = cls.__new__(cls)
         new._intervals = intervals
-        new._starts = None
         return new
 
     @classmethod
@@ -79,10 +77,20 @@ class IntervalSet:
         """The sorted, disjoint intervals ``((a, b), ...)``."""
         return self._intervals
 
-    def _start_keys(self) -> tuple[float, ...]:
-        if self._starts is None:
-            self._starts = tuple(a for a, _ in self._intervals)
-        return self._starts
+    def _last_from(self, x: float) -> int:
+        """Index of the last interval starting at or before x (-1 if none), in O(log n): (a, b) <= (x, inf)
+        exactly when a <= x."""
+        return bisect_right(self._intervals, (x, math.inf)) - 1
+
+    def window(self, lo: float, hi: float) -> IntervalSet:
+        """The intervals that reach into [lo, hi] [m], whole, in O(log n): an intersection with a set that
+        lies inside [lo, hi] gives the same on them as on the whole set."""
+        xs = self._intervals
+        i = max(self._last_from(lo), 0)
+        if i < len(xs) and xs[i][1] < lo:
+            i += 1
+        j = self._last_from(hi) + 1
+        return self if i == 0 and j == len(xs) else IntervalSet._normalised(xs[i:j])
 
     def __iter__(self) -> Iterator[Interval]:
         return iter(self._intervals)
@@ -110,8 +118,17 @@ class IntervalSet:
         return IntervalSet._normalised(merge_sorted(sorted(self._intervals + other._intervals)))
 
     def intersection(self, other: IntervalSet) -> IntervalSet:
-        """Points in both sets: the "product" of §6.3. Touching ends give a single point."""
+        """Points in both sets: the "product" of §6.3. Touching ends give a single point.
+
+        A set many times longer than the other is first cut to the other's span (``window``): M with a
+        step's window costs O(log n), not O(n), as the walk goes on.
+        """
         xs, ys = self._intervals, other._intervals
+        if xs and ys:
+            if len(xs) > 8 * len(ys):
+                xs = self.window(ys[0][0], ys[-1][1])._intervals
+            elif len(ys) > 8 * len(xs):
+                ys = other.window(xs[0][0], xs[-1][1])._intervals
         out: list[Interval] = []
         i = j = 0
         while i < len(xs) and j < len(ys):
@@ -183,7 +200,7 @@ class IntervalSet:
         """The point of the set closest to ``target`` (the lower one on a tie); None if empty."""
         if not self._intervals:
             return None
-        i = bisect_right(self._start_keys(), target) - 1
+        i = self._last_from(target)
         if i >= 0 and target <= self._intervals[i][1]:
             return target
         below = self._intervals[i][1] if i >= 0 else None
@@ -196,7 +213,7 @@ class IntervalSet:
 
     def contains(self, x: float) -> bool:
         """True if x lies in one of the intervals (ends included)."""
-        i = bisect_right(self._start_keys(), x) - 1
+        i = self._last_from(x)
         return i >= 0 and x <= self._intervals[i][1]
 
     __contains__ = contains

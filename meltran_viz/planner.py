@@ -127,7 +127,7 @@ def paper(view: View) -> Plan:
     it asks to rest: the robot cannot, and falls.
     """
     p = view.params
-    m = view.m
+    m = _near(view.m, view.x, p)
     left_out = 0
     while True:
         choice = decide(
@@ -150,6 +150,14 @@ def paper(view: View) -> Plan:
     kind = "rest" if choice.kind == "fall" else choice.kind
     sel = choice.selection
     return Plan(kind, choice.p1, choice.p2, reason, s1=sel.s1.intervals, s2=sel.s2.intervals)
+
+
+def _near(m: IntervalSet, x: float, limits: WalkParams) -> IntervalSet:
+    """The intervals of M that reach within two steps of x [m] (whole): every set of §6.3 from x lies
+    there (S1, S2 up to 2 s_max ahead, S3 up to s_max behind), so the plan is the one the whole M gives,
+    at a cost that does not grow with the walk."""
+    reach = 2.0 * (abs(limits.s_max) + abs(limits.s_min)) + 1e-3  # [m] more than any step pair, with the slack
+    return m.window(x - reach, x + reach)
 
 
 def _too_steep(view: View, choice: Choice) -> float | None:

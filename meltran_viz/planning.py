@@ -59,11 +59,13 @@ class View:
     inhibited: tuple[Interval, ...] = ()  # landing-inhibited areas of eq (12) [m]
     t: float = 0.0  # [s] simulated time of the planning instant
     index: int = 0  # index of the current foothold (P0 = 0)
+    landing_map: IntervalSet | None = dataclasses.field(default=None, repr=False, compare=False)  # M, if at hand
 
     @property
     def m(self) -> IntervalSet:
-        """M as an ``IntervalSet`` (intersection, reachable areas, closest points)."""
-        return IntervalSet(self.landing)
+        """M as an ``IntervalSet`` (intersection, reachable areas, closest points): ``landing_map`` when the
+        walker handed over its own (no copy: O(1) in the length of the walk), else built from ``landing``."""
+        return self.landing_map if self.landing_map is not None else IntervalSet(self.landing)
 
 
 @dataclass(frozen=True)

@@ -175,3 +175,36 @@ def test_erode_matches_reference(raw: list[tuple[float, float]], r: float) -> No
     assert_normal(e)
     for x in GRID:
         assert e.contains(x) == any(a + r <= x <= b - r for a, b in s), x
+
+
+LONG = st.lists(st.tuples(EIGHTHS, EIGHTHS), min_size=30, max_size=80)
+
+
+@PROPERTY
+@given(LONG, st.lists(st.tuples(EIGHTHS, EIGHTHS), min_size=1, max_size=2), st.booleans())
+def test_intersection_of_a_long_set_with_a_short_one_matches_reference(
+    raw_long: list[tuple[float, float]], raw_short: list[tuple[float, float]], flip: bool
+) -> None:
+    """& of a set many times longer than the other (cut to the other's span first) agrees with pointwise and,
+    either way round, and with the plain interval-by-interval merge."""
+    a, b = IntervalSet(raw_long), IntervalSet(raw_short)
+    if len(a) <= 8 * len(b):  # make the long set long enough to be cut
+        a = IntervalSet((x / 16 + 0.01 * k, x / 16 + 0.01 * k + 0.002) for k, x in enumerate(range(0, 800, 8)))
+    inter = b & a if flip else a & b
+    assert_normal(inter)
+    for x in GRID:
+        assert inter.contains(x) == (a.contains(x) and b.contains(x)), x
+    plain = IntervalSet(p for p in ((max(c, e), min(d, f)) for c, d in a for e, f in b) if p[0] <= p[1])
+    assert inter == plain
+
+
+@PROPERTY
+@given(RAW, EIGHTHS, EIGHTHS)
+def test_window_keeps_whole_the_intervals_meeting_it(raw: list[tuple[float, float]], lo: float, hi: float) -> None:
+    """``window(lo, hi)`` holds exactly the intervals that meet [lo, hi], unchanged, and the same product
+    with any set inside [lo, hi]."""
+    s = IntervalSet(raw)
+    w = s.window(lo, hi)
+    assert w.intervals == tuple(i for i in s if i[1] >= lo and i[0] <= hi)
+    if lo <= hi:
+        assert s & IntervalSet.of(lo, hi) == w & IntervalSet.of(lo, hi)

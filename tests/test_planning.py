@@ -60,6 +60,33 @@ def test_paper_is_the_papers_decide(m: IntervalSet, x: float, turning: bool, row
     assert (got.s1, got.s2) == (want.selection.s1.intervals, want.selection.s2.intervals)
 
 
+class _Counted(tuple):  # type: ignore[type-arg]
+    """M's intervals, counting how many of them a planner reads."""
+
+    reads = 0
+
+    def __getitem__(self, i):  # type: ignore[no-untyped-def]
+        _Counted.reads += 1
+        return tuple.__getitem__(self, i)
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        for i in range(len(self)):
+            yield self[i]
+
+
+def test_the_paper_planner_reads_only_m_near_the_foothold() -> None:
+    """On a walk's M of 100,000 intervals the paper's plan is the plan on M's intervals near P, and reads a few
+    hundred of them at most (its cost does not grow with the walk: O(log n))."""
+    pieces = tuple((0.3 * k, 0.3 * k + 0.2) for k in range(100_000))
+    x = 0.3 * 50_000 + 0.1
+    near = IntervalSet(i for i in pieces if abs(i[0] - x) < 1.0)
+    want = paper(flat_view(x, near, goal=1e6))
+    _Counted.reads = 0
+    got = paper(flat_view(x, near, goal=1e6, landing=pieces, landing_map=IntervalSet._normalised(_Counted(pieces))))
+    assert got == want and got.kind == "walk"
+    assert _Counted.reads < 300
+
+
 def test_default_planner_is_paper_with_identical_walks() -> None:
     """WalkParams() walks with 'paper'; naming it gives the very same footholds, reasons and outcome."""
     assert WalkParams().planner == "paper"
