@@ -16,7 +16,7 @@ from .errors import ExchangeError, PlannerError
 from .intervals import IntervalSet
 from .lipm import Pattern
 from .log import Decision, WalkLog
-from .planning import Plan, Planner, View, as_floats, call_planner, referee, safe_stop
+from .planning import Plan, Planner, View, as_floats, call_planner, exchange, referee, safe_stop
 from .support import Next, Support
 from .swing_legs import SwingLegs
 from .terrain import Terrain
@@ -166,7 +166,7 @@ class Decisions(SwingLegs):
             z1 = sp.z
         xb1, vb1 = lipm.pattern_parameters(pattern1, p.v_bar, p.x_turn)
         try:
-            ex = lipm.support_exchange(sp.orbit.x_bar, sp.orbit.v_bar, xb1, vb1, x1 - sp.x, p.t_c)
+            ex = exchange(sp.orbit.x_bar, sp.orbit.v_bar, xb1, vb1, x1 - sp.x, p.t_c)
         except ExchangeError as err:
             self._finish("fell", f"impossible support exchange to x={x1:.3f} m: {err}")
             return False

@@ -16,6 +16,7 @@ goal). ``safe_stop`` is what the walker does instead of a refused plan.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 import math
 import numbers
@@ -29,7 +30,7 @@ from typing import Any
 
 from .errors import ExchangeError, PlannerError
 from .intervals import IntervalSet
-from .lipm import Pattern, next_pattern, pattern_parameters, support_exchange
+from .lipm import Exchange, Pattern, next_pattern, pattern_parameters, support_exchange
 from .params import WalkParams
 
 Interval = tuple[float, float]  # [start, end] in [m]
@@ -164,6 +165,7 @@ WAIT_FACTOR = 10.0  # a planner call may wait (not compute) this many times plan
 _INLINE = frozenset(BUILTINS.values())  # "module:name" of the planners that run in the caller's thread
 
 
+@functools.lru_cache(maxsize=64)
 def _runs_inline(planner: Planner) -> bool:
     """A built-in planner (``BUILTINS``) runs in the caller's thread: it only computes on the view (never
     waits, never loops without end: each pass of ``paper`` leaves one interval of M out), so it always
@@ -304,6 +306,13 @@ def _height_problem(label: str, x: float, z_from: float, view: View) -> str:
     return f"{label} at x={x:.3f} m is {abs(z - z_from) * 100:.1f} cm up or down, more than max_step_height"
 
 
+@functools.lru_cache(maxsize=8)
+def exchange(x_bar_1: float, v_bar_1: float, x_bar_2: float, v_bar_2: float, s: float, t_c: float) -> Exchange:
+    """``lipm.support_exchange`` (eqs 4-6), remembered for the few last arguments: the referee checks the
+    exchange a plan needs, then the walker carries out the same one (an impossible one raises every time)."""
+    return support_exchange(x_bar_1, v_bar_1, x_bar_2, v_bar_2, s, t_c)
+
+
 def _exchange_problem(view: View, orbit: tuple[float, float], plan: Plan) -> str:
     """The exchanges of eqs (4)-(6) into the patterns of Fig 10 must exist: onto P1 (and P2 when committed)."""
     p = view.params
@@ -311,14 +320,14 @@ def _exchange_problem(view: View, orbit: tuple[float, float], plan: Plan) -> str
     xb1, vb1 = pattern_parameters(pattern1, p.v_bar, p.x_turn)
     assert plan.p1 is not None
     try:
-        support_exchange(orbit[0], orbit[1], xb1, vb1, plan.p1 - view.x, p.t_c)
+        exchange(orbit[0], orbit[1], xb1, vb1, plan.p1 - view.x, p.t_c)
     except ExchangeError as err:
         return f"no support exchange onto P1 = {plan.p1:.3f} m with pattern {pattern1.value}: {err}"
     if plan.kind == "stepping":
         assert plan.p2 is not None
         xb2, vb2 = pattern_parameters(next_pattern(pattern1, s2_forward=True), p.v_bar, p.x_turn)
         try:
-            support_exchange(xb1, vb1, xb2, vb2, plan.p2 - plan.p1, p.t_c)
+            exchange(xb1, vb1, xb2, vb2, plan.p2 - plan.p1, p.t_c)
         except ExchangeError as err:
             return f"no support exchange back onto P2 = {plan.p2:.3f} m: {err}"
     return ""

@@ -81,7 +81,7 @@ class Motion:
         return x, hip_height(self.line_in, self.line_out, self.t_mid, self.blend, t, x)
 
     def hips(self, t: np.ndarray, x_rel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``hip`` for arrays of times [s] and positions [m]: world hip x and z [m]."""
+        """``hip`` for arrays of times [s] (ascending) and positions [m]: world hip x and z [m]."""
         x = self.support[0] + x_rel
         z = self.line_in.a[1] + self.line_in.slope * (x - self.line_in.a[0])
         out = self.line_out
@@ -89,11 +89,11 @@ class Motion:
             return x, z
         if self.blend <= 0.0:
             return x, np.where(t >= self.t_mid, out.a[1] + out.slope * (x - out.a[0]), z)
-        s = (t - self.t_mid) / self.blend
-        if s.max() <= 0.0:  # all before the blend: its weight is 0 (z + 0 (z_out - z) = z)
+        s = (t - self.t_mid) / self.blend  # sorted as t is: its first and last are its extremes
+        if s[-1] <= 0.0:  # all before the blend: its weight is 0 (z + 0 (z_out - z) = z)
             return x, z
         z_out = out.a[1] + out.slope * (x - out.a[0])
-        if s.min() >= 1.0:  # all after it: its weight is 1, as the polynomial gives at s = 1
+        if s[0] >= 1.0:  # all after it: its weight is 1, as the polynomial gives at s = 1
             return x, z + (z_out - z)
         s = np.minimum(np.maximum(s, 0.0), 1.0)
         return x, z + s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * (z_out - z)

@@ -23,20 +23,21 @@ if TYPE_CHECKING:
     from .robot import MeltranModel
 
 
-def _apply(table: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """``sum_i table[i] z[i]`` for a table (5, r, m) as plain products and sums in a fixed order.
+def _apply(table: np.ndarray, z: np.ndarray, out: np.ndarray) -> None:
+    """``out = sum_i table[i] z[i]`` for a table (5, r, m) as plain products and sums in a fixed order.
 
     Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
     reductions are not): a walk must not depend on where a caller paused it.
     """
     zs = z.tolist()
-    out = table[0] * zs[0]
+    np.multiply(table[0], zs[0], out=out)
     for i in range(1, len(zs)):
         out += table[i] * zs[i]
-    return out
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
+_ROWS = 8  # [-] the rows of a stretch's ticks: x, v, u1, x_ref, v_ref, I, |x_ref - x|, t (``_Anchor.block``)
+_ERR, _T = 6, 7  # [-] the rows of |x_ref - x| [m] and of the time after the tick [s]
 
 
 @functools.lru_cache(maxsize=16)
@@ -133,22 +134,25 @@ class PointMassPlant:
         """Follow ``motion`` to ``until`` [s] (a whole servo tick), or to the tick the CoM is lost."""
         self.motion = motion
         n = max(0, round(until / self.dt) - self.k)
-        cols = np.empty((6, n))  # x, v, u1, x_ref, v_ref over the ticks, and |x_ref - x|
-        done = self._run_ticks(motion, cols, n) if self.tick_by_tick else self._run_batched(motion, cols, n)
+        if self.tick_by_tick:
+            cols = np.empty((_ROWS, n))  # as _Anchor.block: x, v, u1, x_ref, v_ref, I, |x_ref - x|, t
+            done = self._run_ticks(motion, cols, n)
+        else:
+            cols, done = self._run_batched(motion, n)
         k0 = self.k - done
-        t = np.arange(k0 + 1, self.k + 1) * self.dt
         cols = cols[:, :done]
+        t = cols[_T]
         trace = Trace(motion, t, cols[0], cols[1], cols[2], x_ref=cols[3], v_ref=cols[4])
         fall = None
         if done < n:
-            err = float(cols[5, -1])
+            err = float(cols[_ERR, -1])
             x = motion.support[0] + self.x_rel
             fall = Fall(t[-1], "tracking", f"the centre of mass left its reference by {err * 100:.1f} cm", x)
         samples: tuple[BodySample, ...] = ()
         if len(sample_times):
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
-        tracking = float(cols[5].max()) if done else None
+        tracking = float(cols[_ERR].max()) if done else None
         return Stretch(samples, self.state(), trace, fall, tracking)
 
     def push(self, impulse: float) -> None:
@@ -186,7 +190,7 @@ class PointMassPlant:
         return abs(x_ref - self.x_rel)
 
     def _keep(self, cols: np.ndarray, j: int, err: float) -> None:
-        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, err)
+        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral, err, self.k * self.dt)
 
     def _run_ticks(self, motion: Motion, cols: np.ndarray, n: int) -> int:
         for j in range(n):
@@ -196,30 +200,39 @@ class PointMassPlant:
                 return j + 1
         return n
 
-    def _run_batched(self, motion: Motion, cols: np.ndarray, n: int) -> int:
-        """Advance n ticks in chunks of matrix powers; single ticks where the torque saturates."""
+    def _run_batched(self, motion: Motion, n: int) -> tuple[np.ndarray, int]:
+        """Advance n ticks in chunks of matrix powers; single ticks where the torque saturates. Returns the
+        ticks' columns (``_Anchor.block``'s rows) and how many were done (fewer: the CoM was lost)."""
         j = 0
+        cols: np.ndarray | None = None
         while j < n:
             t = self.k * self.dt
             hold = motion.hold_from is not None and t >= motion.hold_from
             m = min(n - j, _CHUNK)
             if not hold and motion.hold_from is not None:  # the reference switches to holding at a tick start
                 m = min(m, first_tick(motion.hold_from, self.dt, self.k) - self.k)
-            got = self._chunk(motion, hold, cols, j, m)
-            if got < 0:  # the CoM was lost at tick j - got - 1
-                return j - got
+            a, o, got = self._chunk(motion, hold, m)
+            done = abs(got)
+            if j == 0 and (done == n or got < 0):  # the whole stretch from one anchor: one copy of its ticks
+                return a.block[:, o : o + done].copy(), done
+            if cols is None:
+                cols = np.empty((_ROWS, n))
+            cols[:, j : j + done] = a.block[:, o : o + done]
+            if got < 0:  # the CoM was lost at tick j + done - 1
+                return cols, j + done
             if got == 0:  # the torque saturates at once: one exact tick
                 self._anchor = None
                 err = self._tick(motion)
                 self._keep(cols, j, err)
                 j += 1
                 if err > FALL_TRACKING:
-                    return j
-            j += got
-        return n
+                    return cols, j
+            j += done
+        return (cols if cols is not None else np.empty((_ROWS, 0))), n
 
-    def _chunk(self, motion: Motion, hold: bool, cols: np.ndarray, j: int, m: int) -> int:
-        """Up to m ticks by powers of the transition matrix; returns ticks done (-done if the CoM was lost).
+    def _chunk(self, motion: Motion, hold: bool, m: int) -> tuple[_Anchor, int, int]:
+        """Up to m ticks by powers of the transition matrix: (the anchor, the offset of the first tick in it,
+        ticks done; -done if the CoM was lost).
 
         The powers apply to the state at an anchor tick (where the reference, its
         mode or the state last changed, or every _CHUNK ticks since), so the result
@@ -229,23 +242,21 @@ class PointMassPlant:
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
             z = np.array([self.x_rel, self.v, self.pid.integral, x_ref, v_ref])
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max)
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
         saturated = _first_from(a.over, o)
         if saturated < end:
             end = saturated
             if end == o:
-                return 0
+                return a, o, 0
         lost = _first_from(a.lost, o) < end
         if lost:
             end = _first_from(a.lost, o) + 1
         m = end - o
-        cols[:5, j : j + m] = a.out[:5, o:end]
-        cols[5, j : j + m] = a.err[o:end]
-        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral = a.out[:, end - 1].tolist()
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral = a.block[:6, end - 1].tolist()
         self.k += m
-        return -m if lost else m
+        return a, o, -m if lost else m
 
     def _table(self, hold: bool) -> np.ndarray:
         """The transition table of ``closed_loop`` for this plant (kept per plant: a lookup per chunk)."""
@@ -267,14 +278,20 @@ class _Anchor:
     """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
     (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
 
-    __slots__ = ("k", "hold", "motion", "out", "err", "over", "lost")
+    __slots__ = ("k", "hold", "motion", "block", "over", "lost")
 
-    def __init__(self, k: int, z: np.ndarray, hold: bool, motion: Motion, table: np.ndarray, u_max: float) -> None:
+    def __init__(
+        self, k: int, z: np.ndarray, hold: bool, motion: Motion, table: np.ndarray, u_max: float, dt: float
+    ) -> None:
         self.k, self.hold, self.motion = k, hold, motion
-        self.out = _apply(table, z)  # (6, _CHUNK): x, v, u, x_ref, v_ref, I of each tick after k
-        self.err = np.abs(self.out[3] - self.out[0])  # [m] |x_ref - x|
-        self.over: list[int] = np.flatnonzero(np.abs(self.out[2]) > u_max).tolist()  # where the torque saturates
-        self.lost: list[int] = np.flatnonzero(self.err > FALL_TRACKING).tolist()  # where the CoM is lost
+        # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref, I of each tick after k (closed_loop's rows), |x_ref - x|, t
+        self.block = block = np.empty((_ROWS, _CHUNK))
+        _apply(table, z, block[:6])
+        err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
+        np.multiply(np.arange(k + 1, k + 1 + _CHUNK), dt, out=block[_T])  # [s] as the servo loop's k dt
+        u = np.abs(block[2])
+        self.over: list[int] = np.flatnonzero(u > u_max).tolist() if u.max() > u_max else []  # torque saturates
+        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if err.max() > FALL_TRACKING else []
 
     def follows(self, motion: Motion) -> bool:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""

@@ -56,6 +56,7 @@ from .sensor import SensorParams, UltrasonicSensor
 from .support import Support
 from .terrain import Terrain
 
+_NO_SAMPLES = np.empty(0)  # [s] the walker reads a stretch's samples from its trace (sampling.py)
 __all__ = ["Walker", "simulate", "default_model", "check_terrain", "check_params", "check_motors"]
 
 
@@ -132,7 +133,7 @@ class Walker(Decisions, Sampling):
         self._swing_rest: Point = (x0, z0)  # the swing sole stands here until it first moves
         self._phase_row: tuple[Support, RowPhase] | None = None  # (support phase, what the log needs of it)
         self._pending: Rows | None = None  # the sample of an event's tick, logged with the next stretch's
-        self._event_ticks: dict[float, int] = {}  # threshold [s] -> the first servo tick at or after it
+        self._phase_ends: tuple[Any, ...] | None = None  # (the phase's state it was found for, its first event tick)
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
         self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
@@ -203,37 +204,40 @@ class Walker(Decisions, Sampling):
 
     def _next_event(self, k_stop: int | None) -> int:
         """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""
-        sp, p, k, at = self._support, self.params, self._k, self._tick_at
-        ticks = [at(p.max_time)]
-        if k_stop is not None:
-            ticks.append(k_stop)
-        if not sp.planned:
-            ticks.append(at(sp.orbit.t_bar - 1e-9))
-        if sp.next is not None:
-            ticks.append(at(sp.next.t_ex - 1e-9))
-        if sp.rest_until is not None:
-            ticks.append(at(sp.rest_until))
-        if not self._pushed and p.push_time >= 0.0:
-            ticks.append(at(p.push_time))
-        k_end = max(min(ticks), k + 1)  # first_tick(threshold, dt, k) for each
+        sp, ends = self._support, self._phase_ends
+        if (
+            ends is None
+            or ends[0] is not sp
+            or ends[1] != sp.planned
+            or ends[2] is not sp.next
+            or ends[3] != sp.rest_until
+            or ends[4] != self._pushed
+        ):  # the phase's thresholds changed (a new phase, a plan, a rest, the push): their first ticks once
+            ends = self._phase_ends = (sp, sp.planned, sp.next, sp.rest_until, self._pushed, self._first_event())
+        k = self._k
+        k_end = max(ends[5] if k_stop is None else min(ends[5], k_stop), k + 1)  # first_tick(threshold, dt, k)
         if self.reference:  # one stretch per sensing sample at most
             k_end = min(k_end, (k // self._sense_every + 1) * self._sense_every)
         return k_end
 
-    def _tick_at(self, threshold: float) -> int:
-        """The first servo tick whose time is >= ``threshold`` [s] (as the servo loop compares), remembered for
-        the thresholds of the phase (``first_tick``)."""
-        k = self._event_ticks.get(threshold)
-        if k is None:
-            if len(self._event_ticks) > 16:  # the thresholds of past phases
-                self._event_ticks.clear()
-            k = self._event_ticks[threshold] = first_tick(threshold, self.params.dt_control, -1)
-        return k
+    def _first_event(self) -> int:
+        """The first servo tick whose time is >= one of the phase's thresholds [s] (as the servo loop compares)."""
+        sp, p = self._support, self.params
+        thresholds = [p.max_time]
+        if not sp.planned:
+            thresholds.append(sp.orbit.t_bar - 1e-9)
+        if sp.next is not None:
+            thresholds.append(sp.next.t_ex - 1e-9)
+        if sp.rest_until is not None:
+            thresholds.append(sp.rest_until)
+        if not self._pushed and p.push_time >= 0.0:
+            thresholds.append(p.push_time)
+        return min(first_tick(threshold, p.dt_control, -1) for threshold in thresholds)
 
     def _stretch(self, k_end: int) -> bool:
         """The plant to tick ``k_end`` and the samples before it; False if the walk ended inside the stretch."""
         p, k0, every = self.params, self._k, self._sense_every
-        stretch = self.plant.advance(k_end * p.dt_control, self._motion, np.empty(0))
+        stretch = self.plant.advance(k_end * p.dt_control, self._motion, _NO_SAMPLES)
         trace = stretch.trace
         k1 = k0 + len(trace)
         first = (k0 // every + 1) * every  # the samples before the stretch's last tick: first, first + every, ...
