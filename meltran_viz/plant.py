@@ -173,7 +173,8 @@ class Stretch:
     """What one ``Plant.advance`` produced."""
 
     samples: tuple[BodySample, ...]  # at the requested sensing instants reached (in order)
-    end: BodySample  # the state at the end of the stretch (at ``until``, or at the fall)
+    end: BodySample | None  # the state at the end of the stretch (at ``until``, or at the fall); None: the
+    # plant's ``state()`` gives it until it advances again (the point mass: the walker rarely asks)
     trace: Trace  # every servo tick of the stretch
     fall: Fall | None = None
     tracking: float | None = None  # [m] the largest |x_ref - x| over the trace, if the plant measured it

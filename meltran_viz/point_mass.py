@@ -23,21 +23,28 @@ if TYPE_CHECKING:
     from .robot import MeltranModel
 
 
-def _apply(table: np.ndarray, z: np.ndarray, out: np.ndarray) -> None:
-    """``out = sum_i table[i] z[i]`` for a table (5, r, m) as plain products and sums in a fixed order.
+def _apply(table: np.ndarray, z: list[float], out: np.ndarray) -> None:
+    """``out = sum_i table[i] z[i]`` for a table (k, r, m) as plain products and sums in a fixed order.
 
     Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
     reductions are not): a walk must not depend on where a caller paused it.
     """
-    zs = z.tolist()
-    np.multiply(table[0], zs[0], out=out)
-    for i in range(1, len(zs)):
-        out += table[i] * zs[i]
+    np.multiply(table[0], z[0], out=out)
+    for i in range(1, len(z)):
+        out += table[i] * z[i]
+
+
+def _dot(column: list[float], z: list[float]) -> float:
+    """``sum_i column[i] z[i]`` in ``_apply``'s order and arithmetic, for one number."""
+    acc = column[0] * z[0]
+    for i in range(1, len(z)):
+        acc += column[i] * z[i]
+    return acc
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
-_ROWS = 8  # [-] the rows of a stretch's ticks: x, v, u1, x_ref, v_ref, I, |x_ref - x|, t (``_Anchor.block``)
-_ERR, _T = 6, 7  # [-] the rows of |x_ref - x| [m] and of the time after the tick [s]
+_ROWS = 7  # [-] the rows of a stretch's ticks: x, v, u1, x_ref, v_ref, |x_ref - x|, t (``_Anchor.block``)
+_ERR, _T = 5, 6  # [-] the rows of |x_ref - x| [m] and of the time after the tick [s]
 
 
 @functools.lru_cache(maxsize=16)
@@ -120,7 +127,7 @@ class PointMassPlant:
         self.x_ref, self.v_ref, self.u1 = self.x_rel, 0.0, 0.0  # of the last tick
         self.motion = motion
         self._anchor: _Anchor | None = None  # where the powers of the transition matrix start from
-        self._tables: dict[bool, np.ndarray] = {}  # hold -> closed_loop's table
+        self._tables: dict[bool, _Table] = {}  # hold -> closed_loop's table
 
     # -- the protocol
     def state(self) -> BodySample:
@@ -135,7 +142,7 @@ class PointMassPlant:
         self.motion = motion
         n = max(0, round(until / self.dt) - self.k)
         if self.tick_by_tick:
-            cols = np.empty((_ROWS, n))  # as _Anchor.block: x, v, u1, x_ref, v_ref, I, |x_ref - x|, t
+            cols = np.empty((_ROWS, n))  # as _Anchor.block: x, v, u1, x_ref, v_ref, |x_ref - x|, t
             done = self._run_ticks(motion, cols, n)
         else:
             cols, done = self._run_batched(motion, n)
@@ -153,7 +160,7 @@ class PointMassPlant:
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
         tracking = float(cols[_ERR].max()) if done else None
-        return Stretch(samples, self.state(), trace, fall, tracking)
+        return Stretch(samples, None, trace, fall, tracking)
 
     def push(self, impulse: float) -> None:
         """A horizontal impulse [N s] on the (true) mass, now."""
@@ -190,7 +197,7 @@ class PointMassPlant:
         return abs(x_ref - self.x_rel)
 
     def _keep(self, cols: np.ndarray, j: int, err: float) -> None:
-        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral, err, self.k * self.dt)
+        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, err, self.k * self.dt)
 
     def _run_ticks(self, motion: Motion, cols: np.ndarray, n: int) -> int:
         for j in range(n):
@@ -241,7 +248,7 @@ class PointMassPlant:
         a = self._anchor
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
-            z = np.array([self.x_rel, self.v, self.pid.integral, x_ref, v_ref])
+            z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
             a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
@@ -254,22 +261,40 @@ class PointMassPlant:
         if lost:
             end = _first_from(a.lost, o) + 1
         m = end - o
-        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, self.pid.integral = a.block[:6, end - 1].tolist()
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
+        self.pid.integral = a.integral_after(end - 1)
         self.k += m
         return a, o, -m if lost else m
 
-    def _table(self, hold: bool) -> np.ndarray:
-        """The transition table of ``closed_loop`` for this plant (kept per plant: a lookup per chunk)."""
+    def _table(self, hold: bool) -> _Table:
+        """The transition table of ``closed_loop`` for this plant, in the parts an anchor uses (kept per plant)."""
         table = self._tables.get(hold)
         if table is None:
             pid, body = self.pid, self.body
-            table = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)[1]
-            self._tables[hold] = table
+            full = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)[1]
+            table = self._tables[hold] = _Table(full)
         return table
+
+
+class _Table:
+    """``closed_loop``'s table (5, 6, _CHUNK) in three parts: the body's rows (x, v, u) from all of z; the
+    reference's rows (x_ref, v_ref), which only the reference moves (their entries from x, v, I are zeros:
+    leaving them out skips sums of zeros); and the integral's row, read at one tick at a time."""
+
+    __slots__ = ("body", "reference", "integral")
+
+    def __init__(self, full: np.ndarray) -> None:
+        if full[:3, 3:5].any():  # closed_loop's reference does not feel the body
+            raise AssertionError("the reference rows of the transition table depend on the body")
+        self.body = np.ascontiguousarray(full[:, :3])  # (5, 3, _CHUNK)
+        self.reference = np.ascontiguousarray(full[3:, 3:5])  # (2, 2, _CHUNK)
+        self.integral = np.ascontiguousarray(full[:, 5].T)  # (_CHUNK, 5)
 
 
 def _first_from(ticks: list[int], o: int) -> int:
     """The first of the sorted ``ticks`` at or after o (_CHUNK if none)."""
+    if not ticks:
+        return _CHUNK
     i = bisect.bisect_left(ticks, o)
     return ticks[i] if i < len(ticks) else _CHUNK
 
@@ -278,20 +303,25 @@ class _Anchor:
     """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
     (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
 
-    __slots__ = ("k", "hold", "motion", "block", "over", "lost")
+    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral")
 
     def __init__(
-        self, k: int, z: np.ndarray, hold: bool, motion: Motion, table: np.ndarray, u_max: float, dt: float
+        self, k: int, z: list[float], hold: bool, motion: Motion, table: _Table, u_max: float, dt: float
     ) -> None:
-        self.k, self.hold, self.motion = k, hold, motion
-        # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref, I of each tick after k (closed_loop's rows), |x_ref - x|, t
+        self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
+        # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
         self.block = block = np.empty((_ROWS, _CHUNK))
-        _apply(table, z, block[:6])
+        _apply(table.body, z, block[:3])
+        _apply(table.reference, z[3:], block[3:5])
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
         np.multiply(np.arange(k + 1, k + 1 + _CHUNK), dt, out=block[_T])  # [s] as the servo loop's k dt
         u = np.abs(block[2])
         self.over: list[int] = np.flatnonzero(u > u_max).tolist() if u.max() > u_max else []  # torque saturates
         self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if err.max() > FALL_TRACKING else []
+
+    def integral_after(self, j: int) -> float:
+        """[m s] the PID's integral after the j-th tick from the anchor."""
+        return _dot(self.integral[j].tolist(), self.z)
 
     def follows(self, motion: Motion) -> bool:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""

@@ -202,6 +202,13 @@ def _both_feet(motion: Motion, t: np.ndarray) -> np.ndarray:
     return both
 
 
+def _filled(n: int, point: tuple[float, float]) -> np.ndarray:
+    """(n, 2) [m]: ``point`` on every row (a new array)."""
+    out = np.empty((n, 2))
+    out[:] = point
+    return out
+
+
 def _first_near(intervals: tuple[Interval, ...], lo: float) -> int:
     """Index of the first interval reaching x >= lo [m] (all before it lie wholly left of lo)."""
     if lo == -np.inf:
@@ -240,10 +247,10 @@ class Recorder:
         support = motion.support_true or motion.support
         times = rows.t.tolist()
         # the swing sole: SwingPath.sample is SwingPath.at for many times, bit for bit
-        feet = np.tile(motion.swing_rest, (n, 1)) if motion.swing is None else motion.swing.sample(rows.t)
+        feet = _filled(n, motion.swing_rest) if motion.swing is None else motion.swing.sample(rows.t)
         swing_left = phase.foot == "right"
-        sup = np.broadcast_to(np.array(support), (n, 2))
-        left, right = (feet, sup) if swing_left else (sup, feet)
+        sup = _filled(n, support)
+        left, right = (feet, sup) if swing_left else (sup, feet)  # (n, 2) each, fresh: the frames keep them
         if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
             q, bad = rows.q, n
             soles = [self.model.frame_positions(row) for row in q]
@@ -277,8 +284,8 @@ class Recorder:
             "vx_ref": rows.v_ref,
             "u1": rows.u1,
             "pitch": rows.pitch,
-            "left": np.array(left, dtype=float),
-            "right": np.array(right, dtype=float),
+            "left": left,
+            "right": right,
             "double": _both_feet(motion, rows.t),
             "q": q,
             "origin": origin,

@@ -134,6 +134,9 @@ class Walker(Decisions, Sampling):
         self._phase_row: tuple[Support, RowPhase] | None = None  # (support phase, what the log needs of it)
         self._pending: Rows | None = None  # the sample of an event's tick, logged with the next stretch's
         self._phase_ends: tuple[Any, ...] | None = None  # (the phase's state it was found for, its first event tick)
+        self._k_limits = first_tick(p.max_time, p.dt_control, -1)  # [-] the tick of the time limit
+        push = first_tick(p.push_time, p.dt_control, -1) if p.push_time >= 0.0 else self._k_limits
+        self._k_limits_push = min(self._k_limits, push)  # [-] ... or of the push, while it is to come
         known_x = np.arange(self.map.known[0], self.map.known[1] + 1e-9, 0.005)  # [m] the known tread, as points
         self._sensed = (known_x, np.full(len(known_x), self.map.known[2]))  # (x, z) [m] for the swing's ground
         self._motion = self._make_motion()
@@ -223,16 +226,15 @@ class Walker(Decisions, Sampling):
     def _first_event(self) -> int:
         """The first servo tick whose time is >= one of the phase's thresholds [s] (as the servo loop compares)."""
         sp, p = self._support, self.params
-        thresholds = [p.max_time]
-        if not sp.planned:
-            thresholds.append(sp.orbit.t_bar - 1e-9)
-        if sp.next is not None:
-            thresholds.append(sp.next.t_ex - 1e-9)
-        if sp.rest_until is not None:
-            thresholds.append(sp.rest_until)
-        if not self._pushed and p.push_time >= 0.0:
-            thresholds.append(p.push_time)
-        return min(first_tick(threshold, p.dt_control, -1) for threshold in thresholds)
+        k = self._k_limits if self._pushed else self._k_limits_push
+        for threshold in (
+            sp.orbit.t_bar - 1e-9 if not sp.planned else None,
+            sp.next.t_ex - 1e-9 if sp.next is not None else None,
+            sp.rest_until,
+        ):
+            if threshold is not None:
+                k = min(k, first_tick(threshold, p.dt_control, -1))
+        return k
 
     def _stretch(self, k_end: int) -> bool:
         """The plant to tick ``k_end`` and the samples before it; False if the walk ended inside the stretch."""
