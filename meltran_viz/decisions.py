@@ -87,8 +87,12 @@ class Decisions(SwingLegs):
         scanned = scanned_set.intervals
         landing = self.map.landing_area_map()
 
+        heights: dict[float, float | None] = {}  # the planner and the referee ask for the same footholds
+
         def height_at(x: float) -> float | None:  # nothing scanned after this instant, even if asked later
-            return self.map.height_at(x) if scanned_set.contains(x) else None
+            if x not in heights:
+                heights[x] = self.map.height_at(x) if scanned_set.contains(x) else None
+            return heights[x]
 
         return View(
             x=sp.x,

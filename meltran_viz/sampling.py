@@ -70,9 +70,8 @@ class Sampling:
             hip = np.empty((len(t), 2))
             hip[:, 0], hip[:, 1] = self._motion.hips(t, tr.x_rel[idx])
             pitch = self._pitch.many(t)
-        zero = np.zeros(len(t))
-        x_ref = tr.x_ref[idx] if tr.x_ref is not None else zero
-        v_ref = tr.v_ref[idx] if tr.v_ref is not None else zero
+        x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
+        v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
         q_sim = None if tr.q is None else tr.q[idx]
         return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q_sim)
 

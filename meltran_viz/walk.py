@@ -16,9 +16,10 @@ plant). Every event happens at a servo tick and in the order of the 1 kHz loop
 this replaces: (tracking lost) or plan, or exchange, or rest over; then the time
 limit; then the sample of that tick. Who does what:
 
-- the event loop, the walk's state and the exchange: here (``Walker``);
+- the event loop and the walk's state: here (``Walker``); a checkpoint copy for the browser: ``checkpoint.py``;
 - the decisions at mid-stance (§6.3 through the map, Fig 10, eqs 4-6, the safe stop of §6.1):
-  ``decisions.py``, a part of ``Walker``; the swing leg's paths (§4(c)) through the sensed ground:
+  ``decisions.py``, a part of ``Walker``; the support exchange (Fig 4) and each phase's ``Motion`` for the
+  plant: ``exchange.py``, a part of ``Walker``; the swing leg's paths (§4(c)) through the sensed ground:
   ``swing_legs.py`` (over ``swing.py``); the support phase's working state: ``support.py``;
 - the body: ``plant.py`` (``make_plant``; the point mass in ``point_mass.py``); the samples of each
   stretch handed to the recorder in one batch: ``sampling.py``, a part of ``Walker``; sensing, maps and
@@ -34,21 +35,20 @@ from typing import Any
 
 import numpy as np
 
-from . import lipm
+from .checkpoint import copy_walker
 from .checks import check_motors, check_params, check_terrain, default_model
 from .controller import ConstraintLine
 from .decisions import Decisions
 from .errors import ParameterError, PlannerError
+from .exchange import Exchanges
 from .ground_map import GroundMap
-from .intervals import IntervalSet
 from .lipm import Orbit, Pattern
-from .log import Foothold, FrameLog, Phase, Point, WalkLog
+from .log import Foothold, FrameLog, Point, WalkLog
 from .params import WalkParams
 from .planning import load_planner
-from .plant import Motion, PitchDeflection, first_tick, make_plant
+from .plant import PitchDeflection, first_tick, make_plant
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
-from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel
 from .sampling import Sampling
@@ -60,7 +60,7 @@ _NO_SAMPLES = np.empty(0)  # [s] the walker reads a stretch's samples from its t
 __all__ = ["Walker", "simulate", "default_model", "check_terrain", "check_params", "check_motors"]
 
 
-class Walker(Decisions, Sampling):
+class Walker(Decisions, Exchanges, Sampling):
     """The whole walk of one robot on one terrain, advanced from event to event (see the module docstring).
 
     ``reference=True`` runs the same walk the slow way, for the regression
@@ -277,93 +277,6 @@ class Walker(Decisions, Sampling):
         if self._k % self._sense_every == 0 or self.done:
             self._sample_now()
 
-    def _make_motion(self) -> Motion:
-        """The current support phase as the plant's reference (plant.py)."""
-        sp, t_ds = self._support, self._t_ds
-        window = None
-        if t_ds > 0 and sp.next is not None:
-            window = (sp.next.t_ex - t_ds / 2, sp.next.t_ex + t_ds / 2)
-        return Motion(
-            support_foot=sp.foot,
-            support=(sp.x, sp.z),
-            orbit=sp.orbit,
-            hold_from=sp.orbit.t_bar if sp.rest_until is not None else None,
-            line_in=sp.line_in,
-            line_out=sp.line_out if sp.planned else None,
-            t_mid=sp.t_plan,
-            blend=self.params.line_blend,
-            swing=sp.swing,
-            swing_rest=self._swing_rest,
-            double_support=window,
-            double_support_in=sp.t_start + t_ds / 2 if t_ds > 0 else None,
-            support_true=(sp.x, sp.z_true),
-        )
-
-    # -------------------------------------------------------------- exchange
-    def _exchange(self) -> None:
-        """Support exchange (Fig 4): the swing foot lands on P1 and takes the support."""
-        old, p = self._support, self.params
-        nxt = old.next
-        assert nxt is not None
-        problem = landing_problem(self.terrain, self.model.d, nxt.x, nxt.z)
-        if problem:
-            self._finish("fell", problem)
-            return
-        s = nxt.x - old.x
-        xb, vb = lipm.pattern_parameters(nxt.pattern, p.v_bar, p.x_turn)
-        x_f_new = nxt.exchange.x_f - s
-        orbit = lipm.orbit_through(xb, vb, x_f_new, nxt.exchange.v_f, nxt.t_ex, p.t_c)
-        self._close_phase(old, nxt.t_ex)
-        z_true = self.terrain.height_at(nxt.x)
-        new = Support(
-            index=old.index + 1,
-            foot="left" if old.foot == "right" else "right",
-            x=nxt.x,
-            z=nxt.z,
-            z_true=nxt.z if z_true is None else z_true,
-            pattern=nxt.pattern,
-            orbit=orbit,
-            t_start=nxt.t_ex,
-            line_in=old.line_out or old.line_in,
-            r=(nxt.x, max(old.z, nxt.z) + p.swing_clearance),
-            committed=nxt.committed,
-            final=nxt.final,
-        )
-        new.swing = self._lift(old, new)
-        new.r = (new.x, new.swing.apex)
-        self._support = new
-        self._motion = self._make_motion()
-        self.plant.exchange(self._motion)
-        self.log.footholds.append(Foothold(new.index, new.x, new.z, self.t, new.pattern.value, new.foot))
-        self.log.exchanges.append(self.t)
-
-    def _tip_now(self) -> Point:
-        swing = self._support.swing
-        return self._swing_rest if swing is None else swing.at(self.t)
-
-    # ------------------------------------------------------------ bookkeeping
-    def _close_phase(self, sp: Support, t_end: float | None) -> None:
-        nxt = sp.next
-        self.log.phases.append(
-            Phase(
-                index=sp.index,
-                foot=sp.foot,
-                x=sp.x,
-                z=sp.z,
-                pattern=sp.pattern.value,
-                x_bar=sp.orbit.x_bar,
-                v_bar=sp.orbit.v_bar,
-                t_start=sp.t_start,
-                t_mid=sp.orbit.t_bar,
-                t_end=t_end,
-                x_f=nxt.exchange.x_f if nxt else None,
-                v_f=nxt.exchange.v_f if nxt else None,
-                line_in=(sp.line_in.a, sp.line_in.b),
-                line_out=(sp.line_out.a, sp.line_out.b) if sp.line_out else None,
-                r=sp.r,
-            )
-        )
-
     def _finish(self, outcome: str, reason: str) -> None:
         if self.done:
             return
@@ -371,47 +284,9 @@ class Walker(Decisions, Sampling):
         self._close_phase(self._support, None)
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Walker:
-        """A copy for a checkpoint: the log's records and blocks, the model and the terrain are shared."""
-        import copy
-
-        twin = object.__new__(Walker)
-        memo[id(self)] = twin
-        for part in (self.model, self.terrain, self.sensor.terrain):
-            memo.setdefault(id(part), part)
-        _share_immutables(self.map, memo)
-        for name, value in vars(self).items():
-            setattr(twin, name, copy.deepcopy(value, memo))
-        return twin
-
-    def _double_support_time(self) -> float:
-        """Length [s] of the double support: a share of the nominal step period at s_d (§7)."""
-        p = self.params
-        if not p.double_support:
-            return 0.0
-        step_period = 2.0 * p.t_c * math.asinh(p.s_d / 2.0 / (p.t_c * p.v_bar))
-        return p.double_support_fraction * step_period
-
-
-def _share_immutables(obj: object, memo: dict[int, Any]) -> None:
-    """Let a deep copy of ``obj`` share what cannot change: its long lists of immutable records are copied
-    as lists (not item by item), interval sets in its caches are shared (O(1) checkpoints for the browser)."""
-    for value in vars(obj).values():
-        if isinstance(value, list) and value and id(value) not in memo and _immutable(value[0], value[-1]):
-            memo[id(value)] = list(value)
-        elif isinstance(value, dict):
-            for item in value.values():
-                for part in item if isinstance(item, tuple) else (item,):
-                    if isinstance(part, IntervalSet):
-                        memo[id(part)] = part
-
-
-def _immutable(*items: object) -> bool:
-    """True for numbers, tuples of numbers and frozen records (what a copy may share)."""
-    for item in items:
-        frozen = getattr(getattr(type(item), "__dataclass_params__", None), "frozen", False)
-        if not (isinstance(item, float | int) or frozen or (isinstance(item, tuple) and _immutable(*item))):
-            return False
-    return True
+        """A copy for a checkpoint (``checkpoint.py``): the log's records and blocks, the model and the terrain
+        are shared."""
+        return copy_walker(self, memo, shared=(self.model, self.terrain, self.sensor.terrain), maps=self.map)
 
 
 @functools.lru_cache(maxsize=64)
