@@ -323,3 +323,25 @@ def test_the_sample_after_an_event_is_logged_with_the_next_stretch(monkeypatch: 
     n = len(paused.log.frames)
     assert paused.log.frames[-1].t == pytest.approx(on_sample[0]) == paused.t
     assert paused.log.frames[-1] == w.log.frames[n - 1]  # logged after the event, as in the whole walk
+
+
+@pytest.mark.parametrize("hold", [False, True])
+def test_an_anchor_applies_the_whole_transition_table_bit_for_bit(hold: bool) -> None:
+    """The anchor's ticks (the table's body rows on all of z, its reference rows on the reference only, the
+    integral at one tick) are bit for bit the whole table ``closed_loop`` applied to z, in its fixed order."""
+    from meltran_viz import point_mass
+
+    plant = _plant({"mass_error": 0.1, "y_c_error": -0.05}, tick_by_tick=False)
+    full = point_mass.closed_loop(
+        plant.pid.k_p, plant.pid.k_d, plant.pid.k_i, plant.dt, plant.body.mass, plant.body.y_c, plant.t_c, hold
+    )[1]
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        z = (rng.normal(size=5) * [0.05, 0.3, 0.01, 0.05, 0.3]).tolist()
+        want = full[0] * z[0]
+        for i in range(1, 5):
+            want += full[i] * z[i]
+        a = point_mass._Anchor(7, z, hold, plant.motion, plant._table(hold), plant.pid.u_max, plant.dt)
+        assert np.array_equal(a.block[:5], want[:5])
+        assert all(a.integral_after(j) == want[5, j] for j in (0, 1, 200, point_mass._CHUNK - 1))
+        assert np.array_equal(a.block[point_mass._T], np.arange(8, 8 + point_mass._CHUNK) * plant.dt)
