@@ -17,6 +17,7 @@ from .intervals import IntervalSet
 from .lipm import Pattern
 from .log import Decision, WalkLog
 from .planning import Plan, Planner, View, as_floats, call_planner, exchange, referee, safe_stop
+from .records import fast
 from .support import Next, Support
 from .swing_legs import SwingLegs
 from .terrain import Terrain
@@ -94,7 +95,8 @@ class Decisions(SwingLegs):
                 heights[x] = self.map.height_at(x) if scanned_set.contains(x) else None
             return heights[x]
 
-        return View(
+        return fast(
+            View,
             x=sp.x,
             z=sp.z,
             pattern=sp.pattern.value,
@@ -205,7 +207,8 @@ class Decisions(SwingLegs):
         plan: Plan | None = None,
     ) -> None:
         self.log.decisions.append(
-            Decision(
+            fast(
+                Decision,
                 t=self.t,
                 phase=self._support.index,
                 kind=kind,

@@ -15,6 +15,7 @@ from . import lipm
 from .log import Foothold, Phase, Point, WalkLog
 from .params import WalkParams
 from .plant import Motion, Plant
+from .records import fast
 from .referee import landing_problem
 from .robot import MeltranModel
 from .support import Support
@@ -45,7 +46,8 @@ class Exchanges(SwingLegs):
         window = None
         if t_ds > 0 and sp.next is not None:
             window = (sp.next.t_ex - t_ds / 2, sp.next.t_ex + t_ds / 2)
-        return Motion(
+        return fast(
+            Motion,
             support_foot=sp.foot,
             support=(sp.x, sp.z),
             orbit=sp.orbit,
@@ -76,7 +78,8 @@ class Exchanges(SwingLegs):
         orbit = lipm.orbit_through(xb, vb, x_f_new, nxt.exchange.v_f, nxt.t_ex, p.t_c)
         self._close_phase(old, nxt.t_ex)
         z_true = self.terrain.height_at(nxt.x)
-        new = Support(
+        new = fast(
+            Support,
             index=old.index + 1,
             foot="left" if old.foot == "right" else "right",
             x=nxt.x,
@@ -89,19 +92,27 @@ class Exchanges(SwingLegs):
             r=(nxt.x, max(old.z, nxt.z) + p.swing_clearance),
             committed=nxt.committed,
             final=nxt.final,
+            line_out=None,
+            next=None,
+            planned=False,
+            rest_until=None,
+            swing=None,
+            t_plan=0.0,
         )
         new.swing = self._lift(old, new)
         new.r = (new.x, new.swing.apex)
         self._support = new
         self._motion = self._make_motion()
         self.plant.exchange(self._motion)
-        self.log.footholds.append(Foothold(new.index, new.x, new.z, self.t, new.pattern.value, new.foot))
+        foothold = fast(Foothold, index=new.index, x=new.x, z=new.z, t=self.t, pattern=new.pattern.value, foot=new.foot)
+        self.log.footholds.append(foothold)
         self.log.exchanges.append(self.t)
 
     def _close_phase(self, sp: Support, t_end: float | None) -> None:
         nxt = sp.next
         self.log.phases.append(
-            Phase(
+            fast(
+                Phase,
                 index=sp.index,
                 foot=sp.foot,
                 x=sp.x,

@@ -18,6 +18,7 @@ from .controller import AnklePID
 from .controller import Plant as PendulumBody
 from .params import GRAVITY, WalkParams
 from .plant import FALL_TRACKING, BodySample, Fall, Motion, PitchDeflection, Stretch, Trace, first_tick
+from .records import fast
 
 if TYPE_CHECKING:
     from .robot import MeltranModel
@@ -149,7 +150,8 @@ class PointMassPlant:
         k0 = self.k - done
         cols = cols[:, :done]
         t = cols[_T]
-        trace = Trace(motion, t, cols[0], cols[1], cols[2], x_ref=cols[3], v_ref=cols[4])
+        trace = fast(Trace, motion=motion, t=t, x_rel=cols[0], vx=cols[1], u1=cols[2], q=None, v=None, tau=None,
+                     forces=None, x_ref=cols[3], v_ref=cols[4])  # fmt: skip
         fall = None
         if done < n:
             err = float(cols[_ERR, -1])
@@ -160,7 +162,7 @@ class PointMassPlant:
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
         tracking = float(cols[_ERR].max()) if done else None
-        return Stretch(samples, None, trace, fall, tracking)
+        return fast(Stretch, samples=samples, end=None, trace=trace, fall=fall, tracking=tracking)
 
     def push(self, impulse: float) -> None:
         """A horizontal impulse [N s] on the (true) mass, now."""

@@ -14,6 +14,7 @@ from .log import WalkLog
 from .plant import Motion, PitchDeflection, Plant, Stretch, Trace
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
+from .records import fast
 from .robot import MeltranModel
 from .support import Support
 
@@ -73,7 +74,7 @@ class Sampling:
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
         q_sim = None if tr.q is None else tr.q[idx]
-        return Rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q_sim)
+        return fast(Rows, t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q_sim)
 
     def _sample_now(self, defer: bool = True) -> None:
         """The sample of the current tick, after its events (the support may have changed).
@@ -108,7 +109,8 @@ class Sampling:
         """What the log needs of the support phase (made once per phase)."""
         sp, made = self._support, self._phase_row
         if made is None or made[0] is not sp:
-            made = self._phase_row = (sp, RowPhase(sp.index, sp.pattern.value, sp.foot, (sp.x, sp.z)))
+            row = fast(RowPhase, index=sp.index, pattern=sp.pattern.value, foot=sp.foot, believed=(sp.x, sp.z))
+            made = self._phase_row = (sp, row)
         return made[1]
 
 
