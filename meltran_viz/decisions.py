@@ -17,10 +17,13 @@ from .intervals import IntervalSet
 from .lipm import Pattern
 from .log import Decision, WalkLog
 from .planning import Plan, Planner, View, as_floats, call_planner, exchange, referee, safe_stop
-from .records import fast
+from .records import maker
 from .support import Next, Support
 from .swing_legs import SwingLegs
 from .terrain import Terrain
+
+_new_view = maker(View)  # View(...) without the frozen __init__ (records.py)
+_new_decision = maker(Decision)  # Decision(...) without the frozen __init__ (records.py)
 
 
 class Decisions(SwingLegs):
@@ -95,8 +98,7 @@ class Decisions(SwingLegs):
                 heights[x] = self.map.height_at(x) if scanned_set.contains(x) else None
             return heights[x]
 
-        return fast(
-            View,
+        return _new_view(
             x=sp.x,
             z=sp.z,
             pattern=sp.pattern.value,
@@ -207,8 +209,7 @@ class Decisions(SwingLegs):
         plan: Plan | None = None,
     ) -> None:
         self.log.decisions.append(
-            fast(
-                Decision,
+            _new_decision(
                 t=self.t,
                 phase=self._support.index,
                 kind=kind,

@@ -15,12 +15,17 @@ from . import lipm
 from .log import Foothold, Phase, Point, WalkLog
 from .params import WalkParams
 from .plant import Motion, Plant
-from .records import fast
+from .records import maker
 from .referee import landing_problem
 from .robot import MeltranModel
 from .support import Support
 from .swing_legs import SwingLegs
 from .terrain import Terrain
+
+_new_motion = maker(Motion)  # Motion(...) without the frozen __init__ (records.py)
+_new_phase = maker(Phase)  # Phase(...) without the frozen __init__ (records.py)
+_new_support = maker(Support)  # Support(...) without the frozen __init__ (records.py)
+_new_foothold = maker(Foothold)  # Foothold(...) without the frozen __init__ (records.py)
 
 
 class Exchanges(SwingLegs):
@@ -46,8 +51,7 @@ class Exchanges(SwingLegs):
         window = None
         if t_ds > 0 and sp.next is not None:
             window = (sp.next.t_ex - t_ds / 2, sp.next.t_ex + t_ds / 2)
-        return fast(
-            Motion,
+        return _new_motion(
             support_foot=sp.foot,
             support=(sp.x, sp.z),
             orbit=sp.orbit,
@@ -78,8 +82,7 @@ class Exchanges(SwingLegs):
         orbit = lipm.orbit_through(xb, vb, x_f_new, nxt.exchange.v_f, nxt.t_ex, p.t_c)
         self._close_phase(old, nxt.t_ex)
         z_true = self.terrain.height_at(nxt.x)
-        new = fast(
-            Support,
+        new = _new_support(
             index=old.index + 1,
             foot="left" if old.foot == "right" else "right",
             x=nxt.x,
@@ -104,15 +107,14 @@ class Exchanges(SwingLegs):
         self._support = new
         self._motion = self._make_motion()
         self.plant.exchange(self._motion)
-        foothold = fast(Foothold, index=new.index, x=new.x, z=new.z, t=self.t, pattern=new.pattern.value, foot=new.foot)
+        foothold = _new_foothold(index=new.index, x=new.x, z=new.z, t=self.t, pattern=new.pattern.value, foot=new.foot)
         self.log.footholds.append(foothold)
         self.log.exchanges.append(self.t)
 
     def _close_phase(self, sp: Support, t_end: float | None) -> None:
         nxt = sp.next
         self.log.phases.append(
-            fast(
-                Phase,
+            _new_phase(
                 index=sp.index,
                 foot=sp.foot,
                 x=sp.x,

@@ -182,8 +182,9 @@ def _call_inline(planner: Planner, name: str, view: View, time_limit: float) -> 
         plan = planner(view)
     except Exception as err:  # noqa: BLE001 - reported as a worker's error would be
         raise PlannerError(name, f"raised {type(err).__name__}: {err}") from None
-    if time.thread_time() - cpu >= time_limit or time.monotonic() - wall >= WAIT_FACTOR * time_limit:
-        raise _too_long(name, view, time_limit)
+    waited = time.monotonic() - wall  # [s] a thread's CPU time never exceeds the time that passed: ask for it
+    if waited >= time_limit and (time.thread_time() - cpu >= time_limit or waited >= WAIT_FACTOR * time_limit):
+        raise _too_long(name, view, time_limit)  # only when that much has passed (a system call)
     return _checked(plan, name)
 
 

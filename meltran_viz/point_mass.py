@@ -18,10 +18,13 @@ from .controller import AnklePID
 from .controller import Plant as PendulumBody
 from .params import GRAVITY, WalkParams
 from .plant import FALL_TRACKING, BodySample, Fall, Motion, PitchDeflection, Stretch, Trace, first_tick
-from .records import fast
+from .records import maker
 
 if TYPE_CHECKING:
     from .robot import MeltranModel
+
+_new_trace = maker(Trace)  # Trace(...) without the frozen __init__ (records.py)
+_new_stretch = maker(Stretch)  # Stretch(...) without the frozen __init__ (records.py)
 
 
 def _apply(table: np.ndarray, z: list[float], out: np.ndarray) -> None:
@@ -150,8 +153,9 @@ class PointMassPlant:
         k0 = self.k - done
         cols = cols[:, :done]
         t = cols[_T]
-        trace = fast(Trace, motion=motion, t=t, x_rel=cols[0], vx=cols[1], u1=cols[2], q=None, v=None, tau=None,
-                     forces=None, x_ref=cols[3], v_ref=cols[4])  # fmt: skip
+        x_rel, vx, u1, x_ref, v_ref = cols[0], cols[1], cols[2], cols[3], cols[4]
+        trace = _new_trace(motion=motion, t=t, x_rel=x_rel, vx=vx, u1=u1, x_ref=x_ref, v_ref=v_ref, q=None, v=None,
+                           tau=None, forces=None)  # fmt: skip
         fall = None
         if done < n:
             err = float(cols[_ERR, -1])
@@ -162,7 +166,7 @@ class PointMassPlant:
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
         tracking = float(cols[_ERR].max()) if done else None
-        return fast(Stretch, samples=samples, end=None, trace=trace, fall=fall, tracking=tracking)
+        return _new_stretch(samples=samples, end=None, trace=trace, fall=fall, tracking=tracking)
 
     def push(self, impulse: float) -> None:
         """A horizontal impulse [N s] on the (true) mass, now."""

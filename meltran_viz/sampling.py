@@ -14,9 +14,12 @@ from .log import WalkLog
 from .plant import Motion, PitchDeflection, Plant, Stretch, Trace
 from .recorder import Phase as RowPhase
 from .recorder import Recorder, Rows
-from .records import fast
+from .records import maker
 from .robot import MeltranModel
 from .support import Support
+
+_new_rows = maker(Rows)  # Rows(...) without the frozen __init__ (records.py)
+_new_row_phase = maker(RowPhase)  # RowPhase(...) without the frozen __init__ (records.py)
 
 
 class Sampling:
@@ -74,7 +77,7 @@ class Sampling:
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
         q_sim = None if tr.q is None else tr.q[idx]
-        return fast(Rows, t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q_sim)
+        return _new_rows(t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q_sim)
 
     def _sample_now(self, defer: bool = True) -> None:
         """The sample of the current tick, after its events (the support may have changed).
@@ -109,7 +112,7 @@ class Sampling:
         """What the log needs of the support phase (made once per phase)."""
         sp, made = self._support, self._phase_row
         if made is None or made[0] is not sp:
-            row = fast(RowPhase, index=sp.index, pattern=sp.pattern.value, foot=sp.foot, believed=(sp.x, sp.z))
+            row = _new_row_phase(index=sp.index, pattern=sp.pattern.value, foot=sp.foot, believed=(sp.x, sp.z))
             made = self._phase_row = (sp, row)
         return made[1]
 

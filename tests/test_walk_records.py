@@ -1,4 +1,4 @@
-"""records.fast: the event loop's records built without the frozen __init__ are the records __init__ builds."""
+"""records.maker: the event loop's records built without the frozen __init__ are the records __init__ builds."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from meltran_viz.log import Decision, Foothold, Phase
 from meltran_viz.planning import Plan
 from meltran_viz.plant import Motion, Stretch, Trace
 from meltran_viz.recorder import Rows
-from meltran_viz.records import fast
+from meltran_viz.records import maker
 from meltran_viz.support import Support
 
 LINE = ConstraintLine((0.0, 0.25), (0.1, 0.26))
@@ -103,10 +103,10 @@ CASES = [
 
 
 @pytest.mark.parametrize(("cls", "fields"), CASES, ids=[c.__name__ for c, _ in CASES])
-def test_fast_builds_the_record_init_builds(cls: type, fields: dict[str, object]) -> None:
-    """fast(cls, **fields) holds the same fields as cls(**fields), compares equal to it, copies alike and
+def test_maker_builds_the_record_init_builds(cls: type, fields: dict[str, object]) -> None:
+    """maker(cls)(**fields) holds the same fields as cls(**fields), compares equal to it, copies alike and
     stays as frozen as the class is."""
-    made, slow = fast(cls, **fields), cls(**fields)
+    made, slow = maker(cls)(**fields), cls(**fields)
     assert type(made) is cls and vars(made).keys() == vars(slow).keys()
     assert all(getattr(made, k) is getattr(slow, k) for k in fields)
     if cls not in (Trace, Rows):  # (arrays do not compare to one bool)
@@ -116,14 +116,16 @@ def test_fast_builds_the_record_init_builds(cls: type, fields: dict[str, object]
             made.t_mid = 0.0  # type: ignore[attr-defined]
 
 
-def test_fast_refuses_missing_or_misspelt_fields_and_post_init() -> None:
+def test_maker_refuses_missing_or_misspelt_fields_and_post_init() -> None:
     """A field left out or misspelt is a TypeError naming it (never a silent class default); a class that
-    checks itself in __post_init__ is built by its __init__."""
+    checks itself in __post_init__ (or is no dataclass) is built by its own __init__."""
     fields = dict(CASES[4][1])
     del fields["foot"]
     with pytest.raises(TypeError, match="foot"):
-        fast(Foothold, **fields)
+        maker(Foothold)(**fields)
     with pytest.raises(TypeError, match="feet"):
-        fast(Foothold, **fields, feet="left")
-    with pytest.raises(TypeError, match="__post_init__"):
-        fast(Plan, kind="walk", p1=0.1, p2=0.2, reason="", s1=(), s2=())
+        maker(Foothold)(**fields, feet="left")
+    with pytest.raises(TypeError, match="build it with"):
+        maker(Plan)
+    with pytest.raises(TypeError, match="build it with"):
+        maker(dict)
