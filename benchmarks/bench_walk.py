@@ -90,6 +90,24 @@ def rates(courses: dict[str, Terrain], repeats: int) -> dict[str, tuple[list[flo
     return out
 
 
+def growth(short: Terrain, long_: Terrain, repeats: int) -> float:
+    """The cost per simulated second of ``long_`` over that of ``short`` (medians), from interleaved walks (one
+    of each per repeat, so that a machine whose load drifts weighs on both alike); prints both and each pair's
+    ratio."""
+    costs: dict[str, list[float]] = {"10 m": [], "80 m": []}
+    for _ in range(repeats):
+        for name, terrain in (("10 m", short), ("80 m", long_)):
+            sim, cpu, _, _ = _walk(terrain)
+            costs[name].append(cpu / sim)
+    for name, values in costs.items():
+        spread = _spread([c * 1e3 for c in values])
+        print(f"{name} course: {statistics.median(values) * 1e3:.3f} ms CPU per simulated s ({spread} us/ms)")
+    ratio = statistics.median(costs["80 m"]) / statistics.median(costs["10 m"])
+    pairs = sorted(b / a for a, b in zip(costs["10 m"], costs["80 m"], strict=True))
+    print(f"cost per simulated second, 80 m / 10 m: {ratio:.2f} (pair by pair {pairs[0]:.2f} to {pairs[-1]:.2f})")
+    return ratio
+
+
 def memory_per_second(terrain: Terrain) -> float:
     """[B per simulated s] peak traced memory of one walk (its log included)."""
     gc.collect()
@@ -209,17 +227,7 @@ def main() -> int:
     if cpu100 > MAX_100M_CPU:
         failures.append(f"100 m course took {cpu100:.2f} s CPU > {MAX_100M_CPU} s")
     short, long_ = course(10.0), course(80.0)
-    per = {}
-    for name, terrain in (("10 m", short), ("80 m", long_)):
-        costs = []
-        for _ in range(args.repeats):
-            sim, cpu, _, _ = _walk(terrain)
-            costs.append(cpu / sim)
-        per[name] = statistics.median(costs)
-        spread = _spread([c * 1e3 for c in costs])
-        print(f"{name} course: {per[name] * 1e3:.3f} ms CPU per simulated s ({spread} us/ms)")
-    ratio = per["80 m"] / per["10 m"]
-    print(f"cost per simulated second, 80 m / 10 m: {ratio:.2f}")
+    ratio = growth(short, long_, args.repeats)
     if ratio > MAX_RATIO:
         failures.append(f"cost per simulated second grows: 80 m / 10 m = {ratio:.2f} > {MAX_RATIO}")
     mem = {name: memory_per_second(t) for name, t in (("10 m", short), ("80 m", long_))}
