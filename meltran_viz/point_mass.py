@@ -298,6 +298,9 @@ class _Table:
         self.reference = np.ascontiguousarray(full[3:, 3:5])  # (2, 2, _CHUNK)
         self.integral = np.ascontiguousarray(full[:, 5].T)  # (_CHUNK, 5)
 
+    def __deepcopy__(self, memo: dict[int, object]) -> _Table:
+        return self  # never changed: a checkpoint shares it (~100 KB)
+
 
 _EXTENDING = threading.Lock()  # an anchor a checkpoint shares is extended by one walker at a time
 
