@@ -10,7 +10,6 @@ from __future__ import annotations
 import bisect
 import functools
 import math
-import threading
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -256,10 +255,9 @@ class PointMassPlant:
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
             z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt, m)
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
-        a.ensure(end)
         saturated = _first_from(a.over, o)
         if saturated < end:
             end = saturated
@@ -302,9 +300,6 @@ class _Table:
         return self  # never changed: a checkpoint shares it (~100 KB)
 
 
-_EXTENDING = threading.Lock()  # an anchor a checkpoint shares is extended by one walker at a time
-
-
 def _first_from(ticks: list[int], o: int) -> int:
     """The first of the sorted ``ticks`` at or after o (_CHUNK if none)."""
     if not ticks:
@@ -314,51 +309,28 @@ def _first_from(ticks: list[int], o: int) -> int:
 
 
 class _Anchor:
-    """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it (``closed_loop``'s
-    table): every stretch that follows the same reference reads its ticks from here.
+    """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
+    (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
 
-    The ticks are computed as far as asked for (``ensure``), in pieces: the first stretch of a phase is about
-    half of it, so 2.5 times its length (a few stretches ask for more, a piece then); each tick's numbers are
-    the same whatever the pieces (element by element products and sums)."""
-
-    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "table", "u_max", "dt", "have")
+    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral")
 
     def __init__(
-        self, k: int, z: list[float], hold: bool, motion: Motion, table: _Table, u_max: float, dt: float, need: int
+        self, k: int, z: list[float], hold: bool, motion: Motion, table: _Table, u_max: float, dt: float
     ) -> None:
-        self.k, self.hold, self.motion, self.z, self.table, self.u_max, self.dt = k, hold, motion, z, table, u_max, dt
+        self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
         # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
-        self.block = np.empty((_ROWS, _CHUNK))
-        self.have = 0  # [-] ticks computed
-        self.over: list[int] = []  # ticks (from the anchor) where the torque saturates, of those computed
-        self.lost: list[int] = []  # ... where the CoM is lost
-        self._compute(min(_CHUNK, int(2.5 * need) + 16))
-
-    def ensure(self, end: int) -> None:
-        """Ticks up to ``end`` (< _CHUNK) computed; a checkpoint's copy may share this anchor (same numbers)."""
-        if end > self.have:
-            with _EXTENDING:
-                if end > self.have:
-                    self._compute(min(_CHUNK, max(end, 2 * self.have)))
-
-    def _compute(self, hi: int) -> None:
-        lo, z, table = self.have, self.z, self.table
-        block = self.block[:, lo:hi]
-        _apply(table.body[:, :, lo:hi], z, block[:3])
-        _apply(table.reference[:, :, lo:hi], z[3:], block[3:5])
+        self.block = block = np.empty((_ROWS, _CHUNK))
+        _apply(table.body, z, block[:3])
+        _apply(table.reference, z[3:], block[3:5])
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
-        k = self.k + 1
-        np.multiply(np.arange(k + lo, k + hi), self.dt, out=block[_T])  # [s] as the servo loop's k dt
+        np.multiply(np.arange(k + 1, k + 1 + _CHUNK), dt, out=block[_T])  # [s] as the servo loop's k dt
         u = np.abs(block[2])
-        if u.max() > self.u_max:
-            self.over = self.over + (np.flatnonzero(u > self.u_max) + lo).tolist()
-        if err.max() > FALL_TRACKING:
-            self.lost = self.lost + (np.flatnonzero(err > FALL_TRACKING) + lo).tolist()
-        self.have = hi
+        self.over: list[int] = np.flatnonzero(u > u_max).tolist() if u.max() > u_max else []  # torque saturates
+        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if err.max() > FALL_TRACKING else []
 
     def integral_after(self, j: int) -> float:
         """[m s] the PID's integral after the j-th tick from the anchor."""
-        return _dot(self.table.integral[j].tolist(), self.z)
+        return _dot(self.integral[j].tolist(), self.z)
 
     def follows(self, motion: Motion) -> bool:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""
@@ -368,4 +340,4 @@ class _Anchor:
         )
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Anchor:
-        return self  # its ticks never change once computed: a checkpoint shares it
+        return self  # never changed once made: a checkpoint shares it

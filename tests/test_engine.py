@@ -341,10 +341,7 @@ def test_an_anchor_applies_the_whole_transition_table_bit_for_bit(hold: bool) ->
         want = full[0] * z[0]
         for i in range(1, 5):
             want += full[i] * z[i]
-        a = point_mass._Anchor(7, z, hold, plant.motion, plant._table(hold), plant.pid.u_max, plant.dt, 40)
-        assert a.have < point_mass._CHUNK  # computed as far as asked for (2.5 times), then in pieces
-        a.ensure(a.have + 1)
-        a.ensure(point_mass._CHUNK)
+        a = point_mass._Anchor(7, z, hold, plant.motion, plant._table(hold), plant.pid.u_max, plant.dt)
         assert np.array_equal(a.block[:5], want[:5])
         assert all(a.integral_after(j) == want[5, j] for j in (0, 1, 200, point_mass._CHUNK - 1))
         assert np.array_equal(a.block[point_mass._T], np.arange(8, 8 + point_mass._CHUNK) * plant.dt)
