@@ -15,6 +15,7 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
+from .map_equations import step_indicator_of
 from .map_parts import NOISE_EVERY, PAD, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
 if TYPE_CHECKING:
@@ -101,7 +102,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     z = zs[i]  # the first reading's own tests first: they end most runs that do not start
     if not (abs(x - px) <= gm._holes.sure and x >= s and abs(z - z1) <= bounds[1]):
         return i, [], []
-    if not abs((z + z1 - z2 - z3) / 4.0) <= bounds[0]:
+    if not abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]:
         return i, [], []
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
@@ -122,7 +123,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         x, z = xs[j], zs[j]
         if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
             break
-        dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as step_indicator
+        dy = step_indicator_of(z, z1, z2, z3)  # eq (11)
         if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump):
             break
         if watched and any(a <= x <= b for a, b in watched):

@@ -1,14 +1,24 @@
 """The map's equations (§5): the detection point (eqs 7-8), the absolute point (eqs 9-10), the step
-indicator (eq 11) and the landing-inhibited area (eq 12), as pure functions of floats [m], [rad]."""
+indicator (eq 11) and the landing-inhibited area (eq 12), as pure functions [m], [rad].
+
+Each equation is written here once; the running code (``recorder.Recorder._sense``, ``map_batch``,
+``GroundMap``) calls these. Eqs (7)-(10) take floats or numpy arrays alike (one reading, or every row
+of a stretch at once): the same operations in the same order, so the same bits.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TypeVar
+
+import numpy as np
 
 from .errors import ParameterError
 
+Num = TypeVar("Num", float, np.ndarray)  # one value [m], [rad], or an array (n,) of them
 
-def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: float, s_y: float) -> tuple[float, float]:
+
+def detection_point(x_h: Num, y_h: Num, y_sens: Num, theta: Num, s_x: float, s_y: float) -> tuple[Num, Num]:
     """The detection point (x, y) [m] relative to the current foothold P_n, eqs (7)-(8).
 
     x = x_h + S_x - (S_y + y_sens) theta and y = y_h - y_sens - S_y - S_x theta,
@@ -21,16 +31,21 @@ def detection_point(x_h: float, y_h: float, y_sens: float, theta: float, s_x: fl
     return (x, y)
 
 
-def absolute_point(foothold: tuple[float, float], rel: tuple[float, float]) -> tuple[float, float]:
+def absolute_point(foothold: tuple[float, float], rel: tuple[Num, Num]) -> tuple[Num, Num]:
     """The absolute point (0x_p, 0y_p) [m], eqs (9)-(10): foothold (0x_n, 0y_n) plus (nx_p, ny_p)."""
     return (foothold[0] + rel[0], foothold[1] + rel[1])
 
 
 def step_indicator(y: Sequence[float]) -> float:
-    """Eq (11) on the last four heights [m]: dy = (y[i] + y[i-1] - y[i-2] - y[i-3]) / 4."""
+    """Eq (11) on the last four heights [m] of ``y`` (``step_indicator_of`` on them)."""
     if len(y) < 4:
         raise ParameterError("step_indicator.y", f"eq (11) needs at least 4 heights, got {len(y)}")
-    return (y[-1] + y[-2] - y[-3] - y[-4]) / 4.0
+    return step_indicator_of(y[-1], y[-2], y[-3], y[-4])
+
+
+def step_indicator_of(y_i: float, y_i1: float, y_i2: float, y_i3: float) -> float:
+    """Eq (11): dy = (y[i] + y[i-1] - y[i-2] - y[i-3]) / 4 [m], newest height first."""
+    return (y_i + y_i1 - y_i2 - y_i3) / 4.0
 
 
 def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
@@ -39,5 +54,5 @@ def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
 
 
 def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
-    """The hull (lo - r, hi + r) [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
-    return (lo - r, hi + r)
+    """The hull [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
+    return (inhibited_area(lo, r)[0], inhibited_area(hi, r)[1])

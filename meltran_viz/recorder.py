@@ -24,6 +24,7 @@ import numpy as np
 from .errors import UnreachableError
 from .ground_map import GroundMap, Run
 from .log import FrameBlock, Frontier, Interval, MapSnapshot, WalkLog
+from .map_equations import absolute_point, detection_point
 from .plant import Motion
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
@@ -300,8 +301,7 @@ class Recorder:
         y = self.sensor.read_many(origins, downs)
         theta = rows.pitch if self.pitch_correction else np.zeros(len(y))
         x_h, y_h = rows.hip[:, 0] - fx, rows.hip[:, 1] - fz
-        x_p = fx + (x_h + s_x - (s_y + y) * theta)  # eqs (7)-(10), as detection_point and absolute_point
-        z_p = fz + (y_h - y - s_y - s_x * theta)
+        x_p, z_p = absolute_point(phase.believed, detection_point(x_h, y_h, y, theta, s_x, s_y))  # eqs (7)-(10)
         hits = origins + y[:, None] * downs
         if not maps.exact:
             ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)

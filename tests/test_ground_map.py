@@ -22,10 +22,12 @@ from meltran_viz.ground_map import (
     absolute_point,
     detection_point,
     inhibited_area,
+    inhibited_band,
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
 from meltran_viz.log import Profile, ProfileSample, WalkLog
+from meltran_viz.map_equations import step_indicator_of
 from meltran_viz.map_points import SortedPoints
 from meltran_viz.params import MAX_BRIDGE_GAP, WalkParams
 from meltran_viz.recorder import MapLog
@@ -76,8 +78,30 @@ def test_step_indicator_eq_11() -> None:
 
 
 def test_inhibited_area_eq_12() -> None:
-    """Eq (12): a step at 0.40 m with d = 0.04 m inhibits (0.36, 0.44)."""
+    """Eq (12): a step at 0.40 m with d = 0.04 m inhibits (0.36, 0.44); a step bracketed by samples at 0.39 and
+    0.41 m inhibits the hull of their two areas, (0.35, 0.45)."""
     assert inhibited_area(0.40, 0.04) == pytest.approx((0.36, 0.44))
+    assert inhibited_band(0.39, 0.41, 0.04) == pytest.approx((0.35, 0.45))
+
+
+_REAL = st.floats(-1.0, 1.0, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(_REAL, _REAL, _REAL, _REAL), min_size=1, max_size=8), _REAL, _REAL)
+def test_eqs_7_10_on_arrays_equal_each_reading_bit_for_bit(rows: list[tuple[float, ...]], fx: float, fz: float) -> None:
+    """Eqs (7)-(10) on numpy arrays (the recorder's path, every row of a stretch at once) give, element by
+    element, exactly the floats the one-reading form gives."""
+    x_h, y_h, y, theta = (np.array(column) for column in zip(*rows, strict=True))
+    xs, zs = absolute_point((fx, fz), detection_point(x_h, y_h, y, theta, S_X, S_Y))
+    for k, row in enumerate(rows):
+        assert (xs[k], zs[k]) == absolute_point((fx, fz), detection_point(*row, S_X, S_Y))
+
+
+@given(st.lists(_REAL, min_size=4, max_size=8))
+def test_step_indicator_is_its_four_height_form(y: list[float]) -> None:
+    """Eq (11) on a list is, bit for bit, the four-height form the batch path calls on its newest heights."""
+    assert step_indicator(y) == step_indicator_of(y[-1], y[-2], y[-3], y[-4])
 
 
 # -- the map on hand-made samples --------------------------------------------------------------------
