@@ -103,8 +103,3 @@ class Chunked(Sequence[T], Generic[T]):
         twin = self.copy()
         memo[id(self)] = twin
         return twin
-
-
-def shared_copy(items: Sequence[T]) -> Sequence[T]:
-    """A copy of a log's list of immutable records: O(1) for ``Chunked``, flat (in C) for a plain list."""
-    return items.copy() if isinstance(items, Chunked) else list(items)

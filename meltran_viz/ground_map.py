@@ -309,7 +309,8 @@ class GroundMap:
     def _bands(self, lo: float, hi: float) -> IntervalSet:
         """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""
         r = self._r
-        pending = [(a - r, b + r) for a, b in self._steps.pending if a - r <= hi and b + r >= lo]
+        areas = (inhibited_band(a, b, r) for a, b in self._steps.pending)
+        pending = [(a, b) for a, b in areas if a <= hi and b >= lo]
         confirmed = self._inhibited.overlapping(lo, hi)  # sorted, disjoint and apart already (``Cover``)
         if not pending:
             return IntervalSet._normalised(tuple(confirmed))
@@ -399,7 +400,7 @@ class GroundMap:
 
         Only for a last step when M leaves no foothold (built in full, O(n)).
         """
-        bands = IntervalSet((lo - self.d, hi + self.d) for lo, hi in self.detections)
+        bands = IntervalSet(inhibited_band(lo, hi, self.d) for lo, hi in self.detections)
         return self.scanned().erode(self.d) - bands
 
     def height_at(self, x: float) -> float | None:

@@ -21,6 +21,10 @@ from .map_parts import NOISE_EVERY, PAD, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 if TYPE_CHECKING:
     from .ground_map import GroundMap
 
+# A run's |dy| stays within PROPOSE_LEVEL of eq (11)'s threshold (``quiet_bounds``), so none of its samples
+# flags a step (``take_run``) only while that level is below 1.
+assert PROPOSE_LEVEL < 1.0, "map_batch.take_run flags no step in a run: it needs PROPOSE_LEVEL < 1"
+
 
 class Run(NamedTuple):
     """Readings the map took in at once (``GroundMap.add_readings``): echoes on the growing scan frontier only."""
@@ -202,9 +206,7 @@ def take_run(
         gm._probe = None
     gm.noise.add_many(diffs[done:])
     gm._steps.sigma = gm.noise.sigma
-    threshold = gm.step_threshold
-    quiet = PROPOSE_LEVEL < 1.0  # a run's |dy| stays within PROPOSE_LEVEL of the threshold: no step flagged
-    gm.profile.extend(ts, xl, zl, dy, [False] * n if quiet else [abs(d) > threshold for d in dy])
+    gm.profile.extend(ts, xl, zl, dy, [False] * n)  # |dy| <= PROPOSE_LEVEL * threshold: no step flagged
     if gm._points.insert_many(xl, zl):
         gm._points.freeze(gm._frozen_below(ends[-1]))
     if grew and gm._moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives
