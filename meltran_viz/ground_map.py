@@ -145,9 +145,6 @@ class GroundMap:
         self._points = SortedPoints()  # the profile sorted by x, for height_at and the step judge
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
-        self._moves = False  # whether M's end follows the scan frontier in the run ``map_batch.run_end`` found
-        self._run_diffs: list[float] = []  # [m] that run's height differences of consecutive echoes
-        self._probe: tuple[NoiseGauge, int] | None = None  # and the noise gauge after its last re-estimate in it
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 

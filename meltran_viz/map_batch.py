@@ -35,6 +35,22 @@ class Run(NamedTuple):
     land_end: list[float] | None  # [m] the end of M's last interval after each reading; None: M did not change
 
 
+class RunPlan(NamedTuple):
+    """What ``run_end`` found of the readings i..end-1 that may go at once, for ``take_run``."""
+
+    end: int  # [-] the index after the run's last reading (= i: no run)
+    ends: list[float]  # [m] the end of the scanned frontier after each reading
+    dy: list[float]  # [m] eq (11) at each reading
+    moves: bool  # whether M's last interval follows the frontier (``frontier_limit``)
+    diffs: list[float]  # [m] the height differences of consecutive echoes over the run
+    probe: tuple[NoiseGauge, int] | None  # the noise gauge after the run's first m diffs, and m (re-estimated)
+
+
+def _no_run(i: int) -> RunPlan:
+    """No run from reading i."""
+    return RunPlan(i, [], [], False, [], None)
+
+
 class ReadingObserver(Protocol):
     """What follows the map's readings (the recorder's map log)."""
 
@@ -68,9 +84,10 @@ def add_readings(
     n = len(ts)
     i = 0
     while i < n:
-        j, ends, dy = run_end(gm, i, xs, zs)
-        if j > i and (observer is None or observer.can_run(min(xs[i:j]), gm._moves)):
-            run = take_run(gm, list(ts[i:j]), xs[i:j], zs[i:j], dy, ends)
+        plan = run_end(gm, i, xs, zs)
+        j = plan.end
+        if j > i and (observer is None or observer.can_run(min(xs[i:j]), plan.moves)):
+            run = take_run(gm, list(ts[i:j]), xs[i:j], zs[i:j], plan)
             if observer is not None:
                 observer.run(run)
             i = j
@@ -90,31 +107,29 @@ def quiet_bounds(gm: GroundMap, noise: NoiseGauge | None = None) -> tuple[float,
     return floor, 2.0 * gm.step_threshold
 
 
-def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> tuple[int, list[float], list[float]]:
-    """(end j of the run of readings i..j-1 that may go at once from the map's state now, the scanned
-    frontier's end after each, eq 11's dy at each); j = i: none. Sets ``_moves`` (M's end follows the
-    frontier)."""
+def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> RunPlan:
+    """The run of readings i..j-1 that may go at once from the map's state now (``RunPlan``; end = i: none)."""
     x, cz = xs[i], gm._chain_z
     if gm._holes.run or len(cz) < 3 or x != x:
-        return i, [], []
+        return _no_run(i)
     frontier, px = gm._scanned.last(), gm._chain_x[-1]
     bounds = quiet_bounds(gm)
     if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
-        return i, [], []
+        return _no_run(i)
     s, e = frontier
     z3, z2, z1 = cz[-3:]
     z = zs[i]  # the first reading's own tests first: they end most runs that do not start
     if not (abs(x - px) <= gm._holes.sure and x >= s and abs(z - z1) <= bounds[1]):
-        return i, [], []
+        return _no_run(i)
     if not abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]:
-        return i, [], []
+        return _no_run(i)
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
     if not patience and any(a <= x <= b for a, b in watched):
-        return i, [], []
-    limit = frontier_limit(gm, s, e)
+        return _no_run(i)
+    limit, moves = frontier_limit(gm, s, e)
     if limit is None:
-        return i, [], []
+        return _no_run(i)
     top_dy, top_jump = bounds
     r, sure = gm._r, gm._holes.sure
     ends: list[float] = []
@@ -147,25 +162,24 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         diffs.append(z - z1)
         z3, z2, z1, px = z2, z1, z, x
         j += 1
-    gm._run_diffs, gm._probe = diffs, probe
-    return j, ends, dys
+    return RunPlan(j, ends, dys, moves, diffs, probe)
 
 
-def frontier_limit(gm: GroundMap, s: float, e: float) -> float | None:
-    """How far [m] M's end may follow the frontier (scanned up to e, from s) before a band changes how.
+def frontier_limit(gm: GroundMap, s: float, e: float) -> tuple[float | None, bool]:
+    """(how far [m] M's end may follow the frontier, scanned up to e from s, before a band changes how;
+    whether it moves).
 
-    Sets ``_moves``: True if M's last interval ends at e - d - margin (it grows with the frontier
-    until the next band starts), False if M has nothing there (it stays so until the ground past the
-    bands over the frontier); None if neither holds.
+    Moves: M's last interval ends at e - d - margin (it grows with the frontier until the next band
+    starts). Else M has nothing there (it stays so until the ground past the bands over the frontier);
+    the limit None if neither holds.
     """
     r, m = gm._r, gm._m
     c0 = e - r
     bands = gm._bands(min(c0, s + r) - PAD, math.inf).intervals if banded(gm, c0) else ()
-    gm._moves = bool(m) and m[-1][1] == c0 and m[-1][0] <= c0
-    if gm._moves:
-        return min((p for p, _ in bands if p >= c0), default=math.inf)
+    if m and m[-1][1] == c0 and m[-1][0] <= c0:
+        return min((p for p, _ in bands if p >= c0), default=math.inf), True
     if m and m[-1][1] > c0:
-        return None
+        return None, False
     x = max(s + r, c0)
     for p, q in bands:
         if q <= x:
@@ -174,7 +188,7 @@ def frontier_limit(gm: GroundMap, s: float, e: float) -> float | None:
             x = q
         else:
             break
-    return x if x > c0 else None
+    return (x if x > c0 else None), False
 
 
 def banded(gm: GroundMap, lo: float) -> bool:
@@ -182,18 +196,16 @@ def banded(gm: GroundMap, lo: float) -> bool:
     return bool(gm._steps.pending) or gm._inhibited.meets(lo, math.inf)
 
 
-def take_run(
-    gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], dy: list[float], ends: list[float]
-) -> Run:
-    """Take in readings ``run_end`` found plain, at once (as ``add_echo`` one by one): the chain, the hole
+def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], plan: RunPlan) -> Run:
+    """Take in readings ``run_end`` found plain (``plan``), at once (as ``add_echo`` one by one): the chain, the hole
     rule's count, the noise gauge, the profile's columns and the sorted points; the scanned ground grows to
     the run's frontier, and M's last interval with it where ``frontier_limit`` found it follows the frontier
     (M changes nowhere else: the local refresh ``add_echo`` does would give the same)."""
     n, r = len(ts), gm._r
     cx, cz = gm._chain_x, gm._chain_z
     xl, zl = list(xs), list(zs)
+    ends, dy, moves = plan.ends, plan.dy, plan.moves
     a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
-    diffs = gm._run_diffs  # the run's height differences of consecutive echoes, from ``run_end``
     gm._holes.sure_echoes(n)
     grew = gm._scanned.add(a, b)
     cx.extend(xl)
@@ -201,18 +213,17 @@ def take_run(
     if len(cx) > 2 * WIDE_HALF:
         del cx[: len(cx) - 2 * WIDE_HALF], cz[: len(cz) - 2 * WIDE_HALF]
     done = 0
-    if gm._probe is not None:  # the gauge ``run_end`` already took through the re-estimates: the rest
-        gm.noise, done = gm._probe
-        gm._probe = None
-    gm.noise.add_many(diffs[done:])
+    if plan.probe is not None:  # the gauge ``run_end`` already took through the re-estimates: the rest
+        gm.noise, done = plan.probe
+    gm.noise.add_many(plan.diffs[done:])
     gm._steps.sigma = gm.noise.sigma
     gm.profile.extend(ts, xl, zl, dy, [False] * n)  # |dy| <= PROPOSE_LEVEL * threshold: no step flagged
     if gm._points.insert_many(xl, zl):
         gm._points.freeze(gm._frozen_below(ends[-1]))
-    if grew and gm._moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives
+    if grew and moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives
         m = gm._m
         m[-1] = (m[-1][0], b - r)
         gm.landing_changes += 1
     # else M has nothing there and the run's ground stays inside bands (``frontier_limit``): M is as it was
-    land = [e - r for e in ends] if gm._moves and grew else None
+    land = [e - r for e in ends] if moves and grew else None
     return Run(ts, xl, ends, land)

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from .ground_map import GroundMap
 
-_FLAT = frozenset(("_m", "detections", "_chain_x", "_chain_z", "_run_diffs"))  # lists of floats or intervals
+_FLAT = frozenset(("_m", "detections", "_chain_x", "_chain_z"))  # lists of floats or intervals
 
 
 def copy_map(gm: GroundMap, memo: dict[int, Any]) -> GroundMap:
@@ -27,10 +27,9 @@ def copy_map(gm: GroundMap, memo: dict[int, Any]) -> GroundMap:
             twin._found = set(value)
         elif name == "_cache":
             twin._cache = dict(value)  # of immutable interval sets
-        elif name not in ("_steps", "noise", "_probe"):
+        elif name not in ("_steps", "noise"):
             setattr(twin, name, copy.deepcopy(value, memo))
     twin._steps, twin.noise = _copied(gm._steps, memo), _copied(gm.noise, memo)
-    twin._probe = None if gm._probe is None else (_copied(gm._probe[0], memo), gm._probe[1])
     return twin
 
 

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz import ground_map, map_points
+from meltran_viz import ground_map, map_batch, map_points
 from meltran_viz.chunked import Chunked
 from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import (
@@ -536,6 +536,27 @@ def test_plain_readings_go_at_once() -> None:
     ends = [m.landing[-1][1] for m in log.maps]
     assert all(0.002 < b - a <= 0.0031 for a, b in zip(ends, ends[1:], strict=False))
     assert ends[-1] == pytest.approx(S_X + 0.003 * 199 - D)
+
+
+def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> None:
+    """``map_batch.run_end`` only looks: it leaves every attribute of the map as it was, and what it found
+    (``RunPlan``: the run's end, its frontier, eq 11, whether M moves, its height differences, the noise probe)
+    goes to ``take_run``, which leaves the map as the same readings one by one do."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.0001 * (k % 3)) for k in range(1, 120)]
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    gmap.add_readings_one_by_one(*([r[i] for r in rows[:10]] for i in range(3)))
+    ts, xs, zs = ([r[i] for r in rows[10:]] for i in range(3))
+    names = dict(vars(gmap))
+    state = (gmap.landing_area_map(), len(gmap.profile), gmap.noise.sigma, list(gmap._chain_x))
+    plan = map_batch.run_end(gmap, 0, xs, zs)
+    assert plan.end > 50 and plan.moves and len(plan.ends) == len(plan.dy) == len(plan.diffs) == plan.end
+    assert vars(gmap) == names and all(vars(gmap)[k] is v for k, v in names.items())
+    assert (gmap.landing_area_map(), len(gmap.profile), gmap.noise.sigma, list(gmap._chain_x)) == state
+    twin = copy.deepcopy(gmap)
+    map_batch.take_run(gmap, ts[: plan.end], xs[: plan.end], zs[: plan.end], plan)
+    twin.add_readings_one_by_one(ts[: plan.end], xs[: plan.end], zs[: plan.end])
+    assert gmap.landing_area_map() == twin.landing_area_map() and list(gmap.profile) == list(twin.profile)
+    assert (gmap.noise.sigma, gmap.scanned()) == (twin.noise.sigma, twin.scanned())
 
 
 def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
