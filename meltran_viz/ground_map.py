@@ -56,7 +56,7 @@ from typing import Any
 
 from . import map_batch
 from .errors import ParameterError
-from .ground_profile import Profile, ProfileSample
+from .ground_profile import ProfileSample, SensedProfile
 from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
@@ -128,7 +128,7 @@ class GroundMap:
         self.margin = margin  # [m]
         self._r = d + margin  # [m] how far M keeps from every sensed edge
         self.known = known
-        self.profile = Profile()  # append-only, eqs (9)-(10)
+        self.profile = SensedProfile()  # append-only, eqs (9)-(10)
         self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each confirmed step
         self._found: set[tuple[float, float]] = set()
         self.no_echoes = 0  # [-] readings that returned no echo

@@ -1,4 +1,4 @@
-"""The ground-profile map's samples (§5.1, eqs 9-11): ``ProfileSample`` and the column store ``Profile``.
+"""The ground-profile map's samples (§5.1, eqs 9-11): ``ProfileSample`` and the column store ``SensedProfile``.
 
 Samples are kept as columns in chunks, so a copy (the browser's checkpoints)
 shares every full chunk and a run of readings taken in at once becomes objects
@@ -23,7 +23,7 @@ class ProfileSample:
     step: bool  # |dy| exceeded the threshold: a step was detected here
 
 
-class Profile(Sequence[ProfileSample]):
+class SensedProfile(Sequence[ProfileSample]):
     """The ground-profile map (eqs 9-10): an append-only sequence of ``ProfileSample``, kept as columns.
 
     Samples taken in at once (``extend``) become objects only when read, each once (the same object on
@@ -114,21 +114,21 @@ class Profile(Sequence[ProfileSample]):
             yield from made[: self._n - c * self.CHUNK]
 
     def __eq__(self, other: object) -> bool:
-        if isinstance(other, Profile | list):
+        if isinstance(other, SensedProfile | list):
             return len(self) == len(other) and list(self) == list(other)
         return NotImplemented
 
     __hash__ = None  # type: ignore[assignment]
 
-    def copy(self) -> Profile:
+    def copy(self) -> SensedProfile:
         """A copy sharing the full chunks (O(1) in the length of the profile)."""
-        twin = Profile()
+        twin = SensedProfile()
         twin._chunks, twin._n = list(self._chunks), self._n
         if twin._chunks:
             twin._chunks[-1] = [list(column) for column in twin._chunks[-1]]
         return twin
 
-    def __deepcopy__(self, memo: dict[int, Any]) -> Profile:
+    def __deepcopy__(self, memo: dict[int, Any]) -> SensedProfile:
         twin = self.copy()
         memo[id(self)] = twin
         return twin

@@ -21,7 +21,7 @@ import numpy as np
 
 from .chunked import Chunked
 from .frame_log import Frame, FrameBlock, FrameLog
-from .ground_profile import Profile, ProfileSample
+from .ground_profile import ProfileSample, SensedProfile
 from .map_snapshots import Frontier, Interval, MapSnapshot, Shared
 
 if TYPE_CHECKING:
@@ -40,8 +40,8 @@ __all__ = [
     "MapSnapshot",
     "Phase",
     "Point",
-    "Profile",
     "ProfileSample",
+    "SensedProfile",
     "Shared",
     "WalkLog",
 ]
@@ -114,7 +114,7 @@ class WalkLog:
     footholds: Chunked[Foothold] = field(default_factory=Chunked)  # (each list: a copy shares its full chunks)
     phases: Chunked[Phase] = field(default_factory=Chunked)
     decisions: Chunked[Decision] = field(default_factory=Chunked)
-    profile: Profile = field(default_factory=Profile)
+    profile: SensedProfile = field(default_factory=SensedProfile)
     maps: Chunked[MapSnapshot] = field(default_factory=Chunked)
     exchanges: Chunked[float] = field(default_factory=Chunked)  # [s] touchdown times
     traces: Chunked[Trace] = field(default_factory=Chunked)  # every servo tick, one Trace per stretch (plant.py)

@@ -1,7 +1,7 @@
 """The ground map's checkpoint copy (the browser copies the walker every half second of simulated time).
 
 O(1) in the length of the walk: the sorted points share their frozen chunks (``map_points.SortedPoints``),
-the profile its full chunks (``ground_profile.Profile``); the short lists are copied flat (in C, not item by
+the profile its full chunks (``ground_profile.SensedProfile``); the short lists are copied flat (in C, not item by
 item), the step judge's and the noise gauge's too (their records are floats and tuples); the rest deep.
 """
 

@@ -58,7 +58,7 @@ class Rows:
 
 
 @dataclass(frozen=True)
-class Phase:
+class RowPhase:
     """What the log needs about the support phase the rows belong to."""
 
     index: int
@@ -229,7 +229,7 @@ class Recorder:
         self.maps = MapLog(log, ground, exact)
         self._q_prev: np.ndarray | None = None  # the last frame's configuration (stand-in when IK fails)
 
-    def record(self, motion: Motion, phase: Phase, rows: Rows, ending: bool) -> tuple[int, str]:
+    def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
 
         When the legs cannot reach at row i (and the walk is not ``ending``
@@ -288,7 +288,7 @@ class Recorder:
         self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols))
         return n, problem
 
-    def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    def _sense(self, phase: RowPhase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
         """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m].
 
         The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then

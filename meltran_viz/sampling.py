@@ -12,8 +12,7 @@ import numpy as np
 
 from .log import WalkLog
 from .plant import Motion, PitchDeflection, Plant, Stretch, Trace
-from .recorder import Phase as RowPhase
-from .recorder import Recorder, Rows
+from .recorder import Recorder, RowPhase, Rows
 from .robot import MeltranModel
 from .support import Support
 

@@ -46,8 +46,7 @@ from .log import Foothold, FrameLog, Phase, Point, WalkLog
 from .params import WalkParams
 from .planning import load_planner
 from .plant import Motion, PitchDeflection, first_tick, make_plant
-from .recorder import Phase as RowPhase
-from .recorder import Recorder, Rows
+from .recorder import Recorder, RowPhase, Rows
 from .referee import landing_problem
 from .result import WalkResult
 from .robot import MeltranModel

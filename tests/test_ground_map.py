@@ -26,7 +26,7 @@ from meltran_viz.ground_map import (
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
-from meltran_viz.log import Profile, ProfileSample, WalkLog
+from meltran_viz.log import ProfileSample, SensedProfile, WalkLog
 from meltran_viz.map_equations import step_indicator_of
 from meltran_viz.map_points import SortedPoints
 from meltran_viz.params import MAX_BRIDGE_GAP, WalkParams
@@ -560,10 +560,10 @@ def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> N
 
 
 def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
-    """``log.Profile`` (samples appended one by one or as columns) reads exactly as the list of the same
+    """``log.SensedProfile`` (samples appended one by one or as columns) reads exactly as the list of the same
     ``ProfileSample`` objects, each read giving the same object; a copy goes its own way and shares the full
     chunks (not their contents copied)."""
-    profile, ref = Profile(), []
+    profile, ref = SensedProfile(), []
     rng = np.random.default_rng(1)
     for k in range(3000):
         if rng.random() < 0.3:
