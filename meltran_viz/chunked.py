@@ -13,6 +13,8 @@ from typing import Any, Generic, TypeVar, overload
 
 T = TypeVar("T")
 
+CHUNK = 256  # [-] records a chunk holds (here, in the sensed profile and in the map's sorted points)
+
 
 class Chunked(Sequence[T], Generic[T]):
     """A list of records that grows at its end only; ``copy`` (and ``copy.deepcopy``) shares the full chunks.
@@ -20,31 +22,37 @@ class Chunked(Sequence[T], Generic[T]):
     The records must be immutable: a copy and the original read the same objects.
     """
 
-    CHUNK = 256  # [-] records a chunk holds
     __slots__ = ("_chunks", "_n")
 
     def __init__(self, items: Iterable[T] = ()) -> None:
-        self._chunks: list[list[T]] = []
+        self._chunks: list[list[Any]] = []  # the records (a subclass may keep a raw form it makes them from)
         self._n = 0
         self.extend(items)
 
     def append(self, item: T) -> None:
         chunks = self._chunks
-        if not chunks or len(chunks[-1]) >= self.CHUNK:
+        if not chunks or len(chunks[-1]) >= CHUNK:
             chunks.append([])
         chunks[-1].append(item)
         self._n += 1
 
     def extend(self, items: Iterable[T]) -> None:
         """Append each of ``items`` (a chunk at a time: one list extend per chunk they reach)."""
-        chunks, size = self._chunks, self.CHUNK
-        items = list(items)
+        self._put(list(items))
+
+    def _put(self, items: list[Any]) -> None:
+        """Append the stored forms ``items`` (the records themselves here), one list extend per chunk."""
+        chunks = self._chunks
+        if chunks and len(chunks[-1]) + len(items) <= CHUNK:  # they fit in the last chunk (most runs)
+            chunks[-1].extend(items)
+            self._n += len(items)
+            return
         i = 0
         while i < len(items):
-            if not chunks or len(chunks[-1]) >= size:
+            if not chunks or len(chunks[-1]) >= CHUNK:
                 chunks.append([])
             last = chunks[-1]
-            j = min(len(items), i + size - len(last))
+            j = min(len(items), i + CHUNK - len(last))
             last.extend(items[i:j])
             i = j
         self._n += len(items)
@@ -65,8 +73,8 @@ class Chunked(Sequence[T], Generic[T]):
                 return [self[k] for k in range(start, stop, step)]
             out: list[T] = []
             while start < stop:
-                chunk = self._chunks[start // self.CHUNK]
-                k = start % self.CHUNK
+                chunk = self._chunks[start // CHUNK]
+                k = start % CHUNK
                 part = chunk[k : k + stop - start]
                 out.extend(part)
                 start += len(part)
@@ -75,7 +83,7 @@ class Chunked(Sequence[T], Generic[T]):
             i += self._n
         if not 0 <= i < self._n:
             raise IndexError("index out of range")
-        return self._chunks[i // self.CHUNK][i % self.CHUNK]
+        return self._chunks[i // CHUNK][i % CHUNK]  # type: ignore[no-any-return]
 
     def __iter__(self) -> Iterator[T]:
         for chunk in list(self._chunks):
@@ -89,11 +97,11 @@ class Chunked(Sequence[T], Generic[T]):
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
-        return f"Chunked({list(self)!r})"
+        return f"{type(self).__name__}({list(self)!r})"
 
     def copy(self) -> Chunked[T]:
         """A copy sharing the full chunks (O(1) in the length)."""
-        twin: Chunked[T] = Chunked()
+        twin = type(self)()
         twin._chunks, twin._n = list(self._chunks), self._n
         if twin._chunks:
             twin._chunks[-1] = list(twin._chunks[-1])

@@ -217,7 +217,7 @@ def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[f
         gm.noise, done = plan.probe
     gm.noise.add_many(plan.diffs[done:])
     gm._steps.sigma = gm.noise.sigma
-    gm.profile.extend(ts, xl, zl, dy, [False] * n)  # |dy| <= PROPOSE_LEVEL * threshold: no step flagged
+    gm.profile.extend_columns(ts, xl, zl, dy, [False] * n)  # |dy| <= PROPOSE_LEVEL * threshold: no step flagged
     if gm._points.insert_many(xl, zl):
         gm._points.freeze(gm._frozen_below(ends[-1]))
     if grew and moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives

@@ -14,8 +14,9 @@ from bisect import bisect_left, bisect_right
 from itertools import chain
 from typing import Any
 
-CHUNK = 256  # [-] points a frozen chunk holds
-_PAD = 1e-6  # [m] a look reaches this much past the points it needs
+from .chunked import CHUNK  # [-] points a frozen chunk holds
+from .map_parts import PAD  # [m] a look reaches this much past the points it needs
+
 KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
 
 
@@ -108,7 +109,7 @@ class SortedPoints:
         """The sensed height [m] at x [m] (``GroundMap.height_at``, on scanned ground): the median of the points
         within ``window`` [m] of x; else the known tread's height z if x lies on it (``known`` = (x_lo, x_hi,
         z) [m]); else the nearest point's within d [m]; else None."""
-        xs, zs = self.read(x - max(window, d) - _PAD)
+        xs, zs = self.read(x - max(window, d) - PAD)
         lo = bisect_left(xs, x - window)
         hi = bisect_right(xs, x + window)
         if hi > lo:

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz import ground_map, map_batch, map_points
+from meltran_viz import chunked, ground_map, map_batch, map_points
 from meltran_viz.chunked import Chunked
 from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import (
@@ -573,7 +573,7 @@ def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
         else:
             ts = [float(t) for t in range(k, k + int(rng.integers(1, 50)))]
             n = len(ts)
-            profile.extend(ts, [t * 0.1 for t in ts], [0.01] * n, [0.0] * n, [True] * n)
+            profile.extend_columns(ts, [t * 0.1 for t in ts], [0.01] * n, [0.0] * n, [True] * n)
             ref.extend(ProfileSample(t, t * 0.1, 0.01, 0.0, True) for t in ts)
     assert profile == ref and profile[-1] == ref[-1] and profile[3:17] == ref[3:17] and len(profile) == len(ref)
     assert profile[5] is profile[5] and list(profile)[5] is profile[5]
@@ -665,7 +665,7 @@ def test_chunked_reads_as_a_list_and_copies_share_full_chunks() -> None:
     """``Chunked`` (the log's record lists) reads like the list of the same records (index, slice, iterate,
     compare, bisect); a copy shares the full chunks, and the copy and the original then append apart."""
     records, ref = Chunked[tuple[int, int]](), []
-    for k in range(3 * Chunked.CHUNK + 17):
+    for k in range(3 * chunked.CHUNK + 17):
         record = (k, -k)
         records.append(record)
         ref.append(record)
@@ -691,7 +691,7 @@ def test_a_checkpoint_copy_of_a_walker_and_its_original_walk_apart() -> None:
     params = WalkParams(max_time=60.0)
     w = Walker(course, params, seed=1)
     w.advance(15.0)
-    assert w.map._points._chunks_x and len(w.log.maps) > Chunked.CHUNK  # the shared parts are in play
+    assert w.map._points._chunks_x and len(w.log.maps) > chunked.CHUNK  # the shared parts are in play
     twin = copy.deepcopy(w)
     assert twin.map._points._chunks_x[0] is w.map._points._chunks_x[0]
     assert twin.log.maps._chunks[0] is w.log.maps._chunks[0]
