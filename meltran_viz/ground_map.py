@@ -225,8 +225,9 @@ class GroundMap:
         if self._points.insert(x, z):
             self._points.freeze(self._frozen_below(x))
         for lo, hi in self._proposals(dy):
-            if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
-                self._refresh(lo - self._r, hi + self._r)
+            band = inhibited_band(lo, hi, self._r)  # where the proposal keeps the feet off until judged
+            if not self._inhibited.covers(*band) and self._steps.propose(lo, hi):
+                self._refresh(*band)
         for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
             if found is not None and found not in self._found:
                 self._found.add(found)
@@ -234,7 +235,7 @@ class GroundMap:
                 band = inhibited_band(*found, self._r)
                 if self._inhibited.add(*band):
                     self._refresh(*band)
-            self._refresh(lo - self._r, hi + self._r)
+            self._refresh(*inhibited_band(lo, hi, self._r))  # the judged proposal's band
         return sample
 
     def add_readings(
