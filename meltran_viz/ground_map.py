@@ -56,7 +56,7 @@ from typing import Any
 
 from . import map_batch
 from .errors import ParameterError
-from .ground_profile import Profile, ProfileSample
+from .ground_profile import ProfileSample, SensedProfile
 from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
@@ -128,7 +128,7 @@ class GroundMap:
         self.margin = margin  # [m]
         self._r = d + margin  # [m] how far M keeps from every sensed edge
         self.known = known
-        self.profile = Profile()  # append-only, eqs (9)-(10)
+        self.profile = SensedProfile()  # append-only, eqs (9)-(10)
         self.detections: list[tuple[float, float]] = []  # [m] (x_lo, x_hi) bracketing each confirmed step
         self._found: set[tuple[float, float]] = set()
         self.no_echoes = 0  # [-] readings that returned no echo
@@ -145,9 +145,6 @@ class GroundMap:
         self._points = SortedPoints()  # the profile sorted by x, for height_at and the step judge
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
-        self._moves = False  # whether M's end follows the scan frontier in the run ``map_batch.run_end`` found
-        self._run_diffs: list[float] = []  # [m] that run's height differences of consecutive echoes
-        self._probe: tuple[NoiseGauge, int] | None = None  # and the noise gauge after its last re-estimate in it
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)
 
@@ -228,8 +225,9 @@ class GroundMap:
         if self._points.insert(x, z):
             self._points.freeze(self._frozen_below(x))
         for lo, hi in self._proposals(dy):
-            if not self._inhibited.covers(lo - self._r, hi + self._r) and self._steps.propose(lo, hi):
-                self._refresh(lo - self._r, hi + self._r)
+            band = inhibited_band(lo, hi, self._r)  # where the proposal keeps the feet off until judged
+            if not self._inhibited.covers(*band) and self._steps.propose(lo, hi):
+                self._refresh(*band)
         for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
             if found is not None and found not in self._found:
                 self._found.add(found)
@@ -237,7 +235,7 @@ class GroundMap:
                 band = inhibited_band(*found, self._r)
                 if self._inhibited.add(*band):
                     self._refresh(*band)
-            self._refresh(lo - self._r, hi + self._r)
+            self._refresh(*inhibited_band(lo, hi, self._r))  # the judged proposal's band
         return sample
 
     def add_readings(
@@ -309,7 +307,8 @@ class GroundMap:
     def _bands(self, lo: float, hi: float) -> IntervalSet:
         """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""
         r = self._r
-        pending = [(a - r, b + r) for a, b in self._steps.pending if a - r <= hi and b + r >= lo]
+        areas = (inhibited_band(a, b, r) for a, b in self._steps.pending)
+        pending = [(a, b) for a, b in areas if a <= hi and b >= lo]
         confirmed = self._inhibited.overlapping(lo, hi)  # sorted, disjoint and apart already (``Cover``)
         if not pending:
             return IntervalSet._normalised(tuple(confirmed))
@@ -399,7 +398,7 @@ class GroundMap:
 
         Only for a last step when M leaves no foothold (built in full, O(n)).
         """
-        bands = IntervalSet((lo - self.d, hi + self.d) for lo, hi in self.detections)
+        bands = IntervalSet(inhibited_band(lo, hi, self.d) for lo, hi in self.detections)
         return self.scanned().erode(self.d) - bands
 
     def height_at(self, x: float) -> float | None:

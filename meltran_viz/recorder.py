@@ -24,6 +24,7 @@ import numpy as np
 from .errors import UnreachableError
 from .ground_map import GroundMap, Run
 from .log import FrameBlock, Frontier, Interval, MapSnapshot, WalkLog
+from .map_equations import absolute_point, detection_point
 from .plant import Motion
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
@@ -57,7 +58,7 @@ class Rows:
 
 
 @dataclass(frozen=True)
-class Phase:
+class RowPhase:
     """What the log needs about the support phase the rows belong to."""
 
     index: int
@@ -235,7 +236,7 @@ class Recorder:
         self.maps = MapLog(log, ground, exact)
         self._q_prev: np.ndarray | None = None  # the last frame's configuration (stand-in when IK fails)
 
-    def record(self, motion: Motion, phase: Phase, rows: Rows, ending: bool) -> tuple[int, str]:
+    def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
 
         When the legs cannot reach at row i (and the walk is not ``ending``
@@ -294,7 +295,7 @@ class Recorder:
         self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols))
         return n, problem
 
-    def _sense(self, phase: Phase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    def _sense(self, phase: RowPhase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
         """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m].
 
         The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
@@ -307,8 +308,7 @@ class Recorder:
         y = self.sensor.read_many(origins, downs)
         theta = rows.pitch if self.pitch_correction else np.zeros(len(y))
         x_h, y_h = rows.hip[:, 0] - fx, rows.hip[:, 1] - fz
-        x_p = fx + (x_h + s_x - (s_y + y) * theta)  # eqs (7)-(10), as detection_point and absolute_point
-        z_p = fz + (y_h - y - s_y - s_x * theta)
+        x_p, z_p = absolute_point(phase.believed, detection_point(x_h, y_h, y, theta, s_x, s_y))  # eqs (7)-(10)
         hits = origins + y[:, None] * downs
         if not maps.exact:
             ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)

@@ -47,8 +47,7 @@ from .log import Foothold, FrameLog, Point, WalkLog
 from .params import WalkParams
 from .planning import load_planner
 from .plant import PitchDeflection, first_tick, make_plant
-from .recorder import Phase as RowPhase
-from .recorder import Recorder, Rows
+from .recorder import Recorder, RowPhase, Rows
 from .result import WalkResult
 from .robot import MeltranModel
 from .sampling import Sampling

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz import ground_map, map_points
+from meltran_viz import chunked, ground_map, map_batch, map_points
 from meltran_viz.chunked import Chunked
 from meltran_viz.errors import ParameterError
 from meltran_viz.ground_map import (
@@ -22,10 +22,12 @@ from meltran_viz.ground_map import (
     absolute_point,
     detection_point,
     inhibited_area,
+    inhibited_band,
     step_indicator,
 )
 from meltran_viz.intervals import IntervalSet
-from meltran_viz.log import Profile, ProfileSample, WalkLog
+from meltran_viz.log import ProfileSample, SensedProfile, WalkLog
+from meltran_viz.map_equations import step_indicator_of
 from meltran_viz.map_points import SortedPoints
 from meltran_viz.params import MAX_BRIDGE_GAP, WalkParams
 from meltran_viz.recorder import MapLog
@@ -76,8 +78,30 @@ def test_step_indicator_eq_11() -> None:
 
 
 def test_inhibited_area_eq_12() -> None:
-    """Eq (12): a step at 0.40 m with d = 0.04 m inhibits (0.36, 0.44)."""
+    """Eq (12): a step at 0.40 m with d = 0.04 m inhibits (0.36, 0.44); a step bracketed by samples at 0.39 and
+    0.41 m inhibits the hull of their two areas, (0.35, 0.45)."""
     assert inhibited_area(0.40, 0.04) == pytest.approx((0.36, 0.44))
+    assert inhibited_band(0.39, 0.41, 0.04) == pytest.approx((0.35, 0.45))
+
+
+_REAL = st.floats(-1.0, 1.0, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(_REAL, _REAL, _REAL, _REAL), min_size=1, max_size=8), _REAL, _REAL)
+def test_eqs_7_10_on_arrays_equal_each_reading_bit_for_bit(rows: list[tuple[float, ...]], fx: float, fz: float) -> None:
+    """Eqs (7)-(10) on numpy arrays (the recorder's path, every row of a stretch at once) give, element by
+    element, exactly the floats the one-reading form gives."""
+    x_h, y_h, y, theta = (np.array(column) for column in zip(*rows, strict=True))
+    xs, zs = absolute_point((fx, fz), detection_point(x_h, y_h, y, theta, S_X, S_Y))
+    for k, row in enumerate(rows):
+        assert (xs[k], zs[k]) == absolute_point((fx, fz), detection_point(*row, S_X, S_Y))
+
+
+@given(st.lists(_REAL, min_size=4, max_size=8))
+def test_step_indicator_is_its_four_height_form(y: list[float]) -> None:
+    """Eq (11) on a list is, bit for bit, the four-height form the batch path calls on its newest heights."""
+    assert step_indicator(y) == step_indicator_of(y[-1], y[-2], y[-3], y[-4])
 
 
 # -- the map on hand-made samples --------------------------------------------------------------------
@@ -514,11 +538,32 @@ def test_plain_readings_go_at_once() -> None:
     assert ends[-1] == pytest.approx(S_X + 0.003 * 199 - D)
 
 
+def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> None:
+    """``map_batch.run_end`` only looks: it leaves every attribute of the map as it was, and what it found
+    (``RunPlan``: the run's end, its frontier, eq 11, whether M moves, its height differences, the noise probe)
+    goes to ``take_run``, which leaves the map as the same readings one by one do."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.0001 * (k % 3)) for k in range(1, 120)]
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    gmap.add_readings_one_by_one(*([r[i] for r in rows[:10]] for i in range(3)))
+    ts, xs, zs = ([r[i] for r in rows[10:]] for i in range(3))
+    names = dict(vars(gmap))
+    state = (gmap.landing_area_map(), len(gmap.profile), gmap.noise.sigma, list(gmap._chain_x))
+    plan = map_batch.run_end(gmap, 0, xs, zs)
+    assert plan.end > 50 and plan.moves and len(plan.ends) == len(plan.dy) == len(plan.diffs) == plan.end
+    assert vars(gmap) == names and all(vars(gmap)[k] is v for k, v in names.items())
+    assert (gmap.landing_area_map(), len(gmap.profile), gmap.noise.sigma, list(gmap._chain_x)) == state
+    twin = copy.deepcopy(gmap)
+    map_batch.take_run(gmap, ts[: plan.end], xs[: plan.end], zs[: plan.end], plan)
+    twin.add_readings_one_by_one(ts[: plan.end], xs[: plan.end], zs[: plan.end])
+    assert gmap.landing_area_map() == twin.landing_area_map() and list(gmap.profile) == list(twin.profile)
+    assert (gmap.noise.sigma, gmap.scanned()) == (twin.noise.sigma, twin.scanned())
+
+
 def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
-    """``log.Profile`` (samples appended one by one or as columns) reads exactly as the list of the same
+    """``log.SensedProfile`` (samples appended one by one or as columns) reads exactly as the list of the same
     ``ProfileSample`` objects, each read giving the same object; a copy goes its own way and shares the full
     chunks (not their contents copied)."""
-    profile, ref = Profile(), []
+    profile, ref = SensedProfile(), []
     rng = np.random.default_rng(1)
     for k in range(3000):
         if rng.random() < 0.3:
@@ -528,7 +573,7 @@ def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
         else:
             ts = [float(t) for t in range(k, k + int(rng.integers(1, 50)))]
             n = len(ts)
-            profile.extend(ts, [t * 0.1 for t in ts], [0.01] * n, [0.0] * n, [True] * n)
+            profile.extend_columns(ts, [t * 0.1 for t in ts], [0.01] * n, [0.0] * n, [True] * n)
             ref.extend(ProfileSample(t, t * 0.1, 0.01, 0.0, True) for t in ts)
     assert profile == ref and profile[-1] == ref[-1] and profile[3:17] == ref[3:17] and len(profile) == len(ref)
     assert profile[5] is profile[5] and list(profile)[5] is profile[5]
@@ -620,7 +665,7 @@ def test_chunked_reads_as_a_list_and_copies_share_full_chunks() -> None:
     """``Chunked`` (the log's record lists) reads like the list of the same records (index, slice, iterate,
     compare, bisect); a copy shares the full chunks, and the copy and the original then append apart."""
     records, ref = Chunked[tuple[int, int]](), []
-    for k in range(3 * Chunked.CHUNK + 17):
+    for k in range(3 * chunked.CHUNK + 17):
         record = (k, -k)
         records.append(record)
         ref.append(record)
@@ -646,7 +691,7 @@ def test_a_checkpoint_copy_of_a_walker_and_its_original_walk_apart() -> None:
     params = WalkParams(max_time=60.0)
     w = Walker(course, params, seed=1)
     w.advance(15.0)
-    assert w.map._points._chunks_x and len(w.log.maps) > Chunked.CHUNK  # the shared parts are in play
+    assert w.map._points._chunks_x and len(w.log.maps) > chunked.CHUNK  # the shared parts are in play
     twin = copy.deepcopy(w)
     assert twin.map._points._chunks_x[0] is w.map._points._chunks_x[0]
     assert twin.log.maps._chunks[0] is w.log.maps._chunks[0]
