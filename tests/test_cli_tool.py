@@ -243,6 +243,21 @@ def test_readme_opens_with_exactly_the_two_set_up_commands() -> None:
     assert f"Python {needed} or newer" in preamble and "python3 -m venv .venv" in preamble
 
 
+def test_readme_module_table_names_every_module() -> None:
+    """README's "How it works" table names every module and subpackage of meltran_viz (a split or a new
+    module must say there what it does), and names none that is gone."""
+    root = Path(__file__).resolve().parent.parent
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    section = readme.split("## How it works", 1)[1].split("\n## ", 1)[0]
+    table = "\n".join(ln for ln in section.splitlines() if ln.startswith("| "))
+    named = set(re.findall(r"`([a-z_]+(?:\.py|/))`", table))
+    package = root / "meltran_viz"
+    modules = {f.name for f in package.glob("*.py") if f.name != "__init__.py"}
+    modules |= {f"{d.name}/" for d in package.iterdir() if (d / "__init__.py").is_file()}
+    assert modules - named == set(), f"README's module table does not name {sorted(modules - named)}"
+    assert named - modules == set(), f"README's module table names missing modules {sorted(named - modules)}"
+
+
 def test_a_range_table_in_params_gives_the_allowed_spans(monkeypatch: pytest.MonkeyPatch) -> None:
     """Where params.py has a RANGES table (low, high, low open, high open, unit), the table shows that span
     and adds the limits that depend on other fields."""
