@@ -200,12 +200,15 @@ class GroundMap:
         ground. A proposed step is avoided like a confirmed one until judged.
         """
         cx, cz = self._chain_x, self._chain_z
-        bridged = bool(cx) and self._holes.echo(abs(x - cx[-1]))
+        bridged = bool(cx) and self._holes.echo(x, cx[-1])
         self._steps.dropout = self._holes.rate()
         if bridged:
             a, b = min(x, cx[-1]), max(x, cx[-1])
+            fresh = (not self._scanned.contains(a), not self._scanned.contains(b))
             if self._scanned.add(a, b):
                 self._refresh(a - self._r, b + self._r)
+                if self._holes.open:
+                    self._rebridge(a, b, fresh)
         else:
             cx.clear()
             cz.clear()
@@ -237,6 +240,38 @@ class GroundMap:
                     self._refresh(*band)
             self._refresh(*inhibited_band(lo, hi, self._r))  # the judged proposal's band
         return sample
+
+    def _rebridge(self, a: float, b: float, fresh: tuple[bool, bool]) -> None:
+        """After [a, b] [m] joined the scanned ground: bridge the gap it closed in on (``HoleRule.rebridge``),
+        behind it if a was not scanned before (the interval's start moved), ahead of it if b was not and
+        a later interval follows (a re-scan filling a hole from behind). A bridged gap whose sides' median
+        heights differ by over half the judge's level is a proposed step, judged as any other.
+
+        Runs of readings taken at once (``add_readings``) only extend the last interval at its end, so
+        they never close in on a gap: batch and one by one agree."""
+        lo, hi = self._scanned.stretch(a)
+        gaps: list[tuple[float | None, float | None]] = []
+        if fresh[0] and lo == a:
+            gaps.append((self._scanned.end_before(lo), lo))
+        if fresh[1] and hi != math.inf:
+            gaps.append((hi, self._scanned.start_after(hi)))
+        for g0, g1 in gaps:
+            if g0 is None or g1 is None or not self._holes.rebridge(g0, g1):
+                continue
+            self._scanned.add(g0, g1)
+            self._refresh(g0 - self._r, g1 + self._r)
+            if self._sides_differ(g0, g1) and self._steps.propose(g0, g1):
+                self._refresh(g0 - self._r, g1 + self._r)
+
+    def _sides_differ(self, g0: float, g1: float) -> bool:
+        """True if the medians of the ``WIDE_HALF`` heights [m] nearest either side of the gap (g0, g1) [m]
+        differ by over half the step judge's level (it judges at that level: a step hides in the gap)."""
+        xs, zs = self._by_x, self._z_by_x
+        i, j = bisect_right(xs, g0), bisect_left(xs, g1)
+        before, after = zs[max(i - WIDE_HALF, 0) : i], zs[j : j + WIDE_HALF]
+        if not before or not after:
+            return True
+        return abs(statistics.median(after) - statistics.median(before)) > 0.5 * self._steps.level
 
     def add_readings(
         self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
@@ -289,7 +324,8 @@ class GroundMap:
         level = self.noise.propose_level(floor)
         out = []
         noisy = level > floor
-        jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > 2.0 * self.step_threshold and (len(cz) < 4 or not noisy)
+        big = self.noise.jump_level(2.0 * self.step_threshold)
+        jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > big and (len(cz) < 4 or not noisy)
         if abs(dy) > level or jump:
             out.append(self._jump_bracket() if len(cz) >= 4 else (min(cx[-2], cx[-1]), max(cx[-2], cx[-1])))
         if noisy and len(cz) == 2 * WIDE_HALF:

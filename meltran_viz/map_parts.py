@@ -45,6 +45,7 @@ TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for nor
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
 LOCATE_SIGMAS = 1.5  # [-] a confirmed step spans every split whose difference of means is this close to the best
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
+FOOT_STEP = 0.005  # [m] a step the sole rests across (the feet tolerate lower ones: referee.LANDING_STEP)
 DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
 
 
@@ -122,6 +123,16 @@ class Cover:
         if i < 0 or x > self._b[i]:
             return (x, x)
         return (self._a[i], self._b[i] if i + 1 < len(self._a) else math.inf)
+
+    def end_before(self, x: float) -> float | None:
+        """The end [m] of the last interval ending before x, or None."""
+        i = bisect_left(self._b, x) - 1
+        return self._b[i] if i >= 0 else None
+
+    def start_after(self, x: float) -> float | None:
+        """The start [m] of the first interval starting after x, or None."""
+        i = bisect_right(self._a, x)
+        return self._a[i] if i < len(self._a) else None
 
     def covers(self, lo: float, hi: float) -> bool:
         """True if one interval of the union holds all of [lo, hi]."""
@@ -236,11 +247,22 @@ class StepJudge:
         for lo, hi in self.pending:
             left = bisect_right(xs, lo) - bisect_left(xs, lo - w)
             right = bisect_right(xs, hi + w) - bisect_left(xs, hi)
-            n = EARLY_SAMPLES - min(left, right)
+            n = EARLY_SAMPLES - self._sides(lo, hi, w, left, right)
             if self.known is not None and lo - w < self.known[0] <= hi:
                 n = min(n, CONFIRM_SAMPLES - right)
             need = min(need, n)
         return max(need - 1, 0)
+
+    def _sides(self, lo: float, hi: float, w: float, left: int, right: int) -> int:
+        """The fewest heights [-] of ``left`` and ``right`` (a side's within w [m] of the proposal (lo, hi)) a
+        verdict may come with: the side ahead of a hole within w behind it, or behind one ahead of it,
+        alone (``_beside_hole`` judges with few heights on the side a hole closes)."""
+        a, b = self.scanned.stretch(0.5 * (lo + hi)) if self.scanned is not None else (-math.inf, math.inf)
+        if a > lo - w and b < hi + w:
+            return max(left, right)
+        if a > lo - w:
+            return right
+        return left if b < hi + w else min(left, right)
 
     def judge(self, x: float, xs: list[float], zs: list[float]) -> list[tuple[Interval, Interval | None]]:
         """After a sample at x [m]: the proposals near it that can now be judged, each with its verdict.
@@ -295,7 +317,8 @@ class StepJudge:
             a, b = self.scanned.stretch(0.5 * (lo + hi))
             i0, i1 = max(i0, bisect_left(xs, a)), min(i1, bisect_right(xs, b))
             if (first - i0 < k + 2 and a > lo - w) or (i1 - last < k + 2 and b < hi + w):
-                return self._short_tread(lo, hi, zs, min(k, first - i0, i1 - last), first, last)
+                holes = (a > lo - w, b < hi + w)
+                return self._short_tread(lo, hi, xs, zs, (i0, i1), (first, last), holes)
         if first - i0 < k + 2 or i1 - last < k + 2:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
             if e < EARLY_SAMPLES:
@@ -334,22 +357,94 @@ class StepJudge:
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
 
     def _short_tread(
-        self, lo: float, hi: float, zs: list[float], e: int, first: int, last: int
+        self,
+        lo: float,
+        hi: float,
+        xs: list[float],
+        zs: list[float],
+        span: tuple[int, int],
+        split: tuple[int, int],
+        holes: tuple[bool, bool],
     ) -> Interval | None | bool:
         """The verdict on the proposal (lo, hi) [m] next to a hole in the scanned ground (a ditch, or readings
         lost past ``HoleRule``'s bridge) with fewer heights than a full verdict needs between it and the hole.
 
         Heights across a hole may lie on another tread: with them, such a proposal waited forever (with 2 mm
         noise and 20 % dropouts, its band was the ground lost in 11 of 35 stops, all next to ditches). It is
-        judged on the ``e`` heights a side there are (at least ``EARLY_SAMPLES``), in place: no step if their
-        trimmed means differ by under ``level``, a step if by over ``sure_level(e)``; in between it waits.
+        judged on the ``e`` heights a side there are (at least ``EARLY_SAMPLES``) in ``span`` (the index
+        range of the heights on its stretch of scanned ground), ``split`` (first, last) its bracket's
+        indices, ``holes`` whether a hole bounds the heights behind / ahead: no step if their trimmed means
+        differ by under ``level`` (with under ``EARLY_SAMPLES`` on a side closed by a hole:
+        ``_beside_hole``); in between it waits; over
+        ``sure_level(e)`` the step is placed where the heights change (``_relocate``), as the full verdict
+        does: confirmed in place, the proposals a few mm to a cm off a true step near a hole each became a
+        step of their own, the band past the true edge up to 2.6 cm wide (2 mm noise, 20 % dropouts).
         """
+        (i0, i1), (first, last) = span, split
+        e = min(CONFIRM_SAMPLES, first - i0, i1 - last)
         if e < EARLY_SAMPLES:
-            return False
+            return self._beside_hole(zs, span, split, holes)
         diff = abs(_trimmed_mean(zs[last : last + e]) - _trimmed_mean(zs[first - e : first]))
         if diff <= self.level:
             return None
-        return (lo, hi) if diff > self.sure_level(e) else False
+        if diff <= self.sure_level(e):  # within the noise of the level: judged again on more heights
+            left, right = first - i0, i1 - last
+            if left <= right:
+                few, many = zs[first - e : first], zs[last : last + min(2 * CONFIRM_SAMPLES, right)]
+            else:
+                few, many = zs[last : last + e], zs[first - min(2 * CONFIRM_SAMPLES, left) : first]
+            if len(many) > e and abs(_trimmed_mean(many) - _trimmed_mean(few)) <= self.level:
+                return None
+            return False
+        return self._relocate(lo, hi, xs, zs, span)
+
+    def _beside_hole(
+        self, zs: list[float], span: tuple[int, int], split: tuple[int, int], holes: tuple[bool, bool]
+    ) -> None | bool:
+        """The verdict on a proposal with under ``EARLY_SAMPLES`` heights between it and a hole (the chain
+        restarting after a ditch or lost readings proposes on its first, noisy echoes): None (no step) if
+        those few heights differ from the trimmed mean of up to ``CONFIRM_SAMPLES`` on the other side by
+        no more than ``level`` and by no more than ``FOOT_STEP`` less two spreads of that difference (under
+        the measured noise), so that a step the sole cannot rest across is missed only past two spreads;
+        else False: it waits (no more heights come there but from a re-scan), avoided like a step. With 2
+        mm noise and 20 % dropouts such proposals were never judged, their bands the ground lost in 11 of
+        29 stops of walks that reached the goal without noise (seeds 200-399)."""
+        (i0, i1), (first, last) = span, split
+        left, right = first - i0, i1 - last
+        if holes[0] and left < EARLY_SAMPLES <= right:
+            few, many = zs[i0:first], zs[last : last + min(CONFIRM_SAMPLES, right)]
+        elif holes[1] and right < EARLY_SAMPLES <= left:
+            few, many = zs[last:i1], zs[first - min(CONFIRM_SAMPLES, left) : first]
+        else:
+            return False
+        if not few:
+            return False
+        spread = self.sigma * math.sqrt(1.0 / len(few) + TRIM_SPREAD**2 / len(many))  # [m]
+        diff = abs(statistics.fmean(few) - _trimmed_mean(many))
+        return None if diff <= min(self.level, FOOT_STEP - 2.0 * spread) else False
+
+    def _relocate(self, lo: float, hi: float, xs: list[float], zs: list[float], span: tuple[int, int]) -> Interval:
+        """The bracket [m] of the step a short-tread proposal (lo, hi) [m] found: the split within ``RELOCATE``
+        of it, ``EARLY_SAMPLES`` heights a side inside ``span``, whose means differ most (and the splits the
+        measured noise cannot tell from it, as in ``_verdict``); the proposal itself if that split lies in
+        its bracket or no split has the heights."""
+        i0, i1 = span
+        k = EARLY_SAMPLES
+        splits = range(max(i0 + k, bisect_left(xs, lo - RELOCATE)), min(i1 - k, bisect_right(xs, hi + RELOCATE)) + 1)
+        if not splits:
+            return (lo, hi)
+        sums = [0.0, *accumulate(zs[i0:i1])]
+
+        def jump(j: int) -> float:
+            return abs(sums[j - i0 + k] - 2.0 * sums[j - i0] + sums[j - i0 - k]) / k
+
+        best = max(splits, key=jump)
+        if lo <= xs[best - 1] and xs[best] <= hi:
+            return (lo, hi)
+        tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference
+        near = [i for i in splits if jump(i) >= jump(best) - tol]
+        lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack
+        return (min(xs[best - 1], lo_x), max(xs[best], hi_x))
 
     def sure_level(self, k: int) -> float:
         """The difference [m] of two sides' trimmed means of k heights that makes a step surely: ``level``, or
@@ -417,29 +512,55 @@ class HoleRule:
     robot whose sensor does not drop readings.
     """
 
-    __slots__ = ("max_gap", "readings", "lost", "run")
+    __slots__ = ("max_gap", "readings", "lost", "run", "open")
 
     def __init__(self, max_gap: float) -> None:
         self.max_gap = max_gap  # [m]
         self.readings = 0  # [-] every reading so far, echo or not
         self.lost = 0  # [-] readings lost in the holes bridged (up to SURE_GAP surely dropouts)
         self.run = 0  # [-] readings lost since the last echo
+        self.open: list[tuple[float, float, int]] = []  # [m, m, -] holes not bridged: (x_lo, x_hi, readings lost)
 
     def no_echo(self) -> None:
         self.readings += 1
         self.run += 1
 
-    def echo(self, gap: float) -> bool:
-        """An echo ``gap`` [m] from the last one: True if the ground between them counts as scanned."""
+    def echo(self, x: float, last: float) -> bool:
+        """An echo at x [m] after the last one at ``last`` [m]: True if the ground between them counts as
+        scanned; a hole left open with lost readings in it is kept (``open``) for ``rebridge``."""
         self.readings += 1
         run, self.run = self.run, 0
+        gap = abs(x - last)
         if gap <= min(SURE_GAP, self.max_gap):
             self.lost += run
             return True
         if gap > self.max_gap or run == 0 or self.rate() ** run < DROPOUT_CHANCE:
+            if run:
+                self.open.append((min(x, last), max(x, last), run))
             return False
         self.lost += run  # judged dropouts too: only the short runs would bias it low
         return True
+
+    def rebridge(self, lo: float, hi: float) -> bool:
+        """True if the unscanned gap (lo, hi) [m], what re-scans left of a hole ``echo`` kept open, now
+        counts as scanned: up to ``max_gap`` wide and plausible as dropouts at the rate measured now, with
+        all the readings lost in the whole hole counted in it (some of them fell where a re-scan since
+        found ground). A sensor that drops nothing (rate 0) never bridges it: a ditch stays a ditch.
+
+        A pass over a hole wider than the bridge left it open; a re-scan from the far side (the stepping
+        gait turning back) found ground in part of it, but the echoes either side of what was left were
+        never consecutive, so it stayed open for good (15 mm holes cost M 10 cm; dropout 20 %).
+        """
+        if hi - lo > self.max_gap:
+            return False
+        for k, (a, b, run) in enumerate(self.open):
+            if a <= lo and hi <= b:
+                if self.rate() ** run < DROPOUT_CHANCE:
+                    return False
+                self.lost += run
+                del self.open[k]
+                return True
+        return False
 
     @property
     def sure(self) -> float:
@@ -518,6 +639,15 @@ class NoiseGauge:
     def propose_level(self, floor: float) -> float:
         """The |dy| [m] above which eq (11) proposes: ``floor``, or 3 sigma of dy (sigma / 2) if larger."""
         return max(floor, PROPOSE_SIGMAS * 0.5 * self.sigma)
+
+    def jump_level(self, floor: float) -> float:
+        """The jump [m] between two consecutive echoes above which a chain too short for eq (11) proposes a
+        step: ``floor``, or 3 standard deviations of the difference of two heights (sigma * sqrt 2) if
+        larger. At twice eq 11's threshold alone (4 mm), 2 mm noise made a chain restarting after a hole
+        propose on 16 % of its first differences, a band next to every sixth ditch edge that its few
+        heights there could never judge; a real step so close to a hole lies where M already keeps
+        d + margin from the hole's edge."""
+        return max(floor, PROPOSE_SIGMAS * math.sqrt(2.0) * self.sigma)
 
     def wide_level(self) -> float:
         """The difference [m] of the wide window's two means above which it proposes (2.5 of its sigmas)."""

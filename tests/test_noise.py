@@ -326,3 +326,118 @@ def test_sides_within_4_5_spreads_are_judged_again_and_a_step_is_located_on_1_5_
     judge.propose(0.5, 0.504)
     [(_, found)] = judge.judge(0.56, xs, zs)
     assert found == pytest.approx((0.496, 0.508))
+
+
+def _judge_beside_a_hole(
+    heights: list[float], proposal: tuple[float, float], sigma: float = 0.0, at: float = 0.5
+) -> list:
+    """A StepJudge on heights 4 mm apart from 0.302 m, one per entry of ``heights`` [m], up to a hole in the
+    scanned ground (to 0.51 m; a far tread 30 mm lower after it), judging ``proposal`` [m] after a sample
+    at ``at`` [m]; ``sigma`` [m] the noise the robot measured."""
+    near = [round(0.302 + 0.004 * i, 6) for i in range(len(heights))]
+    far = [round(0.51 + 0.004 * i, 6) for i in range(23)]
+    scanned = Cover()
+    scanned.add(0.30, near[-1])
+    scanned.add(0.51, 0.60)
+    judge = StepJudge(THRESHOLD)
+    judge.scanned, judge.sigma = scanned, sigma
+    judge.propose(*proposal)
+    return judge.judge(at, near + far, heights + [-0.03] * len(far))
+
+
+def test_a_step_found_next_to_a_hole_is_placed_where_the_heights_change() -> None:
+    """A proposal 8 mm before an 8 mm rise that lies 2.4 cm before a hole was confirmed where it was
+    proposed, not at the rise: each proposal of a cluster around a true step near a hole became a step of
+    its own, their bands up to 2.6 cm past the true edge (2 mm noise, 20 % dropouts). It is placed at the
+    rise (the samples either side of it), as the full verdict places steps."""
+    heights = [0.0 if 0.302 + 0.004 * i < 0.446 else 0.008 for i in range(43)]
+    assert _judge_beside_a_hole(heights, (0.438, 0.442)) == [((0.438, 0.442), (0.442, 0.446))]
+
+
+def test_a_proposal_with_few_heights_beside_a_hole_is_judged_on_them() -> None:
+    """A proposal on the last two heights before a hole never got the 6 a side a verdict needs, so it
+    waited forever, its band cutting M beside the hole (11 of 29 stops, 2 mm + 20 % dropouts, seeds
+    200-399). Judged on those two against the 12 before them: no step on flat ground; where they lie 8
+    mm up it still waits (avoided like a step); and under 2 mm noise the bound shrinks by two spreads
+    of the difference, so 2.5 mm (under the 3 mm level) is no longer enough to free it."""
+    flat_end = [0.0] * 43
+    assert _judge_beside_a_hole(flat_end, (0.462, 0.466)) == [((0.462, 0.466), None)]
+    raised = [0.0] * 41 + [0.008] * 2
+    assert _judge_beside_a_hole(raised, (0.462, 0.466)) == []
+    near_level = [0.0] * 41 + [0.0025] * 2
+    assert _judge_beside_a_hole(near_level, (0.462, 0.466)) == [((0.462, 0.466), None)]
+    assert _judge_beside_a_hole(near_level, (0.462, 0.466), sigma=0.002) == []
+
+
+def test_a_proposal_beside_a_hole_within_the_noise_is_judged_again_on_more_heights() -> None:
+    """Under 2 mm measured noise, the 6 heights between a proposal and a hole 3.5 mm above the 6 behind it
+    (over the 3 mm level, under the 5.5 mm that makes a step sure on 6) used to wait forever; judged
+    again on 24 heights behind (the 18 farther ones 1.5 mm up, a trimmed mean of 1.1 mm) the difference
+    is 2.4 mm: no step. Without noise 3.5 mm is a step, as before."""
+    heights = [0.0015] * 19 + [0.0] * 6 + [0.0035] * 6  # up to 0.422 m, then the hole
+    proposal = (0.398, 0.402)  # the 25th and 26th heights
+    assert _judge_beside_a_hole(heights, proposal, sigma=0.002) == [(proposal, None)]
+    assert _judge_beside_a_hole(heights, proposal, sigma=0.0, at=0.42) == [(proposal, proposal)]
+
+
+def _proposals_after_a_ditch(noise: float, jump: float) -> int:
+    """Proposals [-] the second echo after a 5 cm ditch makes, ``jump`` [m] above the first, on a map that
+    measured range noise ``noise`` [m] on the 60 cm of flat ground before the ditch."""
+    rng = np.random.default_rng(4)
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), margin=0.01)
+    xs = [S_X + 0.003 * k for k in range(200)]
+    for k, x in enumerate(xs):
+        gmap.add_echo(0.01 * k, x, float(rng.normal(0.0, noise)))
+    for k in range(17):
+        gmap.add_no_echo(2.0 + 0.01 * k)
+    gmap.add_echo(2.2, xs[-1] + 0.053, 0.0)
+    before = gmap.proposals
+    gmap.add_echo(2.21, xs[-1] + 0.056, jump)
+    return gmap.proposals - before
+
+
+def test_a_jump_on_a_short_chain_proposes_above_three_spreads_of_the_noise() -> None:
+    """Where a chain of echoes restarts (after a ditch or lost readings) it is too short for eq (11), and
+    a jump over twice eq 11's threshold (4 mm) between its first echoes proposed a step: under 2 mm noise
+    (a difference of two heights has a 2.8 mm spread) 16 % of them did, a band beside every sixth ditch
+    edge that its few heights there could not judge. Under the measured noise a jump proposes above 3 of
+    its spreads (8.5 mm at 2 mm): 5 mm does not, 10 mm does; without noise 5 mm still does."""
+    assert _proposals_after_a_ditch(0.002, 0.005) == 0
+    assert _proposals_after_a_ditch(0.002, 0.010) == 1
+    assert _proposals_after_a_ditch(0.0, 0.005) == 1
+
+
+def _rescan_a_hole(every: int, rise: float = 0.0) -> tuple[bool, bool, GroundMap]:
+    """Echoes 4 mm apart from 0.30 m, one reading in ``every`` lost up to 0.58 m (none if 0; at 3, the
+    robot measures 16 % lost over the scan), five lost in a row at 0.60 m (a 24 mm hole, wider than the 22
+    mm bridge), the ground ``rise`` [m] higher past it; then a re-scan back from 0.748 m to 0.616 m, 8 mm
+    into the hole: (the hole's middle scanned before the re-scan, after it, the map)."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), margin=0.01)
+    t = 0.0
+    for k in range(113):  # x from 0.30 m to 0.748 m
+        x, t = 0.30 + 0.004 * k, t + 0.01
+        if (every and k % every == every - 1 and x < 0.58) or 0.600 < x < 0.624:
+            gmap.add_no_echo(t)
+        else:
+            gmap.add_echo(t, x, rise if x > 0.61 else 0.0)
+    before = gmap.scanned().contains(0.61)
+    for k in range(34):  # back from 0.748 m to 0.616 m
+        x, t = 0.748 - 0.004 * k, t + 0.01
+        gmap.add_echo(t, x, rise)
+    return before, gmap.scanned().contains(0.61), gmap
+
+
+def test_a_hole_a_rescan_shrinks_within_the_bridge_is_ground() -> None:
+    """A pass over a hole wider than the bridge left it open; a re-scan from the far side found ground in
+    part of it, but the echoes either side of what was left were never consecutive, so it stayed open
+    for good (15 mm holes cost M 10 cm, dropout 20 %). With the robot's dropout rate at 16 % the 16 mm
+    left counts as scanned (0.16**5 >= 1e-5 for the five lost in the whole hole); without dropouts (rate
+    0) it stays a hole (a ditch stays a ditch); if the heights either side differ by 8 mm the bridged gap
+    is a proposed step, so the feet stay off it."""
+    before, after, gmap = _rescan_a_hole(every=3)
+    assert not before and after
+    assert not gmap.inhibited().contains(0.61)
+    before, after, _ = _rescan_a_hole(every=0)
+    assert not before and not after
+    _, after, gmap = _rescan_a_hole(every=3, rise=0.008)
+    assert after and gmap.inhibited().contains(0.61) and not gmap.landing_area_map().contains(0.61)
