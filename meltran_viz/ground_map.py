@@ -27,7 +27,9 @@ Modelling decisions (the paper leaves them open):
   hole over 1 cm (three lost in a row) about every 45 cm, and five in a row
   (1.8 cm, 2.6 cm at the fastest 4.4 mm between readings) about every 12 m;
   README "Walks". The far end of the known starting tread counts as the
-  first echo, so the first reading joins it.
+  first echo, so the first reading joins it. A hole left open that a
+  re-scan shrinks to within ``max_gap`` is judged again on all the readings
+  lost in it (``GroundMap._rebridge``).
 - Eq (12) is applied to the two samples that bracket the step. Eq (11) smooths
   over four samples, so its newest sample (the paper's x_p[i]) lags the step by
   one to two samples (3-6 mm at 0.3 m/s); instead we take the largest height

@@ -19,8 +19,11 @@ giving noise another chance. Until judged, a proposed step is avoided exactly
 like a confirmed one, so waiting changes nothing but what a rejection frees.
 With lost readings the judged window widens by the dropout rate the robot
 measured; the heights judged stay on the proposal's own tread (not past a
-confirmed step, not across a hole in the scanned ground); and under noise a
-difference within the noise of the level is judged again on twice the heights.
+confirmed step, not across a hole in the scanned ground; beside a hole a step
+is placed where the heights change, and a proposal with few heights there is
+judged on them); and under noise a difference within the noise of the level is
+judged again on twice the heights. A hole a re-scan shrank within the bridge is
+ground again at the measured dropout rate (``HoleRule.rebridge``).
 """
 
 from __future__ import annotations
@@ -298,7 +301,11 @@ class StepJudge:
         best separates the means of the ``CONFIRM_SAMPLES`` heights on either
         side (a change point: eq 11's largest jump may be a noisy sample's), and
         it is real if the trimmed means there differ by more than ``level``. A
-        best split at the end of the range means the change lies farther off.
+        best split at the end of the range means the change lies farther off,
+        unless the range ends there for want of heights ahead while the sensor is
+        still within ``CONFIRM_WINDOW``: then it waits for them (rejected there, a
+        5.1 mm step under 2 mm noise was never proposed again, and a sole stood
+        across it: a planning fall, Terrain.random(490)).
         Under noise the best split may miss a small step's edge by a few
         samples (16 mm for 5 mm under 2 mm noise), so the bracket also spans
         the splits whose difference of means lies within ``LOCATE_SIGMAS`` of
@@ -337,6 +344,8 @@ class StepJudge:
             return (-abs(after - before) / k, abs(0.5 * (xs[j - 1] + xs[j]) - centre))
 
         j = min(splits, key=score)
+        if j == splits[-1] and splits[-1] == i1 - k < bisect_right(xs, hi_x) - 1 and x <= hi + CONFIRM_WINDOW:
+            return False  # the heights ahead end there, not the relocation: wait while the sensor brings more
         if j in (splits[0], splits[-1]):
             return None  # the heights change most farther away: a step there is judged on its own proposal
         diff = abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j]))

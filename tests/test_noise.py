@@ -441,3 +441,20 @@ def test_a_hole_a_rescan_shrinks_within_the_bridge_is_ground() -> None:
     assert not before and not after
     _, after, gmap = _rescan_a_hole(every=3, rise=0.008)
     assert after and gmap.inhibited().contains(0.61) and not gmap.landing_area_map().contains(0.61)
+
+
+def test_a_step_just_past_the_heights_ahead_waits_for_more_of_them() -> None:
+    """A proposal 1 cm before a 5 mm step, with only 15 heights ahead of it so far: the best split lies at
+    the end of the range the heights allow, which used to reject the proposal (a change "farther off",
+    never proposed again: under 2 mm noise a 5.1 mm step was missed and a sole stood across it, a
+    planning fall on Terrain.random(490)). It waits while the sensor is within 7 cm, and once more
+    heights came the step is found where it is."""
+
+    def heights(n: int) -> tuple[list[float], list[float]]:
+        xs = [round(0.30 + 0.003 * i, 6) for i in range(n)]
+        return xs, [0.005 if x > 0.5145 else 0.0 for x in xs]  # the step between 0.513 and 0.516 m
+
+    judge = StepJudge(THRESHOLD)
+    judge.propose(0.5, 0.503)
+    assert judge.judge(0.545, *heights(83)) == []  # up to 0.546 m: 15 heights from 0.503 m
+    assert judge.judge(0.56, *heights(88)) == [((0.5, 0.503), (0.513, 0.516))]
