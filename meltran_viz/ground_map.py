@@ -87,6 +87,7 @@ __all__ = [
     "step_indicator",
 ]
 
+SIDE_WINDOW = 0.05  # [m] how far behind a re-bridged gap its heights are taken (``GroundMap._sides_differ``)
 HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
 
@@ -267,10 +268,12 @@ class GroundMap:
 
     def _sides_differ(self, g0: float, g1: float) -> bool:
         """True if the medians of the ``WIDE_HALF`` heights [m] nearest either side of the gap (g0, g1) [m]
-        differ by over half the step judge's level (it judges at that level: a step hides in the gap)."""
-        xs, zs = self._by_x, self._z_by_x
-        i, j = bisect_right(xs, g0), bisect_left(xs, g1)
-        before, after = zs[max(i - WIDE_HALF, 0) : i], zs[j : j + WIDE_HALF]
+        (behind it, within ``SIDE_WINDOW``) differ by over half the step judge's level (it judges at that
+        level: a step hides in the gap), or a side has none."""
+        lo = g0 - SIDE_WINDOW
+        xs, zs = self._points.read(lo)  # holding every point from lo on
+        i0, i, j = bisect_left(xs, lo), bisect_right(xs, g0), bisect_left(xs, g1)
+        before, after = zs[max(i - WIDE_HALF, i0) : i], zs[j : j + WIDE_HALF]
         if not before or not after:
             return True
         return abs(statistics.median(after) - statistics.median(before)) > 0.5 * self._steps.level
