@@ -44,11 +44,13 @@ def scan(ground: Terrain, noise: float, dropout: float, seed: int) -> GroundMap:
     return gmap
 
 
-def count(ground: Terrain, gmap: GroundMap) -> tuple[int, int, int, float]:
-    """(false judged detections, missed steps >= 5 mm, false eq-11 flags, metres scanned)."""
+def count(ground: Terrain, gmap: GroundMap) -> tuple[int, list[float], int, float, int]:
+    """(false judged detections, heights [m] of the missed steps >= 5 mm, false eq-11 flags, metres scanned,
+    steps >= 5 mm seen)."""
     steps = [e for e in ground.edges() if e.kind == "step"]
     real = [e.x for e in steps]
-    big = [e.x for e in steps if abs((e.z_right or 0.0) - (e.z_left or 0.0)) >= 0.005]
+    rise = {e.x: abs((e.z_right or 0.0) - (e.z_left or 0.0)) for e in steps}
+    big = [x for x in real if rise[x] >= 0.005]
 
     def near(lo: float, hi: float, xs: list[float]) -> bool:
         return any(lo - NEAR <= x <= hi + NEAR for x in xs)
@@ -57,9 +59,9 @@ def count(ground: Terrain, gmap: GroundMap) -> tuple[int, int, int, float]:
     inhibited = gmap.inhibited()  # confirmed and still-pending steps: what the planner avoids
     scanned = gmap.scanned()
     seen = [x for x in big if x < ground.x_end - S_X and scanned.contains(x - BEAM) and scanned.contains(x + BEAM)]
-    missed = sum(not inhibited.contains(x) for x in seen)
+    missed = [rise[x] for x in seen if not inhibited.contains(x)]
     flags = sum(s.step and not near(s.x - 0.012, s.x, real) for s in gmap.profile)
-    return false, missed, flags, ground.x_end - ground.start
+    return false, missed, flags, ground.x_end - ground.start, len(seen)
 
 
 def main() -> None:
@@ -67,16 +69,22 @@ def main() -> None:
     parser.add_argument("--terrains", type=int, default=20, help="random staircases per noise level")
     args = parser.parse_args()
     wall, cpu = time.perf_counter(), time.process_time()
-    print("| range noise | dropout | eq (11) false flags / m | judged false detections / m | missed steps >= 5 mm |")
-    print("|---|---|---|---|---|")
+    print(
+        "| range noise | dropout | eq (11) false flags / m | judged false detections / m "
+        "| missed steps >= 5 mm (of those seen) | heights missed [mm] |"
+    )
+    print("|---|---|---|---|---|---|")
     for noise, dropout in ((0.0, 0.0), (0.001, 0.0), (0.0015, 0.0), (0.002, 0.0), (0.002, 0.2)):
-        totals = [0, 0, 0, 0.0]
+        false, flags, metres, seen, missed = 0, 0, 0.0, 0, []
         for seed in range(args.terrains):
             ground = Terrain.random(seed, length=4.0)
-            for i, v in enumerate(count(ground, scan(ground, noise, dropout, seed))):
-                totals[i] += v
-        false, missed, flags, metres = totals
-        print(f"| {noise * 1000:g} mm | {dropout:.0%} | {flags / metres:.2f} | {false / metres:.3f} | {missed:g} |")
+            f, m, fl, mt, sn = count(ground, scan(ground, noise, dropout, seed))
+            false, flags, metres, seen, missed = false + f, flags + fl, metres + mt, seen + sn, missed + m
+        heights = ", ".join(f"{h * 1000:.2f}" for h in sorted(missed)) or "-"
+        print(
+            f"| {noise * 1000:g} mm | {dropout:.0%} | {flags / metres:.2f} | {false / metres:.3f} "
+            f"| {len(missed)} ({seen}) | {heights} |"
+        )
     print(
         f"\n{args.terrains} staircases of 4 m per row: wall {time.perf_counter() - wall:.1f} s, "
         f"CPU {time.process_time() - cpu:.1f} s"

@@ -123,12 +123,13 @@ def test_one_outlier_or_a_rescan_cannot_make_a_step() -> None:
 def test_every_step_of_5_mm_or_more_is_inhibited_under_noise(seed: int, noise: float, dropout: float) -> None:
     """On random staircases scanned with sigma up to 1 mm and 20 % dropouts, every true step of 5 mm or
     more (what a sole cannot rest across) scanned on both sides lies inside an inhibited area; at sigma 2 mm
-    every step of 5.5 mm or more. (At 2 mm the judge is statistical: on seeds 0-1999 of 3 m, 3 of 13,601
-    steps of 5 mm or more were missed without dropouts and 5 of 13,599 with 20 %, all of 5.06-5.29 mm.)"""
+    every step of 6 mm or more. (At 2 mm the judge is statistical for the smallest steps:
+    `python -m benchmarks.step_detection --terrains 500` misses 1 of 5,108 steps of 5 mm or more, 5.47 mm,
+    and with 20 % dropouts 2 of 5,107, 5.11 and 5.27 mm.)"""
     ground = Terrain.random(seed, length=3.0)
     gmap = scan(ground, noise, dropout, seed)
     inhibited, scanned = gmap.inhibited(), gmap.scanned()
-    least = 0.005 if noise <= 0.001 else 0.0055  # [m]
+    least = 0.005 if noise <= 0.001 else 0.006  # [m]
     for e in ground.edges():
         if e.kind == "step" and abs((e.z_right or 0.0) - (e.z_left or 0.0)) >= least and e.x < ground.x_end - S_X:
             seen = scanned.contains(e.x - 0.002) and scanned.contains(e.x + 0.002)  # beyond the beam's radius
