@@ -26,7 +26,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from bench_walk import PARAMS, course
+from bench_walk import PARAMS, _timed, course
 
 from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
 from meltran_viz.log import WalkLog
@@ -110,18 +110,8 @@ def in_walk(repeats: int) -> None:
     pieces = [(Recorder, "_sense"), (UltrasonicSensor, "read_many"), (GroundMap, "add_readings")]
     saved = [(owner, name, owner.__dict__[name]) for owner, name in pieces]
 
-    def timed(function: Any, label: str) -> Any:
-        def wrapper(*args: Any, **kwargs: Any) -> Any:
-            cpu = time.process_time()
-            try:
-                return function(*args, **kwargs)
-            finally:
-                spent[label] = spent.get(label, 0.0) + time.process_time() - cpu
-
-        return wrapper
-
     for owner, name, function in saved:
-        setattr(owner, name, timed(function, f"{owner.__name__}.{name}"))
+        setattr(owner, name, _timed(function, f"{owner.__name__}.{name}", spent))
     totals: dict[str, list[float]] = {}
     try:
         for _ in range(repeats):
