@@ -30,7 +30,7 @@ from bench_walk import PARAMS, _timed, course
 
 from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
 from meltran_viz.log import WalkLog
-from meltran_viz.recorder import MapLog
+from meltran_viz.map_log import MapLog
 from meltran_viz.sensor import UltrasonicSensor
 from meltran_viz.walk import Walker, default_model
 

@@ -9,7 +9,7 @@ that a foot stands wholly on ground that was seen, minus the inhibited areas.
 Modelling decisions (the paper leaves them open):
 
 - Two echoes are *consecutive* when the ground between them counts as
-  scanned (``map_parts.HoleRule``): always when they are at most 1 cm apart
+  scanned (``hole_rule.HoleRule``): always when they are at most 1 cm apart
   (the sampling; lost readings there are surely dropouts); up to ``max_gap``
   (WalkParams.bridge_gap, 2.2 cm: over a quarter of the 8 cm sole) when the run of
   lost readings between them is plausible at the dropout rate the robot has
@@ -36,11 +36,11 @@ Modelling decisions (the paper leaves them open):
   jump inside the window and inhibit from the sample before it minus d to the
   sample after it plus d (the hull of their two eq (12) areas). The true edge
   lies between those samples, up to the beam's radius, however wide the gap.
-- Eq (11) firing is a proposal, not a detection: ``map_parts.StepJudge``
+- Eq (11) firing is a proposal, not a detection: ``step_judge.StepJudge``
   confirms it on the heights either side (issue 12; README "Step detection
   under noise"), so noise and re-scans do not inhibit flat ground. How
   readily it proposes follows the noise the robot measures on its profile
-  (``map_parts.NoiseGauge``; README "Walks"): without noise, as before.
+  (``noise_gauge.NoiseGauge``; README "Walks"): without noise, as before.
 - ``margin`` (WalkParams.landing_margin) is the sensing tolerance on top of
   eq (12)'s d: bands and the ends of M keep d + margin from what was sensed.
 
@@ -59,22 +59,15 @@ from typing import Any
 from . import map_batch
 from .errors import ParameterError
 from .ground_profile import ProfileSample, SensedProfile
+from .hole_rule import SURE_GAP, HoleRule
 from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
+from .map_cover import PAD, Cover, splice
 from .map_equations import absolute_point, detection_point, inhibited_area, inhibited_band, step_indicator
-from .map_parts import (
-    PAD,
-    PROPOSE_LEVEL,
-    SURE_GAP,
-    WIDE_HALF,
-    Cover,
-    HoleRule,
-    NoiseGauge,
-    StepJudge,
-    splice,
-)
 from .map_points import KEEP, SortedPoints
+from .noise_gauge import PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
+from .step_judge import StepJudge
 
 __all__ = [
     "GroundMap",

@@ -15,8 +15,9 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
+from .map_cover import PAD
 from .map_equations import step_indicator_of
-from .map_parts import NOISE_EVERY, PAD, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
+from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
 if TYPE_CHECKING:
     from .ground_map import GroundMap

@@ -15,7 +15,7 @@ from itertools import chain
 from typing import Any
 
 from .chunked import CHUNK  # [-] points a frozen chunk holds
-from .map_parts import PAD  # [m] a look reaches this much past the points it needs
+from .map_cover import PAD  # [m] a look reaches this much past the points it needs
 
 KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
 

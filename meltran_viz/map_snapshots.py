@@ -55,7 +55,7 @@ class Shared:
 
 
 class Frontier(NamedTuple):
-    """What the snapshots of one run of readings (``recorder.MapLog.run``) share: they differ from ``base``
+    """What the snapshots of one run of readings (``map_log.MapLog.run``) share: they differ from ``base``
     only where the scan frontier moved.
 
     A snapshot's landing intervals are base's first ``k_land``, then ``land_head``, then (``land_start``,

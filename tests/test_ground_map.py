@@ -28,9 +28,9 @@ from meltran_viz.ground_map import (
 from meltran_viz.intervals import IntervalSet
 from meltran_viz.log import ProfileSample, SensedProfile, WalkLog
 from meltran_viz.map_equations import step_indicator_of
+from meltran_viz.map_log import MapLog
 from meltran_viz.map_points import SortedPoints
 from meltran_viz.params import MAX_BRIDGE_GAP, WalkParams
-from meltran_viz.recorder import MapLog
 from meltran_viz.referee import LANDING_GAP
 from meltran_viz.resources import preset_path
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose

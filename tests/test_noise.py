@@ -12,8 +12,9 @@ from hypothesis import strategies as st
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.intervals import IntervalSet
-from meltran_viz.map_parts import Cover, StepJudge
+from meltran_viz.map_cover import Cover
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
+from meltran_viz.step_judge import StepJudge
 from meltran_viz.terrain import Segment
 from meltran_viz.walk import Walker
 
@@ -59,7 +60,7 @@ def test_noise_on_flat_ground_inhibits_almost_nothing(noise: float) -> None:
 
 
 def test_the_robot_measures_its_range_noise_on_the_profile() -> None:
-    """map_parts.NoiseGauge: on flat ground scanned with sigma = 1 or 2 mm the map's estimate is within 15 %
+    """noise_gauge.NoiseGauge: on flat ground scanned with sigma = 1 or 2 mm the map's estimate is within 15 %
     of it; on a noise-free random staircase (steps every 10-40 cm) it is 0, so noise-free maps are unchanged."""
     for noise in (0.001, 0.002):
         gmap = scan(flat(), noise, 0.0, seed=5)
@@ -198,7 +199,7 @@ def test_noise_and_dropouts_never_make_a_planning_fall(condition: str) -> None:
 
 @pytest.mark.parametrize("dropout", [0.1, 0.2])
 def test_dropouts_cost_few_goals(dropout: float) -> None:
-    """Holes of lost readings that the dropout rate explains are bridged (map_parts.HoleRule), so with
+    """Holes of lost readings that the dropout rate explains are bridged (hole_rule.HoleRule), so with
     10-20 % dropouts the robot reaches the goal on 30 random staircases nearly as often as without
     (15 goals; 14 and 11 with dropouts, where the old 1 cm bridge gave 0 at 20 %): a bounded copy of
     benchmarks/reliability_walks.py."""

@@ -1,0 +1,86 @@
+"""The hole rule (§5.1): which holes in the echoes are ground the sole spans, from the dropout rate measured."""
+
+from __future__ import annotations
+
+SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
+DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
+
+
+class HoleRule:
+    """Which holes in the echoes (§5.1: readings that gave no echo) are ground the sole spans.
+
+    A hole up to ``SURE_GAP`` wide is always ground (the old rule: the
+    readings' spacing, a crack an eighth of the sole). A wider one, up to
+    ``max_gap`` [m], is ground only if the run of lost readings in it is
+    plausible as dropouts: the robot estimates its dropout rate q from the
+    readings lost in the holes it bridged, and bridges a run of k lost
+    readings if q**k >= ``DROPOUT_CHANCE``. A ditch too narrow to tell from
+    a dropout run is narrower than max_gap plus the beam, which the sole
+    spans (referee.LANDING_GAP). With no dropouts q is 0 and every hole over
+    ``SURE_GAP`` stays unscanned: a ditch of 2 cm is never bridged by a
+    robot whose sensor does not drop readings.
+    """
+
+    __slots__ = ("max_gap", "readings", "lost", "run", "open")
+
+    def __init__(self, max_gap: float) -> None:
+        self.max_gap = max_gap  # [m]
+        self.readings = 0  # [-] every reading so far, echo or not
+        self.lost = 0  # [-] readings lost in the holes bridged (up to SURE_GAP surely dropouts)
+        self.run = 0  # [-] readings lost since the last echo
+        self.open: list[tuple[float, float, int]] = []  # [m, m, -] holes not bridged: (x_lo, x_hi, readings lost)
+
+    def no_echo(self) -> None:
+        self.readings += 1
+        self.run += 1
+
+    def echo(self, x: float, last: float) -> bool:
+        """An echo at x [m] after the last one at ``last`` [m]: True if the ground between them counts as
+        scanned; a hole left open with lost readings in it is kept (``open``) for ``rebridge``."""
+        self.readings += 1
+        run, self.run = self.run, 0
+        gap = abs(x - last)
+        if gap <= min(SURE_GAP, self.max_gap):
+            self.lost += run
+            return True
+        if gap > self.max_gap or run == 0 or self.rate() ** run < DROPOUT_CHANCE:
+            if run:
+                self.open.append((min(x, last), max(x, last), run))
+            return False
+        self.lost += run  # judged dropouts too: only the short runs would bias it low
+        return True
+
+    def rebridge(self, lo: float, hi: float) -> bool:
+        """True if the unscanned gap (lo, hi) [m], what re-scans left of a hole ``echo`` kept open, now
+        counts as scanned: up to ``max_gap`` wide and plausible as dropouts at the rate measured now, with
+        all the readings lost in the whole hole counted in it (some of them fell where a re-scan since
+        found ground). A sensor that drops nothing (rate 0) never bridges it: a ditch stays a ditch.
+
+        A pass over a hole wider than the bridge left it open; a re-scan from the far side (the stepping
+        gait turning back) found ground in part of it, but the echoes either side of what was left were
+        never consecutive, so it stayed open for good (15 mm holes cost M 10 cm; dropout 20 %).
+        """
+        if hi - lo > self.max_gap:
+            return False
+        for k, (a, b, run) in enumerate(self.open):
+            if a <= lo and hi <= b:
+                if self.rate() ** run < DROPOUT_CHANCE:
+                    return False
+                self.lost += run
+                del self.open[k]
+                return True
+        return False
+
+    @property
+    def sure(self) -> float:
+        """[m] the widest hole an echo right after another always bridges (``echo`` True without lost readings)."""
+        return min(SURE_GAP, self.max_gap)
+
+    def sure_echoes(self, n: int) -> None:
+        """n echoes in a row, each within ``sure`` of the last and none lost before them: ``echo`` n times."""
+        assert self.run == 0
+        self.readings += n
+
+    def rate(self) -> float:
+        """The estimated share [-] of readings lost to dropouts."""
+        return self.lost / self.readings if self.readings else 0.0
