@@ -1,14 +1,21 @@
-"""Terrains built from a few numbers, for studies and planner tests: one ditch, a regular staircase.
+"""Terrains built from a few numbers, for studies and planner tests: one ditch, a regular staircase, and
+seeded random HC terrain (``Terrain.random``).
 
-Both keep the start conditions of ``Terrain.check_start`` (a flat tread from
+The ditch and the staircase keep the start conditions of ``Terrain.check_start`` (a flat tread from
 x0 = -0.30 m to 0.60 m past the start, so the first 30 cm the sensor cannot
 see are known ground) and put the goal on a long last tread. Lengths in [m].
+Random terrain is drawn from its own seed (numpy's default generator) alone.
 """
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
 from .errors import ParameterError
 from .terrain import Segment, Terrain
+from .terrain_checks import START_DEFAULT, X0_DEFAULT
 
 APPROACH = 0.90  # [m] the first tread: from x0 = -0.30 m to x = 0.60 m
 LAST_TREAD = 1.20  # [m] the tread after the obstacle; the goal is at its middle
@@ -47,4 +54,84 @@ def stairs(height: float, tread: float, count: int = 3) -> Terrain:
     )
 
 
-__all__ = ["ditch", "stairs"]
+HEIGHT_LIMIT = 0.20  # [m] random_terrain keeps tread heights within [-HEIGHT_LIMIT, HEIGHT_LIMIT]
+RANDOM_LAST_TREAD = 0.60  # [m] length of the last tread of random_terrain
+RANDOM_GOAL_MARGIN = 0.30  # [m] random_terrain puts the goal this far before the end
+
+
+def random_terrain(
+    seed: int,
+    *,
+    length: float = 4.0,
+    tread: tuple[float, float] = (0.10, 0.40),
+    step: tuple[float, float] = (0.005, 0.04),
+    ditch_width: tuple[float, float] = (0.02, 0.07),
+    ditch_probability: float = 0.15,
+    start_flat: float = 0.50,
+    name: str = "random",
+) -> Terrain:
+    """A seeded random HC terrain of about ``length`` [m] from x0 = -0.30 m.
+
+    The first tread, at height 0, runs from x0 to ``start_flat`` [m] past the
+    start (so ``check_start`` passes for any reach <= start_flat and d <= 0.30 m).
+    Then treads of length in ``tread`` [m], each a step of height in ``step``
+    [m] up or down from the one before (heights kept in [-0.2, 0.2] m), are
+    added until x0 + length - 0.60 m is passed; with ``ditch_probability`` a
+    ditch of width in ``ditch_width`` [m] comes before a tread (never two
+    ditches in a row). A last 0.60 m tread ends the terrain; the goal is
+    0.30 m before its end.
+    """
+    _check_random_args(seed, length, tread, step, ditch_width, ditch_probability, start_flat)
+    rng = np.random.default_rng(seed)
+    x0, start = X0_DEFAULT, START_DEFAULT
+    first = start + start_flat - x0
+    segments, x, z = [Segment(first, 0.0)], x0 + first, 0.0
+    while x < x0 + length - RANDOM_LAST_TREAD:
+        if rng.random() < ditch_probability:
+            segments.append(Segment(float(rng.uniform(*ditch_width)), None))
+            x += segments[-1].length
+        z = _next_height(rng, z, step)
+        segments.append(Segment(float(rng.uniform(*tread)), z))
+        x += segments[-1].length
+    segments.append(Segment(RANDOM_LAST_TREAD, _next_height(rng, z, step)))
+    x_end = x + RANDOM_LAST_TREAD
+    description = (
+        f"Random HC terrain, seed {seed}: treads {tread[0]}-{tread[1]} m, steps {step[0]}-{step[1]} m, "
+        f"ditches {ditch_width[0]}-{ditch_width[1]} m with probability {ditch_probability}."
+    )
+    goal = x_end - RANDOM_GOAL_MARGIN
+    return Terrain(tuple(segments), goal=goal, x0=x0, start=start, name=name, description=description)
+
+
+def _check_random_args(
+    seed: int,
+    length: float,
+    tread: tuple[float, float],
+    step: tuple[float, float],
+    ditch_width: tuple[float, float],
+    ditch_probability: float,
+    start_flat: float,
+) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ParameterError("seed", f"must be an integer >= 0, got {seed!r}")
+    for name, (lo, hi) in (("tread", tread), ("step", step), ("ditch_width", ditch_width)):
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi):
+            raise ParameterError(name, f"must be a range 0 < lo <= hi [m], got ({lo}, {hi})")
+    if step[1] > HEIGHT_LIMIT:
+        raise ParameterError("step", f"must not exceed {HEIGHT_LIMIT} m, got {step[1]}")
+    if not 0 <= ditch_probability <= 1:
+        raise ParameterError("ditch_probability", f"must be in [0, 1], got {ditch_probability}")
+    if not (math.isfinite(start_flat) and start_flat > 0):
+        raise ParameterError("start_flat", f"must be > 0 [m], got {start_flat}")
+    shortest = start_flat - X0_DEFAULT + RANDOM_LAST_TREAD
+    if not (math.isfinite(length) and length >= shortest):
+        raise ParameterError("length", f"must be >= {shortest:.3g} m (first and last treads), got {length}")
+
+
+def _next_height(rng: np.random.Generator, z: float, step: tuple[float, float]) -> float:
+    """A tread height one step (random size and sign) from z [m], kept within +-HEIGHT_LIMIT."""
+    rise = float(rng.uniform(*step)) * (1.0 if rng.random() < 0.5 else -1.0)
+    return z + rise if abs(z + rise) <= HEIGHT_LIMIT else z - rise
+
+
+__all__ = ["HEIGHT_LIMIT", "ditch", "random_terrain", "stairs"]
