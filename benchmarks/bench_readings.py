@@ -46,7 +46,7 @@ def record() -> tuple[tuple[Any, ...], list[Batch], list[tuple[np.ndarray, np.nd
     read_many = UltrasonicSensor.read_many
 
     def seen(self: UltrasonicSensor, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
-        poses.append((origins.copy(), downs.copy()))
+        poses.append((origins.copy(), downs if downs.strides[0] == 0 else downs.copy()))  # (one beam: read-only)
         return read_many(self, origins, downs)
 
     def spy(

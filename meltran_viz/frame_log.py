@@ -19,6 +19,7 @@ import numpy as np
 from .chunked import Chunked
 
 if TYPE_CHECKING:
+    from .leg_ik import LegIK
     from .robot import MeltranModel
 
 Point = tuple[float, float]  # (x, z) in [m]
@@ -68,16 +69,85 @@ class Frame:
 _NO_HIT = float("nan")
 
 
+Recipe = tuple[Any, ...]  # how ``Columns`` makes a column when it is first read (see ``Columns.make``)
+
+
+class Columns(dict[str, np.ndarray]):
+    """A block's columns by name. What the walk itself does not read is made when first read, once (a copy
+    of the log shares it): the configurations ``q`` of a block without them (``LegIK.configurations`` of its
+    hip ``com``, ``pitch``, ``left`` and ``right``: the numbers the recorder would have logged, bit for bit),
+    and the columns of ``recipes`` (``make``)."""
+
+    __slots__ = ("ik", "recipes")
+
+    def __init__(
+        self, cols: dict[str, np.ndarray], ik: LegIK | None = None, recipes: dict[str, Recipe] | None = None
+    ) -> None:
+        super().__init__(cols)
+        self.ik = ik  # computes q when read (None: q is among the columns)
+        self.recipes = recipes if recipes is not None else {}
+
+    def __missing__(self, name: str) -> np.ndarray:
+        if name == "q" and self.ik is not None:
+            value = self.ik.configurations(self["com"], self["pitch"], self["left"], self["right"])[0]
+        elif name in self.recipes:
+            value = self.make(self.recipes[name])
+        else:
+            raise KeyError(name)
+        self[name] = value
+        return value
+
+    def make(self, recipe: Recipe) -> np.ndarray:
+        """The column of a recipe: ("fill", (x, z)): that point [m] on every row; ("add", x0, a): x0 + a;
+        ("hit", y, downs): where the beams from ``origin`` along ``downs`` (n, 2) meet the ground at the
+        ranges y (n,) [m] (NaN: no echo); ("double", t_in, t_out): both feet down at ``t`` [s] before t_in or
+        from t_out on (None: never)."""
+        kind = recipe[0]
+        if kind == "fill":
+            out = np.empty((len(self["t"]), 2))
+            out[:] = recipe[1]
+            return out
+        if kind == "add":
+            return recipe[1] + recipe[2]  # type: ignore[no-any-return]
+        if kind == "hit":
+            return self["origin"] + recipe[1][:, None] * recipe[2]  # type: ignore[no-any-return]
+        t, t_in, t_out = self["t"], recipe[1], recipe[2]
+        both = np.zeros(len(t), dtype=bool)
+        if t_in is not None:
+            both |= t < t_in
+        if t_out is not None:
+            both |= t >= t_out
+        return both
+
+
 class FrameBlock:
-    """The frames of one stretch, as columns (n rows); ``Frame`` objects are built when read."""
+    """The frames of one stretch, as columns (n rows); ``Frame`` objects are built when read.
+
+    Without a "q" column, ``ik`` (the robot model) computes the configurations when they are first read
+    (the recorder logs them so when the legs surely reach every row: ``LegIK.surely_reach``); ``recipes``
+    make the columns the walk does not read when they are read (``Columns``)."""
 
     __slots__ = ("cols", "phase", "pattern", "support", "n", "_frames")
 
-    def __init__(self, phase: int, pattern: str, support: str, cols: dict[str, np.ndarray]) -> None:
+    def __init__(
+        self,
+        phase: int,
+        pattern: str,
+        support: str,
+        cols: dict[str, np.ndarray],
+        ik: LegIK | None = None,
+        recipes: dict[str, Recipe] | None = None,
+    ) -> None:
         self.phase, self.pattern, self.support = phase, pattern, support  # support foot: "left"/"right"
-        self.cols = cols  # t, com (n,2), com_vx, x_ref, vx_ref, u1, pitch, left, right, double, q, origin, hit
+        # t, com (n,2), com_vx, x_ref, vx_ref, u1, pitch, left, right, double, q, origin, hit (some when read)
+        self.cols = Columns(cols, None if "q" in cols else ik, recipes)
         self.n = len(cols["t"])
         self._frames: list[Frame] | None = None
+
+    def __getstate__(self) -> tuple[None, dict[str, Any]]:
+        """Pickled without the ``Frame`` objects read so far (they are built again when read)."""
+        return None, {"cols": self.cols, "phase": self.phase, "pattern": self.pattern, "support": self.support,
+                      "n": self.n, "_frames": None}  # fmt: skip
 
     def frames(self, source: FrameLog, start: int) -> list[Frame]:
         if self._frames is None:

@@ -20,6 +20,8 @@ LEGS = ("left", "right")
 _LEG_JOINTS = ("hip_pitch", "knee", "ankle")
 _TOL = 1e-9  # [m], [rad] slack on reach and joint limits for round-off
 _ANGLE_MARGIN = 1e-6  # [rad] a bound clears a limit by this much: >> the ~1e-7 rad the law of cosines can round off
+_GROW = (0.02, 0.005)  # [m], [rad] how far _box_surely grows a box (and a pitch range off 0) before bounding it
+_SURE_BOXES = 8  # [-] the boxes _box_surely keeps
 _LENGTH_MARGIN = 1e-10  # [m] a bound on a length covers this much rounding (> a few ulp of coordinates up to 10 km)
 
 
@@ -143,6 +145,71 @@ class LegIK:
             return False
         knee, thigh = self._knee_thigh(r, ndx, ndz, r_min, r_max)
         return self._within(r_min, r_max, (thigh - pitch, knee, -(thigh + knee)))
+
+    def surely_reach(
+        self,
+        hip: np.ndarray,
+        pitch: tuple[float, float],
+        left_sole: np.ndarray | tuple[float, float],
+        right_sole: np.ndarray | tuple[float, float],
+    ) -> bool:
+        """A cheap sufficient condition for ``configurations`` finding every instant reachable (its index == N):
+        True only if it is; False says nothing. ``hip`` (N, 2) world (x, z) [m]; each sole (N, 2), or one
+        point (x, z) [m] for a foot that stands; ``pitch`` the (min, max) body pitch [rad] over the instants.
+
+        Per leg a box of the hip-to-sole offsets goes through ``box_within`` (its corners bound the hip-ankle
+        distance and direction, hence the angles: ``bounds_within``): the hips' box less a standing sole, or
+        the box of the hip-minus-sole rows of a moving one (its ankle height is taken off the box: a rounding
+        _LENGTH_MARGIN covers). The extremes come from one maximum over the rows and their negatives (-max(-a)
+        is min(a) exactly), no angle is computed per instant."""
+        if not self._bounded:
+            return False
+        hip_t, soles = hip.T, (left_sole, right_sole)
+        paths = [sole for sole in soles if isinstance(sole, np.ndarray)]
+        m = 2 + 2 * len(paths)
+        rows = np.empty((2 * m, len(hip)))  # the offsets, then their negatives: one maximum gives both extremes
+        rows[:2] = hip_t
+        for k, path in enumerate(paths):
+            np.subtract(hip_t, path.T, out=rows[2 + 2 * k : 4 + 2 * k])
+        np.negative(rows[:m], out=rows[m:])
+        top = np.maximum.reduce(rows, axis=1).tolist()  # (NaN: no box)
+        k = 2
+        for sole in soles:
+            if isinstance(sole, np.ndarray):
+                box = (-top[m + k], top[k], -top[m + k + 1], top[k + 1])
+                k += 2
+            else:  # the exact check's offsets hip - sole from the hips' extremes (rounding is monotone)
+                box = (-top[m] - sole[0], top[0] - sole[0], -top[m + 1] - sole[1], top[1] - sole[1])
+            if not self._box_surely(box, pitch):
+                return False
+        return True
+
+    def _box_surely(self, box: tuple[float, float, float, float], pitch: tuple[float, float]) -> bool:
+        """``box_within`` for hip-minus-sole offsets anywhere in box = (x_lo, x_hi, z_lo, z_hi) [m] and body
+        pitch in ``pitch`` = (min, max) [rad], deciding first by the boxes it said True for before (kept in
+        ``_sure_boxes``, each grown beyond the box asked about): a box inside one of them is surely reachable
+        as well (each point of it is a point of the larger), and the walk's stretches mostly fall inside."""
+        x_lo, x_hi, z_lo, z_hi = box
+        p_lo, p_hi = pitch
+        sure = self._sure_boxes
+        for bx_lo, bx_hi, bz_lo, bz_hi, bp_lo, bp_hi in sure:
+            if bx_lo <= x_lo and x_hi <= bx_hi and bz_lo <= z_lo and z_hi <= bz_hi and bp_lo <= p_lo and p_hi <= bp_hi:
+                return True
+        origin = (0.0, 0.0)
+        g, gp = _GROW
+        grown = (x_lo - g, x_hi + g, z_lo - g, z_hi + g, p_lo - gp if p_lo else 0.0, p_hi + gp if p_hi else 0.0)
+        if self.box_within(grown[:2], grown[2:4], origin, 0.0, grown[4:]):
+            sure.insert(0, grown)
+            del sure[_SURE_BOXES:]
+            return True
+        return self.box_within((x_lo, x_hi), (z_lo, z_hi), origin, 0.0, pitch)
+
+    @functools.cached_property
+    def _sure_boxes(self) -> list[tuple[float, float, float, float, float, float]]:
+        """Boxes of (x_lo, x_hi, z_lo, z_hi) [m] hip-minus-sole offsets and (min, max) pitch [rad] that
+        ``box_within`` said True for, newest first (at most _SURE_BOXES): what ``_box_surely`` asks first.
+        (Shared by the threads using the model: each box stays true, a lost insertion only costs time.)"""
+        return []
 
     def surely_within(
         self,

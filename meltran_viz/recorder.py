@@ -2,14 +2,16 @@
 
 For each stretch between two events the event loop hands over the sampled
 states; the recorder, in one batch, places both soles (the swing path of §4(c),
-the support foothold), solves the legs' IK (vectorised), takes one sensor
-reading per instant into the maps (eqs 7-12, §5; ``GroundMap.add_readings``
-takes the plain runs of them at once) and appends the frames as one column
-block (``log.FrameBlock``). The landing-area map is logged only when it changed
+the support foothold), decides whether the legs reach them (``LegIK.surely_reach``'s
+bounds, the exact IK only where they cannot say), takes one sensor reading per
+instant into the maps (eqs 7-12, §5; ``GroundMap.add_readings`` takes the plain
+runs of them at once) and appends the frames as one column block
+(``log.FrameBlock``). The landing-area map is logged only when it changed
 visibly (``map_log.MapLog``), each snapshot sharing what did not change with the one
 before it (a run's snapshots are deltas of the frontier, ``log.Frontier``).
-Joint torques are not computed here: ``FrameLog.tau`` computes them when
-someone reads them.
+What the walk does not read is computed when someone reads it: the joint angles
+q and the derived columns (``frame_log.Columns``), the joint torques
+(``FrameLog.tau``).
 """
 
 from __future__ import annotations
@@ -19,13 +21,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import UnreachableError
+from .frame_log import Recipe
 from .ground_map import GroundMap
+from .leg_ik import _extremes
 from .log import FrameBlock, WalkLog
 from .map_equations import absolute_point, detection_point
 from .map_log import MapLog
 from .plant import Motion
+from .quintic import Quintic
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
+from .swing import SwingPath
+
+_LEVEL = np.zeros(())  # [rad] theta of eqs (7)-(8) for rows of a level body: 0 broadcast (a row of zeros' numbers)
 
 
 @dataclass(frozen=True)
@@ -62,21 +70,51 @@ class RowPhase:
     believed: tuple[float, float]  # [m] the support foothold (x, z) as the robot believes it (eqs 9-10)
 
 
-def _both_feet(motion: Motion, t: np.ndarray) -> np.ndarray:
-    """``Motion.both_feet`` at times t (n,) [s]."""
-    both = np.zeros(len(t), dtype=bool)
-    if motion.double_support_in is not None:
-        both |= t < motion.double_support_in
-    if motion.double_support is not None:
-        both |= t >= motion.double_support[0]
-    return both
+def _swing_rows(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarray:
+    """``path.sample(t)``: the swing sole (n, 2) [m] at the times t (n,) [s] (also as the list ``times``), bit
+    for bit. When one quintic piece of x and one of z each take every time, as ``Profile.position`` gives
+    them out (a time goes to the last piece starting at or before it), and no time lies outside it (nothing
+    to clamp), both are one Horner scheme on (n, 2) rows: the steps of ``quintic._horner`` in its order,
+    each column with its own piece's coefficients (elementwise the same operations, so the same numbers);
+    otherwise ``path.sample``."""
+    first, last = min(times), max(times)
+    px, pz = _taking_all(path.x.pieces, first, last), _taking_all(path.z.pieces, first, last)
+    if px is None or pz is None:
+        return path.sample(t)
+    c = np.array((px.c + (px.t0,), pz.c + (pz.t0,))).T  # c[k]: (2,) the two pieces' coefficient k; c[6]: t0
+    tau = t[:, None] - c[6]  # (n, 2)
+    p = tau * c[5]
+    for k in (4, 3, 2, 1):
+        p += c[k]
+        p *= tau
+    p += c[0]
+    return p
 
 
-def _filled(n: int, point: tuple[float, float]) -> np.ndarray:
-    """(n, 2) [m]: ``point`` on every row (a new array)."""
+def _taking_all(pieces: tuple[Quintic, ...], first: float, last: float) -> Quintic | None:
+    """The piece of a profile that takes every time in [first, last] [s] and holds them all (t0 <= first,
+    last <= t1), or None."""
+    k = len(pieces) - 1
+    while k > 0 and pieces[k].t0 > first:
+        k -= 1  # the last piece starting at or before ``first``
+    piece = pieces[k]
+    if k + 1 < len(pieces) and pieces[k + 1].t0 <= last:
+        return None  # a later piece takes the last times
+    return piece if piece.t0 <= first and last <= piece.t1 else None
+
+
+def _rows_of(n: int, sole: np.ndarray | tuple[float, float]) -> np.ndarray:
+    """(n, 2) [m]: the sole's rows, or one point (x, z) on every row (a new array)."""
+    if isinstance(sole, np.ndarray):
+        return sole
     out = np.empty((n, 2))
-    out[:] = point
+    out[:] = sole
     return out
+
+
+def _start(span: tuple[float, float] | None) -> float | None:
+    """[s] the start of a time span (None: none)."""
+    return None if span is None else span[0]
 
 
 class Recorder:
@@ -95,84 +133,105 @@ class Recorder:
         self.log, self.model, self.sensor, self.ground = log, model, sensor, ground
         self.pitch_correction = pitch_correction
         self.maps = MapLog(log, ground, exact)
-        self._q_prev: np.ndarray | None = None  # the last frame's configuration (stand-in when IK fails)
 
     def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
 
         When the legs cannot reach at row i (and the walk is not ``ending``
-        anyway), rows up to i are done and the walk must end there.
+        anyway), rows up to i are done and the walk must end there. Whether they reach is decided by
+        ``LegIK.surely_reach``'s bounds first; only where they cannot say, by the exact IK of every row
+        (``LegIK.configurations``). The joint angles q are computed when the log's reader asks for them
+        (``frame_log.Columns``), unless the exact IK ran here.
         """
         n = len(rows)
         if n == 0:
             return 0, ""
+        model = self.model
         support = motion.support_true or motion.support
         times = rows.t.tolist()
-        # the swing sole: SwingPath.sample is SwingPath.at for many times, bit for bit
-        feet = _filled(n, motion.swing_rest) if motion.swing is None else motion.swing.sample(rows.t)
-        swing_left = phase.foot == "right"
-        sup = _filled(n, support)
-        left, right = (feet, sup) if swing_left else (sup, feet)  # (n, 2) each, fresh: the frames keep them
+        # the swing sole: SwingPath.sample is SwingPath.at for many times, bit for bit (and so is _swing_rows)
+        swing = motion.swing_rest if motion.swing is None else _swing_rows(motion.swing, rows.t, times)
+        soles: tuple[np.ndarray | tuple[float, float], ...] = (
+            (swing, support) if phase.foot == "right" else (support, swing)
+        )  # (left, right): (n, 2) rows, or one point (a sole that stands), until an array is needed
+        pitch = rows.pitch
+        upright = np.count_nonzero(pitch) == 0  # (NaN counts)
+        q: np.ndarray | None = None
         if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
             q, bad = rows.q, n
-            soles = [self.model.frame_positions(row) for row in q]
-            left = np.array([f["left_sole"] for f in soles])
-            right = np.array([f["right_sole"] for f in soles])
+            at = [model.frame_positions(row) for row in q]
+            soles = (np.array([f["left_sole"] for f in at]), np.array([f["right_sole"] for f in at]))
+        elif model.surely_reach(rows.hip, (0.0, 0.0) if upright else _extremes(pitch), *soles):
+            bad = n  # q when read
         else:
-            q, bad = self.model.configurations(rows.hip, rows.pitch, left, right)  # one numpy path: bit-stable
+            soles = tuple(_rows_of(n, sole) for sole in soles)
+            q, bad = model.configurations(rows.hip, pitch, *soles)  # type: ignore[arg-type]
         problem = ""
         if bad < n:
+            assert q is not None
+            left, right = (_rows_of(n, sole) for sole in soles)  # (the arrays configurations took)
             try:
-                self.model.configuration(
-                    tuple(rows.hip[bad]), float(rows.pitch[bad]), tuple(left[bad]), tuple(right[bad])
-                )
+                model.configuration(tuple(rows.hip[bad]), float(pitch[bad]), tuple(left[bad]), tuple(right[bad]))
             except UnreachableError as err:
                 problem = "" if ending else f"leg cannot reach: {err}"
-            fallback = self._q_prev if bad == 0 else q[bad - 1]
-            q[bad] = fallback if fallback is not None else self.model.standing(support[0], support[1])
+            fallback = self._last_q() if bad == 0 else q[bad - 1]
+            q[bad] = fallback if fallback is not None else model.standing(support[0], support[1])
             if problem:
                 n = bad + 1
-                rows, left, right, q, times = rows.upto(n), left[:n], right[:n], q[:n], times[:n]
+                rows, soles, q, times = rows.upto(n), (left[:n], right[:n]), q[:n], times[:n]
             elif bad + 1 < n:  # only at the walk's last frame is a failure tolerated
                 raise AssertionError("unreachable configuration before the end of the walk")
-        origin, hit = self._sense(phase, rows, times)
-        self._q_prev = q[n - 1]
-        x_support = motion.support[0]
+        origin, reading, downs = self._sense(phase, rows, times, upright)
         cols = {
             "t": rows.t,
             "com": rows.hip,
             "com_vx": rows.vx,
-            "x_ref": x_support + rows.x_ref,
             "vx_ref": rows.v_ref,
             "u1": rows.u1,
             "pitch": rows.pitch,
-            "left": left,
-            "right": right,
-            "double": _both_feet(motion, rows.t),
-            "q": q,
             "origin": origin,
-            "hit": hit,
         }
-        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols))
+        recipes: dict[str, Recipe] = {
+            "x_ref": ("add", motion.support[0], rows.x_ref),
+            "double": ("double", motion.double_support_in, _start(motion.double_support)),
+            "hit": ("hit", reading, downs),
+        }
+        for name, sole in zip(("left", "right"), soles, strict=True):
+            if isinstance(sole, np.ndarray):
+                cols[name] = sole
+            else:
+                recipes[name] = ("fill", sole)
+        if q is not None:
+            cols["q"] = q
+        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols, model, recipes))
         return n, problem
 
-    def _sense(self, phase: RowPhase, rows: Rows, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
-        """One sensor reading per row into the maps (eqs 7-12); (sensor origins, beam hits or NaN) [m].
+    def _last_q(self) -> np.ndarray | None:
+        """The configuration of the last frame logged (None before the first)."""
+        blocks = self.log.frames.blocks
+        return blocks[-1].cols["q"][-1] if len(blocks) else None
+
+    def _sense(
+        self, phase: RowPhase, rows: Rows, times: list[float], upright: bool
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One sensor reading per row into the maps (eqs 7-12); (sensor origins (n, 2) [m], the readings (n,)
+        [m], NaN: no echo, the beam directions (n, 2)).
 
         The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
-        the readings into the maps in time order.
+        the readings into the maps in time order. An ``upright`` body (every pitch 0) has one beam direction
+        for all rows, and eqs (7)-(8) take theta as one 0 for all: the same numbers as a row of zeros.
         """
         model, ground, maps = self.model, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
-        origins, downs = model.sensor_poses(rows.hip, rows.pitch)
+        origins, downs = model.sensor_poses(rows.hip, rows.pitch, upright)
         y = self.sensor.read_many(origins, downs)
-        theta = rows.pitch if self.pitch_correction else np.zeros(len(y))
-        x_h, y_h = rows.hip[:, 0] - fx, rows.hip[:, 1] - fz
+        theta = rows.pitch if self.pitch_correction and not upright else _LEVEL
+        hip = rows.hip
+        x_h, y_h = hip[:, 0] - fx, hip[:, 1] - fz
         x_p, z_p = absolute_point(phase.believed, detection_point(x_h, y_h, y, theta, s_x, s_y))  # eqs (7)-(10)
-        hits = origins + y[:, None] * downs
         if not maps.exact:
             ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)
-            return origins, hits
-        ground.add_readings_one_by_one(times, x_p.tolist(), z_p.tolist(), maps)  # the reference
-        return origins, hits
+        else:
+            ground.add_readings_one_by_one(times, x_p.tolist(), z_p.tolist(), maps)  # the reference
+        return origins, y, downs

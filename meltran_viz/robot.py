@@ -90,8 +90,23 @@ class MeltranModel(LegIK, RigidDynamics):
         beam = -sensor.rotation[:, 2]
         self._beam_in_hip = _xz(beam / math.hypot(beam[0], beam[2]))  # unit, hip frame (x, z)
         self.sensor_offset: tuple[float, float] = (self._sensor_in_hip[0], -self._sensor_in_hip[1])
+        c, s, (px, pz), (bx, bz) = 1.0, 0.0, self._sensor_in_hip, self._beam_in_hip  # upright: sensor_poses
+        self._upright_head = np.array((c * px + s * pz, -s * px + c * pz))  # [m] hip frame = world offset
+        self._upright_beam = np.array((c * bx + s * bz, -s * bx + c * bz))  # unit (x, z)
+        self._upright_beams: dict[int, np.ndarray] = {}  # n -> the beam broadcast to (n, 2) (read-only views)
         by_q = {leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)}
         self._joint_names = tuple(by_q[i] for i in sorted(by_q))
+
+    def __getstate__(self) -> dict[str, object]:
+        """Pickling (a log sent to another process: Dask, multiprocessing): everything but the per-thread
+        Pinocchio workspaces, which the unpickled model makes afresh when first asked (``data``)."""
+        state = dict(self.__dict__)
+        del state["_local"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self._local = threading.local()
 
     # -- loading -------------------------------------------------------------------------------
 
@@ -217,23 +232,26 @@ class MeltranModel(LegIK, RigidDynamics):
         hx, hz = self.hip_position(q)
         return float(c[0] - hx), float(c[2] - hz)
 
-    def sensor_poses(self, hip: np.ndarray, pitch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def sensor_poses(
+        self, hip: np.ndarray, pitch: np.ndarray, upright: bool | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """``sensor_pose`` for N instants: (origins (N, 2), beam directions (N, 2)), bit for bit the same numbers.
 
-        An upright body (every pitch 0: cos 1, sin 0) turns nothing: the same sums with scalar 1.0 and 0.0,
-        and the beam is one direction for all."""
-        pitch = np.asarray(pitch, dtype=float)
+        An upright body (every pitch 0: cos 1, sin 0; ``upright`` says so if the caller knows) turns nothing:
+        the same sums with scalar 1.0 and 0.0 (hip + (px, pz): adding 0 * pz or subtracting 0 * px changes no
+        number but the sign of a zero, and no sum here is a zero of two negative zeros), and the beam is one
+        direction for all: a read-only broadcast of one row (stride 0), which ``UltrasonicSensor.echo_ranges``
+        works out once."""
+        n = len(pitch)
+        if upright if upright is not None else not np.asarray(pitch).any():
+            beams = self._upright_beams.get(n)
+            if beams is None:
+                beams = self._upright_beams[n] = np.broadcast_to(self._upright_beam, (n, 2))
+            return hip + self._upright_head, beams
         px, pz = self._sensor_in_hip
         bx, bz = self._beam_in_hip
-        n = len(pitch)
         origins, downs = np.empty((n, 2)), np.empty((n, 2))
-        if not pitch.any():
-            c, s = 1.0, 0.0
-            origins[:, 0] = hip[:, 0] + c * px + s * pz
-            origins[:, 1] = hip[:, 1] - s * px + c * pz
-            downs[:] = (c * bx + s * bz, -s * bx + c * bz)
-            return origins, downs
-        angles = pitch.tolist()
+        angles = np.asarray(pitch, dtype=float).tolist()
         cs = np.array([math.cos(a) for a in angles])
         sn = np.array([math.sin(a) for a in angles])
         origins[:, 0] = hip[:, 0] + cs * px + sn * pz

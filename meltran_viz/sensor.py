@@ -166,12 +166,16 @@ class UltrasonicSensor:
         The same arithmetic in the same order, element by element, so the numbers are bit for bit those of
         ``echo_range``. The treads tried are those any live beam's footprint may reach (found once for all
         beams, from bounds on the footprints: a superset of each beam's own, which changes nothing, as a
-        tread no footprint reaches meets no beam); each is tried on every beam at once.
+        tread no footprint reaches meets no beam); each is tried on every beam at once. A beam pointing one
+        way for all poses (``downs`` a broadcast of one row: its rows' stride 0, as ``sensor_poses`` gives an
+        upright body) is worked out once (``_along``).
         """
         n = len(origins)
         treads = self._treads
         if n == 0 or not treads.starts:
             return np.full(n, np.nan)
+        if downs.strides[0] == 0 and downs.ndim == 2:
+            return self._along(origins, *downs[0].tolist())
         ox, oz, dx, dz = origins[:, 0], origins[:, 1], downs[:, 0], downs[:, 1]
         norm = np.array(list(map(math.hypot, dx.tolist(), dz.tolist())))
         cos_tilt = -dz / norm
@@ -203,6 +207,53 @@ class UltrasonicSensor:
             best[~live] = np.nan
         return best
 
+    def _along(self, origins: np.ndarray, dx: float, dz: float) -> np.ndarray:
+        """``echo_ranges`` for N heads (origins (N, 2)) whose beams all point along (dx, dz): bit for bit, the
+        beam's tilt, drift and footprint once, as floats. A beam straight down (no drift: an upright body) has
+        each footprint centred on its head for every tread, and a tread under every footprint and below every
+        head echoes for all of them: its drops alone, no masks (found from the heads' extremes: rounding is
+        monotone, so the extremes of ox +- half are those of ox, +- half)."""
+        n = len(origins)
+        norm = math.hypot(dx, dz)
+        cos_tilt = -dz / norm
+        if not cos_tilt >= self._cos_max:  # (NaN too)
+            return np.full(n, np.nan)
+        drift = dx / norm / cos_tilt
+        ox, oz = origins[:, 0], origins[:, 1]
+        xs, zs = ox.tolist(), oz.tolist()
+        if drift != 0.0 or not math.isfinite(sum(xs) + sum(zs)):  # (a NaN or inf head)
+            return self.echo_ranges(origins, np.array([[dx, dz]]).repeat(n, axis=0))
+        treads = self._treads
+        half = 0.5 * self.params.beam_diameter / cos_tilt
+        z_min, x_min, x_max = min(zs), min(xs), max(xs)
+        everyone = treads.z_low < z_min
+        if everyone:
+            lo, hi = x_min - half - _SLACK, x_max + half + _SLACK
+        else:  # the live heads' footprints (a head at or below the lowest tread meets none)
+            live = oz > treads.z_low
+            if not live.any():
+                return np.full(n, np.nan)
+            live_x = ox[live]
+            lo, hi = float(live_x.min()) - half - _SLACK, float(live_x.max()) + half + _SLACK
+        first, last = bisect_right(treads.ends, lo), bisect_left(treads.starts, hi)
+        best, footprints = None, None
+        for i in range(first, last):
+            z, start, end = treads.heights[i], treads.starts[i], treads.ends[i]
+            drop = oz - z  # > 0 exactly when the tread lies below the head
+            if z < z_min and start < x_min + half and end > x_max - half:
+                t = drop if cos_tilt == 1.0 else drop / cos_tilt  # the tread echoes for every head (x / 1 is x)
+            else:
+                if footprints is None:
+                    footprints = (ox - half, ox + half)  # each footprint (its centre is its head: no drift)
+                near, far = footprints
+                t = np.where((drop > 0.0) & (start < far) & (end > near), drop / cos_tilt, np.nan)
+            best = t if best is None else np.fmin(best, t)
+        if best is None:
+            return np.full(n, np.nan)
+        if not everyone:
+            best[oz <= treads.z_low] = np.nan
+        return best
+
     def read_many(self, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
         """``read`` for N poses in order (origins, beam directions (N, 2)): readings [m], NaN for no echo.
 
@@ -213,7 +264,14 @@ class UltrasonicSensor:
         y = self.echo_ranges(origins, downs)
         if p.noise > 0 or p.dropout > 0:
             return np.array([self._fault(float(v)) for v in y.tolist()])
-        y = np.rint(y / p.resolution) * p.resolution  # as round(): to the nearest, ties to even
+        y /= p.resolution  # (in place: echo_ranges' array is fresh)
+        np.rint(y, out=y)  # as round(): to the nearest, ties to even
+        y *= p.resolution
+        if not len(y):
+            return y
+        low, high = y.item(y.argmin()), y.item(y.argmax())  # (the first NaN if there is one: then compare each)
+        if p.range_min <= low and high <= p.range_max:
+            return y  # every reading inside the range window
         return np.where((p.range_min <= y) & (y <= p.range_max), y, np.nan)
 
     def _fault(self, y: float) -> float:

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from meltran_viz.errors import ParameterError
-from meltran_viz.robot import MeltranModel
+from meltran_viz.robot import MeltranModel, SensorPose
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, beam_point, hip_pitch_pose
 from meltran_viz.terrain import Segment, Terrain
 
@@ -245,3 +245,46 @@ def test_echo_ranges_equal_echo_range_on_short_stretches(
         y = sensor.echo_range(model.sensor_pose((hip[0], hip[1]), p))
         expected.append(math.nan if y is None else y)
     assert np.array_equal(sensor.echo_ranges(origins, downs), np.array(expected), equal_nan=True)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    edge=st.integers(0, 100),
+    offset=st.floats(-0.01, 0.01),
+    span=st.sampled_from([0.0, 0.002, 0.03, 0.3]),
+    height=st.floats(-0.02, 0.5),
+    tilt=st.sampled_from([0.0, 0.05, 0.3]),
+    n=st.integers(1, 40),
+    broken=st.sampled_from([None, math.nan, math.inf]),
+)
+def test_beams_along_one_direction_read_as_one_at_a_time(
+    seed: int, edge: int, offset: float, span: float, height: float, tilt: float, n: int, broken: float | None
+) -> None:
+    """Beams all pointing one way (an upright body: sensor_poses gives one direction broadcast to every row,
+    worked out once) give bit for bit echo_range's range of each head, and the same as the same directions
+    given row by row: heads around a tread's edge, below some treads, one direction tilted (past 9 degrees
+    too); with a head at NaN or infinity, what the directions given row by row give."""
+    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
+    edges = [a for a, _, _ in ground.tread_bounds()]
+    start = edges[edge % len(edges)] - S_X + offset
+    rng = np.random.default_rng(seed)
+    hips = np.column_stack((start + span * rng.random(n), height + 0.01 * rng.random(n)))
+    if broken is not None:
+        hips[rng.integers(n), rng.integers(2)] = broken
+    model = _model()
+    sensor = UltrasonicSensor(ground)
+    if tilt == 0.0:
+        origins, downs = model.sensor_poses(hips, np.zeros(n))
+        assert downs.strides[0] == 0  # one direction for all: the path under test
+    else:
+        origins = hips + (S_X, -0.05)
+        downs = np.broadcast_to(np.array((-math.sin(tilt), -math.cos(tilt))), (n, 2))
+    expected = []
+    for o, d in zip(origins.tolist(), downs.tolist(), strict=True):
+        y = sensor.echo_range(SensorPose((o[0], o[1]), (d[0], d[1])))
+        expected.append(math.nan if y is None else y)
+    got = sensor.echo_ranges(origins, downs)
+    if broken is None:
+        assert np.array_equal(got, np.array(expected), equal_nan=True)
+    assert np.array_equal(got, sensor.echo_ranges(origins, np.array(downs)), equal_nan=True)
