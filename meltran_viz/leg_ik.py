@@ -195,14 +195,18 @@ class LegIK:
         for bx_lo, bx_hi, bz_lo, bz_hi, bp_lo, bp_hi in sure:
             if bx_lo <= x_lo and x_hi <= bx_hi and bz_lo <= z_lo and z_hi <= bz_hi and bp_lo <= p_lo and p_hi <= bp_hi:
                 return True
-        origin = (0.0, 0.0)
         g, gp = _GROW
         grown = (x_lo - g, x_hi + g, z_lo - g, z_hi + g, p_lo - gp if p_lo else 0.0, p_hi + gp if p_hi else 0.0)
-        if self.box_within(grown[:2], grown[2:4], origin, 0.0, grown[4:]):
+        if self._offsets_within(grown[:4], grown[4:]):
             sure.insert(0, grown)
             del sure[_SURE_BOXES:]
             return True
-        return self.box_within((x_lo, x_hi), (z_lo, z_hi), origin, 0.0, pitch)
+        return self._offsets_within(box, pitch)
+
+    def _offsets_within(self, box: tuple[float, ...], pitch: tuple[float, float]) -> bool:
+        """``box_within`` for hip-minus-sole offsets in box = (x_lo, x_hi, z_lo, z_hi) [m]."""
+        bounds = self.box_bounds((box[0], box[1]), (box[2], box[3]), (0.0, 0.0))
+        return bounds is not None and self._bounds_of(*bounds, 0.0, pitch)
 
     @functools.cached_property
     def _sure_boxes(self) -> list[tuple[float, float, float, float, float, float]]:
@@ -246,6 +250,12 @@ class LegIK:
     ) -> bool:
         """``surely_within`` from the extremes of one leg's hip-ankle distances r [m] and directions ndx / ndz
         [-] at the unshifted hips, and the lowest ndz [m] (the hip's height above the ankle)."""
+        return self._bounds_of(r, ratio, z_low, shift, pitch)
+
+    def _bounds_of(
+        self, r: tuple[float, float], ratio: tuple[float, float], z_low: float, shift: float, pitch: tuple[float, float]
+    ) -> bool:
+        """``bounds_within`` (the recorder's checks call it here, the swing search's through the public name)."""
         if not self._bounded or not z_low > 0.0:
             return False
         dq = (shift + _LENGTH_MARGIN) / z_low  # what the shift and the rounding of ndx change in ndx / ndz
