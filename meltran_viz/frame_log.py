@@ -194,6 +194,24 @@ class FrameBlock:
         return self._frames
 
 
+def _fill_q(blocks: Sequence[FrameBlock]) -> None:
+    """Compute the q of the blocks that have none yet, in one ``configurations`` call per model: row by row
+    the same arithmetic (the knee's clamp changes no number inside the reach), so the numbers each block
+    would get alone; each block keeps its rows (a view)."""
+    todo = [b for b in blocks if b.cols.ik is not None and not dict.__contains__(b.cols, "q")]
+    while len(todo) > 1:
+        ik = todo[0].cols.ik
+        assert ik is not None
+        same = [b for b in todo if b.cols.ik is ik]
+        cat = np.concatenate
+        q = ik.configurations(*(cat([b.cols[name] for b in same]) for name in ("com", "pitch", "left", "right")))[0]
+        i = 0
+        for block in same:
+            block.cols["q"] = q[i : i + block.n]
+            i += block.n
+        todo = [b for b in todo if b.cols.ik is not ik]
+
+
 class FrameLog(Sequence[Frame]):
     """The walk's frames (every 10 ms): a list-like sequence over column blocks.
 
@@ -287,6 +305,8 @@ class FrameLog(Sequence[Frame]):
         """One column of every frame (``t``, ``com``, ``q``, ...), concatenated."""
         if not self.blocks:
             return np.zeros(0)
+        if name == "q":
+            _fill_q(self.blocks)
         return np.concatenate([b.cols[name] for b in self.blocks])
 
     def _supports(self, i0: int, i1: int) -> list[str]:
@@ -298,12 +318,11 @@ class FrameLog(Sequence[Frame]):
         return out
 
     def _q(self, i0: int, i1: int) -> np.ndarray:
-        rows = [
-            block.cols["q"][max(0, i0 - s0) : i1 - s0]
-            for s0, block in zip(self.starts, self.blocks, strict=True)
-            if s0 + block.n > i0 and s0 < i1
+        blocks = [
+            (s0, block) for s0, block in zip(self.starts, self.blocks, strict=True) if s0 + block.n > i0 and s0 < i1
         ]
-        return np.concatenate(rows)
+        _fill_q([block for _, block in blocks])
+        return np.concatenate([block.cols["q"][max(0, i0 - s0) : i1 - s0] for s0, block in blocks])
 
     def torques(self, i0: int = 0, i1: int | None = None) -> np.ndarray:
         """[N m] (n, 6) RNEA joint torques of frames i0..i1, velocities and accelerations by finite differences."""

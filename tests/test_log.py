@@ -8,10 +8,12 @@ import pickle
 
 import ik_reference
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz.frame_log import Columns
 from meltran_viz.quintic import Profile, Quintic
 from meltran_viz.recorder import Rows, _swing_rows
 from meltran_viz.resources import preset_path
@@ -58,18 +60,23 @@ def test_an_unread_log_pickles_without_its_joint_angles_and_computes_them_after(
 def test_joint_angles_are_computed_when_read_as_the_reference_ik_gives_them() -> None:
     """Most blocks of a walk's log hold no q until it is read (the legs surely reached every row); read,
     q is the pre-optimisation IK's (tests/ik_reference.py) of the block's hip, pitch and soles, bit for bit,
-    and the reference finds every row reachable."""
+    and the reference finds every row reachable; the whole log's q column, computed for all blocks at once,
+    is the same."""
     walker = Walker(_stairs(), WalkParams(), seed=0)
     walker.run()
     blocks = list(walker.log.frames.blocks)
     lazy = [b for b in blocks if not dict.__contains__(b.cols, "q")]
     assert len(lazy) >= 0.9 * len(blocks)
+    twin = Walker(_stairs(), WalkParams(), seed=0)
+    twin.run()
+    together = twin.log.frames.column("q")  # every block's q in one call
     for block in lazy:
         c = block.cols
         q_ref, bad = ik_reference.configurations(walker.model, c["com"], c["pitch"], c["left"], c["right"])
         assert bad == block.n
         assert np.array_equal(c["q"], q_ref)
         assert dict.__contains__(c, "q")  # computed once
+    assert np.array_equal(together, walker.log.frames.column("q"))
 
 
 @settings(max_examples=300, deadline=None)
@@ -178,3 +185,30 @@ def test_swing_rows_are_swing_path_sample_bit_for_bit(seed: int, n: int, start: 
     path = SwingPath((0.0, 0.0), (0.1, 0.0), 0.0, 0.5, 0.02, x, z)
     t = start + step * np.arange(n)
     assert np.array_equal(_swing_rows(path, t, t.tolist()), path.sample(t))
+
+
+def test_derived_columns_are_made_when_read_as_defined() -> None:
+    """Columns the walk does not read (standing soles, x_ref, double support, beam hits) are made when first
+    read, as defined: one point on every row, x0 plus the relative reference, both feet down before t_in or
+    from t_out on, origin plus range times beam (NaN rows: no echo); unknown names still raise KeyError."""
+    t = np.array([0.0, 0.1, 0.2, 0.3])
+    origin = np.array([[0.3, 0.2], [0.31, 0.2], [0.32, 0.2], [0.33, 0.2]])
+    y = np.array([0.2, np.nan, 0.19, 0.2])
+    down = np.array([[0.0, -1.0]] * 4)
+    rel = np.array([0.01, 0.02, 0.03, 0.04])
+    recipes = {
+        "left": ("fill", (0.5, 0.01)),
+        "x_ref": ("add", 0.5, rel),
+        "double": ("double", 0.15, 0.25),
+        "hit": ("hit", y, down),
+    }
+    cols = Columns({"t": t, "origin": origin}, None, recipes)
+    assert not any(dict.__contains__(cols, name) for name in recipes)
+    assert np.array_equal(cols["left"], np.tile((0.5, 0.01), (4, 1)))
+    assert np.array_equal(cols["x_ref"], 0.5 + rel)
+    assert cols["double"].tolist() == [True, True, False, True]
+    assert np.array_equal(cols["hit"], origin + y[:, None] * down, equal_nan=True)
+    assert all(dict.__contains__(cols, name) for name in recipes)
+    assert np.array_equal(Columns({"t": t}, None, {"double": ("double", None, None)})["double"], np.zeros(4, bool))
+    with pytest.raises(KeyError):
+        cols["q"]  # no model to compute it
