@@ -140,7 +140,11 @@ class FrameBlock:
     ) -> None:
         self.phase, self.pattern, self.support = phase, pattern, support  # support foot: "left"/"right"
         # t, com (n,2), com_vx, x_ref, vx_ref, u1, pitch, left, right, double, q, origin, hit (some when read)
-        self.cols = Columns(cols, None if "q" in cols else ik, recipes)
+        if isinstance(cols, Columns):  # (made by the caller: its model computes q if it has none)
+            cols.ik = None if dict.__contains__(cols, "q") else cols.ik
+            self.cols = cols
+        else:
+            self.cols = Columns(cols, None if "q" in cols else ik, recipes)
         self.n = len(cols["t"])
         self._frames: list[Frame] | None = None
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import UnreachableError
-from .frame_log import Recipe
+from .frame_log import Columns, Recipe
 from .ground_map import GroundMap
 from .leg_ik import _extremes
 from .log import FrameBlock, WalkLog
@@ -112,11 +112,6 @@ def _rows_of(n: int, sole: np.ndarray | tuple[float, float]) -> np.ndarray:
     return out
 
 
-def _start(span: tuple[float, float] | None) -> float | None:
-    """[s] the start of a time span (None: none)."""
-    return None if span is None else span[0]
-
-
 class Recorder:
     """Sensing and logging of the sampled states (see the module docstring)."""
 
@@ -143,7 +138,7 @@ class Recorder:
         (``LegIK.configurations``). The joint angles q are computed when the log's reader asks for them
         (``frame_log.Columns``), unless the exact IK ran here.
         """
-        n = len(rows)
+        n = len(rows.t)
         if n == 0:
             return 0, ""
         model = self.model
@@ -191,9 +186,10 @@ class Recorder:
             "pitch": rows.pitch,
             "origin": origin,
         }
+        ds = motion.double_support
         recipes: dict[str, Recipe] = {
             "x_ref": ("add", motion.support[0], rows.x_ref),
-            "double": ("double", motion.double_support_in, _start(motion.double_support)),
+            "double": ("double", motion.double_support_in, None if ds is None else ds[0]),
             "hit": ("hit", reading, downs),
         }
         for name, sole in zip(("left", "right"), soles, strict=True):
@@ -203,7 +199,7 @@ class Recorder:
                 recipes[name] = ("fill", sole)
         if q is not None:
             cols["q"] = q
-        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, cols, model, recipes))
+        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, Columns(cols, model, recipes)))
         return n, problem
 
     def _last_q(self) -> np.ndarray | None:

@@ -43,6 +43,15 @@ def test_a_pickled_walk_result_gives_the_same_frames_q_and_torques() -> None:
     assert model.frame_positions(q) == default_model().frame_positions(q)
 
 
+def test_a_pickled_multibody_walk_gives_the_same_result() -> None:
+    """A multibody walk's result (its log's traces carry the simulated q, v, torques and contact forces)
+    pickled and unpickled gives the same JSON and the same logged configurations."""
+    result = simulate(_stairs(), WalkParams(plant="multibody"))
+    twin = pickle.loads(pickle.dumps(result))
+    assert twin.to_json() == result.to_json()
+    assert np.array_equal(twin.log.frames.column("q"), result.log.frames.column("q"))
+
+
 def test_an_unread_log_pickles_without_its_joint_angles_and_computes_them_after() -> None:
     """Pickling a log nobody read leaves q to be computed after unpickling: the unpickled log's q equal the
     original's, bit for bit, and the Frame objects built before pickling are not pickled along."""
