@@ -103,7 +103,7 @@ def test_surely_reach_is_true_only_where_every_instant_reaches(
     """LegIK.surely_reach says True only if the exact IK (the pre-optimisation reference) reaches every
     instant within the joint limits: hips and soles drawn around the limits of reach (hip heights from
     crouched past the knee's limit to stretched out of reach), with and without a body pitch, the standing
-    sole given as rows or as one point."""
+    sole given as rows or as one point; the examples share one model, so its kept boxes answer too."""
     model = default_model()
     rng = np.random.default_rng(seed)
     hip = np.column_stack([0.4 + np.cumsum(rng.uniform(0, 0.003, n)), height + rng.normal(0.0, spread / 5, n)])
