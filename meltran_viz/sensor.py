@@ -220,7 +220,7 @@ class UltrasonicSensor:
             return np.full(n, np.nan)
         drift = dx / norm / cos_tilt
         ox, oz = origins[:, 0], origins[:, 1]
-        xs, zs = ox.tolist(), oz.tolist()
+        xs, zs = origins.T.tolist()
         if drift != 0.0 or not math.isfinite(sum(xs) + sum(zs)):  # (a NaN or inf head)
             return self.echo_ranges(origins, np.array([[dx, dz]]).repeat(n, axis=0))
         treads = self._treads
