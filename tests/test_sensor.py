@@ -284,7 +284,9 @@ def test_beams_along_one_direction_read_as_one_at_a_time(
     for o, d in zip(origins.tolist(), downs.tolist(), strict=True):
         y = sensor.echo_range(SensorPose((o[0], o[1]), (d[0], d[1])))
         expected.append(math.nan if y is None else y)
-    got = sensor.echo_ranges(origins, downs)
+    with np.errstate(invalid="ignore"):  # (an infinite head: inf * 0 on the way, as in echo_ranges row by row)
+        got = sensor.echo_ranges(origins, downs)
+        by_row = sensor.echo_ranges(origins, np.array(downs))
     if broken is None:
         assert np.array_equal(got, np.array(expected), equal_nan=True)
-    assert np.array_equal(got, sensor.echo_ranges(origins, np.array(downs)), equal_nan=True)
+    assert np.array_equal(got, by_row, equal_nan=True)
