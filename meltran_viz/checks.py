@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
+
 from .dynamics import nominal_step
 from .errors import ParameterError, UnreachableError
 from .params import WalkParams
+from .point_mass import servo_tick
 from .robot import MeltranModel
 from .terrain import Terrain
 
@@ -60,6 +63,7 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
             raise ParameterError(
                 name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
             ) from None
+    check_servo_loop(params, model)
     check_motors(params, model)
     if len(_PASSED) >= _PASSED_MAX:
         _PASSED.clear()
@@ -68,6 +72,35 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
 
 _PASSED: dict[WalkParams, MeltranModel] = {}  # parameters that passed check_params, and the model they passed on
 _PASSED_MAX = 256  # [-] remembered at most (a study's grid walks a few parameter sets many times)
+
+
+_LOOP_FIELDS = ("k_d", "k_p", "k_i", "dt_control", "mass_error", "y_c_error", "y_c")  # what the servo loop has
+
+
+def check_servo_loop(params: WalkParams, model: MeltranModel) -> None:
+    """Refuse ankle gains under which eq (1) with eq (2)'s PID diverges at dt_control (``ParameterError``).
+
+    One servo tick of the unsaturated loop is a linear map of (x, v, I), the
+    point-mass plant's own (``point_mass.servo_tick``, with the true mass and
+    pendulum height of the model errors); the loop holds the CoM on its
+    reference only if that map's spectral radius is below 1. Too small gains
+    leave the pendulum falling (radius e^(omega dt) for none at all); too large a
+    k_d for dt_control overshoots every tick. Both plants run the same eq (2).
+    """
+    p = params
+    mass, y_c = model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error)
+    phi = servo_tick(p.k_p, p.k_d, p.k_i, p.dt_control, mass, y_c, p.t_c)
+    radius = float(np.max(np.abs(np.linalg.eigvals(phi)))) if np.isfinite(phi).all() else float("inf")
+    if radius < 1.0:
+        return
+    defaults = WalkParams()
+    name = next((n for n in _LOOP_FIELDS if getattr(p, n) != getattr(defaults, n)), "k_d")
+    raise ParameterError(
+        name,
+        f"the ankle PID of eq (2) (k_p = {p.k_p:g}, k_d = {p.k_d:g}, k_i = {p.k_i:g}) at dt_control ="
+        f" {p.dt_control:g} s cannot hold eq (1)'s pendulum ({mass:.2f} kg, {y_c:.3f} m high): one servo tick"
+        f" multiplies the error by up to {radius:.4g} (spectral radius >= 1), so the loop diverges",
+    )
 
 
 def check_motors(params: WalkParams, model: MeltranModel) -> None:

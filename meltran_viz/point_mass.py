@@ -96,6 +96,14 @@ def closed_loop(
     return g, np.ascontiguousarray(rows.transpose(2, 1, 0))
 
 
+def servo_tick(k_p: float, k_d: float, k_i: float, dt: float, mass: float, y_c: float, t_c: float) -> np.ndarray:
+    """(3, 3): ``closed_loop``'s one-tick map Phi on (x, v, I) [m, m/s, m s] with the reference at rest, read
+    from its table (checks.check_servo_loop: the unsaturated loop converges iff its spectral radius is < 1)."""
+    with np.errstate(over="ignore", invalid="ignore"):  # an unstable loop's powers overflow: only Phi^1 is read
+        table = closed_loop(k_p, k_d, k_i, dt, mass, y_c, t_c, True)[1]
+    return np.ascontiguousarray(table[:3][:, [0, 1, 5], 0].T)  # rows x, v, I after the tick, from z's x, v, I
+
+
 class PointMassPlant:
     """The paper's §4 model: eq (1) with the true mass and pendulum height under the eq (2) PID.
 
