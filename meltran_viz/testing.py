@@ -35,6 +35,7 @@ OVERHANG = 0.002  # [m] by default a sole may reach past a true edge by at most 
 SMALL_STEP = 0.005  # [m] a sole may rest across a step lower than this (the walker's own landing rule)
 HEIGHT_TOLERANCE = 0.005  # [m] believed foothold height vs the true tread height
 STEP_TOLERANCE = 1e-6  # [m] on step lengths
+LANDED = 1e-3  # [m] a swing sole this close to its target at the end of a fall has landed there
 
 
 def random_staircase(
@@ -115,13 +116,39 @@ def paper_like(seed: int) -> WalkParams:
     )
 
 
+def fatal_landing(result: WalkResult) -> float | None:
+    """[m] x of the landing a fall came from, which the log does not keep as a foothold (the walker ends the walk
+    at that touchdown, ``referee.landing_problem``); None when the walk did not end on a landing.
+
+    The foot landed there when, at the last frame of a fall, the swing sole stands at the P1 committed in the
+    last support phase (its decision's ``p1``; a stepping gait's P2 is the ``step_back`` decision's)."""
+    log = result.log
+    if result.outcome != "fell" or not log.footholds or not log.frames:
+        return None
+    support = log.footholds[-1]
+    target = next((d.p1 for d in reversed(log.decisions) if d.phase == support.index and d.p1 is not None), None)
+    if target is None:
+        return None
+    last = log.frames[-1]
+    swing = last.right if support.foot == "left" else last.left
+    return target if abs(swing[0] - target) <= LANDED else None
+
+
+def landings(result: WalkResult) -> list[float]:
+    """[m] x of every landing of the walk: the footholds after P0, then the fatal one of a fall (if any)."""
+    xs = [f.x for f in result.log.footholds[1:]]
+    fatal = fatal_landing(result)
+    return xs if fatal is None else [*xs, fatal]
+
+
 def edge_clearance(result: WalkResult, terrain: Terrain) -> float | None:
     """The smallest gap [m] between a sole (the model's half length d, as the referee's) and a true edge over
-    the walk's footholds after P0 (negative: the sole reached past the edge); None without such footholds or
-    edges. The one clearance the margin tests and benchmarks/reliability_walks.py use."""
+    every landing of the walk (``landings``: the footholds after P0 and the landing a fall came from;
+    negative: the sole reached past the edge); None without such landings or edges. The one clearance the
+    margin tests, ``race`` and benchmarks/reliability_walks.py use."""
     d = default_model().d
     edges = [e for e in _edges(terrain) if e.kind != "start"]
-    gaps = [abs(e.x - f.x) - d for f in result.log.footholds[1:] for e in edges]
+    gaps = [abs(e.x - x) - d for x in landings(result) for e in edges]
     return min(gaps) if gaps else None
 
 
@@ -294,6 +321,8 @@ __all__ = [
     "RaceTable",
     "assert_safe_walk",
     "edge_clearance",
+    "fatal_landing",
+    "landings",
     "way_to_goal",
     "race",
     "random_staircase",

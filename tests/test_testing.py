@@ -6,7 +6,7 @@ import dataclasses
 
 import pytest
 
-from meltran_viz import WalkParams, simulate
+from meltran_viz import WalkParams, simulate, testing
 from meltran_viz.errors import PlannerError
 from meltran_viz.log import Foothold
 from meltran_viz.result import WalkResult
@@ -85,3 +85,21 @@ def test_race_counts_planner_failures_and_refuses_unknown_planners() -> None:
     with pytest.raises(ValueError, match="n must be"):
         race(["paper"], n=0)
     assert walk_problems(simulate(random_staircase(0)), random_staircase(0)) == []
+
+
+def test_the_fatal_landing_counts_in_the_edge_clearance() -> None:
+    """A planner that always steps s_d falls on a step edge ("straddles a step edge"): its landing there,
+    which the log keeps as no foothold, counts in edge_clearance and in the race's min edge clearance (the
+    sole past the edge: below zero), and a walk that did not fall has no fatal landing."""
+    terrain = random_staircase(0)
+    result = simulate(terrain, WalkParams(planner="tests.planner_samples:blind"))
+    assert result.outcome == "fell" and "straddles a step edge" in result.reason
+    fatal = testing.fatal_landing(result)
+    assert fatal is not None and f"x={fatal:.3f} m" in result.reason
+    assert testing.landings(result) == [f.x for f in result.log.footholds[1:]] + [fatal]
+    gap = edge_clearance(result, terrain)
+    assert gap is not None and gap < 0
+    row = race(["tests.planner_samples:blind"], n=2).rows[0]
+    assert row.fell == 2 and row.min_clearance is not None and row.min_clearance < 0
+    safe = simulate(terrain)
+    assert safe.outcome == "goal" and testing.fatal_landing(safe) is None
