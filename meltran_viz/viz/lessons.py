@@ -59,10 +59,10 @@ def _stepping(log: WalkLog, e: Ending) -> list[Moment]:
     first = next((d for d in log.decisions if d.kind == "stepping"), None)
     if first is not None:
         out.append(Moment(first.t, (
-            f"Support {first.phase}: no landable foothold two steps ahead ({first.reason}). With Table 2's step "
-            "lengths the raised treads leave too little landing area after eq (12)'s margins, so the planner "
-            "takes the stepping gait of §6.3, steps (2)'–(5)': one step forward to P1, where pattern III turns "
-            "the body back, and one step back to P2."
+            f"Support {first.phase}: {first.reason}. With Table 2's step lengths the raised treads leave too "
+            "little landing area after eq (12)'s margins for two steps ahead, so the planner takes the stepping "
+            "gait of §6.3, steps (2)'–(5)': one step forward to P1, where pattern III turns the body back, and "
+            "one step back to P2."
         )))  # fmt: skip
         back = next((d for d in log.decisions if d.kind == "step_back" and d.t > first.t), None)
         if back is not None:
@@ -81,18 +81,30 @@ def _stepping(log: WalkLog, e: Ending) -> list[Moment]:
 
 def _safe_stop(log: WalkLog, e: Ending) -> list[Moment]:
     out: list[Moment] = []
-    first = next((d for d in log.decisions if d.kind == "stepping"), None)
-    if first is not None:
-        out.append(Moment(first.t, (
-            "The ditch is in the landing-area map as a gap wider than s_max (eq 12 keeps d away from its edges): "
-            f"no two-step plan exists, so the robot tries the stepping gait ({first.reason}, §6.3)."
+    stepping = [d for d in log.decisions if d.kind == "stepping"]
+    if stepping:
+        out.append(Moment(stepping[0].t, (
+            "The ditch is in the landing-area map as a gap wider than s_max (eq 12 keeps d away from its edges), "
+            "so no foothold two steps ahead exists: §6.1's safe-walking condition forbids walking on, and the "
+            f"planner takes the stepping gait of §6.3 (2)'–(5)' ({stepping[0].reason}). Each one moves P2 up to "
+            "s_step nearer the ditch."
+        )))  # fmt: skip
+    stuck = next((b for a, b in zip(stepping, stepping[1:], strict=False) if b.p2 == a.p2), None)
+    if stuck is not None and stuck.p1 is not None:
+        out.append(Moment(stuck.t, (
+            f"Support {stuck.phase}: the same stepping gait again (P1 = {stuck.p1:.3f} m, back to P2 = "
+            f"{stuck.p2 or 0:.3f} m): P1 is the last landable point before the ditch's inhibited area (eq 12), so "
+            "stepping gains no more ground; the robot is marking time (§6.3: I → III → I → III)."
         )))  # fmt: skip
     stop = next((d for d in log.decisions if d.kind in ("stop", "rest")), None)
     if stop is not None:
-        out.append(Moment(stop.t, (
-            f"{stop.reason}. The safe-walking condition of §6.3 fails: no landing area lies within reach, so "
-            "the robot stops on both feet instead of stepping into the ditch."
-        )))  # fmt: skip
+        why = (
+            "The walk's marking-time rule (max_stepping_cycles stepping gaits in a row that gain no ground) ends "
+            "it: the robot rests on both feet on P2"
+            if stop.reason.startswith("marking time")
+            else "No two-step plan and no stepping gait: §6.1's safe stop, a last step and rest"
+        )
+        out.append(Moment(stop.t, f"{stop.reason}. {why}, and never steps into the ditch (§6.1)."))
     return [*out, _end(e, "Stopping is a success of the planner: it never steps on ground it has not seen to be safe.")]
 
 
@@ -152,7 +164,8 @@ LESSONS: tuple[Lesson, ...] = (
            "Why the robot steps forward and back before climbing (§6.3, §7).", _stepping,
            short="Stepping gait"),
     Lesson("stop", "A safe stop before a ditch too wide to cross", "ditch_stop",
-           "The safe-walking condition of §6.3: no landable area within reach means stop.", _safe_stop,
+           "§6.1's safe-walking condition: no footholds two steps ahead, no walking on; marking time ends it.",
+           _safe_stop,
            short="Safe stop at a ditch"),
     Lesson("pitch", "Body pitch without the eqs 7–8 correction", "paper_stairs",
            "The body pitches by about 1°; without eqs (7)–(8) the sensed stairs are wrong (§5.1).", _pitch_off,
