@@ -29,6 +29,9 @@ COMBINATIONS: dict[str, str] = {
     "v_bar": "< omega sqrt(s_min² - x_turn²) (eq 4)",
     "x_turn": "< s_min/2",
     "dt_sense": ">= dt_control, a whole multiple of it",
+    "k_p": "with k_d, k_i, dt_control: the eq (1)-(2) servo loop must converge (checks.py)",
+    "k_d": "with k_p, k_i, dt_control: the eq (1)-(2) servo loop must converge (checks.py)",
+    "k_i": "with k_p, k_d, dt_control: the eq (1)-(2) servo loop must converge (checks.py)",
 }
 
 # field -> allowed range in words, for fields without a span in params.RANGES (keep in step with params.py)
@@ -166,5 +169,6 @@ def parameters_help() -> str:
     lines = ["parameters for --set NAME=VALUE (SI units):"]
     for row in param_docs():
         unit = "" if row.unit in ("-", "") else f" [{row.unit}]"
-        lines.append(f"  {row.name}{unit} = {row.default}: {row.meaning}; allowed {row.allowed}")
+        meaning = row.meaning.rstrip(".")  # a sentence-like heading: no "(...).; allowed"
+        lines.append(f"  {row.name}{unit} = {row.default}: {meaning}; allowed {row.allowed}")
     return "\n".join(lines)

@@ -296,7 +296,8 @@ _PLAIN = (float, type(None))
 def _step_problem(label: str, s: float, p: WalkParams) -> str:
     if p.s_min - STEP_TOLERANCE <= s <= p.s_max + STEP_TOLERANCE:
         return ""
-    return f"{label} step {s:.3f} m is outside [s_min, s_max] = [{p.s_min:g}, {p.s_max:g}] m"
+    shown = f"{s:.3f}" if abs(s) < 1e3 else f"{s:.3g}"  # 1e300 in 6 characters, not 300 digits
+    return f"{label} step {shown} m is outside [s_min, s_max] = [{p.s_min:g}, {p.s_max:g}] m"
 
 
 def _height_problem(label: str, x: float, z_from: float, view: View) -> str:

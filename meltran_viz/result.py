@@ -59,10 +59,10 @@ class WalkResult:
 
     def summary(self) -> str:
         """One line for people (the CLI prints it to stderr)."""
-        n = len(self.log.footholds)
+        n, k = len(self.log.footholds), self.stepping_gait_uses
         return (
-            f"{self.terrain}: {self.outcome} after {self.sim_time:.2f} s, {n} footholds, "
-            f"{self.stepping_gait_uses} stepping gaits ({self.reason})"
+            f"{self.terrain}: {self.outcome} after {self.sim_time:.2f} s, {n} foothold{'' if n == 1 else 's'}, "
+            f"{k} stepping gait{'' if k == 1 else 's'} ({self.reason})"
         )
 
     def to_json(self) -> dict[str, Any]:

@@ -88,3 +88,7 @@ def numpy_numbers(view: View) -> Plan:
     plan = paper(view)
     to32 = lambda v: None if v is None else np.float32(v)  # noqa: E731
     return Plan(plan.kind, to32(plan.p1), to32(plan.p2), plan.reason)  # type: ignore[arg-type]
+
+
+def huge(view: View) -> Plan:
+    return Plan("walk", 1e300, 2e300, "huge")

@@ -139,7 +139,7 @@ def run_study(
     """Run every walk of ``spec`` not yet in ``out``; write tables, summary, plots and report."""
     from .tables import write_outputs
 
-    workers = workers or os.cpu_count() or 1
+    workers = (os.cpu_count() or 1) if workers is None else workers  # 0 is refused below, not "all cores"
     if workers < 1 or workers > 256:
         raise StudyError(str(spec.source), "--workers", f"a whole number in [1, 256], got {workers}")
     _prepare(spec, out)

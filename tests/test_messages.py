@@ -1,0 +1,50 @@
+"""Messages a new user reads (the review's polish list): the walk summary, a refused plan's reason, walk --help,
+and the study's --workers."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz.cli import main
+from meltran_viz.resources import preset_path
+from meltran_viz.study import StudyError, load_spec, run_study
+
+FLAT = Terrain.load(preset_path("flat"))
+STUDIES = Path(__file__).resolve().parents[1] / "studies"
+
+
+def test_a_huge_plan_is_named_in_a_short_reason() -> None:
+    """A plan with P1 = 1e300 is refused with a reason of a line's length that shows the step as 1e+300."""
+    result = simulate(FLAT, WalkParams(planner="tests.planner_samples:huge"))
+    assert result.outcome == "stopped" and "P1 step 1e+300 m is outside" in result.reason
+    assert len(result.reason) < 250, result.reason
+
+
+def test_the_summary_counts_in_the_singular_and_the_plural() -> None:
+    """One foothold and one stepping gait are "1 foothold", "1 stepping gait"; others take the plural."""
+    result = simulate(FLAT, WalkParams(planner="tests.planner_samples:huge"))
+    assert len(result.log.footholds) == 1 and result.stepping_gait_uses == 0
+    assert ", 1 foothold, 0 stepping gaits (" in result.summary()
+    once = dataclasses.replace(result, stepping_gait_uses=1)
+    assert ", 1 foothold, 1 stepping gait (" in once.summary()
+    assert " footholds, " in simulate(FLAT).summary()
+
+
+def test_walk_help_has_no_sentence_stop_before_its_range(capsys: pytest.CaptureFixture[str]) -> None:
+    """No parameter line of walk --help reads "...).; allowed": a heading's full stop is dropped there."""
+    with pytest.raises(SystemExit):
+        main(["walk", "--help"])
+    text = capsys.readouterr().out
+    assert ".; allowed" not in text and "planner = paper: " in text
+
+
+def test_study_workers_0_is_refused_not_all_cores(tmp_path: Path) -> None:
+    """--workers 0 is outside [1, 256]: refused as the message says, not taken as the number of cores."""
+    spec = load_spec(STUDIES / "ditch_vs_smax.toml")
+    with pytest.raises(StudyError, match=r"\[1, 256\], got 0"):
+        run_study(spec, tmp_path / "out", workers=0, progress=False, figures=False)
+    assert not (tmp_path / "out").exists()
