@@ -4,6 +4,7 @@ and the study's --workers."""
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 
 import pytest
@@ -48,3 +49,26 @@ def test_study_workers_0_is_refused_not_all_cores(tmp_path: Path) -> None:
     with pytest.raises(StudyError, match=r"\[1, 256\], got 0"):
         run_study(spec, tmp_path / "out", workers=0, progress=False, figures=False)
     assert not (tmp_path / "out").exists()
+
+
+def first_violation_kind(seed: int) -> str:
+    """'feasible' or the kind of the first violation of the default walk on Terrain.random(seed)."""
+    verdict = simulate(Terrain.random(seed), seed=seed).dynamics
+    assert verdict is not None
+    return "feasible" if verdict.first_violation is None else verdict.first_violation.kind
+
+
+def test_the_readme_random_terrain_verdicts_are_measured() -> None:
+    """The README's count of feasible walks on Terrain.random(0..29) (default parameters) and of each kind of
+    first violation is what benchmarks/verdicts_random.py measures now (rerun it when the swing or planner change)."""
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    said = re.search(
+        r"(\d+) of seeds 0-29 are feasible, (\d+)\s+are not, by their first violation the ZMP (\d+)", readme
+    )
+    assert said is not None, "the README's random-terrain sentence"
+    kinds = [first_violation_kind(seed) for seed in range(30)]
+    assert [int(g) for g in said.groups()] == [
+        kinds.count("feasible"),
+        30 - kinds.count("feasible"),
+        kinds.count("zmp"),
+    ]
