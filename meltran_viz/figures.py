@@ -109,7 +109,7 @@ def draw_figures(doc: dict[str, Any], out: Path) -> list[Path]:
         draw(fig, doc)
         for ext in FORMATS:
             path = out / f"{name}.{ext}"
-            fig.savefig(path, dpi=120)
+            fig.savefig(path, dpi=120, bbox_inches="tight", pad_inches=0.05)  # the title too, whatever the aspect
             written.append(path)
     return written
 
@@ -177,10 +177,11 @@ def draw_fig11(fig: Any, doc: dict[str, Any]) -> None:
     ax.plot([], [], "-", color="0.55", label="right leg")
     seen: set[str] = set()
     holds = doc["footholds"]
-    for k, f in enumerate(holds):
+    rows: list[list[float]] = []  # x [m] of the labels in each row under the footholds
+    for f in holds:
         colour = PATTERN_COLOURS.get(str(f.get("pattern")), "black")
         seen.add(str(f.get("pattern")))
-        below = sum(abs(g["x"] - f["x"]) < LABEL_GAP for g in holds[:k])  # stack labels of nearby footholds
+        below = _label_row(rows, f["x"])  # stack labels of nearby footholds
         ax.plot(f["x"], f["z"], "^", ms=6, color=colour)
         ax.annotate(str(f.get("index", "")), (f["x"], f["z"]), xytext=(0, -11 - 8 * below),
                     textcoords="offset points", ha="center", fontsize=7, color=colour)  # fmt: skip
@@ -197,6 +198,16 @@ def draw_fig11(fig: Any, doc: dict[str, Any]) -> None:
     ax.set_title(_title(doc, f"Fig 11: stick picture every {STICK_PERIOD:g} s"))
     ax.legend(loc="upper left", fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
+
+
+def _label_row(rows: list[list[float]], x: float) -> int:
+    """The first row of labels with none within LABEL_GAP of x (a new row if every one has); x joins it."""
+    for k, row in enumerate(rows):
+        if all(abs(x - other) >= LABEL_GAP for other in row):
+            row.append(x)
+            return k
+    rows.append([x])
+    return len(rows) - 1
 
 
 def _exchanges(ax: Any, doc: dict[str, Any], label_y: float) -> None:

@@ -144,3 +144,34 @@ def test_fig11_marks_where_a_walk_fell() -> None:
     assert marks["goal"] == [] and len(marks["fell"]) == 1
     x_end = max(fell["feet"]["left_x"][-1], fell["feet"]["right_x"][-1])
     assert tuple(marks["fell"][0].get_xdata()) == (x_end,)
+
+
+def test_fig11_foothold_numbers_never_overlap() -> None:
+    """Fig 11 on paper_stairs: foothold numbers in one row are at least LABEL_GAP apart in x (7 and 9, 1.5 cm
+    apart, used to merge into "79"), and every label keeps its foothold's x."""
+    from meltran_viz.figures import LABEL_GAP
+
+    doc = stairs_doc()
+    fig = Figure()
+    draw_fig11(fig, doc)
+    labels = [(a.xy[0], a.xyann[1], a.get_text()) for a in fig.axes[0].texts]
+    assert sorted(text for _, _, text in labels) == sorted(str(f["index"]) for f in doc["footholds"])
+    for i, (x, row, text) in enumerate(labels):
+        for x2, row2, text2 in labels[i + 1 :]:
+            assert row != row2 or abs(x - x2) >= LABEL_GAP, (text, text2)
+
+
+@pytest.mark.parametrize("preset", ["stepping", "paper_stairs"])
+def test_fig11_png_keeps_its_title(preset: str, tmp_path: Path) -> None:
+    """The saved Fig 11 has a white margin above its title (the title was cut by the top edge on `stepping`)
+    and dark title pixels just below it."""
+    import imageio.v3 as iio
+    import numpy as np
+
+    from meltran_viz.figures import draw_figures
+
+    doc = simulate(Terrain.load(preset_path(preset))).to_json()
+    draw_figures(doc, tmp_path)
+    image = np.asarray(iio.imread(tmp_path / "fig11_stick_picture.png"))[..., :3].min(axis=2)  # (H, W)
+    assert (image[:3] > 240).all()
+    assert (image[3:40] < 100).any()
