@@ -165,13 +165,13 @@ def test_fig11_foothold_numbers_never_overlap() -> None:
 def test_fig11_png_keeps_its_title(preset: str, tmp_path: Path) -> None:
     """The saved Fig 11 has a white margin above its title (the title was cut by the top edge on `stepping`)
     and dark title pixels just below it."""
-    import imageio.v3 as iio
     import numpy as np
+    from matplotlib.image import imread
 
     from meltran_viz.figures import draw_figures
 
     doc = simulate(Terrain.load(preset_path(preset))).to_json()
     draw_figures(doc, tmp_path)
-    image = np.asarray(iio.imread(tmp_path / "fig11_stick_picture.png"))[..., :3].min(axis=2)  # (H, W)
-    assert (image[:3] > 240).all()
-    assert (image[3:40] < 100).any()
+    image = np.asarray(imread(tmp_path / "fig11_stick_picture.png"))[..., :3].min(axis=2)  # (H, W) in [0, 1]
+    assert (image[:3] > 0.94).all()
+    assert (image[3:40] < 0.4).any()
