@@ -79,5 +79,4 @@ def test_the_stop_lesson_names_the_rule_that_stopped_the_walk() -> None:
 def test_the_stepping_lesson_says_each_thing_once() -> None:
     """The first stepping moment gives the planner's reason once, without a second "no foothold two steps ahead"."""
     moments, _ = _moments("stepping")
-    assert moments[0].text.count("two steps ahead") == 2  # the reason's, and why the landing area is too small
-    assert "no landable foothold" not in moments[0].text and moments[0].text.count("no foothold two steps") == 1
+    assert moments[0].text.count("two steps ahead") == 1 and "no landable foothold" not in moments[0].text

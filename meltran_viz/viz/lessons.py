@@ -60,9 +60,8 @@ def _stepping(log: WalkLog, e: Ending) -> list[Moment]:
     if first is not None:
         out.append(Moment(first.t, (
             f"Support {first.phase}: {first.reason}. With Table 2's step lengths the raised treads leave too "
-            "little landing area after eq (12)'s margins for two steps ahead, so the planner takes the stepping "
-            "gait of §6.3, steps (2)'–(5)': one step forward to P1, where pattern III turns the body back, and "
-            "one step back to P2."
+            "little landing area after eq (12)'s margins, so the planner takes the stepping gait of §6.3, steps "
+            "(2)'–(5)': one step forward to P1, where pattern III turns the body back, and one step back to P2."
         )))  # fmt: skip
         back = next((d for d in log.decisions if d.kind == "step_back" and d.t > first.t), None)
         if back is not None:
