@@ -43,6 +43,24 @@ def test_the_stop_and_pitch_lessons_end_as_they_teach() -> None:
     assert result.outcome == "fell" and "misjudged" in moments[-1].text
 
 
+def test_the_stop_lesson_names_the_rule_that_stopped_the_walk() -> None:
+    """The ditch walk ends by the marking-time rule (a "rest" decision after stepping gaits that gained no
+    ground): the stop moment says so and cites §6.1's safe-walking condition, not a §6.3 "no landing area"."""
+    moments, result = _moments("stop")
+    stop = next(d for d in result.log.decisions if d.kind in ("stop", "rest"))
+    assert stop.reason.startswith("marking time")
+    text = next(m.text for m in moments if m.t == stop.t)
+    assert "marking-time rule" in text and "max_stepping_cycles" in text
+    assert all("§6.3 fails" not in m.text for m in moments)
+    assert "§6.1" in moments[0].text and any("no more ground" in m.text for m in moments)
+
+
+def test_the_stepping_lesson_says_each_thing_once() -> None:
+    """The first stepping moment gives the planner's reason once, without a second "no foothold two steps ahead"."""
+    moments, _ = _moments("stepping")
+    assert moments[0].text.count("two steps ahead") == 1 and "no landable foothold" not in moments[0].text
+
+
 def test_the_fig10_lesson_names_each_transition_once() -> None:
     """One moment per new transition of the footholds' patterns, including the backward III; IV is explained."""
     moments, result = _moments("fig10")
@@ -62,21 +80,3 @@ def test_play_to_pauses_at_the_moment() -> None:
     assert (pb.t, pb.playing) == (1.0, False)
     pb.play_to(0.4)
     assert (pb.t, pb.playing) == (0.4, False)
-
-
-def test_the_stop_lesson_names_the_rule_that_stopped_the_walk() -> None:
-    """The ditch walk ends by the marking-time rule (a "rest" decision after stepping gaits that gained no
-    ground): the stop moment says so and cites §6.1's safe-walking condition, not a §6.3 "no landing area"."""
-    moments, result = _moments("stop")
-    stop = next(d for d in result.log.decisions if d.kind in ("stop", "rest"))
-    assert stop.reason.startswith("marking time")
-    text = next(m.text for m in moments if m.t == stop.t)
-    assert "marking-time rule" in text and "max_stepping_cycles" in text
-    assert all("§6.3 fails" not in m.text for m in moments)
-    assert "§6.1" in moments[0].text and any("no more ground" in m.text for m in moments)
-
-
-def test_the_stepping_lesson_says_each_thing_once() -> None:
-    """The first stepping moment gives the planner's reason once, without a second "no foothold two steps ahead"."""
-    moments, _ = _moments("stepping")
-    assert moments[0].text.count("two steps ahead") == 1 and "no landable foothold" not in moments[0].text
