@@ -86,42 +86,22 @@ class SwingLegs:
         t_mid = sp.t_plan
 
         line_in = sp.line_in
-        cache: dict[tuple[float, float, int], np.ndarray] = {}
+        x_bar, t_bar, t_c, sinh_scale = orbit.x_bar, orbit.t_bar, orbit.t_c, orbit.t_c * orbit.v_bar
 
-        def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised; the swing asks again for the same times
-            key = (float(t[0]), float(t[-1]), len(t)) if len(t) else (0.0, 0.0, 0)
-            hit = cache.get(key)
-            if hit is not None:
-                return hit
-            tau = np.minimum(t, hold) if hold < math.inf else t  # min(t, inf) is t
-            tau = tau - orbit.t_bar
-            tau /= orbit.t_c
+        def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised (each search asks once, at its samples)
+            tau = np.subtract(np.minimum(t, hold) if hold < math.inf else t, t_bar)  # min(t, inf) is t
+            tau /= t_c
             out = np.empty((2, len(t)))  # (N, 2) as its transpose: the x and z columns are contiguous
             # in place, the same operations in the same order (+ and * commute exactly in IEEE arithmetic):
             x = np.cosh(tau, out=out[0])  # x = sp.x + x_bar cosh(tau) + (t_c v_bar) sinh(tau), eq (3)
-            x *= orbit.x_bar
+            x *= x_bar
             x += sp.x
             sinh = np.sinh(tau)
-            sinh *= orbit.t_c * orbit.v_bar
+            sinh *= sinh_scale
             x += sinh
             z = _on_line(line_in, x, out[1])
             if line_out is not None and len(t) and t.item(t.argmax()) > t_mid:  # else the blend changes nothing
-                if blend <= 0.0:
-                    s = np.where(t > t_mid, 1.0, 0.0)
-                else:
-                    s = t - t_mid
-                    s /= blend
-                    np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)  # 0 up to t_mid
-                w = s * 6.0  # w = s^3 (10 + s (-15 + 6 s)), minimum_jerk
-                w += -15.0
-                w *= s
-                w += 10.0
-                w *= s * s * s
-                z_out = _on_line(line_out, x, tau)  # tau is not needed any more
-                z_out -= z
-                z_out *= w
-                z += z_out  # z + w (z_out - z): where w is 0, z + 0 (or -0) is z: the blend starts after t_mid
-            cache[key] = out.T
+                _blend(z, _on_line(line_out, x, tau), t, t_mid, blend)  # tau is not needed any more
             return out.T
 
         pitch, shift, tilt = _reach_cases(self.params.pitch_error)
@@ -146,6 +126,26 @@ class SwingLegs:
 
         r_min, r_max = self.model.reach
         return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints, bounds)
+
+
+def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:
+    """z [m] on the constraint line in blended into z_out (the line out, overwritten) over ``blend`` [s] after
+    t_mid [s] (the lines' corner rounded, Fig 9): z + w (z_out - z), w the minimum-jerk weight of
+    (t - t_mid) / blend clamped into [0, 1]; where w is 0, z + 0 (or -0) is z."""
+    if blend <= 0.0:
+        s = np.where(t > t_mid, 1.0, 0.0)
+    else:
+        s = t - t_mid
+        s /= blend
+        np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)  # 0 up to t_mid
+    w = s * 6.0  # w = s^3 (10 + s (-15 + 6 s)), minimum_jerk
+    w += -15.0
+    w *= s
+    w += 10.0
+    w *= s * s * s
+    z_out -= z
+    z_out *= w
+    z += z_out
 
 
 def _on_line(line: ConstraintLine, x: np.ndarray, out: np.ndarray) -> np.ndarray:
