@@ -34,6 +34,7 @@ Point = tuple[float, float]
 _OBSTACLE = 0.002  # [m] sensed ground this much above the lift-off or landing tread is an obstacle
 _TOUCH = 0.001  # [m] a sole may touch its own tread this much below the sensed height (sensing resolution)
 _SAMPLES = 60  # samples per half swing for the clearance check
+_FEW_TIMES = 6  # [-] SwingPath.sample evaluates up to this many times profile by profile (a few in Python floats)
 
 
 @dataclass(frozen=True)
@@ -54,12 +55,15 @@ class SwingPath:
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """Sole centres (N, 2) [m] at times t (N,) [s]: x and z as ``Profile.position``, bit for bit, the
-        times' order checked once for both."""
+        times' order checked once for both (and, sorted and more than a few, both in one Horner pass)."""
         t = np.asarray(t, dtype=float)
         out = np.empty((2, len(t)))
         times = t.tolist() if t.ndim == 1 else []
         if t.ndim == 1 and not any(map(operator.lt, times[1:], times[:-1])):  # (t[1:] < t[:-1]).any(), for few
-            out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
+            if len(times) > _FEW_TIMES:  # x and z in one pass
+                positions_sorted((self.x, self.z), np.concatenate((t, t)), times, out.reshape(-1))
+            else:
+                out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
         else:
             out[0], out[1] = self.x.position(t), self.z.position(t)
         return out.T
