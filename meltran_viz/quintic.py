@@ -37,11 +37,11 @@ class Quintic:
             return Quintic(t0, t0, (b[0], 0.0, 0.0, 0.0, 0.0, 0.0))
         p0, v0, a0 = a
         p1, v1, a1 = b
-        dp = p1 - p0
-        c3 = (20 * dp - (8 * v1 + 12 * v0) * h - (3 * a0 - a1) * h * h) / (2 * h**3)
-        c4 = (-30 * dp + (14 * v1 + 16 * v0) * h + (3 * a0 - 2 * a1) * h * h) / (2 * h**4)
-        c5 = (12 * dp - 6 * (v1 + v0) * h + (a1 - a0) * h * h) / (2 * h**5)
-        return Quintic(t0, t1, (p0, v0, a0 / 2, c3, c4, c5))
+        dp = p1 - p0  # float literals: int * float converts the int exactly, at the mixed operation's cost
+        c3 = (20.0 * dp - (8.0 * v1 + 12.0 * v0) * h - (3.0 * a0 - a1) * h * h) / (2.0 * h**3.0)
+        c4 = (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * h + (3.0 * a0 - 2.0 * a1) * h * h) / (2.0 * h**4.0)
+        c5 = (12.0 * dp - 6.0 * (v1 + v0) * h + (a1 - a0) * h * h) / (2.0 * h**5.0)
+        return Quintic(t0, t1, (p0, v0, a0 / 2.0, c3, c4, c5))
 
     def value(self, t: float) -> State:
         """(p, v, a) at one time t [s] (clamped into [t0, t1]), in plain floats."""

@@ -46,6 +46,31 @@ def test_profile_position_is_the_position_of_state_bit_for_bit() -> None:
             assert np.array_equal(profile.position(t), profile.state(t)[0])
 
 
+_FLOATS = st.one_of(st.floats(-1e3, 1e3), st.sampled_from([0.0, -0.0, 1e-300, -5e-324]))
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    t0=st.floats(-10.0, 100.0),
+    h=st.one_of(st.floats(-1.0, 2.0), st.sampled_from([0.0, 1e-9, 1e-300])),
+    a=st.tuples(_FLOATS, _FLOATS, _FLOATS),
+    b=st.tuples(_FLOATS, _FLOATS, _FLOATS),
+)
+def test_quintic_between_is_the_references_bit_for_bit(t0: float, h: float, a: tuple, b: tuple) -> None:
+    """Quintic.between (float literals in its arithmetic) gives the reference's times and coefficients exactly,
+    the signs of zeros and any inf or NaN alike (or the same error: a duration whose cube underflows), for
+    states at rest, moving and extreme, and any duration."""
+
+    def made(f):  # type: ignore[no-untyped-def]
+        try:
+            q = f(t0, t0 + h, a, b)
+        except ArithmeticError as err:
+            return type(err)
+        return q.t0, q.t1, [repr(c) for c in q.c]
+
+    assert made(Quintic.between) == made(ref.Quintic.between)
+
+
 @settings(max_examples=150, deadline=None)
 @given(
     seed=st.integers(0, 10_000),
