@@ -131,38 +131,6 @@ class Profile:
 _FEW = 3  # [-] a piece taking at most this many sample times is evaluated in Python floats
 
 
-def positions_sorted(
-    profiles: tuple[Profile, ...], tiled: np.ndarray, times: list[float], out: np.ndarray | None = None
-) -> np.ndarray:
-    """(len(profiles), N): each profile's ``position_sorted`` at the sorted times ``times`` (N,), bit for bit,
-    in one Horner pass over all of them; ``tiled`` is the times as an array repeated once per profile, ``out``
-    (len(profiles) N,) where to put them (if given).
-
-    Each sample takes the coefficients of the piece ``position_sorted`` gives it (np.repeat of a table of the
-    pieces), clamped into that piece (a clamp that changes no time changes nothing): the same operations on
-    every number as the piece by piece evaluation, in a dozen numpy calls for all the profiles."""
-    rows: list[tuple[float, ...]] = []
-    counts: list[int] = []
-    n, early, late = len(times), False, False  # whether a clamp into the pieces changes a time
-    for profile in profiles:
-        pieces, lo = profile.pieces, 0
-        for k, piece in enumerate(pieces):
-            hi = bisect.bisect_left(times, pieces[k + 1].t0) if k + 1 < len(pieces) else n
-            if hi > lo:
-                rows.append((piece.t0, piece.t1, *piece.c))
-                counts.append(hi - lo)
-                early, late = early or times[lo] < piece.t0, late or times[hi - 1] > piece.t1
-                lo = hi
-    if not rows:
-        return np.empty((len(profiles), 0))
-    table = np.repeat(np.array(rows).T, counts, axis=1)  # (8, len(profiles) N): t0, t1, c0 .. c5 per sample
-    tau = np.maximum(tiled, table[0]) if early else tiled  # no clamp where it changes no time
-    if late:
-        tau = np.minimum(tau, table[1], out=tau if early else None)
-    tau = np.subtract(tau, table[0], out=tau if early or late else None)
-    return _horner(tau, table[2:], out).reshape(len(profiles), n)
-
-
 def _piece_position(q: Quintic, t: np.ndarray, times: list[float], lo: int, hi: int) -> np.ndarray | list[float]:
     """``q.position(t[lo:hi])`` bit for bit, t sorted: a clamp that changes no time is left out (max(t, t0) is t
     when t >= t0), a few times are computed in Python floats."""
@@ -177,12 +145,11 @@ def _piece_position(q: Quintic, t: np.ndarray, times: list[float], lo: int, hi: 
     return _horner(tau - t0, q.c)
 
 
-def _horner(tau: Any, c: Any, out: np.ndarray | None = None) -> Any:
-    """The p of ``Quintic.state`` at tau = t - t0 [s] (an array or a float; coefficients c0 .. c5 floats or
-    arrays), the same Horner steps in the same order (+ and * commute exactly in IEEE arithmetic), in place on
-    ``p``: a fresh array (or ``out``), never ``tau``."""
+def _horner(tau: Any, c: tuple[float, ...]) -> Any:
+    """The p of ``Quintic.state`` at tau = t - t0 [s] (an array or a float), the same Horner steps in the same
+    order (+ and * commute exactly in IEEE arithmetic), in place on ``p``: a fresh array, never ``tau``."""
     c0, c1, c2, c3, c4, c5 = c
-    p = tau * c5 if out is None else np.multiply(tau, c5, out=out)
+    p = tau * c5
     for ck in (c4, c3, c2, c1):
         p += ck
         p *= tau

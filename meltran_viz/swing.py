@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .quintic import Profile, Quintic, State, minimum_jerk, positions_sorted
+from .quintic import Profile, Quintic, State, minimum_jerk
 
 __all__ = ["Ground", "Profile", "Quintic", "Reach", "State", "SwingPath", "land_path", "lift_path", "minimum_jerk"]
 
@@ -34,7 +34,6 @@ Point = tuple[float, float]
 _OBSTACLE = 0.002  # [m] sensed ground this much above the lift-off or landing tread is an obstacle
 _TOUCH = 0.001  # [m] a sole may touch its own tread this much below the sensed height (sensing resolution)
 _SAMPLES = 60  # samples per half swing for the clearance check
-_FEW_TIMES = 6  # [-] SwingPath.sample evaluates up to this many times profile by profile (a few in Python floats)
 
 
 @dataclass(frozen=True)
@@ -55,15 +54,12 @@ class SwingPath:
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """Sole centres (N, 2) [m] at times t (N,) [s]: x and z as ``Profile.position``, bit for bit, the
-        times' order checked once for both (and, sorted and more than a few, both in one Horner pass)."""
+        times' order checked once for both."""
         t = np.asarray(t, dtype=float)
         out = np.empty((2, len(t)))
         times = t.tolist() if t.ndim == 1 else []
         if t.ndim == 1 and not any(map(operator.lt, times[1:], times[:-1])):  # (t[1:] < t[:-1]).any(), for few
-            if len(times) > _FEW_TIMES:  # x and z in one pass
-                positions_sorted((self.x, self.z), np.concatenate((t, t)), times, out.reshape(-1))
-            else:
-                out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
+            out[0], out[1] = self.x.position_sorted(t, times), self.z.position_sorted(t, times)
         else:
             out[0], out[1] = self.x.position(t), self.z.position(t)
         return out.T
@@ -147,20 +143,16 @@ class Reach:
 
 class _Search:
     """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once:
-    the planned hip at the sample times, the run of sensed points under the standing sole, the most any point
-    asks of the sole, and the sample times tiled for evaluating a candidate's x and z in one pass.
+    the height each sensed point asks of the sole, the planned hip at the sample times, and per height
+    profile what the reach check needs of it.
 
     ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
-    bit, testing the cheapest things first: the reach distances (their extremes and the soles' in one
-    reduction), then whether any sensed point in the sole's x range asks more than the lowest sole sample (one
-    max of the heights: the height a point asks for rises with its own, and rounding is monotone, so the max
-    and the margin and slack commute); only then the points against each sample, and last the joint limits:
+    bit, testing the cheapest things first: the reach distances, then whether any sensed point in the sole's x
+    range asks more than the lowest sole sample (one max: rounding is monotone, so the max and the
+    subtraction of the slack commute); only then the points against each sample, and last the joint limits:
     by ``Reach.bounds`` from the reach check's own distances and directions, the exact ``Reach.joints`` only
     if the bounds cannot say.
     """
-
-    __slots__ = ("ts", "ordered", "times", "tiled", "xs", "ground", "d", "above", "margin", "run", "reach",
-                 "hip", "need_top", "work")  # fmt: skip
 
     def __init__(
         self,
@@ -173,102 +165,73 @@ class _Search:
     ) -> None:
         ts, self.ordered = times  # the sample times [s], and whether they are sorted (else as Profile.position)
         self.ts, self.times, self.xs, self.ground, self.d = ts, ts.tolist(), ground.xs, ground, ground.d
-        self.tiled = np.concatenate((ts, ts))  # x's times, then z's
-        self.above, self.margin, self.reach = above, margin, reach  # [m]
+        need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
+        need -= 1e-9
         # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
-        # monotonically, so they are one run of the sorted points
+        # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
         d, f, xs = ground.d, foothold, self.xs
         i = _first(xs, bisect.bisect_left(xs, f - d), lambda v: v - f >= -d)
-        self.run = i, _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)
-        self.need_top = self._top_need(0, len(ground.z))  # [m] the most any point asks (or NaN)
+        need[i : _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)] = -np.inf
+        self.need, self.reach = need, reach
+        self.need_top = need.item(need.argmax()) if len(need) else -np.inf  # [m] the most any point asks (or NaN)
         self.hip = None if reach is None else reach.hip(ts)
-        self.work = np.empty((5, len(ts)))  # a candidate's sole x, z [m], hip-ankle dx, dz [m], distance [m]
 
-    def _needs(self, lo: int, hi: int) -> np.ndarray:
-        """The sole height [m] points lo..hi-1 ask for (less the 1e-9 slack); -inf for those under the standing
-        sole (they ask nothing)."""
-        z = self.ground.z[lo:hi]
-        need = z + np.where(z > self.above, self.margin, -_TOUCH)
-        need -= 1e-9
-        a, b = max(self.run[0], lo), min(self.run[1], hi)
-        if b > a:
-            need[a - lo : b - lo] = -np.inf
-        return need
+    def positions(self, p: Profile) -> np.ndarray:
+        """``p.position(ts)``, bit for bit."""
+        return p.position_sorted(self.ts, self.times) if self.ordered else p.position(self.ts)
 
-    def _top_need(self, lo: int, hi: int) -> float:
-        """max(``_needs(lo, hi)``) [m] (-inf: none, NaN if a height is), from the highest point's height alone
-        when the height asked for rises with the point's own (margin >= -_TOUCH)."""
-        if not self.margin >= -_TOUCH:
-            need = self._needs(lo, hi)
-            return need.item(need.argmax()) if len(need) else -math.inf
-        z, (i, j), top = self.ground.z, self.run, -math.inf
-        for a, b in ((lo, min(hi, i)), (max(lo, j), hi)):
-            if b > a:
-                v = z.item(a + int(z[a:b].argmax()))  # argmax finds a NaN first
-                if not v <= top:
-                    top = v  # a NaN stays
-                    if v != v:
-                        return v
-        if top == -math.inf:
-            return top
-        return (top + (self.margin if top > self.above else -_TOUCH)) - 1e-9
+    def heights(self, z: Profile) -> tuple[np.ndarray, float, np.ndarray | None]:
+        """(the sole heights at ``ts`` [m], the lowest, sole height + ankle - hip height for the reach)."""
+        zs = self.positions(z)
+        dz = None
+        if self.reach is not None and self.hip is not None:
+            dz = zs + self.reach.ankle
+            dz -= self.hip[:, 1]
+        return zs, zs.item(zs.argmin()), dz
 
-    def _soles(self, x: Profile, z: Profile) -> np.ndarray:
-        """(2, N) the sole's x and z [m] at ``ts`` (``Profile.position``, bit for bit) into rows 0 and 1 of
-        ``work``."""
-        out = self.work[:2]
-        if self.ordered:
-            positions_sorted((x, z), self.tiled, self.times, self.work.reshape(-1)[: 2 * len(self.times)])
-        else:
-            out[0], out[1] = x.position(self.ts), z.position(self.ts)
-        return out
-
-    def fits(self, x: Profile, z: Profile) -> bool:
-        """Do the sole samples (``x``, ``z`` at ``ts``) clear the sensed ground within the leg's reach?"""
-        sx, sz = self._soles(x, z)
+    def fits(self, x: Profile, heights: tuple[np.ndarray, float, np.ndarray | None]) -> bool:
+        """Do the sole samples (x of ``x``, ``heights``) at ``ts`` clear the sensed ground within the leg's reach?"""
+        sx = self.positions(x)
+        sz, z_low, dz = heights
         reach, hip = self.reach, self.hip
-        if reach is None or hip is None:
-            return self._clears(sx, sz, sz.item(sz.argmin()), None)
-        w = self.work
-        dx, dz, r = w[2], w[3], w[4]
-        np.subtract(sx, hip[:, 0], out=dx)
-        np.add(sz, reach.ankle, out=dz)
-        dz -= hip[:, 1]
-        np.hypot(dx, dz, out=r)
-        # the extremes of every row at once (a NaN propagates, as argmin found it): the reach test fails on it
-        (x_low, z_low, _, _, r_low), (x_high, _, _, z_high, r_high) = np.minimum.reduce(w, axis=1).tolist(), \
-            np.maximum.reduce(w, axis=1).tolist()  # fmt: skip
+        if reach is None or hip is None or dz is None:
+            return self._clears(sx, sz, z_low)
+        dx = sx - hip[:, 0]
+        r = np.hypot(dx, dz)  # NaN: argmin finds it and fails the test, as np.all did
+        r_low, r_high = r.item(r.argmin()), r.item(r.argmax())
         if not (r_low >= reach.r_min and r_high <= reach.r_max):
             return False
-        if not self._clears(sx, sz, z_low, (x_low, x_high)):
+        if not self._clears(sx, sz, z_low):
             return False
         if reach.joints is None:
             return True
-        if reach.bounds is not None and len(dz) and z_high < 0.0:  # dz = -(hip - ankle) z, dx = -(hip - ankle) x
-            ratio = np.divide(dx, dz, out=dx)
-            if reach.bounds(hip, (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax())), -z_high):
-                return True
+        if reach.bounds is not None and len(dz):
+            z_high = dz.item(dz.argmax())  # dz = -(hip - ankle) z, dx = -(hip - ankle) x, exactly
+            if z_high < 0.0:
+                ratio = dx / dz
+                if reach.bounds(
+                    hip, (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax())), -z_high
+                ):
+                    return True
         soles = np.empty((2, len(sx)))
         soles[0], soles[1] = sx, sz
         return reach.joints(hip, soles.T)
 
-    def _clears(self, sx: np.ndarray, sz: np.ndarray, z_low: float, x_range: tuple[float, float] | None) -> bool:
-        """``Ground.clears`` on the sole samples (lowest z_low, x from x_range: (min, max) [m]): max(need under
-        a sample) - 1e-9 <= its z for every sample, the points in [min x - d, max x + d) of the samples
-        considered; none of them if no point at all asks more than the lowest sample (the max over all is at
-        least that over some)."""
+    def _clears(self, sx: np.ndarray, sz: np.ndarray, z_low: float) -> bool:
+        """``Ground.clears`` on the precomputed needs: max(need under a sample) - 1e-9 <= its z for every
+        sample, the points in [min x - d, max x + d) of the samples considered; none of them if no point at all
+        asks more than the lowest sample (the max over all is at least that over some)."""
         if self.need_top <= z_low:
             return True
-        x_low, x_high = (sx.item(sx.argmin()), sx.item(sx.argmax())) if x_range is None else x_range
-        lo = bisect.bisect_left(self.xs, x_low - self.d)
-        hi = bisect.bisect_left(self.xs, x_high + self.d)
-        if hi <= lo or not self._top_need(lo, hi) > z_low:
+        lo = bisect.bisect_left(self.xs, float(sx[sx.argmin()]) - self.d)
+        hi = bisect.bisect_left(self.xs, float(sx[sx.argmax()]) + self.d)
+        if hi <= lo:
             return True
-        need = self._needs(lo, hi)
+        need = self.need[lo:hi]
+        if not need[need.argmax()] > z_low:
+            return True
         high = need > z_low
-        gx = self.ground.x
-        px = (gx[lo:hi] if isinstance(gx, np.ndarray) else np.array(self.xs[lo:hi]))[high]  # only this run
-        need = need[high]
+        px, need = np.array(self.xs[lo:hi])[high], need[high]  # the window's x as an array: only this run
         top = need.item(need.argmax())
         if top == top:  # not NaN: only the samples lower than the highest need can fail (the others pass)
             low = sz < top
@@ -347,9 +310,10 @@ def lift_path(
     for rise in (1.0, 0.8, 0.6, 0.4):
         t_rise = t0 + rise * span
         z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
+        heights = search.heights(z)  # the same for every lead
         for lead in (0.0, 0.3, 0.5, 0.7, 0.9):
             x = Profile(_first_half_x(t0 + lead * rise * span, t_mid, x0, x_r))
-            if search.fits(x, z):
+            if search.fits(x, heights):
                 return SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
     # the most cautious timing; the verdict judges it against the true ground
     return None if strict else SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
@@ -394,9 +358,10 @@ def land_path(
                 ),
             )
         )
+        heights = search.heights(z)  # the same for every overlap
         for overlap in (1.0, 0.7, 0.5, 0.3, 0.0):
             t_x = t_fall + overlap * fall * span
             x = Profile((Quintic.between(t0, t_x, (x0, vx0, ax0), (x1, 0.0, 0.0)),))
-            if search.fits(x, z):
+            if search.fits(x, heights):
                 return SwingPath((x0, z0), end, t0, t1, apex, x, z)
     return SwingPath((x0, z0), end, t0, t1, apex, x, z)  # the most cautious timing; the verdict judges it

@@ -12,7 +12,6 @@ from hypothesis import strategies as st
 
 import meltran_viz.swing_legs as swing_legs
 from meltran_viz import Terrain, WalkParams
-from meltran_viz.quintic import positions_sorted
 from meltran_viz.resources import preset_path
 from meltran_viz.robot import MeltranModel
 from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, land_path, lift_path, sample_times
@@ -69,37 +68,6 @@ def test_quintic_between_is_the_references_bit_for_bit(t0: float, h: float, a: t
         return q.t0, q.t1, [repr(c) for c in q.c]
 
     assert made(Quintic.between) == made(ref.Quintic.between)
-
-
-@settings(max_examples=150, deadline=None)
-@given(
-    seed=st.integers(0, 10_000),
-    n=st.integers(0, 80),
-    cuts=st.lists(st.sampled_from([0.0, 0.05, 0.2, 0.3, 0.31, 0.5]), min_size=0, max_size=3),
-)
-def test_positions_sorted_is_each_profiles_position_bit_for_bit(seed: int, n: int, cuts: list[float]) -> None:
-    """quintic.positions_sorted (several profiles in one Horner pass, clamps only where a time lies outside its
-    piece) equals each profile's Profile.state position exactly: profiles of one to four consecutive pieces
-    (zero-length ones too), sorted times before, inside and after them, repeated, few or none per piece."""
-    rng = np.random.default_rng(seed)
-    bounds = sorted({0.0, *cuts, 0.6})
-    if rng.uniform() < 0.3:
-        bounds.insert(1, bounds[1])  # a zero-length piece: the later piece of equal start wins
-    profiles = []
-    for _ in range(2):
-        state = (rng.normal(), rng.normal(), rng.normal())
-        pieces = []
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-            end = (rng.normal(), rng.normal(), rng.normal())
-            pieces.append(Quintic.between(a, b, state, end))
-            state = end
-        profiles.append(Profile(tuple(pieces)))
-    t = np.sort(np.concatenate([rng.uniform(-0.1, 0.7, n), rng.choice(bounds, rng.integers(0, 3))]))
-    out = positions_sorted(tuple(profiles), np.concatenate((t, t)), t.tolist())
-    assert out.shape == (2, len(t))
-    for row, profile in zip(out, profiles, strict=True):
-        assert np.array_equal(row, profile.state(t)[0])
-        assert np.array_equal(row, profile.position_sorted(t, t.tolist()))
 
 
 @settings(max_examples=40, deadline=None)
