@@ -170,8 +170,8 @@ class _Search:
         # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
         # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
         d, f, xs = ground.d, foothold, self.xs
-        i = _first(xs, bisect.bisect_left(xs, f - d), lambda v: v - f >= -d)
-        need[i : _first(xs, bisect.bisect_right(xs, f + d, lo=i), lambda v: v - f > d)] = -np.inf
+        i, j = _run_under(xs, f, d)
+        need[i:j] = -np.inf
         self.need, self.reach = need, reach
         self.need_top = need.item(need.argmax()) if len(need) else -np.inf  # [m] the most any point asks (or NaN)
         self.hip = None if reach is None else reach.hip(ts)
@@ -240,16 +240,23 @@ class _Search:
         return bool((sz >= np.maximum.reduce(np.where(under, need[None, :], -np.inf), axis=1)).all())
 
 
-def _first(xs: list[float], guess: int, past: Callable[[float], bool]) -> int:
-    """The first index of sorted ``xs`` whose value is ``past`` (a test monotone along xs: False, then True),
-    from a ``guess`` near it (a bisection on a nearby value): the bisection with that test as its key, without
-    calling the key at every step."""
-    i = guess
-    while i > 0 and past(xs[i - 1]):
+def _run_under(xs: list[float], f: float, d: float) -> tuple[int, int]:
+    """The run [i, j) of sorted ``xs`` [m] under a sole at f [m] of half length d: i the first with
+    x - f >= -d, j the first after it with x - f > d (x - f rounds monotonically in x, so they bound one run):
+    bisections on the nearby values f - d and f + d, then a fix-up of the few points where rounding makes
+    the tests differ from them (no key called at each bisection step)."""
+    n = len(xs)
+    i = bisect.bisect_left(xs, f - d)
+    while i > 0 and xs[i - 1] - f >= -d:
         i -= 1
-    while i < len(xs) and not past(xs[i]):
+    while i < n and not xs[i] - f >= -d:
         i += 1
-    return i
+    j = bisect.bisect_right(xs, f + d, lo=i)  # the first past it: x - f > d
+    while j > 0 and xs[j - 1] - f > d:
+        j -= 1
+    while j < n and not xs[j] - f > d:
+        j += 1
+    return i, j
 
 
 def sample_times(t0: float, t1: float) -> tuple[np.ndarray, bool]:

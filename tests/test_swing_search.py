@@ -14,7 +14,7 @@ import meltran_viz.swing_legs as swing_legs
 from meltran_viz import Terrain, WalkParams
 from meltran_viz.resources import preset_path
 from meltran_viz.robot import MeltranModel
-from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, land_path, lift_path, sample_times
+from meltran_viz.swing import Ground, Profile, Quintic, Reach, SwingPath, _run_under, land_path, lift_path, sample_times
 from meltran_viz.swing_legs import SwingLegs
 from meltran_viz.walk import Walker, default_model
 from tests import ik_reference
@@ -43,6 +43,30 @@ def test_profile_position_is_the_position_of_state_bit_for_bit() -> None:
     for profile in (Profile((a,)), Profile((a, c)), Profile((a, b, c))):
         for t in (np.linspace(-0.1, 0.7, 61), rng.uniform(-0.1, 0.7, 40), np.array([0.3, 0.3, 0.3]), np.array([])):
             assert np.array_equal(profile.position(t), profile.state(t)[0])
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    f=st.floats(-50.0, 50.0),
+    d=st.sampled_from([0.001, 0.04, 0.05, 0.1]),
+    offsets=st.lists(st.floats(-0.2, 0.2), max_size=30),
+    ulps=st.lists(st.integers(-3, 3), max_size=12),
+)
+def test_run_under_the_sole_is_the_tests_run(f: float, d: float, offsets: list[float], ulps: list[int]) -> None:
+    """swing._run_under gives the run [i, j) of the sorted points that the tests x - f >= -d and x - f > d bound
+    (i the first point passing the first, j the first after it passing the second), on points scattered around
+    the sole and on points within a few ulps of f - d and f + d, where rounding decides."""
+    edges = []
+    for e in (f - d, f + d):
+        for k in ulps:  # e moved by k ulps
+            for _ in range(abs(k)):
+                e = float(np.nextafter(e, np.inf if k > 0 else -np.inf))
+            edges.append(e)
+    xs = sorted([f + o for o in offsets] + edges + [f - d, f + d])
+    i, j = _run_under(xs, f, d)
+    first = next((k for k, v in enumerate(xs) if v - f >= -d), len(xs))
+    assert i == first
+    assert j == next((k for k in range(first, len(xs)) if xs[k] - f > d), len(xs))
 
 
 _FLOATS = st.one_of(st.floats(-1e3, 1e3), st.sampled_from([0.0, -0.0, 1e-300, -5e-324]))
