@@ -11,7 +11,8 @@ judged here:
   the multibody, the soles that touch);
 - F_z > 0 (the foot must not lift) and |F_x| / F_z <= mu (it must not slip);
 - the six joint torques and speeds against the URDF's effort and velocity limits;
-- the swing sole's clearance over the TRUE ground.
+- the swing sole's clearance over the TRUE ground, each sample over the ground in force at its time
+  (the playground edits the ground mid-walk: ``WalkLog.grounds``).
 
 Nothing here changes the walk; it says whether Meltran II could have done it.
 Everything is numpy over all samples at once. Units: [m], [s], [N], [N m], [rad/s].
@@ -19,6 +20,7 @@ Everything is numpy over all samples at once. Units: [m], [s], [N], [N m], [rad/
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -152,6 +154,23 @@ def ground_top(terrain: Terrain, x: np.ndarray, half: float) -> np.ndarray:
     return top
 
 
+Grounds = Sequence[tuple[float, Terrain]]  # (t [s], the true ground from then on), in time order
+
+
+def ground_top_at(grounds: Grounds, t: np.ndarray, x: np.ndarray, half: float) -> np.ndarray:
+    """[m] ``ground_top`` of each sample (time t (N,), sole centre x (N,)) over the ground in force at its time:
+    the last of ``grounds`` from at or before it (the first before them all)."""
+    if len(grounds) == 1:
+        return ground_top(grounds[0][1], x, half)
+    starts = np.array([t_from for t_from, _ in grounds])
+    which = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)  # (N,) the ground of each sample
+    top = np.empty(len(x))
+    for k in np.unique(which):
+        at = which == k
+        top[at] = ground_top(grounds[int(k)][1], x[at], half)
+    return top
+
+
 def _in_flight(sole: np.ndarray, top: np.ndarray, swinging: np.ndarray, d: float) -> np.ndarray:
     """(N,) bool: the swing sole (2, N) is in flight, its centre more than d from where it lifted off and from
     where it lands, or over true ground (``top``) higher than both those treads (an obstacle it must clear)."""
@@ -176,8 +195,11 @@ def judge(
     """The verdict of a logged walk: every check every ``every`` servo ticks (2 ms), the first violation in time.
 
     Point-mass traces: inverse dynamics of the planned motion. Multibody traces: the simulated contact
-    forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them."""
+    forces, applied torques and joint speeds (``contact_wrenches``), the soles where the simulation put them.
+    ``terrain`` is the true ground of a walk whose ground never changed; where it did (``log.grounds``), each
+    sample's clearance is judged over the ground of its time."""
     traces, chain = list(log.traces), chain_of(model)
+    grounds: Grounds = list(log.grounds) or [(0.0, terrain)]
     s = sample_motion(traces, params.dt_control, every)
     if len(s.t) < 3 and every > 1:  # a walk of a few ticks: judge every tick
         s, every = sample_motion(traces, params.dt_control, 1), 1
@@ -185,11 +207,11 @@ def judge(
         raise MeltranError("the verdict needs at least one servo tick of the walk")
     if simulated(traces):
         kin = kinematics_at(traces, s, chain, params, None, every)
-        return _verdict(kin, contact_wrenches(traces, s, kin, chain, every), chain, params, terrain, plant, True)
+        return _verdict(kin, contact_wrenches(traces, s, kin, chain, every), chain, params, grounds, plant, True)
     kin = Kinematics(params.dt_control * every, s.t, None, s.soles, s.support, s.double, judged_ticks(s.t, params))
     pitch = pitch_samples(log)
     poses = flat_feet_poses(chain, s.hip, np.interp(s.t, pitch[0], pitch[1]), s.soles)  # streamed, not kept
-    return _verdict(kin, inverse_dynamics(kin, chain, poses), chain, params, terrain, plant)
+    return _verdict(kin, inverse_dynamics(kin, chain, poses), chain, params, grounds, plant)
 
 
 def _polygon(
@@ -215,7 +237,7 @@ def _verdict(
     w: Wrenches,
     chain: PlanarChain,
     params: WalkParams,
-    terrain: Terrain,
+    grounds: Grounds,
     plant: str,
     simulated: bool = False,
 ) -> Verdict:
@@ -230,7 +252,7 @@ def _verdict(
     slack = 1.0 + _CONE_SLACK if simulated else 1.0
     swinging = ~kin.double
     swing_sole = np.where(left, kin.soles[1], kin.soles[0])  # (2, N)
-    top = ground_top(terrain, swing_sole[0], d)
+    top = ground_top_at(grounds, kin.t, swing_sole[0], d)
     gap = swing_sole[1] - top
     flight = _in_flight(swing_sole, top, swinging, d)
     tau, dq = np.abs(w.tau), np.abs(w.dq)
@@ -345,7 +367,7 @@ def nominal_step(params: WalkParams, model: MeltranModel) -> Verdict:
     judged[:3] = judged[-3:] = False  # one-sided differences at the ends of the step
     kin = Kinematics(dt, t, links, soles, np.ones(n, dtype=np.int8), ~ones, judged)
     flat_terrain = Terrain(segments=(_flat_segment(),), goal=1.0, x0=-1.0, start=0.0)
-    return _verdict(kin, inverse_dynamics(kin, chain), chain, params, flat_terrain, "point_mass")
+    return _verdict(kin, inverse_dynamics(kin, chain), chain, params, [(0.0, flat_terrain)], "point_mass")
 
 
 def _flat_segment() -> Any:

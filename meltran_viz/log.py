@@ -26,6 +26,7 @@ from .map_snapshots import Frontier, Interval, MapSnapshot, Shared
 
 if TYPE_CHECKING:
     from .plant import Trace
+    from .terrain import Terrain
 
 Point = tuple[float, float]  # (x, z) in [m]
 
@@ -118,6 +119,16 @@ class WalkLog:
     maps: Chunked[MapSnapshot] = field(default_factory=Chunked)
     exchanges: Chunked[float] = field(default_factory=Chunked)  # [s] touchdown times
     traces: Chunked[Trace] = field(default_factory=Chunked)  # every servo tick, one Trace per stretch (plant.py)
+    # (t [s], the true ground from then on), in time order: the start ground at t = 0 and every edit after it
+    # (``ground_changed``); empty for a walk whose ground never changed (the verdict judges each time on its own)
+    grounds: Chunked[tuple[float, Terrain]] = field(default_factory=Chunked)
+
+    def ground_changed(self, t: float, before: Terrain, after: Terrain) -> None:
+        """The true ground becomes ``after`` at time t [s] (``Walker.set_terrain``); the first change also
+        records ``before``, the ground the walk started on."""
+        if not self.grounds:
+            self.grounds.append((0.0, before))
+        self.grounds.append((t, after))
 
     def map_at(self, t: float) -> MapSnapshot | None:
         """The map in force at time ``t`` (the last snapshot at or before it)."""
@@ -146,6 +157,7 @@ class WalkLog:
             maps=self.maps.copy(),
             exchanges=self.exchanges.copy(),
             traces=self.traces.copy(),
+            grounds=self.grounds.copy(),
         )
         memo[id(self)] = twin
         memo.setdefault(id(self.profile), twin.profile)

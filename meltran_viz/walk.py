@@ -167,6 +167,7 @@ class Walker(Decisions, Exchanges, Sampling):
 
     def set_terrain(self, terrain: Terrain) -> None:
         """The true ground changes from now on; the robot knows only what it senses next."""
+        self.log.ground_changed(self.t, self.terrain, terrain)  # the verdict judges each time on its ground
         self.terrain = terrain
         self.sensor.terrain = terrain
         set_ground = getattr(self.plant, "set_terrain", None)  # a plant that stands on the ground (multibody)
