@@ -69,7 +69,7 @@ def _fall_frames(last: Frame, ground: Terrain, t_end: float, half_foot: float, f
     drawing, frames = FallDrawing(), []
     sole = max(last.left, last.right, key=lambda p: p[0])
     for k in range(1, int(np.ceil(FALL_DRAW * fps - 1e-9)) + 1):
-        drawing.advance("fall", 1.0 / fps, 1.0, cap=1.0 / fps)  # the replay's own clock: one frame per step
+        drawing.at("fall", k / fps)  # the replay's own timeline: one frame per 1/fps past the end
         frames.append(ReplayFrame(t_end + k / fps, ground, sole, drawing.pose(last, half_foot), DRAWN_NOTE))
     return frames
 

@@ -20,6 +20,7 @@ from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker
+from .fall import timeline_end
 
 CHECKPOINT_EVERY = 0.5  # [s] of simulated time between checkpoints
 CHUNK = 0.05  # [s] of simulated time advanced between wall-clock checks
@@ -52,6 +53,13 @@ class WalkRunner:
     def terrain(self) -> Terrain:
         """The true ground in force now."""
         return self.walker.terrain
+
+    @property
+    def play_end(self) -> float:
+        """[s] how far the playhead may go: the walk simulated so far, and past a point-mass fall its drawn
+        tipping (``fall.timeline_end``)."""
+        w = self.walker
+        return timeline_end(w.t, w.done and w.outcome == "fell", w.params.plant)
 
     @property
     def params(self) -> WalkParams:

@@ -31,7 +31,7 @@ from ..terrain import Terrain
 from . import editing
 from .camera import camera_pose, framing
 from .dynamics_view import DynamicsPlots
-from .fall import FallDrawing
+from .fall import FallDrawing, playhead_step
 from .gui import WalkPanel
 from .gui_lessons import LessonsPanel
 from .gui_params import ParamsPanel
@@ -124,7 +124,6 @@ class Session(SessionInputs, SessionView):
         self._refused: dict[tuple[str, object], Callable[[], None]] = {}
         self.updates = 0  # scene updates sent so far (tests wait on it)
         self.fall = FallDrawing()  # the point-mass robot drawn tipping over at the end of a fall
-        self._dt = 0.0  # [s] wall time between the last two updates
         self._verdict: tuple[object, Verdict | None] = (None, None)  # (walk it belongs to, the full-body verdict)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
@@ -222,8 +221,9 @@ class Session(SessionInputs, SessionView):
         now = time.perf_counter()
         w = self.runner.walker
         self.index.sync()
-        self.playback.tick(now - last, w.t, w.done, self.index.next_exchange)
-        self._dt, last = now - last, now  # [s] since the last update (the drawn fall advances by it)
+        end, pb = self.runner.play_end, self.playback
+        pb.tick(playhead_step(now - last, pb.t, w.t, end, pb.speed), end, w.done, self.index.next_exchange)
+        last = now
         if self._stop.is_set():  # the tab closed while simulating: send nothing more to it
             return last
         self._draw(force_plots=arrived is not None)
@@ -288,14 +288,14 @@ class Session(SessionInputs, SessionView):
         pb = self.playback
         if isinstance(item, Press):
             w = self.runner.walker
-            if item.button in ("walk", "step") and w.done and pb.t >= w.t - END_SLACK:
+            if item.button in ("walk", "step") and w.done and pb.t >= self.runner.play_end - END_SLACK:
                 pb.t = 0.0  # at the end of the walk (the scrubber rounds to 0.01 s): play it again
             {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
         elif isinstance(item, SetSpeed):
             pb.set_speed(_finite(item.speed, "Speed"))
             self.panel.show_speed(pb.speed)
         elif isinstance(item, Scrub):
-            pb.scrub(_finite(item.t, "Time"), self.runner.walker.t)
+            pb.scrub(_finite(item.t, "Time"), self.runner.play_end)
         elif isinstance(item, Toggle):
             setattr(self, "show_reach" if item.name == "reach" else "follow", item.value)
         elif isinstance(item, SetParam):

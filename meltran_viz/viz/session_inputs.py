@@ -225,7 +225,10 @@ class SessionInputs:
         if self._lesson is None or not self._moments:
             return
         self._moment = min(max(self._moment + step, 0), len(self._moments) - 1)
-        self.playback.play_to(self._moments[self._moment].t)
+        t, w = self._moments[self._moment].t, self.runner.walker
+        if w.done and t >= w.t - END_SLACK:  # the walk's end: play on through a drawn fall (fall.timeline_end)
+            t = self.runner.play_end
+        self.playback.play_to(t)
 
     def _export(self) -> None:
         """Send the whole walk (simulated to its end first) as a self-contained HTML replay."""

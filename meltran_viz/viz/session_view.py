@@ -53,7 +53,6 @@ class SessionView:
     _ground: Terrain | None
     _plots_at: float
     _plots_t: float
-    _dt: float
     _lesson: Lesson | None
     _moments: list[Moment]
     _moment: int
@@ -88,7 +87,7 @@ class SessionView:
             pattern=frame.pattern if frame else "I",
             footholds=len(index.footholds(t)),
             stepping_uses=index.stepping_uses(t),
-            t=t,
+            t=min(t, w.t),  # past a point-mass fall the playhead is in the drawn tipping: no simulated time
             simulated=w.t,
             playing=self.playback.playing,
             speed=self.playback.speed,
@@ -120,7 +119,7 @@ class SessionView:
         elif w.params.plant == "multibody":
             self.scene.show_end(mark, frame.q, SIMULATED_NOTE)
         else:
-            self.fall.advance((self.runner.generation, id(w), w.t), self._dt, self.playback.speed)
+            self.fall.at((self.runner.generation, id(w), w.t), self.playback.t - w.t)  # on the timeline
             self.scene.show_end(mark, self.fall.pose(frame, self.runner.model.d), DRAWN_NOTE)
 
     def _draw(self, force_plots: bool) -> None:
@@ -145,7 +144,7 @@ class SessionView:
             maps = index.log.maps
             end = maps[-1] if maps else None
             panel.show("map", panel.gui_map, map_html(index.map(t), t, end, self.runner.walker.t))
-            panel.show_time(t, self.runner.walker.t)
+            panel.show_time(t, self.runner.play_end)
             self.lessons_panel.show(lesson_html(self._lesson, self._moments, self._moment, self.playback.playing))
         now = time.perf_counter()
         moved = t != self._plots_t
