@@ -12,6 +12,7 @@ reference (``GroundMap.add_readings_one_by_one``; tests/test_ground_map.py).
 from __future__ import annotations
 
 import math
+from bisect import bisect_left, bisect_right
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
@@ -109,7 +110,11 @@ def quiet_bounds(gm: GroundMap, noise: NoiseGauge | None = None) -> tuple[float,
 
 
 def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> RunPlan:
-    """The run of readings i..j-1 that may go at once from the map's state now (``RunPlan``; end = i: none)."""
+    """The run of readings i..j-1 that may go at once from the map's state now (``RunPlan``; end = i: none).
+
+    A reading near a proposal (``StepJudge.watched``) joins the run while ``StepJudge.patience`` says the
+    judge surely waits, then while ``StepJudge.waits`` finds that it would, on the points and noise and
+    dropout estimates the map would have after it (``_Judged``)."""
     x, cz = xs[i], gm._chain_z
     if gm._holes.run or len(cz) < 3 or x != x:
         return _no_run(i)
@@ -126,8 +131,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         return _no_run(i)
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
-    if not patience and any(a <= x <= b for a, b in watched):
-        return _no_run(i)
+    judged = _Judged(gm, i, xs, zs) if watched else None
     limit, moves = frontier_limit(gm, s, e)
     if limit is None:
         return _no_run(i)
@@ -141,22 +145,27 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     j = i
     while j < len(xs):
         x, z = xs[j], zs[j]
-        if not abs(x - px) <= sure or x < s:  # a hole (or no echo: NaN), or behind the frontier interval
+        if not (-sure <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
             break
-        dy = step_indicator_of(z, z1, z2, z3)  # eq (11)
-        if not (abs(dy) <= top_dy and abs(z - z1) <= top_jump):
+        dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as ``step_indicator_of``
+        if not (-top_dy <= dy <= top_dy and -top_jump <= z - z1 <= top_jump):
             break
-        if watched and any(a <= x <= b for a, b in watched):
-            if not patience:
-                break
-            patience -= 1
         if x > e and x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
             break
+        fresh: NoiseGauge | None = None
         if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
-            gauge = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else gm.noise.peek([*diffs, z - z1])
-            if quiet_bounds(gm, gauge) != bounds:
+            fresh = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else gm.noise.peek([*diffs, z - z1])
+            if quiet_bounds(gm, fresh) != bounds:
                 break
-            probe, room = (gauge, room + 1), room + NOISE_EVERY
+        if judged is not None and any(a <= x <= b for a, b in watched):
+            if patience:
+                patience -= 1
+            else:
+                sigma = (fresh or (probe[0] if probe else gm.noise)).sigma
+                if not judged.waits(j, sigma):
+                    break
+        if fresh is not None:
+            probe, room = (fresh, room + 1), room + NOISE_EVERY
         e = max(e, x)
         ends.append(e)
         dys.append(dy)
@@ -164,6 +173,37 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         z3, z2, z1, px = z2, z1, z, x
         j += 1
     return RunPlan(j, ends, dys, moves, diffs, probe)
+
+
+class _Judged:
+    """The points the step judge would read after each reading of a run (``run_end``), built when first
+    needed: the map's sorted points from the judge's reach behind the proposals on (all it reads,
+    ``GroundMap.judged_points``), with the run's readings inserted as ``SortedPoints.insert`` would."""
+
+    __slots__ = ("gm", "xs", "zs", "start", "done", "vx", "vz")
+
+    def __init__(self, gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> None:
+        self.gm, self.xs, self.zs, self.start, self.done = gm, xs, zs, i, i  # readings i..done-1 are in vx, vz
+        self.vx: list[float] | None = None
+        self.vz: list[float] = []
+
+    def waits(self, j: int, sigma: float) -> bool:
+        """True if the judge decides nothing after readings i..j (j the newest), the noise then ``sigma`` [m]."""
+        gm = self.gm
+        if self.vx is None:
+            cut = min(gm._steps.pending)[0] - gm._steps.reach(0.0) - PAD
+            px, pz = gm._points.read(cut)
+            k = bisect_left(px, cut)
+            self.vx, self.vz = px[k:], pz[k:]
+        vx, vz = self.vx, self.vz
+        for t in range(self.done, j + 1):
+            x = self.xs[t]
+            k = bisect_right(vx, x)
+            vx.insert(k, x)
+            vz.insert(k, self.zs[t])
+        self.done = j + 1
+        holes = gm._holes  # the dropout rate after the reading (``HoleRule.rate``; sure echoes: none lost)
+        return gm._steps.waits(self.xs[j], vx, vz, sigma, holes.lost / (holes.readings + j + 1 - self.start))
 
 
 def frontier_limit(gm: GroundMap, s: float, e: float) -> tuple[float | None, bool]:
@@ -208,6 +248,7 @@ def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[f
     ends, dy, moves = plan.ends, plan.dy, plan.moves
     a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
     gm._holes.sure_echoes(n)
+    gm._steps.dropout = gm._holes.rate()  # as ``add_echo`` leaves it
     grew = gm._scanned.add(a, b)
     cx.extend(xl)
     cz.extend(zl)

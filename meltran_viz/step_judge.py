@@ -153,6 +153,19 @@ class StepJudge:
             self.changes += len(decided)
         return decided
 
+    def waits(self, x: float, xs: list[float], zs: list[float], sigma: float, dropout: float) -> bool:
+        """True if ``judge(x, xs, zs)`` would decide nothing were the measured noise ``sigma`` [m] and dropout
+        rate ``dropout`` [-] these (the state after a reading ``map_batch.run_end`` takes in a run, before the
+        map has it); this judge is left as it is."""
+        saved = self.sigma, self.dropout
+        self.sigma, self.dropout = sigma, dropout
+        try:
+            w = MAX_CONFIRM_WINDOW if sigma > 0 else self.window
+            near = [(lo, hi) for lo, hi in self.pending if lo - w <= x <= hi + w]
+            return all(self._verdict(lo, hi, x, xs, zs) is False for lo, hi in near)
+        finally:
+            self.sigma, self.dropout = saved
+
     def _verdict(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """False: not enough heights yet; None: no step; else the bracket of the step, re-located.
 

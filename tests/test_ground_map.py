@@ -538,6 +538,31 @@ def test_plain_readings_go_at_once() -> None:
     assert ends[-1] == pytest.approx(S_X + 0.003 * 199 - D)
 
 
+def test_readings_near_a_proposal_go_at_once_while_the_judge_waits() -> None:
+    """Readings near a proposed step (``StepJudge.watched``) go in runs while the judge surely waits
+    (``StepJudge.patience``, then ``StepJudge.waits`` on the points it would read): over a 2 cm step only the
+    readings where eq (11) proposes or the judge decides go one by one, and the map, its log and the step
+    found are those of the readings one by one."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.02 if S_X + 0.003 * k > 0.6 else 0.0) for k in range(1, 300)]
+    batches = [rows[k : k + 20] for k in range(0, len(rows), 20)]
+    alone: list[float | None] = []
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+    maps = MapLog(WalkLog(), gmap)
+    reading = maps.reading
+
+    def spied(t: float, x: float | None) -> None:
+        alone.append(x)
+        reading(t, x)
+
+    maps.reading = spied  # type: ignore[method-assign]
+    for batch in batches:
+        gmap.add_readings(*([r[i] for r in batch] for i in range(3)), maps)
+    assert len(gmap.detections) == 1 and gmap.proposals == 1
+    near = [x for x in alone if x is not None and abs(x - 0.6) < 0.2]
+    assert len(near) <= 5, near  # patience alone: 13, each reading from the sixth past the step to the verdict
+    assert fed([list(b) for b in batches], batched=True) == fed([list(b) for b in batches], batched=False)
+
+
 def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> None:
     """``map_batch.run_end`` only looks: it leaves every attribute of the map as it was, and what it found
     (``RunPlan``: the run's end, its frontier, eq 11, whether M moves, its height differences, the noise probe)
