@@ -31,6 +31,9 @@ class MapLog:
         self._seen: tuple[int, tuple[Interval, ...]] = (-1, ())  # (M's changes, inhibited areas) at the last look
         self._reach: float | None = None  # [m] how far from a reading the maps can change (from the map, once)
         self._prep: tuple[Any, ...] = ()  # what ``can_run`` found for ``run``
+        # (frontier, M's end logged last, M's end, the map's version, snapshots) after the last run that moved
+        # M's end: the next run follows on with the same frontier while nothing else changed (``can_run``)
+        self._follow: tuple[Frontier, float, float, int, int] | None = None
 
     def __deepcopy__(self, memo: dict[int, Any]) -> MapLog:
         twin = copy.copy(self)
@@ -65,6 +68,10 @@ class MapLog:
         if not moves:
             return True
         m, base = self.ground, maps[-1]
+        follow = self._follow
+        if follow is not None and follow[3] == m.version and follow[4] == len(maps):
+            self._prep = follow  # nothing changed since the last run but its end: its frontier goes on
+            return True
         if self._reach is None:
             self._reach = max(_REACH, getattr(m, "reach", 0.0))
         near = min(self._lo, lo) - self._reach
@@ -83,11 +90,18 @@ class MapLog:
         """After readings taken at once: the snapshots the one-by-one ``reading`` would have logged."""
         ground, ends = self.ground, run.land_end
         last = -1  # the run's reading of the last snapshot
+        self._follow, follow = None, self._follow
         if ends is not None:
-            base, near, k_land, land, logged, inhibited = self._prep
-            k_scan, scanned = ground.scanned_tail(near)
-            frontier = Frontier(base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited)
-            fresh, prev, times, scan_ends = [], land[-1][1], run.t, run.scan_end
+            if self._prep is follow and follow is not None:
+                frontier, logged, prev = follow[:3]
+            else:
+                base, near, k_land, land, logged, inhibited = self._prep
+                k_scan, scanned = ground.scanned_tail(near)
+                frontier = Frontier(
+                    base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
+                )
+                prev = land[-1][1]
+            fresh, times, scan_ends = [], run.t, run.scan_end
             for i, c in enumerate(ends):
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
@@ -99,6 +113,7 @@ class MapLog:
                 self._last_inhibited = ground.inhibited().intervals
                 self._lo, self._hi = np.inf, -np.inf
             self._seen = (ground.landing_changes, ground.inhibited().intervals)
+            self._follow = (frontier, logged, prev, ground.version, len(self.log.maps))
         xs = run.x[last + 1 :]
         if xs:
             self._lo, self._hi = min(self._lo, min(xs)), max(self._hi, max(xs))

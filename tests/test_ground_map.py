@@ -563,6 +563,22 @@ def test_readings_near_a_proposal_go_at_once_while_the_judge_waits() -> None:
     assert fed([list(b) for b in batches], batched=True) == fed([list(b) for b in batches], batched=False)
 
 
+def test_runs_that_follow_on_share_one_frontier_record() -> None:
+    """Runs of readings one after another on a flat tread, with nothing but M's end changing in between,
+    log their snapshots against one ``Frontier`` record (``MapLog.can_run`` follows on from the last run
+    instead of comparing M with the last snapshot again), and the log reads as the one-by-one log."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.0) for k in range(1, 200)]
+    batches = [rows[k : k + 20] for k in range(0, len(rows), 20)]
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0))
+    log = WalkLog()
+    maps = MapLog(log, gmap)
+    for batch in batches:
+        gmap.add_readings(*([r[i] for r in batch] for i in range(3)), maps)
+    records = {id(m._delta[0]) for m in log.maps if m._delta is not None}
+    assert len(log.maps) > 100 and len(records) == 1
+    assert fed([list(b) for b in batches], batched=True) == fed([list(b) for b in batches], batched=False)
+
+
 def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> None:
     """``map_batch.run_end`` only looks: it leaves every attribute of the map as it was, and what it found
     (``RunPlan``: the run's end, its frontier, eq 11, whether M moves, its height differences, the noise probe)
