@@ -131,45 +131,42 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         return _no_run(i)
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
-    judged = _Judged(gm, i, xs, zs) if watched else None
+    judged = _Judged(gm, i, xs, zs, patience) if watched else None
     limit, moves = frontier_limit(gm, s, e)
     if limit is None:
         return _no_run(i)
     top_dy, top_jump = bounds
     r, sure = gm._r, gm._holes.sure
+    low_gap, low_dy, low_jump = -sure, -top_dy, -top_jump
     ends: list[float] = []
     dys: list[float] = []
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
     room = gm.noise.room()
-    j = i
-    while j < len(xs):
-        x, z = xs[j], zs[j]
-        if not (-sure <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
+    j, n = i, len(xs)
+    while j < n:
+        x = xs[j]
+        if not (low_gap <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
             break
+        z = zs[j]
+        diff = z - z1
         dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as ``step_indicator_of``
-        if not (-top_dy <= dy <= top_dy and -top_jump <= z - z1 <= top_jump):
+        if not (low_dy <= dy <= top_dy and low_jump <= diff <= top_jump):
             break
-        if x > e and x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
-            break
-        fresh: NoiseGauge | None = None
-        if len(diffs) == room:  # this reading's height difference makes the gauge re-estimate the noise
-            fresh = probe[0].peek([*diffs[probe[1] :], z - z1]) if probe else gm.noise.peek([*diffs, z - z1])
-            if quiet_bounds(gm, fresh) != bounds:
+        if x > e:
+            if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
                 break
-        if judged is not None and any(a <= x <= b for a, b in watched):
-            if patience:
-                patience -= 1
-            else:
-                sigma = (fresh or (probe[0] if probe else gm.noise)).sigma
-                if not judged.waits(j, sigma):
-                    break
-        if fresh is not None:
+            e = x
+        if j - i == room:  # this reading's height difference makes the gauge re-estimate the noise
+            fresh = probe[0].peek([*diffs[probe[1] :], diff]) if probe else gm.noise.peek([*diffs, diff])
+            if quiet_bounds(gm, fresh) != bounds or (judged is not None and not judged.ok(j, x, fresh, watched)):
+                break
             probe, room = (fresh, room + 1), room + NOISE_EVERY
-        e = max(e, x)
+        elif judged is not None and not judged.ok(j, x, probe[0] if probe else gm.noise, watched):
+            break
         ends.append(e)
         dys.append(dy)
-        diffs.append(z - z1)
+        diffs.append(diff)
         z3, z2, z1, px = z2, z1, z, x
         j += 1
     return RunPlan(j, ends, dys, moves, diffs, probe)
@@ -180,12 +177,23 @@ class _Judged:
     needed: the map's sorted points from the judge's reach behind the proposals on (all it reads,
     ``GroundMap.judged_points``), with the run's readings inserted as ``SortedPoints.insert`` would."""
 
-    __slots__ = ("gm", "xs", "zs", "start", "done", "vx", "vz")
+    __slots__ = ("gm", "xs", "zs", "start", "done", "vx", "vz", "patience")
 
-    def __init__(self, gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> None:
+    def __init__(self, gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float], patience: int) -> None:
         self.gm, self.xs, self.zs, self.start, self.done = gm, xs, zs, i, i  # readings i..done-1 are in vx, vz
         self.vx: list[float] | None = None
         self.vz: list[float] = []
+        self.patience = patience  # [-] readings near the proposals the judge surely waits after
+
+    def ok(self, j: int, x: float, noise: NoiseGauge, watched: list[tuple[float, float]]) -> bool:
+        """True if reading j, at x [m], may join the run: away from every proposal (``watched``), or near one
+        while the judge surely waits (``patience``) or would (``waits``, the noise then as ``noise`` measures)."""
+        if not any(a <= x <= b for a, b in watched):
+            return True
+        if self.patience:
+            self.patience -= 1
+            return True
+        return self.waits(j, noise.sigma)
 
     def waits(self, j: int, sigma: float) -> bool:
         """True if the judge decides nothing after readings i..j (j the newest), the noise then ``sigma`` [m]."""
