@@ -224,13 +224,14 @@ def frontier_limit(gm: GroundMap, s: float, e: float) -> tuple[float | None, boo
     """
     r, m = gm._r, gm._m
     c0 = e - r
-    bands = gm._bands(min(c0, s + r) - PAD, math.inf).intervals if banded(gm, c0) else ()
+    bands = gm.inhibited().intervals  # every band, cached: those wholly behind the frontier change nothing here
     if m and m[-1][1] == c0 and m[-1][0] <= c0:
-        return min((p for p, _ in bands if p >= c0), default=math.inf), True
+        k = bisect_left(bands, (c0,))  # the first band starting at or after c0
+        return (bands[k][0] if k < len(bands) else math.inf), True
     if m and m[-1][1] > c0:
         return None, False
     x = max(s + r, c0)
-    for p, q in bands:
+    for p, q in bands[max(bisect_left(bands, (x,)) - 1, 0) :]:  # from the last band starting before x
         if q <= x:
             continue
         if p < x:
@@ -238,11 +239,6 @@ def frontier_limit(gm: GroundMap, s: float, e: float) -> tuple[float | None, boo
         else:
             break
     return (x if x > c0 else None), False
-
-
-def banded(gm: GroundMap, lo: float) -> bool:
-    """True if an inhibited area or a proposal may reach x >= lo [m]."""
-    return bool(gm._steps.pending) or gm._inhibited.meets(lo, math.inf)
 
 
 def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], plan: RunPlan) -> Run:
