@@ -64,7 +64,14 @@ from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
 from .map_cover import PAD, Cover, splice
-from .map_equations import absolute_point, detection_point, inhibited_area, inhibited_band, step_indicator
+from .map_equations import (
+    absolute_point,
+    detection_point,
+    inhibited_area,
+    inhibited_band,
+    jump_bracket,
+    step_indicator,
+)
 from .map_points import KEEP, SortedPoints
 from .noise_gauge import PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 from .step_judge import StepJudge
@@ -334,9 +341,7 @@ class GroundMap:
 
     def _jump_bracket(self) -> tuple[float, float]:
         """The x [m] of the two samples either side of the largest jump in eq (11)'s window, sorted."""
-        cx, cz = self._chain_x[-4:], self._chain_z[-4:]
-        j = max(range(1, 4), key=lambda k: abs(cz[k] - cz[k - 1]))
-        return (min(cx[j - 1], cx[j]), max(cx[j - 1], cx[j]))
+        return jump_bracket(self._chain_x, self._chain_z)
 
     def _bands(self, lo: float, hi: float) -> IntervalSet:
         """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""

@@ -17,15 +17,15 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 from .map_cover import PAD
-from .map_equations import step_indicator_of
+from .map_equations import inhibited_band, jump_bracket, step_indicator_of
 from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
 if TYPE_CHECKING:
     from .ground_map import GroundMap
 
-# A run's |dy| stays within PROPOSE_LEVEL of eq (11)'s threshold (``quiet_bounds``), so none of its samples
-# flags a step (``take_run``) only while that level is below 1.
-assert PROPOSE_LEVEL < 1.0, "map_batch.take_run flags no step in a run: it needs PROPOSE_LEVEL < 1"
+# A run's |dy| stays within PROPOSE_LEVEL of eq (11)'s threshold (``quiet_bounds``) but where it ``repeats`` a
+# proposal, so its samples flag no step there (``take_run``) only while that level is below 1.
+assert PROPOSE_LEVEL < 1.0, "map_batch.take_run flags no step in a quiet run: it needs PROPOSE_LEVEL < 1"
 
 
 class Run(NamedTuple):
@@ -46,11 +46,12 @@ class RunPlan(NamedTuple):
     moves: bool  # whether M's last interval follows the frontier (``frontier_limit``)
     diffs: list[float]  # [m] the height differences of consecutive echoes over the run
     probe: tuple[NoiseGauge, int] | None  # the noise gauge after the run's first m diffs, and m (re-estimated)
+    flagged: bool  # whether eq (11) may exceed its threshold in the run (``repeats``): the samples' step flags
 
 
 def _no_run(i: int) -> RunPlan:
     """No run from reading i."""
-    return RunPlan(i, [], [], False, [], None)
+    return RunPlan(i, [], [], False, [], None, False)
 
 
 class ReadingObserver(Protocol):
@@ -77,8 +78,9 @@ def add_readings(
     ``add_no_echo`` one by one.
 
     Runs of plain readings go at once: echoes right after echoes (within ``HoleRule.sure``) that
-    extend the last scanned interval, with nothing for eq (11) or a jump to propose (``quiet_bounds``),
-    no proposal that could be judged on them (``StepJudge.watched``, ``StepJudge.patience``), no band
+    extend the last scanned interval, with nothing for eq (11) or a jump to propose (``quiet_bounds``)
+    but a step already proposed (``repeats``), no proposal the judge would decide on them
+    (``StepJudge.watched``, ``StepJudge.patience``, ``StepJudge.waits``), no band
     where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
     bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
     run (``run``, if its ``can_run`` agrees).
@@ -125,9 +127,11 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     s, e = frontier
     z3, z2, z1 = cz[-3:]
     z = zs[i]  # the first reading's own tests first: they end most runs that do not start
-    if not (abs(x - px) <= gm._holes.sure and x >= s and abs(z - z1) <= bounds[1]):
+    if not (abs(x - px) <= gm._holes.sure and x >= s):
         return _no_run(i)
-    if not abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]:
+    x3, x2, _ = gm._chain_x[-3:]
+    quiet = abs(z - z1) <= bounds[1] and abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]
+    if not quiet and not repeats(gm, (x3, x2, px, x), (z3, z2, z1, z)):
         return _no_run(i)
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
@@ -143,6 +147,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
     room = gm.noise.room()
+    flagged = False
     j, n = i, len(xs)
     while j < n:
         x = xs[j]
@@ -152,7 +157,9 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         diff = z - z1
         dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as ``step_indicator_of``
         if not (low_dy <= dy <= top_dy and low_jump <= diff <= top_jump):
-            break
+            if not repeats(gm, (x3, x2, px, x), (z3, z2, z1, z)):
+                break
+            flagged = True
         if x > e:
             if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
                 break
@@ -167,9 +174,18 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         ends.append(e)
         dys.append(dy)
         diffs.append(diff)
-        z3, z2, z1, px = z2, z1, z, x
+        z3, z2, z1, x3, x2, px = z2, z1, z, x2, px, x
         j += 1
-    return RunPlan(j, ends, dys, moves, diffs, probe)
+    return RunPlan(j, ends, dys, moves, diffs, probe, flagged)
+
+
+def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[float, float, float, float]) -> bool:
+    """True if the step that eq (11) or the jump proposes at the newest of the four chain echoes (x4, z4) [m]
+    (oldest first), with the noise quiet (``quiet_bounds``), is already proposed or inside a confirmed
+    band: ``add_echo`` then changes nothing but the sample's step flag (``GroundMap._proposals``). Eq (11)
+    fires on three or four echoes in a row at a step; only the first proposes it."""
+    lo, hi = jump_bracket(x4, z4)
+    return (lo, hi) in gm._steps.pending or gm._inhibited.covers(*inhibited_band(lo, hi, gm._r))
 
 
 class _Judged:
@@ -263,7 +279,9 @@ def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[f
         gm.noise, done = plan.probe
     gm.noise.add_many(plan.diffs[done:])
     gm._steps.sigma = gm.noise.sigma
-    gm.profile.extend_columns(ts, xl, zl, dy, [False] * n)  # |dy| <= PROPOSE_LEVEL * threshold: no step flagged
+    # |dy| <= PROPOSE_LEVEL * threshold flags no step; a run with a step already proposed in it may (``repeats``)
+    steps = [abs(d) > gm.step_threshold for d in dy] if plan.flagged else [False] * n
+    gm.profile.extend_columns(ts, xl, zl, dy, steps)
     if gm._points.insert_many(xl, zl):
         gm._points.freeze(gm._frozen_below(ends[-1]))
     if grew and moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives

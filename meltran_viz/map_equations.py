@@ -56,3 +56,11 @@ def inhibited_area(x_p: float, d: float) -> tuple[float, float]:
 def inhibited_band(lo: float, hi: float, r: float) -> tuple[float, float]:
     """The hull [m] of the eq (12) areas, half width r, of the samples lo and hi bracketing a step."""
     return (inhibited_area(lo, r)[0], inhibited_area(hi, r)[1])
+
+
+def jump_bracket(x: Sequence[float], y: Sequence[float]) -> tuple[float, float]:
+    """The x [m] of the two samples either side of the largest height jump among the last four (x, y) [m]
+    (eq 11's window; the first of equal jumps), sorted: where eq (12) is applied to a step eq (11) found."""
+    x4, y4 = x[-4:], y[-4:]
+    j = max(range(1, 4), key=lambda k: abs(y4[k] - y4[k - 1]))
+    return (min(x4[j - 1], x4[j]), max(x4[j - 1], x4[j]))

@@ -540,9 +540,10 @@ def test_plain_readings_go_at_once() -> None:
 
 def test_readings_near_a_proposal_go_at_once_while_the_judge_waits() -> None:
     """Readings near a proposed step (``StepJudge.watched``) go in runs while the judge surely waits
-    (``StepJudge.patience``, then ``StepJudge.waits`` on the points it would read): over a 2 cm step only the
-    readings where eq (11) proposes or the judge decides go one by one, and the map, its log and the step
-    found are those of the readings one by one."""
+    (``StepJudge.patience``, then ``StepJudge.waits`` on the points it would read), and so do those where eq
+    (11) fires again on the step already proposed (``map_batch.repeats``): over a 2 cm step only the reading
+    that proposes it, the one the judge decides at and the one M's end reaches its band at go one by one, and
+    the map, its log and the step found are those of the readings one by one."""
     rows = [(k * PERIOD, S_X + 0.003 * k, 0.02 if S_X + 0.003 * k > 0.6 else 0.0) for k in range(1, 300)]
     batches = [rows[k : k + 20] for k in range(0, len(rows), 20)]
     alone: list[float | None] = []
@@ -559,7 +560,9 @@ def test_readings_near_a_proposal_go_at_once_while_the_judge_waits() -> None:
         gmap.add_readings(*([r[i] for r in batch] for i in range(3)), maps)
     assert len(gmap.detections) == 1 and gmap.proposals == 1
     near = [x for x in alone if x is not None and abs(x - 0.6) < 0.2]
-    assert len(near) <= 5, near  # patience alone: 13, each reading from the sixth past the step to the verdict
+    # the proposal, the verdict and M's end reaching the band: 5 with eq (11) firing again at the step going
+    # one by one too (``map_batch.repeats``), 13 with patience alone (each reading from the sixth past the step)
+    assert len(near) <= 3, near
     assert fed([list(b) for b in batches], batched=True) == fed([list(b) for b in batches], batched=False)
 
 
