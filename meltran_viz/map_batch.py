@@ -47,11 +47,12 @@ class RunPlan(NamedTuple):
     diffs: list[float]  # [m] the height differences of consecutive echoes over the run
     probe: tuple[NoiseGauge, int] | None  # the noise gauge after the run's first m diffs, and m (re-estimated)
     flagged: bool  # whether eq (11) may exceed its threshold in the run (``repeats``): the samples' step flags
+    decides: bool  # whether the step judge decides at reading ``end`` (``StepJudge.waits``): it goes alone
 
 
 def _no_run(i: int) -> RunPlan:
     """No run from reading i."""
-    return RunPlan(i, [], [], False, [], None, False)
+    return RunPlan(i, [], [], False, [], None, False, False)
 
 
 class ReadingObserver(Protocol):
@@ -95,7 +96,8 @@ def add_readings(
             if observer is not None:
                 observer.run(run)
             i = j
-            continue
+            if not plan.decides:
+                continue  # else reading j goes alone: run_end from it would find the judge deciding there again
         gm._add_alone(ts[i], xs[i], zs[i], observer)
         i += 1
 
@@ -147,7 +149,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
     room = gm.noise.room()
-    flagged = False
+    flagged = decides = False
     j, n = i, len(xs)
     while j < n:
         x = xs[j]
@@ -164,19 +166,22 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
             if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
                 break
             e = x
+        noise = probe[0] if probe else gm.noise
         if j - i == room:  # this reading's height difference makes the gauge re-estimate the noise
-            fresh = probe[0].peek([*diffs[probe[1] :], diff]) if probe else gm.noise.peek([*diffs, diff])
-            if quiet_bounds(gm, fresh) != bounds or (judged is not None and not judged.ok(j, x, fresh, watched)):
+            noise = noise.peek([*diffs[probe[1] :], diff]) if probe else noise.peek([*diffs, diff])
+            if quiet_bounds(gm, noise) != bounds:
                 break
-            probe, room = (fresh, room + 1), room + NOISE_EVERY
-        elif judged is not None and not judged.ok(j, x, probe[0] if probe else gm.noise, watched):
+        if judged is not None and not judged.ok(j, x, noise, watched):
+            decides = True  # the judge decides at reading j: it goes alone next (``add_readings``)
             break
+        if j - i == room:
+            probe, room = (noise, room + 1), room + NOISE_EVERY
         ends.append(e)
         dys.append(dy)
         diffs.append(diff)
         z3, z2, z1, x3, x2, px = z2, z1, z, x2, px, x
         j += 1
-    return RunPlan(j, ends, dys, moves, diffs, probe, flagged)
+    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, decides)
 
 
 def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[float, float, float, float]) -> bool:
