@@ -71,12 +71,16 @@ class SortedPoints:
             xs.extend(xl)
             zs.extend(zl)
             return len(xs) >= 2 * CHUNK
-        if min(xl) < self.bound:
+        lo = min(xl)
+        if lo < self.bound:
             self._thaw()
-        for x, z in zip(xl, zl, strict=True):  # into the live tail, short: each insert moves little
-            i = bisect_right(xs, x)
-            xs.insert(i, x)
-            zs.insert(i, z)
+        # the points past lo and the new ones, sorted by x stably (those already there first, then the new
+        # in order): what inserting each after the equal ones gives, in one sort of a short tail
+        p = bisect_right(xs, lo)
+        tx, tz = xs[p:] + xl, zs[p:] + zl
+        order = sorted(range(len(tx)), key=tx.__getitem__)
+        xs[p:] = [tx[k] for k in order]
+        zs[p:] = [tz[k] for k in order]
         return len(xs) >= 2 * CHUNK
 
     def freeze(self, upto: float) -> None:

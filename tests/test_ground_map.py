@@ -643,17 +643,19 @@ def test_a_copied_map_goes_its_own_way() -> None:
 
 def test_sorted_points_equal_a_sorted_list_through_freezing_and_thawing(monkeypatch: pytest.MonkeyPatch) -> None:
     """``SortedPoints`` (old points frozen in chunks, a live tail) holds exactly the list a bisect_right insert
-    of each point builds, equal x in the order they came, whatever the inserts (forward runs, re-scans behind
-    the frozen chunks); ``view``/``read`` give that list's suffix from any x; a copy shares the frozen chunks
+    of each point builds, equal x in the order they came, whatever the inserts (forward runs, runs out of
+    order or reaching behind the newest points, re-scans behind the frozen chunks); ``view``/``read`` give that list's suffix from any x; a copy shares the frozen chunks
     and goes its own way."""
     monkeypatch.setattr(map_points, "CHUNK", 8)
     points, ref_x, ref_z = SortedPoints(), [], []
     rng = np.random.default_rng(3)
     front = 0.0
     for k in range(400):
-        if rng.random() < 0.7:  # a run forward, sometimes with x repeated
-            xl = sorted(float(v) for v in np.round(front + rng.uniform(0.0, 0.05, int(rng.integers(1, 12))), 2))
+        if rng.random() < 0.7:  # a run forward, sometimes with x repeated, sometimes going back a little
+            xl = sorted(float(v) for v in np.round(front + rng.uniform(-0.02, 0.05, int(rng.integers(1, 12))), 2))
             front = max(front, xl[-1])
+            if rng.random() < 0.3:
+                xl = [float(v) for v in rng.permutation(xl)]
         else:  # single points, some behind everything frozen
             xl = [float(np.round(front - rng.uniform(0.0, 0.6 if rng.random() < 0.9 else 3.0), 2))]
         zl = [float(k) + i / 100 for i in range(len(xl))]
