@@ -140,7 +140,7 @@ class GroundMap:
         self._steps = StepJudge(step_threshold, margin, (known[1], known[2]))
         self._holes = HoleRule(max_gap)
         self._steps.scanned = self._scanned
-        self.noise = NoiseGauge()  # the range noise measured on the profile
+        self.noise = NoiseGauge(PROPOSE_LEVEL * step_threshold)  # the range noise measured on the profile
         self._m: list[tuple[float, float]] = []  # M, sorted and disjoint, updated locally
         # The chain of consecutive echoes, newest last; it starts from the known tread's far end.
         self._chain_x: list[float] = [known[1]]
@@ -219,7 +219,7 @@ class GroundMap:
         cz.append(z)
         if len(cz) >= 2:
             self.noise.add(cz[-1] - cz[-2])
-            self._steps.sigma = self.noise.sigma
+        self._steps.sigma = self.noise.sigma  # (runs of readings leave it to here: the judge reads it only below)
         if len(cx) > 2 * WIDE_HALF:
             del cx[0], cz[0]
         dy, step = 0.0, False

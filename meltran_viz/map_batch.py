@@ -108,7 +108,7 @@ def quiet_bounds(gm: GroundMap, noise: NoiseGauge | None = None) -> tuple[float,
     gauge by default); None if no such bounds are simple (noise beyond eq 11's floor lets the wide
     window propose)."""
     floor = PROPOSE_LEVEL * gm.step_threshold
-    if (noise or gm.noise).propose_level(floor) > floor:
+    if not (noise or gm.noise).quiet(floor):
         return None
     return floor, 2.0 * gm.step_threshold
 
@@ -282,8 +282,7 @@ def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[f
     done = 0
     if plan.probe is not None:  # the gauge ``run_end`` already took through the re-estimates: the rest
         gm.noise, done = plan.probe
-    gm.noise.add_many(plan.diffs[done:])
-    gm._steps.sigma = gm.noise.sigma
+    gm.noise.add_many(plan.diffs[done:])  # the judge's sigma is the next add_echo's to set: none reads it before
     # |dy| <= PROPOSE_LEVEL * threshold flags no step; a run with a step already proposed in it may (``repeats``)
     steps = [abs(d) > gm.step_threshold for d in dy] if plan.flagged else [False] * n
     gm.profile.extend_columns(ts, xl, zl, dy, steps)

@@ -3,6 +3,7 @@ and the levels at which eq (11) and the wide window propose steps under it."""
 
 from __future__ import annotations
 
+import copy
 import math
 import statistics
 
@@ -24,22 +25,29 @@ class NoiseGauge:
     it stay at their noise-free values.
     """
 
-    __slots__ = ("_diffs", "_new", "sigma")
+    __slots__ = ("_diffs", "_new", "_sigma", "_cut", "_over", "floor")
 
-    def __init__(self) -> None:
-        self._diffs: list[float] = []
-        self._new = 0
-        self.sigma = 0.0  # [m] the estimated standard deviation of one height
+    def __init__(self, floor: float | None = None) -> None:
+        self._diffs: list[float] = []  # [m] |differences|: the last re-estimate's NOISE_SAMPLES, then the newer
+        self._new = 0  # [-] differences since the last re-estimate
+        self._sigma: float | None = 0.0  # [m] sigma; None: re-estimated, its median not taken yet (``sigma``)
+        self._cut = math.inf if floor is None else _quiet_cut(floor)  # [m] see ``quiet``
+        self._over = 0  # [-] kept differences over ``_cut``
+        self.floor = floor  # [m] the eq (11) level ``quiet`` is asked about (PROPOSE_LEVEL of its threshold)
+
+    @property
+    def sigma(self) -> float:
+        """[m] the estimated standard deviation of one height, as of the last re-estimate (0 before the first):
+        the median taken when first read, on the differences the re-estimate had (nobody reads most)."""
+        if self._sigma is None:
+            end = len(self._diffs) - self._new
+            window = self._diffs[max(end - NOISE_SAMPLES, 0) : end]
+            self._sigma = statistics.median(window) / (0.6745 * math.sqrt(2.0))
+        return self._sigma
 
     def add(self, diff: float) -> None:
         """One height difference [m] of two consecutive echoes."""
-        self._diffs.append(abs(diff))
-        if len(self._diffs) > NOISE_SAMPLES:
-            del self._diffs[0]
-        self._new += 1
-        if self._new >= NOISE_EVERY:
-            self._new = 0
-            self.sigma = statistics.median(self._diffs) / (0.6745 * math.sqrt(2.0))
+        self.add_many([diff])
 
     def room(self) -> int:
         """How many differences ``add`` takes before the one that re-estimates sigma [-]."""
@@ -47,22 +55,40 @@ class NoiseGauge:
 
     def add_many(self, diffs: list[float]) -> None:
         """``add`` for each difference [m], at once (re-estimating sigma after the same ones)."""
-        kept, i = self._diffs, 0
-        while i < len(diffs):
-            take = min(len(diffs) - i, NOISE_EVERY - self._new)
-            kept.extend([abs(d) for d in diffs[i : i + take]])
-            if len(kept) > NOISE_SAMPLES:
-                del kept[: len(kept) - NOISE_SAMPLES]
-            self._new += take
-            i += take
-            if self._new >= NOISE_EVERY:
-                self._new = 0
-                self.sigma = statistics.median(kept) / (0.6745 * math.sqrt(2.0))
+        kept, cut = self._diffs, self._cut
+        fresh = [abs(d) for d in diffs]
+        kept.extend(fresh)
+        if cut != math.inf:
+            self._over += len([v for v in fresh if v > cut])
+        total = self._new + len(diffs)
+        if total >= NOISE_EVERY:  # one re-estimate or more: the last one's differences are what sigma reads
+            self._new, self._sigma = total % NOISE_EVERY, None
+        else:
+            self._new = total
+        drop = len(kept) - NOISE_SAMPLES - self._new
+        if drop > 0:
+            if cut != math.inf:
+                self._over -= len([v for v in kept[:drop] if v > cut])
+            del kept[:drop]
+
+    def quiet(self, floor: float) -> bool:
+        """True if ``propose_level(floor)`` is ``floor`` (the noise does not raise eq 11's level), from how
+        many differences the re-estimate's median lies over when the gauge was made for this floor
+        (``NoiseGauge(floor)``): the median itself only when that count cannot tell."""
+        if self._sigma is None and floor == self.floor:
+            end = len(self._diffs) - self._new
+            n = min(end, NOISE_SAMPLES)
+            over = self._over - len([v for v in self._diffs[end:] if v > self._cut])
+            if over <= n - 1 - n // 2:  # the middle value(s) at or under the cut: sigma raises nothing
+                return True
+            if over >= n - n // 2 + (1 - n % 2):  # the middle value(s) over it
+                return False
+        return not self.propose_level(floor) > floor
 
     def peek(self, diffs: list[float]) -> NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
-        twin = NoiseGauge()
-        twin._diffs, twin._new, twin.sigma = list(self._diffs), self._new, self.sigma
+        twin = copy.copy(self)
+        twin._diffs = list(self._diffs)
         twin.add_many(diffs)
         return twin
 
@@ -82,3 +108,18 @@ class NoiseGauge:
     def wide_level(self) -> float:
         """The difference [m] of the wide window's two means above which it proposes (2.5 of its sigmas)."""
         return WIDE_SIGMAS * self.sigma * math.sqrt(2.0 / WIDE_HALF)
+
+
+def _quiet_cut(floor: float) -> float:
+    """The largest median [m] of the differences whose sigma leaves ``propose_level(floor)`` at ``floor``
+    (the arithmetic of ``sigma`` and ``propose_level``, which only grows with the median)."""
+
+    def raises(median: float) -> bool:
+        return PROPOSE_SIGMAS * 0.5 * (median / (0.6745 * math.sqrt(2.0))) > floor
+
+    m = floor / (PROPOSE_SIGMAS * 0.5) * (0.6745 * math.sqrt(2.0))
+    while raises(m):
+        m = math.nextafter(m, -math.inf)
+    while not raises(math.nextafter(m, math.inf)):
+        m = math.nextafter(m, math.inf)
+    return m

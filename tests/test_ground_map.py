@@ -644,8 +644,8 @@ def test_a_copied_map_goes_its_own_way() -> None:
 def test_sorted_points_equal_a_sorted_list_through_freezing_and_thawing(monkeypatch: pytest.MonkeyPatch) -> None:
     """``SortedPoints`` (old points frozen in chunks, a live tail) holds exactly the list a bisect_right insert
     of each point builds, equal x in the order they came, whatever the inserts (forward runs, runs out of
-    order or reaching behind the newest points, re-scans behind the frozen chunks); ``view``/``read`` give that list's suffix from any x; a copy shares the frozen chunks
-    and goes its own way."""
+    order or reaching behind the newest points, re-scans behind the frozen chunks); ``view``/``read`` give
+    that list's suffix from any x; a copy shares the frozen chunks and goes its own way."""
     monkeypatch.setattr(map_points, "CHUNK", 8)
     points, ref_x, ref_z = SortedPoints(), [], []
     rng = np.random.default_rng(3)

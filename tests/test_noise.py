@@ -13,6 +13,7 @@ from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.intervals import IntervalSet
 from meltran_viz.map_cover import Cover
+from meltran_viz.noise_gauge import NOISE_EVERY, NOISE_SAMPLES, NoiseGauge
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, hip_pitch_pose
 from meltran_viz.step_judge import StepJudge
 from meltran_viz.terrain import Segment
@@ -66,6 +67,47 @@ def test_the_robot_measures_its_range_noise_on_the_profile() -> None:
         gmap = scan(flat(), noise, 0.0, seed=5)
         assert abs(gmap.noise.sigma - noise) <= 0.15 * noise, (noise, gmap.noise.sigma)
     assert scan(Terrain.random(4), 0.0, 0.0, seed=5).noise.sigma == 0.0
+
+
+def _eager_sigmas(diffs: list[float]) -> list[float]:
+    """The gauge's sigma [m] after each difference, the median taken at every re-estimate (the reference)."""
+    kept: list[float] = []
+    sigma, out = 0.0, []
+    for k, d in enumerate(diffs, 1):
+        kept = [*kept, abs(d)][-NOISE_SAMPLES:]
+        if k % NOISE_EVERY == 0:
+            sigma = float(np.median(kept)) / (0.6745 * math.sqrt(2.0))
+        out.append(sigma)
+    return out
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), chunks=st.lists(st.integers(1, 70), min_size=1, max_size=30))
+def test_the_noise_gauge_reads_as_if_it_re_estimated_every_time(seed: int, chunks: list[int]) -> None:
+    """``NoiseGauge`` takes the median only when sigma is read, on the differences its last re-estimate had:
+    after any mix of ``add`` and ``add_many`` (and on a ``peek``) sigma is what a median at every re-estimate
+    gives, and ``quiet(floor)`` (decided by counting the differences over a cut where that is conclusive) is
+    ``propose_level(floor) == floor``, with the medians near the cut."""
+    rng = np.random.default_rng(seed)
+    floor = 0.001  # [m] PROPOSE_LEVEL of a 2 mm threshold
+    cut = floor / 1.5 * (0.6745 * math.sqrt(2.0))  # [m] about the median where the level starts to rise
+    diffs = [float(v) for v in rng.choice([-1.0, 1.0], 2000) * rng.uniform(0.9, 1.1, 2000) * cut]
+    sigmas = _eager_sigmas(diffs)
+    gauge, done = NoiseGauge(floor), 0
+    for size in chunks:
+        part = diffs[done : done + size]
+        if not part:
+            break
+        twin = gauge.peek(part)
+        if size % 3 == 0:
+            for d in part:
+                gauge.add(d)
+        else:
+            gauge.add_many(part)
+        done += len(part)
+        quiet = (twin.quiet(floor), gauge.quiet(floor))  # before sigma is read: by the count where it tells
+        assert twin.sigma == gauge.sigma == pytest.approx(sigmas[done - 1], rel=1e-15, abs=0.0)
+        assert quiet == (not gauge.propose_level(floor) > floor,) * 2
 
 
 @pytest.mark.parametrize("noise", [0.001, 0.0015, 0.002])
