@@ -34,7 +34,7 @@ class Run(NamedTuple):
     t: list[float]  # [s]
     x: list[float]  # [m] each echo's x
     scan_end: list[float]  # [m] the end of the last scanned interval after each reading
-    land_end: list[float] | None  # [m] the end of M's last interval after each reading; None: M did not change
+    land_gap: float | None  # [m] M's last interval ends this far behind each ``scan_end`` (None: M did not change)
 
 
 class RunPlan(NamedTuple):
@@ -293,5 +293,4 @@ def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[f
         m[-1] = (m[-1][0], b - r)
         gm.landing_changes += 1
     # else M has nothing there and the run's ground stays inside bands (``frontier_limit``): M is as it was
-    land = [e - r for e in ends] if moves and grew else None
-    return Run(ts, xl, ends, land)
+    return Run(ts, xl, ends, r if moves and grew else None)

@@ -88,10 +88,10 @@ class MapLog:
 
     def run(self, run: Run) -> None:
         """After readings taken at once: the snapshots the one-by-one ``reading`` would have logged."""
-        ground, ends = self.ground, run.land_end
+        ground, gap = self.ground, run.land_gap
         last = -1  # the run's reading of the last snapshot
         self._follow, follow = None, self._follow
-        if ends is not None:
+        if gap is not None:
             if self._prep is follow and follow is not None:
                 frontier, logged, prev = follow[:3]
             else:
@@ -101,12 +101,13 @@ class MapLog:
                     base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
                 )
                 prev = land[-1][1]
-            fresh, times, scan_ends = [], run.t, run.scan_end
-            for i, c in enumerate(ends):
+            fresh, times = [], run.t
+            for i, e in enumerate(run.scan_end):
+                c = e - gap  # M's end after reading i
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        fresh.append(MapSnapshot.frontier(times[i], (frontier, c, scan_ends[i])))
+                        fresh.append(MapSnapshot.frontier(times[i], (frontier, c, e)))
                         logged, last = c, i
             self.log.maps.extend(fresh)
             if last >= 0:
