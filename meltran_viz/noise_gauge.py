@@ -3,7 +3,6 @@ and the levels at which eq (11) and the wide window propose steps under it."""
 
 from __future__ import annotations
 
-import copy
 import math
 import statistics
 
@@ -47,7 +46,16 @@ class NoiseGauge:
 
     def add(self, diff: float) -> None:
         """One height difference [m] of two consecutive echoes."""
-        self.add_many([diff])
+        kept, v = self._diffs, abs(diff)
+        kept.append(v)
+        if v > self._cut:
+            self._over += 1
+        self._new += 1
+        if self._new >= NOISE_EVERY:
+            self._new, self._sigma = 0, None
+        drop = len(kept) - NOISE_SAMPLES - self._new
+        if drop > 0:
+            self._drop(drop)
 
     def room(self) -> int:
         """How many differences ``add`` takes before the one that re-estimates sigma [-]."""
@@ -56,7 +64,7 @@ class NoiseGauge:
     def add_many(self, diffs: list[float]) -> None:
         """``add`` for each difference [m], at once (re-estimating sigma after the same ones)."""
         kept, cut = self._diffs, self._cut
-        fresh = [abs(d) for d in diffs]
+        fresh = list(map(abs, diffs))
         kept.extend(fresh)
         if cut != math.inf:
             self._over += len([v for v in fresh if v > cut])
@@ -67,9 +75,14 @@ class NoiseGauge:
             self._new = total
         drop = len(kept) - NOISE_SAMPLES - self._new
         if drop > 0:
-            if cut != math.inf:
-                self._over -= len([v for v in kept[:drop] if v > cut])
-            del kept[:drop]
+            self._drop(drop)
+
+    def _drop(self, n: int) -> None:
+        """Forget the n oldest differences (older than the last re-estimate's window)."""
+        kept, cut = self._diffs, self._cut
+        if cut != math.inf:
+            self._over -= len([v for v in kept[:n] if v > cut])
+        del kept[:n]
 
     def quiet(self, floor: float) -> bool:
         """True if ``propose_level(floor)`` is ``floor`` (the noise does not raise eq 11's level), from how
@@ -87,8 +100,9 @@ class NoiseGauge:
 
     def peek(self, diffs: list[float]) -> NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
-        twin = copy.copy(self)
-        twin._diffs = list(self._diffs)
+        twin = NoiseGauge.__new__(NoiseGauge)
+        twin._diffs, twin._new, twin._sigma = list(self._diffs), self._new, self._sigma
+        twin._cut, twin._over, twin.floor = self._cut, self._over, self.floor
         twin.add_many(diffs)
         return twin
 
