@@ -91,8 +91,9 @@ def add_readings(
     while i < n:
         plan = run_end(gm, i, xs, zs)
         j = plan.end
-        if j > i and (observer is None or observer.can_run(min(xs[i:j]), plan.moves)):
-            run = take_run(gm, list(ts[i:j]), xs[i:j], zs[i:j], plan)
+        xl = list(xs[i:j])
+        if j > i and (observer is None or observer.can_run(min(xl), plan.moves)):
+            run = take_run(gm, list(ts[i:j]), xl, list(zs[i:j]), plan)
             if observer is not None:
                 observer.run(run)
             i = j
@@ -262,14 +263,13 @@ def frontier_limit(gm: GroundMap, s: float, e: float) -> tuple[float | None, boo
     return (x if x > c0 else None), False
 
 
-def take_run(gm: GroundMap, ts: list[float], xs: Sequence[float], zs: Sequence[float], plan: RunPlan) -> Run:
+def take_run(gm: GroundMap, ts: list[float], xl: list[float], zl: list[float], plan: RunPlan) -> Run:
     """Take in readings ``run_end`` found plain (``plan``), at once (as ``add_echo`` one by one): the chain, the hole
     rule's count, the noise gauge, the profile's columns and the sorted points; the scanned ground grows to
     the run's frontier, and M's last interval with it where ``frontier_limit`` found it follows the frontier
     (M changes nowhere else: the local refresh ``add_echo`` does would give the same)."""
     n, r = len(ts), gm._r
-    cx, cz = gm._chain_x, gm._chain_z
-    xl, zl = list(xs), list(zs)
+    cx, cz = gm._chain_x, gm._chain_z  # (xl, zl: the run's lists, kept by the run's record and the profile)
     ends, dy, moves = plan.ends, plan.dy, plan.moves
     a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
     gm._holes.sure_echoes(n)
