@@ -606,7 +606,11 @@ def test_run_end_leaves_the_map_as_it_was_and_take_run_gets_what_it_found() -> N
 def test_profile_columns_read_as_samples_and_copy_cheaply() -> None:
     """``log.SensedProfile`` (samples appended one by one or as columns) reads exactly as the list of the same
     ``ProfileSample`` objects, each read giving the same object; a copy goes its own way and shares the full
-    chunks (not their contents copied)."""
+    chunks (not their contents copied); columns are kept as one record for the run until read, not a record
+    a sample."""
+    run = SensedProfile()
+    run.extend_columns([0.0, 0.01, 0.02], [1.0, 1.1, 1.2], [0.0] * 3, [0.0] * 3, [False] * 3)
+    assert len({id(row) for row in run._chunks[0]}) == 1 and run[1] == ProfileSample(0.01, 1.1, 0.0, 0.0, False)
     profile, ref = SensedProfile(), []
     rng = np.random.default_rng(1)
     for k in range(3000):
