@@ -101,13 +101,14 @@ class MapLog:
                     base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
                 )
                 prev = land[-1][1]
-            fresh, times = [], run.t
+            fresh: list[MapSnapshot] = []
+            times, make, keep = run.t, MapSnapshot.frontier, fresh.append
             for i, e in enumerate(run.scan_end):
                 c = e - gap  # M's end after reading i
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        fresh.append(MapSnapshot.frontier(times[i], (frontier, c, e)))
+                        keep(make(times[i], (frontier, c, e)))
                         logged, last = c, i
             self.log.maps.extend(fresh)
             if last >= 0:
