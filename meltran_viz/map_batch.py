@@ -149,8 +149,9 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     dys: list[float] = []
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
-    room = gm.noise.room()
+    at = i + gm.noise.room()  # the reading whose height difference makes the gauge re-estimate the noise
     flagged = decides = False
+    add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
     j, n = i, len(xs)
     while j < n:
         x = xs[j]
@@ -167,19 +168,20 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
             if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
                 break
             e = x
-        noise = probe[0] if probe else gm.noise
-        if j - i == room:  # this reading's height difference makes the gauge re-estimate the noise
-            noise = noise.peek([*diffs[probe[1] :], diff]) if probe else noise.peek([*diffs, diff])
-            if quiet_bounds(gm, noise) != bounds:
+        if j == at or judged is not None:  # the noise re-estimated here, or a proposal the judge may decide
+            noise = probe[0] if probe else gm.noise
+            if j == at:
+                noise = noise.peek([*diffs[probe[1] :], diff]) if probe else noise.peek([*diffs, diff])
+                if quiet_bounds(gm, noise) != bounds:
+                    break
+            if judged is not None and not judged.ok(j, x, noise, watched):
+                decides = True  # the judge decides at reading j: it goes alone next (``add_readings``)
                 break
-        if judged is not None and not judged.ok(j, x, noise, watched):
-            decides = True  # the judge decides at reading j: it goes alone next (``add_readings``)
-            break
-        if j - i == room:
-            probe, room = (noise, room + 1), room + NOISE_EVERY
-        ends.append(e)
-        dys.append(dy)
-        diffs.append(diff)
+            if j == at:
+                probe, at = (noise, j - i + 1), at + NOISE_EVERY
+        add_end(e)
+        add_dy(dy)
+        add_diff(diff)
         z3, z2, z1, x3, x2, px = z2, z1, z, x2, px, x
         j += 1
     return RunPlan(j, ends, dys, moves, diffs, probe, flagged, decides)
