@@ -208,8 +208,9 @@ class GroundMap:
         if bridged:
             a, b = min(x, cx[-1]), max(x, cx[-1])
             fresh = (not self._scanned.contains(a), not self._scanned.contains(b))
+            frontier = self._scanned.last()
             if self._scanned.add(a, b):
-                self._refresh(a - self._r, b + self._r)
+                self._grown(a, b, frontier)
                 if self._holes.open:
                     self._rebridge(a, b, fresh)
         else:
@@ -243,6 +244,21 @@ class GroundMap:
                     self._refresh(*band)
             self._refresh(*inhibited_band(lo, hi, self._r))  # the judged proposal's band
         return sample
+
+    def _grown(self, a: float, b: float, frontier: tuple[float, float] | None) -> None:
+        """Update M after [a, b] [m] joined the scanned ground, ``frontier`` its last interval before: where
+        [a, b] only carried that interval's end forward short of the next band (``map_batch.frontier_limit``),
+        M's last interval follows it (or M stays without ground there), as ``_refresh`` would find (and as a
+        run of readings does, ``map_batch.take_run``); else ``_refresh``."""
+        if frontier is not None and frontier[0] <= a <= frontier[1] < b:
+            limit, moves = map_batch.frontier_limit(self, *frontier)
+            if limit is not None and b - self._r < limit:
+                m = self._m
+                if moves and m[-1][1] != b - self._r:
+                    m[-1] = (m[-1][0], b - self._r)
+                    self.landing_changes += 1
+                return
+        self._refresh(a - self._r, b + self._r)
 
     def _rebridge(self, a: float, b: float, fresh: tuple[bool, bool]) -> None:
         """After [a, b] [m] joined the scanned ground: bridge the gap it closed in on (``HoleRule.rebridge``),
