@@ -220,7 +220,6 @@ class GroundMap:
         cz.append(z)
         if len(cz) >= 2:
             self.noise.add(cz[-1] - cz[-2])
-        self._steps.sigma = self.noise.sigma  # (runs of readings leave it to here: the judge reads it only below)
         if len(cx) > 2 * WIDE_HALF:
             del cx[0], cz[0]
         dy, step = 0.0, False
@@ -235,6 +234,8 @@ class GroundMap:
             band = inhibited_band(lo, hi, self._r)  # where the proposal keeps the feet off until judged
             if not self._inhibited.covers(*band) and self._steps.propose(lo, hi):
                 self._refresh(*band)
+        if self._steps.pending:  # the judge reads the noise measured now (set here only: runs leave it)
+            self._steps.sigma = self.noise.sigma
         for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
             if found is not None and found not in self._found:
                 self._found.add(found)
@@ -342,10 +343,11 @@ class GroundMap:
         """
         cx, cz = self._chain_x, self._chain_z
         floor = PROPOSE_LEVEL * self.step_threshold
-        level = self.noise.propose_level(floor)
+        quiet = self.noise.quiet(floor)  # (then neither level rises: sigma <= threshold / 3; nobody reads it)
+        level = floor if quiet else self.noise.propose_level(floor)
         out = []
         noisy = level > floor
-        big = self.noise.jump_level(2.0 * self.step_threshold)
+        big = 2.0 * self.step_threshold if quiet else self.noise.jump_level(2.0 * self.step_threshold)
         jump = len(cz) >= 2 and abs(cz[-1] - cz[-2]) > big and (len(cz) < 4 or not noisy)
         if abs(dy) > level or jump:
             out.append(self._jump_bracket() if len(cz) >= 4 else (min(cx[-2], cx[-1]), max(cx[-2], cx[-1])))
