@@ -10,7 +10,9 @@ Run from the checkout, by hand: ``python benchmarks/bench_walk.py`` (``--profile
 - the cost of one browser checkpoint (a copy of the walker) early and late in the 80 m walk;
 - ``meltran-viz walk paper_stairs --out FILE`` as a whole process (imports included), CPU and wall;
 - with ``--parts``: the CPU of each piece of the 20 m walk (the plant, sensing and the log, the swing paths,
-  the planner, and the event loop with its decisions: the rest), per walk, median over the repeats.
+  the planner, and the event loop with its decisions: the rest), per walk, median over the repeats, and each
+  piece's share of the walk's budget at MIN_RATE x real time; the timing wrappers' own cost (calibrated,
+  ``_wrapper_cost``) is taken out of the pieces and printed; ``--only-parts`` prints only these.
 
 Every course must be walked to its goal (a course the robot stops on early measures nothing). It exits 1
 (loudly) when a figure misses its threshold, the issue's targets: 20 m below MIN_RATE x real time, 100 m
@@ -157,12 +159,19 @@ def cli_cost(repeats: int) -> tuple[list[float], list[float]]:
 
 def parts(terrain: Terrain, repeats: int) -> None:
     """[ms per walk] process_time inside each piece's entry points (inclusive; they do not nest), the rest
-    being the event loop, the decisions and the planning glue; about 1 us of timing per call is included."""
+    being the event loop, the decisions and the planning glue; and each piece's share of the budget of a walk
+    at MIN_RATE x real time.
+
+    The wrappers cost about a microsecond a call (two process_time system calls and a frame): measured
+    (``_wrapper_cost``) and taken out, half of it from the piece (its timer reads after entering and before
+    leaving it) and half from the rest, and printed with the number of calls, so that the pieces add up to
+    the walk as it runs unwrapped."""
     from meltran_viz.point_mass import PointMassPlant
     from meltran_viz.recorder import Recorder
     from meltran_viz.swing_legs import SwingLegs
 
     spent: dict[str, float] = {}
+    calls: dict[str, int] = {}  # wrapped calls per piece
     pieces = {
         "plant (point mass)": [(PointMassPlant, "advance"), (PointMassPlant, "exchange")],
         "sensing, maps, log": [(Recorder, "record")],
@@ -171,38 +180,77 @@ def parts(terrain: Terrain, repeats: int) -> None:
     saved = [(owner, name, owner.__dict__[name]) for group in pieces.values() for owner, name in group]
     for piece, group in pieces.items():
         for owner, name in group:
-            setattr(owner, name, _timed(owner.__dict__[name], piece, spent))
+            setattr(owner, name, _timed(owner.__dict__[name], piece, spent, calls))
     totals: dict[str, list[float]] = {}
+    overhead = _wrapper_cost()  # [s] per wrapped call
+    rest, whole = "event loop, decisions, glue (the rest)", "whole walk"
     try:
         for _ in range(repeats):
             spent.clear()
+            calls.clear()
             gc.collect()
             cpu = time.process_time()
             walker = Walker(terrain, PARAMS, seed=1)
-            walker._planner = _timed(walker._planner, "planner (paper)", spent)
+            walker._planner = _timed(walker._planner, "planner (paper)", spent, calls)
             walker.run()
             total = time.process_time() - cpu
-            spent["event loop, decisions, glue (the rest)"] = total - sum(spent.values())
-            spent["whole walk"] = total
+            for piece in spent:  # half of a wrapper's cost lies inside the piece's timing, half outside
+                spent[piece] -= 0.5 * overhead * calls[piece]
+            total -= overhead * sum(calls.values())
+            spent[rest] = total - sum(spent.values())
+            spent[whole] = total
             for piece, value in spent.items():
                 totals.setdefault(piece, []).append(value * 1e3)
     finally:
         for owner, name, method in saved:
             setattr(owner, name, method)
-    for piece in (*pieces, "planner (paper)", "event loop, decisions, glue (the rest)", "whole walk"):
-        print(f"  {piece:40s} {_spread(totals.get(piece, [0.0]))} ms CPU per walk")
+    budget = 1e3 * walker.t / MIN_RATE  # [ms] CPU of the whole walk at MIN_RATE x real time
+    for piece in (*pieces, "planner (paper)", rest, whole):
+        values = totals.get(piece, [0.0])
+        share = 100 * statistics.median(values) / budget
+        print(f"  {piece:40s} {_spread(values)} ms CPU per walk  {share:5.1f} % of budget")
+    n = sum(calls.values())
+    print(
+        f"  (budget: {budget:.1f} ms CPU for {walker.t:.1f} s simulated at {MIN_RATE:.0f}x; timing wrappers:"
+        f" {n} calls x {overhead * 1e6:.2f} us = {n * overhead * 1e3:.2f} ms per walk, taken out above)"
+    )
 
 
-def _timed(function: Any, piece: str, spent: dict[str, float]) -> Any:
+def _timed(function: Any, piece: str, spent: dict[str, float], calls: dict[str, int] | None = None) -> Any:
+    """``function`` adding its process_time to ``spent[piece]`` (and counting its calls in ``calls``)."""
+    count = calls if calls is not None else {}
+    clock = time.process_time
+
     @functools.wraps(function)
     def timed(*args: Any, **kwargs: Any) -> Any:
-        cpu = time.process_time()
+        cpu = clock()
         try:
             return function(*args, **kwargs)
         finally:
-            spent[piece] = spent.get(piece, 0.0) + time.process_time() - cpu
+            spent[piece] = spent.get(piece, 0.0) + clock() - cpu
+            count[piece] = count.get(piece, 0) + 1
 
     return timed
+
+
+def _wrapper_cost(n: int = 20000) -> float:
+    """[s] CPU one ``_timed`` wrapper adds to a call (the median of 5 runs of n wrapped calls of a function that
+    does nothing, less as many plain calls)."""
+
+    def nothing() -> None:
+        return None
+
+    wrapped = _timed(nothing, "nothing", {}, {})
+    costs = []
+    for _ in range(5):
+        cpu = time.process_time()
+        for _ in range(n):
+            wrapped()
+        mid = time.process_time()
+        for _ in range(n):
+            nothing()
+        costs.append((mid - cpu - (time.process_time() - mid)) / n)
+    return statistics.median(costs)
 
 
 def main() -> int:
@@ -210,8 +258,14 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print the 25 costliest functions of the 20 m walk")
     parser.add_argument("--parts", action="store_true", help="print the CPU of each piece of the 20 m walk")
+    parser.add_argument("--only-parts", action="store_true", help="print only the pieces of the 20 m walk")
     args = parser.parse_args()
     default_model()  # load the URDF once, outside the timing
+    if args.only_parts:
+        Walker(course(20.0), PARAMS, seed=1).run()  # warm the caches (closed_loop's tables, imports)
+        print(f"the pieces of the 20 m walk (median [range] over {args.repeats}):")
+        parts(course(20.0), args.repeats)
+        return 1 if FAILURES else 0
     courses = {
         "paper_stairs": Terrain.load(preset_path("paper_stairs")),
         "random 20 m": course(20.0),

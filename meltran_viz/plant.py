@@ -80,23 +80,31 @@ class Motion:
             return x, self.line(t).height(x)
         return x, hip_height(self.line_in, self.line_out, self.t_mid, self.blend, t, x)
 
-    def hips(self, t: np.ndarray, x_rel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``hip`` for arrays of times [s] (ascending) and positions [m]: world hip x and z [m]."""
-        x = self.support[0] + x_rel
-        z = self.line_in.a[1] + self.line_in.slope * (x - self.line_in.a[0])
-        out = self.line_out
-        if out is None or not len(t):
+    def hips(self, t: np.ndarray, x_rel: np.ndarray, out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``hip`` for arrays of times [s] (ascending) and positions [m]: world hip x and z [m], the columns of
+        ``out`` (n, 2) when given (filled in place: the same numbers, one step at a time)."""
+        if out is None:
+            out = np.empty((len(x_rel), 2))
+        x, z = out[:, 0], out[:, 1]
+        line = self.line_in
+        np.add(x_rel, self.support[0], out=x)
+        np.multiply(np.subtract(x, line.a[0], out=z), line.slope, out=z)
+        np.add(z, line.a[1], out=z)  # a1 + slope (x - a0), as ``ConstraintLine.height``
+        line = self.line_out
+        if line is None or not len(t):
             return x, z
         if self.blend <= 0.0:
-            return x, np.where(t >= self.t_mid, out.a[1] + out.slope * (x - out.a[0]), z)
+            np.copyto(z, line.a[1] + line.slope * (x - line.a[0]), where=t >= self.t_mid)
+            return x, z
         s = (t - self.t_mid) / self.blend  # sorted as t is: its first and last are its extremes
         if s[-1] <= 0.0:  # all before the blend: its weight is 0 (z + 0 (z_out - z) = z)
             return x, z
-        z_out = out.a[1] + out.slope * (x - out.a[0])
-        if s[0] >= 1.0:  # all after it: its weight is 1, as the polynomial gives at s = 1
-            return x, z + (z_out - z)
-        s = np.minimum(np.maximum(s, 0.0), 1.0)
-        return x, z + s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * (z_out - z)
+        change = np.subtract(line.a[1] + line.slope * (x - line.a[0]), z)  # z_out - z
+        if s[0] < 1.0:  # else all after the blend: its weight is 1, as the polynomial gives at s = 1
+            s = np.minimum(np.maximum(s, 0.0), 1.0)
+            change = s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * change
+        np.add(z, change, out=z)
+        return x, z
 
     def tip(self, t: float) -> Point:
         """[m] the swing sole at time t [s] (§4(c))."""

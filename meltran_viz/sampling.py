@@ -71,7 +71,7 @@ class Sampling:
             pitch = q[:, 2]
         else:
             hip = np.empty((len(t), 2))
-            hip[:, 0], hip[:, 1] = self._motion.hips(t, tr.x_rel[idx])
+            self._motion.hips(t, tr.x_rel[idx], out=hip)
             pitch = self._pitch.many(t)
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
