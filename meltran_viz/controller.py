@@ -5,6 +5,7 @@ World coordinates: x forward, z up, in [m]; times in [s].
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -29,9 +30,9 @@ class ConstraintLine:
     a: Point  # [m] first point
     b: Point  # [m] second point
 
-    @property
+    @functools.cached_property
     def slope(self) -> float:
-        """k = (z_b - z_a) / (x_b - x_a) of §4(a), [-]."""
+        """k = (z_b - z_a) / (x_b - x_a) of §4(a), [-] (computed once: a line never changes)."""
         dx = self.b[0] - self.a[0]
         return 0.0 if dx == 0.0 else (self.b[1] - self.a[1]) / dx
 

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import ExchangeError
+from .records import maker
 
 
 class Pattern(enum.Enum):
@@ -24,7 +25,10 @@ class Pattern(enum.Enum):
     @property
     def turns(self) -> bool:
         """True for I and III, whose CoM comes to rest (v = 0) instead of passing over the foot."""
-        return self in (Pattern.I, Pattern.III)
+        return self is _TURN_AHEAD or self is _TURN_BEHIND
+
+
+_TURN_AHEAD, _TURN_BEHIND = Pattern.I, Pattern.III  # (a module's globals: faster to read than the class's)
 
 
 @dataclass(frozen=True)
@@ -162,4 +166,7 @@ def orbit_through(x_bar: float, v_bar: float, x: float, v: float, t: float, t_c:
         elapsed = -t_c * math.log(c / e)
     else:
         raise ExchangeError(f"state ({x:.4f}, {v:.4f}) is not on the orbit of ({x_bar:.4f}, {v_bar:.4f})")
-    return Orbit(x_bar=x_bar, v_bar=v_bar, t_bar=t - elapsed, t_c=t_c)
+    return _new_orbit(x_bar=x_bar, v_bar=v_bar, t_bar=t - elapsed, t_c=t_c)
+
+
+_new_orbit = maker(Orbit)  # Orbit(...) without the frozen __init__ (records.py)

@@ -26,7 +26,13 @@ def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: fl
     """
     half = half_sole - LANDING_OVERHANG
     lo, hi = x - half, x + half
-    under = [(max(a, lo), min(b, hi), h) for a, b, h in terrain.tread_bounds(lo, hi)]
+    bounds = terrain.tread_bounds(lo, hi)
+    if len(bounds) == 1 and bounds[0][2] is not None and bounds[0][0] <= lo and hi <= bounds[0][1]:
+        met = bounds[0][2]  # the usual landing: the whole sole on one tread (the checks below, at once)
+        if abs(met - z_expected) > LANDING_HEIGHT_TOLERANCE:
+            return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
+        return ""
+    under = [(max(a, lo), min(b, hi), h) for a, b, h in bounds]
     covered = sum(b - a for a, b, h in under if h is not None)
     heights = [h for _, _, h in under if h is not None]
     gaps = [b - a for a, b, h in under if h is None]
