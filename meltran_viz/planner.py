@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from .intervals import IntervalSet
 from .params import WalkParams
 from .planning import Plan, View
+from .records import maker
 
 # Slack on the step-length bounds [m], so that rounding never empties a one-point landing area.
 # Step (1) gets more slack than (2)-(4), so that a P2 chosen now is still in S1 when planning from P1.
@@ -45,13 +46,13 @@ def select_footholds(p: float, m: IntervalSet, limits: WalkParams) -> Selection:
         p2 = s2.closest(p + 2 * s_d)  # (3)
         assert p2 is not None
         s1_back = s1 & IntervalSet.of(p2 - hi - _EPS, p2 - lo + _EPS)  # (4)
-        return Selection(s1_back.closest(p + s_d), p2, s1, s2, stepping=False)  # (5)
+        return _new_selection(s1_back.closest(p + s_d), p2, s1, s2, stepping=False)  # (5)
     s3 = m & s1.reachable(lo, hi, backward=True)  # (2)'
     p2 = s3.closest(p + limits.s_step)  # (3)'
     if p2 is None:
-        return Selection(None, None, s1, s3, stepping=True)
+        return _new_selection(None, None, s1, s3, stepping=True)
     s1_fwd = s1 & IntervalSet.of(p2 + lo - _EPS, p2 + hi + _EPS)  # (4)'
-    return Selection(s1_fwd.closest(p + s_d), p2, s1, s3, stepping=True)  # (5)'
+    return _new_selection(s1_fwd.closest(p + s_d), p2, s1, s3, stepping=True)  # (5)'
 
 
 @dataclass(frozen=True)
@@ -85,11 +86,11 @@ def decide(
     """
     sel = select_footholds(p, m, limits)
     if p >= goal and turning:
-        return Choice("rest", None, None, sel, f"foothold at x={p:.3f} m is past the goal: come to rest")
+        return _new_choice("rest", None, None, sel, f"foothold at x={p:.3f} m is past the goal: come to rest")
     if sel.p1 is not None and sel.p1 >= goal:
-        return Choice("goal", sel.p1, None, sel, f"P1 = {sel.p1:.3f} m reaches the goal: last step, pattern III")
+        return _new_choice("goal", sel.p1, None, sel, f"P1 = {sel.p1:.3f} m reaches the goal: last step, pattern III")
     if sel.p1 is not None and not sel.stepping:
-        return Choice(
+        return _new_choice(
             "walk",
             sel.p1,
             sel.p2,
@@ -97,7 +98,7 @@ def decide(
             f"footholds two steps ahead: P1 = {sel.p1:.3f} m, P2 = {sel.p2:.3f} m",
         )
     if sel.p1 is not None and stepping_in_row < max_stepping:
-        return Choice(
+        return _new_choice(
             "stepping",
             sel.p1,
             sel.p2,
@@ -110,11 +111,15 @@ def decide(
         else "no foothold two steps ahead and no stepping gait"
     )
     if turning:
-        return Choice("rest", None, None, sel, f"{why}: stop safely here at x={p:.3f} m")
+        return _new_choice("rest", None, None, sel, f"{why}: stop safely here at x={p:.3f} m")
     last = sel.s1.closest(p + limits.s_d)
     if last is None:
-        return Choice("fall", None, None, sel, f"{why}, and no foothold one step ahead")
-    return Choice("stop", last, None, sel, f"{why}: last step to {last:.3f} m, pattern III, then rest")
+        return _new_choice("fall", None, None, sel, f"{why}, and no foothold one step ahead")
+    return _new_choice("stop", last, None, sel, f"{why}: last step to {last:.3f} m, pattern III, then rest")
+
+
+_new_selection = maker(Selection, positional=True)  # Selection(...) without the frozen __init__ (records.py)
+_new_choice = maker(Choice, positional=True)  # Choice(...) without the frozen __init__ (records.py)
 
 
 def paper(view: View) -> Plan:

@@ -47,6 +47,18 @@ def _dot(column: list[float], z: list[float]) -> float:
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
+_top, _bottom = np.maximum.reduce, np.minimum.reduce  # an array's largest and smallest (ndarray.max less a frame)
+
+
+@functools.lru_cache(maxsize=8)
+def _clock(dt: float, size: int = 1 << 17) -> np.ndarray:
+    """[s] k dt for the ticks k < size, as the servo loop computes them (read only): an anchor copies its
+    ticks' times from here; past its end ``_clock(dt, 2 size)``."""
+    times = np.arange(size) * dt
+    times.flags.writeable = False
+    return times
+
+
 _ROWS = 7  # [-] the rows of a stretch's ticks: x, v, u1, x_ref, v_ref, |x_ref - x|, t (``_Anchor.block``)
 _ERR, _T = 5, 6  # [-] the rows of |x_ref - x| [m] and of the time after the tick [s]
 
@@ -173,7 +185,7 @@ class PointMassPlant:
         if len(sample_times):
             ticks = np.rint(np.asarray(sample_times) / self.dt).astype(int)
             samples = tuple(self._sample(trace, int(k) - k0 - 1) for k in ticks if k0 < k <= self.k)
-        tracking = float(cols[_ERR].max()) if done else None
+        tracking = float(_top(cols[_ERR])) if done else None
         return _new_stretch(samples=samples, end=None, trace=trace, fall=fall, tracking=tracking)
 
     def push(self, impulse: float) -> None:
@@ -297,12 +309,14 @@ class _Table:
 
     __slots__ = ("body", "reference", "integral")
 
+    integral: list[list[float]]
+
     def __init__(self, full: np.ndarray) -> None:
         if full[:3, 3:5].any():  # closed_loop's reference does not feel the body
             raise AssertionError("the reference rows of the transition table depend on the body")
         self.body = np.ascontiguousarray(full[:, :3])  # (5, 3, _CHUNK)
         self.reference = np.ascontiguousarray(full[3:, 3:5])  # (2, 2, _CHUNK)
-        self.integral = np.ascontiguousarray(full[:, 5].T)  # (_CHUNK, 5)
+        self.integral = full[:, 5].T.tolist()  # (_CHUNK, 5) as plain floats: one row read at a time
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Table:
         return self  # never changed: a checkpoint shares it (~100 KB)
@@ -331,14 +345,19 @@ class _Anchor:
         _apply(table.body, z, block[:3])
         _apply(table.reference, z[3:], block[3:5])
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
-        np.multiply(np.arange(k + 1, k + 1 + _CHUNK), dt, out=block[_T])  # [s] as the servo loop's k dt
-        u = np.abs(block[2])
-        self.over: list[int] = np.flatnonzero(u > u_max).tolist() if u.max() > u_max else []  # torque saturates
-        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if err.max() > FALL_TRACKING else []
+        clock = _clock(dt)
+        while len(clock) < k + 1 + _CHUNK:
+            clock = _clock(dt, 2 * len(clock))
+        block[_T] = clock[k + 1 : k + 1 + _CHUNK]  # [s] as the servo loop's k dt
+        u = block[2]
+        self.over: list[int] = []  # the ticks whose torque saturates (rare)
+        if _top(u) > u_max or _bottom(u) < -u_max:
+            self.over = np.flatnonzero(np.abs(u) > u_max).tolist()
+        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if _top(err) > FALL_TRACKING else []
 
     def integral_after(self, j: int) -> float:
         """[m s] the PID's integral after the j-th tick from the anchor."""
-        return _dot(self.integral[j].tolist(), self.z)
+        return _dot(self.integral[j], self.z)
 
     def follows(self, motion: Motion) -> bool:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""

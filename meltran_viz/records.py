@@ -16,12 +16,13 @@ from typing import Any, TypeVar
 
 T = TypeVar("T")
 
-_MAKERS: dict[type, Callable[..., Any]] = {}
+_MAKERS: dict[tuple[type, bool], Callable[..., Any]] = {}
 
 
-def maker(cls: type[T]) -> Callable[..., T]:
-    """The builder of ``cls`` records: ``maker(cls)(**fields)`` is ``cls(**fields)`` with every init field given."""
-    made = _MAKERS.get(cls)
+def maker(cls: type[T], positional: bool = False) -> Callable[..., T]:
+    """The builder of ``cls`` records: ``maker(cls)(**fields)`` is ``cls(**fields)`` with every init field given;
+    ``maker(cls, positional=True)(*fields)`` takes them in the order of the class's fields."""
+    made = _MAKERS.get((cls, positional))
     if made is None:
         if not dataclasses.is_dataclass(cls) or hasattr(cls, "__post_init__"):
             raise TypeError(f"{cls.__name__} is not a plain dataclass record: build it with {cls.__name__}(...)")
@@ -29,9 +30,10 @@ def maker(cls: type[T]) -> Callable[..., T]:
         if any(name.startswith("__") for name in names):
             raise TypeError(f"{cls.__name__} has a field named like the builder's own locals")
         stores = "".join(f"    __fields[{name!r}] = {name}\n" for name in names)
-        head = f"def make_{cls.__name__}(*, {', '.join(names)}):\n    __record = __new(__cls)\n"
+        star = "" if positional else "*, "
+        head = f"def make_{cls.__name__}({star}{', '.join(names)}):\n    __record = __new(__cls)\n"
         source = f"{head}    __fields = __record.__dict__\n{stores}    return __record\n"
         scope: dict[str, Any] = {"__new": object.__new__, "__cls": cls}
         exec(source, scope)  # noqa: S102 - as dataclasses builds __init__: code from the class's own field names
-        made = _MAKERS[cls] = scope[f"make_{cls.__name__}"]
+        made = _MAKERS[cls, positional] = scope[f"make_{cls.__name__}"]
     return made
