@@ -86,10 +86,10 @@ class Motion:
         if out is None:
             out = np.empty((len(x_rel), 2))
         x, z = out[:, 0], out[:, 1]
-        line = self.line_in
+        first = self.line_in
         np.add(x_rel, self.support[0], out=x)
-        np.multiply(np.subtract(x, line.a[0], out=z), line.slope, out=z)
-        np.add(z, line.a[1], out=z)  # a1 + slope (x - a0), as ``ConstraintLine.height``
+        np.multiply(np.subtract(x, first.a[0], out=z), first.slope, out=z)
+        np.add(z, first.a[1], out=z)  # a1 + slope (x - a0), as ``ConstraintLine.height``
         line = self.line_out
         if line is None or not len(t):
             return x, z
