@@ -128,7 +128,7 @@ def support_exchange(x_bar_1: float, v_bar_1: float, x_bar_2: float, v_bar_2: fl
     if v_sq < 0.0:
         raise ExchangeError(f"no real exchange speed: v_f^2 = {v_sq:.3g} < 0 (eq 5)")
     v_f = math.copysign(math.sqrt(v_sq), s)
-    return Exchange(x_f=x_f, v_f=v_f, tau=orbit_time(x_bar_1, v_bar_1, x_f, v_f, t_c))
+    return _new_exchange(x_f=x_f, v_f=v_f, tau=orbit_time(x_bar_1, v_bar_1, x_f, v_f, t_c))
 
 
 def orbit_time(x0: float, v0: float, x1: float, v1: float, t_c: float) -> float:
@@ -170,3 +170,4 @@ def orbit_through(x_bar: float, v_bar: float, x: float, v: float, t: float, t_c:
 
 
 _new_orbit = maker(Orbit)  # Orbit(...) without the frozen __init__ (records.py)
+_new_exchange = maker(Exchange)  # Exchange(...) without the frozen __init__ (records.py)
