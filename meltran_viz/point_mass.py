@@ -278,17 +278,19 @@ class PointMassPlant:
             a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
-        saturated = _first_from(a.over, o)
-        if saturated < end:
-            end = saturated
-            if end == o:
-                return a, o, 0
-        lost = _first_from(a.lost, o) < end
-        if lost:
-            end = _first_from(a.lost, o) + 1
+        lost = False
+        if a.over or a.lost:  # rare: the torque saturates or the CoM is lost somewhere in this block
+            saturated = _first_from(a.over, o)
+            if saturated < end:
+                end = saturated
+                if end == o:
+                    return a, o, 0
+            lost = _first_from(a.lost, o) < end
+            if lost:
+                end = _first_from(a.lost, o) + 1
         m = end - o
         self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
-        self.pid.integral = a.integral_after(end - 1)
+        self.pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
         self.k += m
         return a, o, -m if lost else m
 
