@@ -305,19 +305,18 @@ class PointMassPlant:
 
 
 class _Table:
-    """``closed_loop``'s table (5, 6, _CHUNK) in three parts: the body's rows (x, v, u) from all of z; the
-    reference's rows (x_ref, v_ref), which only the reference moves (their entries from x, v, I are zeros:
-    leaving them out skips sums of zeros); and the integral's row, read at one tick at a time."""
+    """``closed_loop``'s table (5, 6, _CHUNK) in two parts: the rows of a stretch's ticks (x, v, u, x_ref,
+    v_ref) from all of z, summed in ``_apply``'s order (the reference's entries from x, v, I are zeros: they add
+    only zeros, so its rows are the reference's own sums), and the integral's row, read at one tick at a time."""
 
-    __slots__ = ("body", "reference", "integral")
+    __slots__ = ("rows", "integral")
 
     integral: list[list[float]]
 
     def __init__(self, full: np.ndarray) -> None:
         if full[:3, 3:5].any():  # closed_loop's reference does not feel the body
             raise AssertionError("the reference rows of the transition table depend on the body")
-        self.body = np.ascontiguousarray(full[:, :3])  # (5, 3, _CHUNK)
-        self.reference = np.ascontiguousarray(full[3:, 3:5])  # (2, 2, _CHUNK)
+        self.rows = np.ascontiguousarray(full[:, :5])  # (5, 5, _CHUNK)
         self.integral = full[:, 5].T.tolist()  # (_CHUNK, 5) as plain floats: one row read at a time
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Table:
@@ -344,18 +343,18 @@ class _Anchor:
         self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
         # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
         self.block = block = np.empty((_ROWS, _CHUNK))
-        _apply(table.body, z, block[:3])
-        _apply(table.reference, z[3:], block[3:5])
+        _apply(table.rows, z, block[:5])
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
         clock = _clock(dt)
         while len(clock) < k + 1 + _CHUNK:
             clock = _clock(dt, 2 * len(clock))
         block[_T] = clock[k + 1 : k + 1 + _CHUNK]  # [s] as the servo loop's k dt
         u = block[2]
+        top_u, _, _, top_err = _top(block[2:6], axis=1).tolist()  # the largest u1, x_ref, v_ref, |x_ref - x|
         self.over: list[int] = []  # the ticks whose torque saturates (rare)
-        if _top(u) > u_max or _bottom(u) < -u_max:
+        if top_u > u_max or _bottom(u) < -u_max:
             self.over = np.flatnonzero(np.abs(u) > u_max).tolist()
-        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if _top(err) > FALL_TRACKING else []
+        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if top_err > FALL_TRACKING else []
 
     def integral_after(self, j: int) -> float:
         """[m s] the PID's integral after the j-th tick from the anchor."""

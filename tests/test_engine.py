@@ -327,8 +327,8 @@ def test_the_sample_after_an_event_is_logged_with_the_next_stretch(monkeypatch: 
 
 @pytest.mark.parametrize("hold", [False, True])
 def test_an_anchor_applies_the_whole_transition_table_bit_for_bit(hold: bool) -> None:
-    """The anchor's ticks (the table's body rows on all of z, its reference rows on the reference only, the
-    integral at one tick) are bit for bit the whole table ``closed_loop`` applied to z, in its fixed order."""
+    """The anchor's ticks (the table's rows on all of z, the integral at one tick, the times k dt) are bit for
+    bit the whole table ``closed_loop`` applied to z, in its fixed order."""
     from meltran_viz import point_mass
 
     plant = _plant({"mass_error": 0.1, "y_c_error": -0.05}, tick_by_tick=False)
