@@ -345,3 +345,6 @@ def test_an_anchor_applies_the_whole_transition_table_bit_for_bit(hold: bool) ->
         assert np.array_equal(a.block[:5], want[:5])
         assert all(a.integral_after(j) == want[5, j] for j in (0, 1, 200, point_mass._CHUNK - 1))
         assert np.array_equal(a.block[point_mass._T], np.arange(8, 8 + point_mass._CHUNK) * plant.dt)
+    late = (1 << 17) - 100  # an anchor past the end of the first clock reads the longer one
+    a = point_mass._Anchor(late, z, hold, plant.motion, plant._table(hold), plant.pid.u_max, plant.dt)
+    assert np.array_equal(a.block[point_mass._T], np.arange(late + 1, late + 1 + point_mass._CHUNK) * plant.dt)

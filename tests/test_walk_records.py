@@ -129,3 +129,29 @@ def test_maker_refuses_missing_or_misspelt_fields_and_post_init() -> None:
         maker(Plan)
     with pytest.raises(TypeError, match="build it with"):
         maker(dict)
+
+
+@pytest.mark.parametrize(("cls", "fields"), CASES, ids=[c.__name__ for c, _ in CASES])
+def test_positional_maker_takes_the_fields_in_their_order(cls: type, fields: dict[str, object]) -> None:
+    """maker(cls, positional=True)(*values) is cls(*values): the fields in the class's order, each the very
+    object given; the keyword builder stays keyword-only (a builder per kind)."""
+    values = [fields[f.name] for f in dataclasses.fields(cls) if f.init]
+    made, slow = maker(cls, positional=True)(*values), cls(*values)
+    assert type(made) is cls and all(getattr(made, k) is getattr(slow, k) for k in fields)
+    if cls not in (Trace, Rows):
+        assert made == slow and hash(made) == hash(slow) if cls.__dataclass_params__.frozen else made == slow
+    with pytest.raises(TypeError):
+        maker(cls)(*values)
+
+
+def test_a_line_built_by_the_maker_has_the_slope_and_hash_of_one_built_by_init() -> None:
+    """ConstraintLine computes its slope once (cached on the record): a maker-built line, a copy and a pickled
+    one give the slope, equality and hash of ``ConstraintLine(a, b)``."""
+    import pickle
+
+    made = maker(ConstraintLine, positional=True)((0.1, 0.25), (0.3, 0.31))
+    slow = ConstraintLine((0.1, 0.25), (0.3, 0.31))
+    assert made.slope == slow.slope == (0.31 - 0.25) / (0.3 - 0.1)
+    for line in (copy.deepcopy(made), pickle.loads(pickle.dumps(made))):
+        assert line == slow and hash(line) == hash(slow) and line.slope == slow.slope
+    assert ConstraintLine((0.2, 0.1), (0.2, 0.4)).slope == 0.0  # a vertical pair: no slope (as before)
