@@ -5,7 +5,6 @@ World coordinates: x forward, z up, in [m]; times in [s].
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -30,9 +29,9 @@ class ConstraintLine:
     a: Point  # [m] first point
     b: Point  # [m] second point
 
-    @functools.cached_property
+    @property
     def slope(self) -> float:
-        """k = (z_b - z_a) / (x_b - x_a) of §4(a), [-] (computed once: a line never changes)."""
+        """k = (z_b - z_a) / (x_b - x_a) of §4(a), [-]."""
         dx = self.b[0] - self.a[0]
         return 0.0 if dx == 0.0 else (self.b[1] - self.a[1]) / dx
 

@@ -145,8 +145,8 @@ def test_positional_maker_takes_the_fields_in_their_order(cls: type, fields: dic
 
 
 def test_a_line_built_by_the_maker_has_the_slope_and_hash_of_one_built_by_init() -> None:
-    """ConstraintLine computes its slope once (cached on the record): a maker-built line, a copy and a pickled
-    one give the slope, equality and hash of ``ConstraintLine(a, b)``."""
+    """A ConstraintLine built by the positional maker (the latter half's line at each plan), its copy and its
+    pickled twin give the slope, equality and hash of ``ConstraintLine(a, b)``."""
     import pickle
 
     made = maker(ConstraintLine, positional=True)((0.1, 0.25), (0.3, 0.31))
