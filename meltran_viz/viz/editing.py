@@ -10,10 +10,13 @@ from __future__ import annotations
 import dataclasses
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import TerrainError, TerrainExistsError
 from ..terrain import Segment, Terrain
+
+if TYPE_CHECKING:
+    from .inputs import EditSegment
 
 SAVE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
 SAVE_NAME_RULE = "1-64 letters, digits, '_' or '-', starting with a letter or digit (no '/', '.' or spaces)"
@@ -177,6 +180,21 @@ def save_terrain(terrain: Terrain, name: str, folder: Path, overwrite: bool = Fa
 def fmt_m(value: float) -> str:
     """A length [m] as the terrain fields show it."""
     return f"{value:.4g}"
+
+
+def height_text(height: float | None) -> str:
+    """A tread height [m] as its field shows it ('ditch' for a ditch)."""
+    return "ditch" if height is None else fmt_m(height)
+
+
+def in_force(terrain: Terrain, item: EditSegment) -> EditSegment:
+    """The edit of one field of a segment, the other field as it is in force in ``terrain``."""
+    if item.field not in ("length", "height") or not 0 <= item.index < len(terrain.segments):
+        return item
+    segment = terrain.segments[item.index]
+    if item.field == "length":
+        return dataclasses.replace(item, height=height_text(segment.height))
+    return dataclasses.replace(item, length=fmt_m(segment.length))
 
 
 def describe_edit(terrain: Terrain, item: object) -> str:

@@ -10,6 +10,7 @@ an input in the session's queue.
 
 from __future__ import annotations
 
+import asyncio
 import html
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ from .inputs import ExportReplay, Input, Press, Scrub, SetSpeed, Toggle
 from .palette import PATTERN_HEX, legend_html
 from .playback import SPEED_MAX, SPEED_MIN
 from .safety import guarded
+from .slider_sync import SyncedSlider
 
 Emit = Callable[[Input], None]
 
@@ -214,7 +216,7 @@ def intro_html() -> str:
 class WalkPanel:
     """Playback controls and readouts; ``emit`` receives every input."""
 
-    def __init__(self, gui: viser.GuiApi, emit: Emit) -> None:
+    def __init__(self, gui: viser.GuiApi, emit: Emit, loop: asyncio.AbstractEventLoop) -> None:
         self._emit = emit
         self._shown: dict[str, object] = {}
         self.gui_intro = gui.add_html(intro_html())
@@ -222,8 +224,10 @@ class WalkPanel:
         self.gui_pause = gui.add_button("Pause")
         self.gui_step = gui.add_button("Step", hint="Run to the next support exchange, then pause")
         self.gui_reset = gui.add_button("Reset", hint="Back to t = 0")
-        self.gui_speed = gui.add_slider("Speed ×", min=SPEED_MIN, max=SPEED_MAX, step=0.1, initial_value=1.0)
-        self.gui_time = gui.add_slider("Time [s]", min=0.0, max=0.01, step=0.01, initial_value=0.0)
+        speed = gui.add_slider("Speed ×", min=SPEED_MIN, max=SPEED_MAX, step=0.1, initial_value=1.0)
+        self.speed = SyncedSlider(speed, emit, SetSpeed, loop)
+        scrubber = gui.add_slider("Time [s]", min=0.0, max=0.01, step=0.01, initial_value=0.0)
+        self.time = SyncedSlider(scrubber, emit, Scrub, loop)  # typed times reach the session as typed
         self.gui_status = gui.add_html("")
         self.gui_export = gui.add_button(
             "Download replay (HTML)", hint="The whole walk as one HTML file that plays in any browser, offline"
@@ -232,8 +236,6 @@ class WalkPanel:
         buttons = (self.gui_walk, self.gui_pause, self.gui_step, self.gui_reset)
         for name, button in zip(("walk", "pause", "step", "reset"), buttons, strict=True):
             button.on_click(guarded(lambda _, name=name: emit(Press(name))))  # type: ignore[misc]
-        on_user(self.gui_speed, emit, lambda: SetSpeed(float(self.gui_speed.value)))
-        on_user(self.gui_time, emit, lambda: Scrub(float(self.gui_time.value)))
 
     def add_explanations(self, gui: viser.GuiApi) -> None:
         """The planner's decision, Fig 10, the map as text, display toggles and the legend."""
@@ -254,14 +256,9 @@ class WalkPanel:
 
     def show_speed(self, speed: float) -> None:
         """Write the speed in force back into the slider (a typed 10 becomes 4)."""
-        if abs(float(self.gui_speed.value) - speed) > 1e-9:
-            self.gui_speed.value = speed  # type: ignore[misc]
+        self.speed.show(speed)
 
     def show_time(self, t: float, simulated: float) -> None:
         """Move the scrubber to t [s] and stretch it over what has been simulated."""
         top = max(round(simulated, 2), 0.01)
-        if abs(self.gui_time.max - top) > 1e-9:
-            self.gui_time.max = top
-        value = min(round(t, 2), top)
-        if abs(self.gui_time.value - value) > 1e-9:
-            self.gui_time.value = value  # type: ignore[misc]
+        self.time.show(min(round(t, 2), top), top)

@@ -121,7 +121,10 @@ class StudyPanel:
         stop.on_click(lambda _: emit(StopStudy()))
         self.message = gui.add_html("")
         self.heatmap = gui.add_html("")
-        self._rows_folder: viser.GuiFolderHandle | None = None
+        # Made here, inside the Study tab: added later from the session's thread it would land outside
+        # every tab (viser puts an element in the container current in the thread that adds it).
+        self._rows_folder = gui.add_folder("Open a cell's walk", expand_by_default=True, visible=False)
+        self._rows: list[viser.GuiButtonGroupHandle] = []
         self._shown: tuple[int, int] | None = None
 
     def _hint(self) -> str:
@@ -141,15 +144,16 @@ class StudyPanel:
 
     def show_grid(self, study: LiveStudy) -> None:
         """A new study: the heatmap and one button row per y value (columns: the x values)."""
-        if self._rows_folder is not None:
-            self._rows_folder.remove()
+        for old in self._rows:
+            old.remove()
         xs, ys, _ = study.grid()
         self._shown = None
-        with self._gui.add_folder("Open a cell's walk", expand_by_default=True) as folder:
-            for r, y in enumerate(ys):
-                group = self._gui.add_button_group(f"{study.y_axis} = {_label(y)}", [_label(x) for x in xs])
-                group.on_click(self._opener(r, [_label(x) for x in xs]))
-        self._rows_folder = folder
+        with self._rows_folder:  # the folder in the Study tab
+            labels = [_label(x) for x in xs]
+            self._rows = [self._gui.add_button_group(f"{study.y_axis} = {_label(y)}", labels) for y in ys]
+        for r, group in enumerate(self._rows):
+            group.on_click(self._opener(r, labels))
+        self._rows_folder.visible = True
         self.refresh(study)
 
     def _opener(self, row: int, labels: list[str]) -> Callable[[viser.GuiEvent], None]:

@@ -68,8 +68,8 @@ class _Row:
         )
         self.message = gui.add_html("", visible=False)
 
-        for field in (self.length, self.height):
-            on_user(field, emit, lambda: EditSegment(i, self.length.value, self.height.value))
+        on_user(self.length, emit, lambda: EditSegment(i, self.length.value, self.height.value, "length"))
+        on_user(self.height, emit, lambda: EditSegment(i, self.length.value, self.height.value, "height"))
 
     def remove(self) -> None:
         for handle in (self.length, self.height, self.message):
@@ -150,15 +150,17 @@ class TerrainPanel:
     def show_description(self, terrain: Terrain, edited_from: str | None) -> None:
         self.gui_description.content = description_html(terrain, edited_from)
 
-    def restore(self, terrain: Terrain, segment: int | None) -> None:
-        """Put the values in force back into the goal field and the fields of ``segment`` (after a refusal)."""
+    def restore(self, terrain: Terrain, segment: int | None, field: str = "") -> None:
+        """Put the values in force back into the goal field and the fields of ``segment`` (after a refusal);
+        with ``field`` ("length" or "height") only into that one: the other may hold what is being typed."""
         if self.gui_goal.value != _fmt(terrain.goal):
             self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
         if segment is not None and 0 <= segment < len(self._rows) and segment < len(terrain.segments):
             row, s = self._rows[segment], terrain.segments[segment]
-            for field, text in ((row.length, _fmt(s.length)), (row.height, _height(s.height))):
-                if field.value != text:
-                    field.value = text  # type: ignore[misc]
+            fields = {"length": (row.length, _fmt(s.length)), "height": (row.height, _height(s.height))}
+            for name, (handle, text) in fields.items():
+                if field in ("", name) and handle.value != text:
+                    handle.value = text  # type: ignore[misc]
 
     def random_request(self) -> RandomTerrain:
         """The seed as typed (NaN if it is no number): the session refuses anything but a whole number >= 0."""

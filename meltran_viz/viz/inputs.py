@@ -19,11 +19,13 @@ class Press:
 @dataclass(frozen=True)
 class SetSpeed:
     speed: float  # [-] simulated seconds per wall second
+    seq: int = 0  # the how-manyth value the user sent with the slider (slider_sync.py)
 
 
 @dataclass(frozen=True)
 class Scrub:
     t: float  # [s] playhead asked for
+    seq: int = 0  # the how-manyth value the user sent with the slider (slider_sync.py)
 
 
 @dataclass(frozen=True)
@@ -37,9 +39,16 @@ class SetParam:
 
 @dataclass(frozen=True)
 class EditSegment:
+    """A segment's field was edited; ``field`` names which ("length" or "height"; "" means both as given).
+
+    The other field's text is then replaced by its value in force (``editing.in_force``): a refused
+    text left in it does not block this edit.
+    """
+
     index: int  # 0-based segment
     length: str  # text of the length field [m]
     height: str  # text of the height field [m] ('ditch' or empty for a ditch)
+    field: str = ""  # "length", "height" or "" (both fields as given)
 
 
 @dataclass(frozen=True)
@@ -161,8 +170,8 @@ def field_key(item: Input) -> tuple[str, object] | None:
     """The text field an input comes from, if it is a typed edit to debounce (else None)."""
     if isinstance(item, SetParam) and item.typed:
         return ("param", item.name)
-    if isinstance(item, EditSegment):
-        return ("segment", item.index)
+    if isinstance(item, EditSegment):  # each field its own: a refused length does not hold the height back
+        return ("segment", (item.index, item.field) if item.field else item.index)
     if isinstance(item, SetGoal):
         return ("goal", None)
     return None

@@ -139,7 +139,7 @@ class Playground:
         if full:  # two tabs raced past the door's count: this one gets a line, not a session
             client.gui.add_markdown(f"**Too many sessions** ({self.gate.max_sessions}): close a tab and reload.")
             return
-        session = Session(client, self.model, self.terrain, self.folder)
+        session = Session(client, self.model, self.terrain, self.folder, self.server.get_event_loop())
         with self._lock:
             self.sessions[client.client_id] = session
         session.start()

@@ -13,6 +13,7 @@ What each input does is in session_inputs.py, what the tab shows in session_view
 
 from __future__ import annotations
 
+import asyncio
 import math
 import queue
 import threading
@@ -99,7 +100,14 @@ def canvas_size(camera: viser.CameraHandle) -> tuple[int, int] | None:
 class Session(SessionInputs, SessionView):
     """The playground of one client; ``close()`` stops its loop."""
 
-    def __init__(self, client: viser.ClientHandle, model: MeltranModel, terrain: Terrain, folder: Path) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        model: MeltranModel,
+        terrain: Terrain,
+        folder: Path,
+        loop: asyncio.AbstractEventLoop,  # viser's event loop (the sliders' writes run on it: slider_sync.py)
+    ) -> None:
         self.client = client
         self.folder = folder  # terrains/ : presets are read from and saved into it only
         self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
@@ -127,7 +135,7 @@ class Session(SessionInputs, SessionView):
         self._verdict: tuple[object, Verdict | None] = (None, None)  # (walk it belongs to, the full-body verdict)
         with client.atomic():
             self.scene = SceneView(client.scene, model)
-            self.panel = WalkPanel(client.gui, self.emit)
+            self.panel = WalkPanel(client.gui, self.emit, loop)
             tabs = client.gui.add_tab_group()
             with tabs.add_tab("Explain"):
                 self.panel.add_explanations(client.gui)
@@ -292,9 +300,11 @@ class Session(SessionInputs, SessionView):
                 pb.t = 0.0  # at the end of the walk (the scrubber rounds to 0.01 s): play it again
             {"walk": pb.walk, "pause": pb.pause, "step": pb.step, "reset": pb.reset}[item.button]()
         elif isinstance(item, SetSpeed):
+            self.panel.speed.applied(item.seq)
             pb.set_speed(_finite(item.speed, "Speed"))
             self.panel.show_speed(pb.speed)
         elif isinstance(item, Scrub):
+            self.panel.time.applied(item.seq)
             pb.scrub(_finite(item.t, "Time"), self.runner.play_end)
         elif isinstance(item, Toggle):
             setattr(self, "show_reach" if item.name == "reach" else "follow", item.value)

@@ -105,8 +105,8 @@ class SessionInputs:
         self.params_panel.show_params(self.runner.params, name)  # the value in force back into the field
         self.params_panel.show_error(name, "")
 
-    def _settle_terrain(self, segment: int | None) -> None:
-        self.terrain_panel.restore(self.runner.terrain, segment)  # the values in force back into the fields
+    def _settle_terrain(self, segment: int | None, field: str = "") -> None:
+        self.terrain_panel.restore(self.runner.terrain, segment, field)  # the values in force back into the fields
         self.terrain_panel.show_message("", segment=segment)
 
     def _edit_terrain(self, item: EditSegment | AddSegment | RemoveSegment | SetGoal) -> None:
@@ -114,6 +114,7 @@ class SessionInputs:
         segment = item.index if isinstance(item, (EditSegment, RemoveSegment)) else None
         try:
             if isinstance(item, EditSegment):
+                item = editing.in_force(terrain, item)
                 new = editing.set_segment(terrain, item.index, item.length, item.height)
             elif isinstance(item, AddSegment):
                 insert = editing.insert_step if item.kind == "step" else editing.insert_ditch
@@ -133,7 +134,8 @@ class SessionInputs:
             self.terrain_panel.show_message(editing.explain_refusal(terrain, item, err), segment=segment)
             key = field_key(item)
             if key is not None:  # a typed field keeps its text until the user moves on
-                self._refuse(key, lambda: self._settle_terrain(segment))
+                field = item.field if isinstance(item, EditSegment) else ""
+                self._refuse(key, lambda: self._settle_terrain(segment, field))
             else:
                 self._refuse(("terrain", None), lambda: self._settle_terrain(segment))
             return

@@ -1,0 +1,83 @@
+"""Typed values in a real browser: the Time box keeps every typed time; a segment's two fields are independent."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from meltran_viz.viz.server import Playground
+from tests.browser.pages import STATUS, TIMEOUT, text_field
+from tests.browser.test_app import button, session_of, updates_after, wait_status, wait_until
+
+
+@contextmanager
+def callbacks_held(playground: Playground) -> Iterator[None]:
+    """Every thread of viser's callback pool busy until the block ends, as on a loaded machine where the
+    pool runs late: viser has already set a control's value from the tab's message, its callback waits."""
+    executor = playground.server._thread_executor
+    release = threading.Event()
+    started = threading.Semaphore(0)
+
+    def hold() -> None:
+        started.release()
+        release.wait(TIMEOUT / 1000)
+
+    workers = executor._max_workers
+    for _ in range(workers):
+        executor.submit(hold)
+    try:
+        for _ in range(workers):  # every thread of the pool is held, none is idle
+            assert started.acquire(timeout=TIMEOUT / 1000), "viser's callback pool did not start"
+        yield
+    finally:
+        release.set()
+
+
+def time_box(tab: Any) -> Any:
+    """The number box of the Time scrubber (the slider's own input is hidden)."""
+    return text_field(tab, "Time [s]").and_(tab.locator("input[type=text]"))
+
+
+def test_typed_times_are_applied_even_while_callbacks_run_late(tab: Any, playground: Playground) -> None:
+    """Each time typed into the Time box moves the playhead there (clamped to [0, end]) and stays in the box,
+    even when viser's callback threads run late while the session keeps writing the playhead into the slider:
+    the value the tab sent is the one applied, never the session's stale playhead (the race of review item 4)."""
+    session = session_of(tab, playground)
+    wait_until(lambda: session.runner.walker.done, what="the walk simulated to its end")
+    end = f"{session.runner.walker.t:.3f}"
+    box = time_box(tab)
+    for typed, expected, shown in (
+        ("3.3", "3.300", "3.3"), ("1.5", "1.500", "1.5"), ("-5", "0.000", "0"),
+        ("2.5", "2.500", "2.5"), ("99", end, None),
+    ):  # fmt: skip
+        with callbacks_held(playground):
+            box.fill(typed)
+            box.press("Tab")
+            updates_after(session, 5)  # the session loop ran (and moved the slider) while the callback waited
+        s = wait_status(tab, f"s.t === '{expected}'")
+        assert s["playing"] == "0"
+        if shown is not None:
+            tab.wait_for_function("([e, v]) => e.value === v", arg=[box.element_handle(), shown], timeout=TIMEOUT)
+
+
+def test_a_refused_length_does_not_hold_back_the_height(tab: Any, playground: Playground) -> None:
+    """A refused length (1e9) and then a height typed into the same segment: the height is applied with the
+    length in force, the length field gets its value in force back and its message goes (review item 3)."""
+    session = session_of(tab, playground)
+    tab.get_by_role("tab", name="Terrain").click()
+    length, height = text_field(tab, "2: length [m]"), text_field(tab, "2: height [m]")
+    before = session.runner.terrain.segments[1]
+    length.fill("1e9")
+    tab.wait_for_selector(".meltran-message >> text=segment 2 length", timeout=TIMEOUT)
+    assert length.input_value() == "1e9"
+    height.fill("ditch")
+    wait_until(lambda: session.runner.terrain.segments[1].height is None, what="segment 2 a ditch")
+    assert session.runner.terrain.segments[1].length == before.length
+    tab.wait_for_function("e => e.value === '" + f"{before.length:.4g}" + "'", arg=length.element_handle())
+    tab.wait_for_selector(".meltran-message >> text=segment 2 length", state="detached", timeout=TIMEOUT)
+    assert height.input_value() == "ditch"
+    button(tab, "Reset").click()
+    wait_status(tab, "s.t === '0.000'")
+    assert tab.locator(STATUS).is_visible()
