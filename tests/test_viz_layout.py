@@ -109,3 +109,36 @@ def test_a_fall_is_drawn_tipped_over_about_the_sole() -> None:
     assert math.dist(q[:2], sole) == pytest.approx(before)
     assert q[1] < frame.q[1] - 0.05 and q[2] == pytest.approx(frame.q[2] + FALL_TILT)
     assert q[3:] == frame.q[3:]
+
+
+def test_compared_footholds_stay_clear_of_the_foothold_numbers() -> None:
+    """The Compare tab's markers (a planner's footholds, drawn under the walk's own) touch no foothold number
+    of the walk on paper_stairs: each marker lies below the label rows above it, with a gap."""
+    from meltran_viz.viz.gui_planners import COMPARE_DEPTH, MARK
+
+    footholds = simulate(Terrain.load(preset_path("paper_stairs"))).log.footholds
+    boxes = _label_boxes(foothold_labels(footholds))
+    gap = 0.004  # [m] between a marker and a label
+    for depth in COMPARE_DEPTH.values():
+        for f in footholds:
+            left, right = f.x - MARK[0] / 2, f.x + MARK[0] / 2
+            top, bottom = f.z - depth + MARK[2] / 2, f.z - depth - MARK[2] / 2
+            for a in boxes:
+                apart = right <= a[0] or a[1] <= left or top <= a[3] - gap or bottom >= a[2] + gap
+                assert apart, (f.index, depth, a)
+
+
+def test_the_goal_post_stands_behind_the_robot_and_its_label_above_the_body_labels() -> None:
+    """At the end of a walk the robot stands at the goal: the post is behind its body (farther from the
+    side camera than the body's half width, so the body hides it) and the "goal" label is higher than a
+    constraint-point label written above the body (Q2 over the hip), so the two never overlap."""
+    from meltran_viz import WalkParams
+    from meltran_viz.viz.labels import GOAL_POST_Y, LABEL_HEIGHT, goal_label_z
+
+    top = 0.06  # [m] highest tread
+    hip = (1.5, top + WalkParams().y_c)
+    placed = point_labels({"Q2": hip}, hip)
+    x, z, anchor = placed["Q2"]
+    assert anchor == "bottom-center"
+    assert GOAL_POST_Y > BODY_HALF_WIDTH
+    assert goal_label_z(top) > z + LABEL_HEIGHT

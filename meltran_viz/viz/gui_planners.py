@@ -28,7 +28,9 @@ Emit = Callable[[Input], None]
 CUSTOM = "your own (MODULE:NAME)"
 COMPARE_RGB = {"A": (25, 25, 25), "B": (160, 82, 0)}  # dark grey and brown: not a pattern colour, not S1/S2
 COMPARE_HEX = {k: "#{:02x}{:02x}{:02x}".format(*v) for k, v in COMPARE_RGB.items()}
-COMPARE_DEPTH = {"A": 0.045, "B": 0.058}  # [m] drawn this far below the tread, under the walk's own footholds
+# [m] drawn this far below the tread: under the walk's foothold numbers (labels.py: first two rows, to
+# TOP_DROP + 2 ROW_HEIGHT = 0.063 m), not touching them
+COMPARE_DEPTH = {"A": 0.074, "B": 0.088}
 COMPARE_Y = -0.14  # [m] the overlay plane of scene.py (Y_FRONT)
 MARK = (0.03, 0.004, 0.008)  # [m] size of one compared foothold marker
 
@@ -92,15 +94,19 @@ def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
         f'data-footholds-{e.label.lower()}="{len(e.footholds)}"'
         for e in entries
     )
-    rows = "".join(
+    rows = "".join(  # three columns, the times on a line of their own: the table fits the panel (1280x800)
         f'<tr><td><span style="color:{COMPARE_HEX[e.label]}">■</span> {e.label}: '
-        f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td>"
-        f"<td>{e.sim_time:.2f}</td><td>{e.wall_time:.2f} ({e.cpu_time:.2f})</td></tr>"
-        f'<tr><td colspan="5" style="color:#555">{html.escape(e.reason)}</td></tr>'
+        f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td></tr>"
+        f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason)}</td></tr>'
+        f'<tr><td colspan="3" style="color:#555">simulated {e.sim_time:.2f} s · wall {e.wall_time:.2f} s '
+        f"(CPU {e.cpu_time:.2f} s)</td></tr>"
         for e in entries
     )
-    head = "<tr><th>planner</th><th>outcome</th><th>footholds</th><th>sim [s]</th><th>wall (CPU) [s]</th></tr>"
-    table = f'<table style="width:100%;border-collapse:collapse">{head}{rows}</table>'
+    head = "<tr><th>planner</th><th>outcome</th><th>footholds</th></tr>"
+    table = (
+        f'<table style="width:100%;table-layout:fixed;border-collapse:collapse;overflow-wrap:anywhere">'
+        f"{head}{rows}</table>"
+    )
     return f'<div id="meltran-compare" data-state="done" {attrs} style="font-size:0.8em;padding:0 1em">{table}</div>'
 
 

@@ -24,6 +24,14 @@ MAX_ROWS = 5  # rows under a tread; the ground is drawn deep enough for them (sc
 BODY_HALF_WIDTH = 0.06  # [m] half the body box of the URDF (0.10 m) and a margin
 BODY_TOP = 0.16  # [m] top of the body box above the hip (URDF: 0.17 m box, CoM a little above the hip)
 Q_DROP = 0.012  # [m] constraint-point labels sit this far under their point
+LABEL_HEIGHT = 0.017  # [m] height of one line of label text at the default camera distance
+GOAL_POST_Y = 0.12  # [m] the goal post stands at the back edge of the treads: the robot's body hides it
+GOAL_POST_HEIGHT = 0.56  # [m] above the highest tread: taller than the robot (hip y_c 0.25 m + body 0.16 m)
+
+
+def goal_label_z(top: float) -> float:
+    """[m] bottom of the "goal" label: on the post's top, above a label written over the body (Q1, Q2)."""
+    return top + GOAL_POST_HEIGHT + 0.005
 
 
 def foothold_labels(footholds: Sequence[Foothold]) -> list[tuple[str, float, float]]:

@@ -19,7 +19,7 @@ from ..log import Decision, Frame, MapSnapshot, Phase
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from .dynamics_view import POLYGON_RGB, ZMP_RGB
-from .labels import foothold_labels, point_labels
+from .labels import GOAL_POST_HEIGHT, GOAL_POST_Y, foothold_labels, goal_label_z, point_labels
 from .palette import (
     BEAM_RGB,
     FALL_RGB,
@@ -122,15 +122,13 @@ class SceneView:
             box = self.scene.add_box(name, color=color, dimensions=size, position=((a + b) / 2, 0.0, z))
             self._terrain_nodes.append(box)
         top = max(heights + [0.0])
+        post = (terrain.goal, GOAL_POST_Y, top + GOAL_POST_HEIGHT / 2)  # behind the robot, not through it
         self._terrain_nodes += [
-            self.scene.add_box(
-                "/world/terrain/goal",
-                color=GOAL_RGB,
-                dimensions=(0.006, 0.006, 0.40),
-                position=(terrain.goal, Y_FRONT, top + 0.20),
-            ),  # fmt: skip
-            self.scene.add_label("/world/terrain/goal_label", "goal", position=(terrain.goal, Y_FRONT, top + 0.41)),
-        ]
+            self.scene.add_box("/world/terrain/goal", color=GOAL_RGB, dimensions=(0.006, 0.006, GOAL_POST_HEIGHT),
+                               position=post),
+            self.scene.add_label("/world/terrain/goal_label", "goal", position=(terrain.goal, GOAL_POST_Y,
+                                 goal_label_z(top)), anchor="bottom-center"),
+        ]  # fmt: skip
 
     @property
     def anchor(self) -> float:
