@@ -55,3 +55,21 @@ def test_contact_arrows_come_from_the_multibody_plant_only() -> None:
     assert all(abs(z) < 0.002 for (_, z), _ in arrows)  # at the soles, on the ground
     point_mass = simulate(Terrain.load(preset_path("flat")), WalkParams(max_time=0.5))
     assert contact_forces_at(point_mass.log, 0.2, model) == ()
+
+
+def test_every_chart_leaves_room_above_its_top_tick() -> None:
+    """Each chart of the Plots tab (the walk's and the full body's: ZMP, torques) has a top padding of at least
+    half a tick label's height (uPlot centres the label on the top tick; viser's default 0 cut it in half)."""
+    from meltran_viz.viz.dynamics_view import DynamicsPlots
+    from meltran_viz.viz.plots import Plots
+
+    import viser
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        plots, dynamics = Plots(server.gui), DynamicsPlots(server.gui, tuple(f"joint{k}" for k in range(6)))
+        charts = [v for v in (*vars(plots).values(), *vars(dynamics).values()) if isinstance(v, viser.GuiUplotHandle)]
+        assert len(charts) >= 6
+        assert all(c.padding is not None and c.padding[0] >= 7 for c in charts)  # [px] a 12 px label's half + 1
+    finally:
+        server.stop()

@@ -26,6 +26,8 @@ from .timeline import LogIndex
 MAX_POINTS = 400  # per chart: the series are decimated to about this many points
 _X_TIME: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
 _LEGEND: uplot.Legend = {"show": True, "live": False}  # series names and colours, no "--" until hovered
+# [px] top, right, bottom, left around each chart: viser's default top of 0 cut the top tick's label in half
+PADDING = (10, 24, 0, 0)
 _X_AXIS: uplot.Axis = {"space": 40}  # [px] between x ticks: several, even on a short range
 
 Columns = tuple[np.ndarray, ...]
@@ -99,7 +101,7 @@ class Plots:
             data = tuple(np.zeros(1) for _ in range(n))
             gui.add_html(f'<div class="meltran-plot-title" style="{_TITLE}">{title}</div>')  # clear of the icons
             kw.setdefault("axes", (_X_AXIS, {}))
-            return gui.add_uplot(data, series, scales=_X_TIME, legend=_LEGEND, aspect=1.7, **kw)  # type: ignore[arg-type]
+            return gui.add_uplot(data, series, scales=_X_TIME, legend=_LEGEND, aspect=1.7, padding=PADDING, **kw)  # type: ignore[arg-type]
 
         self.com = chart(
             "CoM x and x_ref [m]; foothold (jumps = exchanges)", 4,

@@ -175,6 +175,9 @@ class SceneView:
             q = shown.q  # the mark goes: the robot stands as logged again
         if q is not None:
             self.robot.show(q)
+        if isinstance(shown, Frame):  # a drawn tipping has no sensing: its beam would stand where the head was
+            drawn = fell is not None and q is not None and tuple(q) != tuple(shown.q)
+            self._draw_beam(None if drawn else shown)
         x, z = fell if fell is not None else (0.0, -10.0)
         d = 0.025  # [m] half size of the cross
         cross = _segments([((x - d, z - d), (x + d, z + d)), ((x - d, z + d), (x + d, z - d))], LINE_Y - 0.004)
@@ -234,6 +237,11 @@ class SceneView:
         else:
             handle.points, handle.colors = points, colors
 
+    def beam_shown(self) -> bool:
+        """Whether the sensor beam (or its no-echo stub) is drawn now (tests read it)."""
+        handle = self._lines.get("/world/sensor/beam")
+        return handle is not None and bool(np.all(handle.points[..., 2] > -9.0))
+
     def label_shown(self, name: str) -> str | None:
         """The text of the scene label ``name`` if it is shown, else None (labels are drawn in WebGL)."""
         handle = self._labels.get(name)
@@ -251,7 +259,11 @@ class SceneView:
         handle.position = (x, Y_FRONT - 0.01, z)
         handle.visible = visible
 
-    def _draw_beam(self, frame: Frame) -> None:
+    def _draw_beam(self, frame: Frame | None) -> None:
+        """The sensor beam of ``frame`` (gold to the ground it hit, a grey stub for no echo); None hides it."""
+        if frame is None:
+            self._line("/world/sensor/beam", _segments([], 0.0), BEAM_RGB, 0.003)
+            return
         o = frame.sensor_origin
         if frame.sensor_hit is not None:
             self._line("/world/sensor/beam", _segments([(o, frame.sensor_hit)], 0.0), BEAM_RGB, 0.003)

@@ -28,7 +28,8 @@ SHOTS = Path(__file__).resolve().parents[2] / "build" / "screenshots"  # not com
 
 def test_a_point_mass_fall_is_drawn_tipping_over_and_said_to_be_drawn(tab: Any, playground: Playground) -> None:
     """The pitch lesson falls: at its end the robot is drawn tipping over in many growing steps to the full
-    tilt (not a static pose), and the page says the tipping is drawn, not simulated."""
+    tilt (not a static pose), and the page says the tipping is drawn, not simulated; the sensor beam is not
+    left standing where the upright head was; back at the start it is drawn again."""
     session = session_of(tab, playground)
     tab.get_by_role("tab", name="Lessons").click()
     tab.get_by_role("button", name="Lesson 3:").click()
@@ -43,8 +44,12 @@ def test_a_point_mass_fall_is_drawn_tipping_over_and_said_to_be_drawn(tab: Any, 
     assert all(abs(b) > abs(a) for a, b in zip(tilts, tilts[1:], strict=False))
     assert abs(tilts[-1]) == FALL_TILT
     assert session.scene.label_shown("/world/fell/label") == f"✕ fell here ({DRAWN_NOTE})"  # drawn in WebGL
+    assert not session.scene.beam_shown()
     SHOTS.mkdir(parents=True, exist_ok=True)
     tab.screenshot(path=str(SHOTS / "fall_point_mass.png"))
+    button(tab, "Reset").click()
+    wait_status(tab, "s.t === '0.000'")
+    wait_until(lambda: session.scene.beam_shown(), what="the beam drawn again at the start")
 
 
 def scrub_to(tab: Any, session: Any, t: float) -> float:
