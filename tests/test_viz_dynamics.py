@@ -60,10 +60,10 @@ def test_contact_arrows_come_from_the_multibody_plant_only() -> None:
 def test_every_chart_leaves_room_above_its_top_tick() -> None:
     """Each chart of the Plots tab (the walk's and the full body's: ZMP, torques) has a top padding of at least
     half a tick label's height (uPlot centres the label on the top tick; viser's default 0 cut it in half)."""
+    import viser
+
     from meltran_viz.viz.dynamics_view import DynamicsPlots
     from meltran_viz.viz.plots import Plots
-
-    import viser
 
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:

@@ -38,4 +38,3 @@ def test_the_seed_arrives_as_typed(panel: TerrainPanel, typed: str, seed: float)
 def test_a_seed_that_is_no_number_is_nan(panel: TerrainPanel) -> None:
     """Text that is no number becomes NaN, which the session refuses with a message."""
     assert math.isnan(_typed(panel, "two").seed)
-
