@@ -80,3 +80,18 @@ def test_play_to_pauses_at_the_moment() -> None:
     assert (pb.t, pb.playing) == (1.0, False)
     pb.play_to(0.4)
     assert (pb.t, pb.playing) == (0.4, False)
+
+
+def test_at_each_transition_moment_the_readout_shows_the_new_pattern() -> None:
+    """Paused at a Fig 10 lesson moment "Foothold k: A → B", the frame the status readout shows (LogIndex.frame)
+    is of foothold k's support phase, with pattern B (not still A, the phase before the landing)."""
+    from meltran_viz.viz.timeline import LogIndex
+
+    moments, result = _moments("fig10")
+    index = LogIndex(result.log)
+    index.sync()
+    for m in moments[:-1]:
+        k = int(m.text.split(":")[0].removeprefix("Foothold "))
+        frame = index.frame(m.t)
+        assert frame is not None and frame.phase == k, m.text
+        assert frame.pattern == result.log.footholds[k].pattern, m.text

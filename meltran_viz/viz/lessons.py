@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ..log import WalkLog
+from ..log import Foothold, WalkLog
 from ..params import WalkParams
 
 
@@ -50,6 +50,12 @@ class Lesson:
         return WalkParams().replace(**self.params)
 
 
+def _landed(log: WalkLog, f: Foothold) -> float:
+    """[s] the first logged frame of the support phase that foothold ``f`` begins: paused there, the status
+    readout and Fig 10 show f's pattern (the frame at the landing instant still belongs to the phase before)."""
+    return next((fr.t for fr in log.frames if fr.phase >= f.index and fr.t >= f.t), f.t)
+
+
 def _end(e: Ending, text: str) -> Moment:
     return Moment(e.t, f"The walk ends: {e.outcome} — {e.reason}. {text}")
 
@@ -71,7 +77,7 @@ def _stepping(log: WalkLog, e: Ending) -> list[Moment]:
             )))  # fmt: skip
     raised = next((f for f in log.footholds if f.z > 0.005), None)
     if raised is not None:
-        out.append(Moment(raised.t, (
+        out.append(Moment(_landed(log, raised), (
             f"Foothold {raised.index} lands on the raised tread at x = {raised.x:.3f} m, z = {100 * raised.z:.1f} cm: "
             "the stepping gait made it reachable."
         )))  # fmt: skip
@@ -147,7 +153,7 @@ def _transitions(log: WalkLog, e: Ending) -> list[Moment]:
             continue
         seen.add(pair)
         backward = " Backward motion: the CoM moves against the walking direction here." if pair[1] == "III" else ""
-        out.append(Moment(f.t, f"Foothold {f.index}: {_FIG10[pair]} (Fig 10, Table 1).{backward}"))
+        out.append(Moment(_landed(log, f), f"Foothold {f.index}: {_FIG10[pair]} (Fig 10, Table 1).{backward}"))
     missing = [_FIG10[p].split(":")[0] for p in (("III", "IV"), ("IV", "IV"), ("IV", "I")) if p not in seen]
     note = ""
     if missing:
