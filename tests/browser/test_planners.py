@@ -14,7 +14,8 @@ COMPARE = "#meltran-compare"
 
 def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:
     """Compare walks paper and longest_step on the same stairs: both outcomes and foothold counts are shown,
-    side by side, and they differ (longest_step takes fewer footholds); the tab stays live."""
+    side by side, and they differ (longest_step takes fewer footholds); the table fits the panel at 1280x800
+    (no column cut off: the times are shown); the tab stays live."""
     tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
     tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
     tab.wait_for_selector(f"{COMPARE}[data-state='done']", timeout=TIMEOUT)
@@ -24,6 +25,8 @@ def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:
     assert int(data["footholdsB"]) < int(data["footholdsA"])
     text = tab.locator(COMPARE).inner_text()
     assert "paper" in text and "longest_step" in text and "reached the goal" in text
+    assert "wall" in text and "CPU" in text
+    assert tab.eval_on_selector(COMPARE, "e => e.scrollWidth <= e.clientWidth + 1")  # nothing overflows it
     tab.screenshot(path=str(tmp_path / "compare.png"))
     tab.get_by_role("button", name="Walk", exact=True).click(no_wait_after=True)
     tab.wait_for_function(f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT)
