@@ -32,7 +32,7 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_MODULES = "map_batch,map_parts,ground_map,map_points,map_cover,step_judge,hole_rule,noise_gauge"
+DEFAULT_MODULES = "map_batch,ground_map,map_points,map_cover,step_judge,hole_rule,noise_gauge"
 _WALK = r"""
 import gc, sys, time
 sys.path.insert(0, {bench!r})
@@ -76,7 +76,8 @@ def _variant(name: str, modules: list[str], into: Path) -> str:
     done = subprocess.run(cmd, cwd=into, capture_output=True, text=True)
     if done.returncode != 0:
         lines = (done.stdout + done.stderr).strip().splitlines()
-        return lines[-1] if lines else f"exit {done.returncode}"
+        errors = [line for line in lines if ": error:" in line or "Error" in line]
+        return (errors or lines or [f"exit {done.returncode}"])[-1]
     return ""
 
 
