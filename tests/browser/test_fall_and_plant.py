@@ -26,17 +26,22 @@ from tests.browser.test_app import (
 SHOTS = Path(__file__).resolve().parents[2] / "build" / "screenshots"  # not committed (.gitignore: build/)
 
 
+def _lesson_to_its_end(tab: Any, n: int) -> None:
+    """Open Lesson n and press Next through each of its moments, waiting for each (to its last)."""
+    tab.get_by_role("tab", name="Lessons").click()
+    tab.get_by_role("button", name=f"Lesson {n}:").click()
+    total = int(wait_lesson(tab, 1)["of"])
+    for k in range(2, total + 1):
+        button(tab, "Next").click()
+        wait_lesson(tab, k)
+
+
 def test_a_point_mass_fall_is_drawn_tipping_over_and_said_to_be_drawn(tab: Any, playground: Playground) -> None:
     """The pitch lesson falls: at its end the robot is drawn tipping over in many growing steps to the full
     tilt (not a static pose), and the page says the tipping is drawn, not simulated; the sensor beam is not
     left standing where the upright head was; back at the start it is drawn again."""
     session = session_of(tab, playground)
-    tab.get_by_role("tab", name="Lessons").click()
-    tab.get_by_role("button", name="Lesson 3:").click()
-    total = int(wait_lesson(tab, 1)["of"])
-    for k in range(2, total + 1):
-        button(tab, "Next").click()
-        wait_lesson(tab, k)
+    _lesson_to_its_end(tab, 3)
     wait_status(tab, "s.outcome === 'fell'")
     wait_until(lambda: session.fall.elapsed >= FALL_DRAW, what="the drawn fall to end")
     tilts = list(session.fall.tilts)  # read once, after the drawing ended
@@ -73,12 +78,7 @@ def test_scrubbing_a_point_mass_fall_shows_the_tipping_of_the_playhead(tab: Any,
     the fall shows the robot part-tipped (the tilt of that playhead), scrubbing before the fall shows no fall,
     and scrubbing back to the end shows the full tilt at once (the drawing does not start again)."""
     session = session_of(tab, playground)
-    tab.get_by_role("tab", name="Lessons").click()
-    tab.get_by_role("button", name="Lesson 3:").click()
-    total = int(wait_lesson(tab, 1)["of"])
-    for k in range(2, total + 1):
-        button(tab, "Next").click()
-        wait_lesson(tab, k)
+    _lesson_to_its_end(tab, 3)
     w = session.runner.walker
     end = session.runner.play_end
     assert w.outcome == "fell" and end == w.t + FALL_DRAW
