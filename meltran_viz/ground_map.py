@@ -53,13 +53,13 @@ from __future__ import annotations
 import math
 import statistics
 from bisect import bisect_left, bisect_right
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 from . import map_batch
 from .errors import ParameterError
 from .ground_profile import ProfileSample, SensedProfile
-from .hole_rule import SURE_GAP, HoleRule
+from .hole_rule import HoleRule
 from .intervals import IntervalSet, merge_sorted
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
@@ -73,6 +73,7 @@ from .map_equations import (
     step_indicator,
 )
 from .map_points import KEEP, SortedPoints
+from .map_reads import MapReads
 from .noise_gauge import PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 from .step_judge import StepJudge
 
@@ -88,10 +89,9 @@ __all__ = [
 ]
 
 SIDE_WINDOW = 0.05  # [m] how far behind a re-bridged gap its heights are taken (``GroundMap._sides_differ``)
-HEIGHT_WINDOW = 0.012  # [m] half width of the neighbourhood height_at takes the median over (8 samples)
 
 
-class GroundMap:
+class GroundMap(MapReads):
     """The ground-profile map (§5.1) and the landing-area map M (§5.2) of one walk.
 
     ``d`` [m] is the half width of eq (12); ``step_threshold`` [m] the bound on
@@ -154,22 +154,6 @@ class GroundMap:
     def __deepcopy__(self, memo: dict[int, Any]) -> GroundMap:
         """A copy (the browser's checkpoints), O(1) in the length of the walk (``map_copy.copy_map``)."""
         return copy_map(self, memo)
-
-    @property
-    def reach(self) -> float:
-        """How far [m] from the newest reading M, the scanned and the inhibited ground may change."""
-        wide = WIDE_HALF * max(self.max_gap, SURE_GAP)  # the wide window proposes this far behind the newest echo
-        return self._steps.reach(self.max_gap) + wide + self._r + PAD
-
-    @property
-    def proposals(self) -> int:
-        """How many steps eq (11) (or the wide window) has proposed so far [-]."""
-        return self._steps.proposed
-
-    @property
-    def version(self) -> int:
-        """A counter that grows whenever M (or the scanned or inhibited ground) may have changed."""
-        return self._scanned.changes + self._inhibited.changes + self._steps.changes
 
     def add_reading(
         self,
@@ -384,12 +368,6 @@ class GroundMap:
         if splice(self._m, lo, hi, fresh):
             self.landing_changes += 1
 
-    def profile_between(self, lo: float, hi: float) -> tuple[list[float], list[float]]:
-        """The sensed points with lo <= x <= hi [m], sorted by x (equal x in the order they were sensed): (x, z)."""
-        xs, zs = self._points.read(lo - PAD)
-        i, j = bisect_left(xs, lo), bisect_right(xs, hi)
-        return xs[i:j], zs[i:j]
-
     def judged_points(self) -> tuple[list[float], list[float]]:
         """The sensed points (x, z) [m] sorted by x the step judge reads: every point within ``StepJudge.reach``
         of a proposal (its windows) and on (the lists change with the map: read them, do not keep them)."""
@@ -405,29 +383,6 @@ class GroundMap:
             upto = min(upto, min(pending)[0] - self._steps.reach(0.0) - KEEP)
         return upto
 
-    def landing_tail(self, lo: float) -> tuple[int, int, tuple[tuple[float, float], ...]]:
-        """(number of intervals of M, index k of the first reaching x >= lo [m], M's intervals from k on)."""
-        m = self._m
-        k = 0 if lo == -math.inf else bisect_left(m, (lo,))  # the first starting at or after lo, or the one before
-        if k > 0 and m[k - 1][1] >= lo:
-            k -= 1
-        return len(m), k, tuple(m[k:])
-
-    def scanned_tail(self, lo: float) -> tuple[int, tuple[tuple[float, float], ...]]:
-        """(index k of the first scanned interval reaching x >= lo [m], the scanned intervals from k on)."""
-        return self._scanned.tail(lo)
-
-    def _cached(self, name: str, changes: int, build: Callable[[], IntervalSet]) -> IntervalSet:
-        hit = self._cache.get(name)
-        if hit is None or hit[0] != changes:
-            hit = (changes, build())
-            self._cache[name] = hit
-        return hit[1]
-
-    def scanned(self) -> IntervalSet:
-        """The ground the sensor has covered, plus the known starting tread [m]."""
-        return self._cached("scanned", self._scanned.changes, self._scanned.to_set)
-
     def inhibited(self) -> IntervalSet:
         """The landing-inhibited areas of eq (12), widened by the margin [m] (open intervals, stored closed).
 
@@ -439,32 +394,3 @@ class GroundMap:
     def _all_bands(self) -> IntervalSet:
         """``_bands`` over the whole axis; without proposals the confirmed areas as they are (O(n) in C)."""
         return self._bands(-math.inf, math.inf) if self._steps.pending else self._inhibited.to_set()
-
-    def landing_area_map(self) -> IntervalSet:
-        """M (§5.2): the scanned ground eroded by d + margin, minus the inhibited areas [m].
-
-        Eroding keeps a foot wholly on seen ground: ditch edges, gaps wider
-        than max_gap and the scan frontier are kept d + margin away like steps.
-        Unscanned ground is never landable. Equal to
-        ``scanned().erode(d + margin) - inhibited()``, maintained locally.
-        """
-        return self._cached("landing", self.version, lambda: IntervalSet._normalised(tuple(self._m)))
-
-    def relaxed_landing_area_map(self) -> IntervalSet:
-        """M without the margin or unconfirmed steps: scanned ground eroded by d, minus eq (12) itself [m].
-
-        Only for a last step when M leaves no foothold (built in full, O(n)).
-        """
-        bands = IntervalSet(inhibited_band(lo, hi, self.d) for lo, hi in self.detections)
-        return self.scanned().erode(self.d) - bands
-
-    def height_at(self, x: float) -> float | None:
-        """The sensed height [m] at x [m], for dead reckoning of footholds (eqs 9-10); None if unscanned.
-
-        The median of the profile within +-12 mm of x (M keeps d + margin from steps, so
-        a foothold's window holds one tread); else the known tread's
-        height if x lies on it; else the nearest sample within d.
-        """
-        if not self._scanned.contains(x):
-            return None
-        return self._points.height_near(x, HEIGHT_WINDOW, self.known, self.d)
