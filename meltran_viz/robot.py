@@ -1,5 +1,6 @@
 """The Pinocchio model of Meltran II (§3): loading, frames, FK, CoM, sensor head pose; with the leg IK
-(``leg_ik.LegIK``) and the dynamics quantities (``robot_dynamics.RigidDynamics``) as parts of ``MeltranModel``.
+(``leg_ik.LegIK``, its reach bounds ``leg_bounds.LegBounds``) and the dynamics quantities
+(``robot_dynamics.RigidDynamics``) as parts of ``MeltranModel``.
 
 Every length and mass comes from ``static/meltran2/meltran2.urdf``; nothing here
 repeats a number of the robot. The base is a composite PX-PZ-RY joint (side view
@@ -25,7 +26,8 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import ModelError
-from .leg_ik import _LEG_JOINTS, _TOL, LEGS, Leg, LegIK
+from .leg_bounds import LegBounds
+from .leg_ik import _LEG_JOINTS, _TOL, LEGS, Leg
 from .resources import urdf_path
 from .robot_dynamics import RigidDynamics
 
@@ -53,7 +55,7 @@ def _xz(v: np.ndarray) -> tuple[float, float]:
     return float(v[0]), float(v[2])
 
 
-class MeltranModel(LegIK, RigidDynamics):
+class MeltranModel(LegBounds, RigidDynamics):
     """Meltran II: 6-DoF planar biped on a PX-PZ-RY base, loaded from the URDF.
 
     IK convention: the knee bends forward (the knee point ahead of the hip-ankle
