@@ -60,7 +60,7 @@ from . import map_batch
 from .errors import ParameterError
 from .ground_profile import ProfileSample, SensedProfile
 from .hole_rule import HoleRule
-from .intervals import IntervalSet, merge_sorted
+from .intervals import IntervalSet, merge_sorted, subtract
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
 from .map_cover import PAD, Cover, splice
@@ -347,13 +347,16 @@ class GroundMap(MapReads):
 
     def _bands(self, lo: float, hi: float) -> IntervalSet:
         """The inhibited areas, confirmed and proposed, that meet [lo, hi] [m]."""
+        return IntervalSet._normalised(tuple(self._bands_near(lo, hi)))
+
+    def _bands_near(self, lo: float, hi: float) -> Sequence[tuple[float, float]]:
+        """``_bands`` as plain intervals [m], sorted and merged (what the local refresh of M subtracts)."""
         r = self._r
-        areas = (inhibited_band(a, b, r) for a, b in self._steps.pending)
-        pending = [(a, b) for a, b in areas if a <= hi and b >= lo]
+        pending = [(a - r, b + r) for a, b in self._steps.pending if a - r <= hi and b + r >= lo]  # inhibited_band
         confirmed = self._inhibited.overlapping(lo, hi)  # sorted, disjoint and apart already (``Cover``)
         if not pending:
-            return IntervalSet._normalised(tuple(confirmed))
-        return IntervalSet._normalised(merge_sorted(sorted(confirmed + pending)))  # as IntervalSet(...): floats
+            return confirmed
+        return merge_sorted(sorted(confirmed + pending))  # as IntervalSet(...) would: floats
 
     def _refresh(self, lo: float, hi: float) -> None:
         """Recompute M on [lo, hi] [m] (padded) after the scanned or inhibited ground changed inside it."""
@@ -363,9 +366,11 @@ class GroundMap(MapReads):
             a, b = max(a + r, lo), min(b - r, hi)
             if a <= b:
                 eroded.append((a, b))
-        bands = self._bands(lo, hi) if self._inhibited.meets(lo, hi) or self._steps.pending else None
-        fresh = tuple(eroded) if bands is None else (IntervalSet._normalised(tuple(eroded)) - bands).intervals
-        if splice(self._m, lo, hi, fresh):
+        if self._steps.pending or self._inhibited.meets(lo, hi):
+            bands = self._bands_near(lo, hi)
+            if bands:
+                eroded = subtract(eroded, bands)  # ``IntervalSet.difference`` on the lists
+        if splice(self._m, lo, hi, eroded):
             self.landing_changes += 1
 
     def judged_points(self) -> tuple[list[float], list[float]]:
@@ -392,5 +397,11 @@ class GroundMap(MapReads):
         return self._cached("inhibited", changes, self._all_bands)
 
     def _all_bands(self) -> IntervalSet:
-        """``_bands`` over the whole axis; without proposals the confirmed areas as they are (O(n) in C)."""
-        return self._bands(-math.inf, math.inf) if self._steps.pending else self._inhibited.to_set()
+        """``_bands`` over the whole axis; without proposals the confirmed areas as they are (O(n) in C). The
+        confirmed areas ending before every proposal's band are apart from all the rest: merged, they stay."""
+        if not self._steps.pending:
+            return self._inhibited.to_set()
+        r = self._r
+        pending = sorted([(a - r, b + r) for a, b in self._steps.pending])  # inhibited_band
+        head, tail = self._inhibited.split(pending[0][0])
+        return IntervalSet._normalised(head + merge_sorted(sorted(tail + pending)))

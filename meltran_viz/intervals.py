@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 
 from .errors import ParameterError
 
@@ -35,6 +35,27 @@ def merge_sorted(intervals: list[Interval]) -> tuple[Interval, ...]:
         else:
             out.append((a, b))
     return tuple(out)
+
+
+def subtract(pieces: Sequence[Interval], cuts: Sequence[Interval]) -> list[Interval]:
+    """``IntervalSet.difference`` on plain sorted disjoint intervals: ``pieces`` minus the interiors of ``cuts``."""
+    out: list[Interval] = []
+    j0 = 0
+    for c, e in pieces:
+        while j0 < len(cuts) and cuts[j0][1] <= c:
+            j0 += 1
+        lo = c
+        j = j0
+        while j < len(cuts) and cuts[j][0] < e and lo <= e:
+            a, b = cuts[j]
+            if a < b:
+                if a >= lo:
+                    out.append((lo, a))
+                lo = max(lo, b)
+            j += 1
+        if lo <= e:
+            out.append((lo, e))
+    return out
 
 
 class IntervalSet:
@@ -149,24 +170,7 @@ class IntervalSet:
         [c, e]), so the ends a and b remain: the landing-inhibited area of eq (12),
         ``x_p - d < x < x_p + d``, is open. Removing a single point removes nothing.
         """
-        out: list[Interval] = []
-        cuts = other._intervals
-        j0 = 0
-        for c, e in self._intervals:
-            while j0 < len(cuts) and cuts[j0][1] <= c:
-                j0 += 1
-            lo = c
-            j = j0
-            while j < len(cuts) and cuts[j][0] < e and lo <= e:
-                a, b = cuts[j]
-                if a < b:
-                    if a >= lo:
-                        out.append((lo, a))
-                    lo = max(lo, b)
-                j += 1
-            if lo <= e:
-                out.append((lo, e))
-        return IntervalSet._normalised(tuple(out))
+        return IntervalSet._normalised(tuple(subtract(self._intervals, other._intervals)))
 
     __or__ = union
     __and__ = intersection

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left, bisect_right
+from collections.abc import Sequence
 from typing import Any
 
 from .intervals import Interval, IntervalSet
@@ -106,6 +107,11 @@ class Cover:
         i = bisect_right(self._a, lo) - 1
         return i >= 0 and hi <= self._b[i]
 
+    def split(self, x: float) -> tuple[tuple[Interval, ...], list[Interval]]:
+        """(the intervals ending before x, the rest), in order; the first part made in C (O(n) without a loop)."""
+        k = bisect_left(self._b, x)
+        return tuple(zip(self._a[:k], self._b[:k], strict=True)), list(zip(self._a[k:], self._b[k:], strict=True))
+
     def last(self) -> Interval | None:
         """The last interval of the union (the largest x), or None if empty."""
         return (self._a[-1], self._b[-1]) if self._a else None
@@ -115,21 +121,15 @@ class Cover:
         return IntervalSet._normalised(tuple(zip(self._a, self._b, strict=True)))
 
 
-def _start(interval: Interval) -> float:
-    return interval[0]
-
-
-def _end(interval: Interval) -> float:
-    return interval[1]
-
-
-def splice(m: list[Interval], lo: float, hi: float, fresh: tuple[Interval, ...]) -> bool:
+def splice(m: list[Interval], lo: float, hi: float, fresh: Sequence[Interval]) -> bool:
     """Replace the part of the sorted disjoint intervals ``m`` on [lo, hi] [m] by ``fresh`` (inside [lo, hi]).
 
     ``m`` must not change at lo and hi themselves: the pieces cut there join again. True if ``m`` changed.
     """
-    i = bisect_left(m, lo, key=_end)
-    j = bisect_right(m, hi, key=_start)
+    i = bisect_left(m, (lo,))  # the first interval starting at or after lo, or the one before if it reaches lo
+    if i > 0 and m[i - 1][1] >= lo:
+        i -= 1
+    j = bisect_right(m, (hi, math.inf))  # the first starting after hi (tuples compare in C: no key calls)
     pieces = list(fresh)
     if i < j:
         if m[i][0] < lo:
