@@ -24,7 +24,7 @@ class NoiseGauge:
     it stay at their noise-free values.
     """
 
-    __slots__ = ("_diffs", "_new", "_sigma", "_cut", "_over", "floor")
+    __slots__ = ("_diffs", "_new", "_sigma", "_cut", "_over", "_over_new", "floor")
 
     def __init__(self, floor: float | None = None) -> None:
         self._diffs: list[float] = []  # [m] |differences|: the last re-estimate's NOISE_SAMPLES, then the newer
@@ -32,6 +32,7 @@ class NoiseGauge:
         self._sigma: float | None = 0.0  # [m] sigma; None: re-estimated, its median not taken yet (``sigma``)
         self._cut = math.inf if floor is None else _quiet_cut(floor)  # [m] see ``quiet``
         self._over = 0  # [-] kept differences over ``_cut``
+        self._over_new = 0  # [-] those of them among the ``_new`` newest (after the last re-estimate's window)
         self.floor = floor  # [m] the eq (11) level ``quiet`` is asked about (PROPOSE_LEVEL of its threshold)
 
     @property
@@ -50,9 +51,10 @@ class NoiseGauge:
         kept.append(v)
         if v > self._cut:
             self._over += 1
+            self._over_new += 1
         self._new += 1
         if self._new >= NOISE_EVERY:
-            self._new, self._sigma = 0, None
+            self._new, self._sigma, self._over_new = 0, None, 0
         drop = len(kept) - NOISE_SAMPLES - self._new
         if drop > 0:
             self._drop(drop)
@@ -66,13 +68,16 @@ class NoiseGauge:
         kept, cut = self._diffs, self._cut
         fresh = list(map(abs, diffs))
         kept.extend(fresh)
-        if cut != math.inf:
-            self._over += len([v for v in fresh if v > cut])
+        over = len([v for v in fresh if v > cut]) if cut != math.inf else 0
+        self._over += over
         total = self._new + len(diffs)
         if total >= NOISE_EVERY:  # one re-estimate or more: the last one's differences are what sigma reads
             self._new, self._sigma = total % NOISE_EVERY, None
+            newest = fresh[len(fresh) - self._new :] if over else ()  # (_new < len(fresh) here)
+            self._over_new = len([v for v in newest if v > cut])
         else:
             self._new = total
+            self._over_new += over
         drop = len(kept) - NOISE_SAMPLES - self._new
         if drop > 0:
             self._drop(drop)
@@ -91,7 +96,7 @@ class NoiseGauge:
         if self._sigma is None and floor == self.floor:
             end = len(self._diffs) - self._new
             n = min(end, NOISE_SAMPLES)
-            over = self._over - len([v for v in self._diffs[end:] if v > self._cut])
+            over = self._over - self._over_new
             if over <= n - 1 - n // 2:  # the middle value(s) at or under the cut: sigma raises nothing
                 return True
             if over >= n - n // 2 + (1 - n % 2):  # the middle value(s) over it
@@ -102,7 +107,7 @@ class NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
         twin = NoiseGauge.__new__(NoiseGauge)
         twin._diffs, twin._new, twin._sigma = list(self._diffs), self._new, self._sigma
-        twin._cut, twin._over, twin.floor = self._cut, self._over, self.floor
+        twin._cut, twin._over, twin._over_new, twin.floor = self._cut, self._over, self._over_new, self.floor
         twin.add_many(diffs)
         return twin
 
