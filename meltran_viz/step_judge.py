@@ -208,14 +208,7 @@ class StepJudge:
         splits = range(max(i0 + k, bisect_left(xs, lo_x)), min(i1 - k, bisect_right(xs, hi_x) - 1) + 1)
         if len(splits) < 3:
             return False
-        sums = [0.0, *accumulate(zs[i0:i1])]  # prefix sums: every split's means in O(1)
-        centre = 0.5 * (lo + hi)
-
-        def score(j: int) -> tuple[float, float]:
-            before, after = sums[j - i0] - sums[j - i0 - k], sums[j - i0 + k] - sums[j - i0]
-            return (-abs(after - before) / k, abs(0.5 * (xs[j - 1] + xs[j]) - centre))
-
-        j = min(splits, key=score)
+        j, jumps = _best_split(xs, zs, i0, splits, 0.5 * (lo + hi))
         if j == splits[-1] and splits[-1] == i1 - k < bisect_right(xs, hi_x) - 1 and x <= hi + CONFIRM_WINDOW:
             return False  # the heights ahead end there, not the relocation: wait while the sensor brings more
         if j in (splits[0], splits[-1]):
@@ -232,8 +225,8 @@ class StepJudge:
         if self._one_tread(lo, hi, w, j, xs, zs):
             return None
         tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
-        best = -score(j)[0]
-        near = [i for i in splits if -score(i)[0] >= best - tol]  # splits the noise cannot tell from the best
+        best = jumps[j - splits[0]]
+        near = [i for i, v in zip(splits, jumps, strict=True) if v >= best - tol]  # the noise cannot tell these
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
 
@@ -372,7 +365,26 @@ class StepJudge:
         return None if abs(_trimmed_mean(after) - self.known[1]) <= self.level else (lo, hi)
 
 
+def _best_split(xs: list[float], zs: list[float], i0: int, splits: range, centre: float) -> tuple[int, list[float]]:
+    """(the split j of ``splits`` whose ``CONFIRM_SAMPLES`` heights [m] either side have the means farthest
+    apart, the nearest to ``centre`` [m] of equal ones (the first of those); every split's difference of
+    means [m], in order). The heights are zs[i0:], at xs [m]: one prefix sum, each split's means in O(1)."""
+    k = CONFIRM_SAMPLES
+    sums = [0.0, *accumulate(zs[i0 : splits[-1] + k])]
+    jumps = [
+        abs((sums[t + k] - sums[t]) - (sums[t] - sums[t - k])) / k for t in range(splits[0] - i0, splits[-1] - i0 + 1)
+    ]
+    top = max(jumps)
+    ties = [splits[t] for t, v in enumerate(jumps) if v == top]
+    if len(ties) == 1:
+        return ties[0], jumps
+    return min(ties, key=lambda j: abs(0.5 * (xs[j - 1] + xs[j]) - centre)), jumps
+
+
 def _trimmed_mean(values: list[float]) -> float:
-    """The mean [m] without the lowest and the highest value (one outlier moves it little)."""
+    """The mean [m] without the lowest and the highest value (one outlier moves it little); ``fmean``'s
+    arithmetic (fsum over the count) without its call."""
     ordered = sorted(values)
-    return statistics.fmean(ordered[1:-1])
+    if len(ordered) < 3:
+        return statistics.fmean(ordered[1:-1])  # (raises: no heights left)
+    return math.fsum(ordered[1:-1]) / (len(ordered) - 2)
