@@ -190,13 +190,7 @@ class GroundMap(MapReads):
         bridged = bool(cx) and self._holes.echo(x, cx[-1])
         self._steps.dropout = self._holes.rate()
         if bridged:
-            a, b = min(x, cx[-1]), max(x, cx[-1])
-            fresh = (not self._scanned.contains(a), not self._scanned.contains(b))
-            frontier = self._scanned.last()
-            if self._scanned.add(a, b):
-                self._grown(a, b, frontier)
-                if self._holes.open:
-                    self._rebridge(a, b, fresh)
+            self._scan(min(x, cx[-1]), max(x, cx[-1]))
         else:
             cx.clear()
             cz.clear()
@@ -221,14 +215,39 @@ class GroundMap(MapReads):
         if self._steps.pending:  # the judge reads the noise measured now (set here only: runs leave it)
             self._steps.sigma = self.noise.sigma
         for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
-            if found is not None and found not in self._found:
-                self._found.add(found)
-                self.detections.append(found)
-                band = inhibited_band(*found, self._r)
-                if self._inhibited.add(*band):
-                    self._refresh(*band)
-            self._refresh(*inhibited_band(lo, hi, self._r))  # the judged proposal's band
+            self._judged(inhibited_band(lo, hi, self._r), found)
         return sample
+
+    def _scan(self, a: float, b: float) -> None:
+        """[a, b] [m] joins the scanned ground (two consecutive echoes); M follows (``_grown``), and a gap it
+        closed in on is bridged (``_rebridge``) unless it only carried the last interval's end forward (most
+        echoes): then no gap is left for ``_rebridge`` to find, behind it or ahead."""
+        scanned = self._scanned
+        frontier = scanned.last()
+        if frontier is not None and frontier[0] <= a <= frontier[1] < b:
+            scanned.add(a, b)
+            self._grown(a, b, frontier)
+            return
+        fresh = (not scanned.contains(a), not scanned.contains(b))
+        if scanned.add(a, b):
+            self._grown(a, b, frontier)
+            if self._holes.open:
+                self._rebridge(a, b, fresh)
+
+    def _judged(self, band: tuple[float, float], found: tuple[float, float] | None) -> None:
+        """M after the judge decided on a proposal whose band was ``band`` [m]: the step ``found`` (its bracket
+        [m]; None: no step) confirmed, its band inhibited; one refresh where the two bands overlap (M is a
+        function of the map's state: refreshed once over both or once each, it is the same)."""
+        if found is not None and found not in self._found:
+            self._found.add(found)
+            self.detections.append(found)
+            confirmed = inhibited_band(*found, self._r)
+            if self._inhibited.add(*confirmed):
+                if confirmed[0] <= band[1] and band[0] <= confirmed[1]:
+                    band = (min(band[0], confirmed[0]), max(band[1], confirmed[1]))
+                else:
+                    self._refresh(*confirmed)
+        self._refresh(*band)
 
     def _grown(self, a: float, b: float, frontier: tuple[float, float] | None) -> None:
         """Update M after [a, b] [m] joined the scanned ground, ``frontier`` its last interval before: where
