@@ -213,7 +213,7 @@ class GroundMap(MapReads):
             if not self._inhibited.covers(*band) and self._steps.propose(lo, hi):
                 self._refresh(*band)
         if self._steps.pending:  # the judge reads the noise measured now (set here only: runs leave it)
-            self._steps.sigma = self.noise.sigma
+            self._steps.measured(self.noise.later())  # (its median taken only if the judge reads it)
         for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
             self._judged(inhibited_band(lo, hi, self._r), found)
         return sample

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 from .map_cover import PAD
 from .map_equations import inhibited_band, jump_bracket, step_indicator_of
-from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
+from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, LazySigma, NoiseGauge
 
 if TYPE_CHECKING:
     from .ground_map import GroundMap
@@ -217,10 +217,11 @@ class _Judged:
         if self.patience:
             self.patience -= 1
             return True
-        return self.waits(j, noise.sigma)
+        return self.waits(j, noise.later())
 
-    def waits(self, j: int, sigma: float) -> bool:
-        """True if the judge decides nothing after readings i..j (j the newest), the noise then ``sigma`` [m]."""
+    def waits(self, j: int, sigma: float | LazySigma) -> bool:
+        """True if the judge decides nothing after readings i..j (j the newest), the noise then ``sigma`` [m]
+        (``NoiseGauge.later``: its median taken only if the judge reads it)."""
         gm = self.gm
         if self.vx is None:
             cut = min(gm._steps.pending)[0] - gm._steps.reach(0.0) - PAD

@@ -24,12 +24,13 @@ class NoiseGauge:
     it stay at their noise-free values.
     """
 
-    __slots__ = ("_diffs", "_new", "_sigma", "_cut", "_over", "_over_new", "floor")
+    __slots__ = ("_diffs", "_new", "_sigma", "_lazy", "_cut", "_over", "_over_new", "floor")
 
     def __init__(self, floor: float | None = None) -> None:
         self._diffs: list[float] = []  # [m] |differences|: the last re-estimate's NOISE_SAMPLES, then the newer
         self._new = 0  # [-] differences since the last re-estimate
         self._sigma: float | None = 0.0  # [m] sigma; None: re-estimated, its median not taken yet (``sigma``)
+        self._lazy: LazySigma | None = None  # the re-estimate's sigma handed out before it was read (``later``)
         self._cut = math.inf if floor is None else _quiet_cut(floor)  # [m] see ``quiet``
         self._over = 0  # [-] kept differences over ``_cut``
         self._over_new = 0  # [-] those of them among the ``_new`` newest (after the last re-estimate's window)
@@ -40,10 +41,22 @@ class NoiseGauge:
         """[m] the estimated standard deviation of one height, as of the last re-estimate (0 before the first):
         the median taken when first read, on the differences the re-estimate had (nobody reads most)."""
         if self._sigma is None:
-            end = len(self._diffs) - self._new
-            window = self._diffs[max(end - NOISE_SAMPLES, 0) : end]
-            self._sigma = statistics.median(window) / (0.6745 * math.sqrt(2.0))
+            lazy = self._lazy
+            self._sigma = lazy.value() if lazy is not None else _sigma_of(self._window())
         return self._sigma
+
+    def later(self) -> float | LazySigma:
+        """``sigma`` as of now, its median taken only if it is read (``LazySigma``; the step judge's)."""
+        if self._sigma is not None:
+            return self._sigma
+        if self._lazy is None:
+            self._lazy = LazySigma(self._window())
+        return self._lazy
+
+    def _window(self) -> list[float]:
+        """The |differences| [m] the last re-estimate had (a copy)."""
+        end = len(self._diffs) - self._new
+        return self._diffs[max(end - NOISE_SAMPLES, 0) : end]
 
     def add(self, diff: float) -> None:
         """One height difference [m] of two consecutive echoes."""
@@ -54,7 +67,7 @@ class NoiseGauge:
             self._over_new += 1
         self._new += 1
         if self._new >= NOISE_EVERY:
-            self._new, self._sigma, self._over_new = 0, None, 0
+            self._new, self._sigma, self._lazy, self._over_new = 0, None, None, 0
         drop = len(kept) - NOISE_SAMPLES - self._new
         if drop > 0:
             self._drop(drop)
@@ -72,7 +85,7 @@ class NoiseGauge:
         self._over += over
         total = self._new + len(diffs)
         if total >= NOISE_EVERY:  # one re-estimate or more: the last one's differences are what sigma reads
-            self._new, self._sigma = total % NOISE_EVERY, None
+            self._new, self._sigma, self._lazy = total % NOISE_EVERY, None, None
             newest = fresh[len(fresh) - self._new :] if over else ()  # (_new < len(fresh) here)
             self._over_new = len([v for v in newest if v > cut])
         else:
@@ -106,7 +119,7 @@ class NoiseGauge:
     def peek(self, diffs: list[float]) -> NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
         twin = NoiseGauge.__new__(NoiseGauge)
-        twin._diffs, twin._new, twin._sigma = list(self._diffs), self._new, self._sigma
+        twin._diffs, twin._new, twin._sigma, twin._lazy = list(self._diffs), self._new, self._sigma, self._lazy
         twin._cut, twin._over, twin._over_new, twin.floor = self._cut, self._over, self._over_new, self.floor
         twin.add_many(diffs)
         return twin
@@ -127,6 +140,40 @@ class NoiseGauge:
     def wide_level(self) -> float:
         """The difference [m] of the wide window's two means above which it proposes (2.5 of its sigmas)."""
         return WIDE_SIGMAS * self.sigma * math.sqrt(2.0 / WIDE_HALF)
+
+
+class LazySigma:
+    """A re-estimate's sigma [m] (``NoiseGauge.sigma``) whose median is taken when first read, on a copy of
+    the differences it had; whether it is above 0 is mostly told by counting the zero ones (``positive``)."""
+
+    __slots__ = ("_window", "_value")
+
+    def __init__(self, window: list[float]) -> None:
+        self._window = window  # [m] |differences of consecutive heights|, kept as they were
+        self._value: float | None = None
+
+    def value(self) -> float:
+        """sigma [m]: the median, as ``NoiseGauge.sigma`` takes it."""
+        if self._value is None:
+            self._value = _sigma_of(self._window)
+        return self._value
+
+    def positive(self) -> bool:
+        """``value() > 0``: the median of values >= 0 is over 0 when at most half of them are 0 (the middle
+        one of an odd count, both middle ones of an even count above 0); where one middle value is 0, taken."""
+        if self._value is not None:
+            return self._value > 0
+        n, zeros = len(self._window), self._window.count(0.0)
+        if n % 2:
+            return zeros <= n // 2  # the middle one is over 0
+        if n and zeros != n // 2:
+            return zeros < n // 2  # both middle ones over 0 (else both 0)
+        return self.value() > 0  # (none: median raises, as sigma does)
+
+
+def _sigma_of(window: list[float]) -> float:
+    """sigma [m] from the |differences| [m] of consecutive heights: their median over that of |N(0, 2)|."""
+    return statistics.median(window) / (0.6745 * math.sqrt(2.0))
 
 
 def _quiet_cut(floor: float) -> float:

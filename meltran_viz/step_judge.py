@@ -31,6 +31,7 @@ from itertools import accumulate
 
 from .intervals import Interval
 from .map_cover import Cover
+from .noise_gauge import LazySigma
 
 CONFIRM_WINDOW = 0.07  # [m] how far from a proposed step the heights judged on each side may lie (no dropouts)
 MAX_CONFIRM_WINDOW = 0.14  # [m] the farthest that window widens when readings are lost (``StepJudge.window``)
@@ -55,14 +56,16 @@ class StepJudge:
     """
 
     __slots__ = (
-        "level", "pending", "changes", "proposed", "slack", "sigma", "known", "dropout", "scanned", "_starts", "_ends"
+        "level", "pending", "changes", "proposed", "slack", "_sigma", "_sigma_of", "known", "dropout", "scanned",
+        "_starts", "_ends",
     )  # fmt: skip
 
     def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
         self.known = known
         self.level = CONFIRM_LEVEL * threshold  # [m]
         self.slack = slack  # [m] how far off an edge may be located and still be covered (the landing margin)
-        self.sigma = 0.0  # [m] the range noise the robot measured (``NoiseGauge``), set by the map
+        self._sigma: float | None = 0.0  # [m] the range noise the robot measured (``sigma``), set by the map
+        self._sigma_of: LazySigma | None = None  # its median, taken when read (``NoiseGauge.later``)
         self.dropout = 0.0  # [-] the share of readings the robot measured lost (``HoleRule.rate``), set by the map
         self.pending: list[Interval] = []  # [m] (x_lo, x_hi) of the samples bracketing each proposed jump
         self.changes = 0
@@ -70,6 +73,32 @@ class StepJudge:
         self.scanned: Cover | None = None  # the map's scanned ground: a hole in it ends the heights judged
         self._starts: list[float] = []  # [m] x_lo of every step confirmed so far, sorted
         self._ends: list[float] = []  # [m] their x_hi, sorted
+
+    @property
+    def sigma(self) -> float:
+        """[m] the range noise the robot measured (``NoiseGauge``), as the map last set it (``measured``)."""
+        if self._sigma is None:
+            assert self._sigma_of is not None
+            self._sigma = self._sigma_of.value()
+        return self._sigma
+
+    @sigma.setter
+    def sigma(self, value: float) -> None:
+        self._sigma, self._sigma_of = value, None
+
+    def measured(self, sigma: float | LazySigma) -> None:
+        """Set the range noise [m] the robot measured now (``NoiseGauge.later``: its median taken if read)."""
+        if isinstance(sigma, LazySigma):
+            self._sigma, self._sigma_of = None, sigma
+        else:
+            self.sigma = sigma
+
+    def _noisy(self) -> bool:
+        """``sigma > 0``, told without the median where the count of zero differences tells it."""
+        if self._sigma is None:
+            assert self._sigma_of is not None
+            return self._sigma_of.positive()
+        return self._sigma > 0
 
     @staticmethod
     def reach(bracket: float) -> float:
@@ -136,7 +165,7 @@ class StepJudge:
             return []
         decided: list[tuple[Interval, Interval | None]] = []
         kept: list[Interval] = []
-        w = MAX_CONFIRM_WINDOW if self.sigma > 0 else self.window  # a doubtful step is judged on more heights
+        w = MAX_CONFIRM_WINDOW if self._noisy() else self.window  # a doubtful step is judged on more heights
         for lo, hi in self.pending:
             verdict: Interval | None | bool = False
             if lo - w <= x <= hi + w:
@@ -153,18 +182,19 @@ class StepJudge:
             self.changes += len(decided)
         return decided
 
-    def waits(self, x: float, xs: list[float], zs: list[float], sigma: float, dropout: float) -> bool:
-        """True if ``judge(x, xs, zs)`` would decide nothing were the measured noise ``sigma`` [m] and dropout
-        rate ``dropout`` [-] these (the state after a reading ``map_batch.run_end`` takes in a run, before the
-        map has it); this judge is left as it is."""
-        saved = self.sigma, self.dropout
-        self.sigma, self.dropout = sigma, dropout
+    def waits(self, x: float, xs: list[float], zs: list[float], sigma: float | LazySigma, dropout: float) -> bool:
+        """True if ``judge(x, xs, zs)`` would decide nothing were the measured noise ``sigma`` [m] (or its
+        ``NoiseGauge.later``) and dropout rate ``dropout`` [-] these (the state after a reading
+        ``map_batch.run_end`` takes in a run, before the map has it); this judge is left as it is."""
+        saved = self._sigma, self._sigma_of, self.dropout
+        self.measured(sigma)
+        self.dropout = dropout
         try:
-            w = MAX_CONFIRM_WINDOW if sigma > 0 else self.window
+            w = MAX_CONFIRM_WINDOW if self._noisy() else self.window
             near = [(lo, hi) for lo, hi in self.pending if lo - w <= x <= hi + w]
             return all(self._verdict(lo, hi, x, xs, zs) is False for lo, hi in near)
         finally:
-            self.sigma, self.dropout = saved
+            self._sigma, self._sigma_of, self.dropout = saved
 
     def _verdict(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """False: not enough heights yet; None: no step; else the bracket of the step, re-located.

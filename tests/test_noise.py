@@ -505,3 +505,36 @@ def test_a_step_just_past_the_heights_ahead_waits_for_more_of_them() -> None:
     judge.propose(0.5, 0.503)
     assert judge.judge(0.545, *heights(83)) == []  # up to 0.546 m: 15 heights from 0.503 m
     assert judge.judge(0.56, *heights(88)) == [((0.5, 0.503), (0.513, 0.516))]
+
+
+@settings(max_examples=200, deadline=None)
+@given(values=st.lists(st.sampled_from([0.0, 5e-324, 1e-6, 2e-6, 0.003]), min_size=1, max_size=40))
+def test_a_lazy_sigma_tells_whether_it_is_above_zero_as_its_median_does(values: list[float]) -> None:
+    """``LazySigma.positive`` (the count of zero differences, the median taken only when one middle value is
+    0) is ``value() > 0``, and ``value()`` is what ``NoiseGauge.sigma`` takes on the same differences; odd and
+    even counts, zeros, the smallest subnormal (its half rounds to 0)."""
+    from meltran_viz.noise_gauge import LazySigma
+
+    assert LazySigma(list(values)).positive() == (LazySigma(list(values)).value() > 0)
+    gauge = NoiseGauge()
+    for v in values * NOISE_EVERY:  # re-estimated on len(values) * NOISE_EVERY differences, the last 256 kept
+        gauge.add(v)
+    window = (values * NOISE_EVERY)[-NOISE_SAMPLES:]
+    assert LazySigma(window).value() == gauge.sigma
+
+
+def test_the_step_judge_takes_the_noise_median_only_when_a_verdict_reads_it() -> None:
+    """A fresh proposal on flat ground measured with noise: the judge looks at it (not enough heights ahead)
+    without taking the re-estimate's median (``NoiseGauge.later``); a verdict that reads sigma takes it, the
+    value the gauge itself gives."""
+    rng = np.random.default_rng(3)
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), margin=0.01)
+    k = 0
+    for k in range(4 * NOISE_EVERY + 5):
+        gmap.add_echo(0.01 * k, S_X + 0.003 * k, float(rng.normal(0.0, 0.0002)))
+    gmap.add_echo(0.01 * (k + 1), S_X + 0.003 * (k + 1), 0.02)  # a step: eq (11) proposes it
+    judge = gmap._steps
+    assert judge.pending and judge._sigma is None  # measured, not yet taken
+    assert judge._noisy()
+    gauge = gmap.noise
+    assert judge.sigma == gauge.sigma > 0.0
