@@ -413,7 +413,10 @@ class GroundMap(MapReads):
         Steps eq (11) proposed and the judge has not yet confirmed are included.
         """
         changes = self._inhibited.changes + self._steps.changes
-        return self._cached("inhibited", changes, self._all_bands)
+        hit = self._cache.get("inhibited")  # (as ``_cached``, inline: the batch path asks on every run)
+        if hit is None or hit[0] != changes:
+            hit = self._cache["inhibited"] = (changes, self._all_bands())
+        return hit[1]
 
     def _all_bands(self) -> IntervalSet:
         """``_bands`` over the whole axis; without proposals the confirmed areas as they are (O(n) in C). The

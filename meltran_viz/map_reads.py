@@ -89,7 +89,11 @@ class MapReads:
         Unscanned ground is never landable. Equal to
         ``scanned().erode(d + margin) - inhibited()``, maintained locally.
         """
-        return self._cached("landing", self.version, lambda: IntervalSet._normalised(tuple(self._m)))
+        version = self._scanned.changes + self._inhibited.changes + self._steps.changes  # ``version``, inline
+        hit = self._cache.get("landing")
+        if hit is None or hit[0] != version:
+            hit = self._cache["landing"] = (version, IntervalSet._normalised(tuple(self._m)))
+        return hit[1]
 
     def relaxed_landing_area_map(self) -> IntervalSet:
         """M without the margin or unconfirmed steps: scanned ground eroded by d, minus eq (12) itself [m].

@@ -50,7 +50,10 @@ class NoiseGauge:
         if self._sigma is not None:
             return self._sigma
         if self._lazy is None:
-            self._lazy = LazySigma(self._window())
+            end = len(self._diffs) - self._new
+            n, over = min(end, NOISE_SAMPLES), self._over - self._over_new  # (over the cut, in the window)
+            bound = self._cut / (0.6745 * math.sqrt(2.0)) if over <= n - 1 - n // 2 else math.inf  # as ``quiet``
+            self._lazy = LazySigma(self._window(), bound)
         return self._lazy
 
     def _window(self) -> list[float]:
@@ -144,13 +147,15 @@ class NoiseGauge:
 
 class LazySigma:
     """A re-estimate's sigma [m] (``NoiseGauge.sigma``) whose median is taken when first read, on a copy of
-    the differences it had; whether it is above 0 is mostly told by counting the zero ones (``positive``)."""
+    the differences it had; whether it is above 0 is mostly told by counting the zero ones (``positive``),
+    and ``bound`` is at least sigma (from the gauge's count over its cut: a test against it may conclude)."""
 
-    __slots__ = ("_window", "_value")
+    __slots__ = ("_window", "_value", "bound")
 
-    def __init__(self, window: list[float]) -> None:
+    def __init__(self, window: list[float], bound: float = math.inf) -> None:
         self._window = window  # [m] |differences of consecutive heights|, kept as they were
         self._value: float | None = None
+        self.bound = bound  # [m] sigma is at most this (inf: not known)
 
     def value(self) -> float:
         """sigma [m]: the median, as ``NoiseGauge.sigma`` takes it."""

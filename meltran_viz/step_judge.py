@@ -246,7 +246,8 @@ class StepJudge:
         diff = abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j]))
         if diff <= self.level:
             return None
-        if diff <= self.sure_level(k):  # within the noise of the level: judged again on twice the heights
+        if diff <= self.sure_level(k, self._sigma_bound()) and diff <= self.sure_level(k):  # (bound first)
+            # within the noise of the level: judged again on twice the heights
             c0, c1 = self._tread(lo, hi, MAX_CONFIRM_WINDOW, xs)
             if j - c0 < 2 * k or c1 - j < 2 * k:
                 return False  # not yet (or never: still avoided, as a confirmed step would be)
@@ -254,9 +255,7 @@ class StepJudge:
                 return None
         if self._one_tread(lo, hi, w, j, xs, zs):
             return None
-        tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
-        best = jumps[j - splits[0]]
-        near = [i for i, v in zip(splits, jumps, strict=True) if v >= best - tol]  # the noise cannot tell these
+        near = self._near(splits, jumps, jumps[j - splits[0]])  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
 
@@ -350,14 +349,34 @@ class StepJudge:
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack
         return (min(xs[best - 1], lo_x), max(xs[best], hi_x))
 
-    def sure_level(self, k: int) -> float:
+    def _sigma_bound(self) -> float:
+        """[m] at least ``sigma``: sigma itself, or where its median is not taken yet its ``LazySigma.bound``."""
+        if self._sigma is None:
+            assert self._sigma_of is not None
+            return self._sigma_of.bound
+        return self._sigma
+
+    def _near(self, splits: range, jumps: list[float], best: float) -> list[int]:
+        """The splits whose difference of means [m] (``jumps``) lies within ``LOCATE_SIGMAS`` of its spread (from
+        sigma) of the ``best``: first within that of the bound on sigma (``_sigma_bound``); if those are the
+        best's ties alone, so are these (sigma's median not taken), else sigma's own."""
+        k = CONFIRM_SAMPLES
+        tol = LOCATE_SIGMAS * self._sigma_bound() * math.sqrt(2.0 / k)  # [m] at least the spread below
+        near = [i for i, v in zip(splits, jumps, strict=True) if v >= best - tol]
+        if all(jumps[i - splits[0]] >= best for i in near):
+            return near
+        tol = LOCATE_SIGMAS * self.sigma * math.sqrt(2.0 / k)  # [m] the spread of one split's difference of means
+        return [i for i, v in zip(splits, jumps, strict=True) if v >= best - tol]
+
+    def sure_level(self, k: int, sigma: float | None = None) -> float:
         """The difference [m] of two sides' trimmed means of k heights that makes a step surely: ``level``, or
         under the measured noise ``CONFIRM_SIGMAS`` of its spread if that is more. The proposals come where
         the noise already made the means differ, and the best of many splits is judged: at 3 mm against a
         0.85 mm spread at 2 mm noise, false steps took the ground in a third of the stops under noise. A
         difference between ``level`` and this is judged again on 2k heights a side (half the spread); not
         rejected outright, as a 5 mm step measured under it would be missed."""
-        return max(self.level, CONFIRM_SIGMAS * TRIM_SPREAD * self.sigma * math.sqrt(2.0 / k))
+        s = self.sigma if sigma is None else sigma  # [m] (a bound on it gives a bound on this level)
+        return max(self.level, CONFIRM_SIGMAS * TRIM_SPREAD * s * math.sqrt(2.0 / k))
 
     def _one_tread(self, lo: float, hi: float, w: float, j: int, xs: list[float], zs: list[float]) -> bool:
         """True if the step found at split j for the proposal (lo, hi) [m] is the edge of another tread.

@@ -538,3 +538,36 @@ def test_the_step_judge_takes_the_noise_median_only_when_a_verdict_reads_it() ->
     assert judge._noisy()
     gauge = gmap.noise
     assert judge.sigma == gauge.sigma > 0.0
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    height=st.floats(0.0, 0.008),
+    noise=st.sampled_from([0.0, 0.0003, 0.001, 0.002]),
+    slack=st.floats(1.0, 4.0),
+)
+def test_a_verdict_on_a_bound_of_sigma_is_the_verdict_on_sigma(
+    seed: int, height: float, noise: float, slack: float
+) -> None:
+    """The step judge's full verdict reads sigma's median only where a bound on it (``LazySigma.bound``) does
+    not conclude (``sure_level``, ``_near``): with sigma handed over lazily, bounded by ``slack`` times it, the
+    verdict (reject, wait or the step's bracket) is the one on sigma itself, on noisy steps of any height."""
+    from meltran_viz.noise_gauge import LazySigma
+
+    rng = np.random.default_rng(seed)
+    xs = [0.003 * k for k in range(200)]
+    zs = [(height if x > 0.3 else 0.0) + float(rng.normal(0.0, noise)) if noise else (height if x > 0.3 else 0.0)
+          for x in xs]  # fmt: skip
+    window = [abs(float(v)) for v in np.diff(zs[:100])]
+    sigma = LazySigma(list(window)).value()
+    lo, hi = max(x for x in xs if x <= 0.3), min(x for x in xs if x > 0.3)
+    verdicts = []
+    for lazy in (False, True):
+        judge = StepJudge(THRESHOLD)  # no slack: the bracket spans every split the noise cannot tell
+        if lazy:
+            judge.measured(LazySigma(list(window), sigma * slack))
+        else:
+            judge.sigma = sigma
+        verdicts.append(judge._verdict(lo, hi, xs[-1], xs, zs))
+    assert verdicts[0] == verdicts[1]
