@@ -57,7 +57,7 @@ class StepJudge:
 
     __slots__ = (
         "level", "pending", "changes", "proposed", "slack", "_sigma", "_sigma_of", "known", "dropout", "scanned",
-        "_starts", "_ends",
+        "_starts", "_ends", "_memo",
     )  # fmt: skip
 
     def __init__(self, threshold: float, slack: float = 0.0, known: tuple[float, float] | None = None) -> None:
@@ -73,6 +73,7 @@ class StepJudge:
         self.scanned: Cover | None = None  # the map's scanned ground: a hole in it ends the heights judged
         self._starts: list[float] = []  # [m] x_lo of every step confirmed so far, sorted
         self._ends: list[float] = []  # [m] their x_hi, sorted
+        self._memo: tuple[tuple[object, ...], Interval | None | bool] | None = None  # ``waits``'s verdict for ``judge``
 
     @property
     def sigma(self) -> float:
@@ -166,10 +167,14 @@ class StepJudge:
         decided: list[tuple[Interval, Interval | None]] = []
         kept: list[Interval] = []
         w = MAX_CONFIRM_WINDOW if self._noisy() else self.window  # a doubtful step is judged on more heights
+        memo, self._memo = self._memo, None
         for lo, hi in self.pending:
             verdict: Interval | None | bool = False
             if lo - w <= x <= hi + w:
-                verdict = self._verdict(lo, hi, x, xs, zs)
+                if memo is not None and memo[0][:3] == (lo, hi, x) and memo[0] == self._state(lo, hi, x, xs):
+                    verdict = memo[1]  # ``waits`` found it on these very heights, noise and dropouts
+                else:
+                    verdict = self._verdict(lo, hi, x, xs, zs)
             if verdict is False:
                 kept.append((lo, hi))
             else:
@@ -191,10 +196,24 @@ class StepJudge:
         self.dropout = dropout
         try:
             w = MAX_CONFIRM_WINDOW if self._noisy() else self.window
-            near = [(lo, hi) for lo, hi in self.pending if lo - w <= x <= hi + w]
-            return all(self._verdict(lo, hi, x, xs, zs) is False for lo, hi in near)
+            for lo, hi in self.pending:
+                if lo - w <= x <= hi + w:
+                    verdict = self._verdict(lo, hi, x, xs, zs)
+                    if verdict is not False:  # kept for ``judge`` when the map then has this state
+                        self._memo = (self._state(lo, hi, x, xs), verdict)
+                        return False
+            return True
         finally:
             self._sigma, self._sigma_of, self.dropout = saved
+
+    def _state(self, lo: float, hi: float, x: float, xs: list[float]) -> tuple[object, ...]:
+        """What a verdict on the proposal (lo, hi) [m] after a sample at x [m] reads besides the heights near it
+        (counted from its farthest window on, and the newest x): the noise (sigma, or the differences its median
+        is taken on), the dropout rate, the proposal's stretch of scanned ground, the steps confirmed so far."""
+        sigma = self._sigma_of._window if self._sigma is None and self._sigma_of is not None else self._sigma
+        stretch = self.scanned.stretch(0.5 * (lo + hi)) if self.scanned is not None else None
+        heights = len(xs) - bisect_left(xs, lo - MAX_CONFIRM_WINDOW - RELOCATE), xs[-1] if xs else None
+        return (lo, hi, x, sigma, self.dropout, stretch, heights, self.changes, len(self._starts))
 
     def _verdict(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """False: not enough heights yet; None: no step; else the bracket of the step, re-located.

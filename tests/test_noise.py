@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -571,3 +572,35 @@ def test_a_verdict_on_a_bound_of_sigma_is_the_verdict_on_sigma(
             judge.sigma = sigma
         verdicts.append(judge._verdict(lo, hi, xs[-1], xs, zs))
     assert verdicts[0] == verdicts[1]
+
+
+def test_the_judge_takes_the_verdict_waits_found_on_the_same_state_and_only_then(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``StepJudge.waits`` (the batch path asking whether the judge decides after a reading) keeps the verdict
+    it found; ``judge`` on that same state (heights, noise, dropout rate) takes it without judging again, on
+    any other state (here another dropout rate) judges afresh, and either way decides as a fresh judge does."""
+    xs = [0.003 * k for k in range(81)]  # the newest 6 cm past the step: within the judged window
+    zs = [0.01 if x > 0.18 else 0.0 for x in xs]
+    lo, hi = max(x for x in xs if x <= 0.18), min(x for x in xs if x > 0.18)
+    fresh = StepJudge(THRESHOLD)
+    fresh.propose(lo, hi)
+    expected = fresh.judge(xs[-1], xs, zs)
+    assert expected and expected[0][1] is not None  # a step: decided
+    calls: list[object] = []
+    verdict = StepJudge._verdict
+
+    def counted(judge: StepJudge, *args: Any) -> Any:
+        calls.append(args)
+        return verdict(judge, *args)
+
+    for dropout, judged_again in ((0.0, 0), (0.1, 1)):
+        judge = StepJudge(THRESHOLD)
+        judge.propose(lo, hi)
+        assert not judge.waits(xs[-1], xs, zs, 0.0, 0.0)
+        calls.clear()
+        monkeypatch.setattr(StepJudge, "_verdict", counted)
+        judge.sigma, judge.dropout = 0.0, dropout
+        assert judge.judge(xs[-1], xs, zs) == expected
+        assert len(calls) == judged_again
+        monkeypatch.undo()
