@@ -26,7 +26,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from bench_walk import PARAMS, _timed, course
+from bench_walk import PARAMS, _timed, _wrapper_cost, course
 
 from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
 from meltran_viz.log import WalkLog
@@ -103,29 +103,46 @@ def _state(gmap: GroundMap, log: WalkLog) -> tuple[Any, ...]:
 
 
 def in_walk(repeats: int) -> None:
-    """Print the CPU [ms] inside ``Recorder._sense``, ``read_many`` and ``add_readings`` per 20 m walk."""
+    """Print the CPU [ms] inside ``Recorder._sense``, ``read_many``, ``add_readings`` and, of those, the readings
+    taken alone (``GroundMap._add_alone``: ``add_echo`` / ``add_no_echo`` and the map log's ``reading``) per
+    20 m walk, with their calls; the timing wrappers' own cost (``bench_walk._wrapper_cost``) taken out."""
     from meltran_viz.recorder import Recorder
 
     spent: dict[str, float] = {}
-    pieces = [(Recorder, "_sense"), (UltrasonicSensor, "read_many"), (GroundMap, "add_readings")]
+    calls: dict[str, int] = {}
+    pieces = [
+        (Recorder, "_sense"),
+        (UltrasonicSensor, "read_many"),
+        (GroundMap, "add_readings"),
+        (GroundMap, "_add_alone"),
+    ]
     saved = [(owner, name, owner.__dict__[name]) for owner, name in pieces]
-
+    inside = {  # the wrapped pieces each one calls: their wrappers' whole cost lies inside its timing
+        "Recorder._sense": ("UltrasonicSensor.read_many", "GroundMap.add_readings", "GroundMap._add_alone"),
+        "GroundMap.add_readings": ("GroundMap._add_alone",),
+    }
+    overhead = _wrapper_cost()
     for owner, name, function in saved:
-        setattr(owner, name, _timed(function, f"{owner.__name__}.{name}", spent))
+        setattr(owner, name, _timed(function, f"{owner.__name__}.{name}", spent, calls))
     totals: dict[str, list[float]] = {}
     try:
         for _ in range(repeats):
             spent.clear()
+            calls.clear()
             cpu = time.process_time()
             Walker(course(20.0), PARAMS, seed=1).run()
-            spent["whole walk"] = time.process_time() - cpu
+            spent["whole walk"] = time.process_time() - cpu - overhead * sum(calls.values())
+            for label in calls:  # its own timer's half, and the whole cost of every wrapped call inside it
+                nested = sum(calls.get(k, 0) for k in inside.get(label, ()))
+                spent[label] -= overhead * (0.5 * calls[label] + nested)
             for label, value in spent.items():
                 totals.setdefault(label, []).append(value)
     finally:
         for owner, name, function in saved:
             setattr(owner, name, function)
     for label, values in totals.items():
-        print(f"  in the walk: {label:30s} {_spread(values, 1e3)} ms CPU")
+        count = f"  ({calls[label]} calls)" if label in calls else ""
+        print(f"  in the walk: {label:30s} {_spread(values, 1e3)} ms CPU{count}")
 
 
 def _spread(values: list[float], scale: float) -> str:
