@@ -81,28 +81,37 @@ class NoiseGauge:
 
     def add_many(self, diffs: list[float]) -> None:
         """``add`` for each difference [m], at once (re-estimating sigma after the same ones)."""
+        self._take(list(map(abs, diffs)), self)
+
+    def _take(self, fresh: list[float], into: NoiseGauge) -> None:
+        """Set ``into`` (this gauge, or its copy ``peek`` makes) to this gauge after the |differences| ``fresh``
+        [m]: as many ``add`` calls would leave it; the count over the cut in C (``float.__lt__``)."""
         kept, cut = self._diffs, self._cut
-        fresh = list(map(abs, diffs))
-        kept.extend(fresh)
-        over = len([v for v in fresh if v > cut]) if cut != math.inf else 0
-        self._over += over
-        total = self._new + len(diffs)
+        counts = cut != math.inf
+        over = sum(map(cut.__lt__, fresh)) if counts else 0  # (v > cut)
+        total = self._new + len(fresh)
         if total >= NOISE_EVERY:  # one re-estimate or more: the last one's differences are what sigma reads
-            self._new, self._sigma, self._lazy = total % NOISE_EVERY, None, None
-            newest = fresh[len(fresh) - self._new :] if over else ()  # (_new < len(fresh) here)
-            self._over_new = len([v for v in newest if v > cut])
+            new, sigma, lazy = total % NOISE_EVERY, None, None
+            over_new = sum(map(cut.__lt__, fresh[len(fresh) - new :])) if over else 0  # (new < len(fresh) here)
         else:
-            self._new = total
-            self._over_new += over
-        drop = len(kept) - NOISE_SAMPLES - self._new
-        if drop > 0:
-            self._drop(drop)
+            new, sigma, lazy, over_new = total, self._sigma, self._lazy, self._over_new + over
+        drop = len(kept) + len(fresh) - NOISE_SAMPLES - new  # the oldest, past the last re-estimate's window
+        if drop > 0 and counts:
+            over -= sum(map(cut.__lt__, kept[:drop] if drop <= len(kept) else kept + fresh[: drop - len(kept)]))
+        if into is self:
+            kept.extend(fresh)
+            if drop > 0:
+                del kept[:drop]
+        else:
+            into._diffs = (kept + fresh)[drop:] if drop > len(kept) else kept[max(drop, 0) :] + fresh
+        into._new, into._sigma, into._lazy = new, sigma, lazy
+        into._over, into._over_new = self._over + over, over_new
 
     def _drop(self, n: int) -> None:
         """Forget the n oldest differences (older than the last re-estimate's window)."""
         kept, cut = self._diffs, self._cut
         if cut != math.inf:
-            self._over -= len([v for v in kept[:n] if v > cut])
+            self._over -= sum(map(cut.__lt__, kept[:n]))
         del kept[:n]
 
     def quiet(self, floor: float) -> bool:
@@ -122,9 +131,8 @@ class NoiseGauge:
     def peek(self, diffs: list[float]) -> NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
         twin = NoiseGauge.__new__(NoiseGauge)
-        twin._diffs, twin._new, twin._sigma, twin._lazy = list(self._diffs), self._new, self._sigma, self._lazy
-        twin._cut, twin._over, twin._over_new, twin.floor = self._cut, self._over, self._over_new, self.floor
-        twin.add_many(diffs)
+        twin._cut, twin.floor = self._cut, self.floor
+        self._take(list(map(abs, diffs)), twin)  # (the differences copied once, as the twin keeps them)
         return twin
 
     def propose_level(self, floor: float) -> float:

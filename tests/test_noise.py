@@ -604,3 +604,31 @@ def test_the_judge_takes_the_verdict_waits_found_on_the_same_state_and_only_then
         assert judge.judge(xs[-1], xs, zs) == expected
         assert len(calls) == judged_again
         monkeypatch.undo()
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10_000), first=st.integers(0, 300), size=st.integers(1, 700))
+def test_many_differences_at_once_leave_the_gauge_as_one_by_one(seed: int, first: int, size: int) -> None:
+    """``add_many`` and ``peek`` (one copy of the kept differences, the counts over the cut in C) leave the
+    gauge as ``add`` one difference at a time does: the differences kept, the counts over the cut, sigma and
+    ``quiet``, also when more arrive at once than the gauge keeps."""
+    rng = np.random.default_rng(seed)
+    floor = 0.001  # [m]
+    cut = floor / 1.5 * (0.6745 * math.sqrt(2.0))  # [m] about where the median makes the level rise
+    diffs = [float(v) for v in rng.uniform(0.5, 1.5, first + size) * cut * rng.choice([-1.0, 1.0], first + size)]
+    one, many = NoiseGauge(floor), NoiseGauge(floor)
+    for d in diffs[:first]:
+        one.add(d)
+        many.add(d)
+    twin = many.peek(diffs[first:])
+    many.add_many(diffs[first:])
+    for d in diffs[first:]:
+        one.add(d)
+    for gauge in (many, twin):
+        assert (gauge._diffs, gauge._new, gauge._over, gauge._over_new) == (
+            one._diffs,
+            one._new,
+            one._over,
+            one._over_new,
+        )
+        assert (gauge.quiet(floor), gauge.sigma) == (one.quiet(floor), one.sigma)
