@@ -158,11 +158,12 @@ class LazySigma:
     the differences it had; whether it is above 0 is mostly told by counting the zero ones (``positive``),
     and ``bound`` is at least sigma (from the gauge's count over its cut: a test against it may conclude)."""
 
-    __slots__ = ("_window", "_value", "bound")
+    __slots__ = ("_window", "_value", "_positive", "bound")
 
     def __init__(self, window: list[float], bound: float = math.inf) -> None:
         self._window = window  # [m] |differences of consecutive heights|, kept as they were
         self._value: float | None = None
+        self._positive: bool | None = None  # ``positive``, once told
         self.bound = bound  # [m] sigma is at most this (inf: not known)
 
     def value(self) -> float:
@@ -174,8 +175,12 @@ class LazySigma:
     def positive(self) -> bool:
         """``value() > 0``: the median of values >= 0 is over 0 when at most half of them are 0 (the middle
         one of an odd count, both middle ones of an even count above 0); where one middle value is 0, taken."""
-        if self._value is not None:
-            return self._value > 0
+        if self._positive is None:
+            self._positive = self._counted() if self._value is None else self._value > 0
+        return self._positive
+
+    def _counted(self) -> bool:
+        """``positive`` from the count of zero differences (the median taken where it cannot tell)."""
         n, zeros = len(self._window), self._window.count(0.0)
         if n % 2:
             return zeros <= n // 2  # the middle one is over 0
