@@ -212,10 +212,10 @@ class GroundMap(MapReads):
             band = inhibited_band(lo, hi, self._r)  # where the proposal keeps the feet off until judged
             if not self._inhibited.covers(*band) and self._steps.propose(lo, hi):
                 self._refresh(*band)
-        if self._steps.pending:  # the judge reads the noise measured now (set here only: runs leave it)
-            self._steps.measured(self.noise.later())  # (its median taken only if the judge reads it)
-        for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
-            self._judged(inhibited_band(lo, hi, self._r), found)
+        if self._steps.pending:  # (else the judge has nothing to judge: most echoes)
+            self._steps.measured(self.noise.later())  # the noise measured now (set here only: runs leave it)
+            for (lo, hi), found in self._steps.judge(x, *self.judged_points()):
+                self._judged(inhibited_band(lo, hi, self._r), found)
         return sample
 
     def _scan(self, a: float, b: float) -> None:
