@@ -67,13 +67,8 @@ class Cover:
 
     def overlapping(self, lo: float, hi: float) -> list[tuple[float, float]]:
         """The intervals that meet [lo, hi], in order (O(log n) plus their number)."""
-        i = bisect_left(self._b, lo)
-        out = []
-        while i < len(self._a) and self._a[i] <= hi:
-            if self._b[i] >= lo:
-                out.append((self._a[i], self._b[i]))
-            i += 1
-        return out
+        i, j = bisect_left(self._b, lo), bisect_right(self._a, hi)  # from the first ending at or after lo on
+        return list(zip(self._a[i:j], self._b[i:j], strict=True))  # (to the last starting at or before hi)
 
     def meets(self, lo: float, hi: float) -> bool:
         """True if an interval of the union meets [lo, hi] (O(log n))."""

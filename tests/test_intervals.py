@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from meltran_viz.errors import ParameterError
 from meltran_viz.intervals import IntervalSet
+from meltran_viz.map_cover import Cover
 
 # Endpoints on multiples of 1/8 and the probe grid on multiples of 1/16 are exact binary fractions,
 # so the reference and the class agree exactly, ends included.
@@ -208,3 +209,24 @@ def test_window_keeps_whole_the_intervals_meeting_it(raw: list[tuple[float, floa
     assert w.intervals == tuple(i for i in s if i[1] >= lo and i[0] <= hi)
     if lo <= hi:
         assert s & IntervalSet.of(lo, hi) == w & IntervalSet.of(lo, hi)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    adds=st.lists(st.tuples(st.integers(0, 60), st.integers(0, 8)), min_size=0, max_size=25),
+    lo=st.integers(-5, 70),
+    width=st.integers(0, 30),
+)
+def test_a_cover_finds_the_intervals_meeting_a_window_and_splits_where_asked(
+    adds: list[tuple[int, int]], lo: int, width: int
+) -> None:
+    """``Cover.overlapping`` (two bisections and one slice) gives the intervals that meet [lo, hi] in order,
+    ``Cover.split`` those ending before x and the rest, as a plain filter over all of them does."""
+    cover = Cover()
+    for a, w in adds:
+        cover.add(0.01 * a, 0.01 * (a + w))
+    every = list(cover.to_set())
+    x0, x1 = 0.01 * lo, 0.01 * (lo + width)
+    assert cover.overlapping(x0, x1) == [(a, b) for a, b in every if b >= x0 and a <= x1]
+    head, tail = cover.split(x0)
+    assert (list(head), tail) == ([(a, b) for a, b in every if b < x0], [(a, b) for a, b in every if b >= x0])
