@@ -45,7 +45,8 @@ Modelling decisions (the paper leaves them open):
   eq (12)'s d: bands and the ends of M keep d + margin from what was sensed.
 
 The equations are in ``map_equations``; runs of plain readings are taken in at
-once by ``map_batch`` (``add_readings``), equal to this module's one by one.
+once by ``map_batch`` (``add_readings``), equal to this module's one by one; what
+readers ask of the map (M, the scanned and inhibited ground, heights) is ``map_reads``.
 """
 
 from __future__ import annotations
