@@ -26,7 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import swing_bounds as bounds
 from .quintic import Profile, Quintic, State, minimum_jerk
+from .swing_bounds import Box
 
 __all__ = ["Ground", "Profile", "Quintic", "Reach", "State", "SwingPath", "land_path", "lift_path", "minimum_jerk"]
 
@@ -87,6 +89,19 @@ class Ground:
             xs = self.__dict__["_xs"] = self.x.tolist()
         return xs
 
+    @property
+    def zs(self) -> list[float]:
+        """``z`` as a list [m] (for Python max over a slice), converted once."""
+        zs = self.__dict__.get("_zs")
+        if zs is None:
+            zs = self.__dict__["_zs"] = self.z.tolist()
+        return zs
+
+    @functools.cached_property
+    def has_nan(self) -> bool:
+        """Is any height NaN (then Python's max over them would not find it: the search's bounds stand aside)?"""
+        return bool(np.isnan(self.z).any())
+
     @functools.cached_property
     def x_array(self) -> np.ndarray:
         """``x`` as an array (M,) [m]."""
@@ -131,6 +146,11 @@ class Reach:
     # [m] and (min, max) ratio (hip - ankle) x / z [-] over the samples, the lowest (hip - ankle) z [m]) -> True
     # only if ``joints`` says True (False says nothing)
     bounds: Callable[[np.ndarray, tuple[float, float], tuple[float, float], float], bool] | None = None
+    # the planned hip's box (x_lo, x_hi, z_lo, z_hi) [m] over the times [a, b] [s], None if it cannot be had
+    hip_box: Callable[[float, float], Box | None] | None = None
+    # ``bounds`` for hips anywhere in a box (x_lo, x_hi, z_lo, z_hi) [m] instead of at samples: True only if
+    # ``joints`` says True for any hips in it with the swing leg's distances, ratios and lowest z given
+    box_joints: Callable[[Box, tuple[float, float], tuple[float, float], float], bool] | None = None
 
     def ok(self, t: np.ndarray, sole: np.ndarray) -> bool:
         """Can the leg reach every sole position (N, 2) at times t (N,), within its joint limits?"""
@@ -142,66 +162,160 @@ class Reach:
 
 
 class _Search:
-    """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once:
-    the height each sensed point asks of the sole, the planned hip at the sample times, and per height
-    profile what the reach check needs of it.
+    """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once,
+    when first asked for: the sample times, the height each sensed point asks of the sole, the planned hip at
+    the samples and its boxes over parts of the half swing.
 
     ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
-    bit, testing the cheapest things first: the reach distances, then whether any sensed point in the sole's x
-    range asks more than the lowest sole sample (one max: rounding is monotone, so the max and the
-    subtraction of the slack commute); only then the points against each sample, and last the joint limits:
-    by ``Reach.bounds`` from the reach check's own distances and directions, the exact ``Reach.joints`` only
-    if the bounds cannot say.
+    bit: the clearance, the reach distances and the joint limits, each (their conjunction is the answer)
+    first by bounds (``swing_bounds``: boxes of the sole and of the hip that prove every sample passes),
+    then, where the bounds cannot say, on the samples. There the cheapest things first: whether any sensed
+    point in the sole's x range asks more than the lowest sole sample (one max: rounding is monotone, so the
+    max and the subtraction of the slack commute), only then the points against each sample; the joint
+    limits by ``Reach.bounds`` from the reach check's own distances and directions, the exact
+    ``Reach.joints`` only if the bounds cannot say.
     """
 
     def __init__(
-        self,
-        ground: Ground,
-        times: tuple[np.ndarray, bool],
-        above: float,
-        margin: float,
-        foothold: float,
-        reach: Reach | None,
+        self, ground: Ground, t0: float, t1: float, above: float, margin: float, foothold: float, reach: Reach | None
     ) -> None:
-        ts, self.ordered = times  # the sample times [s], and whether they are sorted (else as Profile.position)
-        self.ts, self.times, self.xs, self.ground, self.d = ts, ts.tolist(), ground.xs, ground, ground.d
-        need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
-        need -= 1e-9
-        # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
-        # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
-        d, f, xs = ground.d, foothold, self.xs
-        i, j = _run_under(xs, f, d)
-        need[i:j] = -np.inf
-        self.need, self.reach = need, reach
-        self.need_top = need.item(need.argmax()) if len(need) else -np.inf  # [m] the most any point asks (or NaN)
-        self.hip = None if reach is None else reach.hip(ts)
+        self.ground, self.t0, self.t1, self.above, self.margin, self.foothold = ground, t0, t1, above, margin, foothold
+        self.reach, self.xs, self.d = reach, ground.xs, ground.d
+        self.run = _run_under(self.xs, foothold, ground.d)  # the points under the standing sole: [i, j)
+        self._times: tuple[np.ndarray, bool, list[float]] | None = None
+        self._need: tuple[np.ndarray, float] | None = None
+        self._hip: np.ndarray | None = None
+        self._boxes: dict[tuple[float, float], Box | None] = {}  # the hip's boxes per interval [a, b] [s]
+        self._usable: bool | None = None
+
+    def times(self) -> tuple[np.ndarray, bool, list[float]]:
+        """(the sample times [s], whether sorted (else as Profile.position), the times as a list)."""
+        if self._times is None:
+            ts, ordered = sample_times(self.t0, self.t1)
+            self._times = ts, ordered, ts.tolist()
+        return self._times
+
+    def need(self) -> tuple[np.ndarray, float]:
+        """(the sole height [m] each sensed point asks for, the most any point asks (or NaN))."""
+        if self._need is None:
+            z = self.ground.z
+            need = z + np.where(z > self.above, self.margin, -_TOUCH)
+            need -= 1e-9
+            # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
+            # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
+            i, j = self.run
+            need[i:j] = -np.inf
+            self._need = need, need.item(need.argmax()) if len(need) else -np.inf
+        return self._need
+
+    def hip(self) -> np.ndarray:
+        """The planned hip (N, 2) [m] at the sample times."""
+        if self._hip is None:
+            assert self.reach is not None
+            self._hip = self.reach.hip(self.times()[0])
+        return self._hip
 
     def positions(self, p: Profile) -> np.ndarray:
         """``p.position(ts)``, bit for bit."""
-        return p.position_sorted(self.ts, self.times) if self.ordered else p.position(self.ts)
+        ts, ordered, times = self.times()
+        return p.position_sorted(ts, times) if ordered else p.position(ts)
 
-    def heights(self, z: Profile) -> tuple[np.ndarray, float, np.ndarray | None]:
-        """(the sole heights at ``ts`` [m], the lowest, sole height + ankle - hip height for the reach)."""
-        zs = self.positions(z)
-        dz = None
-        if self.reach is not None and self.hip is not None:
-            dz = zs + self.reach.ankle
-            dz -= self.hip[:, 1]
-        return zs, zs.item(zs.argmin()), dz
+    def heights(self, z: Profile) -> _Heights:
+        """The sole's height profile ``z`` with what the checks need of it, computed when asked for."""
+        return _Heights(self, z)
 
-    def fits(self, x: Profile, heights: tuple[np.ndarray, float, np.ndarray | None]) -> bool:
-        """Do the sole samples (x of ``x``, ``heights``) at ``ts`` clear the sensed ground within the leg's reach?"""
-        sx = self.positions(x)
-        sz, z_low, dz = heights
-        reach, hip = self.reach, self.hip
-        if reach is None or hip is None or dz is None:
-            return self._clears(sx, sz, z_low)
+    def fits(self, x: Profile, heights: _Heights) -> bool:
+        """Do the sole samples (x of ``x``, z of ``heights``) at ``ts`` clear the sensed ground within the leg's
+        reach and joint limits?"""
+        box = self._whole_box(x, heights)
+        sx = None
+        if box is None or not self._box_clears(box[0], box[1], box[2]):
+            if box is not None and self._fails_somewhere(x, heights.z):
+                return False
+            sx = self.positions(x)
+            sz, z_low = heights.samples()
+            if not self._clears(sx, sz, z_low):
+                return False
+        reach = self.reach
+        if reach is None:
+            return True
+        if box is not None and self._reach_by_boxes(x, heights, box):
+            return True
+        return self._reach_samples(self.positions(x) if sx is None else sx, heights)
+
+    def _whole_box(self, x: Profile, heights: _Heights) -> Box | None:
+        """The sole's box over the whole half swing, None if the bounds cannot be used or had."""
+        if not self._bounded():
+            return None
+        x_hull, z_hull = bounds.profile_hull(x.pieces, self.t0, self.t1), heights.hull(self.t0, self.t1)
+        if x_hull is None or z_hull is None:
+            return None
+        return x_hull[0], x_hull[1], z_hull[0], z_hull[1]
+
+    def _reach_by_boxes(self, x: Profile, heights: _Heights, whole: Box) -> bool:
+        """True only if every sample is within the leg's reach and joint limits, by the whole box or, if it
+        says nothing, by 2^_JOINT_SPLIT parts of the half swing."""
+        if self._boxes_reach([(self.t0, self.t1, whole)]):
+            return True
+        if not _JOINT_SPLIT:
+            return False
+        edges = bounds.edges(self.t0, self.t1, 2**_JOINT_SPLIT)
+        parts: list[tuple[float, float, Box]] = []
+        for a, b in zip(edges, edges[1:], strict=False):
+            x_hull, z_hull = bounds.profile_hull(x.pieces, a, b), heights.hull(a, b)
+            if x_hull is None or z_hull is None:
+                return False
+            parts.append((a, b, (x_hull[0], x_hull[1], z_hull[0], z_hull[1])))
+        return self._boxes_reach(parts)
+
+    def _boxes_reach(self, parts: list[tuple[float, float, Box]]) -> bool:
+        """True only if a sole anywhere in each part's box is within reach of every hip the plan has over the
+        part [a, b] [s] (``swing_bounds.offsets`` and ``distances``, inlined), and the joint-limit bounds say
+        True on the union of the parts' distances, directions (``ratios``) and hips."""
+        reach = self.reach
+        assert reach is not None
+        check_joints, ankle, r_min, r_max, eps = reach.joints is not None, reach.ankle, reach.r_min, reach.r_max, _EPS
+        r_lo = q_lo = h_x0 = h_z0 = math.inf
+        r_hi = q_hi = h_x1 = h_z1 = dz_top = -math.inf
+        hips = None
+        for a, b, (x_lo, x_hi, z_lo, z_hi) in parts:
+            hips = self._hip_box(a, b)
+            if hips is None:
+                return False
+            hx_lo, hx_hi, hz_lo, hz_hi = hips
+            dx_lo, dx_hi = x_lo - hx_hi - eps, x_hi - hx_lo + eps
+            dz_lo, dz_hi = z_lo + ankle - hz_hi - eps, z_hi + ankle - hz_lo + eps
+            if not dz_hi < 0.0:  # the hip above the ankle throughout (else neither bound below holds)
+                return False
+            nx = 0.0 if dx_lo <= 0.0 <= dx_hi else min(abs(dx_lo), abs(dx_hi))  # |dx| in [nx, fx]
+            fx = max(abs(dx_lo), abs(dx_hi))
+            near, far = math.hypot(nx, -dz_hi) - eps, math.hypot(fx, -dz_lo) + eps
+            if not (near >= r_min and far <= r_max):
+                return False
+            if check_joints:
+                q = (dx_lo / dz_lo, dx_lo / dz_hi, dx_hi / dz_lo, dx_hi / dz_hi)  # monotone in each: corners
+                q0, q1 = min(q), max(q)
+                r_lo, r_hi, q_lo, q_hi = min(r_lo, near), max(r_hi, far), min(q_lo, q0), max(q_hi, q1)
+                dz_top = max(dz_top, dz_hi)
+                h_x0, h_x1, h_z0, h_z1 = min(h_x0, hx_lo), max(h_x1, hx_hi), min(h_z0, hz_lo), max(h_z1, hz_hi)
+        if not check_joints:
+            return True
+        if reach.box_joints is None or hips is None:
+            return False
+        if len(parts) > 1:
+            hips = (h_x0, h_x1, h_z0, h_z1)
+        q_lo, q_hi = q_lo - _REL * abs(q_lo) - 1e-15, q_hi + _REL * abs(q_hi) + 1e-15  # the ratios' rounding
+        return reach.box_joints(hips, (r_lo, r_hi), (q_lo, q_hi), -dz_top)
+
+    def _reach_samples(self, sx: np.ndarray, heights: _Heights) -> bool:
+        """The reach distances and joint limits decided on the samples (sole x ``sx``)."""
+        reach, hip, dz = self.reach, self.hip(), heights.reach_dz()
+        assert reach is not None
+        sz = heights.samples()[0]
         dx = sx - hip[:, 0]
         r = np.hypot(dx, dz)  # NaN: argmin finds it and fails the test, as np.all did
         r_low, r_high = r.item(r.argmin()), r.item(r.argmax())
         if not (r_low >= reach.r_min and r_high <= reach.r_max):
-            return False
-        if not self._clears(sx, sz, z_low):
             return False
         if reach.joints is None:
             return True
@@ -221,13 +335,14 @@ class _Search:
         """``Ground.clears`` on the precomputed needs: max(need under a sample) - 1e-9 <= its z for every
         sample, the points in [min x - d, max x + d) of the samples considered; none of them if no point at all
         asks more than the lowest sample (the max over all is at least that over some)."""
-        if self.need_top <= z_low:
+        need_all, need_top = self.need()
+        if need_top <= z_low:
             return True
         lo = bisect.bisect_left(self.xs, float(sx[sx.argmin()]) - self.d)
         hi = bisect.bisect_left(self.xs, float(sx[sx.argmax()]) + self.d)
         if hi <= lo:
             return True
-        need = self.need[lo:hi]
+        need = need_all[lo:hi]
         if not need[need.argmax()] > z_low:
             return True
         high = need > z_low
@@ -238,6 +353,112 @@ class _Search:
             sx, sz = sx[low], sz[low]
         under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
         return bool((sz >= np.maximum.reduce(np.where(under, need[None, :], -np.inf), axis=1)).all())
+
+    def _fails_somewhere(self, x: Profile, z: Profile) -> bool:
+        """True only if the clearance check on the samples fails (``_clears`` says False), found at one of a
+        few samples (``_PROBES``: where the walk's candidates fail most) computed as the samples are: a sensed
+        point well inside the sole's reach d of it (so inside the window ``_clears`` considers, and under it
+        by its test) asks more than its height. False says nothing. (Only where the bounds can be used.)"""
+        t0, step = self.t0, (self.t1 - self.t0) / (_SAMPLES - 1)
+        xs, zs, d, (i, j) = self.xs, self.ground.zs, self.d, self.run
+        for k in _PROBES:
+            t = k * step + t0  # sample_times' arithmetic
+            sx, sz = bounds.value_at(x.pieces, t), bounds.value_at(z.pieces, t)
+            if sx is None or sz is None:
+                return False
+            lo, hi = bisect.bisect_right(xs, sx - d + 2e-9), bisect.bisect_left(xs, sx + d - 2e-9)
+            top = -math.inf
+            if lo < min(hi, i):
+                top = max(zs[lo : min(hi, i)])
+            if max(lo, j) < hi:
+                top = max(top, max(zs[max(lo, j) : hi]))
+            if top > -math.inf and (top + (self.margin if top > self.above else -_TOUCH)) - 1e-9 > sz:
+                return True
+        return False
+
+    def _bounded(self) -> bool:
+        """Can the bounds be used? Not for times that sample_times would not sort (or not keep within [t0, t1]),
+        NaN in the ground, a margin under -_TOUCH (what a point asks is then not monotone in its height), nor a
+        reach without ``hip_box``."""
+        if self._usable is None:
+            t0, t1, reach = self.t0, self.t1, self.reach
+            step = (t1 - t0) / (_SAMPLES - 1)  # sample_times' times are sorted and within [t0, t1] if:
+            self._usable = bool(
+                step > 0.0
+                and math.isfinite(step)
+                and (_SAMPLES - 2.0) * step + t0 <= t1
+                and self.margin >= -_TOUCH
+                and not self.ground.has_nan
+                and (reach is None or reach.hip_box is not None)
+            )
+        return self._usable
+
+    def _hip_box(self, a: float, b: float) -> Box | None:
+        """The planned hip's box over [a, b] [s] (computed once per search and interval)."""
+        boxes = self._boxes
+        box = boxes.get((a, b), False)
+        if box is False:
+            reach = self.reach
+            box = boxes[(a, b)] = None if reach is None or reach.hip_box is None else reach.hip_box(a, b)
+        return box  # type: ignore[return-value]
+
+    def _box_clears(self, x_lo: float, x_hi: float, z_lo: float) -> bool:
+        """Does every sensed point that can be under a sole with x in [x_lo, x_hi] (within d, and a rounding
+        slack) ask at most z_lo [m], the points under the standing sole left out? What a point asks is
+        monotone in its height, so the highest point decides."""
+        xs, zs, d = self.xs, self.ground.zs, self.d
+        lo, hi = bisect.bisect_left(xs, x_lo - d - 2e-9), bisect.bisect_right(xs, x_hi + d + 2e-9)
+        i, j = self.run
+        top = -math.inf
+        if lo < min(hi, i):
+            top = max(zs[lo : min(hi, i)])
+        if max(lo, j) < hi:
+            top = max(top, max(zs[max(lo, j) : hi]))
+        if top == -math.inf:
+            return True
+        return (top + (self.margin if top > self.above else -_TOUCH)) - 1e-9 <= z_lo
+
+
+_EPS, _REL = bounds.EPS, bounds.REL  # [m], [-] the bounds' widening for rounding
+_PROBES = (23.0, 36.0, 29.0)  # [-] sample indices ``_fails_somewhere`` tries (floats: sample_times' arithmetic)
+_JOINT_SPLIT = 1  # [-] the reach's bounds split it into 2^this parts if its whole box says nothing
+
+
+class _Heights:
+    """A candidate sole height profile of one search: its samples (the heights, the lowest), sole height +
+    ankle - hip height at them for the reach, and its hulls over parts of the half swing, each computed
+    when first asked for."""
+
+    def __init__(self, search: _Search, z: Profile) -> None:
+        self.search, self.z = search, z
+        self._samples: tuple[np.ndarray, float] | None = None
+        self._dz: np.ndarray | None = None
+        self._hulls: dict[tuple[float, float], tuple[float, float] | None] = {}
+
+    def samples(self) -> tuple[np.ndarray, float]:
+        """(the sole heights at ``ts`` [m], the lowest)."""
+        if self._samples is None:
+            zs = self.search.positions(self.z)
+            self._samples = zs, zs.item(zs.argmin())
+        return self._samples
+
+    def reach_dz(self) -> np.ndarray:
+        """sole height + ankle - hip height [m] at ``ts`` (the search has a reach)."""
+        if self._dz is None:
+            search = self.search
+            assert search.reach is not None
+            dz = self.samples()[0] + search.reach.ankle
+            dz -= search.hip()[:, 1]
+            self._dz = dz
+        return self._dz
+
+    def hull(self, a: float, b: float) -> tuple[float, float] | None:
+        """The sole height's (lo, hi) [m] over [a, b] [s] (None if a bound cannot be had), computed once."""
+        hulls = self._hulls
+        hull = hulls.get((a, b), False)
+        if hull is False:
+            hull = hulls[(a, b)] = bounds.profile_hull(self.z.pieces, a, b)
+        return hull  # type: ignore[return-value]
 
 
 def _run_under(xs: list[float], f: float, d: float) -> tuple[int, int]:
@@ -313,7 +534,7 @@ def lift_path(
     x0, z0 = start
     apex = top + max(clearance, margin)
     span = max(t_mid - t0, 1e-6)
-    search = _Search(ground, sample_times(t0, t_mid), z0 + _OBSTACLE, margin, x0, reach)
+    search = _Search(ground, t0, t_mid, z0 + _OBSTACLE, margin, x0, reach)
     for rise in (1.0, 0.8, 0.6, 0.4):
         t_rise = t0 + rise * span
         z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
@@ -350,7 +571,7 @@ def land_path(
     grounded = vx0 == 0.0 and abs(z0 - ground.top(x0 - ground.d, x0 + ground.d)) < _OBSTACLE
     above = (max(z0, z1) if grounded else z1) + _OBSTACLE
     span = max(t1 - t0, 1e-6)
-    search = _Search(ground, sample_times(t0, t1), above, margin, x1, reach)
+    search = _Search(ground, t0, t1, above, margin, x1, reach)
     for fall in (0.5, 0.4, 0.3) if grounded else (1.0, 0.8, 0.6, 0.45, 0.3):
         t_fall = t1 - fall * span
         hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))

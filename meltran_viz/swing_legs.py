@@ -19,6 +19,7 @@ from .params import WalkParams
 from .robot import MeltranModel
 from .support import Support
 from .swing import Ground, Reach, land_path, lift_path
+from .swing_bounds import Box, line_range, lipm_range
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
 _REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
@@ -104,6 +105,20 @@ class SwingLegs:
                 _blend(z, _on_line(line_out, x, tau), t, t_mid, blend)  # tau is not needed any more
             return out.T
 
+        def hip_box(a: float, b: float) -> Box | None:  # hip's box over [a, b] [s] (swing_bounds)
+            if hold < math.inf:
+                a, b = min(a, hold), min(b, hold)
+            if not t_c > 0.0:
+                return None
+            x = lipm_range(sp.x, x_bar, sinh_scale, ((a - t_bar) / t_c, (b - t_bar) / t_c))
+            if x is None:
+                return None
+            z = line_range(line_in.a, line_in.slope, x)
+            if z is not None and line_out is not None and b > t_mid:  # blended: between the two lines
+                out = line_range(line_out.a, line_out.slope, x)
+                z = None if out is None else (min(z[0], out[0]), max(z[1], out[1]))
+            return None if z is None else (x[0], x[1], z[0], z[1])
+
         pitch, shift, tilt = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
         model = self.model
@@ -118,6 +133,14 @@ class SwingLegs:
             both = (min(r[0], r_lo), max(r[1], r_hi)), (min(ratio[0], q_lo), max(ratio[1], q_hi)), min(z_low, z)
             return model.bounds_within(*both, _REACH_SLACK, tilt)
 
+        def box_joints(hips: Box, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
+            box = model.box_bounds((hips[0], hips[1]), (hips[2], hips[3]), (sp.x, sp.z_true))  # the support leg
+            if box is None:
+                return False
+            (r_lo, r_hi), (q_lo, q_hi), z = box
+            both = (min(r[0], r_lo), max(r[1], r_hi)), (min(ratio[0], q_lo), max(ratio[1], q_hi)), min(z_low, z)
+            return model.bounds_within(*both, _REACH_SLACK, tilt)
+
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
             sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
             sx[swing_row], sx[1 - swing_row] = soles[:, 0], sp.x
@@ -125,7 +148,16 @@ class SwingLegs:
             return self.model.within_limits(hips[:, 0] + shift, hips[:, 1], pitch, sx, sz)  # one numpy pass
 
         r_min, r_max = self.model.reach
-        return Reach(hip, r_min + _REACH_SLACK, r_max - _REACH_SLACK, self.model.ankle_height, joints, bounds)
+        return Reach(
+            hip,
+            r_min + _REACH_SLACK,
+            r_max - _REACH_SLACK,
+            self.model.ankle_height,
+            joints,
+            bounds,
+            hip_box,
+            box_joints,
+        )
 
 
 def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:

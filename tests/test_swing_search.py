@@ -112,7 +112,8 @@ def test_configurations_equal_the_reference_bit_for_bit(seed: int, n: int, sprea
 
 
 def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
-    """The same leg reach for both searches: a hip gliding forward at 0.48 m, the model's joint limits."""
+    """The same leg reach for both searches: a hip gliding forward at 0.48 m, the model's joint limits (and for
+    the new search the hip's boxes, so that its bounds decide where they can)."""
     model = default_model()
 
     def hip(t: np.ndarray) -> np.ndarray:
@@ -122,10 +123,13 @@ def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
         support = np.tile((0.1, 0.0), (len(soles), 1))
         return model.configurations(hips, np.zeros(len(soles)), soles, support)[1] == len(soles)
 
+    def hip_box(a: float, b: float) -> tuple[float, float, float, float]:  # holds hip() over [a, b]
+        return 0.1 + 0.3 * a - 1e-9, 0.1 + 0.3 * b + 1e-9, 0.47, 0.49
+
     r_min, r_max = model.reach
     j = joints if model_joints else None
     return (
-        Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j),
+        Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j, hip_box=hip_box),
         ref.Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j),
     )
 
@@ -409,19 +413,35 @@ def test_surely_within_never_says_true_where_the_exact_check_says_false(seed: in
 
 def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
     """In a walk, the swing's joint-limit checks are answered by bounds (LegIK.bounds_within, for the swing
-    leg's samples and the support leg's box of hips): the exact angles are computed for few of them."""
+    leg's samples or boxes and the support leg's box of hips): the exact angles (``within_limits``) are
+    computed for few of the half-swing searches."""
     calls = {True: 0, False: 0}
-    fast = MeltranModel.bounds_within
+    exact, searches = [0], [0]
+    fast, limits = MeltranModel.bounds_within, MeltranModel.within_limits
 
     def counted(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
         verdict = fast(self, *args)
         calls[verdict] += 1
         return verdict
 
+    def counted_exact(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
+        exact[0] += 1
+        return limits(self, *args)
+
+    def searched(f):  # type: ignore[no-untyped-def]
+        def g(*args, **kwargs):  # type: ignore[no-untyped-def]
+            searches[0] += 1
+            return f(*args, **kwargs)
+
+        return g
+
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(MeltranModel, "bounds_within", counted)
+        patch.setattr(MeltranModel, "within_limits", counted_exact)
+        patch.setattr(swing_legs, "lift_path", searched(lift_path))
+        patch.setattr(swing_legs, "land_path", searched(land_path))
         Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=1).run()
-    assert calls[True] > 20 and calls[False] <= calls[True] // 10
+    assert calls[True] > 20 and searches[0] > 20 and exact[0] <= searches[0] // 10
 
 
 @settings(max_examples=80, deadline=None)
