@@ -114,13 +114,6 @@ def profile_hull(pieces: Sequence[Quintic], a: float, b: float) -> tuple[float, 
     return lo, hi
 
 
-def edges(t0: float, t1: float, parts: int) -> list[float]:
-    """``parts`` + 1 sub-interval edges [s] from t0 to t1 (the last exactly t1): monotone, so that every time in
-    [t0, t1] lies in some [edges[k], edges[k + 1]]."""
-    step = (t1 - t0) / parts
-    return [t0 + k * step for k in range(parts)] + [t1]
-
-
 def lipm_range(x0: float, c: float, s: float, tau: tuple[float, float]) -> tuple[float, float] | None:
     """(lo, hi) [m] of x0 + c cosh(tau) + s sinh(tau) (eq 3's orbit) for tau in [tau_lo, tau_hi] [-]: the ends
     and the turning point tanh(tau) = -s / c if it lies between, widened by _EPS plus _REL times the terms'
