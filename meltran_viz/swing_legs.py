@@ -46,7 +46,7 @@ class SwingLegs:
         known_x, known_z = self._sensed
         px, pz = self.map.profile_between(lo, hi)
         if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:  # no known point near (they are sorted):
-            return Ground(px, np.fromiter(pz, float, len(pz)), self.model.d).with_list(pz)  # sorted already
+            return Ground(px, pz, self.model.d)  # sorted already (the lists: an array made only if one is asked for)
         near = (known_x >= lo) & (known_x <= hi)
         xs = np.concatenate([known_x[near], np.array(px, dtype=float)])
         zs = np.concatenate([known_z[near], np.array(pz, dtype=float)])

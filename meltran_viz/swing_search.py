@@ -28,7 +28,7 @@ class Ground:
     """The sensed profile (x sorted) the swing must clear, and the sole's half length ``d`` [m]."""
 
     x: np.ndarray | list[float]  # (M,) [m], an array or a list (then made an array only if one is asked for)
-    z: np.ndarray  # (M,) [m]
+    z: np.ndarray | list[float]  # (M,) [m], likewise
     d: float  # [m]
 
     @property
@@ -43,11 +43,23 @@ class Ground:
 
     @property
     def zs(self) -> list[float]:
-        """``z`` as a list [m] (for Python max over a slice), converted once (or given: ``with_list``)."""
+        """``z`` as a list [m] (for Python max over a slice), converted once."""
+        if isinstance(self.z, list):
+            return self.z
         zs = self.__dict__.get("_zs")
         if zs is None:
             zs = self.__dict__["_zs"] = self.z.tolist()
         return zs
+
+    @property
+    def z_array(self) -> np.ndarray:
+        """``z`` as an array (M,) [m], converted once (the samples' checks need it, the bounds do not)."""
+        if not isinstance(self.z, list):
+            return self.z
+        z = self.__dict__.get("_z_array")
+        if z is None:
+            z = self.__dict__["_z_array"] = np.fromiter(self.z, float, len(self.z))
+        return z
 
     @property
     def has_nan(self) -> bool:
@@ -58,11 +70,6 @@ class Ground:
             total = sum(self.zs)  # NaN if any is
             nan = self.__dict__["_has_nan"] = total != total
         return nan
-
-    def with_list(self, zs: list[float]) -> Ground:
-        """This ground, told that ``zs`` is ``z`` as a list (not to be changed after)."""
-        self.__dict__["_zs"] = zs
-        return self
 
     @functools.cached_property
     def x_array(self) -> np.ndarray:
@@ -77,7 +84,8 @@ class Ground:
             return -np.inf
         if not self.has_nan:
             return max(self.zs[i:j])
-        return self.z.item(i + int(self.z[i:j].argmax()))
+        z = self.z_array
+        return z.item(i + int(z[i:j].argmax()))
 
     def clears(self, sole: np.ndarray, above: float, margin: float, foothold: float) -> bool:
         """Does every sole position (N, 2) stay out of the sensed ground, and ``margin`` over the points higher
@@ -85,7 +93,7 @@ class Ground:
         under the sole standing on ``foothold`` [m] (where it lifts off or lands) are left out."""
         x = self.x_array
         lo, hi = np.searchsorted(x, [sole[:, 0].min() - self.d, sole[:, 0].max() + self.d], side="left")
-        px, pz = x[lo:hi], self.z[lo:hi]
+        px, pz = x[lo:hi], self.z_array[lo:hi]
         keep = np.abs(px - foothold) > self.d
         px, pz = px[keep], pz[keep]
         if len(px) == 0:
@@ -161,7 +169,7 @@ class _Search:
     def need(self) -> tuple[np.ndarray, float]:
         """(the sole height [m] each sensed point asks for, the most any point asks (or NaN))."""
         if self._need is None:
-            z = self.ground.z
+            z = self.ground.z_array
             need = z + np.where(z > self.above, self.margin, -_TOUCH)
             need -= 1e-9
             # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds

@@ -181,7 +181,11 @@ def _checked(fast, slow, calls: list[int]):  # type: ignore[no-untyped-def]
     """fast, asserting on each call that it returns what slow returns."""
 
     def both(*args, **kwargs):  # type: ignore[no-untyped-def]
-        new, old = fast(*args, **kwargs), slow(*args, **kwargs)
+        # the reference gets its own Ground (arrays, its own look-ups) of the same points, not the walker's
+        theirs = [
+            ref.Ground(np.asarray(a.x, dtype=float), a.z_array, a.d) if isinstance(a, Ground) else a for a in args
+        ]
+        new, old = fast(*args, **kwargs), slow(*theirs, **kwargs)
         _same_path(new, old)
         calls.append(1)
         return new
