@@ -136,6 +136,34 @@ def in_walk(repeats: int) -> None:
     print(f"inside the 20 m walk ({walker.t:.1f} s simulated, {len(walker.log.footholds)} footholds), CPU:")
     for key, values in parts.items():
         print(f"  {key:22}: {_spread(values, 1e3, '.1f')} ms")
+    decided(terrain)
+
+
+def decided(terrain: object) -> None:
+    """Print how many candidate half swings of the walk the bounds decided (no sample computed for them)."""
+    from meltran_viz import swing_search
+
+    counts = {"bounds": 0, "samples": 0}
+    fits, times = swing_search._Search.fits, swing_search._Search.times
+    sampled = [False]
+
+    def counted_fits(self: swing_search._Search, *a: object) -> bool:
+        sampled[0] = False
+        verdict = fits(self, *a)  # type: ignore[arg-type]
+        counts["samples" if sampled[0] else "bounds"] += 1
+        return verdict
+
+    def counted_times(self: swing_search._Search) -> tuple:
+        sampled[0] = True
+        return times(self)
+
+    swing_search._Search.fits, swing_search._Search.times = counted_fits, counted_times  # type: ignore[method-assign]
+    try:
+        Walker(terrain, PARAMS, seed=1).run()  # type: ignore[arg-type]
+    finally:
+        swing_search._Search.fits, swing_search._Search.times = fits, times  # type: ignore[method-assign]
+    total = counts["bounds"] + counts["samples"]
+    print(f"  candidates decided by bounds alone: {counts['bounds']} of {total}")
 
 
 def twice(part: str) -> None:
