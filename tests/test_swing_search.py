@@ -111,20 +111,21 @@ def test_configurations_equal_the_reference_bit_for_bit(seed: int, n: int, sprea
     assert np.array_equal(q, q_ref)
 
 
-def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
-    """The same leg reach for both searches: a hip gliding forward at 0.48 m, the model's joint limits (and for
-    the new search the hip's boxes, so that its bounds decide where they can)."""
+def _reach(model_joints: bool, height: float = 0.48, x0: float = 0.1) -> tuple[Reach, ref.Reach]:
+    """The same leg reach for both searches: a hip gliding forward from x0 at ``height`` [m] (0.48: out of the
+    leg's reach; 0.26 from 0: within it or not, by the sole's place), the model's joint limits (and for the new
+    search the hip's boxes, so that its bounds decide where they can)."""
     model = default_model()
 
     def hip(t: np.ndarray) -> np.ndarray:
-        return np.stack([0.1 + 0.3 * t, 0.48 + 0.01 * np.sin(4 * t)], axis=1)
+        return np.stack([x0 + 0.3 * t, height + 0.01 * np.sin(4 * t)], axis=1)
 
     def joints(hips: np.ndarray, soles: np.ndarray) -> bool:
         support = np.tile((0.1, 0.0), (len(soles), 1))
         return model.configurations(hips, np.zeros(len(soles)), soles, support)[1] == len(soles)
 
     def hip_box(a: float, b: float) -> tuple[float, float, float, float]:  # holds hip() over [a, b]
-        return 0.1 + 0.3 * a - 1e-9, 0.1 + 0.3 * b + 1e-9, 0.47, 0.49
+        return x0 + 0.3 * a - 1e-9, x0 + 0.3 * b + 1e-9, height - 0.01 - 1e-9, height + 0.01 + 1e-9
 
     r_min, r_max = model.reach
     j = joints if model_joints else None
@@ -140,7 +141,7 @@ def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
     blocks=st.integers(0, 4),
     step=st.floats(0.05, 0.35),
     rise=st.floats(-0.06, 0.06),
-    reach=st.sampled_from([None, "distance", "joints"]),
+    reach=st.sampled_from([None, "distance", "joints", "low", "low joints"]),
 )
 def test_search_chooses_the_reference_paths_on_random_sensed_ground(
     seed: int, blocks: int, step: float, rise: float, reach: str | None
@@ -156,7 +157,8 @@ def test_search_chooses_the_reference_paths_on_random_sensed_ground(
         z = np.where((x > lo) & (x < lo + rng.uniform(0.01, 0.1)), rng.uniform(0.0, 0.09), z)
     z = np.round(z, 3)  # sensed heights come in steps: ties between points are common
     new_g, old_g = Ground(x, z, 0.05), ref.Ground(x, z, 0.05)
-    new_r, old_r = _reach(reach == "joints") if reach is not None else (None, None)
+    height, x0 = (0.26, 0.0) if reach is not None and reach.startswith("low") else (0.48, 0.1)
+    new_r, old_r = _reach(reach is not None and reach.endswith("joints"), height, x0) if reach else (None, None)
     top = float(z.max())
     for strict in (True, False):
         args = ((0.0, 0.0), step / 2, 0.0, 0.4)
