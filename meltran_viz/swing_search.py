@@ -156,7 +156,7 @@ class _Search:
         self._times: tuple[np.ndarray, bool, list[float]] | None = None
         self._need: tuple[np.ndarray, float] | None = None
         self._hip: np.ndarray | None = None
-        self._boxes: Box | None | bool = False  # the hip's box over the half swing (False: not yet asked for)
+        self._boxes: dict[tuple[float, float], Box | None] = {}  # the hip's boxes per interval [a, b] [s]
         self._usable: bool | None = None
 
     def times(self) -> tuple[np.ndarray, bool, list[float]]:
@@ -210,7 +210,7 @@ class _Search:
         reach = self.reach
         if reach is None:
             return True
-        if box is not None and self._box_reaches(box):
+        if box is not None and self._box_reaches(x, heights, box):
             return True
         return self._reach_samples(self.positions(x) if sx is None else sx, heights)
 
@@ -218,39 +218,70 @@ class _Search:
         """The sole's box over the whole half swing, None if the bounds cannot be used or had."""
         if not self._bounded():
             return None
-        x_hull, z_hull = bounds.profile_hull(x.pieces, self.t0, self.t1), heights.hull()
+        x_hull, z_hull = bounds.profile_hull(x.pieces, self.t0, self.t1), heights.hull(self.t0, self.t1)
         if x_hull is None or z_hull is None:
             return None
         return x_hull[0], x_hull[1], z_hull[0], z_hull[1]
 
-    def _box_reaches(self, sole: Box) -> bool:
-        """True only if a sole anywhere in box ``sole`` [m] is within reach of every hip the plan has over the
-        half swing (offset box hip - ankle, its nearest point and farthest corner), and the joint-limit bounds
-        (``Reach.box_joints``) say True for its distances, directions (dx / dz: monotone in each where dz < 0,
-        so from the corners) and hips."""
+    def _box_reaches(self, x: Profile, heights: _Heights, sole: Box) -> bool:
+        """True only if every sample is within the leg's reach and joint limits, by the sole's box ``sole`` [m]
+        over the whole half swing against the hip's (``_offsets``) and the joint-limit bounds on them
+        (``Reach.box_joints``); if those say nothing, by the boxes over its two halves."""
         reach = self.reach
         assert reach is not None
-        hips = self._hip_box()
-        if hips is None:
-            return False
-        eps, (x_lo, x_hi, z_lo, z_hi), (hx_lo, hx_hi, hz_lo, hz_hi) = _EPS, sole, hips
-        dx_lo, dx_hi = x_lo - hx_hi - eps, x_hi - hx_lo + eps
-        dz_lo, dz_hi = z_lo + reach.ankle - hz_hi - eps, z_hi + reach.ankle - hz_lo + eps
-        if not dz_hi < 0.0:  # the hip above the ankle throughout (else the bounds below do not hold)
-            return False
-        nx = 0.0 if dx_lo <= 0.0 <= dx_hi else min(abs(dx_lo), abs(dx_hi))  # |dx| in [nx, fx]
-        fx = max(abs(dx_lo), abs(dx_hi))
-        near, far = math.hypot(nx, -dz_hi) - eps, math.hypot(fx, -dz_lo) + eps
-        if not (near >= reach.r_min and far <= reach.r_max):
+        hips = self._hip_box(self.t0, self.t1)
+        whole = None if hips is None else self._offsets(sole, hips)
+        if whole is None:
             return False
         if reach.joints is None:
             return True
         if reach.box_joints is None:
             return False
+        near, far, q_lo, q_hi, dz_top = whole
+        if reach.box_joints(hips, (near, far), (q_lo, q_hi), -dz_top):  # type: ignore[arg-type]
+            return True
+        return self._halves_reach(x, heights, reach.box_joints)
+
+    def _halves_reach(self, x: Profile, heights: _Heights, box_joints: Callable) -> bool:
+        """``_box_reaches`` by the sole's and the hip's boxes over the two halves of the half swing, the joint
+        limits' bounds on the union of their distances, directions and hips."""
+        t0, t1 = self.t0, self.t1
+        m = t0 + (t1 - t0) * 0.5  # any m in [t0, t1]: the halves cover it whatever its rounding
+        parts = []
+        for a, b in ((t0, m), (m, t1)):
+            x_hull, z_hull, hips = bounds.profile_hull(x.pieces, a, b), heights.hull(a, b), self._hip_box(a, b)
+            if x_hull is None or z_hull is None or hips is None:
+                return False
+            offsets = self._offsets((x_hull[0], x_hull[1], z_hull[0], z_hull[1]), hips)
+            if offsets is None:
+                return False
+            parts.append((offsets, hips))
+        (o1, h1), (o2, h2) = parts
+        hips = (min(h1[0], h2[0]), max(h1[1], h2[1]), min(h1[2], h2[2]), max(h1[3], h2[3]))
+        r = (min(o1[0], o2[0]), max(o1[1], o2[1]))
+        return bool(box_joints(hips, r, (min(o1[2], o2[2]), max(o1[3], o2[3])), -max(o1[4], o2[4])))
+
+    def _offsets(self, sole: Box, hips: Box) -> tuple[float, float, float, float, float] | None:
+        """(nearest, farthest hip-ankle distance [m], lowest, highest dx / dz [-], highest dz [m]) for a sole
+        in box ``sole`` and a hip in box ``hips`` [m] (the offset box sole - hip, ankle added: its nearest
+        point and farthest corner; dx / dz is monotone in each where dz < 0, so from the corners), widened for
+        rounding; None if a sole in it may be out of the leg's reach or the hip not above the ankle."""
+        reach = self.reach
+        assert reach is not None
+        eps, (x_lo, x_hi, z_lo, z_hi), (hx_lo, hx_hi, hz_lo, hz_hi) = _EPS, sole, hips
+        dx_lo, dx_hi = x_lo - hx_hi - eps, x_hi - hx_lo + eps
+        dz_lo, dz_hi = z_lo + reach.ankle - hz_hi - eps, z_hi + reach.ankle - hz_lo + eps
+        if not dz_hi < 0.0:  # the hip above the ankle throughout (else the bounds below do not hold)
+            return None
+        nx = 0.0 if dx_lo <= 0.0 <= dx_hi else min(abs(dx_lo), abs(dx_hi))  # |dx| in [nx, fx]
+        fx = max(abs(dx_lo), abs(dx_hi))
+        near, far = math.hypot(nx, -dz_hi) - eps, math.hypot(fx, -dz_lo) + eps
+        if not (near >= reach.r_min and far <= reach.r_max):
+            return None
         q = (dx_lo / dz_lo, dx_lo / dz_hi, dx_hi / dz_lo, dx_hi / dz_hi)
         q_lo, q_hi = min(q), max(q)
         q_lo, q_hi = q_lo - _REL * abs(q_lo) - 1e-15, q_hi + _REL * abs(q_hi) + 1e-15  # the ratios' rounding
-        return reach.box_joints(hips, (near, far), (q_lo, q_hi), -dz_hi)
+        return near, far, q_lo, q_hi, dz_hi
 
     def _reach_samples(self, sx: np.ndarray, heights: _Heights) -> bool:
         """The reach distances and joint limits decided on the samples (sole x ``sx``)."""
@@ -338,12 +369,14 @@ class _Search:
             )
         return self._usable
 
-    def _hip_box(self) -> Box | None:
-        """The planned hip's box over the half swing (computed once per search)."""
-        if self._boxes is False:
+    def _hip_box(self, a: float, b: float) -> Box | None:
+        """The planned hip's box over [a, b] [s] (computed once per search and interval)."""
+        boxes = self._boxes
+        box = boxes.get((a, b), False)
+        if box is False:
             reach = self.reach
-            self._boxes = None if reach is None or reach.hip_box is None else reach.hip_box(self.t0, self.t1)
-        return self._boxes  # type: ignore[return-value]
+            box = boxes[(a, b)] = None if reach is None or reach.hip_box is None else reach.hip_box(a, b)
+        return box  # type: ignore[return-value]
 
     def _box_clears(self, x_lo: float, x_hi: float, z_lo: float) -> bool:
         """Does every sensed point that can be under a sole with x in [x_lo, x_hi] (within d, and a rounding
@@ -375,7 +408,7 @@ class _Heights:
         self.search, self.z = search, z
         self._samples: tuple[np.ndarray, float] | None = None
         self._dz: np.ndarray | None = None
-        self._hull: tuple[float, float] | None | bool = False
+        self._hulls: dict[tuple[float, float], tuple[float, float] | None] = {}
 
     def samples(self) -> tuple[np.ndarray, float]:
         """(the sole heights at ``ts`` [m], the lowest)."""
@@ -394,11 +427,13 @@ class _Heights:
             self._dz = dz
         return self._dz
 
-    def hull(self) -> tuple[float, float] | None:
-        """The sole height's (lo, hi) [m] over the half swing (None if a bound cannot be had), computed once."""
-        if self._hull is False:
-            self._hull = bounds.profile_hull(self.z.pieces, self.search.t0, self.search.t1)
-        return self._hull  # type: ignore[return-value]
+    def hull(self, a: float, b: float) -> tuple[float, float] | None:
+        """The sole height's (lo, hi) [m] over [a, b] [s] (None if a bound cannot be had), computed once."""
+        hulls = self._hulls
+        hull = hulls.get((a, b), False)
+        if hull is False:
+            hull = hulls[(a, b)] = bounds.profile_hull(self.z.pieces, a, b)
+        return hull  # type: ignore[return-value]
 
 
 def _run_under(xs: list[float], f: float, d: float) -> tuple[int, int]:
