@@ -299,9 +299,12 @@ class _Search:
             z_high = dz.item(dz.argmax())  # dz = -(hip - ankle) z, dx = -(hip - ankle) x, exactly
             if z_high < 0.0:
                 ratio = dx / dz
-                if reach.bounds(
-                    hip, (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax())), -z_high
-                ):
+                r, q = (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax()))
+                hips = self._hip_box(self.t0, self.t1) if reach.box_joints is not None and self._bounded() else None
+                if hips is not None and reach.box_joints is not None:  # the support leg's bounds from the hip's box
+                    if reach.box_joints(hips, r, q, -z_high):
+                        return True
+                elif reach.bounds(hip, r, q, -z_high):
                     return True
         soles = np.empty((2, len(sx)))
         soles[0], soles[1] = sx, sz
