@@ -3,11 +3,12 @@ decide, proved without evaluating them where the bounds can say.
 
 A quintic piece's values over a time interval lie in the convex hull of its Bernstein coefficients there (six
 floats); the planned hip's x along its LIPM orbit (eq 3) is monotone but for one turning point, and its height
-is on the constraint lines (or blended between them). Over a few sub-intervals of the half swing this bounds
-the sole, the hip and their difference in boxes: if every box keeps the leg within its reach, the sole above
-what each sensed point under the box asks, and the joint-limit bounds say True on the boxes' union, every
+is on the constraint lines (or blended between them). Over the half swing (or its halves) this bounds the
+sole, the hip and their difference in boxes (``swing_search``): if the boxes keep the leg within its reach, the
+sole above what each sensed point under the box asks, and the joint-limit bounds say True on them, every
 sample would pass too (the samples lie in the boxes: each bound is widened by far more than the rounding of the
 samples' own arithmetic). Then the search's answer is True without the samples; otherwise the samples decide.
+``value_at`` gives one sample exactly as the samples are computed (the search's probe for a failing sample).
 Times in [s], positions in [m].
 """
 
@@ -149,11 +150,12 @@ def line_range(a: tuple[float, float], slope: float, x: tuple[float, float]) -> 
 def value_at(pieces: Sequence[Quintic], t: float) -> float | None:
     """``Profile.position_sorted`` at one of its sorted times t [s], bit for bit: the last piece starting at or
     before t (else the first), clamped into it, by the same Horner steps. None if the starts are out of order."""
-    q = pieces[0]
+    q = last = pieces[0]
     for p in pieces[1:]:
-        if p.t0 < q.t0:
+        if p.t0 < last.t0:
             return None
         if p.t0 <= t:
             q = p
+        last = p
     value: float = _horner(min(max(t, q.t0), q.t1) - q.t0, q.c)
     return value if -_LIMIT < value < _LIMIT else None  # NaN too

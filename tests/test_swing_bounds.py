@@ -56,7 +56,11 @@ def test_profile_hull_holds_every_sample(t0: float, cuts: list[float], states: l
 
 
 def test_hulls_say_nothing_for_nan_or_huge_pieces() -> None:
-    """A piece with a NaN or overflowing coefficient gives no bound (None), never a finite wrong one."""
+    """A piece with a NaN or overflowing coefficient gives no bound (None), never a finite wrong one; nor do
+    pieces whose starts are out of order (value_at too)."""
+    a, b, c = (Quintic(t, t + 1.0, (t, 1.0, 0.0, 0.0, 0.0, 0.0)) for t in (0.0, 5.0, 3.0))
+    assert bounds.profile_hull((a, b, c), 0.0, 6.0) is None
+    assert bounds.value_at((a, b, c), 4.0) is None
     bad = Quintic(0.0, 1.0, (0.0, math.nan, 0.0, 0.0, 0.0, 0.0))
     huge = Quintic(0.0, 1.0, (0.0, 1e305, 0.0, 0.0, 0.0, 0.0))
     backwards = Quintic(1.0, 0.5, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
