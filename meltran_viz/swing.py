@@ -17,23 +17,20 @@ World (x, z) in [m], times in [s].
 
 from __future__ import annotations
 
-import bisect
-import functools
-import math
 import operator
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .quintic import Profile, Quintic, State, minimum_jerk
+from .swing_search import Ground, Reach, _Search
+from .swing_search import _run_under as _run_under  # re-exported: the tests' and benchmarks' names
+from .swing_search import sample_times as sample_times
 
 __all__ = ["Ground", "Profile", "Quintic", "Reach", "State", "SwingPath", "land_path", "lift_path", "minimum_jerk"]
 
 Point = tuple[float, float]
 _OBSTACLE = 0.002  # [m] sensed ground this much above the lift-off or landing tread is an obstacle
-_TOUCH = 0.001  # [m] a sole may touch its own tread this much below the sensed height (sensing resolution)
-_SAMPLES = 60  # samples per half swing for the clearance check
 
 
 @dataclass(frozen=True)
@@ -69,212 +66,8 @@ class SwingPath:
         return self.x.value(t), self.z.value(t)
 
 
-@dataclass(frozen=True)
-class Ground:
-    """The sensed profile (x sorted) the swing must clear, and the sole's half length ``d`` [m]."""
-
-    x: np.ndarray | list[float]  # (M,) [m], an array or a list (then made an array only if one is asked for)
-    z: np.ndarray  # (M,) [m]
-    d: float  # [m]
-
-    @property
-    def xs(self) -> list[float]:
-        """``x`` as a list [m] (bisect on it is the numpy searchsorted, at a fraction of its call cost)."""
-        if isinstance(self.x, list):
-            return self.x
-        xs = self.__dict__.get("_xs")  # converted once (a plain property: no cached_property lock per ground)
-        if xs is None:
-            xs = self.__dict__["_xs"] = self.x.tolist()
-        return xs
-
-    @functools.cached_property
-    def x_array(self) -> np.ndarray:
-        """``x`` as an array (M,) [m]."""
-        return np.asarray(self.x, dtype=float)
-
-    def top(self, lo: float, hi: float) -> float:
-        """[m] the highest sensed point in [lo, hi] (-inf: none)."""
-        i, j = bisect.bisect_left(self.xs, lo), bisect.bisect_right(self.xs, hi)
-        return self.z.item(i + int(self.z[i:j].argmax())) if j > i else -np.inf  # max, without its wrapper
-
-    def clears(self, sole: np.ndarray, above: float, margin: float, foothold: float) -> bool:
-        """Does every sole position (N, 2) stay out of the sensed ground, and ``margin`` over the points higher
-        than ``above`` (the lift-off and landing treads themselves are touched, not cleared)? The points
-        under the sole standing on ``foothold`` [m] (where it lifts off or lands) are left out."""
-        x = self.x_array
-        lo, hi = np.searchsorted(x, [sole[:, 0].min() - self.d, sole[:, 0].max() + self.d], side="left")
-        px, pz = x[lo:hi], self.z[lo:hi]
-        keep = np.abs(px - foothold) > self.d
-        px, pz = px[keep], pz[keep]
-        if len(px) == 0:
-            return True
-        under = np.abs(px[None, :] - sole[:, 0:1]) <= self.d  # (N, M)
-        lift = np.where(pz > above, margin, -_TOUCH)
-        need = np.where(under, (pz + lift)[None, :], -np.inf).max(axis=1)
-        return bool(np.all(sole[:, 1] >= need - 1e-9))
-
-
 _JUNCTION = 1.6  # [-] the sole passes R at this times the average speed of the first half's horizontal move
 _RUN_ON = 0.1  # [s] the first half runs on past mid-stance until the second half takes over (at the next tick)
-
-
-@dataclass(frozen=True)
-class Reach:
-    """The leg's reach along the planned hip motion: the swing must never ask for more."""
-
-    hip: Callable[[np.ndarray], np.ndarray]  # times (N,) [s] -> planned hip (N, 2) [m]
-    r_min: float  # [m] smallest hip-ankle distance
-    r_max: float  # [m] largest hip-ankle distance
-    ankle: float  # [m] height of the ankle axis above the sole
-    joints: Callable[[np.ndarray, np.ndarray], bool] | None = None  # (hips, soles) (N, 2) -> within joint limits
-    # a sufficient condition for ``joints`` by bounds: (hips (N, 2), the swing leg's (min, max) hip-ankle distance
-    # [m] and (min, max) ratio (hip - ankle) x / z [-] over the samples, the lowest (hip - ankle) z [m]) -> True
-    # only if ``joints`` says True (False says nothing)
-    bounds: Callable[[np.ndarray, tuple[float, float], tuple[float, float], float], bool] | None = None
-
-    def ok(self, t: np.ndarray, sole: np.ndarray) -> bool:
-        """Can the leg reach every sole position (N, 2) at times t (N,), within its joint limits?"""
-        hip = self.hip(t)
-        r = np.hypot(sole[:, 0] - hip[:, 0], sole[:, 1] + self.ankle - hip[:, 1])
-        if not np.all((r >= self.r_min) & (r <= self.r_max)):
-            return False
-        return self.joints is None or self.joints(hip, sole)
-
-
-class _Search:
-    """One path search's clearance and reach checks (§4(c)), with what depends only on the step computed once:
-    the height each sensed point asks of the sole, the planned hip at the sample times, and per height
-    profile what the reach check needs of it.
-
-    ``fits`` answers exactly what ``Ground.clears`` and ``Reach.ok`` on the samples answer together, bit for
-    bit, testing the cheapest things first: the reach distances, then whether any sensed point in the sole's x
-    range asks more than the lowest sole sample (one max: rounding is monotone, so the max and the
-    subtraction of the slack commute); only then the points against each sample, and last the joint limits:
-    by ``Reach.bounds`` from the reach check's own distances and directions, the exact ``Reach.joints`` only
-    if the bounds cannot say.
-    """
-
-    def __init__(
-        self,
-        ground: Ground,
-        times: tuple[np.ndarray, bool],
-        above: float,
-        margin: float,
-        foothold: float,
-        reach: Reach | None,
-    ) -> None:
-        ts, self.ordered = times  # the sample times [s], and whether they are sorted (else as Profile.position)
-        self.ts, self.times, self.xs, self.ground, self.d = ts, ts.tolist(), ground.xs, ground, ground.d
-        need = ground.z + np.where(ground.z > above, margin, -_TOUCH)  # [m] the sole height each point asks for
-        need -= 1e-9
-        # the points under the standing sole (|x - foothold| <= d) are left out: x - foothold rounds
-        # monotonically, so they are one run of the sorted points, and a point of -inf asks nothing
-        d, f, xs = ground.d, foothold, self.xs
-        i, j = _run_under(xs, f, d)
-        need[i:j] = -np.inf
-        self.need, self.reach = need, reach
-        self.need_top = need.item(need.argmax()) if len(need) else -np.inf  # [m] the most any point asks (or NaN)
-        self.hip = None if reach is None else reach.hip(ts)
-
-    def positions(self, p: Profile) -> np.ndarray:
-        """``p.position(ts)``, bit for bit."""
-        return p.position_sorted(self.ts, self.times) if self.ordered else p.position(self.ts)
-
-    def heights(self, z: Profile) -> tuple[np.ndarray, float, np.ndarray | None]:
-        """(the sole heights at ``ts`` [m], the lowest, sole height + ankle - hip height for the reach)."""
-        zs = self.positions(z)
-        dz = None
-        if self.reach is not None and self.hip is not None:
-            dz = zs + self.reach.ankle
-            dz -= self.hip[:, 1]
-        return zs, zs.item(zs.argmin()), dz
-
-    def fits(self, x: Profile, heights: tuple[np.ndarray, float, np.ndarray | None]) -> bool:
-        """Do the sole samples (x of ``x``, ``heights``) at ``ts`` clear the sensed ground within the leg's reach?"""
-        sx = self.positions(x)
-        sz, z_low, dz = heights
-        reach, hip = self.reach, self.hip
-        if reach is None or hip is None or dz is None:
-            return self._clears(sx, sz, z_low)
-        dx = sx - hip[:, 0]
-        r = np.hypot(dx, dz)  # NaN: argmin finds it and fails the test, as np.all did
-        r_low, r_high = r.item(r.argmin()), r.item(r.argmax())
-        if not (r_low >= reach.r_min and r_high <= reach.r_max):
-            return False
-        if not self._clears(sx, sz, z_low):
-            return False
-        if reach.joints is None:
-            return True
-        if reach.bounds is not None and len(dz):
-            z_high = dz.item(dz.argmax())  # dz = -(hip - ankle) z, dx = -(hip - ankle) x, exactly
-            if z_high < 0.0:
-                ratio = dx / dz
-                if reach.bounds(
-                    hip, (r_low, r_high), (ratio.item(ratio.argmin()), ratio.item(ratio.argmax())), -z_high
-                ):
-                    return True
-        soles = np.empty((2, len(sx)))
-        soles[0], soles[1] = sx, sz
-        return reach.joints(hip, soles.T)
-
-    def _clears(self, sx: np.ndarray, sz: np.ndarray, z_low: float) -> bool:
-        """``Ground.clears`` on the precomputed needs: max(need under a sample) - 1e-9 <= its z for every
-        sample, the points in [min x - d, max x + d) of the samples considered; none of them if no point at all
-        asks more than the lowest sample (the max over all is at least that over some)."""
-        if self.need_top <= z_low:
-            return True
-        lo = bisect.bisect_left(self.xs, float(sx[sx.argmin()]) - self.d)
-        hi = bisect.bisect_left(self.xs, float(sx[sx.argmax()]) + self.d)
-        if hi <= lo:
-            return True
-        need = self.need[lo:hi]
-        if not need[need.argmax()] > z_low:
-            return True
-        high = need > z_low
-        px, need = np.array(self.xs[lo:hi])[high], need[high]  # the window's x as an array: only this run
-        top = need.item(need.argmax())
-        if top == top:  # not NaN: only the samples lower than the highest need can fail (the others pass)
-            low = sz < top
-            sx, sz = sx[low], sz[low]
-        under = np.abs(px[None, :] - sx[:, None]) <= self.d  # (N, M)
-        return bool((sz >= np.maximum.reduce(np.where(under, need[None, :], -np.inf), axis=1)).all())
-
-
-def _run_under(xs: list[float], f: float, d: float) -> tuple[int, int]:
-    """The run [i, j) of sorted ``xs`` [m] under a sole at f [m] of half length d: i the first with
-    x - f >= -d, j the first after it with x - f > d (x - f rounds monotonically in x, so they bound one run):
-    bisections on the nearby values f - d and f + d, then a fix-up of the few points where rounding makes
-    the tests differ from them (no key called at each bisection step)."""
-    n = len(xs)
-    i = bisect.bisect_left(xs, f - d)
-    while i > 0 and xs[i - 1] - f >= -d:
-        i -= 1
-    while i < n and not xs[i] - f >= -d:
-        i += 1
-    j = bisect.bisect_right(xs, f + d, lo=i)  # the first past it: x - f > d
-    while j > 0 and xs[j - 1] - f > d:
-        j -= 1
-    while j < n and not xs[j] - f > d:
-        j += 1
-    return i, j
-
-
-def sample_times(t0: float, t1: float) -> tuple[np.ndarray, bool]:
-    """(``np.linspace(t0, t1, _SAMPLES)`` [s], bit for bit, whether they are sorted), without linspace's call
-    overhead: the same arithmetic (0, 1, 2 ... times the step (t1 - t0) / (_SAMPLES - 1), plus t0; the last
-    one t1). With a step > 0 the times before the last are sorted (rounding is monotone)."""
-    step = (t1 - t0) / (_SAMPLES - 1)
-    if not step > 0.0 or not math.isfinite(step):
-        ts = np.linspace(t0, t1, _SAMPLES)
-        return ts, not bool((ts[1:] < ts[:-1]).any())
-    ts = _GRID * step
-    ts += t0
-    ordered = float(ts[-2]) <= t1
-    ts[-1] = t1
-    return ts, ordered
-
-
-_GRID = np.arange(_SAMPLES, dtype=float)
 
 
 def _first_half_x(t_start: float, t_mid: float, x0: float, x_r: float) -> tuple[Quintic, ...]:
@@ -313,7 +106,7 @@ def lift_path(
     x0, z0 = start
     apex = top + max(clearance, margin)
     span = max(t_mid - t0, 1e-6)
-    search = _Search(ground, sample_times(t0, t_mid), z0 + _OBSTACLE, margin, x0, reach)
+    search = _Search(ground, t0, t_mid, z0 + _OBSTACLE, margin, x0, reach)
     for rise in (1.0, 0.8, 0.6, 0.4):
         t_rise = t0 + rise * span
         z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
@@ -350,7 +143,7 @@ def land_path(
     grounded = vx0 == 0.0 and abs(z0 - ground.top(x0 - ground.d, x0 + ground.d)) < _OBSTACLE
     above = (max(z0, z1) if grounded else z1) + _OBSTACLE
     span = max(t1 - t0, 1e-6)
-    search = _Search(ground, sample_times(t0, t1), above, margin, x1, reach)
+    search = _Search(ground, t0, t1, above, margin, x1, reach)
     for fall in (0.5, 0.4, 0.3) if grounded else (1.0, 0.8, 0.6, 0.45, 0.3):
         t_fall = t1 - fall * span
         hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))

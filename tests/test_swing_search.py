@@ -111,21 +111,26 @@ def test_configurations_equal_the_reference_bit_for_bit(seed: int, n: int, sprea
     assert np.array_equal(q, q_ref)
 
 
-def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
-    """The same leg reach for both searches: a hip gliding forward at 0.48 m, the model's joint limits."""
+def _reach(model_joints: bool, height: float = 0.48, x0: float = 0.1) -> tuple[Reach, ref.Reach]:
+    """The same leg reach for both searches: a hip gliding forward from x0 at ``height`` [m] (0.48: out of the
+    leg's reach; 0.26 from 0: within it or not, by the sole's place), the model's joint limits (and for the new
+    search the hip's boxes, so that its bounds decide where they can)."""
     model = default_model()
 
     def hip(t: np.ndarray) -> np.ndarray:
-        return np.stack([0.1 + 0.3 * t, 0.48 + 0.01 * np.sin(4 * t)], axis=1)
+        return np.stack([x0 + 0.3 * t, height + 0.01 * np.sin(4 * t)], axis=1)
 
     def joints(hips: np.ndarray, soles: np.ndarray) -> bool:
         support = np.tile((0.1, 0.0), (len(soles), 1))
         return model.configurations(hips, np.zeros(len(soles)), soles, support)[1] == len(soles)
 
+    def hip_box(a: float, b: float) -> tuple[float, float, float, float]:  # holds hip() over [a, b]
+        return x0 + 0.3 * a - 1e-9, x0 + 0.3 * b + 1e-9, height - 0.01 - 1e-9, height + 0.01 + 1e-9
+
     r_min, r_max = model.reach
     j = joints if model_joints else None
     return (
-        Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j),
+        Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j, hip_box=hip_box),
         ref.Reach(hip, r_min + 0.004, r_max - 0.004, model.ankle_height, j),
     )
 
@@ -136,7 +141,7 @@ def _reach(model_joints: bool) -> tuple[Reach, ref.Reach]:
     blocks=st.integers(0, 4),
     step=st.floats(0.05, 0.35),
     rise=st.floats(-0.06, 0.06),
-    reach=st.sampled_from([None, "distance", "joints"]),
+    reach=st.sampled_from([None, "distance", "joints", "low", "low joints"]),
 )
 def test_search_chooses_the_reference_paths_on_random_sensed_ground(
     seed: int, blocks: int, step: float, rise: float, reach: str | None
@@ -152,7 +157,8 @@ def test_search_chooses_the_reference_paths_on_random_sensed_ground(
         z = np.where((x > lo) & (x < lo + rng.uniform(0.01, 0.1)), rng.uniform(0.0, 0.09), z)
     z = np.round(z, 3)  # sensed heights come in steps: ties between points are common
     new_g, old_g = Ground(x, z, 0.05), ref.Ground(x, z, 0.05)
-    new_r, old_r = _reach(reach == "joints") if reach is not None else (None, None)
+    height, x0 = (0.26, 0.0) if reach is not None and reach.startswith("low") else (0.48, 0.1)
+    new_r, old_r = _reach(reach is not None and reach.endswith("joints"), height, x0) if reach else (None, None)
     top = float(z.max())
     for strict in (True, False):
         args = ((0.0, 0.0), step / 2, 0.0, 0.4)
@@ -177,7 +183,11 @@ def _checked(fast, slow, calls: list[int]):  # type: ignore[no-untyped-def]
     """fast, asserting on each call that it returns what slow returns."""
 
     def both(*args, **kwargs):  # type: ignore[no-untyped-def]
-        new, old = fast(*args, **kwargs), slow(*args, **kwargs)
+        # the reference gets its own Ground (arrays, its own look-ups) of the same points, not the walker's
+        theirs = [
+            ref.Ground(np.asarray(a.x, dtype=float), a.z_array, a.d) if isinstance(a, Ground) else a for a in args
+        ]
+        new, old = fast(*args, **kwargs), slow(*theirs, **kwargs)
         _same_path(new, old)
         calls.append(1)
         return new
@@ -409,19 +419,35 @@ def test_surely_within_never_says_true_where_the_exact_check_says_false(seed: in
 
 def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
     """In a walk, the swing's joint-limit checks are answered by bounds (LegIK.bounds_within, for the swing
-    leg's samples and the support leg's box of hips): the exact angles are computed for few of them."""
+    leg's samples or boxes and the support leg's box of hips): the exact angles (``within_limits``) are
+    computed for few of the half-swing searches."""
     calls = {True: 0, False: 0}
-    fast = MeltranModel.bounds_within
+    exact, searches = [0], [0]
+    fast, limits = MeltranModel.bounds_within, MeltranModel.within_limits
 
     def counted(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
         verdict = fast(self, *args)
         calls[verdict] += 1
         return verdict
 
+    def counted_exact(self: MeltranModel, *args):  # type: ignore[no-untyped-def]
+        exact[0] += 1
+        return limits(self, *args)
+
+    def searched(f):  # type: ignore[no-untyped-def]
+        def g(*args, **kwargs):  # type: ignore[no-untyped-def]
+            searches[0] += 1
+            return f(*args, **kwargs)
+
+        return g
+
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(MeltranModel, "bounds_within", counted)
+        patch.setattr(MeltranModel, "within_limits", counted_exact)
+        patch.setattr(swing_legs, "lift_path", searched(lift_path))
+        patch.setattr(swing_legs, "land_path", searched(land_path))
         Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=1).run()
-    assert calls[True] > 20 and calls[False] <= calls[True] // 10
+    assert calls[True] > 20 and searches[0] > 20 and exact[0] <= searches[0] // 10
 
 
 @settings(max_examples=80, deadline=None)
