@@ -165,6 +165,10 @@ class PointMassPlant:
         """Follow ``motion`` to ``until`` [s] (a whole servo tick), or to the tick the CoM is lost."""
         self.motion = motion
         n = max(0, round(until / self.dt) - self.k)
+        if not len(sample_times) and motion.hold_from is None and not self.tick_by_tick:
+            quick = self._from_anchor(motion, n)
+            if quick is not None:
+                return quick
         if self.tick_by_tick:
             cols = np.empty((_ROWS, n))  # as _Anchor.block: x, v, u1, x_ref, v_ref, |x_ref - x|, t
             done = self._run_ticks(motion, cols, n)
@@ -202,6 +206,32 @@ class PointMassPlant:
         self.pid.reset()
         self.motion = motion
         self._anchor = None
+
+    def _from_anchor(self, motion: Motion, n: int) -> Stretch | None:
+        """The usual stretch at once: n > 0 ticks of one anchor's block (made here if the reference changed), no
+        saturation and no lost CoM in it, the reference not holding (None: ``_run_batched`` does it).
+
+        The same ticks, state and trace as ``_run_batched`` gives them (one ``_chunk`` of n ticks), with the
+        checks and records of a stretch made once."""
+        a, k = self._anchor, self.k
+        if a is None or k - a.k >= _CHUNK or a.hold or (a.motion is not motion and not a.follows(motion)):
+            if n <= 0:
+                return None
+            x_ref, v_ref = motion.reference(k * self.dt)
+            z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
+            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self.pid.u_max, self.dt)
+        o = k - a.k
+        end = o + n
+        if n <= 0 or end > _CHUNK or a.over or a.lost:
+            return None
+        a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
+        cols = a.block[:, o:end].copy()
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
+        self.pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
+        self.k = k + n
+        trace = _new_trace(motion=motion, t=cols[_T], x_rel=cols[0], vx=cols[1], u1=cols[2], x_ref=cols[3],
+                           v_ref=cols[4], q=None, v=None, tau=None, forces=None)  # fmt: skip
+        return _new_stretch(samples=(), end=None, trace=trace, fall=None, tracking=float(_top(cols[_ERR])))
 
     # -- the servo loop
     def _sample(self, trace: Trace, i: int) -> BodySample:
@@ -368,4 +398,4 @@ class _Anchor:
         )
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Anchor:
-        return self  # never changed once made: a checkpoint shares it
+        return self  # never changed once made (its motion only for one it follows): a checkpoint shares it
