@@ -318,7 +318,8 @@ def exchange(x_bar_1: float, v_bar_1: float, x_bar_2: float, v_bar_2: float, s: 
 def _exchange_problem(view: View, orbit: tuple[float, float], plan: Plan) -> str:
     """The exchanges of eqs (4)-(6) into the patterns of Fig 10 must exist: onto P1 (and P2 when committed)."""
     p = view.params
-    pattern1 = next_pattern(Pattern(view.pattern), s2_forward=plan.kind == "walk")
+    pattern = _PATTERNS.get(view.pattern) or Pattern(view.pattern)
+    pattern1 = next_pattern(pattern, s2_forward=plan.kind == "walk")
     xb1, vb1 = pattern_parameters(pattern1, p.v_bar, p.x_turn)
     assert plan.p1 is not None
     try:
@@ -335,34 +336,40 @@ def _exchange_problem(view: View, orbit: tuple[float, float], plan: Plan) -> str
     return ""
 
 
+_PATTERNS = {pattern.value: pattern for pattern in Pattern}  # "I".."IV" -> Pattern (a View's pattern)
+
+
 def referee(plan: Plan, view: View, orbit: tuple[float, float]) -> str:
     """Why ``plan`` cannot be carried out from ``view`` ('' if it can); ``orbit`` is the current (x_bar, v_bar).
 
     A ``rest`` is never refused here: resting while the CoM passes over the
-    foot (II/IV) is physically a fall, and the walker lets it happen.
+    foot (II/IV) is physically a fall, and the walker lets it happen. The checks run in a fixed order and
+    the first problem found is the answer (the later checks are not needed then).
     """
-    p = view.params
-    for label, value in (("P1", plan.p1), ("P2", plan.p2)):
+    p, p1, p2, kind = view.params, plan.p1, plan.p2, plan.kind
+    for label, value in (("P1", p1), ("P2", p2)):
         if value is not None and not _is_number(value):
             return f"{label} = {value!r} is not a finite number [m]"
-    if plan.kind == "rest":
+    if kind == "rest":
         return ""
-    if plan.p1 is None:
-        return f"a '{plan.kind}' plan needs P1"
-    if plan.kind in ("walk", "stepping") and plan.p2 is None:
-        return f"a '{plan.kind}' plan needs P2"
-    checks = [_step_problem("P1", plan.p1 - view.x, p), _height_problem("P1", plan.p1, view.z, view)]
-    if plan.kind == "walk":
-        assert plan.p2 is not None
-        checks.append(_step_problem("P1 to P2", plan.p2 - plan.p1, p))
-    elif plan.kind == "stepping":
-        assert plan.p2 is not None
-        checks.append(_step_problem("P2 behind P1: the", plan.p1 - plan.p2, p))
-        z1 = view.height_at(plan.p1)
-        checks.append(_height_problem("P2", plan.p2, view.z if z1 is None else z1, view))
-    elif plan.kind == "goal" and plan.p1 < view.goal - STEP_TOLERANCE:
-        checks.append(f"'goal' but P1 = {plan.p1:.3f} m is short of the goal at {view.goal:.3f} m")
-    problem = next((c for c in checks if c), "")
+    if p1 is None:
+        return f"a '{kind}' plan needs P1"
+    if kind in ("walk", "stepping") and p2 is None:
+        return f"a '{kind}' plan needs P2"
+    problem = _step_problem("P1", p1 - view.x, p) or _height_problem("P1", p1, view.z, view)
+    if problem:
+        return problem
+    if kind == "walk":
+        assert p2 is not None
+        problem = _step_problem("P1 to P2", p2 - p1, p)
+    elif kind == "stepping":
+        assert p2 is not None
+        z1 = view.height_at(p1)
+        problem = _step_problem("P2 behind P1: the", p1 - p2, p) or _height_problem(
+            "P2", p2, view.z if z1 is None else z1, view
+        )
+    elif kind == "goal" and p1 < view.goal - STEP_TOLERANCE:
+        problem = f"'goal' but P1 = {p1:.3f} m is short of the goal at {view.goal:.3f} m"
     return problem or _exchange_problem(view, orbit, plan)
 
 

@@ -8,6 +8,7 @@ ankle torque saturates. ``plant.py`` holds the interface (``Plant``) and the fac
 from __future__ import annotations
 
 import bisect
+import copy
 import functools
 import math
 from typing import TYPE_CHECKING
@@ -27,15 +28,18 @@ _new_trace = maker(Trace)  # Trace(...) without the frozen __init__ (records.py)
 _new_stretch = maker(Stretch)  # Stretch(...) without the frozen __init__ (records.py)
 
 
-def _apply(table: np.ndarray, z: list[float], out: np.ndarray) -> None:
-    """``out = sum_i table[i] z[i]`` for a table (k, r, m) as plain products and sums in a fixed order.
+def _apply(table: np.ndarray, z: list[float], out: np.ndarray, scratch: np.ndarray | None = None) -> None:
+    """``out = sum_i table[i] z[i]`` for a table (k, r, m) as plain products and sums in a fixed order
+    (``scratch``, shaped as ``out``, holds each product: no temporary array).
 
     Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
     reductions are not): a walk must not depend on where a caller paused it.
     """
     np.multiply(table[0], z[0], out=out)
+    product = np.empty_like(out) if scratch is None else scratch
     for i in range(1, len(z)):
-        out += table[i] * z[i]
+        np.multiply(table[i], z[i], out=product)
+        out += product
 
 
 def _dot(column: list[float], z: list[float]) -> float:
@@ -339,7 +343,7 @@ class _Table:
     v_ref) from all of z, summed in ``_apply``'s order (the reference's entries from x, v, I are zeros: they add
     only zeros, so its rows are the reference's own sums), and the integral's row, read at one tick at a time."""
 
-    __slots__ = ("rows", "integral")
+    __slots__ = ("rows", "integral", "scratch")
 
     integral: list[list[float]]
 
@@ -348,9 +352,13 @@ class _Table:
             raise AssertionError("the reference rows of the transition table depend on the body")
         self.rows = np.ascontiguousarray(full[:, :5])  # (5, 5, _CHUNK)
         self.integral = full[:, 5].T.tolist()  # (_CHUNK, 5) as plain floats: one row read at a time
+        self.scratch = np.empty((5, _CHUNK))  # ``_apply``'s products (the anchors of one plant, one at a time)
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Table:
-        return self  # never changed: a checkpoint shares it (~100 KB)
+        """A checkpoint shares the table (~100 KB, never changed), with a scratch of its own."""
+        twin = copy.copy(self)
+        twin.scratch = np.empty((5, _CHUNK))
+        return twin
 
 
 def _first_from(ticks: list[int], o: int) -> int:
@@ -373,7 +381,7 @@ class _Anchor:
         self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
         # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
         self.block = block = np.empty((_ROWS, _CHUNK))
-        _apply(table.rows, z, block[:5])
+        _apply(table.rows, z, block[:5], table.scratch)
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
         clock = _clock(dt)
         while len(clock) < k + 1 + _CHUNK:
