@@ -25,6 +25,7 @@ from .terrain import Terrain
 _new_view = maker(View)  # View(...) without the frozen __init__ (records.py)
 _new_decision = maker(Decision)  # Decision(...) without the frozen __init__ (records.py)
 _new_line = maker(ConstraintLine, positional=True)  # ConstraintLine(a, b) without the frozen __init__
+_new_next = maker(Next, positional=True)  # Next(...) without the dataclass __init__ (records.py)
 
 
 class Decisions(SwingLegs):
@@ -182,7 +183,7 @@ class Decisions(SwingLegs):
         t_ex = sp.orbit.t_bar + ex.tau
         turn_x = sp.x + sp.orbit.x_bar
         sp.line_out = _new_line((turn_x, sp.line_in.height(turn_x)), (x1, z1 + p.y_c))
-        sp.next = Next(x1, z1, pattern1, ex, t_ex, committed, final)
+        sp.next = _new_next(x1, z1, pattern1, ex, t_ex, committed, final)
         sp.swing = self._land((x1, z1), t_ex - self._t_ds / 2, p.swing_clearance)
         return True
 

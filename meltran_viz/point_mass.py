@@ -402,7 +402,9 @@ class _Anchor:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""
         m = self.motion
         return m is motion or (
-            m.orbit == motion.orbit and m.hold_from == motion.hold_from and m.support == motion.support
+            (m.orbit is motion.orbit or m.orbit == motion.orbit)
+            and m.hold_from == motion.hold_from
+            and m.support == motion.support
         )
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Anchor:

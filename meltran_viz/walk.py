@@ -225,16 +225,13 @@ class Walker(Decisions, Exchanges, Sampling):
 
     def _first_event(self) -> int:
         """The first servo tick whose time is >= one of the phase's thresholds [s] (as the servo loop compares)."""
-        sp, p = self._support, self.params
+        sp, dt = self._support, self.params.dt_control
         k = self._k_limits if self._pushed else self._k_limits_push
-        for threshold in (
-            sp.orbit.t_bar - 1e-9 if not sp.planned else None,
-            sp.next.t_ex - 1e-9 if sp.next is not None else None,
-            sp.rest_until,
-        ):
-            if threshold is not None:
-                k = min(k, first_tick(threshold, p.dt_control, -1))
-        return k
+        if not sp.planned:
+            k = min(k, first_tick(sp.orbit.t_bar - 1e-9, dt, -1))
+        if sp.next is not None:
+            k = min(k, first_tick(sp.next.t_ex - 1e-9, dt, -1))
+        return k if sp.rest_until is None else min(k, first_tick(sp.rest_until, dt, -1))
 
     def _stretch(self, k_end: int) -> bool:
         """The plant to tick ``k_end`` and the samples before it; False if the walk ended inside the stretch."""
