@@ -162,10 +162,12 @@ def parts(terrain: Terrain, repeats: int) -> None:
     being the event loop, the decisions and the planning glue; and each piece's share of the budget of a walk
     at MIN_RATE x real time.
 
-    The wrappers cost about a microsecond a call (two process_time system calls and a frame): measured
-    (``_wrapper_cost``) and taken out, half of it from the piece (its timer reads after entering and before
-    leaving it) and half from the rest, and printed with the number of calls, so that the pieces add up to
-    the walk as it runs unwrapped."""
+    The wrappers cost a microsecond or two a call (two process_time system calls and a frame; more inside
+    the walk, where caches are cold, than in a loop of them): measured in the walk itself, from one more walk
+    a repeat with EXTRA_WRAPPERS more wrappers around each (their cost over the plain timed walk's, per
+    wrapper), and taken out, half of it from the piece (its timer reads after entering and before leaving
+    it) and half from the rest, and printed with the number of calls, so that the pieces add up to the walk
+    as it runs unwrapped."""
     from meltran_viz.point_mass import PointMassPlant
     from meltran_viz.recorder import Recorder
     from meltran_viz.swing_legs import SwingLegs
@@ -178,42 +180,65 @@ def parts(terrain: Terrain, repeats: int) -> None:
         "swing paths": [(SwingLegs, "_lift"), (SwingLegs, "_land")],
     }
     saved = [(owner, name, owner.__dict__[name]) for group in pieces.values() for owner, name in group]
-    for piece, group in pieces.items():
-        for owner, name in group:
-            setattr(owner, name, _timed(owner.__dict__[name], piece, spent, calls))
-    totals: dict[str, list[float]] = {}
-    overhead = _wrapper_cost()  # [s] per wrapped call
+    piece_of = {(owner, name): piece for piece, group in pieces.items() for owner, name in group}
+
+    def timed_walk(layers: int) -> tuple[float, Walker]:
+        """[s] CPU of one walk with each piece timed, inside ``layers`` more wrappers that only cost."""
+        for owner, name, method in saved:
+            setattr(owner, name, _layered(method, piece_of[owner, name], spent, calls, layers))
+        spent.clear()
+        calls.clear()
+        gc.collect()
+        cpu = time.process_time()
+        walker = Walker(terrain, PARAMS, seed=1)
+        walker._planner = _layered(walker._planner, "planner (paper)", spent, calls, layers)
+        walker.run()
+        return time.process_time() - cpu, walker
+
     rest, whole = "event loop, decisions, glue (the rest)", "whole walk"
+    runs: list[tuple[float, dict[str, float], dict[str, int]]] = []  # (CPU, spent, calls) of each timed walk
+    calibration: list[float] = []  # [s] CPU of each walk with EXTRA_WRAPPERS more wrappers a call
     try:
         for _ in range(repeats):
-            spent.clear()
-            calls.clear()
-            gc.collect()
-            cpu = time.process_time()
-            walker = Walker(terrain, PARAMS, seed=1)
-            walker._planner = _timed(walker._planner, "planner (paper)", spent, calls)
-            walker.run()
-            total = time.process_time() - cpu
-            for piece in spent:  # half of a wrapper's cost lies inside the piece's timing, half outside
-                spent[piece] -= 0.5 * overhead * calls[piece]
-            total -= overhead * sum(calls.values())
-            spent[rest] = total - sum(spent.values())
-            spent[whole] = total
-            for piece, value in spent.items():
-                totals.setdefault(piece, []).append(value * 1e3)
+            total, walker = timed_walk(0)
+            runs.append((total, dict(spent), dict(calls)))
+            calibration.append(timed_walk(EXTRA_WRAPPERS)[0])
     finally:
         for owner, name, method in saved:
             setattr(owner, name, method)
+    n = sum(runs[0][2].values())
+    overhead = max(0.0, (min(calibration) - min(r[0] for r in runs)) / (EXTRA_WRAPPERS * n))  # [s] a wrapper
+    totals: dict[str, list[float]] = {}
+    for total, times, counts in runs:
+        for piece in times:  # half of a wrapper's cost lies inside the piece's timing, half outside
+            times[piece] -= 0.5 * overhead * counts[piece]
+        total -= overhead * sum(counts.values())
+        times[rest] = total - sum(times.values())
+        times[whole] = total
+        for piece, value in times.items():
+            totals.setdefault(piece, []).append(value * 1e3)
     budget = 1e3 * walker.t / MIN_RATE  # [ms] CPU of the whole walk at MIN_RATE x real time
     for piece in (*pieces, "planner (paper)", rest, whole):
         values = totals.get(piece, [0.0])
         share = 100 * statistics.median(values) / budget
         print(f"  {piece:40s} {_spread(values)} ms CPU per walk  {share:5.1f} % of budget")
-    n = sum(calls.values())
     print(
         f"  (budget: {budget:.1f} ms CPU for {walker.t:.1f} s simulated at {MIN_RATE:.0f}x; timing wrappers:"
-        f" {n} calls x {overhead * 1e6:.2f} us = {n * overhead * 1e3:.2f} ms per walk, taken out above)"
+        f" {n} calls x {overhead * 1e6:.2f} us in the walk ({_wrapper_cost() * 1e6:.2f} us in a loop of them)"
+        f" = {n * overhead * 1e3:.2f} ms per walk, taken out above)"
     )
+
+
+EXTRA_WRAPPERS = 4  # [-] wrappers more around each timed call in the walks that measure the wrappers' cost
+
+
+def _layered(function: Any, piece: str, spent: dict[str, float], calls: dict[str, int], layers: int) -> Any:
+    """``function`` timed into ``spent[piece]`` (``_timed``) inside ``layers`` more wrappers that time nothing
+    anyone reads (they only cost what a wrapper costs)."""
+    wrapped = _timed(function, piece, spent, calls)
+    for _ in range(layers):
+        wrapped = _timed(wrapped, "unread", {}, {})
+    return wrapped
 
 
 def _timed(function: Any, piece: str, spent: dict[str, float], calls: dict[str, int] | None = None) -> Any:
