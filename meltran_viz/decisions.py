@@ -9,6 +9,7 @@ fixes the next support phase (``Support.next``) and the swing's landing half.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from . import lipm
 from .controller import ConstraintLine
@@ -64,12 +65,13 @@ class Decisions(SwingLegs):
         if sp.final:
             self._rest(self._stop_note or f"last foothold at x={sp.x:.3f} m: come to rest")
             return
-        plan = self._decide(sp)
-        if plan is None:
+        decided = self._decide(sp)
+        if decided is None:
             return
+        plan, view = decided
         if plan.kind == "rest" and not sp.pattern.turns and "no foothold one step ahead" in plan.reason:
             plan = self._last_resort(sp, plan)
-        self._apply(plan)
+        self._apply(plan, view.height_at)
 
     def _last_resort(self, sp: Support, plan: Plan) -> Plan:
         """Moving on with no foothold in M one step ahead (new data took it away): a last step onto ground
@@ -117,8 +119,9 @@ class Decisions(SwingLegs):
             landing_map=landing,
         )
 
-    def _decide(self, sp: Support) -> Plan | None:
-        """The planner's plan, checked by the referee; a refused plan becomes the safe stop of §6.1.
+    def _decide(self, sp: Support) -> tuple[Plan, View] | None:
+        """The planner's plan, checked by the referee (a refused plan becomes the safe stop of §6.1), and the
+        view it was made from.
 
         None when the walk ended: the planner failed (outcome ``error``, ``self.error`` set) or a refused
         plan left no safe stop (``fell``).
@@ -133,7 +136,7 @@ class Decisions(SwingLegs):
             return None
         problem = referee(plan, view, (sp.orbit.x_bar, sp.orbit.v_bar))
         if not problem:
-            return as_floats(plan)
+            return as_floats(plan), view
         why = f"planner '{name}' made an impossible plan ({plan.kind}): {problem}"
         stop = safe_stop(view, why)
         if stop is None or referee(stop, view, (sp.orbit.x_bar, sp.orbit.v_bar)):
@@ -141,9 +144,11 @@ class Decisions(SwingLegs):
             self._finish("fell", f"{why}; no safe stop was left")
             return None
         self._stop_note = stop.reason
-        return stop
+        return stop, view
 
-    def _apply(self, plan: Plan) -> None:
+    def _apply(self, plan: Plan, height_at: Callable[[float], float | None]) -> None:
+        """Carry out ``plan``; ``height_at`` [m] at x [m]: the sensed heights at this instant (the view's,
+        which the planner and the referee asked already)."""
         sp = self._support
         if plan.kind == "rest" and not sp.pattern.turns:  # the CoM passes over the foot: it cannot stop here
             self._decide_log("fall", plan.reason, None, None, None, plan)
@@ -165,13 +170,21 @@ class Decisions(SwingLegs):
             self._stepping_best = max(self._stepping_best, plan.p2)
         elif forward:
             self._stepping_in_row, self._stepping_best = 0, -math.inf
-        if self._commit(plan.p1, pattern1, committed, final=plan.kind in ("stop", "goal")):
+        if self._commit(plan.p1, pattern1, committed, plan.kind in ("stop", "goal"), height_at):
             self._decide_log(plan.kind, plan.reason, plan.p1, plan.p2, pattern1, plan)
 
-    def _commit(self, x1: float, pattern1: Pattern, committed: tuple[float, Pattern] | None, final: bool) -> bool:
-        """Fix the next foothold, its pattern and the exchange (eqs 4-6); False if the walk ended."""
+    def _commit(
+        self,
+        x1: float,
+        pattern1: Pattern,
+        committed: tuple[float, Pattern] | None,
+        final: bool,
+        height_at: Callable[[float], float | None] | None = None,
+    ) -> bool:
+        """Fix the next foothold, its pattern and the exchange (eqs 4-6); False if the walk ended. ``height_at``:
+        the sensed heights [m] now (the map's by default)."""
         sp, p = self._support, self.params
-        z1 = self.map.height_at(x1)
+        z1 = (height_at or self.map.height_at)(x1)
         if z1 is None:  # a planner chose unsensed ground: the robot expects level ground, the landing tells
             z1 = sp.z
         xb1, vb1 = lipm.pattern_parameters(pattern1, p.v_bar, p.x_turn)
