@@ -348,3 +348,33 @@ def test_an_anchor_applies_the_whole_transition_table_bit_for_bit(hold: bool) ->
     late = (1 << 17) - 100  # an anchor past the end of the first clock reads the longer one
     a = point_mass._Anchor(late, z, hold, plant.motion, plant._table(hold), plant.pid.u_max, plant.dt)
     assert np.array_equal(a.block[point_mass._T], np.arange(late + 1, late + 1 + point_mass._CHUNK) * plant.dt)
+
+
+def test_a_stretch_read_from_the_anchor_at_once_is_the_chunk_loops_stretch() -> None:
+    """The usual stretch (``_from_anchor``: one anchor, no saturation, no lost CoM) gives bit for bit the
+    trace, the tracking error and the state after it that the general chunk loop (``_run_batched``) gives,
+    for stretches that start an anchor, continue one and follow a new motion of the same reference."""
+    import dataclasses as dc
+
+    from meltran_viz import point_mass
+
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        plants = [_plant({"mass_error": 0.1}, tick_by_tick=False) for _ in range(2)]
+        kick = float(rng.uniform(-0.01, 0.01))  # [m/s] (the ankle torque does not saturate)
+        for plant in plants:
+            plant.v += kick
+        quick, general = plants
+        for until in np.cumsum(rng.integers(1, 75, size=4)) * quick.dt:  # one anchor, no saturation
+            motion = dc.replace(quick.motion, t_mid=float(until))  # a new motion object, the same reference
+            a = quick._from_anchor(motion, round(until / quick.dt) - quick.k)
+            general.motion = motion
+            cols, done = general._run_batched(motion, round(until / general.dt) - general.k)
+            assert a is not None and done == len(a.trace)
+            for i, name in enumerate(("x_rel", "vx", "u1", "x_ref", "v_ref")):
+                assert np.array_equal(getattr(a.trace, name), cols[i, :done]), name
+            assert np.array_equal(a.trace.t, cols[point_mass._T, :done])
+            assert a.tracking == float(cols[point_mass._ERR, :done].max())
+            state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
+            assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
+            assert quick.pid.integral == general.pid.integral
