@@ -165,9 +165,9 @@ def parts(terrain: Terrain, repeats: int) -> None:
     The wrappers cost a microsecond or two a call (two process_time system calls and a frame; more inside
     the walk, where caches are cold, than in a loop of them): measured in the walk itself, from one more walk
     a repeat with EXTRA_WRAPPERS more wrappers around each (their cost over the plain timed walk's, per
-    wrapper), and taken out, half of it from the piece (its timer reads after entering and before leaving
-    it) and half from the rest, and printed with the number of calls, so that the pieces add up to the walk
-    as it runs unwrapped."""
+    wrapper; at least what a loop of wrappers costs), and taken out, half of it from the piece (its timer
+    reads after entering and before leaving it) and half from the rest, and printed with the number of
+    calls, so that the pieces add up to the walk as it runs unwrapped."""
     from meltran_viz.point_mass import PointMassPlant
     from meltran_viz.recorder import Recorder
     from meltran_viz.swing_legs import SwingLegs
@@ -206,8 +206,9 @@ def parts(terrain: Terrain, repeats: int) -> None:
     finally:
         for owner, name, method in saved:
             setattr(owner, name, method)
-    n = sum(runs[0][2].values())
-    overhead = max(0.0, (min(calibration) - min(r[0] for r in runs)) / (EXTRA_WRAPPERS * n))  # [s] a wrapper
+    n, in_a_loop = sum(runs[0][2].values()), _wrapper_cost()
+    in_walk = (min(calibration) - min(r[0] for r in runs)) / (EXTRA_WRAPPERS * n)  # [s] a wrapper, in the walk
+    overhead = max(in_walk, in_a_loop)  # (a loaded machine's noise may take the walks' difference below it)
     totals: dict[str, list[float]] = {}
     for total, times, counts in runs:
         for piece in times:  # half of a wrapper's cost lies inside the piece's timing, half outside
@@ -224,12 +225,13 @@ def parts(terrain: Terrain, repeats: int) -> None:
         print(f"  {piece:40s} {_spread(values)} ms CPU per walk  {share:5.1f} % of budget")
     print(
         f"  (budget: {budget:.1f} ms CPU for {walker.t:.1f} s simulated at {MIN_RATE:.0f}x; timing wrappers:"
-        f" {n} calls x {overhead * 1e6:.2f} us in the walk ({_wrapper_cost() * 1e6:.2f} us in a loop of them)"
+        f" {n} calls x {overhead * 1e6:.2f} us (in the walk {in_walk * 1e6:.2f} us, in a loop of them"
+        f" {in_a_loop * 1e6:.2f})"
         f" = {n * overhead * 1e3:.2f} ms per walk, taken out above)"
     )
 
 
-EXTRA_WRAPPERS = 4  # [-] wrappers more around each timed call in the walks that measure the wrappers' cost
+EXTRA_WRAPPERS = 8  # [-] wrappers more around each timed call in the walks that measure the wrappers' cost
 
 
 def _layered(function: Any, piece: str, spent: dict[str, float], calls: dict[str, int], layers: int) -> Any:
