@@ -51,6 +51,8 @@ def _dot(column: list[float], z: list[float]) -> float:
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
+_SHORT = 128  # [-] the ticks an anchor computes at first when its first stretch is at most half as long (a
+# stretch that short is rarely followed by another from the same anchor: the rest when one is, ``grown``)
 _top, _bottom = np.maximum.reduce, np.minimum.reduce  # an array's largest and smallest (ndarray.max less a frame)
 
 
@@ -223,10 +225,15 @@ class PointMassPlant:
                 return None
             x_ref, v_ref = motion.reference(k * self.dt)
             z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
-            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self.pid.u_max, self.dt)
+            size = _SHORT if 2 * n <= _SHORT else _CHUNK
+            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self.pid.u_max, self.dt, size)
         o = k - a.k
         end = o + n
-        if n <= 0 or end > _CHUNK or a.over or a.lost:
+        if n <= 0 or end > _CHUNK:
+            return None
+        if end > a.size:
+            a = self._anchor = a.grown()
+        if a.over or a.lost:
             return None
         a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
         cols = a.block[:, o:end].copy()
@@ -309,9 +316,12 @@ class PointMassPlant:
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
             z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
+            size = _SHORT if 2 * m <= _SHORT else _CHUNK
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt, size)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
+        if end > a.size:
+            a = self._anchor = a.grown()
         lost = False
         if a.over or a.lost:  # rare: the torque saturates or the CoM is lost somewhere in this block
             saturated = _first_from(a.over, o)
@@ -343,7 +353,7 @@ class _Table:
     v_ref) from all of z, summed in ``_apply``'s order (the reference's entries from x, v, I are zeros: they add
     only zeros, so its rows are the reference's own sums), and the integral's row, read at one tick at a time."""
 
-    __slots__ = ("rows", "integral", "scratch")
+    __slots__ = ("rows", "short", "integral", "scratch")
 
     integral: list[list[float]]
 
@@ -351,13 +361,14 @@ class _Table:
         if full[:3, 3:5].any():  # closed_loop's reference does not feel the body
             raise AssertionError("the reference rows of the transition table depend on the body")
         self.rows = np.ascontiguousarray(full[:, :5])  # (5, 5, _CHUNK)
+        self.short = np.ascontiguousarray(full[:, :5, :_SHORT])  # (5, 5, _SHORT): its first _SHORT ticks
         self.integral = full[:, 5].T.tolist()  # (_CHUNK, 5) as plain floats: one row read at a time
-        self.scratch = np.empty((5, _CHUNK))  # ``_apply``'s products (the anchors of one plant, one at a time)
+        self.scratch = np.empty(5 * _CHUNK)  # ``_apply``'s products (the anchors of one plant, one at a time)
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Table:
         """A checkpoint shares the table (~100 KB, never changed), with a scratch of its own."""
         twin = copy.copy(self)
-        twin.scratch = np.empty((5, _CHUNK))
+        twin.scratch = np.empty(5 * _CHUNK)
         return twin
 
 
@@ -370,29 +381,46 @@ def _first_from(ticks: list[int], o: int) -> int:
 
 
 class _Anchor:
-    """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
-    (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
+    """A state z at tick k and what the unsaturated loop does in the ``size`` ticks after it (_CHUNK, or _SHORT
+    at first), computed once (``closed_loop``'s table): every stretch that follows the same reference reads
+    its ticks from here. Each tick's numbers are the table's column of it applied to z, whatever the size."""
 
-    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral")
+    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral", "size", "_made")
 
     def __init__(
-        self, k: int, z: list[float], hold: bool, motion: Motion, table: _Table, u_max: float, dt: float
+        self,
+        k: int,
+        z: list[float],
+        hold: bool,
+        motion: Motion,
+        table: _Table,
+        u_max: float,
+        dt: float,
+        size: int = _CHUNK,
     ) -> None:
         self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
-        # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
-        self.block = block = np.empty((_ROWS, _CHUNK))
-        _apply(table.rows, z, block[:5], table.scratch)
+        self.size, self._made = size, (table, u_max, dt)
+        # (_ROWS, size): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
+        self.block = block = np.empty((_ROWS, size))
+        rows = table.rows if size == _CHUNK else table.short
+        _apply(rows, z, block[:5], table.scratch[: 5 * size].reshape(5, size))  # (contiguous, as ``rows``)
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
         clock = _clock(dt)
         while len(clock) < k + 1 + _CHUNK:
             clock = _clock(dt, 2 * len(clock))
-        block[_T] = clock[k + 1 : k + 1 + _CHUNK]  # [s] as the servo loop's k dt
+        block[_T] = clock[k + 1 : k + 1 + size]  # [s] as the servo loop's k dt
         u = block[2]
         top_u, _, _, top_err = _top(block[2:6], axis=1).tolist()  # the largest u1, x_ref, v_ref, |x_ref - x|
         self.over: list[int] = []  # the ticks whose torque saturates (rare)
         if top_u > u_max or _bottom(u) < -u_max:
             self.over = np.flatnonzero(np.abs(u) > u_max).tolist()
         self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if top_err > FALL_TRACKING else []
+
+    def grown(self) -> _Anchor:
+        """This anchor (the same tick, state and reference) with all _CHUNK ticks: the same numbers for its
+        first ``size``."""
+        table, u_max, dt = self._made
+        return _Anchor(self.k, self.z, self.hold, self.motion, table, u_max, dt)
 
     def integral_after(self, j: int) -> float:
         """[m s] the PID's integral after the j-th tick from the anchor."""

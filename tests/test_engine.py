@@ -378,3 +378,32 @@ def test_a_stretch_read_from_the_anchor_at_once_is_the_chunk_loops_stretch() -> 
             state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
             assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
             assert quick.pid.integral == general.pid.integral
+
+
+def test_a_short_anchor_and_its_growth_are_the_whole_anchors_ticks(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An anchor made for a short first stretch computes only _SHORT ticks, the whole anchor's first ones bit
+    for bit; a later stretch past them grows it into the whole anchor (the same tick and state): the plant's
+    trace and state are those of a plant whose anchors are all whole."""
+    from meltran_viz import point_mass
+
+    def stretches(short: int) -> tuple[list[np.ndarray], list[float], list[int]]:
+        monkeypatch.setattr(point_mass, "_SHORT", short)
+        plant = _plant({"mass_error": 0.1}, tick_by_tick=False)
+        traces, sizes = [], []
+        for ticks in (20, 30, 150, 40):  # short, within it, past it (growth), on
+            stretch = plant.advance((plant.k + ticks) * plant.dt, plant.motion, np.empty(0))
+            assert plant._anchor is not None
+            traces.append(np.stack([stretch.trace.x_rel, stretch.trace.vx, stretch.trace.u1, stretch.trace.t]))
+            sizes.append(plant._anchor.size)
+        return traces, [plant.x_rel, plant.v, plant.pid.integral, plant.u1], sizes
+
+    whole, state, sizes = stretches(0)
+    assert sizes == [point_mass._CHUNK] * 4
+    short, short_state, short_sizes = stretches(128)
+    assert short_sizes == [128, 128, point_mass._CHUNK, point_mass._CHUNK]  # grown at the third stretch
+    assert all(np.array_equal(a, b) for a, b in zip(whole, short, strict=True)) and short_state == state
+    plant = _plant({}, tick_by_tick=False)
+    z, table = [0.01, 0.3, 0.0, 0.0, 0.3], plant._table(False)
+    full = point_mass._Anchor(3, z, False, plant.motion, table, plant.pid.u_max, plant.dt)
+    part = point_mass._Anchor(3, z, False, plant.motion, table, plant.pid.u_max, plant.dt, 128)
+    assert np.array_equal(part.block, full.block[:, :128]) and np.array_equal(part.grown().block, full.block)
