@@ -8,6 +8,7 @@ ankle torque saturates. ``plant.py`` holds the interface (``Plant``) and the fac
 from __future__ import annotations
 
 import bisect
+import copy
 import functools
 import math
 from typing import TYPE_CHECKING
@@ -27,15 +28,18 @@ _new_trace = maker(Trace)  # Trace(...) without the frozen __init__ (records.py)
 _new_stretch = maker(Stretch)  # Stretch(...) without the frozen __init__ (records.py)
 
 
-def _apply(table: np.ndarray, z: list[float], out: np.ndarray) -> None:
-    """``out = sum_i table[i] z[i]`` for a table (k, r, m) as plain products and sums in a fixed order.
+def _apply(table: np.ndarray, z: list[float], out: np.ndarray, scratch: np.ndarray | None = None) -> None:
+    """``out = sum_i table[i] z[i]`` for a table (k, r, m) as plain products and sums in a fixed order
+    (``scratch``, shaped as ``out``, holds each product: no temporary array).
 
     Bit for bit the same whatever m and the memory alignment (BLAS and SIMD
     reductions are not): a walk must not depend on where a caller paused it.
     """
     np.multiply(table[0], z[0], out=out)
+    product = np.empty_like(out) if scratch is None else scratch
     for i in range(1, len(z)):
-        out += table[i] * z[i]
+        np.multiply(table[i], z[i], out=product)
+        out += product
 
 
 def _dot(column: list[float], z: list[float]) -> float:
@@ -47,6 +51,8 @@ def _dot(column: list[float], z: list[float]) -> float:
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers
+_SHORT = 128  # [-] the ticks an anchor computes at first when its first stretch is at most half as long (a
+# stretch that short is rarely followed by another from the same anchor: the rest when one is, ``grown``)
 _top, _bottom = np.maximum.reduce, np.minimum.reduce  # an array's largest and smallest (ndarray.max less a frame)
 
 
@@ -165,6 +171,10 @@ class PointMassPlant:
         """Follow ``motion`` to ``until`` [s] (a whole servo tick), or to the tick the CoM is lost."""
         self.motion = motion
         n = max(0, round(until / self.dt) - self.k)
+        if not len(sample_times) and motion.hold_from is None and not self.tick_by_tick:
+            quick = self._from_anchor(motion, n)
+            if quick is not None:
+                return quick
         if self.tick_by_tick:
             cols = np.empty((_ROWS, n))  # as _Anchor.block: x, v, u1, x_ref, v_ref, |x_ref - x|, t
             done = self._run_ticks(motion, cols, n)
@@ -202,6 +212,37 @@ class PointMassPlant:
         self.pid.reset()
         self.motion = motion
         self._anchor = None
+
+    def _from_anchor(self, motion: Motion, n: int) -> Stretch | None:
+        """The usual stretch at once: n > 0 ticks of one anchor's block (made here if the reference changed), no
+        saturation and no lost CoM in it, the reference not holding (None: ``_run_batched`` does it).
+
+        The same ticks, state and trace as ``_run_batched`` gives them (one ``_chunk`` of n ticks), with the
+        checks and records of a stretch made once."""
+        a, k = self._anchor, self.k
+        if a is None or k - a.k >= _CHUNK or a.hold or (a.motion is not motion and not a.follows(motion)):
+            if n <= 0:
+                return None
+            x_ref, v_ref = motion.reference(k * self.dt)
+            z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
+            size = _SHORT if 2 * n <= _SHORT else _CHUNK
+            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self.pid.u_max, self.dt, size)
+        o = k - a.k
+        end = o + n
+        if n <= 0 or end > _CHUNK:
+            return None
+        if end > a.size:
+            a = self._anchor = a.grown()
+        if a.over or a.lost:
+            return None
+        a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
+        cols = a.block[:, o:end].copy()
+        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
+        self.pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
+        self.k = k + n
+        trace = _new_trace(motion=motion, t=cols[_T], x_rel=cols[0], vx=cols[1], u1=cols[2], x_ref=cols[3],
+                           v_ref=cols[4], q=None, v=None, tau=None, forces=None)  # fmt: skip
+        return _new_stretch(samples=(), end=None, trace=trace, fall=None, tracking=float(_top(cols[_ERR])))
 
     # -- the servo loop
     def _sample(self, trace: Trace, i: int) -> BodySample:
@@ -275,9 +316,12 @@ class PointMassPlant:
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
             z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt)
+            size = _SHORT if 2 * m <= _SHORT else _CHUNK
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt, size)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
+        if end > a.size:
+            a = self._anchor = a.grown()
         lost = False
         if a.over or a.lost:  # rare: the torque saturates or the CoM is lost somewhere in this block
             saturated = _first_from(a.over, o)
@@ -309,7 +353,7 @@ class _Table:
     v_ref) from all of z, summed in ``_apply``'s order (the reference's entries from x, v, I are zeros: they add
     only zeros, so its rows are the reference's own sums), and the integral's row, read at one tick at a time."""
 
-    __slots__ = ("rows", "integral")
+    __slots__ = ("rows", "short", "integral", "scratch")
 
     integral: list[list[float]]
 
@@ -317,10 +361,15 @@ class _Table:
         if full[:3, 3:5].any():  # closed_loop's reference does not feel the body
             raise AssertionError("the reference rows of the transition table depend on the body")
         self.rows = np.ascontiguousarray(full[:, :5])  # (5, 5, _CHUNK)
+        self.short = np.ascontiguousarray(full[:, :5, :_SHORT])  # (5, 5, _SHORT): its first _SHORT ticks
         self.integral = full[:, 5].T.tolist()  # (_CHUNK, 5) as plain floats: one row read at a time
+        self.scratch = np.empty(5 * _CHUNK)  # ``_apply``'s products (the anchors of one plant, one at a time)
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Table:
-        return self  # never changed: a checkpoint shares it (~100 KB)
+        """A checkpoint shares the table (~100 KB, never changed), with a scratch of its own."""
+        twin = copy.copy(self)
+        twin.scratch = np.empty(5 * _CHUNK)
+        return twin
 
 
 def _first_from(ticks: list[int], o: int) -> int:
@@ -332,29 +381,46 @@ def _first_from(ticks: list[int], o: int) -> int:
 
 
 class _Anchor:
-    """A state z at tick k and what the unsaturated loop does in the _CHUNK ticks after it, computed once
-    (``closed_loop``'s table): every stretch that follows the same reference reads its ticks from here."""
+    """A state z at tick k and what the unsaturated loop does in the ``size`` ticks after it (_CHUNK, or _SHORT
+    at first), computed once (``closed_loop``'s table): every stretch that follows the same reference reads
+    its ticks from here. Each tick's numbers are the table's column of it applied to z, whatever the size."""
 
-    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral")
+    __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral", "size", "_made")
 
     def __init__(
-        self, k: int, z: list[float], hold: bool, motion: Motion, table: _Table, u_max: float, dt: float
+        self,
+        k: int,
+        z: list[float],
+        hold: bool,
+        motion: Motion,
+        table: _Table,
+        u_max: float,
+        dt: float,
+        size: int = _CHUNK,
     ) -> None:
         self.k, self.hold, self.motion, self.z, self.integral = k, hold, motion, z, table.integral
-        # (_ROWS, _CHUNK): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
-        self.block = block = np.empty((_ROWS, _CHUNK))
-        _apply(table.rows, z, block[:5])
+        self.size, self._made = size, (table, u_max, dt)
+        # (_ROWS, size): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
+        self.block = block = np.empty((_ROWS, size))
+        rows = table.rows if size == _CHUNK else table.short
+        _apply(rows, z, block[:5], table.scratch[: 5 * size].reshape(5, size))  # (contiguous, as ``rows``)
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
         clock = _clock(dt)
         while len(clock) < k + 1 + _CHUNK:
             clock = _clock(dt, 2 * len(clock))
-        block[_T] = clock[k + 1 : k + 1 + _CHUNK]  # [s] as the servo loop's k dt
+        block[_T] = clock[k + 1 : k + 1 + size]  # [s] as the servo loop's k dt
         u = block[2]
         top_u, _, _, top_err = _top(block[2:6], axis=1).tolist()  # the largest u1, x_ref, v_ref, |x_ref - x|
         self.over: list[int] = []  # the ticks whose torque saturates (rare)
         if top_u > u_max or _bottom(u) < -u_max:
             self.over = np.flatnonzero(np.abs(u) > u_max).tolist()
         self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if top_err > FALL_TRACKING else []
+
+    def grown(self) -> _Anchor:
+        """This anchor (the same tick, state and reference) with all _CHUNK ticks: the same numbers for its
+        first ``size``."""
+        table, u_max, dt = self._made
+        return _Anchor(self.k, self.z, self.hold, self.motion, table, u_max, dt)
 
     def integral_after(self, j: int) -> float:
         """[m s] the PID's integral after the j-th tick from the anchor."""
@@ -364,8 +430,10 @@ class _Anchor:
         """Whether ``motion`` has the reference this anchor was made for (eq 3's orbit, the rest, the foothold)."""
         m = self.motion
         return m is motion or (
-            m.orbit == motion.orbit and m.hold_from == motion.hold_from and m.support == motion.support
+            (m.orbit is motion.orbit or m.orbit == motion.orbit)
+            and m.hold_from == motion.hold_from
+            and m.support == motion.support
         )
 
     def __deepcopy__(self, memo: dict[int, object]) -> _Anchor:
-        return self  # never changed once made: a checkpoint shares it
+        return self  # never changed once made (its motion only for one it follows): a checkpoint shares it
