@@ -22,7 +22,7 @@ import numpy as np
 from .chunked import Chunked
 from .frame_log import Frame, FrameBlock, FrameLog
 from .ground_profile import ProfileSample, SensedProfile
-from .map_snapshots import Frontier, Interval, MapSnapshot, Shared
+from .map_snapshots import Frontier, Interval, MapSnapshot, MapSnapshots, Shared
 
 if TYPE_CHECKING:
     from .plant import Trace
@@ -39,6 +39,7 @@ __all__ = [
     "Frontier",
     "Interval",
     "MapSnapshot",
+    "MapSnapshots",
     "Phase",
     "Point",
     "ProfileSample",
@@ -116,7 +117,7 @@ class WalkLog:
     phases: Chunked[Phase] = field(default_factory=Chunked)
     decisions: Chunked[Decision] = field(default_factory=Chunked)
     profile: SensedProfile = field(default_factory=SensedProfile)
-    maps: Chunked[MapSnapshot] = field(default_factory=Chunked)
+    maps: MapSnapshots = field(default_factory=MapSnapshots)  # (a run's snapshots: one record until read)
     exchanges: Chunked[float] = field(default_factory=Chunked)  # [s] touchdown times
     traces: Chunked[Trace] = field(default_factory=Chunked)  # every servo tick, one Trace per stretch (plant.py)
     # (t [s], the true ground from then on), in time order: the start ground at t = 0 and every edit after it

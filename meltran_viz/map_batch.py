@@ -47,7 +47,8 @@ class RunPlan(NamedTuple):
     diffs: list[float]  # [m] the height differences of consecutive echoes over the run
     probe: tuple[NoiseGauge, int] | None  # the noise gauge after the run's first m diffs, and m (re-estimated)
     flagged: bool  # whether eq (11) may exceed its threshold in the run (``repeats``): the samples' step flags
-    decides: bool  # whether the step judge decides at reading ``end`` (``StepJudge.waits``): it goes alone
+    next_alone: bool  # whether reading ``end`` surely starts no run (the judge decides there, ``StepJudge.waits``;
+    # or the test that ended the run fails again from there, ``run_end``): it goes alone
 
 
 def _no_run(i: int) -> RunPlan:
@@ -97,8 +98,8 @@ def add_readings(
             if observer is not None:
                 observer.run(run)
             i = j
-            if not plan.decides:
-                continue  # else reading j goes alone: run_end from it would find the judge deciding there again
+            if not plan.next_alone:
+                continue  # else reading j goes alone: run_end from it would find no run
         gm._add_alone(ts[i], xs[i], zs[i], observer)
         i += 1
 
@@ -150,22 +151,25 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
     at = i + gm.noise.room()  # the reading whose height difference makes the gauge re-estimate the noise
-    flagged = decides = False
+    flagged = next_alone = False
     add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
     j, n = i, len(xs)
     while j < n:
         x = xs[j]
         if not (low_gap <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
+            next_alone = True  # the run leaves px and s as they are: run_end from j fails this test again
             break
         z = zs[j]
         diff = z - z1
         dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as ``step_indicator_of``
         if not (low_dy <= dy <= top_dy and low_jump <= diff <= top_jump):
             if not repeats(gm, (x3, x2, px, x), (z3, z2, z1, z)):
+                next_alone = True  # the run changes neither the chain's last heights nor the proposals: again
                 break
             flagged = True
         if x > e:
             if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
+                next_alone = moves  # M's end follows the run short of the same band: the limit stays
                 break
             e = x
         if j == at or judged is not None:  # the noise re-estimated here, or a proposal the judge may decide
@@ -175,7 +179,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
                 if quiet_bounds(gm, noise) != bounds:
                     break
             if judged is not None and not judged.ok(j, x, noise, watched):
-                decides = True  # the judge decides at reading j: it goes alone next (``add_readings``)
+                next_alone = True  # the judge decides at reading j: it goes alone next (``add_readings``)
                 break
             if j == at:
                 probe, at = (noise, j - i + 1), at + NOISE_EVERY
@@ -184,7 +188,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         add_diff(diff)
         z3, z2, z1, x3, x2, px = z2, z1, z, x2, px, x
         j += 1
-    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, decides)
+    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, next_alone)
 
 
 def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[float, float, float, float]) -> bool:

@@ -101,16 +101,16 @@ class MapLog:
                     base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
                 )
                 prev = land[-1][1]
-            fresh: list[MapSnapshot] = []
-            times, make, keep = run.t, MapSnapshot.frontier, fresh.append
+            picked: list[int] = []  # the readings after which a snapshot is due
+            keep = picked.append
             for i, e in enumerate(run.scan_end):
                 c = e - gap  # M's end after reading i
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        keep(make(times[i], (frontier, c, e)))
+                        keep(i)
                         logged, last = c, i
-            self.log.maps.extend(fresh)
+            self.log.maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
             if last >= 0:
                 self._last_inhibited = ground.inhibited().intervals
                 self._lo, self._hi = np.inf, -np.inf

@@ -3,13 +3,16 @@
 Successive snapshots differ near the robot only: ``Shared`` keeps a tuple as a
 prefix of an earlier one plus a short tail, and ``Frontier`` is the one record
 the snapshots of a run of readings share (they differ only where the scan
-frontier moved). Positions in world [m], times in [s].
+frontier moved). ``MapSnapshots``, the log's list of them, keeps a run's
+snapshots as one record until they are read. Positions in world [m], times in [s].
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any, NamedTuple
+from collections.abc import Iterable, Iterator, Sequence
+from typing import Any, NamedTuple, overload
+
+from .chunked import CHUNK, Chunked
 
 Interval = tuple[float, float]  # [start, end] in [m]
 
@@ -151,3 +154,85 @@ class MapSnapshot:
 
     def __repr__(self) -> str:
         return f"MapSnapshot(t={self.t}, landing={self.landing}, inhibited={self.inhibited})"
+
+
+class _RunSnapshots:
+    """The snapshots one run of readings logged (``map_log.MapLog.run``), as the run's columns: snapshot r
+    (the list's ``start + r``) is the map after reading k = ``picked[r]``, at ``times[k]`` [s], its scanned
+    ground ending at ``scan_ends[k]`` and M at ``scan_ends[k] - gap`` [m], the rest as ``frontier`` says.
+    Never changed once made (copies of the list share it)."""
+
+    __slots__ = ("start", "frontier", "times", "scan_ends", "gap", "picked")
+
+    def __init__(
+        self, start: int, frontier: Frontier, times: list[float], scan_ends: list[float], gap: float, picked: list[int]
+    ) -> None:
+        self.start, self.frontier, self.times, self.scan_ends = start, frontier, times, scan_ends
+        self.gap, self.picked = gap, picked
+
+    def snapshot(self, i: int) -> MapSnapshot:
+        """The list's snapshot i (one of this run's)."""
+        k = self.picked[i - self.start]
+        e = self.scan_ends[k]
+        return MapSnapshot.frontier(self.times[k], (self.frontier, e - self.gap, e))
+
+
+class MapSnapshots(Chunked[MapSnapshot]):
+    """The map log (``WalkLog.maps``): ``MapSnapshot`` in time order, in chunks (a copy shares the full ones).
+
+    The snapshots of a run of readings (``extend_run``) are kept as one record for the run, each of its slots
+    pointing to it, and become snapshots when first read, in place (the same object on every read after), as
+    ``ground_profile.SensedProfile`` does with its rows: most are never read in a headless walk.
+    """
+
+    __slots__ = ()
+
+    def __init__(self, snapshots: Iterable[MapSnapshot] = ()) -> None:
+        super().__init__(snapshots)
+
+    def extend_run(
+        self, frontier: Frontier, times: list[float], scan_ends: list[float], gap: float, picked: list[int]
+    ) -> None:
+        """Append the snapshots after the readings ``picked`` (indices into ``times`` [s] and ``scan_ends`` [m])
+        of a run (``_RunSnapshots``). The lists become the log's: the caller must not change them after."""
+        if picked:
+            self._put([_RunSnapshots(self._n, frontier, times, scan_ends, gap, picked)] * len(picked))
+
+    def copy(self) -> MapSnapshots:
+        """A copy sharing the full chunks (O(1) in the length), a run's record with them."""
+        twin = MapSnapshots()
+        twin._chunks, twin._n = list(self._chunks), self._n
+        if twin._chunks:
+            twin._chunks[-1] = list(twin._chunks[-1])
+        return twin
+
+    def _get(self, i: int) -> MapSnapshot:
+        """Snapshot i (0 <= i < len), made from its run's record on the first read."""
+        chunk = self._chunks[i // CHUNK]
+        k = i % CHUNK
+        snapshot = chunk[k]
+        if snapshot.__class__ is _RunSnapshots:
+            snapshot = chunk[k] = snapshot.snapshot(i)
+        return snapshot  # type: ignore[no-any-return]
+
+    @overload
+    def __getitem__(self, i: int) -> MapSnapshot: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[MapSnapshot]: ...
+
+    def __getitem__(self, i: int | slice) -> MapSnapshot | list[MapSnapshot]:
+        if isinstance(i, slice):
+            return [self._get(k) for k in range(*i.indices(self._n))]
+        if i < 0:
+            i += self._n
+        if not 0 <= i < self._n:
+            raise IndexError("map log index out of range")
+        return self._get(i)
+
+    def __iter__(self) -> Iterator[MapSnapshot]:
+        for c, chunk in enumerate(list(self._chunks)):
+            for k, snapshot in enumerate(chunk):
+                if snapshot.__class__ is _RunSnapshots:
+                    chunk[k] = snapshot.snapshot(c * CHUNK + k)
+            yield from list(chunk) if chunk is self._chunks[-1] else chunk

@@ -1,0 +1,82 @@
+"""The map's batch path and the map log (§5.2): what runs of readings leave, and how cheaply."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from meltran_viz import map_batch
+from meltran_viz.ground_map import GroundMap
+from meltran_viz.log import MapSnapshot, MapSnapshots, WalkLog
+from meltran_viz.map_log import MapLog
+from meltran_viz.map_snapshots import _RunSnapshots
+
+S_X = 0.30  # [m] where the known start tread ends
+D = 0.04  # [m] eq (12) half width
+THRESHOLD = 0.004  # [m] on |dy| of eq (11)
+PERIOD = 0.01  # [s]
+
+
+def _fed(rows: list[tuple[float, float, float]], batched: bool, size: int = 20) -> tuple[GroundMap, WalkLog]:
+    """A map and its log after the readings ``rows`` (t [s], x [m], z [m]; NaN: no echo), in batches of ``size``."""
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+    log = WalkLog()
+    maps = MapLog(log, gmap)
+    for k in range(0, len(rows), size):
+        ts, xs, zs = ([r[i] for r in rows[k : k + size]] for i in range(3))
+        (gmap.add_readings if batched else gmap.add_readings_one_by_one)(ts, xs, zs, maps)
+    return gmap, log
+
+
+def _flat(n: int, step: float = 0.003) -> list[tuple[float, float, float]]:
+    return [(k * PERIOD, S_X + step * k, 0.0) for k in range(1, n)]
+
+
+def test_a_runs_snapshots_are_one_record_until_read_and_read_as_snapshots() -> None:
+    """The snapshots a run of readings logs (``MapLog.run``) go into the log as one record for the run
+    (``MapSnapshots.extend_run``), not an object per snapshot; read (by index, slice or iteration, in the
+    original or in a copy) each becomes a ``MapSnapshot`` equal to the one-by-one log's, the same object on
+    every read after, and a copy of the log shares the record."""
+    rows = _flat(400)  # (a snapshot a reading: more than a chunk of them)
+    _, log = _fed(rows, batched=True)
+    _, ref = _fed(rows, batched=False)
+    maps = log.maps
+    assert isinstance(maps, MapSnapshots) and len(maps) == len(ref.maps) > 300
+    records = [s for chunk in maps._chunks for s in chunk if s.__class__ is _RunSnapshots]
+    assert len(records) > 300 and len({id(r) for r in records}) <= 25  # a record per run, not per snapshot
+    twin = copy.deepcopy(log)
+    assert twin.maps._chunks[0] is maps._chunks[0]  # the full chunk (and its records) shared
+    assert [m.astuple() for m in twin.maps] == [m.astuple() for m in ref.maps]
+    assert maps[50] == ref.maps[50] and maps[50] is maps[50] and maps[40:60] == ref.maps[40:60]
+    assert list(maps) == list(ref.maps) and all(isinstance(m, MapSnapshot) for m in maps)
+    assert log.map_at(1.0) == ref.map_at(1.0)
+    with pytest.raises(IndexError):
+        maps[len(maps)]
+
+
+def test_the_reading_that_ends_a_run_goes_alone_without_a_second_look() -> None:
+    """A run that ends at a reading whose own tests would end a run started there (a reading without echo, a
+    hole, a jump no step explains) hands that reading to the one-by-one path at once (``RunPlan.next_alone``):
+    ``run_end`` is not asked again there, and the map and its log are those of the readings one by one."""
+    rows = _flat(40)
+    rows[15] = (rows[15][0], float("nan"), float("nan"))  # no echo
+    rows[30] = (rows[30][0], rows[30][1] + 0.05, 0.0)  # far off the chain: a hole
+    starts: list[int] = []
+    run_end = map_batch.run_end
+
+    def counted(gm: GroundMap, i: int, *rest: list[float]) -> map_batch.RunPlan:
+        starts.append(i)
+        return run_end(gm, i, *rest)
+
+    map_batch.run_end = counted  # type: ignore[assignment]
+    try:
+        gmap, log = _fed(rows, batched=True, size=40)
+    finally:
+        map_batch.run_end = run_end  # type: ignore[assignment]
+    ref_map, ref_log = _fed(rows, batched=False, size=40)
+    # readings 0, 1 (a chain too short for eq 11) alone, the run from 2 to the lost reading 15, which goes alone
+    # unasked; 16 asked (the chain held open: alone); the run from 17 to the hole at 30, alone unasked; then 31
+    assert starts[:6] == [0, 1, 2, 16, 17, 31] and 15 not in starts and 30 not in starts
+    assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
+    assert list(gmap.profile) == list(ref_map.profile) and gmap.landing_area_map() == ref_map.landing_area_map()
