@@ -147,6 +147,7 @@ class GroundMap(MapReads):
         self._chain_z: list[float] = [known[2]]
         self._points = SortedPoints()  # the profile sorted by x, for height_at and the step judge
         self._cache: dict[str, tuple[int, IntervalSet]] = {}
+        self._run_tail: tuple[int, tuple[float, float], float | None] | None = None  # ``map_batch.take_run``'s
         self.landing_changes = 0  # [-] how many times M itself changed (``version`` also counts what may change it)
         self._scanned.add(known[0], known[1])
         self._refresh(known[0] - self._r, known[1] + self._r)

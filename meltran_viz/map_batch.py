@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 from .map_cover import PAD
 from .map_equations import inhibited_band, jump_bracket, step_indicator_of
+from .map_points import KEEP
 from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
 if TYPE_CHECKING:
@@ -47,13 +48,15 @@ class RunPlan(NamedTuple):
     diffs: list[float]  # [m] the height differences of consecutive echoes over the run
     probe: tuple[NoiseGauge, int] | None  # the noise gauge after the run's first m diffs, and m (re-estimated)
     flagged: bool  # whether eq (11) may exceed its threshold in the run (``repeats``): the samples' step flags
+    bounds: tuple[float, float] | None  # [m] ``quiet_bounds`` over the run (they hold after it: ``take_run``)
+    limit: float | None  # [m] ``frontier_limit`` where M's end moves (it holds after the run), else None
     next_alone: bool  # whether reading ``end`` surely starts no run (the judge decides there, ``StepJudge.waits``;
     # or the test that ended the run fails again from there, ``run_end``): it goes alone
 
 
 def _no_run(i: int) -> RunPlan:
     """No run from reading i."""
-    return RunPlan(i, [], [], False, [], None, False, False)
+    return RunPlan(i, [], [], False, [], None, False, None, None, False)
 
 
 class ReadingObserver(Protocol):
@@ -125,7 +128,12 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     if gm._holes.run or len(cz) < 3 or x != x:
         return _no_run(i)
     frontier, px = gm._scanned.last(), gm._chain_x[-1]
-    bounds = quiet_bounds(gm)
+    tail, limit = gm._run_tail, None
+    bounds: tuple[float, float] | None
+    if tail is not None and tail[0] == gm._holes.readings:  # no reading since the last run: what held after it
+        bounds, limit = tail[1], tail[2]
+    else:
+        bounds = quiet_bounds(gm)
     if frontier is None or not frontier[0] <= px <= frontier[1] or bounds is None:
         return _no_run(i)
     s, e = frontier
@@ -133,16 +141,17 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     z = zs[i]  # the first reading's own tests first: they end most runs that do not start
     if not (abs(x - px) <= gm._holes.sure and x >= s):
         return _no_run(i)
-    x3, x2, _ = gm._chain_x[-3:]
     quiet = abs(z - z1) <= bounds[1] and abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]
-    if not quiet and not repeats(gm, (x3, x2, px, x), (z3, z2, z1, z)):
+    if not quiet and not repeats(gm, (gm._chain_x[-3], gm._chain_x[-2], px, x), (z3, z2, z1, z)):
         return _no_run(i)
     watched = gm._steps.watched()
     patience = gm._steps.patience(gm.judged_points()[0]) if watched else 0  # samples near proposals the run may take
     judged = _Judged(gm, i, xs, zs, patience) if watched else None
-    limit, moves = frontier_limit(gm, s, e)
+    moves = limit is not None
     if limit is None:
-        return _no_run(i)
+        limit, moves = frontier_limit(gm, s, e)
+        if limit is None:
+            return _no_run(i)
     top_dy, top_jump = bounds
     r, sure = gm._r, gm._holes.sure
     low_gap, low_dy, low_jump = -sure, -top_dy, -top_jump
@@ -153,8 +162,9 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     at = i + gm.noise.room()  # the reading whose height difference makes the gauge re-estimate the noise
     flagged = next_alone = False
     add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
-    j, n = i, len(xs)
-    while j < n:
+    n = len(xs)
+    watch = i if judged is not None else at  # from this reading on, each looks at the noise or the judge
+    for j in range(i, n):
         x = xs[j]
         if not (low_gap <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
             next_alone = True  # the run leaves px and s as they are: run_end from j fails this test again
@@ -163,6 +173,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         diff = z - z1
         dy = (z + z1 - z2 - z3) / 4.0  # eq (11), as ``step_indicator_of``
         if not (low_dy <= dy <= top_dy and low_jump <= diff <= top_jump):
+            x3, x2 = [*gm._chain_x[-3:], *xs[i:j]][-3:-1]  # the two chain echoes before px
             if not repeats(gm, (x3, x2, px, x), (z3, z2, z1, z)):
                 next_alone = True  # the run changes neither the chain's last heights nor the proposals: again
                 break
@@ -172,7 +183,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
                 next_alone = moves  # M's end follows the run short of the same band: the limit stays
                 break
             e = x
-        if j == at or judged is not None:  # the noise re-estimated here, or a proposal the judge may decide
+        if j >= watch:  # the noise re-estimated here (j == at), or a proposal the judge may decide
             noise = probe[0] if probe else gm.noise
             if j == at:
                 noise = noise.peek([*diffs[probe[1] :], diff]) if probe else noise.peek([*diffs, diff])
@@ -183,12 +194,15 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
                 break
             if j == at:
                 probe, at = (noise, j - i + 1), at + NOISE_EVERY
+                if judged is None:
+                    watch = at
         add_end(e)
         add_dy(dy)
         add_diff(diff)
-        z3, z2, z1, x3, x2, px = z2, z1, z, x2, px, x
-        j += 1
-    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, next_alone)
+        z3, z2, z1, px = z2, z1, z, x
+    else:
+        j = n
+    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, bounds, limit if moves else None, next_alone)
 
 
 def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[float, float, float, float]) -> bool:
@@ -292,11 +306,16 @@ def take_run(gm: GroundMap, ts: list[float], xl: list[float], zl: list[float], p
     # |dy| <= PROPOSE_LEVEL * threshold flags no step; a run with a step already proposed in it may (``repeats``)
     steps = [abs(d) > gm.step_threshold for d in dy] if plan.flagged else [False] * n
     gm.profile.extend_columns(ts, xl, zl, dy, steps)
-    if gm._points.insert_many(xl, zl):
-        gm._points.freeze(gm._frozen_below(ends[-1]))
+    points = gm._points
+    if points.insert_many(xl, zl) and points.may_freeze(ends[-1] - KEEP):  # (``_frozen_below`` is no farther)
+        points.freeze(gm._frozen_below(ends[-1]))
     if grew and moves:  # M's last interval follows the frontier (``frontier_limit``): what _refresh gives
         m = gm._m
         m[-1] = (m[-1][0], b - r)
         gm.landing_changes += 1
     # else M has nothing there and the run's ground stays inside bands (``frontier_limit``): M is as it was
+    # What holds for the next run while no reading comes in between (``run_end``): the noise was re-estimated
+    # only where run_end checked that the bounds stay (no re-estimate after the last); where M's end follows the
+    # frontier, it stops short of the same band (the first starting past it: the run's ends stopped short of it).
+    gm._run_tail = (gm._holes.readings, plan.bounds, plan.limit) if plan.bounds is not None else None
     return Run(ts, xl, ends, r if moves and grew else None)

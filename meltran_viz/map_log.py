@@ -62,16 +62,15 @@ class MapLog:
         the intervals (by their starts) of the last snapshot near the readings: then the run changes only
         that end, and a snapshot is due where it moved more than ``SNAPSHOT_RESOLUTION`` from the last.
         """
-        maps = self.log.maps
+        maps, m, follow = self.log.maps, self.ground, self._follow
+        if moves and follow is not None and follow[3] == m.version and follow[4] == len(maps):
+            self._prep = follow  # nothing changed since the last run but its end: its frontier goes on
+            return True  # (a run was logged: not exact, maps not empty)
         if self.exact or not maps:
             return False
         if not moves:
             return True
-        m, base = self.ground, maps[-1]
-        follow = self._follow
-        if follow is not None and follow[3] == m.version and follow[4] == len(maps):
-            self._prep = follow  # nothing changed since the last run but its end: its frontier goes on
-            return True
+        base = maps[-1]
         if self._reach is None:
             self._reach = max(_REACH, getattr(m, "reach", 0.0))
         near = min(self._lo, lo) - self._reach
@@ -110,16 +109,19 @@ class MapLog:
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
                         keep(i)
                         logged, last = c, i
-            self.log.maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
+            maps, inhibited, version = self.log.maps, ground.inhibited().intervals, ground.version
+            maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
             if last >= 0:
-                self._last_inhibited = ground.inhibited().intervals
+                self._last_inhibited = inhibited
                 self._lo, self._hi = np.inf, -np.inf
-            self._seen = (ground.landing_changes, ground.inhibited().intervals)
-            self._follow = (frontier, logged, prev, ground.version, len(self.log.maps))
+            self._seen = (ground.landing_changes, inhibited)
+            self._follow = (frontier, logged, prev, version, len(maps))
+            self._version = version
+        else:
+            self._version = ground.version
         xs = run.x[last + 1 :]
         if xs:
             self._lo, self._hi = min(self._lo, min(xs)), max(self._hi, max(xs))
-        self._version = ground.version
 
     def _snapshot(self, t: float) -> None:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
@@ -127,7 +129,7 @@ class MapLog:
         inhibited = m.inhibited().intervals
         if self._reach is None:  # GroundMap.reach (constant for a map), where the map says how far it changes
             self._reach = max(_REACH, getattr(m, "reach", 0.0))
-        lo = -np.inf if self.exact else self._lo - self._reach
+        lo = -np.inf if self.exact or not maps else self._lo - self._reach  # (the first: all of it, with heights)
         n_land, k_land, land = m.landing_tail(lo)
         k_inh = _first_near(inhibited, lo)
         last = maps[-1].parts if maps else None

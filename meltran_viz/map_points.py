@@ -12,6 +12,7 @@ from __future__ import annotations
 import statistics
 from bisect import bisect_left, bisect_right
 from itertools import chain
+from operator import itemgetter
 from typing import Any
 
 from .chunked import CHUNK  # [-] points a frozen chunk holds
@@ -79,9 +80,14 @@ class SortedPoints:
         p = bisect_right(xs, lo)
         tx, tz = xs[p:] + xl, zs[p:] + zl
         order = sorted(range(len(tx)), key=tx.__getitem__)
-        xs[p:] = [tx[k] for k in order]
-        zs[p:] = [tz[k] for k in order]
+        xs[p:] = sorted(tx)  # the same stable sort on the same keys: tx in ``order``
+        zs[p:] = itemgetter(*order)(tz) if len(order) > 1 else tz
         return len(xs) >= 2 * CHUNK
+
+    def may_freeze(self, upto: float) -> bool:
+        """False if ``freeze(u)`` surely freezes nothing for any u <= upto [m] (the cheap test first)."""
+        xs = self._x
+        return len(xs) >= 2 * CHUNK and xs[CHUNK - 1] < upto
 
     def freeze(self, upto: float) -> None:
         """Freeze whole chunks of the oldest tail points while they lie below x = upto [m] and the tail keeps

@@ -51,7 +51,7 @@ class Shared:
     def then(self, same: int, rest: tuple[Any, ...], max_tail: int = 16) -> Shared:
         """The next version: this one's first ``same`` items, then ``rest`` (a new base when the tail grew long)."""
         keep = min(self.keep, same)
-        tail = self.after(keep)[: same - keep] + rest
+        tail = self.tail[: same - keep] + rest if same > keep else rest  # (= self.after(keep)[: same - keep] + rest)
         if len(tail) > max_tail:
             return Shared.of(self.base[:keep] + tail)
         return Shared(self.base, keep, tail)

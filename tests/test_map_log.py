@@ -80,3 +80,22 @@ def test_the_reading_that_ends_a_run_goes_alone_without_a_second_look() -> None:
     assert starts[:6] == [0, 1, 2, 16, 17, 31] and 15 not in starts and 30 not in starts
     assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
     assert list(gmap.profile) == list(ref_map.profile) and gmap.landing_area_map() == ref_map.landing_area_map()
+
+
+def test_the_first_snapshot_has_a_height_for_each_landing_interval_after_a_lost_first_reading() -> None:
+    """When the walk's first reading gives no echo, the first snapshot (logged before any echo) still holds
+    the whole of M with a height per interval, as the exact log does; the runs after it, which share its
+    heights, then log what the readings one by one log."""
+    rows = _flat(60)
+    rows.insert(0, (0.0, float("nan"), float("nan")))
+    for batched in (True, False):
+        _, log = _fed(rows, batched=batched, size=1)
+        first = log.maps[0]
+        assert len(first.heights) == len(first.landing) == 1 and first.heights[0] == 0.0
+    exact_log = WalkLog()
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+    gmap.add_readings_one_by_one(*([r[i] for r in rows] for i in range(3)), MapLog(exact_log, gmap, exact=True))
+    _, log = _fed(rows, batched=True, size=1)
+    _, ref = _fed(rows, batched=False, size=1)
+    assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref.maps]
+    assert log.maps[0].astuple() == exact_log.maps[0].astuple()
