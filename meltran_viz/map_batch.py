@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, NamedTuple, Protocol
 from .map_cover import PAD
 from .map_equations import inhibited_band, jump_bracket, step_indicator_of
 from .map_points import KEEP
-from .noise_gauge import NOISE_EVERY, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
+from .noise_gauge import NOISE_EVERY, NOISE_SAMPLES, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
 if TYPE_CHECKING:
     from .ground_map import GroundMap
@@ -184,16 +184,20 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
                 break
             e = x
         if j >= watch:  # the noise re-estimated here (j == at), or a proposal the judge may decide
-            noise = probe[0] if probe else gm.noise
+            noise, peeked = probe[0] if probe else gm.noise, False
             if j == at:
-                noise = noise.peek([*diffs[probe[1] :], diff]) if probe else noise.peek([*diffs, diff])
-                if quiet_bounds(gm, noise) != bounds:
-                    break
+                fresh = [*diffs[probe[1] :], diff] if probe else [*diffs, diff]
+                if judged is not None or not _surely_quiet_after(noise, fresh, top_dy):  # (else no sigma is read)
+                    noise, peeked = noise.peek(fresh), True
+                    if quiet_bounds(gm, noise) != bounds:
+                        break
             if judged is not None and not judged.ok(j, x, noise, watched):
                 next_alone = True  # the judge decides at reading j: it goes alone next (``add_readings``)
                 break
             if j == at:
-                probe, at = (noise, j - i + 1), at + NOISE_EVERY
+                at += NOISE_EVERY
+                if peeked:
+                    probe = (noise, j - i + 1)
                 if judged is None:
                     watch = at
         add_end(e)
@@ -203,6 +207,20 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     else:
         j = n
     return RunPlan(j, ends, dys, moves, diffs, probe, flagged, bounds, limit if moves else None, next_alone)
+
+
+def _surely_quiet_after(noise: NoiseGauge, diffs: list[float], floor: float) -> bool:
+    """True if ``noise.peek(diffs)`` (a re-estimate among them) is surely quiet at ``floor`` [m] (its own:
+    ``NoiseGauge.quiet``), told without the copy: fewer of all its differences over the cut than it takes to
+    put the re-estimate's median over it (they bound those of its window); False: ask ``peek``. ``add_many``
+    of the same differences later, in one go or in parts, leaves the gauge as the peeked one (``take_run``)."""
+    total = noise._new + len(diffs)
+    if noise.floor != floor or total < NOISE_EVERY:
+        return False
+    cut = noise._cut
+    over = noise._over + sum(map(cut.__lt__, map(abs, diffs)))
+    n = min(len(noise._diffs) + len(diffs) - total % NOISE_EVERY, NOISE_SAMPLES)  # the re-estimate's window
+    return over <= n - 1 - n // 2
 
 
 def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[float, float, float, float]) -> bool:

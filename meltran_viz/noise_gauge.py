@@ -66,8 +66,8 @@ class NoiseGauge:
         kept, cut = self._diffs, self._cut
         fresh = list(map(abs, diffs))
         kept.extend(fresh)
-        if cut != math.inf and max(fresh, default=0.0) > cut:  # (the cheap conclusive test first)
-            self._over += sum(map(cut.__lt__, fresh))
+        if cut != math.inf:
+            self._over += len([v for v in fresh if v > cut])
         total = self._new + len(diffs)
         if total >= NOISE_EVERY:  # one re-estimate or more: the last one's differences are what sigma reads
             self._new, self._sigma = total % NOISE_EVERY, None
@@ -81,7 +81,7 @@ class NoiseGauge:
         """Forget the n oldest differences (older than the last re-estimate's window)."""
         kept, cut = self._diffs, self._cut
         if cut != math.inf:
-            self._over -= sum(map(cut.__lt__, kept[:n]))
+            self._over -= len([v for v in kept[:n] if v > cut])
         del kept[:n]
 
     def quiet(self, floor: float) -> bool:

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable
+from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from meltran_viz import map_batch
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.log import MapSnapshot, MapSnapshots, WalkLog
 from meltran_viz.map_log import MapLog
 from meltran_viz.map_snapshots import _RunSnapshots
+from meltran_viz.noise_gauge import NoiseGauge
 
 S_X = 0.30  # [m] where the known start tread ends
 D = 0.04  # [m] eq (12) half width
@@ -99,3 +104,49 @@ def test_the_first_snapshot_has_a_height_for_each_landing_interval_after_a_lost_
     _, ref = _fed(rows, batched=False, size=1)
     assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref.maps]
     assert log.maps[0].astuple() == exact_log.maps[0].astuple()
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    kept=st.lists(st.floats(-0.01, 0.01), max_size=300),
+    fresh=st.lists(st.floats(-0.01, 0.01), min_size=1, max_size=70),
+    zeros=st.integers(0, 300),
+)
+def test_a_surely_quiet_re_estimate_is_quiet(kept: list[float], fresh: list[float], zeros: int) -> None:
+    """``map_batch._surely_quiet_after`` (run_end's test of the bounds at the noise's re-estimate, without
+    copying the gauge) says True only where the copy ``peek`` would make is quiet at the gauge's floor."""
+    floor = 0.5 * THRESHOLD
+    gauge = NoiseGauge(floor)
+    gauge.add_many([0.0] * zeros + kept)
+    if map_batch._surely_quiet_after(gauge, fresh, floor):
+        assert gauge.peek(fresh).quiet(floor)
+    assert not map_batch._surely_quiet_after(gauge, fresh, 2 * floor)  # another floor: not told here
+
+
+def test_a_run_across_re_estimates_neither_copies_the_gauge_nor_recomputes_its_bounds() -> None:
+    """On plain ground with nothing proposed, runs across the noise's re-estimates make no copy of the gauge
+    (``NoiseGauge.peek``: nobody reads the re-estimate's sigma, the count over its cut tells the bounds stay),
+    and a run that follows the last with no reading in between takes the bounds and M's limit it left
+    (``GroundMap._run_tail``) instead of computing them again; the map and log are those one by one."""
+    rows = [(k * PERIOD, S_X + 0.003 * k, 0.0003 * ((k * 7) % 3)) for k in range(1, 400)]
+    calls = {"peek": 0, "bounds": 0, "limit": 0}
+    saved = NoiseGauge.peek, map_batch.quiet_bounds, map_batch.frontier_limit
+
+    def count(name: str, f: Callable[..., Any]) -> Callable[..., Any]:
+        def counted(*args: Any) -> Any:
+            calls[name] += 1
+            return f(*args)
+
+        return counted
+
+    NoiseGauge.peek = count("peek", saved[0])  # type: ignore[method-assign]
+    map_batch.quiet_bounds = count("bounds", saved[1])
+    map_batch.frontier_limit = count("limit", saved[2])
+    try:
+        gmap, log = _fed(rows, batched=True, size=20)
+    finally:
+        NoiseGauge.peek, map_batch.quiet_bounds, map_batch.frontier_limit = saved  # type: ignore[method-assign]
+    ref_map, ref_log = _fed(rows, batched=False, size=20)
+    assert calls["peek"] == 0 and calls["bounds"] <= 3 and calls["limit"] <= 3, calls
+    assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
+    assert list(gmap.profile) == list(ref_map.profile) and gmap.noise.sigma == ref_map.noise.sigma > 0
