@@ -90,20 +90,22 @@ def add_readings(
     bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
     run (``run``, if its ``can_run`` agrees).
     """
-    n = len(ts)
+    tl, xl, zl = (v if v.__class__ is list else list(v) for v in (ts, xs, zs))  # (their slices: new lists)
+    n = len(tl)
     i = 0
     while i < n:
-        plan = run_end(gm, i, xs, zs)
+        plan = run_end(gm, i, xl, zl)
         j = plan.end
-        xl = list(xs[i:j])
-        if j > i and (observer is None or observer.can_run(min(xl), plan.moves)):
-            run = take_run(gm, list(ts[i:j]), xl, list(zs[i:j]), plan)
-            if observer is not None:
-                observer.run(run)
-            i = j
-            if not plan.next_alone:
-                continue  # else reading j goes alone: run_end from it would find no run
-        gm._add_alone(ts[i], xs[i], zs[i], observer)
+        if j > i:
+            run_x = xl[i:j]
+            if observer is None or observer.can_run(min(run_x), plan.moves):
+                run = take_run(gm, tl[i:j], run_x, zl[i:j], plan)
+                if observer is not None:
+                    observer.run(run)
+                i = j
+                if not plan.next_alone:
+                    continue  # else reading j goes alone: run_end from it would find no run
+        gm._add_alone(tl[i], xl[i], zl[i], observer)
         i += 1
 
 
