@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 from .map_cover import PAD
-from .map_equations import inhibited_band, jump_bracket, step_indicator_of
+from .map_equations import inhibited_band, jump_bracket
 from .map_points import KEEP
 from .noise_gauge import NOISE_EVERY, NOISE_SAMPLES, PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 
@@ -141,9 +141,10 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     s, e = frontier
     z3, z2, z1 = cz[-3:]
     z = zs[i]  # the first reading's own tests first: they end most runs that do not start
-    if not (abs(x - px) <= gm._holes.sure and x >= s):
+    sure = gm._holes.sure
+    if not (abs(x - px) <= sure and x >= s):
         return _no_run(i)
-    quiet = abs(z - z1) <= bounds[1] and abs(step_indicator_of(z, z1, z2, z3)) <= bounds[0]
+    quiet = abs(z - z1) <= bounds[1] and abs((z + z1 - z2 - z3) / 4.0) <= bounds[0]  # eq (11): step_indicator_of
     if not quiet and not repeats(gm, (gm._chain_x[-3], gm._chain_x[-2], px, x), (z3, z2, z1, z)):
         return _no_run(i)
     watched = gm._steps.watched()
@@ -155,7 +156,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         if limit is None:
             return _no_run(i)
     top_dy, top_jump = bounds
-    r, sure = gm._r, gm._holes.sure
+    r = gm._r
     low_gap, low_dy, low_jump = -sure, -top_dy, -top_jump
     ends: list[float] = []
     dys: list[float] = []
@@ -250,7 +251,10 @@ class _Judged:
     def ok(self, j: int, x: float, noise: NoiseGauge, watched: list[tuple[float, float]]) -> bool:
         """True if reading j, at x [m], may join the run: away from every proposal (``watched``), or near one
         while the judge surely waits (``patience``) or would (``waits``, the noise then as ``noise`` measures)."""
-        if not any(a <= x <= b for a, b in watched):
+        for a, b in watched:
+            if a <= x <= b:
+                break
+        else:
             return True
         if self.patience:
             self.patience -= 1

@@ -50,7 +50,8 @@ class MapLog:
         ground = self.ground
         if ground.version != self._version:
             self._version = ground.version
-            seen = (getattr(ground, "landing_changes", ground.version), ground.inhibited().intervals)
+            changes = getattr(ground, "landing_changes", None)  # (a map that does not count them: its version)
+            seen = (ground.version if changes is None else changes, ground.inhibited().intervals)
             if self.exact or seen[0] != self._seen[0] or seen[1] is not self._seen[1]:
                 self._seen = seen  # M or the inhibited areas changed since the last look: compare with the snapshot
                 self._snapshot(t)
