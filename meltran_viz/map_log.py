@@ -1,5 +1,6 @@
 """The map log (§5.2): a ``MapSnapshot`` of M whenever it changed visibly, each sharing what did not
-change with the one before it (a run's snapshots are deltas of the frontier, ``log.Frontier``)."""
+change with the one before it (a run's snapshots are deltas of the frontier, ``log.Frontier``, kept in the
+log as one record for the run until they are read, ``log.MapSnapshots``)."""
 
 from __future__ import annotations
 
