@@ -1,5 +1,6 @@
 """The map log (§5.2): a ``MapSnapshot`` of M whenever it changed visibly, each sharing what did not
-change with the one before it (a run's snapshots are deltas of the frontier, ``log.Frontier``)."""
+change with the one before it (a run's snapshots are deltas of the frontier, ``log.Frontier``, kept in the
+log as one record for the run until they are read, ``log.MapSnapshots``)."""
 
 from __future__ import annotations
 
@@ -50,7 +51,8 @@ class MapLog:
         ground = self.ground
         if ground.version != self._version:
             self._version = ground.version
-            seen = (getattr(ground, "landing_changes", ground.version), ground.inhibited().intervals)
+            changes = getattr(ground, "landing_changes", None)  # (a map that does not count them: its version)
+            seen = (ground.version if changes is None else changes, ground.inhibited().intervals)
             if self.exact or seen[0] != self._seen[0] or seen[1] is not self._seen[1]:
                 self._seen = seen  # M or the inhibited areas changed since the last look: compare with the snapshot
                 self._snapshot(t)
@@ -62,16 +64,15 @@ class MapLog:
         the intervals (by their starts) of the last snapshot near the readings: then the run changes only
         that end, and a snapshot is due where it moved more than ``SNAPSHOT_RESOLUTION`` from the last.
         """
-        maps = self.log.maps
+        maps, m, follow = self.log.maps, self.ground, self._follow
+        if moves and follow is not None and follow[3] == m.version and follow[4] == len(maps):
+            self._prep = follow  # nothing changed since the last run but its end: its frontier goes on
+            return True  # (a run was logged: not exact, maps not empty)
         if self.exact or not maps:
             return False
         if not moves:
             return True
-        m, base = self.ground, maps[-1]
-        follow = self._follow
-        if follow is not None and follow[3] == m.version and follow[4] == len(maps):
-            self._prep = follow  # nothing changed since the last run but its end: its frontier goes on
-            return True
+        base = maps[-1]
         if self._reach is None:
             self._reach = max(_REACH, getattr(m, "reach", 0.0))
         near = min(self._lo, lo) - self._reach
@@ -101,25 +102,28 @@ class MapLog:
                     base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
                 )
                 prev = land[-1][1]
-            fresh: list[MapSnapshot] = []
-            times, make, keep = run.t, MapSnapshot.frontier, fresh.append
+            picked: list[int] = []  # the readings after which a snapshot is due
+            keep = picked.append
             for i, e in enumerate(run.scan_end):
                 c = e - gap  # M's end after reading i
                 if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
                     prev = c
                     if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        keep(make(times[i], (frontier, c, e)))
+                        keep(i)
                         logged, last = c, i
-            self.log.maps.extend(fresh)
+            maps, inhibited, version = self.log.maps, ground.inhibited().intervals, ground.version
+            maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
             if last >= 0:
-                self._last_inhibited = ground.inhibited().intervals
+                self._last_inhibited = inhibited
                 self._lo, self._hi = np.inf, -np.inf
-            self._seen = (ground.landing_changes, ground.inhibited().intervals)
-            self._follow = (frontier, logged, prev, ground.version, len(self.log.maps))
+            self._seen = (ground.landing_changes, inhibited)
+            self._follow = (frontier, logged, prev, version, len(maps))
+            self._version = version
+        else:
+            self._version = ground.version
         xs = run.x[last + 1 :]
         if xs:
             self._lo, self._hi = min(self._lo, min(xs)), max(self._hi, max(xs))
-        self._version = ground.version
 
     def _snapshot(self, t: float) -> None:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""
@@ -127,7 +131,7 @@ class MapLog:
         inhibited = m.inhibited().intervals
         if self._reach is None:  # GroundMap.reach (constant for a map), where the map says how far it changes
             self._reach = max(_REACH, getattr(m, "reach", 0.0))
-        lo = -np.inf if self.exact else self._lo - self._reach
+        lo = -np.inf if self.exact or not maps else self._lo - self._reach  # (the first: all of it, with heights)
         n_land, k_land, land = m.landing_tail(lo)
         k_inh = _first_near(inhibited, lo)
         last = maps[-1].parts if maps else None
