@@ -45,9 +45,9 @@ def record() -> tuple[tuple[Any, ...], list[Batch], list[tuple[np.ndarray, np.nd
     original = GroundMap.add_readings
     read_many = UltrasonicSensor.read_many
 
-    def seen(self: UltrasonicSensor, origins: np.ndarray, downs: np.ndarray) -> np.ndarray:
+    def seen(self: UltrasonicSensor, origins: np.ndarray, downs: np.ndarray, box: Any = None) -> np.ndarray:
         poses.append((origins.copy(), downs if downs.strides[0] == 0 else downs.copy()))  # (one beam: read-only)
-        return read_many(self, origins, downs)
+        return read_many(self, origins, downs, box)
 
     def spy(
         self: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], obs: ReadingObserver | None

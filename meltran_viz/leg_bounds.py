@@ -41,8 +41,20 @@ class LegBounds(LegIK):
         the box of the hip-minus-sole rows of a moving one (its ankle height is taken off the box: a rounding
         _LENGTH_MARGIN covers). The extremes come from one maximum over the rows and their negatives (-max(-a)
         is min(a) exactly), no angle is computed per instant."""
+        return self.surely_reach_over(hip, pitch, left_sole, right_sole)[0]
+
+    def surely_reach_over(
+        self,
+        hip: np.ndarray,
+        pitch: tuple[float, float],
+        left_sole: np.ndarray | tuple[float, float],
+        right_sole: np.ndarray | tuple[float, float],
+    ) -> tuple[bool, tuple[float, float, float, float] | None]:
+        """(``surely_reach``, the hips' box (x_min, x_max, z_min, z_max) [m] it bounded them by, or None when
+        it made none): the box comes at no cost with the bounds, and the sensor's footprints take it
+        (``UltrasonicSensor.read_many``). A NaN hip makes the box NaN."""
         if not self._bounded:
-            return False
+            return False, None
         hip_t, soles = hip.T, (left_sole, right_sole)
         paths = [sole for sole in soles if isinstance(sole, np.ndarray)]
         m = 2 + 2 * len(paths)
@@ -52,16 +64,17 @@ class LegBounds(LegIK):
             np.subtract(hip_t, path.T, out=rows[2 + 2 * k : 4 + 2 * k])
         np.negative(rows[:m], out=rows[m:])
         top = np.maximum.reduce(rows, axis=1).tolist()  # (NaN: no box)
+        hips = (-top[m], top[0], -top[m + 1], top[1])
         k = 2
         for sole in soles:
             if isinstance(sole, np.ndarray):
                 box = (-top[m + k], top[k], -top[m + k + 1], top[k + 1])
                 k += 2
             else:  # the exact check's offsets hip - sole from the hips' extremes (rounding is monotone)
-                box = (-top[m] - sole[0], top[0] - sole[0], -top[m + 1] - sole[1], top[1] - sole[1])
+                box = (hips[0] - sole[0], hips[1] - sole[0], hips[2] - sole[1], hips[3] - sole[1])
             if not self._box_surely(box, pitch):
-                return False
-        return True
+                return False, hips
+        return True, hips
 
     def _box_surely(self, box: tuple[float, float, float, float], pitch: tuple[float, float]) -> bool:
         """``box_within`` for hip-minus-sole offsets anywhere in box = (x_lo, x_hi, z_lo, z_hi) [m] and body

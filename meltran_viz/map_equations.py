@@ -8,6 +8,7 @@ of a stretch at once): the same operations in the same order, so the same bits.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import TypeVar
 
@@ -16,6 +17,7 @@ import numpy as np
 from .errors import ParameterError
 
 Num = TypeVar("Num", float, np.ndarray)  # one value [m], [rad], or an array (n,) of them
+_LEVEL = np.zeros(())  # [rad] theta 0 for every row of a level body (``level_points``)
 
 
 def detection_point(x_h: Num, y_h: Num, y_sens: Num, theta: Num, s_x: float, s_y: float) -> tuple[Num, Num]:
@@ -34,6 +36,35 @@ def detection_point(x_h: Num, y_h: Num, y_sens: Num, theta: Num, s_x: float, s_y
 def absolute_point(foothold: tuple[float, float], rel: tuple[Num, Num]) -> tuple[Num, Num]:
     """The absolute point (0x_p, 0y_p) [m], eqs (9)-(10): foothold (0x_n, 0y_n) plus (nx_p, ny_p)."""
     return (foothold[0] + rel[0], foothold[1] + rel[1])
+
+
+def level_points(
+    foothold: tuple[float, float], hip: np.ndarray, y_sens: np.ndarray, s_x: float, s_y: float
+) -> tuple[list[float], list[float]]:
+    """Eqs (7)-(10) for the rows of a level body (theta = 0): hips (n, 2) world (x, z) [m], ranges (n,) [m];
+    the absolute points' x and z [m] as lists, bit for bit
+    ``absolute_point(foothold, detection_point(x_h, y_h, y_sens, 0, s_x, s_y))`` on the hips less the foothold.
+
+    With theta 0 the pitch terms are zeros: (S_y + y_sens) 0 is +-0 for a finite range and NaN otherwise,
+    S_x 0 is +-0; subtracting a zero changes no number but the sign of a zero, and neither sum it is taken
+    from can be -0 when S_x, S_y are not zeros. So x is x_h + S_x (NaN where the range is not finite) and
+    z is y_h - y_sens - S_y, both columns at once (x + S_x is x - (-S_x) exactly)."""
+    fx, fz = foothold
+    if s_x == 0.0 or s_y == 0.0:  # (a zero offset: the sign of a zero could differ; the general form)
+        x, z = absolute_point(foothold, detection_point(hip[:, 0] - fx, hip[:, 1] - fz, y_sens, _LEVEL, s_x, s_y))
+        return x.tolist(), z.tolist()
+    at = np.array(foothold)
+    p = hip - at  # (n, 2) x_h, y_h
+    p[:, 1] -= y_sens
+    p -= np.array((-s_x, s_y))
+    p += at
+    xs, zs = p.T.tolist()
+    if not math.isfinite(sum(zs)) and not np.isfinite(y_sens).all():
+        bad = ~np.isfinite(y_sens)  # (S_y + y_sens) 0 is NaN there: the whole of eqs (7), (9) on those rows
+        x = p[:, 0]
+        x[bad] = fx + ((hip[bad, 0] - fx + s_x) - (s_y + y_sens[bad]) * 0.0)
+        xs = x.tolist()
+    return xs, zs
 
 
 def step_indicator(y: Sequence[float]) -> float:

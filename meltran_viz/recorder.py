@@ -25,15 +25,13 @@ from .frame_log import Columns, Recipe
 from .ground_map import GroundMap
 from .leg_ik import _extremes
 from .log import FrameBlock, WalkLog
-from .map_equations import absolute_point, detection_point
+from .map_equations import absolute_point, detection_point, level_points
 from .map_log import MapLog
 from .plant import Motion
 from .quintic import Quintic
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
 from .swing import SwingPath
-
-_LEVEL = np.zeros(())  # [rad] theta of eqs (7)-(8) for rows of a level body: 0 broadcast (a row of zeros' numbers)
 
 
 @dataclass(frozen=True)
@@ -152,12 +150,13 @@ class Recorder:
         pitch = rows.pitch
         upright = np.count_nonzero(pitch) == 0  # (NaN counts)
         q: np.ndarray | None = None
+        box = None  # the hips' (x_min, x_max, z_min, z_max) [m], if the reach bounds found it
         if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
             q, bad = rows.q, n
             at = [model.frame_positions(row) for row in q]
             soles = (np.array([f["left_sole"] for f in at]), np.array([f["right_sole"] for f in at]))
-        elif model.surely_reach(rows.hip, (0.0, 0.0) if upright else _extremes(pitch), *soles):
-            bad = n  # q when read
+        elif (reach := model.surely_reach_over(rows.hip, (0.0, 0.0) if upright else _extremes(pitch), *soles))[0]:
+            bad, box = n, reach[1]  # q when read
         else:
             soles = tuple(_rows_of(n, sole) for sole in soles)
             q, bad = model.configurations(rows.hip, pitch, *soles)  # type: ignore[arg-type]
@@ -176,7 +175,7 @@ class Recorder:
                 rows, soles, q, times = rows.upto(n), (left[:n], right[:n]), q[:n], times[:n]
             elif bad + 1 < n:  # only at the walk's last frame is a failure tolerated
                 raise AssertionError("unreachable configuration before the end of the walk")
-        origin, reading, downs = self._sense(phase, rows, times, upright)
+        origin, reading, downs = self._sense(phase, rows, times, upright, box)
         cols = {
             "t": rows.t,
             "com": rows.hip,
@@ -208,26 +207,41 @@ class Recorder:
         return blocks[-1].cols["q"][-1] if len(blocks) else None
 
     def _sense(
-        self, phase: RowPhase, rows: Rows, times: list[float], upright: bool
+        self,
+        phase: RowPhase,
+        rows: Rows,
+        times: list[float],
+        upright: bool,
+        box: tuple[float, float, float, float] | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One sensor reading per row into the maps (eqs 7-12); (sensor origins (n, 2) [m], the readings (n,)
         [m], NaN: no echo, the beam directions (n, 2)).
 
         The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
         the readings into the maps in time order. An ``upright`` body (every pitch 0) has one beam direction
-        for all rows, and eqs (7)-(8) take theta as one 0 for all: the same numbers as a row of zeros.
+        for all rows, and the sensor heads' box is the hips' ``box`` (if known) moved by the head's offset
+        (rounding is monotone); eqs (7)-(8) take theta as 0 for it and whenever the pitch is not corrected
+        for (``map_equations.level_points``: the numbers of a row of zeros, with fewer operations).
         """
         model, ground, maps = self.model, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
-        origins, downs = model.sensor_poses(rows.hip, rows.pitch, upright)
-        y = self.sensor.read_many(origins, downs)
-        theta = rows.pitch if self.pitch_correction and not upright else _LEVEL
         hip = rows.hip
-        x_h, y_h = hip[:, 0] - fx, hip[:, 1] - fz
-        x_p, z_p = absolute_point(phase.believed, detection_point(x_h, y_h, y, theta, s_x, s_y))  # eqs (7)-(10)
-        if not maps.exact:
-            ground.add_readings(times, x_p.tolist(), z_p.tolist(), maps)
+        origins, downs = model.sensor_poses(hip, rows.pitch, upright)
+        if upright and box is not None:
+            hx, hz = model.upright_head
+            box = (box[0] + hx, box[1] + hx, box[2] + hz, box[3] + hz)
+            y = self.sensor.read_many(origins, downs, box)
         else:
-            ground.add_readings_one_by_one(times, x_p.tolist(), z_p.tolist(), maps)  # the reference
+            y = self.sensor.read_many(origins, downs)
+        if self.pitch_correction and not upright:
+            x_h, y_h = hip[:, 0] - fx, hip[:, 1] - fz
+            x_p, z_p = absolute_point(phase.believed, detection_point(x_h, y_h, y, rows.pitch, s_x, s_y))  # (7)-(10)
+            xs, zs = x_p.tolist(), z_p.tolist()
+        else:  # theta 0: eqs (7)-(10) of a level body
+            xs, zs = level_points(phase.believed, hip, y, s_x, s_y)
+        if not maps.exact:
+            ground.add_readings(times, xs, zs, maps)
+        else:
+            ground.add_readings_one_by_one(times, xs, zs, maps)  # the reference
         return origins, y, downs

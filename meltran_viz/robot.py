@@ -94,6 +94,7 @@ class MeltranModel(LegBounds, RigidDynamics):
         self.sensor_offset: tuple[float, float] = (self._sensor_in_hip[0], -self._sensor_in_hip[1])
         c, s, (px, pz), (bx, bz) = 1.0, 0.0, self._sensor_in_hip, self._beam_in_hip  # upright: sensor_poses
         self._upright_head = np.array((c * px + s * pz, -s * px + c * pz))  # [m] hip frame = world offset
+        self.upright_head: tuple[float, float] = (float(self._upright_head[0]), float(self._upright_head[1]))  # [m]
         self._upright_beam = np.array((c * bx + s * bz, -s * bx + c * bz))  # unit (x, z)
         self._upright_beams: dict[int, np.ndarray] = {}  # n -> the beam broadcast to (n, 2) (read-only views)
         by_q = {leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)}
