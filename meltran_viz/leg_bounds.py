@@ -84,8 +84,10 @@ class LegBounds(LegIK):
         x_lo, x_hi, z_lo, z_hi = box
         p_lo, p_hi = pitch
         sure = self._sure_boxes
-        for bx_lo, bx_hi, bz_lo, bz_hi, bp_lo, bp_hi in sure:
+        for k, (bx_lo, bx_hi, bz_lo, bz_hi, bp_lo, bp_hi) in enumerate(sure):
             if bx_lo <= x_lo and x_hi <= bx_hi and bz_lo <= z_lo and z_hi <= bz_hi and bp_lo <= p_lo and p_hi <= bp_hi:
+                if k:  # to the front: the next stretch's box is likely inside it again
+                    sure.insert(0, sure.pop(k))
                 return True
         g, gp = _GROW
         grown = (x_lo - g, x_hi + g, z_lo - g, z_hi + g, p_lo - gp if p_lo else 0.0, p_hi + gp if p_hi else 0.0)

@@ -191,11 +191,15 @@ class Recorder:
             "double": ("double", motion.double_support_in, None if ds is None else ds[0]),
             "hit": ("hit", reading, downs),
         }
-        for name, sole in zip(("left", "right"), soles, strict=True):
-            if isinstance(sole, np.ndarray):
-                cols[name] = sole
-            else:
-                recipes[name] = ("fill", sole)
+        left_sole, right_sole = soles
+        if isinstance(left_sole, np.ndarray):
+            cols["left"] = left_sole
+        else:
+            recipes["left"] = ("fill", left_sole)
+        if isinstance(right_sole, np.ndarray):
+            cols["right"] = right_sole
+        else:
+            recipes["right"] = ("fill", right_sole)
         if q is not None:
             cols["q"] = q
         self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, Columns(cols, model, recipes)))
