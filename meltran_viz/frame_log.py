@@ -101,8 +101,10 @@ class Columns(dict[str, np.ndarray]):
         """The column of a recipe: ("fill", (x, z)): that point [m] on every row; ("add", x0, a): x0 + a;
         ("hit", y, downs): where the beams from ``origin`` along ``downs`` (n, 2) meet the ground at the
         ranges y (n,) [m] (NaN: no echo); ("double", t_in, t_out): both feet down at ``t`` [s] before t_in or
-        from t_out on (None: never)."""
+        from t_out on (None: never); ("call", f, *args): f(*args) (a module-level function: it pickles)."""
         kind = recipe[0]
+        if kind == "call":
+            return recipe[1](*recipe[2:])  # type: ignore[no-any-return]
         if kind == "fill":
             out = np.empty((len(self["t"]), 2))
             out[:] = recipe[1]

@@ -19,6 +19,7 @@ from .leg_ik import _TOL, LegIK, _extremes
 _ANGLE_MARGIN = 1e-6  # [rad] a bound clears a limit by this much: >> the ~1e-7 rad the law of cosines can round off
 _GROW = (0.02, 0.005)  # [m], [rad] how far _box_surely grows a box (and a pitch range off 0) before bounding it
 _SURE_BOXES = 8  # [-] the boxes _box_surely keeps
+_FAR = 1e4  # [m] offsets up to this long round off by less than 1e-11 m (4 ulp)
 _LENGTH_MARGIN = 1e-10  # [m] a bound on a length covers this much rounding (> a few ulp of coordinates up to 10 km)
 
 
@@ -49,10 +50,15 @@ class LegBounds(LegIK):
         pitch: tuple[float, float],
         left_sole: np.ndarray | tuple[float, float],
         right_sole: np.ndarray | tuple[float, float],
+        slack: float = 0.0,
     ) -> tuple[bool, tuple[float, float, float, float] | None]:
         """(``surely_reach``, the hips' box (x_min, x_max, z_min, z_max) [m] it bounded them by, or None when
         it made none): the box comes at no cost with the bounds, and the sensor's footprints take it
-        (``UltrasonicSensor.read_many``). A NaN hip makes the box NaN."""
+        (``UltrasonicSensor.read_many``). A NaN hip makes the box NaN.
+
+        ``slack`` [m]: the rows of a moving sole may lie up to that far (in x and in z) from those the exact
+        check takes, less the rounding of the offsets to them (a few ulp of offsets up to _FAR: beyond it the
+        bounds say nothing); each such box is widened by it, so it holds the offsets to the true rows."""
         if not self._bounded:
             return False, None
         hip_t, soles = hip.T, (left_sole, right_sole)
@@ -68,8 +74,10 @@ class LegBounds(LegIK):
         k = 2
         for sole in soles:
             if isinstance(sole, np.ndarray):
-                box = (-top[m + k], top[k], -top[m + k + 1], top[k + 1])
+                box = (-top[m + k] - slack, top[k] + slack, -top[m + k + 1] - slack, top[k + 1] + slack)
                 k += 2
+                if slack and not max(box[1], box[3], -box[0], -box[2]) <= _FAR:
+                    return False, hips
             else:  # the exact check's offsets hip - sole from the hips' extremes (rounding is monotone)
                 box = (hips[0] - sole[0], hips[1] - sole[0], hips[2] - sole[1], hips[3] - sole[1])
             if not self._box_surely(box, pitch):

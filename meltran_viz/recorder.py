@@ -89,6 +89,41 @@ def _swing_rows(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarra
     return p
 
 
+_POWERS = np.arange(6.0)  # [-] the exponents of a quintic's terms
+_NEAR = 1e-9  # [m] how far ``_swing_near``'s rows may lie from ``_swing_rows``' (its bound on the error, with room)
+_TERMS_MAX = 1e5  # [m] the largest sum of a quintic's terms' sizes ``_swing_near`` takes: its error stays < _NEAR / 4
+
+
+def _swing_near(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarray | None:
+    """The swing sole (n, 2) [m] at the times t (n,) [s] within _NEAR [m] of ``_swing_rows`` (for the reach
+    bounds, which take them with that slack: ``LegBounds.surely_reach_over``), in two numpy calls instead of
+    Horner's eleven: the powers of tau = t - t0 times the two pieces' coefficients (one matrix product);
+    None unless one piece of x and one of z, of one start t0, take every time (as ``_swing_rows`` asks).
+
+    The error: Horner's scheme is within 10 u S of the exact polynomial at the computed tau, the product
+    within 9 u S (each power within an ulp, the products and their sum in any order), with u = 2^-53 and
+    S = sum |c_k| max|tau|^k; so within 20 u S < 2.3e-10 m of each other for S <= _TERMS_MAX, which the
+    sum of both pieces' |c_k| bounds when every |tau| <= 1 s."""
+    first, last = min(times), max(times)
+    px, pz = _taking_all(path.x.pieces, first, last), _taking_all(path.z.pieces, first, last)
+    if px is None or pz is None or px.t0 != pz.t0:
+        return None
+    t0 = px.t0
+    span = max(abs(first - t0), abs(last - t0))  # [s] max |tau| (rounding is monotone)
+    if not (span <= 1.0 and sum(map(abs, px.c)) + sum(map(abs, pz.c)) <= _TERMS_MAX):  # (S <= the sum; NaN: no)
+        size = 0.0
+        for a, b in zip(reversed(px.c), reversed(pz.c), strict=True):
+            size = size * span + max(abs(a), abs(b))  # S itself (rounding: far inside the bound's room)
+        if not size <= _TERMS_MAX:
+            return None
+    return np.power.outer(t - t0, _POWERS) @ np.array((px.c, pz.c)).T  # type: ignore[no-any-return]
+
+
+def _swing_rows_at(path: SwingPath, t: np.ndarray) -> np.ndarray:
+    """``_swing_rows`` at the times t (n,) [s] alone (the log's swing sole, made when read)."""
+    return _swing_rows(path, t, t.tolist())
+
+
 def _taking_all(pieces: tuple[Quintic, ...], first: float, last: float) -> Quintic | None:
     """The piece of a profile that takes every time in [first, last] [s] and holds them all (t0 <= first,
     last <= t1), or None."""
@@ -132,8 +167,9 @@ class Recorder:
 
         When the legs cannot reach at row i (and the walk is not ``ending``
         anyway), rows up to i are done and the walk must end there. Whether they reach is decided by
-        ``LegIK.surely_reach``'s bounds first; only where they cannot say, by the exact IK of every row
-        (``LegIK.configurations``). The joint angles q are computed when the log's reader asks for them
+        ``LegBounds.surely_reach``'s bounds first (on swing sole rows near the path's, ``_swing_near``);
+        only where they cannot say, by the exact IK of every row (``LegIK.configurations``). The joint
+        angles q and the swing sole's rows are computed when the log's reader asks for them
         (``frame_log.Columns``), unless the exact IK ran here.
         """
         n = len(rows.t)
@@ -142,11 +178,13 @@ class Recorder:
         model = self.model
         support = motion.support_true or motion.support
         times = rows.t.tolist()
+        swinging = 0 if phase.foot == "right" else 1  # the swing sole's index in (left, right)
+        path = motion.swing
+        near = None if path is None or rows.q is not None else _swing_near(path, rows.t, times)
         # the swing sole: SwingPath.sample is SwingPath.at for many times, bit for bit (and so is _swing_rows)
-        swing = motion.swing_rest if motion.swing is None else _swing_rows(motion.swing, rows.t, times)
-        soles: tuple[np.ndarray | tuple[float, float], ...] = (
-            (swing, support) if phase.foot == "right" else (support, swing)
-        )  # (left, right): (n, 2) rows, or one point (a sole that stands), until an array is needed
+        swing = motion.swing_rest if path is None else _swing_rows(path, rows.t, times) if near is None else near
+        soles: list[np.ndarray | tuple[float, float]] = [support, support]
+        soles[swinging] = swing  # (left, right): (n, 2) rows, or one point (a sole that stands)
         pitch = rows.pitch
         upright = np.count_nonzero(pitch) == 0  # (NaN counts)
         q: np.ndarray | None = None
@@ -154,12 +192,18 @@ class Recorder:
         if rows.q is not None:  # the multibody plant simulated the legs: log them, soles where they are
             q, bad = rows.q, n
             at = [model.frame_positions(row) for row in q]
-            soles = (np.array([f["left_sole"] for f in at]), np.array([f["right_sole"] for f in at]))
-        elif (reach := model.surely_reach_over(rows.hip, (0.0, 0.0) if upright else _extremes(pitch), *soles))[0]:
-            bad, box = n, reach[1]  # q when read
+            soles = [np.array([f["left_sole"] for f in at]), np.array([f["right_sole"] for f in at])]
         else:
-            soles = tuple(_rows_of(n, sole) for sole in soles)
-            q, bad = model.configurations(rows.hip, pitch, *soles)  # type: ignore[arg-type]
+            tilt = (0.0, 0.0) if upright else _extremes(pitch)
+            sure, box = model.surely_reach_over(rows.hip, tilt, soles[0], soles[1], 0.0 if near is None else _NEAR)
+            if sure:
+                bad = n  # q when read
+            else:
+                if path is not None and near is not None:
+                    near, soles[swinging] = None, _swing_rows(path, rows.t, times)  # the exact rows
+                arrays = [_rows_of(n, sole) for sole in soles]
+                soles = list(arrays)
+                q, bad = model.configurations(rows.hip, pitch, *arrays)
         problem = ""
         if bad < n:
             assert q is not None
@@ -172,10 +216,28 @@ class Recorder:
             q[bad] = fallback if fallback is not None else model.standing(support[0], support[1])
             if problem:
                 n = bad + 1
-                rows, soles, q, times = rows.upto(n), (left[:n], right[:n]), q[:n], times[:n]
+                rows, soles, q, times = rows.upto(n), [left[:n], right[:n]], q[:n], times[:n]
             elif bad + 1 < n:  # only at the walk's last frame is a failure tolerated
                 raise AssertionError("unreachable configuration before the end of the walk")
-        origin, reading, downs = self._sense(phase, rows, times, upright, box)
+        sensed = self._sense(phase, rows, times, upright, box)
+        lazy = None if near is None else (("left", "right")[swinging], ("call", _swing_rows_at, path, rows.t))
+        self._log(motion, phase, rows, soles, q, sensed, lazy)  # (the swing sole's column made when read)
+        return n, problem
+
+    def _log(
+        self,
+        motion: Motion,
+        phase: RowPhase,
+        rows: Rows,
+        soles: list[np.ndarray | tuple[float, float]],
+        q: np.ndarray | None,
+        sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
+        lazy: tuple[str, Recipe] | None,
+    ) -> None:
+        """Append the rows' frames as one column block: the columns the walk has, and recipes for those it
+        does not read (``Columns.make``): a standing sole, x_ref, double support, the beam's hits, and the
+        ``lazy`` (name, recipe) of the swing sole if given (then ``soles`` holds rows near it there)."""
+        origin, reading, downs = sensed
         cols = {
             "t": rows.t,
             "com": rows.hip,
@@ -191,19 +253,21 @@ class Recorder:
             "double": ("double", motion.double_support_in, None if ds is None else ds[0]),
             "hit": ("hit", reading, downs),
         }
-        left_sole, right_sole = soles
-        if isinstance(left_sole, np.ndarray):
-            cols["left"] = left_sole
+        left, right = soles
+        if isinstance(left, np.ndarray):
+            cols["left"] = left
         else:
-            recipes["left"] = ("fill", left_sole)
-        if isinstance(right_sole, np.ndarray):
-            cols["right"] = right_sole
+            recipes["left"] = ("fill", left)
+        if isinstance(right, np.ndarray):
+            cols["right"] = right
         else:
-            recipes["right"] = ("fill", right_sole)
+            recipes["right"] = ("fill", right)
+        if lazy is not None:
+            del cols[lazy[0]]
+            recipes[lazy[0]] = lazy[1]
         if q is not None:
             cols["q"] = q
-        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, Columns(cols, model, recipes)))
-        return n, problem
+        self.log.frames.add(FrameBlock(phase.index, phase.pattern, phase.foot, Columns(cols, self.model, recipes)))
 
     def _last_q(self) -> np.ndarray | None:
         """The configuration of the last frame logged (None before the first)."""

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.frame_log import Columns
 from meltran_viz.quintic import Profile, Quintic
-from meltran_viz.recorder import Rows, _swing_rows
+from meltran_viz.recorder import _NEAR, Rows, _swing_near, _swing_rows
 from meltran_viz.resources import preset_path
 from meltran_viz.swing import SwingPath
 from meltran_viz.walk import Walker, default_model
@@ -221,3 +221,47 @@ def test_derived_columns_are_made_when_read_as_defined() -> None:
     assert np.array_equal(Columns({"t": t}, None, {"double": ("double", None, None)})["double"], np.zeros(4, bool))
     with pytest.raises(KeyError):
         cols["q"]  # no model to compute it
+
+
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 100_000), n=st.integers(1, 40), start=st.floats(-0.3, 0.8), step=st.floats(0.0, 0.02))
+def test_swing_near_is_within_its_slack_of_the_swing_rows(seed: int, n: int, start: float, step: float) -> None:
+    """The reach bounds' swing rows (one matrix product of tau's powers) lie within _NEAR of the log's
+    (Horner, _swing_rows) wherever one piece of x and one of z take every time, and are None elsewhere
+    (windows across piece boundaries, before or after the path: the exact rows are made there)."""
+    rng = np.random.default_rng(seed)
+    x = _profile(rng, [0.0, 0.3, 0.3, 0.5])
+    z = _profile(rng, [0.0, 0.15, 0.5]) if seed % 2 else _profile(rng, [0.0, 0.5])
+    path = SwingPath((0.0, 0.0), (0.1, 0.0), 0.0, 0.5, 0.02, x, z)
+    t = start + step * np.arange(n)
+    times = t.tolist()
+    near = _swing_near(path, t, times)
+    if min(times) >= 0.0 and max(times) < 0.15:  # inside the first piece of x and of z (both from t0 = 0)
+        assert near is not None
+    if near is not None:
+        assert np.abs(near - _swing_rows(path, t, times)).max() <= _NEAR
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    seed=st.integers(0, 100_000),
+    n=st.integers(1, 30),
+    height=st.floats(0.10, 0.33),
+    standing=st.booleans(),
+)
+def test_surely_reach_with_slack_holds_for_rows_within_it(seed: int, n: int, height: float, standing: bool) -> None:
+    """surely_reach_over with a slack says True only if the exact IK reaches every instant on the true
+    rows, when the rows it was given lie within that slack of them (here moved by up to the slack, a
+    slack far larger than _NEAR so that the bounds' edge is met): hips around the limits of reach."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    slack = 0.01  # [m]
+    hip = np.column_stack([0.4 + np.cumsum(rng.uniform(0, 0.003, n)), height + rng.normal(0.0, 0.005, n)])
+    true = np.column_stack([rng.normal(0.4, 0.05, n), rng.normal(0.0, 0.01, n)])
+    given_rows = true + rng.uniform(-slack, slack, (n, 2))
+    point = (0.4, 0.0)
+    right: np.ndarray | tuple[float, float] = point if standing else np.tile(point, (n, 1))
+    sure, box = model.surely_reach_over(hip, (0.0, 0.0), given_rows, right, slack)
+    assert box is not None and box[0] == hip[:, 0].min() and box[3] == hip[:, 1].max()
+    if sure:
+        assert ik_reference.configurations(model, hip, np.zeros(n), true, np.tile(point, (n, 1)))[1] == n
