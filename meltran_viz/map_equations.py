@@ -47,21 +47,21 @@ def level_points(
 
     With theta 0 the pitch terms are zeros: (S_y + y_sens) 0 is +-0 for a finite range and NaN otherwise,
     S_x 0 is +-0; subtracting a zero changes no number but the sign of a zero, and neither sum it is taken
-    from can be -0 when S_x, S_y are not zeros. So x is x_h + S_x (NaN where the range is not finite) and
-    z is y_h - y_sens - S_y, both columns at once (x + S_x is x - (-S_x) exactly)."""
+    from can be -0 when S_x, S_y are not zeros. So x is x_h + S_x (NaN where the range is not finite: in
+    floats, cheaper than numpy's calls on a stretch's rows) and z is y_h - y_sens - S_y."""
     fx, fz = foothold
     if s_x == 0.0 or s_y == 0.0:  # (a zero offset: the sign of a zero could differ; the general form)
         x, z = absolute_point(foothold, detection_point(hip[:, 0] - fx, hip[:, 1] - fz, y_sens, _LEVEL, s_x, s_y))
         return x.tolist(), z.tolist()
-    at = np.array(foothold)
-    p = hip - at  # (n, 2) x_h, y_h
-    p[:, 1] -= y_sens
-    p -= np.array((-s_x, s_y))
-    p += at
-    xs, zs = p.T.tolist()
+    z = hip[:, 1] - fz  # y_h
+    z -= y_sens
+    z -= s_y
+    z += fz
+    zs = z.tolist()
+    xs = [fx + ((h - fx) + s_x) for h in hip[:, 0].tolist()]
     if not math.isfinite(sum(zs)) and not np.isfinite(y_sens).all():
+        x = np.array(xs)
         bad = ~np.isfinite(y_sens)  # (S_y + y_sens) 0 is NaN there: the whole of eqs (7), (9) on those rows
-        x = p[:, 0]
         x[bad] = fx + ((hip[bad, 0] - fx + s_x) - (s_y + y_sens[bad]) * 0.0)
         xs = x.tolist()
     return xs, zs
