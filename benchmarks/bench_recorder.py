@@ -7,11 +7,12 @@ Prints, per 20 m walk, median [range] over interleaved repeats, CPU (``time.proc
   map and its log, which are not the recorder's), and the whole walk;
 - the recorder alone: every ``record`` call of one walk replayed on its own inputs, the map and the frame
   log stubbed out (no other work in between: the steadiest figure);
-- reading the log afterwards: the joint angles q of every frame (computed when read), all frames as
-  ``Frame`` objects, the RNEA torques.
+- reading the log afterwards: the joint angles q of every frame (computed when read, with the swing sole's
+  rows they need: also made when read), all frames as ``Frame`` objects, the RNEA torques.
 
 It exits 1 (loudly) when the recorder alone costs more than MAX_RECORDER_MS per walk (it cost about 45 ms
-before issue 9's work on it: the bound catches a return to that, on a loaded machine too).
+before issue 9's work on it, 23-24 ms before the rec2 round and 20-21 ms after it, on the 2 shared cores:
+the bound catches a return to the rounds before, on a loaded machine too).
 
     python benchmarks/bench_recorder.py [--repeats 5]   (from the checkout root)
 """
@@ -32,7 +33,7 @@ from meltran_viz.ground_map import GroundMap
 from meltran_viz.recorder import Recorder
 from meltran_viz.walk import Walker, default_model
 
-MAX_RECORDER_MS = 36.0  # [ms] CPU of the recorder alone per 20 m walk
+MAX_RECORDER_MS = 25.0  # [ms] CPU of the recorder alone per 20 m walk
 
 
 def _spread(values: list[float]) -> str:

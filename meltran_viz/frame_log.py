@@ -126,7 +126,7 @@ class FrameBlock:
     """The frames of one stretch, as columns (n rows); ``Frame`` objects are built when read.
 
     Without a "q" column, ``ik`` (the robot model) computes the configurations when they are first read
-    (the recorder logs them so when the legs surely reach every row: ``LegIK.surely_reach``); ``recipes``
+    (the recorder logs them so when the legs surely reach every row: ``LegBounds.surely_reach``); ``recipes``
     make the columns the walk does not read when they are read (``Columns``)."""
 
     __slots__ = ("cols", "phase", "pattern", "support", "n", "_frames")

@@ -2,16 +2,16 @@
 
 For each stretch between two events the event loop hands over the sampled
 states; the recorder, in one batch, places both soles (the swing path of §4(c),
-the support foothold), decides whether the legs reach them (``LegIK.surely_reach``'s
-bounds, the exact IK only where they cannot say), takes one sensor reading per
-instant into the maps (eqs 7-12, §5; ``GroundMap.add_readings`` takes the plain
-runs of them at once) and appends the frames as one column block
-(``log.FrameBlock``). The landing-area map is logged only when it changed
-visibly (``map_log.MapLog``), each snapshot sharing what did not change with the one
-before it (a run's snapshots are deltas of the frontier, ``log.Frontier``).
-What the walk does not read is computed when someone reads it: the joint angles
-q and the derived columns (``frame_log.Columns``), the joint torques
-(``FrameLog.tau``).
+the support foothold), decides whether the legs reach them (``LegBounds.surely_reach``'s
+bounds on swing sole rows near the path's, the exact IK only where they cannot say), takes
+one sensor reading per instant into the maps (eqs 7-12, §5; an upright body's readings and
+eqs (7)-(10) in their short forms; ``GroundMap.add_readings`` takes the plain runs of them at
+once) and appends the frames as one column block (``log.FrameBlock``). The landing-area map
+is logged only when it changed visibly (``map_log.MapLog``), each snapshot sharing what did
+not change with the one before it (a run's snapshots are deltas of the frontier,
+``log.Frontier``). What the walk does not read is computed when someone reads it: the joint
+angles q, the swing sole's rows and the derived columns (``frame_log.Columns``), the joint
+torques (``FrameLog.tau``).
 """
 
 from __future__ import annotations

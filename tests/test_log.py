@@ -100,7 +100,7 @@ def test_joint_angles_are_computed_when_read_as_the_reference_ik_gives_them() ->
 def test_surely_reach_is_true_only_where_every_instant_reaches(
     seed: int, n: int, spread: float, height: float, tilted: bool, standing: bool
 ) -> None:
-    """LegIK.surely_reach says True only if the exact IK (the pre-optimisation reference) reaches every
+    """LegBounds.surely_reach says True only if the exact IK (the pre-optimisation reference) reaches every
     instant within the joint limits: hips and soles drawn around the limits of reach (hip heights from
     crouched past the knee's limit to stretched out of reach), with and without a body pitch, the standing
     sole given as rows or as one point; the examples share one model, so its kept boxes answer too."""
