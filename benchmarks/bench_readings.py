@@ -9,8 +9,10 @@ per reading, median [range] over interleaved repeats, the ratio, and how many re
 if the two replays leave different maps or logs.
 
 With ``--in-walk`` it also times the pieces inside whole 20 m walks (process_time around each entry point,
-inclusive): ``Recorder._sense`` (poses, ray casts, eqs 7-10, maps, map log), ``UltrasonicSensor.read_many``
-and ``GroundMap.add_readings``, median [range] over the repeats.
+inclusive): ``Recorder._sense`` (poses, ray casts, eqs 7-10, maps, map log), ``UltrasonicSensor.read_many``,
+``UltrasonicSensor.read_down`` (an upright body's ray casts, straight down) and ``GroundMap.add_readings``,
+median [range] over the repeats. (An upright body's readings, read by ``read_down``, are replayed by
+``read_many`` from the poses they stand for.)
 
     python benchmarks/bench_readings.py [--repeats 5] [--in-walk]   (from the checkout root)
 """
@@ -43,11 +45,17 @@ def record() -> tuple[tuple[Any, ...], list[Batch], list[tuple[np.ndarray, np.nd
     batches: list[Batch] = []
     poses: list[tuple[np.ndarray, np.ndarray]] = []
     original = GroundMap.add_readings
-    read_many = UltrasonicSensor.read_many
+    read_many, read_down = UltrasonicSensor.read_many, UltrasonicSensor.read_down
 
     def seen(self: UltrasonicSensor, origins: np.ndarray, downs: np.ndarray, box: Any = None) -> np.ndarray:
         poses.append((origins.copy(), downs if downs.strides[0] == 0 else downs.copy()))  # (one beam: read-only)
         return read_many(self, origins, downs, box)
+
+    def seen_down(self: UltrasonicSensor, hip: np.ndarray, head: Any, box: Any) -> np.ndarray | None:
+        y = read_down(self, hip, head, box)  # (an upright body's beams, straight down; None: read_many reads)
+        if y is not None:
+            poses.append((hip + (head or (0.0, 0.0)), np.broadcast_to(np.array((0.0, -1.0)), (len(hip), 2))))
+        return y
 
     def spy(
         self: GroundMap, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], obs: ReadingObserver | None
@@ -57,12 +65,13 @@ def record() -> tuple[tuple[Any, ...], list[Batch], list[tuple[np.ndarray, np.nd
 
     GroundMap.add_readings = spy  # type: ignore[method-assign]
     UltrasonicSensor.read_many = seen  # type: ignore[method-assign]
+    UltrasonicSensor.read_down = seen_down  # type: ignore[method-assign]
     try:
         walker = Walker(course(20.0), PARAMS, seed=1)
         walker.run()
     finally:
         GroundMap.add_readings = original  # type: ignore[method-assign]
-        UltrasonicSensor.read_many = read_many  # type: ignore[method-assign]
+        UltrasonicSensor.read_many, UltrasonicSensor.read_down = read_many, read_down  # type: ignore[method-assign]
     g = walker.map
     return (g.d, g.step_threshold, g.known, g.max_gap, g.margin), batches, poses, UltrasonicSensor(course(20.0))
 
@@ -103,9 +112,10 @@ def _state(gmap: GroundMap, log: WalkLog) -> tuple[Any, ...]:
 
 
 def in_walk(repeats: int) -> None:
-    """Print the CPU [ms] inside ``Recorder._sense``, ``read_many``, ``add_readings`` and, of those, the readings
-    taken alone (``GroundMap._add_alone``: ``add_echo`` / ``add_no_echo`` and the map log's ``reading``) per
-    20 m walk, with their calls; the timing wrappers' own cost (``bench_walk._wrapper_cost``) taken out."""
+    """Print the CPU [ms] inside ``Recorder._sense``, ``read_many``, ``read_down`` (an upright body's readings),
+    ``add_readings`` and, of those, the readings taken alone (``GroundMap._add_alone``: ``add_echo`` /
+    ``add_no_echo`` and the map log's ``reading``) per 20 m walk, with their calls; the timing wrappers' own
+    cost (``bench_walk._wrapper_cost``) taken out."""
     from meltran_viz.recorder import Recorder
 
     spent: dict[str, float] = {}
@@ -113,12 +123,18 @@ def in_walk(repeats: int) -> None:
     pieces = [
         (Recorder, "_sense"),
         (UltrasonicSensor, "read_many"),
+        (UltrasonicSensor, "read_down"),
         (GroundMap, "add_readings"),
         (GroundMap, "_add_alone"),
     ]
     saved = [(owner, name, owner.__dict__[name]) for owner, name in pieces]
     inside = {  # the wrapped pieces each one calls: their wrappers' whole cost lies inside its timing
-        "Recorder._sense": ("UltrasonicSensor.read_many", "GroundMap.add_readings", "GroundMap._add_alone"),
+        "Recorder._sense": (
+            "UltrasonicSensor.read_many",
+            "UltrasonicSensor.read_down",
+            "GroundMap.add_readings",
+            "GroundMap._add_alone",
+        ),
         "GroundMap.add_readings": ("GroundMap._add_alone",),
     }
     overhead = _wrapper_cost()

@@ -231,12 +231,13 @@ class Recorder:
         rows: Rows,
         soles: list[np.ndarray | tuple[float, float]],
         q: np.ndarray | None,
-        sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
+        sensed: tuple[np.ndarray | Recipe, np.ndarray, np.ndarray],
         lazy: tuple[str, Recipe] | None,
     ) -> None:
         """Append the rows' frames as one column block: the columns the walk has, and recipes for those it
-        does not read (``Columns.make``): a standing sole, x_ref, double support, the beam's hits, and the
-        ``lazy`` (name, recipe) of the swing sole if given (then ``soles`` holds rows near it there)."""
+        does not read (``Columns.make``): a standing sole, x_ref, double support, the beam's hits, the sensor
+        origins if ``sensed`` has their recipe, and the ``lazy`` (name, recipe) of the swing sole if given
+        (then ``soles`` holds rows near it there)."""
         origin, reading, downs = sensed
         cols = {
             "t": rows.t,
@@ -245,7 +246,6 @@ class Recorder:
             "vx_ref": rows.v_ref,
             "u1": rows.u1,
             "pitch": rows.pitch,
-            "origin": origin,
         }
         ds = motion.double_support
         recipes: dict[str, Recipe] = {
@@ -253,6 +253,10 @@ class Recorder:
             "double": ("double", motion.double_support_in, None if ds is None else ds[0]),
             "hit": ("hit", reading, downs),
         }
+        if isinstance(origin, np.ndarray):
+            cols["origin"] = origin
+        else:
+            recipes["origin"] = origin
         left, right = soles
         if isinstance(left, np.ndarray):
             cols["left"] = left
@@ -281,26 +285,30 @@ class Recorder:
         times: list[float],
         upright: bool,
         box: tuple[float, float, float, float] | None = None,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One sensor reading per row into the maps (eqs 7-12); (sensor origins (n, 2) [m], the readings (n,)
-        [m], NaN: no echo, the beam directions (n, 2)).
+    ) -> tuple[np.ndarray | Recipe, np.ndarray, np.ndarray]:
+        """One sensor reading per row into the maps (eqs 7-12); (sensor origins (n, 2) [m] or the recipe
+        that makes them when read, the readings (n,) [m], NaN: no echo, the beam directions (n, 2)).
 
         The poses, the ray casts and eqs (7)-(10) for all rows at once (``UltrasonicSensor.read_many``), then
         the readings into the maps in time order. An ``upright`` body (every pitch 0) has one beam direction
-        for all rows, and the sensor heads' box is the hips' ``box`` (if known) moved by the head's offset
-        (rounding is monotone); eqs (7)-(8) take theta as 0 for it and whenever the pitch is not corrected
-        for (``map_equations.level_points``: the numbers of a row of zeros, with fewer operations).
+        for all rows, straight down, and its heads at the hips plus one offset: with the hips' ``box`` (if
+        known) moved by it (rounding is monotone) the sensor reads them from the hips (``read_down``), and the
+        origins are made when read. Eqs (7)-(8) take theta as 0 for it and whenever the pitch is not
+        corrected for (``map_equations.level_points``: the numbers of a row of zeros, fewer operations).
         """
         model, ground, maps = self.model, self.ground, self.maps
         s_x, s_y = model.sensor_offset
         fx, fz = phase.believed
         hip = rows.hip
-        origins, downs = model.sensor_poses(hip, rows.pitch, upright)
+        y = None
         if upright and box is not None:
             hx, hz = model.upright_head
-            box = (box[0] + hx, box[1] + hx, box[2] + hz, box[3] + hz)
-            y = self.sensor.read_many(origins, downs, box)
+            y = self.sensor.read_down(hip, (hx, hz), (box[0] + hx, box[1] + hx, box[2] + hz, box[3] + hz))
+        if y is not None:
+            origins: np.ndarray | Recipe = ("add", model.upright_heads, hip)  # hip + head, when read
+            downs = model.upright_beams(len(hip))
         else:
+            origins, downs = model.sensor_poses(hip, rows.pitch, upright)
             y = self.sensor.read_many(origins, downs)
         if self.pitch_correction and not upright:
             x_h, y_h = hip[:, 0] - fx, hip[:, 1] - fz

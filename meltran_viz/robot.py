@@ -95,6 +95,8 @@ class MeltranModel(LegBounds, RigidDynamics):
         c, s, (px, pz), (bx, bz) = 1.0, 0.0, self._sensor_in_hip, self._beam_in_hip  # upright: sensor_poses
         self._upright_head = np.array((c * px + s * pz, -s * px + c * pz))  # [m] hip frame = world offset
         self.upright_head: tuple[float, float] = (float(self._upright_head[0]), float(self._upright_head[1]))  # [m]
+        self.upright_heads: np.ndarray = self._upright_head  # [m] (2,) the same offset, read-only
+        self.upright_heads.flags.writeable = False
         self._upright_beam = np.array((c * bx + s * bz, -s * bx + c * bz))  # unit (x, z)
         self._upright_beams: dict[int, np.ndarray] = {}  # n -> the beam broadcast to (n, 2) (read-only views)
         by_q = {leg.q_index[i]: f"{leg.name}_{j}" for leg in self.legs.values() for i, j in enumerate(_LEG_JOINTS)}
@@ -247,10 +249,7 @@ class MeltranModel(LegBounds, RigidDynamics):
         works out once."""
         n = len(pitch)
         if upright if upright is not None else not np.asarray(pitch).any():
-            beams = self._upright_beams.get(n)
-            if beams is None:
-                beams = self._upright_beams[n] = np.broadcast_to(self._upright_beam, (n, 2))
-            return hip + self._upright_head, beams
+            return hip + self._upright_head, self.upright_beams(n)
         px, pz = self._sensor_in_hip
         bx, bz = self._beam_in_hip
         origins, downs = np.empty((n, 2)), np.empty((n, 2))
@@ -262,6 +261,14 @@ class MeltranModel(LegBounds, RigidDynamics):
         downs[:, 0] = cs * bx + sn * bz
         downs[:, 1] = -sn * bx + cs * bz
         return origins, downs
+
+    def upright_beams(self, n: int) -> np.ndarray:
+        """The beam of an upright body (unit, world (x, z)) for n instants: one row broadcast to (n, 2), read-only
+        (stride 0: ``UltrasonicSensor.echo_ranges`` works it out once), kept per n."""
+        beams = self._upright_beams.get(n)
+        if beams is None:
+            beams = self._upright_beams[n] = np.broadcast_to(self._upright_beam, (n, 2))
+        return beams
 
     def sensor_pose(self, hip: tuple[float, float], pitch: float) -> SensorPose:
         """Sensor head origin and beam direction for hip world (x, z) [m] and body pitch [rad].

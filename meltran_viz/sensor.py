@@ -262,13 +262,13 @@ class UltrasonicSensor:
         Equal to N calls of ``read``: the geometry for all at once, then noise and dropouts drawn from the
         same generator in the same order (only for the echoes, as ``read`` draws them). ``box``: the heads'
         (x_min, x_max, z_min, z_max) [m] if the caller knows them; then beams all straight down (an upright
-        body's, ``downs`` one row broadcast) are read by ``_read_down``.
+        body's, ``downs`` one row broadcast) are read by ``read_down``.
         """
         p = self.params
         if p.noise > 0 or p.dropout > 0:
             return np.array([self._fault(float(v)) for v in self.echo_ranges(origins, downs).tolist()])
         if box is not None and downs.strides[0] == 0 and downs.ndim == 2 and downs[0].tolist() == [0.0, -1.0]:
-            down = self._read_down(origins, box)  # ([0.0, -1.0]: either zero)
+            down = self.read_down(origins, None, box)  # ([0.0, -1.0]: either zero)
             if down is not None:
                 return down
         y = self.echo_ranges(origins, downs)
@@ -282,17 +282,22 @@ class UltrasonicSensor:
             return y  # every reading inside the range window
         return np.where((p.range_min <= y) & (y <= p.range_max), y, np.nan)
 
-    def _read_down(self, origins: np.ndarray, box: tuple[float, float, float, float]) -> np.ndarray | None:
-        """``read_many`` for N heads (origins (N, 2), inside box = (x_min, x_max, z_min, z_max) [m]) whose beams
-        all point straight down, bit for bit; None (ask ``echo_ranges``) for a NaN or infinite head or one at
-        or below the lowest tread. ``_along``'s arithmetic with a tilt of 0: each footprint is its head
-        +- half the beam, a range is a drop. The treads under every footprint and below every head echo for
-        all: the highest of them is the nearest for every head (rounding is monotone), one subtraction; any
-        other tread a footprint may reach is tried on every head. Without those the readings are monotone in
-        the heads' heights, so the range window is checked on the lowest and highest head, as floats
-        (Python's round is numpy's rint: to the nearest, ties to even)."""
-        x_min, x_max, z_min, z_max = box
+    def read_down(
+        self, hip: np.ndarray, head: tuple[float, float] | None, box: tuple[float, float, float, float]
+    ) -> np.ndarray | None:
+        """``read_many`` for N beams all pointing straight down from heads at hip + head (hip (N, 2), head (x,
+        z) [m]; None: the rows are the heads) inside box = (x_min, x_max, z_min, z_max) [m], bit for bit;
+        None (ask ``read_many``) with noise or dropouts, for a NaN or infinite head or one at or below the
+        lowest tread. ``_along``'s arithmetic with a tilt of 0: each footprint is its head +- half the beam,
+        a range is a drop. The treads under every footprint and below every head echo for all: the highest
+        of them is the nearest for every head (rounding is monotone), one subtraction; any other tread a
+        footprint may reach is tried on every head. Without those the readings are monotone in the heads'
+        heights, so the range window is checked on the lowest and highest head, as floats (Python's round is
+        numpy's rint: to the nearest, ties to even). The heads' x are needed only for those other treads."""
         treads, p = self._treads, self.params
+        if p.noise > 0 or p.dropout > 0:
+            return None
+        x_min, x_max, z_min, z_max = box
         if not math.isfinite(z_min + z_max + x_min + x_max) or not treads.z_low < z_min:
             return None
         half = 0.5 * p.beam_diameter  # (/ cos_tilt = 1 changes nothing)
@@ -305,17 +310,17 @@ class UltrasonicSensor:
                 top = z if top is None or z > top else top
             else:
                 others.append(i)
-        oz = origins[:, 1]
+        oz = hip[:, 1] if head is None else hip[:, 1] + head[1]
         best = None if top is None else oz - top
         if others:
-            ox = origins[:, 0]
+            ox = hip[:, 0] if head is None else hip[:, 0] + head[0]
             near, far = ox - half, ox + half
             for i in others:
                 drop = oz - treads.heights[i]
                 t = np.where((drop > 0.0) & (treads.starts[i] < far) & (treads.ends[i] > near), drop, np.nan)
                 best = t if best is None else np.fmin(best, t)
         if best is None:
-            return np.full(len(origins), np.nan)
+            return np.full(len(hip), np.nan)
         res = p.resolution
         best /= res
         np.rint(best, out=best)

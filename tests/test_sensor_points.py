@@ -86,7 +86,8 @@ def test_upright_readings_with_the_heads_box_are_read_one_at_a_time(
     seed: int, edge: int, offset: float, span: float, height: float, n: int, broken: float | None
 ) -> None:
     """An upright body's readings with the heads' box given (the recorder's: from the reach bounds' hip box,
-    moved by the head's offset) are bit for bit ``read``'s one at a time, and read_many's without the box:
+    moved by the head's offset), through read_many or read_down from the hips, are bit for bit ``read``'s
+    one at a time, and read_many's without the box:
     heads over one tread, around a tread's edge (treads under only some footprints), below some treads,
     out of the range window, and a head at NaN or infinity."""
     ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
@@ -112,9 +113,13 @@ def test_upright_readings_with_the_heads_box_are_read_one_at_a_time(
     with np.errstate(invalid="ignore"):
         got = sensor.read_many(origins, downs, box)
         without = sensor.read_many(origins, downs)
+        direct = sensor.read_down(hips, (hx, hz), box)  # (the recorder's: from the hips, None: read_many)
     if broken is None:
         assert np.array_equal(got, np.array(expected), equal_nan=True)
     assert np.array_equal(got, without, equal_nan=True)
+    assert direct is None or np.array_equal(direct, without, equal_nan=True)
+    if broken is None and height > 0.15:  # (heads above every tread of these terrains: read from the hips)
+        assert direct is not None
 
 
 def test_the_reach_bounds_give_the_hips_box() -> None:
