@@ -96,7 +96,7 @@ _TERMS_MAX = 1e5  # [m] the largest sum of a quintic's terms' sizes ``_swing_nea
 
 def _swing_near(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarray | None:
     """The swing sole (n, 2) [m] at the times t (n,) [s] within _NEAR [m] of ``_swing_rows`` (for the reach
-    bounds, which take them with that slack: ``LegBounds.surely_reach_over``), in two numpy calls instead of
+    bounds, which take them with that slack: ``LegBounds.surely_reach_over``), in four numpy calls instead of
     Horner's eleven: the powers of tau = t - t0 times the two pieces' coefficients (one matrix product);
     None unless one piece of x and one of z, of one start t0, take every time (as ``_swing_rows`` asks).
 
@@ -161,6 +161,7 @@ class Recorder:
         self.log, self.model, self.sensor, self.ground = log, model, sensor, ground
         self.pitch_correction = pitch_correction
         self.maps = MapLog(log, ground, exact)
+        self._down = model.upright_beams(1)[0].tolist() == [0.0, -1.0]  # an upright body's beam straight down?
 
     def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
@@ -301,7 +302,7 @@ class Recorder:
         fx, fz = phase.believed
         hip = rows.hip
         y = None
-        if upright and box is not None:
+        if upright and box is not None and self._down:
             hx, hz = model.upright_head
             y = self.sensor.read_down(hip, (hx, hz), (box[0] + hx, box[1] + hx, box[2] + hz, box[3] + hz))
         if y is not None:

@@ -3,6 +3,7 @@ bounds first, and logs that survive pickling (another process: Dask, multiproces
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import pickle
 
@@ -12,11 +13,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz import Terrain, WalkParams, recorder, simulate
 from meltran_viz.frame_log import Columns
+from meltran_viz.map_equations import absolute_point, detection_point
 from meltran_viz.quintic import Profile, Quintic
 from meltran_viz.recorder import _NEAR, Rows, _swing_near, _swing_rows
 from meltran_viz.resources import preset_path
+from meltran_viz.sensor import UltrasonicSensor
 from meltran_viz.swing import SwingPath
 from meltran_viz.walk import Walker, default_model
 
@@ -265,3 +268,32 @@ def test_surely_reach_with_slack_holds_for_rows_within_it(seed: int, n: int, hei
     assert box is not None and box[0] == hip[:, 0].min() and box[3] == hip[:, 1].max()
     if sure:
         assert ik_reference.configurations(model, hip, np.zeros(n), true, np.tile(point, (n, 1)))[1] == n
+
+
+def _walk_bits(terrain: Terrain, params: WalkParams) -> list[str]:
+    """repr of everything a walk logs (frames, all columns, made when read; the sensed profile; the map log;
+    footholds): repr tells -0.0 from 0.0 and shows NaN, so equal lists are equal bits."""
+    walker = Walker(terrain, params, seed=3)
+    walker.run()
+    log = walker.log
+    fields = ("t", "com", "com_vx", "x_ref", "vx_ref", "u1", "pitch", "left", "right", "double_support", "q")
+    frames = [repr(tuple(getattr(f, n) for n in fields) + (f.sensor_origin, f.sensor_hit)) for f in log.frames]
+    rest = [repr(dataclasses.astuple(s)) for s in log.profile] + [repr(m.astuple()) for m in log.maps]
+    return frames + rest + [repr(dataclasses.astuple(f)) for f in log.footholds] + [walker.outcome, walker.reason]
+
+
+@pytest.mark.parametrize("changes", [{}, {"sensor_noise": 0.0002, "double_support": True}])
+def test_the_recorders_short_forms_change_no_bit_of_the_walk(monkeypatch: pytest.MonkeyPatch, changes: dict) -> None:
+    """The recorder's short forms (swing sole rows near the path's for the reach bounds and the log's made
+    when read, an upright body's readings from the hips, eqs (7)-(10) of a level body) leave every logged
+    number of a walk as the general forms give it, bit for bit: the same walk with them turned off."""
+    terrain, params = Terrain.load(preset_path("paper_stairs")), WalkParams().replace(**changes)
+    fast = _walk_bits(terrain, params)
+    monkeypatch.setattr(recorder, "_swing_near", lambda *_: None)
+    monkeypatch.setattr(UltrasonicSensor, "read_down", lambda *_: None)
+    general = lambda f, hip, y, s_x, s_y: tuple(  # noqa: E731
+        a.tolist()
+        for a in absolute_point(f, detection_point(hip[:, 0] - f[0], hip[:, 1] - f[1], y, np.zeros(()), s_x, s_y))
+    )
+    monkeypatch.setattr(recorder, "level_points", general)
+    assert _walk_bits(terrain, params) == fast
