@@ -91,7 +91,7 @@ def _swing_rows(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarra
 
 _POWERS = np.arange(6.0)  # [-] the exponents of a quintic's terms
 _NEAR = 1e-9  # [m] how far ``_swing_near``'s rows may lie from ``_swing_rows``' (its bound on the error, with room)
-_TERMS_MAX = 1e5  # [m] the largest sum of a quintic's terms' sizes ``_swing_near`` takes: its error stays < _NEAR / 4
+_TERMS_MAX = 1e5  # [m] the largest sum of a quintic's terms' sizes ``_swing_near`` takes: its error stays < _NEAR
 
 
 def _swing_near(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarray | None:
@@ -101,9 +101,9 @@ def _swing_near(path: SwingPath, t: np.ndarray, times: list[float]) -> np.ndarra
     None unless one piece of x and one of z, of one start t0, take every time (as ``_swing_rows`` asks).
 
     The error: Horner's scheme is within 10 u S of the exact polynomial at the computed tau, the product
-    within 9 u S (each power within an ulp, the products and their sum in any order), with u = 2^-53 and
-    S = sum |c_k| max|tau|^k; so within 20 u S < 2.3e-10 m of each other for S <= _TERMS_MAX, which the
-    sum of both pieces' |c_k| bounds when every |tau| <= 1 s."""
+    within 40 u S (each power within 16 ulp, numpy's vector code included; the products and their sum in
+    any order), with u = 2^-53 and S = sum |c_k| max|tau|^k; so within 50 u S < 5.6e-10 m of each other for
+    S <= _TERMS_MAX, which the sum of both pieces' |c_k| bounds when every |tau| <= 1 s."""
     first, last = min(times), max(times)
     px, pz = _taking_all(path.x.pieces, first, last), _taking_all(path.z.pieces, first, last)
     if px is None or pz is None or px.t0 != pz.t0:
