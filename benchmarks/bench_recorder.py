@@ -11,8 +11,9 @@ Prints, per 20 m walk, median [range] over interleaved repeats, CPU (``time.proc
   rows they need: also made when read), all frames as ``Frame`` objects, the RNEA torques.
 
 It exits 1 (loudly) when the recorder alone costs more than MAX_RECORDER_MS per walk (it cost about 45 ms
-before issue 9's work on it, 23-24 ms before the rec2 round and 20-21 ms after it, on the 2 shared cores:
-the bound catches a return to the rounds before, on a loaded machine too).
+before issue 9's work on it, 23-27 ms before the rec2 round and 20-24 ms after it, on the 2 shared cores:
+the bound catches a return to the first rounds, on a loaded machine too; the rec2 round's gain it cannot
+tell from the load there).
 
     python benchmarks/bench_recorder.py [--repeats 5]   (from the checkout root)
 """
@@ -33,7 +34,7 @@ from meltran_viz.ground_map import GroundMap
 from meltran_viz.recorder import Recorder
 from meltran_viz.walk import Walker, default_model
 
-MAX_RECORDER_MS = 25.0  # [ms] CPU of the recorder alone per 20 m walk
+MAX_RECORDER_MS = 30.0  # [ms] CPU of the recorder alone per 20 m walk
 
 
 def _spread(values: list[float]) -> str:
