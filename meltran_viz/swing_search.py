@@ -357,8 +357,8 @@ class _Search:
 
     def _bounded(self) -> bool:
         """Can the bounds be used? Not for times that sample_times would not sort (or not keep within [t0, t1]),
-        NaN in the ground, a margin under -_TOUCH (what a point asks is then not monotone in its height), nor a
-        reach without ``hip_box``."""
+        NaN in the ground, a margin under -_TOUCH (what a point asks is then not monotone in its height), a sole
+        length that is not a finite d >= 0, nor a reach without ``hip_box``."""
         if self._usable is None:
             t0, t1, reach = self.t0, self.t1, self.reach
             step = (t1 - t0) / (_SAMPLES - 1)  # sample_times' times are sorted and within [t0, t1] if:
@@ -367,6 +367,7 @@ class _Search:
                 and math.isfinite(step)
                 and (_SAMPLES - 2.0) * step + t0 <= t1
                 and self.margin >= -_TOUCH
+                and 0.0 <= self.d < math.inf  # NaN too
                 and not self.ground.has_nan
                 and (reach is None or reach.hip_box is not None)
             )

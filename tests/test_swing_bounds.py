@@ -138,3 +138,46 @@ def test_the_walks_candidates_are_mostly_decided_without_samples(monkeypatch: py
     terrain = Terrain.random(11, length=6.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
     Walker(terrain, WalkParams(), seed=1).run()
     assert decided["bounds"] > 2 * decided["samples"] > 0
+
+
+@pytest.mark.parametrize("case", ["inf height", "nan length", "negative margin"])
+def test_odd_grounds_choose_the_reference_paths(case: str) -> None:
+    """A sensed height inf, a sole length NaN, a margin below the touch slack: where the bounds must stand
+    aside (or say what the samples say), lift_path and land_path choose the reference search's path."""
+    from tests import swing_reference as ref
+    from tests.test_swing_search import _same_path
+
+    x = np.linspace(-0.2, 0.6, 161)
+    z = np.where((x > 0.1) & (x < 0.14), 0.03, 0.0)
+    d, margin = 0.04, 0.02
+    if case == "inf height":
+        z[90] = math.inf
+    elif case == "nan length":
+        d = math.nan
+    else:
+        margin = -0.01
+    new_g, old_g = swing.Ground(x, z, d), ref.Ground(x, z, d)
+    for strict in (True, False):
+        _same_path(
+            swing.lift_path((0.0, 0.0), 0.15, 0.0, 0.4, new_g, 0.03, margin, 0.03, None, strict),
+            ref.lift_path((0.0, 0.0), 0.15, 0.0, 0.4, old_g, 0.03, margin, 0.03, None, strict),  # type: ignore[arg-type]
+        )
+    start = ((0.15, 0.5, 0.0), (0.06, 0.0, 0.0))
+    _same_path(
+        swing.land_path(start, (0.3, 0.0), 0.4, 0.8, new_g, 0.03, margin, 0.03),
+        ref.land_path(start, (0.3, 0.0), 0.4, 0.8, old_g, 0.03, margin, 0.03),  # type: ignore[arg-type]
+    )
+
+
+def test_a_nan_height_leaves_the_search_to_the_samples() -> None:
+    """With a NaN among the sensed heights (Python's max would not find it), or a NaN sole length, the bounds
+    stand aside: the search decides on the samples alone, as before the bounds (whose NaN handling differs from
+    the reference search's already: sensed heights are never NaN in a walk)."""
+    x = np.linspace(-0.2, 0.6, 161)
+    z = np.zeros_like(x)
+    z[90] = math.nan
+    search = swing._Search(swing.Ground(x, z, 0.04), 0.0, 0.4, 0.002, 0.02, 0.0, None)
+    assert not search._bounded()
+    flat = swing.Ground(x, np.zeros_like(x), 0.04)
+    assert swing._Search(flat, 0.0, 0.4, 0.002, 0.02, 0.0, None)._bounded()
+    assert not swing._Search(swing.Ground(x, np.zeros_like(x), math.nan), 0.0, 0.4, 0.002, 0.02, 0.0, None)._bounded()
