@@ -51,8 +51,9 @@ def test_level_points_are_the_general_equations_bit_for_bit(
     hip = np.array([(x, z) for x, z, _ in rows])
     y = np.array([r for _, _, r in rows])
     s_x, s_y = offset
-    ours = level_points(foothold, hip, y, s_x, s_y)
-    theirs = _general(foothold, hip, y, s_x, s_y)
+    with np.errstate(invalid="ignore"):  # a non-finite range times theta's 0 is NaN in both forms, as meant
+        ours = level_points(foothold, hip, y, s_x, s_y)
+        theirs = _general(foothold, hip, y, s_x, s_y)
     assert _bits(ours[0]) == _bits(theirs[0])
     assert _bits(ours[1]) == _bits(theirs[1])
 
