@@ -43,6 +43,7 @@ CONFIRM_SIGMAS = 4.5  # [-] under measured noise a step also needs its sides to 
 TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for normal noise and 12 heights
 LOCATE_SIGMAS = 1.5  # [-] a confirmed step spans every split whose difference of means is this close to the best
 FOOT_STEP = 0.005  # [m] a step the sole rests across (the feet tolerate lower ones: referee.LANDING_STEP)
+_WATCH = MAX_CONFIRM_WINDOW + RELOCATE + 0.0  # [m] ``StepJudge.reach(0.0)``, the watched reach of a proposal
 
 
 class StepJudge:
@@ -125,7 +126,9 @@ class StepJudge:
     def watched(self) -> list[Interval]:
         """x ranges [m] outside which a new sample leaves every proposal as it is (``judge`` returns []):
         within ``reach(0)`` of each, which holds the window ``judge`` looks in."""
-        w = self.reach(0.0)
+        if not self.pending:
+            return []
+        w = _WATCH
         return [(lo - w, hi + w) for lo, hi in self.pending]
 
     def patience(self, xs: list[float]) -> int:
@@ -251,7 +254,8 @@ class StepJudge:
             e = min(k, first - i0, i1 - last)  # all the heights there are, up to k a side
             if e < EARLY_SAMPLES:
                 return False
-            early = abs(_trimmed_mean(zs[last : last + e]) - _trimmed_mean(zs[first - e : first]))
+            ahead, behind = sorted(zs[last : last + e]), sorted(zs[first - e : first])  # (``_trimmed_mean``, inline)
+            early = abs(math.fsum(ahead[1:-1]) / (e - 2) - math.fsum(behind[1:-1]) / (e - 2))
             return None if early < 0.5 * self.level else False  # plainly no step: free the ground at once
         lo_x, hi_x = lo - RELOCATE, hi + RELOCATE
         splits = range(max(i0 + k, bisect_left(xs, lo_x)), min(i1 - k, bisect_right(xs, hi_x) - 1) + 1)
