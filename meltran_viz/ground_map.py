@@ -417,7 +417,10 @@ class GroundMap(MapReads):
         changes = self._inhibited.changes + self._steps.changes
         hit = self._cache.get("inhibited")  # (as ``_cached``, inline: the batch path asks on every run)
         if hit is None or hit[0] != changes:
-            hit = self._cache["inhibited"] = (changes, self._all_bands())
+            fresh = self._all_bands()
+            if hit is not None and fresh.intervals == hit[1].intervals:
+                fresh = hit[1]  # the same areas, the same object: the map log sees nothing new (``MapLog.reading``)
+            hit = self._cache["inhibited"] = (changes, fresh)
         return hit[1]
 
     def _all_bands(self) -> IntervalSet:

@@ -761,3 +761,20 @@ def test_a_checkpoint_copy_of_a_walker_and_its_original_walk_apart() -> None:
             [m.astuple() for m in b.log.maps],
         )
         assert a.map.landing_area_map() == b.map.landing_area_map() and a.log.profile == b.log.profile
+
+
+def test_the_inhibited_areas_keep_their_object_while_they_stay_the_same() -> None:
+    """``GroundMap.inhibited`` rebuilt after the judge's state changed returns the object it returned before
+    when the areas are the same (a proposal inside another's band), so the map log, which looks again only
+    at a new object or a changed M, does not compare the map for nothing; new areas give a new object."""
+    gmap = GroundMap(0.04, 0.002, (-0.04, 0.3, 0.0), margin=0.01)
+    for k in range(100):
+        gmap.add_echo(0.01 * k, 0.3 + 0.003 * k, 0.0)
+    gmap._steps.propose(0.40, 0.403)
+    first = gmap.inhibited()
+    gmap._steps.propose(0.401, 0.402)  # its band lies inside the first one's
+    again = gmap.inhibited()
+    assert again is first and gmap._steps.changes == 2
+    gmap._steps.propose(0.6, 0.603)
+    other = gmap.inhibited()
+    assert other is not first and len(other) == 2
