@@ -29,7 +29,7 @@ Modelling decisions (the paper leaves them open):
   README "Walks". The far end of the known starting tread counts as the
   first echo, so the first reading joins it. A hole left open that a
   re-scan shrinks to within ``max_gap`` is judged again on all the readings
-  lost in it (``GroundMap._rebridge``).
+  lost in it (``hole_rule.rebridge``).
 - Eq (12) is applied to the two samples that bracket the step. Eq (11) smooths
   over four samples, so its newest sample (the paper's x_p[i]) lags the step by
   one to two samples (3-6 mm at 0.3 m/s); instead we take the largest height
@@ -53,14 +53,13 @@ from __future__ import annotations
 
 import math
 import statistics
-from bisect import bisect_left, bisect_right
 from collections.abc import Sequence
 from typing import Any
 
 from . import map_batch
 from .errors import ParameterError
 from .ground_profile import ProfileSample, SensedProfile
-from .hole_rule import HoleRule
+from .hole_rule import HoleRule, rebridge
 from .intervals import IntervalSet, merge_sorted, subtract
 from .map_batch import ReadingObserver, Run
 from .map_copy import copy_map
@@ -88,8 +87,6 @@ __all__ = [
     "inhibited_band",
     "step_indicator",
 ]
-
-SIDE_WINDOW = 0.05  # [m] how far behind a re-bridged gap its heights are taken (``GroundMap._sides_differ``)
 
 
 class GroundMap(MapReads):
@@ -222,8 +219,8 @@ class GroundMap(MapReads):
 
     def _scan(self, a: float, b: float) -> None:
         """[a, b] [m] joins the scanned ground (two consecutive echoes); M follows (``_grown``), and a gap it
-        closed in on is bridged (``_rebridge``) unless it only carried the last interval's end forward (most
-        echoes): then no gap is left for ``_rebridge`` to find, behind it or ahead."""
+        closed in on is bridged (``hole_rule.rebridge``) unless it only carried the last interval's end forward (most
+        echoes): then no gap is left for it to find, behind it or ahead."""
         scanned = self._scanned
         frontier = scanned.last()
         if frontier is not None and frontier[0] <= a <= frontier[1] < b:
@@ -234,7 +231,7 @@ class GroundMap(MapReads):
         if scanned.add(a, b):
             self._grown(a, b, frontier)
             if self._holes.open:
-                self._rebridge(a, b, fresh)
+                rebridge(self, a, b, fresh)
 
     def _judged(self, band: tuple[float, float], found: tuple[float, float] | None) -> None:
         """M after the judge decided on a proposal whose band was ``band`` [m]: the step ``found`` (its bracket
@@ -265,40 +262,6 @@ class GroundMap(MapReads):
                     self.landing_changes += 1
                 return
         self._refresh(a - self._r, b + self._r)
-
-    def _rebridge(self, a: float, b: float, fresh: tuple[bool, bool]) -> None:
-        """After [a, b] [m] joined the scanned ground: bridge the gap it closed in on (``HoleRule.rebridge``),
-        behind it if a was not scanned before (the interval's start moved), ahead of it if b was not and
-        a later interval follows (a re-scan filling a hole from behind). A bridged gap whose sides' median
-        heights differ by over half the judge's level is a proposed step, judged as any other.
-
-        Runs of readings taken at once (``add_readings``) only extend the last interval at its end, so
-        they never close in on a gap: batch and one by one agree."""
-        lo, hi = self._scanned.stretch(a)
-        gaps: list[tuple[float | None, float | None]] = []
-        if fresh[0] and lo == a:
-            gaps.append((self._scanned.end_before(lo), lo))
-        if fresh[1] and hi != math.inf:
-            gaps.append((hi, self._scanned.start_after(hi)))
-        for g0, g1 in gaps:
-            if g0 is None or g1 is None or not self._holes.rebridge(g0, g1):
-                continue
-            self._scanned.add(g0, g1)
-            self._refresh(g0 - self._r, g1 + self._r)
-            if self._sides_differ(g0, g1) and self._steps.propose(g0, g1):
-                self._refresh(g0 - self._r, g1 + self._r)
-
-    def _sides_differ(self, g0: float, g1: float) -> bool:
-        """True if the medians of the ``WIDE_HALF`` heights [m] nearest either side of the gap (g0, g1) [m]
-        (behind it, within ``SIDE_WINDOW``) differ by over half the step judge's level (it judges at that
-        level: a step hides in the gap), or a side has none."""
-        lo = g0 - SIDE_WINDOW
-        xs, zs = self._points.read(lo)  # holding every point from lo on
-        i0, i, j = bisect_left(xs, lo), bisect_right(xs, g0), bisect_left(xs, g1)
-        before, after = zs[max(i - WIDE_HALF, i0) : i], zs[j : j + WIDE_HALF]
-        if not before or not after:
-            return True
-        return abs(statistics.median(after) - statistics.median(before)) > 0.5 * self._steps.level
 
     def add_readings(
         self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None

@@ -2,8 +2,19 @@
 
 from __future__ import annotations
 
+import math
+import statistics
+from bisect import bisect_left, bisect_right
+from typing import TYPE_CHECKING
+
+from .noise_gauge import WIDE_HALF
+
+if TYPE_CHECKING:
+    from .ground_map import GroundMap
+
 SURE_GAP = 0.01  # [m] a hole in the echoes this narrow is always ground (the sampling, a crack an eighth of the sole)
 DROPOUT_CHANCE = 1e-5  # [-] a longer hole is lost readings only if the dropout rate makes its run this likely
+SIDE_WINDOW = 0.05  # [m] how far behind a re-bridged gap its heights are taken (``_sides_differ``)
 
 
 class HoleRule:
@@ -84,3 +95,40 @@ class HoleRule:
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""
         return self.lost / self.readings if self.readings else 0.0
+
+
+def rebridge(gm: GroundMap, a: float, b: float, fresh: tuple[bool, bool]) -> None:
+    """After [a, b] [m] joined the scanned ground of the map ``gm``: bridge the gap it closed in on
+    (``HoleRule.rebridge``), behind it if a was not scanned before (the interval's start moved), ahead
+    of it if b was not and a later interval follows (a re-scan filling a hole from behind). A bridged
+    gap whose sides' median heights differ by over half the judge's level is a proposed step, judged as
+    any other.
+
+    Runs of readings taken at once (``add_readings``) only extend the last interval at its end, so
+    they never close in on a gap: batch and one by one agree."""
+    lo, hi = gm._scanned.stretch(a)
+    gaps: list[tuple[float | None, float | None]] = []
+    if fresh[0] and lo == a:
+        gaps.append((gm._scanned.end_before(lo), lo))
+    if fresh[1] and hi != math.inf:
+        gaps.append((hi, gm._scanned.start_after(hi)))
+    for g0, g1 in gaps:
+        if g0 is None or g1 is None or not gm._holes.rebridge(g0, g1):
+            continue
+        gm._scanned.add(g0, g1)
+        gm._refresh(g0 - gm._r, g1 + gm._r)
+        if _sides_differ(gm, g0, g1) and gm._steps.propose(g0, g1):
+            gm._refresh(g0 - gm._r, g1 + gm._r)
+
+
+def _sides_differ(gm: GroundMap, g0: float, g1: float) -> bool:
+    """True if the medians of the ``WIDE_HALF`` heights [m] nearest either side of the gap (g0, g1) [m]
+    (behind it, within ``SIDE_WINDOW``) differ by over half the step judge's level (it judges at that
+    level: a step hides in the gap), or a side has none."""
+    lo = g0 - SIDE_WINDOW
+    xs, zs = gm._points.read(lo)  # holding every point from lo on
+    i0, i, j = bisect_left(xs, lo), bisect_right(xs, g0), bisect_left(xs, g1)
+    before, after = zs[max(i - WIDE_HALF, i0) : i], zs[j : j + WIDE_HALF]
+    if not before or not after:
+        return True
+    return abs(statistics.median(after) - statistics.median(before)) > 0.5 * gm._steps.level
