@@ -10,9 +10,10 @@ if the two replays leave different maps or logs.
 
 With ``--in-walk`` it also times the pieces inside whole 20 m walks (process_time around each entry point,
 inclusive): ``Recorder._sense`` (poses, ray casts, eqs 7-10, maps, map log), ``UltrasonicSensor.read_many``,
-``UltrasonicSensor.read_down`` (an upright body's ray casts, straight down) and ``GroundMap.add_readings``,
-median [range] over the repeats. (An upright body's readings, read by ``read_down``, are replayed by
-``read_many`` from the poses they stand for.)
+``UltrasonicSensor.read_down`` (an upright body's ray casts, straight down), ``GroundMap.add_readings`` and
+of it the readings taken alone (``GroundMap._add_alone``), with their calls, median [range] over the repeats.
+(An upright body's readings, read by ``read_down``, are replayed by ``read_many`` from the poses they stand
+for.)
 
     python benchmarks/bench_readings.py [--repeats 5] [--in-walk]   (from the checkout root)
 """
