@@ -198,11 +198,11 @@ class Session(SessionInputs, SessionView):
         size = (item.width, item.height)
         if size == self.framed:
             return
-        self.framed = size
         position, look_at = camera_pose(self.scene.anchor, framing(*size))
         with self.client.atomic():  # position first: viser's position setter shifts look_at along with it
             self.client.camera.position = position
             self.client.camera.look_at = look_at
+        self.framed = size  # after the camera is set: a reader that sees it framed finds the camera where it is put
 
     # -- the loop ---------------------------------------------------------------------------------
 

@@ -279,10 +279,17 @@ def wait_framed(tab: Any, path: Path, panel_left: float, timeout: float = TIMEOU
 
 
 def assert_camera_framed(session: Session, size: tuple[int, int]) -> None:
-    """The tab's camera stands where camera.py puts it for this canvas and looks at the point it gives."""
+    """The tab's camera comes to stand where camera.py puts it for this canvas and looks at the point it gives
+    (waited for: the browser's own camera reports, sent before it heard of the framing, may still arrive and
+    overwrite the server's copy until the browser reports the new pose)."""
     position, look_at = camera_pose(session.scene.anchor, framing(*size))
     camera = session.client.camera
-    assert np.allclose(camera.position, position, atol=1e-3) and np.allclose(camera.look_at, look_at, atol=1e-3)
+
+    def framed() -> bool:
+        at, aim = camera.position, camera.look_at
+        return bool(np.allclose(at, position, atol=1e-3) and np.allclose(aim, look_at, atol=1e-3))
+
+    wait_until(framed, what=f"the camera framed for {size}: at {position}, looking at {look_at}")
 
 
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
