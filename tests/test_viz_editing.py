@@ -138,3 +138,15 @@ def test_an_edit_after_the_end_starts_a_new_walk() -> None:
     assert editing.edit_restarts(6.745, done=True, t_end=6.75)  # the scrubber rounds to 0.01 s
     assert not editing.edit_restarts(3.0, done=True, t_end=6.75)  # scrubbed back: the future changes
     assert not editing.edit_restarts(3.0, done=False, t_end=3.0)  # still simulating
+
+
+@pytest.mark.parametrize("text", ["nan", "1e309", "-5", "abc"])
+def test_a_refused_goal_says_it_is_not_on_the_ground(text: str) -> None:
+    """A goal that is no number or off the ground is refused as not a point on the ground, never as 'not reachable'."""
+    from meltran_viz.viz.inputs import SetGoal
+
+    with pytest.raises(TerrainError) as caught:
+        editing.set_goal(STAIRS, text)
+    message = editing.explain_refusal(STAIRS, SetGoal(text), caught.value)
+    assert message.startswith(f"Moving the goal to x = {text} m is refused: the goal would not be a point on the ground")
+    assert "reachable" not in message

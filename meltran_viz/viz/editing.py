@@ -236,7 +236,7 @@ def explain_refusal(terrain: Terrain, item: object, err: TerrainError) -> str:
         return f"segment {index + 1} {err.field}: {err.expected}; keeping {kept}"
     what = {
         "start": f"the robot's start at x = {fmt_m(terrain.start)} m would not be on known flat ground",
-        "goal": "the goal would not be reachable",
+        "goal": "the goal would not be a point on the ground",
         "segment": "the segment list would be wrong",
         "segments": "the segment list would be wrong",
     }.get(err.field, f"the terrain's {err.field} would be wrong")
