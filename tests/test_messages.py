@@ -72,3 +72,19 @@ def test_the_readme_random_terrain_verdicts_are_measured() -> None:
         30 - kinds.count("feasible"),
         kinds.count("zmp"),
     ]
+
+
+def test_the_compare_table_says_its_cpu_time_leaves_out_a_custom_planners_thread() -> None:
+    """Compare's CPU figure is the walk's thread: a planner of one's own (run in a thread of its own) is said not
+    to be counted, whether it walked or failed; a built-in's CPU time (all in the walk's thread) is shown plain."""
+    from meltran_viz.viz.gui_planners import compare_html, walk_entry
+
+    params = WalkParams(max_time=1.0)
+    built_in = walk_entry("A", "paper", FLAT, params, 0)
+    mine = walk_entry("B", "examples.my_planner:plan", FLAT, params, 0)
+    failed = walk_entry("B", "tests.planner_samples:raises", FLAT, params, 0)
+    assert (built_in.outcome, mine.outcome, failed.outcome) == ("timeout", "timeout", "error")
+    page = compare_html((built_in, mine))
+    assert f"(CPU {built_in.cpu_time:.2f} s)" in page
+    assert f"(CPU {mine.cpu_time:.2f} s, not counting the planner's own thread)" in page
+    assert "not counting the planner's own thread" in compare_html((built_in, failed))

@@ -46,7 +46,7 @@ class Entry:
     footholds: tuple[tuple[float, float], ...]  # (x, z) [m]
     sim_time: float  # [s] simulated
     wall_time: float  # [s]
-    cpu_time: float  # [s] of this worker thread
+    cpu_time: float  # [s] of this worker thread (a planner not built in runs in a thread of its own)
 
 
 def add_planner_choice(gui: viser.GuiApi, params: WalkParams, label: str, emit: Emit) -> viser.GuiInputHandle:
@@ -83,6 +83,14 @@ def walk_entry(label: str, planner: str, terrain: Terrain, params: WalkParams, s
     return Entry(label, planner, result.outcome, result.reason, steps, result.sim_time, wall, used)
 
 
+def cpu_words(entry: Entry) -> str:
+    """The CPU time shown for a walk: a built-in planner runs in the walk's thread, so it is all of it; a planner
+    of one's own runs in a worker thread of its own (planning.call_planner) that this clock does not see."""
+    if entry.planner.strip() in BUILTINS:
+        return f"CPU {entry.cpu_time:.2f} s"
+    return f"CPU {entry.cpu_time:.2f} s, not counting the planner's own thread"
+
+
 def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
     """The side-by-side table; its data-* attributes carry each planner's outcome and foothold count."""
     if entries is None:
@@ -99,7 +107,7 @@ def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
         f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td></tr>"
         f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason)}</td></tr>'
         f'<tr><td colspan="3" style="color:#555">simulated {e.sim_time:.2f} s · wall {e.wall_time:.2f} s '
-        f"(CPU {e.cpu_time:.2f} s)</td></tr>"
+        f"({cpu_words(e)})</td></tr>"
         for e in entries
     )
     head = "<tr><th>planner</th><th>outcome</th><th>footholds</th></tr>"
