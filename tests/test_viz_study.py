@@ -32,3 +32,16 @@ def test_heatmap_counts_and_colours_the_cells() -> None:
     assert 'data-done="4" data-total="4"' in text
     assert len(re.findall(r">100%<", text)) == 4  # flat ground: every walk reaches the goal
     assert "hsl(120" in text
+
+
+def test_a_cell_whose_walks_all_failed_to_run_says_error_not_zero() -> None:
+    """A cell whose every walk ended in an error (here its planner raises) reads "error" on grey, never "0%" (the
+    rate of walks that ran and fell); a cell of walks that ran keeps its goal rate."""
+    spec = live_spec(("planner", ["paper", "tests.planner_samples:raises"]), ("s_max", [0.16]),
+                     {"presets": ["flat"]}, {"max_time": 20.0})  # fmt: skip
+    with ThreadPoolExecutor(1) as pool:
+        study = LiveStudy(spec, pool, "planner", "s_max")
+    text = heatmap_html(study)
+    assert 'data-done="2" data-total="2"' in text
+    assert re.findall(r">(100%|error|0%)<", text) == ["100%", "error"]
+    assert 'style="background:#eeeeee;text-align:center;padding:2px 4px" title="error 1">error<' in text

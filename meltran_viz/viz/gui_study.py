@@ -81,8 +81,10 @@ def heatmap_html(study: LiveStudy) -> str:
         tds = []
         for x in xs:
             cell = cells[(x, y)]
-            rate = cell.goal_rate
-            text = "…" if rate is None else f"{rate:.0%}"
+            rate, errors = cell.goal_rate, cell.counts.get("error", 0)
+            text = "…" if rate is None else f"{rate:.0%}" + (f", {errors} error" if errors else "")
+            if errors and errors == cell.walks:  # no walk ran: not a 0 % goal rate (the title says why)
+                rate, text = None, "error"
             title = ", ".join(f"{k} {v}" for k, v in sorted(cell.counts.items())) or "running"
             tds.append(
                 f'<td style="background:{_colour(rate)};text-align:center;padding:2px 4px" '
