@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import MeltranError, one_line, safe_text
+from .errors import MeltranError, ParameterError, one_line, safe_text
 from .files import write_atomic as _write_file
 from .param_docs import parameters_help
 from .params import WalkParams
@@ -166,7 +166,10 @@ def _params(settings: Sequence[str], max_time: float | None) -> WalkParams:
     if max_time is not None:
         if not (math.isfinite(max_time) and max_time > 0):
             raise _UsageError(f"--max-time must be a positive number of seconds, got {max_time}")
-        params = params.replace(max_time=max_time)
+        try:
+            params = params.replace(max_time=max_time)
+        except ParameterError as err:  # named as typed: --max-time, not the parameter it sets
+            raise _UsageError(f"--max-time {max_time:g}: {err.problem}") from None
     return params
 
 

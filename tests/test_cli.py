@@ -79,6 +79,7 @@ def test_ditch_stop_still_exits_zero(capsys: pytest.CaptureFixture[str]) -> None
         (["walk", "{flat}", "--set", "y_c=nan"], "y_c"),
         (["walk", "{flat}", "--set", "s_max"], "NAME=VALUE"),
         (["walk", "{flat}", "--max-time", "-1"], "max-time"),
+        (["walk", "{flat}", "--max-time", "1e300"], "--max-time 1e+300: must be in (0, 600]"),
         (["walk", "{flat}", "--seed", "x"], "seed"),
         (["walk"], "terrain"),
         (["walk", "{near_step}"], "near_step.json: field 'start'"),
