@@ -88,3 +88,16 @@ def test_the_compare_table_says_its_cpu_time_leaves_out_a_custom_planners_thread
     assert f"(CPU {built_in.cpu_time:.2f} s)" in page
     assert f"(CPU {mine.cpu_time:.2f} s, not counting the planner's own thread)" in page
     assert "not counting the planner's own thread" in compare_html((built_in, failed))
+
+
+def test_an_unreachable_scheduler_is_named_as_the_option_it_came_from(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`study --scheduler ADDRESS` that cannot be used: exit 2, one line naming the address and the option
+    `--scheduler` as the field (not the address as a field)."""
+    spec = STUDIES / "ditch_vs_smax.toml"
+    args = ["study", str(spec), "--out", str(tmp_path / "out"), "--scheduler", "nosuchproto://x", "--no-progress"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("meltran-viz: error: nosuchproto://x: field '--scheduler': a reachable Dask scheduler")
+    assert len(err.splitlines()) == 1

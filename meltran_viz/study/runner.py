@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..errors import safe_text
 from ..files import write_atomic
 from .spec import StudyError, StudySpec, WalkJob
 from .walks import failed_row, run_batch
@@ -103,7 +104,7 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         try:
             client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError, ValueError) as err:
-            raise StudyError("--scheduler", scheduler, f"a reachable Dask scheduler: {err}") from None
+            raise StudyError(safe_text(scheduler, 80), "--scheduler", f"a reachable Dask scheduler: {err}") from None
         with client:
             yield client
         return
