@@ -148,5 +148,6 @@ def test_a_refused_goal_says_it_is_not_on_the_ground(text: str) -> None:
     with pytest.raises(TerrainError) as caught:
         editing.set_goal(STAIRS, text)
     message = editing.explain_refusal(STAIRS, SetGoal(text), caught.value)
-    assert message.startswith(f"Moving the goal to x = {text} m is refused: the goal would not be a point on the ground")
+    said = f"Moving the goal to x = {text} m is refused: the goal would not be a point on the ground"
+    assert message.startswith(said)
     assert "reachable" not in message
