@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable
 from typing import Any
@@ -87,12 +88,19 @@ def error_message(err: BaseException) -> str:
 
 
 def _all_params(job: WalkJob) -> dict[str, Any]:
+    """Every parameter of a job whose walk raised, as a walk that ran reports them (``d`` from the URDF when the
+    spec leaves it to the model, as the walk would have taken it), so an error row's columns match the others'."""
+    from ..checks import default_model
     from ..params import WalkParams
 
     try:
-        return WalkParams(**dict(job.params)).to_json()
+        params = WalkParams(**dict(job.params)).to_json()
     except Exception:
         return dict(job.params)
+    if params.get("d") is None:
+        with contextlib.suppress(Exception):  # the row is written whatever the model does
+            params["d"] = default_model().d  # [m] half the sole's length
+    return params
 
 
 def failed_row(job: WalkJob, err: BaseException) -> dict[str, Any]:
