@@ -77,6 +77,13 @@ _PASSED_MAX = 256  # [-] remembered at most (a study's grid walks a few paramete
 _LOOP_FIELDS = ("k_d", "k_p", "k_i", "dt_control", "mass_error", "y_c_error", "y_c")  # what the servo loop has
 
 
+def _factor(radius: float) -> str:
+    """A spectral radius >= 1 as text that never rounds to "1" (1.0002 stays 1.0002)."""
+    if radius < 1.01:
+        return f"{radius:.6f}".rstrip("0")
+    return f"{radius:.4g}"
+
+
 def check_servo_loop(params: WalkParams, model: MeltranModel) -> None:
     """Refuse ankle gains under which eq (1) with eq (2)'s PID diverges at dt_control (``ParameterError``).
 
@@ -99,7 +106,7 @@ def check_servo_loop(params: WalkParams, model: MeltranModel) -> None:
         name,
         f"the ankle PID of eq (2) (k_p = {p.k_p:g}, k_d = {p.k_d:g}, k_i = {p.k_i:g}) at dt_control ="
         f" {p.dt_control:g} s cannot hold eq (1)'s pendulum ({mass:.2f} kg, {y_c:.3f} m high): one servo tick"
-        f" multiplies the error by up to {radius:.4g} (spectral radius >= 1), so the loop diverges",
+        f" multiplies the error by up to {_factor(radius)} (spectral radius >= 1), so the loop diverges",
     )
 
 
