@@ -219,7 +219,7 @@ class RaceRow:
     unsafe: int  # walks (of any outcome) that ``walk_problems`` finds something wrong with
     mean_time: float | None  # [s] simulated time to the goal, over the walks that reached it
     mean_footholds: float | None  # [-] footholds to the goal, over the walks that reached it
-    mean_stepping: float  # [-] stepping gaits per walk
+    mean_stepping: float | None  # [-] stepping gaits per walk, over the walks that ran (None: every one errored)
     min_clearance: float | None  # [m] smallest gap between a sole and a true edge over all walks
     cpu_time: float  # [s] CPU time of all its walks
 
@@ -251,7 +251,8 @@ class RaceTable:
             k = "-" if r.mean_footholds is None else f"{r.mean_footholds:.1f}"
             counts = f"{r.goal} | {r.stopped} | {r.fell} | {r.timeout} | {r.error} | {r.unsafe}"
             c = "-" if r.min_clearance is None else f"{r.min_clearance * 1000:.1f}"
-            lines.append(f"| {r.planner} | {counts} | {t} | {k} | {r.mean_stepping:.2f} | {c} |")
+            g = "-" if r.mean_stepping is None else f"{r.mean_stepping:.2f}"
+            lines.append(f"| {r.planner} | {counts} | {t} | {k} | {g} | {c} |")
         return "\n".join(lines)
 
     __str__ = to_markdown
@@ -306,7 +307,7 @@ def race(
                 unsafe=unsafe,
                 mean_time=_mean(times),
                 mean_footholds=_mean(steps),
-                mean_stepping=stepping / n,
+                mean_stepping=stepping / (n - counts["error"]) if counts["error"] < n else None,
                 min_clearance=min(gaps, default=None),
                 cpu_time=cpu,
                 **counts,

@@ -101,3 +101,15 @@ def test_an_unreachable_scheduler_is_named_as_the_option_it_came_from(
     err = capsys.readouterr().err.strip()
     assert err.startswith("meltran-viz: error: nosuchproto://x: field '--scheduler': a reachable Dask scheduler")
     assert len(err.splitlines()) == 1
+
+
+def test_a_race_of_walks_that_all_errored_shows_no_stepping_rate() -> None:
+    """A planner whose every walk errored ran no walk: its stepping gaits per walk is '-' (None), like its mean
+    time and footholds, never 0.00; the mean counts only the walks that ran."""
+    from meltran_viz.testing import race
+
+    table = race(["tests.planner_samples:raises", "paper"], n=2, params=WalkParams(max_time=5.0))
+    failed, ran = table.row("tests.planner_samples:raises"), table.row("paper")
+    assert failed.error == 2 and failed.mean_stepping is None
+    assert "| tests.planner_samples:raises | 0 | 0 | 0 | 0 | 2 | 0 | - | - | - | - |" in table.to_markdown()
+    assert ran.mean_stepping is not None and ran.error == 0
