@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import dataclasses
 import re
+import time
 from pathlib import Path
 
 import pytest
 
 from meltran_viz import Terrain, WalkParams, simulate
 from meltran_viz.cli import main
+from meltran_viz.planner import paper
+from meltran_viz.planning import Plan, View
 from meltran_viz.resources import preset_path
 from meltran_viz.study import StudyError, load_spec, run_study
 
@@ -113,3 +116,27 @@ def test_a_race_of_walks_that_all_errored_shows_no_stepping_rate() -> None:
     assert failed.error == 2 and failed.mean_stepping is None
     assert "| tests.planner_samples:raises | 0 | 0 | 0 | 0 | 2 | 0 | - | - | - | - |" in table.to_markdown()
     assert ran.mean_stepping is not None and ran.error == 0
+
+
+def waits_too_long(view: View) -> Plan:
+    """A planner that waits 0.3 s (no CPU) on every call, then plans as the paper does."""
+    time.sleep(0.3)
+    return paper(view)
+
+
+def test_a_planner_out_of_time_is_said_to_be_maybe_still_running() -> None:
+    """A walk ended by a planner over its time limit says, in the readout and in Compare, that the planner may
+    still run in the background and slow the server; a planner that raised gets no such note."""
+    from meltran_viz.viz.gui import Status, status_html
+    from meltran_viz.viz.gui_planners import compare_html, walk_entry
+
+    params = WalkParams(planner_time_limit=0.02, max_time=2.0)
+    slow = walk_entry("A", "tests.test_messages:waits_too_long", FLAT, params, 0)
+    raised = walk_entry("B", "tests.planner_samples:raises", FLAT, params, 0)
+    assert slow.outcome == raised.outcome == "error" and "planner_time_limit" in slow.reason
+    note = "may still be running in the background"
+    page = compare_html((slow, raised))
+    assert page.count(note) == 1
+    shown = Status("I", 1, 0, 0.0, 0.0, False, 1.0, None, "error", slow.reason, None, 0.0)
+    assert note in status_html(shown)
+    assert note not in status_html(dataclasses.replace(shown, reason=raised.reason))

@@ -83,6 +83,20 @@ def walk_entry(label: str, planner: str, terrain: Terrain, params: WalkParams, s
     return Entry(label, planner, result.outcome, result.reason, steps, result.sim_time, wall, used)
 
 
+_TOO_LONG = "took longer than planner_time_limit"  # planning._too_long's words
+
+
+def still_running_note(reason: str) -> str:
+    """For a walk ended by a planner that ran out of time: the warning that it may still be running (Python
+    cannot stop a thread: a planner that never returns keeps a core and slows every tab of this server)."""
+    if _TOO_LONG not in reason:
+        return ""
+    return (
+        " The planner may still be running in the background (a thread cannot be stopped) and slow every tab:"
+        " restart the playground if walks get slow."
+    )
+
+
 def cpu_words(entry: Entry) -> str:
     """The CPU time shown for a walk: a built-in planner runs in the walk's thread, so it is all of it; a planner
     of one's own runs in a worker thread of its own (planning.call_planner) that this clock does not see."""
@@ -105,7 +119,7 @@ def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
     rows = "".join(  # three columns, the times on a line of their own: the table fits the panel (1280x800)
         f'<tr><td><span style="color:{COMPARE_HEX[e.label]}">■</span> {e.label}: '
         f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td></tr>"
-        f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason)}</td></tr>'
+        f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason + still_running_note(e.reason))}</td></tr>'
         f'<tr><td colspan="3" style="color:#555">simulated {e.sim_time:.2f} s · wall {e.wall_time:.2f} s '
         f"({cpu_words(e)})</td></tr>"
         for e in entries
