@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -14,6 +13,8 @@ from meltran_viz.errors import ParameterError
 from meltran_viz.robot import MeltranModel, SensorPose
 from meltran_viz.sensor import SensorParams, UltrasonicSensor, beam_point, hip_pitch_pose
 from meltran_viz.terrain import Segment, Terrain
+from tests.sensor_heads import heads_near_edge
+from tests.sensor_heads import model as robot_model
 
 S_X, S_Y = 0.30, 0.05  # [m] sensor head from the hip
 RES = 0.0003  # [m] default resolution
@@ -195,7 +196,7 @@ def test_batch_readings_equal_one_reading_at_a_time(
     rng = np.random.default_rng(seed)
     hips = np.column_stack((rng.uniform(-0.4, 2.0, n), rng.uniform(0.2, 0.5, n)))
     pitches = np.where(rng.random(n) < 0.5, 0.0, rng.uniform(-abs(pitch), abs(pitch) + 1e-9, n))
-    model = _model()
+    model = robot_model()
     params = SensorParams(noise=noise, dropout=dropout)
     one, many = UltrasonicSensor(ground, params, seed=seed), UltrasonicSensor(ground, params, seed=seed)
     expected = []
@@ -208,11 +209,6 @@ def test_batch_readings_equal_one_reading_at_a_time(
         assert (tuple(origins[i]), tuple(downs[i])) == (pose.origin, pose.down)
     got = many.read_many(origins, downs)
     assert np.array_equal(got, np.array(expected), equal_nan=True)
-
-
-@functools.cache
-def _model() -> MeltranModel:
-    return MeltranModel()
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -231,13 +227,9 @@ def test_echo_ranges_equal_echo_range_on_short_stretches(
     """echo_ranges over N heads close together near a tread's edge (one stretch's readings: the treads are
     looked up once for all) gives bit for bit echo_range's exact range of each, heads below some treads and
     beams past 9 degrees included."""
-    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
-    edges = [a for a, _, _ in ground.tread_bounds()]
-    start = edges[edge % len(edges)] - S_X + offset  # the heads' beams fall around the edge
-    rng = np.random.default_rng(seed)
-    hips = np.column_stack((start + span * rng.random(n), height + 0.01 * rng.random(n)))
+    ground, hips, rng = heads_near_edge(seed, edge, offset, span, height, n)
     pitches = rng.uniform(-abs(pitch), abs(pitch) + 1e-9, n)
-    model = _model()
+    model = robot_model()
     sensor = UltrasonicSensor(ground)
     origins, downs = model.sensor_poses(hips, pitches)
     expected = []
@@ -265,14 +257,8 @@ def test_beams_along_one_direction_read_as_one_at_a_time(
     worked out once) give bit for bit echo_range's range of each head, and the same as the same directions
     given row by row: heads around a tread's edge, below some treads, one direction tilted (past 9 degrees
     too); with a head at NaN or infinity, what the directions given row by row give."""
-    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
-    edges = [a for a, _, _ in ground.tread_bounds()]
-    start = edges[edge % len(edges)] - S_X + offset
-    rng = np.random.default_rng(seed)
-    hips = np.column_stack((start + span * rng.random(n), height + 0.01 * rng.random(n)))
-    if broken is not None:
-        hips[rng.integers(n), rng.integers(2)] = broken
-    model = _model()
+    ground, hips, rng = heads_near_edge(seed, edge, offset, span, height, n, broken)
+    model = robot_model()
     sensor = UltrasonicSensor(ground)
     if tilt == 0.0:
         origins, downs = model.sensor_poses(hips, np.zeros(n))

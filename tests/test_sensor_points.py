@@ -4,7 +4,6 @@ level body (``map_equations.level_points``), an upright body's readings given th
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -13,9 +12,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from meltran_viz.map_equations import absolute_point, detection_point, level_points
-from meltran_viz.robot import MeltranModel, SensorPose
+from meltran_viz.robot import SensorPose
 from meltran_viz.sensor import UltrasonicSensor
-from meltran_viz.terrain import Terrain
+from tests.sensor_heads import heads_near_edge
+from tests.sensor_heads import model as robot_model
 
 _ZERO = np.zeros(())  # [rad] theta 0 for every row
 
@@ -68,11 +68,6 @@ def test_level_points_mark_no_echo_in_x_only_where_there_is_none() -> None:
     assert xs[2] == pytest.approx(0.32) and zs[2] == pytest.approx(0.0, abs=1e-12)
 
 
-@functools.cache
-def _model() -> MeltranModel:
-    return MeltranModel()
-
-
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     seed=st.integers(0, 10_000),
@@ -91,14 +86,8 @@ def test_upright_readings_with_the_heads_box_are_read_one_at_a_time(
     one at a time, and read_many's without the box:
     heads over one tread, around a tread's edge (treads under only some footprints), below some treads,
     out of the range window, and a head at NaN or infinity."""
-    ground = Terrain.random(seed % 50, length=2.0, step=(0.02, 0.08))
-    edges = [a for a, _, _ in ground.tread_bounds()]
-    start = edges[edge % len(edges)] - 0.30 + offset  # the beams fall around the edge
-    rng = np.random.default_rng(seed)
-    hips = np.column_stack((start + span * rng.random(n), height + 0.01 * rng.random(n)))
-    if broken is not None:
-        hips[rng.integers(n), rng.integers(2)] = broken
-    model = _model()
+    ground, hips, _ = heads_near_edge(seed, edge, offset, span, height, n, broken)
+    model = robot_model()
     origins, downs = model.sensor_poses(hips, np.zeros(n), True)
     assert downs.strides[0] == 0
     hx, hz = model.upright_head
@@ -126,7 +115,7 @@ def test_upright_readings_with_the_heads_box_are_read_one_at_a_time(
 def test_the_reach_bounds_give_the_hips_box() -> None:
     """surely_reach_over's verdict is surely_reach's, and its box is the hips' extremes (x_min, x_max, z_min,
     z_max), which the recorder hands the sensor."""
-    model = _model()
+    model = robot_model()
     t = np.linspace(0.0, 0.3, 31)
     hip = np.column_stack((0.1 * t, 0.25 + 0.002 * np.sin(20 * t)))
     swing = np.column_stack((-0.1 + 0.6 * t, 0.02 * np.sin(np.pi * t / 0.3)))
