@@ -2,8 +2,9 @@
 
 Run from the checkout, by hand: ``python benchmarks/hung_planner.py [--repeats 5]``. In one process it walks
 ``paper_stairs`` with the paper's planner (``--repeats`` walks), then once with a planner that spins forever
-(``while True: pass``: ``simulate`` raises ``PlannerError`` after ``planner_time_limit``, and Python cannot
-stop the thread), then the same walks again. It prints each batch's median and range of wall time per walk and of
+(``while True: pass``: ``simulate`` raises ``PlannerError`` after ``planner_time_limit`` and stops the planner's
+thread, ``planning._Worker.stop``), then the same walks again. ``--no-stop`` leaves the planner spinning, as the
+simulator did before it stopped planners (e1da6a8). It prints each batch's median and range of wall time per walk and of
 the process's CPU per walk (``time.process_time``: it includes the spinning thread's), and the ratio of the
 wall medians. The planner is written to a temporary module on ``sys.path``, as a user's would be.
 """
@@ -17,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from meltran_viz import Terrain, WalkParams
+from meltran_viz import Terrain, WalkParams, planning
 from meltran_viz.errors import PlannerError
 from meltran_viz.resources import preset_path
 from meltran_viz.walk import simulate
@@ -44,7 +45,10 @@ def _spread(values: list[float]) -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--no-stop", action="store_true", help="leave the spinning planner running (as before)")
     args = parser.parse_args()
+    if args.no_stop:
+        planning._Worker.stop = lambda self, box: None  # type: ignore[method-assign]
     terrain = Terrain.load(preset_path("paper_stairs"))
     simulate(terrain)  # imports and caches warmed
     before = _walks(terrain, args.repeats)

@@ -15,6 +15,7 @@ goal). ``safe_stop`` is what the walker does instead of a refused plan.
 
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import functools
 import importlib
@@ -140,12 +141,13 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
 
     Raises ``PlannerError`` when it raises, returns anything but a ``Plan`` or
     takes longer: ``time_limit`` of the worker thread's CPU time, or ``WAIT_FACTOR``
-    times it of wall time for a planner that waits instead of computing (a planner
-    that hangs is left behind in its daemon thread; it cannot freeze the simulator
-    or a browser tab). CPU time, so that a busy machine that leaves a quick planner
-    without a core for a moment does not end the walk. The worker threads are kept
-    for the next calls (``_Worker``): starting a thread per call cost about as
-    much as a step's planning. The built-in planners run in the caller's thread (``_runs_inline``).
+    times it of wall time for a planner that waits instead of computing. A planner
+    out of time is stopped (``_Worker.stop``): it cannot freeze the simulator or a
+    browser tab, nor keep a core once the walk gave up on it. CPU time, so that a
+    busy machine that leaves a quick planner without a core for a moment does not
+    end the walk. The worker threads are kept for the next calls (``_Worker``):
+    starting a thread per call cost about as much as a step's planning. The
+    built-in planners run in the caller's thread (``_runs_inline``).
     """
     if _runs_inline(planner):
         return _call_inline(planner, name, view, time_limit)
@@ -154,6 +156,7 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
     worker = _Worker.take()
     worker.run(planner, view, box, done)
     if not done.wait(time_limit) and not _finishes(worker, box, done, time_limit):
+        worker.stop(box)
         raise _too_long(name, view, time_limit)
     if "error" in box:
         err = box["error"]
@@ -212,11 +215,30 @@ def _finishes(worker: _Worker, box: dict[str, Any], done: threading.Event, time_
     return True
 
 
+class PlannerStopped(BaseException):  # noqa: N818 - not an error of the planner's: the walk gave up on it
+    """Raised inside a planner of one's own that ran out of time (``_Worker.stop``), as ``KeyboardInterrupt``
+    would be: a ``BaseException``, so that the planner's own ``except Exception`` does not keep it going."""
+
+
+def _async_raise(ident: int, exc: type[BaseException] | None) -> None:
+    """Have the thread ``ident`` raise ``exc`` at its next Python instruction (None: cancel one not yet raised).
+
+    CPython's ``PyThreadState_SetAsyncExc``, the one way to stop a Python thread from outside (a thread blocked
+    in a system call, a ``sleep`` or a socket, raises when that returns; nothing happens where ctypes cannot
+    reach the C API)."""
+    api = getattr(ctypes, "pythonapi", None)
+    if api is not None:
+        api.PyThreadState_SetAsyncExc(
+            ctypes.c_ulong(ident), ctypes.py_object() if exc is None else ctypes.py_object(exc)
+        )
+
+
 class _Worker:
     """A daemon thread that runs planners one after another; idle ones wait in ``_IDLE`` for the next call.
 
     A worker goes back to ``_IDLE`` once its planner returned (before the caller is told), so callers in
-    several threads (browser sessions) each get their own; one whose planner hangs is simply never idle again.
+    several threads (browser sessions) each get their own. One whose planner ran out of time is stopped
+    (``stop``): its thread ends instead of computing on for a walk that gave up on it.
     """
 
     _IDLE: list[_Worker] = []
@@ -225,6 +247,8 @@ class _Worker:
     def __init__(self) -> None:
         self._jobs: list[tuple[Planner, View, dict[str, Any], threading.Event]] = []
         self._ready = threading.Condition(threading.Lock())
+        self._state = threading.Lock()  # guards ``_running``: a stop is raised only inside the call it is for
+        self._running: dict[str, Any] | None = None  # the box of the call the planner is in, if any
         self._thread = threading.Thread(target=self._serve, name="planner", daemon=True)
         self._thread.start()
 
@@ -248,21 +272,38 @@ class _Worker:
             self._jobs.append((planner, view, box, done))
             self._ready.notify()
 
+    def stop(self, box: dict[str, Any]) -> None:
+        """The caller gave up on the call of ``box``: if the planner is still in it, it raises ``PlannerStopped``
+        and this worker's thread ends (it is never idle again). A call that already returned is left alone."""
+        with self._state:
+            if self._running is box and self._thread.ident is not None:
+                _async_raise(self._thread.ident, PlannerStopped)
+
     def _serve(self) -> None:
-        while True:
-            with self._ready:
-                while not self._jobs:
-                    self._ready.wait()
-                planner, view, box, done = self._jobs.pop()
-            box["cpu0"] = time.thread_time()
-            try:
-                box["plan"] = planner(view)
-            except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported
-                box["error"] = err
-            del planner, view  # hold nothing of the walk while idle
-            with _Worker._LOCK:
-                _Worker._IDLE.append(self)
-            done.set()
+        try:
+            while True:
+                with self._ready:
+                    while not self._jobs:
+                        self._ready.wait()
+                    planner, view, box, done = self._jobs.pop()
+                with self._state:
+                    self._running = box
+                box["cpu0"] = time.thread_time()
+                try:
+                    box["plan"] = planner(view)
+                except PlannerStopped:
+                    raise
+                except BaseException as err:  # noqa: BLE001 - whatever the user's code raises is reported
+                    box["error"] = err
+                del planner, view  # hold nothing of the walk while idle
+                with self._state:  # from here on no stop is raised: one asked for as the planner returned is void
+                    self._running = None
+                    _async_raise(threading.get_ident(), None)
+                with _Worker._LOCK:
+                    _Worker._IDLE.append(self)
+                done.set()
+        except PlannerStopped:  # (raised in the planner, or just after it returned): the caller left already
+            return
 
     @classmethod
     def forget_all(cls) -> None:

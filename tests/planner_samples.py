@@ -45,6 +45,22 @@ def busy(view: View) -> Plan:
     return paper(view)
 
 
+SPUN: list[threading.Thread] = []  # the threads ``spins`` ran in
+
+
+def spins(view: View) -> Plan:
+    """Computes without end, as a planner with a bug would, shrugging off every ``Exception``; it gives up by
+    itself after 60 s of its CPU time (so that a test that fails does not leave a core spinning)."""
+    SPUN.append(threading.current_thread())
+    start = time.thread_time()
+    while time.thread_time() - start < 60.0:
+        try:
+            sum(range(100))
+        except Exception:  # noqa: BLE001, S112 - on purpose: a planner that catches everything it can
+            continue
+    return paper(view)
+
+
 def spy(view: View) -> Plan:
     VIEWS.append(view)
     return paper(view)

@@ -124,9 +124,9 @@ def waits_too_long(view: View) -> Plan:
     return paper(view)
 
 
-def test_a_planner_out_of_time_is_said_to_be_maybe_still_running() -> None:
-    """A walk ended by a planner over its time limit says, in the readout and in Compare, that the planner may
-    still run in the background and slow the server; a planner that raised gets no such note."""
+def test_a_planner_out_of_time_is_said_to_be_stopped() -> None:
+    """A walk ended by a planner over its time limit says, in the readout and in Compare, that the planner was
+    stopped (and when one cannot be); a planner that raised gets no such note."""
     from meltran_viz.viz.gui import Status, status_html
     from meltran_viz.viz.gui_planners import compare_html, walk_entry
 
@@ -134,7 +134,7 @@ def test_a_planner_out_of_time_is_said_to_be_maybe_still_running() -> None:
     slow = walk_entry("A", "tests.test_messages:waits_too_long", FLAT, params, 0)
     raised = walk_entry("B", "tests.planner_samples:raises", FLAT, params, 0)
     assert slow.outcome == raised.outcome == "error" and "planner_time_limit" in slow.reason
-    note = "may still be running in the background"
+    note = "The planner was stopped"
     page = compare_html((slow, raised))
     assert page.count(note) == 1
     shown = Status("I", 1, 0, 0.0, 0.0, False, 1.0, None, "error", slow.reason, None, 0.0)

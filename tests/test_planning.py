@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -165,6 +167,23 @@ def test_a_computing_planner_over_its_cpu_time_limit_ends_the_walk() -> None:
             walk("flat", f"{SAMPLES}:busy", planner_time_limit=0.05)
     finally:
         planner_samples.RELEASE.set()
+
+
+def test_a_planner_out_of_time_is_stopped_not_left_computing() -> None:
+    """A planner that computes without end (catching every Exception) ends the walk with PlannerError, and its
+    thread then stops (``PlannerStopped`` raised in it) instead of keeping a core; the next walk with a planner
+    of one's own runs as before."""
+    planner_samples.SPUN.clear()
+    with pytest.raises(PlannerError, match="took longer than planner_time_limit = 0.05 s"):
+        walk("flat", f"{SAMPLES}:spins", planner_time_limit=0.05)
+    spinning = list(planner_samples.SPUN)
+    assert spinning and all(t is not threading.current_thread() for t in spinning)
+    deadline = time.monotonic() + 20.0
+    while any(t.is_alive() for t in spinning) and time.monotonic() < deadline:
+        for t in spinning:
+            t.join(0.1)
+    assert not any(t.is_alive() for t in spinning), "the planner's thread is still running"
+    assert walk("flat", f"{SAMPLES}:spy").outcome == "goal"
 
 
 def test_a_planner_kept_waiting_within_its_allowance_is_not_cut_off() -> None:

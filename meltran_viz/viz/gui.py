@@ -19,7 +19,7 @@ import viser
 
 from ..lipm import Pattern, next_pattern
 from ..log import Decision, MapSnapshot
-from .gui_planners import still_running_note
+from .gui_planners import out_of_time_note
 from .inputs import ExportReplay, Input, Press, Scrub, SetSpeed, Toggle
 from .palette import PATTERN_HEX, legend_html
 from .playback import SPEED_MAX, SPEED_MIN
@@ -84,7 +84,7 @@ def status_html(s: Status) -> str:
     state = f"playing {s.speed:.1f}×" if s.playing else "paused"
     if not s.playing and s.exchange is not None:
         state = f"paused at support exchange {s.exchange}"
-    reason = s.reason + (still_running_note(s.reason) if s.outcome == "error" else "")
+    reason = s.reason + (out_of_time_note(s.reason) if s.outcome == "error" else "")
     outcome = f"<b>Outcome: {html.escape(s.outcome)}</b> — {html.escape(reason)}" if s.outcome else "Outcome: —"
     replan = f"{s.replan_ms:.0f} ms" if s.replan_ms is not None else "—"
     colour = PATTERN_HEX.get(s.pattern, "#000")

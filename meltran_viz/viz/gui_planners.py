@@ -86,14 +86,14 @@ def walk_entry(label: str, planner: str, terrain: Terrain, params: WalkParams, s
 _TOO_LONG = "took longer than planner_time_limit"  # planning._too_long's words
 
 
-def still_running_note(reason: str) -> str:
-    """For a walk ended by a planner that ran out of time: the warning that it may still be running (Python
-    cannot stop a thread: a planner that never returns keeps a core and slows every tab of this server)."""
+def out_of_time_note(reason: str) -> str:
+    """For a walk ended by a planner that ran out of time: what became of it (planning._Worker.stop stops it
+    at its next Python instruction; one that catches BaseException and goes on cannot be stopped)."""
     if _TOO_LONG not in reason:
         return ""
     return (
-        " The planner may still be running in the background (a thread cannot be stopped) and slow every tab:"
-        " restart the playground if walks get slow."
+        " The planner was stopped; one that catches BaseException and goes on keeps running and slows every"
+        " tab: restart the playground then."
     )
 
 
@@ -119,7 +119,7 @@ def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
     rows = "".join(  # three columns, the times on a line of their own: the table fits the panel (1280x800)
         f'<tr><td><span style="color:{COMPARE_HEX[e.label]}">■</span> {e.label}: '
         f"<code>{html.escape(e.planner)}</code></td><td><b>{e.outcome}</b></td><td>{len(e.footholds)}</td></tr>"
-        f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason + still_running_note(e.reason))}</td></tr>'
+        f'<tr><td colspan="3" style="color:#555">{html.escape(e.reason + out_of_time_note(e.reason))}</td></tr>'
         f'<tr><td colspan="3" style="color:#555">simulated {e.sim_time:.2f} s · wall {e.wall_time:.2f} s '
         f"({cpu_words(e)})</td></tr>"
         for e in entries
