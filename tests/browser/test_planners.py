@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Any
 
 from meltran_viz.viz.server import Playground
+from tests import planner_samples
 from tests.browser.pages import STATUS, TIMEOUT, text_field
 from tests.browser.test_app import session_of
 
@@ -60,3 +62,24 @@ def test_choosing_a_planner_restarts_the_walk_with_it(tab: Any, playground: Play
     message = tab.locator(".meltran-param-error").first.inner_text()
     assert "planner 'no_such_module_xyz:plan'" in message and "keeping longest_step" in message
     assert session.runner.params.planner == "longest_step"
+
+
+def test_a_planner_out_of_time_in_the_comparison_is_stopped(tab: Any) -> None:
+    """A planner that computes without end is B's 'error' row, saying it ran out of time and was stopped; its
+    thread then ends (it keeps no core for this server's other tabs) and the tab stays live."""
+    planner_samples.SPUN.clear()
+    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
+    field = text_field(tab, "planner B")
+    field.fill("tests.planner_samples:spins")
+    field.press("Enter")
+    tab.wait_for_function("e => e.value === 'tests.planner_samples:spins'", arg=field.element_handle())
+    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
+    tab.wait_for_selector(f"{COMPARE}[data-outcome-b='error']", timeout=TIMEOUT)
+    text = tab.locator(COMPARE).inner_text()
+    assert "took longer than planner_time_limit" in text and "The planner was stopped" in text
+    deadline = time.monotonic() + 30.0  # [s] (``spins`` gives up by itself only after 60 s of its CPU time)
+    while any(t.is_alive() for t in planner_samples.SPUN) and time.monotonic() < deadline:
+        planner_samples.SPUN[0].join(0.1)
+    assert planner_samples.SPUN and not any(t.is_alive() for t in planner_samples.SPUN)
+    tab.get_by_role("button", name="Walk", exact=True).click(no_wait_after=True)
+    tab.wait_for_function(f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT)
