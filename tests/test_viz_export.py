@@ -89,3 +89,29 @@ def test_a_point_mass_fall_is_replayed_tipping_over_and_a_multibody_fall_as_logg
     multibody = replay_frames(result.log, grounds, result.sim_time, Ending(fell=True, plant="multibody"), 0.05)
     assert len(multibody) == len(walked)
     assert multibody[-1].note == SIMULATED_NOTE and multibody[-1].q is None and multibody[-1].fell is not None
+
+
+def _scene_bytes(page: str) -> bytes:
+    """The replay's recorded scene messages, decompressed (viser embeds them zstd-compressed, base64-encoded)."""
+    import base64
+
+    import zstandard
+
+    embedded = base64.b64decode(page.split('window.__VISER_EMBED_DATA__="', 1)[1].split('"', 1)[0])
+    return zstandard.ZstdDecompressor().decompress(embedded[8:], max_output_size=1 << 30)  # (8 bytes: the length)
+
+
+def test_the_replay_ends_on_the_walks_outcome() -> None:
+    """The replay's last frame says the walk's outcome and reason as the page's readout does; a replay of a walk
+    that has not ended (no outcome given) says none."""
+    from meltran_viz import Terrain, simulate
+    from meltran_viz.viz.export import Ending, replay_html
+    from meltran_viz.walk import default_model
+
+    flat = Terrain.load(preset_path("flat"))
+    result = simulate(flat)
+    ended = Ending(False, result.plant, result.outcome, result.reason)
+    assert result.outcome == "goal" and ended.words().startswith("Outcome: goal — ")
+    shown = _scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time, ending=ended))
+    assert ended.words().encode() in shown
+    assert b"Outcome:" not in _scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time))

@@ -7,8 +7,8 @@ client (``StateSerializer.as_html``). The replay shows what the page showed:
 the ground in force at each instant (a ground edited during the walk changes
 at the time of the edit, as ``WalkRunner.ground_changes`` lists them) and a
 fall as a fall (fall.py: the point-mass robot drawn tipping over for
-``FALL_DRAW`` after the log ends, the multibody fall as simulated). Drawing
-only: the log is the walk.
+``FALL_DRAW`` after the log ends, the multibody fall as simulated), and ends on
+the walk's outcome and reason under the robot. Drawing only: the log is the walk.
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ from .scene import SceneView
 from .timeline import LogIndex
 
 FPS = 15.0  # [1/s] frames of the replay per second of walk
+OUTCOME_DROP = 0.15  # [m] the outcome's label stands this far below the lower sole at the end (under the numbers)
+OUTCOME_HOLD = 3.0  # [s] the replay holds its last frame with the outcome this long
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,12 @@ class Ending:
 
     fell: bool = False
     plant: str = "point_mass"  # "point_mass": the tipping is drawn; "multibody": the log holds the fall
+    outcome: str = ""  # the walk's outcome (goal, stopped, fell, ...), shown at the replay's end; "": not ended
+    reason: str = ""  # its one-line reason
+
+    def words(self) -> str:
+        """What the replay's last frame says of the walk's end, as the page's readout does ("" if not ended)."""
+        return f"Outcome: {self.outcome} — {self.reason}" if self.outcome else ""
 
 
 @dataclass(frozen=True)
@@ -119,6 +127,9 @@ def replay_html(
             if frame is not None:
                 view.follow(frame.com[0])
             serializer.insert_sleep(1.0 / fps)
+        if ending.words() and frame is not None:  # the end as the page says it, under the robot where it ended
+            view.show_outcome(ending.words(), frame.com[0], min(frame.left[1], frame.right[1]) - OUTCOME_DROP)
+            serializer.insert_sleep(OUTCOME_HOLD)
         return serializer.as_html()
     finally:
         with contextlib.redirect_stdout(io.StringIO()):

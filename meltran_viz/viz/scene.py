@@ -186,6 +186,10 @@ class SceneView:
         text = "✕ fell here" + (f" ({note})" if note else "")
         self._label("/world/fell/label", text, x, z - FELL_LABEL_DROP, visible=fell is not None)
 
+    def show_outcome(self, text: str, x: float, z: float) -> None:
+        """The walk's outcome (``text``) in a label at (x, z) [m] (the replay's last frame)."""
+        self._label("/world/outcome", text, x, z)
+
     def show_contacts(self, contacts: tuple[tuple[tuple[float, float], tuple[float, float]], ...]) -> None:
         """Contact-force arrows (full-body mode): ((point [m], force [N]), ...), drawn 2 mm per newton."""
         if self._shown.get("contacts") == contacts:
