@@ -91,7 +91,7 @@ def test_a_point_mass_fall_is_replayed_tipping_over_and_a_multibody_fall_as_logg
     assert multibody[-1].note == SIMULATED_NOTE and multibody[-1].q is None and multibody[-1].fell is not None
 
 
-def _scene_bytes(page: str) -> bytes:
+def scene_bytes(page: str) -> bytes:
     """The replay's recorded scene messages, decompressed (viser embeds them zstd-compressed, base64-encoded)."""
     import base64
 
@@ -112,6 +112,6 @@ def test_the_replay_ends_on_the_walks_outcome() -> None:
     result = simulate(flat)
     ended = Ending(False, result.plant, result.outcome, result.reason)
     assert result.outcome == "goal" and ended.words().startswith("Outcome: goal — ")
-    shown = _scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time, ending=ended))
+    shown = scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time, ending=ended))
     assert ended.words().encode() in shown
-    assert b"Outcome:" not in _scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time))
+    assert b"Outcome:" not in scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time))

@@ -16,6 +16,7 @@ from meltran_viz.viz.camera import camera_pose, framing
 from meltran_viz.viz.server import Playground
 from meltran_viz.viz.session import Session
 from tests.browser.pages import STATUS, TIMEOUT, new_context, text_field
+from tests.test_viz_export import scene_bytes
 
 T = TypeVar("T")
 
@@ -408,11 +409,12 @@ def test_each_lesson_plays_to_its_moments_and_back(tab: Any, n: int) -> None:
 
 def test_the_downloaded_replay_plays_offline(tab: Any, chromium: Any, tmp_path: Path) -> None:
     """The page's "Download replay (HTML)" gives a file that, opened from file:// with the network off,
-    shows the scene: the treads and the robot's body."""
+    shows the scene: the treads and the robot's body; it ends on the walk's outcome (simulated to its end)."""
     with tab.expect_download(timeout=4 * TIMEOUT) as download:
         button(tab, "Download replay (HTML)").click()
     page = tmp_path / "replay.html"
     download.value.save_as(page)
+    assert b"Outcome: goal \xe2\x80\x94 " in scene_bytes(page.read_text())
     context = new_context(chromium, 1280, 800)
     context.set_offline(True)
     asked: list[str] = []
