@@ -10,8 +10,10 @@ the same queue its GUI callbacks use:
 
 Re-plan latency is the session's own figure: from the moment an edit arrived
 to the end of the scene update that shows the new walk [ms] (target < 100 ms).
-Also printed: the time until the whole re-planned walk is simulated, and the
-scene updates per second during playback at 1x and 4x (target >= 30).
+Also printed: the time until the whole re-planned walk is simulated, the
+scene updates per second during playback at 1x and 4x (target >= 30), and, with
+no browser, the CPU time of the session's runner simulating the whole walk in its
+10 ms slices (``WalkRunner.extend``) against one ``simulate``.
 
     python -m benchmarks.bench_replan [--edits 20]   (from the checkout root; needs /usr/bin/chromium)
 """
@@ -53,6 +55,33 @@ def summary(name: str, values: list[float]) -> str:
     p95 = values[min(len(values) - 1, int(0.95 * len(values)))]
     return (
         f"{name:<44} median {statistics.median(values):6.1f}  p95 {p95:6.1f}  max {values[-1]:6.1f}  (n={len(values)})"
+    )
+
+
+def runner_cpu(repeats: int = 5) -> str:
+    """The runner's whole walk of paper_stairs in the session's slices against one ``simulate``: CPU ms."""
+    from meltran_viz import Terrain, WalkParams
+    from meltran_viz.viz.runner import WalkRunner
+    from meltran_viz.viz.session import SIM_BUDGET
+    from meltran_viz.walk import simulate
+
+    model, terrain = default_model(), Terrain.load(preset_path("paper_stairs"))
+    simulate(terrain)  # warm
+    sliced, whole = [], []
+    for _ in range(repeats):
+        runner = WalkRunner(terrain, WalkParams(), model)
+        start = time.process_time()
+        while not runner.walker.done:
+            runner.extend(float("inf"), SIM_BUDGET)
+        sliced.append(1e3 * (time.process_time() - start))
+        start = time.process_time()
+        simulate(terrain)
+        whole.append(1e3 * (time.process_time() - start))
+    ratio = statistics.median(sliced) / statistics.median(whole)
+    return (
+        f"runner, whole walk in {SIM_BUDGET * 1e3:.0f} ms slices: CPU {statistics.median(sliced):.1f} ms"
+        f" [{min(sliced):.1f}, {max(sliced):.1f}]; one simulate: {statistics.median(whole):.1f} ms"
+        f" [{min(whole):.1f}, {max(whole):.1f}] ({ratio:.2f}x; median [range] of {repeats})"
     )
 
 
@@ -106,6 +135,7 @@ def run(session: Session, edits: int) -> None:
     print(summary("  parameter edit", params_done))
     print(summary("  terrain edit", terrain_done))
     print(f"scene updates per second while playing: {rate_1x:.1f} at 1x, {rate_4x:.1f} at 4x (target >= 30)")
+    print(runner_cpu())
 
 
 if __name__ == "__main__":

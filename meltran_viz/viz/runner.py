@@ -23,7 +23,7 @@ from ..walk import Walker
 from .fall import timeline_end
 
 CHECKPOINT_EVERY = 0.5  # [s] of simulated time between checkpoints
-CHUNK = 0.05  # [s] of simulated time advanced between wall-clock checks
+CHUNK = 0.2  # [s] of simulated time advanced between wall-clock checks (~1 ms of CPU; each check ends a stretch)
 EDIT_SLACK = 0.005  # [s] an edit takes effect at the walker's next step after the playhead, up to this later
 
 
