@@ -295,8 +295,12 @@ class GroundMap(MapReads):
         (for eq 11 and coverage) only if it lies within ``max_gap`` of the last.
         """
         del t  # the time is not needed: the gap is judged in space
-        self.no_echoes += 1
-        self._holes.no_echo()
+        self.add_no_echoes(1)
+
+    def add_no_echoes(self, n: int) -> None:
+        """Record n readings in a row that gave no echo (``add_no_echo`` n times; the times are not needed)."""
+        self.no_echoes += n
+        self._holes.no_echoes(n)
 
     def _proposals(self, dy: float) -> list[tuple[float, float]]:
         """The brackets (x_lo, x_hi) [m] of the steps the newest echo proposes (none on most echoes).

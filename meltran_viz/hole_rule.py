@@ -32,18 +32,24 @@ class HoleRule:
     robot whose sensor does not drop readings.
     """
 
-    __slots__ = ("max_gap", "readings", "lost", "run", "open")
+    __slots__ = ("max_gap", "sure", "readings", "lost", "run", "open")
 
     def __init__(self, max_gap: float) -> None:
         self.max_gap = max_gap  # [m]
+        self.sure = min(SURE_GAP, max_gap)  # [m] the widest hole an echo right after another always bridges
+        # (``echo`` True without lost readings)
         self.readings = 0  # [-] every reading so far, echo or not
         self.lost = 0  # [-] readings lost in the holes bridged (up to SURE_GAP surely dropouts)
         self.run = 0  # [-] readings lost since the last echo
         self.open: list[tuple[float, float, int]] = []  # [m, m, -] holes not bridged: (x_lo, x_hi, readings lost)
 
     def no_echo(self) -> None:
-        self.readings += 1
-        self.run += 1
+        self.no_echoes(1)
+
+    def no_echoes(self, n: int) -> None:
+        """n readings in a row lost (``no_echo`` n times)."""
+        self.readings += n
+        self.run += n
 
     def echo(self, x: float, last: float) -> bool:
         """An echo at x [m] after the last one at ``last`` [m]: True if the ground between them counts as
@@ -82,15 +88,12 @@ class HoleRule:
                 return True
         return False
 
-    @property
-    def sure(self) -> float:
-        """[m] the widest hole an echo right after another always bridges (``echo`` True without lost readings)."""
-        return min(SURE_GAP, self.max_gap)
-
-    def sure_echoes(self, n: int) -> None:
-        """n echoes in a row, each within ``sure`` of the last and none lost before them: ``echo`` n times."""
+    def sure_echoes(self, n: int) -> float:
+        """n echoes in a row, each within ``sure`` of the last and none lost before them: ``echo`` n times;
+        returns the ``rate`` after them."""
         assert self.run == 0
         self.readings += n
+        return self.lost / self.readings if self.readings else 0.0
 
     def rate(self) -> float:
         """The estimated share [-] of readings lost to dropouts."""

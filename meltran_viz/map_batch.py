@@ -63,7 +63,8 @@ class ReadingObserver(Protocol):
     """What follows the map's readings (the recorder's map log)."""
 
     def reading(self, t: float, x: float | None) -> None:
-        """After one reading taken alone at time t [s] (x [m]; None: no echo)."""
+        """After one reading taken alone at time t [s] (x [m]; None: no echo; after readings without an echo
+        in a row, once, at the first: they change none of the maps, ``GroundMap.add_no_echoes``)."""
 
     def can_run(self, lo: float, moves: bool) -> bool:
         """Whether a run whose readings reach down to x = lo [m] may go at once (``moves``: M's end moves)."""
@@ -87,23 +88,42 @@ def add_readings(
     but a step already proposed (``repeats``), no proposal the judge would decide on them
     (``StepJudge.watched``, ``StepJudge.patience``, ``StepJudge.waits``), no band
     where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
-    bounds as they were. The rest go one by one. ``observer`` hears of each (``reading``) or of each
-    run (``run``, if its ``can_run`` agrees).
+    bounds as they were. The rest go one by one, but the readings without an echo in a row, which only
+    count (``GroundMap.add_no_echoes``). ``observer`` hears of each (``reading``; once of those without
+    an echo in a row) or of each run (``run``, if its ``can_run`` agrees).
     """
-    tl, xl, zl = (v if v.__class__ is list else list(v) for v in (ts, xs, zs))  # (their slices: new lists)
+    tl = ts if ts.__class__ is list else list(ts)  # (their slices: new lists)
+    xl = xs if xs.__class__ is list else list(xs)
+    zl = zs if zs.__class__ is list else list(zs)
     n = len(tl)
     i = 0
+    holes, cz = gm._holes, gm._chain_z
     while i < n:
+        x = xl[i]
+        if x != x:  # no echo: the readings without one in a row at once
+            j = i + 1
+            while j < n and xl[j] != xl[j]:
+                j += 1
+            gm.add_no_echoes(j - i)
+            if observer is not None:
+                observer.reading(tl[i], None)  # (no echo changes nothing it looks at: once for them all)
+            i = j
+            continue
+        if holes.run or len(cz) < 3:  # (``run_end``'s first test, before its call)
+            gm._add_alone(tl[i], x, zl[i], observer)
+            i += 1
+            continue
         plan = run_end(gm, i, xl, zl)
         j = plan.end
         if j > i:
-            run_x = xl[i:j]
+            whole = i == 0 and j == n  # (most stretches: the lists themselves, no copies)
+            run_x = xl if whole else xl[i:j]
             if observer is None or observer.can_run(min(run_x), plan.moves):
-                run = take_run(gm, tl[i:j], run_x, zl[i:j], plan)
+                run = take_run(gm, tl if whole else tl[i:j], run_x, zl if whole else zl[i:j], plan)
                 if observer is not None:
                     observer.run(run)
                 i = j
-                if not plan.next_alone:
+                if not plan.next_alone or xl[i] != xl[i]:
                     continue  # else reading j goes alone: run_end from it would find no run
         gm._add_alone(tl[i], xl[i], zl[i], observer)
         i += 1
@@ -162,7 +182,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     dys: list[float] = []
     diffs: list[float] = []
     probe: tuple[NoiseGauge, int] | None = None  # (the gauge after the run's first m diffs, m): re-estimated
-    at = i + gm.noise.room()  # the reading whose height difference makes the gauge re-estimate the noise
+    at = i + NOISE_EVERY - 1 - gm.noise._new  # the reading whose difference makes the gauge re-estimate (``room``)
     flagged = next_alone = False
     add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
     n = len(xs)
@@ -317,8 +337,7 @@ def take_run(gm: GroundMap, ts: list[float], xl: list[float], zl: list[float], p
     cx, cz = gm._chain_x, gm._chain_z  # (xl, zl: the run's lists, kept by the run's record and the profile)
     ends, dy, moves = plan.ends, plan.dy, plan.moves
     a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
-    gm._holes.sure_echoes(n)
-    gm._steps.dropout = gm._holes.rate()  # as ``add_echo`` leaves it
+    gm._steps.dropout = gm._holes.sure_echoes(n)  # the dropout rate after them, as ``add_echo`` leaves it
     grew = gm._scanned.add(a, b)
     cx.extend(xl)
     cz.extend(zl)

@@ -63,7 +63,9 @@ def test_a_runs_snapshots_are_one_record_until_read_and_read_as_snapshots() -> N
 def test_the_reading_that_ends_a_run_goes_alone_without_a_second_look() -> None:
     """A run that ends at a reading whose own tests would end a run started there (a reading without echo, a
     hole, a jump no step explains) hands that reading to the one-by-one path at once (``RunPlan.next_alone``):
-    ``run_end`` is not asked again there, and the map and its log are those of the readings one by one."""
+    ``run_end`` is not asked again there, nor where its first test fails (a reading without echo, the chain
+    held open or too short for eq 11: ``add_readings`` tells so first), and the map and its log are those of
+    the readings one by one."""
     rows = _flat(40)
     rows[15] = (rows[15][0], float("nan"), float("nan"))  # no echo
     rows[30] = (rows[30][0], rows[30][1] + 0.05, 0.0)  # far off the chain: a hole
@@ -80,9 +82,46 @@ def test_the_reading_that_ends_a_run_goes_alone_without_a_second_look() -> None:
     finally:
         map_batch.run_end = run_end  # type: ignore[assignment]
     ref_map, ref_log = _fed(rows, batched=False, size=40)
-    # readings 0, 1 (a chain too short for eq 11) alone, the run from 2 to the lost reading 15, which goes alone
-    # unasked; 16 asked (the chain held open: alone); the run from 17 to the hole at 30, alone unasked; then 31
-    assert starts[:6] == [0, 1, 2, 16, 17, 31] and 15 not in starts and 30 not in starts
+    # readings 0, 1 (a chain too short for eq 11) alone unasked, the run from 2 to the lost reading 15, which goes
+    # alone unasked; 16 (the chain held open) alone unasked; the run from 17 to the hole at 30, alone unasked; the
+    # chain restarted there, 31-33 alone unasked (too short for eq 11); then the run from 34
+    assert starts == [2, 17, 34]
+    assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
+    assert list(gmap.profile) == list(ref_map.profile) and gmap.landing_area_map() == ref_map.landing_area_map()
+
+
+def test_readings_without_an_echo_in_a_row_only_count_at_once() -> None:
+    """Readings without an echo in a row (a ditch) are counted at once (``GroundMap.add_no_echoes``): none goes
+    through the one-by-one path or ``run_end``, the map log hears of them once (they change nothing it looks
+    at), and the map, its counts and its log are those of the readings one by one."""
+    rows = _flat(60)
+    for k in range(20, 31):
+        rows[k] = (rows[k][0], float("nan"), float("nan"))
+    alone: list[float] = []
+    heard: list[float | None] = []
+    add_alone, reading = GroundMap._add_alone, MapLog.reading
+
+    def spied_alone(gm: GroundMap, t: float, x: float, z: float, observer: Any) -> None:
+        alone.append(x)
+        add_alone(gm, t, x, z, observer)
+
+    def spied_reading(maps: MapLog, t: float, x: float | None) -> None:
+        heard.append(x)
+        reading(maps, t, x)
+
+    GroundMap._add_alone, MapLog.reading = spied_alone, spied_reading  # type: ignore[method-assign]
+    try:
+        gmap, log = _fed(rows, batched=True, size=60)
+    finally:
+        GroundMap._add_alone, MapLog.reading = add_alone, reading  # type: ignore[method-assign]
+    ref_map, ref_log = _fed(rows, batched=False, size=60)
+    assert not [x for x in alone if x != x] and heard.count(None) == 1
+    assert (gmap.no_echoes, gmap._holes.readings, gmap._holes.run) == (11, 59, 0)
+    assert (gmap.no_echoes, gmap._holes.readings, gmap._holes.lost) == (
+        ref_map.no_echoes,
+        ref_map._holes.readings,
+        ref_map._holes.lost,
+    )
     assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
     assert list(gmap.profile) == list(ref_map.profile) and gmap.landing_area_map() == ref_map.landing_area_map()
 
