@@ -151,13 +151,15 @@ class IntervalSet:
             elif len(ys) > 8 * len(xs):
                 ys = other.window(xs[0][0], xs[-1][1])._intervals
         out: list[Interval] = []
+        nx, ny = len(xs), len(ys)
         i = j = 0
-        while i < len(xs) and j < len(ys):
-            a = max(xs[i][0], ys[j][0])
-            b = min(xs[i][1], ys[j][1])
+        while i < nx and j < ny:
+            (xa, xb), (ya, yb) = xs[i], ys[j]
+            a = ya if ya > xa else xa  # max(xa, ya), min(xb, yb): the first of equal ones, as the builtins
+            b = yb if yb < xb else xb
             if a <= b:
                 out.append((a, b))
-            if xs[i][1] < ys[j][1]:
+            if xb < yb:
                 i += 1
             else:
                 j += 1

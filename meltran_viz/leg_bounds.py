@@ -195,10 +195,21 @@ class LegBounds(LegIK):
     def _bounds_within(self, r: tuple[float, float], ratio: tuple[float, float], pitch: tuple[float, float]) -> bool:
         """Are the angles of every leg with hip-ankle distance in r [m], ndx / ndz in ratio and body pitch in
         ``pitch`` [rad] inside the limits (with the slack) by _ANGLE_MARGIN? (``surely_within``)"""
-        if not (self.reach[0] - _TOL <= r[0] and r[1] <= self.reach[1] + _TOL):
+        r_bent, r_straight = r
+        reach = self.reach
+        if not (reach[0] - _TOL <= r_bent and r_straight <= reach[1] + _TOL):
             return False
-        knee_s, alpha_s, beta_s = self._triangle(r[1])  # the straightest leg: the smallest knee, alpha and beta
-        knee_b, alpha_b, beta_b = self._triangle(r[0])  # the most bent: the largest
+        l1, l2 = self.thigh, self.shank  # (knee, alpha, beta = knee - alpha) at both ends, ``_knee_thigh``'s formulas
+        c = (r_straight * r_straight - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+        c = c if c > -1.0 else -1.0  # max(-1.0, c), then min(1.0, c): NaN goes to -1.0, then stays
+        knee_s = math.acos(c if c < 1.0 else 1.0)  # the straightest leg: the smallest knee, alpha and beta
+        alpha_s = math.atan2(l2 * math.sin(knee_s), l1 + l2 * math.cos(knee_s))
+        beta_s = knee_s - alpha_s
+        c = (r_bent * r_bent - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+        c = c if c > -1.0 else -1.0
+        knee_b = math.acos(c if c < 1.0 else 1.0)  # the most bent: the largest
+        alpha_b = math.atan2(l2 * math.sin(knee_b), l1 + l2 * math.cos(knee_b))
+        beta_b = knee_b - alpha_b
         psi_low, psi_high = math.atan(ratio[0]), math.atan(ratio[1])
         (h_lo, h_hi), (k_lo, k_hi), (a_lo, a_hi) = self._limits_alike or ((0.0, 0.0),) * 3
         m = _ANGLE_MARGIN
@@ -210,13 +221,6 @@ class LegBounds(LegIK):
             and a_lo + m <= -(psi_high + beta_b)
             and -(psi_low + beta_s) <= a_hi - m
         )
-
-    def _triangle(self, r: float) -> tuple[float, float, float]:
-        """(knee, alpha, beta) [rad] of the leg at hip-ankle distance r [m], by ``_knee_thigh``'s formulas."""
-        l1, l2 = self.thigh, self.shank
-        knee = math.acos(min(1.0, max(-1.0, (r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2))))
-        alpha = math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
-        return knee, alpha, knee - alpha
 
     @functools.cached_property
     def _bounded(self) -> bool:
