@@ -47,8 +47,8 @@ def level_points(
 
     With theta 0 the pitch terms are zeros: (S_y + y_sens) 0 is +-0 for a finite range and NaN otherwise,
     S_x 0 is +-0; subtracting a zero changes no number but the sign of a zero, and neither sum it is taken
-    from can be -0 when S_x, S_y are not zeros. So x is x_h + S_x (NaN where the range is not finite: in
-    floats, cheaper than numpy's calls on a stretch's rows) and z is y_h - y_sens - S_y."""
+    from can be -0 when S_x, S_y are not zeros. So x is x_h + S_x (NaN where the range is not finite) and z
+    is y_h - y_sens - S_y."""
     fx, fz = foothold
     if s_x == 0.0 or s_y == 0.0:  # (a zero offset: the sign of a zero could differ; the general form)
         x, z = absolute_point(foothold, detection_point(hip[:, 0] - fx, hip[:, 1] - fz, y_sens, _LEVEL, s_x, s_y))
@@ -58,13 +58,13 @@ def level_points(
     z -= s_y
     z += fz
     zs = z.tolist()
-    xs = [fx + ((h - fx) + s_x) for h in hip[:, 0].tolist()]
+    x = hip[:, 0] - fx  # x_h
+    x += s_x
+    x += fx  # (x_h + S_x) + x_f is x_f + (x_h + S_x): a sum does not depend on the order of its terms
     if not math.isfinite(sum(zs)) and not np.isfinite(y_sens).all():
-        x = np.array(xs)
         bad = ~np.isfinite(y_sens)  # (S_y + y_sens) 0 is NaN there: the whole of eqs (7), (9) on those rows
         x[bad] = fx + ((hip[bad, 0] - fx + s_x) - (s_y + y_sens[bad]) * 0.0)
-        xs = x.tolist()
-    return xs, zs
+    return x.tolist(), zs
 
 
 def step_indicator(y: Sequence[float]) -> float:
