@@ -50,8 +50,8 @@ class RunPlan(NamedTuple):
     flagged: bool  # whether eq (11) may exceed its threshold in the run (``repeats``): the samples' step flags
     bounds: tuple[float, float] | None  # [m] ``quiet_bounds`` over the run (they hold after it: ``take_run``)
     limit: float | None  # [m] ``frontier_limit`` where M's end moves (it holds after the run), else None
-    next_alone: bool  # whether reading ``end`` surely starts no run (the judge decides there, ``StepJudge.waits``;
-    # or the test that ended the run fails again from there, ``run_end``): it goes alone
+    next_alone: bool  # whether reading ``end`` goes alone: it surely starts no run (the judge decides there,
+    # ``StepJudge.waits``; or the test that ended the run fails again from there, ``run_end``), or M changes there
 
 
 def _no_run(i: int) -> RunPlan:
@@ -203,7 +203,8 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
             flagged = True
         if x > e:
             if x - r >= limit:  # M's end would reach a band (or M a new interval): one by one
-                next_alone = moves  # M's end follows the run short of the same band: the limit stays
+                next_alone = True  # it changes M: one by one (where M has nothing there, a run from it would
+                # mostly stop there at once too; alone, the reading is taken in exactly either way)
                 break
             e = x
         if j >= watch:  # the noise re-estimated here (j == at), or a proposal the judge may decide

@@ -10,12 +10,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meltran_viz import map_batch
+from meltran_viz import Terrain, WalkParams, map_batch
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.log import MapSnapshot, MapSnapshots, WalkLog
 from meltran_viz.map_log import MapLog
 from meltran_viz.map_snapshots import _RunSnapshots
 from meltran_viz.noise_gauge import NoiseGauge
+from meltran_viz.resources import preset_path
+from meltran_viz.walk import Walker
 
 S_X = 0.30  # [m] where the known start tread ends
 D = 0.04  # [m] eq (12) half width
@@ -88,6 +90,37 @@ def test_the_reading_that_ends_a_run_goes_alone_without_a_second_look() -> None:
     assert starts == [2, 17, 34]
     assert [m.astuple() for m in log.maps] == [m.astuple() for m in ref_log.maps]
     assert list(gmap.profile) == list(ref_map.profile) and gmap.landing_area_map() == ref_map.landing_area_map()
+
+
+def test_a_run_stopped_by_a_band_hands_its_next_reading_over_without_another_look() -> None:
+    """Where a run stops short of the ground where M's end would reach a band or M gets a new interval
+    (``frontier_limit``), the reading there goes alone at once (``RunPlan.next_alone``), M's end moving with
+    the run or not: over the paper's stairs no ``run_end`` is asked right where the run before it stopped
+    only to find no run there, and the walk logs what the reference engine logs (tests/test_engine.py)."""
+    looks: list[tuple[int, int, int]] = []  # (i, the plan's end, the end of the run before, or -1)
+    run_end = map_batch.run_end
+    last = [-1]
+
+    def counted(gm: GroundMap, i: int, *rest: list[float]) -> map_batch.RunPlan:
+        plan = run_end(gm, i, *rest)
+        looks.append((i, plan.end, last[0]))
+        last[0] = plan.end if plan.end > i else -1
+        return plan
+
+    add_readings = GroundMap.add_readings
+
+    def fresh(gm: GroundMap, *args: Any) -> None:
+        last[0] = -1  # (a new stretch: its indices start again)
+        add_readings(gm, *args)
+
+    map_batch.run_end, GroundMap.add_readings = counted, fresh  # type: ignore[assignment, method-assign]
+    try:
+        walker = Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=0)
+        walker.run()
+    finally:
+        map_batch.run_end, GroundMap.add_readings = run_end, add_readings  # type: ignore[assignment, method-assign]
+    assert walker.outcome == "goal" and len(looks) > 30
+    assert not [look for look in looks if look[0] == look[2] and look[1] == look[0]]
 
 
 def test_readings_without_an_echo_in_a_row_only_count_at_once() -> None:
