@@ -267,7 +267,8 @@ class GroundMap(MapReads):
         self, ts: Sequence[float], xs: Sequence[float], zs: Sequence[float], observer: ReadingObserver | None = None
     ) -> None:
         """Readings at times ts [s]: echoes at (xs, zs) [m], NaN for no echo; exactly ``add_echo`` /
-        ``add_no_echo`` one by one, plain runs of them at once (``map_batch.add_readings``)."""
+        ``add_no_echo`` one by one, plain runs of them at once (``map_batch.add_readings``: lists given may be
+        kept, do not change them after)."""
         map_batch.add_readings(self, ts, xs, zs, observer)
 
     def add_readings_one_by_one(

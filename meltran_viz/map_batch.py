@@ -90,7 +90,8 @@ def add_readings(
     where M's end would move, and the noise re-estimated on the way (``NoiseGauge.peek``) leaving those
     bounds as they were. The rest go one by one, but the readings without an echo in a row, which only
     count (``GroundMap.add_no_echoes``). ``observer`` hears of each (``reading``; once of those without
-    an echo in a row) or of each run (``run``, if its ``can_run`` agrees).
+    an echo in a row) or of each run (``run``, if its ``can_run`` agrees). Lists given may be kept (the
+    profile's columns, the log's run records): the caller must not change them after.
     """
     tl = ts if ts.__class__ is list else list(ts)  # (their slices: new lists)
     xl = xs if xs.__class__ is list else list(xs)
