@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from .quintic import Quintic, _horner
+from .quintic import Quintic
 
 Box = tuple[float, float, float, float]  # (x_lo, x_hi, z_lo, z_hi) [m]
 
@@ -149,13 +149,20 @@ def line_range(a: tuple[float, float], slope: float, x: tuple[float, float]) -> 
 
 def value_at(pieces: Sequence[Quintic], t: float) -> float | None:
     """``Profile.position_sorted`` at one of its sorted times t [s], bit for bit: the last piece starting at or
-    before t (else the first), clamped into it, by the same Horner steps. None if the starts are out of order."""
-    q = last = pieces[0]
-    for p in pieces[1:]:
-        if p.t0 < last.t0:
-            return None
-        if p.t0 <= t:
-            q = p
-        last = p
-    value: float = _horner(min(max(t, q.t0), q.t1) - q.t0, q.c)
+    before t (else the first), clamped into it, by the same Horner steps (``_horner``'s, nested: + and *
+    commute exactly). None if the starts are out of order."""
+    q = pieces[0]
+    if len(pieces) > 1:
+        last = q
+        for p in pieces[1:]:
+            if p.t0 < last.t0:
+                return None
+            if p.t0 <= t:
+                q = p
+            last = p
+    t0, t1 = q.t0, q.t1
+    m = t0 if t0 > t else t  # min(max(t, t0), t1) - t0, as Python's max and min choose
+    tau = (t1 if t1 < m else m) - t0
+    c0, c1, c2, c3, c4, c5 = q.c
+    value: float = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
     return value if -_LIMIT < value < _LIMIT else None  # NaN too

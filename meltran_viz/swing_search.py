@@ -207,11 +207,10 @@ class _Search:
             sz, z_low = heights.samples()
             if not self._clears(sx, sz, z_low):
                 return False
-        reach = self.reach
-        if reach is None:
+        if self.reach is None:
             return True
-        if box is not None and self._box_reaches(x, heights, box):
-            return True
+        if box is not None and self._box_reaches(x, heights, box, halves=sx is None):
+            return True  # (sampled already: the samples' reach costs less than the boxes over the halves)
         return self._reach_samples(self.positions(x) if sx is None else sx, heights)
 
     def _whole_box(self, x: Profile, heights: _Heights) -> Box | None:
@@ -223,10 +222,10 @@ class _Search:
             return None
         return x_hull[0], x_hull[1], z_hull[0], z_hull[1]
 
-    def _box_reaches(self, x: Profile, heights: _Heights, sole: Box) -> bool:
+    def _box_reaches(self, x: Profile, heights: _Heights, sole: Box, halves: bool) -> bool:
         """True only if every sample is within the leg's reach and joint limits, by the sole's box ``sole`` [m]
         over the whole half swing against the hip's (``_offsets``) and the joint-limit bounds on them
-        (``Reach.box_joints``); if those say nothing, by the boxes over its two halves."""
+        (``Reach.box_joints``); if those say nothing, by the boxes over its two halves (if ``halves``)."""
         reach = self.reach
         assert reach is not None
         hips = self._hip_box(self.t0, self.t1)
@@ -240,7 +239,7 @@ class _Search:
         near, far, q_lo, q_hi, dz_top = whole
         if reach.box_joints(hips, (near, far), (q_lo, q_hi), -dz_top):  # type: ignore[arg-type]
             return True
-        return self._halves_reach(x, heights, reach.box_joints)
+        return halves and self._halves_reach(x, heights, reach.box_joints)
 
     def _halves_reach(self, x: Profile, heights: _Heights, box_joints: Callable) -> bool:
         """``_box_reaches`` by the sole's and the hip's boxes over the two halves of the half swing, the joint
