@@ -7,7 +7,7 @@ rounds alike in numpy and in Python floats). Times in [s], positions in [m].
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -21,13 +21,17 @@ def minimum_jerk(s: float) -> float:
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Quintic:
-    """p(t) = sum c_k (t - t0)^k on [t0, t1], fixed by position, speed and acceleration at both ends."""
+    """p(t) = sum c_k (t - t0)^k on [t0, t1], fixed by position, speed and acceleration at both ends.
+
+    Slots, no ``__dict__``: each kept swing path (the log keeps them all) is fewer objects for the garbage
+    collector; ``size`` is ``swing_bounds.piece_size``'s cache (-1: not computed yet; not compared)."""
 
     t0: float  # [s]
     t1: float  # [s]
     c: tuple[float, float, float, float, float, float]
+    size: float = field(default=-1.0, init=False, repr=False, compare=False)  # [m] swing_bounds' cache
 
     @staticmethod
     def between(t0: float, t1: float, a: State, b: State) -> Quintic:

@@ -69,14 +69,14 @@ def poly_hull(c: tuple[float, ...], u: float, v: float, size: float) -> tuple[fl
 def piece_size(q: Quintic) -> float:
     """sum |c_k| T^k of a piece for T its duration (plus a rounding slack): its clamped tau never exceeds T.
     NaN or inf if a coefficient or the duration is not finite (computed once per piece)."""
-    size = q.__dict__.get("_size")
-    if size is None:
+    size = q.size
+    if size < 0.0:  # not computed yet (a NaN size is kept too: NaN < 0 is False)
         big = (q.t1 - q.t0) * (1.0 + 1e-15) + 1e-300
         c0, c1, c2, c3, c4, c5 = q.c
         size = abs(c0) + big * (abs(c1) + big * (abs(c2) + big * (abs(c3) + big * (abs(c4) + big * abs(c5)))))
         if not q.t1 >= q.t0:  # a piece that ends before it starts: clamping into it is another thing
             size = math.nan
-        q.__dict__["_size"] = size
+        object.__setattr__(q, "size", size)  # the frozen piece's cache
     return size
 
 
