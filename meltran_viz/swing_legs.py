@@ -23,6 +23,8 @@ from .swing_bounds import Box, line_range, lipm_range
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
 _REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
+_GROW = 0.01  # [m] how far SureStance grows a box of offsets that passes before it keeps it
+_SURE = 8  # [-] the boxes SureStance keeps
 
 
 class SwingLegs:
@@ -121,25 +123,16 @@ class SwingLegs:
 
         pitch, shift, tilt = _reach_cases(self.params.pitch_error)
         swing_row = 0 if sp.foot == "right" else 1  # row 0: the left leg
-        model = self.model
-        stance: list = [None, None]  # the last hips, and the support leg's bounds along them (LegIK.box_bounds)
+        within, stance_ok, foot = self.model.bounds_within, self._sure_stance(tilt), (sp.x, sp.z_true)
 
+        # each leg by its own bounds (at least as conclusive as one bound on the union of their ranges): the
+        # swing leg's first (it fails more often), the support leg's from the boxes it passed before (SureStance)
         def bounds(hips: np.ndarray, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
-            if stance[0] is not hips:  # the support leg's bounds depend on the hips alone: once per search
-                stance[:] = hips, model.box_bounds(_extremes(hips[:, 0]), _extremes(hips[:, 1]), (sp.x, sp.z_true))
-            if stance[1] is None:
-                return False
-            (r_lo, r_hi), (q_lo, q_hi), z = stance[1]  # both legs at once: the union of their ranges
-            both = (min(r[0], r_lo), max(r[1], r_hi)), (min(ratio[0], q_lo), max(ratio[1], q_hi)), min(z_low, z)
-            return model.bounds_within(*both, _REACH_SLACK, tilt)
+            box = (*_extremes(hips[:, 0]), *_extremes(hips[:, 1]))
+            return within(r, ratio, z_low, _REACH_SLACK, tilt) and stance_ok(box, foot)  # type: ignore[arg-type]
 
         def box_joints(hips: Box, r: tuple[float, float], ratio: tuple[float, float], z_low: float) -> bool:
-            box = model.box_bounds((hips[0], hips[1]), (hips[2], hips[3]), (sp.x, sp.z_true))  # the support leg
-            if box is None:
-                return False
-            (r_lo, r_hi), (q_lo, q_hi), z = box
-            both = (min(r[0], r_lo), max(r[1], r_hi)), (min(ratio[0], q_lo), max(ratio[1], q_hi)), min(z_low, z)
-            return model.bounds_within(*both, _REACH_SLACK, tilt)
+            return within(r, ratio, z_low, _REACH_SLACK, tilt) and stance_ok(hips, foot)
 
         def joints(hips: np.ndarray, soles: np.ndarray) -> bool:  # the legs' angles within the URDF's limits
             sx, sz = np.empty((2, len(soles))), np.empty((2, len(soles)))
@@ -158,6 +151,54 @@ class SwingLegs:
             hip_box,
             box_joints,
         )
+
+    def _sure_stance(self, tilt: tuple[float, float]) -> SureStance:
+        """The support leg's ``SureStance`` for body pitch within ``tilt`` = (min, max) [rad], one per walker
+        (kept across its searches: the support leg's hip offsets are much the same step after step)."""
+        kept = self.__dict__.setdefault("_sure_stance_of", {})
+        sure = kept.get(tilt)
+        if sure is None:
+            sure = kept[tilt] = SureStance(self.model, tilt)
+        return sure
+
+
+class SureStance:
+    """``MeltranModel.box_bounds`` and ``bounds_within`` (hip shifted by +-_REACH_SLACK, body pitch within
+    ``tilt``) for a leg standing on ``foot`` under hips anywhere in a box, answered first from the boxes of hip
+    minus foot offsets they said True for before: offsets inside one of those are offsets its bound covers, so
+    True as well. A box that passes is kept grown by ``_GROW`` [m] if the bounds say True for the grown one
+    (the next steps' boxes are likely inside it), else as it is; at most ``_SURE`` boxes, newest first."""
+
+    def __init__(self, model: MeltranModel, tilt: tuple[float, float]) -> None:
+        self.model, self.tilt = model, tilt
+        self.sure: list[Box] = []
+
+    def __call__(self, hips: Box, foot: Point) -> bool:
+        """Is the standing leg within its joint limits for every hip in ``hips`` = (x_lo, x_hi, z_lo, z_hi)?"""
+        base = foot[1] + self.model.ankle_height  # the offsets as box_bounds computes them (hip - ankle)
+        x_lo, x_hi, z_lo, z_hi = hips[0] - foot[0], hips[1] - foot[0], hips[2] - base, hips[3] - base
+        sure = self.sure
+        for k, s in enumerate(sure):
+            if s[0] <= x_lo and x_hi <= s[1] and s[2] <= z_lo and z_hi <= s[3]:
+                if k:
+                    sure.insert(0, sure.pop(k))
+                return True
+        g = _GROW
+        if self._within((x_lo - g, x_hi + g, z_lo - g, z_hi + g)):
+            sure.insert(0, (x_lo - g, x_hi + g, z_lo - g, z_hi + g))
+        elif self._within((x_lo, x_hi, z_lo, z_hi)):
+            sure.insert(0, (x_lo, x_hi, z_lo, z_hi))
+        else:
+            return False
+        del sure[_SURE:]
+        return True
+
+    def _within(self, offsets: Box) -> bool:
+        """The bounds for hip - ankle offsets in the box (box_bounds over a foot whose ankle is at 0: exactly
+        these offsets, as -a + a is 0)."""
+        model = self.model
+        box = model.box_bounds((offsets[0], offsets[1]), (offsets[2], offsets[3]), (0.0, -model.ankle_height))
+        return box is not None and model.bounds_within(*box, _REACH_SLACK, self.tilt)
 
 
 def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:

@@ -477,3 +477,62 @@ def test_box_within_never_says_true_where_the_exact_check_says_false(
     if model.box_within(*box, sole, 0.004, (-tilt, tilt)):
         assert model.within_limits(hx + shift, hz, pitch, sx, sz)
     assert model.box_within((-0.03, 0.03), (0.24, 0.25), (0.0, 0.0), 0.004, (-tilt, tilt))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    width=st.sampled_from([0.001, 0.02, 0.1]),
+    height=st.floats(0.13, 0.33),
+    tilt=st.sampled_from([0.0, 0.05]),
+)
+def test_sure_stance_never_says_true_where_the_exact_check_says_false(
+    seed: int, width: float, height: float, tilt: float
+) -> None:
+    """SureStance (the support leg's bounds, answered from the boxes of offsets they passed before) is a
+    sufficient condition: after a run of boxes around (kept grown ones among them), wherever it says True, the
+    exact check on hips spread over the box (its corners included), shifted by +-4 mm and pitched by +-tilt,
+    says True; and it says what box_bounds and bounds_within say on the box itself or True."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    sure = swing_legs.SureStance(model, (-tilt, tilt))
+    pitch = np.repeat(np.array(sorted({-tilt, tilt})), 2)[:, None, None]
+    shift = np.tile(np.array([-0.004, 0.004]), len(pitch) // 2)[:, None, None]
+    for _ in range(12):
+        x0, z0 = rng.uniform(-0.25, 0.25), height + rng.uniform(-0.05, 0.05)
+        foot = (rng.uniform(-0.1, 0.1), rng.uniform(-0.02, 0.02))
+        hips = (x0, x0 + width, z0, z0 + 0.02)
+        hx = np.concatenate([[x0, x0 + width, x0, x0 + width], rng.uniform(x0, x0 + width, 60)])
+        hz = np.concatenate([[z0, z0, z0 + 0.02, z0 + 0.02], rng.uniform(z0, z0 + 0.02, 60)])
+        other = np.stack([hx, hz - 0.2])  # the other leg bent, well within its limits
+        sx = np.stack([np.full_like(hx, foot[0]), other[0]])
+        sz = np.stack([np.full_like(hx, foot[1]), other[1] - 0.03])
+        said = sure(hips, foot)
+        box = model.box_bounds((hips[0], hips[1]), (hips[2], hips[3]), foot)
+        direct = box is not None and model.bounds_within(*box, 0.004, (-tilt, tilt))
+        assert said or not direct  # the kept boxes add what they cover, never take away
+        if said:
+            assert model.within_limits(hx + shift, hz, pitch, sx, sz)
+
+
+def test_sure_stance_answers_from_the_boxes_it_kept() -> None:
+    """SureStance computes the bounds once for a box of hips it has not seen and answers a box inside the
+    (grown) kept one without computing them again; a box whose bounds fail is not kept."""
+    model = default_model()
+    sure = swing_legs.SureStance(model, (0.0, 0.0))
+    calls = [0]
+    within = model.bounds_within
+
+    def counted(*args):  # type: ignore[no-untyped-def]
+        calls[0] += 1
+        return within(*args)
+
+    model.bounds_within = counted  # type: ignore[method-assign]
+    try:
+        assert sure((-0.03, 0.03, 0.24, 0.25), (0.0, 0.0))
+        first = calls[0]
+        assert sure((-0.032, 0.031, 0.242, 0.251), (0.001, 0.0)) and calls[0] == first  # inside the grown box
+        assert not sure((0.5, 0.6, 0.24, 0.25), (0.0, 0.0))  # far out of reach
+        assert len(sure.sure) == 1
+    finally:
+        del model.bounds_within
