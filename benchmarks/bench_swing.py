@@ -14,6 +14,9 @@ Run from the checkout, by hand: ``python benchmarks/bench_swing.py [--repeats N]
 Prints CPU (``time.process_time``) and wall time, median and range over the repeats, and the ratios; exits 1 if
 a replayed search chooses another path than the reference.
 
+``--paths`` prints only the replayed searches' CPU by kind (lift or land, the bounds deciding every candidate
+or some candidate sampled): where the search's time goes, per search.
+
 ``--twice PART`` (``none``, ``search``: the half-swing searches with their glue, ``ik``: the recorder's IK and
 swing soles) walks the 20 m course once with that part done twice (the same results) and prints nothing: under
 an instruction counter, the difference to ``--twice none`` is what the part costs, whatever the machine's load:
@@ -166,6 +169,39 @@ def decided(terrain: object) -> None:
     print(f"  candidates decided by bounds alone: {counts['bounds']} of {total}")
 
 
+def by_kind(repeats: int) -> None:
+    """Print what the walk's half-swing searches cost replayed (CPU, the best of ``repeats`` per search), by
+    kind and by whether the bounds decided all their candidates or some were sampled."""
+    from meltran_viz import swing_search
+
+    calls, sampled = record(), [False]
+    times = swing_search._Search.times
+
+    def counted_times(self: swing_search._Search) -> tuple:
+        sampled[0] = True
+        return times(self)
+
+    fns = {"lift": swing.lift_path, "land": swing.land_path}
+    best: list[float] = [float("inf")] * len(calls)
+    kinds: list[str] = [""] * len(calls)
+    swing_search._Search.times = counted_times  # type: ignore[method-assign]
+    try:
+        for _ in range(repeats):
+            for i, (name, a, k) in enumerate(calls):
+                sampled[0] = False
+                cpu = time.process_time()
+                fns[name](*a, **k)
+                best[i] = min(best[i], time.process_time() - cpu)
+                kinds[i] = f"{name}, {'sampled' if sampled[0] else 'bounds only'}"
+    finally:
+        swing_search._Search.times = times  # type: ignore[method-assign]
+    print(f"{len(calls)} searches replayed, CPU (best of {repeats} per search):")
+    for kind in sorted(set(kinds)):
+        v = [b for b, k in zip(best, kinds, strict=True) if k == kind]
+        print(f"  {kind:20}: {len(v):4} searches, median {statistics.median(v) * 1e6:6.1f} us, {sum(v) * 1e3:5.2f} ms")
+    print(f"  {'all':20}: {len(best):4} searches, {sum(best) * 1e3:.2f} ms")
+
+
 def twice(part: str) -> None:
     """Walk the 20 m course (after a short one, so that both runs load the same) with ``part`` done twice."""
     import meltran_viz.decisions as decisions
@@ -196,7 +232,11 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--in-walk", action="store_true", help="only the CPU of the swing and IK inside the walk")
     parser.add_argument("--twice", choices=("none", "search", "ik"), help="one walk with PART done twice")
+    parser.add_argument("--paths", action="store_true", help="only the replayed searches' CPU by kind")
     args = parser.parse_args()
+    if args.paths:
+        by_kind(args.repeats)
+        return 0
     if args.twice:
         twice(args.twice)
         return 0

@@ -2,7 +2,8 @@
 planned hip motion, handed to ``swing.py``'s two half paths (lift-off at the exchange, landing at mid-stance).
 
 ``SwingLegs`` is a part of ``walk.Walker`` (a mixin): it reads the walker's support phase, the sensed
-profile and the parameters, and changes nothing but its own cache of the sensed points.
+profile and the parameters, and changes nothing but its own caches: the sensed points, and the boxes of
+support-leg hip offsets its joint-limit bounds passed (``SureStance``: what a later step asks is mostly inside).
 """
 
 from __future__ import annotations
