@@ -168,7 +168,8 @@ class SureStance:
     ``tilt``) for a leg standing on ``foot`` under hips anywhere in a box, answered first from the boxes of hip
     minus foot offsets they said True for before: offsets inside one of those are offsets its bound covers, so
     True as well. A box that passes is kept grown by ``_GROW`` [m] if the bounds say True for the grown one
-    (the next steps' boxes are likely inside it), else as it is; at most ``_SURE`` boxes, newest first."""
+    (the next steps' boxes are likely inside it), else as it is; at most ``_SURE`` boxes, newest first. (A box
+    lost or kept twice by a copy of the walker taken meanwhile costs only time: each box stays true.)"""
 
     def __init__(self, model: MeltranModel, tilt: tuple[float, float]) -> None:
         self.model, self.tilt = model, tilt
