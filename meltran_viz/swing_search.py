@@ -147,6 +147,9 @@ class _Search:
     ``Reach.joints`` only if the bounds cannot say.
     """
 
+    __slots__ = ("ground", "t0", "t1", "above", "margin", "foothold", "reach", "xs", "d", "run", "_times", "_need",
+                 "_hip", "_boxes", "_usable")  # fmt: skip
+
     def __init__(
         self, ground: Ground, t0: float, t1: float, above: float, margin: float, foothold: float, reach: Reach | None
     ) -> None:
@@ -406,6 +409,8 @@ class _Heights:
     """A candidate sole height profile of one search: its samples (the heights, the lowest), sole height +
     ankle - hip height at them for the reach, and its hulls over parts of the half swing, each computed
     when first asked for."""
+
+    __slots__ = ("search", "z", "_samples", "_dz", "_hulls")
 
     def __init__(self, search: _Search, z: Profile) -> None:
         self.search, self.z = search, z
