@@ -181,3 +181,13 @@ def test_a_nan_height_leaves_the_search_to_the_samples() -> None:
     flat = swing.Ground(x, np.zeros_like(x), 0.04)
     assert swing._Search(flat, 0.0, 0.4, 0.002, 0.02, 0.0, None)._bounded()
     assert not swing._Search(swing.Ground(x, np.zeros_like(x), math.nan), 0.0, 0.4, 0.002, 0.02, 0.0, None)._bounded()
+
+
+def test_a_piece_keeps_its_size_without_a_dict() -> None:
+    """A quintic piece has no ``__dict__`` (a kept swing path is fewer objects for the garbage collector):
+    piece_size keeps its figure in the piece's ``size`` field (-1 until computed), which equality ignores."""
+    q = Quintic.between(0.0, 0.5, (0.0, 0.0, 0.0), (0.2, 0.4, 0.0))
+    assert not hasattr(q, "__dict__") and q.size == -1.0
+    size = bounds.piece_size(q)
+    assert q.size == size > 0.0 and bounds.piece_size(q) == size
+    assert q == Quintic(q.t0, q.t1, q.c)  # the cache is no part of the piece's value
