@@ -179,6 +179,8 @@ class SureStance:
         """Is the standing leg within its joint limits for every hip in ``hips`` = (x_lo, x_hi, z_lo, z_hi)?"""
         base = foot[1] + self.model.ankle_height  # the offsets as box_bounds computes them (hip - ankle)
         x_lo, x_hi, z_lo, z_hi = hips[0] - foot[0], hips[1] - foot[0], hips[2] - base, hips[3] - base
+        if not (x_lo <= x_hi and z_lo <= z_hi):  # out of order (or NaN): box_bounds says None, so do the bounds
+            return False
         sure = self.sure
         for k, s in enumerate(sure):
             if s[0] <= x_lo and x_hi <= s[1] and s[2] <= z_lo and z_hi <= s[3]:

@@ -517,7 +517,8 @@ def test_sure_stance_never_says_true_where_the_exact_check_says_false(
 
 def test_sure_stance_answers_from_the_boxes_it_kept() -> None:
     """SureStance computes the bounds once for a box of hips it has not seen and answers a box inside the
-    (grown) kept one without computing them again; a box whose bounds fail is not kept."""
+    (grown) kept one without computing them again; a box whose bounds fail, one out of order and one over a
+    NaN foot say False and are not kept."""
     model = default_model()
     sure = swing_legs.SureStance(model, (0.0, 0.0))
     calls = [0]
@@ -533,6 +534,8 @@ def test_sure_stance_answers_from_the_boxes_it_kept() -> None:
         first = calls[0]
         assert sure((-0.032, 0.031, 0.242, 0.251), (0.001, 0.0)) and calls[0] == first  # inside the grown box
         assert not sure((0.5, 0.6, 0.24, 0.25), (0.0, 0.0))  # far out of reach
+        assert not sure((0.03, -0.03, 0.24, 0.25), (0.0, 0.0))  # out of order, as box_bounds says: no box
+        assert not sure((-0.03, 0.03, 0.24, 0.25), (0.0, float("nan")))
         assert len(sure.sure) == 1
     finally:
         del model.bounds_within
