@@ -91,6 +91,7 @@ class SwingLegs:
 
         line_in = sp.line_in
         x_bar, t_bar, t_c, sinh_scale = orbit.x_bar, orbit.t_bar, orbit.t_c, orbit.t_c * orbit.v_bar
+        k_in, k_out = line_in.slope, 0.0 if line_out is None else line_out.slope  # [-] (properties: once)
 
         def hip(t: np.ndarray) -> np.ndarray:  # hip_height, vectorised (each search asks once, at its samples)
             tau = np.subtract(np.minimum(t, hold) if hold < math.inf else t, t_bar)  # min(t, inf) is t
@@ -116,9 +117,9 @@ class SwingLegs:
             x = lipm_range(sp.x, x_bar, sinh_scale, ((a - t_bar) / t_c, (b - t_bar) / t_c))
             if x is None:
                 return None
-            z = line_range(line_in.a, line_in.slope, x)
+            z = line_range(line_in.a, k_in, x)
             if z is not None and line_out is not None and b > t_mid:  # blended: between the two lines
-                out = line_range(line_out.a, line_out.slope, x)
+                out = line_range(line_out.a, k_out, x)
                 z = None if out is None else (min(z[0], out[0]), max(z[1], out[1]))
             return None if z is None else (x[0], x[1], z[0], z[1])
 
