@@ -147,6 +147,9 @@ class _Search:
     ``Reach.joints`` only if the bounds cannot say.
     """
 
+    __slots__ = ("ground", "t0", "t1", "above", "margin", "foothold", "reach", "xs", "d", "run", "_times", "_need",
+                 "_hip", "_boxes", "_usable")  # fmt: skip
+
     def __init__(
         self, ground: Ground, t0: float, t1: float, above: float, margin: float, foothold: float, reach: Reach | None
     ) -> None:
@@ -207,11 +210,10 @@ class _Search:
             sz, z_low = heights.samples()
             if not self._clears(sx, sz, z_low):
                 return False
-        reach = self.reach
-        if reach is None:
+        if self.reach is None:
             return True
-        if box is not None and self._box_reaches(x, heights, box):
-            return True
+        if box is not None and self._box_reaches(x, heights, box, halves=sx is None):
+            return True  # (sampled already: the samples' reach costs less than the boxes over the halves)
         return self._reach_samples(self.positions(x) if sx is None else sx, heights)
 
     def _whole_box(self, x: Profile, heights: _Heights) -> Box | None:
@@ -223,10 +225,10 @@ class _Search:
             return None
         return x_hull[0], x_hull[1], z_hull[0], z_hull[1]
 
-    def _box_reaches(self, x: Profile, heights: _Heights, sole: Box) -> bool:
+    def _box_reaches(self, x: Profile, heights: _Heights, sole: Box, halves: bool) -> bool:
         """True only if every sample is within the leg's reach and joint limits, by the sole's box ``sole`` [m]
         over the whole half swing against the hip's (``_offsets``) and the joint-limit bounds on them
-        (``Reach.box_joints``); if those say nothing, by the boxes over its two halves."""
+        (``Reach.box_joints``); if those say nothing, by the boxes over its two halves (if ``halves``)."""
         reach = self.reach
         assert reach is not None
         hips = self._hip_box(self.t0, self.t1)
@@ -240,7 +242,7 @@ class _Search:
         near, far, q_lo, q_hi, dz_top = whole
         if reach.box_joints(hips, (near, far), (q_lo, q_hi), -dz_top):  # type: ignore[arg-type]
             return True
-        return self._halves_reach(x, heights, reach.box_joints)
+        return halves and self._halves_reach(x, heights, reach.box_joints)
 
     def _halves_reach(self, x: Profile, heights: _Heights, box_joints: Callable) -> bool:
         """``_box_reaches`` by the sole's and the hip's boxes over the two halves of the half swing, the joint
@@ -407,6 +409,8 @@ class _Heights:
     """A candidate sole height profile of one search: its samples (the heights, the lowest), sole height +
     ankle - hip height at them for the reach, and its hulls over parts of the half swing, each computed
     when first asked for."""
+
+    __slots__ = ("search", "z", "_samples", "_dz", "_hulls")
 
     def __init__(self, search: _Search, z: Profile) -> None:
         self.search, self.z = search, z
