@@ -37,6 +37,52 @@ def merge_sorted(intervals: list[Interval]) -> tuple[Interval, ...]:
     return tuple(out)
 
 
+def intersect(xs: Sequence[Interval], ys: Sequence[Interval]) -> tuple[Interval, ...]:
+    """``IntervalSet.intersection`` on plain sorted disjoint intervals (touching ends give a single point)."""
+    out: list[Interval] = []
+    i = j = 0
+    nx, ny = len(xs), len(ys)
+    while i < nx and j < ny:
+        x, y = xs[i], ys[j]
+        a = max(x[0], y[0])
+        b = min(x[1], y[1])
+        if a <= b:
+            out.append((a, b))
+        if x[1] < y[1]:
+            i += 1
+        else:
+            j += 1
+    return tuple(out)
+
+
+def clip(xs: Sequence[Interval], lo: float, hi: float) -> tuple[Interval, ...]:
+    """``intersect(xs, ((lo, hi),))`` [m], the same numbers (empty when lo > hi), without the pairing loop."""
+    out: list[Interval] = []
+    for a, b in xs:
+        a = max(a, lo)
+        b = min(b, hi)
+        if a <= b:
+            out.append((a, b))
+    return tuple(out)
+
+
+def closest_point(xs: Sequence[Interval], target: float) -> float | None:
+    """``IntervalSet.closest`` on plain sorted disjoint intervals: the point closest to ``target`` [m] (the lower
+    one on a tie); None if there are none."""
+    if not xs:
+        return None
+    i = bisect_right(xs, (target, math.inf)) - 1  # the last interval starting at or before target
+    if i >= 0 and target <= xs[i][1]:
+        return target
+    below = xs[i][1] if i >= 0 else None
+    above = xs[i + 1][0] if i + 1 < len(xs) else None
+    if below is None:
+        return above
+    if above is None or target - below <= above - target:
+        return below
+    return above
+
+
 def subtract(pieces: Sequence[Interval], cuts: Sequence[Interval]) -> list[Interval]:
     """``IntervalSet.difference`` on plain sorted disjoint intervals: ``pieces`` minus the interiors of ``cuts``."""
     out: list[Interval] = []
@@ -150,18 +196,7 @@ class IntervalSet:
                 xs = self.window(ys[0][0], ys[-1][1])._intervals
             elif len(ys) > 8 * len(xs):
                 ys = other.window(xs[0][0], xs[-1][1])._intervals
-        out: list[Interval] = []
-        i = j = 0
-        while i < len(xs) and j < len(ys):
-            a = max(xs[i][0], ys[j][0])
-            b = min(xs[i][1], ys[j][1])
-            if a <= b:
-                out.append((a, b))
-            if xs[i][1] < ys[j][1]:
-                i += 1
-            else:
-                j += 1
-        return IntervalSet._normalised(tuple(out))
+        return IntervalSet._normalised(intersect(xs, ys))
 
     def difference(self, other: IntervalSet) -> IntervalSet:
         """This set minus the *interiors* of ``other``'s intervals; the result stays closed.
@@ -202,18 +237,7 @@ class IntervalSet:
 
     def closest(self, target: float) -> float | None:
         """The point of the set closest to ``target`` (the lower one on a tie); None if empty."""
-        if not self._intervals:
-            return None
-        i = self._last_from(target)
-        if i >= 0 and target <= self._intervals[i][1]:
-            return target
-        below = self._intervals[i][1] if i >= 0 else None
-        above = self._intervals[i + 1][0] if i + 1 < len(self._intervals) else None
-        if below is None:
-            return above
-        if above is None or target - below <= above - target:
-            return below
-        return above
+        return closest_point(self._intervals, target)
 
     def contains(self, x: float) -> bool:
         """True if x lies in one of the intervals (ends included)."""

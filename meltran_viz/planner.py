@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .intervals import IntervalSet
+from .intervals import IntervalSet, clip, closest_point, intersect, merge_sorted
 from .params import WalkParams
 from .planning import Plan, View
 from .records import maker
@@ -37,22 +37,29 @@ def select_footholds(p: float, m: IntervalSet, limits: WalkParams) -> Selection:
     """Steps (1)-(5), and (2)'-(5)' when no foothold two steps ahead exists (§6.3).
 
     Returns ``p1 = None`` when neither a two-step plan nor a stepping gait is
-    possible from ``p`` on ``m``.
+    possible from ``p`` on ``m``. The sets are M's plain interval tuples: each
+    product with one step's window is a ``clip``, with a reachable area an
+    ``intersect`` (the numbers ``IntervalSet``'s ``&``, ``reachable`` and
+    ``closest`` give, tests/test_planner.py).
     """
     lo, hi, s_d = limits.s_min - _EPS, limits.s_max + _EPS, limits.s_d
-    s1 = m & IntervalSet.of(p + limits.s_min - _EPS_FIRST, p + limits.s_max + _EPS_FIRST)  # (1)
-    s2 = m & s1.reachable(lo, hi)  # (2)
+    xs = m.intervals
+    s1 = clip(xs, p + limits.s_min - _EPS_FIRST, p + limits.s_max + _EPS_FIRST)  # (1)
+    s2 = intersect(xs, merge_sorted([(a + lo, b + hi) for a, b in s1]))  # (2): M & S1's reachable area
     if s2:
-        p2 = s2.closest(p + 2 * s_d)  # (3)
+        p2 = closest_point(s2, p + 2 * s_d)  # (3)
         assert p2 is not None
-        s1_back = s1 & IntervalSet.of(p2 - hi - _EPS, p2 - lo + _EPS)  # (4)
-        return _new_selection(s1_back.closest(p + s_d), p2, s1, s2, stepping=False)  # (5)
-    s3 = m & s1.reachable(lo, hi, backward=True)  # (2)'
-    p2 = s3.closest(p + limits.s_step)  # (3)'
+        s1_back = clip(s1, p2 - hi - _EPS, p2 - lo + _EPS)  # (4)
+        return _new_selection(closest_point(s1_back, p + s_d), p2, _wrap(s1), _wrap(s2), False)  # (5)
+    s3 = intersect(xs, merge_sorted([(a + -hi, b + -lo) for a, b in s1]))  # (2)': the area reachable backward
+    p2 = closest_point(s3, p + limits.s_step)  # (3)'
     if p2 is None:
-        return _new_selection(None, None, s1, s3, stepping=True)
-    s1_fwd = s1 & IntervalSet.of(p2 + lo - _EPS, p2 + hi + _EPS)  # (4)'
-    return _new_selection(s1_fwd.closest(p + s_d), p2, s1, s3, stepping=True)  # (5)'
+        return _new_selection(None, None, _wrap(s1), _wrap(s3), True)
+    s1_fwd = clip(s1, p2 + lo - _EPS, p2 + hi + _EPS)  # (4)'
+    return _new_selection(closest_point(s1_fwd, p + s_d), p2, _wrap(s1), _wrap(s3), True)  # (5)'
+
+
+_wrap = IntervalSet._normalised  # sorted disjoint intervals as an IntervalSet (no checks)
 
 
 @dataclass(frozen=True)

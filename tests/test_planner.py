@@ -83,3 +83,42 @@ def test_selection_respects_limits_and_map(m: IntervalSet, p: float) -> None:
     brute = any(_grid(m, a + P.s_min, a + P.s_max, 60) for a in _grid(m, p + P.s_min, p + P.s_max, 60))
     if brute:
         assert sel.p1 is not None and not sel.stepping
+
+
+def _select_on_sets(p: float, m: IntervalSet, limits: WalkParams) -> tuple[object, ...]:
+    """Steps (1)-(5) and (2)'-(5)' written with IntervalSet's operations (the planner's form before it worked on
+    the plain interval tuples): the reference the tuple form must equal bit for bit."""
+    eps, eps_first = 1e-9, 1e-8
+    lo, hi = limits.s_min - eps, limits.s_max + eps
+    s1 = m & IntervalSet.of(p + limits.s_min - eps_first, p + limits.s_max + eps_first)
+    s2 = m & s1.reachable(lo, hi)
+    if s2:
+        p2 = s2.closest(p + 2 * limits.s_d)
+        assert p2 is not None
+        back = s1 & IntervalSet.of(p2 - hi - eps, p2 - lo + eps)
+        return back.closest(p + limits.s_d), p2, s1, s2, False
+    s3 = m & s1.reachable(lo, hi, backward=True)
+    p2 = s3.closest(p + limits.s_step)
+    if p2 is None:
+        return None, None, s1, s3, True
+    fwd = s1 & IntervalSet.of(p2 + lo - eps, p2 + hi + eps)
+    return fwd.closest(p + limits.s_d), p2, s1, s3, True
+
+
+STEPS = [P, P.replace(s_step=0.05), P.replace(s_min=0.11, s_d=0.125), P.replace(s_max=0.18, s_d=0.14)]
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    m=landing_maps(),
+    p=st.floats(-0.2, 1.2),
+    steps=st.sampled_from(STEPS),
+)
+def test_selection_on_interval_tuples_is_the_interval_set_selection(
+    m: IntervalSet, p: float, steps: WalkParams
+) -> None:
+    """The planner's selection on M's plain interval tuples (clip, intersect, closest_point) gives the
+    footholds and the sets S1, S2/S3 that IntervalSet's &, reachable and closest give, exactly."""
+    sel = select_footholds(p, m, steps)
+    assert (sel.p1, sel.p2, sel.s1, sel.s2, sel.stepping) == _select_on_sets(p, m, steps)
+    assert all(type(x) is IntervalSet for x in (sel.s1, sel.s2))
