@@ -6,11 +6,18 @@ of the event loop's cost). ``maker(cls)`` returns a function that builds the sam
 arguments, one for every field (a missing or misspelt one is the usual ``TypeError``), storing them straight
 into the record's ``__dict__``; a class with a ``__post_init__`` (which checks or derives something) is
 refused. The record is the one ``cls(**fields)`` makes: equal, hashed, copied and frozen alike.
+
+``CollectorPaused`` holds Python's cyclic garbage collector off while a walk runs: the records, traces and
+map snapshots a walk keeps made it scan the young objects about forty times a 20 m walk (4-5 % of the walk's
+CPU, and the caches it empties cost as much again), though a walk makes no reference cycles for it to free
+(tests/test_walk_records.py); reference counting frees everything else as before.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import gc
+import threading
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -37,3 +44,29 @@ def maker(cls: type[T], positional: bool = False) -> Callable[..., T]:
         exec(source, scope)  # noqa: S102 - as dataclasses builds __init__: code from the class's own field names
         made = _MAKERS[cls, positional] = scope[f"make_{cls.__name__}"]
     return made
+
+
+class CollectorPaused:
+    """``with CollectorPaused():`` the cyclic garbage collector is off inside (``gc.disable``), and on again
+    after the last of the walks running at once (threads: browser sessions) leaves, if it was on before the
+    first came in. Nothing else changes: objects are freed by reference counting as they were, and cycles
+    someone else makes (a planner's) are collected after the walk."""
+
+    _lock = threading.Lock()
+    _inside = 0  # [-] walks inside now
+    _was_on = False  # whether the collector was on when the first of them came in
+
+    def __enter__(self) -> None:
+        cls = CollectorPaused
+        with cls._lock:
+            if cls._inside == 0:
+                cls._was_on = gc.isenabled()
+                gc.disable()
+            cls._inside += 1
+
+    def __exit__(self, *exc: object) -> None:
+        cls = CollectorPaused
+        with cls._lock:
+            cls._inside -= 1
+            if cls._inside == 0 and cls._was_on:
+                gc.enable()

@@ -48,6 +48,7 @@ from .params import WalkParams
 from .planning import load_planner
 from .plant import PitchDeflection, first_tick, make_plant
 from .recorder import Recorder, RowPhase, Rows
+from .records import CollectorPaused
 from .result import WalkResult
 from .robot import MeltranModel
 from .sampling import Sampling
@@ -197,13 +198,16 @@ class Walker(Decisions, Exchanges, Sampling):
         dt = self.params.dt_control
         k_stop = first_tick(stop, dt, self._k) if math.isfinite(stop) else None
         exchanges = len(self.log.exchanges)
-        while not self.done:
-            k_end = self._next_event(k_stop)
-            if self._stretch(k_end):
-                self._events()
-            if (k_stop is not None and self._k >= k_stop) or (stop_on_exchange and len(self.log.exchanges) > exchanges):
-                break
-        self._flush()
+        with CollectorPaused():  # the walk makes no reference cycles: the collector would only cost (records.py)
+            while not self.done:
+                k_end = self._next_event(k_stop)
+                if self._stretch(k_end):
+                    self._events()
+                if (k_stop is not None and self._k >= k_stop) or (
+                    stop_on_exchange and len(self.log.exchanges) > exchanges
+                ):
+                    break
+            self._flush()
 
     def _next_event(self, k_stop: int | None) -> int:
         """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""
