@@ -88,22 +88,35 @@ class Motion:
         x, z = out[:, 0], out[:, 1]
         first = self.line_in
         np.add(x_rel, self.support[0], out=x)
-        np.multiply(np.subtract(x, first.a[0], out=z), first.slope, out=z)
-        np.add(z, first.a[1], out=z)  # a1 + slope (x - a0), as ``ConstraintLine.height``
+        np.subtract(x, first.a[0], out=z)
+        z *= first.slope
+        z += first.a[1]  # a1 + slope (x - a0), as ``ConstraintLine.height``
         line = self.line_out
         if line is None or not len(t):
             return x, z
         if self.blend <= 0.0:
             np.copyto(z, line.a[1] + line.slope * (x - line.a[0]), where=t >= self.t_mid)
             return x, z
-        s = (t - self.t_mid) / self.blend  # sorted as t is: its first and last are its extremes
-        if s[-1] <= 0.0:  # all before the blend: its weight is 0 (z + 0 (z_out - z) = z)
+        t_mid, blend = self.t_mid, self.blend
+        if (t[-1] - t_mid) / blend <= 0.0:  # all before the blend (t is sorted): its weight is 0 (z + 0 = z)
             return x, z
-        change = np.subtract(line.a[1] + line.slope * (x - line.a[0]), z)  # z_out - z
-        if s[0] < 1.0:  # else all after the blend: its weight is 1, as the polynomial gives at s = 1
-            s = np.minimum(np.maximum(s, 0.0), 1.0)
-            change = s * s * s * (10.0 + s * (-15.0 + 6.0 * s)) * change
-        np.add(z, change, out=z)
+        change = np.subtract(x, line.a[0])  # z_out - z, in place: the same operations in the same order
+        change *= line.slope
+        change += line.a[1]
+        change -= z
+        if (t[0] - t_mid) / blend < 1.0:  # else all after the blend: its weight is 1, as the polynomial at s = 1
+            s = np.subtract(t, t_mid)
+            s /= blend
+            np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)
+            w = s * s
+            w *= s
+            poly = s * 6.0  # s^3 (10 + s (-15 + 6 s)): + and * commute exactly in IEEE arithmetic
+            poly += -15.0
+            poly *= s
+            poly += 10.0
+            w *= poly
+            change *= w
+        z += change
         return x, z
 
     def tip(self, t: float) -> Point:

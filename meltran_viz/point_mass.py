@@ -43,11 +43,11 @@ def _apply(table: np.ndarray, z: list[float], out: np.ndarray, scratch: np.ndarr
 
 
 def _dot(column: list[float], z: list[float]) -> float:
-    """``sum_i column[i] z[i]`` in ``_apply``'s order and arithmetic, for one number."""
-    acc = column[0] * z[0]
-    for i in range(1, len(z)):
-        acc += column[i] * z[i]
-    return acc
+    """``sum_i column[i] z[i]`` for the 5 entries of a state, in ``_apply``'s order and arithmetic (left to
+    right), for one number."""
+    c0, c1, c2, c3, c4 = column
+    z0, z1, z2, z3, z4 = z
+    return c0 * z0 + c1 * z1 + c2 * z2 + c3 * z3 + c4 * z4
 
 
 _CHUNK = 512  # [-] servo ticks advanced by one product of precomputed transition-matrix powers

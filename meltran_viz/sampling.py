@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .log import WalkLog
-from .plant import Motion, PitchDeflection, Plant, Stretch, Trace
+from .plant import Motion, PitchDeflection, Plant, Trace
 from .recorder import Recorder, RowPhase, Rows
 from .records import maker
 from .robot import MeltranModel
@@ -42,41 +42,42 @@ class Sampling:
     def _finish(self, outcome: str, reason: str) -> None:
         raise NotImplementedError  # the event loop's (walk.Walker)
 
-    def _samples(self, stretch: Stretch, first: int, stop: int) -> tuple[Rows, bool]:
+    def _samples(self, trace: Trace, first: int, stop: int) -> tuple[Rows, bool]:
         """The stretch's samples (its trace's ticks first, first + every, ... before ``stop``), after the one
         waiting from the event at its start if there is one (then True)."""
-        rows = self._rows(stretch, slice(first, max(stop, 0), self._sense_every))
-        pending, self._pending = self._pending, None
+        rows = self._rows(trace, slice(first, stop if stop > 0 else 0, self._sense_every))
+        pending = self._pending
         if pending is None:
             return rows, False
+        self._pending = None
         return _joined(pending, rows), True
 
     def _keep_trace(self, trace: Trace, tracking: float | None) -> None:
         """Log the stretch's servo ticks; ``tracking`` [m]: their largest |x_ref - x| (None: measure it)."""
-        if len(trace):
+        if len(trace.t):
             if tracking is None:
                 err = trace.x_rel if trace.x_ref is None else trace.x_ref - trace.x_rel  # x_ref None: zero
                 tracking = float(np.abs(err).max())
-            self.max_tracking_error = max(self.max_tracking_error, tracking)
+            if tracking > self.max_tracking_error:
+                self.max_tracking_error = tracking
             self.log.traces.append(trace)
 
-    def _rows(self, stretch: Stretch, idx: slice) -> Rows:
+    def _rows(self, tr: Trace, idx: slice) -> Rows:
         """The trace's states at the sample ticks ``idx`` (a slice of the trace: views, no copies) as recorder
         rows."""
-        tr = stretch.trace
         t = tr.t[idx]
-        if tr.q is not None:
-            q = tr.q[idx]
-            hip = np.array([self.model.hip_position(row) for row in q]).reshape(-1, 2)
-            pitch = q[:, 2]
-        else:
+        q = tr.q
+        if q is None:
             hip = np.empty((len(t), 2))
             self._motion.hips(t, tr.x_rel[idx], out=hip)
             pitch = self._pitch.many(t)
+        else:
+            q = q[idx]
+            hip = np.array([self.model.hip_position(row) for row in q]).reshape(-1, 2)
+            pitch = q[:, 2]
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
-        q_sim = None if tr.q is None else tr.q[idx]
-        return _new_rows(t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q_sim)
+        return _new_rows(t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q)
 
     def _sample_now(self, defer: bool = True) -> None:
         """The sample of the current tick, after its events (the support may have changed).

@@ -242,9 +242,9 @@ class Walker(Decisions, Exchanges, Sampling):
         p, k0, every = self.params, self._k, self._sense_every
         stretch = self.plant.advance(k_end * p.dt_control, self._motion, _NO_SAMPLES)
         trace = stretch.trace
-        k1 = k0 + len(trace)
+        k1 = k0 + len(trace.t)
         first = (k0 // every + 1) * every  # the samples before the stretch's last tick: first, first + every, ...
-        rows, pending = self._samples(stretch, first - k0 - 1, k1 - k0 - 1)
+        rows, pending = self._samples(trace, first - k0 - 1, k1 - k0 - 1)
         done, problem = self.recorder.record(self._motion, self._row_phase(), rows, False)
         if problem:  # the legs could not reach at a sample: the walk ends there
             k1 = k0 if pending and done == 1 else first + (done - 1 - pending) * every
