@@ -148,16 +148,74 @@ class PointMassPlant:
         p = params
         self.dt = p.dt_control  # [s]
         self.t_c = p.t_c  # [s] of the reference (nominal y_c)
-        self.pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=model.mass, d=model.d)
+        self._pid = AnklePID(p.k_p, p.k_d, p.k_i, p.dt_control, mass=model.mass, d=model.d)
         self.body = PendulumBody(model.mass * (1.0 + p.mass_error), p.y_c * (1.0 + p.y_c_error), p.dt_control)
         self.pitch = pitch
         self.tick_by_tick = tick_by_tick
         self.k = 0  # [-] servo ticks so far (t = k dt)
-        self.x_rel, self.v = motion.orbit.x_bar, 0.0  # [m], [m/s] at rest at the start
-        self.x_ref, self.v_ref, self.u1 = self.x_rel, 0.0, 0.0  # of the last tick
+        self._x_rel, self._v = motion.orbit.x_bar, 0.0  # [m], [m/s] at rest at the start
+        self._x_ref, self._v_ref, self._u1 = self._x_rel, 0.0, 0.0  # of the last tick
         self.motion = motion
         self._anchor: _Anchor | None = None  # where the powers of the transition matrix start from
+        self._at: tuple[_Anchor, int] | None = None  # the state is that after this tick of this anchor (``_settle``)
         self._tables: dict[bool, _Table] = {}  # hold -> closed_loop's table
+
+    def _settle(self) -> None:
+        """The state (x, v, u1, x_ref, v_ref and the PID's integral) read from the anchor tick a stretch ended on:
+        a stretch only notes where it ended, for the next reader (most stretches are followed by another from
+        the same anchor, or by an exchange that starts the integral again)."""
+        at = self._at
+        if at is not None:
+            a, j = at
+            self._x_rel, self._v, self._u1, self._x_ref, self._v_ref = a.block[:5, j].tolist()
+            self._pid.integral = _dot(a.integral[j], a.z)  # [m s] after the tick (``integral_after``)
+            self._at = None
+
+    @property
+    def pid(self) -> AnklePID:
+        """The eq (2) PID (its integral after the last tick)."""
+        self._settle()
+        return self._pid
+
+    @property
+    def x_rel(self) -> float:
+        """[m] the CoM relative to the support foothold, after the last tick."""
+        self._settle()
+        return self._x_rel
+
+    @x_rel.setter
+    def x_rel(self, value: float) -> None:
+        self._settle()
+        self._x_rel = value
+
+    @property
+    def v(self) -> float:
+        """[m/s] the CoM's speed after the last tick."""
+        self._settle()
+        return self._v
+
+    @v.setter
+    def v(self, value: float) -> None:
+        self._settle()
+        self._v = value
+
+    @property
+    def u1(self) -> float:
+        """[N m] the eq (2) torque of the last tick."""
+        self._settle()
+        return self._u1
+
+    @property
+    def x_ref(self) -> float:
+        """[m] the eq (3) reference the last tick tracked."""
+        self._settle()
+        return self._x_ref
+
+    @property
+    def v_ref(self) -> float:
+        """[m/s] the reference's speed the last tick tracked."""
+        self._settle()
+        return self._v_ref
 
     # -- the protocol
     def state(self) -> BodySample:
@@ -207,9 +265,10 @@ class PointMassPlant:
         """Re-base x (and the last tick's reference) on the new support foothold of ``motion``; the PID's integral
         starts again (eq 2). An exchange on a sensing instant logs that sample after it: its x_ref must not jump."""
         shift = motion.support[0] - self.motion.support[0]
-        self.x_rel -= shift
-        self.x_ref -= shift
-        self.pid.reset()
+        self._settle()
+        self._x_rel -= shift
+        self._x_ref -= shift
+        self._pid.reset()
         self.motion = motion
         self._anchor = None
 
@@ -224,9 +283,10 @@ class PointMassPlant:
             if n <= 0:
                 return None
             x_ref, v_ref = motion.reference(k * self.dt)
-            z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
+            self._settle()
+            z = [self._x_rel, self._v, self._pid.integral, x_ref, v_ref]
             size = _SHORT if 2 * n <= _SHORT else _CHUNK
-            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self.pid.u_max, self.dt, size)
+            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self._pid.u_max, self.dt, size)
         o = k - a.k
         end = o + n
         if n <= 0 or end > _CHUNK:
@@ -237,8 +297,7 @@ class PointMassPlant:
             return None
         a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
         cols = a.block[:, o:end].copy()
-        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
-        self.pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
+        self._at = (a, end - 1)  # the state after the last tick: read from there when asked (``_settle``)
         self.k = k + n
         trace = _new_trace(motion=motion, t=cols[_T], x_rel=cols[0], vx=cols[1], u1=cols[2], x_ref=cols[3],
                            v_ref=cols[4], q=None, v=None, tau=None, forces=None)  # fmt: skip
@@ -257,16 +316,17 @@ class PointMassPlant:
     def _tick(self, motion: Motion) -> float:
         """One servo cycle exactly as eq (2) then eq (1); returns |x_ref - x| after it."""
         x_ref, v_ref = motion.reference(self.k * self.dt)
-        u1 = self.pid.torque(x_ref, v_ref, self.x_rel, self.v)  # eq (2)
-        self.x_rel, self.v = self.body.step(self.x_rel, self.v, u1)  # eq (1)
+        u1 = self._pid.torque(x_ref, v_ref, self._x_rel, self._v)  # eq (2)
+        self._x_rel, self._v = self.body.step(self._x_rel, self._v, u1)  # eq (1)
         self.k += 1
-        self.x_ref, self.v_ref, self.u1 = x_ref, v_ref, u1
-        return abs(x_ref - self.x_rel)
+        self._x_ref, self._v_ref, self._u1 = x_ref, v_ref, u1
+        return abs(x_ref - self._x_rel)
 
     def _keep(self, cols: np.ndarray, j: int, err: float) -> None:
-        cols[:, j] = (self.x_rel, self.v, self.u1, self.x_ref, self.v_ref, err, self.k * self.dt)
+        cols[:, j] = (self._x_rel, self._v, self._u1, self._x_ref, self._v_ref, err, self.k * self.dt)
 
     def _run_ticks(self, motion: Motion, cols: np.ndarray, n: int) -> int:
+        self._settle()
         for j in range(n):
             err = self._tick(motion)
             self._keep(cols, j, err)
@@ -277,6 +337,7 @@ class PointMassPlant:
     def _run_batched(self, motion: Motion, n: int) -> tuple[np.ndarray, int]:
         """Advance n ticks in chunks of matrix powers; single ticks where the torque saturates. Returns the
         ticks' columns (``_Anchor.block``'s rows) and how many were done (fewer: the CoM was lost)."""
+        self._settle()
         j = 0
         cols: np.ndarray | None = None
         while j < n:
@@ -315,9 +376,9 @@ class PointMassPlant:
         a = self._anchor
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
             x_ref, v_ref = motion.reference(self.k * self.dt)
-            z = [self.x_rel, self.v, self.pid.integral, x_ref, v_ref]
+            z = [self._x_rel, self._v, self._pid.integral, x_ref, v_ref]  # (settled: ``_run_batched``)
             size = _SHORT if 2 * m <= _SHORT else _CHUNK
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self.pid.u_max, self.dt, size)
+            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self._pid.u_max, self.dt, size)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
         if end > a.size:
@@ -333,8 +394,8 @@ class PointMassPlant:
             if lost:
                 end = _first_from(a.lost, o) + 1
         m = end - o
-        self.x_rel, self.v, self.u1, self.x_ref, self.v_ref = a.block[:5, end - 1].tolist()
-        self.pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
+        self._x_rel, self._v, self._u1, self._x_ref, self._v_ref = a.block[:5, end - 1].tolist()
+        self._pid.integral = _dot(a.integral[end - 1], a.z)  # [m s] after the last tick (``integral_after``)
         self.k += m
         return a, o, -m if lost else m
 
@@ -342,7 +403,7 @@ class PointMassPlant:
         """The transition table of ``closed_loop`` for this plant, in the parts an anchor uses (kept per plant)."""
         table = self._tables.get(hold)
         if table is None:
-            pid, body = self.pid, self.body
+            pid, body = self._pid, self.body
             full = closed_loop(pid.k_p, pid.k_d, pid.k_i, self.dt, body.mass, body.y_c, self.t_c, hold)[1]
             table = self._tables[hold] = _Table(full)
         return table
