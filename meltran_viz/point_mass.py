@@ -289,16 +289,41 @@ class PointMassPlant:
             a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self._pid.u_max, self.dt, size)
         o = k - a.k
         end = o + n
-        if n <= 0 or end > _CHUNK:
+        if n <= 0 or end > 2 * _CHUNK:
             return None
-        if end > a.size:
+        if end > a.size and a.size < _CHUNK:
             a = self._anchor = a.grown()
         if a.over or a.lost:
             return None
         a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
+        if end > _CHUNK:
+            return self._across(a, motion, o, n)
         cols = a.block[:, o:end].copy()
         self._at = (a, end - 1)  # the state after the last tick: read from there when asked (``_settle``)
         self.k = k + n
+        return self._stretch(motion, cols)
+
+    def _across(self, a: _Anchor, motion: Motion, o: int, n: int) -> Stretch | None:
+        """A stretch from tick o of anchor ``a`` on past its _CHUNK ticks: its last ticks, then the first of the
+        anchor at its end, made as ``_run_batched`` makes it (from the state after a's last tick and the
+        reference then); None (and nothing changed) where that anchor saturates or loses the CoM."""
+        m = o + n - _CHUNK  # [-] the ticks from the next anchor
+        x, v = a.block[:2, _CHUNK - 1].tolist()
+        k = a.k + _CHUNK
+        x_ref, v_ref = motion.reference(k * self.dt)
+        z = [x, v, _dot(a.integral[_CHUNK - 1], a.z), x_ref, v_ref]
+        size = _SHORT if 2 * m <= _SHORT else _CHUNK
+        b = _Anchor(k, z, False, motion, self._table(False), self._pid.u_max, self.dt, size)
+        if b.over or b.lost:
+            return None
+        self._anchor = b
+        cols = np.concatenate((a.block[:, o:], b.block[:, :m]), axis=1)
+        self._at = (b, m - 1)
+        self.k += n
+        return self._stretch(motion, cols)
+
+    def _stretch(self, motion: Motion, cols: np.ndarray) -> Stretch:
+        """The stretch of the ticks ``cols`` (``_Anchor.block``'s rows, a copy of its own) from one anchor or two."""
         trace = _new_trace(motion=motion, t=cols[_T], x_rel=cols[0], vx=cols[1], u1=cols[2], x_ref=cols[3],
                            v_ref=cols[4], q=None, v=None, tau=None, forces=None)  # fmt: skip
         return _new_stretch(samples=(), end=None, trace=trace, fall=None, tracking=float(_top(cols[_ERR])))

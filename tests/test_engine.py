@@ -380,6 +380,42 @@ def test_a_stretch_read_from_the_anchor_at_once_is_the_chunk_loops_stretch() -> 
             assert quick.pid.integral == general.pid.integral
 
 
+def test_a_stretch_across_an_anchors_end_read_at_once_is_the_chunk_loops_stretch() -> None:
+    """A stretch that runs past its anchor's _CHUNK ticks (``_across``: the rest of the block, then the first
+    ticks of the anchor at its end) gives bit for bit the chunk loop's trace, tracking error, state and next
+    anchor, also when it starts on a short anchor or right at the end of one."""
+    from meltran_viz import point_mass
+
+    chunk = point_mass._CHUNK
+    for lengths in ((400, 300, 100), (chunk - 100, 500, 10), (30, 900, 60), (chunk - 1, 2, 480)):  # within 2 anchors
+        quick, general = [_plant({"mass_error": 0.1}, tick_by_tick=False) for _ in range(2)]
+        crossed = 0
+        for ticks in lengths:
+            first = quick._anchor.k if quick._anchor is not None and quick.k - quick._anchor.k < chunk else quick.k
+            a = quick._from_anchor(quick.motion, ticks)
+            cols, done = general._run_batched(general.motion, ticks)
+            assert a is not None and done == len(a.trace) == ticks
+            crossed += quick.k - first > chunk
+            for i, name in enumerate(("x_rel", "vx", "u1", "x_ref", "v_ref")):
+                assert np.array_equal(getattr(a.trace, name), cols[i, :done]), name
+            assert np.array_equal(a.trace.t, cols[point_mass._T, :done])
+            assert a.tracking == float(cols[point_mass._ERR, :done].max())
+            state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
+            assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
+            assert quick.pid.integral == general.pid.integral
+            assert quick._anchor is not None and general._anchor is not None
+            assert (quick._anchor.k, quick._anchor.z) == (general._anchor.k, general._anchor.z)
+        assert crossed
+    quick, general = [_plant({"mass_error": 0.1}, tick_by_tick=False) for _ in range(2)]  # the CoM is lost at 1127
+    for plant in (quick, general):
+        plant.advance(700 * plant.dt, plant.motion, np.empty(0))
+    before = (quick.k, quick._anchor, quick.x_rel)
+    assert quick._from_anchor(quick.motion, 420) is None  # the next anchor loses the CoM (later): nothing done
+    assert (quick.k, quick._anchor, quick.x_rel) == before
+    cols, done = general._run_batched(general.motion, 420)
+    assert np.array_equal(quick.advance(1120 * quick.dt, quick.motion, np.empty(0)).trace.x_rel, cols[0, :done])
+
+
 def test_a_short_anchor_and_its_growth_are_the_whole_anchors_ticks(monkeypatch: pytest.MonkeyPatch) -> None:
     """An anchor made for a short first stretch computes only _SHORT ticks, the whole anchor's first ones bit
     for bit; a later stretch past them grows it into the whole anchor (the same tick and state): the plant's
