@@ -107,7 +107,10 @@ class Motion:
         if (t[0] - t_mid) / blend < 1.0:  # else all after the blend: its weight is 1, as the polynomial at s = 1
             s = np.subtract(t, t_mid)
             s /= blend
-            np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)
+            if s[0] < 0.0:  # clamped into [0, 1] (t is sorted: the ends are the extremes)
+                np.maximum(s, 0.0, out=s)
+            if s[-1] > 1.0:
+                np.minimum(s, 1.0, out=s)
             w = s * s
             w *= s
             poly = s * 6.0  # s^3 (10 + s (-15 + 6 s)): + and * commute exactly in IEEE arithmetic

@@ -26,6 +26,8 @@ if TYPE_CHECKING:
 
 _new_trace = maker(Trace)  # Trace(...) without the frozen __init__ (records.py)
 _new_stretch = maker(Stretch)  # Stretch(...) without the frozen __init__ (records.py)
+_trace_of = maker(Trace, positional=True)  # (motion, t, x_rel, vx, u1, q, v, tau, forces, x_ref, v_ref): a stretch's
+_stretch_of = maker(Stretch, positional=True)  # (samples, end, trace, fall, tracking)
 
 
 def _apply(table: np.ndarray, z: list[float], out: np.ndarray, scratch: np.ndarray | None = None) -> None:
@@ -324,9 +326,8 @@ class PointMassPlant:
 
     def _stretch(self, motion: Motion, cols: np.ndarray) -> Stretch:
         """The stretch of the ticks ``cols`` (``_Anchor.block``'s rows, a copy of its own) from one anchor or two."""
-        trace = _new_trace(motion=motion, t=cols[_T], x_rel=cols[0], vx=cols[1], u1=cols[2], x_ref=cols[3],
-                           v_ref=cols[4], q=None, v=None, tau=None, forces=None)  # fmt: skip
-        return _new_stretch(samples=(), end=None, trace=trace, fall=None, tracking=float(_top(cols[_ERR])))
+        trace = _trace_of(motion, cols[_T], cols[0], cols[1], cols[2], None, None, None, None, cols[3], cols[4])
+        return _stretch_of((), None, trace, None, float(_top(cols[_ERR])))
 
     # -- the servo loop
     def _sample(self, trace: Trace, i: int) -> BodySample:

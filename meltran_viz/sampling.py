@@ -17,7 +17,7 @@ from .records import maker
 from .robot import MeltranModel
 from .support import Support
 
-_new_rows = maker(Rows)  # Rows(...) without the frozen __init__ (records.py)
+_new_rows = maker(Rows, positional=True)  # Rows(t, hip, pitch, vx, x_ref, v_ref, u1, q) without the frozen __init__
 _new_row_phase = maker(RowPhase)  # RowPhase(...) without the frozen __init__ (records.py)
 
 
@@ -77,7 +77,7 @@ class Sampling:
             pitch = q[:, 2]
         x_ref = tr.x_ref[idx] if tr.x_ref is not None else np.zeros(len(t))
         v_ref = tr.v_ref[idx] if tr.v_ref is not None else np.zeros(len(t))
-        return _new_rows(t=t, hip=hip, pitch=pitch, vx=tr.vx[idx], x_ref=x_ref, v_ref=v_ref, u1=tr.u1[idx], q=q)
+        return _new_rows(t, hip, pitch, tr.vx[idx], x_ref, v_ref, tr.u1[idx], q)
 
     def _sample_now(self, defer: bool = True) -> None:
         """The sample of the current tick, after its events (the support may have changed).
