@@ -177,8 +177,9 @@ def test_a_walk_makes_no_reference_cycles() -> None:
         gc.set_debug(0)
         gc.garbage.clear()
         gc.enable()
+    ours = [type(x).__name__ for x in garbage if type(x).__module__.startswith("meltran_viz")]
     assert walker.outcome == "goal"
-    assert found == 0, [type(x).__name__ for x in garbage[:20]]
+    assert not ours, (found, ours[:20])  # (a thread of another test may leave cycles of its own meanwhile)
 
 
 def test_the_collector_is_off_while_a_walk_runs_and_as_before_after_it() -> None:
