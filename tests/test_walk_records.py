@@ -1,5 +1,5 @@
 """records.maker: the event loop's records built without the frozen __init__ are the records __init__ builds;
-records.CollectorPaused: the cyclic garbage collector off while a walk runs, on again after it."""
+records.CollectorPaused: the cyclic garbage collector held back while a walk runs, as before after it."""
 
 from __future__ import annotations
 
@@ -182,22 +182,23 @@ def test_a_walk_makes_no_reference_cycles() -> None:
     assert not ours, (found, ours[:20])  # (a thread of another test may leave cycles of its own meanwhile)
 
 
-def test_the_collector_is_off_while_a_walk_runs_and_as_before_after_it() -> None:
-    """Inside a walk's run the collector is off; after it, on again if it was on (also when the walk ended by an
-    exception), and still off if the caller had turned it off."""
-    seen: list[bool] = []
+def test_the_collector_waits_while_a_walk_runs_and_is_as_before_after_it() -> None:
+    """Inside a walk's run the collector waits for YOUNG new objects; after it, its thresholds are as before (also
+    when the walk ended by an exception), and a collector the caller had turned off (threshold 0) stays off."""
+    seen: list[tuple[int, ...]] = []
     walker = Walker(Terrain.random(1, length=1.5))
     planner = walker._planner
-    walker._planner = lambda view: (seen.append(gc.isenabled()), planner(view))[1]
-    assert gc.isenabled()
+    walker._planner = lambda view: (seen.append(gc.get_threshold()), planner(view))[1]
+    before = gc.get_threshold()
     walker.advance(walker.t + 1.0)
-    assert seen and not any(seen) and gc.isenabled()
-    gc.disable()
+    assert seen and all(t == (CollectorPaused.YOUNG, *before[1:]) for t in seen)
+    assert gc.get_threshold() == before and gc.isenabled()
+    gc.set_threshold(0)
     try:
         walker.advance(walker.t + 0.5)
-        assert not gc.isenabled()
+        assert seen[-1][0] == 0 and gc.get_threshold()[0] == 0
     finally:
-        gc.enable()
+        gc.set_threshold(*before)
 
     def broken(k_end: int) -> bool:
         raise RuntimeError("a stretch that fails")
@@ -205,13 +206,14 @@ def test_the_collector_is_off_while_a_walk_runs_and_as_before_after_it() -> None
     walker._stretch = broken  # type: ignore[method-assign]
     with pytest.raises(RuntimeError):
         walker.run()
-    assert gc.isenabled()
+    assert gc.get_threshold() == before
 
 
 def test_the_collector_comes_back_after_the_last_of_walks_at_once() -> None:
-    """Walks in two threads: the collector stays off until both have left, then it is on again."""
+    """Walks in two threads: the collector waits until both have left, then its thresholds are as before."""
     inside, leave = threading.Event(), threading.Event()
-    states: list[bool] = []
+    states: list[int] = []
+    before = gc.get_threshold()
 
     def other() -> None:
         with CollectorPaused():
@@ -222,8 +224,8 @@ def test_the_collector_comes_back_after_the_last_of_walks_at_once() -> None:
     thread.start()
     assert inside.wait(30.0)
     with CollectorPaused():
-        states.append(gc.isenabled())
-    states.append(gc.isenabled())  # the other walk is still inside
+        states.append(gc.get_threshold()[0])
+    states.append(gc.get_threshold()[0])  # the other walk is still inside
     leave.set()
     thread.join(30.0)
-    assert states == [False, False] and gc.isenabled()
+    assert states == [CollectorPaused.YOUNG] * 2 and gc.get_threshold() == before
