@@ -198,7 +198,7 @@ class Walker(Decisions, Exchanges, Sampling):
         dt = self.params.dt_control
         k_stop = first_tick(stop, dt, self._k) if math.isfinite(stop) else None
         exchanges = len(self.log.exchanges)
-        with CollectorPaused():  # the walk makes no reference cycles: the collector would only cost (records.py)
+        with CollectorPaused():  # the collector holds back: a walk makes no reference cycles for it (records.py)
             while not self.done:
                 k_end = self._next_event(k_stop)
                 if self._stretch(k_end):
