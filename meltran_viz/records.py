@@ -6,18 +6,11 @@ of the event loop's cost). ``maker(cls)`` returns a function that builds the sam
 arguments, one for every field (a missing or misspelt one is the usual ``TypeError``), storing them straight
 into the record's ``__dict__``; a class with a ``__post_init__`` (which checks or derives something) is
 refused. The record is the one ``cls(**fields)`` makes: equal, hashed, copied and frozen alike.
-
-``CollectorPaused`` holds Python's cyclic garbage collector back while a walk runs: the records, traces and
-map snapshots a walk keeps made it scan the young objects about forty times a 20 m walk (4-5 % of the walk's
-CPU, and the caches it empties cost as much again), though a walk makes no reference cycles for it to free
-(tests/test_walk_records.py); reference counting frees everything else as before.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import gc
-import threading
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -44,33 +37,3 @@ def maker(cls: type[T], positional: bool = False) -> Callable[..., T]:
         exec(source, scope)  # noqa: S102 - as dataclasses builds __init__: code from the class's own field names
         made = _MAKERS[cls, positional] = scope[f"make_{cls.__name__}"]
     return made
-
-
-class CollectorPaused:
-    """``with CollectorPaused():`` the cyclic garbage collector waits for ``YOUNG`` new objects (instead of 700)
-    before it scans the young ones, until the last of the walks running at once (threads: browser sessions)
-    leaves; then its thresholds are those it had when the first came in. Nothing else changes: objects are
-    freed by reference counting as they were, and cycles made meanwhile (a planner's, another thread's) are
-    collected after YOUNG new objects at the latest, even while walks keep running in several threads."""
-
-    YOUNG = 200_000  # [-] new objects before the collector looks (a 20 m walk keeps ~27,000: it never looks)
-    _lock = threading.Lock()
-    _inside = 0  # [-] walks inside now
-    _saved: tuple[int, ...] = (700, 10, 10)  # the thresholds when the first of them came in
-
-    def __enter__(self) -> None:
-        cls = CollectorPaused
-        with cls._lock:
-            if cls._inside == 0:
-                cls._saved = gc.get_threshold()
-                young, *older = cls._saved
-                if young:  # 0: automatic collection is off, and stays off
-                    gc.set_threshold(max(young, cls.YOUNG), *older)
-            cls._inside += 1
-
-    def __exit__(self, *exc: object) -> None:
-        cls = CollectorPaused
-        with cls._lock:
-            cls._inside -= 1
-            if cls._inside == 0:
-                gc.set_threshold(*cls._saved)

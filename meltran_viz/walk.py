@@ -48,7 +48,6 @@ from .params import WalkParams
 from .planning import load_planner
 from .plant import PitchDeflection, first_tick, make_plant
 from .recorder import Recorder, RowPhase, Rows
-from .records import CollectorPaused
 from .result import WalkResult
 from .robot import MeltranModel
 from .sampling import Sampling
@@ -198,16 +197,13 @@ class Walker(Decisions, Exchanges, Sampling):
         dt = self.params.dt_control
         k_stop = first_tick(stop, dt, self._k) if math.isfinite(stop) else None
         exchanges = len(self.log.exchanges)
-        with CollectorPaused():  # the collector holds back: a walk makes no reference cycles for it (records.py)
-            while not self.done:
-                k_end = self._next_event(k_stop)
-                if self._stretch(k_end):
-                    self._events()
-                if (k_stop is not None and self._k >= k_stop) or (
-                    stop_on_exchange and len(self.log.exchanges) > exchanges
-                ):
-                    break
-            self._flush()
+        while not self.done:
+            k_end = self._next_event(k_stop)
+            if self._stretch(k_end):
+                self._events()
+            if (k_stop is not None and self._k >= k_stop) or (stop_on_exchange and len(self.log.exchanges) > exchanges):
+                break
+        self._flush()
 
     def _next_event(self, k_stop: int | None) -> int:
         """The next servo tick at which something may happen (the 1 kHz loop's checks, in ticks)."""

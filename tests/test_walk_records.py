@@ -1,12 +1,9 @@
-"""records.maker: the event loop's records built without the frozen __init__ are the records __init__ builds;
-records.CollectorPaused: the cyclic garbage collector held back while a walk runs, as before after it."""
+"""records.maker: the event loop's records built without the frozen __init__ are the records __init__ builds."""
 
 from __future__ import annotations
 
 import copy
 import dataclasses
-import gc
-import threading
 
 import numpy as np
 import pytest
@@ -17,10 +14,8 @@ from meltran_viz.log import Decision, Foothold, Phase
 from meltran_viz.planning import Plan
 from meltran_viz.plant import Motion, Stretch, Trace
 from meltran_viz.recorder import Rows
-from meltran_viz.records import CollectorPaused, maker
+from meltran_viz.records import maker
 from meltran_viz.support import Support
-from meltran_viz.terrain import Terrain
-from meltran_viz.walk import Walker
 
 LINE = ConstraintLine((0.0, 0.25), (0.1, 0.26))
 ORBIT = Orbit(0.0, 0.3, 1.0, 0.16)
@@ -160,72 +155,3 @@ def test_a_line_built_by_the_maker_has_the_slope_and_hash_of_one_built_by_init()
     for line in (copy.deepcopy(made), pickle.loads(pickle.dumps(made))):
         assert line == slow and hash(line) == hash(slow) and line.slope == slow.slope
     assert ConstraintLine((0.2, 0.1), (0.2, 0.4)).slope == 0.0  # a vertical pair: no slope (as before)
-
-
-def test_a_walk_makes_no_reference_cycles() -> None:
-    """What makes pausing the collector safe: a walk on stairs with noise (its records, traces, map snapshots and
-    log) leaves nothing only the cyclic collector could free."""
-    walker = Walker(Terrain.random(3, length=3.0), seed=2)
-    gc.collect()
-    gc.disable()
-    try:
-        walker.run()
-        gc.set_debug(gc.DEBUG_SAVEALL)
-        found = gc.collect()
-        garbage = list(gc.garbage)
-    finally:
-        gc.set_debug(0)
-        gc.garbage.clear()
-        gc.enable()
-    ours = [type(x).__name__ for x in garbage if type(x).__module__.startswith("meltran_viz")]
-    assert walker.outcome == "goal"
-    assert not ours, (found, ours[:20])  # (a thread of another test may leave cycles of its own meanwhile)
-
-
-def test_the_collector_waits_while_a_walk_runs_and_is_as_before_after_it() -> None:
-    """Inside a walk's run the collector waits for YOUNG new objects; after it, its thresholds are as before (also
-    when the walk ended by an exception), and a collector the caller had turned off (threshold 0) stays off."""
-    seen: list[tuple[int, ...]] = []
-    walker = Walker(Terrain.random(1, length=1.5))
-    planner = walker._planner
-    walker._planner = lambda view: (seen.append(gc.get_threshold()), planner(view))[1]
-    before = gc.get_threshold()
-    walker.advance(walker.t + 1.0)
-    assert seen and all(t == (CollectorPaused.YOUNG, *before[1:]) for t in seen)
-    assert gc.get_threshold() == before and gc.isenabled()
-    gc.set_threshold(0)
-    try:
-        walker.advance(walker.t + 0.5)
-        assert seen[-1][0] == 0 and gc.get_threshold()[0] == 0
-    finally:
-        gc.set_threshold(*before)
-
-    def broken(k_end: int) -> bool:
-        raise RuntimeError("a stretch that fails")
-
-    walker._stretch = broken  # type: ignore[method-assign]
-    with pytest.raises(RuntimeError):
-        walker.run()
-    assert gc.get_threshold() == before
-
-
-def test_the_collector_comes_back_after_the_last_of_walks_at_once() -> None:
-    """Walks in two threads: the collector waits until both have left, then its thresholds are as before."""
-    inside, leave = threading.Event(), threading.Event()
-    states: list[int] = []
-    before = gc.get_threshold()
-
-    def other() -> None:
-        with CollectorPaused():
-            inside.set()
-            leave.wait(30.0)
-
-    thread = threading.Thread(target=other)
-    thread.start()
-    assert inside.wait(30.0)
-    with CollectorPaused():
-        states.append(gc.get_threshold()[0])
-    states.append(gc.get_threshold()[0])  # the other walk is still inside
-    leave.set()
-    thread.join(30.0)
-    assert states == [CollectorPaused.YOUNG] * 2 and gc.get_threshold() == before
