@@ -13,6 +13,7 @@ import copy
 import dataclasses
 import math
 import os
+from typing import Any
 
 import numpy as np
 import pytest
@@ -356,8 +357,6 @@ def test_a_stretch_read_from_the_anchor_at_once_is_the_chunk_loops_stretch() -> 
     for stretches that start an anchor, continue one and follow a new motion of the same reference."""
     import dataclasses as dc
 
-    from meltran_viz import point_mass
-
     rng = np.random.default_rng(5)
     for _ in range(20):
         plants = [_plant({"mass_error": 0.1}, tick_by_tick=False) for _ in range(2)]
@@ -371,13 +370,7 @@ def test_a_stretch_read_from_the_anchor_at_once_is_the_chunk_loops_stretch() -> 
             general.motion = motion
             cols, done = general._run_batched(motion, round(until / general.dt) - general.k)
             assert a is not None and done == len(a.trace)
-            for i, name in enumerate(("x_rel", "vx", "u1", "x_ref", "v_ref")):
-                assert np.array_equal(getattr(a.trace, name), cols[i, :done]), name
-            assert np.array_equal(a.trace.t, cols[point_mass._T, :done])
-            assert a.tracking == float(cols[point_mass._ERR, :done].max())
-            state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
-            assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
-            assert quick.pid.integral == general.pid.integral
+            _same_stretch(a, cols, done, quick, general)
 
 
 def test_a_stretch_across_an_anchors_end_read_at_once_is_the_chunk_loops_stretch() -> None:
@@ -396,13 +389,7 @@ def test_a_stretch_across_an_anchors_end_read_at_once_is_the_chunk_loops_stretch
             cols, done = general._run_batched(general.motion, ticks)
             assert a is not None and done == len(a.trace) == ticks
             crossed += quick.k - first > chunk
-            for i, name in enumerate(("x_rel", "vx", "u1", "x_ref", "v_ref")):
-                assert np.array_equal(getattr(a.trace, name), cols[i, :done]), name
-            assert np.array_equal(a.trace.t, cols[point_mass._T, :done])
-            assert a.tracking == float(cols[point_mass._ERR, :done].max())
-            state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
-            assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
-            assert quick.pid.integral == general.pid.integral
+            _same_stretch(a, cols, done, quick, general)
             assert quick._anchor is not None and general._anchor is not None
             assert (quick._anchor.k, quick._anchor.z) == (general._anchor.k, general._anchor.z)
         assert crossed
@@ -443,3 +430,17 @@ def test_a_short_anchor_and_its_growth_are_the_whole_anchors_ticks(monkeypatch: 
     full = point_mass._Anchor(3, z, False, plant.motion, table, plant.pid.u_max, plant.dt)
     part = point_mass._Anchor(3, z, False, plant.motion, table, plant.pid.u_max, plant.dt, 128)
     assert np.array_equal(part.block, full.block[:, :128]) and np.array_equal(part.grown().block, full.block)
+
+
+def _same_stretch(a: Any, cols: np.ndarray, done: int, quick: Any, general: Any) -> None:
+    """The anchor's stretch ``a`` is the chunk loop's columns ``cols[:, :done]`` bit for bit, tracking error
+    included, and the two plants' states after it are equal."""
+    from meltran_viz import point_mass
+
+    for i, name in enumerate(("x_rel", "vx", "u1", "x_ref", "v_ref")):
+        assert np.array_equal(getattr(a.trace, name), cols[i, :done]), name
+    assert np.array_equal(a.trace.t, cols[point_mass._T, :done])
+    assert a.tracking == float(cols[point_mass._ERR, :done].max())
+    state = ("k", "x_rel", "v", "u1", "x_ref", "v_ref")
+    assert [getattr(quick, s) for s in state] == [getattr(general, s) for s in state]
+    assert quick.pid.integral == general.pid.integral
