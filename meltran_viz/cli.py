@@ -234,7 +234,7 @@ def _walk(args: argparse.Namespace) -> int:
         from .viz.export import Ending, write_replay
         from .walk import default_model
 
-        ending = Ending(result.outcome == "fell", result.plant, result.outcome, result.reason)
+        ending = Ending(result.plant, result.outcome, result.reason)
         write_replay(html, result.log, terrain, default_model(), result.sim_time, ending)
     print(one_line(result.summary()), file=sys.stderr)
     return 0

@@ -77,7 +77,7 @@ def test_a_point_mass_fall_is_replayed_tipping_over_and_a_multibody_fall_as_logg
     result = _stairs_fall()
     grounds = [(0.0, Terrain.load(preset_path("paper_stairs")))]
     walked = replay_frames(result.log, grounds, result.sim_time, Ending(), 0.05)
-    drawn = replay_frames(result.log, grounds, result.sim_time, Ending(fell=True), 0.05)
+    drawn = replay_frames(result.log, grounds, result.sim_time, Ending(outcome="fell"), 0.05)
     extra = drawn[len(walked) :]
     assert len(extra) == math.ceil(FALL_DRAW * 15)
     last = result.log.frames[-1]
@@ -86,7 +86,7 @@ def test_a_point_mass_fall_is_replayed_tipping_over_and_a_multibody_fall_as_logg
     assert abs(pitches[-1]) == pytest.approx(FALL_TILT)
     assert all(f.note == DRAWN_NOTE and f.fell is not None for f in extra)
     assert extra[-1].t == pytest.approx(result.sim_time + FALL_DRAW, abs=1 / 15)
-    multibody = replay_frames(result.log, grounds, result.sim_time, Ending(fell=True, plant="multibody"), 0.05)
+    multibody = replay_frames(result.log, grounds, result.sim_time, Ending("multibody", "fell"), 0.05)
     assert len(multibody) == len(walked)
     assert multibody[-1].note == SIMULATED_NOTE and multibody[-1].q is None and multibody[-1].fell is not None
 
@@ -110,7 +110,7 @@ def test_the_replay_ends_on_the_walks_outcome() -> None:
 
     flat = Terrain.load(preset_path("flat"))
     result = simulate(flat)
-    ended = Ending(False, result.plant, result.outcome, result.reason)
+    ended = Ending(result.plant, result.outcome, result.reason)
     assert result.outcome == "goal" and ended.words().startswith("Outcome: goal — ")
     shown = scene_bytes(replay_html(result.log, flat, default_model(), result.sim_time, ending=ended))
     assert ended.words().encode() in shown

@@ -39,12 +39,16 @@ OUTCOME_HOLD = 3.0  # [s] the replay holds its last frame with the outcome this 
 
 @dataclass(frozen=True)
 class Ending:
-    """How the walk ended, for the replay: did it fall, and which plant moved the robot."""
+    """How the walk ended, for the replay: which plant moved the robot, the outcome and its reason."""
 
-    fell: bool = False
-    plant: str = "point_mass"  # "point_mass": the tipping is drawn; "multibody": the log holds the fall
+    plant: str = "point_mass"  # "point_mass": a fall's tipping is drawn; "multibody": the log holds the fall
     outcome: str = ""  # the walk's outcome (goal, stopped, fell, ...), shown at the replay's end; "": not ended
     reason: str = ""  # its one-line reason
+
+    @property
+    def fell(self) -> bool:
+        """Did the walk end in a fall (drawn after the log, or as simulated)?"""
+        return self.outcome == "fell"
 
     def words(self) -> str:
         """What the replay's last frame says of the walk's end, as the page's readout does ("" if not ended)."""

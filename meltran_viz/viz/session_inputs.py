@@ -239,7 +239,7 @@ class SessionInputs:
         r = self.runner
         r.extend(float("inf"), LESSON_BUDGET)
         w = r.walker
-        ending = Ending(w.done and w.outcome == "fell", w.params.plant, (w.outcome or "") if w.done else "", w.reason)
+        ending = Ending(w.params.plant, (w.outcome or "") if w.done else "", w.reason)
         text = replay_html(w.log, r.start_ground, r.model, w.t, grounds=r.ground_changes(), ending=ending)
         name = f"meltran_{self._terrain_name}.html".replace(" ", "_").replace("(", "").replace(")", "")
         self.client.send_file_download(name, text.encode("utf-8"), save_immediately=True)
