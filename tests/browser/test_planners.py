@@ -36,13 +36,7 @@ def test_compare_two_planners_side_by_side(tab: Any, tmp_path: Path) -> None:
 
 def test_a_broken_planner_in_the_comparison_is_its_row(tab: Any) -> None:
     """A planner that raises is shown as that planner's 'error' row, naming it; the other still walks."""
-    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
-    field = text_field(tab, "planner B")
-    field.fill("tests.planner_samples:raises")
-    field.press("Enter")
-    tab.wait_for_function("e => e.value === 'tests.planner_samples:raises'", arg=field.element_handle())
-    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
-    tab.wait_for_selector(f"{COMPARE}[data-outcome-b='error']", timeout=TIMEOUT)
+    _compare_failing(tab, "tests.planner_samples:raises")
     data = tab.eval_on_selector(COMPARE, "e => Object.assign({}, e.dataset)")
     assert data["outcomeA"] == "goal"
     assert "planner 'tests.planner_samples:raises': raised RuntimeError" in tab.locator(COMPARE).inner_text()
@@ -68,13 +62,7 @@ def test_a_planner_out_of_time_in_the_comparison_is_stopped(tab: Any) -> None:
     """A planner that computes without end is B's 'error' row, saying it ran out of time and was stopped; its
     thread then ends (it keeps no core for this server's other tabs) and the tab stays live."""
     planner_samples.SPUN.clear()
-    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
-    field = text_field(tab, "planner B")
-    field.fill("tests.planner_samples:spins")
-    field.press("Enter")
-    tab.wait_for_function("e => e.value === 'tests.planner_samples:spins'", arg=field.element_handle())
-    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
-    tab.wait_for_selector(f"{COMPARE}[data-outcome-b='error']", timeout=TIMEOUT)
+    _compare_failing(tab, "tests.planner_samples:spins")
     text = tab.locator(COMPARE).inner_text()
     assert "took longer than planner_time_limit" in text and "The planner was stopped" in text
     deadline = time.monotonic() + 30.0  # [s] (``spins`` gives up by itself only after 60 s of its CPU time)
@@ -83,3 +71,14 @@ def test_a_planner_out_of_time_in_the_comparison_is_stopped(tab: Any) -> None:
     assert planner_samples.SPUN and not any(t.is_alive() for t in planner_samples.SPUN)
     tab.get_by_role("button", name="Walk", exact=True).click(no_wait_after=True)
     tab.wait_for_function(f"() => Number(document.querySelector('{STATUS}').dataset.footholds) >= 2", timeout=TIMEOUT)
+
+
+def _compare_failing(tab: Any, planner_b: str) -> None:
+    """In the Compare tab, ``planner_b`` as planner B, compared with A; returns once B's row says 'error'."""
+    tab.get_by_role("tab", name="Compare").click(no_wait_after=True)
+    field = text_field(tab, "planner B")
+    field.fill(planner_b)
+    field.press("Enter")
+    tab.wait_for_function("([e, v]) => e.value === v", arg=[field.element_handle(), planner_b])
+    tab.get_by_role("button", name="Compare planners", exact=True).click(no_wait_after=True)
+    tab.wait_for_selector(f"{COMPARE}[data-outcome-b='error']", timeout=TIMEOUT)
