@@ -10,11 +10,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-from viser_client import RawTab, run_async
+from viser_client import RawTab, camera, run_async
 
 from meltran_viz.resources import terrains_dir
 from meltran_viz.terrain import Terrain
-from meltran_viz.viz.camera import camera_pose, framing
+from meltran_viz.viz.camera import camera_pose, framing, initial_pose
 from meltran_viz.viz.server import Playground
 from meltran_viz.walk import default_model
 
@@ -63,3 +63,36 @@ def test_the_tab_is_framed_for_its_canvas_whatever_camera_it_reported(playground
     position, look_at, (want_position, want_look_at) = run_async(run())
     assert np.allclose(position, want_position, atol=1e-9), (position, want_position)
     assert np.allclose(look_at, want_look_at, atol=1e-9), f"the tab looks at {look_at}, not {want_look_at}"
+
+
+def test_a_tab_sent_back_to_the_initial_view_is_framed_again(playground: Playground) -> None:
+    """viser's client puts the camera back at the server's initial pose (framed for 1280x800) when it resets its
+    view: its Reset View button, or, on a busy machine, its first re-render after connecting when that comes
+    after the session framed the camera (the fresh-clone CI once saw a 1024x640 tab left there). A report of
+    that pose from a tab framed for another canvas gets the tab's framing sent again."""
+    port = playground.port
+    initial = initial_pose(playground.terrain.start)
+
+    async def run() -> tuple[int, tuple[np.ndarray, np.ndarray], tuple[tuple[float, ...], tuple[float, ...]]]:
+        async with RawTab(f"ws://127.0.0.1:{port}") as tab:
+            session = await tab.wait_for(
+                lambda: next((s for s in playground.sessions.values() if s.framed == (640, 480)), None),
+                what="the session framed the camera for 640x480",
+            )
+            expected = camera_pose(session.scene.anchor, framing(640, 480))
+            await tab.wait_for(lambda: np.allclose(np.ravel(final_camera(tab.messages)), np.ravel(expected)),
+                               what="the framed pose")  # fmt: skip
+            framed = len(tab.messages)
+            await tab.ws.send(camera(*initial))  # the tab went back to the initial view
+
+            def again() -> bool:
+                return bool(np.allclose(np.ravel(final_camera(tab.messages[framed:])), np.ravel(expected)))
+
+            with contextlib.suppress(TimeoutError):  # the assertions below say what the tab was left with
+                await tab.wait_for(again, timeout=20.0, what="framed again")
+            return framed, final_camera(tab.messages[framed:]), expected
+
+    framed, (position, look_at), (want_position, want_look_at) = run_async(run())
+    assert not np.allclose(initial[0], want_position), "the initial pose must differ from the 640x480 framing"
+    assert np.allclose(position, want_position, atol=1e-9), (position, want_position)
+    assert np.allclose(look_at, want_look_at, atol=1e-9), (look_at, want_look_at)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import asyncio
 import concurrent.futures
 import socket
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import msgspec
@@ -38,19 +38,19 @@ def encode(message: dict[str, Any]) -> bytes:
     return msgspec.msgpack.encode(message)
 
 
-def camera() -> bytes:
-    """The hello of a page: its viewer camera."""
+def camera(position: Sequence[float] = (0.0, -2.0, 0.4), look_at: Sequence[float] = (0.0, 0.0, 0.1)) -> bytes:
+    """The hello of a page: its viewer camera (a 640x480 canvas), or any later report of it [m]."""
     return encode(
         {
             "type": "ViewerCameraMessage",
             "wxyz": (1.0, 0.0, 0.0, 0.0),
-            "position": (0.0, -2.0, 0.4),
+            "position": tuple(position),
             "fov": 0.8,
             "near": 0.01,
             "far": 100.0,
             "image_height": 480,
             "image_width": 640,
-            "look_at": (0.0, 0.0, 0.1),
+            "look_at": tuple(look_at),
             "up_direction": (0.0, 0.0, 1.0),
         }
     )

@@ -25,6 +25,7 @@ LOOK_Z = 0.10  # [m] height looked at on a wide canvas
 NARROW_DISTANCE = 3.6  # [m] camera to the plane of the walk on a narrow canvas
 NARROW_FREE = 0.40  # [-] top fraction of a narrow canvas above viser's bottom panel
 NARROW_GROUND_AT = 0.37  # [-] the ground (z = 0) is shown this fraction of the height from the top
+INITIAL_CANVAS = (1280, 800)  # [px] the canvas the server's initial camera is framed for (before a tab reports)
 
 
 @dataclass(frozen=True)
@@ -60,3 +61,10 @@ def camera_pose(hip_x: float, f: Framing) -> tuple[tuple[float, float, float], t
     look = (hip_x + f.ahead, 0.0, f.z)
     rise = RISE if f.distance == DISTANCE else 0.0  # a level view keeps the ground where NARROW_GROUND_AT says
     return (look[0], -f.distance, f.z + rise), look
+
+
+def initial_pose(start_x: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """(position, look_at) [m] of the server's initial camera: framed for ``INITIAL_CANVAS`` with the hip at
+    ``start_x`` [m]. viser's client goes back to it whenever it resets its view (its Reset View button, or a
+    late re-render after connecting), so a tab of another size must then be framed again (session.py)."""
+    return camera_pose(start_x, framing(*INITIAL_CANVAS))

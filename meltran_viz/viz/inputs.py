@@ -147,6 +147,7 @@ class Viewport:
 
     width: int  # [px]
     height: int  # [px]
+    again: bool = False  # frame it even if it was framed for this size (the browser went back to the initial view)
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
 from .access import AccessError, AccessPolicy, normalise_origin
-from .camera import FOV, camera_pose, framing
+from .camera import FOV, initial_pose
 from .gatekeeper import HELLO_TIMEOUT, STALL_TIMEOUT, Gatekeeper
 from .session import Session
 
@@ -111,7 +111,7 @@ class Playground:
         self._watch.start()
         self.server.scene.set_up_direction("+z")
         camera = self.server.initial_camera  # a side view from -y; each tab is framed again for its canvas
-        camera.position, camera.look_at = camera_pose(terrain.start, framing(1280, 800))
+        camera.position, camera.look_at = initial_pose(terrain.start)
         camera.fov = FOV
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)

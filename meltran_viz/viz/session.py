@@ -30,7 +30,7 @@ from ..params import WalkParams
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from . import editing
-from .camera import camera_pose, framing
+from .camera import camera_pose, framing, initial_pose
 from .dynamics_view import DynamicsPlots
 from .fall import FallDrawing, playhead_step
 from .gui import WalkPanel
@@ -95,6 +95,13 @@ def canvas_size(camera: viser.CameraHandle) -> tuple[int, int] | None:
         return int(camera.image_width), int(camera.image_height)
     except AssertionError:  # viser asserts on a camera no message has described yet
         return None
+
+
+def _at(camera: viser.CameraHandle, pose: tuple[tuple[float, float, float], tuple[float, float, float]]) -> bool:
+    """Does the browser's camera stand at ``pose`` (position, look_at) [m], to a micrometre?"""
+    (px, py, pz), (lx, ly, lz) = camera.position, camera.look_at
+    (qx, qy, qz), (mx, my, mz) = pose
+    return max(abs(px - qx), abs(py - qy), abs(pz - qz), abs(lx - mx), abs(ly - my), abs(lz - mz)) < 1e-6
 
 
 class Session(SessionInputs, SessionView):
@@ -162,6 +169,8 @@ class Session(SessionInputs, SessionView):
         # No welcome notification: viser stacks them at the top left, over the robot on a 1024x640
         # canvas; the panel opens with the introduction instead (gui.intro_html).
         self.framed: tuple[int, int] | None = None  # canvas size [px] the camera was framed for
+        self._initial_camera = initial_pose(terrain.start)  # where the browser puts the camera when it resets it
+        self._framed_pose = self._initial_camera  # (position, look_at) [m] the camera was last framed at
         client.camera.on_update(self._camera_moved)
         # The tab reports its camera (and canvas size) once on connect, often while this session was
         # still being built: that report came before the callback above and is not sent again.
@@ -188,20 +197,27 @@ class Session(SessionInputs, SessionView):
         self._wake.set()
 
     def _camera_moved(self, camera: viser.CameraHandle) -> None:
-        """The browser reported its camera (on connect, orbit or resize): note a new canvas size."""
+        """The browser reported its camera (on connect, orbit or resize): note a new canvas size, or that the
+        browser went back to the server's initial view (viser's client resets to it on its Reset View button
+        and, on a busy machine, when its re-render after connecting comes after this session framed it)."""
         size = canvas_size(camera)
-        if size is not None and size != self.framed and size[0] > 0 and size[1] > 0:
+        if size is None or size[0] <= 0 or size[1] <= 0:
+            return
+        if size != self.framed:
             self.emit(Viewport(*size))
+        elif self._framed_pose != self._initial_camera and _at(camera, self._initial_camera):
+            self.emit(Viewport(*size, again=True))
 
     def _frame_camera(self, item: Viewport) -> None:
         """Frame the robot and the ground ahead of its beam in the part of the canvas the panel leaves free."""
         size = (item.width, item.height)
-        if size == self.framed:
+        if size == self.framed and not item.again:
             return
         position, look_at = camera_pose(self.scene.anchor, framing(*size))
         with self.client.atomic():  # position first: viser's position setter shifts look_at along with it
             self.client.camera.position = position
             self.client.camera.look_at = look_at
+        self._framed_pose = position, look_at
         self.framed = size  # after the camera is set: a reader that sees it framed finds the camera where it is put
 
     # -- the loop ---------------------------------------------------------------------------------

@@ -290,7 +290,10 @@ def assert_camera_framed(session: Session, size: tuple[int, int]) -> None:
         at, aim = camera.position, camera.look_at
         return bool(np.allclose(at, position, atol=1e-3) and np.allclose(aim, look_at, atol=1e-3))
 
-    wait_until(framed, what=f"the camera framed for {size}: at {position}, looking at {look_at}")
+    try:
+        wait_until(framed, what=f"the camera framed for {size}: at {position}, looking at {look_at}")
+    except AssertionError as err:  # say where the browser's camera was instead
+        raise AssertionError(f"{err}; its last report: at {camera.position}, looking at {camera.look_at}") from None
 
 
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 640)])
