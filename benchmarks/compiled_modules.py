@@ -1,7 +1,8 @@
-"""Would compiling the engine's modules as they are make the walk faster? (why the engine stays Python + numpy)
+"""Would compiling the engine's modules make the walk faster? (why the engine stays Python + numpy)
 
 Run from the checkout, by hand (it takes a few minutes: the compilers run first):
-``python benchmarks/compiled_modules.py [--modules map_batch,ground_map,...] [--repeats 3]``.
+``python benchmarks/compiled_modules.py [--variants python,cython-typed] [--modules map_batch,...] [--repeats 5]``
+(``--kernels`` adds a loop of each typed function over the calls one walk makes of it).
 
 It copies ``meltran_viz/`` into a temporary folder per variant, compiles the named modules there in place, and
 walks the 20 m course of ``bench_walk.py`` in a fresh process per variant and repeat (interleaved), printing the
@@ -12,8 +13,14 @@ and each variant's ratio to the plain Python one. Variants:
 - ``mypyc``: the modules compiled by mypyc (it comes with mypy, the ``test`` extra), which uses their type
   annotations;
 - ``cython``: the modules compiled by Cython (``pip install cython``; skipped if it is not installed), annotations
-  ignored, as untyped Python compiled to C.
+  ignored, as untyped Python compiled to C;
+- ``cython-typed``: the modules that have an augmenting ``benchmarks/pxd/NAME.pxd`` (C types for their
+  functions' arguments and locals, ``cpdef`` signatures; ``_cmath.pxd`` puts the C library's cosh, sinh, ... for
+  the module's ``import math``) compiled by Cython with those files beside them: the .py sources unchanged.
 
+Every compiled variant's walks are compared with the plain one's, bit for bit, on the 20 m course and every
+preset (outcome, reason, end time, footholds, phases, decisions, exchanges, the sensed profile, the map
+snapshots, every frame column and servo trace): it prints which parts differ, and exits 1 if any does.
 It also prints the CPU of ``import numba`` in a fresh process if numba is installed (it is not a dependency): the
 CLI's whole process (imports included) must stay under 0.5 s (``bench_walk.MAX_CLI_CPU``).
 A variant that fails to compile is reported with the compiler's last line and left out.
@@ -32,7 +39,9 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+PXD = ROOT / "benchmarks" / "pxd"
 DEFAULT_MODULES = "map_batch,ground_map,map_points,map_cover,step_judge,hole_rule,noise_gauge"
+VARIANTS = ("python", "mypyc", "cython", "cython-typed")
 _WALK = r"""
 import gc, sys, time
 sys.path.insert(0, {bench!r})
@@ -48,15 +57,53 @@ for _ in range(3):
 import meltran_viz.{probe} as probe
 print(best, probe.__file__.endswith(".py"))
 """
+_DIGEST = r"""
+import hashlib, sys
+sys.path.insert(0, {bench!r})
+from bench_walk import course, PARAMS
+from meltran_viz import Terrain
+from meltran_viz.resources import preset_names, preset_path
+from meltran_viz.walk import Walker
+
+def h(text):
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+COLUMNS = ("t", "com", "com_vx", "x_ref", "vx_ref", "u1", "pitch", "left", "right", "double", "q", "origin", "hit")
+terrains = [("random 20 m", course(20.0))] + [(n, Terrain.load(preset_path(n))) for n in preset_names()]
+for name, terrain in terrains:
+    w = Walker(terrain, PARAMS, seed=1)
+    w.run()
+    log = w.log
+    parts = {{
+        "end": h(repr((w.outcome, w.reason, w.t))),
+        "footholds": h(repr(list(log.footholds))),
+        "phases": h(repr(list(log.phases))),
+        "decisions": h(repr(list(log.decisions))),
+        "exchanges": h(repr(list(log.exchanges))),
+        "profile": h(repr(list(log.profile))),
+        "maps": h(repr([m.astuple() for m in log.maps])),
+        "frames": h(repr([log.frames.column(c).tobytes().hex() for c in COLUMNS])),
+        "traces": h(repr([(x.t.tobytes(), x.x_rel.tobytes(), x.vx.tobytes(), x.u1.tobytes()) for x in log.traces])),
+    }}
+    print(name.replace(" ", "_"), *(f"{{k}}={{v}}" for k, v in parts.items()))
+"""
 _CYTHON_SETUP = r"""
 import sys
 from setuptools import setup
 from Cython.Build import cythonize
 files = sys.argv[1:]
 sys.argv[1:] = ["build_ext", "--inplace"]
-setup(ext_modules=cythonize(files, compiler_directives={"language_level": 3, "annotation_typing": False,
-                                                        "infer_types": False}, quiet=True))
+exts = cythonize(files, include_path=["."], quiet=True,
+                 compiler_directives={"language_level": 3, "annotation_typing": False, "infer_types": False})
+for ext in exts:  # no fused multiply-add (x86-64's baseline has none; said anyway): each + and * rounds as Python's
+    ext.extra_compile_args = ["-ffp-contract=off"]
+setup(ext_modules=exts)
 """
+
+
+def typed_modules() -> list[str]:
+    """The modules that have an augmenting .pxd in benchmarks/pxd/ (``_cmath`` is a header, no module)."""
+    return sorted(f.stem for f in PXD.glob("*.pxd") if not f.stem.startswith("_"))
 
 
 def _variant(name: str, modules: list[str], into: Path) -> str:
@@ -65,6 +112,9 @@ def _variant(name: str, modules: list[str], into: Path) -> str:
     for data in ("static", "terrains"):  # the robot's description and the presets, found beside the package
         shutil.copytree(ROOT / data, into / data)
     shutil.copy(ROOT / "pyproject.toml", into)  # marks the copy as a checkout (resources.resource_dir)
+    if name == "cython-typed":
+        for pxd in PXD.glob("*.pxd"):
+            shutil.copy(pxd, into / "meltran_viz" / pxd.name)
     files = [f"meltran_viz/{m}.py" for m in modules]
     if name == "python":
         return ""
@@ -76,21 +126,48 @@ def _variant(name: str, modules: list[str], into: Path) -> str:
     done = subprocess.run(cmd, cwd=into, capture_output=True, text=True)
     if done.returncode != 0:
         lines = (done.stdout + done.stderr).strip().splitlines()
-        errors = [line for line in lines if ": error:" in line or "Error" in line]
+        errors = [line for line in lines if ": error:" in line or "Error" in line or ".py:" in line]
         return (errors or lines or [f"exit {done.returncode}"])[-1]
     return ""
+
+
+def _child(into: Path, code: str) -> str:
+    """The output of ``code`` run in a fresh process that imports the package in ``into``."""
+    env = {**os.environ, "PYTHONPATH": str(into)}
+    out = subprocess.run([sys.executable, "-c", code], cwd=into, env=env, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"the child failed in {into.name}: {(out.stderr.strip().splitlines() or ['?'])[-1]}")
+    return out.stdout
 
 
 def _walk_cpu(into: Path, probe: str) -> tuple[float, bool]:
     """(CPU s of the best of three 20 m walks in a fresh process using the package in ``into``, whether the probe
     module was the .py)."""
-    env = {**os.environ, "PYTHONPATH": str(into)}
-    code = _WALK.format(bench=str(ROOT / "benchmarks"), probe=probe)
-    out = subprocess.run([sys.executable, "-c", code], cwd=into, env=env, capture_output=True, text=True)
-    if out.returncode != 0:
-        raise SystemExit(f"the walk failed in {into.name}: {(out.stderr.strip().splitlines() or ['?'])[-1]}")
-    cpu, plain = out.stdout.split()
+    cpu, plain = _child(into, _WALK.format(bench=str(ROOT / "benchmarks"), probe=probe)).split()
     return float(cpu), plain == "True"
+
+
+def digests(into: Path) -> dict[str, dict[str, str]]:
+    """Per course (the 20 m one, every preset): the hash of each part of its walk's record (``_DIGEST``)."""
+    out: dict[str, dict[str, str]] = {}
+    for line in _child(into, _DIGEST.format(bench=str(ROOT / "benchmarks"))).splitlines():
+        name, *parts = line.split()
+        out[name] = dict(part.split("=", 1) for part in parts)
+    return out
+
+
+def compare(ready: dict[str, Path]) -> bool:
+    """Print, per compiled variant, whether its walks are the plain one's bit for bit; True if all are."""
+    base, same = digests(ready["python"]), True
+    for name, into in ready.items():
+        if name == "python":
+            continue
+        mine = digests(into)
+        diff = [f"{c}: {k}" for c, parts in base.items() for k, v in parts.items() if mine.get(c, {}).get(k) != v]
+        same = same and not diff
+        print(f"{name}: {'bit for bit the plain walks' if not diff else 'DIFFERS: ' + ', '.join(diff)}"
+              f" ({len(base)} courses: {', '.join(base)})")  # fmt: skip
+    return same
 
 
 def _numba_import() -> str:
@@ -102,40 +179,55 @@ def _numba_import() -> str:
     return f"import numba: {statistics.median(cpus):.3f} s CPU [{min(cpus):.3f}, {max(cpus):.3f}] (3 processes)"
 
 
+def _spread(values: list[float], scale: float = 1e3) -> str:
+    return f"{statistics.median(values) * scale:7.2f} [{min(values) * scale:.2f}, {max(values) * scale:.2f}]"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--modules", default=DEFAULT_MODULES, help="comma-separated modules of meltran_viz to compile")
+    ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of " + ", ".join(VARIANTS))
+    ap.add_argument("--modules", default=DEFAULT_MODULES, help="comma-separated modules of meltran_viz to compile "
+                    "(cython-typed: those with a benchmarks/pxd/NAME.pxd)")  # fmt: skip
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--kernels", action="store_true", help="also time each typed function over one walk's calls")
     args = ap.parse_args()
     modules = [m.strip() for m in args.modules.split(",") if m.strip()]
-    variants = ["python", "mypyc"] + (["cython"] if importlib.util.find_spec("Cython") else [])
-    print(f"compiling {', '.join(modules)}")
+    variants = ["python"] + [v for v in args.variants.split(",") if v in VARIANTS and v != "python"]
+    if importlib.util.find_spec("Cython") is None:
+        variants = [v for v in variants if not v.startswith("cython")]
     with tempfile.TemporaryDirectory() as tmp:
         ready: dict[str, Path] = {}
         for name in variants:
             into = Path(tmp) / name
             into.mkdir()
-            problem = _variant(name, modules, into)
+            names = typed_modules() if name == "cython-typed" else modules
+            print(f"{name}: compiling {', '.join(names)}" if name != "python" else "python: as it is")
+            problem = _variant(name, names, into)
             if problem:
                 print(f"{name}: did not compile: {problem}")
             else:
                 ready[name] = into
+        same = compare(ready)
         cpus: dict[str, list[float]] = {name: [] for name in ready}
         for _ in range(args.repeats):
             for name, into in ready.items():
-                cpu, plain = _walk_cpu(into, modules[0])
+                probe = typed_modules()[0] if name == "cython-typed" else modules[0]
+                cpu, plain = _walk_cpu(into, probe)
                 if plain != (name == "python"):
-                    print(f"{name}: meltran_viz.{modules[0]} was {'not ' if name == 'python' else ''}compiled")
+                    print(f"{name}: meltran_viz.{probe} was {'not ' if name == 'python' else ''}compiled")
                 cpus[name].append(cpu)
+        if args.kernels:
+            from pxd.kernels import kernels  # (benchmarks/pxd/kernels.py: the loops of the typed functions)
+
+            kernels({name: into for name, into in ready.items() if name in ("python", "cython-typed")}, args.repeats)
     base = statistics.median(cpus["python"])
     for name, values in cpus.items():
-        med = statistics.median(values)
         print(
-            f"{name:7s} 20 m walk: {med * 1e3:6.1f} ms CPU [{min(values) * 1e3:.1f}, {max(values) * 1e3:.1f}]"
-            f"  {base / med:4.2f}x the plain Python's speed  (median [range] over {args.repeats})"
+            f"{name:12s} 20 m walk: {_spread(values)} ms CPU  {base / statistics.median(values):4.2f}x the plain"
+            f" Python's speed  (median [range] over {args.repeats} fresh processes, interleaved)"
         )
     print(_numba_import())
-    return 0
+    return 0 if same else 1
 
 
 if __name__ == "__main__":
