@@ -2,7 +2,8 @@
 
 Run from the checkout, by hand (it takes a few minutes: the compilers run first):
 ``python benchmarks/compiled_modules.py [--variants python,cython-typed] [--modules map_batch,...] [--repeats 5]``
-(``--kernels`` adds a loop of each typed function over the calls one walk makes of it).
+(``--kernels`` adds a loop of each typed function over the calls one walk makes of it, ``--instructions`` the
+instructions per walk counted by callgrind, ``--typed swing_bounds,...`` picks the .pxd files cython-typed uses).
 
 It copies ``meltran_viz/`` into a temporary folder per variant, compiles the named modules there in place, and
 walks the 20 m course of ``bench_walk.py`` in a fresh process per variant and repeat (interleaved), printing the
@@ -20,7 +21,9 @@ and each variant's ratio to the plain Python one. Variants:
 
 Every compiled variant's walks are compared with the plain one's, bit for bit, on the 20 m course and every
 preset (outcome, reason, end time, footholds, phases, decisions, exchanges, the sensed profile, the map
-snapshots, every frame column and servo trace): it prints which parts differ, and exits 1 if any does.
+snapshots, every frame column and servo trace; on the 20 m course also a checkpoint, a deep copy of the walker
+half way walked on to the end, and the result after a pickle round trip, as Dask sends it): it prints which
+parts differ, and exits 1 if any does.
 It also prints the CPU of ``import numba`` in a fresh process if numba is installed (it is not a dependency): the
 CLI's whole process (imports included) must stay under 0.5 s (``bench_walk.MAX_CLI_CPU``).
 A variant that fails to compile is reported with the compiler's last line and left out.
@@ -57,8 +60,17 @@ for _ in range(3):
 import meltran_viz.{probe} as probe
 print(best, probe.__file__.endswith(".py"))
 """
+_WALKS = r"""
+import sys
+sys.path.insert(0, {bench!r})
+from bench_walk import course, PARAMS
+from meltran_viz.walk import Walker
+terrain = course(20.0)
+for _ in range({walks}):
+    Walker(terrain, PARAMS, seed=1).run()
+"""
 _DIGEST = r"""
-import hashlib, sys
+import copy, hashlib, pickle, sys
 sys.path.insert(0, {bench!r})
 from bench_walk import course, PARAMS
 from meltran_viz import Terrain
@@ -69,12 +81,10 @@ def h(text):
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 COLUMNS = ("t", "com", "com_vx", "x_ref", "vx_ref", "u1", "pitch", "left", "right", "double", "q", "origin", "hit")
-terrains = [("random 20 m", course(20.0))] + [(n, Terrain.load(preset_path(n))) for n in preset_names()]
-for name, terrain in terrains:
-    w = Walker(terrain, PARAMS, seed=1)
-    w.run()
+
+def parts(w):
     log = w.log
-    parts = {{
+    return {{
         "end": h(repr((w.outcome, w.reason, w.t))),
         "footholds": h(repr(list(log.footholds))),
         "phases": h(repr(list(log.phases))),
@@ -85,7 +95,29 @@ for name, terrain in terrains:
         "frames": h(repr([log.frames.column(c).tobytes().hex() for c in COLUMNS])),
         "traces": h(repr([(x.t.tobytes(), x.x_rel.tobytes(), x.vx.tobytes(), x.u1.tobytes()) for x in log.traces])),
     }}
-    print(name.replace(" ", "_"), *(f"{{k}}={{v}}" for k, v in parts.items()))
+
+def attempt(what):
+    try:
+        return h(repr(what()))
+    except Exception as e:  # what a compiled class breaks: said, not raised
+        return "failed:" + type(e).__name__
+
+def checkpoint(terrain):  # the browser's checkpoint: a copy of the walker half way, walked on to the end
+    w = Walker(terrain, PARAMS, seed=1)
+    w.advance(30.0)
+    twin = copy.deepcopy(w)
+    twin.run()
+    return parts(twin)
+
+terrains = [("random 20 m", course(20.0))] + [(n, Terrain.load(preset_path(n))) for n in preset_names()]
+for name, terrain in terrains:
+    w = Walker(terrain, PARAMS, seed=1)
+    w.run()
+    out = parts(w)
+    if name == "random 20 m":
+        out["checkpoint"] = attempt(lambda: checkpoint(terrain))  # (the walk's own parts, if the copy works)
+        out["pickled"] = attempt(lambda: pickle.loads(pickle.dumps(w.result())).to_json())  # (Dask's results)
+    print(name.replace(" ", "_"), *(f"{{k}}={{v}}" for k, v in out.items()))
 """
 _CYTHON_SETUP = r"""
 import sys
@@ -101,20 +133,41 @@ setup(ext_modules=exts)
 """
 
 
-def typed_modules() -> list[str]:
-    """The modules that have an augmenting .pxd in benchmarks/pxd/ (``_cmath`` is a header, no module)."""
-    return sorted(f.stem for f in PXD.glob("*.pxd") if not f.stem.startswith("_"))
+def typed_modules(pxd: Path = PXD) -> list[str]:
+    """The modules that have an augmenting .pxd in ``pxd`` (``_cmath`` is a header, no module)."""
+    return sorted(f.stem for f in pxd.glob("*.pxd") if not f.stem.startswith("_"))
 
 
-def _variant(name: str, modules: list[str], into: Path) -> str:
+def _instructions(into: Path, walks: int) -> int:
+    """Instructions (callgrind) of a fresh process that imports the engine and walks the 20 m course ``walks``
+    times in the package in ``into``."""
+    code = _WALKS.format(bench=str(ROOT / "benchmarks"), walks=walks)
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable, "-c", code]
+    out = subprocess.run(cmd, cwd=into, env={**os.environ, "PYTHONPATH": str(into)}, capture_output=True, text=True)
+    found = [line for line in out.stderr.splitlines() if "Collected :" in line]
+    if out.returncode != 0 or not found:
+        raise SystemExit(f"callgrind failed in {into.name}: {(out.stderr.strip().splitlines() or ['?'])[-1]}")
+    return int(found[-1].split()[-1])
+
+
+def instructions(ready: dict[str, Path]) -> None:
+    """Print each variant's instructions per 20 m walk (callgrind: three walks less one, halved; load-proof)."""
+    base = 0.0
+    for name, into in ready.items():
+        per_walk = (_instructions(into, 3) - _instructions(into, 1)) / 2.0
+        base = base or per_walk
+        print(f"{name:12s} 20 m walk: {per_walk / 1e6:7.1f} M instructions  {base / per_walk:4.2f}x the plain's")
+
+
+def _variant(name: str, modules: list[str], into: Path, pxd: Path = PXD) -> str:
     """Copy the package into ``into`` and compile ``modules`` there; '' on success, else the compiler's last line."""
     shutil.copytree(ROOT / "meltran_viz", into / "meltran_viz", ignore=shutil.ignore_patterns("__pycache__", "*.so"))
     for data in ("static", "terrains"):  # the robot's description and the presets, found beside the package
         shutil.copytree(ROOT / data, into / data)
     shutil.copy(ROOT / "pyproject.toml", into)  # marks the copy as a checkout (resources.resource_dir)
     if name == "cython-typed":
-        for pxd in PXD.glob("*.pxd"):
-            shutil.copy(pxd, into / "meltran_viz" / pxd.name)
+        for module in ["_cmath", *modules]:
+            shutil.copy(pxd / f"{module}.pxd", into / "meltran_viz" / f"{module}.pxd")
     files = [f"meltran_viz/{m}.py" for m in modules]
     if name == "python":
         return ""
@@ -188,10 +241,18 @@ def main() -> int:
     ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of " + ", ".join(VARIANTS))
     ap.add_argument("--modules", default=DEFAULT_MODULES, help="comma-separated modules of meltran_viz to compile "
                     "(cython-typed: those with a benchmarks/pxd/NAME.pxd)")  # fmt: skip
+    ap.add_argument("--pxd", type=Path, default=PXD, help="the folder of the .pxd files (default benchmarks/pxd)")
+    ap.add_argument("--typed", help="comma-separated modules cython-typed compiles with their PXD/NAME.pxd "
+                    "(default: all that have one)")  # fmt: skip
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--instructions", action="store_true", help="also count instructions per walk (valgrind)")
     ap.add_argument("--kernels", action="store_true", help="also time each typed function over one walk's calls")
     args = ap.parse_args()
     modules = [m.strip() for m in args.modules.split(",") if m.strip()]
+    have = typed_modules(args.pxd)
+    typed = [m.strip() for m in args.typed.split(",") if m.strip()] if args.typed else have
+    if not typed or not set(typed) <= set(have):
+        ap.error(f"--typed: no .pxd in {args.pxd} for {', '.join(sorted(set(typed) - set(have))) or 'any module'}")
     variants = ["python"] + [v for v in args.variants.split(",") if v in VARIANTS and v != "python"]
     if importlib.util.find_spec("Cython") is None:
         variants = [v for v in variants if not v.startswith("cython")]
@@ -200,9 +261,9 @@ def main() -> int:
         for name in variants:
             into = Path(tmp) / name
             into.mkdir()
-            names = typed_modules() if name == "cython-typed" else modules
+            names = typed if name == "cython-typed" else modules
             print(f"{name}: compiling {', '.join(names)}" if name != "python" else "python: as it is")
-            problem = _variant(name, names, into)
+            problem = _variant(name, names, into, args.pxd)
             if problem:
                 print(f"{name}: did not compile: {problem}")
             else:
@@ -211,11 +272,13 @@ def main() -> int:
         cpus: dict[str, list[float]] = {name: [] for name in ready}
         for _ in range(args.repeats):
             for name, into in ready.items():
-                probe = typed_modules()[0] if name == "cython-typed" else modules[0]
+                probe = typed[0] if name == "cython-typed" else modules[0]
                 cpu, plain = _walk_cpu(into, probe)
                 if plain != (name == "python"):
                     print(f"{name}: meltran_viz.{probe} was {'not ' if name == 'python' else ''}compiled")
                 cpus[name].append(cpu)
+        if args.instructions:
+            instructions(ready)
         if args.kernels:
             from pxd.kernels import kernels  # (benchmarks/pxd/kernels.py: the loops of the typed functions)
 

@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 TARGETS = {  # (leaves first: a module importing names of another gets the wrappers)
-    "quintic": ["minimum_jerk", "_horner", "_piece_position"],
+    "quintic": ["_horner", "_piece_position"],  # (minimum_jerk: typed, but the 20 m walk never calls it)
     "map_equations": ["step_indicator_of", "inhibited_band", "jump_bracket", "level_points"],
     "swing_bounds": ["poly_hull", "piece_size", "profile_hull", "lipm_range", "line_range", "value_at"],
     "map_batch": ["run_end", "frontier_limit", "_surely_quiet_after"],  # (take_run changes the map: not looped)
