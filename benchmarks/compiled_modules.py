@@ -209,14 +209,18 @@ def digests(into: Path) -> dict[str, dict[str, str]]:
     return out
 
 
+def differences(base: dict[str, dict[str, str]], mine: dict[str, dict[str, str]]) -> list[str]:
+    """Each part of ``base``'s digests (``digests``) that ``mine`` lacks or has otherwise, as "course: part"."""
+    return [f"{c}: {k}" for c, parts in base.items() for k, v in parts.items() if mine.get(c, {}).get(k) != v]
+
+
 def compare(ready: dict[str, Path]) -> bool:
     """Print, per compiled variant, whether its walks are the plain one's bit for bit; True if all are."""
     base, same = digests(ready["python"]), True
     for name, into in ready.items():
         if name == "python":
             continue
-        mine = digests(into)
-        diff = [f"{c}: {k}" for c, parts in base.items() for k, v in parts.items() if mine.get(c, {}).get(k) != v]
+        diff = differences(base, digests(into))
         same = same and not diff
         print(f"{name}: {'bit for bit the plain walks' if not diff else 'DIFFERS: ' + ', '.join(diff)}"
               f" ({len(base)} courses: {', '.join(base)})")  # fmt: skip
