@@ -24,8 +24,9 @@ preset (outcome, reason, end time, footholds, phases, decisions, exchanges, the 
 snapshots, every frame column and servo trace; on the 20 m course also a checkpoint, a deep copy of the walker
 half way walked on to the end, and the result after a pickle round trip, as Dask sends it): it prints which
 parts differ, and exits 1 if any does.
-It also prints the CPU of ``import numba`` in a fresh process if numba is installed (it is not a dependency): the
-CLI's whole process (imports included) must stay under 0.5 s (``bench_walk.MAX_CLI_CPU``).
+It also prints the CPU of each variant's ``meltran-viz walk paper_stairs --out FILE`` as a whole process (one
+a repeat, interleaved), and of ``import numba`` in a fresh process if numba is installed (it is not a
+dependency): the CLI's whole process (imports included) must stay under 0.5 s (``bench_walk.MAX_CLI_CPU``).
 A variant that fails to compile is reported with the compiler's last line and left out.
 """
 
@@ -34,6 +35,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -200,6 +202,16 @@ def _walk_cpu(into: Path, probe: str) -> tuple[float, bool]:
     return float(cpu), plain == "True"
 
 
+def _cli_cpu(into: Path) -> float:
+    """[s] CPU (user + system) of a whole ``meltran-viz walk paper_stairs --out FILE`` process (imports included,
+    as ``bench_walk.cli_cost``) using the package in ``into``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cmd = [sys.executable, "-m", "meltran_viz", "walk", "paper_stairs", "--out", str(into / "result.json")]
+    subprocess.run(cmd, cwd=into, env={**os.environ, "PYTHONPATH": str(into)}, check=True, capture_output=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+
+
 def digests(into: Path) -> dict[str, dict[str, str]]:
     """Per course (the 20 m one, every preset): the hash of each part of its walk's record (``_DIGEST``)."""
     out: dict[str, dict[str, str]] = {}
@@ -274,8 +286,10 @@ def main() -> int:
                 ready[name] = into
         same = compare(ready)
         cpus: dict[str, list[float]] = {name: [] for name in ready}
+        clis: dict[str, list[float]] = {name: [] for name in ready}
         for _ in range(args.repeats):
             for name, into in ready.items():
+                clis[name].append(_cli_cpu(into))
                 probe = typed[0] if name == "cython-typed" else modules[0]
                 cpu, plain = _walk_cpu(into, probe)
                 if plain != (name == "python"):
@@ -293,6 +307,8 @@ def main() -> int:
             f"{name:12s} 20 m walk: {_spread(values)} ms CPU  {base / statistics.median(values):4.2f}x the plain"
             f" Python's speed  (median [range] over {args.repeats} fresh processes, interleaved)"
         )
+    for name, values in clis.items():
+        print(f"{name:12s} meltran-viz walk paper_stairs --out FILE (whole process): {_spread(values, 1.0)} s CPU")
     print(_numba_import())
     return 0 if same else 1
 
