@@ -295,20 +295,20 @@ def main() -> int:
                 if plain != (name == "python"):
                     print(f"{name}: meltran_viz.{probe} was {'not ' if name == 'python' else ''}compiled")
                 cpus[name].append(cpu)
+        base = statistics.median(cpus["python"])
+        for name, values in cpus.items():
+            print(
+                f"{name:12s} 20 m walk: {_spread(values)} ms CPU  {base / statistics.median(values):4.2f}x the plain"
+                f" Python's speed  (median [range] over {args.repeats} fresh processes, interleaved)"
+            )
+        for name, values in clis.items():
+            print(f"{name:12s} meltran-viz walk paper_stairs --out FILE (whole process): {_spread(values, 1.0)} s CPU")
         if args.instructions:
             instructions(ready)
         if args.kernels:
             from pxd.kernels import kernels  # (benchmarks/pxd/kernels.py: the loops of the typed functions)
 
             kernels({name: into for name, into in ready.items() if name in ("python", "cython-typed")}, args.repeats)
-    base = statistics.median(cpus["python"])
-    for name, values in cpus.items():
-        print(
-            f"{name:12s} 20 m walk: {_spread(values)} ms CPU  {base / statistics.median(values):4.2f}x the plain"
-            f" Python's speed  (median [range] over {args.repeats} fresh processes, interleaved)"
-        )
-    for name, values in clis.items():
-        print(f"{name:12s} meltran-viz walk paper_stairs --out FILE (whole process): {_spread(values, 1.0)} s CPU")
     print(_numba_import())
     return 0 if same else 1
 

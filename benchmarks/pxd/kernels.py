@@ -8,7 +8,9 @@ on fresh unpickled copies of those arguments, timing only the calls (``time.proc
 scaled to all of one walk's calls. Those taking the map (``_WARM``) are called once untimed first: an unpickled map
 has lost its caches; ``take_run`` changes the map, so it is not looped (the walk's figures show it). Each figure
 includes what the function calls (``profile_hull``: its ``poly_hull`` and ``piece_size`` calls). The plain figure
-is not the walk's cProfile self time: no profiler runs.
+is not the walk's cProfile self time: no profiler runs. NaN: the recorded arguments hold objects of a class the
+variant compiles as a cdef class (the map's ``HoleRule``, ``SortedPoints``): a plain class's pickle does not load
+into it.
 """
 
 from __future__ import annotations
@@ -65,7 +67,11 @@ for key, recorded in calls.items():
     f = getattr(importlib.import_module("meltran_viz." + mod), name)
     best = float("inf")
     for _ in range(5):
-        todo = [pickle.loads(c) for c in recorded]
+        try:
+            todo = [pickle.loads(c) for c in recorded]
+        except Exception:  # a plain class's pickle does not load into a cdef class (map_points.pxd, ...)
+            best = float("nan")
+            break
         for args, kw in todo if name in {warm!r} else ():
             f(*args, **kw)
         cpu = time.process_time()
@@ -103,6 +109,6 @@ def kernels(ready: dict[str, Path], repeats: int) -> None:
     for key, by in cpu.items():
         figures = "  ".join(f"{n} {statistics.median(v) * 1e3:6.2f} [{min(v) * 1e3:.2f}, {max(v) * 1e3:.2f}]"
                             f" ({kinds[key, n]})" for n, v in by.items())  # fmt: skip
-        last = statistics.median(by[list(by)[-1]])
+        last = statistics.median(by[list(by)[-1]])  # (NaN: the arguments' pickle did not load there)
         ratio = f"{statistics.median(by['python']) / last:5.2f}x" if last > 0 else "-"
         print(f"  {key:32s} {count[key]:6d} calls  {figures}  {ratio}")
