@@ -255,8 +255,8 @@ def _spread(values: list[float], scale: float = 1e3) -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of " + ", ".join(VARIANTS))
-    ap.add_argument("--modules", default=DEFAULT_MODULES, help="comma-separated modules of meltran_viz to compile "
-                    "(cython-typed: those with a benchmarks/pxd/NAME.pxd)")  # fmt: skip
+    ap.add_argument("--modules", default=DEFAULT_MODULES, help="comma-separated modules of meltran_viz that mypyc "
+                    "and cython compile (cython-typed: --typed)")  # fmt: skip
     ap.add_argument("--pxd", type=Path, default=PXD, help="the folder of the .pxd files (default benchmarks/pxd)")
     ap.add_argument("--typed", help="comma-separated modules cython-typed compiles with their PXD/NAME.pxd "
                     "(default: all that have one)")  # fmt: skip
@@ -269,7 +269,10 @@ def main() -> int:
     typed = [m.strip() for m in args.typed.split(",") if m.strip()] if args.typed else have
     if not typed or not set(typed) <= set(have):
         ap.error(f"--typed: no .pxd in {args.pxd} for {', '.join(sorted(set(typed) - set(have))) or 'any module'}")
-    variants = ["python"] + [v for v in args.variants.split(",") if v in VARIANTS and v != "python"]
+    asked = [v.strip() for v in args.variants.split(",") if v.strip()]
+    if not set(asked) <= set(VARIANTS):
+        ap.error(f"--variants: unknown {', '.join(sorted(set(asked) - set(VARIANTS)))} (of {', '.join(VARIANTS)})")
+    variants = ["python"] + [v for v in VARIANTS[1:] if v in asked]
     if importlib.util.find_spec("Cython") is None:
         variants = [v for v in variants if not v.startswith("cython")]
     with tempfile.TemporaryDirectory() as tmp:
