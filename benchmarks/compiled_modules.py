@@ -222,8 +222,15 @@ def digests(into: Path) -> dict[str, dict[str, str]]:
 
 
 def differences(base: dict[str, dict[str, str]], mine: dict[str, dict[str, str]]) -> list[str]:
-    """Each part of ``base``'s digests (``digests``) that ``mine`` lacks or has otherwise, as "course: part"."""
-    return [f"{c}: {k}" for c, parts in base.items() for k, v in parts.items() if mine.get(c, {}).get(k) != v]
+    """Each part of ``base``'s digests (``digests``) that ``mine`` lacks or has otherwise, as "course: part" (and
+    the exception's name where ``mine`` failed to make it: "course: part (failed:TypeError)")."""
+    out = []
+    for course, parts in base.items():
+        for part, value in parts.items():
+            got = mine.get(course, {}).get(part)
+            if got != value:
+                out.append(f"{course}: {part}" + (f" ({got})" if got and got.startswith("failed:") else ""))
+    return out
 
 
 def compare(ready: dict[str, Path]) -> bool:

@@ -37,9 +37,12 @@ def test_every_pxd_augments_a_module_and_names_only_what_it_defines() -> None:
 
 def test_differences_name_each_part_that_differs_or_is_missing() -> None:
     """The comparison of two variants' digests is empty only when every course's every part is equal; else it
-    names each differing or missing part as "course: part"."""
+    names each differing or missing part as "course: part", with the exception's name where the variant failed
+    to make that part (a compiled class that cannot be copied or pickled)."""
     base = {"a": {"end": "1", "maps": "2"}, "b": {"end": "3"}}
     assert cm.differences(base, {"a": {"end": "1", "maps": "2"}, "b": {"end": "3"}}) == []
     assert cm.differences(base, {"a": {"end": "1", "maps": "x"}, "b": {"end": "3"}}) == ["a: maps"]
     assert cm.differences(base, {"a": {"end": "1", "maps": "2"}}) == ["b: end"]
     assert cm.differences(base, {"a": {"maps": "2"}, "b": {"end": "4"}}) == ["a: end", "b: end"]
+    failed = {"a": {"end": "1", "maps": "failed:TypeError"}, "b": {"end": "3"}}
+    assert cm.differences(base, failed) == ["a: maps (failed:TypeError)"]
