@@ -2,17 +2,29 @@
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 TIMEOUT = 120_000  # [ms] for anything the tab must show (generous: CI machines are busy; a pass is quick)
 STATUS = "#meltran-status"
+THROTTLE = "MELTRAN_CPU_THROTTLE"  # env var: slow each tab's CPU this many times (CDP), to hunt flakes; off unset
 
 
 def new_context(chromium: Any, width: int, height: int) -> Any:
     """A browser context of this viewport whose every action and wait may take up to TIMEOUT."""
     context = chromium.new_context(viewport={"width": width, "height": height})
     context.set_default_timeout(TIMEOUT)
+    rate = float(os.environ.get(THROTTLE, "1") or "1")
+    if rate > 1:  # a slow machine's browser: every page of this context runs its scripts ``rate`` times slower
+        context.on("page", lambda page: _throttle(context, page, rate))
     return context
+
+
+def _throttle(context: Any, page: Any, rate: float) -> None:
+    """Slow ``page``'s CPU ``rate`` times (Chromium's DevTools emulation), as on a loaded machine; the
+    DevTools session is kept with the page (the emulation ends with it)."""
+    page.meltran_cdp = context.new_cdp_session(page)
+    page.meltran_cdp.send("Emulation.setCPUThrottlingRate", {"rate": rate})
 
 
 def open_tab(chromium: Any, port: int, width: int = 1280, height: int = 800) -> tuple[Any, Any]:
