@@ -12,7 +12,9 @@ from __future__ import annotations
 import asyncio
 import concurrent.futures
 import socket
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import msgspec
@@ -32,6 +34,30 @@ def run_async(coroutine: Any, timeout: float = 300.0) -> Any:
 
 
 SUBPROTOCOL = f"viser-v{viser.__version__}"
+
+
+@contextmanager
+def callbacks_held(server: viser.ViserServer, timeout: float = 120.0) -> Iterator[None]:
+    """Every thread of viser's callback pool busy until the block ends (at most ``timeout`` [s]), as on a
+    loaded machine where the pool runs late: viser has already set a control's value from the tab's
+    message, a callback of its pool waits."""
+    executor = server._thread_executor
+    release = threading.Event()
+    started = threading.Semaphore(0)
+
+    def hold() -> None:
+        started.release()
+        release.wait(timeout)
+
+    workers = executor._max_workers
+    for _ in range(workers):
+        executor.submit(hold)
+    try:
+        for _ in range(workers):  # every thread of the pool is held, none is idle
+            assert started.acquire(timeout=timeout), "viser's callback pool did not start"
+        yield
+    finally:
+        release.set()
 
 
 def encode(message: dict[str, Any]) -> bytes:

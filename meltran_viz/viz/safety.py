@@ -1,7 +1,8 @@
 """The safety net of a browser tab: what a callback or the session loop raises is shown, not fatal.
 
-viser runs GUI callbacks in a thread pool and prints the traceback of any that
-raises; the tab learns nothing. ``guarded`` wraps a callback so that an
+viser runs plain GUI callbacks in a thread pool and prints the traceback of any
+that raises; the tab learns nothing. ``guarded`` wraps a callback (run on viser's
+event loop instead, in order: see its docstring) so that an
 exception becomes one line in the server log (at most one a second per tab,
 the rest counted) and one red notification in the tab that caused it (the
 same line not again within a second), and the session goes on. ``report`` does the same for the
@@ -82,11 +83,18 @@ def _log(tab: tuple[int, int], line: str) -> bool:
 
 
 def guarded(callback: F, where: str = "") -> F:
-    """``callback`` for a viser GUI event, made safe: an exception is reported to the event's tab."""
+    """``callback`` for a viser GUI event, made safe: an exception is reported to the event's tab.
+
+    It runs on viser's event loop (an async callback, which viser awaits in the step that set the
+    control's value from the tab's message), not in viser's thread pool: there a busy machine ran
+    callbacks late and in no set order, so two keys typed in a row, or a value typed and then a
+    button, could reach the session out of order or with a later value. ``callback`` must be quick
+    (the playground's only emit an input).
+    """
     name = where or getattr(callback, "__name__", "callback")
 
     @functools.wraps(callback)
-    def safe(*args: Any, **kwargs: Any) -> Any:
+    async def safe(*args: Any, **kwargs: Any) -> Any:
         try:
             return callback(*args, **kwargs)
         except Exception as err:

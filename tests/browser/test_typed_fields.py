@@ -2,37 +2,13 @@
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import Any
+
+from viser_client import callbacks_held
 
 from meltran_viz.viz.server import Playground
 from tests.browser.pages import STATUS, TIMEOUT, text_field
 from tests.browser.test_app import button, session_of, updates_after, wait_status, wait_until
-
-
-@contextmanager
-def callbacks_held(playground: Playground) -> Iterator[None]:
-    """Every thread of viser's callback pool busy until the block ends, as on a loaded machine where the
-    pool runs late: viser has already set a control's value from the tab's message, its callback waits."""
-    executor = playground.server._thread_executor
-    release = threading.Event()
-    started = threading.Semaphore(0)
-
-    def hold() -> None:
-        started.release()
-        release.wait(TIMEOUT / 1000)
-
-    workers = executor._max_workers
-    for _ in range(workers):
-        executor.submit(hold)
-    try:
-        for _ in range(workers):  # every thread of the pool is held, none is idle
-            assert started.acquire(timeout=TIMEOUT / 1000), "viser's callback pool did not start"
-        yield
-    finally:
-        release.set()
 
 
 def time_box(tab: Any) -> Any:
@@ -53,7 +29,7 @@ def test_typed_times_are_applied_even_while_callbacks_run_late(tab: Any, playgro
         ("3.3", "3.300", "3.3"), ("1.5", "1.500", "1.5"), ("5.5", "5.500", "5.5"), ("2.5", "2.500", "2.5"),
         ("-5", "0.000", "0"),
     ):  # fmt: skip
-        with callbacks_held(playground):
+        with callbacks_held(playground.server, TIMEOUT / 1000):
             box.fill(typed)
             box.press("Tab")
             updates_after(session, 5)  # the session loop ran (and moved the slider) while the callback waited
