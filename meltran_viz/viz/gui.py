@@ -234,7 +234,7 @@ class WalkPanel:
         self.gui_export = gui.add_button(
             "Download replay (HTML)", hint="The whole walk as one HTML file that plays in any browser, offline"
         )
-        self.gui_export.on_click(lambda _: emit(ExportReplay()))
+        self.gui_export.on_click(guarded(lambda _: emit(ExportReplay()), "button export"))
         buttons = (self.gui_walk, self.gui_pause, self.gui_step, self.gui_reset)
         for name, button in zip(("walk", "pause", "step", "reset"), buttons, strict=True):
             button.on_click(guarded(lambda _, name=name: emit(Press(name))))  # type: ignore[misc]

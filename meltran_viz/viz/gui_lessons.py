@@ -13,6 +13,7 @@ import viser
 
 from .inputs import Input, LessonMove, StartLesson
 from .lessons import LESSONS, Lesson, Moment
+from .safety import guarded
 
 Emit = Callable[[Input], None]
 
@@ -46,13 +47,13 @@ class LessonsPanel:
         self._shown = ""
         for n, lesson in enumerate(LESSONS, start=1):
             b = gui.add_button(f"Lesson {n}: {lesson.short or lesson.title}", hint=f"{lesson.title}: {lesson.intro}")
-            b.on_click(lambda _, key=lesson.key: emit(StartLesson(key)))  # type: ignore[misc]
+            b.on_click(guarded(lambda _, key=lesson.key: emit(StartLesson(key)), "button lesson"))  # type: ignore[misc]
         self.gui_text = gui.add_html(lesson_html(None, [], -1, False))
         with gui.add_folder("Moments", expand_by_default=True):
             self.gui_back = gui.add_button("Back", hint="The previous key moment")
             self.gui_next = gui.add_button("Next", hint="Play on to the next key moment")
-        self.gui_back.on_click(lambda _: emit(LessonMove(-1)))
-        self.gui_next.on_click(lambda _: emit(LessonMove(+1)))
+        self.gui_back.on_click(guarded(lambda _: emit(LessonMove(-1)), "button back"))
+        self.gui_next.on_click(guarded(lambda _: emit(LessonMove(+1)), "button next"))
 
     def show(self, content: str) -> None:
         if content != self._shown:

@@ -16,6 +16,7 @@ from ..params import WalkParams, field_names
 from .gui import on_user
 from .gui_planners import add_planner_choice
 from .inputs import Input, RestoreDefaults, SetParam
+from .safety import guarded
 
 Emit = Callable[[Input], None]
 
@@ -115,7 +116,7 @@ class ParamsPanel:
         gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
         self._add_plant(gui, params, emit)
         self.gui_defaults = gui.add_button("Restore defaults", hint="Every parameter back to its default; a new walk")
-        self.gui_defaults.on_click(lambda _: emit(RestoreDefaults()))
+        self.gui_defaults.on_click(guarded(lambda _: emit(RestoreDefaults()), "button defaults"))
         for title, fields in GROUPS:
             with gui.add_folder(title, expand_by_default=title.startswith(("Step", "Planner"))):
                 for name, label in fields:
@@ -139,8 +140,7 @@ class ParamsPanel:
         )
         self._errors["plant"] = gui.add_html("", visible=False)
 
-        @field.on_update
-        def _(event: viser.GuiEvent) -> None:
+        def chosen(event: viser.GuiEvent) -> None:
             if event.client is None:  # written back by the server, not chosen
                 return
             if "plant" in field_names():
@@ -148,6 +148,8 @@ class ParamsPanel:
             elif field.value != "point_mass":
                 self.show_error("plant", "the multibody plant is not in this build yet: the walk stays point_mass")
                 field.value = "point_mass"  # type: ignore[misc]
+
+        field.on_update(guarded(chosen, "field plant"))
 
         if "plant" in field_names():
             self._fields["plant"] = field

@@ -23,6 +23,7 @@ from ..planning import BUILTINS
 from ..terrain import Terrain
 from ..walk import simulate
 from .inputs import ComparePlanners, Input, SetParam
+from .safety import guarded
 
 Emit = Callable[[Input], None]
 CUSTOM = "your own (MODULE:NAME)"
@@ -65,8 +66,8 @@ def add_planner_choice(gui: viser.GuiApi, params: WalkParams, label: str, emit: 
         if choice.value != shown:
             choice.value = shown  # type: ignore[misc]
 
-    choice.on_update(picked)
-    text.on_update(typed)
+    choice.on_update(guarded(picked, "field planner"))
+    text.on_update(guarded(typed, "field planner name"))
     return text
 
 
@@ -141,7 +142,9 @@ class ComparePanel:
         self.gui_a = gui.add_text("planner A", "paper", hint="a built-in's name or MODULE:NAME")
         self.gui_b = gui.add_text("planner B", "longest_step", hint="a built-in's name or MODULE:NAME")
         button = gui.add_button("Compare planners")
-        button.on_click(lambda _: emit(ComparePlanners(self.gui_a.value.strip(), self.gui_b.value.strip())))
+        button.on_click(
+            guarded(lambda _: emit(ComparePlanners(self.gui_a.value.strip(), self.gui_b.value.strip())), "compare")
+        )
         self.gui_table = gui.add_html(compare_html(None))
         self._lock = threading.Lock()
         self._request = 0  # the newest comparison asked for; older ones finishing are dropped

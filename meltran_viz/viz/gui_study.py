@@ -19,6 +19,7 @@ import viser
 
 from ..study.live import Cell, LiveStudy
 from .inputs import Input, OpenStudyWalk, RunStudy, StopStudy
+from .safety import guarded
 
 Emit = Callable[[Input], None]
 RANDOM = "random staircases"
@@ -119,8 +120,8 @@ class StudyPanel:
         for handle in (self.x, self.y):
             handle.on_update(lambda _: setattr(self.hint, "content", self._hint()))
         run, stop = gui.add_button("Run study"), gui.add_button("Stop study")
-        run.on_click(lambda _: emit(RunStudy(self.x.value, self.x_values.value, self.y.value, self.y_values.value)))
-        stop.on_click(lambda _: emit(StopStudy()))
+        run.on_click(guarded(lambda _: emit(self._request()), "button run"))
+        stop.on_click(guarded(lambda _: emit(StopStudy()), "button stop"))
         self.message = gui.add_html("")
         self.heatmap = gui.add_html("")
         # Made here, inside the Study tab: added later from the session's thread it would land outside
@@ -138,6 +139,10 @@ class StudyPanel:
             lines.append(f"`{self.y.value}`: {meaning.get(self.y.value, '')}")
         return "  \n".join(lines)
 
+    def _request(self) -> RunStudy:
+        """The study the fields ask for, as typed."""
+        return RunStudy(self.x.value, self.x_values.value, self.y.value, self.y_values.value)
+
     def say(self, text: str, ok: bool = False) -> None:
         colour = "#2e7d32" if ok else "#c62828"
         style = f"color:{colour};font-size:0.8em;padding:0 1em"
@@ -154,7 +159,7 @@ class StudyPanel:
             labels = [_label(x) for x in xs]
             self._rows = [self._gui.add_button_group(f"{study.y_axis} = {_label(y)}", labels) for y in ys]
         for r, group in enumerate(self._rows):
-            group.on_click(self._opener(r, labels))
+            group.on_click(guarded(self._opener(r, labels), "study cell"))
         self._rows_folder.visible = True
         self.refresh(study)
 
