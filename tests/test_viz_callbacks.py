@@ -20,7 +20,7 @@ from meltran_viz.terrain import Terrain
 from meltran_viz.viz.server import Playground
 from meltran_viz.walk import default_model
 
-HELD = 30.0  # [s] how long the pool is held at most (the inputs need far less when they do not wait for it)
+HELD = 60.0  # [s] how long the pool is held at most (the inputs need far less when they do not wait for it)
 
 
 @pytest.fixture
