@@ -284,11 +284,8 @@ class PointMassPlant:
         if a is None or k - a.k >= _CHUNK or a.hold or (a.motion is not motion and not a.follows(motion)):
             if n <= 0:
                 return None
-            x_ref, v_ref = motion.reference(k * self.dt)
             self._settle()
-            z = [self._x_rel, self._v, self._pid.integral, x_ref, v_ref]
-            size = _SHORT if 2 * n <= _SHORT else _CHUNK
-            a = self._anchor = _Anchor(k, z, False, motion, self._table(False), self._pid.u_max, self.dt, size)
+            a = self._anchor = self._new_anchor(k, self._x_rel, self._v, self._pid.integral, False, motion, n)
         o = k - a.k
         end = o + n
         if n <= 0 or end > 2 * _CHUNK:
@@ -311,11 +308,7 @@ class PointMassPlant:
         reference then); None (and nothing changed) where that anchor saturates or loses the CoM."""
         m = o + n - _CHUNK  # [-] the ticks from the next anchor
         x, v = a.block[:2, _CHUNK - 1].tolist()
-        k = a.k + _CHUNK
-        x_ref, v_ref = motion.reference(k * self.dt)
-        z = [x, v, _dot(a.integral[_CHUNK - 1], a.z), x_ref, v_ref]
-        size = _SHORT if 2 * m <= _SHORT else _CHUNK
-        b = _Anchor(k, z, False, motion, self._table(False), self._pid.u_max, self.dt, size)
+        b = self._new_anchor(a.k + _CHUNK, x, v, _dot(a.integral[_CHUNK - 1], a.z), False, motion, m)
         if b.over or b.lost:
             return None
         self._anchor = b
@@ -323,6 +316,14 @@ class PointMassPlant:
         self._at = (b, m - 1)
         self.k += n
         return self._stretch(motion, cols)
+
+    def _new_anchor(self, k: int, x: float, v: float, integral: float, hold: bool, motion: Motion, n: int) -> _Anchor:
+        """An anchor at tick k from the state there (x [m], v [m/s], the PID's integral [m s]) and ``motion``'s
+        reference then, its block sized for the n ticks asked of it now (grown when more are)."""
+        x_ref, v_ref = motion.reference(k * self.dt)
+        size = _SHORT if 2 * n <= _SHORT else _CHUNK
+        z = [x, v, integral, x_ref, v_ref]
+        return _Anchor(k, z, hold, motion, self._table(hold), self._pid.u_max, self.dt, size)
 
     def _stretch(self, motion: Motion, cols: np.ndarray) -> Stretch:
         """The stretch of the ticks ``cols`` (``_Anchor.block``'s rows, a copy of its own) from one anchor or two."""
@@ -401,10 +402,8 @@ class PointMassPlant:
         """
         a = self._anchor
         if a is None or self.k - a.k >= _CHUNK or a.hold != hold or not a.follows(motion):
-            x_ref, v_ref = motion.reference(self.k * self.dt)
-            z = [self._x_rel, self._v, self._pid.integral, x_ref, v_ref]  # (settled: ``_run_batched``)
-            size = _SHORT if 2 * m <= _SHORT else _CHUNK
-            a = self._anchor = _Anchor(self.k, z, hold, motion, self._table(hold), self._pid.u_max, self.dt, size)
+            state = self._x_rel, self._v, self._pid.integral  # (settled: ``_run_batched``)
+            a = self._anchor = self._new_anchor(self.k, *state, hold, motion, m)
         o = self.k - a.k
         end = min(o + m, _CHUNK)
         if end > a.size:
