@@ -188,9 +188,10 @@ def test_a_planner_out_of_time_is_stopped_not_left_computing() -> None:
 
 def test_a_planner_kept_waiting_within_its_allowance_is_not_cut_off() -> None:
     """The limit is CPU time: a call that waits 0.25 s of wall time (a busy machine's scheduler, say) while its
-    limit is 0.1 s is not cut off (it waits up to WAIT_FACTOR = 10 times the limit); the walk is the paper's."""
+    limit is 0.2 s is not cut off (it waits up to WAIT_FACTOR = 10 times the limit: 2 s, room for a loaded
+    machine to wake the sleeper late); the walk is the paper's."""
     planner_samples.SLEPT.clear()
-    result = walk("flat", f"{SAMPLES}:sleepy", planner_time_limit=0.1)
+    result = walk("flat", f"{SAMPLES}:sleepy", planner_time_limit=0.2)
     assert planner_samples.SLEPT == [0.25]
     assert result.outcome == walk("flat", "paper").outcome == "goal"
 

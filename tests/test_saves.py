@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import multiprocessing
 import os
 import subprocess
 import sys
@@ -60,31 +59,44 @@ def test_two_threads_saving_one_new_name_give_one_save_and_one_refusal(tmp_path:
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(f"t{i}.json" for i in range(TRIALS))
 
 
-def _save_in_process(
-    path: str, seed: int, start: multiprocessing.synchronize.Event, out: multiprocessing.Queue
-) -> None:
-    terrain = Terrain.random(seed)
-    start.wait(30)
-    try:
-        terrain.save(path)
-        out.put((seed, "saved"))
-    except TerrainExistsError:
-        out.put((seed, "refused"))
+_SAVER = """
+import os, sys, time
+from meltran_viz.errors import TerrainExistsError
+from meltran_viz.terrain import Terrain
+path, seed, go = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+terrain = Terrain.random(seed)
+print("ready", flush=True)
+deadline = time.monotonic() + 60.0
+while not os.path.exists(go) and time.monotonic() < deadline:
+    time.sleep(0.001)
+try:
+    terrain.save(path)
+    print("saved", flush=True)
+except TerrainExistsError:
+    print("refused", flush=True)
+"""
 
 
 def test_two_processes_saving_one_new_name_give_one_save_and_one_refusal(tmp_path: Path) -> None:
-    """The same across processes (the exclusive link is atomic in the file system, not only in one process)."""
-    ctx = multiprocessing.get_context("fork")
+    """The same across processes (the exclusive link is atomic in the file system, not only in one process).
+    The savers are fresh interpreters (not forks of this one, whose other threads, Playwright's and the
+    servers', a fork would copy mid-step), each told to go when both are ready."""
     for trial in range(8):
-        path = tmp_path / f"p{trial}.json"
-        start, out = ctx.Event(), ctx.Queue()
-        procs = [ctx.Process(target=_save_in_process, args=(str(path), seed, start, out)) for seed in (1, 2)]
-        for p in procs:
-            p.start()
-        start.set()
-        results = dict(out.get(timeout=60) for _ in procs)
-        for p in procs:
-            p.join(30)
+        path, go = tmp_path / f"p{trial}.json", tmp_path / f"go{trial}"
+        procs = {
+            seed: subprocess.Popen(
+                [sys.executable, "-c", _SAVER, str(path), str(seed), str(go)], stdout=subprocess.PIPE, text=True
+            )
+            for seed in (1, 2)
+        }
+        try:
+            assert all(p.stdout is not None and p.stdout.readline().strip() == "ready" for p in procs.values())
+            go.touch()
+            results = {seed: p.communicate(timeout=120)[0].strip() for seed, p in procs.items()}
+        finally:
+            for p in procs.values():
+                p.kill()
+                p.wait(30)
         assert sorted(results.values()) == ["refused", "saved"], results
         winner = next(seed for seed, what in results.items() if what == "saved")
         assert Terrain.load(path).segments == Terrain.random(winner).segments
