@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import ParameterError
 from .terrain import Segment, Terrain
-from .terrain_checks import START_DEFAULT, X0_DEFAULT
+from .terrain_checks import MAX_SEGMENTS, START_DEFAULT, X0_DEFAULT
 
 APPROACH = 0.90  # [m] the first tread: from x0 = -0.30 m to x = 0.60 m
 LAST_TREAD = 1.20  # [m] the tread after the obstacle; the goal is at its middle
@@ -93,6 +93,8 @@ def random_terrain(
         z = _next_height(rng, z, step)
         segments.append(Segment(float(rng.uniform(*tread)), z))
         x += segments[-1].length
+        if len(segments) >= MAX_SEGMENTS:  # refused now, not after drawing millions (length 1e9)
+            raise ParameterError("length", f"{length:g} m needs more than the {MAX_SEGMENTS} segments a terrain holds")
     segments.append(Segment(RANDOM_LAST_TREAD, _next_height(rng, z, step)))
     x_end = x + RANDOM_LAST_TREAD
     description = (

@@ -128,7 +128,7 @@ def _check_params(params: dict[str, Any], source: str) -> dict[str, list[Any]]:
     return grid
 
 
-def _random_sources(table: Any, source: str) -> list[TerrainSource]:
+def _random_sources(table: Any, source: str, limit: int) -> list[TerrainSource]:
     from ..terrain import Terrain
 
     field = "terrains.random"
@@ -138,6 +138,9 @@ def _random_sources(table: Any, source: str) -> list[TerrainSource]:
     if extra:
         raise StudyError(source, f"{field}.{sorted(extra)[0]}", f"unknown; known: {', '.join(RANDOM_KEYS)}")
     seeds = _seeds(table.get("seeds", [0]), source, f"{field}.seeds")
+    if len(seeds) > limit:
+        problem = f"{len(seeds)} terrains; at most {limit} with these seeds and params"
+        raise StudyError(source, f"{field}.seeds", problem)
     args: dict[str, Any] = {}
     for key, value in table.items():
         if key == "seeds":
@@ -155,7 +158,9 @@ def _random_sources(table: Any, source: str) -> list[TerrainSource]:
     return [TerrainSource("random", f"random_{s}", (("seed", s), *fixed), (("terrain_seed", s),)) for s in seeds]
 
 
-def _generator_sources(kind: str, table: Any, source: str) -> tuple[list[TerrainSource], list[str]]:
+def _generator_sources(kind: str, table: Any, source: str, limit: int) -> tuple[list[TerrainSource], list[str]]:
+    """The terrains of a generator's grid (``terrain_gen.ditch``/``stairs``); more than ``limit`` is refused
+    before any is built (a grid of two 10,000-value axes would otherwise build 10^8 terrains)."""
     from .. import terrain_gen
 
     field = f"terrains.{kind}"
@@ -173,6 +178,9 @@ def _generator_sources(kind: str, table: Any, source: str) -> tuple[list[Terrain
     build = getattr(terrain_gen, kind)
     grid = {k: _values(table[k], source, f"{field}.{k}") for k in axes_names}
     fixed = {k: table[k] for k in fixed_names if k in table}
+    count = math.prod(len(v) for v in grid.values())
+    if count > limit:
+        raise StudyError(source, field, f"a grid of {count} terrains; at most {limit} with these seeds and params")
     sources, axes = [], [axes_names[k] for k, v in grid.items() if len(v) > 1]
     for combo in itertools.product(*grid.values()):
         args = dict(zip(grid, combo, strict=True)) | fixed
@@ -216,7 +224,7 @@ def _file_sources(table: dict[str, Any], spec_dir: Path, source: str) -> list[Te
     return sources
 
 
-def _terrain_sources(table: Any, spec_dir: Path, source: str) -> tuple[list[TerrainSource], list[str]]:
+def _terrain_sources(table: Any, spec_dir: Path, source: str, limit: int) -> tuple[list[TerrainSource], list[str]]:
     if not isinstance(table, dict) or not table:
         raise StudyError(source, "terrains", f"a table with one or more of {', '.join(TERRAIN_KEYS)}")
     extra = set(table) - set(TERRAIN_KEYS)
@@ -226,10 +234,10 @@ def _terrain_sources(table: Any, spec_dir: Path, source: str) -> tuple[list[Terr
     if len(sources) > 1:
         axes.append("terrain")
     if "random" in table:
-        sources += _random_sources(table["random"], source)
+        sources += _random_sources(table["random"], source, limit)
     for kind in ("ditch", "stairs"):
         if kind in table:
-            more, more_axes = _generator_sources(kind, table[kind], source)
+            more, more_axes = _generator_sources(kind, table[kind], source, limit)
             sources += more
             axes += more_axes
     if not sources:
@@ -240,6 +248,16 @@ def _terrain_sources(table: Any, spec_dir: Path, source: str) -> tuple[list[Terr
 def _key(terrain: TerrainSource, params: tuple[tuple[str, Any], ...], seed: int) -> str:
     text = json.dumps([terrain.kind, terrain.args, params, seed], sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _combination(grid: dict[str, list[Any]], combo: tuple[Any, ...], source: str) -> tuple[tuple[str, Any], ...]:
+    """One grid cell's overrides, checked once as WalkParams checks them (not once per terrain and seed)."""
+    overrides = tuple(zip(grid, combo, strict=True))
+    try:
+        WalkParams(**dict(overrides))
+    except MeltranError as err:
+        raise StudyError(source, "params", f"the combination {dict(overrides)} is refused: {err}") from None
+    return overrides
 
 
 def parse_spec(data: Any, source: str, spec_dir: Path) -> StudySpec:
@@ -258,23 +276,21 @@ def parse_spec(data: Any, source: str, spec_dir: Path) -> StudySpec:
     if not isinstance(description, str):
         raise StudyError(source, "description", "a string")
     seeds = _seeds(data.get("seeds", [0]), source, "seeds")
-    terrains, axes = _terrain_sources(data.get("terrains"), spec_dir, source)
     params = data.get("params", {})
     if not isinstance(params, dict):
         raise StudyError(source, "params", "a table of parameter names")
     grid = _check_params(params, source)
+    per_terrain = len(seeds) * math.prod(len(v) for v in grid.values())  # counted, never listed, before the check
+    if per_terrain > MAX_WALKS:
+        raise StudyError(source, "<top>", f"expands to {per_terrain} walks per terrain; at most {MAX_WALKS}")
+    terrains, axes = _terrain_sources(data.get("terrains"), spec_dir, source, MAX_WALKS // per_terrain)
     axes += [n for n, v in grid.items() if len(v) > 1]
-    combos = list(itertools.product(*grid.values()))
-    total = len(terrains) * len(combos) * len(seeds)
+    total = len(terrains) * per_terrain
     if total > MAX_WALKS:
         raise StudyError(source, "<top>", f"expands to {total} walks; at most {MAX_WALKS}")
+    combos = [_combination(grid, combo, source) for combo in itertools.product(*grid.values())]
     jobs: list[WalkJob] = []
-    for terrain, combo, seed in itertools.product(terrains, combos, seeds):
-        overrides = tuple(zip(grid, combo, strict=True))
-        try:
-            WalkParams(**dict(overrides))
-        except MeltranError as err:
-            raise StudyError(source, "params", f"the combination {dict(overrides)} is refused: {err}") from None
+    for terrain, overrides, seed in itertools.product(terrains, combos, seeds):
         jobs.append(WalkJob(len(jobs), _key(terrain, overrides, seed), terrain, overrides, seed))
     digest = hashlib.sha256("".join(j.key for j in jobs).encode()).hexdigest()[:20]
     return StudySpec(name, description, Path(source), tuple(axes), tuple(jobs), digest)
