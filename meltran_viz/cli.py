@@ -9,13 +9,17 @@ simulation, viser, matplotlib) are imported only by the subcommand that needs th
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import MeltranError, ParameterError, one_line, safe_text
+from .files import temp_path
 from .files import write_atomic as _write_file
 from .param_docs import parameters_help
 from .params import WalkParams
@@ -194,7 +198,8 @@ def _html_path(text: str | None) -> Path | None:
 
 
 def _file_path(text: str | None, option: str, example: str) -> Path | None:
-    """The file ``option`` names (None when not given), refused if it is a folder or its folder is missing."""
+    """The file ``option`` names (None when not given), refused if it is a folder, its folder is missing or
+    nothing can be written there (tried with a temporary file, so a walk is never simulated only to be lost)."""
     if text is None:
         return None
     path = Path(text)
@@ -202,12 +207,53 @@ def _file_path(text: str | None, option: str, example: str) -> Path | None:
         raise _UsageError(f"{option}: {path} is a folder; give a file name, e.g. {path / example}")
     if not path.parent.is_dir():
         raise _UsageError(f"{option}: folder {path.parent} does not exist")
+    probe = temp_path(path)
+    try:
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+        os.unlink(probe)
+    except OSError as err:
+        raise _UsageError(f"{option}: cannot write in folder {path.parent}: {err.strerror or err}") from None
     return path
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` name one file (an existing one, or the same path to be)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.abspath(a) == os.path.abspath(b)
+
+
+def _refuse_overwriting_input(out: Path | None, html: Path | None, terrain: Path) -> None:
+    """``--out`` and ``--html`` may replace any file but the terrain walked and each other (lost work)."""
+    for option, path in (("--out", out), ("--html", html)):
+        if path is not None and _same_file(path, terrain):
+            raise _UsageError(f"{option}: {path} is the terrain file; writing there would replace it")
+    if out is not None and html is not None and _same_file(out, html):
+        raise _UsageError(f"--out and --html name the same file {out}; give two names")
 
 
 def write_atomic(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename (``files.write_atomic``)."""
     _write_file(path, text, overwrite=True)
+
+
+class _ToStderr(io.TextIOBase):
+    """``sys.stdout`` while a walk whose result goes to stdout runs: text written to it goes to stderr; a
+    planner that closes it closes nothing."""
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, text: str) -> int:
+        sys.stderr.write(text)
+        return len(text)
+
+    def flush(self) -> None:
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        """Nothing to close: the streams stay open for the result and the summary."""
 
 
 def _walk(args: argparse.Namespace) -> int:
@@ -224,7 +270,12 @@ def _walk(args: argparse.Namespace) -> int:
     terrain = Terrain.load(source)
     check_terrain(terrain, params, source=str(source))
     html = _html_path(args.html)
-    result = simulate(terrain, params, seed=args.seed)
+    _refuse_overwriting_input(out, html, source)
+    if out is None:  # the result goes to stdout: what a planner prints goes to stderr, not into the JSON
+        with contextlib.redirect_stdout(_ToStderr()):
+            result = simulate(terrain, params, seed=args.seed)
+    else:
+        result = simulate(terrain, params, seed=args.seed)
     text = json.dumps(result.to_json(), allow_nan=False)
     if out is None:
         sys.stdout.write(text + "\n")
