@@ -15,6 +15,7 @@ goal). ``safe_stop`` is what the walker does instead of a refused plan.
 
 from __future__ import annotations
 
+import copy
 import ctypes
 import dataclasses
 import functools
@@ -29,7 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import ExchangeError, PlannerError
+from .errors import MAX_MESSAGE, ExchangeError, PlannerError, safe_text
 from .intervals import IntervalSet
 from .lipm import Exchange, Pattern, next_pattern, pattern_parameters, support_exchange
 from .params import WalkParams
@@ -154,7 +155,7 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
     box: dict[str, Any] = {}
     done = threading.Event()
     worker = _Worker.take()
-    worker.run(planner, view, box, done)
+    worker.run(planner, _private(view), box, done)
     if not done.wait(time_limit) and not _finishes(worker, box, done, time_limit):
         worker.stop(box)
         raise _too_long(name, view, time_limit)
@@ -162,6 +163,15 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
         err = box["error"]
         raise PlannerError(name, f"raised {type(err).__name__}: {err}")
     return _checked(box.get("plan"), name)
+
+
+def _private(view: View) -> View:
+    """A copy of ``view`` for a planner of one's own: what it writes into it (``object.__setattr__`` on the
+    frozen fields or on ``params``) leaves the referee's view and the walker's parameters as they were.
+    Shallow: the other fields are immutable values (M is rebuilt by the map at each update), shared."""
+    mine = copy.copy(view)
+    object.__setattr__(mine, "params", copy.copy(view.params))
+    return mine
 
 
 WAIT_FACTOR = 10.0  # a planner call may wait (not compute) this many times planner_time_limit of wall time
@@ -200,8 +210,12 @@ def _too_long(name: str, view: View, time_limit: float) -> PlannerError:
 
 
 def _checked(plan: object, name: str) -> Plan:
+    """``plan`` if it is a ``Plan``, its reason made one printable line of at most MAX_MESSAGE characters (the
+    result's reasons are one line for people, docs/formats.md §2); else ``PlannerError``."""
     if not isinstance(plan, Plan):
         raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
+    if len(plan.reason) > MAX_MESSAGE or not plan.reason.isprintable():
+        return dataclasses.replace(plan, reason=safe_text(plan.reason, MAX_MESSAGE))
     return plan
 
 

@@ -1,0 +1,74 @@
+"""A planner of one's own cannot change what the referee checks against, and its reasons stay one line
+(docs/formats.md §6; README "What the referee checks")."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz.errors import MAX_MESSAGE
+from meltran_viz.resources import preset_path
+
+PLANNERS = """
+import dataclasses
+from meltran_viz.planner import paper
+from meltran_viz.planning import Plan
+
+def widens_s_max(view):
+    object.__setattr__(view.params, "s_max", 0.5)
+    return Plan("walk", view.x + 0.3, view.x + 0.6, "giant steps, s_max widened")
+
+def moves_itself(view):
+    p1 = view.x + 0.3
+    object.__setattr__(view, "x", p1 - 0.12)
+    return Plan("walk", p1, p1 + 0.12, "a giant step, the view moved up to it")
+
+def long_reason(view):
+    return dataclasses.replace(paper(view), reason="why " * 50000 + "\\n\\x1b[31mred")
+"""
+
+
+@pytest.fixture
+def planners(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> str:
+    (tmp_path / "hostile_planner.py").write_text(textwrap.dedent(PLANNERS), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "hostile_planner", raising=False)
+    return "hostile_planner"
+
+
+def _walk(name: str, preset: str = "flat") -> tuple[Terrain, object]:
+    terrain = Terrain.load(preset_path(preset))
+    return terrain, simulate(terrain, WalkParams(planner=name, max_time=5.0))
+
+
+@pytest.mark.parametrize("sample", ["widens_s_max", "moves_itself"])
+def test_a_planner_that_edits_its_view_is_still_refused_against_the_walks_own(planners: str, sample: str) -> None:
+    """Writing into the frozen view (its x, its params' s_max) does not let a 0.30 m step past the referee:
+    the walk stops safely, its reason names the step, and the result reports the s_max the walk used."""
+    _, result = _walk(f"{planners}:{sample}")
+    assert result.outcome == "stopped", result.reason  # type: ignore[attr-defined]
+    assert "outside [s_min, s_max] = [0.1, 0.16]" in result.reason  # type: ignore[attr-defined]
+    assert result.params.s_max == 0.16 and result.to_json()["params"]["s_max"] == 0.16  # type: ignore[attr-defined]
+
+
+def test_a_planners_reason_is_kept_one_printable_line(planners: str) -> None:
+    """A reason of 200,000 characters with a newline and an escape code is stored as one printable line of at
+    most MAX_MESSAGE characters in every decision (it made each decision of the result 200 kB)."""
+    _, result = _walk(f"{planners}:long_reason")
+    reasons = [d["reason"] for d in result.to_json()["decisions"]]  # type: ignore[attr-defined]
+    assert reasons and all(r.isprintable() and len(r) <= MAX_MESSAGE for r in reasons)
+    assert all(r.startswith("why why") for r in reasons)
+
+
+def test_a_built_in_planners_plan_is_passed_through_unchanged() -> None:
+    """The paper's own reasons are short printable lines: kept exactly (the same object)."""
+    from meltran_viz.planning import Plan, _checked
+
+    plan = Plan("walk", 0.12, 0.24, "footholds two steps ahead: P1 = 0.120 m, P2 = 0.240 m")
+    assert _checked(plan, "paper") is plan
+    assert dataclasses.asdict(_checked(plan, "paper")) == dataclasses.asdict(plan)
