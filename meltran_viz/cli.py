@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import MeltranError, ParameterError, one_line, safe_text
-from .files import temp_path
+from .files import is_special, temp_path
 from .files import write_atomic as _write_file
 from .param_docs import parameters_help
 from .params import WalkParams
@@ -207,6 +207,10 @@ def _file_path(text: str | None, option: str, example: str) -> Path | None:
         raise _UsageError(f"{option}: {path} is a folder; give a file name, e.g. {path / example}")
     if not path.parent.is_dir():
         raise _UsageError(f"{option}: folder {path.parent} does not exist")
+    if is_special(path):  # /dev/null, a FIFO: written into (--out) as a shell's > would, never replaced
+        if option != "--out":
+            raise _UsageError(f"{option}: {path} is not a regular file; give a file name, e.g. {example}")
+        return path
     probe = temp_path(path)
     try:
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))

@@ -13,6 +13,7 @@ beside it, and the playground at start).
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import secrets
@@ -79,17 +80,21 @@ def write_atomic(path: str | Path, text: str | bytes, *, overwrite: bool, mode: 
     With ``overwrite`` False the file must not exist: the temporary file is
     hard-linked to ``path`` (atomic exclusive create; ``FileExistsError`` if
     another writer got there first). With ``overwrite`` True it is renamed
-    over ``path``. The temporary file is gone afterwards, whatever happens
+    over ``path``; a device or FIFO there (/dev/null) is written into instead
+    (``write_into``), never replaced. The temporary file is gone afterwards, whatever happens
     short of the process being killed (then ``clean_stale_temps`` removes it).
     """
     path = Path(path)
+    data = text.encode("utf-8") if isinstance(text, str) else text
+    if overwrite and is_special(path):
+        write_into(path, data)
+        return
     clean_stale_temps(path.parent, path.name)
     if not overwrite and os.path.lexists(path):
         raise FileExistsError(17, "File exists", str(path))
     tmp = temp_path(path)
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
-        data = text.encode("utf-8") if isinstance(text, str) else text
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
@@ -102,6 +107,35 @@ def write_atomic(path: str | Path, text: str | bytes, *, overwrite: bool, mode: 
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
     fsync_dir(path.parent)
+
+
+def is_special(path: str | Path) -> bool:
+    """Whether ``path`` is (or links to) something other than a regular file or a folder: a device such as
+    /dev/null, a FIFO, a socket. Writing there means writing into it; a rename over it would replace it (as
+    root: /dev/null became a regular file)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+
+
+def write_into(path: str | Path, data: bytes) -> None:
+    """Write ``data`` into the existing device or FIFO ``path`` (``is_special``), as a shell's ``>`` would; a
+    FIFO that no process reads is an ``OSError`` at once, not a wait without end."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    except OSError as err:
+        if err.errno == errno.ENXIO:
+            raise OSError(errno.ENXIO, "a FIFO that no process reads", str(path)) from None
+        raise
+    try:
+        os.set_blocking(fd, True)
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view) :]
+    finally:
+        os.close(fd)
 
 
 def clean_stale_temps(folder: str | Path, name: str | None = None) -> list[Path]:

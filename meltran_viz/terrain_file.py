@@ -26,16 +26,35 @@ TOP_KEYS = ("format", "name", "description", "x0", "start", "goal", "segments")
 SEGMENT_KEYS = ("length", "height")
 
 
-class _DuplicateKey(Exception):
-    """A JSON object names one key twice (json would keep the last one silently)."""
+class _Twice(dict):
+    """A JSON object that names the key ``twice`` more than once (json would keep the last one silently)."""
+
+    twice = ""
 
 
 def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    keys = [k for k, _ in pairs]
-    for k in keys:
-        if keys.count(k) > 1:
-            raise _DuplicateKey(k)
-    return dict(pairs)
+    """json's object hook: the object, marked ``_Twice`` when a key repeats (linear: 90,000 keys hung it)."""
+    data = dict(pairs)
+    if len(data) == len(pairs):
+        return data
+    seen: set[str] = set()
+    marked = _Twice(data)
+    marked.twice = next(k for k, _ in pairs if k in seen or seen.add(k))  # type: ignore[func-returns-value]
+    return marked
+
+
+def _twice_field(data: object) -> str | None:
+    """The field of the first key given twice (``segments[2].height``), in document order; None if none."""
+    stack: list[tuple[object, str]] = [(data, "")]
+    while stack:
+        node, path = stack.pop()
+        if isinstance(node, _Twice):
+            return f"{path}.{_key(node.twice)}" if path else _key(node.twice)
+        if isinstance(node, dict):
+            stack += reversed([(v, f"{path}.{_key(k)}" if path else _key(k)) for k, v in node.items()])
+        elif isinstance(node, list):
+            stack += reversed([(v, f"{path}[{i}]") for i, v in enumerate(node)])
+    return None
 
 
 def terrain_from_dict(cls: type[Terrain], data: object, source: str = "<terrain>") -> Terrain:
@@ -73,7 +92,7 @@ def load_terrain(cls: type[Terrain], path: str | Path) -> Terrain:
     """Read and validate a terrain file; any problem is a TerrainError naming the file."""
     source = str(path)
     try:
-        text = read_bounded(path, MAX_FILE_BYTES).decode("utf-8")
+        text = read_bounded(path, MAX_FILE_BYTES).decode("utf-8-sig")  # a BOM (Windows editors) is no error
     except UnicodeDecodeError as err:
         raise TerrainError(source, "<file>", f"UTF-8 text: {err.reason} at byte {err.start}") from None
     except (NotRegularFile, FileTooLarge) as err:
@@ -83,8 +102,6 @@ def load_terrain(cls: type[Terrain], path: str | Path) -> Terrain:
         raise TerrainError(source, "<file>", f"a readable file: {err.strerror or err}") from None
     try:
         data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
-    except _DuplicateKey as err:
-        raise TerrainError(source, _key(str(err)), "each key once in its object (found it twice)") from None
     except json.JSONDecodeError as err:
         expected = f"valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
         raise TerrainError(source, "<json>", expected) from None
@@ -92,6 +109,9 @@ def load_terrain(cls: type[Terrain], path: str | Path) -> Terrain:
         raise TerrainError(source, "<json>", "valid JSON: nested too deeply") from None
     except ValueError as err:  # an integer of more than 4300 digits
         raise TerrainError(source, "<json>", f"valid JSON numbers: {err}") from None
+    twice = _twice_field(data)
+    if twice is not None:
+        raise TerrainError(source, twice, "each key once in its object (found it twice)")
     terrain = cls.from_dict(data, source)
     if not terrain.name:  # a file without a name is called after itself
         terrain = dataclasses.replace(terrain, name=safe_text(Path(path).stem, MAX_NAME))

@@ -4,9 +4,14 @@ and a planner that prints while the result goes to stdout (docs/formats.md §2, 
 from __future__ import annotations
 
 import json
+import os
+import select
 import shutil
+import stat
 import sys
 import textwrap
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -99,3 +104,77 @@ def test_a_planner_that_prints_leaves_the_stdout_json_clean(
         if name == "prints":
             assert "thinking at 0.0" in captured.err
     assert not sys.stdout.closed
+
+
+def _read_fifo(path: Path, got: list[bytes], deadline: float) -> None:
+    """Read ``path`` (a FIFO, opened without waiting for a writer) until a writer came and went, or the deadline."""
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    try:
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([fd], [], [], 0.1)
+            chunk = os.read(fd, 1 << 16) if ready else b""
+            if chunk:
+                got.append(chunk)
+            elif ready and got:  # end of file after data: the writer closed
+                return
+            elif ready:  # no writer yet: the FIFO reads as at its end; ask again shortly
+                time.sleep(0.01)
+    finally:
+        os.close(fd)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_out_into_a_fifo_writes_into_it_and_leaves_it_a_fifo(tmp_path: Path) -> None:
+    """`--out FIFO` (as `--out /dev/null` or `>(jq ...)`) writes the document into it; the FIFO stays a FIFO
+    (the atomic rename replaced it with a regular file: as root, /dev/null became one)."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=_read_fifo, args=(fifo, got, time.monotonic() + 120.0))
+    reader.start()
+    try:
+        assert main(["walk", "flat", "--max-time", "1", "--out", str(fifo)]) == 0
+    finally:
+        reader.join(130.0)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert json.loads(b"".join(got))["format"] == "meltran-walk/1"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_out_into_a_fifo_nobody_reads_is_one_line_not_a_hang(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A FIFO with no reader: exit 2 with one line saying so, at once (opening it for writing would wait)."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    assert main(["walk", "flat", "--max-time", "1", "--out", str(fifo)]) == 2
+    assert "a FIFO that no process reads" in _one_error_line(capsys)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_html_into_a_special_file_is_refused_before_simulating(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--html FIFO` is refused before simulating (the replay writer would rename a file over it)."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    _no_walk(monkeypatch)
+    assert main(["walk", "flat", "--html", str(fifo)]) == 2
+    assert "--html" in _one_error_line(capsys)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def test_out_into_a_character_device_leaves_it_a_device(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`--out` naming a copy of /dev/null (a character device made in a temporary folder; needs root) writes
+    into it: it is still a device afterwards, nothing else is left in the folder, exit 0."""
+    null = tmp_path / "null"
+    try:
+        os.mknod(null, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    except (PermissionError, AttributeError, OSError):
+        pytest.skip("making a device needs root on Linux")
+    assert main(["walk", "flat", "--max-time", "1", "--out", str(null)]) == 0
+    assert stat.S_ISCHR(os.stat(null).st_mode)
+    assert [p.name for p in tmp_path.iterdir()] == ["null"]
+    assert "flat:" in capsys.readouterr().err

@@ -355,3 +355,39 @@ def test_preset_shapes() -> None:
     for name, crossable in (("ditch_cross", True), ("ditch_stop", False)):
         ditches = [s.length for s in Terrain.load(preset_path(name)).segments if s.is_ditch]
         assert len(ditches) == 1 and (ditches[0] <= s_max - 2 * D) == crossable
+
+
+@pytest.mark.parametrize(
+    ("segments", "field"),
+    [
+        ('[{"length": 2, "height": 0, "height": 1}]', "segments[0].height"),
+        ('[{"length": 2, "height": 0}, {"length": 1, "length": 1, "height": 0}]', "segments[1].length"),
+        ('[{"length": 2, "height": 0, "": 1, "": 2}]', 'segments[0].""'),
+    ],
+)
+def test_a_key_given_twice_is_refused_naming_its_full_field(tmp_path: Path, segments: str, field: str) -> None:
+    """A key repeated inside a segment is named with its segment (`segments[1].length`), not as a bare key."""
+    path = tmp_path / "twice.json"
+    path.write_text(f'{{"format": "{FORMAT}", "goal": 1.0, "segments": {segments}}}', encoding="utf-8")
+    with pytest.raises(TerrainError) as info:
+        Terrain.load(path)
+    assert info.value.field == field and "twice" in str(info.value)
+
+
+def test_a_file_of_90000_keys_is_refused_at_once(tmp_path: Path) -> None:
+    """90,000 distinct keys in 1 MB are refused by name (the unknown first key), in linear time: the duplicate
+    check compared every key with every other (4e9 comparisons; the CLI hung)."""
+    path = tmp_path / "keys.json"
+    path.write_text("{" + ",".join(f'"k{i}":0' for i in range(90_000)) + "}", encoding="utf-8")
+    with pytest.raises(TerrainError) as info:
+        Terrain.load(path)
+    assert info.value.field == "k0" and "no such key" in str(info.value)
+
+
+def test_a_utf8_byte_order_mark_is_read_as_utf8(tmp_path: Path) -> None:
+    """A file saved with a UTF-8 BOM (Windows editors) loads as the same terrain as without it (RFC 8259 §8.1
+    lets a parser ignore it); it was refused with Python's "decode using utf-8-sig"."""
+    plain = preset_path("paper_stairs").read_bytes()
+    path = tmp_path / "bom.json"
+    path.write_bytes(b"\xef\xbb\xbf" + plain)
+    assert Terrain.load(path) == Terrain.load(preset_path("paper_stairs"))
