@@ -14,6 +14,7 @@ import io
 import json
 import math
 import os
+import stat
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -318,13 +319,33 @@ def _app(args: argparse.Namespace) -> int:
 def _figures(args: argparse.Namespace) -> int:
     from .figures import draw_figures, load_result
 
-    doc = load_result(Path(args.result))
+    doc = load_result(_result_file(Path(args.result)))
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise _UsageError(f"--out: {out} is a file; give a folder for the figures")
-    written = draw_figures(doc, out)
+    try:
+        written = draw_figures(doc, out)
+    except OSError as err:  # the folder cannot be made or written in
+        raise _UsageError(f"--out: cannot write the figures in {out}: {err.strerror or err}") from None
     print(f"{len(written)} files in {out}: {', '.join(p.name for p in written)}", file=sys.stderr)
     return 0
+
+
+MAX_RESULT_BYTES = 1 << 30  # [bytes] largest result file read (a 600 s walk writes some 15 MB)
+
+
+def _result_file(path: Path) -> Path:
+    """``path`` if it is a regular file of at most MAX_RESULT_BYTES: a FIFO or /dev/zero would be read without
+    end (a wait or all the memory)."""
+    try:
+        info = path.stat()
+    except OSError as err:
+        raise _UsageError(f"{path}: cannot read the result file ({err.strerror or err})") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise _UsageError(f"{path}: not a regular file; give a result JSON written by 'meltran-viz walk --out'")
+    if info.st_size > MAX_RESULT_BYTES:
+        raise _UsageError(f"{path}: {info.st_size} bytes, larger than any walk result ({MAX_RESULT_BYTES})")
+    return path
 
 
 def app_main(argv: Sequence[str] | None = None, prog: str = "app.py") -> int:

@@ -178,3 +178,27 @@ def test_out_into_a_character_device_leaves_it_a_device(tmp_path: Path, capsys: 
     assert stat.S_ISCHR(os.stat(null).st_mode)
     assert [p.name for p in tmp_path.iterdir()] == ["null"]
     assert "flat:" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_figures_of_a_fifo_or_a_device_is_one_line_at_once(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`figures FIFO` and `figures /dev/zero` exit 2 with one line at once (the first waited for a writer
+    forever, the second read until memory ran out); nothing is drawn."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    for source in (str(fifo), "/dev/zero"):
+        assert main(["figures", source, "--out", str(tmp_path / "figs")]) == 2
+        assert "not a regular file" in _one_error_line(capsys)
+    assert not (tmp_path / "figs").exists()
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc (a folder nobody can write in)")
+def test_figures_into_a_folder_that_cannot_be_made_names_out(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`figures --out /proc/f`: exit 2, one line naming --out (it was a bare '[Errno 2] ...')."""
+    result = tmp_path / "r.json"
+    assert main(["walk", "flat", "--max-time", "1", "--out", str(result)]) == 0
+    capsys.readouterr()
+    assert main(["figures", str(result), "--out", "/proc/f"]) == 2
+    assert "--out: cannot write the figures in /proc/f" in _one_error_line(capsys)
