@@ -149,6 +149,10 @@ def _study(args: argparse.Namespace) -> int:
     except StudyInterrupted as stop:
         print(f"meltran-viz: {stop}", file=sys.stderr)
         return 130
+    for part in run.set_aside:
+        print(
+            f"meltran-viz: note: {part} held lines that are not rows; set aside, their walks ran again", file=sys.stderr
+        )
     counts = ", ".join(f"{o} {n}" for o, n in sorted(_count(run.rows).items()))
     print(f"{spec.name}: {run.total} walks ({run.ran} run now), {counts}; results in {run.out}", file=sys.stderr)
     return 0

@@ -45,6 +45,7 @@ class StudyRun:
     ran: int  # walks run by this call (the rest were there already)
     rows: list[dict[str, Any]]  # every walk, in the study's order
     files: tuple[Path, ...]  # tables, summary, plots, report
+    set_aside: tuple[Path, ...] = ()  # damaged parts found on resuming, kept as NAME.damaged (their walks re-run)
 
 
 def _prepare(spec: StudySpec, out: Path) -> None:
@@ -71,12 +72,48 @@ def _prepare(spec: StudySpec, out: Path) -> None:
 
 
 def read_parts(out: Path) -> list[dict[str, Any]]:
-    """Every row written so far (each part is a JSON-lines file)."""
+    """Every row written so far (each part is a JSON-lines file); a line that is not a row is left out."""
     rows: list[dict[str, Any]] = []
     for part in sorted((out / "parts").glob("part-*.jsonl")):
-        with part.open(encoding="utf-8") as f:
-            rows += [json.loads(line) for line in f if line.strip()]
+        rows += [r for r in _rows_of(part) if r is not None]
     return rows
+
+
+def _rows_of(part: Path) -> list[dict[str, Any] | None]:
+    """The rows of one part file, None for each line that is not one (and one None for an unreadable file)."""
+    try:
+        lines = part.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return [None]
+    rows: list[dict[str, Any] | None] = []
+    for line in filter(str.strip, lines):
+        try:
+            row = json.loads(line)
+        except ValueError:
+            row = None
+        ok = isinstance(row, dict) and isinstance(row.get("key"), str) and type(row.get("index")) is int
+        rows.append(row if ok else None)
+    return rows
+
+
+def _set_aside(spec: StudySpec, out: Path) -> tuple[Path, ...]:
+    """Keep each damaged part (a line that is not a row, or a row of a key this study does not have at that
+    index: a part edited by hand, a disk that lost a block) as ``NAME.damaged`` and write its good rows back:
+    the walks of its bad lines run again, and no row that parsed is lost."""
+    jobs = {j.key: j.index for j in spec.jobs}
+    kept = []
+    for part in sorted((out / "parts").glob("part-*.jsonl")):
+        rows = _rows_of(part)
+        good = [r for r in rows if r is not None and jobs.get(r["key"]) == r["index"]]
+        if len(good) == len(rows):
+            continue
+        copy = part.with_name(part.name + ".damaged")
+        write_atomic(copy, part.read_bytes(), overwrite=True)
+        part.unlink()
+        if good:
+            _write_part(out, good)
+        kept.append(copy)
+    return tuple(kept)
 
 
 def _write_part(out: Path, rows: list[dict[str, Any]]) -> None:
@@ -144,6 +181,7 @@ def run_study(
     if workers < 1 or workers > 256:
         raise StudyError(str(spec.source), "--workers", f"a whole number in [1, 256], got {workers}")
     _prepare(spec, out)
+    set_aside = _set_aside(spec, out)
     done = {r["key"] for r in read_parts(out)}
     todo = [j for j in spec.jobs if j.key not in done]
     ran = 0
@@ -157,7 +195,7 @@ def run_study(
             raise StudyInterrupted(len(rows), len(spec.jobs), out) from None
     rows = sorted(read_parts(out), key=lambda r: r["index"])
     files = write_outputs(spec, rows, out, figures=figures)
-    return StudyRun(out, len(spec.jobs), ran, rows, files)
+    return StudyRun(out, len(spec.jobs), ran, rows, files, set_aside)
 
 
 def _run(

@@ -1,0 +1,63 @@
+"""Resuming a study whose part files were damaged (docs/study.md "Output"): the bad lines' walks run again,
+every row that parses is kept, the damaged file is kept aside for inspection."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from meltran_viz.cli import main
+from meltran_viz.study import load_spec, read_parts, run_study
+
+SPEC = """
+format = "meltran-study/1"
+name = "resume"
+seeds = [0, 1]
+[terrains]
+ditch = { width = [0.04, 0.20] }
+[params]
+max_time = 20.0
+"""
+
+
+def _parsed(part: Path) -> int:
+    """How many lines of ``part`` are whole JSON rows."""
+    count = 0
+    for line in part.read_text(encoding="utf-8").splitlines():
+        with contextlib.suppress(ValueError):
+            count += isinstance(json.loads(line), dict)
+    return count
+
+
+def test_damaged_parts_are_set_aside_and_only_their_bad_rows_run_again(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A part cut off mid-line, a part with a stray line and a row of a key the study lacks: the re-run exits 0,
+    runs exactly the walks whose rows were lost, keeps each damaged file as NAME.damaged and says so on stderr;
+    the table is the same as before the damage (timing aside). Before, the re-run ended in a JSON error and
+    the study could not be resumed at all."""
+    spec_path = tmp_path / "spec.toml"
+    spec_path.write_text(textwrap.dedent(SPEC), encoding="utf-8")
+    spec, out = load_spec(spec_path), tmp_path / "out"
+    first = run_study(spec, out, workers=1, progress=False, figures=False)
+    assert first.ran == 4
+    before = {r["key"]: r["outcome"] for r in read_parts(out)}
+    parts = sorted((out / "parts").glob("part-*.jsonl"))
+    assert len(parts) >= 2
+    cut = parts[0].read_text(encoding="utf-8")
+    parts[0].write_text(cut[: len(cut) // 2], encoding="utf-8")  # a row cut off mid-line
+    lost = len(cut.splitlines()) - _parsed(parts[0])  # the rows the cut took
+    with parts[-1].open("a", encoding="utf-8") as f:
+        f.write("garbage\n" + json.dumps({"key": "not-a-walk-of-this-study", "index": 1}) + "\n")
+    assert main(["study", str(spec_path), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("meltran-viz: note:") == 2 and "set aside" in err
+    assert "resume: 4 walks (" + str(lost) + " run now)" in err
+    damaged = sorted(p.name for p in (out / "parts").glob("*.damaged"))
+    assert damaged == sorted(p.name + ".damaged" for p in (parts[0], parts[-1]))
+    after = {r["key"]: r["outcome"] for r in read_parts(out)}
+    assert after == before
