@@ -60,14 +60,30 @@ def check_params(params: WalkParams, model: MeltranModel) -> None:
         try:
             model.configuration(hip, 0.0, sole, (hip[0], 0.0) if name == "swing_clearance" else sole)
         except UnreachableError as err:
-            raise ParameterError(
-                name, f"the legs cannot carry it out (y_c = {y_c:.3f} m, steps up to {dz:.3f} m): {err}"
-            ) from None
+            what = f"y_c = {y_c:.3f} m, steps up to {dz:.3f} m"
+            what += f", s_max = {params.s_max:g} m" if name == "max_step_height" else ""
+            problem = f"the legs cannot carry it out ({what}): {err}"
+            raise ParameterError(_named(params, _POSE_FIELDS[name]), problem) from None
     check_servo_loop(params, model)
     check_motors(params, model)
     if len(_PASSED) >= _PASSED_MAX:
         _PASSED.clear()
     _PASSED[params] = model
+
+
+# Each extreme pose of check_params and the fields that shape it, its own name first.
+_POSE_FIELDS = {
+    "y_c": ("y_c", "x_turn"),
+    "max_step_height": ("max_step_height", "s_max", "y_c"),
+    "swing_clearance": ("swing_clearance", "max_step_height", "y_c"),
+}
+
+
+def _named(params: WalkParams, fields: tuple[str, ...]) -> str:
+    """The field a refusal names: the first of ``fields`` set away from its default (the one the user
+    changed: `--set s_max=0.4` is refused as s_max, not as max_step_height), else the first."""
+    defaults = WalkParams()
+    return next((f for f in fields if getattr(params, f) != getattr(defaults, f)), fields[0])
 
 
 _PASSED: dict[WalkParams, MeltranModel] = {}  # parameters that passed check_params, and the model they passed on

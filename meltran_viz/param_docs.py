@@ -141,7 +141,7 @@ def _allowed(name: str) -> str:
     spans = getattr(_params_module, "RANGES", None)
     if isinstance(spans, dict) and name in spans:
         lo, hi, lo_open, hi_open = spans[name][:4]
-        text = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+        text = _params_module.span_text(lo, hi, lo_open, hi_open)
         extra = COMBINATIONS.get(name)
         return f"{text}, {extra}" if extra else text
     return ALLOWED.get(name, "")

@@ -11,6 +11,7 @@ import dataclasses
 import difflib
 import math
 from dataclasses import dataclass
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from typing import Any
 
 from .errors import ParameterError, safe_text
@@ -68,9 +69,25 @@ def _num(value: object) -> str:
     return safe_text(value, 40)
 
 
+def bound_text(x: float, upper: bool) -> str:
+    """``x`` in at most 6 significant digits, rounded into the range it bounds (down for an upper bound): a
+    value typed as shown is allowed. (radians(5) = 0.08726646... showed as 0.0872665, which was refused.)"""
+    text = f"{x:g}"
+    if float(text) == x:
+        return text
+    d = Decimal(x)
+    step = Decimal(1).scaleb(d.adjusted() - 5)
+    return f"{float(d.quantize(step, rounding=ROUND_FLOOR if upper else ROUND_CEILING)):g}"
+
+
+def span_text(lo: float, hi: float, lo_open: bool, hi_open: bool) -> str:
+    """An interval as messages and the README's table show it: ``[0, 0.0872664]``, ``(0, 0.4]``."""
+    return f"{'(' if lo_open else '['}{bound_text(lo, False)}, {bound_text(hi, True)}{')' if hi_open else ']'}"
+
+
 def _span(name: str, lo: float, hi: float) -> str:
     _, _, lo_open, hi_open, _ = RANGES[name]
-    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+    return span_text(lo, hi, lo_open, hi_open)
 
 
 def _within(name: str, value: float, lo: float, hi: float) -> bool:

@@ -58,3 +58,42 @@ def test_text_values_parse_by_field_type() -> None:
     with pytest.raises(ParameterError, match="unknown"):
         parse_value("nonsense", "1")
     assert "s_max" in field_names() and "pitch_correction" in field_names()
+
+
+def test_every_range_end_shown_is_a_value_the_check_allows() -> None:
+    """Each closed end of every parameter's range, typed as messages and the README show it, is allowed
+    (pitch_error's 5 deg showed as 0.0872665, above radians(5), and `--set pitch_error=0.0872665` was refused
+    with a message naming that same number); an open end is shown exactly."""
+    from meltran_viz import params as P
+
+    for name, (lo, hi, lo_open, hi_open, _) in P.RANGES.items():
+        for value, upper, is_open in ((lo, False, lo_open), (hi, True, hi_open)):
+            typed = float(P.bound_text(value, upper))
+            if is_open:
+                assert typed == value, name
+            else:
+                assert P._within(name, typed, lo, hi) and abs(typed - value) <= 1e-5 * max(abs(value), 1e-9), name
+    assert P.bound_text(math.radians(5), True) == "0.0872664"
+    assert P.span_text(0.0, 0.4, True, False) == "(0, 0.4]"
+
+
+@pytest.mark.parametrize(
+    ("setting", "named"),
+    [
+        ({"s_max": 0.4}, "s_max"),
+        ({"y_c": 0.28}, "y_c"),
+        ({"y_c": 0.13}, "y_c"),
+        ({"max_step_height": 0.1}, "max_step_height"),
+        ({"swing_clearance": 0.1}, "swing_clearance"),
+    ],
+)
+def test_a_pose_the_legs_cannot_reach_is_refused_naming_the_field_that_was_set(setting: dict, named: str) -> None:
+    """The legs' reach check names the parameter the user changed (`s_max = 0.4` was refused as
+    'max_step_height', `y_c = 0.28` too), and the message gives s_max where the pose depends on it."""
+    from meltran_viz.checks import check_params, default_model
+
+    with pytest.raises(ParameterError) as info:
+        check_params(WalkParams(**setting), default_model())
+    assert info.value.name == named and "the legs cannot carry it out" in str(info.value)
+    if named == "s_max":
+        assert "s_max = 0.4 m" in str(info.value)
