@@ -296,7 +296,7 @@ def test_planning_margin_smaller_than_the_foot_makes_it_stumble() -> None:
 
 @pytest.mark.parametrize(
     ("changes", "name"),
-    [({"y_c": 0.1}, "y_c"), ({"y_c": 0.31}, "y_c"), ({"max_step_height": 0.07}, "swing_clearance")],
+    [({"y_c": 0.1}, "y_c"), ({"y_c": 0.31}, "y_c"), ({"max_step_height": 0.07}, "max_step_height")],
 )
 def test_parameters_the_legs_cannot_carry_out_are_refused(changes: dict[str, float], name: str) -> None:
     """A pendulum height or step height beyond the leg's reach is a ParameterError before the walk starts."""
