@@ -153,6 +153,16 @@ def _study(args: argparse.Namespace) -> int:
         print(
             f"meltran-viz: note: {part} held lines that are not rows; set aside, their walks ran again", file=sys.stderr
         )
+    errors = [r for r in run.rows if r["outcome"] == "error"]
+    if errors:  # a walk that raised (a parameter the robot cannot carry out, a planner that failed): say why
+        first = errors[0]
+        print(
+            one_line(
+                f"meltran-viz: note: {len(errors)} walk{'s' * (len(errors) > 1)} ended in error (outcome 'error' in"
+                f" walks.csv); the first, {first['terrain']} seed {first['seed']}: {first['reason']}"
+            ),
+            file=sys.stderr,
+        )
     counts = ", ".join(f"{o} {n}" for o, n in sorted(_count(run.rows).items()))
     print(f"{spec.name}: {run.total} walks ({run.ran} run now), {counts}; results in {run.out}", file=sys.stderr)
     return 0
