@@ -28,6 +28,7 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import PurePosixPath
 from typing import Any
 
 from .errors import MAX_MESSAGE, ExchangeError, PlannerError, safe_text
@@ -113,16 +114,36 @@ def load_planner(name: str) -> Planner:
         raise PlannerError(name, f"not a built-in ({known}) and not MODULE:NAME")
     try:
         module = _import(module_name)
-    except ImportError as err:
-        raise PlannerError(name, f"module '{module_name}' not found ({err})") from None
-    except Exception as err:  # the user's module itself failed while importing
-        raise PlannerError(name, f"importing '{module_name}' raised {type(err).__name__}: {err}") from None
+    except KeyboardInterrupt:
+        raise
+    except BaseException as err:  # noqa: BLE001 - whatever the user's module does while importing (sys.exit too)
+        raise _import_error(name, module_name, attr, err) from None
     planner = getattr(module, attr, None)
     if planner is None:
         raise PlannerError(name, f"module '{module_name}' has no '{attr}'")
     if not callable(planner):
         raise PlannerError(name, f"'{attr}' in '{module_name}' is not callable ({type(planner).__name__})")
     return planner  # type: ignore[no-any-return]
+
+
+def _import_error(name: str, module_name: str, attr: str, err: BaseException) -> PlannerError:
+    """Why the planner's module could not be imported, in one line a user can act on."""
+    if isinstance(err, ImportError | TypeError) and (
+        module_name.endswith(".py") or "/" in module_name or "\\" in module_name
+    ):
+        return PlannerError(name, f"MODULE is a module's name, not a file: try {_module_of(module_name, attr)}")
+    if isinstance(err, ImportError):
+        return PlannerError(name, f"module '{module_name}' not found ({err})")
+    return PlannerError(name, f"importing '{module_name}' raised {type(err).__name__}: {err}")
+
+
+def _module_of(path_text: str, attr: str) -> str:
+    """What to write instead of a file's path as MODULE (``examples/my_planner.py`` -> ``examples.my_planner``)."""
+    path = PurePosixPath(path_text.replace("\\", "/"))
+    path = path.with_suffix("") if path.suffix == ".py" else path
+    if path.is_absolute() or ".." in path.parts:
+        return f"'{path.name}:{attr}' run from the folder {path.parent}"
+    return f"'{'.'.join(path.parts)}:{attr}' (run from this folder)"
 
 
 def _import(module_name: str) -> Any:

@@ -72,3 +72,40 @@ def test_a_built_in_planners_plan_is_passed_through_unchanged() -> None:
     plan = Plan("walk", 0.12, 0.24, "footholds two steps ahead: P1 = 0.120 m, P2 = 0.240 m")
     assert _checked(plan, "paper") is plan
     assert dataclasses.asdict(_checked(plan, "paper")) == dataclasses.asdict(plan)
+
+
+@pytest.mark.parametrize(
+    ("given", "hint"),
+    [
+        ("hostile_planner.py:long_reason", "try 'hostile_planner:long_reason' (run from this folder)"),
+        ("./hostile_planner.py:long_reason", "try 'hostile_planner:long_reason' (run from this folder)"),
+        ("examples/my_planner.py:plan", "try 'examples.my_planner:plan' (run from this folder)"),
+        ("/somewhere/mine.py:plan", "try 'mine:plan' run from the folder /somewhere"),
+    ],
+)
+def test_a_planner_named_by_its_file_is_told_the_module_name(
+    planners: str, given: str, hint: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--planner mine.py:plan` (a file's path, a new user's first try) exits 2 with one line giving the
+    MODULE:NAME to write instead (it said "No module named 'mine.py'; 'mine' is not a package")."""
+    from meltran_viz.cli import main
+
+    assert main(["walk", "flat", "--planner", given, "--out", "-"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("meltran-viz: error: ") and "\n" not in err and hint in err, err
+
+
+def test_a_planner_module_that_exits_while_importing_is_a_planner_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A module calling sys.exit(0) at import: exit 2 with one line naming the planner (the SystemExit went
+    through the CLI, which ended with status 0, no result and no message)."""
+    from meltran_viz.cli import main
+
+    (tmp_path / "exits_on_import.py").write_text("import sys\nsys.exit(0)\n", encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "exits_on_import", raising=False)
+    assert main(["walk", "flat", "--planner", "exits_on_import:plan", "--out", "-"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "planner 'exits_on_import:plan': importing 'exits_on_import' raised SystemExit: 0" in captured.err
