@@ -61,3 +61,21 @@ def test_damaged_parts_are_set_aside_and_only_their_bad_rows_run_again(
     assert damaged == sorted(p.name + ".damaged" for p in (parts[0], parts[-1]))
     after = {r["key"]: r["outcome"] for r in read_parts(out)}
     assert after == before
+
+
+@pytest.mark.parametrize("name", ["report.html", "walks.csv"])
+def test_a_folder_with_files_of_ones_own_is_refused_and_kept(
+    tmp_path: Path, name: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--out DIR` where DIR (no study.json) holds a report.html or walks.csv of one's own: exit 2 with one line
+    naming the file, and the folder is left exactly as it was (the study wrote over them)."""
+    spec_path = tmp_path / "spec.toml"
+    spec_path.write_text(textwrap.dedent(SPEC), encoding="utf-8")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / name).write_text("my own notes\n", encoding="utf-8")
+    assert main(["study", str(spec_path), "--out", str(mine), "--workers", "1", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("meltran-viz: error: ") and "\n" not in err and f"holds a {name}" in err
+    assert [p.name for p in mine.iterdir()] == [name]
+    assert (mine / name).read_text(encoding="utf-8") == "my own notes\n"

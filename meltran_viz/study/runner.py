@@ -48,9 +48,26 @@ class StudyRun:
     set_aside: tuple[Path, ...] = ()  # damaged parts found on resuming, kept as NAME.damaged (their walks re-run)
 
 
+OUTPUT_NAMES = ("walks.csv", "walks.parquet", "summary.csv", "report.html")  # what a study rewrites in its folder
+
+
+def _refuse_foreign_outputs(spec: StudySpec, out: Path) -> None:
+    """A folder that is not a study's (no study.json) but holds a file a study would write over, such as one's
+    own report.html: refused before anything is written (``--out .`` replaced them)."""
+    for name in OUTPUT_NAMES:
+        if os.path.lexists(out / name):
+            raise StudyError(
+                str(spec.source),
+                "--out",
+                f"{out} holds a {name} that is not a study's (no study.json): choose another folder",
+            )
+
+
 def _prepare(spec: StudySpec, out: Path) -> None:
     """Create the folder, or check that it holds this study (and clear temporary files left by a kill)."""
     stamp = {"format": RUN_FORMAT, "name": spec.name, "digest": spec.digest, "walks": len(spec.jobs)}
+    if out.is_dir() and not (out / "study.json").is_file():
+        _refuse_foreign_outputs(spec, out)
     try:
         (out / "parts").mkdir(parents=True, exist_ok=True)
     except OSError as err:
