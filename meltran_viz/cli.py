@@ -42,6 +42,16 @@ def _terrain_help() -> str:
     return f"terrain file (meltran-terrain/1, docs/formats.md) or a preset's name: {', '.join(preset_names())}"
 
 
+def _version() -> str:
+    """The installed package's version (pyproject.toml), or 'unknown' when run from a bare checkout."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("meltran_viz")
+    except PackageNotFoundError:
+        return "unknown"
+
+
 def _parser(prog: str = PROG) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=prog,
@@ -50,6 +60,7 @@ def _parser(prog: str = PROG) -> argparse.ArgumentParser:
         "Units are SI (m, s, kg, N).",
         epilog=f"'{prog} COMMAND --help' explains each command and its parameters with units.",
     )
+    parser.add_argument("--version", action="version", version=f"{prog} {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
     _add_walk(sub)
     _add_app(sub)

@@ -202,3 +202,13 @@ def test_figures_into_a_folder_that_cannot_be_made_names_out(
     capsys.readouterr()
     assert main(["figures", str(result), "--out", "/proc/f"]) == 2
     assert "--out: cannot write the figures in /proc/f" in _one_error_line(capsys)
+
+
+def test_version_prints_the_packages_version(capsys: pytest.CaptureFixture[str]) -> None:
+    """`meltran-viz --version` prints `meltran-viz X.Y.Z` and exits 0 (it said a COMMAND was required)."""
+    from importlib.metadata import version
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"meltran-viz {version('meltran_viz')}"
