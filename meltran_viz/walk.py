@@ -79,6 +79,7 @@ class Walker(Decisions, Exchanges, Sampling):
         params = params or WalkParams()
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ParameterError("seed", f"must be a whole number >= 0, got {seed!r}")
+        _check_arguments(terrain, params)
         self.model = model or default_model()
         self._planner = load_planner(params.planner)  # PlannerError: unknown name, no module, not callable
         self.error: PlannerError | None = None  # why the planner ended the walk (outcome "error")
@@ -290,6 +291,16 @@ class Walker(Decisions, Exchanges, Sampling):
 def _with_d(params: WalkParams, d: float) -> WalkParams:
     """``params`` with eq (12)'s d [m] set (validated once per parameter set)."""
     return params.replace(d=d)
+
+
+def _check_arguments(terrain: object, params: object) -> None:
+    """A ``Terrain`` and a ``WalkParams``, or a ParameterError saying how to make them (a path, a preset's
+    name or a dict failed deep inside with an AttributeError)."""
+    if not isinstance(terrain, Terrain):
+        got = type(terrain).__name__
+        raise ParameterError("terrain", f"must be a Terrain (Terrain.load(path), or preset_path(name)), got {got}")
+    if not isinstance(params, WalkParams):
+        raise ParameterError("params", f"must be a WalkParams (WalkParams(s_max=0.14)), got {type(params).__name__}")
 
 
 def simulate(terrain: Terrain, params: WalkParams | None = None, seed: int = 0) -> WalkResult:
