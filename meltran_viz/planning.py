@@ -235,9 +235,39 @@ def _checked(plan: object, name: str) -> Plan:
     result's reasons are one line for people, docs/formats.md §2); else ``PlannerError``."""
     if not isinstance(plan, Plan):
         raise PlannerError(name, f"returned {type(plan).__name__}, not a meltran_viz.planning.Plan")
+    if type(plan) is not Plan or not _plain_areas(plan.s1) or not _plain_areas(plan.s2):
+        plan = _plain(plan, name)  # a subclass (fields that change as they are read) or odd s1/s2: a plain copy
     if len(plan.reason) > MAX_MESSAGE or not plan.reason.isprintable():
         return dataclasses.replace(plan, reason=safe_text(plan.reason, MAX_MESSAGE))
     return plan
+
+
+MAX_AREAS = 10_000  # [-] most intervals a plan's s1 or s2 may carry (they are only drawn)
+
+
+def _plain_areas(value: object) -> bool:
+    """Whether ``value`` is a tuple of (a, b) float pairs already (the built-ins' s1 and s2)."""
+    return type(value) is tuple and all(type(i) is tuple and len(i) == 2 for i in value)
+
+
+def _areas(value: object) -> tuple[Interval, ...]:
+    """A plan's s1 or s2 as at most MAX_AREAS finite (a, b) pairs with a <= b; anything else: none (they are
+    drawn, never used to walk)."""
+    try:
+        areas = tuple((float(a), float(b)) for a, b in value)  # type: ignore[attr-defined]
+    except Exception:  # noqa: BLE001 - a planner's junk: draw nothing
+        return ()
+    ok = len(areas) <= MAX_AREAS and all(math.isfinite(a) and math.isfinite(b) and a <= b for a, b in areas)
+    return areas if ok else ()
+
+
+def _plain(plan: Plan, name: str) -> Plan:
+    """A plain ``Plan`` with each field of ``plan`` read once; ``PlannerError`` if they cannot be read."""
+    try:
+        fields = (plan.kind, plan.p1, plan.p2, plan.reason, plan.s1, plan.s2)
+        return Plan(fields[0], fields[1], fields[2], fields[3], _areas(fields[4]), _areas(fields[5]))
+    except Exception as err:  # noqa: BLE001 - whatever the planner's own class does
+        raise PlannerError(name, f"returned a Plan whose fields cannot be read: {type(err).__name__}: {err}") from None
 
 
 def _finishes(worker: _Worker, box: dict[str, Any], done: threading.Event, time_limit: float) -> bool:

@@ -28,6 +28,26 @@ def moves_itself(view):
     object.__setattr__(view, "x", p1 - 0.12)
     return Plan("walk", p1, p1 + 0.12, "a giant step, the view moved up to it")
 
+def junk_areas(view):
+    return dataclasses.replace(paper(view), s1="junk", s2=((float("nan"), 1e308),))
+
+
+class Flipping(Plan):
+    def __getattribute__(self, key):
+        reads = object.__getattribute__(self, "__dict__").get("reads")
+        if key == "kind" and reads is not None:  # the paper's kind when first read, then "rest", "stepping", ...
+            reads.append(key)
+            return object.__getattribute__(self, "kind") if len(reads) == 1 else ("rest", "stepping")[len(reads) % 2]
+        return object.__getattribute__(self, key)
+
+
+def flips(view):
+    plan = paper(view)
+    flipping = Flipping(plan.kind, plan.p1, plan.p2, plan.reason)
+    object.__setattr__(flipping, "reads", [])
+    return flipping
+
+
 def long_reason(view):
     return dataclasses.replace(paper(view), reason="why " * 50000 + "\\n\\x1b[31mred")
 """
@@ -109,3 +129,23 @@ def test_a_planner_module_that_exits_while_importing_is_a_planner_error(
     captured = capsys.readouterr()
     assert captured.out == ""
     assert "planner 'exits_on_import:plan': importing 'exits_on_import' raised SystemExit: 0" in captured.err
+
+
+def test_a_plan_whose_kind_changes_as_it_is_read_is_carried_out_as_first_read(planners: str) -> None:
+    """A Plan subclass whose `kind` is the paper's when first read, then 'rest', 'stepping', ...: it is copied
+    into a plain Plan read once, so the referee and the walker carry out the one plan the referee judged (the
+    paper's walk), not another kind read later."""
+    _, result = _walk(f"{planners}:flips", "paper_stairs")
+    _, paper = _walk("paper", "paper_stairs")
+    assert [f.x for f in result.log.footholds] == [f.x for f in paper.log.footholds]  # type: ignore[attr-defined]
+    assert result.outcome == paper.outcome  # type: ignore[attr-defined]
+
+
+def test_junk_landing_areas_in_a_plan_are_dropped(planners: str) -> None:
+    """s1 = "junk" and s2 = [(nan, 1e308)] (only drawn) become empty in the walk's decisions; the walk is the
+    paper's."""
+    _, result = _walk(f"{planners}:junk_areas")
+    decisions = result.log.decisions  # type: ignore[attr-defined]
+    assert decisions and all(d.s1 == () and d.s2 == () for d in decisions)
+    _, paper = _walk("paper")
+    assert result.outcome == paper.outcome  # type: ignore[attr-defined]
