@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -106,7 +108,7 @@ class WalkResult:
                 "right_z": right[:, 1],
             },
             "decisions": [
-                {"t": d.t, "phase": d.phase, "kind": d.kind, "reason": d.reason, "p1": d.p1, "p2": d.p2}
+                {"t": d.t, "phase": d.phase, "kind": d.kind, "reason": d.reason, "p1": _x(d.p1), "p2": _x(d.p2)}
                 for d in log.decisions
             ],
             "max_tracking_error": self.max_tracking_error,
@@ -115,6 +117,15 @@ class WalkResult:
             "wall_time": self.wall_time,
         }
         return {**rounded(doc), "params": doc["params"]}  # parameters exactly as given
+
+
+def _x(value: object) -> float | None:
+    """A decision's P1 or P2 as the document holds it: a finite number [m], else null (a refused plan's NaN or
+    text is logged as the planner gave it; NaN made the whole document fail to serialise)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return None
+    number = float(value)
+    return number if math.isfinite(number) else None
 
 
 def _soles(column: Any) -> tuple[np.ndarray, np.ndarray]:

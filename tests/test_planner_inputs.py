@@ -149,3 +149,40 @@ def test_junk_landing_areas_in_a_plan_are_dropped(planners: str) -> None:
     assert decisions and all(d.s1 == () and d.s2 == () for d in decisions)
     _, paper = _walk("paper")
     assert result.outcome == paper.outcome  # type: ignore[attr-defined]
+
+
+BLIND = """
+from meltran_viz.planning import Plan
+
+def nan_at_the_ditch(view):
+    if view.x > 0.45:
+        return Plan("walk", float("nan"), float("nan"), "nan at the ditch")
+    return Plan("walk", view.x + 0.12, view.x + 0.24, "blind s_d steps")
+
+def text_at_the_ditch(view):
+    if view.x > 0.45:
+        return Plan("walk", "0.6", "0.7", "text at the ditch")
+    return Plan("walk", view.x + 0.12, view.x + 0.24, "blind s_d steps")
+"""
+
+
+@pytest.mark.parametrize("sample", ["nan_at_the_ditch", "text_at_the_ditch"])
+def test_a_refused_plan_with_no_safe_stop_left_is_written_with_null_footholds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], sample: str
+) -> None:
+    """Blind steps to the edge of ditch_stop, then P1 = NaN (or text) where no safe stop is left: the walk
+    falls and the CLI writes the result (exit 0), the fatal decision's p1/p2 null. The NaN made the document
+    fail to serialise after the walk: exit 2, 'Out of range float values are not JSON compliant', no result."""
+    import json
+
+    from meltran_viz.cli import main
+
+    (tmp_path / "blind_planner.py").write_text(textwrap.dedent(BLIND), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "blind_planner", raising=False)
+    out = tmp_path / "r.json"
+    assert main(["walk", "ditch_stop", "--planner", f"blind_planner:{sample}", "--out", str(out)]) == 0
+    doc = json.loads(out.read_text(encoding="utf-8"))
+    assert doc["outcome"] == "fell" and "no safe stop was left" in doc["reason"]
+    assert doc["decisions"][-1]["kind"] == "fall" and doc["decisions"][-1]["p1"] is None
+    assert "fell" in capsys.readouterr().err
