@@ -381,10 +381,24 @@ if hasattr(os, "register_at_fork"):
 
 
 def _is_number(value: object) -> bool:
-    """A finite real number (numpy's too), not a bool."""
+    """A finite real number (numpy's too), not a bool; never raises (an int of 400 digits, a float() that
+    raises: not a number)."""
     if type(value) is float:  # the common case, without the numbers.Real ABC check
         return math.isfinite(value)
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value))
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except Exception:  # noqa: BLE001 - OverflowError, or whatever a planner's own number class raises
+        return False
+
+
+def _shown(value: object) -> str:
+    """A planner's P1 or P2 as a message shows it: its repr, at most 40 characters, never raising."""
+    try:
+        return safe_text(repr(value), 40)
+    except Exception:  # noqa: BLE001 - an int too long to print, a repr that raises
+        return f"<{type(value).__name__}>"
 
 
 def as_floats(plan: Plan) -> Plan:
@@ -455,7 +469,7 @@ def referee(plan: Plan, view: View, orbit: tuple[float, float]) -> str:
     p, p1, p2, kind = view.params, plan.p1, plan.p2, plan.kind
     for label, value in (("P1", p1), ("P2", p2)):
         if value is not None and not _is_number(value):
-            return f"{label} = {value!r} is not a finite number [m]"
+            return f"{label} = {_shown(value)} is not a finite number [m]"
     if kind == "rest":
         return ""
     if p1 is None:

@@ -124,7 +124,10 @@ def _x(value: object) -> float | None:
     text is logged as the planner gave it; NaN made the whole document fail to serialise)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         return None
-    number = float(value)
+    try:
+        number = float(value)
+    except (OverflowError, ValueError, TypeError):  # an int of 400 digits
+        return None
     return number if math.isfinite(number) else None
 
 

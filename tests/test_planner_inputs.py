@@ -48,6 +48,19 @@ def flips(view):
     return flipping
 
 
+def huge_int(view):
+    return Plan("walk", 10**400, 10**400, "a 401-digit P1")
+
+
+class NoFloat(float):
+    def __float__(self):
+        raise RuntimeError("no float for you")
+
+
+def no_float(view):
+    return Plan("walk", NoFloat(view.x + 0.12), view.x + 0.24, "a number whose float() raises")
+
+
 def long_reason(view):
     return dataclasses.replace(paper(view), reason="why " * 50000 + "\\n\\x1b[31mred")
 """
@@ -186,3 +199,14 @@ def test_a_refused_plan_with_no_safe_stop_left_is_written_with_null_footholds(
     assert doc["outcome"] == "fell" and "no safe stop was left" in doc["reason"]
     assert doc["decisions"][-1]["kind"] == "fall" and doc["decisions"][-1]["p1"] is None
     assert "fell" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("sample", "shown"), [("huge_int", "P1 = 1000000000000000..."), ("no_float", "P1 = ")])
+def test_a_p1_that_cannot_become_a_float_is_refused_not_a_crash(planners: str, sample: str, shown: str) -> None:
+    """P1 = 10**400 (OverflowError in float()) or a float subclass whose float() raises: the referee refuses
+    it as not a finite number and the walk stops safely (the CLI said 'int too large to convert to float',
+    or 'internal error: RuntimeError')."""
+    _, result = _walk(f"{planners}:{sample}")
+    assert result.outcome == "stopped"  # type: ignore[attr-defined]
+    assert shown in result.reason and "is not a finite number [m]" in result.reason  # type: ignore[attr-defined]
+    assert len(result.reason) < 400  # type: ignore[attr-defined]
