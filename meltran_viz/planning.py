@@ -246,8 +246,11 @@ MAX_AREAS = 10_000  # [-] most intervals a plan's s1 or s2 may carry (they are o
 
 
 def _plain_areas(value: object) -> bool:
-    """Whether ``value`` is a tuple of (a, b) float pairs already (the built-ins' s1 and s2)."""
-    return type(value) is tuple and all(type(i) is tuple and len(i) == 2 for i in value)
+    """Whether ``value`` is a tuple of finite (a, b) float pairs with a <= b already (the built-ins' s1, s2)."""
+    return type(value) is tuple and all(
+        type(i) is tuple and len(i) == 2 and type(i[0]) is float and type(i[1]) is float and -1e9 < i[0] <= i[1] < 1e9
+        for i in value
+    )
 
 
 def _areas(value: object) -> tuple[Interval, ...]:

@@ -29,7 +29,7 @@ def moves_itself(view):
     return Plan("walk", p1, p1 + 0.12, "a giant step, the view moved up to it")
 
 def junk_areas(view):
-    return dataclasses.replace(paper(view), s1="junk", s2=((float("nan"), 1e308),))
+    return dataclasses.replace(paper(view), s1="junk", s2=((float("nan"), 1e308), ("a", "b")))
 
 
 class Flipping(Plan):
