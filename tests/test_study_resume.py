@@ -79,3 +79,17 @@ def test_a_folder_with_files_of_ones_own_is_refused_and_kept(
     assert err.startswith("meltran-viz: error: ") and "\n" not in err and f"holds a {name}" in err
     assert [p.name for p in mine.iterdir()] == [name]
     assert (mine / name).read_text(encoding="utf-8") == "my own notes\n"
+
+
+def test_a_walk_written_twice_is_one_row(tmp_path: Path) -> None:
+    """Two runs into one folder at once write some walks twice, in parts of different batches: the table has
+    each walk once (it had both copies)."""
+    spec_path = tmp_path / "spec.toml"
+    spec_path.write_text(textwrap.dedent(SPEC), encoding="utf-8")
+    spec, out = load_spec(spec_path), tmp_path / "out"
+    run_study(spec, out, workers=1, progress=False, figures=False)
+    parts = sorted((out / "parts").glob("part-*.jsonl"))
+    (out / "parts" / "part-000000000-zzzzzzzz.jsonl").write_text(parts[-1].read_text(encoding="utf-8"))
+    again = run_study(spec, out, workers=1, progress=False, figures=False)
+    assert again.ran == 0 and len(again.rows) == len(spec.jobs) == 4
+    assert sorted(r["key"] for r in again.rows) == sorted(j.key for j in spec.jobs)

@@ -89,11 +89,14 @@ def _prepare(spec: StudySpec, out: Path) -> None:
 
 
 def read_parts(out: Path) -> list[dict[str, Any]]:
-    """Every row written so far (each part is a JSON-lines file); a line that is not a row is left out."""
-    rows: list[dict[str, Any]] = []
+    """Every row written so far (each part is a JSON-lines file), one per walk key (two runs into one folder
+    at once write some walks twice, in parts of different batches); a line that is not a row is left out."""
+    rows: dict[str, dict[str, Any]] = {}
     for part in sorted((out / "parts").glob("part-*.jsonl")):
-        rows += [r for r in _rows_of(part) if r is not None]
-    return rows
+        for row in _rows_of(part):
+            if row is not None:
+                rows.setdefault(row["key"], row)
+    return list(rows.values())
 
 
 def _rows_of(part: Path) -> list[dict[str, Any] | None]:
