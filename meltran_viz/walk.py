@@ -196,6 +196,7 @@ class Walker(Decisions, Exchanges, Sampling):
     def _run(self, stop: float, stop_on_exchange: bool) -> None:
         """Stretches and events until the first tick at or after ``stop`` [s] (or an exchange, or the end)."""
         dt = self.params.dt_control
+        stop = math.inf if stop > self.params.max_time else stop  # the walk ends by then (advance(1e300) hung)
         k_stop = first_tick(stop, dt, self._k) if math.isfinite(stop) else None
         exchanges = len(self.log.exchanges)
         while not self.done:

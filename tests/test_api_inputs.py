@@ -30,3 +30,22 @@ def test_the_right_arguments_still_walk() -> None:
     """A Terrain and WalkParams (or None for the defaults) walk as before."""
     terrain = Terrain.load(preset_path("flat"))
     assert simulate(terrain, None).outcome == simulate(terrain, WalkParams()).outcome == "goal"
+
+
+@pytest.mark.parametrize("until", [1e300, 1e20, 7.5])
+def test_advancing_past_max_time_ends_the_walk_as_run_does(until: float) -> None:
+    """Walker.advance(t) for t beyond max_time (1e300 looped for ever in first_tick) or advance_to_exchange with
+    a huge limit ends the walk at max_time, exactly as run() does."""
+    from meltran_viz.walk import Walker
+
+    terrain, params = Terrain.load(preset_path("flat")), WalkParams(max_time=5.0)
+    ran = Walker(terrain, params)
+    ran.run()
+    advanced = Walker(terrain, params)
+    advanced.advance(until)
+    assert advanced.done and (advanced.outcome, advanced.t) == (ran.outcome, ran.t)
+    assert [f.x for f in advanced.log.footholds] == [f.x for f in ran.log.footholds]
+    stepped = Walker(terrain, params)
+    while not stepped.done:
+        stepped.advance_to_exchange(limit=1e300)
+    assert (stepped.outcome, stepped.t) == (ran.outcome, ran.t)
