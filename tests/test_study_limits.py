@@ -94,3 +94,14 @@ def test_each_grid_cell_is_checked_and_refused_once_in_order(tmp_path: Path) -> 
     with pytest.raises(StudyError) as info:
         _load(tmp_path, body)
     assert info.value.field == "params" and "'s_max': 0.14, 's_d': 0.15" in str(info.value)
+
+
+@pytest.mark.parametrize("value", ["[" * 100_000 + "]" * 100_000, "{a=" * 5000 + "1" + "}" * 5000])
+def test_a_spec_nested_too_deeply_is_refused_naming_the_file(tmp_path: Path, value: str) -> None:
+    """100,000 nested arrays (or 5,000 inline tables) are a StudyError naming the spec and '<toml>' (it was a
+    bare 'maximum recursion depth exceeded')."""
+    path = tmp_path / "deep.toml"
+    path.write_text(HEAD + f"seeds = {value}\n", encoding="utf-8")
+    with pytest.raises(StudyError) as info:
+        load_spec(path)
+    assert info.value.field == "<toml>" and "nested too deeply" in str(info.value) and str(path) in str(info.value)

@@ -310,4 +310,6 @@ def load_spec(path: str | Path) -> StudySpec:
         raise StudyError(source, "<file>", f"UTF-8 text: {err.reason}") from None
     except tomllib.TOMLDecodeError as err:
         raise StudyError(source, "<toml>", f"valid TOML: {err}") from None
+    except RecursionError:
+        raise StudyError(source, "<toml>", "valid TOML: nested too deeply") from None
     return parse_spec(data, source, path.resolve().parent)
