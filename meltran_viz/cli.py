@@ -10,27 +10,21 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import io
 import json
 import math
-import os
-import stat
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from .cli_paths import ToStderr, html_path, out_path, refuse_overwriting_input, result_file
+from .cli_paths import UsageError as _UsageError
 from .errors import MeltranError, ParameterError, one_line, safe_text
-from .files import is_special, temp_path
 from .files import write_atomic as _write_file
 from .param_docs import parameters_help
 from .params import WalkParams
 from .resources import find_terrain, preset_names
 
 PROG = "meltran-viz"
-
-
-class _UsageError(Exception):
-    """Bad command-line words (exit 2)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -213,77 +207,9 @@ def _terrain_path(text: str) -> Path:
     return path
 
 
-def _out_path(text: str | None) -> Path | None:
-    """Where ``--out`` writes (None: stdout); refused before any work if it cannot be a file."""
-    return None if text == "-" else _file_path(text, "--out", "result.json")
-
-
-def _html_path(text: str | None) -> Path | None:
-    """Where ``--html`` writes the replay; refused before any work if it cannot be a file."""
-    return _file_path(text, "--html", "walk.html")
-
-
-def _file_path(text: str | None, option: str, example: str) -> Path | None:
-    """The file ``option`` names (None when not given), refused if it is a folder, its folder is missing or
-    nothing can be written there (tried with a temporary file, so a walk is never simulated only to be lost)."""
-    if text is None:
-        return None
-    path = Path(text)
-    if path.is_dir():
-        raise _UsageError(f"{option}: {path} is a folder; give a file name, e.g. {path / example}")
-    if not path.parent.is_dir():
-        raise _UsageError(f"{option}: folder {path.parent} does not exist")
-    if is_special(path):  # /dev/null, a FIFO: written into (--out) as a shell's > would, never replaced
-        if option != "--out":
-            raise _UsageError(f"{option}: {path} is not a regular file; give a file name, e.g. {example}")
-        return path
-    probe = temp_path(path)
-    try:
-        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
-        os.unlink(probe)
-    except OSError as err:
-        raise _UsageError(f"{option}: cannot write in folder {path.parent}: {err.strerror or err}") from None
-    return path
-
-
-def _same_file(a: Path, b: Path) -> bool:
-    """Whether ``a`` and ``b`` name one file (an existing one, or the same path to be)."""
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return os.path.abspath(a) == os.path.abspath(b)
-
-
-def _refuse_overwriting_input(out: Path | None, html: Path | None, terrain: Path) -> None:
-    """``--out`` and ``--html`` may replace any file but the terrain walked and each other (lost work)."""
-    for option, path in (("--out", out), ("--html", html)):
-        if path is not None and _same_file(path, terrain):
-            raise _UsageError(f"{option}: {path} is the terrain file; writing there would replace it")
-    if out is not None and html is not None and _same_file(out, html):
-        raise _UsageError(f"--out and --html name the same file {out}; give two names")
-
-
 def write_atomic(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename (``files.write_atomic``)."""
     _write_file(path, text, overwrite=True)
-
-
-class _ToStderr(io.TextIOBase):
-    """``sys.stdout`` while a walk whose result goes to stdout runs: text written to it goes to stderr; a
-    planner that closes it closes nothing."""
-
-    def writable(self) -> bool:
-        return True
-
-    def write(self, text: str) -> int:
-        sys.stderr.write(text)
-        return len(text)
-
-    def flush(self) -> None:
-        sys.stderr.flush()
-
-    def close(self) -> None:
-        """Nothing to close: the streams stay open for the result and the summary."""
 
 
 def _walk(args: argparse.Namespace) -> int:
@@ -295,14 +221,14 @@ def _walk(args: argparse.Namespace) -> int:
     params = _params(args.set, args.max_time)
     if args.planner is not None:
         params = params.with_text("planner", args.planner)
-    out = _out_path(args.out)
+    out = out_path(args.out)
     source = _terrain_path(args.terrain)
     terrain = Terrain.load(source)
     check_terrain(terrain, params, source=str(source))
-    html = _html_path(args.html)
-    _refuse_overwriting_input(out, html, source)
+    html = html_path(args.html)
+    refuse_overwriting_input(out, html, source)
     if out is None:  # the result goes to stdout: what a planner prints goes to stderr, not into the JSON
-        with contextlib.redirect_stdout(_ToStderr()):
+        with contextlib.redirect_stdout(ToStderr()):
             result = simulate(terrain, params, seed=args.seed)
     else:
         result = simulate(terrain, params, seed=args.seed)
@@ -344,7 +270,7 @@ def _app(args: argparse.Namespace) -> int:
 def _figures(args: argparse.Namespace) -> int:
     from .figures import draw_figures, load_result
 
-    doc = load_result(_result_file(Path(args.result)))
+    doc = load_result(result_file(Path(args.result)))
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise _UsageError(f"--out: {out} is a file; give a folder for the figures")
@@ -354,23 +280,6 @@ def _figures(args: argparse.Namespace) -> int:
         raise _UsageError(f"--out: cannot write the figures in {out}: {err.strerror or err}") from None
     print(f"{len(written)} files in {out}: {', '.join(p.name for p in written)}", file=sys.stderr)
     return 0
-
-
-MAX_RESULT_BYTES = 1 << 30  # [bytes] largest result file read (a 600 s walk writes some 15 MB)
-
-
-def _result_file(path: Path) -> Path:
-    """``path`` if it is a regular file of at most MAX_RESULT_BYTES: a FIFO or /dev/zero would be read without
-    end (a wait or all the memory)."""
-    try:
-        info = path.stat()
-    except OSError as err:
-        raise _UsageError(f"{path}: cannot read the result file ({err.strerror or err})") from None
-    if not stat.S_ISREG(info.st_mode):
-        raise _UsageError(f"{path}: not a regular file; give a result JSON written by 'meltran-viz walk --out'")
-    if info.st_size > MAX_RESULT_BYTES:
-        raise _UsageError(f"{path}: {info.st_size} bytes, larger than any walk result ({MAX_RESULT_BYTES})")
-    return path
 
 
 def app_main(argv: Sequence[str] | None = None, prog: str = "app.py") -> int:
