@@ -105,3 +105,20 @@ def test_a_spec_nested_too_deeply_is_refused_naming_the_file(tmp_path: Path, val
     with pytest.raises(StudyError) as info:
         load_spec(path)
     assert info.value.field == "<toml>" and "nested too deeply" in str(info.value) and str(path) in str(info.value)
+
+
+def test_a_live_study_too_large_is_refused_before_any_job_is_listed(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The browser's Study tab with 10,000 x 100 values (1,000,000 walks, its limit 400) is refused naming the
+    limit without building one WalkJob (it listed all 1,000,000 first: seconds of a frozen tab)."""
+    import meltran_viz.study.spec as spec_module
+    from meltran_viz.study.live import MAX_LIVE_WALKS, live_spec
+
+    built: list[object] = []
+    real = spec_module.WalkJob
+    monkeypatch.setattr(spec_module, "WalkJob", lambda *a, **k: built.append(a) or real(*a, **k))
+    xs = [0.14 + i * 1e-6 for i in range(10_000)]
+    with pytest.raises(StudyError) as info:
+        live_spec(("s_max", xs), ("sensor_noise", [i * 1e-7 for i in range(100)]), {"presets": ["flat"]})
+    assert f"at most {MAX_LIVE_WALKS}" in str(info.value) and built == []
+    assert len(live_spec(("s_max", xs[:2]), ("sensor_noise", [0.0, 0.001]), {"presets": ["flat"]}).jobs) == 4
+    assert len(built) == 4

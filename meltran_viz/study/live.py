@@ -54,12 +54,7 @@ def live_spec(
     if y is not None:
         params[y[0]] = y[1]
     doc = {"format": "meltran-study/1", "name": "live", "terrains": terrains, "params": params}
-    spec = parse_spec(doc, "study tab", Path.cwd())
-    if len(spec.jobs) > MAX_LIVE_WALKS:
-        from .spec import StudyError
-
-        raise StudyError("study tab", "<grid>", f"{len(spec.jobs)} walks; at most {MAX_LIVE_WALKS} here")
-    return spec
+    return parse_spec(doc, "study tab", Path.cwd(), max_walks=MAX_LIVE_WALKS)  # refused before listing a job
 
 
 class LiveStudy:

@@ -260,8 +260,9 @@ def _combination(grid: dict[str, list[Any]], combo: tuple[Any, ...], source: str
     return overrides
 
 
-def parse_spec(data: Any, source: str, spec_dir: Path) -> StudySpec:
-    """Check a parsed TOML document and expand it into walk jobs."""
+def parse_spec(data: Any, source: str, spec_dir: Path, max_walks: int = MAX_WALKS) -> StudySpec:
+    """Check a parsed TOML document and expand it into walk jobs (more than ``max_walks`` is refused, counted
+    before any job is listed)."""
     if not isinstance(data, dict):
         raise StudyError(source, "<top>", "a TOML table")
     extra = set(data) - set(TOP_KEYS)
@@ -281,13 +282,13 @@ def parse_spec(data: Any, source: str, spec_dir: Path) -> StudySpec:
         raise StudyError(source, "params", "a table of parameter names")
     grid = _check_params(params, source)
     per_terrain = len(seeds) * math.prod(len(v) for v in grid.values())  # counted, never listed, before the check
-    if per_terrain > MAX_WALKS:
-        raise StudyError(source, "<top>", f"expands to {per_terrain} walks per terrain; at most {MAX_WALKS}")
-    terrains, axes = _terrain_sources(data.get("terrains"), spec_dir, source, MAX_WALKS // per_terrain)
+    if per_terrain > max_walks:
+        raise StudyError(source, "<top>", f"expands to {per_terrain} walks per terrain; at most {max_walks}")
+    terrains, axes = _terrain_sources(data.get("terrains"), spec_dir, source, max_walks // per_terrain)
     axes += [n for n, v in grid.items() if len(v) > 1]
     total = len(terrains) * per_terrain
-    if total > MAX_WALKS:
-        raise StudyError(source, "<top>", f"expands to {total} walks; at most {MAX_WALKS}")
+    if total > max_walks:
+        raise StudyError(source, "<top>", f"expands to {total} walks; at most {max_walks}")
     combos = [_combination(grid, combo, source) for combo in itertools.product(*grid.values())]
     jobs: list[WalkJob] = []
     for terrain, overrides, seed in itertools.product(terrains, combos, seeds):
