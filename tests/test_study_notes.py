@@ -38,3 +38,19 @@ def test_a_grid_value_the_legs_cannot_carry_out_is_an_error_row_and_the_cli_says
     notes = [line for line in capsys.readouterr().err.splitlines() if line.startswith("meltran-viz: note:")]
     assert len(notes) == 1 and "1 walk ended in error" in notes[0] and "flat seed 0" in notes[0]
     assert "parameter 'y_c'" in notes[0] and len(notes[0]) <= 400
+
+
+def test_a_scheduler_without_workers_is_said_at_once(capsys: pytest.CaptureFixture[str]) -> None:
+    """`--scheduler` naming a Dask scheduler that has no worker: one note line on stderr says the walks wait
+    for one (the study sat silent at 0 walks)."""
+    from dask.distributed import LocalCluster
+
+    from meltran_viz.study.runner import _client
+
+    with (
+        LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as cluster,
+        _client(1, cluster.scheduler_address),
+    ):
+        pass
+    notes = [line for line in capsys.readouterr().err.splitlines() if line.startswith("meltran-viz: note:")]
+    assert len(notes) == 1 and "has no workers yet" in notes[0] and cluster.scheduler_address in notes[0]

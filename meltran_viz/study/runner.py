@@ -163,6 +163,9 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         except (OSError, TimeoutError, ValueError) as err:
             raise StudyError(safe_text(scheduler, 80), "--scheduler", f"a reachable Dask scheduler: {err}") from None
         with client:
+            if not client.scheduler_info().get("workers"):  # else a silent wait: nothing runs until one joins
+                where = safe_text(scheduler, 80)
+                print(f"meltran-viz: note: {where} has no workers yet; the walks wait for one", file=sys.stderr)
             yield client
         return
     # A batch whose walk kills its worker is given up after one more try (it becomes error rows).
