@@ -9,15 +9,14 @@ simulation, viser, matplotlib) are imported only by the subcommand that needs th
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .cli_paths import ToStderr, html_path, out_path, refuse_overwriting_input, result_file
 from .cli_paths import UsageError as _UsageError
+from .cli_paths import html_path, out_path, refuse_overwriting_input, result_file, stdout_to_stderr
 from .errors import MeltranError, ParameterError, one_line, safe_text
 from .files import write_atomic as _write_file
 from .param_docs import parameters_help
@@ -228,7 +227,7 @@ def _walk(args: argparse.Namespace) -> int:
     html = html_path(args.html)
     refuse_overwriting_input(out, html, source)
     if out is None:  # the result goes to stdout: what a planner prints goes to stderr, not into the JSON
-        with contextlib.redirect_stdout(ToStderr()):
+        with stdout_to_stderr():
             result = simulate(terrain, params, seed=args.seed)
     else:
         result = simulate(terrain, params, seed=args.seed)

@@ -4,10 +4,12 @@ for the result, and the result file ``figures`` reads. A refusal is a ``UsageErr
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import stat
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from .files import is_special, temp_path
@@ -83,6 +85,26 @@ class ToStderr(io.TextIOBase):
 
     def close(self) -> None:
         """Nothing to close: the streams stay open for the result and the summary."""
+
+
+@contextlib.contextmanager
+def stdout_to_stderr() -> Iterator[None]:
+    """While the result is due on stdout: whatever else is written there goes to stderr, from Python
+    (``print``: ``ToStderr``) and below it (file descriptor 1: ``os.system``, a C library, a child process)."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no file descriptor 1 (a GUI's pythonw): Python's own writes are all there is
+        saved = None
+    if saved is not None:
+        os.dup2(2, 1)
+    try:
+        with contextlib.redirect_stdout(ToStderr()):
+            yield
+    finally:
+        if saved is not None:
+            os.dup2(saved, 1)
+            os.close(saved)
 
 
 MAX_RESULT_BYTES = 1 << 30  # [bytes] largest result file read (a 600 s walk writes some 15 MB)

@@ -28,6 +28,11 @@ def prints(view):
     print("thinking at", view.x)
     return paper(view)
 
+def writes_fd_1(view):
+    import os
+    os.write(1, b"written below Python\\n")
+    return paper(view)
+
 def closes_stdout(view):
     sys.stdout.close()
     return paper(view)
@@ -212,3 +217,18 @@ def test_version_prints_the_packages_version(capsys: pytest.CaptureFixture[str])
         main(["--version"])
     assert info.value.code == 0
     assert capsys.readouterr().out.strip() == f"meltran-viz {version('meltran_viz')}"
+
+
+def test_a_planner_writing_to_file_descriptor_1_leaves_the_stdout_json_clean(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]
+) -> None:
+    """A planner that writes to file descriptor 1 itself (os.write, as a C library or a child process would)
+    while the result goes to stdout: its bytes go to stderr and stdout is one meltran-walk/1 document."""
+    (tmp_path / "noisy_planner.py").write_text(textwrap.dedent(PLANNERS), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "noisy_planner", raising=False)
+    argv = ["walk", "flat", "--max-time", "3", "--planner", "noisy_planner:writes_fd_1", "--out", "-"]
+    assert main(argv) == 0
+    captured = capfd.readouterr()
+    assert json.loads(captured.out)["format"] == "meltran-walk/1"
+    assert "written below Python" in captured.err
