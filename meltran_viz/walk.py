@@ -299,7 +299,7 @@ def _check_arguments(terrain: object, params: object) -> None:
     name or a dict failed deep inside with an AttributeError)."""
     if not isinstance(terrain, Terrain):
         got = type(terrain).__name__
-        raise ParameterError("terrain", f"must be a Terrain (Terrain.load(path), or preset_path(name)), got {got}")
+        raise ParameterError("terrain", f"must be a Terrain: Terrain.load(path or preset_path(name)), got {got}")
     if not isinstance(params, WalkParams):
         raise ParameterError("params", f"must be a WalkParams (WalkParams(s_max=0.14)), got {type(params).__name__}")
 
