@@ -6,13 +6,15 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import os
 import stat
 import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from .files import is_special, temp_path
+from .files import MAX_FILE_BYTES, is_special, read_bounded, temp_path
+from .terrain_file import FORMAT as TERRAIN_FORMAT
 
 
 class UsageError(Exception):
@@ -61,12 +63,26 @@ def _same_file(a: Path, b: Path) -> bool:
 
 
 def refuse_overwriting_input(out: Path | None, html: Path | None, terrain: Path) -> None:
-    """``--out`` and ``--html`` may replace any file but the terrain walked and each other (lost work)."""
+    """``--out`` and ``--html`` may replace any file but the terrain walked, any other terrain file, and each
+    other (lost work: a terrain written by hand)."""
     for option, path in (("--out", out), ("--html", html)):
         if path is not None and _same_file(path, terrain):
             raise UsageError(f"{option}: {path} is the terrain file; writing there would replace it")
+        if path is not None and _is_terrain_file(path):
+            raise UsageError(f"{option}: {path} is a terrain file ({TERRAIN_FORMAT}); give the result another name")
     if out is not None and html is not None and _same_file(out, html):
         raise UsageError(f"--out and --html name the same file {out}; give two names")
+
+
+def _is_terrain_file(path: Path) -> bool:
+    """Whether ``path`` is an existing regular file holding a ``meltran-terrain/1`` document."""
+    if not path.is_file() or is_special(path):
+        return False
+    try:
+        data = json.loads(read_bounded(path, MAX_FILE_BYTES).decode("utf-8-sig"))
+    except (OSError, ValueError, RecursionError):  # not JSON, too large, unreadable: not a terrain file
+        return False
+    return isinstance(data, dict) and data.get("format") == TERRAIN_FORMAT
 
 
 class ToStderr(io.TextIOBase):

@@ -232,3 +232,23 @@ def test_a_planner_writing_to_file_descriptor_1_leaves_the_stdout_json_clean(
     captured = capfd.readouterr()
     assert json.loads(captured.out)["format"] == "meltran-walk/1"
     assert "written below Python" in captured.err
+
+
+def test_out_over_another_terrain_file_is_refused_and_kept(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`walk paper_stairs --out mine.json` where mine.json is a terrain file (meltran-terrain/1, even with a
+    BOM): exit 2 before simulating, the file kept; an earlier result, or any other file, is replaced as before."""
+    mine = tmp_path / "mine.json"
+    mine.write_bytes(b"\xef\xbb\xbf" + preset_path("flat").read_bytes())
+    before = mine.read_bytes()
+    monkeypatch.chdir(tmp_path)
+    _no_walk(monkeypatch)
+    assert main(["walk", "paper_stairs", "--out", "mine.json"]) == 2
+    assert "is a terrain file (meltran-terrain/1)" in _one_error_line(capsys)
+    assert mine.read_bytes() == before
+    monkeypatch.undo()
+    old = tmp_path / "old.json"
+    old.write_text('{"format": "meltran-walk/1"}', encoding="utf-8")
+    assert main(["walk", "flat", "--max-time", "1", "--out", str(old)]) == 0
+    assert json.loads(old.read_text(encoding="utf-8"))["terrain"] == "flat"
