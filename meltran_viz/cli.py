@@ -35,14 +35,22 @@ def _terrain_help() -> str:
     return f"terrain file (meltran-terrain/1, docs/formats.md) or a preset's name: {', '.join(preset_names())}"
 
 
-def _version() -> str:
-    """The installed package's version (pyproject.toml), or 'unknown' when run from a bare checkout."""
-    from importlib.metadata import PackageNotFoundError, version
+class _Version(argparse.Action):
+    """``--version``: the installed package's version (pyproject.toml), looked up only when asked (the lookup
+    costs some 15 ms of CPU, which every command would pay if the text were made with the parser)."""
 
-    try:
-        return version("meltran_viz")
-    except PackageNotFoundError:
-        return "unknown"
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=str(kwargs.get("help")))
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: object) -> None:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            text = version("meltran_viz")
+        except PackageNotFoundError:  # a bare checkout on PYTHONPATH, not installed
+            text = "unknown"
+        print(f"{parser.prog} {text}")  # to stdout, as argparse's own version action
+        parser.exit()
 
 
 def _parser(prog: str = PROG) -> argparse.ArgumentParser:
@@ -53,7 +61,7 @@ def _parser(prog: str = PROG) -> argparse.ArgumentParser:
         "Units are SI (m, s, kg, N).",
         epilog=f"'{prog} COMMAND --help' explains each command and its parameters with units.",
     )
-    parser.add_argument("--version", action="version", version=f"{prog} {_version()}")
+    parser.add_argument("--version", action=_Version, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
     _add_walk(sub)
     _add_app(sub)

@@ -79,7 +79,10 @@ def _is_terrain_file(path: Path) -> bool:
     if not path.is_file() or is_special(path):
         return False
     try:
-        data = json.loads(read_bounded(path, MAX_FILE_BYTES).decode("utf-8-sig"))
+        raw = read_bounded(path, MAX_FILE_BYTES)
+        if TERRAIN_FORMAT.encode() not in raw:  # a result or anything else: no JSON parse for it
+            return False
+        data = json.loads(raw.decode("utf-8-sig"))
     except (OSError, ValueError, RecursionError):  # not JSON, too large, unreadable: not a terrain file
         return False
     return isinstance(data, dict) and data.get("format") == TERRAIN_FORMAT
