@@ -112,11 +112,15 @@ def stdout_to_stderr() -> Iterator[None]:
     (``print``: ``ToStderr``) and below it (file descriptor 1: ``os.system``, a C library, a child process)."""
     sys.stdout.flush()
     try:
-        saved = os.dup(1)
+        saved: int | None = os.dup(1)
     except OSError:  # no file descriptor 1 (a GUI's pythonw): Python's own writes are all there is
         saved = None
     if saved is not None:
-        os.dup2(2, 1)
+        try:
+            os.dup2(2, 1)
+        except OSError:  # no file descriptor 2 (2>&-): leave file descriptor 1 as it is
+            os.close(saved)
+            saved = None
     try:
         with contextlib.redirect_stdout(ToStderr()):
             yield
