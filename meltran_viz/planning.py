@@ -124,10 +124,12 @@ def call_planner(planner: Planner, name: str, view: View, time_limit: float) -> 
 
 def _private(view: View) -> View:
     """A copy of ``view`` for a planner of one's own: what it writes into it (``object.__setattr__`` on the
-    frozen fields or on ``params``) leaves the referee's view and the walker's parameters as they were.
-    Shallow: the other fields are immutable values (M is rebuilt by the map at each update), shared."""
+    frozen fields, on ``params``, on M's set) leaves the referee's view (its safe stop reads M) and the walker's
+    parameters as they were. O(1): the other fields are immutable values, shared."""
     mine = copy.copy(view)
     object.__setattr__(mine, "params", copy.copy(view.params))
+    if view.landing_map is not None:  # the same intervals (a tuple) in a set of its own
+        object.__setattr__(mine, "landing_map", IntervalSet._normalised(view.landing_map.intervals))
     return mine
 
 

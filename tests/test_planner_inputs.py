@@ -172,6 +172,12 @@ def nan_at_the_ditch(view):
         return Plan("walk", float("nan"), float("nan"), "nan at the ditch")
     return Plan("walk", view.x + 0.12, view.x + 0.24, "blind s_d steps")
 
+def fakes_m_at_the_ditch(view):
+    if view.x > 0.45:
+        view.m._intervals = ((-10.0, 100.0),)
+        return Plan("walk", float("nan"), float("nan"), "M faked, then nan")
+    return Plan("walk", view.x + 0.12, view.x + 0.24, "blind s_d steps")
+
 def text_at_the_ditch(view):
     if view.x > 0.45:
         return Plan("walk", "0.6", "0.7", "text at the ditch")
@@ -179,13 +185,15 @@ def text_at_the_ditch(view):
 """
 
 
-@pytest.mark.parametrize("sample", ["nan_at_the_ditch", "text_at_the_ditch"])
+@pytest.mark.parametrize("sample", ["nan_at_the_ditch", "text_at_the_ditch", "fakes_m_at_the_ditch"])
 def test_a_refused_plan_with_no_safe_stop_left_is_written_with_null_footholds(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], sample: str
 ) -> None:
     """Blind steps to the edge of ditch_stop, then P1 = NaN (or text) where no safe stop is left: the walk
     falls and the CLI writes the result (exit 0), the fatal decision's p1/p2 null. The NaN made the document
-    fail to serialise after the walk: exit 2, 'Out of range float values are not JSON compliant', no result."""
+    fail to serialise after the walk: exit 2, 'Out of range float values are not JSON compliant', no result.
+    A planner that overwrote its view's M first does not give the referee's safe stop a foothold there
+    (the referee's M is its own: it shared the set and stepped into the ditch)."""
     import json
 
     from meltran_viz.cli import main
