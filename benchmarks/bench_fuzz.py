@@ -1,7 +1,8 @@
-"""The fuzz tests at full strength: 10,000 examples each (terrain files, command lines, GUI values).
+"""The fuzz tests at full strength: 10,000 examples each (terrain files, command lines, GUI values, study
+specs, planners' answers).
 
 Run from the checkout: ``python benchmarks/bench_fuzz.py`` (``--examples N`` for another budget,
-``--only terrain cli gui`` to pick). Each fuzz module of ``tests/`` runs in its own pytest process
+``--only terrain cli gui study planner`` to pick). Each fuzz module of ``tests/`` runs in its own pytest process
 with ``MELTRAN_FUZZ_EXAMPLES=N`` (the GUI test draws a third of that: each example waits for the
 tab's session); prints, per module, pass/fail, CPU time (``time.process_time`` of the child) and
 wall time, and examples per wall second.
@@ -18,7 +19,13 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-MODULES = {"terrain": "tests/test_fuzz_terrain.py", "cli": "tests/test_fuzz_cli.py", "gui": "tests/test_fuzz_gui.py"}
+MODULES = {
+    "terrain": "tests/test_fuzz_terrain.py",
+    "cli": "tests/test_fuzz_cli.py",
+    "gui": "tests/test_fuzz_gui.py",
+    "study": "tests/test_fuzz_study.py",  # study specs
+    "planner": "tests/test_fuzz_planner.py",  # what a planner of one's own returns
+}
 
 
 def _child_cpu() -> float:

@@ -68,7 +68,7 @@ def _finite_or_none(value: Any) -> bool:
 
 @FUZZ
 @given(answers=st.lists(ANSWER, max_size=6), preset=st.sampled_from(["flat", "paper_stairs", "ditch_stop"]))
-def test_any_plan_a_planner_returns_ends_in_an_outcome_and_a_json_document(answers: list, preset: str) -> None:
+def test_fuzzed_plans_end_in_an_outcome_and_a_json_document(answers: list, preset: str) -> None:
     """Scripted answers (any kind, NaN/huge/text/complex P1 and P2, multi-line or 5,000-character reasons, junk
     areas, non-Plans, exceptions): PlannerError in one line, or an outcome whose document serialises without
     NaN, whose reasons are one printable line, and whose decisions' p1/p2 are finite numbers or null."""
