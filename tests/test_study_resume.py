@@ -93,3 +93,19 @@ def test_a_walk_written_twice_is_one_row(tmp_path: Path) -> None:
     again = run_study(spec, out, workers=1, progress=False, figures=False)
     assert again.ran == 0 and len(again.rows) == len(spec.jobs) == 4
     assert sorted(r["key"] for r in again.rows) == sorted(j.key for j in spec.jobs)
+
+
+@pytest.mark.parametrize("marker", ["[1, 2]", "null", "{not json"])
+def test_a_study_json_that_is_not_a_studys_is_another_studys_folder(
+    tmp_path: Path, marker: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A study.json holding a list, null or no JSON: the folder is refused as another study's, exit 2 in one
+    line (a list was 'internal error: AttributeError', exit 1)."""
+    spec_path = tmp_path / "spec.toml"
+    spec_path.write_text(textwrap.dedent(SPEC), encoding="utf-8")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "study.json").write_text(marker, encoding="utf-8")
+    assert main(["study", str(spec_path), "--out", str(out), "--workers", "1", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("meltran-viz: error: ") and "\n" not in err and "holds another study" in err

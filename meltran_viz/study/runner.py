@@ -78,6 +78,7 @@ def _prepare(spec: StudySpec, out: Path) -> None:
             old = json.loads(marker.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             old = {}
+        old = old if isinstance(old, dict) else {}  # a study.json that is not one: another study's folder
         if old.get("digest") != spec.digest:
             raise StudyError(
                 str(spec.source), "--out", f"{out} holds another study ({old.get('name', '?')}): choose another folder"
