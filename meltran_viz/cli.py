@@ -171,7 +171,7 @@ def _study(args: argparse.Namespace) -> int:
         print(
             one_line(
                 f"meltran-viz: note: {len(errors)} walk{'s' * (len(errors) > 1)} ended in error (outcome 'error' in"
-                f" walks.csv); the first, {first['terrain']} seed {first['seed']}: {first['reason']}"
+                f" walks.csv); the first, {first.get('terrain')} seed {first.get('seed')}: {first['reason']}"
             ),
             file=sys.stderr,
         )

@@ -52,7 +52,8 @@ def test_damaged_parts_are_set_aside_and_only_their_bad_rows_run_again(
     parts[0].write_text(cut[: len(cut) // 2], encoding="utf-8")  # a row cut off mid-line
     lost = len(cut.splitlines()) - _parsed(parts[0])  # the rows the cut took
     with parts[-1].open("a", encoding="utf-8") as f:
-        f.write("garbage\n" + json.dumps({"key": "not-a-walk-of-this-study", "index": 1}) + "\n")
+        stray = {"key": "not-a-walk-of-this-study", "index": 1, "outcome": "goal", "reason": ""}
+        f.write("garbage\n" + json.dumps(stray) + "\n" + json.dumps({"key": spec.jobs[0].key, "index": 0}) + "\n")
     assert main(["study", str(spec_path), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
     err = capsys.readouterr().err
     assert err.count("meltran-viz: note:") == 2 and "set aside" in err

@@ -113,6 +113,7 @@ def _rows_of(part: Path) -> list[dict[str, Any] | None]:
         except ValueError:
             row = None
         ok = isinstance(row, dict) and isinstance(row.get("key"), str) and type(row.get("index")) is int
+        ok = ok and all(isinstance(row.get(k), str) for k in ("outcome", "reason"))  # what the tables read
         rows.append(row if ok else None)
     return rows
 
