@@ -21,6 +21,7 @@ from ..lipm import Pattern, next_pattern
 from ..log import Decision, MapSnapshot
 from .gui_planners import out_of_time_note
 from .inputs import ExportReplay, Input, Press, Scrub, SetSpeed, Toggle
+from .page_script import page_script_html
 from .palette import PATTERN_HEX, legend_html
 from .playback import SPEED_MAX, SPEED_MIN
 from .safety import guarded
@@ -210,9 +211,9 @@ INTRO = (
 
 
 def intro_html() -> str:
-    """The short introduction at the top of the panel, and the page title."""
+    """The short introduction at the top of the panel, the page title and the page's script (page_script.py)."""
     style = "font-size:0.85em;line-height:1.4;padding:0 0.8em"
-    return f'<div id="meltran-intro" style="{style}">{INTRO}{_SET_TITLE}</div>'
+    return f'<div id="meltran-intro" style="{style}">{INTRO}{_SET_TITLE}{page_script_html()}</div>'
 
 
 class WalkPanel:
