@@ -1,6 +1,6 @@
-"""A small script the page runs once: two defects of viser's client, mended where the user acts.
+"""A small script the page runs once: three defects of viser's client, mended where the user acts.
 
-viser's client (its React bundle, not ours to change) has two ways of losing what
+viser's client (its React bundle, not ours to change) has three ways of losing what
 a user typed or pressed; the intro's hidden image runs this script once per tab
 (as it sets the page title, ``gui.intro_html``):
 
@@ -10,6 +10,10 @@ a user typed or pressed; the intro's hidden image runs this script once per tab
   the box, with a one-line message at the box (the browser's own validity bubble,
   also in its ``validationMessage``); a pasted or filled number in scientific
   notation ("1e-2") is entered as the plain decimal it means ("0.01").
+- **A slider's box swallowed the time after a clamp.** When a box left with an
+  out-of-range value (-5) clamped it itself, the next value typed into it was
+  sometimes never sent (3.3, -5, 3.3: the second 3.3 was lost). Here the value
+  is put in the slider's range, as if typed, just before the box would clamp it.
 - **Inputs close together are merged.** The client sends GUI messages through one
   sender that keeps only the latest message of each 50 ms window, whatever the
   control: a second press of *Step*, or a typed value followed at once by a button,
@@ -59,7 +63,28 @@ _SCRIPT = """
     el.dataset.meltranRefused = "1";
     refuse(el, `"${shown}" refused: this box takes digits, "." and "-" only (type 0.001, not 1e-3)`);
   }, true);
-  document.addEventListener("focusout", (e) => { if (isBox(e.target)) clear(e.target); }, true);
+  const bounds = (el) => {  // [min, max] of a slider's box, from the slider beside it
+    const row = el.closest(".mantine-Flex-root");
+    const thumb = row && row.querySelector(".mantine-Slider-root [role=slider]");
+    if (!thumb) return null;
+    return [Number(thumb.getAttribute("aria-valuemin")), Number(thumb.getAttribute("aria-valuemax"))];
+  };
+  const setText = (el, text) => {  // as if typed: the box's own handlers see an input event
+    Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set.call(el, text);
+    el.dispatchEvent(new Event("input", { bubbles: true }));
+  };
+  const clamp = (el) => {  // an out-of-range value is put in range as a typed value, before the box clamps it
+    const range = bounds(el), value = el.value.trim() === "" ? NaN : Number(el.value);
+    if (range === null || !Number.isFinite(value) || !range.every(Number.isFinite)) return;
+    const inside = Math.min(Math.max(value, range[0]), range[1]);
+    if (inside !== value) setText(el, plain(inside));
+  };
+  document.addEventListener("focusout", (e) => {
+    if (!isBox(e.target)) return;
+    clear(e.target);
+    clamp(e.target);
+  }, true);
+  document.addEventListener("keydown", (e) => { if (isBox(e.target) && e.key === "Enter") clamp(e.target); }, true);
 
   let last = -1e9;  // [ms] the last input the page sent or let through
   const note = () => { last = performance.now(); };

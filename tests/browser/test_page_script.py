@@ -9,7 +9,7 @@ from typing import Any
 from meltran_viz.viz.inputs import EditName, Input, Press, SaveTerrain
 from meltran_viz.viz.server import Playground
 from meltran_viz.viz.session import Session
-from tests.browser.pages import text_field
+from tests.browser.pages import TIMEOUT, text_field
 from tests.browser.test_app import session_of, wait_status, wait_until
 from tests.browser.test_typed_fields import time_box
 
@@ -83,3 +83,17 @@ def test_presses_close_together_all_reach_the_session(tab: Any, playground: Play
     saves = [i for i in seen if isinstance(i, SaveTerrain)]
     assert [s.name for s in saves] == ["burst_name"]  # the server had the name when Save came
     assert any(isinstance(i, EditName) and i.text == "burst_name" for i in seen)
+
+
+def test_a_time_typed_after_an_out_of_range_one_is_applied(tab: Any, playground: Playground) -> None:
+    """After an out-of-range time (-5, 99) is shown clamped (0, the end), the next typed time is applied, even
+    the one typed before it: the box no longer swallows it (its own clamp on leaving lost the next value)."""
+    session = session_of(tab, playground)
+    wait_until(lambda: session.runner.walker.done, what="the walk simulated to its end")
+    end = f"{session.runner.play_end:.2f}".rstrip("0").rstrip(".")
+    box = time_box(tab)
+    for typed, shown in (("3.3", "3.3"), ("-5", "0"), ("3.3", "3.3"), ("99", end), ("3.3", "3.3"), ("-5", "0")):
+        box.fill(typed)
+        box.press("Tab")
+        tab.wait_for_function("([e, v]) => e.value === v", arg=[box.element_handle(), shown], timeout=TIMEOUT)
+        wait_status(tab, f"Math.abs(Number(s.t) - {float(shown)}) < 0.006 && s.playing === '0'")

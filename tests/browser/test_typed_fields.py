@@ -23,8 +23,7 @@ def test_typed_times_are_applied_even_while_callbacks_run_late(tab: Any, playgro
     session = session_of(tab, playground)
     wait_until(lambda: session.runner.walker.done, what="the walk simulated to its end")
     box = time_box(tab)
-    # An out-of-range value comes last: after the page clamps one on blur, its next typed value may not be
-    # sent at all (no message reaches the server: a client-side problem this test does not cover).
+    # An out-of-range value comes last: what the page sends after one is test_page_script.py's.
     for typed, expected, shown in (
         ("3.3", "3.300", "3.3"), ("1.5", "1.500", "1.5"), ("5.5", "5.500", "5.5"), ("2.5", "2.500", "2.5"),
         ("-5", "0.000", "0"),
