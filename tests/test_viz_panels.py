@@ -163,3 +163,42 @@ def test_every_parameter_field_says_what_it_means_with_a_unit() -> None:
             text = hint(name)
             assert len(text.split()) >= 4 and text.endswith(name)
             assert "[" in text or "eqs" in text or "exchange" in text, name
+
+
+class _Recorder:
+    """A stand-in for viser's GuiApi that records, in order, the HTML rows and the charts added."""
+
+    def __init__(self) -> None:
+        self.rows: list[tuple[str, object]] = []
+
+    def add_html(self, content: str) -> object:
+        self.rows.append(("html", content))
+        return object()
+
+    def add_uplot(self, *args: object, **kwargs: object) -> object:
+        self.rows.append(("chart", kwargs.get("title")))
+        return object()
+
+
+def test_every_chart_title_is_a_row_above_its_chart_not_under_its_icon() -> None:
+    """Each chart of the Plots tab (the four of plots.py, the ZMP and joint torques of dynamics_view.py) has
+    its title in an HTML row just above it, which wraps in the panel; none is drawn by uPlot, whose title
+    runs under the chart's expand icon (the ZMP title read "... support sole [m], supp" at 1280x800)."""
+    from typing import cast
+
+    import viser
+
+    from meltran_viz.viz.dynamics_view import DynamicsPlots
+    from meltran_viz.viz.plots import Plots
+
+    gui = _Recorder()
+    Plots(cast(viser.GuiApi, gui))
+    DynamicsPlots(cast(viser.GuiApi, gui), ("a", "b", "c", "d", "e", "f"))
+    charts = [i for i, (kind, _) in enumerate(gui.rows) if kind == "chart"]
+    assert len(charts) == 6
+    for i in charts:
+        assert gui.rows[i][1] is None, gui.rows[i]
+        kind, content = gui.rows[i - 1]
+        assert kind == "html" and 'class="meltran-plot-title"' in str(content), gui.rows[i - 1]
+    titles = " ".join(str(c) for k, c in gui.rows if k == "html")
+    assert "support polygon (±d; both soles in double support)" in titles and "Joint torques [N m]" in titles

@@ -14,7 +14,7 @@ import viser
 import viser.uplot as uplot
 
 from ..dynamics import Verdict
-from .plots import PADDING
+from .plots import PADDING, chart_title
 
 MAX_POINTS = 400  # per chart
 _X_TIME: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
@@ -70,7 +70,8 @@ class DynamicsPlots:
     def __init__(self, gui: viser.GuiApi, joint_names: tuple[str, ...]) -> None:
         def chart(title: str, series: tuple[uplot.Series, ...]) -> viser.GuiUplotHandle:
             data = tuple(np.zeros(1) for _ in series)
-            return gui.add_uplot(data, series, title=title, scales=_X_TIME, aspect=1.7, padding=PADDING)  # type: ignore[arg-type]
+            chart_title(gui, title)
+            return gui.add_uplot(data, series, scales=_X_TIME, aspect=1.7, padding=PADDING)  # type: ignore[arg-type]
 
         bound = {"dash": (3, 3)}
         self.zmp = chart(

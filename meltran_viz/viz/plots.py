@@ -12,6 +12,7 @@ The series are cut from the log; nothing is computed but differences and sorting
 
 from __future__ import annotations
 
+import html
 from collections.abc import Sequence
 
 import numpy as np
@@ -89,6 +90,12 @@ def profile_columns(samples: Sequence[ProfileSample], threshold: float) -> Colum
 _TITLE = "font-size:0.85em;font-weight:600;padding:0.4em 0.8em 0;margin-right:2.2em"
 
 
+def chart_title(gui: viser.GuiApi, title: str) -> None:
+    """A chart's title as a row of its own above it, wrapping in the panel's width: uPlot's own title runs
+    under the chart's expand icon, which hid its end ("... support sole [m], supp")."""
+    gui.add_html(f'<div class="meltran-plot-title" style="{_TITLE}">{html.escape(title)}</div>')
+
+
 def _series(label: str, stroke: str, **extra: object) -> uplot.Series:
     return {"label": label, "stroke": stroke, "width": 1.5, **extra}  # type: ignore[typeddict-item]
 
@@ -99,7 +106,7 @@ class Plots:
     def __init__(self, gui: viser.GuiApi) -> None:
         def chart(title: str, n: int, series: tuple[uplot.Series, ...], **kw: object) -> viser.GuiUplotHandle:
             data = tuple(np.zeros(1) for _ in range(n))
-            gui.add_html(f'<div class="meltran-plot-title" style="{_TITLE}">{title}</div>')  # clear of the icons
+            chart_title(gui, title)
             kw.setdefault("axes", (_X_AXIS, {}))
             return gui.add_uplot(data, series, scales=_X_TIME, legend=_LEGEND, aspect=1.7, padding=PADDING, **kw)  # type: ignore[arg-type]
 
