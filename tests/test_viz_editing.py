@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from meltran_viz.errors import TerrainError
+from meltran_viz.resources import preset_path
 from meltran_viz.terrain import Segment, Terrain
 from meltran_viz.viz import editing
 
@@ -151,3 +152,28 @@ def test_a_refused_goal_says_it_is_not_on_the_ground(text: str) -> None:
     said = f"Moving the goal to x = {text} m is refused: the goal would not be a point on the ground"
     assert message.startswith(said)
     assert "reachable" not in message
+
+
+@settings(max_examples=200)
+@given(st.lists(st.tuples(st.sampled_from(["remove", "step", "ditch"]), st.integers(0, 7)), min_size=1, max_size=5))
+def test_an_edit_that_cuts_the_ground_short_pulls_the_goal_back_never_refuses_it(ops: list[tuple[str, int]]) -> None:
+    """Removing and adding segments of paper_stairs in any order is never refused for the goal: a goal past
+    the new end is pulled back onto it. (The pulled-back goal was summed in another order than the terrain's
+    own end, 1e-16 m past it: "remove 4, then 1" was refused with "needs a position within the terrain
+    [x0=-0.3, x_end=0.08] m, got 0.08".)"""
+    terrain = Terrain.load(preset_path("paper_stairs"))
+    edit = {"remove": editing.remove_segment, "step": editing.insert_step, "ditch": editing.insert_ditch}
+    for op, i in ops:
+        try:
+            terrain = edit[op](terrain, i % len(terrain.segments))
+        except TerrainError as err:
+            assert err.field != "goal", err
+            continue
+        assert terrain.goal <= terrain.x_end
+
+
+def test_removing_the_last_tread_then_the_first_moves_the_goal_to_the_end() -> None:
+    """The case the review met: paper_stairs without its last floor, then without its first, ends at 0.08 m
+    and its goal is there."""
+    terrain = editing.remove_segment(editing.remove_segment(Terrain.load(preset_path("paper_stairs")), 3), 0)
+    assert terrain.goal == terrain.x_end == pytest.approx(0.08)

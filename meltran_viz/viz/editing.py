@@ -103,7 +103,7 @@ def set_goal(terrain: Terrain, text: str) -> Terrain:
 
 def _validated(terrain: Terrain, segments: list[Segment]) -> Terrain:
     """The edited terrain; the goal is pulled back onto the ground if it fell off the end."""
-    x_end = terrain.x0 + sum(s.length for s in segments)
+    x_end = _replace(terrain, segments=tuple(segments), goal=terrain.x0).x_end  # summed as the terrain sums it
     goal = min(terrain.goal, x_end)
     return _replace(terrain, segments=tuple(segments), goal=goal)
 
