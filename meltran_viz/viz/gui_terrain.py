@@ -94,7 +94,9 @@ class TerrainPanel:
         self.gui_description = gui.add_html("")
         self.gui_load = gui.add_button("Load preset")
         self.gui_goal = gui.add_text("Goal x [m]", "")
-        self.gui_segment = gui.add_number("Segment #", 1.0, min=1, step=1)  # a float: a typed 1e30 stays a number
+        # A float: a typed 1e30 stays a number. No min or max: the box's own clamp (99 shown as 4) acted on
+        # another segment unasked and could swallow the next number typed; the buttons refuse with the range.
+        self.gui_segment = gui.add_number("Segment #", 1.0, step=1)
         self.gui_add_step = gui.add_button("Add step after #")
         self.gui_add_ditch = gui.add_button("Add ditch after #")
         self.gui_remove = gui.add_button("Remove segment #")
@@ -141,7 +143,6 @@ class TerrainPanel:
                 row.message.visible = False
             return
         self.gui_goal.value = _fmt(terrain.goal)  # type: ignore[misc]
-        self.gui_segment.max = len(terrain.segments)
         for row in self._rows:
             row.remove()
         with self._segments:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
+import pytest
 from viser_client import callbacks_held
 
+from meltran_viz.viz.editing import NEW_STEP_LENGTH
 from meltran_viz.viz.server import Playground
 from tests.browser.pages import STATUS, TIMEOUT, text_field
 from tests.browser.test_app import button, session_of, updates_after, wait_status, wait_until
@@ -57,3 +59,24 @@ def test_a_refused_length_does_not_hold_back_the_height(tab: Any, playground: Pl
     button(tab, "Reset").click()
     wait_status(tab, "s.t === '0.000'")
     assert tab.locator(STATUS).is_visible()
+
+
+def test_a_segment_number_out_of_range_is_refused_not_changed(tab: Any, playground: Playground) -> None:
+    """Segment # 99 on a 4-segment ground stays 99 and "Add step after #" is refused with the range (the box
+    clamped it to 4 and added a step after segment 4 unasked); 2 then adds a step after segment 2."""
+    session = session_of(tab, playground)
+    tab.get_by_role("tab", name="Terrain").click()
+    box = text_field(tab, "Segment #")
+    n = len(session.runner.terrain.segments)
+    box.fill("99")
+    box.press("Tab")
+    wait_until(lambda: session.terrain_panel.gui_segment.value == 99, what="99 at the server")
+    button(tab, "Add step after #").click()
+    tab.wait_for_selector(f".meltran-message >> text=a segment number 1..{n}, got 99", timeout=TIMEOUT)
+    assert box.input_value() == "99" and len(session.runner.terrain.segments) == n
+    box.fill("2")
+    box.press("Tab")
+    wait_until(lambda: session.terrain_panel.gui_segment.value == 2, what="2 at the server")
+    button(tab, "Add step after #").click()
+    wait_until(lambda: len(session.runner.terrain.segments) == n + 1, what="a step added")
+    assert session.runner.terrain.segments[2].length == pytest.approx(NEW_STEP_LENGTH)
