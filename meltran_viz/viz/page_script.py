@@ -1,7 +1,7 @@
-"""A small script the page runs once: three defects of viser's client, mended where the user acts.
+"""A small script the page runs once: four defects of viser's client, mended where the user acts.
 
 viser's client (its React bundle, not ours to change) has three ways of losing what
-a user typed or pressed; the intro's hidden image runs this script once per tab
+a user typed or pressed, and one of doing more than was asked; the intro's hidden image runs this script once per tab
 (as it sets the page title, ``gui.intro_html``):
 
 - **Number boxes drop letters.** The boxes of the Speed and Time sliders and of
@@ -21,6 +21,9 @@ a user typed or pressed; the intro's hidden image runs this script once per tab
   is busy drawing. Here a click on a panel button or checkbox that comes within
   ``GAP_MS`` of the previous input is held and replayed, in order, once the sender
   has sent what came before it.
+- **Arrow keys on a slider also turned the camera.** The camera's keyboard control
+  (on the document) skips form fields but not a slider's handle. Here a key pressed
+  on a slider stops at the page's body, after the slider has moved.
 """
 
 from __future__ import annotations
@@ -85,6 +88,12 @@ _SCRIPT = """
     clamp(e.target);
   }, true);
   document.addEventListener("keydown", (e) => { if (isBox(e.target) && e.key === "Enter") clamp(e.target); }, true);
+
+  const keepToSlider = (e) => {  // a key pressed on a slider is the slider's: not also the camera's
+    if (e.target instanceof Element && e.target.closest("[role=slider]")) e.stopPropagation();
+  };
+  document.body.addEventListener("keydown", keepToSlider);  // after the page's own handlers, before the camera's
+  document.body.addEventListener("keyup", keepToSlider);
 
   let last = -1e9;  // [ms] the last input the page sent or let through
   const note = () => { last = performance.now(); };

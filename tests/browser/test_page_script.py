@@ -97,3 +97,20 @@ def test_a_time_typed_after_an_out_of_range_one_is_applied(tab: Any, playground:
         box.press("Tab")
         tab.wait_for_function("([e, v]) => e.value === v", arg=[box.element_handle(), shown], timeout=TIMEOUT)
         wait_status(tab, f"Math.abs(Number(s.t) - {float(shown)}) < 0.006 && s.playing === '0'")
+
+
+def test_arrow_keys_on_the_time_slider_move_it_not_the_camera(tab: Any, playground: Playground) -> None:
+    """ArrowRight on the Time slider's handle moves the playhead one step (0.01 s) and never reaches the
+    document, where viser's keyboard camera control listens (it turned the camera as well)."""
+    session = session_of(tab, playground)
+    wait_until(lambda: session.runner.walker.done, what="the walk simulated to its end")
+    tab.evaluate(
+        """() => { window.arrowsAtDocument = 0;
+        document.addEventListener('keydown', e => { if (e.key.startsWith('Arrow')) window.arrowsAtDocument++; }); }"""
+    )
+    handle = text_field(tab, "Time [s]").locator("xpath=ancestor::div[contains(@class,'mantine-Flex-root')][1]")
+    thumb = handle.locator("[role=slider]")
+    thumb.focus()
+    thumb.press("ArrowRight")
+    wait_status(tab, "s.t === '0.010'")
+    assert tab.evaluate("() => window.arrowsAtDocument") == 0
