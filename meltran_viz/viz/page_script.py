@@ -13,7 +13,8 @@ a user typed or pressed, and one of doing more than was asked; the intro's hidde
 - **A slider's box swallowed the time after a clamp.** When a box left with an
   out-of-range value (-5) clamped it itself, the next value typed into it was
   sometimes never sent (3.3, -5, 3.3: the second 3.3 was lost). Here the value
-  is put in the slider's range, as if typed, just before the box would clamp it.
+  is put in the slider's range, as if typed, just before the box would clamp it
+  (and a box left empty, or holding a lone "-", shows the value in force again).
 - **Inputs close together are merged.** The client sends GUI messages through one
   sender that keeps only the latest message of each 50 ms window, whatever the
   control: a second press of *Step*, or a typed value followed at once by a button,
@@ -66,20 +67,20 @@ _SCRIPT = """
     el.dataset.meltranRefused = "1";
     refuse(el, `"${shown}" refused: this box takes digits, "." and "-" only (type 0.001, not 1e-3)`);
   }, true);
-  const bounds = (el) => {  // [min, max] of a slider's box, from the slider beside it
+  const slider = (el) => {  // [min, max, value] of a slider's box, from the slider beside it
     const row = el.closest(".mantine-Flex-root");
     const thumb = row && row.querySelector(".mantine-Slider-root [role=slider]");
     if (!thumb) return null;
-    return [Number(thumb.getAttribute("aria-valuemin")), Number(thumb.getAttribute("aria-valuemax"))];
+    return ["aria-valuemin", "aria-valuemax", "aria-valuenow"].map((a) => Number(thumb.getAttribute(a)));
   };
   const setText = (el, text) => {  // as if typed: the box's own handlers see an input event
     Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set.call(el, text);
     el.dispatchEvent(new Event("input", { bubbles: true }));
   };
-  const clamp = (el) => {  // an out-of-range value is put in range as a typed value, before the box clamps it
-    const range = bounds(el), value = el.value.trim() === "" ? NaN : Number(el.value);
-    if (range === null || !Number.isFinite(value) || !range.every(Number.isFinite)) return;
-    const inside = Math.min(Math.max(value, range[0]), range[1]);
+  const clamp = (el) => {  // an out-of-range value is put in range as a typed value, before the box clamps it;
+    const range = slider(el), value = el.value.trim() === "" ? NaN : Number(el.value);  // none: the one in force
+    if (range === null || !range.every(Number.isFinite)) return;
+    const inside = Number.isFinite(value) ? Math.min(Math.max(value, range[0]), range[1]) : range[2];
     if (inside !== value) setText(el, plain(inside));
   };
   document.addEventListener("focusout", (e) => {

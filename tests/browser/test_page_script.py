@@ -87,12 +87,15 @@ def test_presses_close_together_all_reach_the_session(tab: Any, playground: Play
 
 def test_a_time_typed_after_an_out_of_range_one_is_applied(tab: Any, playground: Playground) -> None:
     """After an out-of-range time (-5, 99) is shown clamped (0, the end), the next typed time is applied, even
-    the one typed before it: the box no longer swallows it (its own clamp on leaving lost the next value)."""
+    the one typed before it: the box no longer swallows it (its own clamp on leaving lost the next value).
+    A box left empty, or with a lone "-", shows the time in force again (it stayed blank)."""
     session = session_of(tab, playground)
     wait_until(lambda: session.runner.walker.done, what="the walk simulated to its end")
     end = f"{session.runner.play_end:.2f}".rstrip("0").rstrip(".")
     box = time_box(tab)
-    for typed, shown in (("3.3", "3.3"), ("-5", "0"), ("3.3", "3.3"), ("99", end), ("3.3", "3.3"), ("-5", "0")):
+    steps = (("3.3", "3.3"), ("-5", "0"), ("3.3", "3.3"), ("99", end), ("3.3", "3.3"), ("", "3.3"), ("-", "3.3"),
+             ("-5", "0"))  # fmt: skip
+    for typed, shown in steps:
         box.fill(typed)
         box.press("Tab")
         tab.wait_for_function("([e, v]) => e.value === v", arg=[box.element_handle(), shown], timeout=TIMEOUT)
