@@ -99,9 +99,11 @@ _SCRIPT = """
   let last = -1e9;  // [ms] the last input the page sent or let through
   const note = () => { last = performance.now(); };
   document.addEventListener("input", note, true);
-  document.addEventListener("pointerdown", (e) => {
-    if (e.target instanceof Element && e.target.closest(".mantine-Slider-root")) note();
-  }, true);
+  for (const type of ["pointerdown", "pointermove", "pointerup", "keydown"]) {  // a slider sends as it moves
+    document.addEventListener(type, (e) => {
+      if (e.target instanceof Element && e.target.closest(".mantine-Slider-root")) note();
+    }, true);
+  }
   const held = [];
   let replaying = false;
   const target = (e) => {
