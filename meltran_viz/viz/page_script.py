@@ -99,9 +99,15 @@ _SCRIPT = """
   let last = -1e9;  // [ms] the last input the page sent or let through
   const note = () => { last = performance.now(); };
   document.addEventListener("input", note, true);
-  for (const type of ["pointerdown", "pointermove", "pointerup", "keydown"]) {  // a slider sends as it moves
+  // A slider sends as it is pressed, dragged and released (and by its keys); a pointer merely passing
+  // over it sends nothing and holds no click.
+  let dragging = false;
+  for (const type of ["pointerdown", "pointermove", "pointerup", "keydown"]) {
     document.addEventListener(type, (e) => {
-      if (e.target instanceof Element && e.target.closest(".mantine-Slider-root")) note();
+      const onSlider = e.target instanceof Element && e.target.closest(".mantine-Slider-root") !== null;
+      if (dragging || (onSlider && type !== "pointermove")) note();  // a drag goes on off the slider
+      if (type === "pointerdown") dragging = onSlider;
+      if (type === "pointerup") dragging = false;
     }, true);
   }
   const held = [];
