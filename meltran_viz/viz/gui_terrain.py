@@ -165,11 +165,12 @@ class TerrainPanel:
 
     def random_request(self) -> RandomTerrain:
         """The seed as typed (NaN if it is no number): the session refuses anything but a whole number >= 0."""
+        text = self.gui_seed.value.strip()
         try:
-            seed = float(self.gui_seed.value.strip())
+            seed = float(text)
         except ValueError:
             seed = math.nan
-        return RandomTerrain(seed)
+        return RandomTerrain(seed, text)
 
     def show_seed(self, seed: int) -> None:
         if self.gui_seed.value != str(seed):

@@ -75,6 +75,7 @@ class LoadPreset:
 @dataclass(frozen=True)
 class RandomTerrain:
     seed: float  # as typed in the seed field: a whole number >= 0 is used, anything else refused
+    text: str = ""  # the field's text, for the refusal (NaN says nothing of what was typed)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import viser
 
-from ..errors import ParameterError, PlannerError, TerrainError
+from ..errors import ParameterError, PlannerError, TerrainError, safe_text
 from ..terrain import Terrain
 from . import editing
 from .gui_params import ParamsPanel, param_text
@@ -169,7 +169,8 @@ class SessionInputs:
             else:
                 seed = item.seed
                 if not (seed == seed and seed >= 0 and float(seed).is_integer()):
-                    self._say_refusal(f"seed: a whole number >= 0, got {seed:g}; the terrain stays")
+                    typed = f"'{safe_text(item.text, 40)}'" if item.text else f"{seed:g}"
+                    self._say_refusal(f"seed: a whole number >= 0, got {typed}; the terrain stays")
                     self.terrain_panel.show_seed(0 if seed != seed or seed < 0 else int(seed))
                     return
                 new = Terrain.random(int(seed))
