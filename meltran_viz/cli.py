@@ -49,7 +49,9 @@ class _Version(argparse.Action):
             text = version("meltran_viz")
         except PackageNotFoundError:  # a bare checkout on PYTHONPATH, not installed
             text = "unknown"
-        print(f"{parser.prog} {text}")  # to stdout, as argparse's own version action
+        from meltran_viz.native import status
+
+        print(f"{parser.prog} {text} ({status()})")  # to stdout, as argparse's own version action
         parser.exit()
 
 

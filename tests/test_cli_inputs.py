@@ -210,13 +210,16 @@ def test_figures_into_a_folder_that_cannot_be_made_names_out(
 
 
 def test_version_prints_the_packages_version(capsys: pytest.CaptureFixture[str]) -> None:
-    """`meltran-viz --version` prints `meltran-viz X.Y.Z` and exits 0 (it said a COMMAND was required)."""
+    """`meltran-viz --version` prints `meltran-viz X.Y.Z (kernels: ...)` and exits 0 (it said a COMMAND was
+    required)."""
     from importlib.metadata import version
+
+    from meltran_viz.native import status
 
     with pytest.raises(SystemExit) as info:
         main(["--version"])
     assert info.value.code == 0
-    assert capsys.readouterr().out.strip() == f"meltran-viz {version('meltran_viz')}"
+    assert capsys.readouterr().out.strip() == f"meltran-viz {version('meltran_viz')} ({status()})"
 
 
 def test_a_planner_writing_to_file_descriptor_1_leaves_the_stdout_json_clean(
