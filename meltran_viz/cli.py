@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -300,7 +301,17 @@ def app_main(argv: Sequence[str] | None = None, prog: str = "app.py") -> int:
 
 def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     """Entry point of ``meltran-viz``; returns the exit code (0 whatever the outcome, 2 for bad input)."""
+    one_blas_thread()
     return _run(_parser(prog), argv, prog)
+
+
+def one_blas_thread() -> None:
+    """OpenBLAS starts a thread per core when numpy is imported; the engine's linear algebra is 3x3 and 5x5, so
+    they only spin: about 0.08 s of CPU in a whole ``walk`` process (benchmarks/bench_walk.py's CLI figure, 0.47
+    -> 0.39 s). One thread unless the user set it (read only before numpy is first imported; a study's Dask
+    workers inherit it, as Dask advises)."""
+    if "numpy" not in sys.modules:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None, prog: str) -> int:

@@ -255,3 +255,18 @@ def test_out_over_another_terrain_file_is_refused_and_kept(
     old.write_text('{"format": "meltran-walk/1"}', encoding="utf-8")
     assert main(["walk", "flat", "--max-time", "1", "--out", str(old)]) == 0
     assert json.loads(old.read_text(encoding="utf-8"))["terrain"] == "flat"
+
+
+@pytest.mark.parametrize(("user", "seen"), [(None, "1"), ("2", "2")])
+def test_the_cli_starts_one_blas_thread_unless_the_user_set_it(user: str | None, seen: str) -> None:
+    """OpenBLAS's per-core threads only spin on the engine's 3x3 and 5x5 algebra (0.08 s CPU a `walk`)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if user is not None:
+        env["OPENBLAS_NUM_THREADS"] = user
+    code = "import os; from meltran_viz import cli; cli.one_blas_thread(); print(os.environ['OPENBLAS_NUM_THREADS'])"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120, check=True)
+    assert out.stdout.strip() == seen
