@@ -10,11 +10,13 @@ Usage (the same command as ``meltran-viz app``):
 
     python app.py [--terrain NAME|FILE] [--host 127.0.0.1] [--port 8080]
                   [--allow-origin https://NAME[:PORT] ...] [--max-sessions 16]
+                  [--planner MODULE:NAME ...]
 
 If the port is busy, the next free one is taken; the line printed at start says which.
 Only the playground's own page may drive it (README, "Security and reliability"):
 served beyond loopback (``--host 0.0.0.0``), every request needs the access token
-printed in the URL, and other pages need ``--allow-origin``.
+printed in the URL, other pages need ``--allow-origin``, and a page walks only the
+built-in planners and those given with ``--planner``.
 """
 
 from __future__ import annotations

@@ -123,6 +123,14 @@ def app_arguments(app: argparse.ArgumentParser) -> None:
         help="another web origin whose pages may drive the playground (repeatable; default: none)",
     )
     app.add_argument("--max-sessions", type=int, default=16, help="browser tabs served at once (default 16)")
+    app.add_argument(
+        "--planner",
+        action="append",
+        default=[],
+        metavar="MODULE:NAME",
+        help="a planner of your own the page offers besides the built-ins (repeatable; loaded at start). Served "
+        "on loopback a page may also type any MODULE:NAME; beyond it, only these",
+    )
     app.set_defaults(run=_app)
 
 
@@ -273,6 +281,7 @@ def _app(args: argparse.Namespace) -> int:
         say=lambda line: print(line, flush=True),
         allow_origins=tuple(args.allow_origin),
         max_sessions=args.max_sessions,
+        planners=tuple(args.planner),
     )
     return 0
 

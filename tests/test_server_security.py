@@ -10,6 +10,7 @@ import asyncio
 import http.client
 import shutil
 import socket
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -18,9 +19,11 @@ import websockets
 from viser_client import SUBPROTOCOL, RawTab, run_async, stalled_session
 from waiting import wait_until
 
+from meltran_viz.errors import PlannerError
 from meltran_viz.resources import terrains_dir
 from meltran_viz.terrain import Terrain
 from meltran_viz.viz.access import AccessError, AccessPolicy, normalise_origin
+from meltran_viz.viz.gui_planners import PlannerPolicy
 from meltran_viz.viz.inputs import Press
 from meltran_viz.viz.server import Playground, check_server_args
 from meltran_viz.walk import default_model
@@ -258,6 +261,7 @@ def test_policy_beyond_loopback_needs_a_token_and_names() -> None:
         (["--max-sessions", "0"], "--max-sessions"),
         (["--allow-origin", "evil.example"], "origin"),
         (["--bogus"], "--bogus"),
+        (["--planner", "no_such_module_xyz:plan", "--port", "0"], "planner 'no_such_module_xyz:plan'"),
     ],
 )
 def test_app_arguments_are_refused_in_one_line(args: list[str], word: str) -> None:
@@ -270,3 +274,44 @@ def test_app_arguments_are_refused_in_one_line(args: list[str], word: str) -> No
     assert run.returncode == 2 and run.stdout == ""
     (line,) = run.stderr.splitlines()
     assert line.startswith("app.py: error: ") and word in line and line.isprintable()
+
+
+def test_beyond_loopback_a_page_walks_only_the_planners_offered(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Served beyond loopback (here: told so), a MODULE:NAME typed in the Params or Compare tab is refused in one
+    line and never imported (whoever holds the URL would choose server-side code); the built-ins and the
+    planners named at start-up (``--planner``) walk."""
+    canary = "meltran_canary_planner_xyz"
+    (tmp_path / f"{canary}.py").write_text("raise SystemExit('imported')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(PlannerError, match="no_such_module_xyz"):  # an offered planner is loaded at start-up
+        serve(tmp_path / "bad", planners=("no_such_module_xyz:plan",))
+    pg = serve(tmp_path, planners=("examples.my_planner:plan",), planner_imports=False)
+    try:
+
+        async def run() -> None:
+            async with RawTab(f"ws://127.0.0.1:{pg.port}") as tab:
+                field = "name or MODULE:NAME"
+                await tab.wait_for(lambda: field in tab.gui and "planner B" in tab.gui, what="the planner fields")
+                await tab.wait_for(lambda: pg.sessions, what="the session")
+                session = next(iter(pg.sessions.values()))
+                await tab.set(field, f"{canary}:plan")
+                await tab.wait_for(lambda: tab.html("serves other machines"), what="the refusal")
+                assert session.runner.params.planner == "paper"
+                await tab.set(field, "examples.my_planner:plan")
+                await tab.wait_for(lambda: session.runner.params.planner == "examples.my_planner:plan", what="walk")
+                await tab.set("planner B", f"{canary}:plan")
+                await tab.set("Compare planners", True)
+                await tab.wait_for(lambda: tab.html('data-outcome-b="error"'), timeout=120, what="B's error row")
+                assert "serves other machines" in tab.html("data-outcome-b")[-1]
+                await tab.set("parameter →", "planner")  # not in the dropdown: a page could still send it
+                await tab.set("values →", f"{canary}:plan")
+                await tab.set("Run study", True)
+                await tab.wait_for(lambda: tab.html("not one the Study tab sweeps"), what="the study's refusal")
+
+        run_async(run())
+    finally:
+        pg.stop()
+    assert canary not in sys.modules
+    assert PlannerPolicy().check("anything:at_all") is None  # on loopback (the default) a page may name any

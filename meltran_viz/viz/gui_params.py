@@ -14,7 +14,7 @@ import viser
 
 from ..params import WalkParams, field_names
 from .gui import on_user
-from .gui_planners import add_planner_choice
+from .gui_planners import ON_LOOPBACK, PlannerPolicy, add_planner_choice
 from .inputs import Input, RestoreDefaults, SetParam
 from .safety import guarded
 
@@ -110,7 +110,9 @@ def error_html(text: str) -> str:
 class ParamsPanel:
     """One field per parameter with a message line under it; ``emit`` receives the edits."""
 
-    def __init__(self, gui: viser.GuiApi, params: WalkParams, emit: Emit) -> None:
+    def __init__(
+        self, gui: viser.GuiApi, params: WalkParams, emit: Emit, planners: PlannerPolicy = ON_LOOPBACK
+    ) -> None:
         self._fields: dict[str, viser.GuiInputHandle] = {}
         self._errors: dict[str, viser.GuiHtmlHandle] = {}
         gui.add_markdown("Changing a parameter **restarts the walk from t = 0**. A refused value keeps the old one.")
@@ -122,7 +124,7 @@ class ParamsPanel:
                 for name, label in fields:
                     value = getattr(params, name)
                     field: viser.GuiInputHandle = (
-                        add_planner_choice(gui, params, label, emit)  # a dropdown of built-ins above the text
+                        add_planner_choice(gui, params, label, emit, planners)  # the offered ones above the text
                         if name == "planner"
                         else gui.add_checkbox(label, initial_value=value, hint=hint(name))
                         if isinstance(value, bool)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import viser
 
-from ..errors import MeltranError
+from ..errors import MeltranError, PlannerError, safe_text
 from ..params import WalkParams
 from ..planning import BUILTINS
 from ..terrain import Terrain
@@ -50,19 +50,54 @@ class Entry:
     cpu_time: float  # [s] of this worker thread (a planner not built in runs in a thread of its own)
 
 
-def add_planner_choice(gui: viser.GuiApi, params: WalkParams, label: str, emit: Emit) -> viser.GuiInputHandle:
-    """A dropdown of the built-ins above the planner's text field (returned: the panel owns it)."""
-    initial = params.planner if params.planner in BUILTINS else CUSTOM
-    choice = gui.add_dropdown("planner", (*BUILTINS, CUSTOM), initial_value=initial, hint="built-in planners")
-    text = gui.add_text(label, params.planner, hint="a built-in's name or MODULE:NAME (an importable callable)")
+@dataclass(frozen=True)
+class PlannerPolicy:
+    """The planners a tab may choose: the built-ins, those named when the playground started (``--planner``,
+    loaded then), and any other MODULE:NAME only when ``imports`` (served on loopback: the page's user is this
+    machine's). Beyond loopback a name typed in a page would make the server import code chosen by whoever
+    holds the URL, so only the offered ones are walked."""
+
+    named: tuple[str, ...] = ()  # MODULE:NAME planners offered besides the built-ins
+    imports: bool = True  # may a page name any other importable planner?
+
+    @property
+    def offered(self) -> tuple[str, ...]:
+        """The dropdown's planners: the built-ins, then the named ones."""
+        return (*BUILTINS, *(n for n in self.named if n not in BUILTINS))
+
+    def check(self, name: str) -> None:
+        """Raise ``PlannerError`` (one line) for a planner this playground does not walk."""
+        name = name.strip()
+        if self.imports or name in self.offered:
+            return
+        raise PlannerError(
+            safe_text(name, 60),
+            "this playground serves other machines, so it walks only the planners it offers"
+            f" ({', '.join(self.offered)}); start it with --planner MODULE:NAME to offer yours",
+        )
+
+
+ON_LOOPBACK = PlannerPolicy()  # the built-ins, and any MODULE:NAME a page names
+
+
+def add_planner_choice(
+    gui: viser.GuiApi, params: WalkParams, label: str, emit: Emit, policy: PlannerPolicy = ON_LOOPBACK
+) -> viser.GuiInputHandle:
+    """A dropdown of the planners offered above the planner's text field (returned: the panel owns it)."""
+    offered = policy.offered
+    options = (*offered, CUSTOM) if policy.imports else offered
+    initial = params.planner if params.planner in offered else options[-1]
+    choice = gui.add_dropdown("planner", options, initial_value=initial, hint="the planners this playground offers")
+    hint = "a built-in's name or MODULE:NAME (an importable callable)" if policy.imports else "one of the offered"
+    text = gui.add_text(label, params.planner, hint=hint)
 
     def picked(event: viser.GuiEvent) -> None:
-        if event.client is not None and choice.value in BUILTINS:
+        if event.client is not None and choice.value in offered:
             text.value = choice.value  # type: ignore[misc]
             emit(SetParam("planner", choice.value, typed=False))
 
     def typed(_: viser.GuiEvent) -> None:
-        shown = text.value.strip() if text.value.strip() in BUILTINS else CUSTOM
+        shown = text.value.strip() if text.value.strip() in offered else options[-1]
         if choice.value != shown:
             choice.value = shown  # type: ignore[misc]
 
@@ -71,10 +106,14 @@ def add_planner_choice(gui: viser.GuiApi, params: WalkParams, label: str, emit: 
     return text
 
 
-def walk_entry(label: str, planner: str, terrain: Terrain, params: WalkParams, seed: int) -> Entry:
-    """Walk ``planner`` on ``terrain`` headless; a planner that fails is an ``error`` entry, never a raise."""
+def walk_entry(
+    label: str, planner: str, terrain: Terrain, params: WalkParams, seed: int, policy: PlannerPolicy = ON_LOOPBACK
+) -> Entry:
+    """Walk ``planner`` on ``terrain`` headless; a planner that fails (or is not offered) is an ``error`` entry,
+    never a raise."""
     start, cpu = time.perf_counter(), time.thread_time()
     try:
+        policy.check(planner)
         result = simulate(terrain, params.replace(planner=planner), seed=seed)
     except MeltranError as err:
         wall, used = time.perf_counter() - start, time.thread_time() - cpu
@@ -136,8 +175,11 @@ def compare_html(entries: tuple[Entry, ...] | None, running: str = "") -> str:
 class ComparePanel:
     """Two planner fields, a Compare button, the table; ``poll`` draws a finished comparison."""
 
-    def __init__(self, gui: viser.GuiApi, scene: viser.SceneApi, emit: Emit) -> None:
+    def __init__(
+        self, gui: viser.GuiApi, scene: viser.SceneApi, emit: Emit, policy: PlannerPolicy = ON_LOOPBACK
+    ) -> None:
         self.scene = scene
+        self.policy = policy
         gui.add_markdown("Walk **two planners on the same terrain**; both sets of footholds are drawn.")
         self.gui_a = gui.add_text("planner A", "paper", hint="a built-in's name or MODULE:NAME")
         self.gui_b = gui.add_text("planner B", "longest_step", hint="a built-in's name or MODULE:NAME")
@@ -159,7 +201,8 @@ class ComparePanel:
         self.gui_table.content = compare_html(None, running=f"walking {item.a} and {item.b} ...")
 
         def work() -> None:
-            entries = tuple(walk_entry(k, p, terrain, params, seed) for k, p in (("A", item.a), ("B", item.b)))
+            pairs = (("A", item.a), ("B", item.b))
+            entries = tuple(walk_entry(k, p, terrain, params, seed, self.policy) for k, p in pairs)
             with self._lock:
                 if request == self._request:
                     self._done = (request, entries)

@@ -17,6 +17,7 @@ from typing import Any
 
 import viser
 
+from ..errors import safe_text
 from ..study.live import Cell, LiveStudy
 from .inputs import Input, OpenStudyWalk, RunStudy, StopStudy
 from .safety import guarded
@@ -38,6 +39,7 @@ SWEEPABLE = (  # parameters a live study can sweep, with what their values mean
     ("mass_error", "[-] relative mass error"),
     ("push_impulse", "[N s] push (set push_time in Params)"),
 )
+_SWEPT = tuple(n for n, _ in SWEEPABLE)
 DEFAULTS = {"x": ("s_max", "0.13, 0.14, 0.16, 0.18"), "y": ("sensor_noise", "0, 0.001, 0.002")}
 _POOL: list[Executor] = []
 
@@ -223,6 +225,11 @@ class StudyControl:
         from ..study.live import live_spec
 
         base = {k: v for k, v in params.to_json().items() if v != getattr(WalkParams(), k) and k != "d"}
+        for axis in (item.x, item.y):  # the dropdowns' own (a page could send any name)
+            if axis not in _SWEPT and not (axis is item.y and axis == RANDOM):
+                from ..errors import ParameterError
+
+                raise ParameterError(safe_text(axis, 40), f"not one the Study tab sweeps ({', '.join(_SWEPT)})")
         x = (item.x, parse_values(item.x, item.x_values))
         if item.y == RANDOM:
             count = parse_values("random staircases", item.y_values) if item.y_values.strip() else [10]

@@ -29,17 +29,25 @@ def serve(
     stop: threading.Event | None = None,
     allow_origins: tuple[str, ...] = (),
     max_sessions: int = MAX_SESSIONS,
+    planners: tuple[str, ...] = (),
 ) -> None:
-    """Serve the playground until Ctrl-C (or until ``stop`` is set).
+    """Serve the playground until Ctrl-C (or until ``stop`` is set); ``planners`` (MODULE:NAME) are offered to
+    every tab besides the built-ins (beyond loopback, the only others a tab may walk).
 
-    Raises ``MeltranError`` (``TerrainError``, ``AddressError``) before serving
-    when the terrain or the address cannot be used.
+    Raises ``MeltranError`` (``TerrainError``, ``AddressError``, ``PlannerError``) before serving
+    when the terrain, the address or a planner cannot be used.
     """
     model = default_model()
     start = load_start_terrain(terrain, model)
     port_free = free_port(host, port)
     playground = Playground(
-        start, host=host, port=port_free, model=model, allow_origins=allow_origins, max_sessions=max_sessions
+        start,
+        host=host,
+        port=port_free,
+        model=model,
+        allow_origins=allow_origins,
+        max_sessions=max_sessions,
+        planners=planners,
     )
     taken = playground.port
     note = f" (port {port} was busy)" if port and taken != port else ""

@@ -25,13 +25,15 @@ import viser
 
 from ..errors import safe_text
 from ..files import clean_stale_temps
+from ..planning import load_planner
 from ..resources import terrains_dir
 from ..robot import MeltranModel
 from ..terrain import Terrain
 from ..walk import Walker, default_model
-from .access import AccessError, AccessPolicy, normalise_origin
+from .access import AccessError, AccessPolicy, is_loopback, normalise_origin
 from .camera import FOV, initial_pose
 from .gatekeeper import HELLO_TIMEOUT, STALL_TIMEOUT, Gatekeeper
+from .gui_planners import PlannerPolicy
 from .session import Session
 
 MAX_SESSIONS = 16  # [-] browser tabs served at once (each is a thread and a walk)
@@ -89,8 +91,15 @@ class Playground:
         stall_timeout: float = STALL_TIMEOUT,
         hello_timeout: float = HELLO_TIMEOUT,
         require_token: bool | None = None,
+        planners: Sequence[str] = (),
+        planner_imports: bool | None = None,
     ) -> None:
         self.terrain = terrain
+        for name in planners:  # a planner offered to every tab is loaded now: PlannerError before serving
+            load_planner(name)
+        # any MODULE:NAME a page names is imported only on loopback, unless told (PlannerPolicy)
+        imports = is_loopback(host) if planner_imports is None else planner_imports
+        self.planners = PlannerPolicy(tuple(dict.fromkeys(n.strip() for n in planners)), imports)
         self.model = model or default_model()
         self.folder = folder or terrains_dir()  # presets are listed from and saved into this folder only
         self.sessions: dict[int, Session] = {}
@@ -139,7 +148,7 @@ class Playground:
         if full:  # two tabs raced past the door's count: this one gets a line, not a session
             client.gui.add_markdown(f"**Too many sessions** ({self.gate.max_sessions}): close a tab and reload.")
             return
-        session = Session(client, self.model, self.terrain, self.folder, self.server.get_event_loop())
+        session = Session(client, self.model, self.terrain, self.folder, self.server.get_event_loop(), self.planners)
         with self._lock:
             self.sessions[client.client_id] = session
         session.start()

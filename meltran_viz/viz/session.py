@@ -36,7 +36,7 @@ from .fall import FallDrawing, playhead_step
 from .gui import WalkPanel
 from .gui_lessons import LessonsPanel
 from .gui_params import ParamsPanel
-from .gui_planners import ComparePanel
+from .gui_planners import ON_LOOPBACK, ComparePanel, PlannerPolicy
 from .gui_study import STUDY_INPUTS, StudyControl
 from .gui_terrain import TerrainPanel
 from .inputs import (
@@ -114,8 +114,10 @@ class Session(SessionInputs, SessionView):
         terrain: Terrain,
         folder: Path,
         loop: asyncio.AbstractEventLoop,  # viser's event loop (the sliders' writes run on it: slider_sync.py)
+        planners: PlannerPolicy = ON_LOOPBACK,  # the planners this tab may walk (gui_planners.py)
     ) -> None:
         self.client = client
+        self.planners = planners
         self.folder = folder  # terrains/ : presets are read from and saved into it only
         self._inputs: queue.SimpleQueue[tuple[float, Input]] = queue.SimpleQueue()
         self._stop = threading.Event()
@@ -158,11 +160,11 @@ class Session(SessionInputs, SessionView):
                 self.terrain_panel.show_terrain(terrain, rebuild=True)
                 self.terrain_panel.show_description(terrain, None)
             with tabs.add_tab("Params"):
-                self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit)
+                self.params_panel = ParamsPanel(client.gui, WalkParams(), self.emit, planners)
             with tabs.add_tab("Study"):
                 self.study = StudyControl(client.gui, self.emit)
             with tabs.add_tab("Compare"):
-                self.compare = ComparePanel(client.gui, client.scene, self.emit)
+                self.compare = ComparePanel(client.gui, client.scene, self.emit, planners)
         self._lesson: Lesson | None = None  # the lesson being followed, its key moments and the one shown
         self._moments: list[Moment] = []
         self._moment = -1

@@ -18,6 +18,7 @@ from ..errors import ParameterError, PlannerError, TerrainError, safe_text
 from ..terrain import Terrain
 from . import editing
 from .gui_params import ParamsPanel, param_text
+from .gui_planners import PlannerPolicy
 from .gui_study import StudyControl
 from .gui_terrain import TerrainPanel
 from .inputs import (
@@ -49,6 +50,7 @@ class SessionInputs:
     playback: Playback
     terrain_panel: TerrainPanel
     params_panel: ParamsPanel
+    planners: PlannerPolicy
     study: StudyControl
     _refused: dict[tuple[str, object], Callable[[], None]]
     _terrain_name: str
@@ -83,6 +85,8 @@ class SessionInputs:
     def _set_param(self, item: SetParam) -> None:
         old = self.runner.params
         try:
+            if item.name == "planner":
+                self.planners.check(item.text)  # beyond loopback, only the offered ones (PlannerPolicy)
             new = old.with_text(item.name, item.text)
             self.runner.restart(self.runner.terrain, new)
         except (ParameterError, TerrainError, PlannerError) as err:
