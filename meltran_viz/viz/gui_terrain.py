@@ -184,13 +184,16 @@ class TerrainPanel:
         else:
             self.gui_message.content = message_html(text, ok) if text else ""
 
-    def set_presets(self, presets: list[str], current: str | None) -> None:
+    def set_presets(self, presets: list[str], current: str | None, kept: str | None = None) -> None:
         """List the terrain files and select ``current``; a terrain that is no file ("random seed 3",
-        "(edited from NAME)") gets an entry of its own in brackets, first."""
+        "(edited from NAME)") gets an entry of its own in brackets, first; ``kept`` (the unsaved edits another
+        terrain replaced, "(unsaved edits of NAME)") one of its own, last: choosing it brings them back."""
         options = presets or ["(none)"]
         if current is not None and current not in options:
             current = current if current.startswith("(") else f"({current})"
             options = [current, *presets]
+        if kept is not None:
+            options = [*options, kept]
         if list(self.gui_preset.options) != options:
             self.gui_preset.options = options
         if current in options and self.gui_preset.value != current:

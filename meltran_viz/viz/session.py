@@ -136,6 +136,7 @@ class Session(SessionInputs, SessionView):
         self._plots_t = -1.0  # [s] playhead they show
         self._terrain_name = terrain.name or "terrain"
         self._edited_from: str | None = None  # name of the terrain the one in force was edited from
+        self._kept: tuple[Terrain, str] | None = None  # unsaved edits another terrain replaced (session_inputs.py)
         # Fields whose typed value was refused: the text stays (the user may still be typing) until
         # another input shows the user moved on; then the value in force goes back and the message goes.
         self._refused: dict[tuple[str, object], Callable[[], None]] = {}

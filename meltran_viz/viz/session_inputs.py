@@ -55,6 +55,7 @@ class SessionInputs:
     _refused: dict[tuple[str, object], Callable[[], None]]
     _terrain_name: str
     _edited_from: str | None
+    _kept: tuple[Terrain, str] | None  # unsaved edits another terrain replaced, and what they were edited from
     _lesson: Lesson | None
     _moments: list[Moment]
     _moment: int
@@ -74,10 +75,13 @@ class SessionInputs:
         if opened is None:
             return
         terrain, params, what = opened
+        kept = self._keep_edits()
         self.runner.restart(terrain, params)
         self._terrain_name, self._edited_from = terrain.name, None
         self.playback.reset()
         self.terrain_panel.show_terrain(terrain, rebuild=True)
+        self._show_presets(f"(study walk on {terrain.name or 'its terrain'})")
+        what += kept
         self.terrain_panel.show_description(terrain, None)
         self.params_panel.show_params(params)
         self.study.panel.say(what, ok=True)
@@ -158,11 +162,42 @@ class SessionInputs:
         self.terrain_panel.show_message(said, ok=True)
         self._edited_from = self._edited_from or self._terrain_name
         self.terrain_panel.show_description(new, self._edited_from)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), f"(edited from {self._edited_from})")
+        self._show_presets(f"(edited from {self._edited_from})")
+
+    def _keep_edits(self, terrain: Terrain | None = None) -> str:
+        """Another terrain replaces ``terrain`` (default: the one in force): keep it if it has unsaved edits (the
+        list's "(unsaved edits of NAME)" brings it back); the words that say so ('' if nothing was kept)."""
+        if self._edited_from is None:
+            return ""
+        self._kept = (terrain or self.runner.terrain, self._edited_from)
+        return f"; your unsaved edits stay in the list as '{self._kept_label()}'"
+
+    def _kept_label(self) -> str | None:
+        return None if self._kept is None else f"(unsaved edits of {self._kept[1]})"
+
+    def _show_presets(self, current: str) -> None:
+        self.terrain_panel.set_presets(editing.preset_names(self.folder), current, self._kept_label())
+
+    def _back_to_edits(self) -> None:
+        """The kept edits in force again (a new walk); the edits they replace, if any, kept in turn."""
+        assert self._kept is not None
+        terrain, edited_from = self._kept
+        self._kept = None
+        kept = self._keep_edits()
+        self.runner.restart(terrain, self.runner.params)
+        self._terrain_name, self._edited_from = edited_from, edited_from
+        self.playback.reset()
+        self.terrain_panel.show_terrain(terrain, rebuild=True)
+        self.terrain_panel.show_description(terrain, edited_from)
+        self._show_presets(f"(edited from {edited_from})")
+        self.terrain_panel.show_message(f"your edits of {edited_from} are back: a new walk from t = 0{kept}", ok=True)
 
     def _new_terrain(self, item: LoadPreset | RandomTerrain) -> None:
         try:
             if isinstance(item, LoadPreset):
+                if item.name == self._kept_label():
+                    self._back_to_edits()
+                    return
                 if item.name.startswith("("):  # the entry standing for the terrain in force, not a file
                     return
                 if item.name not in editing.preset_names(self.folder):
@@ -179,16 +214,18 @@ class SessionInputs:
                     return
                 new = Terrain.random(int(seed))
                 name = f"random seed {int(seed)}"
+            before = self.runner.terrain
             self.runner.restart(new, self.runner.params)
         except (TerrainError, ParameterError) as err:
             self._say_refusal(str(err))
             return
+        kept = self._keep_edits(before)
         self._terrain_name, self._edited_from = name, None
         self.playback.reset()
         self.terrain_panel.show_terrain(new, rebuild=True)
         self.terrain_panel.show_description(new, None)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), name)
-        self.terrain_panel.show_message(f"{name}: a new walk from t = 0", ok=True)
+        self._show_presets(name)
+        self.terrain_panel.show_message(f"{name}: a new walk from t = 0{kept}", ok=True)
 
     def _save(self, item: SaveTerrain) -> None:
         try:
@@ -205,7 +242,7 @@ class SessionInputs:
             return
         self.terrain_panel.ask_overwrite(None)
         self.terrain_panel.show_save_message(f"saved {path.parent.name}/{path.name}", ok=True)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), path.stem)
+        self._show_presets(path.stem)
         self._terrain_name, self._edited_from = path.stem, None
         self.terrain_panel.show_description(terrain, None)
 
@@ -214,13 +251,16 @@ class SessionInputs:
         lesson = next(x for x in LESSONS if x.key == key)
         terrain = Terrain.load(editing.save_path(lesson.terrain, self.folder))
         params = lesson.walk_params()
+        kept = self._keep_edits()
         self.runner.restart(terrain, params)
         self.runner.extend(float("inf"), LESSON_BUDGET)  # the moments are found in the whole walk's log
         self._terrain_name, self._edited_from = lesson.terrain, None
         self.terrain_panel.show_terrain(terrain, rebuild=True)
         self.terrain_panel.show_description(terrain, None)
-        self.terrain_panel.set_presets(editing.preset_names(self.folder), lesson.terrain)
+        self._show_presets(lesson.terrain)
         self.params_panel.show_params(params)
+        if kept:
+            self.terrain_panel.show_message(f"the lesson's terrain {lesson.terrain}{kept}", ok=True)
         w = self.runner.walker
         self._lesson, self._moment = lesson, -1
         self._moments = key_moments(lesson, w.log, Ending(w.outcome or "running", w.reason, w.t))
