@@ -276,7 +276,7 @@ def _verdict(
     else:
         margin_j, fz_j, ratio_j = margin, fz, ratio[pushing]
     bad["clearance"] = swinging & ((flight & (gap < 0.0)) | (gap < -_PENETRATION))
-    first = _first(kin, w, chain, bad, margin, ratio, gap, params.mu)
+    first = _first(kin, w, chain, bad, margin, ratio, gap, params.mu, simulated)
     flight_gap = gap[flight]
     speed_max, torque_max = dq.max(1), tau.max(1)
     joints = {
@@ -311,8 +311,10 @@ def _first(
     ratio: np.ndarray,
     gap: np.ndarray,
     mu: float,
+    simulated: bool = False,
 ) -> Violation | None:
-    """The earliest violation (ties in the order of ``KINDS``), with its one-line detail."""
+    """The earliest violation (ties in the order of ``KINDS``), with its one-line detail (``simulated``: the forces
+    are the multibody's own, so a normal force of zero is a robot off the ground, not a pull asked of it)."""
     hits = [(int(np.argmax(mask)), KINDS.index(kind), kind) for kind, mask in bad.items() if mask.any()]
     if not hits:
         return None
@@ -320,6 +322,8 @@ def _first(
     t = float(kin.t[i])
     if kind == "zmp":
         detail = f"the ZMP left the support polygon by {-margin[i] * 1000:.1f} mm"
+    elif kind == "normal_force" and simulated:
+        detail = f"no foot presses on the ground ({w.fz[i]:.1f} N): the robot is off the ground (it hops)"
     elif kind == "normal_force":
         detail = f"the ground would have to pull the foot down ({w.fz[i]:.1f} N): the foot lifts"
     elif kind == "friction":

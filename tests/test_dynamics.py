@@ -305,3 +305,12 @@ def test_a_walk_of_a_few_ticks_gets_a_verdict(max_time: float) -> None:
     assert len(doc["zmp"]["x"]) == len(d.t) and all(np.isfinite(doc["zmp"]["x"]))
     assert np.isfinite(d.zmp_margin_min) and d.normal_force_min > 0.0
     assert all(np.isfinite(j.torque_max) and np.isfinite(j.speed_max) for j in d.joints.values())
+
+
+def test_a_multibody_walk_off_the_ground_says_so_not_a_pull() -> None:
+    """On paper_stairs the multibody leaves the ground for a moment (its joints saturate): the simulated contact
+    forces are zero, which the verdict calls a robot off the ground (a pull is what inverse dynamics would ask)."""
+    r = walk("paper_stairs", plant="multibody")
+    v = r.dynamics.first_violation if r.dynamics is not None else None
+    assert v is not None and v.kind == "normal_force", v
+    assert v.detail.startswith("no foot presses on the ground (0.0 N)") and "pull" not in v.detail
