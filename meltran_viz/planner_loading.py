@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+import threading
 from pathlib import PurePosixPath
 from typing import TYPE_CHECKING, Any
 
@@ -14,6 +15,8 @@ from .errors import PlannerError
 
 if TYPE_CHECKING:
     from .planning import Planner
+
+IMPORT_TIMEOUT = 30.0  # [s] wall time a planner's module may take to import (a loop at import is an error, not a hang)
 
 BUILTINS: dict[str, str] = {
     "paper": "meltran_viz.planner:paper",
@@ -34,9 +37,14 @@ def load_planner(name: str) -> Planner:
         known = ", ".join(BUILTINS)
         raise PlannerError(name, f"not a built-in ({known}) and not MODULE:NAME")
     try:
-        module = _import(module_name)
+        module = _import_bounded(module_name)
     except KeyboardInterrupt:
         raise
+    except _ImportTimeout:
+        raise PlannerError(
+            name,
+            f"importing '{module_name}' did not finish within {IMPORT_TIMEOUT:g} s (does it loop or wait at import?)",
+        ) from None
     except BaseException as err:  # noqa: BLE001 - whatever the user's module does while importing (sys.exit too)
         raise _import_error(name, module_name, attr, err) from None
     planner = getattr(module, attr, None)
@@ -65,6 +73,34 @@ def _module_of(path_text: str, attr: str) -> str:
     if path.is_absolute() or ".." in path.parts:
         return f"'{path.name}:{attr}' run from the folder {path.parent}"
     return f"'{'.'.join(path.parts)}:{attr}' (run from this folder)"
+
+
+class _ImportTimeout(Exception):
+    pass
+
+
+def _import_bounded(module_name: str) -> Any:
+    """``_import`` within ``IMPORT_TIMEOUT``: in a thread of its own (daemon: a module that never finishes
+    importing keeps it, and the process can still end), whose exception, ``SystemExit`` included, is raised
+    here. A module already imported is taken at once."""
+    if module_name in sys.modules:
+        return _import(module_name)
+    box: dict[str, Any] = {}
+
+    def run() -> None:
+        try:
+            box["module"] = _import(module_name)
+        except BaseException as err:  # noqa: BLE001 - handed to the caller, whatever it is
+            box["error"] = err
+
+    worker = threading.Thread(target=run, name=f"import {module_name}", daemon=True)
+    worker.start()
+    worker.join(IMPORT_TIMEOUT)
+    if worker.is_alive():
+        raise _ImportTimeout(module_name)
+    if "error" in box:
+        raise box["error"]
+    return box["module"]
 
 
 def _import(module_name: str) -> Any:

@@ -144,6 +144,30 @@ def test_a_planner_module_that_exits_while_importing_is_a_planner_error(
     assert "planner 'exits_on_import:plan': importing 'exits_on_import' raised SystemExit: 0" in captured.err
 
 
+def test_a_planner_module_that_loops_at_import_is_a_planner_error_not_a_hang(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A module that never finishes importing: after ``IMPORT_TIMEOUT`` the CLI exits 2 with one line naming the
+    planner (it hung for ever). Here the loop ends when the test is done, so that it keeps no core."""
+    from meltran_viz import planner_loading
+    from meltran_viz.cli import main
+
+    stop = tmp_path / "stop"
+    module = "import os\nimport time\nwhile not os.path.exists(STOP):\n    time.sleep(0.01)\n"
+    (tmp_path / "loops_on_import.py").write_text(f"STOP = {str(stop)!r}\n" + module, encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "loops_on_import", raising=False)
+    monkeypatch.setattr(planner_loading, "IMPORT_TIMEOUT", 0.5)
+    try:
+        assert main(["walk", "flat", "--planner", "loops_on_import:plan", "--out", "-"]) == 2
+    finally:
+        stop.write_text("")
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    line = "planner 'loops_on_import:plan': importing 'loops_on_import' did not finish within 0.5 s"
+    assert line in captured.err and captured.err.count("\n") == 1
+
+
 def test_a_plan_whose_kind_changes_as_it_is_read_is_carried_out_as_first_read(planners: str) -> None:
     """A Plan subclass whose `kind` is the paper's when first read, then 'rest', 'stepping', ...: it is copied
     into a plain Plan read once, so the referee and the walker carry out the one plan the referee judged (the
