@@ -38,7 +38,7 @@ import time
 import tracemalloc
 from typing import Any
 
-from meltran_viz import Terrain, WalkParams
+from meltran_viz import Terrain, WalkParams, native
 from meltran_viz.resources import preset_path
 from meltran_viz.walk import Walker, default_model
 
@@ -288,6 +288,7 @@ def main() -> int:
     parser.add_argument("--only-parts", action="store_true", help="print only the pieces of the 20 m walk")
     args = parser.parse_args()
     default_model()  # load the URDF once, outside the timing
+    print(f"{native.status()}; load average {os.getloadavg()[0]:.1f} at the start")  # (MELTRAN_NATIVE=0: Python)
     if args.only_parts:
         Walker(course(20.0), PARAMS, seed=1).run()  # warm the caches (closed_loop's tables, imports)
         print(f"the pieces of the 20 m walk (median [range] over {args.repeats}):")
