@@ -107,16 +107,41 @@ def lift_path(
     apex = top + max(clearance, margin)
     span = max(t_mid - t0, 1e-6)
     search = _Search(ground, t0, t_mid, z0 + _OBSTACLE, margin, x0, reach)
-    for rise in (1.0, 0.8, 0.6, 0.4):
-        t_rise = t0 + rise * span
-        z = Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
+    for rise in RISES:
+        z = _lift_z(t0, span, rise, z0, apex)
         heights = search.heights(z)  # the same for every lead
-        for lead in (0.0, 0.3, 0.5, 0.7, 0.9):
-            x = Profile(_first_half_x(t0 + lead * rise * span, t_mid, x0, x_r))
+        for lead in LEADS:
+            x = _lift_x(t0, span, rise, lead, t_mid, x0, x_r)
             if search.fits(x, heights):
                 return SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
     # the most cautious timing; the verdict judges it against the true ground
     return None if strict else SwingPath(start, (x_r, apex), t0, t_mid, apex, x, z)
+
+
+RISES = (1.0, 0.8, 0.6, 0.4)  # [-] lift_path's rise times, slowest first (a share of the first half)
+LEADS = (0.0, 0.3, 0.5, 0.7, 0.9)  # [-] ... and its x leads, earliest first (a share of the rise)
+
+
+def _lift_z(t0: float, span: float, rise: float, z0: float, apex: float) -> Profile:
+    """A lift candidate's height: from rest at z0 at t0 up to rest at apex after ``rise`` of ``span`` [s]."""
+    t_rise = t0 + rise * span
+    return Profile((Quintic.between(t0, t_rise, (z0, 0.0, 0.0), (apex, 0.0, 0.0)),))
+
+
+def _lift_x(t0: float, span: float, rise: float, lead: float, t_mid: float, x0: float, x_r: float) -> Profile:
+    """A lift candidate's x: moving ``lead`` of the rise after t0 [s], through R at t_mid (``_first_half_x``)."""
+    return Profile(_first_half_x(t0 + lead * rise * span, t_mid, x0, x_r))
+
+
+def lift_candidate(start: Point, x_r: float, t0: float, t_mid: float, apex: float, k: int) -> SwingPath:
+    """Candidate k (rise-major, as ``lift_path`` tries them: rise RISES[k // 5], lead LEADS[k % 5]) of a lift
+    search whose apex [m] is ``apex``: the path ``lift_path`` returns when it chooses it, bit for bit (the
+    compiled search, ``_c/swing.c``, chooses the index; this builds it)."""
+    x0, z0 = start
+    span = max(t_mid - t0, 1e-6)
+    rise, lead = RISES[k // 5], LEADS[k % 5]
+    z = _lift_z(t0, span, rise, z0, apex)
+    return SwingPath(start, (x_r, apex), t0, t_mid, apex, _lift_x(t0, span, rise, lead, t_mid, x0, x_r), z)
 
 
 def land_path(
@@ -144,24 +169,65 @@ def land_path(
     above = (max(z0, z1) if grounded else z1) + _OBSTACLE
     span = max(t1 - t0, 1e-6)
     search = _Search(ground, t0, t1, above, margin, x1, reach)
-    for fall in (0.5, 0.4, 0.3) if grounded else (1.0, 0.8, 0.6, 0.45, 0.3):
-        t_fall = t1 - fall * span
-        hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))
-        z = Profile(
-            (
-                hold,
-                Quintic.between(
-                    t_fall,
-                    t1,
-                    (apex if t_fall > t0 else z0, vz0 if t_fall <= t0 else 0.0, az0 if t_fall <= t0 else 0.0),
-                    (z1, 0.0, 0.0),
-                ),
-            )
-        )
+    for fall in FALLS_GROUNDED if grounded else FALLS:
+        z = _land_z(start[1], z1, t0, t1, span, fall, apex)
         heights = search.heights(z)  # the same for every overlap
-        for overlap in (1.0, 0.7, 0.5, 0.3, 0.0):
-            t_x = t_fall + overlap * fall * span
-            x = Profile((Quintic.between(t0, t_x, (x0, vx0, ax0), (x1, 0.0, 0.0)),))
+        for overlap in OVERLAPS:
+            x = _land_x(start[0], x1, t0, t1, span, fall, overlap)
             if search.fits(x, heights):
                 return SwingPath((x0, z0), end, t0, t1, apex, x, z)
     return SwingPath((x0, z0), end, t0, t1, apex, x, z)  # the most cautious timing; the verdict judges it
+
+
+FALLS = (1.0, 0.8, 0.6, 0.45, 0.3)  # [-] land_path's descents in the air, slowest first (a share of the half)
+FALLS_GROUNDED = (0.5, 0.4, 0.3)  # [-] ... and from a sole at rest on its tread
+OVERLAPS = (1.0, 0.7, 0.5, 0.3, 0.0)  # [-] ... and how far x's deceleration runs into the descent
+
+
+def _land_z(start: State, z1: float, t0: float, t1: float, span: float, fall: float, apex: float) -> Profile:
+    """A landing candidate's height: from the sole's (z, vz, az) at t0 to the apex, then down during ``fall`` of
+    ``span`` [s] to rest at z1 at t1."""
+    z0, vz0, az0 = start
+    t_fall = t1 - fall * span
+    hold = Quintic.between(t0, t_fall, (z0, vz0, az0), (apex, 0.0, 0.0))
+    return Profile(
+        (
+            hold,
+            Quintic.between(
+                t_fall,
+                t1,
+                (apex if t_fall > t0 else z0, vz0 if t_fall <= t0 else 0.0, az0 if t_fall <= t0 else 0.0),
+                (z1, 0.0, 0.0),
+            ),
+        )
+    )
+
+
+def _land_x(start: State, x1: float, t0: float, t1: float, span: float, fall: float, overlap: float) -> Profile:
+    """A landing candidate's x: from the sole's (x, vx, ax) at t0 to rest on x1 at ``overlap`` of the descent."""
+    x0, vx0, ax0 = start
+    t_fall = t1 - fall * span
+    t_x = t_fall + overlap * fall * span
+    return Profile((Quintic.between(t0, t_x, (x0, vx0, ax0), (x1, 0.0, 0.0)),))
+
+
+def land_candidate(
+    start: tuple[State, State], end: Point, t0: float, t1: float, apex: float, grounded: bool, k: int
+) -> SwingPath:
+    """Candidate k (fall-major, as ``land_path`` tries them: fall k // 5 of FALLS_GROUNDED if ``grounded`` else
+    of FALLS, overlap OVERLAPS[k % 5]) of a landing search whose apex [m] is ``apex``: the path ``land_path``
+    returns when it chooses it, bit for bit (the compiled search chooses the index; this builds it)."""
+    span = max(t1 - t0, 1e-6)
+    fall = (FALLS_GROUNDED if grounded else FALLS)[k // 5]
+    z = _land_z(start[1], end[1], t0, t1, span, fall, apex)
+    x = _land_x(start[0], end[0], t0, t1, span, fall, OVERLAPS[k % 5])
+    return SwingPath((start[0][0], start[1][0]), end, t0, t1, apex, x, z)
+
+
+def candidate_fits(path: SwingPath, ground: Ground, above: float, margin: float, foothold: float,
+                   reach: Reach | None) -> bool:  # fmt: skip
+    """The Python search's verdict on one candidate half swing (``_Search.fits``, the reference's test on its
+    samples): for a candidate the compiled search hands back undecided. ``above`` [m]: what lift_path and
+    land_path take as their search's obstacle height, ``foothold`` [m] where the sole stands at either end."""
+    search = _Search(ground, path.t0, path.t1, above, margin, foothold, reach)
+    return search.fits(path.x, search.heights(path.z))

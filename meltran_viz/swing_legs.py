@@ -13,14 +13,19 @@ import math
 
 import numpy as np
 
+from . import native
 from .controller import ConstraintLine, SwingPath
 from .ground_map import GroundMap
 from .log import Point
 from .params import WalkParams
+from .quintic import Profile, Quintic, State
 from .robot import MeltranModel
 from .support import Support
-from .swing import Ground, Reach, land_path, lift_path
+from .swing import _OBSTACLE, Ground, Reach, candidate_fits, land_candidate, land_path, lift_candidate, lift_path
 from .swing_bounds import Box, line_range, lipm_range
+
+_K = native.load("swing")  # the searches compiled (``_c/swing.c``), or None: the Python search below
+_UNDECIDED, _NONE_FITS = 0, 2  # the kernel's answers (1: the candidate fits)
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
 _REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
@@ -60,6 +65,10 @@ class SwingLegs:
         """The latter half of the swing: from the sole's state now to rest on ``end`` at t1 [s]."""
         swing, t = self._support.swing, self.t
         start = ((self._swing_rest[0], 0.0, 0.0), (self._swing_rest[1], 0.0, 0.0)) if swing is None else swing.state(t)
+        if _K is not None:
+            path = self._land_compiled(start, end, t1, clearance)
+            if path is not None:
+                return path
         x0 = start[0][0]
         ground = self._ground(x0, end[0])
         top = max(ground.top(min(x0, end[0]) - ground.d, max(x0, end[0]) + ground.d), end[1])
@@ -72,6 +81,10 @@ class SwingLegs:
         mid-stance, rises further if the ground on to the next foothold needs it)."""
         p = self.params
         far = new.x + (p.s_max if new.x >= old.x else -p.s_max)
+        if _K is not None:
+            path = self._lift_compiled(old, new, far)
+            if path is not None:
+                return path
         ground = self._ground(old.x, far)
         t0, reach, start = new.t_start + self._t_ds / 2, self._reach(new), (old.x, old.z)
         floor = max(old.z, new.z)
@@ -82,6 +95,98 @@ class SwingLegs:
             if path is not None:
                 return path
         raise AssertionError("a lift path that is not strict is always returned")
+
+    def _lift_compiled(self, old: Support, new: Support, far: float) -> SwingPath | None:
+        """``_lift`` by the compiled searches (``_c/swing.c``: both lift_path calls, the ground's tops, the samples'
+        checks), the candidate it cannot decide by the Python's ``candidate_fits``; None if it cannot take them."""
+        p, d, kernel = self.params, self.model.d, _K
+        assert kernel is not None
+        xs, zs = self._ground_points(old.x, far)
+        hip, reach, legs = self._reach_numbers(new)
+        t0, t_mid, start = new.t_start + self._t_ds / 2, new.orbit.t_bar, (old.x, old.z)
+        first = 0
+        while True:
+            out = kernel.lift(xs, zs, hip, reach, legs, first, d, p.swing_margin, p.swing_clearance, new.x, new.z_true,
+                          t0, t_mid, old.x, old.z, new.x, far, max(old.z, new.z))  # fmt: skip
+            if out is None:
+                return None
+            status, k, apex, _, xs_k, zs_k = out
+            if xs_k is None:  # not built there (the Python raises, or its numbers are not finite)
+                path = lift_candidate(start, new.x, t0, t_mid, apex, k % 20)
+            else:
+                path = SwingPath(start, (new.x, apex), t0, t_mid, apex, _profile(xs_k), _profile(zs_k))
+            if status != _UNDECIDED or k == 39:  # (the last, undecided, is the non-strict search's answer either way)
+                return path
+            ground = Ground(xs, zs, d)
+            if candidate_fits(path, ground, old.z + _OBSTACLE, p.swing_margin, old.x, self._reach(new)):
+                return path
+            first = k + 1
+
+    def _land_compiled(self, start: tuple[State, State], end: Point, t1: float, clearance: float) -> SwingPath | None:
+        """``_land`` by the compiled search (as ``_lift_compiled``); None if it cannot take it."""
+        p, d, sp, t, kernel = self.params, self.model.d, self._support, self.t, _K
+        assert kernel is not None
+        (x0, vx0, ax0), (z0, vz0, az0) = start
+        xs, zs = self._ground_points(x0, end[0])
+        hip, reach, legs = self._reach_numbers(sp)
+        first = 0
+        while True:
+            out = kernel.land(xs, zs, hip, reach, legs, first, d, p.swing_margin, clearance, sp.x, sp.z_true, t, t1,
+                          x0, vx0, ax0, z0, vz0, az0, end[0], end[1])  # fmt: skip
+            if out is None:
+                return None
+            status, k, apex, grounded, xs_k, zs_k = out
+            if xs_k is None:
+                path = land_candidate(start, end, t, t1, apex, grounded, k)
+            else:
+                path = SwingPath((x0, z0), end, t, t1, apex, _profile(xs_k), _profile(zs_k))
+            if status != _UNDECIDED or k == (14 if grounded else 24):
+                return path
+            above = (max(z0, end[1]) if grounded else end[1]) + _OBSTACLE  # land_path's
+            if candidate_fits(path, Ground(xs, zs, d), above, p.swing_margin, end[0], self._reach(sp)):
+                return path
+            first = k + 1
+
+    def _ground_points(self, a: float, b: float) -> tuple[list[float], list[float]]:
+        """``_ground(a, b)``'s points (x, z) [m] as lists (the map's own, unless the known tread is near)."""
+        lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
+        known_x = self._sensed[0]
+        if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:
+            return self.map.profile_between(lo, hi)
+        ground = self._ground(a, b)
+        return np.asarray(ground.x, dtype=float).tolist(), np.asarray(ground.z, dtype=float).tolist()
+
+    def _reach_numbers(self, sp: Support) -> tuple[tuple[float, ...], tuple[float, float, float], tuple | None]:
+        """``_reach(sp)`` as the compiled search takes it: the planned hip's numbers (the orbit of eq 3, its hold,
+        the constraint lines and their blend), the reach (r_min, r_max, ankle) [m] and the joint-limit bounds'
+        numbers (``_legs_numbers``)."""
+        orbit, line_in, line_out = sp.orbit, sp.line_in, sp.line_out if sp.planned else None
+        hold = orbit.t_bar if sp.rest_until is not None else math.inf
+        out = (0.0, 0.0, 0.0, 0.0) if line_out is None else (1.0, line_out.a[0], line_out.a[1], line_out.slope)
+        hip = (sp.x, orbit.x_bar, orbit.t_c * orbit.v_bar, orbit.t_bar, orbit.t_c, hold, line_in.a[0], line_in.a[1],
+               line_in.slope, *out, sp.t_plan, self.params.line_blend)  # fmt: skip
+        reach, legs = self._legs_numbers()
+        return hip, reach, legs  # type: ignore[return-value]
+
+    def _legs_numbers(self) -> tuple[tuple[float, float, float], tuple[float, ...] | None]:
+        """The model's reach (r_min, r_max, ankle) [m] as ``_reach`` gives it, and what the compiled joint-limit
+        bounds take (``LegBounds._bounds_of``'s numbers: thigh, shank [m], the reach [m], the joints' limits
+        [rad], the hip shift _REACH_SLACK [m], the body pitch's range [rad]; None where the model's legs are not
+        bounded so), once per walker and pitch error."""
+        of = self.__dict__.setdefault("_legs_numbers_of", {})
+        kept = of.get(self.params.pitch_error)
+        if kept is None:
+            model = self.model
+            r_min, r_max = model.reach
+            reach = (r_min + _REACH_SLACK, r_max - _REACH_SLACK, model.ankle_height)
+            alike = model._limits_alike
+            legs = None
+            if model._bounded and alike is not None:
+                tilt = _reach_cases(self.params.pitch_error)[2]
+                limits = [v for pair in alike for v in pair]
+                legs = (model.thigh, model.shank, *model.reach, *limits, _REACH_SLACK, *tilt)
+            kept = of[self.params.pitch_error] = (reach, legs)
+        return kept  # type: ignore[no-any-return]
 
     def _reach(self, sp: Support) -> Reach:
         """The leg's reach along the hip's planned motion in support phase ``sp`` (eq 3 and the lines)."""
@@ -110,6 +215,7 @@ class SwingLegs:
             return out.T
 
         def hip_box(a: float, b: float) -> Box | None:  # hip's box over [a, b] [s] (swing_bounds)
+            blended = line_out is not None and b > t_mid  # by the time itself: a held x still blends (hip())
             if hold < math.inf:
                 a, b = min(a, hold), min(b, hold)
             if not t_c > 0.0:
@@ -118,7 +224,7 @@ class SwingLegs:
             if x is None:
                 return None
             z = line_range(line_in.a, k_in, x)
-            if z is not None and line_out is not None and b > t_mid:  # blended: between the two lines
+            if z is not None and line_out is not None and blended:  # between the two lines
                 out = line_range(line_out.a, k_out, x)
                 z = None if out is None else (min(z[0], out[0]), max(z[1], out[1]))
             return None if z is None else (x[0], x[1], z[0], z[1])
@@ -204,6 +310,11 @@ class SureStance:
         model = self.model
         box = model.box_bounds((offsets[0], offsets[1]), (offsets[2], offsets[3]), (0.0, -model.ankle_height))
         return box is not None and model.bounds_within(*box, _REACH_SLACK, self.tilt)
+
+
+def _profile(pieces: tuple[tuple[float, float, tuple[float, ...]], ...]) -> Profile:
+    """The profile of the pieces' numbers (t0, t1, coefficients) the compiled search gives (``Quintic.between``'s)."""
+    return Profile(tuple([Quintic(t0, t1, c) for t0, t1, c in pieces]))  # type: ignore[arg-type]
 
 
 def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:

@@ -111,6 +111,7 @@ def test_the_walks_hip_boxes_hold_the_planned_hips(monkeypatch: pytest.MonkeyPat
             reach.hip, reach.r_min, reach.r_max, reach.ankle, reach.joints, reach.bounds, hip_box, reach.box_joints
         )
 
+    monkeypatch.setattr(swing_legs, "_K", None)  # the Python search (it asks the reach's boxes)
     monkeypatch.setattr(swing_legs.SwingLegs, "_reach", checking)
     Walker(Terrain.load(preset_path("paper_stairs")), WalkParams(), seed=1).run()
     assert checked[0] > 20
@@ -133,6 +134,7 @@ def test_the_walks_candidates_are_mostly_decided_without_samples(monkeypatch: py
         sampled[0] = True
         return times(self)
 
+    monkeypatch.setattr(swing_legs, "_K", None)  # the Python search
     monkeypatch.setattr(swing._Search, "fits", counted_fits)
     monkeypatch.setattr(swing._Search, "times", counted_times)
     terrain = Terrain.random(11, length=6.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
@@ -191,3 +193,39 @@ def test_a_piece_keeps_its_size_without_a_dict() -> None:
     size = bounds.piece_size(q)
     assert q.size == size > 0.0 and bounds.piece_size(q) == size
     assert q == Quintic(q.t0, q.t1, q.c)  # the cache is no part of the piece's value
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    rest=st.floats(-0.3, 0.3),
+    plan=st.floats(-0.3, 0.3),
+    slopes=st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)),
+    blend=st.sampled_from([0.0, 0.1]),
+    window=st.tuples(st.floats(-0.4, 0.4), st.floats(0.01, 0.5)),
+)
+def test_a_resting_phases_hip_boxes_hold_its_blend(rest: float, plan: float, slopes: tuple, blend: float,
+                                                   window: tuple) -> None:  # fmt: skip
+    """The hip's box holds the planned hip where the hip's x is held (a rest) before, at or after the time the
+    hip starts blending onto the next constraint line: the blend goes by the time, not by the held one (the box
+    once missed the line out when the rest began before the plan; tests/test_swing_compiled.py found it)."""
+    from types import SimpleNamespace
+
+    from meltran_viz.controller import ConstraintLine
+    from meltran_viz.lipm import Orbit
+    from meltran_viz.walk import default_model
+
+    legs = object.__new__(swing_legs.SwingLegs)
+    legs.model, legs.params = default_model(), WalkParams(line_blend=blend)
+    t_bar = 1.0
+    sp = SimpleNamespace(x=0.3, z_true=0.0, foot="right", orbit=Orbit(-0.01, 0.4, t_bar, 0.16), planned=True,
+                         line_in=ConstraintLine((0.0, 0.25), (0.3, 0.25 + 0.3 * slopes[0])),
+                         line_out=ConstraintLine((0.3, 0.25), (0.6, 0.25 + 0.3 * slopes[1])),
+                         rest_until=t_bar + rest + 0.5, t_plan=t_bar + plan)  # fmt: skip
+    reach = legs._reach(sp)  # type: ignore[arg-type]
+    a = t_bar + window[0]
+    b = a + window[1]
+    box = reach.hip_box(a, b)  # type: ignore[misc]
+    assert box is not None
+    hips = reach.hip(np.linspace(a, b, 60))
+    assert box[0] <= hips[:, 0].min() and hips[:, 0].max() <= box[1]
+    assert box[2] <= hips[:, 1].min() and hips[:, 1].max() <= box[3]

@@ -200,6 +200,7 @@ def test_walks_choose_the_reference_paths_at_every_step(name: str, monkeypatch: 
     """On the presets and a random course, every half swing the walker asks for (with its real sensed ground,
     reach and joint-limit checks) is exactly the reference search's path."""
     calls: list[int] = []
+    monkeypatch.setattr(swing_legs, "_K", None)  # the Python search (tests/test_swing_compiled.py: the kernel's)
     monkeypatch.setattr(swing_legs, "lift_path", _checked(lift_path, ref.lift_path, calls))
     monkeypatch.setattr(swing_legs, "land_path", _checked(land_path, ref.land_path, calls))
     if name == "random":
@@ -306,6 +307,7 @@ def test_walks_reach_equals_the_reference(name: str, pitch_error: float, monkeyp
     the reference's bit for bit, and the joint-limit verdict is the reference's, on the searched soles and on
     soles moved off them (both verdicts occur)."""
     checked = _CheckedReach(np.random.default_rng(2))
+    monkeypatch.setattr(swing_legs, "_K", None)  # the Python search asks the reach at every search
     monkeypatch.setattr(SwingLegs, "_reach", lambda legs, sp: checked(legs, sp))
     if name == "random":
         terrain = Terrain.random(11, length=6.0, tread=(0.26, 0.40), ditch_width=(0.02, 0.04))
@@ -442,6 +444,7 @@ def test_the_walks_joint_checks_are_decided_by_bounds() -> None:
         return g
 
     with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(swing_legs, "_K", None)  # the Python search
         patch.setattr(MeltranModel, "bounds_within", counted)
         patch.setattr(MeltranModel, "within_limits", counted_exact)
         patch.setattr(swing_legs, "lift_path", searched(lift_path))
