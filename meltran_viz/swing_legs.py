@@ -150,8 +150,12 @@ class SwingLegs:
     def _ground_points(self, a: float, b: float) -> tuple[list[float], list[float]]:
         """``_ground(a, b)``'s points (x, z) [m] as lists (the map's own, unless the known tread is near)."""
         lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
-        known_x = self._sensed[0]
-        if not len(known_x) or known_x[-1] < lo or known_x[0] > hi:
+        known = self.__dict__.get("_known_span")
+        if known is None or known[0] is not self._sensed:  # the known tread's span, as floats (once)
+            known_x = self._sensed[0]
+            span = (float(known_x[0]), float(known_x[-1])) if len(known_x) else (math.inf, -math.inf)
+            known = self.__dict__["_known_span"] = (self._sensed, *span)
+        if known[2] < lo or known[1] > hi:  # (none: inf < lo is False, inf > hi is True)
             return self.map.profile_between(lo, hi)
         ground = self._ground(a, b)
         return np.asarray(ground.x, dtype=float).tolist(), np.asarray(ground.z, dtype=float).tolist()
@@ -313,8 +317,12 @@ class SureStance:
 
 
 def _profile(pieces: tuple[tuple[float, float, tuple[float, ...]], ...]) -> Profile:
-    """The profile of the pieces' numbers (t0, t1, coefficients) the compiled search gives (``Quintic.between``'s)."""
-    return Profile(tuple([Quintic(t0, t1, c) for t0, t1, c in pieces]))  # type: ignore[arg-type]
+    """The profile of the pieces' numbers (t0, t1, coefficients) the compiled search gives (``Quintic.between``'s:
+    one piece or two)."""
+    if len(pieces) == 1:
+        return Profile((Quintic(*pieces[0]),))  # type: ignore[arg-type]
+    a, b = pieces
+    return Profile((Quintic(*a), Quintic(*b)))  # type: ignore[arg-type]
 
 
 def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:

@@ -324,3 +324,32 @@ def test_a_ground_the_kernel_declines_walks_the_python_search(monkeypatch: pytes
                    t_start=1.0)  # fmt: skip
     legs._lift(old, new)  # type: ignore[arg-type]
     assert counted.seen == {("lift", None): 1}
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    order=st.sampled_from(["up", "down", "any", "still"]),
+    d=st.sampled_from([0.001, 0.04, 0.1]),
+    margin=st.sampled_from([-0.001, 0.0, 0.015]),
+)
+def test_the_kernels_clearance_is_the_references(seed: int, order: str, d: float, margin: float) -> None:
+    """The kernel's clearance check (a sliding maximum over the points under the samples when their x are
+    monotone, sample by sample otherwise) says what the reference's Ground.clears says, on random sensed blocks
+    and sole samples moving forward, backward, to and fro or standing, grazing the ground (samples at the
+    heights the points ask, within a few ulp), the standing sole's points left out."""
+    from tests import swing_reference as ref
+
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(-0.2, 0.5, rng.integers(1, 300)))
+    z = np.round(np.where(rng.uniform(size=len(x)) < 0.3, rng.uniform(0.0, 0.06, len(x)), 0.0), 3)
+    sx = {"up": np.sort, "down": lambda a: np.sort(a)[::-1], "any": lambda a: a, "still": lambda a: a * 0 + a[0]}[
+        order
+    ](rng.uniform(-0.1, 0.4, 60))
+    need = np.where(z > 0.002, z + margin, z - 0.001)
+    sz = np.array([need[np.abs(x - v) <= d].max(initial=0.0) for v in sx]) + rng.choice([-1e-9, 0.0, 1e-9, 0.01], 60)
+    sz = np.array([np.nextafter(v, rng.choice([-np.inf, np.inf])) if rng.uniform() < 0.3 else v for v in sz])
+    foothold = float(rng.choice([sx[0], sx[-1], 10.0]))
+    got = _K.clears(x.tolist(), z.tolist(), d, 0.002, margin, foothold, sx.tolist(), sz.tolist())  # type: ignore[union-attr]
+    want = ref.Ground(x, z, d).clears(np.column_stack([sx, sz]), 0.002, margin, foothold)
+    assert got == want

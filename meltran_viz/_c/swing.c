@@ -52,6 +52,12 @@ typedef struct {
     int n;
 } Prof; /* quintic.Profile of one or two pieces */
 
+static int all_finite(const double *v, int n) {
+    for (int k = 0; k < n; k++)
+        if (!isfinite(v[k])) return 0;
+    return 1;
+}
+
 /* Python's max(a, b) and min(a, b) for floats: the first unless the second compares greater (less). */
 static double py_max(double a, double b) { return b > a ? b : a; }
 static double py_min(double a, double b) { return b < a ? b : a; }
@@ -168,8 +174,8 @@ typedef struct {
     const Ground *g;
     double ts[SAMPLES];
     double above, margin, foothold;
-    double *need;          /* (n,) the sole height each point asks (-inf: under the standing sole), less 1e-9 */
-    double need_top;       /* the most any point asks */
+    double *need;          /* (n,) room for what the points of a candidate's window ask (see need_of) */
+    Py_ssize_t *queue;     /* (n,) room for clears' sliding maximum */
     int hip_done;          /* the hip at the samples computed (1), not computable (-1), or not yet (0) */
     double hx[SAMPLES], hz[SAMPLES], hip_err;
     PyObject *hip_args;    /* the planned hip's numbers (see hip_at) */
@@ -179,54 +185,73 @@ typedef struct {
 
 /* What sensed point k asks of a sole over it (Ground.clears): its height plus the margin if it is higher than
  * `above`, less _TOUCH if not, less the 1e-9 slack; nothing (-inf) under the sole standing on the foothold. */
-static void search_needs(Search *s) {
+static double need_of(const Search *s, Py_ssize_t k) {
     const Ground *g = s->g;
-    double top = -INFINITY;
-    for (Py_ssize_t k = 0; k < g->n; k++) {
-        double v;
-        if (!(fabs(g->x[k] - s->foothold) > g->d)) v = -INFINITY;
-        else v = (g->z[k] + (g->z[k] > s->above ? s->margin : -TOUCH)) - 1e-9;
-        s->need[k] = v;
-        if (v > top) top = v;
-    }
-    s->need_top = top;
+    if (!(fabs(g->x[k] - s->foothold) > g->d)) return -INFINITY;
+    return (g->z[k] + (g->z[k] > s->above ? s->margin : -TOUCH)) - 1e-9;
 }
 
 /* swing_search.Ground.clears on the samples (sx, sz), as the reference computes it: the points of the window
- * [fl(min sx - d), fl(max sx + d)) (np.searchsorted, side left) within d of a sample (|px - sx| <= d) and not
- * under the standing sole ask at most its height: sz >= max(pz + lift) - 1e-9, point by point (rounding is
- * monotone, so the max and the slack's subtraction commute). */
-static int clears(const Search *s, const double *sx, const double *sz) {
+ * [fl(min sx - d), fl(max sx + d)) (np.searchsorted, side left) within d of a sample (fl(px - sx) >= -d and
+ * <= d, each monotone in px) and not under the standing sole ask at most its height: sz >= max(pz + lift) -
+ * 1e-9, point by point (rounding is monotone, so the max and the slack's subtraction commute). The points under
+ * each sample by a sliding maximum where the samples' x are monotone (their runs of points move one way), else
+ * sample by sample. */
+static int clears(Search *s, const double *sx, const double *sz) {
     const Ground *g = s->g;
-    double lo_x = sx[0], hi_x = sx[0], z_low = sz[0];
+    double lo_x = sx[0], hi_x = sx[0], z_low = sz[0], d = g->d;
+    int up = 1, down = 1;
     for (int i = 1; i < SAMPLES; i++) {
         if (sx[i] < lo_x) lo_x = sx[i];
         if (sx[i] > hi_x) hi_x = sx[i];
         if (sz[i] < z_low) z_low = sz[i];
+        if (sx[i] < sx[i - 1]) up = 0;
+        if (sx[i] > sx[i - 1]) down = 0;
     }
-    if (s->need_top <= z_low) return 1; /* no point asks more than the lowest sample */
-    double d = g->d;
-    Py_ssize_t lo = bisect_left(g, lo_x - d), hi = bisect_left(g, hi_x + d);
-    for (int i = 0; i < SAMPLES; i++) {
-        double x = sx[i], z = sz[i];
-        if (s->need_top <= z) continue;
-        /* the points under sample i: fl(px - x) >= -d and fl(px - x) <= d, each monotone in px */
-        Py_ssize_t a = lo, b = hi;
-        while (a < b) {
-            Py_ssize_t m = (a + b) / 2;
-            if (g->x[m] - x >= -d) b = m;
-            else a = m + 1;
+    Py_ssize_t lo = bisect_left(g, lo_x - d), hi = bisect_left(g, hi_x + d), m = hi - lo;
+    if (m <= 0) return 1;
+    double *need = s->need, top = -INFINITY;
+    for (Py_ssize_t k = 0; k < m; k++) {
+        need[k] = need_of(s, lo + k);
+        if (need[k] > top) top = need[k];
+    }
+    if (top <= z_low) return 1; /* no point asks more than the lowest sample */
+    const double *x = g->x + lo;
+    if (up || down) {
+        Py_ssize_t *queue = s->queue, head = 0, tail = 0, a = 0, b = 0; /* indices of decreasing need */
+        for (int n = 0; n < SAMPLES; n++) {
+            int i = up ? n : SAMPLES - 1 - n; /* in the order of x */
+            double xi = sx[i];
+            while (b < m && x[b] - xi <= d) { /* the points with fl(px - x) <= d join */
+                while (tail > head && need[queue[tail - 1]] <= need[b]) tail--;
+                queue[tail++] = b++;
+            }
+            while (a < b && !(x[a] - xi >= -d)) a++; /* those with fl(px - x) < -d leave */
+            while (tail > head && queue[head] < a) head++;
+            if (tail > head && !(sz[i] >= need[queue[head]])) return 0;
         }
-        for (Py_ssize_t k = a; k < hi && g->x[k] - x <= d; k++)
-            if (!(z >= s->need[k])) return 0;
+        return 1;
+    }
+    for (int i = 0; i < SAMPLES; i++) {
+        double xi = sx[i], zi = sz[i];
+        if (top <= zi) continue;
+        Py_ssize_t a = 0, b = m;
+        while (a < b) {
+            Py_ssize_t mid = (a + b) / 2;
+            if (x[mid] - xi >= -d) b = mid;
+            else a = mid + 1;
+        }
+        for (Py_ssize_t k = a; k < m && x[k] - xi <= d; k++)
+            if (!(zi >= need[k])) return 0;
     }
     return 1;
 }
 
 /* The planned hip at the sample times, swing_legs.SwingLegs._reach's hip() (eq 3 and the constraint lines,
- * blended over `blend` after t_mid, Fig 9) in its order of operations but with libm's cosh and sinh; and
- * hip_err [m], what its x and z may differ from numpy's by: swing_bounds.lipm_range's widening of the orbit and
- * line_range's of the lines (EPS plus REL times the terms' size; numpy and libm differ by a few ulp). The hip
+ * blended over `blend` after t_mid, Fig 9) in its order of operations but with cosh and sinh from one libm exp
+ * (numpy's are SIMD versions of their own); and hip_err [m], what its x and z may differ from numpy's by:
+ * swing_bounds.lipm_range's widening of the orbit and line_range's of the lines (EPS plus REL times the terms'
+ * size: at least 1e-9 m, where numpy's and these cosh and sinh differ by a few ulp of 1 + |sinh|). The hip
  * numbers (a tuple of 15 floats): foot x, x_bar, t_c v_bar, t_bar, t_c, hold (inf: none), the line in's a_x,
  * a_z, slope, has a line out (0 or 1), its a_x, a_z, slope, t_mid, blend. 0: not computable here. */
 static int hip_at(Search *s) {
@@ -252,9 +277,10 @@ static int hip_at(Search *s) {
         double t = s->ts[i];
         double th = hold < INFINITY ? (hold < t ? hold : t) : t; /* np.minimum(t, hold) */
         double tau = (th - t_bar) / t_c;
-        double x = cosh(tau) * x_bar;
+        double e = exp(tau), inv = 1.0 / e; /* cosh and sinh from one exp: within a few ulp of 1 + |sinh| */
+        double x = (0.5 * (e + inv)) * x_bar;
         x += x0;
-        x += sinh(tau) * scale;
+        x += (0.5 * (e - inv)) * scale;
         double z = (x - ai_x) * k_in + ai_z;
         if (blended) {
             double w;
@@ -378,6 +404,7 @@ static int fits(Search *s, const double *R, const Prof *x, const Prof *z) {
     double sx[SAMPLES], sz[SAMPLES];
     positions(x, s->ts, sx);
     positions(z, s->ts, sz);
+    if (!all_finite(sx, SAMPLES) || !all_finite(sz, SAMPLES)) return ASK;
     if (!clears(s, sx, sz)) return NO;
     return reaches(s, R, sx, sz);
 }
@@ -460,11 +487,6 @@ static int read_ground(PyObject *xs, PyObject *zs, double d, Ground *g, double *
     return 1;
 }
 
-static int all_finite(const double *v, int n) {
-    for (int k = 0; k < n; k++)
-        if (!isfinite(v[k])) return 0;
-    return 1;
-}
 
 static int search_init(Search *s, const Ground *g, double t0, double t1, double above, double margin,
                        double foothold, PyObject *hip, const double *legs, double fx, double fz) {
@@ -478,11 +500,16 @@ static int search_init(Search *s, const Ground *g, double t0, double t1, double 
     s->foot_x = fx;
     s->foot_z = fz;
     s->need = NULL;
+    s->queue = NULL;
     if (!sample_times(t0, t1, s->ts)) return 0;
     if (!(margin >= -TOUCH)) return 0; /* what a point asks is then not monotone in its height */
-    s->need = PyMem_Malloc(sizeof(double) * (size_t)(g->n > 0 ? g->n : 1));
-    if (s->need == NULL) return 0;
-    search_needs(s);
+    size_t n = (size_t)(g->n > 0 ? g->n : 1);
+    s->need = PyMem_Malloc(sizeof(double) * n);
+    s->queue = PyMem_Malloc(sizeof(Py_ssize_t) * n);
+    if (s->need == NULL || s->queue == NULL) {
+        PyErr_NoMemory();
+        return 0;
+    }
     return 1;
 }
 
@@ -548,13 +575,28 @@ static PyObject *pieces(const Prof *f) {
     if (out == NULL) return NULL;
     for (int k = 0; k < f->n; k++) {
         const Piece *q = &f->p[k];
-        PyObject *one = Py_BuildValue("(dd(dddddd))", q->t0, q->t1, q->c[0], q->c[1], q->c[2], q->c[3], q->c[4],
-                                      q->c[5]);
-        if (one == NULL) {
+        PyObject *one = PyTuple_New(3), *c = PyTuple_New(6);
+        if (one == NULL || c == NULL) {
+            Py_XDECREF(one);
+            Py_XDECREF(c);
             Py_DECREF(out);
             return NULL;
         }
         PyTuple_SET_ITEM(out, k, one);
+        PyTuple_SET_ITEM(one, 2, c);
+        PyObject *t0 = PyFloat_FromDouble(q->t0), *t1 = PyFloat_FromDouble(q->t1);
+        PyTuple_SET_ITEM(one, 0, t0);
+        PyTuple_SET_ITEM(one, 1, t1);
+        int failed = t0 == NULL || t1 == NULL;
+        for (int j = 0; j < 6; j++) {
+            PyObject *v = PyFloat_FromDouble(q->c[j]);
+            PyTuple_SET_ITEM(c, j, v);
+            failed |= v == NULL;
+        }
+        if (failed) { /* (a tuple holding NULL items is freed safely) */
+            Py_DECREF(out);
+            return NULL;
+        }
     }
     return out;
 }
@@ -586,6 +628,7 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Call c;
     Search s;
     s.need = NULL;
+    s.queue = NULL;
     PyObject *result = NULL;
     int ok = read_call(args, nargs, 7, "lift", &c);
     if (ok == 0) goto done;
@@ -623,6 +666,7 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     }
 done:
     PyMem_Free(s.need);
+    PyMem_Free(s.queue);
     PyMem_Free(c.bx);
     PyMem_Free(c.bz);
     return result;
@@ -640,6 +684,7 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Call c;
     Search s;
     s.need = NULL;
+    s.queue = NULL;
     PyObject *result = NULL;
     int ok = read_call(args, nargs, 10, "land", &c);
     if (ok == 0) goto done;
@@ -686,6 +731,7 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     }
 done:
     PyMem_Free(s.need);
+    PyMem_Free(s.queue);
     PyMem_Free(c.bx);
     PyMem_Free(c.bz);
     return result;
@@ -702,6 +748,48 @@ static PyObject *quintic(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     Piece q;
     if (!between(v[0], v[1], v + 2, v + 5, &q)) Py_RETURN_NONE;
     return Py_BuildValue("(dd(dddddd))", q.t0, q.t1, q.c[0], q.c[1], q.c[2], q.c[3], q.c[4], q.c[5]);
+}
+
+/* Ground.clears for the tests: clears(ground x, ground z, d, above, margin, foothold, sole x, sole z) with 60 sole
+ * samples, True or False; None where the kernel would hand the candidate back (a number not finite, x unsorted). */
+static PyObject *clears_(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[4];
+    if (nargs != 8) {
+        PyErr_SetString(PyExc_TypeError, "clears(x, z, d, above, margin, foothold, sole x, sole z)");
+        return NULL;
+    }
+    if (!read_args(args, 2, 4, v)) return NULL;
+    Ground g;
+    double *bx = NULL, *bz = NULL, *sx = NULL, *sz = NULL;
+    Py_ssize_t nsx = 0, nsz = 0;
+    PyObject *result = NULL;
+    Search s;
+    s.need = NULL;
+    s.queue = NULL;
+    int ok = read_ground(args[0], args[1], v[0], &g, &bx, &bz);
+    if (ok == 0) goto done;
+    sx = read_floats(args[6], &nsx, "sole x must be a sequence of floats");
+    if (sx == NULL) goto done;
+    sz = read_floats(args[7], &nsz, "sole z must be a sequence of floats");
+    if (sz == NULL) goto done;
+    if (nsx != SAMPLES || nsz != SAMPLES) {
+        PyErr_SetString(PyExc_ValueError, "60 sole samples");
+        goto done;
+    }
+    if (ok < 0 || !all_finite(v, 4) || !all_finite(sx, SAMPLES) || !all_finite(sz, SAMPLES) ||
+        !search_init(&s, &g, 0.0, 1.0, v[1], v[2], v[3], NULL, NULL, 0.0, 0.0)) {
+        if (!PyErr_Occurred()) result = Py_NewRef(Py_None);
+        goto done;
+    }
+    result = PyBool_FromLong(clears(&s, sx, sz));
+done:
+    PyMem_Free(s.need);
+    PyMem_Free(s.queue);
+    PyMem_Free(bx);
+    PyMem_Free(bz);
+    PyMem_Free(sx);
+    PyMem_Free(sz);
+    return result;
 }
 
 /* The hip at the 60 sample times of [t0, t1] for the tests: ([x], [z], hip_err), or None (not computable). */
@@ -734,6 +822,7 @@ static PyMethodDef methods[] = {
     {"land", (PyCFunction)(void (*)(void))land, METH_FASTCALL, "SwingLegs._land's search (see the source)"},
     {"quintic", (PyCFunction)(void (*)(void))quintic, METH_FASTCALL, "Quintic.between's numbers, for the tests"},
     {"hip", (PyCFunction)(void (*)(void))hip, METH_FASTCALL, "the planned hip at the samples, for the tests"},
+    {"clears", (PyCFunction)(void (*)(void))clears_, METH_FASTCALL, "Ground.clears on 60 samples, for the tests"},
     {NULL, NULL, 0, NULL},
 };
 
