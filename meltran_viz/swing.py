@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import native
 from .quintic import Profile, Quintic, State, minimum_jerk
 from .swing_search import Ground, Reach, _Search
 from .swing_search import _run_under as _run_under  # re-exported: the tests' and benchmarks' names
@@ -30,6 +31,7 @@ from .swing_search import sample_times as sample_times
 __all__ = ["Ground", "Profile", "Quintic", "Reach", "State", "SwingPath", "land_path", "lift_path", "minimum_jerk"]
 
 Point = tuple[float, float]
+_K = native.load("swing")  # SwingPath.state compiled, or None
 _OBSTACLE = 0.002  # [m] sensed ground this much above the lift-off or landing tread is an obstacle
 
 
@@ -63,6 +65,8 @@ class SwingPath:
 
     def state(self, t: float) -> tuple[State, State]:
         """((x, vx, ax), (z, vz, az)) at time t [s]."""
+        if _K is not None:  # the same floats, compiled (_c/swing.c)
+            return _K.state(self.x.pieces, self.z.pieces, t)  # type: ignore[no-any-return]
         return self.x.value(t), self.z.value(t)
 
 

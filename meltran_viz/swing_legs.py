@@ -18,7 +18,7 @@ from .controller import ConstraintLine, SwingPath
 from .ground_map import GroundMap
 from .log import Point
 from .params import WalkParams
-from .quintic import Profile, Quintic, State
+from .quintic import State
 from .robot import MeltranModel
 from .support import Support
 from .swing import _OBSTACLE, Ground, Reach, candidate_fits, land_candidate, land_path, lift_candidate, lift_path
@@ -107,14 +107,12 @@ class SwingLegs:
         first = 0
         while True:
             out = kernel.lift(xs, zs, hip, reach, legs, first, d, p.swing_margin, p.swing_clearance, new.x, new.z_true,
-                          t0, t_mid, old.x, old.z, new.x, far, max(old.z, new.z))  # fmt: skip
+                          t0, t_mid, old.x, old.z, new.x, far, max(old.z, new.z), start)  # fmt: skip
             if out is None:
                 return None
-            status, k, apex, _, xs_k, zs_k = out
-            if xs_k is None:  # not built there (the Python raises, or its numbers are not finite)
+            status, k, apex, _, path = out
+            if path is None:  # not built there (the Python raises, or its numbers are not finite)
                 path = lift_candidate(start, new.x, t0, t_mid, apex, k % 20)
-            else:
-                path = SwingPath(start, (new.x, apex), t0, t_mid, apex, _profile(xs_k), _profile(zs_k))
             if status != _UNDECIDED or k == 39:  # (the last, undecided, is the non-strict search's answer either way)
                 return path
             ground = Ground(xs, zs, d)
@@ -132,14 +130,12 @@ class SwingLegs:
         first = 0
         while True:
             out = kernel.land(xs, zs, hip, reach, legs, first, d, p.swing_margin, clearance, sp.x, sp.z_true, t, t1,
-                          x0, vx0, ax0, z0, vz0, az0, end[0], end[1])  # fmt: skip
+                          x0, vx0, ax0, z0, vz0, az0, end[0], end[1], end)  # fmt: skip
             if out is None:
                 return None
-            status, k, apex, grounded, xs_k, zs_k = out
-            if xs_k is None:
+            status, k, apex, grounded, path = out
+            if path is None:
                 path = land_candidate(start, end, t, t1, apex, grounded, k)
-            else:
-                path = SwingPath((x0, z0), end, t, t1, apex, _profile(xs_k), _profile(zs_k))
             if status != _UNDECIDED or k == (14 if grounded else 24):
                 return path
             above = (max(z0, end[1]) if grounded else end[1]) + _OBSTACLE  # land_path's
@@ -314,15 +310,6 @@ class SureStance:
         model = self.model
         box = model.box_bounds((offsets[0], offsets[1]), (offsets[2], offsets[3]), (0.0, -model.ankle_height))
         return box is not None and model.bounds_within(*box, _REACH_SLACK, self.tilt)
-
-
-def _profile(pieces: tuple[tuple[float, float, tuple[float, ...]], ...]) -> Profile:
-    """The profile of the pieces' numbers (t0, t1, coefficients) the compiled search gives (``Quintic.between``'s:
-    one piece or two)."""
-    if len(pieces) == 1:
-        return Profile((Quintic(*pieces[0]),))  # type: ignore[arg-type]
-    a, b = pieces
-    return Profile((Quintic(*a), Quintic(*b)))  # type: ignore[arg-type]
 
 
 def _blend(z: np.ndarray, z_out: np.ndarray, t: np.ndarray, t_mid: float, blend: float) -> None:

@@ -23,9 +23,10 @@ import meltran_viz.swing_legs as swing_legs
 from meltran_viz import Terrain, WalkParams, native
 from meltran_viz.controller import ConstraintLine, SwingPath
 from meltran_viz.lipm import Orbit
-from meltran_viz.quintic import Quintic
+from meltran_viz.quintic import Profile, Quintic
 from meltran_viz.resources import preset_path
 from meltran_viz.swing import sample_times
+from meltran_viz.swing_bounds import piece_size
 from meltran_viz.swing_legs import SwingLegs
 from meltran_viz.walk import Walker, default_model
 
@@ -42,6 +43,12 @@ def _same(new: SwingPath | None, old: SwingPath | None) -> None:
     assert _bits(ends[0]) == _bits(ends[1])
     for a, b in ((new.x, old.x), (new.z, old.z)):
         assert _bits([(q.t0, q.t1, q.c) for q in a.pieces]) == _bits([(q.t0, q.t1, q.c) for q in b.pieces])
+    # the objects as the dataclasses' __init__ makes them (the kernel builds the chosen path)
+    assert type(new) is type(old) and list(vars(new)) == list(vars(old))
+    for profile in (new.x, new.z):
+        assert type(profile) is Profile and list(vars(profile)) == ["pieces"] and type(profile.pieces) is tuple
+        for q in profile.pieces:
+            assert type(q) is Quintic and type(q.c) is tuple and len(q.c) == 6 and q.size in (-1.0, piece_size(q))
 
 
 def _bits(v: Any) -> Any:
@@ -280,7 +287,7 @@ def test_bad_arguments_raise_not_crash() -> None:
     sp = _support(0.2, 0.0, "right", ConstraintLine((0.0, 0.25), (0.2, 0.25)), Orbit(0.0, 0.3, 1.2, 0.16))
     hip, reach, legs_n = legs._reach_numbers(sp)
     xs, zs = legs.map.profile_between(-0.3, 0.6)
-    tail = (0, 0.04, 0.015, 0.03, 0.2, 0.0, 1.05, 1.2, 0.0, 0.0, 0.2, 0.36, 0.0)
+    tail = (0, 0.04, 0.015, 0.03, 0.2, 0.0, 1.05, 1.2, 0.0, 0.0, 0.2, 0.36, 0.0, (0.0, 0.0))
     ok = _K.lift(xs, zs, hip, reach, legs_n, *tail)  # type: ignore[union-attr]
     assert ok is not None and ok[0] == 1
     with pytest.raises(TypeError):
@@ -353,3 +360,44 @@ def test_the_kernels_clearance_is_the_references(seed: int, order: str, d: float
     got = _K.clears(x.tolist(), z.tolist(), d, 0.002, margin, foothold, sx.tolist(), sz.tolist())  # type: ignore[union-attr]
     want = ref.Ground(x, z, d).clears(np.column_stack([sx, sz]), 0.002, margin, foothold)
     assert got == want
+
+
+def test_the_kernel_builds_the_dataclasses_as_their_init_does() -> None:
+    """The kernel makes the chosen path's objects as the frozen dataclasses' generated __init__ does
+    (object.__new__, then each field set in order, Quintic's size cache -1): they must have just these fields,
+    defaults and no __post_init__, or the kernel's objects would not be theirs."""
+    import dataclasses
+
+    for cls, names in ((Quintic, ["t0", "t1", "c", "size"]), (Profile, ["pieces"]),
+                       (SwingPath, ["start", "end", "t0", "t1", "apex", "x", "z"])):  # fmt: skip
+        assert [f.name for f in dataclasses.fields(cls)] == names
+        assert not hasattr(cls, "__post_init__")
+    assert dataclasses.fields(Quintic)[3].default == -1.0 and Quintic.__slots__ == ("t0", "t1", "c", "size")
+
+
+_STATE = st.tuples(st.floats(-2.0, 2.0), st.floats(-3.0, 3.0), st.floats(-30.0, 30.0))
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    t0=st.floats(-5.0, 100.0),
+    cuts=st.lists(st.sampled_from([0.0, 1e-7, 0.05, 0.1, 0.3]), min_size=1, max_size=3),
+    states=st.lists(_STATE, min_size=4, max_size=4),
+    at=st.floats(-0.2, 1.2),
+)
+def test_the_kernels_state_is_profile_value(t0: float, cuts: list[float], states: list, at: float) -> None:
+    """SwingPath.state by the kernel is Profile.value of x and z in Python floats, bit for bit: inside a piece,
+    at the joints of pieces (zero-length ones too), before the first and after the last (the value holds)."""
+    times = [t0]
+    for c in cuts:
+        times.append(times[-1] + c)
+    spans = list(zip(times, times[1:], states, states[1:], strict=False))
+    x = Profile(tuple(Quintic.between(a, b, s, e) for a, b, s, e in spans))
+    z = Profile(tuple(Quintic.between(a, b, e, s) for a, b, s, e in spans))
+    for t in (t0 + at * (times[-1] - t0 + 1e-3), *times):
+        got = _K.state(x.pieces, z.pieces, t)  # type: ignore[union-attr]
+        assert _bits(got) == _bits((x.value(t), z.value(t)))
+    with pytest.raises(TypeError):
+        _K.state((), z.pieces, t0)  # type: ignore[union-attr]
+    with pytest.raises(AttributeError):
+        _K.state((1.0,), z.pieces, t0)  # type: ignore[union-attr]

@@ -411,8 +411,9 @@ static int fits(Search *s, const double *R, const Prof *x, const Prof *z) {
 
 /* ---- argument reading ---- */
 
-/* The floats of a list or tuple into a fresh array (PyMem_Free it); NULL with an exception set. */
-static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what) {
+/* The floats of a list or tuple into a fresh array (PyMem_Free it); NULL with an exception set. `*odd` (if
+ * given) set when one is not finite or one is less than the one before (x not sorted). */
+static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what, int *odd) {
     PyObject *fast = PySequence_Fast(seq, what);
     if (fast == NULL) return NULL;
     Py_ssize_t len = PySequence_Fast_GET_SIZE(fast);
@@ -423,17 +424,27 @@ static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what) {
         return NULL;
     }
     PyObject **items = PySequence_Fast_ITEMS(fast);
+    double before = -INFINITY;
+    int bad = 0;
     for (Py_ssize_t k = 0; k < len; k++) {
         PyObject *o = items[k];
-        out[k] = PyFloat_CheckExact(o) ? PyFloat_AS_DOUBLE(o) : PyFloat_AsDouble(o);
-        if (out[k] == -1.0 && PyErr_Occurred()) {
-            Py_DECREF(fast);
-            PyMem_Free(out);
-            return NULL;
+        double v;
+        if (PyFloat_CheckExact(o)) v = PyFloat_AS_DOUBLE(o);
+        else {
+            v = PyFloat_AsDouble(o);
+            if (v == -1.0 && PyErr_Occurred()) {
+                Py_DECREF(fast);
+                PyMem_Free(out);
+                return NULL;
+            }
         }
+        bad |= !(v - v == 0.0) | (v < before); /* (v - v is NaN for inf and NaN) */
+        before = v;
+        out[k] = v;
     }
     Py_DECREF(fast);
     *n = len;
+    if (odd != NULL) *odd = bad;
     return out;
 }
 
@@ -467,9 +478,10 @@ static int read_legs(PyObject *o, double *L, int *has) {
 /* The ground from the two lists; 0 with an exception set, 1 ready, -1 not for the kernel (non-finite, unsorted). */
 static int read_ground(PyObject *xs, PyObject *zs, double d, Ground *g, double **bx, double **bz) {
     Py_ssize_t nx, nz;
-    *bx = read_floats(xs, &nx, "ground x must be a sequence of floats");
+    int odd_x, odd_z;
+    *bx = read_floats(xs, &nx, "ground x must be a sequence of floats", &odd_x);
     if (*bx == NULL) return 0;
-    *bz = read_floats(zs, &nz, "ground z must be a sequence of floats");
+    *bz = read_floats(zs, &nz, "ground z must be a sequence of floats", &odd_z);
     if (*bz == NULL) return 0;
     if (nx != nz) {
         PyErr_SetString(PyExc_ValueError, "ground x and z differ in length");
@@ -479,14 +491,13 @@ static int read_ground(PyObject *xs, PyObject *zs, double d, Ground *g, double *
     g->z = *bz;
     g->n = nx;
     g->d = d;
-    if (!(d >= 0.0) || !isfinite(d)) return -1;
-    for (Py_ssize_t k = 0; k < nx; k++) {
-        if (!isfinite((*bx)[k]) || !isfinite((*bz)[k])) return -1;
-        if (k && (*bx)[k] < (*bx)[k - 1]) return -1;
-    }
+    /* x sorted and finite; z finite (odd_z also flags z decreasing: that is no reason to decline) */
+    if (odd_x || !(d >= 0.0) || !isfinite(d)) return -1;
+    if (odd_z)
+        for (Py_ssize_t k = 0; k < nz; k++)
+            if (!isfinite((*bz)[k])) return -1;
     return 1;
 }
-
 
 static int search_init(Search *s, const Ground *g, double t0, double t1, double above, double margin,
                        double foothold, PyObject *hip, const double *legs, double fx, double fz) {
@@ -536,14 +547,18 @@ typedef struct {
 
 #define COMMON 11
 
-/* Reads a call's arguments (n_own floats of its own into c->f[5:]); 0 with an exception set, 1 ready, -1 not
+static int bind_types(void); /* (below, with the objects it builds) */
+
+/* Reads a call's arguments (n_own floats of its own into c->f[5:], then a point); 0 with an exception set, 1
+ * ready, -1 not
  * for the kernel (a number not finite, the ground unsorted). Free c->bx and c->bz whatever it returns. */
 static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, const char *name, Call *c) {
     c->bx = c->bz = NULL;
-    if (nargs != COMMON + n_own) {
-        PyErr_Format(PyExc_TypeError, "%s takes %d arguments", name, (int)(COMMON + n_own));
+    if (nargs != COMMON + n_own + 1) { /* (the last: a point, see lift and land) */
+        PyErr_Format(PyExc_TypeError, "%s takes %d arguments", name, (int)(COMMON + n_own + 1));
         return 0;
     }
+    if (!bind_types()) return 0;
     c->hip = args[2];
     if (!PyTuple_Check(c->hip) || PyTuple_GET_SIZE(c->hip) != 15) {
         PyErr_SetString(PyExc_TypeError, "hip must be a tuple of 15 floats");
@@ -569,51 +584,104 @@ static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, 
     return 1;
 }
 
-/* A profile's pieces as ((t0, t1, (c0, ..., c5)), ...): the numbers of the Quintic objects to build. */
-static PyObject *pieces(const Prof *f) {
-    PyObject *out = PyTuple_New(f->n);
-    if (out == NULL) return NULL;
-    for (int k = 0; k < f->n; k++) {
-        const Piece *q = &f->p[k];
-        PyObject *one = PyTuple_New(3), *c = PyTuple_New(6);
-        if (one == NULL || c == NULL) {
-            Py_XDECREF(one);
-            Py_XDECREF(c);
-            Py_DECREF(out);
-            return NULL;
-        }
-        PyTuple_SET_ITEM(out, k, one);
-        PyTuple_SET_ITEM(one, 2, c);
-        PyObject *t0 = PyFloat_FromDouble(q->t0), *t1 = PyFloat_FromDouble(q->t1);
-        PyTuple_SET_ITEM(one, 0, t0);
-        PyTuple_SET_ITEM(one, 1, t1);
-        int failed = t0 == NULL || t1 == NULL;
-        for (int j = 0; j < 6; j++) {
-            PyObject *v = PyFloat_FromDouble(q->c[j]);
-            PyTuple_SET_ITEM(c, j, v);
-            failed |= v == NULL;
-        }
-        if (failed) { /* (a tuple holding NULL items is freed safely) */
-            Py_DECREF(out);
-            return NULL;
-        }
+/* ---- the chosen path as Python objects ---- */
+
+static PyObject *T_quintic, *T_profile, *T_path; /* quintic.Quintic, quintic.Profile, swing.SwingPath */
+static PyObject *s_t0, *s_t1, *s_c, *s_size, *s_pieces, *s_start, *s_end, *s_apex, *s_x, *s_z, *no_args;
+
+/* The classes, from their modules (loaded by then: swing_legs imports them before it calls a search). */
+static int bind_types(void) {
+    if (T_path != NULL) return 1;
+    PyObject *quintic = PyImport_ImportModule("meltran_viz.quintic");
+    PyObject *swing = quintic ? PyImport_ImportModule("meltran_viz.swing") : NULL;
+    if (swing != NULL) {
+        T_quintic = PyObject_GetAttrString(quintic, "Quintic");
+        T_profile = T_quintic ? PyObject_GetAttrString(quintic, "Profile") : NULL;
+        T_path = T_profile ? PyObject_GetAttrString(swing, "SwingPath") : NULL;
     }
+    Py_XDECREF(quintic);
+    Py_XDECREF(swing);
+    if (T_path == NULL || !PyType_Check(T_quintic) || !PyType_Check(T_profile) || !PyType_Check(T_path)) {
+        Py_CLEAR(T_quintic);
+        Py_CLEAR(T_profile);
+        Py_CLEAR(T_path);
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "Quintic, Profile, SwingPath must be classes");
+        return 0;
+    }
+    return 1;
+}
+
+/* An instance of a frozen dataclass as its generated __init__ makes it: object.__new__(type), then
+ * object.__setattr__ for each field in order (values are borrowed; NULL ones are float doubles given in d). */
+static PyObject *frozen(PyObject *type, int n, PyObject *const *names, PyObject *const *values) {
+    PyObject *obj = PyBaseObject_Type.tp_new((PyTypeObject *)type, no_args, NULL);
+    if (obj == NULL) return NULL;
+    for (int k = 0; k < n; k++)
+        if (PyObject_GenericSetAttr(obj, names[k], values[k]) < 0) {
+            Py_DECREF(obj);
+            return NULL;
+        }
+    return obj;
+}
+
+/* A Quintic of the piece's numbers: Quintic(t0, t1, c), its size cache -1 (not computed). */
+static PyObject *quintic_object(const Piece *q) {
+    PyObject *c = PyTuple_New(6), *t0 = PyFloat_FromDouble(q->t0), *t1 = PyFloat_FromDouble(q->t1);
+    PyObject *size = PyFloat_FromDouble(-1.0), *out = NULL;
+    int ok = c != NULL && t0 != NULL && t1 != NULL && size != NULL;
+    for (int j = 0; ok && j < 6; j++) {
+        PyObject *v = PyFloat_FromDouble(q->c[j]);
+        ok = v != NULL;
+        if (ok) PyTuple_SET_ITEM(c, j, v);
+    }
+    if (ok) {
+        PyObject *names[4] = {s_t0, s_t1, s_c, s_size}, *values[4] = {t0, t1, c, size};
+        out = frozen(T_quintic, 4, names, values);
+    }
+    Py_XDECREF(c);
+    Py_XDECREF(t0);
+    Py_XDECREF(t1);
+    Py_XDECREF(size);
     return out;
 }
 
-/* The result tuple (status, candidate index, apex [m], grounded, x pieces, z pieces) (see `pieces`: the
- * candidate's, as Quintic.between gives them, bit for bit; None when the candidate could not be built here). */
-static PyObject *answer(int status, int k, double apex, int grounded, const Prof *x, const Prof *z) {
-    if (x == NULL || z == NULL)
-        return Py_BuildValue("(iidOOO)", status, k, apex, grounded ? Py_True : Py_False, Py_None, Py_None);
-    PyObject *xs = pieces(x);
-    if (xs == NULL) return NULL;
-    PyObject *zs = pieces(z);
-    if (zs == NULL) {
-        Py_DECREF(xs);
-        return NULL;
+/* A Profile of the profile's pieces. */
+static PyObject *profile_object(const Prof *f) {
+    PyObject *pieces = PyTuple_New(f->n);
+    if (pieces == NULL) return NULL;
+    for (int k = 0; k < f->n; k++) {
+        PyObject *q = quintic_object(&f->p[k]);
+        if (q == NULL) {
+            Py_DECREF(pieces);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(pieces, k, q);
     }
-    return Py_BuildValue("(iidONN)", status, k, apex, grounded ? Py_True : Py_False, xs, zs);
+    PyObject *out = frozen(T_profile, 1, &s_pieces, &pieces);
+    Py_DECREF(pieces);
+    return out;
+}
+
+/* SwingPath(start, end, t0, t1, apex, x, z) of the candidate; start and end (points) as the caller gives them. */
+static PyObject *path_object(PyObject *start, PyObject *end, double t0, double t1, double apex, const Prof *x,
+                             const Prof *z) {
+    PyObject *v[7] = {start, end, PyFloat_FromDouble(t0), PyFloat_FromDouble(t1), PyFloat_FromDouble(apex),
+                      profile_object(x), profile_object(z)};
+    PyObject *out = NULL;
+    if (v[2] && v[3] && v[4] && v[5] && v[6]) {
+        PyObject *names[7] = {s_start, s_end, s_t0, s_t1, s_apex, s_x, s_z};
+        out = frozen(T_path, 7, names, v);
+    } else if (!PyErr_Occurred())
+        PyErr_NoMemory();
+    for (int k = 2; k < 7; k++) Py_XDECREF(v[k]);
+    return out;
+}
+
+/* The result tuple (status, candidate index, apex [m], grounded, the candidate's SwingPath: what lift_path or
+ * land_path returns when they choose it, bit for bit; None when the candidate could not be built here). */
+static PyObject *answer(int status, int k, double apex, int grounded, PyObject *path) {
+    if (path == NULL && PyErr_Occurred()) return NULL;
+    return Py_BuildValue("(iidON)", status, k, apex, grounded ? Py_True : Py_False, path ? path : Py_NewRef(Py_None));
 }
 
 /* swing_legs.SwingLegs._lift's two searches (swing.lift_path: strict, over the ground on to where the next
@@ -623,7 +691,8 @@ static PyObject *answer(int status, int k, double apex, int grounded, const Prof
  * NONE_FITS (the last candidate: the most cautious timing, what lift_path returns when not strict); with the
  * apex [m] of its search. None: the kernel cannot take this call (the Python search runs).
  * lift(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z,
- *      t0, t_mid, x0, z0, x_r, far, floor) -> (status, k, apex, False, x pieces, z pieces) or None */
+ *      t0, t_mid, x0, z0, x_r, far, floor, start) -> (status, k, apex, False, path) or None; start: the lift-off
+ *      point (x0, z0) as the path is to hold it */
 static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Call c;
     Search s;
@@ -659,7 +728,10 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
             int verdict = built ? fits(&s, c.R, &x, &z) : ASK;
             if (verdict == YES || verdict == ASK || (pass == 1 && k == 19)) {
                 int status = verdict == YES ? FITS : verdict == ASK ? UNDECIDED : NONE_FITS;
-                result = answer(status, pass * 20 + k, apex, 0, built ? &x : NULL, built ? &z : NULL);
+                PyObject *path = NULL, *end = built ? Py_BuildValue("(dd)", x_r, apex) : NULL;
+                if (end != NULL) path = path_object(args[18], end, t0, t_mid, apex, &x, &z);
+                Py_XDECREF(end);
+                result = answer(status, pass * 20 + k, apex, 0, path);
                 goto done;
             }
         }
@@ -679,7 +751,8 @@ done:
  * rest on its tread) that fits, FITS; UNDECIDED; or NONE_FITS (the last); with the apex [m] and whether the sole
  * starts grounded (which falls). None: not for the kernel.
  * land(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z,
- *      t0, t1, x0, vx0, ax0, z0, vz0, az0, x1, z1) -> (status, k, apex, grounded, x pieces, z pieces) or None */
+ *      t0, t1, x0, vx0, ax0, z0, vz0, az0, x1, z1, end) -> (status, k, apex, grounded, path) or None; end: the
+ *      foothold (x1, z1) as the path is to hold it */
 static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Call c;
     Search s;
@@ -725,7 +798,10 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
         int verdict = built ? fits(&s, c.R, &x, &z) : ASK;
         if (verdict == YES || verdict == ASK || k == 5 * n_falls - 1) {
             int status = verdict == YES ? FITS : verdict == ASK ? UNDECIDED : NONE_FITS;
-            result = answer(status, k, apex, grounded, built ? &x : NULL, built ? &z : NULL);
+            PyObject *path = NULL, *begin = built ? Py_BuildValue("(dd)", x0, z0) : NULL;
+            if (begin != NULL) path = path_object(begin, args[21], t0, t1, apex, &x, &z);
+            Py_XDECREF(begin);
+            result = answer(status, k, apex, grounded, path);
             goto done;
         }
     }
@@ -750,6 +826,83 @@ static PyObject *quintic(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     return Py_BuildValue("(dd(dddddd))", q.t0, q.t1, q.c[0], q.c[1], q.c[2], q.c[3], q.c[4], q.c[5]);
 }
 
+/* ---- the pieces of a path (quintic.Quintic objects) ---- */
+
+/* A Quintic's (t0, t1, c) into q; 0 with an exception set. */
+static int read_piece(PyObject *o, Piece *q) {
+    PyObject *t0 = PyObject_GetAttr(o, s_t0), *t1 = t0 ? PyObject_GetAttr(o, s_t1) : NULL;
+    PyObject *c = t1 ? PyObject_GetAttr(o, s_c) : NULL;
+    int ok = c != NULL;
+    if (ok) {
+        q->t0 = PyFloat_AsDouble(t0);
+        q->t1 = PyFloat_AsDouble(t1);
+        ok = !PyErr_Occurred();
+    }
+    if (ok && (!PyTuple_Check(c) || PyTuple_GET_SIZE(c) != 6)) {
+        PyErr_SetString(PyExc_TypeError, "a piece's c must be a tuple of 6 floats");
+        ok = 0;
+    }
+    for (int k = 0; ok && k < 6; k++) {
+        q->c[k] = PyFloat_AsDouble(PyTuple_GET_ITEM(c, k));
+        ok = !(q->c[k] == -1.0 && PyErr_Occurred());
+    }
+    Py_XDECREF(t0);
+    Py_XDECREF(t1);
+    Py_XDECREF(c);
+    return ok;
+}
+
+/* quintic.Profile.value: (p, v, a) at one time t of the pieces (a tuple of Quintic), as Python floats compute
+ * it (Quintic.value: t clamped into the piece by Python's max and min, p by Horner's steps, v and a by theirs;
+ * before the first piece and after the last the value holds, v = a = 0). NULL with an exception set. */
+static PyObject *profile_value(PyObject *pieces, double t) {
+    if (!PyTuple_Check(pieces) || PyTuple_GET_SIZE(pieces) < 1) {
+        PyErr_SetString(PyExc_TypeError, "pieces must be a tuple of Quintic");
+        return NULL;
+    }
+    Py_ssize_t n = PyTuple_GET_SIZE(pieces);
+    Piece first, last, q;
+    if (!read_piece(PyTuple_GET_ITEM(pieces, 0), &first)) return NULL;
+    if (!read_piece(PyTuple_GET_ITEM(pieces, n - 1), &last)) return NULL;
+    int hold = t < first.t0 || t > last.t1;
+    if (hold) q = t < first.t0 ? first : last;
+    else {
+        q = first;
+        for (Py_ssize_t k = 1; k < n; k++) {
+            Piece r;
+            if (!read_piece(PyTuple_GET_ITEM(pieces, k), &r)) return NULL;
+            if (r.t0 <= t) q = r;
+        }
+    }
+    double m = q.t0 > t ? q.t0 : t;
+    m = q.t1 < m ? q.t1 : m;
+    double tau = m - q.t0;
+    const double *c = q.c;
+    double p = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
+    if (hold) return Py_BuildValue("(ddd)", p, 0.0, 0.0);
+    double v = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+    double a = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
+    return Py_BuildValue("(ddd)", p, v, a);
+}
+
+/* swing.SwingPath.state: state(x pieces, z pieces, t) -> ((x, vx, ax), (z, vz, az)), Profile.value of both. */
+static PyObject *state(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double t;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "state(x pieces, z pieces, t)");
+        return NULL;
+    }
+    if (!read_args(args, 2, 1, &t)) return NULL;
+    PyObject *x = profile_value(args[0], t);
+    if (x == NULL) return NULL;
+    PyObject *z = profile_value(args[1], t);
+    if (z == NULL) {
+        Py_DECREF(x);
+        return NULL;
+    }
+    return Py_BuildValue("(NN)", x, z);
+}
+
 /* Ground.clears for the tests: clears(ground x, ground z, d, above, margin, foothold, sole x, sole z) with 60 sole
  * samples, True or False; None where the kernel would hand the candidate back (a number not finite, x unsorted). */
 static PyObject *clears_(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -768,9 +921,9 @@ static PyObject *clears_(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     s.queue = NULL;
     int ok = read_ground(args[0], args[1], v[0], &g, &bx, &bz);
     if (ok == 0) goto done;
-    sx = read_floats(args[6], &nsx, "sole x must be a sequence of floats");
+    sx = read_floats(args[6], &nsx, "sole x must be a sequence of floats", NULL);
     if (sx == NULL) goto done;
-    sz = read_floats(args[7], &nsz, "sole z must be a sequence of floats");
+    sz = read_floats(args[7], &nsz, "sole z must be a sequence of floats", NULL);
     if (sz == NULL) goto done;
     if (nsx != SAMPLES || nsz != SAMPLES) {
         PyErr_SetString(PyExc_ValueError, "60 sole samples");
@@ -823,9 +976,17 @@ static PyMethodDef methods[] = {
     {"quintic", (PyCFunction)(void (*)(void))quintic, METH_FASTCALL, "Quintic.between's numbers, for the tests"},
     {"hip", (PyCFunction)(void (*)(void))hip, METH_FASTCALL, "the planned hip at the samples, for the tests"},
     {"clears", (PyCFunction)(void (*)(void))clears_, METH_FASTCALL, "Ground.clears on 60 samples, for the tests"},
+    {"state", (PyCFunction)(void (*)(void))state, METH_FASTCALL, "SwingPath.state: Profile.value of x and z"},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_c_swing", "The swing searches of §4(c).", -1, methods};
 
-PyMODINIT_FUNC PyInit__c_swing(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__c_swing(void) {
+    PyObject **names[10] = {&s_t0, &s_t1, &s_c, &s_size, &s_pieces, &s_start, &s_end, &s_apex, &s_x, &s_z};
+    const char *texts[10] = {"t0", "t1", "c", "size", "pieces", "start", "end", "apex", "x", "z"};
+    for (int k = 0; k < 10; k++)
+        if ((*names[k] = PyUnicode_InternFromString(texts[k])) == NULL) return NULL;
+    if ((no_args = PyTuple_New(0)) == NULL) return NULL;
+    return PyModule_Create(&module);
+}
