@@ -5,8 +5,10 @@ Run from the checkout, by hand: ``python benchmarks/bench_swing.py [--repeats N]
 - walks the 20 m course of ``bench_walk.py`` (the planner called inline, as it costs the same in its thread)
   and times what the swing and the IK cost inside it: the walker's two half-swing searches with their glue
   (``SwingLegs._lift``/``_land``: the sensed ground, the reach, the search), and the recorder's leg IK
-  (``MeltranModel.configurations``) and swing soles (``SwingPath.sample``); ``--in-walk`` prints only this;
-- replays every half-swing search of that walk (its sensed ground, reach and joint checks) with
+  (``MeltranModel.configurations``) and swing soles (``SwingPath.sample``), walks on the compiled search
+  (``_c/swing.c``, where it is built) and on the Python one interleaved; and counts how the candidates were
+  decided (the Python search's by bounds or samples, the compiled one's answers); ``--in-walk`` prints only this;
+- replays every half-swing search of that walk (its sensed ground, reach and joint checks) with the Python
   ``swing.lift_path``/``land_path`` and with the reference search (tests/swing_reference.py), interleaved;
 - times ``MeltranModel.configurations`` against the reference (tests/ik_reference.py) on 240 rows, and the
   joint-limit check of a search (``within_limits`` in the swing's layout) against the reference's.
@@ -20,7 +22,8 @@ or some candidate sampled): where the search's time goes, per search.
 ``--twice PART`` (``none``, ``search``: the half-swing searches with their glue, ``ik``: the recorder's IK and
 swing soles) walks the 20 m course once with that part done twice (the same results) and prints nothing: under
 an instruction counter, the difference to ``--twice none`` is what the part costs, whatever the machine's load:
-``valgrind --tool=callgrind --callgrind-out-file=/dev/null python benchmarks/bench_swing.py --twice search``.
+``valgrind --tool=callgrind --callgrind-out-file=/dev/null python benchmarks/bench_swing.py --twice search``
+(``--python``: with the Python search; else the compiled one where it is built).
 """
 
 from __future__ import annotations
@@ -39,7 +42,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from bench_walk import PARAMS, course  # noqa: E402
 
 import meltran_viz.swing_legs as swing_legs  # noqa: E402
-from meltran_viz import swing  # noqa: E402
+from meltran_viz import native, swing  # noqa: E402
 from meltran_viz.walk import Walker, default_model  # noqa: E402
 from tests import ik_reference  # noqa: E402
 from tests import swing_reference as ref  # noqa: E402
@@ -47,8 +50,14 @@ from tests import swing_reference as ref  # noqa: E402
 Call = tuple[str, tuple, dict]
 
 
+def _python_search(on: bool) -> None:
+    """Walk on the Python search (``on``) or on the compiled one where it is built (``_c/swing.c``)."""
+    kernel = None if on else native.load("swing")
+    swing_legs._K = swing._K = kernel  # type: ignore[attr-defined]
+
+
 def record() -> list[Call]:
-    """Every lift_path/land_path call of the 20 m walk, with its arguments."""
+    """Every lift_path/land_path call of the 20 m walk (walked on the Python search), with its arguments."""
     calls: list[Call] = []
 
     def keep(name: str, f: Callable) -> Callable:
@@ -60,10 +69,12 @@ def record() -> list[Call]:
 
     lift, land = swing_legs.lift_path, swing_legs.land_path
     swing_legs.lift_path, swing_legs.land_path = keep("lift", lift), keep("land", land)  # type: ignore[assignment]
+    _python_search(True)
     try:
         Walker(course(20.0), PARAMS, seed=1).run()
     finally:
         swing_legs.lift_path, swing_legs.land_path = lift, land  # type: ignore[assignment]
+        _python_search(False)
     return calls
 
 
@@ -120,25 +131,29 @@ def in_walk(repeats: int) -> None:
         timed(robot.MeltranModel, "configurations", "recorder IK"),
         timed(swing.SwingPath, "sample", "recorder soles"),
     ]
+    modes = ("compiled", "python") if native.load("swing") is not None else ("python",)
     try:
         terrain = course(20.0)
         for _ in range(repeats):
-            spent.clear()
-            cpu = time.process_time()
-            walker = Walker(terrain, PARAMS, seed=1)
-            walker.run()
-            walk = time.process_time() - cpu
-            spent["swing and IK, all"] = sum(spent.values())
-            spent["the whole walk"] = walk
-            for key, value in spent.items():
-                parts.setdefault(key, []).append(value)
+            for mode in modes:  # interleaved: the compiled search, then the Python one, in the same process
+                _python_search(mode == "python")
+                spent.clear()
+                cpu = time.process_time()
+                walker = Walker(terrain, PARAMS, seed=1)
+                walker.run()
+                walk = time.process_time() - cpu
+                spent["swing and IK, all"] = sum(spent.values())
+                spent["the whole walk"] = walk
+                for key, value in spent.items():
+                    parts.setdefault(f"{key} ({mode})", []).append(value)
     finally:
         decisions.call_planner = call_planner  # type: ignore[assignment]
+        _python_search(False)
         for f in undo:
             f()
     print(f"inside the 20 m walk ({walker.t:.1f} s simulated, {len(walker.log.footholds)} footholds), CPU:")
-    for key, values in parts.items():
-        print(f"  {key:22}: {_spread(values, 1e3, '.1f')} ms")
+    for key, values in sorted(parts.items(), key=lambda kv: kv[0].endswith("(python)")):
+        print(f"  {key:33}: {_spread(values, 1e3, '.1f')} ms")
     decided(terrain)
 
 
@@ -161,12 +176,36 @@ def decided(terrain: object) -> None:
         return times(self)
 
     swing_search._Search.fits, swing_search._Search.times = counted_fits, counted_times  # type: ignore[method-assign]
+    _python_search(True)
     try:
         Walker(terrain, PARAMS, seed=1).run()  # type: ignore[arg-type]
     finally:
         swing_search._Search.fits, swing_search._Search.times = fits, times  # type: ignore[method-assign]
+        _python_search(False)
     total = counts["bounds"] + counts["samples"]
-    print(f"  candidates decided by bounds alone: {counts['bounds']} of {total}")
+    print(f"  the Python search's candidates decided by bounds alone: {counts['bounds']} of {total}")
+    kernel = native.load("swing")
+    if kernel is None:
+        return
+    answers: dict[str, int] = {}
+
+    def counted(name: str) -> Callable:
+        f = getattr(kernel, name)
+
+        def g(*a: object) -> object:
+            out = f(*a)
+            key = f"{name} {'declined' if out is None else ('undecided', 'fits', 'none fits')[out[0]]}"
+            answers[key] = answers.get(key, 0) + 1
+            return out
+
+        return g
+
+    swing_legs._K = type("Counted", (), {"lift": staticmethod(counted("lift")), "land": staticmethod(counted("land"))})
+    try:
+        Walker(terrain, PARAMS, seed=1).run()  # type: ignore[arg-type]
+    finally:
+        _python_search(False)
+    print(f"  the compiled searches' answers: {dict(sorted(answers.items()))}")
 
 
 def by_kind(repeats: int) -> None:
@@ -202,8 +241,9 @@ def by_kind(repeats: int) -> None:
     print(f"  {'all':20}: {len(best):4} searches, {sum(best) * 1e3:.2f} ms")
 
 
-def twice(part: str) -> None:
-    """Walk the 20 m course (after a short one, so that both runs load the same) with ``part`` done twice."""
+def twice(part: str, python: bool) -> None:
+    """Walk the 20 m course (after a short one, so that both runs load the same) with ``part`` done twice, on
+    the Python search if ``python`` (else on the compiled one where it is built)."""
     import meltran_viz.decisions as decisions
     from meltran_viz.robot import MeltranModel
 
@@ -218,6 +258,7 @@ def twice(part: str) -> None:
 
     decisions.call_planner = lambda planner, name, view, limit: planner(view)  # type: ignore[assignment]
     Walker(course(2.0), PARAMS, seed=1).run()
+    _python_search(python)
     if part == "search":
         doubled(swing_legs.SwingLegs, "_lift")
         doubled(swing_legs.SwingLegs, "_land")
@@ -233,12 +274,13 @@ def main() -> int:
     parser.add_argument("--in-walk", action="store_true", help="only the CPU of the swing and IK inside the walk")
     parser.add_argument("--twice", choices=("none", "search", "ik"), help="one walk with PART done twice")
     parser.add_argument("--paths", action="store_true", help="only the replayed searches' CPU by kind")
+    parser.add_argument("--python", action="store_true", help="--twice on the Python search, not the compiled one")
     args = parser.parse_args()
     if args.paths:
         by_kind(args.repeats)
         return 0
     if args.twice:
-        twice(args.twice)
+        twice(args.twice, args.python)
         return 0
     in_walk(args.repeats)
     if args.in_walk:
@@ -305,10 +347,12 @@ def limits(repeats: int) -> None:
         return swing.Reach(new.hip, new.r_min, new.r_max, new.ankle, joints)
 
     swing_legs.SwingLegs._reach = keep  # type: ignore[method-assign,assignment]
+    _python_search(True)  # (the compiled search asks the reach's joints only for the candidates it hands back)
     try:
         Walker(course(20.0), PARAMS, seed=1).run()
     finally:
         swing_legs.SwingLegs._reach = fast  # type: ignore[method-assign]
+        _python_search(False)
     cpu: dict[str, list[float]] = {"new": [], "reference": []}
     for _ in range(repeats):
         for name, k in (("new", 0), ("reference", 1)):

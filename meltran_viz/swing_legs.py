@@ -28,6 +28,7 @@ _K = native.load("swing")  # the searches compiled (``_c/swing.c``), or None: th
 _UNDECIDED, _NONE_FITS = 0, 2  # the kernel's answers (1: the candidate fits)
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
+_KERNEL_WINDOW = 0.12  # [m] ... the compiled search this far (the sole's half length and some overshoot)
 _REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
 _GROW = 0.01  # [m] how far SureStance grows a box of offsets that passes before it keeps it
 _SURE = 8  # [-] the boxes SureStance keeps
@@ -101,13 +102,13 @@ class SwingLegs:
         checks), the candidate it cannot decide by the Python's ``candidate_fits``; None if it cannot take them."""
         p, d, kernel = self.params, self.model.d, _K
         assert kernel is not None
-        xs, zs = self._ground_points(old.x, far)
+        xs, zs, lo, hi = self._ground_points(old.x, far)
         hip, reach, legs = self._reach_numbers(new)
         t0, t_mid, start = new.t_start + self._t_ds / 2, new.orbit.t_bar, (old.x, old.z)
         first = 0
         while True:
             out = kernel.lift(xs, zs, hip, reach, legs, first, d, p.swing_margin, p.swing_clearance, new.x, new.z_true,
-                          t0, t_mid, old.x, old.z, new.x, far, max(old.z, new.z), start)  # fmt: skip
+                              lo, hi, t0, t_mid, old.x, old.z, new.x, far, max(old.z, new.z), start)  # fmt: skip
             if out is None:
                 return None
             status, k, apex, _, path = out
@@ -125,12 +126,12 @@ class SwingLegs:
         p, d, sp, t, kernel = self.params, self.model.d, self._support, self.t, _K
         assert kernel is not None
         (x0, vx0, ax0), (z0, vz0, az0) = start
-        xs, zs = self._ground_points(x0, end[0])
+        xs, zs, lo, hi = self._ground_points(x0, end[0])
         hip, reach, legs = self._reach_numbers(sp)
         first = 0
         while True:
-            out = kernel.land(xs, zs, hip, reach, legs, first, d, p.swing_margin, clearance, sp.x, sp.z_true, t, t1,
-                          x0, vx0, ax0, z0, vz0, az0, end[0], end[1], end)  # fmt: skip
+            out = kernel.land(xs, zs, hip, reach, legs, first, d, p.swing_margin, clearance, sp.x, sp.z_true, lo, hi,
+                              t, t1, x0, vx0, ax0, z0, vz0, az0, end[0], end[1], end)  # fmt: skip
             if out is None:
                 return None
             status, k, apex, grounded, path = out
@@ -143,18 +144,21 @@ class SwingLegs:
                 return path
             first = k + 1
 
-    def _ground_points(self, a: float, b: float) -> tuple[list[float], list[float]]:
-        """``_ground(a, b)``'s points (x, z) [m] as lists (the map's own, unless the known tread is near)."""
-        lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
+    def _ground_points(self, a: float, b: float) -> tuple[list[float], list[float], float, float]:
+        """The compiled search's ground: the points (x, z) [m] of ``_ground(a, b)`` with lo <= x <= hi [m], as
+        lists (the map's own, unless the known tread is near), and lo, hi: within _KERNEL_WINDOW of a and b (the
+        kernel declines a search that would look further; the Python search then takes _GROUND_WINDOW)."""
+        lo, hi = min(a, b) - _KERNEL_WINDOW, max(a, b) + _KERNEL_WINDOW
         known = self.__dict__.get("_known_span")
         if known is None or known[0] is not self._sensed:  # the known tread's span, as floats (once)
             known_x = self._sensed[0]
             span = (float(known_x[0]), float(known_x[-1])) if len(known_x) else (math.inf, -math.inf)
             known = self.__dict__["_known_span"] = (self._sensed, *span)
         if known[2] < lo or known[1] > hi:  # (none: inf < lo is False, inf > hi is True)
-            return self.map.profile_between(lo, hi)
-        ground = self._ground(a, b)
-        return np.asarray(ground.x, dtype=float).tolist(), np.asarray(ground.z, dtype=float).tolist()
+            return (*self.map.profile_between(lo, hi), lo, hi)
+        ground = self._ground(a, b)  # with the known tread's points (window _GROUND_WINDOW)
+        lo, hi = min(a, b) - _GROUND_WINDOW, max(a, b) + _GROUND_WINDOW
+        return np.asarray(ground.x, dtype=float).tolist(), np.asarray(ground.z, dtype=float).tolist(), lo, hi
 
     def _reach_numbers(self, sp: Support) -> tuple[tuple[float, ...], tuple[float, float, float], tuple | None]:
         """``_reach(sp)`` as the compiled search takes it: the planned hip's numbers (the orbit of eq 3, its hold,

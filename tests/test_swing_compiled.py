@@ -282,12 +282,13 @@ def test_the_kernels_hip_is_numpys_within_its_error(
 
 def test_bad_arguments_raise_not_crash() -> None:
     """A call of the wrong shape or types raises TypeError or ValueError; a ground the kernel does not take (a
-    height NaN, x not sorted) or numbers not finite make it decline (None)."""
+    height NaN, x not sorted, a window that does not hold what the search looks at) or numbers not finite make it
+    decline (None)."""
     legs = _Legs(np.linspace(-0.3, 0.6, 200), np.zeros(200), 0.0)
     sp = _support(0.2, 0.0, "right", ConstraintLine((0.0, 0.25), (0.2, 0.25)), Orbit(0.0, 0.3, 1.2, 0.16))
     hip, reach, legs_n = legs._reach_numbers(sp)
     xs, zs = legs.map.profile_between(-0.3, 0.6)
-    tail = (0, 0.04, 0.015, 0.03, 0.2, 0.0, 1.05, 1.2, 0.0, 0.0, 0.2, 0.36, 0.0, (0.0, 0.0))
+    tail = (0, 0.04, 0.015, 0.03, 0.2, 0.0, -0.3, 0.6, 1.05, 1.2, 0.0, 0.0, 0.2, 0.36, 0.0, (0.0, 0.0))
     ok = _K.lift(xs, zs, hip, reach, legs_n, *tail)  # type: ignore[union-attr]
     assert ok is not None and ok[0] == 1
     with pytest.raises(TypeError):
@@ -314,6 +315,9 @@ def test_bad_arguments_raise_not_crash() -> None:
     assert _K.lift(xs[::-1], zs, hip, reach, legs_n, *tail) is None  # type: ignore[union-attr]
     assert _K.lift(xs, zs, hip, reach, legs_n, 0, math.inf, *tail[2:]) is None  # type: ignore[union-attr]
     assert _K.lift(xs, zs, hip, reach, legs_n, 40, *tail[1:]) is None  # type: ignore[union-attr]
+    narrow = (*tail[:6], -0.01, 0.3, *tail[8:])  # a window that does not hold the ground the search looks at
+    assert _K.lift(xs, zs, hip, reach, legs_n, *narrow) is None  # type: ignore[union-attr]
+    assert _K.lift(xs, zs, hip, reach, legs_n, *tail[:6], 0.6, -0.3, *tail[8:]) is None  # type: ignore[union-attr]
     assert _K.lift(xs, zs, hip, reach, None, *tail)[0] == 0  # type: ignore[union-attr]  # no joint bounds: undecided
 
 

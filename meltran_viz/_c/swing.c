@@ -131,12 +131,22 @@ static int sample_times(double t0, double t1, double *ts) {
     return 1;
 }
 
-/* The sensed ground of one search (swing_search.Ground): points sorted by x, and the sole's half length. */
+/* The sensed ground of one search (swing_search.Ground): points sorted by x, and the sole's half length; every
+ * sensed point with lo <= x <= hi (the window the caller took from the map: narrower than the Python search's,
+ * enough for most searches). A look outside it sets `outside`: the kernel then declines the call. */
 typedef struct {
     const double *x, *z;
     Py_ssize_t n;
-    double d;
+    double d, lo, hi;
+    int outside;
 } Ground;
+
+/* Are the points in [u, v] all in the ground's window? (else it is marked outside) */
+static int covers(Ground *g, double u, double v) {
+    if (u >= g->lo && v <= g->hi) return 1;
+    g->outside = 1;
+    return 0;
+}
 
 /* bisect.bisect_left / bisect_right on the sorted x. */
 static Py_ssize_t bisect_left(const Ground *g, double v) {
@@ -160,7 +170,8 @@ static Py_ssize_t bisect_right(const Ground *g, double v) {
 }
 
 /* swing_search.Ground.top: the highest sensed point with lo <= x <= hi (-inf: none), Python's max over them. */
-static double ground_top(const Ground *g, double lo, double hi) {
+static double ground_top(Ground *g, double lo, double hi) {
+    if (!covers(g, lo, hi)) return NAN;
     Py_ssize_t i = bisect_left(g, lo), j = bisect_right(g, hi);
     if (j <= i) return -INFINITY;
     double top = g->z[i];
@@ -171,7 +182,7 @@ static double ground_top(const Ground *g, double lo, double hi) {
 
 /* One search's fixed numbers: the times, the ground, what each point asks of the sole, and the hip. */
 typedef struct {
-    const Ground *g;
+    Ground *g;
     double ts[SAMPLES];
     double above, margin, foothold;
     double *need;          /* (n,) room for what the points of a candidate's window ask (see need_of) */
@@ -198,7 +209,7 @@ static double need_of(const Search *s, Py_ssize_t k) {
  * each sample by a sliding maximum where the samples' x are monotone (their runs of points move one way), else
  * sample by sample. */
 static int clears(Search *s, const double *sx, const double *sz) {
-    const Ground *g = s->g;
+    Ground *g = s->g;
     double lo_x = sx[0], hi_x = sx[0], z_low = sz[0], d = g->d;
     int up = 1, down = 1;
     for (int i = 1; i < SAMPLES; i++) {
@@ -208,6 +219,7 @@ static int clears(Search *s, const double *sx, const double *sz) {
         if (sx[i] < sx[i - 1]) up = 0;
         if (sx[i] > sx[i - 1]) down = 0;
     }
+    if (!covers(g, lo_x - d, hi_x + d)) return 0;
     Py_ssize_t lo = bisect_left(g, lo_x - d), hi = bisect_left(g, hi_x + d), m = hi - lo;
     if (m <= 0) return 1;
     double *need = s->need, top = -INFINITY;
@@ -405,15 +417,15 @@ static int fits(Search *s, const double *R, const Prof *x, const Prof *z) {
     positions(x, s->ts, sx);
     positions(z, s->ts, sz);
     if (!all_finite(sx, SAMPLES) || !all_finite(sz, SAMPLES)) return ASK;
-    if (!clears(s, sx, sz)) return NO;
+    if (!clears(s, sx, sz)) return s->g->outside ? DECLINE : NO;
     return reaches(s, R, sx, sz);
 }
 
 /* ---- argument reading ---- */
 
 /* The floats of a list or tuple into a fresh array (PyMem_Free it); NULL with an exception set. `*odd` (if
- * given) set when one is not finite or one is less than the one before (x not sorted). */
-static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what, int *odd) {
+ * given) set when one is not finite, or (if `sorted`) one is less than the one before. */
+static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what, int *odd, int sorted) {
     PyObject *fast = PySequence_Fast(seq, what);
     if (fast == NULL) return NULL;
     Py_ssize_t len = PySequence_Fast_GET_SIZE(fast);
@@ -424,7 +436,7 @@ static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what, int *
         return NULL;
     }
     PyObject **items = PySequence_Fast_ITEMS(fast);
-    double before = -INFINITY;
+    double before = -INFINITY, zeros = 0.0; /* zeros: the sum of v * 0, NaN if a v is inf or NaN */
     int bad = 0;
     for (Py_ssize_t k = 0; k < len; k++) {
         PyObject *o = items[k];
@@ -438,13 +450,16 @@ static double *read_floats(PyObject *seq, Py_ssize_t *n, const char *what, int *
                 return NULL;
             }
         }
-        bad |= !(v - v == 0.0) | (v < before); /* (v - v is NaN for inf and NaN) */
-        before = v;
+        zeros += v * 0.0;
+        if (sorted) {
+            bad |= v < before;
+            before = v;
+        }
         out[k] = v;
     }
     Py_DECREF(fast);
     *n = len;
-    if (odd != NULL) *odd = bad;
+    if (odd != NULL) *odd = bad | (zeros != 0.0);
     return out;
 }
 
@@ -476,12 +491,13 @@ static int read_legs(PyObject *o, double *L, int *has) {
 }
 
 /* The ground from the two lists; 0 with an exception set, 1 ready, -1 not for the kernel (non-finite, unsorted). */
-static int read_ground(PyObject *xs, PyObject *zs, double d, Ground *g, double **bx, double **bz) {
+static int read_ground(PyObject *xs, PyObject *zs, double d, double lo, double hi, Ground *g, double **bx,
+                       double **bz) {
     Py_ssize_t nx, nz;
     int odd_x, odd_z;
-    *bx = read_floats(xs, &nx, "ground x must be a sequence of floats", &odd_x);
+    *bx = read_floats(xs, &nx, "ground x must be a sequence of floats", &odd_x, 1);
     if (*bx == NULL) return 0;
-    *bz = read_floats(zs, &nz, "ground z must be a sequence of floats", &odd_z);
+    *bz = read_floats(zs, &nz, "ground z must be a sequence of floats", &odd_z, 0);
     if (*bz == NULL) return 0;
     if (nx != nz) {
         PyErr_SetString(PyExc_ValueError, "ground x and z differ in length");
@@ -491,15 +507,15 @@ static int read_ground(PyObject *xs, PyObject *zs, double d, Ground *g, double *
     g->z = *bz;
     g->n = nx;
     g->d = d;
-    /* x sorted and finite; z finite (odd_z also flags z decreasing: that is no reason to decline) */
-    if (odd_x || !(d >= 0.0) || !isfinite(d)) return -1;
-    if (odd_z)
-        for (Py_ssize_t k = 0; k < nz; k++)
-            if (!isfinite((*bz)[k])) return -1;
+    g->lo = lo;
+    g->hi = hi;
+    g->outside = 0;
+    /* x sorted and finite, z finite */
+    if (odd_x || odd_z || !(d >= 0.0) || !isfinite(d) || !(lo <= hi)) return -1;
     return 1;
 }
 
-static int search_init(Search *s, const Ground *g, double t0, double t1, double above, double margin,
+static int search_init(Search *s, Ground *g, double t0, double t1, double above, double margin,
                        double foothold, PyObject *hip, const double *legs, double fx, double fz) {
     s->g = g;
     s->above = above;
@@ -533,23 +549,23 @@ static int first_half_x(double t_start, double t_mid, double x0, double x_r, Pro
     return between(t_start, t_mid, a, b, &x->p[0]) && between(t_mid, t_mid + RUN_ON, b, c, &x->p[1]);
 }
 
-/* The arguments both searches take: ground x, ground z (lists of floats), hip (see hip_at), reach (r_min, r_max,
- * ankle [m]), legs (see bounds_of, or None), first (the candidate to start from), then the floats d, margin,
- * clearance, foot x, foot z [m], then the search's own floats. */
+/* The arguments both searches take: ground x, ground z (lists of floats: the sensed points with lo <= x <= hi),
+ * hip (see hip_at), reach (r_min, r_max, ankle [m]), legs (see bounds_of, or None), first (the candidate to start
+ * from), then the floats d, margin, clearance, foot x, foot z, lo, hi [m], then the search's own floats. */
 typedef struct {
     Ground g;
     double *bx, *bz;
     PyObject *hip;
-    double R[3], L[13], f[15];
+    double R[3], L[13], f[17];
     int has_legs;
     long first;
 } Call;
 
-#define COMMON 11
+#define COMMON 13
 
 static int bind_types(void); /* (below, with the objects it builds) */
 
-/* Reads a call's arguments (n_own floats of its own into c->f[5:], then a point); 0 with an exception set, 1
+/* Reads a call's arguments (n_own floats of its own into c->f[7:], then a point); 0 with an exception set, 1
  * ready, -1 not
  * for the kernel (a number not finite, the ground unsorted). Free c->bx and c->bz whatever it returns. */
 static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, const char *name, Call *c) {
@@ -576,10 +592,10 @@ static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, 
     if (!read_legs(args[4], c->L, &c->has_legs)) return 0;
     c->first = PyLong_AsLong(args[5]);
     if (c->first == -1 && PyErr_Occurred()) return 0;
-    if (!read_args(args, 6, 5 + n_own, c->f)) return 0;
-    int ok = read_ground(args[0], args[1], c->f[0], &c->g, &c->bx, &c->bz);
+    if (!read_args(args, 6, 7 + n_own, c->f)) return 0;
+    int ok = read_ground(args[0], args[1], c->f[0], c->f[5], c->f[6], &c->g, &c->bx, &c->bz);
     if (ok <= 0) return ok;
-    if (!all_finite(c->f, (int)(5 + n_own)) || !all_finite(c->R, 3) || (c->has_legs && !all_finite(c->L, 13)))
+    if (!all_finite(c->f, (int)(7 + n_own)) || !all_finite(c->R, 3) || (c->has_legs && !all_finite(c->L, 13)))
         return -1;
     return 1;
 }
@@ -702,7 +718,7 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     int ok = read_call(args, nargs, 7, "lift", &c);
     if (ok == 0) goto done;
     double margin = c.f[1], clearance = c.f[2];
-    double t0 = c.f[5], t_mid = c.f[6], x0 = c.f[7], z0 = c.f[8], x_r = c.f[9], far = c.f[10], floor_ = c.f[11];
+    double t0 = c.f[7], t_mid = c.f[8], x0 = c.f[9], z0 = c.f[10], x_r = c.f[11], far = c.f[12], floor_ = c.f[13];
     if (ok < 0 || c.first < 0 || c.first >= 40 ||
         !search_init(&s, &c.g, t0, t_mid, z0 + OBSTACLE, margin, x0, c.hip, c.has_legs ? c.L : NULL, c.f[3],
                      c.f[4])) {
@@ -714,7 +730,7 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
         double b = pass == 0 ? far : x_r;
         double top = py_max(ground_top(&c.g, py_min(x0, b) - c.g.d, py_max(x0, b) + c.g.d), floor_);
         double apex = top + py_max(clearance, margin);
-        if (!isfinite(apex)) {
+        if (!isfinite(apex) || c.g.outside) {
             result = Py_NewRef(Py_None);
             goto done;
         }
@@ -726,10 +742,14 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
             int built = between(t0, t0 + rise * span, za, zb, &z.p[0]) &&
                         first_half_x(t0 + lead * rise * span, t_mid, x0, x_r, &x);
             int verdict = built ? fits(&s, c.R, &x, &z) : ASK;
+            if (verdict == DECLINE) {
+                result = Py_NewRef(Py_None);
+                goto done;
+            }
             if (verdict == YES || verdict == ASK || (pass == 1 && k == 19)) {
                 int status = verdict == YES ? FITS : verdict == ASK ? UNDECIDED : NONE_FITS;
                 PyObject *path = NULL, *end = built ? Py_BuildValue("(dd)", x_r, apex) : NULL;
-                if (end != NULL) path = path_object(args[18], end, t0, t_mid, apex, &x, &z);
+                if (end != NULL) path = path_object(args[20], end, t0, t_mid, apex, &x, &z);
                 Py_XDECREF(end);
                 result = answer(status, pass * 20 + k, apex, 0, path);
                 goto done;
@@ -762,8 +782,8 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     int ok = read_call(args, nargs, 10, "land", &c);
     if (ok == 0) goto done;
     double margin = c.f[1], clearance = c.f[2];
-    double t0 = c.f[5], t1 = c.f[6], x0 = c.f[7], vx0 = c.f[8], ax0 = c.f[9], z0 = c.f[10], vz0 = c.f[11];
-    double az0 = c.f[12], x1 = c.f[13], z1 = c.f[14];
+    double t0 = c.f[7], t1 = c.f[8], x0 = c.f[9], vx0 = c.f[10], ax0 = c.f[11], z0 = c.f[12], vz0 = c.f[13];
+    double az0 = c.f[14], x1 = c.f[15], z1 = c.f[16];
     if (ok < 0) {
         result = Py_NewRef(Py_None);
         goto done;
@@ -777,7 +797,7 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     double span = py_max(t1 - t0, 1e-6);
     int n_falls = grounded ? 3 : 5;
     const double *falls = grounded ? FALLS_GROUNDED : FALLS;
-    if (c.first < 0 || c.first >= 5 * n_falls || !isfinite(apex) ||
+    if (c.first < 0 || c.first >= 5 * n_falls || !isfinite(apex) || c.g.outside ||
         !search_init(&s, &c.g, t0, t1, above, margin, x1, c.hip, c.has_legs ? c.L : NULL, c.f[3], c.f[4])) {
         if (!PyErr_Occurred()) result = Py_NewRef(Py_None);
         goto done;
@@ -796,10 +816,14 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
         int built = between(t0, t_fall, ha, hb, &z.p[0]) && between(t_fall, t1, ra, rb, &z.p[1]) &&
                     between(t0, t_x, xa, xb, &x.p[0]);
         int verdict = built ? fits(&s, c.R, &x, &z) : ASK;
+        if (verdict == DECLINE) {
+            result = Py_NewRef(Py_None);
+            goto done;
+        }
         if (verdict == YES || verdict == ASK || k == 5 * n_falls - 1) {
             int status = verdict == YES ? FITS : verdict == ASK ? UNDECIDED : NONE_FITS;
             PyObject *path = NULL, *begin = built ? Py_BuildValue("(dd)", x0, z0) : NULL;
-            if (begin != NULL) path = path_object(begin, args[21], t0, t1, apex, &x, &z);
+            if (begin != NULL) path = path_object(begin, args[23], t0, t1, apex, &x, &z);
             Py_XDECREF(begin);
             result = answer(status, k, apex, grounded, path);
             goto done;
@@ -919,11 +943,11 @@ static PyObject *clears_(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     Search s;
     s.need = NULL;
     s.queue = NULL;
-    int ok = read_ground(args[0], args[1], v[0], &g, &bx, &bz);
+    int ok = read_ground(args[0], args[1], v[0], -INFINITY, INFINITY, &g, &bx, &bz);
     if (ok == 0) goto done;
-    sx = read_floats(args[6], &nsx, "sole x must be a sequence of floats", NULL);
+    sx = read_floats(args[6], &nsx, "sole x must be a sequence of floats", NULL, 0);
     if (sx == NULL) goto done;
-    sz = read_floats(args[7], &nsz, "sole z must be a sequence of floats", NULL);
+    sz = read_floats(args[7], &nsz, "sole z must be a sequence of floats", NULL, 0);
     if (sz == NULL) goto done;
     if (nsx != SAMPLES || nsz != SAMPLES) {
         PyErr_SetString(PyExc_ValueError, "60 sole samples");
