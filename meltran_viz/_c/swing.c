@@ -383,7 +383,7 @@ static int reaches(Search *s, const double *R, const double *sx, const double *s
     int surely = 1;
     for (int i = 0; i < SAMPLES; i++) {
         double dx = sx[i] - s->hx[i], dz = (sz[i] + ankle) - s->hz[i];
-        double r = hypot(dx, dz);
+        double r = sqrt(dx * dx + dz * dz); /* within 2 ulp of numpy's hypot: far inside the margin */
         if (!isfinite(r)) return ASK;
         if (r < r_min - margin || r > r_max + margin) return NO; /* fails whatever the hip's last bits */
         if (!(r >= r_min + margin && r <= r_max - margin)) surely = 0;
