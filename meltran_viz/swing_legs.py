@@ -1,6 +1,11 @@
 """The walker's swing leg (§4(c)): the sensed ground the swing must clear and the leg's reach along the
 planned hip motion, handed to ``swing.py``'s two half paths (lift-off at the exchange, landing at mid-stance).
 
+Where the swing kernel is built (``_c/swing.c``, see ``native``), ``_lift`` and ``_land`` hand the searches to
+it whole: the map's points near the footholds and the numbers of the hip's orbit, lines and reach in, the chosen
+path out (the Python search's, bit for bit; tests/test_swing_compiled.py); the rare candidate it cannot decide
+goes to the Python's check (``swing.candidate_fits``), a search it cannot take to the Python search below.
+
 ``SwingLegs`` is a part of ``walk.Walker`` (a mixin): it reads the walker's support phase, the sensed
 profile and the parameters, and changes nothing but its own caches: the sensed points, and the boxes of
 support-leg hip offsets its joint-limit bounds passed (``SureStance``: what a later step asks is mostly inside).
@@ -25,7 +30,7 @@ from .swing import _OBSTACLE, Ground, Reach, candidate_fits, land_candidate, lan
 from .swing_bounds import Box, line_range, lipm_range
 
 _K = native.load("swing")  # the searches compiled (``_c/swing.c``), or None: the Python search below
-_UNDECIDED, _NONE_FITS = 0, 2  # the kernel's answers (1: the candidate fits)
+_UNDECIDED = 0  # the kernel's answer for a candidate it hands back (1: it fits; 2: none fits, the last)
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
 _KERNEL_WINDOW = 0.12  # [m] ... the compiled search this far (the sole's half length and some overshoot)

@@ -1,20 +1,23 @@
-/* The swing searches of §4(c) in C: the candidate half swings of swing.lift_path and swing.land_path, each
- * checked on its 60 samples against the sensed ground, the leg's reach along the planned hip and the joint-limit
- * bounds, in the candidates' order; the Python side (swing_legs.SwingLegs._lift/_land) builds only the chosen
- * one (swing.lift_candidate / land_candidate).
+/* The swing searches of §4(c) in C (issue 9): the candidate half swings of swing.lift_path and swing.land_path,
+ * in the order they try them, each checked on its 60 samples against the sensed ground, the leg's reach along
+ * the planned hip and the joint limits; for swing_legs.SwingLegs._lift (both of its lift_path calls) and _land,
+ * with their glue (the ground's tops, the apex, whether the sole starts grounded), returning the first candidate
+ * that fits as the SwingPath the Python search returns, bit for bit. Also SwingPath.state.
  *
- * What is computed exactly as the Python does (the same IEEE operations in the same order: setup.py forbids
- * fused multiply-adds): the candidates' quintics (quintic.Quintic.between), the sample times (swing_search.
- * sample_times), the sole's samples (quintic.Profile.position), the clearance over the sensed ground
- * (swing_search.Ground.clears, the reference's test point by point) and the ground's tops (Ground.top).
- * What is not: the planned hip at the samples (eq 3's cosh and sinh: numpy's SIMD versions differ from libm's in
- * the last bit on this CPU). The hip here is libm's, and a decision on it is taken only where it holds for every
- * hip within `hip_err` of it (far more than the two differ by: lipm_range's widening); the reach distances and
- * the joint-limit bounds (leg_bounds.LegBounds._bounds_of, box_bounds: libm's acos, atan2, atan, as Python's
- * math module calls) are used so. Where a candidate cannot be decided so (a distance within the hip's
- * uncertainty of the reach's ends, joint bounds that say nothing), the kernel hands it back undecided and the
- * Python search decides it (swing_search._Search.fits, numpy's hip and the exact IK); a call the kernel cannot
- * take at all (non-finite numbers, unsorted ground or times) returns None and the Python search runs instead.
+ * Computed exactly as the Python does (the same IEEE operations in the same order; setup.py forbids fused
+ * multiply-adds): the candidates' quintics (quintic.Quintic.between: Python's h**3.0 is libm's pow), the sample
+ * times (swing_search.sample_times), the sole's samples (quintic.Profile.position), the clearance over the sensed
+ * ground (the reference's Ground.clears, tests/swing_reference.py, point by point) and the ground's tops
+ * (Ground.top). Not computed so: the planned hip at the samples (eq 3's cosh and sinh: numpy's are SIMD versions
+ * that differ from libm's in the last bit on this CPU). The hip here comes from libm's exp, and a decision on it
+ * is taken only where it holds for every hip within `hip_err` of it (at least 1e-9 m: swing_bounds.lipm_range's
+ * widening, a million times what the two differ by): the reach distances with that margin, the joint limits only
+ * by the bounds of leg_bounds.LegBounds (_bounds_of, box_bounds: libm's acos, atan2, atan, as Python's math
+ * module calls) on the samples' distances, directions and hips widened by it. A candidate not decided so (a
+ * distance within the margin of the reach's ends, joint bounds that say nothing) is handed back undecided and the
+ * Python search decides it (swing_search._Search.fits: numpy's hip, the exact IK); a call the kernel cannot take
+ * (a number not finite, the ground unsorted, times linspace would not sort, a look outside the ground's window)
+ * returns None, and the Python search runs instead.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -180,7 +183,8 @@ static double ground_top(Ground *g, double lo, double hi) {
     return top;
 }
 
-/* One search's fixed numbers: the times, the ground, what each point asks of the sole, and the hip. */
+/* One search's fixed numbers: the times, the ground, the obstacle height, margin and foothold, the hip at the
+ * samples (computed when first asked for), the legs' joint-limit numbers and the support foot. */
 typedef struct {
     Ground *g;
     double ts[SAMPLES];
@@ -371,9 +375,11 @@ static int stance_surely(const double *L, double ankle, double hx0, double hx1, 
 
 /* The reach and joint limits of the swing leg on the samples (swing_search.Reach.ok, the reference's test):
  * hypot(sx - hip x, sz + ankle - hip z) within [r_min, r_max] at every sample, and both legs within their joint
- * limits. YES or NO only where that holds for every hip within hip_err of libm's; YES for the joints only by
- * the bounds (the swing leg's by its samples' distances and directions, widened by the hip's error; the support
- * leg's by the box of the hips); else ASK. The reach numbers R: r_min, r_max, ankle. */
+ * limits. YES or NO only where that holds for every hip within hip_err of this one (the distances at least
+ * 2 hip_err + 1e-12 m inside the reach, or one as far outside: far more than numpy's hypot and this sqrt differ
+ * by); YES for the joints only by the bounds (the swing leg's by its samples' distances and directions, widened
+ * by the hip's error; the support leg's by the box of the hips, widened so); else ASK. The reach numbers R:
+ * r_min, r_max, ankle. */
 static int reaches(Search *s, const double *R, const double *sx, const double *sz) {
     if (!hip_at(s)) return ASK;
     double r_min = R[0], r_max = R[1], ankle = R[2];
@@ -566,8 +572,8 @@ typedef struct {
 static int bind_types(void); /* (below, with the objects it builds) */
 
 /* Reads a call's arguments (n_own floats of its own into c->f[7:], then a point); 0 with an exception set, 1
- * ready, -1 not
- * for the kernel (a number not finite, the ground unsorted). Free c->bx and c->bz whatever it returns. */
+ * ready, -1 not for the kernel (a number not finite, the ground unsorted). Free c->bx and c->bz whatever it
+ * returns. */
 static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, const char *name, Call *c) {
     c->bx = c->bz = NULL;
     if (nargs != COMMON + n_own + 1) { /* (the last: a point, see lift and land) */
@@ -628,7 +634,8 @@ static int bind_types(void) {
 }
 
 /* An instance of a frozen dataclass as its generated __init__ makes it: object.__new__(type), then
- * object.__setattr__ for each field in order (values are borrowed; NULL ones are float doubles given in d). */
+ * object.__setattr__ for each field in order (the values borrowed). The fields are fixed here:
+ * tests/test_swing_compiled.py checks the classes still have just these, and no __post_init__. */
 static PyObject *frozen(PyObject *type, int n, PyObject *const *names, PyObject *const *values) {
     PyObject *obj = PyBaseObject_Type.tp_new((PyTypeObject *)type, no_args, NULL);
     if (obj == NULL) return NULL;
@@ -706,7 +713,7 @@ static PyObject *answer(int status, int k, double apex, int grounded, PyObject *
  * cannot decide, UNDECIDED (the Python decides it, and calls again from the next if it does not fit); or
  * NONE_FITS (the last candidate: the most cautious timing, what lift_path returns when not strict); with the
  * apex [m] of its search. None: the kernel cannot take this call (the Python search runs).
- * lift(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z,
+ * lift(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z, lo, hi,
  *      t0, t_mid, x0, z0, x_r, far, floor, start) -> (status, k, apex, False, path) or None; start: the lift-off
  *      point (x0, z0) as the path is to hold it */
 static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -766,11 +773,11 @@ done:
 
 /* swing_legs.SwingLegs._land's search (swing.land_path): from the sole's state (x0, vx0, ax0), (z0, vz0, az0)
  * at t0 to rest on (x1, z1) at t1 (the top of the ground to cross as _land takes it: the highest point within d
- * of the sole's way from x0 to x1, or z1 if higher), the first
- * candidate from `first` on (fall-major as land_path tries them: 5 falls x 5 overlaps, or 3 x 5 from a sole at
- * rest on its tread) that fits, FITS; UNDECIDED; or NONE_FITS (the last); with the apex [m] and whether the sole
- * starts grounded (which falls). None: not for the kernel.
- * land(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z,
+ * of the sole's way from x0 to x1, or z1 if higher), the first candidate from `first` on (fall-major as land_path
+ * tries them: 5 falls x 5 overlaps, or 3 x 5 from a sole at rest on its tread) that fits, FITS; UNDECIDED; or
+ * NONE_FITS (the last); with the apex [m] and whether the sole starts grounded (which falls). None: not for the
+ * kernel.
+ * land(ground x, ground z, hip, reach, legs, first, d, margin, clearance, foot x, foot z, lo, hi,
  *      t0, t1, x0, vx0, ax0, z0, vz0, az0, x1, z1, end) -> (status, k, apex, grounded, path) or None; end: the
  *      foothold (x1, z1) as the path is to hold it */
 static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
