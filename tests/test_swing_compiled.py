@@ -302,6 +302,8 @@ def test_bad_arguments_raise_not_crash() -> None:
     with pytest.raises(TypeError):
         _K.lift(xs, zs, hip[:-1], reach, legs_n, *tail)  # type: ignore[union-attr]
     with pytest.raises(TypeError):
+        _K.lift(xs, zs, (*hip[:-1], "a"), reach, legs_n, *tail)  # type: ignore[union-attr]
+    with pytest.raises(TypeError):
         _K.lift(xs, zs, hip, reach, legs_n[:-1], *tail)  # type: ignore[union-attr,index]
     with pytest.raises(TypeError):
         _K.lift(xs, zs, hip, (0.1, "x", 0.03), legs_n, *tail)  # type: ignore[union-attr]
@@ -401,7 +403,10 @@ def test_the_kernels_state_is_profile_value(t0: float, cuts: list[float], states
     for t in (t0 + at * (times[-1] - t0 + 1e-3), *times):
         got = _K.state(x.pieces, z.pieces, t)  # type: ignore[union-attr]
         assert _bits(got) == _bits((x.value(t), z.value(t)))
-    with pytest.raises(TypeError):
+    with pytest.raises(IndexError):  # as Profile.value raises
         _K.state((), z.pieces, t0)  # type: ignore[union-attr]
+    with pytest.raises(TypeError):
+        _K.state(3.0, z.pieces, t0)  # type: ignore[union-attr]
+    assert _bits(_K.state(list(x.pieces), z.pieces, t0)) == _bits((x.value(t0), z.value(t0)))  # type: ignore[union-attr]
     with pytest.raises(AttributeError):
         _K.state((1.0,), z.pieces, t0)  # type: ignore[union-attr]

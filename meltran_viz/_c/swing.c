@@ -193,7 +193,7 @@ typedef struct {
     Py_ssize_t *queue;     /* (n,) room for clears' sliding maximum */
     int hip_done;          /* the hip at the samples computed (1), not computable (-1), or not yet (0) */
     double hx[SAMPLES], hz[SAMPLES], hip_err;
-    PyObject *hip_args;    /* the planned hip's numbers (see hip_at) */
+    const double *hip_args; /* the planned hip's 15 numbers (see hip_at) */
     const double *legs;    /* the joint-limit bounds' numbers (see joints_surely), or NULL */
     double foot_x, foot_z; /* the support foot [m] */
 } Search;
@@ -268,20 +268,12 @@ static int clears(Search *s, const double *sx, const double *sz) {
  * (numpy's are SIMD versions of their own); and hip_err [m], what its x and z may differ from numpy's by:
  * swing_bounds.lipm_range's widening of the orbit and line_range's of the lines (EPS plus REL times the terms'
  * size: at least 1e-9 m, where numpy's and these cosh and sinh differ by a few ulp of 1 + |sinh|). The hip
- * numbers (a tuple of 15 floats): foot x, x_bar, t_c v_bar, t_bar, t_c, hold (inf: none), the line in's a_x,
- * a_z, slope, has a line out (0 or 1), its a_x, a_z, slope, t_mid, blend. 0: not computable here. */
+ * numbers (15, see read_hip): foot x, x_bar, t_c v_bar, t_bar, t_c, hold (inf: none), the line in's a_x, a_z,
+ * slope, has a line out (0 or 1), its a_x, a_z, slope, t_mid, blend. 0: not computable here. */
 static int hip_at(Search *s) {
     if (s->hip_done) return s->hip_done > 0;
     s->hip_done = -1;
-    double v[15];
-    if (!PyTuple_Check(s->hip_args) || PyTuple_GET_SIZE(s->hip_args) != 15) return 0;
-    for (int k = 0; k < 15; k++) {
-        v[k] = PyFloat_AsDouble(PyTuple_GET_ITEM(s->hip_args, k));
-        if (v[k] == -1.0 && PyErr_Occurred()) {
-            PyErr_Clear();
-            return 0;
-        }
-    }
+    const double *v = s->hip_args;
     double x0 = v[0], x_bar = v[1], scale = v[2], t_bar = v[3], t_c = v[4], hold = v[5];
     double ai_x = v[6], ai_z = v[7], k_in = v[8], ao_x = v[10], ao_z = v[11], k_out = v[12];
     double t_mid = v[13], blend = v[14];
@@ -479,6 +471,20 @@ static int read_args(PyObject *const *args, Py_ssize_t first, Py_ssize_t n, doub
     return 1;
 }
 
+/* The planned hip's 15 numbers (see hip_at) from a tuple of floats into H; 0 with an exception set. */
+static int read_hip(PyObject *o, double *H) {
+    if (!PyTuple_Check(o) || PyTuple_GET_SIZE(o) != 15) {
+        PyErr_SetString(PyExc_TypeError, "hip must be a tuple of 15 floats");
+        return 0;
+    }
+    for (int k = 0; k < 15; k++) {
+        PyObject *v = PyTuple_GET_ITEM(o, k);
+        H[k] = PyFloat_CheckExact(v) ? PyFloat_AS_DOUBLE(v) : PyFloat_AsDouble(v);
+        if (H[k] == -1.0 && PyErr_Occurred()) return 0;
+    }
+    return 1;
+}
+
 /* The joint-limit bounds' 13 numbers (see bounds_of), or None: into L; 0 with an exception set; *has 0 for None. */
 static int read_legs(PyObject *o, double *L, int *has) {
     *has = 0;
@@ -522,7 +528,7 @@ static int read_ground(PyObject *xs, PyObject *zs, double d, double lo, double h
 }
 
 static int search_init(Search *s, Ground *g, double t0, double t1, double above, double margin,
-                       double foothold, PyObject *hip, const double *legs, double fx, double fz) {
+                       double foothold, const double *hip, const double *legs, double fx, double fz) {
     s->g = g;
     s->above = above;
     s->margin = margin;
@@ -561,8 +567,7 @@ static int first_half_x(double t_start, double t_mid, double x0, double x_r, Pro
 typedef struct {
     Ground g;
     double *bx, *bz;
-    PyObject *hip;
-    double R[3], L[13], f[17];
+    double H[15], R[3], L[13], f[17];
     int has_legs;
     long first;
 } Call;
@@ -581,11 +586,7 @@ static int read_call(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t n_own, 
         return 0;
     }
     if (!bind_types()) return 0;
-    c->hip = args[2];
-    if (!PyTuple_Check(c->hip) || PyTuple_GET_SIZE(c->hip) != 15) {
-        PyErr_SetString(PyExc_TypeError, "hip must be a tuple of 15 floats");
-        return 0;
-    }
+    if (!read_hip(args[2], c->H)) return 0;
     PyObject *reach = args[3];
     if (!PyTuple_Check(reach) || PyTuple_GET_SIZE(reach) != 3) {
         PyErr_SetString(PyExc_TypeError, "reach must be a tuple (r_min, r_max, ankle)");
@@ -727,7 +728,7 @@ static PyObject *lift(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     double margin = c.f[1], clearance = c.f[2];
     double t0 = c.f[7], t_mid = c.f[8], x0 = c.f[9], z0 = c.f[10], x_r = c.f[11], far = c.f[12], floor_ = c.f[13];
     if (ok < 0 || c.first < 0 || c.first >= 40 ||
-        !search_init(&s, &c.g, t0, t_mid, z0 + OBSTACLE, margin, x0, c.hip, c.has_legs ? c.L : NULL, c.f[3],
+        !search_init(&s, &c.g, t0, t_mid, z0 + OBSTACLE, margin, x0, c.H, c.has_legs ? c.L : NULL, c.f[3],
                      c.f[4])) {
         if (!PyErr_Occurred()) result = Py_NewRef(Py_None);
         goto done;
@@ -805,7 +806,7 @@ static PyObject *land(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     int n_falls = grounded ? 3 : 5;
     const double *falls = grounded ? FALLS_GROUNDED : FALLS;
     if (c.first < 0 || c.first >= 5 * n_falls || !isfinite(apex) || c.g.outside ||
-        !search_init(&s, &c.g, t0, t1, above, margin, x1, c.hip, c.has_legs ? c.L : NULL, c.f[3], c.f[4])) {
+        !search_init(&s, &c.g, t0, t1, above, margin, x1, c.H, c.has_legs ? c.L : NULL, c.f[3], c.f[4])) {
         if (!PyErr_Occurred()) result = Py_NewRef(Py_None);
         goto done;
     }
@@ -886,24 +887,27 @@ static int read_piece(PyObject *o, Piece *q) {
 /* quintic.Profile.value: (p, v, a) at one time t of the pieces (a tuple of Quintic), as Python floats compute
  * it (Quintic.value: t clamped into the piece by Python's max and min, p by Horner's steps, v and a by theirs;
  * before the first piece and after the last the value holds, v = a = 0). NULL with an exception set. */
-static PyObject *profile_value(PyObject *pieces, double t) {
-    if (!PyTuple_Check(pieces) || PyTuple_GET_SIZE(pieces) < 1) {
-        PyErr_SetString(PyExc_TypeError, "pieces must be a tuple of Quintic");
-        return NULL;
-    }
-    Py_ssize_t n = PyTuple_GET_SIZE(pieces);
+static PyObject *profile_value(PyObject *seq, double t) {
+    PyObject *pieces = PySequence_Fast(seq, "pieces must be a sequence of Quintic");
+    if (pieces == NULL) return NULL;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(pieces);
+    PyObject **items = PySequence_Fast_ITEMS(pieces);
     Piece first, last, q;
-    if (!read_piece(PyTuple_GET_ITEM(pieces, 0), &first)) return NULL;
-    if (!read_piece(PyTuple_GET_ITEM(pieces, n - 1), &last)) return NULL;
-    int hold = t < first.t0 || t > last.t1;
+    int ok = n > 0 && read_piece(items[0], &first) && read_piece(items[n - 1], &last);
+    int hold = ok && (t < first.t0 || t > last.t1);
     if (hold) q = t < first.t0 ? first : last;
-    else {
+    else if (ok) {
         q = first;
-        for (Py_ssize_t k = 1; k < n; k++) {
+        for (Py_ssize_t k = 1; ok && k < n; k++) {
             Piece r;
-            if (!read_piece(PyTuple_GET_ITEM(pieces, k), &r)) return NULL;
-            if (r.t0 <= t) q = r;
+            ok = read_piece(items[k], &r);
+            if (ok && r.t0 <= t) q = r;
         }
+    }
+    Py_DECREF(pieces);
+    if (!ok) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_IndexError, "a profile of no pieces");
+        return NULL;
     }
     double m = q.t0 > t ? q.t0 : t;
     m = q.t1 < m ? q.t1 : m;
@@ -978,15 +982,15 @@ done:
 
 /* The hip at the 60 sample times of [t0, t1] for the tests: ([x], [z], hip_err), or None (not computable). */
 static PyObject *hip(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double t[2];
-    if (nargs != 3 || !PyTuple_Check(args[0]) || PyTuple_GET_SIZE(args[0]) != 15) {
+    double t[2], H[15];
+    if (nargs != 3) {
         PyErr_SetString(PyExc_TypeError, "hip(numbers: a tuple of 15 floats, t0, t1)");
         return NULL;
     }
-    if (!read_args(args, 1, 2, t)) return NULL;
+    if (!read_hip(args[0], H) || !read_args(args, 1, 2, t)) return NULL;
     Search s;
     s.hip_done = 0;
-    s.hip_args = args[0];
+    s.hip_args = H;
     if (!sample_times(t[0], t[1], s.ts) || !hip_at(&s)) Py_RETURN_NONE;
     PyObject *xs = PyList_New(SAMPLES), *zs = PyList_New(SAMPLES);
     if (xs == NULL || zs == NULL) {
