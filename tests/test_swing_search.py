@@ -542,3 +542,45 @@ def test_sure_stance_answers_from_the_boxes_it_kept() -> None:
         assert len(sure.sure) == 1
     finally:
         del model.bounds_within
+
+
+@pytest.mark.parametrize("k", range(20))
+def test_lift_candidate_k_is_the_path_lift_path_takes_at_k(k: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """swing.lift_candidate(k) (what the compiled search's caller builds) is the path lift_path returns when
+    its candidate k is the first that fits, for every k (the verdicts forced)."""
+    from meltran_viz import swing_search
+    from meltran_viz.swing import lift_candidate
+
+    calls = [0]
+
+    def fits(self: object, x: object, heights: object) -> bool:
+        calls[0] += 1
+        return calls[0] == k + 1
+
+    monkeypatch.setattr(swing_search._Search, "fits", fits)
+    ground = Ground(np.linspace(-0.2, 0.6, 100), np.zeros(100), 0.04)
+    path = lift_path((0.0, 0.01), 0.15, 0.3, 0.7, ground, 0.02, 0.015, 0.03, None, True)
+    _same_path(lift_candidate((0.0, 0.01), 0.15, 0.3, 0.7, 0.02 + 0.03, k), path)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("k", "grounded"), [(k, False) for k in range(25)] + [(k, True) for k in range(15)])
+def test_land_candidate_k_is_the_path_land_path_takes_at_k(
+    k: int, grounded: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """swing.land_candidate(k) is the path land_path returns when its candidate k is the first that fits, in
+    the air and from a sole at rest on its tread (the other falls), for every k."""
+    from meltran_viz import swing_search
+    from meltran_viz.swing import land_candidate
+
+    calls = [0]
+
+    def fits(self: object, x: object, heights: object) -> bool:
+        calls[0] += 1
+        return calls[0] == k + 1
+
+    monkeypatch.setattr(swing_search._Search, "fits", fits)
+    ground = Ground(np.linspace(-0.2, 0.6, 100), np.zeros(100), 0.04)
+    start = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)) if grounded else ((0.1, 0.6, -0.2), (0.05, 0.01, 0.0))
+    path = land_path(start, (0.3, 0.01), 0.4, 0.8, ground, 0.02, 0.015, 0.03)  # type: ignore[arg-type]
+    apex = max(start[1][0], 0.02 + 0.03)
+    _same_path(land_candidate(start, (0.3, 0.01), 0.4, 0.8, apex, grounded, k), path)  # type: ignore[arg-type]
