@@ -158,10 +158,15 @@ def _support(x: float, z: float, foot: str, line_in: ConstraintLine, orbit: Orbi
 
 
 def _case(rng: np.random.Generator) -> int:
-    """One random step: sensed ground of blocks, a hip from well within the leg's reach to out of it (its
-    height off the usual by -0.12 to +0.06 m), a resting or moving orbit, with and without a pitch error;
-    the lift at the exchange and the landing at mid-stance (and a rest's), each compared with the Python's.
-    The number of comparisons."""
+    """One random step, forward or (one in five) backward: sensed ground of blocks, a hip from well within the
+    leg's reach to out of it (its height off the usual by -0.12 to +0.06 m), a resting or moving orbit, with and
+    without a pitch error; the lift at the exchange and the landing at mid-stance (and a rest's), each compared
+    with the Python's. The number of comparisons."""
+    way = 1.0 if rng.uniform() < 0.8 else -1.0  # x [m] and speeds as walked forward, times way
+
+    def at(x: float) -> float:
+        return way * x
+
     step, rise = rng.uniform(0.05, 0.32), rng.choice([0.0, rng.uniform(-0.06, 0.06)])
     x = np.sort(rng.uniform(-0.3, step + 0.45, rng.integers(20, 500)))
     z = np.where(x > step / 2, rise, 0.0)
@@ -169,26 +174,29 @@ def _case(rng: np.random.Generator) -> int:
         lo = rng.uniform(-0.05, step + 0.2)
         z = np.where((x > lo) & (x < lo + rng.uniform(0.005, 0.1)), rng.uniform(0.0, 0.09), z)
     z = np.round(z, 3)  # sensed heights come in steps: ties are common
+    if way < 0:
+        x, z = -x[::-1], z[::-1]
     legs = _Legs(x, z, float(rng.choice([0.0, 0.03])), known=int(rng.choice([0, 0, 40])))
     height, t_c = 0.25 + rng.uniform(-0.12, 0.06), 0.16
-    old = _support(0.0, 0.0, "left", ConstraintLine((-0.25, height), (0.0, height)), Orbit(0.0, 0.3, 0.2, t_c))
-    line_in = ConstraintLine((0.0, height), (step, rise + height + rng.uniform(-0.01, 0.01)))
+    old_line = ConstraintLine((at(-0.25), height), (0.0, height))
+    old = _support(0.0, 0.0, "left", old_line, Orbit(0.0, at(0.3), 0.2, t_c))
+    line_in = ConstraintLine((0.0, height), (at(step), rise + height + rng.uniform(-0.01, 0.01)))
     t_start = 1.0
-    orbit = Orbit(rng.uniform(-0.05, 0.05), rng.uniform(0.0, 0.5), t_start + rng.uniform(0.1, 0.25), t_c)
+    orbit = Orbit(at(rng.uniform(-0.05, 0.05)), at(rng.uniform(0.0, 0.5)), t_start + rng.uniform(0.1, 0.25), t_c)
     rest = None if rng.uniform() < 0.8 else orbit.t_bar + 0.2
-    new = _support(step, rise, "right", line_in, orbit, t_start=t_start, rest_until=rest)
+    new = _support(at(step), rise, "right", line_in, orbit, t_start=t_start, rest_until=rest)
     lifted = legs._lift(old, new)  # type: ignore[arg-type]
     legs.t = orbit.t_bar + rng.uniform(-0.05, 0.05)
     step2, rise2 = rng.uniform(0.05, 0.32), rng.choice([rise, rng.uniform(-0.06, 0.06)])
-    line_out = ConstraintLine((step, rise + height), (step + step2, rise2 + height + rng.uniform(-0.02, 0.02)))
+    line_out = ConstraintLine((at(step), rise + height), (at(step + step2), rise2 + height + rng.uniform(-0.02, 0.02)))
     new.planned, new.line_out, new.t_plan, new.swing = rng.uniform() < 0.9, line_out, legs.t, lifted
     legs._support = new
     blend = float(rng.choice([0.0, 0.1]))
     legs.params = WalkParams(pitch_error=legs.params.pitch_error, line_blend=blend)
-    legs._land((step + step2, rise2), legs.t + rng.uniform(0.15, 0.4), float(rng.choice([0.03, 0.015])))
+    legs._land((at(step + step2), rise2), legs.t + rng.uniform(0.15, 0.4), float(rng.choice([0.03, 0.015])))
     new.swing = None  # a rest: the swing sole stands beside the support foot
-    legs._swing_rest = (float(rng.uniform(-0.02, 0.02)), 0.0)
-    legs._land((step, rise), legs.t + 0.3, 0.015)
+    legs._swing_rest = (at(float(rng.uniform(-0.02, 0.02))), 0.0)
+    legs._land((at(step), rise), legs.t + 0.3, 0.015)
     return 3
 
 
