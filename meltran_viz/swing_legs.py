@@ -107,8 +107,10 @@ class SwingLegs:
         checks), the candidate it cannot decide by the Python's ``candidate_fits``; None if it cannot take them."""
         p, d, kernel = self.params, self.model.d, _K
         assert kernel is not None
-        xs, zs, lo, hi = self._ground_points(old.x, far)
         hip, reach, legs = self._reach_numbers(new)
+        if legs is None:  # no joint bounds for this model: the kernel would hand every candidate back
+            return None
+        xs, zs, lo, hi = self._ground_points(old.x, far)
         t0, t_mid, start = new.t_start + self._t_ds / 2, new.orbit.t_bar, (old.x, old.z)
         first = 0
         while True:
@@ -131,8 +133,10 @@ class SwingLegs:
         p, d, sp, t, kernel = self.params, self.model.d, self._support, self.t, _K
         assert kernel is not None
         (x0, vx0, ax0), (z0, vz0, az0) = start
-        xs, zs, lo, hi = self._ground_points(x0, end[0])
         hip, reach, legs = self._reach_numbers(sp)
+        if legs is None:  # (as in _lift_compiled)
+            return None
+        xs, zs, lo, hi = self._ground_points(x0, end[0])
         first = 0
         while True:
             out = kernel.land(xs, zs, hip, reach, legs, first, d, p.swing_margin, clearance, sp.x, sp.z_true, lo, hi,

@@ -418,3 +418,20 @@ def test_the_kernels_state_is_profile_value(t0: float, cuts: list[float], states
     assert _bits(_K.state(list(x.pieces), z.pieces, t0)) == _bits((x.value(t0), z.value(t0)))  # type: ignore[union-attr]
     with pytest.raises(AttributeError):
         _K.state((1.0,), z.pieces, t0)  # type: ignore[union-attr]
+
+
+def test_a_model_without_joint_bounds_walks_the_python_search(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where the model's legs cannot be bounded (LegBounds._bounded False), the kernel could decide no joint
+    limits: the swing legs take the Python search at once, and choose its paths."""
+    counted = _Counted()
+    _both(monkeypatch, counted)
+    legs = _Legs(np.linspace(-0.3, 0.8, 300), np.zeros(300), 0.0)
+    legs.model.__dict__["_bounded"] = False
+    try:
+        old = _support(0.0, 0.0, "left", ConstraintLine((-0.25, 0.25), (0.0, 0.25)), Orbit(0.0, 0.3, 0.2, 0.16))
+        new = _support(0.25, 0.0, "right", ConstraintLine((0.0, 0.25), (0.25, 0.25)), Orbit(0.0, 0.3, 1.2, 0.16),
+                       t_start=1.0)  # fmt: skip
+        legs._lift(old, new)  # type: ignore[arg-type]
+    finally:
+        del legs.model.__dict__["_bounded"]
+    assert counted.seen == {}
