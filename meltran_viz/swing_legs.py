@@ -33,7 +33,7 @@ _K = native.load("swing")  # the searches compiled (``_c/swing.c``), or None: th
 _UNDECIDED = 0  # the kernel's answer for a candidate it hands back (1: it fits; 2: none fits, the last)
 
 _GROUND_WINDOW = 0.25  # [m] the swing looks at the sensed profile this far around its footholds
-_KERNEL_WINDOW = 0.12  # [m] ... the compiled search this far (the sole's half length and some overshoot)
+_KERNEL_WINDOW = 0.12  # [m] ... the compiled search this far (3 sole half lengths: the sole, some overshoot)
 _REACH_SLACK = 0.004  # [m] a swing keeps the leg this much inside its reach (the CoM tracks within ~3 mm)
 _GROW = 0.01  # [m] how far SureStance grows a box of offsets that passes before it keeps it
 _SURE = 8  # [-] the boxes SureStance keeps
@@ -157,7 +157,8 @@ class SwingLegs:
         """The compiled search's ground: the points (x, z) [m] of ``_ground(a, b)`` with lo <= x <= hi [m], as
         lists (the map's own, unless the known tread is near), and lo, hi: within _KERNEL_WINDOW of a and b (the
         kernel declines a search that would look further; the Python search then takes _GROUND_WINDOW)."""
-        lo, hi = min(a, b) - _KERNEL_WINDOW, max(a, b) + _KERNEL_WINDOW
+        window = max(_KERNEL_WINDOW, 3.0 * self.model.d)  # (a longer sole looks further)
+        lo, hi = min(a, b) - window, max(a, b) + window
         known = self.__dict__.get("_known_span")
         if known is None or known[0] is not self._sensed:  # the known tread's span, as floats (once)
             known_x = self._sensed[0]
