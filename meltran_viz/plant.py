@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from . import native
 from .controller import ConstraintLine, SwingPath, hip_height
 from .errors import ParameterError
 from .lipm import Orbit
@@ -42,6 +43,7 @@ if TYPE_CHECKING:
     from .terrain import Terrain
 
 Point = tuple[float, float]
+_K = native.load("loop")  # the compiled hips (meltran_viz/_c/loop.c), or None: the numpy code of ``Motion.hips``
 FALL_TRACKING = 0.05  # [m] the CoM is lost when it leaves its reference by more than this
 
 
@@ -85,13 +87,17 @@ class Motion:
         ``out`` (n, 2) when given (filled in place: the same numbers, one step at a time)."""
         if out is None:
             out = np.empty((len(x_rel), 2))
+        first, line = self.line_in, self.line_out
+        if _K is not None:  # the same numbers (loop.c's ``hips`` mirrors the lines below)
+            out_line = None if line is None else (line.a[0], line.a[1], line.slope)
+            _K.hips(t, x_rel, out, self.support[0], (first.a[0], first.a[1], first.slope), out_line, self.t_mid,
+                    self.blend)  # fmt: skip
+            return out[:, 0], out[:, 1]
         x, z = out[:, 0], out[:, 1]
-        first = self.line_in
         np.add(x_rel, self.support[0], out=x)
         np.subtract(x, first.a[0], out=z)
         z *= first.slope
         z += first.a[1]  # a1 + slope (x - a0), as ``ConstraintLine.height``
-        line = self.line_out
         if line is None or not len(t):
             return x, z
         if self.blend <= 0.0:

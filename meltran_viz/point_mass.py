@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import native
 from .controller import AnklePID
 from .controller import Plant as PendulumBody
 from .params import GRAVITY, WalkParams
@@ -24,6 +25,7 @@ from .records import maker
 if TYPE_CHECKING:
     from .robot import MeltranModel
 
+_K = native.load("loop")  # the compiled anchor (meltran_viz/_c/loop.c), or None: the numpy code below
 _new_trace = maker(Trace)  # Trace(...) without the frozen __init__ (records.py)
 _new_stretch = maker(Stretch)  # Stretch(...) without the frozen __init__ (records.py)
 _trace_of = maker(Trace, positional=True)  # (motion, t, x_rel, vx, u1, q, v, tau, forces, x_ref, v_ref): a stretch's
@@ -473,6 +475,9 @@ class _Anchor:
 
     __slots__ = ("k", "hold", "motion", "block", "over", "lost", "z", "integral", "size", "_made")
 
+    over: list[int]  # the ticks whose torque saturates (rare)
+    lost: list[int]  # the ticks whose |x_ref - x| > FALL_TRACKING (the CoM is lost)
+
     def __init__(
         self,
         k: int,
@@ -488,6 +493,9 @@ class _Anchor:
         self.size, self._made = size, (table, u_max, dt)
         # (_ROWS, size): x, v, u, x_ref, v_ref of each tick after k (closed_loop's rows), |x_ref - x|, t
         self.block = block = np.empty((_ROWS, size))
+        if _K is not None:  # the same block and ticks (loop.c's ``anchor`` mirrors the lines below)
+            self.over, self.lost = _K.anchor(table.rows, z, block, size, k + 1, dt, u_max, FALL_TRACKING)
+            return
         rows = table.rows if size == _CHUNK else table.short
         _apply(rows, z, block[:5], table.scratch[: 5 * size].reshape(5, size))  # (contiguous, as ``rows``)
         err = np.abs(np.subtract(block[3], block[0], out=block[_ERR]), out=block[_ERR])  # [m]
@@ -497,10 +505,10 @@ class _Anchor:
         block[_T] = clock[k + 1 : k + 1 + size]  # [s] as the servo loop's k dt
         u = block[2]
         top_u, _, _, top_err = _top(block[2:6], axis=1).tolist()  # the largest u1, x_ref, v_ref, |x_ref - x|
-        self.over: list[int] = []  # the ticks whose torque saturates (rare)
+        self.over = []
         if top_u > u_max or _bottom(u) < -u_max:
             self.over = np.flatnonzero(np.abs(u) > u_max).tolist()
-        self.lost: list[int] = np.flatnonzero(err > FALL_TRACKING).tolist() if top_err > FALL_TRACKING else []
+        self.lost = np.flatnonzero(err > FALL_TRACKING).tolist() if top_err > FALL_TRACKING else []
 
     def grown(self) -> _Anchor:
         """This anchor (the same tick, state and reference) with all _CHUNK ticks: the same numbers for its

@@ -1,0 +1,271 @@
+/* The event loop's hot arithmetic: the point-mass plant's anchors (point_mass._Anchor) and the hip at the
+ * samples (plant.Motion.hips).
+ *
+ * Every function performs the IEEE double operations of the Python/numpy code it mirrors, in the same order
+ * (setup.py compiles without fused multiply-adds and without reassociation), so the numbers are bit for bit
+ * those of the Python fallback; tests/test_plant_kernels.py runs both paths and compares them with ==.
+ * Arrays come in through the buffer protocol (format "d"); a wrong length, type or format raises.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#define STATE 5 /* z = (x, v, I, x_ref, v_ref): closed_loop's state */
+#define BODY 5  /* the table's rows an anchor applies: x, v after a tick, its u, x_ref, v_ref at its start */
+#define ROWS 7  /* an anchor's block: those five, |x_ref - x|, t (point_mass._ROWS) */
+
+/* A float argument as a C double (a Python float, or anything with __float__); -1.0 and an exception if not. */
+static int as_double(PyObject *o, double *out) {
+    if (PyFloat_CheckExact(o)) {
+        *out = PyFloat_AS_DOUBLE(o);
+        return 0;
+    }
+    *out = PyFloat_AsDouble(o);
+    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
+}
+
+/* A buffer of doubles: C-contiguous (``strided`` 0) or any 1-D strides (``strided`` 1), ``writable`` or not. */
+static int get_doubles(PyObject *o, Py_buffer *view, int writable, int strided, const char *what) {
+    int flags = PyBUF_FORMAT | (strided ? PyBUF_STRIDES : PyBUF_C_CONTIGUOUS) | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(o, view, flags) < 0) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_TypeError, "%s must be a %sfloat64 array", what,
+                     writable ? "writable " : (strided ? "" : "C-contiguous "));
+        return -1;
+    }
+    if (view->itemsize != sizeof(double) || view->format == NULL || strcmp(view->format, "d") != 0 ||
+        (strided && view->ndim != 1)) {
+        PyErr_Format(PyExc_TypeError, "%s must be a %sfloat64 array", what, strided ? "1-D " : "");
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* The i-th double of a 1-D buffer from get_doubles (any stride). */
+static inline double at(const Py_buffer *v, Py_ssize_t i) {
+    const Py_ssize_t stride = v->strides != NULL ? v->strides[0] : (Py_ssize_t)sizeof(double);
+    return *(const double *)((const char *)v->buf + i * stride);
+}
+
+/* The 5 floats of a state z (a list or tuple) into c[0..4]. */
+static int state_of(PyObject *o, double *c) {
+    PyObject *seq = PySequence_Fast(o, "z must be a list or tuple of 5 floats");
+    if (seq == NULL) return -1;
+    if (PySequence_Fast_GET_SIZE(seq) != STATE) {
+        PyErr_SetString(PyExc_ValueError, "z must have 5 floats (x, v, I, x_ref, v_ref)");
+        Py_DECREF(seq);
+        return -1;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(seq);
+    for (int i = 0; i < STATE; i++) {
+        if (as_double(items[i], &c[i]) < 0) {
+            Py_DECREF(seq);
+            return -1;
+        }
+    }
+    Py_DECREF(seq);
+    return 0;
+}
+
+/* The ticks j < n whose value in row[j] satisfies the test ``above`` (|u| > limit, or err > limit), as a list
+ * of ints; an empty list unless ``any`` (the Python code looks only where a maximum says there is one). */
+static PyObject *ticks_where(const double *row, Py_ssize_t n, double limit, int absolute, int any) {
+    PyObject *out = PyList_New(0);
+    if (out == NULL || !any) return out;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        const double value = absolute ? fabs(row[j]) : row[j];
+        if (value > limit) {
+            PyObject *k = PyLong_FromSsize_t(j);
+            if (k == NULL || PyList_Append(out, k) < 0) {
+                Py_XDECREF(k);
+                Py_DECREF(out);
+                return NULL;
+            }
+            Py_DECREF(k);
+        }
+    }
+    return out;
+}
+
+/* Row r of point_mass._apply for the ticks j < size: out[j] = sum_i table[i, r, j] z[i], as numpy sums it there
+ * (out = table[0] z0, then out += table[i] z[i] for i = 1..4: each product rounded, then each sum, left to right). */
+static void apply_row(const double *restrict table, Py_ssize_t chunk, int r, const double *restrict z,
+                      Py_ssize_t size, double *restrict out) {
+    const double *restrict t0 = table + (0 * BODY + r) * chunk, *restrict t1 = table + (1 * BODY + r) * chunk,
+                           *restrict t2 = table + (2 * BODY + r) * chunk, *restrict t3 = table + (3 * BODY + r) * chunk,
+                           *restrict t4 = table + (4 * BODY + r) * chunk;
+    const double z0 = z[0], z1 = z[1], z2 = z[2], z3 = z[3], z4 = z[4];
+    for (Py_ssize_t j = 0; j < size; j++) out[j] = (((t0[j] * z0 + t1[j] * z1) + t2[j] * z2) + t3[j] * z3) + t4[j] * z4;
+}
+
+/* anchor(rows, z, block, size, k1, dt, u_max, fall) -> (over, lost): point_mass._Anchor.__init__'s block.
+ *
+ * rows: closed_loop's body rows, C-contiguous (5, 5, chunk) as _Table.rows (component i of z, row r, tick j);
+ * block: a writable C-contiguous (7, size) array, filled with, for each tick j < size after the anchor,
+ *   rows 0-4: sum_i rows[i, r, j] z[i] as point_mass._apply sums it (((t0 z0 + t1 z1) + t2 z2) + t3 z3) + t4 z4:
+ *     x, v after the tick, its eq (2) torque u, the eq (3) reference x_ref, v_ref at its start;
+ *   row 5: |x_ref - x| (np.abs(np.subtract(x_ref, x)));  row 6: t = (k1 + j) dt (point_mass._clock: k dt).
+ * over: the ticks with |u| > u_max, lost: those with |x_ref - x| > fall, each looked for only where the
+ * Python code looks: when the row's largest (np.maximum.reduce: NaN if any is NaN) or smallest says so. */
+static PyObject *anchor(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 8) {
+        PyErr_SetString(PyExc_TypeError, "anchor(rows, z, block, size, k1, dt, u_max, fall) takes 8 arguments");
+        return NULL;
+    }
+    double z[STATE], dt, u_max, fall;
+    if (state_of(args[1], z) < 0) return NULL;
+    const Py_ssize_t size = PyLong_AsSsize_t(args[3]);
+    if (size == -1 && PyErr_Occurred()) return NULL;
+    const long long k1 = PyLong_AsLongLong(args[4]);
+    if (k1 == -1 && PyErr_Occurred()) return NULL;
+    if (as_double(args[5], &dt) < 0 || as_double(args[6], &u_max) < 0 || as_double(args[7], &fall) < 0) return NULL;
+    Py_buffer rv, bv;
+    if (get_doubles(args[0], &rv, 0, 0, "rows") < 0) return NULL;
+    if (get_doubles(args[2], &bv, 1, 0, "block") < 0) {
+        PyBuffer_Release(&rv);
+        return NULL;
+    }
+    const Py_ssize_t cells = rv.len / (Py_ssize_t)sizeof(double), chunk = cells / (STATE * BODY);
+    if (cells != chunk * STATE * BODY || size < 1 || size > chunk ||
+        bv.len != (Py_ssize_t)sizeof(double) * ROWS * size) {
+        PyErr_Format(PyExc_ValueError, "anchor: rows must be (5, 5, chunk), block (7, size), 1 <= size <= chunk "
+                                       "(got %zd cells, block of %zd, size %zd)",
+                     cells, bv.len / (Py_ssize_t)sizeof(double), size);
+        PyBuffer_Release(&rv);
+        PyBuffer_Release(&bv);
+        return NULL;
+    }
+    const double *table = (const double *)rv.buf;
+    double *block = (double *)bv.buf;
+    for (int r = 0; r < BODY; r++) apply_row(table, chunk, r, z, size, block + r * size);
+    const double *x = block, *u = block + 2 * size, *x_ref = block + 3 * size;
+    double *err = block + 5 * size, *t = block + 6 * size;
+    for (Py_ssize_t j = 0; j < size; j++) {
+        err[j] = fabs(x_ref[j] - x[j]);
+        t[j] = (double)(k1 + j) * dt;
+    }
+    /* np.maximum.reduce / np.minimum.reduce: NaN if any entry is NaN (then no comparison below is true) */
+    double top_u = u[0], low_u = u[0], top_err = err[0];
+    int nan = 0;
+    for (Py_ssize_t j = 0; j < size; j++) {
+        nan |= (u[j] != u[j]) | ((err[j] != err[j]) << 1);
+        top_u = u[j] > top_u ? u[j] : top_u;
+        low_u = u[j] < low_u ? u[j] : low_u;
+        top_err = err[j] > top_err ? err[j] : top_err;
+    }
+    const int nan_u = nan & 1, nan_err = nan & 2;
+    const int any_over = !nan_u && (top_u > u_max || low_u < -u_max), any_lost = !nan_err && top_err > fall;
+    PyObject *over = ticks_where(u, size, u_max, 1, any_over);
+    PyObject *lost = over == NULL ? NULL : ticks_where(err, size, fall, 0, any_lost);
+    PyBuffer_Release(&rv);
+    PyBuffer_Release(&bv);
+    if (lost == NULL) {
+        Py_XDECREF(over);
+        return NULL;
+    }
+    PyObject *pair = PyTuple_Pack(2, over, lost);
+    Py_DECREF(over);
+    Py_DECREF(lost);
+    return pair;
+}
+
+/* hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into ``out`` (n, 2).
+ *
+ * t, x_rel: 1-D float64 arrays of n entries (any stride; t ascending); out: a writable C-contiguous (n, 2);
+ * x0 [m]: the support foothold's x; line_in, line_out: (a0, a1, slope) of the ConstraintLines (line_out None:
+ * not planned yet). For each sample: x = x_rel + x0, z = (x - a0) slope + a1 on line_in (ConstraintLine.height);
+ * with line_out, after t_mid: line_out's height (blend <= 0), or z + w (z_out - z) with the minimum-jerk weight
+ * w = s^3 (10 + s (-15 + 6 s)) of s = (t - t_mid) / blend clamped into [0, 1] (controller.hip_height), each
+ * step as Motion.hips computes it, including its short cuts (all before the blend: z as is; all after it: w
+ * is not computed, the whole change is added). */
+static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 8) {
+        PyErr_SetString(PyExc_TypeError, "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend) takes 8 arguments");
+        return NULL;
+    }
+    double x0, t_mid, blend, in[3], lo[3];
+    const int planned = args[5] != Py_None;
+    if (as_double(args[3], &x0) < 0 || as_double(args[6], &t_mid) < 0 || as_double(args[7], &blend) < 0) return NULL;
+    PyObject *lines[2] = {args[4], args[5]};
+    double *coefficients[2] = {in, lo};
+    for (int l = 0; l < 1 + planned; l++) {
+        if (!PyTuple_CheckExact(lines[l]) || PyTuple_GET_SIZE(lines[l]) != 3) {
+            PyErr_SetString(PyExc_TypeError, "hips: a line must be a tuple (a0, a1, slope)");
+            return NULL;
+        }
+        for (int c = 0; c < 3; c++)
+            if (as_double(PyTuple_GET_ITEM(lines[l], c), &coefficients[l][c]) < 0) return NULL;
+    }
+    Py_buffer tv, xv, ov;
+    if (get_doubles(args[0], &tv, 0, 1, "t") < 0) return NULL;
+    if (get_doubles(args[1], &xv, 0, 1, "x_rel") < 0) {
+        PyBuffer_Release(&tv);
+        return NULL;
+    }
+    if (get_doubles(args[2], &ov, 1, 0, "out") < 0) {
+        PyBuffer_Release(&tv);
+        PyBuffer_Release(&xv);
+        return NULL;
+    }
+    const Py_ssize_t n = xv.shape[0];
+    if (tv.shape[0] != n || ov.len != (Py_ssize_t)sizeof(double) * 2 * n) {
+        PyErr_Format(PyExc_ValueError, "hips: t (%zd), x_rel (%zd) and out (n, 2) must have as many samples",
+                     tv.shape[0], n);
+        PyBuffer_Release(&tv);
+        PyBuffer_Release(&xv);
+        PyBuffer_Release(&ov);
+        return NULL;
+    }
+    double *out = (double *)ov.buf;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const double x = at(&xv, i) + x0;
+        out[2 * i] = x;
+        out[2 * i + 1] = (x - in[0]) * in[2] + in[1];
+    }
+    if (planned && n > 0) {
+        if (blend <= 0.0) {
+            for (Py_ssize_t i = 0; i < n; i++)
+                if (at(&tv, i) >= t_mid) out[2 * i + 1] = lo[1] + lo[2] * (out[2 * i] - lo[0]);
+        } else if (!((at(&tv, n - 1) - t_mid) / blend <= 0.0)) {
+            const int weighed = (at(&tv, 0) - t_mid) / blend < 1.0;
+            const int low = weighed && (at(&tv, 0) - t_mid) / blend < 0.0;
+            const int high = weighed && (at(&tv, n - 1) - t_mid) / blend > 1.0;
+            for (Py_ssize_t i = 0; i < n; i++) {
+                double change = (out[2 * i] - lo[0]) * lo[2] + lo[1] - out[2 * i + 1];
+                if (weighed) {
+                    double s = (at(&tv, i) - t_mid) / blend;
+                    if (low && s <= 0.0) s = 0.0; /* np.maximum(s, 0.0): +0.0 for -0.0 too, NaN stays NaN */
+                    if (high && s > 1.0) s = 1.0; /* np.minimum(s, 1.0) */
+                    double w = s * s * s;
+                    double poly = s * 6.0 + -15.0;
+                    poly = poly * s + 10.0;
+                    w = w * poly;
+                    change = change * w;
+                }
+                out[2 * i + 1] = out[2 * i + 1] + change;
+            }
+        }
+    }
+    PyBuffer_Release(&tv);
+    PyBuffer_Release(&xv);
+    PyBuffer_Release(&ov);
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"anchor", (PyCFunction)(void (*)(void))anchor, METH_FASTCALL,
+     "anchor(rows, z, block, size, k1, dt, u_max, fall) -> (over, lost): point_mass._Anchor's block"},
+    {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
+     "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into out"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_c_loop",
+                                    "The event loop's hot arithmetic (plant anchors, hips at the samples).", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__c_loop(void) { return PyModule_Create(&module); }

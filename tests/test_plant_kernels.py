@@ -1,0 +1,218 @@
+"""The loop's compiled kernels (meltran_viz/_c/loop.c) against the Python code they mirror, bit for bit.
+
+Each test runs the Python path (the module's ``_K`` set to None) and the kernel on the same inputs and compares
+with ``==`` on the bytes (NaN included); the kernels' argument checks raise instead of crashing. Whole walks on
+both paths: tests/test_engine.py (every existing test passes with ``MELTRAN_NATIVE=0`` and without it).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Iterator
+from types import ModuleType
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from meltran_viz import native, plant, point_mass
+from meltran_viz.checks import default_model
+from meltran_viz.controller import ConstraintLine
+from meltran_viz.lipm import Orbit
+from meltran_viz.params import WalkParams
+from meltran_viz.plant import Motion, PitchDeflection
+
+KERNEL = native.load("loop")
+needs_kernel = pytest.mark.skipif(KERNEL is None, reason="the loop kernel is not built here (pure Python)")
+
+
+@contextlib.contextmanager
+def _kernel(module: ModuleType, kernel: ModuleType | None) -> Iterator[None]:
+    """``module`` walks on ``kernel`` (None: its Python code) inside the block (hypothesis's examples share a
+    test's fixtures: no monkeypatch)."""
+    saved = module._K
+    module._K = kernel
+    try:
+        yield
+    finally:
+        module._K = saved
+
+
+def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+def _plant(mass_error: float, y_c_error: float, k_i: float) -> point_mass.PointMassPlant:
+    params = WalkParams().replace(mass_error=mass_error, y_c_error=y_c_error, k_i=k_i)
+    orbit = Orbit(0.0, params.v_bar, 0.2, params.t_c)
+    line = ConstraintLine((-1.0, 0.25), (1.0, 0.25))
+    motion = Motion("right", (0.0, 0.0), orbit, None, line, None, 0.0, None, (0.0, 0.0))
+    return point_mass.PointMassPlant(params, default_model(), motion, PitchDeflection(0.0, 1.0, 0.0))
+
+
+_PLANTS = {(m, y, k): _plant(m, y, k) for m in (0.0, 0.1) for y in (0.0, -0.05) for k in (WalkParams().k_i, 0.0)}
+_scale = st.floats(-50.0, 50.0, allow_nan=False)
+
+
+def _anchors(
+    which: tuple[float, float, float], hold: bool, k: int, z: list[float], size: int
+) -> tuple[point_mass._Anchor, point_mass._Anchor]:
+    pm = _PLANTS[which]
+    table = pm._table(hold)
+    made = []
+    for kernel in (KERNEL, None):
+        with _kernel(point_mass, kernel):
+            made.append(point_mass._Anchor(k, z, hold, pm.motion, table, pm.pid.u_max, pm.dt, size))
+    return made[0], made[1]
+
+
+@needs_kernel
+@settings(max_examples=300, deadline=None)
+@given(
+    which=st.sampled_from(sorted(_PLANTS)),
+    hold=st.booleans(),
+    k=st.one_of(st.integers(0, 5000), st.integers((1 << 17) - 600, (1 << 18) + 10)),
+    scales=st.tuples(_scale, _scale, _scale, _scale, _scale),
+    size=st.sampled_from([point_mass._SHORT, point_mass._CHUNK]),
+)
+def test_the_compiled_anchor_is_the_numpy_anchor(
+    which: tuple[float, float, float],
+    hold: bool,
+    k: int,
+    scales: tuple[float, ...],
+    size: int,
+) -> None:
+    """The block (x, v, u, x_ref, v_ref, |x_ref - x|, t of every tick), the saturated ticks and the lost ticks:
+    from small states (nothing saturates) to large ones (the torque saturates, the CoM is lost), short and
+    whole anchors, before and past the end of the first clock."""
+    z = [s * unit for s, unit in zip(scales, (0.001, 0.01, 0.0002, 0.001, 0.01), strict=True)]
+    fast, slow = _anchors(which, hold, k, z, size)
+    assert _same_bits(fast.block, slow.block)
+    assert fast.over == slow.over and fast.lost == slow.lost
+    assert type(fast.over) is list and all(type(j) is int for j in fast.over + fast.lost)
+
+
+@needs_kernel
+def test_the_compiled_anchor_finds_saturation_and_loss_as_numpy_does() -> None:
+    """The cases the search above must reach, and NaN and infinite states (numpy's maxima are NaN then, and no
+    tick is listed): the same lists both ways."""
+    which = sorted(_PLANTS)[0]
+    seen = {"over": False, "lost": False}
+    for z in (
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.02, 0.3, 0.0, 0.0, 0.3],
+        [0.04, 0.0, 0.0, -0.04, 0.0],
+        [0.2, 1.0, 0.0, 0.0, 0.0],
+        [math.nan, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, math.inf, 0.0],
+        [0.0, -math.inf, 0.0, 0.0, 0.0],
+    ):
+        for size in (point_mass._SHORT, point_mass._CHUNK):
+            fast, slow = _anchors(which, False, 10, z, size)
+            assert _same_bits(fast.block, slow.block)
+            assert (fast.over, fast.lost) == (slow.over, slow.lost)
+            seen["over"] |= bool(fast.over)
+            seen["lost"] |= bool(fast.lost)
+    assert seen == {"over": True, "lost": True}
+
+
+@needs_kernel
+def test_the_compiled_anchor_refuses_wrong_arguments() -> None:
+    rows = _PLANTS[sorted(_PLANTS)[0]]._table(False).rows
+    block = np.empty((point_mass._ROWS, 128))
+    z = [0.0] * 5
+    assert KERNEL is not None
+    KERNEL.anchor(rows, z, block, 128, 1, 0.001, 10.0, 0.05)
+    with pytest.raises(TypeError, match="8 arguments"):
+        KERNEL.anchor(rows, z, block, 128, 1, 0.001, 10.0)
+    with pytest.raises(ValueError, match="5 floats"):
+        KERNEL.anchor(rows, [0.0] * 4, block, 128, 1, 0.001, 10.0, 0.05)
+    with pytest.raises(TypeError):
+        KERNEL.anchor(rows, [0.0, 0.0, "x", 0.0, 0.0], block, 128, 1, 0.001, 10.0, 0.05)
+    with pytest.raises(ValueError, match="block"):
+        KERNEL.anchor(rows, z, block, 512, 1, 0.001, 10.0, 0.05)  # a block of 128 ticks for 512
+    with pytest.raises(ValueError, match="block"):
+        KERNEL.anchor(rows[:4], z, block, 128, 1, 0.001, 10.0, 0.05)  # not (5, 5, chunk)
+    with pytest.raises(TypeError, match="float64"):
+        KERNEL.anchor(rows.astype(np.float32), z, block, 128, 1, 0.001, 10.0, 0.05)
+    frozen = block.copy()
+    frozen.flags.writeable = False
+    with pytest.raises(TypeError, match="writable"):
+        KERNEL.anchor(rows, z, frozen, 128, 1, 0.001, 10.0, 0.05)
+    with pytest.raises(TypeError, match="float64"):
+        KERNEL.anchor(rows, z, block[:, ::2], 64, 1, 0.001, 10.0, 0.05)  # not contiguous
+
+
+_coordinate = st.floats(-2.0, 2.0, allow_nan=False)
+_lines = st.tuples(_coordinate, _coordinate, _coordinate, _coordinate).map(
+    lambda c: ConstraintLine((c[0], c[1]), (c[2], c[3]))
+)
+
+
+@needs_kernel
+@settings(max_examples=500, deadline=None)
+@given(
+    line_in=_lines,
+    line_out=st.one_of(st.none(), _lines),
+    t_mid=st.floats(0.0, 3.0),
+    blend=st.one_of(st.just(0.0), st.floats(-0.1, 0.3), st.floats(1e-6, 1e-3)),
+    start=st.floats(0.0, 3.0),
+    step=st.sampled_from([0.001, 0.01, 0.037]),
+    n=st.integers(0, 25),
+    stride=st.sampled_from([1, 3, 10]),
+    x_rel=st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=1, max_size=3),
+    support_x=st.floats(-5.0, 30.0),
+)
+def test_the_compiled_hips_are_the_numpy_hips(
+    line_in: ConstraintLine,
+    line_out: ConstraintLine | None,
+    t_mid: float,
+    blend: float,
+    start: float,
+    step: float,
+    n: int,
+    stride: int,
+    x_rel: list[float],
+    support_x: float,
+) -> None:
+    """Before, across and after the blend of the lines at mid-stance, no blend, a negative one, vertical
+    lines (slope 0), samples that are strided views of a trace (as ``Sampling._rows`` passes them)."""
+    orbit = Orbit(0.0, 0.3, 1.0, 0.16)
+    motion = Motion("left", (support_x, 0.02), orbit, None, line_in, line_out, t_mid, None, (0.0, 0.0), blend=blend)
+    ticks = start + step * np.arange(n * stride)
+    xs = np.resize(np.array(x_rel), n * stride) + 0.001 * np.arange(n * stride)
+    t, x = ticks[::stride], xs[::stride]
+    got = []
+    for kernel in (KERNEL, None):
+        out = np.full((n, 2), np.nan)
+        with _kernel(plant, kernel):
+            hx, hz = motion.hips(t, x, out=out)
+        assert n == 0 or (np.shares_memory(hx, out) and np.shares_memory(hz, out))  # the caller's columns
+        got.append(out)
+    assert _same_bits(got[0], got[1])
+
+
+@needs_kernel
+def test_the_compiled_hips_refuse_wrong_arguments() -> None:
+    assert KERNEL is not None
+    t, x, out = np.arange(4.0), np.zeros(4), np.empty((4, 2))
+    line = (0.0, 0.25, 0.1)
+    KERNEL.hips(t, x, out, 0.0, line, None, 1.0, 0.1)
+    with pytest.raises(TypeError, match="8 arguments"):
+        KERNEL.hips(t, x, out, 0.0, line, None, 1.0)
+    with pytest.raises(ValueError, match="as many samples"):
+        KERNEL.hips(t, x[:3], out, 0.0, line, None, 1.0, 0.1)
+    with pytest.raises(ValueError, match="as many samples"):
+        KERNEL.hips(t, x, np.empty((3, 2)), 0.0, line, None, 1.0, 0.1)
+    with pytest.raises(TypeError, match="a0, a1, slope"):
+        KERNEL.hips(t, x, out, 0.0, (0.0, 0.25), None, 1.0, 0.1)
+    with pytest.raises(TypeError, match="a0, a1, slope"):
+        KERNEL.hips(t, x, out, 0.0, line, [0.0, 0.25, 0.1], 1.0, 0.1)
+    with pytest.raises(TypeError, match="1-D float64"):
+        KERNEL.hips(t.astype(np.int64), x, out, 0.0, line, None, 1.0, 0.1)
+    with pytest.raises(TypeError, match="writable"):
+        KERNEL.hips(t, x, out[:, 0], 0.0, line, None, 1.0, 0.1)  # a strided column
+    with pytest.raises(TypeError):
+        KERNEL.hips(t, x, out, "0", line, None, 1.0, 0.1)
