@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from . import native
 from .intervals import IntervalSet, clip, closest_point, intersect, merge_sorted
 from .params import WalkParams
 from .planning import Plan, View
@@ -20,6 +21,7 @@ _EPS_FIRST = 1e-8
 # Sensed step heights may exceed max_step_height by this [m] (sensing error). P1 gets twice the slack P2 gets,
 # so that a P2 accepted now is not refused as the next P1 when more samples have moved its sensed height a little.
 _HEIGHT_SLACK = 0.002
+_K = native.load("loop")  # the compiled selection (meltran_viz/_c/loop.c), or None: ``select_footholds`` below
 
 
 @dataclass(frozen=True)
@@ -42,8 +44,13 @@ def select_footholds(p: float, m: IntervalSet, limits: WalkParams) -> Selection:
     ``intersect`` (the numbers ``IntervalSet``'s ``&``, ``reachable`` and
     ``closest`` give, tests/test_planner.py).
     """
-    lo, hi, s_d = limits.s_min - _EPS, limits.s_max + _EPS, limits.s_d
     xs = m.intervals
+    if _K is not None:  # the same numbers (loop.c's ``select`` mirrors the lines below)
+        p1, p2, s1k, s2k, stepping = _K.select(
+            xs, p, limits.s_min, limits.s_max, limits.s_d, limits.s_step, _EPS, _EPS_FIRST
+        )
+        return _new_selection(p1, p2, _wrap(s1k), _wrap(s2k), stepping)
+    lo, hi, s_d = limits.s_min - _EPS, limits.s_max + _EPS, limits.s_d
     s1 = clip(xs, p + limits.s_min - _EPS_FIRST, p + limits.s_max + _EPS_FIRST)  # (1)
     s2 = intersect(xs, merge_sorted([(a + lo, b + hi) for a, b in s1]))  # (2): M & S1's reachable area
     if s2:

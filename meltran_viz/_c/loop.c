@@ -1,5 +1,5 @@
-/* The event loop's hot arithmetic: the point-mass plant's anchors (point_mass._Anchor) and the hip at the
- * samples (plant.Motion.hips).
+/* The event loop's hot arithmetic: the point-mass plant's anchors (point_mass._Anchor), the hip at the
+ * samples (plant.Motion.hips) and the paper planner's foothold selection (planner.select_footholds).
  *
  * Every function performs the IEEE double operations of the Python/numpy code it mirrors, in the same order
  * (setup.py compiles without fused multiply-adds and without reassociation), so the numbers are bit for bit
@@ -256,16 +256,203 @@ static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Py_RETURN_NONE;
 }
 
+/* -- the paper's foothold selection (planner.select_footholds over intervals.py's plain interval functions) */
+
+typedef struct {
+    double *a, *b; /* the intervals [a[i], b[i]], sorted and disjoint */
+    Py_ssize_t n;
+} Spans;
+
+/* intervals.clip: xs cut to [lo, hi] (max(a, lo), min(b, hi) as the builtins pick: the first of equal ones). */
+static void clip_spans(const Spans *xs, double lo, double hi, Spans *out) {
+    out->n = 0;
+    for (Py_ssize_t i = 0; i < xs->n; i++) {
+        const double a = lo > xs->a[i] ? lo : xs->a[i], b = hi < xs->b[i] ? hi : xs->b[i];
+        if (a <= b) {
+            out->a[out->n] = a;
+            out->b[out->n++] = b;
+        }
+    }
+}
+
+/* intervals.merge_sorted of [(a + lo, b + hi) for a, b in xs]: the Minkowski sum of a reachable area. */
+static void reach_spans(const Spans *xs, double lo, double hi, Spans *out) {
+    out->n = 0;
+    for (Py_ssize_t i = 0; i < xs->n; i++) {
+        const double a = xs->a[i] + lo, b = xs->b[i] + hi;
+        if (out->n > 0 && a <= out->b[out->n - 1]) {
+            if (b > out->b[out->n - 1]) out->b[out->n - 1] = b;
+        } else {
+            out->a[out->n] = a;
+            out->b[out->n++] = b;
+        }
+    }
+}
+
+/* intervals.intersect: the product of two sets of sorted disjoint intervals (touching ends give a point). */
+static void intersect_spans(const Spans *xs, const Spans *ys, Spans *out) {
+    Py_ssize_t i = 0, j = 0;
+    out->n = 0;
+    while (i < xs->n && j < ys->n) {
+        const double xa = xs->a[i], xb = xs->b[i], ya = ys->a[j], yb = ys->b[j];
+        const double a = ya > xa ? ya : xa, b = yb < xb ? yb : xb;
+        if (a <= b) {
+            out->a[out->n] = a;
+            out->b[out->n++] = b;
+        }
+        if (xb < yb)
+            i++;
+        else
+            j++;
+    }
+}
+
+/* intervals.closest_point: the point of xs closest to target (the lower on a tie); 0 if xs is empty. The
+ * interval search is bisect_right(xs, (target, inf)) - 1, whose tuple comparison is target < a. */
+static int closest_in(const Spans *xs, double target, double *point) {
+    if (xs->n == 0) return 0;
+    Py_ssize_t lo = 0, hi = xs->n;
+    while (lo < hi) {
+        const Py_ssize_t mid = (lo + hi) / 2;
+        if (target < xs->a[mid])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    const Py_ssize_t i = lo - 1;
+    if (i >= 0 && target <= xs->b[i]) {
+        *point = target;
+        return 1;
+    }
+    if (i < 0) {
+        *point = xs->a[i + 1]; /* nothing below: the first start (xs is not empty) */
+        return 1;
+    }
+    const double below = xs->b[i];
+    if (i + 1 >= xs->n || target - below <= xs->a[i + 1] - target)
+        *point = below;
+    else
+        *point = xs->a[i + 1];
+    return 1;
+}
+
+/* The spans as a tuple of (a, b) float tuples (IntervalSet's plain intervals). */
+static PyObject *spans_tuple(const Spans *xs) {
+    PyObject *out = PyTuple_New(xs->n);
+    if (out == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < xs->n; i++) {
+        PyObject *pair = Py_BuildValue("(dd)", xs->a[i], xs->b[i]);
+        if (pair == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(out, i, pair);
+    }
+    return out;
+}
+
+static PyObject *float_or_none(int have, double value) {
+    if (!have) Py_RETURN_NONE;
+    return PyFloat_FromDouble(value);
+}
+
+/* select(xs, p, s_min, s_max, s_d, s_step, eps, eps_first) -> (p1, p2, s1, s2, stepping): steps (1)-(5) of
+ * §6.3, and (2)'-(5)' when there is no foothold two steps ahead, as planner.select_footholds computes them
+ * on M's intervals xs (a tuple of (a, b) float tuples, sorted and disjoint) from the foothold p [m]:
+ *   (1) S1 = M & [p + s_min - eps_first, p + s_max + eps_first];
+ *   (2) S2 = M & (S1 + [s_min - eps, s_max + eps]); (3) P2 = closest(S2, p + 2 s_d);
+ *   (4) S1 & [P2 - hi - eps, P2 - lo + eps]; (5) P1 = its point closest to p + s_d; or, S2 empty:
+ *   (2)' S3 = M & (S1 + [-hi, -lo]); (3)' P2 = closest(S3, p + s_step); (4)' S1 & [P2 + lo - eps, P2 + hi + eps];
+ *   (5)' P1 = its point closest to p + s_d (lo, hi = s_min - eps, s_max + eps). p1, p2: floats or None; s2 is
+ *   S3 in a stepping gait. */
+static PyObject *select_footholds(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 8) {
+        PyErr_SetString(PyExc_TypeError, "select(xs, p, s_min, s_max, s_d, s_step, eps, eps_first) takes 8 arguments");
+        return NULL;
+    }
+    double v[7];
+    for (int i = 0; i < 7; i++)
+        if (as_double(args[1 + i], &v[i]) < 0) return NULL;
+    const double p = v[0], s_min = v[1], s_max = v[2], s_d = v[3], s_step = v[4], eps = v[5], eps_first = v[6];
+    PyObject *seq = PySequence_Fast(args[0], "xs must be a tuple of (a, b) intervals");
+    if (seq == NULL) return NULL;
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(seq);
+    /* M, S1, the reachable area, S2 (or S3), the cut S1: at most 2 n + 1 intervals each */
+    double *memory = PyMem_Malloc(sizeof(double) * 2 * (5 * (2 * n + 1)));
+    if (memory == NULL) {
+        Py_DECREF(seq);
+        return PyErr_NoMemory();
+    }
+    Spans sets[5];
+    for (int k = 0; k < 5; k++) {
+        sets[k].a = memory + 2 * k * (2 * n + 1);
+        sets[k].b = sets[k].a + (2 * n + 1);
+        sets[k].n = 0;
+    }
+    Spans *m = &sets[0], *s1 = &sets[1], *area = &sets[2], *s2 = &sets[3], *cut = &sets[4];
+    PyObject **items = PySequence_Fast_ITEMS(seq);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *pair = items[i];
+        if (!PyTuple_Check(pair) || PyTuple_GET_SIZE(pair) != 2) {
+            PyErr_SetString(PyExc_TypeError, "xs must be a tuple of (a, b) intervals");
+            goto fail;
+        }
+        if (as_double(PyTuple_GET_ITEM(pair, 0), &m->a[i]) < 0 || as_double(PyTuple_GET_ITEM(pair, 1), &m->b[i]) < 0)
+            goto fail;
+    }
+    m->n = n;
+    Py_DECREF(seq);
+    seq = NULL;
+    const double lo = s_min - eps, hi = s_max + eps;
+    double p1 = 0.0, p2 = 0.0;
+    int have1 = 0, have2 = 0, stepping = 0;
+    clip_spans(m, p + s_min - eps_first, p + s_max + eps_first, s1); /* (1) */
+    reach_spans(s1, lo, hi, area);
+    intersect_spans(m, area, s2); /* (2) */
+    if (s2->n > 0) {
+        have2 = closest_in(s2, p + 2 * s_d, &p2);                  /* (3) */
+        clip_spans(s1, p2 - hi - eps, p2 - lo + eps, cut);          /* (4) */
+        have1 = closest_in(cut, p + s_d, &p1);                      /* (5) */
+    } else {
+        stepping = 1;
+        reach_spans(s1, -hi, -lo, area);
+        intersect_spans(m, area, s2);                               /* (2)' */
+        have2 = closest_in(s2, p + s_step, &p2);                    /* (3)' */
+        if (have2) {
+            clip_spans(s1, p2 + lo - eps, p2 + hi + eps, cut);      /* (4)' */
+            have1 = closest_in(cut, p + s_d, &p1);                  /* (5)' */
+        }
+    }
+    PyObject *first = float_or_none(have1, p1), *second = float_or_none(have2, p2);
+    PyObject *t1 = spans_tuple(s1), *t2 = spans_tuple(s2);
+    PyMem_Free(memory);
+    PyObject *result = NULL;
+    if (first != NULL && second != NULL && t1 != NULL && t2 != NULL)
+        result = PyTuple_Pack(5, first, second, t1, t2, stepping ? Py_True : Py_False);
+    Py_XDECREF(first);
+    Py_XDECREF(second);
+    Py_XDECREF(t1);
+    Py_XDECREF(t2);
+    return result;
+fail:
+    Py_XDECREF(seq);
+    PyMem_Free(memory);
+    return NULL;
+}
+
 static PyMethodDef methods[] = {
     {"anchor", (PyCFunction)(void (*)(void))anchor, METH_FASTCALL,
      "anchor(rows, z, block, size, k1, dt, u_max, fall) -> (over, lost): point_mass._Anchor's block"},
     {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
      "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into out"},
+    {"select", (PyCFunction)(void (*)(void))select_footholds, METH_FASTCALL,
+     "select(xs, p, s_min, s_max, s_d, s_step, eps, eps_first) -> (p1, p2, s1, s2, stepping): §6.3's selection"},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_c_loop",
-                                    "The event loop's hot arithmetic (plant anchors, hips at the samples).", -1,
+                                    "The event loop's hot arithmetic (plant anchors, hips at the samples, foothold selection).", -1,
                                     methods};
 
 PyMODINIT_FUNC PyInit__c_loop(void) { return PyModule_Create(&module); }
