@@ -299,10 +299,12 @@ class PointMassPlant:
         a.motion = motion  # it follows this reference: the next stretch of the phase sees so at once
         if end > _CHUNK:
             return self._across(a, motion, o, n)
-        cols = a.block[:, o:end].copy()
         self._at = (a, end - 1)  # the state after the last tick: read from there when asked (``_settle``)
         self.k = k + n
-        return self._stretch(motion, cols)
+        if _K is not None:  # the same copy and largest error (loop.c's ``window`` mirrors the numpy lines)
+            cols = np.empty((_ROWS, n))
+            return self._stretch(motion, cols, _K.window(a.block, o, end, cols))
+        return self._stretch(motion, a.block[:, o:end].copy())
 
     def _across(self, a: _Anchor, motion: Motion, o: int, n: int) -> Stretch | None:
         """A stretch from tick o of anchor ``a`` on past its _CHUNK ticks: its last ticks, then the first of the
@@ -327,10 +329,11 @@ class PointMassPlant:
         z = [x, v, integral, x_ref, v_ref]
         return _Anchor(k, z, hold, motion, self._table(hold), self._pid.u_max, self.dt, size)
 
-    def _stretch(self, motion: Motion, cols: np.ndarray) -> Stretch:
-        """The stretch of the ticks ``cols`` (``_Anchor.block``'s rows, a copy of its own) from one anchor or two."""
+    def _stretch(self, motion: Motion, cols: np.ndarray, top: float | None = None) -> Stretch:
+        """The stretch of the ticks ``cols`` (``_Anchor.block``'s rows, a copy of its own) from one anchor or two;
+        ``top``: their largest |x_ref - x| [m] if known."""
         trace = _trace_of(motion, cols[_T], cols[0], cols[1], cols[2], None, None, None, None, cols[3], cols[4])
-        return _stretch_of((), None, trace, None, float(_top(cols[_ERR])))
+        return _stretch_of((), None, trace, None, float(_top(cols[_ERR])) if top is None else top)
 
     # -- the servo loop
     def _sample(self, trace: Trace, i: int) -> BodySample:

@@ -110,7 +110,8 @@ def test_the_compiled_anchor_finds_saturation_and_loss_as_numpy_does() -> None:
         [0.0, -math.inf, 0.0, 0.0, 0.0],
     ):
         for size in (point_mass._SHORT, point_mass._CHUNK):
-            fast, slow = _anchors(which, False, 10, z, size)
+            with np.errstate(invalid="ignore"):  # inf - inf, 0 inf: NaN both ways
+                fast, slow = _anchors(which, False, 10, z, size)
             assert _same_bits(fast.block, slow.block)
             assert (fast.over, fast.lost) == (slow.over, slow.lost)
             seen["over"] |= bool(fast.over)
@@ -216,3 +217,91 @@ def test_the_compiled_hips_refuse_wrong_arguments() -> None:
         KERNEL.hips(t, x, out[:, 0], 0.0, line, None, 1.0, 0.1)  # a strided column
     with pytest.raises(TypeError):
         KERNEL.hips(t, x, out, "0", line, None, 1.0, 0.1)
+
+
+@needs_kernel
+@settings(max_examples=300, deadline=None)
+@given(
+    size=st.sampled_from([1, 5, point_mass._SHORT, point_mass._CHUNK]),
+    o=st.integers(0, point_mass._CHUNK - 1),
+    n=st.integers(1, point_mass._CHUNK),
+    nan_at=st.one_of(st.none(), st.integers(0, point_mass._CHUNK - 1)),
+)
+def test_the_compiled_window_is_the_numpy_copy_and_maximum(size: int, o: int, n: int, nan_at: int | None) -> None:
+    """An anchor's ticks o..end-1 and their largest |x_ref - x|, as ``_from_anchor`` and ``_stretch`` take them
+    with numpy (a NaN error anywhere in the window: NaN, as np.maximum.reduce gives)."""
+    assert KERNEL is not None
+    o, end = min(o, size - 1), min(o + n, size)
+    block = np.random.default_rng(size + 7 * o + n).normal(size=(point_mass._ROWS, size))
+    block[point_mass._ERR] = np.abs(block[point_mass._ERR])
+    if nan_at is not None:
+        block[point_mass._ERR, nan_at % size] = math.nan
+    cols = np.full((point_mass._ROWS, end - o), 7.0)
+    top = KERNEL.window(block, o, end, cols)
+    want = block[:, o:end].copy()
+    assert _same_bits(cols, want)
+    expected = float(np.maximum.reduce(want[point_mass._ERR]))
+    assert top == expected or (math.isnan(top) and math.isnan(expected))
+    with pytest.raises(ValueError, match="window"):
+        KERNEL.window(block, o, end, np.empty((point_mass._ROWS, end - o + 1)))
+    with pytest.raises(ValueError, match="window"):
+        KERNEL.window(block, o, size + 1, np.empty((point_mass._ROWS, size + 1 - o)))
+    with pytest.raises(ValueError, match="window"):
+        KERNEL.window(block, o, o, np.empty((point_mass._ROWS, 0)))
+    with pytest.raises(TypeError, match="4 arguments"):
+        KERNEL.window(block, o, end)
+
+
+@needs_kernel
+@settings(max_examples=60, deadline=None)
+@given(
+    steps=st.lists(
+        st.tuples(st.integers(1, 700), st.sampled_from(["advance", "push", "exchange", "hold"]), _scale),
+        min_size=1,
+        max_size=12,
+    ),
+    which=st.sampled_from(sorted(_PLANTS)),
+)
+def test_a_plant_on_the_kernels_moves_as_on_numpy(
+    steps: list[tuple[int, str, float]], which: tuple[float, float, float]
+) -> None:
+    """Whole sequences of stretches (short and long, across anchors' ends, with pushes that saturate the torque
+    or lose the CoM, exchanges onto a new foothold and rests): the same trace, tracking error, fall and state
+    after each stretch on the kernels and on the numpy code."""
+    import dataclasses
+
+    base = _PLANTS[which]
+    runs = []
+    for kernel in (KERNEL, None):
+        with _kernel(point_mass, kernel):
+            pm = point_mass.PointMassPlant(base_params(which), default_model(), base.motion, base.pitch)
+            pm.x_rel, pm.v = base.motion.orbit.state(0.0)
+            motion, seen = pm.motion, []
+            for ticks, what, amount in steps:
+                if what == "push":
+                    pm.push(amount * 0.05)
+                elif what == "exchange":
+                    motion = dataclasses.replace(motion, support=(motion.support[0] + amount * 0.002, 0.0))
+                    pm.exchange(motion)
+                elif what == "hold":
+                    motion = dataclasses.replace(motion, hold_from=(pm.k + ticks // 2) * pm.dt)
+                stretch = pm.advance((pm.k + ticks) * pm.dt, motion, np.empty(0))
+                tr = stretch.trace
+                arrays = [tr.t, tr.x_rel, tr.vx, tr.u1, tr.x_ref, tr.v_ref]
+                seen.append(
+                    (
+                        b"".join(np.asarray(x).tobytes() for x in arrays),
+                        stretch.tracking,
+                        stretch.fall,
+                        (pm.k, pm.x_rel, pm.v, pm.u1, pm.x_ref, pm.v_ref, pm.pid.integral),
+                    )
+                )
+                if stretch.fall is not None:
+                    break
+            runs.append(seen)
+    assert runs[0] == runs[1]
+
+
+def base_params(which: tuple[float, float, float]) -> WalkParams:
+    m, y, k = which
+    return WalkParams().replace(mass_error=m, y_c_error=y, k_i=k)

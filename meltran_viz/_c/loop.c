@@ -172,6 +172,47 @@ static PyObject *anchor(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return pair;
 }
 
+/* window(block, o, end, cols) -> top: point_mass.PointMassPlant._from_anchor's copy of an anchor's ticks
+ * o <= j < end (cols = block[:, o:end].copy(), into a writable C-contiguous (7, end - o) array) and
+ * _stretch's largest |x_ref - x| over them (float(np.maximum.reduce(cols[5])): NaN if any is NaN). */
+static PyObject *window(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "window(block, o, end, cols) takes 4 arguments");
+        return NULL;
+    }
+    const Py_ssize_t o = PyLong_AsSsize_t(args[1]);
+    if (o == -1 && PyErr_Occurred()) return NULL;
+    const Py_ssize_t end = PyLong_AsSsize_t(args[2]);
+    if (end == -1 && PyErr_Occurred()) return NULL;
+    Py_buffer bv, cv;
+    if (get_doubles(args[0], &bv, 0, 0, "block") < 0) return NULL;
+    if (get_doubles(args[3], &cv, 1, 0, "cols") < 0) {
+        PyBuffer_Release(&bv);
+        return NULL;
+    }
+    const Py_ssize_t size = bv.len / (Py_ssize_t)(sizeof(double) * ROWS), n = end - o;
+    if (bv.len != (Py_ssize_t)sizeof(double) * ROWS * size || o < 0 || n < 1 || end > size ||
+        cv.len != (Py_ssize_t)sizeof(double) * ROWS * n) {
+        PyErr_Format(PyExc_ValueError, "window: block (7, size), 0 <= o < end <= size, cols (7, end - o) "
+                                       "(got o %zd, end %zd, size %zd)", o, end, size);
+        PyBuffer_Release(&bv);
+        PyBuffer_Release(&cv);
+        return NULL;
+    }
+    const double *block = (const double *)bv.buf;
+    double *cols = (double *)cv.buf;
+    for (int r = 0; r < ROWS; r++) memcpy(cols + r * n, block + r * size + o, sizeof(double) * (size_t)n);
+    const double *err = cols + 5 * n;
+    double top = err[0];
+    for (Py_ssize_t j = 1; j < n && !isnan(top); j++) {
+        if (isnan(err[j]) || err[j] > top) top = err[j];
+    }
+    PyBuffer_Release(&bv);
+    PyBuffer_Release(&cv);
+    return PyFloat_FromDouble(top);
+}
+
 /* hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into ``out`` (n, 2).
  *
  * t, x_rel: 1-D float64 arrays of n entries (any stride; t ascending); out: a writable C-contiguous (n, 2);
@@ -444,6 +485,8 @@ fail:
 static PyMethodDef methods[] = {
     {"anchor", (PyCFunction)(void (*)(void))anchor, METH_FASTCALL,
      "anchor(rows, z, block, size, k1, dt, u_max, fall) -> (over, lost): point_mass._Anchor's block"},
+    {"window", (PyCFunction)(void (*)(void))window, METH_FASTCALL,
+     "window(block, o, end, cols) -> top: an anchor's ticks o..end-1 into cols and their largest |x_ref - x|"},
     {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
      "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into out"},
     {"select", (PyCFunction)(void (*)(void))select_footholds, METH_FASTCALL,
