@@ -91,7 +91,7 @@ static PyObject *ticks_where(const double *row, Py_ssize_t n, double limit, int 
 
 /* Row r of point_mass._apply for the ticks j < size: out[j] = sum_i table[i, r, j] z[i], as numpy sums it there
  * (out = table[0] z0, then out += table[i] z[i] for i = 1..4: each product rounded, then each sum, left to right). */
-static void apply_row(const double *restrict table, Py_ssize_t chunk, int r, const double *restrict z,
+static inline void apply_row(const double *restrict table, Py_ssize_t chunk, int r, const double *restrict z,
                       Py_ssize_t size, double *restrict out) {
     const double *restrict t0 = table + (0 * BODY + r) * chunk, *restrict t1 = table + (1 * BODY + r) * chunk,
                            *restrict t2 = table + (2 * BODY + r) * chunk, *restrict t3 = table + (3 * BODY + r) * chunk,
@@ -140,23 +140,30 @@ static PyObject *anchor(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     }
     const double *table = (const double *)rv.buf;
     double *block = (double *)bv.buf;
-    for (int r = 0; r < BODY; r++) apply_row(table, chunk, r, z, size, block + r * size);
+    for (int r = 0; r < BODY; r++) {
+        /* the usual sizes with a constant count, so that the compiler may use vector registers (the same
+         * operations on two or four ticks at once: the same roundings, bit for bit) */
+        if (size == 512)
+            apply_row(table, chunk, r, z, 512, block + r * 512);
+        else if (size == 128)
+            apply_row(table, chunk, r, z, 128, block + r * 128);
+        else
+            apply_row(table, chunk, r, z, size, block + r * size);
+    }
     const double *x = block, *u = block + 2 * size, *x_ref = block + 3 * size;
     double *err = block + 5 * size, *t = block + 6 * size;
+    /* np.maximum.reduce / np.minimum.reduce of u and of |x_ref - x|: NaN as soon as one entry is NaN (then
+     * the Python code lists no tick: none of the comparisons below is true) */
+    double top_u = u[0], low_u = u[0], top_err = fabs(x_ref[0] - x[0]);
     for (Py_ssize_t j = 0; j < size; j++) {
-        err[j] = fabs(x_ref[j] - x[j]);
+        const double e = fabs(x_ref[j] - x[j]), uj = u[j];
+        err[j] = e;
         t[j] = (double)(k1 + j) * dt;
+        top_u = (uj > top_u || uj != uj) ? uj : top_u;
+        low_u = (uj < low_u || uj != uj) ? uj : low_u;
+        top_err = (e > top_err || e != e) ? e : top_err;
     }
-    /* np.maximum.reduce / np.minimum.reduce: NaN if any entry is NaN (then no comparison below is true) */
-    double top_u = u[0], low_u = u[0], top_err = err[0];
-    int nan = 0;
-    for (Py_ssize_t j = 0; j < size; j++) {
-        nan |= (u[j] != u[j]) | ((err[j] != err[j]) << 1);
-        top_u = u[j] > top_u ? u[j] : top_u;
-        low_u = u[j] < low_u ? u[j] : low_u;
-        top_err = err[j] > top_err ? err[j] : top_err;
-    }
-    const int nan_u = nan & 1, nan_err = nan & 2;
+    const int nan_u = isnan(top_u), nan_err = isnan(top_err);
     const int any_over = !nan_u && (top_u > u_max || low_u < -u_max), any_lost = !nan_err && top_err > fall;
     PyObject *over = ticks_where(u, size, u_max, 1, any_over);
     PyObject *lost = over == NULL ? NULL : ticks_where(err, size, fall, 0, any_lost);
