@@ -87,12 +87,10 @@ class Motion:
         ``out`` (n, 2) when given (filled in place: the same numbers, one step at a time)."""
         if out is None:
             out = np.empty((len(x_rel), 2))
-        first, line = self.line_in, self.line_out
         if _K is not None:  # the same numbers (loop.c's ``hips`` mirrors the lines below)
-            out_line = None if line is None else (line.a[0], line.a[1], line.slope)
-            _K.hips(t, x_rel, out, self.support[0], (first.a[0], first.a[1], first.slope), out_line, self.t_mid,
-                    self.blend)  # fmt: skip
+            _K.hips(self, t, x_rel, out)
             return out[:, 0], out[:, 1]
+        first, line = self.line_in, self.line_out
         x, z = out[:, 0], out[:, 1]
         np.add(x_rel, self.support[0], out=x)
         np.subtract(x, first.a[0], out=z)

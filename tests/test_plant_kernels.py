@@ -188,7 +188,7 @@ def test_the_compiled_hips_are_the_numpy_hips(
     got = []
     for kernel in (KERNEL, None):
         out = np.full((n, 2), np.nan)
-        with _kernel(plant, kernel):
+        with _kernel(plant, kernel), np.errstate(all="ignore"):  # near-vertical lines overflow both ways
             hx, hz = motion.hips(t, x, out=out)
         assert n == 0 or (np.shares_memory(hx, out) and np.shares_memory(hz, out))  # the caller's columns
         got.append(out)
@@ -197,26 +197,30 @@ def test_the_compiled_hips_are_the_numpy_hips(
 
 @needs_kernel
 def test_the_compiled_hips_refuse_wrong_arguments() -> None:
+    import dataclasses
+
     assert KERNEL is not None
     t, x, out = np.arange(4.0), np.zeros(4), np.empty((4, 2))
-    line = (0.0, 0.25, 0.1)
-    KERNEL.hips(t, x, out, 0.0, line, None, 1.0, 0.1)
-    with pytest.raises(TypeError, match="8 arguments"):
-        KERNEL.hips(t, x, out, 0.0, line, None, 1.0)
+    orbit = Orbit(0.0, 0.3, 1.0, 0.16)
+    line = ConstraintLine((0.0, 0.25), (1.0, 0.35))
+    motion = Motion("left", (0.1, 0.02), orbit, None, line, line, 1.0, None, (0.0, 0.0), blend=0.1)
+    KERNEL.hips(motion, t, x, out)
+    with pytest.raises(TypeError, match="4 arguments"):
+        KERNEL.hips(motion, t, x)
     with pytest.raises(ValueError, match="as many samples"):
-        KERNEL.hips(t, x[:3], out, 0.0, line, None, 1.0, 0.1)
+        KERNEL.hips(motion, t, x[:3], out)
     with pytest.raises(ValueError, match="as many samples"):
-        KERNEL.hips(t, x, np.empty((3, 2)), 0.0, line, None, 1.0, 0.1)
-    with pytest.raises(TypeError, match="a0, a1, slope"):
-        KERNEL.hips(t, x, out, 0.0, (0.0, 0.25), None, 1.0, 0.1)
-    with pytest.raises(TypeError, match="a0, a1, slope"):
-        KERNEL.hips(t, x, out, 0.0, line, [0.0, 0.25, 0.1], 1.0, 0.1)
+        KERNEL.hips(motion, t, x, np.empty((3, 2)))
     with pytest.raises(TypeError, match="1-D float64"):
-        KERNEL.hips(t.astype(np.int64), x, out, 0.0, line, None, 1.0, 0.1)
+        KERNEL.hips(motion, t.astype(np.int64), x, out)
     with pytest.raises(TypeError, match="writable"):
-        KERNEL.hips(t, x, out[:, 0], 0.0, line, None, 1.0, 0.1)  # a strided column
+        KERNEL.hips(motion, t, x, out[:, 0])  # a strided column
+    with pytest.raises(AttributeError):
+        KERNEL.hips(orbit, t, x, out)  # not a Motion
+    with pytest.raises(TypeError, match="pair"):
+        KERNEL.hips(dataclasses.replace(motion, line_out=ConstraintLine((0.0,), (1.0, 0.3))), t, x, out)
     with pytest.raises(TypeError):
-        KERNEL.hips(t, x, out, "0", line, None, 1.0, 0.1)
+        KERNEL.hips(dataclasses.replace(motion, blend="0.1"), t, x, out)
 
 
 @needs_kernel

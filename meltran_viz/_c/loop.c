@@ -220,41 +220,88 @@ static PyObject *window(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     return PyFloat_FromDouble(top);
 }
 
-/* hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into ``out`` (n, 2).
+/* The two floats of a point (a tuple or list), as ConstraintLine's a and b. */
+static int point_of(PyObject *owner, PyObject *name, double *p) {
+    PyObject *value = PyObject_GetAttr(owner, name);
+    if (value == NULL) return -1;
+    PyObject *seq = PySequence_Fast(value, "a line's point must be a pair (x, z)");
+    Py_DECREF(value);
+    if (seq == NULL) return -1;
+    int ok = PySequence_Fast_GET_SIZE(seq) == 2;
+    if (!ok) PyErr_SetString(PyExc_TypeError, "a line's point must be a pair (x, z)");
+    for (int i = 0; ok && i < 2; i++) ok = as_double(PySequence_Fast_GET_ITEM(seq, i), &p[i]) == 0;
+    Py_DECREF(seq);
+    return ok ? 0 : -1;
+}
+
+/* (a0, a1, slope) of a controller.ConstraintLine: slope = (b1 - a1) / (b0 - a0), 0 for a vertical pair of
+ * points, as ConstraintLine.slope computes it. */
+static int line_of(PyObject *line, double *c) {
+    static PyObject *a_name = NULL, *b_name = NULL;
+    if (a_name == NULL && (a_name = PyUnicode_InternFromString("a")) == NULL) return -1;
+    if (b_name == NULL && (b_name = PyUnicode_InternFromString("b")) == NULL) return -1;
+    double a[2], b[2];
+    if (point_of(line, a_name, a) < 0 || point_of(line, b_name, b) < 0) return -1;
+    const double dx = b[0] - a[0];
+    c[0] = a[0];
+    c[1] = a[1];
+    c[2] = dx == 0.0 ? 0.0 : (b[1] - a[1]) / dx;
+    return 0;
+}
+
+/* A float attribute of an object (a Motion's t_mid, blend). */
+static int float_attr(PyObject *owner, const char *name, double *out) {
+    PyObject *value = PyObject_GetAttrString(owner, name);
+    if (value == NULL) return -1;
+    const int status = as_double(value, out);
+    Py_DECREF(value);
+    return status;
+}
+
+/* hips(motion, t, x_rel, out): plant.Motion.hips of ``motion`` into ``out`` (n, 2).
  *
  * t, x_rel: 1-D float64 arrays of n entries (any stride; t ascending); out: a writable C-contiguous (n, 2);
- * x0 [m]: the support foothold's x; line_in, line_out: (a0, a1, slope) of the ConstraintLines (line_out None:
- * not planned yet). For each sample: x = x_rel + x0, z = (x - a0) slope + a1 on line_in (ConstraintLine.height);
- * with line_out, after t_mid: line_out's height (blend <= 0), or z + w (z_out - z) with the minimum-jerk weight
+ * from the motion: x0 = support[0] [m], the foothold's x; line_in, line_out (None: not planned yet), t_mid, blend.
+ * For each sample: x = x_rel + x0, z = (x - a0) slope + a1 on line_in (ConstraintLine.height); with line_out,
+ * after t_mid: line_out's height (blend <= 0), or z + w (z_out - z) with the minimum-jerk weight
  * w = s^3 (10 + s (-15 + 6 s)) of s = (t - t_mid) / blend clamped into [0, 1] (controller.hip_height), each
  * step as Motion.hips computes it, including its short cuts (all before the blend: z as is; all after it: w
  * is not computed, the whole change is added). */
 static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
-    if (nargs != 8) {
-        PyErr_SetString(PyExc_TypeError, "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend) takes 8 arguments");
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "hips(motion, t, x_rel, out) takes 4 arguments");
         return NULL;
     }
+    PyObject *motion = args[0];
     double x0, t_mid, blend, in[3], lo[3];
-    const int planned = args[5] != Py_None;
-    if (as_double(args[3], &x0) < 0 || as_double(args[6], &t_mid) < 0 || as_double(args[7], &blend) < 0) return NULL;
-    PyObject *lines[2] = {args[4], args[5]};
-    double *coefficients[2] = {in, lo};
-    for (int l = 0; l < 1 + planned; l++) {
-        if (!PyTuple_CheckExact(lines[l]) || PyTuple_GET_SIZE(lines[l]) != 3) {
-            PyErr_SetString(PyExc_TypeError, "hips: a line must be a tuple (a0, a1, slope)");
-            return NULL;
-        }
-        for (int c = 0; c < 3; c++)
-            if (as_double(PyTuple_GET_ITEM(lines[l], c), &coefficients[l][c]) < 0) return NULL;
-    }
+    if (float_attr(motion, "t_mid", &t_mid) < 0 || float_attr(motion, "blend", &blend) < 0) return NULL;
+    PyObject *support = PyObject_GetAttrString(motion, "support");
+    if (support == NULL) return NULL;
+    PyObject *first = PySequence_GetItem(support, 0);
+    Py_DECREF(support);
+    if (first == NULL) return NULL;
+    const int bad_x0 = as_double(first, &x0);
+    Py_DECREF(first);
+    if (bad_x0 < 0) return NULL;
+    PyObject *line_in = PyObject_GetAttrString(motion, "line_in");
+    if (line_in == NULL) return NULL;
+    const int bad_in = line_of(line_in, in);
+    Py_DECREF(line_in);
+    if (bad_in < 0) return NULL;
+    PyObject *line_out = PyObject_GetAttrString(motion, "line_out");
+    if (line_out == NULL) return NULL;
+    const int planned = line_out != Py_None;
+    const int bad_out = planned ? line_of(line_out, lo) : 0;
+    Py_DECREF(line_out);
+    if (bad_out < 0) return NULL;
     Py_buffer tv, xv, ov;
-    if (get_doubles(args[0], &tv, 0, 1, "t") < 0) return NULL;
-    if (get_doubles(args[1], &xv, 0, 1, "x_rel") < 0) {
+    if (get_doubles(args[1], &tv, 0, 1, "t") < 0) return NULL;
+    if (get_doubles(args[2], &xv, 0, 1, "x_rel") < 0) {
         PyBuffer_Release(&tv);
         return NULL;
     }
-    if (get_doubles(args[2], &ov, 1, 0, "out") < 0) {
+    if (get_doubles(args[3], &ov, 1, 0, "out") < 0) {
         PyBuffer_Release(&tv);
         PyBuffer_Release(&xv);
         return NULL;
@@ -495,7 +542,7 @@ static PyMethodDef methods[] = {
     {"window", (PyCFunction)(void (*)(void))window, METH_FASTCALL,
      "window(block, o, end, cols) -> top: an anchor's ticks o..end-1 into cols and their largest |x_ref - x|"},
     {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
-     "hips(t, x_rel, out, x0, line_in, line_out, t_mid, blend): plant.Motion.hips into out"},
+     "hips(motion, t, x_rel, out): plant.Motion.hips into out"},
     {"select", (PyCFunction)(void (*)(void))select_footholds, METH_FASTCALL,
      "select(xs, p, s_min, s_max, s_d, s_step, eps, eps_first) -> (p1, p2, s1, s2, stepping): §6.3's selection"},
     {NULL, NULL, 0, NULL},
