@@ -254,6 +254,10 @@ class PitchDeflection:
 
 def first_tick(threshold: float, dt: float, after: int) -> int:
     """The first servo tick k > ``after`` whose time k dt [s] is >= ``threshold`` [s] (as the servo loop compares)."""
+    if _K is not None:  # the same tick (loop.c's ``first_tick`` mirrors the lines below), None where it defers
+        tick: int | None = _K.first_tick(threshold, dt, after)
+        if tick is not None:
+            return tick
     k = max(after + 1, math.ceil(threshold / dt) if math.isfinite(threshold) else after + 1)
     while k - 1 > after and (k - 1) * dt >= threshold:
         k -= 1

@@ -309,3 +309,42 @@ def test_a_plant_on_the_kernels_moves_as_on_numpy(
 def base_params(which: tuple[float, float, float]) -> WalkParams:
     m, y, k = which
     return WalkParams().replace(mass_error=m, y_c_error=y, k_i=k)
+
+
+@needs_kernel
+@settings(max_examples=2000, deadline=None)
+@given(
+    threshold=st.one_of(
+        st.floats(-1e3, 1e3),
+        st.integers(-(10**6), 10**6).map(lambda k: k * 0.001),  # on a tick (k dt rounds either way)
+        st.integers(-(10**6), 10**6).map(lambda k: k * 0.001 - 1e-9),  # just before one, as the walker asks
+        st.sampled_from([math.nan, -math.inf, -1e300]),  # the Python code answers after + 1 at once
+    ),
+    dt=st.sampled_from([0.001, 0.002, 0.0005, 1e-3 / 3, 0.01]),
+    after=st.one_of(st.integers(-5, 10**6), st.integers(-(2**60), -(2**52))),
+)
+def test_the_compiled_first_tick_is_the_python_first_tick(threshold: float, dt: float, after: int) -> None:
+    """The same tick wherever the kernel answers (the walk's thresholds: on a tick, just before one, anywhere);
+    where it defers (not finite, ticks past 2^52), the Python code answers. (Inputs where the Python code itself
+    counts for ever, a threshold of 1e300 s, are not asked.)"""
+    assert KERNEL is not None
+    got = plant.first_tick(threshold, dt, after)
+    with _kernel(plant, None):
+        want = plant.first_tick(threshold, dt, after)
+    assert got == want and type(got) is int
+    k = KERNEL.first_tick(threshold, dt, after)
+    assert k is None or k == want
+    if abs(after) < 2**40 and abs(threshold) <= 1e3:
+        assert k is not None  # the walk's own cases never fall back
+
+
+@needs_kernel
+def test_the_compiled_first_tick_defers_where_python_raises_or_waits() -> None:
+    assert KERNEL is not None
+    for threshold, dt, after in ((1.0, 0.0, 0), (1.0, -0.001, 0), (math.inf, 0.001, 0), (1.0, math.nan, 0)):
+        assert KERNEL.first_tick(threshold, dt, after) is None
+    assert KERNEL.first_tick(1.0, 0.001, 2**70) is None
+    with pytest.raises(TypeError, match="3 arguments"):
+        KERNEL.first_tick(1.0, 0.001)
+    with pytest.raises(TypeError):
+        KERNEL.first_tick(1.0, 0.001, 1.5)

@@ -351,6 +351,32 @@ static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Py_RETURN_NONE;
 }
 
+/* first_tick(threshold, dt, after) -> k or None: plant.first_tick, the first servo tick k > after whose time
+ * k dt [s] is >= threshold [s], compared as the servo loop compares (k dt a double product). None where the
+ * Python code is left to decide (it raises or loops there, or its integers pass 2^52): a threshold or
+ * threshold / dt that is not finite, dt <= 0, or ticks beyond 2^52. */
+static PyObject *first_tick(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    (void)self;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "first_tick(threshold, dt, after) takes 3 arguments");
+        return NULL;
+    }
+    double threshold, dt;
+    if (as_double(args[0], &threshold) < 0 || as_double(args[1], &dt) < 0) return NULL;
+    int overflow = 0;
+    const long long after = PyLong_AsLongLongAndOverflow(args[2], &overflow);
+    if (after == -1 && PyErr_Occurred()) return NULL;
+    const double limit = 4503599627370496.0; /* 2^52 */
+    const double q = isfinite(threshold) && dt > 0.0 ? threshold / dt : NAN;
+    if (overflow || !isfinite(q) || fabs(q) >= limit || (double)after >= limit || (double)after <= -limit)
+        Py_RETURN_NONE;
+    const long long up = (long long)ceil(q); /* math.ceil(threshold / dt) */
+    long long k = after + 1 > up ? after + 1 : up;
+    while (k - 1 > after && (double)(k - 1) * dt >= threshold) k--;
+    while ((double)k * dt < threshold) k++;
+    return PyLong_FromLongLong(k);
+}
+
 /* -- the paper's foothold selection (planner.select_footholds over intervals.py's plain interval functions) */
 
 typedef struct {
@@ -543,6 +569,8 @@ static PyMethodDef methods[] = {
      "window(block, o, end, cols) -> top: an anchor's ticks o..end-1 into cols and their largest |x_ref - x|"},
     {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
      "hips(motion, t, x_rel, out): plant.Motion.hips into out"},
+    {"first_tick", (PyCFunction)(void (*)(void))first_tick, METH_FASTCALL,
+     "first_tick(threshold, dt, after) -> k or None: plant.first_tick (None: left to the Python code)"},
     {"select", (PyCFunction)(void (*)(void))select_footholds, METH_FASTCALL,
      "select(xs, p, s_min, s_max, s_d, s_step, eps, eps_first) -> (p1, p2, s1, s2, stepping): §6.3's selection"},
     {NULL, NULL, 0, NULL},
