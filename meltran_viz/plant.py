@@ -87,9 +87,8 @@ class Motion:
         ``out`` (n, 2) when given (filled in place: the same numbers, one step at a time)."""
         if out is None:
             out = np.empty((len(x_rel), 2))
-        if _K is not None:  # the same numbers (loop.c's ``hips`` mirrors the lines below)
-            _K.hips(self, t, x_rel, out)
-            return out[:, 0], out[:, 1]
+        if _K is not None and _K.hips(self, t, x_rel, out) is None:  # the same numbers (loop.c mirrors the lines
+            return out[:, 0], out[:, 1]  # below; they take what it does not: lists, other dtypes, a strided out)
         first, line = self.line_in, self.line_out
         x, z = out[:, 0], out[:, 1]
         np.add(x_rel, self.support[0], out=x)

@@ -211,10 +211,11 @@ def test_the_compiled_hips_refuse_wrong_arguments() -> None:
         KERNEL.hips(motion, t, x[:3], out)
     with pytest.raises(ValueError, match="as many samples"):
         KERNEL.hips(motion, t, x, np.empty((3, 2)))
-    with pytest.raises(TypeError, match="1-D float64"):
-        KERNEL.hips(motion, t.astype(np.int64), x, out)
-    with pytest.raises(TypeError, match="writable"):
-        KERNEL.hips(motion, t, x, out[:, 0])  # a strided column
+    for odd in ((t.astype(np.int64), x, out), (t, x.tolist(), out), (t, x, np.empty((2, 4)).T)):
+        assert KERNEL.hips(motion, *odd) is NotImplemented  # left to the numpy code, which takes them:
+        with _kernel(plant, None):
+            want = motion.hips(*odd)
+        assert all(_same_bits(np.asarray(a), np.asarray(b)) for a, b in zip(motion.hips(*odd), want, strict=True))
     with pytest.raises(AttributeError):
         KERNEL.hips(orbit, t, x, out)  # not a Motion
     with pytest.raises(TypeError, match="pair"):

@@ -258,7 +258,8 @@ static int float_attr(PyObject *owner, const char *name, double *out) {
     return status;
 }
 
-/* hips(motion, t, x_rel, out): plant.Motion.hips of ``motion`` into ``out`` (n, 2).
+/* hips(motion, t, x_rel, out) -> None: plant.Motion.hips of ``motion`` into ``out`` (n, 2); NotImplemented
+ * (nothing done) when t, x_rel or out are arrays of another kind, which the numpy code takes.
  *
  * t, x_rel: 1-D float64 arrays of n entries (any stride; t ascending); out: a writable C-contiguous (n, 2);
  * from the motion: x0 = support[0] [m], the foothold's x; line_in, line_out (None: not planned yet), t_mid, blend.
@@ -296,15 +297,16 @@ static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Py_DECREF(line_out);
     if (bad_out < 0) return NULL;
     Py_buffer tv, xv, ov;
-    if (get_doubles(args[1], &tv, 0, 1, "t") < 0) return NULL;
+    /* arrays of another kind (lists, other dtypes, a strided out): NotImplemented, for the numpy code */
+    if (get_doubles(args[1], &tv, 0, 1, "t") < 0) goto other_kind;
     if (get_doubles(args[2], &xv, 0, 1, "x_rel") < 0) {
         PyBuffer_Release(&tv);
-        return NULL;
+        goto other_kind;
     }
     if (get_doubles(args[3], &ov, 1, 0, "out") < 0) {
         PyBuffer_Release(&tv);
         PyBuffer_Release(&xv);
-        return NULL;
+        goto other_kind;
     }
     const Py_ssize_t n = xv.shape[0];
     if (tv.shape[0] != n || ov.len != (Py_ssize_t)sizeof(double) * 2 * n) {
@@ -349,6 +351,10 @@ static PyObject *hips(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     PyBuffer_Release(&xv);
     PyBuffer_Release(&ov);
     Py_RETURN_NONE;
+other_kind:
+    if (!PyErr_ExceptionMatches(PyExc_TypeError)) return NULL;
+    PyErr_Clear();
+    Py_RETURN_NOTIMPLEMENTED;
 }
 
 /* first_tick(threshold, dt, after) -> k or None: plant.first_tick, the first servo tick k > after whose time
@@ -568,7 +574,7 @@ static PyMethodDef methods[] = {
     {"window", (PyCFunction)(void (*)(void))window, METH_FASTCALL,
      "window(block, o, end, cols) -> top: an anchor's ticks o..end-1 into cols and their largest |x_ref - x|"},
     {"hips", (PyCFunction)(void (*)(void))hips, METH_FASTCALL,
-     "hips(motion, t, x_rel, out): plant.Motion.hips into out"},
+     "hips(motion, t, x_rel, out) -> None or NotImplemented: plant.Motion.hips into out"},
     {"first_tick", (PyCFunction)(void (*)(void))first_tick, METH_FASTCALL,
      "first_tick(threshold, dt, after) -> k or None: plant.first_tick (None: left to the Python code)"},
     {"select", (PyCFunction)(void (*)(void))select_footholds, METH_FASTCALL,
