@@ -11,6 +11,10 @@
 #include <math.h>
 #include <string.h>
 
+#if defined(_MSC_VER) && !defined(restrict)
+#define restrict __restrict /* MSVC's C before /std:c11 */
+#endif
+
 #define STATE 5 /* z = (x, v, I, x_ref, v_ref): closed_loop's state */
 #define BODY 5  /* the table's rows an anchor applies: x, v after a tick, its u, x_ref, v_ref at its start */
 #define ROWS 7  /* an anchor's block: those five, |x_ref - x|, t (point_mass._ROWS) */
