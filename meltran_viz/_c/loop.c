@@ -1,10 +1,12 @@
-/* The event loop's hot arithmetic: the point-mass plant's anchors (point_mass._Anchor), the hip at the
- * samples (plant.Motion.hips) and the paper planner's foothold selection (planner.select_footholds).
+/* The event loop's hot arithmetic: the point-mass plant's anchors and stretches (point_mass._Anchor,
+ * PointMassPlant._from_anchor), the hip at the samples (plant.Motion.hips), the event ticks (plant.first_tick)
+ * and the paper planner's foothold selection (planner.select_footholds).
  *
  * Every function performs the IEEE double operations of the Python/numpy code it mirrors, in the same order
  * (setup.py compiles without fused multiply-adds and without reassociation), so the numbers are bit for bit
- * those of the Python fallback; tests/test_plant_kernels.py runs both paths and compares them with ==.
- * Arrays come in through the buffer protocol (format "d"); a wrong length, type or format raises.
+ * those of the Python fallback; tests/test_plant_kernels.py and tests/test_planner_kernel.py run both paths and
+ * compare them with ==. Arrays come in through the buffer protocol (format "d"); a wrong length, type or format
+ * raises (hips and first_tick hand the cases they do not take back to the Python code instead).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -19,7 +21,7 @@
 #define BODY 5  /* the table's rows an anchor applies: x, v after a tick, its u, x_ref, v_ref at its start */
 #define ROWS 7  /* an anchor's block: those five, |x_ref - x|, t (point_mass._ROWS) */
 
-/* A float argument as a C double (a Python float, or anything with __float__); -1.0 and an exception if not. */
+/* A float argument as a C double (a Python float, or anything with __float__); -1 (an exception set) if not. */
 static int as_double(PyObject *o, double *out) {
     if (PyFloat_CheckExact(o)) {
         *out = PyFloat_AS_DOUBLE(o);
@@ -73,8 +75,9 @@ static int state_of(PyObject *o, double *c) {
     return 0;
 }
 
-/* The ticks j < n whose value in row[j] satisfies the test ``above`` (|u| > limit, or err > limit), as a list
- * of ints; an empty list unless ``any`` (the Python code looks only where a maximum says there is one). */
+/* The ticks j < n with |row[j]| > limit (``absolute``: the torques) or row[j] > limit (the errors), as a list of
+ * ints, in order (np.flatnonzero(...).tolist()); an empty list unless ``any`` (the Python code looks only where a
+ * maximum says there is one). */
 static PyObject *ticks_where(const double *row, Py_ssize_t n, double limit, int absolute, int any) {
     PyObject *out = PyList_New(0);
     if (out == NULL || !any) return out;
@@ -157,7 +160,7 @@ static PyObject *anchor(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
     const double *x = block, *u = block + 2 * size, *x_ref = block + 3 * size;
     double *err = block + 5 * size, *t = block + 6 * size;
     /* np.maximum.reduce / np.minimum.reduce of u and of |x_ref - x|: NaN as soon as one entry is NaN (then
-     * the Python code lists no tick: none of the comparisons below is true) */
+     * the Python code lists no tick: its comparisons with NaN are false) */
     double top_u = u[0], low_u = u[0], top_err = fabs(x_ref[0] - x[0]);
     for (Py_ssize_t j = 0; j < size; j++) {
         const double e = fabs(x_ref[j] - x[j]), uj = u[j];
