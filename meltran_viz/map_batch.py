@@ -16,6 +16,7 @@ from bisect import bisect_left, bisect_right
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
+from . import native
 from .map_cover import PAD
 from .map_equations import inhibited_band, jump_bracket
 from .map_points import KEEP
@@ -27,6 +28,8 @@ if TYPE_CHECKING:
 # A run's |dy| stays within PROPOSE_LEVEL of eq (11)'s threshold (``quiet_bounds``) but where it ``repeats`` a
 # proposal, so its samples flag no step there (``take_run``) only while that level is below 1.
 assert PROPOSE_LEVEL < 1.0, "map_batch.take_run flags no step in a quiet run: it needs PROPOSE_LEVEL < 1"
+
+_K = native.load("maps")  # run_end's loop over plain readings in C (meltran_viz/_c/maps.c), or None
 
 
 class Run(NamedTuple):
@@ -188,7 +191,15 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
     n = len(xs)
     watch = i if judged is not None else at  # from this reading on, each looks at the noise or the judge
-    for j in range(i, n):
+    kernel = _K if xs.__class__ is list and zs.__class__ is list else None
+    j = i
+    while j < n:
+        if kernel is not None and j < watch:  # the plain readings before the next look, in C: as the body below
+            j, e, px, z1, z2, z3 = kernel.plain_run(
+                xs, zs, j, watch, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs
+            )
+            if j == n:
+                break
         x = xs[j]
         if not (low_gap <= x - px <= sure and x >= s):  # a hole (or no echo: NaN), or behind the frontier interval
             next_alone = True  # the run leaves px and s as they are: run_end from j fails this test again
@@ -229,8 +240,7 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         add_dy(dy)
         add_diff(diff)
         z3, z2, z1, px = z2, z1, z, x
-    else:
-        j = n
+        j += 1
     return RunPlan(j, ends, dys, moves, diffs, probe, flagged, bounds, limit if moves else None, next_alone)
 
 

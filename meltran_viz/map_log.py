@@ -10,11 +10,13 @@ from typing import Any
 
 import numpy as np
 
+from . import native
 from .ground_map import GroundMap, Run
 from .log import Frontier, Interval, MapSnapshot, WalkLog
 
 SNAPSHOT_RESOLUTION = 0.002  # [m] the log keeps a new M when an end moved farther than this
 _REACH = 0.15  # [m] how far from a reading the maps can change (a chain gap, eq 12's d, margins, erosion)
+_K = native.load("maps")  # ``MapLog.run``'s loop in C (meltran_viz/_c/maps.c), or None
 
 
 class MapLog:
@@ -103,14 +105,17 @@ class MapLog:
                 )
                 prev = land[-1][1]
             picked: list[int] = []  # the readings after which a snapshot is due
-            keep = picked.append
-            for i, e in enumerate(run.scan_end):
-                c = e - gap  # M's end after reading i
-                if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
-                    prev = c
-                    if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                        keep(i)
-                        logged, last = c, i
+            if _K is not None and run.scan_end.__class__ is list:  # the loop below in C (maps.c)
+                picked, prev, logged, last = _K.snapshots_due(run.scan_end, gap, prev, logged, SNAPSHOT_RESOLUTION)
+            else:
+                keep = picked.append
+                for i, e in enumerate(run.scan_end):
+                    c = e - gap  # M's end after reading i
+                    if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
+                        prev = c
+                        if abs(c - logged) > SNAPSHOT_RESOLUTION:
+                            keep(i)
+                            logged, last = c, i
             maps, inhibited, version = self.log.maps, ground.inhibited().intervals, ground.version
             maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
             if last >= 0:

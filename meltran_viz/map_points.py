@@ -15,10 +15,12 @@ from itertools import chain
 from operator import itemgetter
 from typing import Any
 
+from . import native
 from .chunked import CHUNK  # [-] points a frozen chunk holds
 from .map_cover import PAD  # [m] a look reaches this much past the points it needs
 
 KEEP = 1.0  # [m] the live tail keeps the points this far behind the newest one (re-scans insert there)
+_K = native.load("maps")  # ``insert_many`` in C (meltran_viz/_c/maps.c), or None
 
 
 class SortedPoints:
@@ -67,6 +69,8 @@ class SortedPoints:
         self._flat = None
         xs, zs = self._x, self._z
         if not xl:
+            return len(xs) >= 2 * CHUNK
+        if _K is not None and _K.merge_points(xs, zs, xl, zl, self.bound):  # the two cases below, in C
             return len(xs) >= 2 * CHUNK
         if (not xs or xl[0] >= xs[-1]) and sorted(xl) == xl and xl[0] >= self.bound:
             xs.extend(xl)

@@ -16,7 +16,7 @@ from types import ModuleType
 
 ENABLED = os.environ.get("MELTRAN_NATIVE", "1").strip() not in ("0", "off", "no", "false")
 # every meltran_viz/_c/<name>.c (tests/test_native.py checks the list against the folder)
-_KERNELS = ("loop", "probe", "swing")
+_KERNELS = ("loop", "maps", "probe", "swing")
 
 
 def load(name: str) -> ModuleType | None:

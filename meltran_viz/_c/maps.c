@@ -1,0 +1,257 @@
+/* The map path's loops (meltran_viz/map_batch.py, map_log.py): the readings of a run one after another.
+
+Each function does, on Python lists of floats, the IEEE operations the Python code it mirrors does, in the
+same order (setup.py forbids fused multiply-adds and reassociation), and appends to or returns the same Python
+objects where that code keeps a list's own element (a reading's x as the frontier's end): the map and its log
+are the same bit for bit on either path (tests/test_map_kernels.py runs both). A kernel reads only what it is
+handed; anything that is not a list of exact floats where one is expected is a TypeError, or (inside a run)
+the point where it hands the reading back to the Python code, which then takes it as it always did. */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+
+/* A float argument as a C double (-1 and an exception set if it is not a number). */
+static int as_double(PyObject *o, double *out) {
+    if (PyFloat_CheckExact(o)) {
+        *out = PyFloat_AS_DOUBLE(o);
+        return 0;
+    }
+    *out = PyFloat_AsDouble(o);
+    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
+}
+
+static int need_list(PyObject *o, const char *what) {
+    if (!PyList_Check(o)) {
+        PyErr_Format(PyExc_TypeError, "%s must be a list, got %.100s", what, Py_TYPE(o)->tp_name);
+        return -1;
+    }
+    return 0;
+}
+
+/* Append a new float v to the list (0, or -1 with an exception). */
+static int append_double(PyObject *list, double v) {
+    PyObject *f = PyFloat_FromDouble(v);
+    if (f == NULL) return -1;
+    int rc = PyList_Append(list, f);
+    Py_DECREF(f);
+    return rc;
+}
+
+/* plain_run(xs, zs, j, stop, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs)
+   -> (j, e, px, z1, z2, z3)
+
+   The body of map_batch.run_end's loop over readings j, j+1, ... (before ``stop``, where the noise gauge or
+   the judge looks next: ``watch``) for as long as each is plain: an exact float echo x within [-sure, sure]
+   of the last one px and not behind the frontier interval's start s, eq (11)'s dy = (z + z1 - z2 - z3) / 4
+   within [-top_dy, top_dy] and the jump diff = z - z1 within [-top_jump, top_jump] (``quiet_bounds``), and
+   where x passes the frontier's end e, x - r short of ``limit`` (``frontier_limit``; e becomes x). For each
+   it appends e, dy and diff to ends, dys and diffs and shifts (z3, z2, z1, px) on, as the Python body does.
+   It returns at the first reading that is not plain (or at stop, or the end of xs): the index of that
+   reading and the state (e, px, z1, z2, z3) the Python body goes on from (its own tests take that reading:
+   a hole, a repeated proposal, a band, the noise gauge's re-estimate, the judge). */
+static PyObject *plain_run(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 18) {
+        PyErr_SetString(PyExc_TypeError, "plain_run takes 18 arguments");
+        return NULL;
+    }
+    PyObject *xs = args[0], *zs = args[1], *ends = args[15], *dys = args[16], *diffs = args[17];
+    if (need_list(xs, "xs") || need_list(zs, "zs") || need_list(ends, "ends") || need_list(dys, "dys") ||
+        need_list(diffs, "diffs"))
+        return NULL;
+    Py_ssize_t j = PyLong_AsSsize_t(args[2]);
+    if (j == -1 && PyErr_Occurred()) return NULL;
+    Py_ssize_t stop = PyLong_AsSsize_t(args[3]);
+    if (stop == -1 && PyErr_Occurred()) return NULL;
+    double px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3;
+    if (as_double(args[4], &px) || as_double(args[5], &s) || as_double(args[6], &e) ||
+        as_double(args[7], &limit) || as_double(args[8], &r) || as_double(args[9], &sure) ||
+        as_double(args[10], &top_dy) || as_double(args[11], &top_jump) || as_double(args[12], &z1) ||
+        as_double(args[13], &z2) || as_double(args[14], &z3))
+        return NULL;
+    if (j < 0) {
+        PyErr_SetString(PyExc_IndexError, "plain_run: j must be >= 0");
+        return NULL;
+    }
+    if (stop > PyList_GET_SIZE(xs)) stop = PyList_GET_SIZE(xs);
+    /* the objects the Python state holds (a reading's own x and z once it is taken) */
+    PyObject *e_obj = args[6], *px_obj = args[4], *z1_obj = args[12], *z2_obj = args[13], *z3_obj = args[14];
+    const double low_gap = -sure, low_dy = -top_dy, low_jump = -top_jump;
+    for (; j < stop; j++) {
+        if (j >= PyList_GET_SIZE(zs) || j >= PyList_GET_SIZE(xs)) break; /* (the Python body raises there) */
+        PyObject *xo = PyList_GET_ITEM(xs, j), *zo = PyList_GET_ITEM(zs, j);
+        if (!PyFloat_CheckExact(xo) || !PyFloat_CheckExact(zo)) break;
+        double x = PyFloat_AS_DOUBLE(xo), z = PyFloat_AS_DOUBLE(zo);
+        double gap = x - px;
+        if (!(low_gap <= gap && gap <= sure && x >= s)) break; /* a hole, no echo (NaN), behind the frontier */
+        double diff = z - z1;
+        double dy = (z + z1 - z2 - z3) / 4.0; /* eq (11), as step_indicator_of: ((z + z1) - z2) - z3 */
+        if (!(low_dy <= dy && dy <= top_dy && low_jump <= diff && diff <= top_jump)) break;
+        int past = x > e;
+        if (past && x - r >= limit) break; /* M's end would reach a band */
+        if (past) {
+            e = x;
+            e_obj = xo;
+        }
+        if (PyList_Append(ends, e_obj) || append_double(dys, dy) || append_double(diffs, diff)) return NULL;
+        z3 = z2, z2 = z1, z1 = z, px = x;
+        z3_obj = z2_obj, z2_obj = z1_obj, z1_obj = zo, px_obj = xo;
+    }
+    return Py_BuildValue("(nOOOOO)", j, e_obj, px_obj, z1_obj, z2_obj, z3_obj);
+}
+
+/* snapshots_due(scan_end, gap, prev, logged, resolution) -> (picked, prev, logged, last)
+
+   map_log.MapLog.run's loop over a run's readings: M's end after reading i is c = scan_end[i] - gap; where
+   it moved (c != prev) and lies more than ``resolution`` (SNAPSHOT_RESOLUTION) from the end logged last,
+   a snapshot is due after reading i (``picked``, in order) and c is logged. Returns the picked indices,
+   M's end and the end logged after the run, and the index of the last picked reading (-1: none). */
+static PyObject *snapshots_due(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "snapshots_due takes 5 arguments");
+        return NULL;
+    }
+    PyObject *ends = args[0];
+    if (need_list(ends, "scan_end")) return NULL;
+    double gap, prev, logged, resolution;
+    if (as_double(args[1], &gap) || as_double(args[2], &prev) || as_double(args[3], &logged) ||
+        as_double(args[4], &resolution))
+        return NULL;
+    PyObject *picked = PyList_New(0);
+    if (picked == NULL) return NULL;
+    Py_ssize_t last = -1;
+    for (Py_ssize_t i = 0; i < PyList_GET_SIZE(ends); i++) {
+        double e;
+        if (as_double(PyList_GET_ITEM(ends, i), &e)) goto fail;
+        double c = e - gap; /* M's end after reading i */
+        if (c != prev) {    /* it moved: compared with the last snapshot, as MapLog._snapshot does */
+            prev = c;
+            if (fabs(c - logged) > resolution) {
+                PyObject *io = PyLong_FromSsize_t(i);
+                if (io == NULL) goto fail;
+                int rc = PyList_Append(picked, io);
+                Py_DECREF(io);
+                if (rc) goto fail;
+                logged = c, last = i;
+            }
+        }
+    }
+    return Py_BuildValue("(Nddn)", picked, prev, logged, last);
+fail:
+    Py_DECREF(picked);
+    return NULL;
+}
+
+/* merge_points(xs, zs, xl, zl, bound) -> bool
+
+   map_points.SortedPoints.insert_many on its live tail (xs, zs), sorted by x: the points (xl, zl) go in as a
+   stable sort of the tail's points past min(xl) followed by the new ones in order would place them (each
+   after the points of equal x already there, the new ones in their order: ``insert`` one by one); where
+   they all go past the end in order, appended. False, with nothing changed, where the Python code must do
+   it: a point behind ``bound`` (the frozen chunks thaw first), an x or a tail x that is not an exact float
+   or is NaN (the sort's order is then not the one of numbers), lists of unequal lengths. */
+static PyObject *merge_points(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "merge_points takes 5 arguments");
+        return NULL;
+    }
+    PyObject *xs = args[0], *zs = args[1], *xl = args[2], *zl = args[3];
+    if (need_list(xs, "xs") || need_list(zs, "zs") || need_list(xl, "xl") || need_list(zl, "zl")) return NULL;
+    double bound;
+    if (as_double(args[4], &bound)) return NULL;
+    Py_ssize_t n = PyList_GET_SIZE(xl), size = PyList_GET_SIZE(xs);
+    if (n == 0 || n != PyList_GET_SIZE(zl) || size != PyList_GET_SIZE(zs)) Py_RETURN_FALSE;
+    double lo = 0.0;
+    int ordered = 1; /* xl nondecreasing: sorted(xl) == xl for numbers */
+    for (Py_ssize_t k = 0; k < n; k++) {
+        PyObject *o = PyList_GET_ITEM(xl, k);
+        if (!PyFloat_CheckExact(o)) Py_RETURN_FALSE;
+        double v = PyFloat_AS_DOUBLE(o);
+        if (v != v) Py_RETURN_FALSE;
+        if (k == 0 || v < lo) lo = v; /* min(xl) */
+        if (k > 0 && v < PyFloat_AS_DOUBLE(PyList_GET_ITEM(xl, k - 1))) ordered = 0;
+    }
+    if (lo < bound) Py_RETURN_FALSE;
+    if (size > 0) {
+        PyObject *last = PyList_GET_ITEM(xs, size - 1);
+        if (!PyFloat_CheckExact(last) || PyFloat_AS_DOUBLE(last) != PyFloat_AS_DOUBLE(last)) Py_RETURN_FALSE;
+    }
+    double x0 = PyFloat_AS_DOUBLE(PyList_GET_ITEM(xl, 0));
+    if (ordered && (size == 0 || x0 >= PyFloat_AS_DOUBLE(PyList_GET_ITEM(xs, size - 1)))) {
+        /* forward past the end, in order: appended (insert_many's first case) */
+        for (Py_ssize_t k = 0; k < n; k++) {
+            if (PyList_Append(xs, PyList_GET_ITEM(xl, k)) || PyList_Append(zs, PyList_GET_ITEM(zl, k))) return NULL;
+        }
+        Py_RETURN_TRUE;
+    }
+    /* p = bisect_right(xs, lo): the first tail point past lo (the tail's x checked as numbers on the way) */
+    Py_ssize_t a = 0, b = size;
+    while (a < b) {
+        Py_ssize_t mid = a + (b - a) / 2;
+        PyObject *o = PyList_GET_ITEM(xs, mid);
+        if (!PyFloat_CheckExact(o)) Py_RETURN_FALSE;
+        if (lo < PyFloat_AS_DOUBLE(o)) b = mid;
+        else a = mid + 1;
+    }
+    Py_ssize_t p = a, old = size - p, total = old + n;
+    for (Py_ssize_t k = p; k < size; k++) {
+        PyObject *o = PyList_GET_ITEM(xs, k);
+        if (!PyFloat_CheckExact(o) || PyFloat_AS_DOUBLE(o) != PyFloat_AS_DOUBLE(o)) Py_RETURN_FALSE;
+    }
+    /* order: the new points' indices sorted stably by x (insertion sort: a run has some twenty), then
+       merged with the tail's (already sorted), the tail's first on equal x */
+    Py_ssize_t *order = PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)n);
+    PyObject *mx = PyList_New(total), *mz = PyList_New(total);
+    if (order == NULL || mx == NULL || mz == NULL) {
+        PyMem_Free(order);
+        Py_XDECREF(mx);
+        Py_XDECREF(mz);
+        return PyErr_NoMemory();
+    }
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double v = PyFloat_AS_DOUBLE(PyList_GET_ITEM(xl, k));
+        Py_ssize_t t = k;
+        while (t > 0 && v < PyFloat_AS_DOUBLE(PyList_GET_ITEM(xl, order[t - 1]))) {
+            order[t] = order[t - 1];
+            t--;
+        }
+        order[t] = k;
+    }
+    Py_ssize_t i = 0, k = 0;
+    for (Py_ssize_t out = 0; out < total; out++) {
+        PyObject *px, *pz;
+        if (k >= n || (i < old && !(PyFloat_AS_DOUBLE(PyList_GET_ITEM(xl, order[k])) <
+                                    PyFloat_AS_DOUBLE(PyList_GET_ITEM(xs, p + i))))) {
+            px = PyList_GET_ITEM(xs, p + i), pz = PyList_GET_ITEM(zs, p + i);
+            i++;
+        } else {
+            px = PyList_GET_ITEM(xl, order[k]), pz = PyList_GET_ITEM(zl, order[k]);
+            k++;
+        }
+        Py_INCREF(px);
+        Py_INCREF(pz);
+        PyList_SET_ITEM(mx, out, px);
+        PyList_SET_ITEM(mz, out, pz);
+    }
+    PyMem_Free(order);
+    int rc = PyList_SetSlice(xs, p, size, mx);
+    if (rc == 0) rc = PyList_SetSlice(zs, p, size, mz);
+    Py_DECREF(mx);
+    Py_DECREF(mz);
+    if (rc) return NULL;
+    Py_RETURN_TRUE;
+}
+
+static PyMethodDef methods[] = {
+    {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
+     "map_batch.run_end's loop over plain readings (see maps.c)"},
+    {"snapshots_due", (PyCFunction)(void (*)(void))snapshots_due, METH_FASTCALL,
+     "map_log.MapLog.run's loop: the readings after which a snapshot is due (see maps.c)"},
+    {"merge_points", (PyCFunction)(void (*)(void))merge_points, METH_FASTCALL,
+     "map_points.SortedPoints.insert_many on the live tail (see maps.c)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_c_maps", "The map path's loops in C (maps.c).", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__c_maps(void) { return PyModule_Create(&module); }
