@@ -104,18 +104,8 @@ class MapLog:
                     base, k_land, land[:-1], land[-1][0], k_scan, scanned[:-1], scanned[-1][0], inhibited
                 )
                 prev = land[-1][1]
-            picked: list[int] = []  # the readings after which a snapshot is due
-            if _K is not None and run.scan_end.__class__ is list:  # the loop below in C (maps.c)
-                picked, prev, logged, last = _K.snapshots_due(run.scan_end, gap, prev, logged, SNAPSHOT_RESOLUTION)
-            else:
-                keep = picked.append
-                for i, e in enumerate(run.scan_end):
-                    c = e - gap  # M's end after reading i
-                    if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
-                        prev = c
-                        if abs(c - logged) > SNAPSHOT_RESOLUTION:
-                            keep(i)
-                            logged, last = c, i
+            due = _K.snapshots_due if _K is not None and run.scan_end.__class__ is list else snapshots_due
+            picked, prev, logged, last = due(run.scan_end, gap, prev, logged, SNAPSHOT_RESOLUTION)
             maps, inhibited, version = self.log.maps, ground.inhibited().intervals, ground.version
             maps.extend_run(frontier, run.t, run.scan_end, gap, picked)  # made when read
             if last >= 0:
@@ -166,6 +156,25 @@ class MapLog:
         maps.append(snapshot)
         self._last_inhibited = inhibited
         self._lo, self._hi = np.inf, -np.inf
+
+
+def snapshots_due(
+    scan_end: list[float], gap: float, prev: float, logged: float, resolution: float
+) -> tuple[list[int], float, float, int]:
+    """(the readings of a run after which a snapshot is due, M's end after the run, the end logged last, the last
+    of those readings or -1) [m]: M's end after reading i is ``scan_end[i] - gap``; where it moved from ``prev``
+    and lies more than ``resolution`` from the end ``logged`` last, a snapshot is due (``MapLog.run``; in C:
+    ``maps.c``'s ``snapshots_due``)."""
+    picked: list[int] = []
+    keep, last = picked.append, -1
+    for i, e in enumerate(scan_end):
+        c = e - gap  # M's end after reading i
+        if c != prev:  # M's end moved: compared with the last snapshot, as ``_snapshot`` does
+            prev = c
+            if abs(c - logged) > resolution:
+                keep(i)
+                logged, last = c, i
+    return picked, prev, logged, last
 
 
 def _first_near(intervals: tuple[Interval, ...], lo: float) -> int:

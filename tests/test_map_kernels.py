@@ -1,0 +1,191 @@
+"""The map path's compiled kernels (meltran_viz/_c/maps.c) against the Python code they mirror, bit for bit.
+
+Each kernel is run next to its Python twin (the module's ``_K`` set to None) on the same inputs: random readings
+through the whole batch path (map, profile, log), ``run_end`` at every reading of random maps, the sorted
+points' inserts and the map log's snapshot picks on random lists; and bad arguments raise, never crash."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_ground_map import S_X, THRESHOLD, D, fed, readings
+
+from meltran_viz import map_batch, map_log, map_points, native
+from meltran_viz.ground_map import GroundMap
+from meltran_viz.map_log import SNAPSHOT_RESOLUTION, snapshots_due
+from meltran_viz.map_points import SortedPoints
+
+K = native.load("maps")
+pytestmark = pytest.mark.skipif(K is None, reason="the maps kernel is not built here (or MELTRAN_NATIVE=0)")
+MODULES = (map_batch, map_log, map_points)  # every module that calls the maps kernel
+
+
+def _without_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
+    for module in MODULES:
+        monkeypatch.setattr(module, "_K", None)
+
+
+def _batches(rows: list[tuple[float, float, float]], cuts: list[int]) -> list[list[tuple[float, float, float]]]:
+    out, i = [], 0
+    for size in cuts * 40:
+        if i >= len(rows):
+            break
+        out.append(rows[i : i + size])
+        i += size
+    out.append(rows[i:])
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.sampled_from([0.0, 0.0, 0.0002, 0.001, 0.002]),
+    dropout=st.sampled_from([0.0, 0.0, 0.05, 0.2]),
+    back=st.sampled_from([0.0, 0.3]),
+    cuts=st.lists(st.integers(1, 60), min_size=1, max_size=40),
+)
+def test_the_batch_path_on_kernels_is_the_batch_path_in_python(
+    seed: int, noise: float, dropout: float, back: float, cuts: list[int]
+) -> None:
+    """Random readings in random batches (steps, ditches, noise up to 2 mm, dropouts up to 20 %, re-scans): the
+    map, its profile, M and the map log are the same with the kernels as on the Python code alone."""
+    batches = _batches(readings(seed, noise, dropout, back, 700), cuts)
+    with_kernels = fed(batches, batched=True)
+    with pytest.MonkeyPatch.context() as mp:
+        _without_kernels(mp)
+        assert fed(batches, batched=True) == with_kernels
+
+
+def _slots(value: Any) -> Any:
+    """A gauge (or its lazy sigma) as the values of its slots, for ``==``."""
+    slots = getattr(type(value), "__slots__", None)
+    return value if slots is None else (type(value).__name__, *(_slots(getattr(value, s)) for s in slots))
+
+
+def _plan_fields(plan: map_batch.RunPlan) -> tuple[Any, ...]:
+    gauge = None if plan.probe is None else (_slots(plan.probe[0]), plan.probe[1])
+    return (*plan[:5], gauge, *plan[6:])
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    noise=st.sampled_from([0.0, 0.0002, 0.001, 0.002]),
+    dropout=st.sampled_from([0.0, 0.05, 0.2]),
+    back=st.sampled_from([0.0, 0.3]),
+)
+def test_run_end_with_its_kernel_finds_what_run_end_in_python_finds(
+    seed: int, noise: float, dropout: float, back: float
+) -> None:
+    """``run_end`` (its loop over plain readings in C) at every reading of random walks over a map, asked for
+    the 30 readings from there: the same plan (end, frontier ends, eq 11's values, differences, the noise
+    gauge it peeked, flags, bounds, limit) as with the loop in Python, and the map left as it was."""
+    rows = readings(seed, noise, dropout, back, 400)
+    gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+    xs, zs = [r[1] for r in rows], [r[2] for r in rows]
+    for i, (t, x, z) in enumerate(rows):
+        window_x, window_z = xs[i : i + 30], zs[i : i + 30]
+        fast = map_batch.run_end(gmap, 0, window_x, window_z)
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(map_batch, "_K", None)
+            slow = map_batch.run_end(gmap, 0, window_x, window_z)
+        assert _plan_fields(fast) == _plan_fields(slow)
+        assert [id(e) for e in fast.ends] == [id(e) for e in slow.ends]  # the readings' own x objects kept
+        gmap._add_alone(t, x, z, None)
+
+
+_X = st.one_of(
+    st.floats(-2.0, 2.0),
+    st.sampled_from([0.0, -0.0, 0.5, 1.0, math.inf, -math.inf, math.nan]),
+    st.integers(-2, 2),
+)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    tail=st.lists(st.one_of(st.floats(-2.0, 2.0), st.sampled_from([0.0, -0.0, 0.5, 1.0])), max_size=30),
+    new=st.lists(_X, min_size=1, max_size=25),
+    bound=st.sampled_from([-math.inf, -1.0, 0.0, 0.5]),
+    sorted_new=st.booleans(),
+)
+def test_insert_many_with_its_kernel_is_insert_many_in_python(
+    tail: list[float], new: list[Any], bound: float, sorted_new: bool
+) -> None:
+    """``SortedPoints.insert_many`` on tails with equal x, signed zeros and points behind the frozen bound,
+    new points in or out of order with ints, infinities and NaN among them: the same points in the same order
+    (the same objects) and the same answer as in Python; the kernel declines (the Python code takes over)
+    where it cannot mirror the sort."""
+    if sorted_new and not any(isinstance(v, float) and v != v for v in new):
+        new = sorted(new)
+    tail = sorted(t for t in tail if t >= bound) if bound != -math.inf else sorted(tail)
+    heights = [float(k) for k in range(len(new))]
+    tail_z = [float(-k) for k in range(len(tail))]
+
+    def made() -> SortedPoints:
+        points = SortedPoints()
+        points._x = list(tail)
+        points._z = list(tail_z)
+        points.bound = bound
+        if bound != -math.inf:  # a frozen chunk at the bound, for ``_thaw``
+            points._chunks_x, points._chunks_z = [(bound,)], [(9.0,)]
+        return points
+
+    fast, slow = made(), made()
+    got = fast.insert_many(new, heights)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(map_points, "_K", None)
+        expected = slow.insert_many(new, heights)
+    assert got == expected
+    assert [id(v) for v in fast._x] == [id(v) for v in slow._x]
+    assert [id(v) for v in fast._z] == [id(v) for v in slow._z]
+    assert (fast.bound, fast._chunks_x, fast._chunks_z) == (slow.bound, slow._chunks_x, slow._chunks_z)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    ends=st.lists(st.one_of(st.floats(0.0, 1.0), st.sampled_from([0.25, 0.251, 0.2525, math.nan])), max_size=40),
+    gap=st.sampled_from([0.045, 0.0, -0.001]),
+    prev=st.sampled_from([0.2, 0.205, math.nan, -math.inf]),
+    logged=st.sampled_from([0.2, 0.21, 0.0]),
+)
+def test_snapshot_picks_in_c_are_the_python_loops(ends: list[float], gap: float, prev: float, logged: float) -> None:
+    """``MapLog.run``'s picks (``snapshots_due``) in C and in Python: the same readings, ends and last pick, NaN
+    ends included (a NaN end always moved, and is never over the resolution)."""
+    got = K.snapshots_due(ends, gap, prev, logged, SNAPSHOT_RESOLUTION)
+    expected = snapshots_due(ends, gap, prev, logged, SNAPSHOT_RESOLUTION)
+    assert repr(got) == repr(expected)
+
+
+def test_the_kernels_refuse_bad_arguments() -> None:
+    """Wrong counts, types or lengths raise a Python exception (no crash, nothing changed)."""
+    with pytest.raises(TypeError, match="18 arguments"):
+        K.plain_run([], [])
+    args: list[Any] = [[0.1], [0.0], 0, 1, 0.0, 0.0, 0.0, 1.0, 0.045, 0.01, 0.002, 0.008, 0.0, 0.0, 0.0, [], [], []]
+    for k, bad in ((0, (0.1,)), (1, "z"), (15, None), (2, 0.5), (4, "px")):
+        wrong = list(args)
+        wrong[k] = bad
+        with pytest.raises(TypeError):
+            K.plain_run(*wrong)
+    with pytest.raises(IndexError):
+        K.plain_run(*args[:2], -1, *args[3:])
+    ends: list[float] = []
+    state = (0.095, *args[5:15])  # px 5 mm behind the first reading
+    assert K.plain_run([0.1, 0.105], [0.0], 0, 5, *state, ends, [], [])[0] == 1  # zs short: stops there
+    assert ends == [0.1]
+    with pytest.raises(TypeError, match="5 arguments"):
+        K.snapshots_due([0.1], 0.0)
+    with pytest.raises(TypeError):
+        K.snapshots_due((0.1,), 0.0, 0.0, 0.0, 0.002)
+    with pytest.raises(TypeError):
+        K.snapshots_due(["a"], 0.0, 0.0, 0.0, 0.002)
+    with pytest.raises(TypeError, match="5 arguments"):
+        K.merge_points([], [])
+    with pytest.raises(TypeError):
+        K.merge_points([], [], (0.1,), [0.0], 0.0)
+    xs: list[float] = [0.0]
+    assert K.merge_points(xs, [0.0], [0.1, 0.2], [0.0], -math.inf) is False  # unequal lengths: Python's to say
+    assert xs == [0.0]
