@@ -191,13 +191,17 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
     add_end, add_dy, add_diff = ends.append, dys.append, diffs.append
     n = len(xs)
     watch = i if judged is not None else at  # from this reading on, each looks at the noise or the judge
-    kernel = _K if xs.__class__ is list and zs.__class__ is list else None
+    kernel = _K if judged is None and xs.__class__ is list and zs.__class__ is list else None
     j = i
     while j < n:
-        if kernel is not None and j < watch:  # the plain readings before the next look, in C: as the body below
-            j, e, px, z1, z2, z3 = kernel.plain_run(
-                xs, zs, j, watch, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs
-            )
+        if kernel is not None:  # the plain readings, in C: as the body below takes them (no judge watching)
+            noise = probe[0] if probe else gm.noise
+            j, e, px, z1, z2, z3, at = kernel.plain_run(
+                xs, zs, j, n, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs,
+                at, probe[1] if probe else 0, noise._new, noise._over, len(noise._diffs), noise._cut,
+                noise.floor == top_dy, NOISE_EVERY, NOISE_SAMPLES,
+            )  # fmt: skip
+            watch = at
             if j == n:
                 break
         x = xs[j]

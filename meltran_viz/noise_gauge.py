@@ -6,12 +6,15 @@ from __future__ import annotations
 import math
 import statistics
 
+from . import native
+
 PROPOSE_LEVEL = 0.5  # [-] eq (11) proposes a step once |dy| exceeds this share of its threshold
 NOISE_SAMPLES = 256  # [-] height differences of consecutive echoes the noise gauge keeps
 NOISE_EVERY = 32  # [-] the gauge re-estimates the noise after this many new differences
 PROPOSE_SIGMAS = 3.0  # [-] eq (11) proposes only above this many of its own standard deviations
 WIDE_HALF = 6  # [-] heights a side of the wide window that proposes steps once noise is measured
 WIDE_SIGMAS = 2.5  # [-] the wide window proposes above this many of its standard deviations
+_K = native.load("maps")  # ``add_many`` and ``peek`` in C (meltran_viz/_c/maps.c), or None
 
 
 class NoiseGauge:
@@ -81,7 +84,26 @@ class NoiseGauge:
 
     def add_many(self, diffs: list[float]) -> None:
         """``add`` for each difference [m], at once (re-estimating sigma after the same ones)."""
+        if _K is not None and diffs.__class__ is list and self._took(diffs, self):
+            return
         self._take(list(map(abs, diffs)), self)
+
+    def _took(self, diffs: list[float], into: NoiseGauge) -> bool:
+        """``_take`` of the |diffs| [m] into ``into`` in C (``maps.c``'s ``noise_take``); False where the kernel
+        leaves it to ``_take`` (a value that is not a float), nothing changed."""
+        assert _K is not None
+        out = _K.noise_take(
+            self._diffs, diffs, self._cut, self._new, self._over, self._over_new, NOISE_EVERY, NOISE_SAMPLES,
+            into is self,
+        )  # fmt: skip
+        if out is None:
+            return False
+        into._diffs, into._new, reset, into._over, into._over_new = out
+        if reset:
+            into._sigma, into._lazy = None, None
+        elif into is not self:
+            into._sigma, into._lazy = self._sigma, self._lazy
+        return True
 
     def _take(self, fresh: list[float], into: NoiseGauge) -> None:
         """Set ``into`` (this gauge, or its copy ``peek`` makes) to this gauge after the |differences| ``fresh``
@@ -132,6 +154,8 @@ class NoiseGauge:
         """A copy of this gauge after ``add_many(diffs)``; this one is left as it is."""
         twin = NoiseGauge.__new__(NoiseGauge)
         twin._cut, twin.floor = self._cut, self.floor
+        if _K is not None and diffs.__class__ is list and self._took(diffs, twin):
+            return twin
         self._take(list(map(abs, diffs)), twin)  # (the differences copied once, as the twin keeps them)
         return twin
 

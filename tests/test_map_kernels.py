@@ -162,19 +162,20 @@ def test_snapshot_picks_in_c_are_the_python_loops(ends: list[float], gap: float,
 
 def test_the_kernels_refuse_bad_arguments() -> None:
     """Wrong counts, types or lengths raise a Python exception (no crash, nothing changed)."""
-    with pytest.raises(TypeError, match="18 arguments"):
+    with pytest.raises(TypeError, match="27 arguments"):
         K.plain_run([], [])
     args: list[Any] = [[0.1], [0.0], 0, 1, 0.0, 0.0, 0.0, 1.0, 0.045, 0.01, 0.002, 0.008, 0.0, 0.0, 0.0, [], [], []]
+    args += [99, 0, 0, 0, 0, 0.0005, True, 32, 256]  # the noise gauge's re-estimate far off
     for k, bad in ((0, (0.1,)), (1, "z"), (15, None), (2, 0.5), (4, "px")):
         wrong = list(args)
         wrong[k] = bad
         with pytest.raises(TypeError):
             K.plain_run(*wrong)
-    with pytest.raises(IndexError):
+    with pytest.raises(ValueError):
         K.plain_run(*args[:2], -1, *args[3:])
     ends: list[float] = []
     state = (0.095, *args[5:15])  # px 5 mm behind the first reading
-    assert K.plain_run([0.1, 0.105], [0.0], 0, 5, *state, ends, [], [])[0] == 1  # zs short: stops there
+    assert K.plain_run([0.1, 0.105], [0.0], 0, 5, *state, ends, [], [], *args[18:])[0] == 1  # zs short: stops
     assert ends == [0.1]
     with pytest.raises(TypeError, match="5 arguments"):
         K.snapshots_due([0.1], 0.0)
@@ -189,3 +190,59 @@ def test_the_kernels_refuse_bad_arguments() -> None:
     xs: list[float] = [0.0]
     assert K.merge_points(xs, [0.0], [0.1, 0.2], [0.0], -math.inf) is False  # unequal lengths: Python's to say
     assert xs == [0.0]
+
+
+_DIFF = st.one_of(
+    st.floats(-0.01, 0.01),
+    st.sampled_from([0.0, -0.0, 0.0011, -0.0011, 0.004, math.nan, math.inf]),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    history=st.lists(_DIFF, max_size=400),
+    diffs=st.lists(st.one_of(_DIFF, st.integers(-1, 1)), max_size=80),
+    floor=st.sampled_from([None, 0.002, 0.0005]),
+)
+def test_the_noise_gauges_batches_in_c_are_those_in_python(
+    history: list[float], diffs: list[Any], floor: float | None
+) -> None:
+    """``NoiseGauge.add_many`` and ``peek`` (``noise_take`` in C) after any history of differences (re-estimates
+    every 32, the window of 256 dropped from, the count over the quiet cut): the same gauge as ``_take`` in
+    Python leaves (every slot: the differences kept, the counts, sigma and its lazy form), the peeked one's
+    original unchanged; ints among the differences left to Python."""
+    from meltran_viz import noise_gauge
+    from meltran_viz.noise_gauge import NoiseGauge
+
+    def made() -> NoiseGauge:
+        gauge = NoiseGauge(floor)
+        for d in history:
+            gauge.add(d)
+        return gauge
+
+    fast, slow = made(), made()
+    peeked = fast.peek(diffs)
+    fast.add_many(diffs)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(noise_gauge, "_K", None)
+        expected_peek = slow.peek(diffs)
+        assert repr(_slots(made())) == repr(_slots(slow))  # (peek changes nothing)
+        slow.add_many(diffs)
+    assert repr(_slots(peeked)) == repr(_slots(expected_peek))
+    assert repr(_slots(fast)) == repr(_slots(slow))
+    assert repr((fast.quiet(0.002), fast.sigma)) == repr((slow.quiet(0.002), slow.sigma))
+
+
+def test_noise_take_refuses_bad_arguments() -> None:
+    with pytest.raises(TypeError, match="9 arguments"):
+        K.noise_take([], [])
+    with pytest.raises(TypeError):
+        K.noise_take((), [], 0.1, 0, 0, 0, 32, 256, True)
+    with pytest.raises(ValueError):
+        K.noise_take([], [0.1], 0.1, 0, 0, 0, 0, 256, True)
+    with pytest.raises(ValueError):
+        K.noise_take([], [0.1], 0.1, -1, 0, 0, 32, 256, True)
+    kept = [0.1, "a"]
+    assert K.noise_take(kept, [0.1], 0.1, 0, 0, 0, 32, 256, True) is None  # left to Python, unchanged
+    assert kept == [0.1, "a"]
+    assert K.noise_take([0.5] * 3, [0.2, -0.3], 0.25, 31, 1, 1, 32, 2, False) == ([0.5, 0.2, 0.3], 1, True, 0, 1)

@@ -37,39 +37,71 @@ static int append_double(PyObject *list, double v) {
     return rc;
 }
 
-/* plain_run(xs, zs, j, stop, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs)
-   -> (j, e, px, z1, z2, z3)
+/* Python's a // b for b > 0 (floor division: C's / truncates towards 0). */
+static Py_ssize_t floor_div(Py_ssize_t a, Py_ssize_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-   The body of map_batch.run_end's loop over readings j, j+1, ... (before ``stop``, where the noise gauge or
-   the judge looks next: ``watch``) for as long as each is plain: an exact float echo x within [-sure, sure]
-   of the last one px and not behind the frontier interval's start s, eq (11)'s dy = (z + z1 - z2 - z3) / 4
-   within [-top_dy, top_dy] and the jump diff = z - z1 within [-top_jump, top_jump] (``quiet_bounds``), and
-   where x passes the frontier's end e, x - r short of ``limit`` (``frontier_limit``; e becomes x). For each
-   it appends e, dy and diff to ends, dys and diffs and shifts (z3, z2, z1, px) on, as the Python body does.
-   It returns at the first reading that is not plain (or at stop, or the end of xs): the index of that
-   reading and the state (e, px, z1, z2, z3) the Python body goes on from (its own tests take that reading:
-   a hole, a repeated proposal, a band, the noise gauge's re-estimate, the judge). */
+/* map_batch._surely_quiet_after(noise, diffs[m:] + [diff], floor), for the gauge whose fields are given:
+   ``new`` differences since its re-estimate, ``over`` kept ones over its ``cut``, ``size`` kept in all,
+   ``floor_ok`` its floor == floor (0, "not surely", where a difference is not a float: Python's to tell). Fewer of all its differences over the cut than it takes to put the
+   re-estimate's median over it: the noise surely leaves eq (11)'s level where it was. */
+static int surely_quiet_after(PyObject *diffs, Py_ssize_t m, double diff, Py_ssize_t new, Py_ssize_t over,
+                              Py_ssize_t size, double cut, int floor_ok, Py_ssize_t every, Py_ssize_t samples) {
+    Py_ssize_t count = PyList_GET_SIZE(diffs);
+    if (m < 0) m = m + count < 0 ? 0 : m + count; /* diffs[m:], as Python slices */
+    if (m > count) m = count;
+    Py_ssize_t fresh = count - m + 1, total = new + fresh;
+    if (!floor_ok || total < every) return 0;
+    for (Py_ssize_t k = m; k < count; k++) {
+        PyObject *o = PyList_GET_ITEM(diffs, k);
+        if (!PyFloat_CheckExact(o)) return 0; /* (not a float: the Python code tells) */
+        if (cut < fabs(PyFloat_AS_DOUBLE(o))) over++;
+    }
+    if (cut < fabs(diff)) over++;
+    Py_ssize_t mod = total % every; /* total >= every > 0 here */
+    Py_ssize_t n = size + fresh - mod;
+    if (n > samples) n = samples;
+    return over <= n - 1 - floor_div(n, 2);
+}
+
+/* plain_run(xs, zs, j, stop, px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, ends, dys, diffs,
+             at, m, new, over, size, cut, floor_ok, every, samples) -> (j, e, px, z1, z2, z3, at)
+
+   The body of map_batch.run_end's loop over readings j, j+1, ... (before ``stop``) for as long as each is
+   plain: an exact float echo x within [-sure, sure] of the last one px and not behind the frontier
+   interval's start s, eq (11)'s dy = (z + z1 - z2 - z3) / 4 within [-top_dy, top_dy] and the jump
+   diff = z - z1 within [-top_jump, top_jump] (``quiet_bounds``), where x passes the frontier's end e, x - r
+   short of ``limit`` (``frontier_limit``; e becomes x), and at the reading ``at`` whose difference makes the
+   noise gauge re-estimate, the gauge surely quiet after it (``_surely_quiet_after`` on the gauge's fields
+   new, over, size, cut, floor_ok, the run's differences from m on and this one; then ``at`` moves on by
+   ``every``). For each it appends e, dy and diff to ends, dys and diffs and shifts (z3, z2, z1, px) on, as
+   the Python body does. It returns at the first reading that is not plain (or at stop, or the end of xs):
+   the index of that reading and the state (e, px, z1, z2, z3, at) the Python body goes on from (its own
+   tests take that reading: a hole, a repeated proposal, a band, the gauge's re-estimate, ...). The caller
+   calls it only where no proposal is watched (the judge looks at every reading near one). */
 static PyObject *plain_run(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 18) {
-        PyErr_SetString(PyExc_TypeError, "plain_run takes 18 arguments");
+    if (nargs != 27) {
+        PyErr_SetString(PyExc_TypeError, "plain_run takes 27 arguments");
         return NULL;
     }
     PyObject *xs = args[0], *zs = args[1], *ends = args[15], *dys = args[16], *diffs = args[17];
     if (need_list(xs, "xs") || need_list(zs, "zs") || need_list(ends, "ends") || need_list(dys, "dys") ||
         need_list(diffs, "diffs"))
         return NULL;
-    Py_ssize_t j = PyLong_AsSsize_t(args[2]);
-    if (j == -1 && PyErr_Occurred()) return NULL;
-    Py_ssize_t stop = PyLong_AsSsize_t(args[3]);
-    if (stop == -1 && PyErr_Occurred()) return NULL;
-    double px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3;
+    Py_ssize_t j = PyLong_AsSsize_t(args[2]), stop = PyLong_AsSsize_t(args[3]), at = PyLong_AsSsize_t(args[18]),
+               m = PyLong_AsSsize_t(args[19]), g_new = PyLong_AsSsize_t(args[20]),
+               g_over = PyLong_AsSsize_t(args[21]), g_size = PyLong_AsSsize_t(args[22]),
+               every = PyLong_AsSsize_t(args[25]), samples = PyLong_AsSsize_t(args[26]);
+    if (PyErr_Occurred()) return NULL;
+    double px, s, e, limit, r, sure, top_dy, top_jump, z1, z2, z3, cut;
     if (as_double(args[4], &px) || as_double(args[5], &s) || as_double(args[6], &e) ||
         as_double(args[7], &limit) || as_double(args[8], &r) || as_double(args[9], &sure) ||
         as_double(args[10], &top_dy) || as_double(args[11], &top_jump) || as_double(args[12], &z1) ||
-        as_double(args[13], &z2) || as_double(args[14], &z3))
+        as_double(args[13], &z2) || as_double(args[14], &z3) || as_double(args[23], &cut))
         return NULL;
-    if (j < 0) {
-        PyErr_SetString(PyExc_IndexError, "plain_run: j must be >= 0");
+    int floor_ok = PyObject_IsTrue(args[24]);
+    if (floor_ok < 0) return NULL;
+    if (j < 0 || every <= 0) {
+        PyErr_SetString(PyExc_ValueError, "plain_run: needs j >= 0 and every > 0");
         return NULL;
     }
     if (stop > PyList_GET_SIZE(xs)) stop = PyList_GET_SIZE(xs);
@@ -88,6 +120,10 @@ static PyObject *plain_run(PyObject *self, PyObject *const *args, Py_ssize_t nar
         if (!(low_dy <= dy && dy <= top_dy && low_jump <= diff && diff <= top_jump)) break;
         int past = x > e;
         if (past && x - r >= limit) break; /* M's end would reach a band */
+        if (j == at) { /* the gauge re-estimates here: on only if that surely leaves the noise quiet */
+            if (!surely_quiet_after(diffs, m, diff, g_new, g_over, g_size, cut, floor_ok, every, samples)) break;
+            at += every;
+        }
         if (past) {
             e = x;
             e_obj = xo;
@@ -96,7 +132,7 @@ static PyObject *plain_run(PyObject *self, PyObject *const *args, Py_ssize_t nar
         z3 = z2, z2 = z1, z1 = z, px = x;
         z3_obj = z2_obj, z2_obj = z1_obj, z1_obj = zo, px_obj = xo;
     }
-    return Py_BuildValue("(nOOOOO)", j, e_obj, px_obj, z1_obj, z2_obj, z3_obj);
+    return Py_BuildValue("(nOOOOOn)", j, e_obj, px_obj, z1_obj, z2_obj, z3_obj, at);
 }
 
 /* snapshots_due(scan_end, gap, prev, logged, resolution) -> (picked, prev, logged, last)
@@ -241,6 +277,100 @@ static PyObject *merge_points(PyObject *self, PyObject *const *args, Py_ssize_t 
     Py_RETURN_TRUE;
 }
 
+/* noise_take(kept, diffs, cut, new, over, over_new, every, samples, in_place)
+   -> (kept_after, new, reset, over, over_new) or None
+
+   noise_gauge.NoiseGauge._take after add_many / peek: the gauge's kept |differences| ``kept`` [m] take the
+   |diffs| (abs of each, in order); ``over`` counts the kept ones over ``cut`` (cut < v, as float.__lt__),
+   ``over_new`` those among the ``new`` ones since the last re-estimate; a re-estimate falls every ``every``
+   differences (reset: its sigma is to be taken again), and the oldest beyond the last re-estimate's
+   window of ``samples`` are dropped (with their count over the cut). In place (add_many) ``kept`` itself
+   changes and is returned; else (peek) a new list is made and ``kept`` is left as it was. None, with nothing
+   changed, where a difference or a kept value is not an exact float: the Python code takes them. */
+static PyObject *noise_take(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 9) {
+        PyErr_SetString(PyExc_TypeError, "noise_take takes 9 arguments");
+        return NULL;
+    }
+    PyObject *kept = args[0], *diffs = args[1];
+    if (need_list(kept, "kept") || need_list(diffs, "diffs")) return NULL;
+    double cut;
+    if (as_double(args[2], &cut)) return NULL;
+    Py_ssize_t new0 = PyLong_AsSsize_t(args[3]), over0 = PyLong_AsSsize_t(args[4]),
+               over_new0 = PyLong_AsSsize_t(args[5]), every = PyLong_AsSsize_t(args[6]),
+               samples = PyLong_AsSsize_t(args[7]);
+    if (PyErr_Occurred()) return NULL;
+    int in_place = PyObject_IsTrue(args[8]);
+    if (in_place < 0) return NULL;
+    if (every <= 0 || samples < 0 || new0 < 0) {
+        PyErr_SetString(PyExc_ValueError, "noise_take: needs every > 0, samples >= 0, new >= 0");
+        return NULL;
+    }
+    Py_ssize_t n = PyList_GET_SIZE(diffs), size = PyList_GET_SIZE(kept);
+    for (Py_ssize_t k = 0; k < n; k++)
+        if (!PyFloat_CheckExact(PyList_GET_ITEM(diffs, k))) Py_RETURN_NONE;
+    for (Py_ssize_t k = 0; k < size; k++)
+        if (!PyFloat_CheckExact(PyList_GET_ITEM(kept, k))) Py_RETURN_NONE;
+    /* the fresh |differences| */
+    PyObject *fresh = PyList_New(n);
+    if (fresh == NULL) return NULL;
+    Py_ssize_t over = 0;
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double v = fabs(PyFloat_AS_DOUBLE(PyList_GET_ITEM(diffs, k)));
+        PyObject *f = PyFloat_FromDouble(v);
+        if (f == NULL) {
+            Py_DECREF(fresh);
+            return NULL;
+        }
+        PyList_SET_ITEM(fresh, k, f);
+        if (cut < v) over++;
+    }
+    Py_ssize_t total = new0 + n, new, over_new;
+    int reset = total >= every;
+    if (reset) { /* one re-estimate or more: over_new counts the newest ``new`` ones */
+        new = total % every;
+        over_new = 0;
+        Py_ssize_t start = n - new; /* fresh[len(fresh) - new:], as Python slices (new < n when new0 < every) */
+        if (start < 0) start = start + n < 0 ? 0 : start + n;
+        if (over)
+            for (Py_ssize_t k = start; k < n; k++)
+                if (cut < PyFloat_AS_DOUBLE(PyList_GET_ITEM(fresh, k))) over_new++;
+    } else {
+        new = total;
+        over_new = over_new0 + over;
+    }
+    Py_ssize_t drop = size + n - samples - new; /* the oldest, past the last re-estimate's window */
+    for (Py_ssize_t k = 0; k < drop && k < size + n; k++) {
+        PyObject *o = k < size ? PyList_GET_ITEM(kept, k) : PyList_GET_ITEM(fresh, k - size);
+        if (cut < PyFloat_AS_DOUBLE(o)) over--;
+    }
+    PyObject *after;
+    if (in_place) {
+        if (PyList_SetSlice(kept, size, size, fresh) || (drop > 0 && PyList_SetSlice(kept, 0, drop, NULL))) {
+            Py_DECREF(fresh);
+            return NULL;
+        }
+        after = kept;
+        Py_INCREF(after);
+    } else { /* (kept + fresh)[drop:] */
+        Py_ssize_t from = drop > 0 ? drop : 0, length = size + n - from;
+        if (length < 0) length = 0;
+        after = PyList_New(length);
+        if (after == NULL) {
+            Py_DECREF(fresh);
+            return NULL;
+        }
+        for (Py_ssize_t k = 0; k < length; k++) {
+            Py_ssize_t src = from + k;
+            PyObject *o = src < size ? PyList_GET_ITEM(kept, src) : PyList_GET_ITEM(fresh, src - size);
+            Py_INCREF(o);
+            PyList_SET_ITEM(after, k, o);
+        }
+    }
+    Py_DECREF(fresh);
+    return Py_BuildValue("(NnOnn)", after, new, reset ? Py_True : Py_False, over0 + over, over_new);
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -248,6 +378,8 @@ static PyMethodDef methods[] = {
      "map_log.MapLog.run's loop: the readings after which a snapshot is due (see maps.c)"},
     {"merge_points", (PyCFunction)(void (*)(void))merge_points, METH_FASTCALL,
      "map_points.SortedPoints.insert_many on the live tail (see maps.c)"},
+    {"noise_take", (PyCFunction)(void (*)(void))noise_take, METH_FASTCALL,
+     "noise_gauge.NoiseGauge._take for add_many and peek (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
