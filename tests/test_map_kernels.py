@@ -242,7 +242,8 @@ def test_noise_take_refuses_bad_arguments() -> None:
         K.noise_take([], [0.1], 0.1, 0, 0, 0, 0, 256, True)
     with pytest.raises(ValueError):
         K.noise_take([], [0.1], 0.1, -1, 0, 0, 32, 256, True)
-    kept = [0.1, "a"]
-    assert K.noise_take(kept, [0.1], 0.1, 0, 0, 0, 32, 256, True) is None  # left to Python, unchanged
-    assert kept == [0.1, "a"]
+    kept: list[Any] = ["a", 0.1]
+    assert K.noise_take(kept, [0.1], 0.1, 0, 0, 0, 32, 1, True) is None  # "a" dropped: left to Python, unchanged
+    assert kept == ["a", 0.1]
+    assert K.noise_take(kept, [0.1], 0.1, 0, 0, 0, 32, 256, True) == (["a", 0.1, 0.1], 1, False, 0, 0)  # kept
     assert K.noise_take([0.5] * 3, [0.2, -0.3], 0.25, 31, 1, 1, 32, 2, False) == ([0.5, 0.2, 0.3], 1, True, 0, 1)

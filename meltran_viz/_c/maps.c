@@ -286,7 +286,7 @@ static PyObject *merge_points(PyObject *self, PyObject *const *args, Py_ssize_t 
    differences (reset: its sigma is to be taken again), and the oldest beyond the last re-estimate's
    window of ``samples`` are dropped (with their count over the cut). In place (add_many) ``kept`` itself
    changes and is returned; else (peek) a new list is made and ``kept`` is left as it was. None, with nothing
-   changed, where a difference or a kept value is not an exact float: the Python code takes them. */
+   changed, where a difference or a dropped kept value is not an exact float: the Python code takes them. */
 static PyObject *noise_take(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (nargs != 9) {
         PyErr_SetString(PyExc_TypeError, "noise_take takes 9 arguments");
@@ -309,8 +309,6 @@ static PyObject *noise_take(PyObject *self, PyObject *const *args, Py_ssize_t na
     Py_ssize_t n = PyList_GET_SIZE(diffs), size = PyList_GET_SIZE(kept);
     for (Py_ssize_t k = 0; k < n; k++)
         if (!PyFloat_CheckExact(PyList_GET_ITEM(diffs, k))) Py_RETURN_NONE;
-    for (Py_ssize_t k = 0; k < size; k++)
-        if (!PyFloat_CheckExact(PyList_GET_ITEM(kept, k))) Py_RETURN_NONE;
     /* the fresh |differences| */
     PyObject *fresh = PyList_New(n);
     if (fresh == NULL) return NULL;
@@ -340,6 +338,11 @@ static PyObject *noise_take(PyObject *self, PyObject *const *args, Py_ssize_t na
         over_new = over_new0 + over;
     }
     Py_ssize_t drop = size + n - samples - new; /* the oldest, past the last re-estimate's window */
+    for (Py_ssize_t k = 0; k < drop && k < size; k++) /* (the dropped ones are read as numbers) */
+        if (!PyFloat_CheckExact(PyList_GET_ITEM(kept, k))) {
+            Py_DECREF(fresh);
+            Py_RETURN_NONE;
+        }
     for (Py_ssize_t k = 0; k < drop && k < size + n; k++) {
         PyObject *o = k < size ? PyList_GET_ITEM(kept, k) : PyList_GET_ITEM(fresh, k - size);
         if (cut < PyFloat_AS_DOUBLE(o)) over--;
