@@ -56,7 +56,7 @@ import statistics
 from collections.abc import Sequence
 from typing import Any
 
-from . import map_batch
+from . import map_batch, native
 from .errors import ParameterError
 from .ground_profile import ProfileSample, SensedProfile
 from .hole_rule import HoleRule, rebridge
@@ -76,6 +76,8 @@ from .map_points import KEEP, SortedPoints
 from .map_reads import MapReads
 from .noise_gauge import PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 from .step_judge import StepJudge
+
+_K = native.load("maps")  # eq (11)'s jump bracket in C (meltran_viz/_c/maps.c), or None
 
 __all__ = [
     "GroundMap",
@@ -332,6 +334,10 @@ class GroundMap(MapReads):
 
     def _jump_bracket(self) -> tuple[float, float]:
         """The x [m] of the two samples either side of the largest jump in eq (11)'s window, sorted."""
+        if _K is not None:  # (in C: maps.c; None where the Python code must say it)
+            bracket: tuple[float, float] | None = _K.jump_bracket(self._chain_x, self._chain_z)
+            if bracket is not None:
+                return bracket
         return jump_bracket(self._chain_x, self._chain_z)
 
     def _bands(self, lo: float, hi: float) -> IntervalSet:

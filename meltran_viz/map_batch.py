@@ -57,9 +57,12 @@ class RunPlan(NamedTuple):
     # ``StepJudge.waits``; or the test that ended the run fails again from there, ``run_end``), or M changes there
 
 
+_tuple_new = tuple.__new__  # a named tuple made without its __new__'s frame (the same tuple; runs make ~1,900 a walk)
+
+
 def _no_run(i: int) -> RunPlan:
     """No run from reading i."""
-    return RunPlan(i, [], [], False, [], None, False, None, None, False)
+    return _tuple_new(RunPlan, (i, [], [], False, [], None, False, None, None, False))
 
 
 class ReadingObserver(Protocol):
@@ -245,7 +248,9 @@ def run_end(gm: GroundMap, i: int, xs: Sequence[float], zs: Sequence[float]) -> 
         add_diff(diff)
         z3, z2, z1, px = z2, z1, z, x
         j += 1
-    return RunPlan(j, ends, dys, moves, diffs, probe, flagged, bounds, limit if moves else None, next_alone)
+    return _tuple_new(
+        RunPlan, (j, ends, dys, moves, diffs, probe, flagged, bounds, limit if moves else None, next_alone)
+    )
 
 
 def _surely_quiet_after(noise: NoiseGauge, diffs: list[float], floor: float) -> bool:
@@ -267,7 +272,8 @@ def repeats(gm: GroundMap, x4: tuple[float, float, float, float], z4: tuple[floa
     (oldest first), with the noise quiet (``quiet_bounds``), is already proposed or inside a confirmed
     band: ``add_echo`` then changes nothing but the sample's step flag (``GroundMap._proposals``). Eq (11)
     fires on three or four echoes in a row at a step; only the first proposes it."""
-    lo, hi = jump_bracket(x4, z4)
+    bracket = _K.jump_bracket(x4, z4) if _K is not None else None  # (in C: maps.c; None: the Python's to say)
+    lo, hi = jump_bracket(x4, z4) if bracket is None else bracket
     return (lo, hi) in gm._steps.pending or gm._inhibited.covers(*inhibited_band(lo, hi, gm._r))
 
 
@@ -378,4 +384,4 @@ def take_run(gm: GroundMap, ts: list[float], xl: list[float], zl: list[float], p
     # only where run_end checked that the bounds stay (no re-estimate after the last); where M's end follows the
     # frontier, it stops short of the same band (the first starting past it: the run's ends stopped short of it).
     gm._run_tail = (gm._holes.readings, plan.bounds, plan.limit) if plan.bounds is not None else None
-    return Run(ts, xl, ends, r if moves and grew else None)
+    return _tuple_new(Run, (ts, xl, ends, r if moves and grew else None))

@@ -14,14 +14,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_ground_map import S_X, THRESHOLD, D, fed, readings
 
-from meltran_viz import map_batch, map_log, map_points, native
+from meltran_viz import ground_map, map_batch, map_log, map_points, native, noise_gauge
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.map_log import SNAPSHOT_RESOLUTION, snapshots_due
 from meltran_viz.map_points import SortedPoints
 
 K = native.load("maps")
 pytestmark = pytest.mark.skipif(K is None, reason="the maps kernel is not built here (or MELTRAN_NATIVE=0)")
-MODULES = (map_batch, map_log, map_points)  # every module that calls the maps kernel
+MODULES = (ground_map, map_batch, map_log, map_points, noise_gauge)  # every module that calls the maps kernel
 
 
 def _without_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -211,7 +211,6 @@ def test_the_noise_gauges_batches_in_c_are_those_in_python(
     every 32, the window of 256 dropped from, the count over the quiet cut): the same gauge as ``_take`` in
     Python leaves (every slot: the differences kept, the counts, sigma and its lazy form), the peeked one's
     original unchanged; ints among the differences left to Python."""
-    from meltran_viz import noise_gauge
     from meltran_viz.noise_gauge import NoiseGauge
 
     def made() -> NoiseGauge:
@@ -247,3 +246,29 @@ def test_noise_take_refuses_bad_arguments() -> None:
     assert kept == ["a", 0.1]
     assert K.noise_take(kept, [0.1], 0.1, 0, 0, 0, 32, 256, True) == (["a", 0.1, 0.1], 1, False, 0, 0)  # kept
     assert K.noise_take([0.5] * 3, [0.2, -0.3], 0.25, 31, 1, 1, 32, 2, False) == ([0.5, 0.2, 0.3], 1, True, 0, 1)
+
+
+_Y = st.one_of(st.floats(-0.05, 0.05), st.sampled_from([0.0, -0.0, 0.01, 0.02, math.nan, math.inf, -math.inf]))
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    x=st.lists(st.one_of(_Y, st.integers(0, 2)), min_size=0, max_size=7),
+    y=st.lists(_Y, min_size=0, max_size=7),
+    as_tuples=st.booleans(),
+)
+def test_the_jump_bracket_in_c_is_eq_11s_in_python(x: list[Any], y: list[float], as_tuples: bool) -> None:
+    """``maps.c``'s ``jump_bracket`` against ``map_equations.jump_bracket`` (eq 11's window, eq 12's samples):
+    equal jumps (the first), NaN and infinite heights, signed zeros, the same x objects; where it declines
+    (fewer than four samples, ints) the callers ask the Python function."""
+    from meltran_viz.map_equations import jump_bracket
+
+    xs, ys = (tuple(x), tuple(y)) if as_tuples else (x, y)
+    got = K.jump_bracket(xs, ys)
+    if got is None:
+        assert len(x) < 4 or len(y) < 4 or not all(isinstance(v, float) for v in [*x[-4:], *y[-4:]])
+        return
+    expected = jump_bracket(xs, ys)
+    assert got[0] is expected[0] and got[1] is expected[1]
+    with pytest.raises(TypeError):
+        K.jump_bracket(iter(x), y)

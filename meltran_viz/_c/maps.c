@@ -374,6 +374,42 @@ static PyObject *noise_take(PyObject *self, PyObject *const *args, Py_ssize_t na
     return Py_BuildValue("(NnOnn)", after, new, reset ? Py_True : Py_False, over0 + over, over_new);
 }
 
+/* jump_bracket(x, y) -> (lo, hi) or None
+
+   map_equations.jump_bracket: among the last four samples (x, y) [m] (eq 11's window), the two either side of
+   the largest height jump |y[k] - y[k-1]| (the first of equal ones, as max() keeps it; NaN never larger),
+   as (min, max) of their x (the objects themselves, as min() and max() of two return them): where eq (12) is
+   applied to a step eq (11) found. None where the Python code must say it (fewer than four samples, or one
+   that is not an exact float). */
+static PyObject *jump_bracket(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "jump_bracket takes 2 arguments");
+        return NULL;
+    }
+    if (!(PyList_Check(args[0]) || PyTuple_Check(args[0])) || !(PyList_Check(args[1]) || PyTuple_Check(args[1]))) {
+        PyErr_SetString(PyExc_TypeError, "jump_bracket takes lists or tuples");
+        return NULL;
+    }
+    Py_ssize_t nx = PySequence_Fast_GET_SIZE(args[0]), ny = PySequence_Fast_GET_SIZE(args[1]);
+    if (nx < 4 || ny < 4) Py_RETURN_NONE;
+    PyObject **xo = PySequence_Fast_ITEMS(args[0]) + nx - 4, **yo = PySequence_Fast_ITEMS(args[1]) + ny - 4;
+    double y[4];
+    for (int k = 0; k < 4; k++) {
+        if (!PyFloat_CheckExact(xo[k]) || !PyFloat_CheckExact(yo[k])) Py_RETURN_NONE;
+        y[k] = PyFloat_AS_DOUBLE(yo[k]);
+    }
+    int best = 1;
+    double top = fabs(y[1] - y[0]);
+    for (int k = 2; k < 4; k++) {
+        double v = fabs(y[k] - y[k - 1]);
+        if (v > top) top = v, best = k;
+    }
+    PyObject *a = xo[best - 1], *b = xo[best];
+    double va = PyFloat_AS_DOUBLE(a), vb = PyFloat_AS_DOUBLE(b);
+    PyObject *lo = vb < va ? b : a, *hi = vb > va ? b : a; /* min(a, b), max(a, b) */
+    return PyTuple_Pack(2, lo, hi);
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -383,6 +419,8 @@ static PyMethodDef methods[] = {
      "map_points.SortedPoints.insert_many on the live tail (see maps.c)"},
     {"noise_take", (PyCFunction)(void (*)(void))noise_take, METH_FASTCALL,
      "noise_gauge.NoiseGauge._take for add_many and peek (see maps.c)"},
+    {"jump_bracket", (PyCFunction)(void (*)(void))jump_bracket, METH_FASTCALL,
+     "map_equations.jump_bracket on the last four samples (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
