@@ -125,7 +125,8 @@ def add_readings(
         if j > i:
             whole = i == 0 and j == n  # (most stretches: the lists themselves, no copies)
             run_x = xl if whole else xl[i:j]
-            if observer is None or observer.can_run(min(run_x), plan.moves):
+            both = _K.min_max(run_x) if _K is not None and observer is not None else None  # (in C: maps.c)
+            if observer is None or observer.can_run(min(run_x) if both is None else both[0], plan.moves):
                 run = take_run(gm, tl if whole else tl[i:j], run_x, zl if whole else zl[i:j], plan)
                 if observer is not None:
                     observer.run(run)
@@ -358,7 +359,8 @@ def take_run(gm: GroundMap, ts: list[float], xl: list[float], zl: list[float], p
     n, r = len(ts), gm._r
     cx, cz = gm._chain_x, gm._chain_z  # (xl, zl: the run's lists, kept by the run's record and the profile)
     ends, dy, moves = plan.ends, plan.dy, plan.moves
-    a, b = min(cx[-1], min(xl)), max(cx[-1], ends[-1])
+    both = _K.min_max(xl) if _K is not None and xl.__class__ is list else None  # (min(xl) in C: maps.c)
+    a, b = min(cx[-1], min(xl) if both is None else both[0]), max(cx[-1], ends[-1])
     gm._steps.dropout = gm._holes.sure_echoes(n)  # the dropout rate after them, as ``add_echo`` leaves it
     grew = gm._scanned.add(a, b)
     cx.extend(xl)

@@ -118,7 +118,9 @@ class MapLog:
             self._version = ground.version
         xs = run.x[last + 1 :]
         if xs:
-            self._lo, self._hi = min(self._lo, min(xs)), max(self._hi, max(xs))
+            both = _K.min_max(xs) if _K is not None and xs.__class__ is list else None  # (min and max in C: maps.c)
+            lo, hi = (min(xs), max(xs)) if both is None else both
+            self._lo, self._hi = min(self._lo, lo), max(self._hi, hi)
 
     def _snapshot(self, t: float) -> None:
         """Log M if it changed visibly near the readings since the last snapshot (only that part is read)."""

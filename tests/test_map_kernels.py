@@ -272,3 +272,17 @@ def test_the_jump_bracket_in_c_is_eq_11s_in_python(x: list[Any], y: list[float],
     assert got[0] is expected[0] and got[1] is expected[1]
     with pytest.raises(TypeError):
         K.jump_bracket(iter(x), y)
+
+
+@settings(max_examples=400, deadline=None)
+@given(values=st.lists(st.one_of(_Y, st.integers(-1, 1)), max_size=30))
+def test_min_max_in_c_is_min_and_max(values: list[Any]) -> None:
+    """``maps.c``'s ``min_max`` against the builtins: the same objects (signed zeros, NaN first or later,
+    infinities); None (the builtins then) for an empty list or one with ints."""
+    got = K.min_max(values)
+    if got is None:
+        assert not values or not all(isinstance(v, float) for v in values)
+        return
+    assert got[0] is min(values) and got[1] is max(values)
+    with pytest.raises(TypeError):
+        K.min_max(tuple(values))

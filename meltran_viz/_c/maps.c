@@ -410,6 +410,28 @@ static PyObject *jump_bracket(PyObject *self, PyObject *const *args, Py_ssize_t 
     return PyTuple_Pack(2, lo, hi);
 }
 
+/* min_max(values) -> (min(values), max(values)) or None
+
+   Python's min() and max() of a list of floats in one pass, the objects themselves: the first value, replaced
+   by each later one below it (min: item < current) or above it (max: item > current), so NaN behaves as
+   there. None where the builtins must say it (an empty list, a value that is not an exact float). */
+static PyObject *min_max(PyObject *self, PyObject *arg) {
+    if (need_list(arg, "values")) return NULL;
+    Py_ssize_t n = PyList_GET_SIZE(arg);
+    if (n == 0) Py_RETURN_NONE;
+    PyObject *lo = PyList_GET_ITEM(arg, 0), *hi = lo;
+    if (!PyFloat_CheckExact(lo)) Py_RETURN_NONE;
+    double vlo = PyFloat_AS_DOUBLE(lo), vhi = vlo;
+    for (Py_ssize_t k = 1; k < n; k++) {
+        PyObject *o = PyList_GET_ITEM(arg, k);
+        if (!PyFloat_CheckExact(o)) Py_RETURN_NONE;
+        double v = PyFloat_AS_DOUBLE(o);
+        if (v < vlo) vlo = v, lo = o;
+        if (v > vhi) vhi = v, hi = o;
+    }
+    return PyTuple_Pack(2, lo, hi);
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -421,6 +443,7 @@ static PyMethodDef methods[] = {
      "noise_gauge.NoiseGauge._take for add_many and peek (see maps.c)"},
     {"jump_bracket", (PyCFunction)(void (*)(void))jump_bracket, METH_FASTCALL,
      "map_equations.jump_bracket on the last four samples (see maps.c)"},
+    {"min_max", (PyCFunction)min_max, METH_O, "(min(values), max(values)) of a list of floats (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
