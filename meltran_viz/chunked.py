@@ -11,7 +11,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, Generic, TypeVar, overload
 
+from . import native
+
 T = TypeVar("T")
+_K = native.load("maps")  # ``_put_repeated`` in C (meltran_viz/_c/maps.c), or None
 
 CHUNK = 256  # [-] records a chunk holds (here, in the sensed profile and in the map's sorted points)
 
@@ -56,6 +59,14 @@ class Chunked(Sequence[T], Generic[T]):
             last.extend(items[i:j])
             i = j
         self._n += len(items)
+
+    def _put_repeated(self, item: Any, n: int) -> None:
+        """``_put([item] * n)``: one stored form in n slots (a run's record), in C where built (``maps.c``)."""
+        if _K is None or self._chunks.__class__ is not list:
+            self._put([item] * n)
+            return
+        _K.put_repeated(self._chunks, item, n, CHUNK)
+        self._n += n
 
     def __len__(self) -> int:
         return self._n

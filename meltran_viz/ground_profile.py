@@ -63,7 +63,7 @@ class SensedProfile(Chunked[ProfileSample]):
         if not len(t) == len(x) == len(z) == len(dy) == len(step):
             raise ValueError("extend_columns needs columns of equal lengths")
         rows = _Rows(self._n, t, x, z, dy, step)
-        self._put([rows] * len(t))
+        self._put_repeated(rows, len(t))
 
     def _get(self, i: int) -> ProfileSample:
         """Sample i (0 <= i < len), made from its row on the first read."""

@@ -196,7 +196,7 @@ class MapSnapshots(Chunked[MapSnapshot]):
         """Append the snapshots after the readings ``picked`` (indices into ``times`` [s] and ``scan_ends`` [m])
         of a run (``_RunSnapshots``). The lists become the log's: the caller must not change them after."""
         if picked:
-            self._put([_RunSnapshots(self._n, frontier, times, scan_ends, gap, picked)] * len(picked))
+            self._put_repeated(_RunSnapshots(self._n, frontier, times, scan_ends, gap, picked), len(picked))
 
     def copy(self) -> MapSnapshots:
         """A copy sharing the full chunks (O(1) in the length), a run's record with them."""

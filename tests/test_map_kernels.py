@@ -14,14 +14,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_ground_map import S_X, THRESHOLD, D, fed, readings
 
-from meltran_viz import ground_map, map_batch, map_log, map_points, native, noise_gauge
+from meltran_viz import chunked, ground_map, map_batch, map_log, map_points, native, noise_gauge
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.map_log import SNAPSHOT_RESOLUTION, snapshots_due
 from meltran_viz.map_points import SortedPoints
 
 K = native.load("maps")
 pytestmark = pytest.mark.skipif(K is None, reason="the maps kernel is not built here (or MELTRAN_NATIVE=0)")
-MODULES = (ground_map, map_batch, map_log, map_points, noise_gauge)  # every module that calls the maps kernel
+MODULES = (chunked, ground_map, map_batch, map_log, map_points, noise_gauge)  # every module that calls the maps kernel
 
 
 def _without_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -286,3 +286,31 @@ def test_min_max_in_c_is_min_and_max(values: list[Any]) -> None:
     assert got[0] is min(values) and got[1] is max(values)
     with pytest.raises(TypeError):
         K.min_max(tuple(values))
+
+
+@settings(max_examples=300, deadline=None)
+@given(before=st.lists(st.integers(0, 700), max_size=4), n=st.integers(0, 700))
+def test_a_runs_record_in_c_fills_the_chunks_as_put_does(before: list[int], n: int) -> None:
+    """``Chunked._put_repeated`` (``put_repeated`` in C) after any appends and runs: the same chunks, the same
+    objects, the same length as ``_put([item] * n)``; bad arguments raise."""
+    from meltran_viz.chunked import Chunked
+
+    item = object()
+
+    def made() -> Chunked[object]:
+        store: Chunked[object] = Chunked()
+        for k, size in enumerate(before):
+            store.extend([k] * size) if k % 2 else store._put_repeated(k, size)
+        return store
+
+    fast, slow = made(), made()
+    fast._put_repeated(item, n)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(chunked, "_K", None)
+        slow._put_repeated(item, n)
+    assert [[id(v) for v in c] for c in fast._chunks] == [[id(v) for v in c] for c in slow._chunks]
+    assert len(fast) == len(slow) == sum(before) + n
+    with pytest.raises(TypeError):
+        K.put_repeated([(1,)], item, 1, 256)  # a chunk that is not a list
+    with pytest.raises(ValueError):
+        K.put_repeated([], item, -1, 256)

@@ -432,6 +432,57 @@ static PyObject *min_max(PyObject *self, PyObject *arg) {
     return PyTuple_Pack(2, lo, hi);
 }
 
+/* Append n references to item at the end of list. */
+static int append_repeated(PyObject *list, PyObject *item, Py_ssize_t n) {
+    for (Py_ssize_t k = 0; k < n; k++)
+        if (PyList_Append(list, item)) return -1;
+    return 0;
+}
+
+/* put_repeated(chunks, item, n, chunk) -> None
+
+   chunked.Chunked._put([item] * n) on the chunk lists ``chunks`` (each holding at most ``chunk``): into the last
+   one if they all fit there, else filling it and new ones in turn (a run's record in every slot it stands
+   for: ground_profile.SensedProfile.extend_columns, map_snapshots.MapSnapshots.extend_run). The caller counts
+   the n. */
+static PyObject *put_repeated(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "put_repeated takes 4 arguments");
+        return NULL;
+    }
+    PyObject *chunks = args[0], *item = args[1];
+    if (need_list(chunks, "chunks")) return NULL;
+    Py_ssize_t n = PyLong_AsSsize_t(args[2]), chunk = PyLong_AsSsize_t(args[3]);
+    if (PyErr_Occurred()) return NULL;
+    if (n < 0 || chunk <= 0) {
+        PyErr_SetString(PyExc_ValueError, "put_repeated: needs n >= 0 and chunk > 0");
+        return NULL;
+    }
+    Py_ssize_t count = PyList_GET_SIZE(chunks);
+    PyObject *last = count ? PyList_GET_ITEM(chunks, count - 1) : NULL;
+    if (last != NULL && need_list(last, "the last chunk")) return NULL;
+    if (last != NULL && PyList_GET_SIZE(last) + n <= chunk) { /* they fit in the last chunk (most runs) */
+        if (append_repeated(last, item, n)) return NULL;
+        Py_RETURN_NONE;
+    }
+    Py_ssize_t i = 0;
+    while (i < n) {
+        if (last == NULL || PyList_GET_SIZE(last) >= chunk) {
+            PyObject *fresh = PyList_New(0);
+            if (fresh == NULL) return NULL;
+            int rc = PyList_Append(chunks, fresh);
+            Py_DECREF(fresh);
+            if (rc) return NULL;
+            last = fresh; /* (held by chunks) */
+        }
+        Py_ssize_t j = i + chunk - PyList_GET_SIZE(last);
+        if (j > n) j = n;
+        if (append_repeated(last, item, j - i)) return NULL;
+        i = j;
+    }
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -444,6 +495,8 @@ static PyMethodDef methods[] = {
     {"jump_bracket", (PyCFunction)(void (*)(void))jump_bracket, METH_FASTCALL,
      "map_equations.jump_bracket on the last four samples (see maps.c)"},
     {"min_max", (PyCFunction)min_max, METH_O, "(min(values), max(values)) of a list of floats (see maps.c)"},
+    {"put_repeated", (PyCFunction)(void (*)(void))put_repeated, METH_FASTCALL,
+     "chunked.Chunked._put([item] * n) (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
