@@ -29,6 +29,7 @@ import statistics
 from bisect import bisect_left, bisect_right, insort
 from itertools import accumulate
 
+from . import native
 from .intervals import Interval
 from .map_cover import Cover
 from .noise_gauge import LazySigma
@@ -43,6 +44,7 @@ CONFIRM_SIGMAS = 4.5  # [-] under measured noise a step also needs its sides to 
 TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for normal noise and 12 heights
 LOCATE_SIGMAS = 1.5  # [-] a confirmed step spans every split whose difference of means is this close to the best
 FOOT_STEP = 0.005  # [m] a step the sole rests across (the feet tolerate lower ones: referee.LANDING_STEP)
+_K = native.load("maps")  # ``_verdict``'s early verdict in C (meltran_viz/_c/maps.c), or None
 _WATCH = MAX_CONFIRM_WINDOW + RELOCATE + 0.0  # [m] ``StepJudge.reach(0.0)``, the watched reach of a proposal
 
 
@@ -238,6 +240,15 @@ class StepJudge:
         The heights judged lie within ``CONFIRM_WINDOW`` of the proposal while
         the newest sample x [m] does, within ``window`` once the sensor is past.
         """
+        if _K is not None and xs.__class__ is list and zs.__class__ is list:  # the early verdict in C (maps.c)
+            known, cover = self.known, self.scanned
+            early = _K.early_verdict(
+                xs, zs, lo, hi, x, CONFIRM_WINDOW, self.window, None if known is None else known[0],
+                None if cover is None else cover.stretch(0.5 * (lo + hi)), self.level, CONFIRM_SAMPLES,
+                EARLY_SAMPLES,
+            )  # fmt: skip
+            if early is not True:  # (True: not decided there, the code below goes on)
+                return early  # type: ignore[no-any-return]
         k = CONFIRM_SAMPLES
         w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
         i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)

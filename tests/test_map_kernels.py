@@ -314,3 +314,68 @@ def test_a_runs_record_in_c_fills_the_chunks_as_put_does(before: list[int], n: i
         K.put_repeated([(1,)], item, 1, 256)  # a chunk that is not a list
     with pytest.raises(ValueError):
         K.put_repeated([], item, -1, 256)
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    gaps=st.lists(st.sampled_from([0.0, 0.001, 0.003, 0.004, 0.01]), min_size=0, max_size=90),
+    heights=st.lists(st.one_of(st.floats(-0.01, 0.03), st.sampled_from([0.0, -0.0, 0.012, math.nan])), max_size=90),
+    lo=st.floats(0.0, 0.3),
+    width=st.sampled_from([0.0, 0.003, 0.01]),
+    x=st.floats(0.0, 0.5),
+    known=st.sampled_from([None, (0.05, 0.0), (0.2, 0.01)]),
+    cover=st.sampled_from([None, (), ((-0.1, 0.12), (0.14, 0.6)), ((0.0, 0.35),)]),
+    dropout=st.sampled_from([0.0, 0.2, 0.6]),
+    threshold=st.sampled_from([0.004, 0.002]),
+)
+def test_the_early_verdict_in_c_is_the_judges_in_python(
+    gaps: list[float],
+    heights: list[float],
+    lo: float,
+    width: float,
+    x: float,
+    known: tuple[float, float] | None,
+    cover: tuple[tuple[float, float], ...] | None,
+    dropout: float,
+    threshold: float,
+) -> None:
+    """``StepJudge._verdict`` with its start in C (``early_verdict``) and in Python, on random sorted heights
+    (equal x, NaN heights, signed zeros), proposals, the known tread's end within reach or not, holes in the
+    scanned ground on either side or none, dropouts widening the window: the same verdict (or error)."""
+    from itertools import accumulate
+
+    from meltran_viz import step_judge
+    from meltran_viz.map_cover import Cover
+    from meltran_viz.step_judge import StepJudge
+
+    xs = [0.02 + v for v in accumulate(gaps)] if gaps else []
+    zs = (heights * (len(xs) // max(len(heights), 1) + 1))[: len(xs)] if heights else [0.0] * len(xs)
+    judge = StepJudge(threshold, 0.005, known)
+    judge.dropout = dropout
+    if cover is not None:
+        judge.scanned = Cover()
+        for a, b in cover:
+            judge.scanned.add(a, b)
+
+    def verdict() -> str:
+        try:
+            return repr(judge._verdict(lo, lo + width, x, xs, zs))
+        except ValueError as error:  # (NaN heights: the full verdict's ties may be none, in either)
+            return f"raises {error}"
+
+    got = verdict()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(step_judge, "_K", None)
+        assert got == verdict()
+
+
+def test_early_verdict_refuses_bad_arguments() -> None:
+    args: list[Any] = [[0.1], [0.0], 0.0, 0.01, 0.0, 0.07, 0.07, None, None, 0.006, 12, 6]
+    with pytest.raises(TypeError, match="12 arguments"):
+        K.early_verdict(*args[:5])
+    for k, bad in ((0, (0.1,)), (1, None), (2, "lo"), (8, (0.0,)), (8, [0.0, 1.0]), (10, 1.5)):
+        wrong = list(args)
+        wrong[k] = bad
+        with pytest.raises(TypeError):
+            K.early_verdict(*wrong)
+    assert K.early_verdict([0.1, "a"], [0.0, 0.0], *args[2:]) is True  # not floats: the Python code's

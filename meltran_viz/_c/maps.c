@@ -483,6 +483,126 @@ static PyObject *put_repeated(PyObject *self, PyObject *const *args, Py_ssize_t 
     Py_RETURN_NONE;
 }
 
+/* bisect.bisect_left / bisect_right on a list of exact floats (-1: an item that is not one, read). */
+static Py_ssize_t bisect_floats(PyObject *xs, double v, int right) {
+    Py_ssize_t a = 0, b = PyList_GET_SIZE(xs);
+    while (a < b) {
+        Py_ssize_t mid = a + (b - a) / 2;
+        PyObject *o = PyList_GET_ITEM(xs, mid);
+        if (!PyFloat_CheckExact(o)) return -1;
+        double m = PyFloat_AS_DOUBLE(o);
+        if (right ? v < m : !(m < v)) b = mid; /* bisect_right: x < a[mid]; bisect_left: not a[mid] < x */
+        else a = mid + 1;
+    }
+    return a;
+}
+
+static PyObject *fsum_function = NULL; /* math.fsum, imported once */
+
+/* math.fsum of zs[from:from+count] sorted (a stable insertion sort: no NaN, so Python's sorted order), its
+   lowest and highest left out: the trimmed sum step_judge._verdict's early verdict takes (the division its
+   own). 0 and *out set, 1 where it cannot mirror sorted() (a value not an exact float, or NaN), -1 error. */
+static int trimmed_fsum(PyObject *zs, Py_ssize_t from, Py_ssize_t count, double *out) {
+    PyObject *v[64];
+    if (count < 3 || count > 64) return 1;
+    for (Py_ssize_t k = 0; k < count; k++) {
+        PyObject *o = PyList_GET_ITEM(zs, from + k);
+        if (!PyFloat_CheckExact(o) || PyFloat_AS_DOUBLE(o) != PyFloat_AS_DOUBLE(o)) return 1;
+        Py_ssize_t t = k;
+        while (t > 0 && PyFloat_AS_DOUBLE(o) < PyFloat_AS_DOUBLE(v[t - 1])) {
+            v[t] = v[t - 1];
+            t--;
+        }
+        v[t] = o;
+    }
+    PyObject *middle = PyList_New(count - 2);
+    if (middle == NULL) return -1;
+    for (Py_ssize_t k = 1; k < count - 1; k++) {
+        Py_INCREF(v[k]);
+        PyList_SET_ITEM(middle, k - 1, v[k]);
+    }
+    if (fsum_function == NULL) {
+        PyObject *math = PyImport_ImportModule("math");
+        if (math == NULL) {
+            Py_DECREF(middle);
+            return -1;
+        }
+        fsum_function = PyObject_GetAttrString(math, "fsum");
+        Py_DECREF(math);
+        if (fsum_function == NULL) {
+            Py_DECREF(middle);
+            return -1;
+        }
+    }
+    PyObject *sum = PyObject_CallOneArg(fsum_function, middle);
+    Py_DECREF(middle);
+    if (sum == NULL) return -1;
+    *out = PyFloat_AsDouble(sum);
+    Py_DECREF(sum);
+    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
+}
+
+/* early_verdict(xs, zs, lo, hi, x, near, window, known, stretch, level, k, early) -> False, None or True
+
+   The start of step_judge.StepJudge._verdict for the proposal (lo, hi) [m] after a sample at x, the heights
+   zs at the sorted xs: the judged window w (``near`` = CONFIRM_WINDOW while x lies within it of the
+   proposal, else ``window``), the index ranges i0, i1 (within w) and first, last (the splits in the
+   bracket), the known tread's end ``known`` (None: none) and the stretch of scanned ground (a, b) holding
+   the proposal (None: no cover); where the heights on a side are fewer than k + 2 and neither the known
+   tread nor a hole is in reach, its early verdict on e = min(k, first - i0, i1 - last) heights a side:
+   False (wait) under ``early`` heights, else None (no step) if the trimmed means of the e heights either
+   side differ by under level / 2, else False. True: not decided here, the Python code goes on (the known
+   tread's case, a short tread by a hole, the full verdict, or values it cannot mirror). */
+static PyObject *early_verdict(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 12) {
+        PyErr_SetString(PyExc_TypeError, "early_verdict takes 12 arguments");
+        return NULL;
+    }
+    PyObject *xs = args[0], *zs = args[1], *known = args[7], *stretch = args[8];
+    if (need_list(xs, "xs") || need_list(zs, "zs")) return NULL;
+    double lo, hi, x, near, window, level, known_x = 0.0, a = 0.0, b = 0.0;
+    if (as_double(args[2], &lo) || as_double(args[3], &hi) || as_double(args[4], &x) ||
+        as_double(args[5], &near) || as_double(args[6], &window) || as_double(args[9], &level))
+        return NULL;
+    if (known != Py_None && as_double(known, &known_x)) return NULL;
+    if (stretch != Py_None) {
+        if (!PyTuple_Check(stretch) || PyTuple_GET_SIZE(stretch) != 2) {
+            PyErr_SetString(PyExc_TypeError, "early_verdict: stretch must be None or a pair");
+            return NULL;
+        }
+        if (as_double(PyTuple_GET_ITEM(stretch, 0), &a) || as_double(PyTuple_GET_ITEM(stretch, 1), &b)) return NULL;
+    }
+    Py_ssize_t k = PyLong_AsSsize_t(args[10]), early = PyLong_AsSsize_t(args[11]);
+    if (PyErr_Occurred()) return NULL;
+    if (PyList_GET_SIZE(zs) != PyList_GET_SIZE(xs)) Py_RETURN_TRUE;
+    double w = (lo - near <= x && x <= hi + near) ? near : window;
+    Py_ssize_t i0 = bisect_floats(xs, lo - w, 0), i1 = bisect_floats(xs, hi + w, 1);
+    Py_ssize_t first = bisect_floats(xs, lo, 1), last = bisect_floats(xs, hi, 0);
+    if (i0 < 0 || i1 < 0 || first < 0 || last < 0) Py_RETURN_TRUE;
+    if (known != Py_None && lo - w < known_x && known_x <= hi && first - i0 < k + 2) Py_RETURN_TRUE;
+    if (stretch != Py_None) {
+        Py_ssize_t sa = bisect_floats(xs, a, 0), sb = bisect_floats(xs, b, 1);
+        if (sa < 0 || sb < 0) Py_RETURN_TRUE;
+        if (sa > i0) i0 = sa;
+        if (sb < i1) i1 = sb;
+        if ((first - i0 < k + 2 && a > lo - w) || (i1 - last < k + 2 && b < hi + w)) Py_RETURN_TRUE;
+    }
+    if (!(first - i0 < k + 2 || i1 - last < k + 2)) Py_RETURN_TRUE; /* enough heights: the full verdict */
+    Py_ssize_t e = k;
+    if (first - i0 < e) e = first - i0;
+    if (i1 - last < e) e = i1 - last;
+    if (e < early) Py_RETURN_FALSE;
+    if (last + e > PyList_GET_SIZE(zs) || first - e < 0) Py_RETURN_TRUE; /* (slices past the ends: Python's) */
+    double ahead, behind;
+    int rc = trimmed_fsum(zs, last, e, &ahead);
+    if (rc == 0) rc = trimmed_fsum(zs, first - e, e, &behind);
+    if (rc < 0) return NULL;
+    if (rc > 0) Py_RETURN_TRUE;
+    double diff = fabs(ahead / (double)(e - 2) - behind / (double)(e - 2));
+    if (diff < 0.5 * level) Py_RETURN_NONE; /* plainly no step: free the ground at once */
+    Py_RETURN_FALSE;
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -497,6 +617,8 @@ static PyMethodDef methods[] = {
     {"min_max", (PyCFunction)min_max, METH_O, "(min(values), max(values)) of a list of floats (see maps.c)"},
     {"put_repeated", (PyCFunction)(void (*)(void))put_repeated, METH_FASTCALL,
      "chunked.Chunked._put([item] * n) (see maps.c)"},
+    {"early_verdict", (PyCFunction)(void (*)(void))early_verdict, METH_FASTCALL,
+     "the start of step_judge.StepJudge._verdict: its early verdict (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
