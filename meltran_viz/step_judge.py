@@ -453,6 +453,10 @@ def _best_split(xs: list[float], zs: list[float], i0: int, splits: range, centre
     apart, the nearest to ``centre`` [m] of equal ones (the first of those); every split's difference of
     means [m], in order). The heights are zs[i0:], at xs [m]: one prefix sum, each split's means in O(1)."""
     k = CONFIRM_SAMPLES
+    if _K is not None and xs.__class__ is list and zs.__class__ is list and splits.step == 1:  # in C (maps.c)
+        found: tuple[int, list[float]] | None = _K.best_split(xs, zs, i0, splits[0], splits[-1], k, centre)
+        if found is not None:
+            return found
     sums = [0.0, *accumulate(zs[i0 : splits[-1] + k])]
     jumps = [
         abs((sums[t + k] - sums[t]) - (sums[t] - sums[t - k])) / k for t in range(splits[0] - i0, splits[-1] - i0 + 1)

@@ -379,3 +379,41 @@ def test_early_verdict_refuses_bad_arguments() -> None:
         with pytest.raises(TypeError):
             K.early_verdict(*wrong)
     assert K.early_verdict([0.1, "a"], [0.0, 0.0], *args[2:]) is True  # not floats: the Python code's
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    gaps=st.lists(st.sampled_from([0.0, 0.001, 0.003, 0.004]), min_size=1, max_size=70),
+    heights=st.lists(st.one_of(st.floats(-0.01, 0.03), st.sampled_from([0.0, -0.0, 0.012, math.nan])), min_size=1),
+    back=st.integers(9, 16),
+    first=st.integers(0, 40),
+    count=st.integers(1, 30),
+    centre=st.floats(0.0, 0.3),
+)
+def test_the_best_split_in_c_is_the_judges_in_python(
+    gaps: list[float], heights: list[float], back: int, first: int, count: int, centre: float
+) -> None:
+    """``step_judge._best_split`` with its loop in C (``best_split``) and in Python: the same split and the same
+    differences of means, equal ones (repeated heights: the nearest to the centre, the first), NaN heights,
+    signed zeros, index ranges reaching past the lists (the Python code then: the same answer or error)."""
+    from itertools import accumulate
+
+    from meltran_viz import step_judge
+    from meltran_viz.step_judge import _best_split
+
+    xs = [0.02 + v for v in accumulate(gaps)]
+    zs = (heights * (len(xs) // len(heights) + 1))[: len(xs)]
+    splits, i0 = range(first, first + count), first - back  # (12 heights behind the first split: i0 = first - 12)
+
+    def split() -> str:
+        try:
+            return repr(_best_split(xs, zs, i0, splits, centre))
+        except (ValueError, IndexError) as error:
+            return f"raises {type(error).__name__}"
+
+    got = split()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(step_judge, "_K", None)
+        assert got == split()
+    with pytest.raises(TypeError, match="7 arguments"):
+        K.best_split(xs, zs)

@@ -603,6 +603,84 @@ static PyObject *early_verdict(PyObject *self, PyObject *const *args, Py_ssize_t
     Py_RETURN_FALSE;
 }
 
+/* best_split(xs, zs, i0, first, last, k, centre) -> (j, jumps) or None
+
+   step_judge._best_split over the splits first..last (a range): the prefix sums of zs[i0:last + k] (from
+   0.0, left to right, as [0.0, *accumulate(...)]), each split t's difference of the means of the k heights
+   either side, |(S[t+k] - S[t]) - (S[t] - S[t-k])| / k [m], and the split of the largest (max(): the first,
+   NaN never larger), the one nearest ``centre`` [m] among equal ones (min() of |(x[j-1] + x[j]) / 2 -
+   centre|: the first). None where the Python code must say it (an index out of the lists, a value that is not
+   an exact float, no split equal to the largest: a NaN). */
+static PyObject *best_split(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError, "best_split takes 7 arguments");
+        return NULL;
+    }
+    PyObject *xs = args[0], *zs = args[1];
+    if (need_list(xs, "xs") || need_list(zs, "zs")) return NULL;
+    Py_ssize_t i0 = PyLong_AsSsize_t(args[2]), first = PyLong_AsSsize_t(args[3]), last = PyLong_AsSsize_t(args[4]),
+               k = PyLong_AsSsize_t(args[5]);
+    if (PyErr_Occurred()) return NULL;
+    double centre;
+    if (as_double(args[6], &centre)) return NULL;
+    Py_ssize_t nz = PyList_GET_SIZE(zs);
+    if (k <= 0 || i0 < 0 || first > last || first - i0 - k < 0 || last + k > nz || first < 1 ||
+        last >= PyList_GET_SIZE(xs))
+        Py_RETURN_NONE;
+    Py_ssize_t count = last + k - i0; /* the heights summed */
+    double *sums = PyMem_Malloc(sizeof(double) * (size_t)(count + 1));
+    if (sums == NULL) return PyErr_NoMemory();
+    sums[0] = 0.0;
+    for (Py_ssize_t m = 0; m < count; m++) {
+        PyObject *o = PyList_GET_ITEM(zs, i0 + m);
+        if (!PyFloat_CheckExact(o)) {
+            PyMem_Free(sums);
+            Py_RETURN_NONE;
+        }
+        /* accumulate's first value is the height itself (0.0 + -0.0 would be 0.0): the same from then on */
+        sums[m + 1] = m == 0 ? PyFloat_AS_DOUBLE(o) : sums[m] + PyFloat_AS_DOUBLE(o);
+    }
+    Py_ssize_t n = last - first + 1;
+    PyObject *jumps = PyList_New(n);
+    if (jumps == NULL) {
+        PyMem_Free(sums);
+        return NULL;
+    }
+    double top = 0.0, kd = (double)k;
+    for (Py_ssize_t u = 0; u < n; u++) {
+        Py_ssize_t t = first - i0 + u;
+        double v = fabs((sums[t + k] - sums[t]) - (sums[t] - sums[t - k])) / kd;
+        PyObject *f = PyFloat_FromDouble(v);
+        if (f == NULL) {
+            PyMem_Free(sums);
+            Py_DECREF(jumps);
+            return NULL;
+        }
+        PyList_SET_ITEM(jumps, u, f);
+        if (u == 0 || v > top) top = v;
+    }
+    PyMem_Free(sums);
+    Py_ssize_t best = -1, ties = 0;
+    double near = 0.0;
+    for (Py_ssize_t u = 0; u < n; u++) {
+        if (PyFloat_AS_DOUBLE(PyList_GET_ITEM(jumps, u)) != top) continue;
+        Py_ssize_t j = first + u;
+        PyObject *a = PyList_GET_ITEM(xs, j - 1), *b = PyList_GET_ITEM(xs, j);
+        if (!PyFloat_CheckExact(a) || !PyFloat_CheckExact(b)) {
+            Py_DECREF(jumps);
+            Py_RETURN_NONE;
+        }
+        double key = fabs(0.5 * (PyFloat_AS_DOUBLE(a) + PyFloat_AS_DOUBLE(b)) - centre);
+        if (ties == 0 || key < near) near = key, best = j;
+        ties++;
+    }
+    if (ties == 0) { /* (the largest is NaN: min() of no ties raises, in Python) */
+        Py_DECREF(jumps);
+        Py_RETURN_NONE;
+    }
+    return Py_BuildValue("(nN)", best, jumps);
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -619,6 +697,8 @@ static PyMethodDef methods[] = {
      "chunked.Chunked._put([item] * n) (see maps.c)"},
     {"early_verdict", (PyCFunction)(void (*)(void))early_verdict, METH_FASTCALL,
      "the start of step_judge.StepJudge._verdict: its early verdict (see maps.c)"},
+    {"best_split", (PyCFunction)(void (*)(void))best_split, METH_FASTCALL,
+     "step_judge._best_split: the split whose sides' means differ most (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
