@@ -6,6 +6,7 @@ points' inserts and the map log's snapshot picks on random lists; and bad argume
 
 from __future__ import annotations
 
+import contextlib
 import math
 from typing import Any
 
@@ -417,3 +418,53 @@ def test_the_best_split_in_c_is_the_judges_in_python(
         assert got == split()
     with pytest.raises(TypeError, match="7 arguments"):
         K.best_split(xs, zs)
+
+
+_ANY = st.one_of(
+    st.none(),
+    st.integers(-3, 3),
+    st.sampled_from([2**70, -(2**70)]),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=2),
+    st.lists(st.one_of(st.floats(-1.0, 1.0), st.integers(-2, 2), st.none()), max_size=6),
+    st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)),
+)
+_ARITY = {
+    "plain_run": 27, "merge_points": 5, "noise_take": 9, "early_verdict": 12, "best_split": 7,
+    "jump_bracket": 2, "snapshots_due": 5, "put_repeated": 4, "min_max": 1,
+}  # fmt: skip
+
+
+@settings(max_examples=600, deadline=None)
+@given(name=st.sampled_from(sorted(_ARITY)), args=st.lists(_ANY, min_size=27, max_size=27))
+def test_the_kernels_survive_any_arguments(name: str, args: list[Any]) -> None:
+    """Any mix of wrong types, lengths, huge or negative integers, NaN: a result or a Python exception, never a
+    crash (a crash would end the test process)."""
+    function = getattr(K, name)
+    with contextlib.suppress(TypeError, ValueError, IndexError, OverflowError):
+        function(*args[: _ARITY[name]])
+
+
+_FLOATS = st.lists(st.one_of(st.floats(-1.0, 1.0), st.sampled_from([math.nan, 0.0])), max_size=12)
+_INDEX = st.integers(-40, 40)
+
+
+@settings(max_examples=600, deadline=None)
+@given(xs=_FLOATS, zs=_FLOATS, more=_FLOATS, index=st.lists(_INDEX, min_size=8, max_size=8))
+def test_the_kernels_survive_any_indices(xs: list[float], zs: list[float], more: list[float], index: list[int]) -> None:
+    """Lists of floats (NaN among them) of any lengths with any indices and counts, negative ones included: a
+    result or a Python exception, never a read past a list."""
+    j, stop, at, m, new, over, size, k = index
+    calls = [
+        lambda: K.plain_run(xs, zs, j, stop, 0.0, -1.0, 0.0, 1.0, 0.04, 0.5, 0.5, 0.5, 0.0, 0.0, 0.0, [], [],
+                            list(more), at, m, new, over, size, 0.001, True, 32 if k <= 0 else k, 256),
+        lambda: K.merge_points(list(xs), list(zs), list(more), list(more), -math.inf),
+        lambda: K.noise_take(list(xs), list(more), 0.001, new, over, m, k, size, k % 2 == 0),
+        lambda: K.early_verdict(sorted(x for x in xs if x == x), zs, 0.1, 0.2, 0.15, 0.07, 0.07, None, (0.0, 1.0),
+                                0.006, k, j),
+        lambda: K.best_split(sorted(x for x in xs if x == x), zs, j, stop, at, k, 0.1),
+        lambda: K.put_repeated([list(xs)], None, new, k),
+    ]  # fmt: skip
+    for call in calls:
+        with contextlib.suppress(TypeError, ValueError, IndexError):
+            call()
