@@ -15,6 +15,7 @@ log differ from the readings one by one.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -23,7 +24,7 @@ from typing import Any
 
 from bench_readings import _state, record, replay
 
-from meltran_viz import map_batch
+from meltran_viz import map_batch, native
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.map_log import MapLog
 from meltran_viz.walk import default_model
@@ -53,6 +54,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
+    print(f"{native.status()}; load average {os.getloadavg()[0]:.1f} at the start")  # (MELTRAN_NATIVE=0: Python)
     default_model()
     map_args, batches, _, _ = record()
     n = sum(len(b[0]) for b in batches)

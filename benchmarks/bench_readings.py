@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import statistics
 import sys
 import time
@@ -31,6 +32,7 @@ from typing import Any
 import numpy as np
 from bench_walk import PARAMS, _timed, _wrapper_cost, course
 
+from meltran_viz import native
 from meltran_viz.ground_map import GroundMap, ReadingObserver, Run
 from meltran_viz.log import WalkLog
 from meltran_viz.map_log import MapLog
@@ -172,6 +174,7 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--in-walk", action="store_true", help="also time the pieces inside whole walks")
     args = parser.parse_args()
+    print(f"{native.status()}; load average {os.getloadavg()[0]:.1f} at the start")  # (MELTRAN_NATIVE=0: Python)
     default_model()
     map_args, batches, poses, sensor = record()
     n = sum(len(b[0]) for b in batches)
