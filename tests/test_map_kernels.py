@@ -112,9 +112,10 @@ _X = st.one_of(
     new=st.lists(_X, min_size=1, max_size=25),
     bound=st.sampled_from([-math.inf, -1.0, 0.0, 0.5]),
     sorted_new=st.booleans(),
+    unsorted_tail=st.booleans(),
 )
 def test_insert_many_with_its_kernel_is_insert_many_in_python(
-    tail: list[float], new: list[Any], bound: float, sorted_new: bool
+    tail: list[float], new: list[Any], bound: float, sorted_new: bool, unsorted_tail: bool
 ) -> None:
     """``SortedPoints.insert_many`` on tails with equal x, signed zeros and points behind the frozen bound,
     new points in or out of order with ints, infinities and NaN among them: the same points in the same order
@@ -122,7 +123,9 @@ def test_insert_many_with_its_kernel_is_insert_many_in_python(
     where it cannot mirror the sort."""
     if sorted_new and not any(isinstance(v, float) and v != v for v in new):
         new = sorted(new)
-    tail = sorted(t for t in tail if t >= bound) if bound != -math.inf else sorted(tail)
+    tail = [t for t in tail if t >= bound]
+    if not unsorted_tail:  # (the live tail's invariant; out of order, the kernel leaves it to the Python sort)
+        tail.sort()
     heights = [float(k) for k in range(len(new))]
     tail_z = [float(-k) for k in range(len(tail))]
 

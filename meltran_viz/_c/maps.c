@@ -42,8 +42,9 @@ static Py_ssize_t floor_div(Py_ssize_t a, Py_ssize_t b) { return a >= 0 ? a / b 
 
 /* map_batch._surely_quiet_after(noise, diffs[m:] + [diff], floor), for the gauge whose fields are given:
    ``new`` differences since its re-estimate, ``over`` kept ones over its ``cut``, ``size`` kept in all,
-   ``floor_ok`` its floor == floor (0, "not surely", where a difference is not a float: Python's to tell). Fewer of all its differences over the cut than it takes to put the
-   re-estimate's median over it: the noise surely leaves eq (11)'s level where it was. */
+   ``floor_ok`` its floor == floor. True (1) if fewer of all its differences lie over the cut than it takes to
+   put the re-estimate's median over it: the noise surely leaves eq (11)'s level where it was. 0: not surely
+   (also where a difference is not a float: the Python code tells). */
 static int surely_quiet_after(PyObject *diffs, Py_ssize_t m, double diff, Py_ssize_t new, Py_ssize_t over,
                               Py_ssize_t size, double cut, int floor_ok, Py_ssize_t every, Py_ssize_t samples) {
     Py_ssize_t count = PyList_GET_SIZE(diffs);
@@ -184,7 +185,8 @@ fail:
    after the points of equal x already there, the new ones in their order: ``insert`` one by one); where
    they all go past the end in order, appended. False, with nothing changed, where the Python code must do
    it: a point behind ``bound`` (the frozen chunks thaw first), an x or a tail x that is not an exact float
-   or is NaN (the sort's order is then not the one of numbers), lists of unequal lengths. */
+   or is NaN (the sort's order is then not the one of numbers), a tail out of order, lists of unequal
+   lengths. */
 static PyObject *merge_points(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (nargs != 5) {
         PyErr_SetString(PyExc_TypeError, "merge_points takes 5 arguments");
@@ -229,9 +231,10 @@ static PyObject *merge_points(PyObject *self, PyObject *const *args, Py_ssize_t 
         else a = mid + 1;
     }
     Py_ssize_t p = a, old = size - p, total = old + n;
-    for (Py_ssize_t k = p; k < size; k++) {
+    for (Py_ssize_t k = p; k < size; k++) { /* numbers, in order (the sort would reorder a tail that is not) */
         PyObject *o = PyList_GET_ITEM(xs, k);
         if (!PyFloat_CheckExact(o) || PyFloat_AS_DOUBLE(o) != PyFloat_AS_DOUBLE(o)) Py_RETURN_FALSE;
+        if (k > p && PyFloat_AS_DOUBLE(o) < PyFloat_AS_DOUBLE(PyList_GET_ITEM(xs, k - 1))) Py_RETURN_FALSE;
     }
     /* order: the new points' indices sorted stably by x (insertion sort: a run has some twenty), then
        merged with the tail's (already sorted), the tail's first on equal x */
