@@ -77,7 +77,7 @@ from .map_reads import MapReads
 from .noise_gauge import PROPOSE_LEVEL, WIDE_HALF, NoiseGauge
 from .step_judge import StepJudge
 
-_K = native.load("maps")  # eq (11)'s jump bracket in C (meltran_viz/_c/maps.c), or None
+_K = native.load("maps")  # eq (11)'s jump bracket and M's local refresh in C (meltran_viz/_c/maps.c), or None
 
 __all__ = [
     "GroundMap",
@@ -356,6 +356,15 @@ class GroundMap(MapReads):
     def _refresh(self, lo: float, hi: float) -> None:
         """Recompute M on [lo, hi] [m] (padded) after the scanned or inhibited ground changed inside it."""
         lo, hi, r = lo - PAD, hi + PAD, self._r
+        if _K is not None:  # all of it in C (maps.c's ``refresh``); None: the code below says it
+            near = self._steps.pending or self._inhibited.meets(lo, hi)
+            changed = _K.refresh(
+                self._m, *self._scanned.columns(), lo, hi, r, self._bands_near(lo, hi) if near else None
+            )
+            if changed is not None:
+                if changed:
+                    self.landing_changes += 1
+                return
         eroded = []
         for a, b in self._scanned.overlapping(lo - r, hi + r):
             a, b = max(a + r, lo), min(b - r, hi)

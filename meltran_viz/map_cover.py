@@ -60,6 +60,10 @@ class Cover:
         self.changes += 1
         return True
 
+    def columns(self) -> tuple[list[float], list[float]]:
+        """(the starts, the ends) [m] of the intervals, sorted: the lists themselves (read, do not change)."""
+        return self._a, self._b
+
     def contains(self, x: float) -> bool:
         """True if x lies in the union (O(log n))."""
         i = bisect_right(self._a, x) - 1

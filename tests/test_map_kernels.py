@@ -434,7 +434,7 @@ _ANY = st.one_of(
 )
 _ARITY = {
     "plain_run": 27, "merge_points": 5, "noise_take": 9, "early_verdict": 12, "best_split": 7,
-    "jump_bracket": 2, "snapshots_due": 5, "put_repeated": 4, "min_max": 1,
+    "jump_bracket": 2, "snapshots_due": 5, "put_repeated": 4, "min_max": 1, "refresh": 7,
 }  # fmt: skip
 
 
@@ -471,3 +471,57 @@ def test_the_kernels_survive_any_indices(xs: list[float], zs: list[float], more:
     for call in calls:
         with contextlib.suppress(TypeError, ValueError, IndexError):
             call()
+
+
+def _disjoint(cuts: list[float]) -> list[tuple[float, float]]:
+    """Sorted, disjoint intervals from the sorted points ``cuts``, taken in pairs (touching ones kept apart)."""
+    points = sorted(set(cuts))
+    return [(points[k], points[k + 1]) for k in range(0, len(points) - 1, 2)]
+
+
+_EDGE = st.one_of(st.floats(0.0, 1.0), st.sampled_from([0.0, 0.1, 0.2, 0.25, 0.5, -0.0]))
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    scanned=st.lists(_EDGE, max_size=12),
+    inhibited=st.lists(_EDGE, max_size=8),
+    pending=st.lists(st.tuples(_EDGE, _EDGE), max_size=3),
+    m=st.lists(_EDGE, max_size=14),
+    lo=_EDGE,
+    width=st.sampled_from([0.0, 0.01, 0.05, 0.3, 1.0]),
+)
+def test_m_refreshed_in_c_is_m_refreshed_in_python(
+    scanned: list[float],
+    inhibited: list[float],
+    pending: list[tuple[float, float]],
+    m: list[float],
+    lo: float,
+    width: float,
+) -> None:
+    """``GroundMap._refresh`` (``refresh`` in C) on random scanned ground, bands confirmed and proposed, and
+    any M before (pieces cut at the window's ends, touching ones, a window over nothing): the same M, the same
+    count of its changes, as in Python."""
+    from meltran_viz.map_cover import Cover
+
+    def made() -> GroundMap:
+        gmap = GroundMap(D, THRESHOLD, (-D, S_X, 0.0), max_gap=0.022, margin=0.005)
+        gmap._scanned, gmap._inhibited = Cover(), Cover()
+        for a, b in _disjoint(scanned):
+            gmap._scanned.add(a, b)
+        for a, b in _disjoint(inhibited):
+            gmap._inhibited.add(a, b)
+        gmap._steps.pending = [(min(p), max(p)) for p in pending]
+        gmap._m = _disjoint(m)
+        return gmap
+
+    fast, slow = made(), made()
+    fast._refresh(lo, lo + width)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(ground_map, "_K", None)
+        slow._refresh(lo, lo + width)
+    assert repr(fast._m) == repr(slow._m)
+    assert fast.landing_changes == slow.landing_changes
+    assert K.refresh([(0.0, math.nan)], [0.0], [1.0], 0.0, 1.0, 0.01, None) is None  # NaN: Python's to say
+    with pytest.raises(TypeError):
+        K.refresh((), [], [], 0.0, 1.0, 0.01, None)

@@ -684,6 +684,200 @@ static PyObject *best_split(PyObject *self, PyObject *const *args, Py_ssize_t na
     return Py_BuildValue("(nN)", best, jumps);
 }
 
+/* An interval (a, b) [m] of the local refresh of M. */
+typedef struct {
+    double a, b;
+} Span;
+
+/* A 2-tuple of exact floats, neither NaN, as a Span (0), or 1 where it is not one. */
+static int as_span(PyObject *o, Span *out) {
+    if (!PyTuple_Check(o) || PyTuple_GET_SIZE(o) != 2) return 1;
+    PyObject *a = PyTuple_GET_ITEM(o, 0), *b = PyTuple_GET_ITEM(o, 1);
+    if (!PyFloat_CheckExact(a) || !PyFloat_CheckExact(b)) return 1;
+    out->a = PyFloat_AS_DOUBLE(a), out->b = PyFloat_AS_DOUBLE(b);
+    return (out->a != out->a || out->b != out->b) ? 1 : 0;
+}
+
+/* A growing array of spans (Python's list of intervals). */
+typedef struct {
+    Span *at;
+    Py_ssize_t n, cap;
+} Spans;
+
+static int push(Spans *v, double a, double b) {
+    if (v->n == v->cap) {
+        Py_ssize_t cap = v->cap ? 2 * v->cap : 16;
+        Span *at = PyMem_Realloc(v->at, sizeof(Span) * (size_t)cap);
+        if (at == NULL) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        v->at = at, v->cap = cap;
+    }
+    v->at[v->n].a = a, v->at[v->n].b = b;
+    v->n++;
+    return 0;
+}
+
+/* refresh(m, starts, ends, lo, hi, r, bands) -> True, False or None
+
+   ground_map.GroundMap._refresh on [lo, hi] [m] (padded already): the scanned intervals (the cover's
+   ``starts`` and ``ends``) that meet [lo - r, hi + r] (``Cover.overlapping``), each eroded by r and clipped
+   to [lo, hi] (max(a + r, lo), min(b - r, hi), kept where a <= b), less the interiors of ``bands``
+   (``intervals.subtract``; None: no band near), spliced into M (the list ``m`` of (a, b) tuples) on [lo, hi]
+   as ``map_cover.splice`` does (the pieces of M cut at lo and hi kept, touching pieces joined, M left as it
+   was if equal). True if M changed. None, with nothing changed, where the Python code must do it (a value
+   that is not an exact float or is NaN, an interval that is not a pair, starts and ends of unequal lengths). */
+static PyObject *refresh(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError, "refresh takes 7 arguments");
+        return NULL;
+    }
+    PyObject *m = args[0], *starts = args[1], *ends = args[2], *bands = args[6];
+    if (need_list(m, "m") || need_list(starts, "starts") || need_list(ends, "ends")) return NULL;
+    if (bands != Py_None && !PyList_Check(bands) && !PyTuple_Check(bands)) {
+        PyErr_SetString(PyExc_TypeError, "refresh: bands must be None, a list or a tuple");
+        return NULL;
+    }
+    double lo, hi, r;
+    if (as_double(args[3], &lo) || as_double(args[4], &hi) || as_double(args[5], &r)) return NULL;
+    if (lo != lo || hi != hi || r != r || PyList_GET_SIZE(starts) != PyList_GET_SIZE(ends)) Py_RETURN_NONE;
+    Spans eroded = {NULL, 0, 0}, cut = {NULL, 0, 0}, merged = {NULL, 0, 0};
+    PyObject *result = NULL;
+    /* Cover.overlapping(lo - r, hi + r): from the first interval ending at or after lo - r to the last
+       starting at or before hi + r */
+    Py_ssize_t i = bisect_floats(ends, lo - r, 0), j = bisect_floats(starts, hi + r, 1);
+    if (i < 0 || j < 0) goto python;
+    for (Py_ssize_t k = i; k < j; k++) {
+        PyObject *ao = PyList_GET_ITEM(starts, k), *bo = PyList_GET_ITEM(ends, k);
+        if (!PyFloat_CheckExact(ao) || !PyFloat_CheckExact(bo)) goto python;
+        double a = PyFloat_AS_DOUBLE(ao) + r, b = PyFloat_AS_DOUBLE(bo) - r;
+        if (a != a || b != b) goto python;
+        if (lo > a) a = lo; /* max(a + r, lo) */
+        if (hi < b) b = hi; /* min(b - r, hi) */
+        if (a <= b && push(&eroded, a, b)) goto error;
+    }
+    Spans *fresh = &eroded;
+    Py_ssize_t nb = bands == Py_None ? 0 : PySequence_Fast_GET_SIZE(bands);
+    if (nb > 0) { /* intervals.subtract(eroded, bands) */
+        Span *cuts = PyMem_Malloc(sizeof(Span) * (size_t)nb);
+        if (cuts == NULL) {
+            PyErr_NoMemory();
+            goto error;
+        }
+        PyObject **items = PySequence_Fast_ITEMS(bands);
+        for (Py_ssize_t k = 0; k < nb; k++)
+            if (as_span(items[k], &cuts[k])) {
+                PyMem_Free(cuts);
+                goto python;
+            }
+        Py_ssize_t j0 = 0;
+        for (Py_ssize_t k = 0; k < eroded.n; k++) {
+            double c = eroded.at[k].a, e = eroded.at[k].b;
+            while (j0 < nb && cuts[j0].b <= c) j0++;
+            double low = c;
+            for (Py_ssize_t t = j0; t < nb && cuts[t].a < e && low <= e; t++) {
+                double a = cuts[t].a, b = cuts[t].b;
+                if (a < b) {
+                    if (a >= low && push(&cut, low, a)) {
+                        PyMem_Free(cuts);
+                        goto error;
+                    }
+                    if (b > low) low = b; /* max(low, b) */
+                }
+            }
+            if (low <= e && push(&cut, low, e)) {
+                PyMem_Free(cuts);
+                goto error;
+            }
+        }
+        PyMem_Free(cuts);
+        fresh = &cut;
+    }
+    /* map_cover.splice(m, lo, hi, fresh): i0 the first interval of M starting at or after lo (or the one
+       before if it reaches lo), j0 the first starting after hi */
+    Py_ssize_t size = PyList_GET_SIZE(m), a0 = 0, b0 = size;
+    Span item;
+    while (a0 < b0) { /* bisect_left(m, (lo,)): (a, b) < (lo,) is a < lo */
+        Py_ssize_t mid = a0 + (b0 - a0) / 2;
+        if (as_span(PyList_GET_ITEM(m, mid), &item)) goto python;
+        if (item.a < lo) a0 = mid + 1;
+        else b0 = mid;
+    }
+    Py_ssize_t s0 = a0;
+    if (s0 > 0) {
+        if (as_span(PyList_GET_ITEM(m, s0 - 1), &item)) goto python;
+        if (item.b >= lo) s0--;
+    }
+    a0 = 0, b0 = size;
+    while (a0 < b0) { /* bisect_right(m, (hi, inf)): (hi, inf) < (a, b) is hi < a */
+        Py_ssize_t mid = a0 + (b0 - a0) / 2;
+        if (as_span(PyList_GET_ITEM(m, mid), &item)) goto python;
+        if (hi < item.a) b0 = mid;
+        else a0 = mid + 1;
+    }
+    Py_ssize_t s1 = a0;
+    Span first = {0.0, 0.0}, last = {0.0, 0.0};
+    if (s0 < s1 && (as_span(PyList_GET_ITEM(m, s0), &first) || as_span(PyList_GET_ITEM(m, s1 - 1), &last)))
+        goto python;
+    /* the pieces: M's cut at lo, the fresh ones, M's cut at hi; merged where they touch */
+    Span head = {first.a, lo}, tail = {hi, last.b};
+    int with_head = s0 < s1 && first.a < lo, with_tail = s0 < s1 && last.b > hi;
+    for (Py_ssize_t k = -1; k <= fresh->n; k++) {
+        Span p;
+        if (k == -1) {
+            if (!with_head) continue;
+            p = head;
+        } else if (k == fresh->n) {
+            if (!with_tail) continue;
+            p = tail;
+        } else
+            p = fresh->at[k];
+        if (merged.n && p.a <= merged.at[merged.n - 1].b) {
+            if (p.b > merged.at[merged.n - 1].b) merged.at[merged.n - 1].b = p.b;
+        } else if (push(&merged, p.a, p.b))
+            goto error;
+    }
+    /* m[s0:s1] == merged: M unchanged */
+    int same = s1 - s0 == merged.n;
+    for (Py_ssize_t k = 0; same && k < merged.n; k++) {
+        if (as_span(PyList_GET_ITEM(m, s0 + k), &item)) goto python;
+        same = item.a == merged.at[k].a && item.b == merged.at[k].b;
+    }
+    if (same) {
+        result = Py_False;
+        Py_INCREF(result);
+        goto done;
+    }
+    PyObject *fresh_list = PyList_New(merged.n);
+    if (fresh_list == NULL) goto error;
+    for (Py_ssize_t k = 0; k < merged.n; k++) {
+        PyObject *t = Py_BuildValue("(dd)", merged.at[k].a, merged.at[k].b);
+        if (t == NULL) {
+            Py_DECREF(fresh_list);
+            goto error;
+        }
+        PyList_SET_ITEM(fresh_list, k, t);
+    }
+    int rc = PyList_SetSlice(m, s0, s1, fresh_list);
+    Py_DECREF(fresh_list);
+    if (rc) goto error;
+    result = Py_True;
+    Py_INCREF(result);
+    goto done;
+python:
+    result = Py_None;
+    Py_INCREF(result);
+    goto done;
+error:
+    result = NULL;
+done:
+    PyMem_Free(eroded.at);
+    PyMem_Free(cut.at);
+    PyMem_Free(merged.at);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"plain_run", (PyCFunction)(void (*)(void))plain_run, METH_FASTCALL,
      "map_batch.run_end's loop over plain readings (see maps.c)"},
@@ -702,6 +896,8 @@ static PyMethodDef methods[] = {
      "the start of step_judge.StepJudge._verdict: its early verdict (see maps.c)"},
     {"best_split", (PyCFunction)(void (*)(void))best_split, METH_FASTCALL,
      "step_judge._best_split: the split whose sides' means differ most (see maps.c)"},
+    {"refresh", (PyCFunction)(void (*)(void))refresh, METH_FASTCALL,
+     "ground_map.GroundMap._refresh: M recomputed on a window and spliced in (see maps.c)"},
     {NULL, NULL, 0, NULL},
 };
 
