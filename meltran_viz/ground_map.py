@@ -356,11 +356,9 @@ class GroundMap(MapReads):
     def _refresh(self, lo: float, hi: float) -> None:
         """Recompute M on [lo, hi] [m] (padded) after the scanned or inhibited ground changed inside it."""
         lo, hi, r = lo - PAD, hi + PAD, self._r
-        if _K is not None:  # all of it in C (maps.c's ``refresh``); None: the code below says it
-            near = self._steps.pending or self._inhibited.meets(lo, hi)
-            changed = _K.refresh(
-                self._m, *self._scanned.columns(), lo, hi, r, self._bands_near(lo, hi) if near else None
-            )
+        if _K is not None:  # all of it, the bands near included, in C (maps.c's ``refresh``); None: the code below
+            scanned, inhibited = self._scanned.columns(), self._inhibited.columns()
+            changed = _K.refresh(self._m, *scanned, lo, hi, r, *inhibited, self._steps.pending)
             if changed is not None:
                 if changed:
                     self.landing_changes += 1

@@ -243,9 +243,9 @@ class StepJudge:
         if _K is not None and xs.__class__ is list and zs.__class__ is list:  # the early verdict in C (maps.c)
             known, cover = self.known, self.scanned
             early = _K.early_verdict(
-                xs, zs, lo, hi, x, CONFIRM_WINDOW, self.window, None if known is None else known[0],
-                None if cover is None else cover.stretch(0.5 * (lo + hi)), self.level, CONFIRM_SAMPLES,
-                EARLY_SAMPLES,
+                xs, zs, lo, hi, x, CONFIRM_WINDOW, MAX_CONFIRM_WINDOW, self.dropout,
+                None if known is None else known[0], None if cover is None else cover.stretch(0.5 * (lo + hi)),
+                self.level, CONFIRM_SAMPLES, EARLY_SAMPLES,
             )  # fmt: skip
             if early is not True:  # (True: not decided there, the code below goes on)
                 return early  # type: ignore[no-any-return]

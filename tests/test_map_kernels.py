@@ -329,7 +329,7 @@ def test_a_runs_record_in_c_fills_the_chunks_as_put_does(before: list[int], n: i
     x=st.floats(0.0, 0.5),
     known=st.sampled_from([None, (0.05, 0.0), (0.2, 0.01)]),
     cover=st.sampled_from([None, (), ((-0.1, 0.12), (0.14, 0.6)), ((0.0, 0.35),)]),
-    dropout=st.sampled_from([0.0, 0.2, 0.6]),
+    dropout=st.sampled_from([0.0, 0.2, 0.3, 0.6, math.nan]),
     threshold=st.sampled_from([0.004, 0.002]),
 )
 def test_the_early_verdict_in_c_is_the_judges_in_python(
@@ -374,10 +374,10 @@ def test_the_early_verdict_in_c_is_the_judges_in_python(
 
 
 def test_early_verdict_refuses_bad_arguments() -> None:
-    args: list[Any] = [[0.1], [0.0], 0.0, 0.01, 0.0, 0.07, 0.07, None, None, 0.006, 12, 6]
-    with pytest.raises(TypeError, match="12 arguments"):
+    args: list[Any] = [[0.1], [0.0], 0.0, 0.01, 0.0, 0.07, 0.14, 0.0, None, None, 0.006, 12, 6]
+    with pytest.raises(TypeError, match="13 arguments"):
         K.early_verdict(*args[:5])
-    for k, bad in ((0, (0.1,)), (1, None), (2, "lo"), (8, (0.0,)), (8, [0.0, 1.0]), (10, 1.5)):
+    for k, bad in ((0, (0.1,)), (1, None), (2, "lo"), (7, "d"), (9, (0.0,)), (9, [0.0, 1.0]), (11, 1.5)):
         wrong = list(args)
         wrong[k] = bad
         with pytest.raises(TypeError):
@@ -433,8 +433,8 @@ _ANY = st.one_of(
     st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)),
 )
 _ARITY = {
-    "plain_run": 27, "merge_points": 5, "noise_take": 9, "early_verdict": 12, "best_split": 7,
-    "jump_bracket": 2, "snapshots_due": 5, "put_repeated": 4, "min_max": 1, "refresh": 7,
+    "plain_run": 27, "merge_points": 5, "noise_take": 9, "early_verdict": 13, "best_split": 7,
+    "jump_bracket": 2, "snapshots_due": 5, "put_repeated": 4, "min_max": 1, "refresh": 9,
 }  # fmt: skip
 
 
@@ -463,8 +463,8 @@ def test_the_kernels_survive_any_indices(xs: list[float], zs: list[float], more:
                             list(more), at, m, new, over, size, 0.001, True, 32 if k <= 0 else k, 256),
         lambda: K.merge_points(list(xs), list(zs), list(more), list(more), -math.inf),
         lambda: K.noise_take(list(xs), list(more), 0.001, new, over, m, k, size, k % 2 == 0),
-        lambda: K.early_verdict(sorted(x for x in xs if x == x), zs, 0.1, 0.2, 0.15, 0.07, 0.07, None, (0.0, 1.0),
-                                0.006, k, j),
+        lambda: K.early_verdict(sorted(x for x in xs if x == x), zs, 0.1, 0.2, 0.15, 0.07, 0.14, 0.2, None,
+                                (0.0, 1.0), 0.006, k, j),
         lambda: K.best_split(sorted(x for x in xs if x == x), zs, j, stop, at, k, 0.1),
         lambda: K.put_repeated([list(xs)], None, new, k),
     ]  # fmt: skip
@@ -522,6 +522,7 @@ def test_m_refreshed_in_c_is_m_refreshed_in_python(
         slow._refresh(lo, lo + width)
     assert repr(fast._m) == repr(slow._m)
     assert fast.landing_changes == slow.landing_changes
-    assert K.refresh([(0.0, math.nan)], [0.0], [1.0], 0.0, 1.0, 0.01, None) is None  # NaN: Python's to say
+    assert K.refresh([(0.0, math.nan)], [0.0], [1.0], 0.0, 1.0, 0.01, [], [], []) is None  # NaN: Python's
+    assert K.refresh([], [0.0], [1.0], 0.0, 1.0, 0.01, [], [], [(0.5, "a")]) is None  # not a float: Python's
     with pytest.raises(TypeError):
-        K.refresh((), [], [], 0.0, 1.0, 0.01, None)
+        K.refresh((), [], [], 0.0, 1.0, 0.01, [], [], [])

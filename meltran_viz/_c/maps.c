@@ -545,11 +545,12 @@ static int trimmed_fsum(PyObject *zs, Py_ssize_t from, Py_ssize_t count, double 
     return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
 }
 
-/* early_verdict(xs, zs, lo, hi, x, near, window, known, stretch, level, k, early) -> False, None or True
+/* early_verdict(xs, zs, lo, hi, x, near, far, dropout, known, stretch, level, k, early) -> False, None or True
 
    The start of step_judge.StepJudge._verdict for the proposal (lo, hi) [m] after a sample at x, the heights
    zs at the sorted xs: the judged window w (``near`` = CONFIRM_WINDOW while x lies within it of the
-   proposal, else ``window``), the index ranges i0, i1 (within w) and first, last (the splits in the
+   proposal, else ``StepJudge.window``: near / (1 - min(dropout, 0.5)), at most ``far`` = MAX_CONFIRM_WINDOW,
+   with min()'s choices), the index ranges i0, i1 (within w) and first, last (the splits in the
    bracket), the known tread's end ``known`` (None: none) and the stretch of scanned ground (a, b) holding
    the proposal (None: no cover); where the heights on a side are fewer than k + 2 and neither the known
    tread nor a hole is in reach, its early verdict on e = min(k, first - i0, i1 - last) heights a side:
@@ -557,15 +558,16 @@ static int trimmed_fsum(PyObject *zs, Py_ssize_t from, Py_ssize_t count, double 
    side differ by under level / 2, else False. True: not decided here, the Python code goes on (the known
    tread's case, a short tread by a hole, the full verdict, or values it cannot mirror). */
 static PyObject *early_verdict(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 12) {
-        PyErr_SetString(PyExc_TypeError, "early_verdict takes 12 arguments");
+    if (nargs != 13) {
+        PyErr_SetString(PyExc_TypeError, "early_verdict takes 13 arguments");
         return NULL;
     }
-    PyObject *xs = args[0], *zs = args[1], *known = args[7], *stretch = args[8];
+    PyObject *xs = args[0], *zs = args[1], *known = args[8], *stretch = args[9];
     if (need_list(xs, "xs") || need_list(zs, "zs")) return NULL;
-    double lo, hi, x, near, window, level, known_x = 0.0, a = 0.0, b = 0.0;
+    double lo, hi, x, near, far, dropout, level, known_x = 0.0, a = 0.0, b = 0.0;
     if (as_double(args[2], &lo) || as_double(args[3], &hi) || as_double(args[4], &x) ||
-        as_double(args[5], &near) || as_double(args[6], &window) || as_double(args[9], &level))
+        as_double(args[5], &near) || as_double(args[6], &far) || as_double(args[7], &dropout) ||
+        as_double(args[10], &level))
         return NULL;
     if (known != Py_None && as_double(known, &known_x)) return NULL;
     if (stretch != Py_None) {
@@ -575,10 +577,15 @@ static PyObject *early_verdict(PyObject *self, PyObject *const *args, Py_ssize_t
         }
         if (as_double(PyTuple_GET_ITEM(stretch, 0), &a) || as_double(PyTuple_GET_ITEM(stretch, 1), &b)) return NULL;
     }
-    Py_ssize_t k = PyLong_AsSsize_t(args[10]), early = PyLong_AsSsize_t(args[11]);
+    Py_ssize_t k = PyLong_AsSsize_t(args[11]), early = PyLong_AsSsize_t(args[12]);
     if (PyErr_Occurred()) return NULL;
     if (PyList_GET_SIZE(zs) != PyList_GET_SIZE(xs)) Py_RETURN_TRUE;
-    double w = (lo - near <= x && x <= hi + near) ? near : window;
+    double w = near;
+    if (!(lo - near <= x && x <= hi + near)) { /* StepJudge.window */
+        double lost = 0.5 < dropout ? 0.5 : dropout; /* min(dropout, 0.5) */
+        w = near / (1.0 - lost);
+        if (far < w) w = far; /* min(..., MAX_CONFIRM_WINDOW) */
+    }
     Py_ssize_t i0 = bisect_floats(xs, lo - w, 0), i1 = bisect_floats(xs, hi + w, 1);
     Py_ssize_t first = bisect_floats(xs, lo, 1), last = bisect_floats(xs, hi, 0);
     if (i0 < 0 || i1 < 0 || first < 0 || last < 0) Py_RETURN_TRUE;
@@ -719,30 +726,46 @@ static int push(Spans *v, double a, double b) {
     return 0;
 }
 
-/* refresh(m, starts, ends, lo, hi, r, bands) -> True, False or None
+/* Merge spans sorted by start where they touch or overlap (intervals.merge_sorted), in place. */
+static void merge_spans(Spans *v) {
+    Py_ssize_t n = 0;
+    for (Py_ssize_t k = 0; k < v->n; k++) {
+        Span p = v->at[k];
+        if (n && p.a <= v->at[n - 1].b) {
+            if (p.b > v->at[n - 1].b) v->at[n - 1].b = p.b;
+        } else
+            v->at[n++] = p;
+    }
+    v->n = n;
+}
+
+/* refresh(m, starts, ends, lo, hi, r, band_starts, band_ends, pending) -> True, False or None
 
    ground_map.GroundMap._refresh on [lo, hi] [m] (padded already): the scanned intervals (the cover's
    ``starts`` and ``ends``) that meet [lo - r, hi + r] (``Cover.overlapping``), each eroded by r and clipped
-   to [lo, hi] (max(a + r, lo), min(b - r, hi), kept where a <= b), less the interiors of ``bands``
-   (``intervals.subtract``; None: no band near), spliced into M (the list ``m`` of (a, b) tuples) on [lo, hi]
-   as ``map_cover.splice`` does (the pieces of M cut at lo and hi kept, touching pieces joined, M left as it
-   was if equal). True if M changed. None, with nothing changed, where the Python code must do it (a value
-   that is not an exact float or is NaN, an interval that is not a pair, starts and ends of unequal lengths). */
+   to [lo, hi] (max(a + r, lo), min(b - r, hi), kept where a <= b), less the interiors of the bands near
+   (``GroundMap._bands_near``: the confirmed ones of the cover ``band_starts``, ``band_ends`` that meet
+   [lo, hi], with the proposals ``pending`` (x_lo, x_hi) widened by r that reach it, sorted and merged;
+   ``intervals.subtract``), spliced into M (the list ``m`` of (a, b) tuples) on [lo, hi] as
+   ``map_cover.splice`` does (the pieces of M cut at lo and hi kept, touching pieces joined, M left as it was
+   if equal). True if M changed. None, with nothing changed, where the Python code must do it (a value that
+   is not an exact float or is NaN, an interval that is not a pair, a cover's lists of unequal lengths). */
 static PyObject *refresh(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 7) {
-        PyErr_SetString(PyExc_TypeError, "refresh takes 7 arguments");
+    if (nargs != 9) {
+        PyErr_SetString(PyExc_TypeError, "refresh takes 9 arguments");
         return NULL;
     }
-    PyObject *m = args[0], *starts = args[1], *ends = args[2], *bands = args[6];
-    if (need_list(m, "m") || need_list(starts, "starts") || need_list(ends, "ends")) return NULL;
-    if (bands != Py_None && !PyList_Check(bands) && !PyTuple_Check(bands)) {
-        PyErr_SetString(PyExc_TypeError, "refresh: bands must be None, a list or a tuple");
+    PyObject *m = args[0], *starts = args[1], *ends = args[2], *band_starts = args[6], *band_ends = args[7],
+             *pending = args[8];
+    if (need_list(m, "m") || need_list(starts, "starts") || need_list(ends, "ends") ||
+        need_list(band_starts, "band_starts") || need_list(band_ends, "band_ends") || need_list(pending, "pending"))
         return NULL;
-    }
     double lo, hi, r;
     if (as_double(args[3], &lo) || as_double(args[4], &hi) || as_double(args[5], &r)) return NULL;
-    if (lo != lo || hi != hi || r != r || PyList_GET_SIZE(starts) != PyList_GET_SIZE(ends)) Py_RETURN_NONE;
-    Spans eroded = {NULL, 0, 0}, cut = {NULL, 0, 0}, merged = {NULL, 0, 0};
+    if (lo != lo || hi != hi || r != r || PyList_GET_SIZE(starts) != PyList_GET_SIZE(ends) ||
+        PyList_GET_SIZE(band_starts) != PyList_GET_SIZE(band_ends))
+        Py_RETURN_NONE;
+    Spans eroded = {NULL, 0, 0}, cut = {NULL, 0, 0}, merged = {NULL, 0, 0}, bands = {NULL, 0, 0};
     PyObject *result = NULL;
     /* Cover.overlapping(lo - r, hi + r): from the first interval ending at or after lo - r to the last
        starting at or before hi + r */
@@ -757,20 +780,40 @@ static PyObject *refresh(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         if (hi < b) b = hi; /* min(b - r, hi) */
         if (a <= b && push(&eroded, a, b)) goto error;
     }
-    Spans *fresh = &eroded;
-    Py_ssize_t nb = bands == Py_None ? 0 : PySequence_Fast_GET_SIZE(bands);
-    if (nb > 0) { /* intervals.subtract(eroded, bands) */
-        Span *cuts = PyMem_Malloc(sizeof(Span) * (size_t)nb);
-        if (cuts == NULL) {
-            PyErr_NoMemory();
-            goto error;
-        }
-        PyObject **items = PySequence_Fast_ITEMS(bands);
-        for (Py_ssize_t k = 0; k < nb; k++)
-            if (as_span(items[k], &cuts[k])) {
-                PyMem_Free(cuts);
-                goto python;
+    /* the bands near (GroundMap._bands_near): the confirmed ones meeting [lo, hi], then the proposals' */
+    i = bisect_floats(band_ends, lo, 0), j = bisect_floats(band_starts, hi, 1);
+    if (i < 0 || j < 0) goto python;
+    for (Py_ssize_t k = i; k < j; k++) {
+        PyObject *ao = PyList_GET_ITEM(band_starts, k), *bo = PyList_GET_ITEM(band_ends, k);
+        if (!PyFloat_CheckExact(ao) || !PyFloat_CheckExact(bo)) goto python;
+        if (PyFloat_AS_DOUBLE(ao) != PyFloat_AS_DOUBLE(ao) || PyFloat_AS_DOUBLE(bo) != PyFloat_AS_DOUBLE(bo))
+            goto python;
+        if (push(&bands, PyFloat_AS_DOUBLE(ao), PyFloat_AS_DOUBLE(bo))) goto error;
+    }
+    Py_ssize_t confirmed = bands.n;
+    for (Py_ssize_t k = 0; k < PyList_GET_SIZE(pending); k++) {
+        Span p;
+        if (as_span(PyList_GET_ITEM(pending, k), &p)) goto python;
+        double a = p.a - r, b = p.b + r; /* inhibited_band */
+        if (a != a || b != b) goto python;
+        if (a <= hi && b >= lo && push(&bands, a, b)) goto error;
+    }
+    if (bands.n > confirmed) { /* merge_sorted(sorted(confirmed + pending)): tuples sort by start, then end */
+        for (Py_ssize_t k = 1; k < bands.n; k++) {
+            Span p = bands.at[k];
+            Py_ssize_t t = k;
+            while (t > 0 && (p.a < bands.at[t - 1].a || (p.a == bands.at[t - 1].a && p.b < bands.at[t - 1].b))) {
+                bands.at[t] = bands.at[t - 1];
+                t--;
             }
+            bands.at[t] = p;
+        }
+        merge_spans(&bands);
+    }
+    Spans *fresh = &eroded;
+    Py_ssize_t nb = bands.n;
+    if (nb > 0) { /* intervals.subtract(eroded, bands) */
+        Span *cuts = bands.at;
         Py_ssize_t j0 = 0;
         for (Py_ssize_t k = 0; k < eroded.n; k++) {
             double c = eroded.at[k].a, e = eroded.at[k].b;
@@ -779,19 +822,12 @@ static PyObject *refresh(PyObject *self, PyObject *const *args, Py_ssize_t nargs
             for (Py_ssize_t t = j0; t < nb && cuts[t].a < e && low <= e; t++) {
                 double a = cuts[t].a, b = cuts[t].b;
                 if (a < b) {
-                    if (a >= low && push(&cut, low, a)) {
-                        PyMem_Free(cuts);
-                        goto error;
-                    }
+                    if (a >= low && push(&cut, low, a)) goto error;
                     if (b > low) low = b; /* max(low, b) */
                 }
             }
-            if (low <= e && push(&cut, low, e)) {
-                PyMem_Free(cuts);
-                goto error;
-            }
+            if (low <= e && push(&cut, low, e)) goto error;
         }
-        PyMem_Free(cuts);
         fresh = &cut;
     }
     /* map_cover.splice(m, lo, hi, fresh): i0 the first interval of M starting at or after lo (or the one
@@ -875,6 +911,7 @@ done:
     PyMem_Free(eroded.at);
     PyMem_Free(cut.at);
     PyMem_Free(merged.at);
+    PyMem_Free(bands.at);
     return result;
 }
 
