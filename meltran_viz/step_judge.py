@@ -43,6 +43,9 @@ CONFIRM_SIGMAS = 4.5  # [-] under measured noise a step also needs its sides to 
 TRIM_SPREAD = 1.05  # [-] a trimmed mean's spread over the plain mean's, for normal noise and 12 heights
 LOCATE_SIGMAS = 1.5  # [-] a confirmed step spans every split whose difference of means is this close to the best
 FOOT_STEP = 0.005  # [m] a step the sole rests across (the feet tolerate lower ones: referee.LANDING_STEP)
+NARROW_SAMPLES = 3  # [-] heights in a row that make a narrow bump or dip under noise (2 where ``level`` is far off it)
+NARROW_SIGMAS = 3.0  # [-] under noise, each height of a narrow bump or dip lies this many sigmas off the level
+SURE_SIGMAS = 6.0  # [-] one height this many sigmas off the level is never noise (normal tail ~1e-9)
 _WATCH = MAX_CONFIRM_WINDOW + RELOCATE + 0.0  # [m] ``StepJudge.reach(0.0)``, the watched reach of a proposal
 
 
@@ -256,7 +259,9 @@ class StepJudge:
                 return False
             ahead, behind = sorted(zs[last : last + e]), sorted(zs[first - e : first])  # (``_trimmed_mean``, inline)
             early = abs(math.fsum(ahead[1:-1]) / (e - 2) - math.fsum(behind[1:-1]) / (e - 2))
-            return None if early < 0.5 * self.level else False  # plainly no step: free the ground at once
+            if early >= 0.5 * self.level:
+                return False
+            return self._narrow(lo, hi, xs, zs, i0, i1)  # plainly no step (but a bump's edge): free the ground
         lo_x, hi_x = lo - RELOCATE, hi + RELOCATE
         splits = range(max(i0 + k, bisect_left(xs, lo_x)), min(i1 - k, bisect_right(xs, hi_x) - 1) + 1)
         if len(splits) < 3:
@@ -264,11 +269,11 @@ class StepJudge:
         j, jumps = _best_split(xs, zs, i0, splits, 0.5 * (lo + hi))
         if j == splits[-1] and splits[-1] == i1 - k < bisect_right(xs, hi_x) - 1 and x <= hi + CONFIRM_WINDOW:
             return False  # the heights ahead end there, not the relocation: wait while the sensor brings more
-        if j in (splits[0], splits[-1]):
-            return None  # the heights change most farther away: a step there is judged on its own proposal
+        if j in (splits[0], splits[-1]):  # the heights change most farther away: a step there is judged on its
+            return self._narrow(lo, hi, xs, zs, i0, i1)  # own proposal (unless this one is a bump's edge)
         diff = abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j]))
         if diff <= self.level:
-            return None
+            return self._narrow(lo, hi, xs, zs, i0, i1)
         if diff <= self.sure_level(k, self._sigma_bound()) and diff <= self.sure_level(k):  # (bound first)
             # within the noise of the level: judged again on twice the heights
             c0, c1 = self._tread(lo, hi, MAX_CONFIRM_WINDOW, xs)
@@ -280,7 +285,57 @@ class StepJudge:
             return None
         near = self._near(splits, jumps, jumps[j - splits[0]])  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
-        return (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+        found = (min(xs[j - 1], lo_x), max(xs[j], hi_x))
+        narrow = self._narrow(lo, hi, xs, zs, i0, i1)  # a post's two heights can move the best split off it
+        return (min(found[0], narrow[0]), max(found[1], narrow[1])) if isinstance(narrow, tuple) else found
+
+    def _narrow(
+        self, lo: float, hi: float, xs: list[float], zs: list[float], i0: int, i1: int
+    ) -> Interval | None | bool:
+        """A bump or a dip too narrow for the two sides' means (the bracket [m] that spans it), or None; False
+        (wait) while the heights end before a run that may be one has its level heights after it.
+
+        Two steps a centimetre or two apart (a 1 cm x 1 cm bump: 3 heights at 3.5 mm spacing) leave
+        ``CONFIRM_SAMPLES`` heights on each side of either edge mostly on the same level, so both proposals
+        were rejected and a sole landed across the bump: a fall on ground eq (11) had seen. A run of heights
+        in a row that starts or ends within the proposal's bracket, all off the median of the heights judged
+        (xs[i0:i1]) by more than ``level`` on the same side, with ``EARLY_SAMPLES`` heights on that median
+        before and after it, is such a pair of edges: their bracket is the run with its neighbours. Two
+        heights are enough where ``level`` is ``SURE_SIGMAS`` of the measured noise or more (no noise, or the
+        range's rounding; one height alone may be an outlier); under more noise ``NARROW_SAMPLES``, each
+        ``NARROW_SIGMAS`` sigmas off and their mean ``FOOT_STEP`` and two of its spreads off (the sigma
+        measured early may be low: a false bump under 2 mm noise went from 0.05 to 0.07 per metre without the
+        spreads, ``python -m benchmarks.step_detection``).
+        """
+        if i1 - i0 < 2 * EARLY_SAMPLES + NARROW_SAMPLES:
+            return None
+        sigma = self.sigma if self._noisy() else 0.0  # [m]
+        if self.level >= SURE_SIGMAS * sigma:  # no noise, or the range's rounding only
+            off, need, mean = self.level, 2, self.level
+        else:  # the sigma measured early may be low: the run's mean must also be one a sole cannot rest across
+            off, need = max(self.level, NARROW_SIGMAS * sigma), NARROW_SAMPLES
+            mean = max(off, FOOT_STEP) + 2.0 * sigma / math.sqrt(NARROW_SAMPLES)  # two spreads of a 3-mean over it
+        base = statistics.median(zs[i0:i1])
+        a = bisect_right(xs, lo) - 1  # the proposal's two samples: a run must begin or end with one of them
+        b = bisect_left(xs, hi)
+        i = i0
+        while i < i1:
+            side = _side(zs[i] - base, off)
+            if side == 0:
+                i += 1
+                continue
+            e = i + 1
+            while e < i1 and _side(zs[e] - base, off) == side:
+                e += 1
+            edge = i in (a, b) or e - 1 in (a, b)
+            tall = abs(math.fsum(zs[i:e]) / (e - i) - base) > mean
+            if e - i >= need and edge and tall and _level_run(zs, base, off, i - EARLY_SAMPLES, i):
+                if e + EARLY_SAMPLES > i1 and _level_run(zs, base, off, e, i1):
+                    return False  # the level heights after it are still to come
+                if _level_run(zs, base, off, e, e + EARLY_SAMPLES):
+                    return (xs[i - 1], xs[e])
+            i = e
+        return None
 
     def _short_tread(
         self,
@@ -451,6 +506,16 @@ def _best_split(xs: list[float], zs: list[float], i0: int, splits: range, centre
     if len(ties) == 1:
         return ties[0], jumps
     return min(ties, key=lambda j: abs(0.5 * (xs[j - 1] + xs[j]) - centre)), jumps
+
+
+def _side(dz: float, off: float) -> int:
+    """+1 above the level by more than ``off`` [m], -1 below it, 0 on it."""
+    return 1 if dz > off else -1 if dz < -off else 0
+
+
+def _level_run(zs: list[float], base: float, off: float, i: int, e: int) -> bool:
+    """Do the heights zs[i:e] (i >= 0) all lie within ``off`` [m] of ``base`` [m]?"""
+    return i >= 0 and all(-off <= z - base <= off for z in zs[i:e])
 
 
 def _trimmed_mean(values: list[float]) -> float:

@@ -355,9 +355,10 @@ def _judge_a_plateau(sigma: float, height: float = 0.0032) -> list:
 def test_a_step_within_the_noise_of_the_level_is_judged_again_on_twice_the_heights() -> None:
     """Under 2 mm measured noise, sides differing by 3.2 mm on 12 heights (under 4 spreads, 3.4 mm: the
     proposals come where noise made the means differ) are judged again on 24 heights a side, where the
-    difference is 1.6 mm: no step. Without noise 3.2 mm over the level is a step, as before."""
+    difference is 1.6 mm: no step. Without noise 3.2 mm over the level is a step, as before, and the plateau
+    (4.8 cm, narrower than a sole) is bracketed whole, both its edges (``StepJudge._narrow``)."""
     assert _judge_a_plateau(0.002) == [((0.5, 0.504), None)]
-    assert _judge_a_plateau(0.0) == [((0.5, 0.504), (0.5, 0.504))]
+    assert _judge_a_plateau(0.0) == [((0.5, 0.504), (0.5, 0.552))]
 
 
 def test_sides_within_4_5_spreads_are_judged_again_and_a_step_is_located_on_1_5_spreads() -> None:
