@@ -13,6 +13,7 @@ LANDING_OVERHANG = 0.005  # [m] a sole may overhang an edge by this much (the se
 LANDING_STEP = 0.005  # [m] a sole rests across a step lower than this (eq 11 may not see it)
 LANDING_GAP = 0.025  # [m] and bridges a crack narrower than this (under a third of the 8 cm sole; the map's
 # bridge_gap plus the beam's 2 mm stays below it, so a hole the map bridges never hides a crack the sole cannot span)
+_TOUCH = 1e-9  # [m] a tread under the sole for less than this (rounding at its end) is not under it
 
 
 def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: float) -> str:
@@ -20,9 +21,10 @@ def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: fl
 
     The sole is the model's (half length d of the URDF, not the planner's eq 12
     d). It may overhang an edge by the sensing tolerance, rest across a step
-    lower than ``LANDING_STEP`` and bridge a crack narrower than ``LANDING_GAP``;
-    it must meet the ground within ``LANDING_HEIGHT_TOLERANCE`` of the height
-    ``z_expected`` [m] the robot believed.
+    lower than ``LANDING_STEP`` and bridge a crack narrower than ``LANDING_GAP``
+    (a groove too: ground lower than both its neighbours under the sole, which it
+    never touches); it must meet the ground within ``LANDING_HEIGHT_TOLERANCE`` of
+    the height ``z_expected`` [m] the robot believed.
     """
     half = half_sole - LANDING_OVERHANG
     lo, hi = x - half, x + half
@@ -32,7 +34,9 @@ def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: fl
         if abs(met - z_expected) > LANDING_HEIGHT_TOLERANCE:
             return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
         return ""
-    under = [(max(a, lo), min(b, hi), h) for a, b, h in bounds]
+    grooves = _grooves(terrain, x - half_sole, x + half_sole)  # within the whole sole: it spans them
+    pieces = [(max(a, lo), min(b, hi), None if (a, b) in grooves else h) for a, b, h in bounds]
+    under = [p for p in pieces if p[1] - p[0] > _TOUCH]  # (a tread the sole's end only touches: not under it)
     covered = sum(b - a for a, b, h in under if h is not None)
     heights = [h for _, _, h in under if h is not None]
     gaps = [b - a for a, b, h in under if h is None]
@@ -44,3 +48,18 @@ def landing_problem(terrain: Terrain, half_sole: float, x: float, z_expected: fl
         met = max(heights)
         return f"the foot landing at x={x:.3f} m expected ground at z={z_expected:.3f} m but met z={met:.3f} m"
     return ""
+
+
+def _grooves(terrain: Terrain, lo: float, hi: float) -> set[tuple[float, float]]:
+    """The treads (a, b) [m] under the sole [lo, hi] [m] it spans without touching: each narrower than
+    ``LANDING_GAP``, ``LANDING_STEP`` or more below the ground on both its sides, within the sole (a 5 mm groove
+    1 cm deep under a sole was "a step edge" and a fall)."""
+    bounds = terrain.tread_bounds(lo, hi)
+    out = set()
+    for i in range(1, len(bounds) - 1):
+        (a, b, h), before, after = bounds[i], bounds[i - 1][2], bounds[i + 1][2]
+        if h is None or before is None or after is None or b - a >= LANDING_GAP:
+            continue
+        if lo < a and b < hi and min(before, after) - h >= LANDING_STEP:
+            out.add((a, b))
+    return out

@@ -66,3 +66,14 @@ def test_the_robot_does_not_land_across_a_narrow_bump_or_dip(x: float, width: fl
     or a safe stop, never a fall."""
     result = simulate(_flat_with(x, width, height), WalkParams())
     assert result.outcome in ("goal", "stopped"), result.reason
+
+
+def test_a_sole_spans_a_narrow_groove_but_not_a_post() -> None:
+    """The referee: a groove narrower than LANDING_GAP under a sole is a crack it spans (it never touches the
+    bottom), wherever in the sole; a post is a step edge under it; a groove as wide as LANDING_GAP is not spanned."""
+    from meltran_viz.referee import LANDING_GAP, landing_problem
+
+    for x in (0.8, 0.82, 0.84 - 0.035, 0.84 + 0.03):  # the groove at the sole's middle, near and at its ends
+        assert landing_problem(_flat_with(x, 0.005, -0.01), 0.04, 0.84, 0.0) == ""
+    assert "straddles a step edge" in landing_problem(_flat_with(0.82, 0.005, 0.01), 0.04, 0.84, 0.0)
+    assert "straddles a step edge" in landing_problem(_flat_with(0.82, LANDING_GAP, -0.01), 0.04, 0.84, 0.0)

@@ -16,6 +16,7 @@ from meltran_viz.referee import (
     LANDING_HEIGHT_TOLERANCE,
     LANDING_OVERHANG,
     LANDING_STEP,
+    _grooves,
     landing_problem,
 )
 
@@ -50,7 +51,9 @@ def _landing_problem_in_full(terrain: Terrain, half_sole: float, x: float, z_exp
     """The landing check without its fast path (the general rule it takes a short cut through)."""
     half = half_sole - LANDING_OVERHANG
     lo, hi = x - half, x + half
-    under = [(max(a, lo), min(b, hi), h) for a, b, h in terrain.tread_bounds(lo, hi)]
+    grooves = _grooves(terrain, x - half_sole, x + half_sole)
+    under = [(max(a, lo), min(b, hi), None if (a, b) in grooves else h) for a, b, h in terrain.tread_bounds(lo, hi)]
+    under = [p for p in under if p[1] - p[0] > 1e-9]
     covered = sum(b - a for a, b, h in under if h is not None)
     heights = [h for _, _, h in under if h is not None]
     gaps = [b - a for a, b, h in under if h is None]
