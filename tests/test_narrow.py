@@ -1,7 +1,7 @@
 """Bumps and dips narrower than the step judge's two sides (StepJudge._narrow): a 1 cm x 1 cm bump left
 CONFIRM_SAMPLES heights either side of each edge mostly level, both proposals were rejected and a sole landed
-across it (103 falls in 336 walks over such features on flat ground; 19 now, every one a 5 mm wide feature
-that one sample sees at most)."""
+across it (103 falls in 336 walks over such features on flat ground, benchmarks/narrow_features.py; 4 now, every
+one on a 5 mm wide bump that one sample sees at most). The referee lets a sole span a narrow groove."""
 
 from __future__ import annotations
 
