@@ -222,6 +222,13 @@ class StepJudge:
         return (lo, hi, x, sigma, self.dropout, stretch, heights, self.changes, len(self._starts))
 
     def _verdict(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
+        """``_sides`` verdict, where it finds no step unless a bump or a dip too narrow for it (``_narrow``)."""
+        found = self._sides_verdict(lo, hi, x, xs, zs)
+        return self._narrow(lo, hi, x, xs, zs) if found is None else found
+
+    def _sides_verdict(
+        self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]
+    ) -> Interval | None | bool:
         """False: not enough heights yet; None: no step; else the bracket of the step, re-located.
 
         The step is placed at the split of the heights near the proposal that
@@ -259,9 +266,7 @@ class StepJudge:
                 return False
             ahead, behind = sorted(zs[last : last + e]), sorted(zs[first - e : first])  # (``_trimmed_mean``, inline)
             early = abs(math.fsum(ahead[1:-1]) / (e - 2) - math.fsum(behind[1:-1]) / (e - 2))
-            if early >= 0.5 * self.level:
-                return False
-            return self._narrow(lo, hi, xs, zs, i0, i1)  # plainly no step (but a bump's edge): free the ground
+            return None if early < 0.5 * self.level else False  # plainly no step: free the ground at once
         lo_x, hi_x = lo - RELOCATE, hi + RELOCATE
         splits = range(max(i0 + k, bisect_left(xs, lo_x)), min(i1 - k, bisect_right(xs, hi_x) - 1) + 1)
         if len(splits) < 3:
@@ -269,11 +274,11 @@ class StepJudge:
         j, jumps = _best_split(xs, zs, i0, splits, 0.5 * (lo + hi))
         if j == splits[-1] and splits[-1] == i1 - k < bisect_right(xs, hi_x) - 1 and x <= hi + CONFIRM_WINDOW:
             return False  # the heights ahead end there, not the relocation: wait while the sensor brings more
-        if j in (splits[0], splits[-1]):  # the heights change most farther away: a step there is judged on its
-            return self._narrow(lo, hi, xs, zs, i0, i1)  # own proposal (unless this one is a bump's edge)
+        if j in (splits[0], splits[-1]):
+            return None  # the heights change most farther away: a step there is judged on its own proposal
         diff = abs(_trimmed_mean(zs[j : j + k]) - _trimmed_mean(zs[j - k : j]))
         if diff <= self.level:
-            return self._narrow(lo, hi, xs, zs, i0, i1)
+            return None
         if diff <= self.sure_level(k, self._sigma_bound()) and diff <= self.sure_level(k):  # (bound first)
             # within the noise of the level: judged again on twice the heights
             c0, c1 = self._tread(lo, hi, MAX_CONFIRM_WINDOW, xs)
@@ -286,14 +291,12 @@ class StepJudge:
         near = self._near(splits, jumps, jumps[j - splits[0]])  # splits the noise cannot tell from the best
         lo_x, hi_x = xs[min(near) - 1] + self.slack, xs[max(near)] - self.slack  # the margin covers the rest
         found = (min(xs[j - 1], lo_x), max(xs[j], hi_x))
-        narrow = self._narrow(lo, hi, xs, zs, i0, i1)  # a post's two heights can move the best split off it
+        narrow = self._narrow(lo, hi, x, xs, zs)  # a post's two heights can move the best split off it
         return (min(found[0], narrow[0]), max(found[1], narrow[1])) if isinstance(narrow, tuple) else found
 
-    def _narrow(
-        self, lo: float, hi: float, xs: list[float], zs: list[float], i0: int, i1: int
-    ) -> Interval | None | bool:
+    def _narrow(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """A bump or a dip too narrow for the two sides' means (the bracket [m] that spans it), or None; False
-        (wait) while the heights end before a run that may be one has its level heights after it.
+        (wait) while the sensor, at x [m], may still bring the level heights after a run that may be one.
 
         Two steps a centimetre or two apart (a 1 cm x 1 cm bump: 3 heights at 3.5 mm spacing) leave
         ``CONFIRM_SAMPLES`` heights on each side of either edge mostly on the same level, so both proposals
@@ -307,6 +310,8 @@ class StepJudge:
         measured early may be low: a false bump under 2 mm noise went from 0.05 to 0.07 per metre without the
         spreads, ``python -m benchmarks.step_detection``).
         """
+        w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
+        i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
         if i1 - i0 < 2 * EARLY_SAMPLES + NARROW_SAMPLES:
             return None
         sigma = self.sigma if self._noisy() else 0.0  # [m]
@@ -331,7 +336,7 @@ class StepJudge:
             tall = abs(math.fsum(zs[i:e]) / (e - i) - base) > mean
             if e - i >= need and edge and tall and _level_run(zs, base, off, i - EARLY_SAMPLES, i):
                 if e + EARLY_SAMPLES > i1 and _level_run(zs, base, off, e, i1):
-                    return False  # the level heights after it are still to come
+                    return False if x <= hi + w else None  # the level heights after it may still come
                 if _level_run(zs, base, off, e, e + EARLY_SAMPLES):
                     return (xs[i - 1], xs[e])
             i = e
