@@ -307,8 +307,8 @@ class StepJudge:
         heights are enough where ``level`` is ``SURE_SIGMAS`` of the measured noise or more (no noise, or the
         range's rounding; one height alone may be an outlier); under more noise ``NARROW_SAMPLES``, each
         ``NARROW_SIGMAS`` sigmas off and their mean ``FOOT_STEP`` and two of its spreads off (the sigma
-        measured early may be low: a false bump under 2 mm noise went from 0.05 to 0.07 per metre without the
-        spreads, ``python -m benchmarks.step_detection``).
+        measured early may be low). Its cost under 2 mm noise: 0.078 false detections per metre, against 0.052
+        without it (``python -m benchmarks.step_detection --terrains 30``; none without noise, none missed).
         """
         w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
         i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
