@@ -15,7 +15,8 @@ import os
 from types import ModuleType
 
 ENABLED = os.environ.get("MELTRAN_NATIVE", "1").strip() not in ("0", "off", "no", "false")
-_KERNELS = ("probe",)  # every meltran_viz/_c/<name>.c (tests/test_native.py checks the list against the folder)
+# every meltran_viz/_c/<name>.c (tests/test_native.py checks the list against the folder)
+_KERNELS = ("probe", "recorder")
 
 
 def load(name: str) -> ModuleType | None:

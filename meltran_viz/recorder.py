@@ -20,10 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import native
 from .errors import UnreachableError
 from .frame_log import Columns, Recipe
 from .ground_map import GroundMap
-from .leg_ik import _extremes
+from .leg_bounds import _ANGLE_MARGIN, _LENGTH_MARGIN
+from .leg_ik import _TOL, _extremes
 from .log import FrameBlock, WalkLog
 from .map_equations import absolute_point, detection_point, level_points
 from .map_log import MapLog
@@ -32,6 +34,8 @@ from .quintic import Quintic
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
 from .swing import SwingPath
+
+_K = native.load("recorder")  # _c/recorder.c: a stretch of an upright body in one call (``Recorder._record_native``)
 
 
 @dataclass(frozen=True)
@@ -136,6 +140,20 @@ def _taking_all(pieces: tuple[Quintic, ...], first: float, last: float) -> Quint
     return piece if piece.t0 <= first and last <= piece.t1 else None
 
 
+def _kernel_legs(model: MeltranModel) -> tuple[float, ...] | None:
+    """The numbers the kernel's reach bounds take (recorder.c's ``box_surely``, a twin of
+    ``LegBounds._offsets_within``): thigh, shank, ankle height, reach (min, max) [m], _TOL, the (lower, upper)
+    limits of hip, knee and ankle with the slack [rad], _ANGLE_MARGIN, _LENGTH_MARGIN; None where the bounds
+    say nothing (``LegBounds._bounded``: then the kernel is not used)."""
+    alike = model._limits_alike
+    if not model._bounded or alike is None:
+        return None
+    (h_lo, h_hi), (k_lo, k_hi), (a_lo, a_hi) = alike
+    reach = model.reach
+    return (model.thigh, model.shank, model.ankle_height, reach[0], reach[1], _TOL, h_lo, h_hi, k_lo, k_hi, a_lo, a_hi,
+            _ANGLE_MARGIN, _LENGTH_MARGIN)  # fmt: skip
+
+
 def _rows_of(n: int, sole: np.ndarray | tuple[float, float]) -> np.ndarray:
     """(n, 2) [m]: the sole's rows, or one point (x, z) on every row (a new array)."""
     if isinstance(sole, np.ndarray):
@@ -162,6 +180,9 @@ class Recorder:
         self.pitch_correction = pitch_correction
         self.maps = MapLog(log, ground, exact)
         self._down = model.upright_beams(1)[0].tolist() == [0.0, -1.0]  # an upright body's beam straight down?
+        legs = _kernel_legs(model) if _K is not None and self._down else None
+        self._legs = legs  # the kernel's reach numbers (None: no kernel, or not for this model)
+        self._head = (*model.upright_head, *model.sensor_offset)  # (head x, z from the hip, S_x, S_y) [m]
 
     def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
@@ -176,6 +197,8 @@ class Recorder:
         n = len(rows.t)
         if n == 0:
             return 0, ""
+        if self._legs is not None and rows.q is None and self._record_native(motion, phase, rows):
+            return n, ""
         model = self.model
         support = motion.support_true or motion.support
         times = rows.t.tolist()
@@ -224,6 +247,44 @@ class Recorder:
         lazy = None if near is None else (("left", "right")[swinging], ("call", _swing_rows_at, path, rows.t))
         self._log(motion, phase, rows, soles, q, sensed, lazy)  # (the swing sole's column made when read)
         return n, problem
+
+    def _record_native(self, motion: Motion, phase: RowPhase, rows: Rows) -> bool:
+        """``record`` of rows the legs surely reach, in one kernel call (recorder.c's ``stretch``): the same
+        frames, readings and map, bit for bit; False (nothing done) where the kernel leaves the rows to the
+        Python code that follows (a pitched body, noise or dropouts, rows its reach bounds cannot decide...).
+
+        The kernel computes the swing sole's exact rows (``SwingPath.sample``, logged as they are: no slack
+        for the bounds, no rows near them), decides the reach with a twin of ``LegBounds``' box check (on
+        the hips' and offsets' boxes ``surely_reach_over`` makes; without its kept boxes, which only save
+        time), reads the sensor as ``UltrasonicSensor.read_down`` and takes eqs (7)-(10) as ``level_points``."""
+        kernel, down = _K, self.sensor.straight_down()
+        if kernel is None or down is None:
+            return False
+        n = len(rows.t)
+        path = motion.swing
+        support = motion.support_true or motion.support
+        swinging = 0 if phase.foot == "right" else 1
+        y = np.empty(n)
+        if path is None:
+            swing: np.ndarray | tuple[float, float] = motion.swing_rest
+            out = kernel.stretch(rows.t, rows.hip, rows.pitch, swing, support, swinging, self._legs, down[0],
+                             down[1] + self._head, phase.believed, None, y)  # fmt: skip
+        else:
+            swing = np.empty((n, 2))
+            out = kernel.stretch(rows.t, rows.hip, rows.pitch, (path.x.pieces, path.z.pieces), support, swinging,
+                             self._legs, down[0], down[1] + self._head, phase.believed, swing, y)  # fmt: skip
+        if out is None:
+            return False
+        times, xs, zs = out
+        if not self.maps.exact:
+            self.ground.add_readings(times, xs, zs, self.maps)
+        else:
+            self.ground.add_readings_one_by_one(times, xs, zs, self.maps)  # the reference
+        soles: list[np.ndarray | tuple[float, float]] = [support, support]
+        soles[swinging] = swing
+        origins, downs = ("add", self.model.upright_heads, rows.hip), self.model.upright_beams(n)
+        self._log(motion, phase, rows, soles, None, (origins, y, downs), None)
+        return True
 
     def _log(
         self,

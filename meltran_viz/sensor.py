@@ -83,7 +83,7 @@ def beam_point(pose: SensorPose, distance: float) -> tuple[float, float]:
 class _Treads:
     """The echoing treads of a terrain, sorted by x, for bisection."""
 
-    __slots__ = ("starts", "ends", "heights", "z_low", "z_high", "arrays")
+    __slots__ = ("starts", "ends", "heights", "z_low", "z_high", "arrays", "lists")
 
     def __init__(self, terrain: Terrain) -> None:
         treads = [(a, b, h) for a, b, h in terrain.tread_bounds() if h is not None]
@@ -93,6 +93,7 @@ class _Treads:
         self.z_low = min(self.heights, default=0.0)  # [m]
         self.z_high = max(self.heights, default=0.0)  # [m]
         self.arrays = (np.array(self.starts), np.array(self.ends), np.array(self.heights))  # for ``ranges``
+        self.lists = (self.starts, self.ends, self.heights, self.z_low)  # for the recorder's kernel
 
 
 class UltrasonicSensor:
@@ -332,6 +333,16 @@ class UltrasonicSensor:
         if p.range_min <= low and high <= p.range_max:
             return best
         return np.where((p.range_min <= best) & (best <= p.range_max), best, np.nan)
+
+    def straight_down(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...]] | None:
+        """What the recorder's kernel (``_c/recorder.c``'s ``stretch``) takes to read beams straight down as
+        ``read_down`` does: the treads (starts, ends, heights [m], z_low [m]) and (half the beam's width,
+        _SLACK, resolution, range_min, range_max) [m]; None with noise or dropouts (``read_down`` declines
+        them: the readings draw from the generator)."""
+        p = self.params
+        if p.noise > 0 or p.dropout > 0:
+            return None
+        return self._treads.lists, (0.5 * p.beam_diameter, _SLACK, p.resolution, p.range_min, p.range_max)
 
     def _fault(self, y: float) -> float:
         """One exact range (NaN: none) through noise, quantisation, the range window and dropout, as ``read``."""
