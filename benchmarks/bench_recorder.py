@@ -10,12 +10,15 @@ Prints, per 20 m walk, median [range] over interleaved repeats, CPU (``time.proc
 - reading the log afterwards: the joint angles q of every frame (computed when read, with the swing sole's
   rows they need: also made when read), all frames as ``Frame`` objects, the RNEA torques.
 
-It exits 1 (loudly) when the recorder alone costs more than MAX_RECORDER_MS per walk (it cost about 45 ms
-before issue 9's work on it, 23-27 ms before the rec2 round and 20-24 ms after it, on the 2 shared cores:
-the bound catches a return to the first rounds, on a loaded machine too; the rec2 round's gain it cannot
-tell from the load there).
+It exits 1 (loudly) when the recorder alone costs more than MAX_RECORDER_MS per walk, MAX_KERNEL_MS on the
+compiled kernel (it cost about 45 ms before issue 9's work on it, 23-27 ms before the rec2 round and 20-24 ms
+after it, on the 2 shared cores; 5-9 ms on the kernel: the bounds catch a return to the first rounds, or a
+kernel that no longer takes the walk's stretches, on a loaded machine too).
 
     python benchmarks/bench_recorder.py [--repeats 5]   (from the checkout root)
+
+``--replays N`` only replays the calls N times (no figures): the difference of the instructions counted
+with N and with 0 (``valgrind --tool=callgrind``), over N, is the recorder alone's, independent of the load.
 """
 
 from __future__ import annotations
@@ -29,12 +32,15 @@ from typing import Any
 
 from bench_walk import PARAMS, course
 
+from meltran_viz import native
+from meltran_viz import recorder as recorder_module
 from meltran_viz.frame_log import FrameLog
 from meltran_viz.ground_map import GroundMap
 from meltran_viz.recorder import Recorder
 from meltran_viz.walk import Walker, default_model
 
-MAX_RECORDER_MS = 30.0  # [ms] CPU of the recorder alone per 20 m walk
+MAX_RECORDER_MS = 30.0  # [ms] CPU of the recorder alone per 20 m walk, pure Python
+MAX_KERNEL_MS = 12.0  # [ms] the same on the compiled kernel (meltran_viz/_c/recorder.c)
 
 
 def _spread(values: list[float]) -> str:
@@ -88,16 +94,19 @@ def calls() -> list[tuple[Any, ...]]:
     return seen
 
 
-def alone(seen: list[tuple[Any, ...]]) -> tuple[float, float]:
-    """(CPU, wall) [ms] of replaying the calls, the map and the frame log stubbed out."""
+def alone(seen: list[tuple[Any, ...]], times: int = 1, collect: bool = True) -> tuple[float, float]:
+    """(CPU, wall) [ms] of replaying the calls ``times`` times, the map and the frame log stubbed out (after a
+    garbage collection unless not ``collect``)."""
     saved = GroundMap.add_readings, GroundMap.add_readings_one_by_one, FrameLog.add
     GroundMap.add_readings = GroundMap.add_readings_one_by_one = lambda *_: None  # type: ignore[method-assign]
     FrameLog.add = lambda *_: None  # type: ignore[method-assign]
     try:
-        gc.collect()
+        if collect:
+            gc.collect()
         cpu, wall = time.process_time(), time.perf_counter()
-        for recorder, *args in seen:
-            recorder.record(*args)
+        for _ in range(times):
+            for recorder, *args in seen:
+                recorder.record(*args)
         return 1e3 * (time.process_time() - cpu), 1e3 * (time.perf_counter() - wall)
     finally:
         GroundMap.add_readings, GroundMap.add_readings_one_by_one, FrameLog.add = saved  # type: ignore[method-assign]
@@ -121,9 +130,14 @@ def reading(walker: Walker) -> dict[str, float]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--replays", type=int, default=None, help="only replay the calls this many times, quietly")
     args = parser.parse_args()
     default_model()
     seen = calls()
+    if args.replays is not None:  # for instruction counts: (with N replays - with 0) / N is one replay's
+        alone(seen, args.replays, collect=False)
+        return 0
+    print(native.status())
     figures: dict[str, list[float]] = {}
     for _ in range(args.repeats):
         r_cpu, r_wall, w_cpu, w_wall, walker = in_walk()
@@ -143,8 +157,9 @@ def main() -> int:
     for key, values in figures.items():
         print(f"  {key:52s} {_spread(values)} ms")
     worst = statistics.median(figures["recorder alone CPU"])
-    if worst > MAX_RECORDER_MS:
-        print(f"REGRESSION: the recorder alone costs {worst:.1f} ms > {MAX_RECORDER_MS} ms", file=sys.stderr)
+    bound = MAX_RECORDER_MS if recorder_module._K is None else MAX_KERNEL_MS
+    if worst > bound:
+        print(f"REGRESSION: the recorder alone costs {worst:.1f} ms > {bound} ms", file=sys.stderr)
         return 1
     return 0
 

@@ -287,6 +287,7 @@ def test_the_recorders_short_forms_change_no_bit_of_the_walk(monkeypatch: pytest
     """The recorder's short forms (swing sole rows near the path's for the reach bounds and the log's made
     when read, an upright body's readings from the hips, eqs (7)-(10) of a level body) leave every logged
     number of a walk as the general forms give it, bit for bit: the same walk with them turned off."""
+    monkeypatch.setattr(recorder, "_K", None)  # the Python code's short forms (the kernel's: test_recorder_native.py)
     terrain, params = Terrain.load(preset_path("paper_stairs")), WalkParams().replace(**changes)
     fast = _walk_bits(terrain, params)
     monkeypatch.setattr(recorder, "_swing_near", lambda *_: None)
