@@ -157,7 +157,7 @@ def main() -> int:
     for key, values in figures.items():
         print(f"  {key:52s} {_spread(values)} ms")
     worst = statistics.median(figures["recorder alone CPU"])
-    bound = MAX_RECORDER_MS if recorder_module._K is None else MAX_KERNEL_MS
+    bound = MAX_RECORDER_MS if getattr(recorder_module, "_K", None) is None else MAX_KERNEL_MS
     if worst > bound:
         print(f"REGRESSION: the recorder alone costs {worst:.1f} ms > {bound} ms", file=sys.stderr)
         return 1
