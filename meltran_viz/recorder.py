@@ -16,6 +16,7 @@ torques (``FrameLog.tau``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +36,7 @@ from .robot import MeltranModel
 from .sensor import UltrasonicSensor
 from .swing import SwingPath
 
-_K = native.load("recorder")  # _c/recorder.c: a stretch of an upright body in one call (``Recorder._record_native``)
+_K = native.load("recorder")  # _c/recorder.c: a stretch of rows in one call (``Recorder._record_native``)
 
 
 @dataclass(frozen=True)
@@ -183,6 +184,7 @@ class Recorder:
         legs = _kernel_legs(model) if _K is not None and self._down else None
         self._legs = legs  # the kernel's reach numbers (None: no kernel, or not for this model)
         self._head = (*model.upright_head, *model.sensor_offset)  # (head x, z from the hip, S_x, S_y) [m]
+        self._pose = (*model._sensor_in_hip, *model._beam_in_hip)  # (head x, z, beam x, z) in the hip frame
 
     def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
@@ -251,13 +253,17 @@ class Recorder:
     def _record_native(self, motion: Motion, phase: RowPhase, rows: Rows) -> bool:
         """``record`` of rows the legs surely reach, in one kernel call (recorder.c's ``stretch``): the same
         frames, readings and map, bit for bit; False (nothing done) where the kernel leaves the rows to the
-        Python code that follows (a pitched body, noise or dropouts, rows its reach bounds cannot decide...).
+        Python code that follows (noise or dropouts, a NaN, rows its reach bounds cannot decide...).
 
         The kernel computes the swing sole's exact rows (``SwingPath.sample``, logged as they are: no slack
         for the bounds, no rows near them), decides the reach with a twin of ``LegBounds``' box check (on
         the hips' and offsets' boxes ``surely_reach_over`` makes; without its kept boxes, which only save
-        time), reads the sensor as ``UltrasonicSensor.read_down`` and takes eqs (7)-(10) as ``level_points``."""
-        kernel, down = _K, self.sensor.straight_down()
+        time), reads the sensor as ``UltrasonicSensor.read_down`` (an upright body) or ``read_many`` and takes
+        eqs (7)-(10) as ``level_points`` or ``detection_point``. A pitched body's sensor poses come first
+        (recorder.c's ``poses``, ``MeltranModel.sensor_poses``' numbers) and the lengths of its beams from
+        ``math.hypot``, as ``UltrasonicSensor.echo_ranges`` takes them (Python's own algorithm: C's ``hypot``
+        differs in the last bit)."""
+        kernel, down = _K, self.sensor.kernel_view()
         if kernel is None or down is None:
             return False
         n = len(rows.t)
@@ -265,14 +271,24 @@ class Recorder:
         support = motion.support_true or motion.support
         swinging = 0 if phase.foot == "right" else 1
         y = np.empty(n)
+        sensing = down[1] + self._head
+        args: tuple[object, ...]
         if path is None:
             swing: np.ndarray | tuple[float, float] = motion.swing_rest
-            out = kernel.stretch(rows.t, rows.hip, rows.pitch, swing, support, swinging, self._legs, down[0],
-                             down[1] + self._head, phase.believed, None, y)  # fmt: skip
+            args = (swing, support, swinging, self._legs, down[0], sensing, phase.believed, None, y)
         else:
             swing = np.empty((n, 2))
-            out = kernel.stretch(rows.t, rows.hip, rows.pitch, (path.x.pieces, path.z.pieces), support, swinging,
-                             self._legs, down[0], down[1] + self._head, phase.believed, swing, y)  # fmt: skip
+            args = ((path.x.pieces, path.z.pieces), support, swinging, self._legs, down[0], sensing, phase.believed,
+                    swing, y)  # fmt: skip
+        out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, None)
+        model = self.model
+        origins: np.ndarray | Recipe = ("add", model.upright_heads, rows.hip)  # hip + head, when read
+        downs = model.upright_beams(n)
+        if out is False:  # a pitched body
+            origins, downs = np.empty((n, 2)), np.empty((n, 2))
+            kernel.poses(rows.hip, rows.pitch, self._pose, origins, downs)
+            norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
+            out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, (origins, downs, norms, self.pitch_correction))
         if out is None:
             return False
         times, xs, zs = out
@@ -282,7 +298,6 @@ class Recorder:
             self.ground.add_readings_one_by_one(times, xs, zs, self.maps)  # the reference
         soles: list[np.ndarray | tuple[float, float]] = [support, support]
         soles[swinging] = swing
-        origins, downs = ("add", self.model.upright_heads, rows.hip), self.model.upright_beams(n)
         self._log(motion, phase, rows, soles, None, (origins, y, downs), None)
         return True
 

@@ -334,15 +334,16 @@ class UltrasonicSensor:
             return best
         return np.where((p.range_min <= best) & (best <= p.range_max), best, np.nan)
 
-    def straight_down(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...]] | None:
-        """What the recorder's kernel (``_c/recorder.c``'s ``stretch``) takes to read beams straight down as
-        ``read_down`` does: the treads (starts, ends, heights [m], z_low [m]) and (half the beam's width,
-        _SLACK, resolution, range_min, range_max) [m]; None with noise or dropouts (``read_down`` declines
-        them: the readings draw from the generator)."""
+    def kernel_view(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...]] | None:
+        """What the recorder's kernel (``_c/recorder.c``'s ``stretch``) takes to read as ``read_down`` and
+        ``read_many`` do: the treads (starts, ends, heights [m], z_low [m]) and (half the beam's width, _SLACK,
+        resolution, range_min, range_max [m], the cosine of max_incidence); None with noise or dropouts (the
+        readings draw from the generator: ``read_many``'s ``_fault``)."""
         p = self.params
         if p.noise > 0 or p.dropout > 0:
             return None
-        return self._treads.lists, (0.5 * p.beam_diameter, _SLACK, p.resolution, p.range_min, p.range_max)
+        beam = (0.5 * p.beam_diameter, _SLACK, p.resolution, p.range_min, p.range_max, self._cos_max)
+        return self._treads.lists, beam
 
     def _fault(self, y: float) -> float:
         """One exact range (NaN: none) through noise, quantisation, the range window and dropout, as ``read``."""

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from test_log import _walk_bits
 
 from meltran_viz import Terrain, WalkParams, recorder
-from meltran_viz.map_equations import level_points
+from meltran_viz.map_equations import absolute_point, detection_point, level_points
 from meltran_viz.quintic import Profile, Quintic
 from meltran_viz.resources import preset_path
 from meltran_viz.sensor import SensorParams, UltrasonicSensor
@@ -52,7 +52,9 @@ WALKS = [
     ("random:7", {"max_time": 600.0}),  # bench_walk.py's course, shorter
     ("random:11", {}),
     ("random:12", {}),
-    ("paper_stairs", {"pitch_error": 0.017}),  # a pitched body: the Python code's
+    ("paper_stairs", {"pitch_error": 0.017}),  # a pitched body
+    ("stepping", {"pitch_error": 0.03, "pitch_correction": False}),  # eqs (7)-(8) without the pitch: it falls
+    ("random:9", {"pitch_error": 0.017, "mass_error": 0.1, "y_c_error": -0.05, "double_support": True}),
     ("paper_stairs", {"sensor_noise": 0.0002}),  # noise: the Python code's
 ]
 
@@ -71,7 +73,7 @@ def test_a_walk_on_the_kernel_is_the_walk_on_the_python_code(
     monkeypatch: pytest.MonkeyPatch, name: str, changes: dict[str, object]
 ) -> None:
     """Every logged number of a walk, the kernel on and off (``_K`` None: the Python code), bit for bit; the
-    kernel records nearly every stretch of an upright, noise-free walk and none of a pitched or noisy one."""
+    kernel records nearly every stretch of a noise-free walk (upright or pitched) and none of a noisy one."""
     terrain, params = _terrain(name), WalkParams().replace(**changes)
     seen = _kernel_use(monkeypatch)
     on = _walk_bits(terrain, params)
@@ -81,7 +83,7 @@ def test_a_walk_on_the_kernel_is_the_walk_on_the_python_code(
     off = _walk_bits(terrain, params)
     assert not seen  # (the Python code's walk: the kernel was not asked)
     assert on == off
-    if "pitch_error" in changes or "sensor_noise" in changes:
+    if "sensor_noise" in changes:
         assert used.get(True, 0) == 0 < used.get(False, 0)
     else:
         assert used.get(True, 0) >= 0.9 * (used.get(True, 0) + used.get(False, 0)) > 0
@@ -113,7 +115,7 @@ def _stretch(
     head: tuple[float, float, float, float],
 ) -> tuple[object, np.ndarray, np.ndarray]:
     """The kernel's answer, its swing rows and its readings for these rows (an upright body)."""
-    down = sensor.straight_down()
+    down = sensor.kernel_view()
     assert down is not None and K is not None
     legs = recorder._kernel_legs(default_model())
     n = len(t)
@@ -122,14 +124,15 @@ def _stretch(
     rows = np.full((n, 2), -1.0)
     pieces = (swing[0].pieces, swing[1].pieces) if moving else swing  # type: ignore[union-attr]
     out = K.stretch(t, hip, np.zeros(n), pieces, support, swinging, legs, down[0], down[1] + head, foothold,
-                    rows if moving else None, y)  # fmt: skip
+                    rows if moving else None, y, None)  # fmt: skip
     return out, rows, y
 
 
 def _check_stretch(seed: int, n: int, start: float, step: float, height: float, moving: bool,
-                   offsets: tuple[float, float], resolution: float) -> bool:  # fmt: skip
+                   offsets: tuple[float, float], resolution: float, tilt: float = 0.0) -> bool:  # fmt: skip
     """One random stretch through the kernel, checked against the Python code where the kernel takes it
-    (``test_a_stretch_is_the_python_codes_numbers_bit_for_bit``); whether it took it."""
+    (``test_a_stretch_is_the_python_codes_numbers_bit_for_bit``); whether it took it. ``tilt`` [rad]: the
+    body's pitch, about that much (with a little noise row to row, and now and then rows of 0; 0: upright)."""
     rng = np.random.default_rng(seed)
     terrain = Terrain.random(seed, step=(0.0005, 0.07)) if seed % 2 else Terrain.random(seed)
     sensor = UltrasonicSensor(terrain, SensorParams(resolution=resolution))
@@ -145,10 +148,13 @@ def _check_stretch(seed: int, n: int, start: float, step: float, height: float, 
     rest = (foot[0] + float(rng.normal(0.0, 0.05)), foot[1])
     swinging = seed % 2
     head = (0.3 * float(rng.uniform()), -0.05 - 0.1 * float(rng.uniform()), *offsets)
+    if tilt:
+        return _check_tilted(sensor, t, hip, tilt, rng, (path.x, path.z) if moving else rest, foot, swinging, head)
     out, rows, y = _stretch(sensor, t, hip, (path.x, path.z) if moving else rest, foot, swinging, foot, head)
     if out is None:
         return False
-    times, xs, zs = out  # type: ignore[misc]
+    assert isinstance(out, tuple)
+    times, xs, zs = out
     assert times == t.tolist()
     soles = [np.tile(foot, (n, 1)), np.tile(foot, (n, 1))]
     if moving:
@@ -163,6 +169,68 @@ def _check_stretch(seed: int, n: int, start: float, step: float, height: float, 
     assert expected is not None
     assert repr(y.tolist()) == repr(expected.tolist())  # (repr: NaN where NaN, the sign of a zero)
     assert repr((xs, zs)) == repr(level_points(foot, hip, expected, head[2], head[3]))
+    return True
+
+
+def _check_tilted(
+    sensor: UltrasonicSensor,
+    t: np.ndarray,
+    hip: np.ndarray,
+    tilt: float,
+    rng: np.random.Generator,
+    swing: tuple[Profile, Profile] | tuple[float, float],
+    foot: tuple[float, float],
+    swinging: int,
+    head: tuple[float, float, float, float],
+) -> bool:
+    """``_check_stretch`` for a pitched body: the kernel's poses (``poses``) against
+    ``MeltranModel.sensor_poses``, its readings against ``UltrasonicSensor.read_many`` (beams past the
+    largest incidence included), its points against ``detection_point`` and ``absolute_point`` with theta
+    the pitch (corrected) or ``level_points`` (not), and the reach against the exact IK."""
+    model = default_model()
+    n = len(t)
+    pitch = tilt + rng.normal(0.0, 0.002, n)
+    if rng.uniform() < 0.2:
+        pitch[: n // 2] = 0.0  # some rows upright
+    corrected = bool(rng.uniform() < 0.7)
+    down, legs = sensor.kernel_view(), recorder._kernel_legs(model)
+    assert down is not None and K is not None
+    origins, downs = np.full((n, 2), -1.0), np.full((n, 2), -1.0)
+    pose = (*model._sensor_in_hip, *model._beam_in_hip)
+    K.poses(hip, pitch, pose, origins, downs)
+    ref_origins, ref_downs = model.sensor_poses(hip, pitch, False)
+    assert np.array_equal(origins, ref_origins) and np.array_equal(downs, ref_downs)
+    norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
+    moving = isinstance(swing[0], Profile)
+    rows, y = np.full((n, 2), -1.0), np.full(n, -1.0)
+    pieces = (swing[0].pieces, swing[1].pieces) if moving else swing  # type: ignore[union-attr]
+    args = (pieces, foot, swinging, legs, down[0], down[1] + head, foot, rows if moving else None, y)
+    if not pitch.any():
+        return False
+    assert K.stretch(t, hip, pitch, *args, None) is False  # (pitched: it asks for the poses)
+    out = K.stretch(t, hip, pitch, *args, (origins, downs, norms, corrected))
+    if out is None:
+        return False
+    assert isinstance(out, tuple)
+    times, xs, zs = out
+    assert times == t.tolist()
+    soles = [np.tile(foot, (n, 1)), np.tile(foot, (n, 1))]
+    if moving:
+        path = SwingPath((0.0, 0.0), (0.1, 0.0), 0.0, 1.0, 0.02, *swing)  # type: ignore[arg-type]
+        assert np.array_equal(rows, path.sample(t))
+        soles[swinging] = rows
+    else:
+        soles[swinging] = np.tile(swing, (n, 1))
+    assert ik_reference.configurations(model, hip, pitch, *soles)[1] == n
+    expected = sensor.read_many(ref_origins, ref_downs)
+    assert repr(y.tolist()) == repr(expected.tolist())
+    s_x, s_y = head[2], head[3]
+    if corrected:
+        rel = detection_point(hip[:, 0] - foot[0], hip[:, 1] - foot[1], expected, pitch, s_x, s_y)
+        ref = tuple(a.tolist() for a in absolute_point(foot, rel))
+    else:
+        ref = level_points(foot, hip, expected, s_x, s_y)
+    assert repr((xs, zs)) == repr(ref)
     return True
 
 
@@ -200,6 +268,32 @@ def test_a_stretch_is_the_python_codes_numbers_bit_for_bit(
     _check_stretch(seed, n, start, step, height, moving, offsets, resolution)
 
 
+@settings(max_examples=300, deadline=None)
+@given(
+    seed=st.integers(0, 100_000),
+    n=st.integers(1, 40),
+    start=st.floats(0.01, 2.0),
+    height=st.floats(0.16, 0.32),
+    moving=st.booleans(),
+    offsets=st.sampled_from(_OFFSETS),
+    resolution=st.sampled_from(_RESOLUTIONS),
+    tilt=st.sampled_from([0.001, -0.02, 0.05, 0.15, -0.16, 0.3]),
+)
+def test_a_pitched_stretch_is_the_python_codes_numbers_bit_for_bit(
+    seed: int,
+    n: int,
+    start: float,
+    height: float,
+    moving: bool,
+    offsets: tuple[float, float],
+    resolution: float,
+    tilt: float,
+) -> None:
+    """The same for a pitched body (``_check_tilted``): pitches from a hair to past the sensor's largest
+    incidence (9 degrees: no echo), with and without eqs (7)-(8)'s correction."""
+    _check_stretch(seed, n, start, 0.01, height, moving, offsets, resolution, tilt)
+
+
 def test_the_kernel_takes_most_stretches_within_reach() -> None:
     """The cases of the test above with hips the legs reach: the kernel takes most (so that test compares)."""
     rng = np.random.default_rng(5)
@@ -207,7 +301,8 @@ def test_the_kernel_takes_most_stretches_within_reach() -> None:
     for seed in range(200):
         n, start = int(rng.integers(1, 40)), float(rng.uniform(0.01, 2.0))
         offsets, resolution = _OFFSETS[seed % len(_OFFSETS)], _RESOLUTIONS[seed % len(_RESOLUTIONS)]
-        taken += _check_stretch(seed, n, start, 0.01, 0.25, seed % 3 > 0, offsets, resolution)
+        tilt = (0.0, 0.01, -0.03)[seed % 3]
+        taken += _check_stretch(seed, n, start, 0.01, 0.25, seed % 3 > 0, offsets, resolution, tilt)
     assert taken >= 150
 
 
@@ -223,48 +318,66 @@ def test_a_stretch_the_kernel_takes_and_those_it_leaves() -> None:
     head = (0.3, -0.05, 0.3, 0.05)
     out, _, y = _stretch(sensor, t, hip, foot, foot, 0, foot, head)
     assert out is not None and np.isfinite(y).all()
-    legs, down = recorder._kernel_legs(default_model()), sensor.straight_down()
+    legs, down = recorder._kernel_legs(default_model()), sensor.kernel_view()
     assert K is not None and down is not None
 
-    def taken(**change: object) -> bool:
+    def taken(**change: object) -> object:
         args = {"t": t, "hip": hip, "pitch": np.zeros(n), "swing": foot}
         args.update(change)
         out = K.stretch(args["t"], args["hip"], args["pitch"], args["swing"], foot, 0, legs, down[0],
-                        down[1] + head, foot, args.get("rows"), np.empty(n))  # fmt: skip
-        return out is not None
+                        down[1] + head, foot, args.get("rows"), np.empty(n), None)  # fmt: skip
+        return isinstance(out, tuple) or out
 
-    assert taken()
-    assert taken(pitch=np.full(n, -0.0))  # (np.count_nonzero: -0.0 is a zero)
-    assert not taken(pitch=np.array([0.0] * (n - 1) + [1e-300]))
-    assert not taken(pitch=np.array([math.nan] + [0.0] * (n - 1)))
+    assert taken() is True
+    assert taken(pitch=np.full(n, -0.0)) is True  # (np.count_nonzero: -0.0 is a zero)
+    assert taken(pitch=np.array([0.0] * (n - 1) + [1e-300])) is False  # pitched: ask with its poses
+    assert taken(pitch=np.array([math.nan] + [0.0] * (n - 1))) is None
+    assert taken(pitch=np.array([0.0, math.inf] + [0.01] * (n - 2))) is None
     for bad in (math.nan, math.inf):
         h = hip.copy()
         h[3, 1] = bad
-        assert not taken(hip=h)
-    assert not taken(t=np.array([-0.0] + t[1:].tolist()))
+        assert taken(hip=h) is None
+    assert taken(t=np.array([-0.0] + t[1:].tolist())) is None
     h = hip.copy()
     h[5, 1] += 0.2  # out of reach
-    assert not taken(hip=h)
-    assert not taken(hip=hip - (0.0, 0.3))  # the heads below the ground (and a leg bent past its limits)
+    assert taken(hip=h) is None
+    assert taken(hip=hip - (0.0, 0.3)) is None  # the heads below the ground (and a leg bent past its limits)
     piece = Quintic(0.5, 1.5, (0.2, 0.0, 0.0, 0.0, 0.0, 0.0))
-    assert taken(swing=((piece,), (Quintic(0.5, 1.5, (0.0,) * 6),)), rows=np.empty((n, 2)))
-    assert not taken(swing=((piece,) * 9, (piece,)), rows=np.empty((n, 2)))
+    assert taken(swing=((piece,), (Quintic(0.5, 1.5, (0.0,) * 6),)), rows=np.empty((n, 2))) is True
+    assert taken(swing=((piece,) * 9, (piece,)), rows=np.empty((n, 2))) is None
     late = Quintic(0.9, 1.5, piece.c)
-    assert not taken(swing=((late, piece), (piece,)), rows=np.empty((n, 2)))
+    assert taken(swing=((late, piece), (piece,)), rows=np.empty((n, 2))) is None
 
 
 def test_the_kernel_refuses_wrong_arguments_with_an_exception() -> None:
     """Wrong lengths, types and shapes raise (TypeError, ValueError), never crash."""
     assert K is not None
     sensor = UltrasonicSensor(Terrain.load(preset_path("paper_stairs")))
-    down = sensor.straight_down()
+    down = sensor.kernel_view()
     assert down is not None
     legs = recorder._kernel_legs(default_model())
     n = 5
     t, hip, foot = 1.0 + 0.01 * np.arange(n), np.column_stack([np.full(n, 0.2), np.full(n, 0.25)]), (0.2, 0.0)
     sensing = down[1] + (0.3, -0.05, 0.3, 0.05)
-    good = [t, hip, np.zeros(n), foot, foot, 0, legs, down[0], sensing, foot, None, np.empty(n)]
+    good = [t, hip, np.zeros(n), foot, foot, 0, legs, down[0], sensing, foot, None, np.empty(n), None]
     assert K.stretch(*good) is not None
+    origins, downs = np.empty((n, 2)), np.empty((n, 2))
+    pose = (0.3, -0.05, 0.0, -1.0)
+    K.poses(hip, np.full(n, 0.01), pose, origins, downs)
+    tilted = list(good)
+    tilted[2], tilted[12] = np.full(n, 0.01), (origins, downs, [1.0] * n, True)
+    assert isinstance(K.stretch(*tilted), tuple)
+    for value in ((origins, downs, [1.0] * n), (origins[:3], downs, [1.0] * n, True), (origins, downs.T, [1.0] * n, 1),
+                  (origins, downs, [1.0] * (n - 1), True), (origins, downs, ["1"] * n, True), 3.0):  # fmt: skip
+        args = list(tilted)
+        args[12] = value
+        with pytest.raises((TypeError, ValueError)):
+            K.stretch(*args)
+    for index, value in ((0, hip[:3]), (1, np.zeros(n + 1)), (2, pose[:3]), (3, origins[:3]), (4, downs.T)):
+        args = [hip, np.full(n, 0.01), pose, origins, downs]
+        args[index] = value
+        with pytest.raises((TypeError, ValueError)):
+            K.poses(*args)
     piece = Quintic(0.5, 1.5, (0.2, 0.0, 0.0, 0.0, 0.0, 0.0))
     wrong = {
         0: [t.astype(np.float32), t[:3], t.reshape(1, n), "t", None],
@@ -304,7 +417,9 @@ def test_the_kernel_refuses_wrong_arguments_with_an_exception() -> None:
     with pytest.raises(TypeError):
         K.stretch(*good[:-1])
     with pytest.raises(ValueError):
-        K.reach_box(legs[:3], 0.0, 0.1, 0.2, 0.3)
+        K.reach_box(legs[:3], 0.0, 0.1, 0.2, 0.3, 0.0, 0.0)
+    with pytest.raises(TypeError):
+        K.reach_box(legs, 0.0, 0.1, 0.2, 0.3)
 
 
 @settings(max_examples=500, deadline=None)
@@ -313,20 +428,25 @@ def test_the_kernel_refuses_wrong_arguments_with_an_exception() -> None:
     width=st.floats(0.0, 0.2),
     z=st.floats(0.0, 0.45),
     height=st.floats(0.0, 0.1),
+    pitch=st.floats(-0.3, 0.3),
+    spread=st.sampled_from([0.0, 0.0, 0.01, 0.1]),
 )
-def test_the_kernels_reach_box_is_leg_bounds_box_check(x: float, width: float, z: float, height: float) -> None:
+def test_the_kernels_reach_box_is_leg_bounds_box_check(
+    x: float, width: float, z: float, height: float, pitch: float, spread: float
+) -> None:
     """recorder.c's ``box_surely`` gives ``LegBounds._offsets_within``'s verdict on boxes of hip-minus-sole
     offsets around the legs' reach (crouched past the knee's limit, stretched out of it, leaning far
-    forward and back); True only where the exact IK reaches the box's corners and centre."""
+    forward and back) and ranges of body pitch; True only where the exact IK reaches the box's corners and
+    centre at the pitch range's ends."""
     model = default_model()
     legs = recorder._kernel_legs(model)
     assert K is not None and legs is not None
-    box = (x, x + width, z, z + height)
-    verdict = K.reach_box(legs, *box)
-    assert verdict == model._offsets_within(box, (0.0, 0.0))
+    box, tilt = (x, x + width, z, z + height), (pitch, pitch + spread)
+    verdict = K.reach_box(legs, *box, *tilt)
+    assert verdict == model._offsets_within(box, tilt)
     if verdict:
-        hx = np.array([box[0], box[1], box[0], box[1], 0.5 * (box[0] + box[1])])
-        hz = np.array([box[2], box[2], box[3], box[3], 0.5 * (box[2] + box[3])])
+        hx = np.array([box[0], box[1], box[0], box[1], 0.5 * (box[0] + box[1])] * 2)
+        hz = np.array([box[2], box[2], box[3], box[3], 0.5 * (box[2] + box[3])] * 2)
         hip = np.column_stack([hx, hz])
-        zero = np.zeros((5, 2))
-        assert ik_reference.configurations(model, hip, np.zeros(5), zero, zero)[1] == 5
+        zero = np.zeros((10, 2))
+        assert ik_reference.configurations(model, hip, np.repeat(tilt, 5), zero, zero)[1] == 10

@@ -172,11 +172,12 @@ static void triangle(const double *L, double r, double *knee, double *alpha, dou
 }
 
 /* Does every leg with hip-minus-sole offset in the box [x_lo, x_hi] x [z_lo, z_hi] (world, the sole's centre)
- * and an upright body (pitch 0) reach its ankle with every joint inside its limits? LegBounds.box_bounds
+ * and a body pitch in [p_lo, p_hi] reach its ankle with every joint inside its limits? LegBounds.box_bounds
  * (sole (0, 0)), _bounds_of (no shift) and _bounds_within, in their order: True only if the exact check
  * (LegIK.configurations) says so for every such offset. The distances come from libm's hypot, which may
  * differ from Python's math.hypot in the last bit: _LENGTH_MARGIN (1e-10 m) covers far more. */
-static int box_surely(const double *L, double x_lo, double x_hi, double z_lo, double z_hi) {
+static int box_surely(const double *L, double x_lo, double x_hi, double z_lo, double z_hi, double p_lo,
+                      double p_hi) {
     z_lo = z_lo - (0.0 + L[ANKLE]);
     z_hi = z_hi - (0.0 + L[ANKLE]);
     if (!(z_lo > 0.0 && x_lo <= x_hi && z_lo <= z_hi)) return 0; /* NaN too */
@@ -192,22 +193,65 @@ static int box_surely(const double *L, double x_lo, double x_hi, double z_lo, do
     triangle(L, r_straight, &knee_s, &alpha_s, &beta_s); /* the straightest leg: the smallest angles */
     triangle(L, r_bent, &knee_b, &alpha_b, &beta_b);     /* the most bent: the largest */
     double psi_lo = atan(q_lo), psi_hi = atan(q_hi), m = L[MARGIN];
-    return L[H_LO] + m <= psi_lo - alpha_b - 0.0 && psi_hi - alpha_s - 0.0 <= L[H_HI] - m &&
+    return L[H_LO] + m <= psi_lo - alpha_b - p_hi && psi_hi - alpha_s - p_lo <= L[H_HI] - m &&
            (L[K_LO] <= 0.0 || L[K_LO] + m <= knee_s) && (L[K_HI] >= M_PI || knee_b <= L[K_HI] - m) &&
            L[A_LO] + m <= -(psi_hi + beta_b) && -(psi_lo + beta_s) <= L[A_HI] - m;
 }
 
-/* reach_box(legs, x_lo, x_hi, z_lo, z_hi) -> bool: box_surely, for the tests (against LegBounds). */
+/* reach_box(legs, x_lo, x_hi, z_lo, z_hi, p_lo, p_hi) -> bool: box_surely, for the tests (against LegBounds). */
 static PyObject *reach_box(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double L[N_LEGS], b[4];
-    if (nargs != 5) {
-        PyErr_SetString(PyExc_TypeError, "reach_box(legs, x_lo, x_hi, z_lo, z_hi) takes 5 arguments");
+    double L[N_LEGS], b[6];
+    if (nargs != 7) {
+        PyErr_SetString(PyExc_TypeError, "reach_box(legs, x_lo, x_hi, z_lo, z_hi, p_lo, p_hi) takes 7 arguments");
         return NULL;
     }
     if (get_floats(args[0], L, N_LEGS, "legs") < 0) return NULL;
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 6; i++)
         if (as_double(args[1 + i], &b[i]) < 0) return NULL;
-    return PyBool_FromLong(box_surely(L, b[0], b[1], b[2], b[3]));
+    return PyBool_FromLong(box_surely(L, b[0], b[1], b[2], b[3], b[4], b[5]));
+}
+
+/* ---- the sensor's poses of a pitched body: robot.MeltranModel.sensor_poses ------------------------------ */
+
+/* poses(hip, pitch, geometry, origins_out, downs_out): MeltranModel.sensor_poses of a pitched body, bit for
+ * bit: with c, s the cosine and sine of each pitch (libm's, as math.cos and math.sin) and geometry = (px, pz,
+ * bx, bz) the head's offset and the beam in the hip frame (MeltranModel._sensor_in_hip, _beam_in_hip), each
+ * origin is (hip x + c px + s pz, hip z - s px + c pz) and each beam (c bx + s bz, -s bx + c bz), written
+ * (n, 2) C order. */
+static PyObject *poses(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "poses(hip, pitch, geometry, origins_out, downs_out) takes 5 arguments");
+        return NULL;
+    }
+    Array hip = {.held = 0}, pitch = {.held = 0};
+    Py_buffer o_view, d_view;
+    int o_held = 0, d_held = 0;
+    double g[4];
+    PyObject *result = NULL;
+    if (get_array(args[0], 2, 2, &hip, "hip") < 0 || get_array(args[1], 1, 0, &pitch, "pitch") < 0) goto done;
+    Py_ssize_t n = hip.n;
+    if (pitch.n != n) {
+        PyErr_SetString(PyExc_ValueError, "hip and pitch must have the same rows");
+        goto done;
+    }
+    if (get_floats(args[2], g, 4, "geometry") < 0 || get_out(args[3], 2 * n, &o_view, &o_held, "origins_out") < 0 ||
+        get_out(args[4], 2 * n, &d_view, &d_held, "downs_out") < 0)
+        goto done;
+    double *o = (double *)o_view.buf, *d = (double *)d_view.buf, px = g[0], pz = g[1], bx = g[2], bz = g[3];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double a = at(&pitch, i, 0), c = cos(a), s = sin(a);
+        o[2 * i] = at(&hip, i, 0) + c * px + s * pz;
+        o[2 * i + 1] = at(&hip, i, 1) - s * px + c * pz;
+        d[2 * i] = c * bx + s * bz;
+        d[2 * i + 1] = -s * bx + c * bz;
+    }
+    result = Py_NewRef(Py_None);
+done:
+    if (hip.held) PyBuffer_Release(&hip.view);
+    if (pitch.held) PyBuffer_Release(&pitch.view);
+    if (o_held) PyBuffer_Release(&o_view);
+    if (d_held) PyBuffer_Release(&d_view);
+    return result;
 }
 
 /* ---- the treads: sensor._Treads's sorted lists --------------------------------------------------------- */
@@ -244,39 +288,96 @@ static Py_ssize_t bisect(PyObject *seq, Py_ssize_t m, double x, int right, int *
 
 /* ---- the stretch --------------------------------------------------------------------------------------- */
 
-/* stretch(t, hip, pitch, swing, support, swinging, legs, treads, sensing, foothold, swing_out, y_out)
+/* The nearest echoing tread's range along each beam of a pitched body: UltrasonicSensor.echo_ranges (its
+ * general form, beams of their own directions), then read_many's quantisation and range window, into y.
+ * norms: the beams' lengths as math.hypot gives them (Python's own algorithm, not libm's: computed by the
+ * caller). A beam is live when its tilt from the vertical is within max_incidence (cos_tilt >= cos_max) and
+ * its head is above the lowest tread; the treads tried are those within the live footprints' bounds
+ * (echo_ranges' bisections); a tread meets a beam when below its head and overlapping its footprint, the
+ * ray's landing point +- half / cos_tilt; the range is drop / cos_tilt, the nearest of them (fmin). Returns
+ * 0, or -1 on an error. */
+static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const Treads *tr, const double *sense,
+                         Py_ssize_t n, double *y) {
+    double beam_half = sense[0], slack = sense[1], res = sense[2], r_min = sense[3], r_max = sense[4];
+    double cos_max = sense[5];
+    double lo = INFINITY, hi = -INFINITY;
+    int bad = 0, any = 0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double ox = at(o, i, 0), oz = at(o, i, 1), dx = at(d, i, 0), dz = at(d, i, 1);
+        double norm = item(norms, i, &bad);
+        if (bad) return -1;
+        double cos_tilt = -dz / norm, drift = dx / norm / cos_tilt, half = beam_half / cos_tilt;
+        y[i] = NAN;
+        if (!(cos_tilt >= cos_max && tr->z_low < oz)) continue;
+        any = 1;
+        double reach = fabs(drift) * (oz - tr->z_low) + half, near = ox - reach, far = ox + reach;
+        lo = near < lo ? near : lo; /* (Python's min and max of the live rows: no NaN among finite heads) */
+        hi = far > hi ? far : hi;
+    }
+    if (!any || tr->m == 0) return 0; /* every reading NaN */
+    Py_ssize_t first = bisect(tr->ends, tr->m, lo - slack, 1, &bad);
+    Py_ssize_t last = bad ? 0 : bisect(tr->starts, tr->m, hi + slack, 0, &bad);
+    if (bad) return -1;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double ox = at(o, i, 0), oz = at(o, i, 1), dx = at(d, i, 0), dz = at(d, i, 1);
+        double norm = item(norms, i, &bad);
+        double cos_tilt = -dz / norm, drift = dx / norm / cos_tilt, half = beam_half / cos_tilt, best = NAN;
+        if (!(cos_tilt >= cos_max && tr->z_low < oz)) continue; /* (NaN) */
+        for (Py_ssize_t k = first; k < last; k++) {
+            double drop = oz - item(tr->heights, k, &bad);
+            double start = item(tr->starts, k, &bad), end = item(tr->ends, k, &bad);
+            if (bad) return -1;
+            double centre = ox + drop * drift;
+            if (drop > 0.0 && start < centre + half && end > centre - half) {
+                double range = drop / cos_tilt;
+                best = isnan(best) || range < best ? range : best;
+            }
+        }
+        best /= res;
+        best = rint(best);
+        best *= res;
+        y[i] = (r_min <= best && best <= r_max) ? best : NAN;
+    }
+    return 0;
+}
+
+/* stretch(t, hip, pitch, swing, support, swinging, legs, treads, sensing, foothold, swing_out, y_out, tilted)
  *
  * t (n,), hip (n, 2), pitch (n,): the rows (recorder.Rows); swing: (x pieces, z pieces) of the swing path
  * (swing_out an (n, 2) array for its rows) or, with swing_out None, the standing swing sole (x, z); support:
  * the support sole (x, z); swinging: the swing sole's index in (left, right); legs: box_surely's numbers;
  * treads: (starts, ends, heights, z_low) of sensor._Treads; sensing: (half the beam's width, sensor._SLACK,
- * resolution, range_min, range_max, the head's offset x, z from the hip (MeltranModel.upright_head), S_x,
- * S_y); foothold: the believed support foothold (x, z); y_out (n,): the readings.
+ * resolution, range_min, range_max, the cosine of max_incidence, the head's offset x, z from the hip of an
+ * upright body (MeltranModel.upright_head), S_x, S_y); foothold: the believed support foothold (x, z); y_out
+ * (n,): the readings; tilted: None, or for a pitched body (origins, downs, norms, corrected): its sensor
+ * poses (``poses``), the beams' lengths (math.hypot) and whether eqs (7)-(8) take its pitch.
  *
  * Returns (times, xs, zs): the rows' times and the absolute points' x and z as lists, having written the
- * swing rows and the readings; or None, having written nothing the caller reads, when the body is not
- * upright (some pitch not 0, NaN included), a time or hip is not finite (or a time is -0.0), a profile has
- * more than MAX_PIECES pieces or decreasing starts, the reach bounds cannot say both legs reach every row, or
- * read_down would not take the heads (none below the lowest tread, or their box not finite).
+ * swing rows and the readings; False for a pitched body (some pitch not 0) when ``tilted`` is None (ask
+ * again with it); or None, having written nothing the caller reads, when a time, hip or pitch is not finite
+ * (or a time is -0.0), a profile has more than MAX_PIECES pieces or decreasing starts, the reach bounds cannot
+ * say both legs reach every row, or (upright) read_down would not take the heads (none below the lowest
+ * tread, or their box not finite).
  *
  * In the order of Recorder.record: the swing rows (Profile.position per time, as SwingPath.sample); the hips'
- * box and the offsets' boxes (LegBounds.surely_reach_over's extremes, slack 0 on the exact rows), each
- * through box_surely; the readings as UltrasonicSensor.read_down (see below); eqs (7)-(10) as
- * map_equations.level_points. */
+ * box and the offsets' boxes (LegBounds.surely_reach_over's extremes, slack 0 on the exact rows) and the
+ * pitch's extremes, each through box_surely; the readings as UltrasonicSensor.read_down (upright: see below)
+ * or read_many (pitched: tilted_ranges); eqs (7)-(10) as map_equations.level_points (upright, or the pitch not
+ * corrected for) or detection_point and absolute_point with theta the pitch. */
 static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 12) {
-        PyErr_SetString(PyExc_TypeError, "stretch() takes 12 arguments");
+    if (nargs != 13) {
+        PyErr_SetString(PyExc_TypeError, "stretch() takes 13 arguments");
         return NULL;
     }
-    Array t = {.held = 0}, hip = {.held = 0}, pitch = {.held = 0};
+    Array t = {.held = 0}, hip = {.held = 0}, pitch = {.held = 0}, origins = {.held = 0}, downs = {.held = 0};
     Py_buffer swing_view, y_view;
-    int swing_held = 0, y_held = 0, bad = 0;
+    int swing_held = 0, y_held = 0, bad = 0, corrected = 0;
     Treads tr = {NULL, NULL, NULL, 0, 0.0};
-    PyObject *result = NULL, *times = NULL, *xs = NULL, *zs = NULL;
+    PyObject *result = NULL, *times = NULL, *xs = NULL, *zs = NULL, *norms = NULL;
     Piece px[MAX_PIECES], pz[MAX_PIECES];
     Py_ssize_t mx = 0, mz = 0;
-    double L[N_LEGS], sense[9], support[2], rest[2], foothold[2];
-    int moving = args[10] != Py_None;
+    double L[N_LEGS], sense[10], support[2], rest[2], foothold[2];
+    int moving = args[10] != Py_None, tilted = args[12] != Py_None;
 
     if (get_array(args[0], 1, 0, &t, "t") < 0 || get_array(args[1], 2, 2, &hip, "hip") < 0 ||
         get_array(args[2], 1, 0, &pitch, "pitch") < 0)
@@ -287,7 +388,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         goto done;
     }
     if (get_floats(args[4], support, 2, "support") < 0 || get_floats(args[6], L, N_LEGS, "legs") < 0 ||
-        get_floats(args[8], sense, 9, "sensing") < 0 || get_floats(args[9], foothold, 2, "foothold") < 0)
+        get_floats(args[8], sense, 10, "sensing") < 0 || get_floats(args[9], foothold, 2, "foothold") < 0)
         goto done;
     long swinging = PyLong_AsLong(args[5]);
     if (swinging == -1 && PyErr_Occurred()) goto done;
@@ -296,6 +397,26 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         goto done;
     }
     if (get_out(args[11], n, &y_view, &y_held, "y_out") < 0) goto done;
+    if (tilted) {
+        PyObject *seq = PySequence_Fast(args[12], "tilted must be (origins, downs, norms, corrected)");
+        if (seq == NULL) goto done;
+        int failed = PySequence_Fast_GET_SIZE(seq) != 4;
+        if (failed)
+            PyErr_SetString(PyExc_ValueError, "tilted must be (origins, downs, norms, corrected)");
+        else {
+            PyObject **items = PySequence_Fast_ITEMS(seq);
+            failed = get_array(items[0], 2, 2, &origins, "origins") < 0 ||
+                     get_array(items[1], 2, 2, &downs, "downs") < 0 ||
+                     (norms = PySequence_Fast(items[2], "norms must be a sequence")) == NULL ||
+                     (corrected = PyObject_IsTrue(items[3])) < 0;
+            if (!failed && (origins.n != n || downs.n != n || PySequence_Fast_GET_SIZE(norms) != n)) {
+                PyErr_SetString(PyExc_ValueError, "origins, downs and norms must have the rows' length");
+                failed = 1;
+            }
+        }
+        Py_DECREF(seq);
+        if (failed) goto done;
+    }
     if (moving) {
         if (get_out(args[10], 2 * n, &swing_view, &swing_held, "swing_out") < 0) goto done;
         PyObject *seq = PySequence_Fast(args[3], "swing must be (x pieces, z pieces)");
@@ -332,14 +453,24 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         }
     }
 
-    /* the rows: an upright body (np.count_nonzero(pitch) == 0: -0.0 counts as 0, NaN does not), finite */
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double ti = at(&t, i, 0), hx = at(&hip, i, 0), hz = at(&hip, i, 1);
-        if (at(&pitch, i, 0) != 0.0 || !isfinite(ti) || (ti == 0.0 && signbit(ti)) || !isfinite(hx) ||
-            !isfinite(hz))
-            goto decline;
-    }
+    /* the rows: finite, and upright (np.count_nonzero(pitch) == 0: -0.0 counts as 0) or not */
     if (n == 0) goto decline;
+    int upright = 1;
+    double p_lo = at(&pitch, 0, 0), p_hi = p_lo; /* leg_ik._extremes(pitch) (no NaN here) */
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double ti = at(&t, i, 0), hx = at(&hip, i, 0), hz = at(&hip, i, 1), pi = at(&pitch, i, 0);
+        if (!isfinite(ti) || (ti == 0.0 && signbit(ti)) || !isfinite(hx) || !isfinite(hz) || !isfinite(pi))
+            goto decline;
+        upright = upright && pi == 0.0;
+        p_lo = pi < p_lo ? pi : p_lo;
+        p_hi = pi > p_hi ? pi : p_hi;
+    }
+    if (upright)
+        p_lo = p_hi = 0.0; /* (Recorder.record's tilt of an upright body) */
+    else if (!tilted) {
+        result = Py_NewRef(Py_False);
+        goto done;
+    }
 
     /* the swing sole's rows (SwingPath.sample: x and z as Profile.position), written (n, 2) C order */
     double *swing = moving ? (double *)swing_view.buf : NULL;
@@ -369,54 +500,63 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     for (int leg = 0; leg < 2; leg++) {
         int sure;
         if (leg == swinging && moving)
-            sure = box_surely(L, o_x_lo, o_x_hi, o_z_lo, o_z_hi);
+            sure = box_surely(L, o_x_lo, o_x_hi, o_z_lo, o_z_hi, p_lo, p_hi);
         else {
             const double *sole = leg == swinging ? rest : support;
-            sure = box_surely(L, x_min - sole[0], x_max - sole[0], z_min - sole[1], z_max - sole[1]);
+            sure = box_surely(L, x_min - sole[0], x_max - sole[0], z_min - sole[1], z_max - sole[1], p_lo, p_hi);
         }
         if (!sure) goto decline;
     }
 
-    /* the readings: UltrasonicSensor.read_down on heads at hip + head, beams straight down. A tread echoes
-     * for a head when it lies below it (drop > 0) and overlaps its footprint, head x +- half; the reading is
-     * the nearest such drop (read_down's "top" tread is one of those for every head, its "others" are tried
-     * on each: the same minimum), quantised as y / res, rint (ties to even: np.rint), * res, and NaN outside
-     * [range_min, range_max]. Only treads within the heads' footprints' bounds (read_down's bisections) can
-     * echo. */
-    double half = sense[0], slack = sense[1], res = sense[2], r_min = sense[3], r_max = sense[4];
-    double head_x = sense[5], head_z = sense[6], s_x = sense[7], s_y = sense[8];
-    double bx_min = x_min + head_x, bx_max = x_max + head_x, bz_min = z_min + head_z, bz_max = z_max + head_z;
-    if (!isfinite(bz_min + bz_max + bx_min + bx_max) || !(tr.z_low < bz_min)) goto decline;
-    Py_ssize_t first = bisect(tr.ends, tr.m, bx_min - half - slack, 1, &bad);
-    Py_ssize_t last = bad ? 0 : bisect(tr.starts, tr.m, bx_max + half + slack, 0, &bad);
-    if (bad) goto done;
     double *y = (double *)y_view.buf;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double ox = at(&hip, i, 0) + head_x, oz = at(&hip, i, 1) + head_z, best = NAN;
-        double near = ox - half, far = ox + half;
-        for (Py_ssize_t k = first; k < last; k++) {
-            double drop = oz - item(tr.heights, k, &bad);
-            double start = item(tr.starts, k, &bad), end = item(tr.ends, k, &bad);
-            if (bad) goto done;
-            if (drop > 0.0 && start < far && end > near && (isnan(best) || drop < best)) best = drop;
+    double half = sense[0], slack = sense[1], res = sense[2], r_min = sense[3], r_max = sense[4];
+    double head_x = sense[6], head_z = sense[7], s_x = sense[8], s_y = sense[9];
+    if (!upright) {
+        if (tilted_ranges(&origins, &downs, norms, &tr, sense, n, y) < 0) goto done;
+    } else {
+        /* the readings: UltrasonicSensor.read_down on heads at hip + head, beams straight down. A tread
+         * echoes for a head when it lies below it (drop > 0) and overlaps its footprint, head x +- half; the
+         * reading is the nearest such drop (read_down's "top" tread is one of those for every head, its
+         * "others" are tried on each: the same minimum), quantised as y / res, rint (ties to even:
+         * np.rint), * res, and NaN outside [range_min, range_max]. Only treads within the heads' footprints'
+         * bounds (read_down's bisections) can echo. */
+        double bx_min = x_min + head_x, bx_max = x_max + head_x, bz_min = z_min + head_z, bz_max = z_max + head_z;
+        if (!isfinite(bz_min + bz_max + bx_min + bx_max) || !(tr.z_low < bz_min)) goto decline;
+        Py_ssize_t first = bisect(tr.ends, tr.m, bx_min - half - slack, 1, &bad);
+        Py_ssize_t last = bad ? 0 : bisect(tr.starts, tr.m, bx_max + half + slack, 0, &bad);
+        if (bad) goto done;
+        for (Py_ssize_t i = 0; i < n; i++) {
+            double ox = at(&hip, i, 0) + head_x, oz = at(&hip, i, 1) + head_z, best = NAN;
+            double near = ox - half, far = ox + half;
+            for (Py_ssize_t k = first; k < last; k++) {
+                double drop = oz - item(tr.heights, k, &bad);
+                double start = item(tr.starts, k, &bad), end = item(tr.ends, k, &bad);
+                if (bad) goto done;
+                if (drop > 0.0 && start < far && end > near && (isnan(best) || drop < best)) best = drop;
+            }
+            best /= res;
+            best = rint(best);
+            best *= res;
+            y[i] = (r_min <= best && best <= r_max) ? best : NAN;
         }
-        best /= res;
-        best = rint(best);
-        best *= res;
-        y[i] = (r_min <= best && best <= r_max) ? best : NAN;
     }
 
-    /* eqs (7)-(10) of a level body: map_equations.level_points (its short form when S_x, S_y are not zeros,
-     * detection_point and absolute_point with theta 0 otherwise) */
+    /* eqs (7)-(10): detection_point and absolute_point with theta the pitch (a pitched body, corrected for);
+     * else map_equations.level_points (its short form when S_x, S_y are not zeros, detection_point and
+     * absolute_point with theta 0 otherwise) */
     times = PyList_New(n);
     xs = PyList_New(n);
     zs = PyList_New(n);
     if (times == NULL || xs == NULL || zs == NULL) goto done;
     double fx = foothold[0], fz = foothold[1];
-    int general = s_x == 0.0 || s_y == 0.0;
+    int general = s_x == 0.0 || s_y == 0.0, turned = !upright && corrected;
     for (Py_ssize_t i = 0; i < n; i++) {
         double hx = at(&hip, i, 0), hz = at(&hip, i, 1), yi = y[i], x, z;
-        if (general) {
+        if (turned) {
+            double theta = at(&pitch, i, 0);
+            x = fx + ((hx - fx) + s_x - (s_y + yi) * theta);
+            z = fz + ((hz - fz) - yi - s_y - s_x * theta);
+        } else if (general) {
             x = fx + ((hx - fx) + s_x - (s_y + yi) * 0.0);
             z = fz + ((hz - fz) - yi - s_y - s_x * 0.0);
         } else {
@@ -438,12 +578,15 @@ done:
     Py_XDECREF(times);
     Py_XDECREF(xs);
     Py_XDECREF(zs);
+    Py_XDECREF(norms);
     Py_XDECREF(tr.starts);
     Py_XDECREF(tr.ends);
     Py_XDECREF(tr.heights);
     if (t.held) PyBuffer_Release(&t.view);
     if (hip.held) PyBuffer_Release(&hip.view);
     if (pitch.held) PyBuffer_Release(&pitch.view);
+    if (origins.held) PyBuffer_Release(&origins.view);
+    if (downs.held) PyBuffer_Release(&downs.view);
     if (swing_held) PyBuffer_Release(&swing_view);
     if (y_held) PyBuffer_Release(&y_view);
     return result;
@@ -451,9 +594,11 @@ done:
 
 static PyMethodDef methods[] = {
     {"stretch", (PyCFunction)(void (*)(void))stretch, METH_FASTCALL,
-     "One stretch of an upright body's rows: swing rows, reach bounds, readings, eqs (7)-(10); or None."},
+     "One stretch of rows: swing rows, reach bounds, readings, eqs (7)-(10); False or None: see the source."},
+    {"poses", (PyCFunction)(void (*)(void))poses, METH_FASTCALL,
+     "The sensor poses of a pitched body (MeltranModel.sensor_poses), into two (n, 2) arrays."},
     {"reach_box", (PyCFunction)(void (*)(void))reach_box, METH_FASTCALL,
-     "The reach bounds' box check (a twin of LegBounds._offsets_within at pitch 0)."},
+     "The reach bounds' box check (a twin of LegBounds._offsets_within)."},
     {NULL, NULL, 0, NULL},
 };
 
