@@ -253,7 +253,7 @@ class Recorder:
     def _record_native(self, motion: Motion, phase: RowPhase, rows: Rows) -> bool:
         """``record`` of rows the legs surely reach, in one kernel call (recorder.c's ``stretch``): the same
         frames, readings and map, bit for bit; False (nothing done) where the kernel leaves the rows to the
-        Python code that follows (noise or dropouts, a NaN, rows its reach bounds cannot decide...).
+        Python code that follows (a NaN, rows its reach bounds cannot decide...).
 
         The kernel computes the swing sole's exact rows (``SwingPath.sample``, logged as they are: no slack
         for the bounds, no rows near them), decides the reach with a twin of ``LegBounds``' box check (on
@@ -262,36 +262,46 @@ class Recorder:
         eqs (7)-(10) as ``level_points`` or ``detection_point``. A pitched body's sensor poses come first
         (recorder.c's ``poses``, ``MeltranModel.sensor_poses``' numbers) and the lengths of its beams from
         ``math.hypot``, as ``UltrasonicSensor.echo_ranges`` takes them (Python's own algorithm: C's ``hypot``
-        differs in the last bit)."""
-        kernel, down = _K, self.sensor.kernel_view()
-        if kernel is None or down is None:
+        differs in the last bit). A noisy sensor's exact ranges go through ``UltrasonicSensor.faults`` (its
+        draws in ``read_many``'s order) before eqs (7)-(10) (recorder.c's ``points``)."""
+        kernel = _K
+        if kernel is None:
             return False
+        sensor = self.sensor
+        treads, beam, noisy = sensor.kernel_view()
         n = len(rows.t)
         path = motion.swing
         support = motion.support_true or motion.support
         swinging = 0 if phase.foot == "right" else 1
         y = np.empty(n)
-        sensing = down[1] + self._head
+        sensing = beam + self._head
         args: tuple[object, ...]
         if path is None:
             swing: np.ndarray | tuple[float, float] = motion.swing_rest
-            args = (swing, support, swinging, self._legs, down[0], sensing, phase.believed, None, y)
+            args = (swing, support, swinging, self._legs, treads, sensing, phase.believed, None, y)
         else:
             swing = np.empty((n, 2))
-            args = ((path.x.pieces, path.z.pieces), support, swinging, self._legs, down[0], sensing, phase.believed,
+            args = ((path.x.pieces, path.z.pieces), support, swinging, self._legs, treads, sensing, phase.believed,
                     swing, y)  # fmt: skip
-        out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, None)
+        out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, None, noisy)
         model = self.model
         origins: np.ndarray | Recipe = ("add", model.upright_heads, rows.hip)  # hip + head, when read
         downs = model.upright_beams(n)
-        if out is False:  # a pitched body
+        tilted = out is False
+        if tilted:  # a pitched body
             origins, downs = np.empty((n, 2)), np.empty((n, 2))
             kernel.poses(rows.hip, rows.pitch, self._pose, origins, downs)
             norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
-            out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, (origins, downs, norms, self.pitch_correction))
+            pose = (origins, downs, norms, self.pitch_correction)
+            out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, pose, noisy)
         if out is None:
             return False
         times, xs, zs = out
+        if noisy:  # the exact ranges through the noise and dropouts, drawn as read_many draws them
+            y = sensor.faults(y)
+            xs, zs = kernel.points(
+                rows.hip, rows.pitch, y, phase.believed, self._head[2:], tilted and self.pitch_correction
+            )
         if not self.maps.exact:
             self.ground.add_readings(times, xs, zs, self.maps)
         else:

@@ -267,7 +267,7 @@ class UltrasonicSensor:
         """
         p = self.params
         if p.noise > 0 or p.dropout > 0:
-            return np.array([self._fault(float(v)) for v in self.echo_ranges(origins, downs).tolist()])
+            return self.faults(self.echo_ranges(origins, downs))
         if box is not None and downs.strides[0] == 0 and downs.ndim == 2 and downs[0].tolist() == [0.0, -1.0]:
             down = self.read_down(origins, None, box)  # ([0.0, -1.0]: either zero)
             if down is not None:
@@ -334,16 +334,19 @@ class UltrasonicSensor:
             return best
         return np.where((p.range_min <= best) & (best <= p.range_max), best, np.nan)
 
-    def kernel_view(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...]] | None:
+    def kernel_view(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...], bool]:
         """What the recorder's kernel (``_c/recorder.c``'s ``stretch``) takes to read as ``read_down`` and
-        ``read_many`` do: the treads (starts, ends, heights [m], z_low [m]) and (half the beam's width, _SLACK,
-        resolution, range_min, range_max [m], the cosine of max_incidence); None with noise or dropouts (the
-        readings draw from the generator: ``read_many``'s ``_fault``)."""
+        ``read_many`` do: the treads (starts, ends, heights [m], z_low [m]), (half the beam's width, _SLACK,
+        resolution, range_min, range_max [m], the cosine of max_incidence), and whether the readings have noise
+        or dropouts (then the kernel gives the exact ranges and ``faults`` draws them, as ``read_many``)."""
         p = self.params
-        if p.noise > 0 or p.dropout > 0:
-            return None
         beam = (0.5 * p.beam_diameter, _SLACK, p.resolution, p.range_min, p.range_max, self._cos_max)
-        return self._treads.lists, beam
+        return self._treads.lists, beam, p.noise > 0 or p.dropout > 0
+
+    def faults(self, ranges: np.ndarray) -> np.ndarray:
+        """The readings [m] (NaN: none) of exact ranges (N,) [m] (NaN: no echo), in order, through the noise,
+        quantisation, range window and dropouts (``_fault``: the generator's draws of N ``read`` calls)."""
+        return np.array([self._fault(float(v)) for v in ranges.tolist()])
 
     def _fault(self, y: float) -> float:
         """One exact range (NaN: none) through noise, quantisation, the range window and dropout, as ``read``."""

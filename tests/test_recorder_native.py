@@ -55,7 +55,9 @@ WALKS = [
     ("paper_stairs", {"pitch_error": 0.017}),  # a pitched body
     ("stepping", {"pitch_error": 0.03, "pitch_correction": False}),  # eqs (7)-(8) without the pitch: it falls
     ("random:9", {"pitch_error": 0.017, "mass_error": 0.1, "y_c_error": -0.05, "double_support": True}),
-    ("paper_stairs", {"sensor_noise": 0.0002}),  # noise: the Python code's
+    ("paper_stairs", {"sensor_noise": 0.0002}),  # noise: drawn in Python between two kernel calls
+    ("random:13", {"sensor_noise": 0.0005, "pitch_error": 0.017}),
+    ("stepping", {"sensor_noise": 0.0002, "double_support": True}),
 ]
 
 
@@ -73,7 +75,7 @@ def test_a_walk_on_the_kernel_is_the_walk_on_the_python_code(
     monkeypatch: pytest.MonkeyPatch, name: str, changes: dict[str, object]
 ) -> None:
     """Every logged number of a walk, the kernel on and off (``_K`` None: the Python code), bit for bit; the
-    kernel records nearly every stretch of a noise-free walk (upright or pitched) and none of a noisy one."""
+    kernel records nearly every stretch, upright or pitched, with and without sensor noise."""
     terrain, params = _terrain(name), WalkParams().replace(**changes)
     seen = _kernel_use(monkeypatch)
     on = _walk_bits(terrain, params)
@@ -83,10 +85,7 @@ def test_a_walk_on_the_kernel_is_the_walk_on_the_python_code(
     off = _walk_bits(terrain, params)
     assert not seen  # (the Python code's walk: the kernel was not asked)
     assert on == off
-    if "sensor_noise" in changes:
-        assert used.get(True, 0) == 0 < used.get(False, 0)
-    else:
-        assert used.get(True, 0) >= 0.9 * (used.get(True, 0) + used.get(False, 0)) > 0
+    assert used.get(True, 0) >= 0.9 * (used.get(True, 0) + used.get(False, 0)) > 0
 
 
 # -- the pieces, on many inputs --------------------------------------------------------------------------
@@ -124,7 +123,7 @@ def _stretch(
     rows = np.full((n, 2), -1.0)
     pieces = (swing[0].pieces, swing[1].pieces) if moving else swing  # type: ignore[union-attr]
     out = K.stretch(t, hip, np.zeros(n), pieces, support, swinging, legs, down[0], down[1] + head, foothold,
-                    rows if moving else None, y, None)  # fmt: skip
+                    rows if moving else None, y, None, False)  # fmt: skip
     return out, rows, y
 
 
@@ -207,8 +206,8 @@ def _check_tilted(
     args = (pieces, foot, swinging, legs, down[0], down[1] + head, foot, rows if moving else None, y)
     if not pitch.any():
         return False
-    assert K.stretch(t, hip, pitch, *args, None) is False  # (pitched: it asks for the poses)
-    out = K.stretch(t, hip, pitch, *args, (origins, downs, norms, corrected))
+    assert K.stretch(t, hip, pitch, *args, None, False) is False  # (pitched: it asks for the poses)
+    out = K.stretch(t, hip, pitch, *args, (origins, downs, norms, corrected), False)
     if out is None:
         return False
     assert isinstance(out, tuple)
@@ -294,6 +293,62 @@ def test_a_pitched_stretch_is_the_python_codes_numbers_bit_for_bit(
     _check_stretch(seed, n, start, 0.01, height, moving, offsets, resolution, tilt)
 
 
+@settings(max_examples=200, deadline=None)
+@given(
+    seed=st.integers(0, 100_000),
+    n=st.integers(1, 40),
+    height=st.floats(0.16, 0.32),
+    tilt=st.sampled_from([0.0, 0.0, 0.01, -0.05, 0.2]),
+    corrected=st.booleans(),
+    noise=st.sampled_from([0.0, 0.0005, 0.01]),
+    dropout=st.sampled_from([0.0, 0.1, 0.9]),
+)
+def test_a_noisy_sensors_readings_are_drawn_as_read_many_draws_them(
+    seed: int, n: int, height: float, tilt: float, corrected: bool, noise: float, dropout: float
+) -> None:
+    """With noise or dropouts the kernel gives the exact ranges (``exact``) and ``UltrasonicSensor.faults``
+    draws them: the readings and the generator's state after them are ``read_many``'s on the reference
+    poses (a twin sensor of the same seed), and ``points`` gives eqs (7)-(10) as the Python code."""
+    model = default_model()
+    rng = np.random.default_rng(seed)
+    terrain = Terrain.random(seed, step=(0.0005, 0.07)) if seed % 2 else Terrain.random(seed)
+    params = SensorParams(noise=noise, dropout=dropout if noise or dropout else 0.1)
+    sensor, twin = UltrasonicSensor(terrain, params, seed=seed), UltrasonicSensor(terrain, params, seed=seed)
+    base = rng.uniform(terrain.start, terrain.x_end)
+    foot = (base, float(rng.normal(0.0, 0.02)))
+    t = 1.0 + 0.01 * np.arange(n)
+    hip = np.column_stack([base + np.cumsum(rng.uniform(0.0, 0.004, n)), foot[1] + height + rng.normal(0, 0.004, n)])
+    pitch = tilt + rng.normal(0.0, 0.002, n) if tilt else np.zeros(n)
+    treads, beam, noisy = sensor.kernel_view()
+    legs, head = recorder._kernel_legs(model), (*model.upright_head, *model.sensor_offset)
+    assert noisy and K is not None
+    y = np.full(n, -1.0)
+    args = (foot, foot, 0, legs, treads, beam + head, foot, None, y)
+    upright = not pitch.any()
+    pose = None
+    if not upright:
+        origins, downs = np.empty((n, 2)), np.empty((n, 2))
+        K.poses(hip, pitch, (*model._sensor_in_hip, *model._beam_in_hip), origins, downs)
+        pose = (origins, downs, list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist())), corrected)
+    out = K.stretch(t, hip, pitch, *args, pose, True)
+    if out is None:
+        return
+    assert isinstance(out, tuple) and out[0] == t.tolist() and out[1:] == (None, None)
+    readings = sensor.faults(y)
+    ref_origins, ref_downs = model.sensor_poses(hip, pitch, upright)
+    expected = twin.read_many(ref_origins, ref_downs)
+    assert repr(readings.tolist()) == repr(expected.tolist())
+    assert repr(sensor._rng.random()) == repr(twin._rng.random())  # (as many draws)
+    turned = corrected and not upright
+    xs, zs = K.points(hip, pitch, readings, foot, head[2:], turned)
+    if turned:
+        rel = detection_point(hip[:, 0] - foot[0], hip[:, 1] - foot[1], expected, pitch, head[2], head[3])
+        ref = tuple(a.tolist() for a in absolute_point(foot, rel))
+    else:
+        ref = level_points(foot, hip, expected, head[2], head[3])
+    assert repr((xs, zs)) == repr(ref)
+
+
 def test_the_kernel_takes_most_stretches_within_reach() -> None:
     """The cases of the test above with hips the legs reach: the kernel takes most (so that test compares)."""
     rng = np.random.default_rng(5)
@@ -325,7 +380,7 @@ def test_a_stretch_the_kernel_takes_and_those_it_leaves() -> None:
         args = {"t": t, "hip": hip, "pitch": np.zeros(n), "swing": foot}
         args.update(change)
         out = K.stretch(args["t"], args["hip"], args["pitch"], args["swing"], foot, 0, legs, down[0],
-                        down[1] + head, foot, args.get("rows"), np.empty(n), None)  # fmt: skip
+                        down[1] + head, foot, args.get("rows"), np.empty(n), None, False)  # fmt: skip
         return isinstance(out, tuple) or out
 
     assert taken() is True
@@ -359,7 +414,7 @@ def test_the_kernel_refuses_wrong_arguments_with_an_exception() -> None:
     n = 5
     t, hip, foot = 1.0 + 0.01 * np.arange(n), np.column_stack([np.full(n, 0.2), np.full(n, 0.25)]), (0.2, 0.0)
     sensing = down[1] + (0.3, -0.05, 0.3, 0.05)
-    good = [t, hip, np.zeros(n), foot, foot, 0, legs, down[0], sensing, foot, None, np.empty(n), None]
+    good = [t, hip, np.zeros(n), foot, foot, 0, legs, down[0], sensing, foot, None, np.empty(n), None, False]
     assert K.stretch(*good) is not None
     origins, downs = np.empty((n, 2)), np.empty((n, 2))
     pose = (0.3, -0.05, 0.0, -1.0)

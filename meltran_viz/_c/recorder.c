@@ -288,16 +288,88 @@ static Py_ssize_t bisect(PyObject *seq, Py_ssize_t m, double x, int right, int *
 
 /* ---- the stretch --------------------------------------------------------------------------------------- */
 
+/* A range as the sensor reports it (UltrasonicSensor.read_many, read_down): quantised to the resolution
+ * (y / res, rint: to the nearest, ties to even, as np.rint; * res), NaN outside [range_min, range_max]. */
+static inline double quantised(double y, double res, double r_min, double r_max) {
+    y /= res;
+    y = rint(y);
+    y *= res;
+    return (r_min <= y && y <= r_max) ? y : NAN;
+}
+
+/* The absolute point (x, z) of eqs (7)-(10) for a hip (hx, hz), a range y and the believed foothold f: with
+ * ``turned``, map_equations.detection_point and absolute_point with theta the body's pitch; else
+ * map_equations.level_points (theta 0): its short form unless ``general`` (S_x or S_y a zero: detection_point
+ * and absolute_point with theta 0), where a range that is not finite takes eq (7)'s whole form. */
+static inline void eq_point(double hx, double hz, double y, double theta, int turned, int general, const double *f,
+                            double s_x, double s_y, double *x, double *z) {
+    double fx = f[0], fz = f[1];
+    if (turned) {
+        *x = fx + ((hx - fx) + s_x - (s_y + y) * theta);
+        *z = fz + ((hz - fz) - y - s_y - s_x * theta);
+    } else if (general) {
+        *x = fx + ((hx - fx) + s_x - (s_y + y) * 0.0);
+        *z = fz + ((hz - fz) - y - s_y - s_x * 0.0);
+    } else {
+        *z = (hz - fz) - y - s_y + fz;
+        *x = isfinite(y) ? (hx - fx) + s_x + fx : fx + (((hx - fx) + s_x) - (s_y + y) * 0.0);
+    }
+}
+
+/* points(hip, pitch, y, foothold, offsets, turned) -> (xs, zs): eq_point for every row (offsets (S_x, S_y),
+ * the sensor head from the hip; turned: theta the pitch, else 0), as lists: the readings of a noisy sensor,
+ * drawn in Python between ``stretch`` and this. */
+static PyObject *points(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 6) {
+        PyErr_SetString(PyExc_TypeError, "points(hip, pitch, y, foothold, offsets, turned) takes 6 arguments");
+        return NULL;
+    }
+    Array hip = {.held = 0}, pitch = {.held = 0}, y = {.held = 0};
+    PyObject *result = NULL, *xs = NULL, *zs = NULL;
+    double f[2], off[2];
+    int turned = PyObject_IsTrue(args[5]);
+    if (turned < 0 || get_array(args[0], 2, 2, &hip, "hip") < 0 || get_array(args[1], 1, 0, &pitch, "pitch") < 0 ||
+        get_array(args[2], 1, 0, &y, "y") < 0 || get_floats(args[3], f, 2, "foothold") < 0 ||
+        get_floats(args[4], off, 2, "offsets") < 0)
+        goto done;
+    Py_ssize_t n = hip.n;
+    if (pitch.n != n || y.n != n) {
+        PyErr_SetString(PyExc_ValueError, "hip, pitch and y must have the same rows");
+        goto done;
+    }
+    xs = PyList_New(n);
+    zs = PyList_New(n);
+    if (xs == NULL || zs == NULL) goto done;
+    int general = off[0] == 0.0 || off[1] == 0.0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double x, z;
+        eq_point(at(&hip, i, 0), at(&hip, i, 1), at(&y, i, 0), at(&pitch, i, 0), turned, general, f, off[0], off[1],
+                 &x, &z);
+        PyObject *a = PyFloat_FromDouble(x), *b = PyFloat_FromDouble(z);
+        if (a) PyList_SET_ITEM(xs, i, a);
+        if (b) PyList_SET_ITEM(zs, i, b);
+        if (!a || !b) goto done;
+    }
+    result = PyTuple_Pack(2, xs, zs);
+done:
+    Py_XDECREF(xs);
+    Py_XDECREF(zs);
+    if (hip.held) PyBuffer_Release(&hip.view);
+    if (pitch.held) PyBuffer_Release(&pitch.view);
+    if (y.held) PyBuffer_Release(&y.view);
+    return result;
+}
+
 /* The nearest echoing tread's range along each beam of a pitched body: UltrasonicSensor.echo_ranges (its
  * general form, beams of their own directions), then read_many's quantisation and range window, into y.
  * norms: the beams' lengths as math.hypot gives them (Python's own algorithm, not libm's: computed by the
  * caller). A beam is live when its tilt from the vertical is within max_incidence (cos_tilt >= cos_max) and
  * its head is above the lowest tread; the treads tried are those within the live footprints' bounds
  * (echo_ranges' bisections); a tread meets a beam when below its head and overlapping its footprint, the
- * ray's landing point +- half / cos_tilt; the range is drop / cos_tilt, the nearest of them (fmin). Returns
- * 0, or -1 on an error. */
+ * ray's landing point +- half / cos_tilt; the range is drop / cos_tilt, the nearest of them (fmin); unless
+ * ``exact``, quantised and windowed. Returns 0, or -1 on an error. */
 static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const Treads *tr, const double *sense,
-                         Py_ssize_t n, double *y) {
+                         Py_ssize_t n, int exact, double *y) {
     double beam_half = sense[0], slack = sense[1], res = sense[2], r_min = sense[3], r_max = sense[4];
     double cos_max = sense[5];
     double lo = INFINITY, hi = -INFINITY;
@@ -333,15 +405,13 @@ static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const 
                 best = isnan(best) || range < best ? range : best;
             }
         }
-        best /= res;
-        best = rint(best);
-        best *= res;
-        y[i] = (r_min <= best && best <= r_max) ? best : NAN;
+        y[i] = exact ? best : quantised(best, res, r_min, r_max);
     }
     return 0;
 }
 
-/* stretch(t, hip, pitch, swing, support, swinging, legs, treads, sensing, foothold, swing_out, y_out, tilted)
+/* stretch(t, hip, pitch, swing, support, swinging, legs, treads, sensing, foothold, swing_out, y_out, tilted,
+ *         exact)
  *
  * t (n,), hip (n, 2), pitch (n,): the rows (recorder.Rows); swing: (x pieces, z pieces) of the swing path
  * (swing_out an (n, 2) array for its rows) or, with swing_out None, the standing swing sole (x, z); support:
@@ -350,10 +420,12 @@ static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const 
  * resolution, range_min, range_max, the cosine of max_incidence, the head's offset x, z from the hip of an
  * upright body (MeltranModel.upright_head), S_x, S_y); foothold: the believed support foothold (x, z); y_out
  * (n,): the readings; tilted: None, or for a pitched body (origins, downs, norms, corrected): its sensor
- * poses (``poses``), the beams' lengths (math.hypot) and whether eqs (7)-(8) take its pitch.
+ * poses (``poses``), the beams' lengths (math.hypot) and whether eqs (7)-(8) take its pitch; exact: leave the
+ * readings the exact ranges (UltrasonicSensor.echo_ranges, NaN: no echo) and make no points (a noisy sensor:
+ * the caller draws its noise and dropouts, then asks ``points``).
  *
- * Returns (times, xs, zs): the rows' times and the absolute points' x and z as lists, having written the
- * swing rows and the readings; False for a pitched body (some pitch not 0) when ``tilted`` is None (ask
+ * Returns (times, xs, zs): the rows' times and the absolute points' x and z as lists (None, None if exact),
+ * having written the swing rows and the readings; False for a pitched body (some pitch not 0) when ``tilted`` is None (ask
  * again with it); or None, having written nothing the caller reads, when a time, hip or pitch is not finite
  * (or a time is -0.0), a profile has more than MAX_PIECES pieces or decreasing starts, the reach bounds cannot
  * say both legs reach every row, or (upright) read_down would not take the heads (none below the lowest
@@ -365,10 +437,12 @@ static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const 
  * or read_many (pitched: tilted_ranges); eqs (7)-(10) as map_equations.level_points (upright, or the pitch not
  * corrected for) or detection_point and absolute_point with theta the pitch. */
 static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (nargs != 13) {
-        PyErr_SetString(PyExc_TypeError, "stretch() takes 13 arguments");
+    if (nargs != 14) {
+        PyErr_SetString(PyExc_TypeError, "stretch() takes 14 arguments");
         return NULL;
     }
+    int exact = PyObject_IsTrue(args[13]);
+    if (exact < 0) return NULL;
     Array t = {.held = 0}, hip = {.held = 0}, pitch = {.held = 0}, origins = {.held = 0}, downs = {.held = 0};
     Py_buffer swing_view, y_view;
     int swing_held = 0, y_held = 0, bad = 0, corrected = 0;
@@ -512,14 +586,14 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     double half = sense[0], slack = sense[1], res = sense[2], r_min = sense[3], r_max = sense[4];
     double head_x = sense[6], head_z = sense[7], s_x = sense[8], s_y = sense[9];
     if (!upright) {
-        if (tilted_ranges(&origins, &downs, norms, &tr, sense, n, y) < 0) goto done;
+        if (tilted_ranges(&origins, &downs, norms, &tr, sense, n, exact, y) < 0) goto done;
     } else {
         /* the readings: UltrasonicSensor.read_down on heads at hip + head, beams straight down. A tread
          * echoes for a head when it lies below it (drop > 0) and overlaps its footprint, head x +- half; the
          * reading is the nearest such drop (read_down's "top" tread is one of those for every head, its
-         * "others" are tried on each: the same minimum), quantised as y / res, rint (ties to even:
-         * np.rint), * res, and NaN outside [range_min, range_max]. Only treads within the heads' footprints'
-         * bounds (read_down's bisections) can echo. */
+         * "others" are tried on each: the same minimum), quantised unless ``exact`` (then the exact ranges
+         * of echo_ranges' beams along one direction, ``_along``: the same drops). Only treads within the
+         * heads' footprints' bounds (read_down's and _along's bisections) can echo. */
         double bx_min = x_min + head_x, bx_max = x_max + head_x, bz_min = z_min + head_z, bz_max = z_max + head_z;
         if (!isfinite(bz_min + bz_max + bx_min + bx_max) || !(tr.z_low < bz_min)) goto decline;
         Py_ssize_t first = bisect(tr.ends, tr.m, bx_min - half - slack, 1, &bad);
@@ -534,10 +608,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
                 if (bad) goto done;
                 if (drop > 0.0 && start < far && end > near && (isnan(best) || drop < best)) best = drop;
             }
-            best /= res;
-            best = rint(best);
-            best *= res;
-            y[i] = (r_min <= best && best <= r_max) ? best : NAN;
+            y[i] = exact ? best : quantised(best, res, r_min, r_max);
         }
     }
 
@@ -545,24 +616,23 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
      * else map_equations.level_points (its short form when S_x, S_y are not zeros, detection_point and
      * absolute_point with theta 0 otherwise) */
     times = PyList_New(n);
+    if (times == NULL) goto done;
+    if (exact) {
+        for (Py_ssize_t i = 0; i < n; i++) {
+            PyObject *a = PyFloat_FromDouble(at(&t, i, 0));
+            if (a == NULL) goto done;
+            PyList_SET_ITEM(times, i, a);
+        }
+        result = PyTuple_Pack(3, times, Py_None, Py_None);
+        goto done;
+    }
     xs = PyList_New(n);
     zs = PyList_New(n);
-    if (times == NULL || xs == NULL || zs == NULL) goto done;
-    double fx = foothold[0], fz = foothold[1];
+    if (xs == NULL || zs == NULL) goto done;
     int general = s_x == 0.0 || s_y == 0.0, turned = !upright && corrected;
     for (Py_ssize_t i = 0; i < n; i++) {
-        double hx = at(&hip, i, 0), hz = at(&hip, i, 1), yi = y[i], x, z;
-        if (turned) {
-            double theta = at(&pitch, i, 0);
-            x = fx + ((hx - fx) + s_x - (s_y + yi) * theta);
-            z = fz + ((hz - fz) - yi - s_y - s_x * theta);
-        } else if (general) {
-            x = fx + ((hx - fx) + s_x - (s_y + yi) * 0.0);
-            z = fz + ((hz - fz) - yi - s_y - s_x * 0.0);
-        } else {
-            z = (hz - fz) - yi - s_y + fz;
-            x = isfinite(yi) ? (hx - fx) + s_x + fx : fx + (((hx - fx) + s_x) - (s_y + yi) * 0.0);
-        }
+        double x, z;
+        eq_point(at(&hip, i, 0), at(&hip, i, 1), y[i], at(&pitch, i, 0), turned, general, foothold, s_x, s_y, &x, &z);
         PyObject *a = PyFloat_FromDouble(at(&t, i, 0)), *b = PyFloat_FromDouble(x), *c = PyFloat_FromDouble(z);
         if (a) PyList_SET_ITEM(times, i, a);
         if (b) PyList_SET_ITEM(xs, i, b);
@@ -595,6 +665,8 @@ done:
 static PyMethodDef methods[] = {
     {"stretch", (PyCFunction)(void (*)(void))stretch, METH_FASTCALL,
      "One stretch of rows: swing rows, reach bounds, readings, eqs (7)-(10); False or None: see the source."},
+    {"points", (PyCFunction)(void (*)(void))points, METH_FASTCALL,
+     "Eqs (7)-(10) of every row (map_equations.level_points or detection_point), as lists."},
     {"poses", (PyCFunction)(void (*)(void))poses, METH_FASTCALL,
      "The sensor poses of a pitched body (MeltranModel.sensor_poses), into two (n, 2) arrays."},
     {"reach_box", (PyCFunction)(void (*)(void))reach_box, METH_FASTCALL,
