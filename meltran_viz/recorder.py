@@ -275,40 +275,48 @@ class Recorder:
         swinging = 0 if phase.foot == "right" else 1
         y = np.empty(n)
         sensing = beam + self._head
-        args: tuple[object, ...]
         if path is None:
             swing: np.ndarray | tuple[float, float] = motion.swing_rest
-            args = (swing, support, swinging, self._legs, treads, sensing, phase.believed, None, y)
+            profiles: object = swing
+            rows_out = None
         else:
-            swing = np.empty((n, 2))
-            args = ((path.x.pieces, path.z.pieces), support, swinging, self._legs, treads, sensing, phase.believed,
-                    swing, y)  # fmt: skip
-        out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, None, noisy)
+            swing = rows_out = np.empty((n, 2))
+            profiles = (path.x.pieces, path.z.pieces)
         model = self.model
+
+        def stretch(legs: tuple[float, ...] | None, pose: tuple[object, ...] | None) -> object:
+            return kernel.stretch(rows.t, rows.hip, rows.pitch, profiles, support, swinging, legs, treads, sensing,
+                                  phase.believed, rows_out, y, pose, noisy)  # fmt: skip
+
+        out = stretch(self._legs, None)
         origins: np.ndarray | Recipe = ("add", model.upright_heads, rows.hip)  # hip + head, when read
-        downs = model.upright_beams(n)
-        tilted = out is False
-        if tilted:  # a pitched body
+        downs, pose = model.upright_beams(n), None
+        if out == "tilted":  # a pitched body
             origins, downs = np.empty((n, 2)), np.empty((n, 2))
             kernel.poses(rows.hip, rows.pitch, self._pose, origins, downs)
             norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
             pose = (origins, downs, norms, self.pitch_correction)
-            out = kernel.stretch(rows.t, rows.hip, rows.pitch, *args, pose, noisy)
-        if out is None:
+            out = stretch(self._legs, pose)
+        soles: list[np.ndarray | tuple[float, float]] = [support, support]
+        soles[swinging] = swing
+        q = None
+        if out == "reach":  # the bounds cannot say: the exact IK on the exact rows, as record's Python code
+            q, bad = model.configurations(rows.hip, rows.pitch, *(_rows_of(n, sole) for sole in soles))
+            if bad < n:
+                return False  # (the Python code ends the rows there, with the exact message)
+            out = stretch(None, pose)
+        if not isinstance(out, tuple):
             return False
         times, xs, zs = out
         if noisy:  # the exact ranges through the noise and dropouts, drawn as read_many draws them
             y = sensor.faults(y)
-            xs, zs = kernel.points(
-                rows.hip, rows.pitch, y, phase.believed, self._head[2:], tilted and self.pitch_correction
-            )
+            turned = pose is not None and self.pitch_correction
+            xs, zs = kernel.points(rows.hip, rows.pitch, y, phase.believed, self._head[2:], turned)
         if not self.maps.exact:
             self.ground.add_readings(times, xs, zs, self.maps)
         else:
             self.ground.add_readings_one_by_one(times, xs, zs, self.maps)  # the reference
-        soles: list[np.ndarray | tuple[float, float]] = [support, support]
-        soles[swinging] = swing
-        self._log(motion, phase, rows, soles, None, (origins, y, downs), None)
+        self._log(motion, phase, rows, soles, q, (origins, y, downs), None)
         return True
 
     def _log(

@@ -150,9 +150,9 @@ def _check_stretch(seed: int, n: int, start: float, step: float, height: float, 
     if tilt:
         return _check_tilted(sensor, t, hip, tilt, rng, (path.x, path.z) if moving else rest, foot, swinging, head)
     out, rows, y = _stretch(sensor, t, hip, (path.x, path.z) if moving else rest, foot, swinging, foot, head)
-    if out is None:
+    if not isinstance(out, tuple):
+        assert out in (None, "reach")
         return False
-    assert isinstance(out, tuple)
     times, xs, zs = out
     assert times == t.tolist()
     soles = [np.tile(foot, (n, 1)), np.tile(foot, (n, 1))]
@@ -206,11 +206,11 @@ def _check_tilted(
     args = (pieces, foot, swinging, legs, down[0], down[1] + head, foot, rows if moving else None, y)
     if not pitch.any():
         return False
-    assert K.stretch(t, hip, pitch, *args, None, False) is False  # (pitched: it asks for the poses)
+    assert K.stretch(t, hip, pitch, *args, None, False) == "tilted"  # (pitched: it asks for the poses)
     out = K.stretch(t, hip, pitch, *args, (origins, downs, norms, corrected), False)
-    if out is None:
+    if not isinstance(out, tuple):
+        assert out in (None, "reach")
         return False
-    assert isinstance(out, tuple)
     times, xs, zs = out
     assert times == t.tolist()
     soles = [np.tile(foot, (n, 1)), np.tile(foot, (n, 1))]
@@ -331,7 +331,7 @@ def test_a_noisy_sensors_readings_are_drawn_as_read_many_draws_them(
         K.poses(hip, pitch, (*model._sensor_in_hip, *model._beam_in_hip), origins, downs)
         pose = (origins, downs, list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist())), corrected)
     out = K.stretch(t, hip, pitch, *args, pose, True)
-    if out is None:
+    if not isinstance(out, tuple):
         return
     assert isinstance(out, tuple) and out[0] == t.tolist() and out[1:] == (None, None)
     readings = sensor.faults(y)
@@ -362,9 +362,10 @@ def test_the_kernel_takes_most_stretches_within_reach() -> None:
 
 
 def test_a_stretch_the_kernel_takes_and_those_it_leaves() -> None:
-    """An upright stretch over a tread is taken (the example the hypothesis test's taken cases are like);
-    a pitched body, a NaN hip, a time -0.0, a leg out of reach, a head below the lowest tread are left to
-    the Python code (None), as are profiles of too many pieces or decreasing starts."""
+    """An upright stretch over a tread is taken (the example the hypothesis test's taken cases are like); a
+    pitched body asks for its poses ("tilted"), a leg out of reach for the exact IK ("reach"); a NaN hip, a
+    time -0.0, a head below the lowest tread are left to the Python code (None), as are profiles of too many
+    pieces or decreasing starts."""
     sensor = UltrasonicSensor(Terrain.load(preset_path("paper_stairs")))
     n = 12
     t = 1.0 + 0.01 * np.arange(n)
@@ -377,15 +378,15 @@ def test_a_stretch_the_kernel_takes_and_those_it_leaves() -> None:
     assert K is not None and down is not None
 
     def taken(**change: object) -> object:
-        args = {"t": t, "hip": hip, "pitch": np.zeros(n), "swing": foot}
+        args = {"t": t, "hip": hip, "pitch": np.zeros(n), "swing": foot, "legs": legs}
         args.update(change)
-        out = K.stretch(args["t"], args["hip"], args["pitch"], args["swing"], foot, 0, legs, down[0],
+        out = K.stretch(args["t"], args["hip"], args["pitch"], args["swing"], foot, 0, args["legs"], down[0],
                         down[1] + head, foot, args.get("rows"), np.empty(n), None, False)  # fmt: skip
         return isinstance(out, tuple) or out
 
     assert taken() is True
     assert taken(pitch=np.full(n, -0.0)) is True  # (np.count_nonzero: -0.0 is a zero)
-    assert taken(pitch=np.array([0.0] * (n - 1) + [1e-300])) is False  # pitched: ask with its poses
+    assert taken(pitch=np.array([0.0] * (n - 1) + [1e-300])) == "tilted"  # pitched: ask with its poses
     assert taken(pitch=np.array([math.nan] + [0.0] * (n - 1))) is None
     assert taken(pitch=np.array([0.0, math.inf] + [0.01] * (n - 2))) is None
     for bad in (math.nan, math.inf):
@@ -395,8 +396,10 @@ def test_a_stretch_the_kernel_takes_and_those_it_leaves() -> None:
     assert taken(t=np.array([-0.0] + t[1:].tolist())) is None
     h = hip.copy()
     h[5, 1] += 0.2  # out of reach
-    assert taken(hip=h) is None
-    assert taken(hip=hip - (0.0, 0.3)) is None  # the heads below the ground (and a leg bent past its limits)
+    assert taken(hip=h) == "reach"  # (the caller asks the exact IK)
+    assert taken(hip=h, legs=None) is True  # (the caller has proved the reach)
+    assert taken(hip=hip - (0.0, 0.3)) == "reach"  # a leg bent past its limits
+    assert taken(hip=hip - (0.0, 0.3), legs=None) is None  # the heads below the ground
     piece = Quintic(0.5, 1.5, (0.2, 0.0, 0.0, 0.0, 0.0, 0.0))
     assert taken(swing=((piece,), (Quintic(0.5, 1.5, (0.0,) * 6),)), rows=np.empty((n, 2))) is True
     assert taken(swing=((piece,) * 9, (piece,)), rows=np.empty((n, 2))) is None

@@ -1,15 +1,18 @@
-/* The recorder's stretch kernel: one call does, for the ~20 sensing rows of one stretch of an upright body,
- * what recorder.Recorder.record does in Python for them (meltran_viz/recorder.py, Recorder._record_native):
- * the swing sole's rows (swing.SwingPath.sample), the legs' reach bounds (leg_bounds.LegBounds.surely_reach's
- * box check, a twin of LegBounds._offsets_within), the sensor's readings of beams straight down
- * (sensor.UltrasonicSensor.read_down) and eqs (7)-(10) of a level body (map_equations.level_points).
+/* The recorder's stretch kernel: one call does, for the ~20 sensing rows of one stretch, what
+ * recorder.Recorder.record does in Python for them (meltran_viz/recorder.py, Recorder._record_native): the
+ * swing sole's rows (swing.SwingPath.sample), the legs' reach bounds (leg_bounds.LegBounds.surely_reach's box
+ * check, a twin of LegBounds._offsets_within), the sensor's readings (sensor.UltrasonicSensor.read_down for
+ * an upright body's beams straight down, read_many's echo_ranges for a pitched body's, whose poses ``poses``
+ * gives as robot.MeltranModel.sensor_poses) and eqs (7)-(10) (map_equations.level_points, detection_point and
+ * absolute_point; ``points`` for a noisy sensor's readings, drawn in Python).
  *
- * Every number that leaves the kernel (the swing rows, the readings, the absolute points) is computed with
- * the IEEE operations of the Python/numpy code in its order (setup.py forbids fused multiply-adds and
- * reassociation), so it is the Python code's number, bit for bit. The reach bounds only decide whether the
- * exact IK is needed (a sound sufficient condition, like leg_bounds.py's): when the kernel cannot say, or an
- * input is outside what it mirrors (a pitched body, a NaN, a head at or below the lowest tread...), it
- * returns None having changed nothing the walk reads, and the Python code records the stretch.
+ * Every number that leaves the kernel (the swing rows, the poses, the readings, the absolute points) is
+ * computed with the IEEE operations of the Python/numpy code in its order (setup.py forbids fused
+ * multiply-adds and reassociation; cos, sin and rint are libm's, as math.cos, math.sin and np.rint's exact
+ * rounding), so it is the Python code's number, bit for bit. The reach bounds only decide whether the exact
+ * IK is needed (a sound sufficient condition, like leg_bounds.py's): when they cannot say, or an input is
+ * outside what the kernel mirrors (a NaN, a head at or below the lowest tread...), it returns None having
+ * changed nothing the walk reads, and the Python code records the stretch.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -415,7 +418,8 @@ static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const 
  *
  * t (n,), hip (n, 2), pitch (n,): the rows (recorder.Rows); swing: (x pieces, z pieces) of the swing path
  * (swing_out an (n, 2) array for its rows) or, with swing_out None, the standing swing sole (x, z); support:
- * the support sole (x, z); swinging: the swing sole's index in (left, right); legs: box_surely's numbers;
+ * the support sole (x, z); swinging: the swing sole's index in (left, right); legs: box_surely's numbers
+ * (None: the caller has proved the legs reach every row, by the exact IK);
  * treads: (starts, ends, heights, z_low) of sensor._Treads; sensing: (half the beam's width, sensor._SLACK,
  * resolution, range_min, range_max, the cosine of max_incidence, the head's offset x, z from the hip of an
  * upright body (MeltranModel.upright_head), S_x, S_y); foothold: the believed support foothold (x, z); y_out
@@ -425,11 +429,12 @@ static int tilted_ranges(const Array *o, const Array *d, PyObject *norms, const 
  * the caller draws its noise and dropouts, then asks ``points``).
  *
  * Returns (times, xs, zs): the rows' times and the absolute points' x and z as lists (None, None if exact),
- * having written the swing rows and the readings; False for a pitched body (some pitch not 0) when ``tilted`` is None (ask
- * again with it); or None, having written nothing the caller reads, when a time, hip or pitch is not finite
- * (or a time is -0.0), a profile has more than MAX_PIECES pieces or decreasing starts, the reach bounds cannot
- * say both legs reach every row, or (upright) read_down would not take the heads (none below the lowest
- * tread, or their box not finite).
+ * having written the swing rows and the readings; "tilted" for a pitched body (some pitch not 0) when
+ * ``tilted`` is None (ask again with it); "reach" when the reach bounds cannot say both legs reach every row
+ * (the swing rows written: the caller may ask the exact IK, then again with legs None); or None, having
+ * written nothing the caller reads, when a time, hip or pitch is not finite (or a time is -0.0), a profile has
+ * more than MAX_PIECES pieces or decreasing starts, or (upright) read_down would not take the heads (none
+ * below the lowest tread, or their box not finite).
  *
  * In the order of Recorder.record: the swing rows (Profile.position per time, as SwingPath.sample); the hips'
  * box and the offsets' boxes (LegBounds.surely_reach_over's extremes, slack 0 on the exact rows) and the
@@ -451,7 +456,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     Piece px[MAX_PIECES], pz[MAX_PIECES];
     Py_ssize_t mx = 0, mz = 0;
     double L[N_LEGS], sense[10], support[2], rest[2], foothold[2];
-    int moving = args[10] != Py_None, tilted = args[12] != Py_None;
+    int moving = args[10] != Py_None, tilted = args[12] != Py_None, bounded = args[6] != Py_None;
 
     if (get_array(args[0], 1, 0, &t, "t") < 0 || get_array(args[1], 2, 2, &hip, "hip") < 0 ||
         get_array(args[2], 1, 0, &pitch, "pitch") < 0)
@@ -461,7 +466,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         PyErr_SetString(PyExc_ValueError, "t, hip and pitch must have the same rows");
         goto done;
     }
-    if (get_floats(args[4], support, 2, "support") < 0 || get_floats(args[6], L, N_LEGS, "legs") < 0 ||
+    if (get_floats(args[4], support, 2, "support") < 0 || (bounded && get_floats(args[6], L, N_LEGS, "legs") < 0) ||
         get_floats(args[8], sense, 10, "sensing") < 0 || get_floats(args[9], foothold, 2, "foothold") < 0)
         goto done;
     long swinging = PyLong_AsLong(args[5]);
@@ -542,7 +547,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     if (upright)
         p_lo = p_hi = 0.0; /* (Recorder.record's tilt of an upright body) */
     else if (!tilted) {
-        result = Py_NewRef(Py_False);
+        result = PyUnicode_InternFromString("tilted");
         goto done;
     }
 
@@ -571,7 +576,7 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
             o_z_hi = dz > o_z_hi ? dz : o_z_hi;
         }
     }
-    for (int leg = 0; leg < 2; leg++) {
+    for (int leg = 0; bounded && leg < 2; leg++) {
         int sure;
         if (leg == swinging && moving)
             sure = box_surely(L, o_x_lo, o_x_hi, o_z_lo, o_z_hi, p_lo, p_hi);
@@ -579,7 +584,10 @@ static PyObject *stretch(PyObject *self, PyObject *const *args, Py_ssize_t nargs
             const double *sole = leg == swinging ? rest : support;
             sure = box_surely(L, x_min - sole[0], x_max - sole[0], z_min - sole[1], z_max - sole[1], p_lo, p_hi);
         }
-        if (!sure) goto decline;
+        if (!sure) {
+            result = PyUnicode_InternFromString("reach");
+            goto done;
+        }
     }
 
     double *y = (double *)y_view.buf;
