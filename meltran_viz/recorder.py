@@ -37,6 +37,7 @@ from .sensor import UltrasonicSensor
 from .swing import SwingPath
 
 _K = native.load("recorder")  # _c/recorder.c: a stretch of rows in one call (``Recorder._record_native``)
+_LEGS, _POSE = 6, 12  # the places of the reach bounds' numbers and a pitched body's poses in its arguments
 
 
 @dataclass(frozen=True)
@@ -283,20 +284,17 @@ class Recorder:
             swing = rows_out = np.empty((n, 2))
             profiles = (path.x.pieces, path.z.pieces)
         model = self.model
-
-        def stretch(legs: tuple[float, ...] | None, pose: tuple[object, ...] | None) -> object:
-            return kernel.stretch(rows.t, rows.hip, rows.pitch, profiles, support, swinging, legs, treads, sensing,
-                                  phase.believed, rows_out, y, pose, noisy)  # fmt: skip
-
-        out = stretch(self._legs, None)
+        args = [rows.t, rows.hip, rows.pitch, profiles, support, swinging, self._legs, treads, sensing, phase.believed,
+                rows_out, y, None, noisy]  # fmt: skip
+        out = kernel.stretch(*args)
         origins: np.ndarray | Recipe = ("add", model.upright_heads, rows.hip)  # hip + head, when read
         downs, pose = model.upright_beams(n), None
         if out == "tilted":  # a pitched body
             origins, downs = np.empty((n, 2)), np.empty((n, 2))
             kernel.poses(rows.hip, rows.pitch, self._pose, origins, downs)
             norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
-            pose = (origins, downs, norms, self.pitch_correction)
-            out = stretch(self._legs, pose)
+            pose = args[_POSE] = (origins, downs, norms, self.pitch_correction)
+            out = kernel.stretch(*args)
         soles: list[np.ndarray | tuple[float, float]] = [support, support]
         soles[swinging] = swing
         q = None
@@ -304,7 +302,8 @@ class Recorder:
             q, bad = model.configurations(rows.hip, rows.pitch, *(_rows_of(n, sole) for sole in soles))
             if bad < n:
                 return False  # (the Python code ends the rows there, with the exact message)
-            out = stretch(None, pose)
+            args[_LEGS] = None  # (proved)
+            out = kernel.stretch(*args)
         if not isinstance(out, tuple):
             return False
         times, xs, zs = out
