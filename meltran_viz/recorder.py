@@ -195,7 +195,9 @@ class Recorder:
         ``LegBounds.surely_reach``'s bounds first (on swing sole rows near the path's, ``_swing_near``);
         only where they cannot say, by the exact IK of every row (``LegIK.configurations``). The joint
         angles q and the swing sole's rows are computed when the log's reader asks for them
-        (``frame_log.Columns``), unless the exact IK ran here.
+        (``frame_log.Columns``), unless the exact IK ran here. The compiled kernel records the rows first
+        where it is built (``_record_native``: the same numbers); the Python code below is the reference, and
+        records what the kernel leaves to it.
         """
         n = len(rows.t)
         if n == 0:
