@@ -112,11 +112,13 @@ def _stretch(
     swinging: int,
     foothold: tuple[float, float],
     head: tuple[float, float, float, float],
+    bounded: bool = True,
 ) -> tuple[object, np.ndarray, np.ndarray]:
-    """The kernel's answer, its swing rows and its readings for these rows (an upright body)."""
+    """The kernel's answer, its swing rows and its readings for these rows (an upright body; not ``bounded``:
+    the reach taken as proved)."""
     down = sensor.kernel_view()
     assert down is not None and K is not None
-    legs = recorder._kernel_legs(default_model())
+    legs = recorder._kernel_legs(default_model()) if bounded else None
     n = len(t)
     y = np.full(n, -1.0)
     moving = isinstance(swing[0], Profile)
@@ -149,19 +151,23 @@ def _check_stretch(seed: int, n: int, start: float, step: float, height: float, 
     head = (0.3 * float(rng.uniform()), -0.05 - 0.1 * float(rng.uniform()), *offsets)
     if tilt:
         return _check_tilted(sensor, t, hip, tilt, rng, (path.x, path.z) if moving else rest, foot, swinging, head)
-    out, rows, y = _stretch(sensor, t, hip, (path.x, path.z) if moving else rest, foot, swinging, foot, head)
-    if not isinstance(out, tuple):
-        assert out in (None, "reach")
-        return False
-    times, xs, zs = out
-    assert times == t.tolist()
+    swing = (path.x, path.z) if moving else rest
+    out, rows, y = _stretch(sensor, t, hip, swing, foot, swinging, foot, head)
     soles = [np.tile(foot, (n, 1)), np.tile(foot, (n, 1))]
     if moving:
-        assert np.array_equal(rows, path.sample(t))
+        assert np.array_equal(rows, path.sample(t))  # (written before the reach is decided)
         soles[swinging] = rows
     else:
         soles[swinging] = np.tile(rest, (n, 1))
-    assert ik_reference.configurations(default_model(), hip, np.zeros(n), *soles)[1] == n
+    reached = ik_reference.configurations(default_model(), hip, np.zeros(n), *soles)[1] == n
+    if out == "reach" and reached:  # the bounds could not say, the exact IK could: record's second call
+        out, rows, y = _stretch(sensor, t, hip, swing, foot, swinging, foot, head, bounded=False)
+    if not isinstance(out, tuple):
+        assert out is None or (out == "reach" and not reached)
+        return False
+    times, xs, zs = out
+    assert times == t.tolist()
+    assert reached
     box = (hip[:, 0].min(), hip[:, 0].max(), hip[:, 1].min(), hip[:, 1].max())
     box = (box[0] + head[0], box[1] + head[0], box[2] + head[1], box[3] + head[1])
     expected = sensor.read_down(hip, (head[0], head[1]), box)
