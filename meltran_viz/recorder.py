@@ -16,14 +16,17 @@ torques (``FrameLog.tau``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import native
 from .errors import UnreachableError
 from .frame_log import Columns, Recipe
 from .ground_map import GroundMap
-from .leg_ik import _extremes
+from .leg_bounds import _ANGLE_MARGIN, _LENGTH_MARGIN
+from .leg_ik import _TOL, _extremes
 from .log import FrameBlock, WalkLog
 from .map_equations import absolute_point, detection_point, level_points
 from .map_log import MapLog
@@ -32,6 +35,9 @@ from .quintic import Quintic
 from .robot import MeltranModel
 from .sensor import UltrasonicSensor
 from .swing import SwingPath
+
+_K = native.load("recorder")  # _c/recorder.c: a stretch of rows in one call (``Recorder._record_native``)
+_LEGS, _POSE = 6, 12  # the places of the reach bounds' numbers and a pitched body's poses in its arguments
 
 
 @dataclass(frozen=True)
@@ -136,6 +142,20 @@ def _taking_all(pieces: tuple[Quintic, ...], first: float, last: float) -> Quint
     return piece if piece.t0 <= first and last <= piece.t1 else None
 
 
+def _kernel_legs(model: MeltranModel) -> tuple[float, ...] | None:
+    """The numbers the kernel's reach bounds take (recorder.c's ``box_surely``, a twin of
+    ``LegBounds._offsets_within``): thigh, shank, ankle height, reach (min, max) [m], _TOL, the (lower, upper)
+    limits of hip, knee and ankle with the slack [rad], _ANGLE_MARGIN, _LENGTH_MARGIN; None where the bounds
+    say nothing (``LegBounds._bounded``: then the kernel is not used)."""
+    alike = model._limits_alike
+    if not model._bounded or alike is None:
+        return None
+    (h_lo, h_hi), (k_lo, k_hi), (a_lo, a_hi) = alike
+    reach = model.reach
+    return (model.thigh, model.shank, model.ankle_height, reach[0], reach[1], _TOL, h_lo, h_hi, k_lo, k_hi, a_lo, a_hi,
+            _ANGLE_MARGIN, _LENGTH_MARGIN)  # fmt: skip
+
+
 def _rows_of(n: int, sole: np.ndarray | tuple[float, float]) -> np.ndarray:
     """(n, 2) [m]: the sole's rows, or one point (x, z) on every row (a new array)."""
     if isinstance(sole, np.ndarray):
@@ -162,6 +182,10 @@ class Recorder:
         self.pitch_correction = pitch_correction
         self.maps = MapLog(log, ground, exact)
         self._down = model.upright_beams(1)[0].tolist() == [0.0, -1.0]  # an upright body's beam straight down?
+        legs = _kernel_legs(model) if _K is not None and self._down else None
+        self._legs = legs  # the kernel's reach numbers (None: no kernel, or not for this model)
+        self._head = (*model.upright_head, *model.sensor_offset)  # (head x, z from the hip, S_x, S_y) [m]
+        self._pose = (*model._sensor_in_hip, *model._beam_in_hip)  # (head x, z, beam x, z) in the hip frame
 
     def record(self, motion: Motion, phase: RowPhase, rows: Rows, ending: bool) -> tuple[int, str]:
         """Sense and log ``rows``; returns (rows done, why the legs could not reach, or '').
@@ -171,11 +195,15 @@ class Recorder:
         ``LegBounds.surely_reach``'s bounds first (on swing sole rows near the path's, ``_swing_near``);
         only where they cannot say, by the exact IK of every row (``LegIK.configurations``). The joint
         angles q and the swing sole's rows are computed when the log's reader asks for them
-        (``frame_log.Columns``), unless the exact IK ran here.
+        (``frame_log.Columns``), unless the exact IK ran here. The compiled kernel records the rows first
+        where it is built (``_record_native``: the same numbers); the Python code below is the reference, and
+        records what the kernel leaves to it.
         """
         n = len(rows.t)
         if n == 0:
             return 0, ""
+        if self._legs is not None and rows.q is None and self._record_native(motion, phase, rows):
+            return n, ""
         model = self.model
         support = motion.support_true or motion.support
         times = rows.t.tolist()
@@ -224,6 +252,73 @@ class Recorder:
         lazy = None if near is None else (("left", "right")[swinging], ("call", _swing_rows_at, path, rows.t))
         self._log(motion, phase, rows, soles, q, sensed, lazy)  # (the swing sole's column made when read)
         return n, problem
+
+    def _record_native(self, motion: Motion, phase: RowPhase, rows: Rows) -> bool:
+        """``record`` of rows the legs surely reach, in one kernel call (recorder.c's ``stretch``): the same
+        frames, readings and map, bit for bit; False (nothing done) where the kernel leaves the rows to the
+        Python code that follows (a NaN, rows its reach bounds cannot decide...).
+
+        The kernel computes the swing sole's exact rows (``SwingPath.sample``, logged as they are: no slack
+        for the bounds, no rows near them), decides the reach with a twin of ``LegBounds``' box check (on
+        the hips' and offsets' boxes ``surely_reach_over`` makes; without its kept boxes, which only save
+        time), reads the sensor as ``UltrasonicSensor.read_down`` (an upright body) or ``read_many`` and takes
+        eqs (7)-(10) as ``level_points`` or ``detection_point``. A pitched body's sensor poses come first
+        (recorder.c's ``poses``, ``MeltranModel.sensor_poses``' numbers) and the lengths of its beams from
+        ``math.hypot``, as ``UltrasonicSensor.echo_ranges`` takes them (Python's own algorithm: C's ``hypot``
+        differs in the last bit). A noisy sensor's exact ranges go through ``UltrasonicSensor.faults`` (its
+        draws in ``read_many``'s order) before eqs (7)-(10) (recorder.c's ``points``)."""
+        kernel = _K
+        if kernel is None:
+            return False
+        sensor = self.sensor
+        treads, beam, noisy = sensor.kernel_view()
+        n = len(rows.t)
+        path = motion.swing
+        support = motion.support_true or motion.support
+        swinging = 0 if phase.foot == "right" else 1
+        y = np.empty(n)
+        sensing = beam + self._head
+        if path is None:
+            swing: np.ndarray | tuple[float, float] = motion.swing_rest
+            profiles: object = swing
+            rows_out = None
+        else:
+            swing = rows_out = np.empty((n, 2))
+            profiles = (path.x.pieces, path.z.pieces)
+        model = self.model
+        args = [rows.t, rows.hip, rows.pitch, profiles, support, swinging, self._legs, treads, sensing, phase.believed,
+                rows_out, y, None, noisy]  # fmt: skip
+        out = kernel.stretch(*args)
+        origins: np.ndarray | Recipe = ("add", model.upright_heads, rows.hip)  # hip + head, when read
+        downs, pose = model.upright_beams(n), None
+        if out == "tilted":  # a pitched body
+            origins, downs = np.empty((n, 2)), np.empty((n, 2))
+            kernel.poses(rows.hip, rows.pitch, self._pose, origins, downs)
+            norms = list(map(math.hypot, downs[:, 0].tolist(), downs[:, 1].tolist()))
+            pose = args[_POSE] = (origins, downs, norms, self.pitch_correction)
+            out = kernel.stretch(*args)
+        soles: list[np.ndarray | tuple[float, float]] = [support, support]
+        soles[swinging] = swing
+        q = None
+        if out == "reach":  # the bounds cannot say: the exact IK on the exact rows, as record's Python code
+            q, bad = model.configurations(rows.hip, rows.pitch, *(_rows_of(n, sole) for sole in soles))
+            if bad < n:
+                return False  # (the Python code ends the rows there, with the exact message)
+            args[_LEGS] = None  # (proved)
+            out = kernel.stretch(*args)
+        if not isinstance(out, tuple):
+            return False
+        times, xs, zs = out
+        if noisy:  # the exact ranges through the noise and dropouts, drawn as read_many draws them
+            y = sensor.faults(y)
+            turned = pose is not None and self.pitch_correction
+            xs, zs = kernel.points(rows.hip, rows.pitch, y, phase.believed, self._head[2:], turned)
+        if not self.maps.exact:
+            self.ground.add_readings(times, xs, zs, self.maps)
+        else:
+            self.ground.add_readings_one_by_one(times, xs, zs, self.maps)  # the reference
+        self._log(motion, phase, rows, soles, q, (origins, y, downs), None)
+        return True
 
     def _log(
         self,

@@ -83,7 +83,7 @@ def beam_point(pose: SensorPose, distance: float) -> tuple[float, float]:
 class _Treads:
     """The echoing treads of a terrain, sorted by x, for bisection."""
 
-    __slots__ = ("starts", "ends", "heights", "z_low", "z_high", "arrays")
+    __slots__ = ("starts", "ends", "heights", "z_low", "z_high", "arrays", "lists")
 
     def __init__(self, terrain: Terrain) -> None:
         treads = [(a, b, h) for a, b, h in terrain.tread_bounds() if h is not None]
@@ -93,6 +93,7 @@ class _Treads:
         self.z_low = min(self.heights, default=0.0)  # [m]
         self.z_high = max(self.heights, default=0.0)  # [m]
         self.arrays = (np.array(self.starts), np.array(self.ends), np.array(self.heights))  # for ``ranges``
+        self.lists = (self.starts, self.ends, self.heights, self.z_low)  # for the recorder's kernel
 
 
 class UltrasonicSensor:
@@ -266,7 +267,7 @@ class UltrasonicSensor:
         """
         p = self.params
         if p.noise > 0 or p.dropout > 0:
-            return np.array([self._fault(float(v)) for v in self.echo_ranges(origins, downs).tolist()])
+            return self.faults(self.echo_ranges(origins, downs))
         if box is not None and downs.strides[0] == 0 and downs.ndim == 2 and downs[0].tolist() == [0.0, -1.0]:
             down = self.read_down(origins, None, box)  # ([0.0, -1.0]: either zero)
             if down is not None:
@@ -332,6 +333,20 @@ class UltrasonicSensor:
         if p.range_min <= low and high <= p.range_max:
             return best
         return np.where((p.range_min <= best) & (best <= p.range_max), best, np.nan)
+
+    def kernel_view(self) -> tuple[tuple[list[float], list[float], list[float], float], tuple[float, ...], bool]:
+        """What the recorder's kernel (``_c/recorder.c``'s ``stretch``) takes to read as ``read_down`` and
+        ``read_many`` do: the treads (starts, ends, heights [m], z_low [m]), (half the beam's width, _SLACK,
+        resolution, range_min, range_max [m], the cosine of max_incidence), and whether the readings have noise
+        or dropouts (then the kernel gives the exact ranges and ``faults`` draws them, as ``read_many``)."""
+        p = self.params
+        beam = (0.5 * p.beam_diameter, _SLACK, p.resolution, p.range_min, p.range_max, self._cos_max)
+        return self._treads.lists, beam, p.noise > 0 or p.dropout > 0
+
+    def faults(self, ranges: np.ndarray) -> np.ndarray:
+        """The readings [m] (NaN: none) of exact ranges (N,) [m] (NaN: no echo), in order, through the noise,
+        quantisation, range window and dropouts (``_fault``: the generator's draws of N ``read`` calls)."""
+        return np.array([self._fault(float(v)) for v in ranges.tolist()])
 
     def _fault(self, y: float) -> float:
         """One exact range (NaN: none) through noise, quantisation, the range window and dropout, as ``read``."""
