@@ -13,22 +13,12 @@ from __future__ import annotations
 import argparse
 import collections
 
-from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz import WalkParams, simulate
+from meltran_viz.terrain_gen import feature
 
 POSITIONS = (0.45, 0.62, 0.8, 0.97, 1.15, 1.33)  # [m] where the feature starts
 WIDTHS = (0.005, 0.01, 0.015, 0.02, 0.03, 0.045, 0.06)  # [m]
 HEIGHTS = (0.004, 0.006, 0.01, 0.02, 0.03, -0.006, -0.01, -0.02)  # [m] above (below) the tread
-
-
-def flat_with(x: float, width: float, height: float) -> Terrain:
-    """The flat tread from -0.3 m to 2.5 m with one feature [x, x + width] ``height`` [m] off it."""
-    segments = [
-        {"length": x + 0.3, "height": 0.0},
-        {"length": width, "height": height},
-        {"length": 2.5 - x - width, "height": 0.0},
-    ]
-    doc = {"format": "meltran-terrain/1", "name": "narrow", "x0": -0.3, "start": 0.0, "goal": 2.0}
-    return Terrain.from_dict(doc | {"segments": segments})
 
 
 def main() -> None:
@@ -42,7 +32,7 @@ def main() -> None:
         for width in WIDTHS:
             for height in HEIGHTS:
                 for seed in seeds:
-                    result = simulate(flat_with(x, width, height), WalkParams(sensor_noise=args.noise), seed=seed)
+                    result = simulate(feature(x, width, height), WalkParams(sensor_noise=args.noise), seed=seed)
                     outcomes[result.outcome] += 1
                     if result.outcome == "fell":
                         falls.append(

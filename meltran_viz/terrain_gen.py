@@ -54,6 +54,14 @@ def stairs(height: float, tread: float, count: int = 3) -> Terrain:
     )
 
 
+def feature(x: float, width: float, height: float) -> Terrain:
+    """The flat tread from x = -0.30 to 2.50 m (goal 2.00 m) with one bump (``height`` > 0 [m]) or dip (< 0) of
+    ``width`` [m] beginning at x [m] (benchmarks/narrow_features.py, tests/test_narrow.py)."""
+    w = _positive("feature_width", width, 1.0)
+    segments = (Segment(x + 0.30, 0.0), Segment(w, height), Segment(2.50 - x - w, 0.0))
+    return Terrain(segments, goal=2.0, name="feature", description=f"a {w * 100:g} cm x {height * 100:+g} cm feature")
+
+
 HEIGHT_LIMIT = 0.20  # [m] random_terrain keeps tread heights within [-HEIGHT_LIMIT, HEIGHT_LIMIT]
 RANDOM_LAST_TREAD = 0.60  # [m] length of the last tread of random_terrain
 RANDOM_GOAL_MARGIN = 0.30  # [m] random_terrain puts the goal this far before the end

@@ -7,20 +7,11 @@ from __future__ import annotations
 
 import pytest
 
-from meltran_viz import Terrain, WalkParams, simulate
+from meltran_viz import WalkParams, simulate
 from meltran_viz.step_judge import StepJudge
+from meltran_viz.terrain_gen import feature
 
 THRESHOLD = 0.002  # [m] eq (11)'s (WalkParams default)
-
-
-def _flat_with(x: float, width: float, height: float) -> Terrain:
-    segments = [
-        {"length": x + 0.3, "height": 0.0},
-        {"length": width, "height": height},
-        {"length": 2.5 - x - width, "height": 0.0},
-    ]
-    doc = {"format": "meltran-terrain/1", "name": "narrow", "x0": -0.3, "start": 0.0, "goal": 2.0}
-    return Terrain.from_dict(doc | {"segments": segments})
 
 
 XS = [round(0.3 + 0.0035 * i, 6) for i in range(120)]  # [m] heights 3.5 mm apart (the walk's spacing)
@@ -64,7 +55,7 @@ def test_one_height_off_is_not_a_bump_and_noise_asks_for_more() -> None:
 def test_the_robot_does_not_land_across_a_narrow_bump_or_dip(x: float, width: float, height: float) -> None:
     """Every one of these was a fall ("straddles a step edge") or a stop at most before; now a walk to the goal
     or a safe stop, never a fall."""
-    result = simulate(_flat_with(x, width, height), WalkParams())
+    result = simulate(feature(x, width, height), WalkParams())
     assert result.outcome in ("goal", "stopped"), result.reason
 
 
@@ -74,6 +65,6 @@ def test_a_sole_spans_a_narrow_groove_but_not_a_post() -> None:
     from meltran_viz.referee import LANDING_GAP, landing_problem
 
     for x in (0.8, 0.82, 0.84 - 0.035, 0.84 + 0.03):  # the groove at the sole's middle, near and at its ends
-        assert landing_problem(_flat_with(x, 0.005, -0.01), 0.04, 0.84, 0.0) == ""
-    assert "straddles a step edge" in landing_problem(_flat_with(0.82, 0.005, 0.01), 0.04, 0.84, 0.0)
-    assert "straddles a step edge" in landing_problem(_flat_with(0.82, LANDING_GAP, -0.01), 0.04, 0.84, 0.0)
+        assert landing_problem(feature(x, 0.005, -0.01), 0.04, 0.84, 0.0) == ""
+    assert "straddles a step edge" in landing_problem(feature(0.82, 0.005, 0.01), 0.04, 0.84, 0.0)
+    assert "straddles a step edge" in landing_problem(feature(0.82, LANDING_GAP, -0.01), 0.04, 0.84, 0.0)

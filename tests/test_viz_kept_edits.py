@@ -3,35 +3,16 @@ walk that replaces them keeps them as the preset list's "(unsaved edits of NAME)
 
 from __future__ import annotations
 
-import shutil
-from collections.abc import Iterator
-from pathlib import Path
-
 import pytest
+from test_viz_callbacks import playground  # noqa: F401 (the fixture: paper_stairs, presets in a temporary folder)
 from viser_client import RawTab, run_async
 
-from meltran_viz.resources import terrains_dir
-from meltran_viz.terrain import Terrain
 from meltran_viz.viz.server import Playground
-from meltran_viz.walk import default_model
 
 KEPT = "(unsaved edits of paper_stairs)"
 
 
-@pytest.fixture
-def playground(tmp_path: Path) -> Iterator[Playground]:
-    folder = tmp_path / "terrains"
-    shutil.copytree(terrains_dir(), folder)
-    pg = Playground(
-        Terrain.load(folder / "paper_stairs.json"), host="127.0.0.1", port=0, model=default_model(), folder=folder
-    )
-    try:
-        yield pg
-    finally:
-        pg.stop()
-
-
-def test_edits_replaced_by_a_preset_a_random_terrain_or_a_lesson_come_back(playground: Playground) -> None:
+def test_edits_replaced_by_a_preset_a_random_terrain_or_a_lesson_come_back(playground: Playground) -> None:  # noqa: F811
     async def run() -> None:
         async with RawTab(f"ws://127.0.0.1:{playground.port}") as tab:
             await tab.wait_for(lambda: "2: length [m]" in tab.gui and "Preset" in tab.gui, what="the controls")
