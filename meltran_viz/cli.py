@@ -316,9 +316,9 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
 
 def one_blas_thread() -> None:
     """OpenBLAS starts a thread per core when numpy is imported; the engine's linear algebra is 3x3 and 5x5, so
-    they only spin: about 0.08 s of CPU in a whole ``walk`` process (benchmarks/bench_walk.py's CLI figure, 0.47
-    -> 0.39 s). One thread unless the user set it (read only before numpy is first imported; a study's Dask
-    workers inherit it, as Dask advises)."""
+    they only spin: about 0.1 s of CPU in a whole ``walk paper_stairs`` process (0.467 -> 0.367 s, medians of 7
+    alternated processes each; benchmarks/bench_walk.py prints the CLI figure). One thread unless the user set it
+    (read only before numpy is first imported; a study's Dask workers inherit it, as Dask advises)."""
     if "numpy" not in sys.modules:
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 

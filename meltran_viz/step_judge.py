@@ -260,8 +260,7 @@ class StepJudge:
             if early is not True:  # (True: not decided there, the code below goes on)
                 return early  # type: ignore[no-any-return]
         k = CONFIRM_SAMPLES
-        w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
-        i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
+        w, i0, i1 = self._span(lo, hi, x, xs)
         first, last = bisect_right(xs, lo), bisect_left(xs, hi)  # the splits within the proposed bracket
         if self.known is not None and lo - w < self.known[0] <= hi and first - i0 < k + 2:
             return self._against_known(lo, hi, zs[last : last + k]) if i1 - last >= k else False
@@ -305,6 +304,13 @@ class StepJudge:
         narrow = self._narrow(lo, hi, x, xs, zs)  # a post's two heights can move the best split off it
         return (min(found[0], narrow[0]), max(found[1], narrow[1])) if isinstance(narrow, tuple) else found
 
+    def _span(self, lo: float, hi: float, x: float, xs: list[float]) -> tuple[float, int, int]:
+        """The window w [m] of the heights judged for the proposal (lo, hi) [m] after a sample at x [m]
+        (``CONFIRM_WINDOW`` while x lies within it, ``window`` once the sensor is past), and the index range
+        [i0, i1) of the sorted xs [m] within w of the proposal."""
+        w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
+        return w, bisect_left(xs, lo - w), bisect_right(xs, hi + w)
+
     def _narrow(self, lo: float, hi: float, x: float, xs: list[float], zs: list[float]) -> Interval | None | bool:
         """A bump or a dip too narrow for the two sides' means (the bracket [m] that spans it), or None; False
         (wait) while the sensor, at x [m], may still bring the level heights after a run that may be one.
@@ -321,8 +327,7 @@ class StepJudge:
         measured early may be low). Its cost under 2 mm noise: 0.078 false detections per metre, against 0.052
         without it (``python -m benchmarks.step_detection --terrains 30``; none without noise, none missed).
         """
-        w = CONFIRM_WINDOW if lo - CONFIRM_WINDOW <= x <= hi + CONFIRM_WINDOW else self.window
-        i0, i1 = bisect_left(xs, lo - w), bisect_right(xs, hi + w)
+        w, i0, i1 = self._span(lo, hi, x, xs)
         if i1 - i0 < 2 * EARLY_SAMPLES + NARROW_SAMPLES:
             return None
         sigma = self.sigma if self._noisy() else 0.0  # [m]

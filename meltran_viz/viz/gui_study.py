@@ -17,7 +17,7 @@ from typing import Any
 
 import viser
 
-from ..errors import safe_text
+from ..errors import MeltranError, ParameterError, safe_text
 from ..study.live import Cell, LiveStudy
 from .inputs import Input, OpenStudyWalk, RunStudy, StopStudy
 from .safety import guarded
@@ -57,8 +57,6 @@ def parse_values(name: str, text: str) -> list[Any]:
 
     parts = [p.strip() for p in text.split(",") if p.strip()]
     if not parts:
-        from ..errors import ParameterError
-
         raise ParameterError(name, "give one or more values, separated by commas")
     return list(dict.fromkeys(parse_value(name, p) for p in parts))
 
@@ -206,8 +204,6 @@ class StudyControl:
 
     def apply(self, item: Input, terrain: Any, params: Any) -> tuple[Any, Any, str] | None:
         """Apply a Study input; for OpenStudyWalk return (terrain, params, what) of the walk to open."""
-        from ..errors import MeltranError
-
         try:
             if isinstance(item, RunStudy):
                 self._start(item, terrain, params)
@@ -225,25 +221,19 @@ class StudyControl:
         from ..study.live import live_spec
 
         base = {k: v for k, v in params.to_json().items() if v != getattr(WalkParams(), k) and k != "d"}
-        for axis in (item.x, item.y):  # the dropdowns' own (a page could send any name)
-            if axis not in _SWEPT and not (axis is item.y and axis == RANDOM):
-                from ..errors import ParameterError
-
+        for axis, offered in ((item.x, _SWEPT), (item.y, (RANDOM, *_SWEPT))):  # the dropdowns' (a page may send any)
+            if axis not in offered:
                 raise ParameterError(safe_text(axis, 40), f"not one the Study tab sweeps ({', '.join(_SWEPT)})")
         x = (item.x, parse_values(item.x, item.x_values))
         if item.y == RANDOM:
             count = parse_values("random staircases", item.y_values) if item.y_values.strip() else [10]
             n = count[0]
             if isinstance(n, bool) or not isinstance(n, int | float) or not float(n).is_integer() or not 1 <= n <= 50:
-                from ..errors import ParameterError
-
                 raise ParameterError("random staircases", f"a whole number in [1, 50], got {item.y_values!r}")
             spec = live_spec(x, None, {"random": {"seeds": {"from": 0, "count": int(n)}, "length": 3.0}}, base)
             y_axis = "terrain_seed"
         else:
             if item.y == item.x:
-                from ..errors import ParameterError
-
                 raise ParameterError(item.y, "choose two different parameters")
             y = (item.y, parse_values(item.y, item.y_values))
             spec = live_spec(x, y, {"documents": [terrain.to_dict()]}, base)

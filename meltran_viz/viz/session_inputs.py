@@ -169,7 +169,7 @@ class SessionInputs:
         list's "(unsaved edits of NAME)" brings it back); the words that say so ('' if nothing was kept)."""
         if self._edited_from is None:
             return ""
-        self._kept = (terrain or self.runner.terrain, self._edited_from)
+        self._kept = (self.runner.terrain if terrain is None else terrain, self._edited_from)
         return f"; your unsaved edits stay in the list as '{self._kept_label()}'"
 
     def _kept_label(self) -> str | None:
